@@ -1,0 +1,2 @@
+//! The command-line program of the toolkit.
+pub mod cli;

@@ -1,0 +1,1 @@
+//! Independent checkers of the paper's claims (in progress).
