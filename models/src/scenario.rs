@@ -1,0 +1,427 @@
+//! Scenario files (TOML or JSON): everything `simulate` needs to reproduce a run.
+//!
+//! ```toml
+//! name = "example1-n4-predictor"
+//! [formation]            # kind = "circle" (n, radius) | "points" (points) | "twelve"
+//! kind = "circle"
+//! n = 4
+//! radius = 6.0
+//! [frames]               # kind = "identity" | "given" (angles, radians) | "seeded" (seed)
+//! kind = "seeded"
+//! seed = 1
+//! [initial]              # kind = "paper" (seed, d_max) | "points" (points)
+//! kind = "paper"
+//! seed = 1
+//! d_max = 15.0
+//! [controller]
+//! gain = 5.0e-3
+//! gamma = 1.0
+//! convention = "corrected"   # or "printed"
+//! # tau_lo, tau_hi: the predictor's bounds; default: the delay bounds below
+//! [delay]                # pattern = "constant" (tau) | "per_pair" (taus) | "random" (seed, dwell)
+//! lo = 120.0             #   | "square" (half_period, seed?) | "sinusoid" (period, seed) | "replay" (file)
+//! hi = 180.0
+//! pattern = "random"
+//! seed = 7
+//! dwell = 2.0
+//! [simulation]
+//! duration = 300.0
+//! dt = 0.01
+//! history = "rest"       # or "constant_velocity" (velocities = [[vx, vy], …])
+//! output_every = 10      # CSV / figure sampling, in steps
+//! ```
+
+use crate::controller::{Controller, PerpConvention};
+use crate::delay::{DelayBounds, DelayPattern, ReplayTable};
+use crate::error::{ModelError, Result};
+use crate::formation::{Formation, Vec2};
+use crate::frames::Frames;
+use crate::initial::paper_random;
+use crate::sim::{InitialHistory, System};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    #[serde(default)]
+    pub name: Option<String>,
+    #[serde(default)]
+    pub description: Option<String>,
+    pub formation: FormationSpec,
+    #[serde(default)]
+    pub frames: FramesSpec,
+    pub initial: InitialSpec,
+    pub controller: ControllerSpec,
+    pub delay: DelaySpec,
+    pub simulation: SimulationSpec,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FormationSpec {
+    pub kind: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<Vec<[f64; 2]>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FramesSpec {
+    pub kind: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angles: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+}
+
+impl Default for FramesSpec {
+    fn default() -> Self {
+        Self { kind: "identity".into(), angles: None, seed: None }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    pub kind: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub d_max: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<Vec<[f64; 2]>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    pub gain: f64,
+    pub gamma: f64,
+    #[serde(default)]
+    pub convention: PerpConvention,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tau_lo: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tau_hi: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DelaySpec {
+    pub lo: f64,
+    pub hi: f64,
+    pub pattern: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tau: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub taus: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dwell: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_period: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub period: Option<f64>,
+    /// For `replay`: a CSV file, relative to the scenario file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    pub duration: f64,
+    pub dt: f64,
+    #[serde(default = "default_history")]
+    pub history: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocities: Option<Vec<[f64; 2]>>,
+    #[serde(default = "default_every")]
+    pub output_every: usize,
+}
+
+fn default_history() -> String {
+    "rest".into()
+}
+
+fn default_every() -> usize {
+    10
+}
+
+/// A scenario made concrete: the system, its delays and the output sampling.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    pub name: String,
+    pub system: System,
+    pub pattern: DelayPattern,
+    /// The bounds the delay pattern must respect.
+    pub bounds: DelayBounds,
+    pub output_every: usize,
+}
+
+fn err(msg: impl Into<String>) -> ModelError {
+    ModelError::Scenario(msg.into())
+}
+
+fn need<T: Clone>(v: &Option<T>, key: &str, section: &str, kind: &str) -> Result<T> {
+    v.clone().ok_or_else(|| err(format!("[{section}] kind/pattern \"{kind}\" needs the key `{key}`")))
+}
+
+/// Rejects keys that the chosen kind does not use, so that a typo never goes unnoticed.
+fn only(section: &str, kind: &str, present: &[(&str, bool)], allowed: &[&str]) -> Result<()> {
+    for (key, is_set) in present {
+        if *is_set && !allowed.contains(key) {
+            return Err(err(format!("[{section}] key `{key}` has no meaning for \"{kind}\"")));
+        }
+    }
+    Ok(())
+}
+
+fn to_vecs(points: &[[f64; 2]]) -> Vec<Vec2> {
+    points.iter().map(|p| Vec2::new(p[0], p[1])).collect()
+}
+
+impl FormationSpec {
+    pub fn build(&self) -> Result<Formation> {
+        let present = [("n", self.n.is_some()), ("radius", self.radius.is_some()), ("points", self.points.is_some())];
+        match self.kind.as_str() {
+            "circle" => {
+                only("formation", "circle", &present, &["n", "radius"])?;
+                Formation::circle(need(&self.n, "n", "formation", "circle")?, need(&self.radius, "radius", "formation", "circle")?)
+            }
+            "points" => {
+                only("formation", "points", &present, &["points"])?;
+                Formation::from_points(to_vecs(&need(&self.points, "points", "formation", "points")?))
+            }
+            "twelve" => {
+                only("formation", "twelve", &present, &[])?;
+                Ok(Formation::twelve())
+            }
+            other => Err(err(format!("[formation] unknown kind \"{other}\" (use circle, points or twelve)"))),
+        }
+    }
+}
+
+impl FramesSpec {
+    pub fn build(&self, n: usize) -> Result<Frames> {
+        let present = [("angles", self.angles.is_some()), ("seed", self.seed.is_some())];
+        let frames = match self.kind.as_str() {
+            "identity" => {
+                only("frames", "identity", &present, &[])?;
+                Frames::identity(n)
+            }
+            "given" => {
+                only("frames", "given", &present, &["angles"])?;
+                Frames::given(need(&self.angles, "angles", "frames", "given")?)?
+            }
+            "seeded" => {
+                only("frames", "seeded", &present, &["seed"])?;
+                Frames::seeded(n, need(&self.seed, "seed", "frames", "seeded")?)
+            }
+            other => return Err(err(format!("[frames] unknown kind \"{other}\" (use identity, given or seeded)"))),
+        };
+        frames.check_len(n)?;
+        Ok(frames)
+    }
+}
+
+impl InitialSpec {
+    pub fn build(&self, n: usize) -> Result<Vec<Vec2>> {
+        let present = [("seed", self.seed.is_some()), ("d_max", self.d_max.is_some()), ("points", self.points.is_some())];
+        match self.kind.as_str() {
+            "paper" => {
+                only("initial", "paper", &present, &["seed", "d_max"])?;
+                paper_random(n, self.d_max.unwrap_or(15.0), need(&self.seed, "seed", "initial", "paper")?)
+            }
+            "points" => {
+                only("initial", "points", &present, &["points"])?;
+                Ok(to_vecs(&need(&self.points, "points", "initial", "points")?))
+            }
+            other => Err(err(format!("[initial] unknown kind \"{other}\" (use paper or points)"))),
+        }
+    }
+}
+
+impl DelaySpec {
+    /// The delay bounds and pattern; `base` is the scenario file's folder (for `replay`).
+    pub fn build(&self, pairs: usize, base: &Path) -> Result<(DelayBounds, DelayPattern)> {
+        let bounds = DelayBounds::new(self.lo, self.hi)?;
+        let present = [
+            ("tau", self.tau.is_some()),
+            ("taus", self.taus.is_some()),
+            ("seed", self.seed.is_some()),
+            ("dwell", self.dwell.is_some()),
+            ("half_period", self.half_period.is_some()),
+            ("period", self.period.is_some()),
+            ("file", self.file.is_some()),
+        ];
+        let kind = self.pattern.as_str();
+        let pattern = match kind {
+            "constant" => {
+                only("delay", kind, &present, &["tau"])?;
+                DelayPattern::Constant { tau: need(&self.tau, "tau", "delay", kind)? }
+            }
+            "per_pair" => {
+                only("delay", kind, &present, &["taus"])?;
+                DelayPattern::PerPair { taus: need(&self.taus, "taus", "delay", kind)? }
+            }
+            "random" => {
+                only("delay", kind, &present, &["seed", "dwell"])?;
+                DelayPattern::Random { seed: need(&self.seed, "seed", "delay", kind)?, dwell: need(&self.dwell, "dwell", "delay", kind)? }
+            }
+            "square" => {
+                only("delay", kind, &present, &["half_period", "seed"])?;
+                DelayPattern::Square { half_period: need(&self.half_period, "half_period", "delay", kind)?, seed: self.seed }
+            }
+            "sinusoid" => {
+                only("delay", kind, &present, &["period", "seed"])?;
+                DelayPattern::Sinusoid { period: need(&self.period, "period", "delay", kind)?, seed: self.seed.unwrap_or(0) }
+            }
+            "replay" => {
+                only("delay", kind, &present, &["file"])?;
+                let path = base.join(need(&self.file, "file", "delay", kind)?);
+                let text = std::fs::read_to_string(&path)
+                    .map_err(|e| err(format!("[delay] cannot read replay file {}: {e}", path.display())))?;
+                DelayPattern::Replay(ReplayTable::from_csv(&text, pairs)?)
+            }
+            other => {
+                return Err(err(format!(
+                    "[delay] unknown pattern \"{other}\" (use constant, per_pair, random, square, sinusoid or replay)"
+                )))
+            }
+        };
+        pattern.validate(&bounds, pairs)?;
+        Ok((bounds, pattern))
+    }
+}
+
+impl ScenarioFile {
+    /// Parses TOML, or JSON when the text starts with `{`.
+    pub fn parse(text: &str) -> Result<Self> {
+        if text.trim_start().starts_with('{') {
+            serde_json::from_str(text).map_err(|e| err(format!("invalid JSON: {e}")))
+        } else {
+            toml::from_str(text).map_err(|e| err(format!("invalid TOML: {e}")))
+        }
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scenario always serialises")
+    }
+
+    /// Builds the run; `base` is the folder that relative file names refer to.
+    pub fn build(&self, base: &Path) -> Result<Scenario> {
+        let formation = self.formation.build()?;
+        let n = formation.n();
+        let frames = self.frames.build(n)?;
+        let initial = self.initial.build(n)?;
+        let (bounds, pattern) = self.delay.build(n * (n - 1), base)?;
+        let c = &self.controller;
+        let predictor = DelayBounds::new(c.tau_lo.unwrap_or(bounds.lo()), c.tau_hi.unwrap_or(bounds.hi()))?;
+        let controller = Controller::new(c.gain, c.gamma, c.convention, predictor)?;
+        let s = &self.simulation;
+        let history = match s.history.as_str() {
+            "rest" => {
+                if s.velocities.is_some() {
+                    return Err(err("[simulation] `velocities` needs history = \"constant_velocity\""));
+                }
+                InitialHistory::AtRest
+            }
+            "constant_velocity" => InitialHistory::ConstantVelocity(to_vecs(&need(
+                &s.velocities,
+                "velocities",
+                "simulation",
+                "constant_velocity",
+            )?)),
+            other => return Err(err(format!("[simulation] unknown history \"{other}\" (use rest or constant_velocity)"))),
+        };
+        if s.output_every == 0 {
+            return Err(err("[simulation] output_every must be at least 1"));
+        }
+        let system = System { formation, frames, initial, controller, history, duration: s.duration, dt: s.dt };
+        system.validate()?;
+        Ok(Scenario {
+            name: self.name.clone().unwrap_or_else(|| "scenario".into()),
+            system,
+            pattern,
+            bounds,
+            output_every: s.output_every,
+        })
+    }
+}
+
+/// Reads and builds a scenario file.
+pub fn load(path: &Path) -> Result<Scenario> {
+    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read {}: {e}", path.display())))?;
+    let file = ScenarioFile::parse(&text)?;
+    file.build(path.parent().unwrap_or(Path::new(".")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+name = "t"
+[formation]
+kind = "circle"
+n = 4
+radius = 6.0
+[frames]
+kind = "seeded"
+seed = 3
+[initial]
+kind = "paper"
+seed = 1
+[controller]
+gain = 5e-3
+gamma = 1.0
+[delay]
+lo = 120.0
+hi = 180.0
+pattern = "random"
+seed = 2
+dwell = 2.0
+[simulation]
+duration = 10.0
+dt = 0.01
+"#;
+
+    #[test]
+    fn a_good_scenario_builds() {
+        let s = ScenarioFile::parse(GOOD).unwrap().build(Path::new(".")).unwrap();
+        assert_eq!(s.system.formation.n(), 4);
+        assert_eq!(s.output_every, 10);
+        let again = ScenarioFile::parse(&ScenarioFile::parse(GOOD).unwrap().to_toml()).unwrap();
+        assert_eq!(again, ScenarioFile::parse(GOOD).unwrap());
+    }
+
+    #[test]
+    fn unknown_or_misplaced_keys_are_errors() {
+        let typo = GOOD.replace("dwell = 2.0", "dwel = 2.0");
+        assert!(ScenarioFile::parse(&typo).unwrap_err().to_string().contains("dwel"));
+        let misplaced = GOOD.replace("dwell = 2.0", "dwell = 2.0\ntau = 150.0");
+        let e = ScenarioFile::parse(&misplaced).unwrap().build(Path::new(".")).unwrap_err();
+        assert!(e.to_string().contains("`tau`"), "{e}");
+    }
+
+    #[test]
+    fn bad_values_are_errors() {
+        for (from, to) in [
+            ("n = 4", "n = 1"),
+            ("lo = 120.0", "lo = 200.0"),
+            ("dt = 0.01", "dt = 0.0"),
+            ("gain = 5e-3", "gain = nan"),
+            ("gamma = 1.0", "gamma = -1.0"),
+        ] {
+            let text = GOOD.replace(from, to);
+            assert!(ScenarioFile::parse(&text).and_then(|f| f.build(Path::new("."))).is_err(), "{to} accepted");
+        }
+    }
+}

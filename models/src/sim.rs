@@ -1,0 +1,373 @@
+//! The delayed closed loop (1) + (6)–(8), simulated with a fixed step and zero-order-hold
+//! inputs.
+//!
+//! Inputs are held constant on `[t_n, t_{n+1})`, so positions are piecewise linear and both
+//! the delayed positions `q(t − τ)` (linear interpolation of the stored samples) and the
+//! integrals of (6) (differences of the input's prefix sums) are exact for the simulated
+//! trajectory; the only error against the continuous-time loop is the zero-order hold, O(dt).
+
+use crate::controller::{atan2_paper, row_sums, Controller};
+use crate::delay::{random_phase, random_segment, DelayBounds, DelayPattern};
+use crate::error::{finite, positive, ModelError, Result};
+use crate::formation::{Formation, Vec2};
+use crate::frames::Frames;
+use crate::rng::unit_hash;
+
+/// The past for `s < 0`, which the paper leaves open.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InitialHistory {
+    /// `q(s) = q(0)`, `u(s) = 0` for `s < 0` (the default).
+    AtRest,
+    /// `q(s) = q(0) + s v_i`, `u(s) = v_i` for `s < 0` (global frame): consistent with (1).
+    ConstantVelocity(Vec<Vec2>),
+}
+
+/// Everything that defines one closed-loop run except the delays.
+#[derive(Debug, Clone)]
+pub struct System {
+    pub formation: Formation,
+    pub frames: Frames,
+    /// `q_i(0)`, global frame.
+    pub initial: Vec<Vec2>,
+    pub controller: Controller,
+    pub history: InitialHistory,
+    pub duration: f64,
+    pub dt: f64,
+}
+
+impl System {
+    /// Checks that every part fits the formation's N and that times are positive and finite.
+    pub fn validate(&self) -> Result<()> {
+        let n = self.formation.n();
+        self.frames.check_len(n)?;
+        if self.initial.len() != n {
+            return Err(ModelError::WrongLength { what: "initial positions".into(), expected: n, got: self.initial.len() });
+        }
+        for (i, q) in self.initial.iter().enumerate() {
+            finite(&format!("initial x of agent {}", i + 1), q.x)?;
+            finite(&format!("initial y of agent {}", i + 1), q.y)?;
+        }
+        if let InitialHistory::ConstantVelocity(v) = &self.history {
+            if v.len() != n {
+                return Err(ModelError::WrongLength { what: "history velocities".into(), expected: n, got: v.len() });
+            }
+            for (i, vi) in v.iter().enumerate() {
+                finite(&format!("history velocity of agent {}", i + 1), vi.norm())?;
+            }
+        }
+        positive("dt", self.dt)?;
+        positive("duration", self.duration)?;
+        if self.duration / self.dt > 1e9 {
+            return Err(ModelError::Scenario(format!("duration / dt = {:e} steps is too many", self.duration / self.dt)));
+        }
+        Ok(())
+    }
+
+    /// Number of steps: `round(duration / dt)`.
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt).round().max(1.0) as usize
+    }
+}
+
+/// The trajectory so far, as a delay schedule may look at it (adversarial schedules do).
+pub struct Past<'a> {
+    traj: &'a Trajectory,
+}
+
+impl Past<'_> {
+    pub fn trajectory(&self) -> &Trajectory {
+        self.traj
+    }
+}
+
+/// Chooses `τ_a(t_n)` for every ordered pair a (order (9)) at each step.
+pub trait DelaySchedule {
+    fn delays(&mut self, step: usize, t: f64, past: &Past<'_>, taus: &mut [f64]);
+}
+
+/// A [`DelayPattern`] evaluated step by step, caching what does not change between steps.
+pub struct PatternSchedule {
+    pattern: DelayPattern,
+    bounds: DelayBounds,
+    phases: Vec<f64>,
+    segments: Vec<u64>,
+    filled: bool,
+}
+
+impl PatternSchedule {
+    pub fn new(pattern: DelayPattern, bounds: DelayBounds, pairs: usize) -> Result<Self> {
+        pattern.validate(&bounds, pairs)?;
+        let phases = match &pattern {
+            DelayPattern::Random { seed, dwell } => (0..pairs).map(|a| random_phase(*seed, a, *dwell)).collect(),
+            _ => Vec::new(),
+        };
+        Ok(Self { pattern, bounds, phases, segments: vec![u64::MAX; pairs], filled: false })
+    }
+
+    pub fn pattern(&self) -> &DelayPattern {
+        &self.pattern
+    }
+}
+
+impl DelaySchedule for PatternSchedule {
+    fn delays(&mut self, _step: usize, t: f64, _past: &Past<'_>, taus: &mut [f64]) {
+        match &self.pattern {
+            DelayPattern::Constant { .. } | DelayPattern::PerPair { .. } if self.filled => {}
+            DelayPattern::Random { seed, dwell } => {
+                let (lo, hi) = (self.bounds.lo(), self.bounds.hi());
+                for (a, tau) in taus.iter_mut().enumerate() {
+                    let segment = random_segment(t, self.phases[a], *dwell);
+                    if segment != self.segments[a] {
+                        self.segments[a] = segment;
+                        *tau = lo + (hi - lo) * unit_hash(*seed, a as u64, segment);
+                    }
+                }
+            }
+            pattern => {
+                for (a, tau) in taus.iter_mut().enumerate() {
+                    *tau = pattern.tau(&self.bounds, a, t);
+                }
+            }
+        }
+        self.filled = true;
+    }
+}
+
+/// A simulated run: samples at `t_k = k·dt`.
+#[derive(Debug, Clone)]
+pub struct Trajectory {
+    n: usize,
+    dt: f64,
+    history: InitialHistory,
+    /// `q_i(t_k)`, global frame, `(steps + 1) × 2N`.
+    q: Vec<f64>,
+    /// `u_i(t_k)`, global frame, held on `[t_k, t_{k+1})`, `steps × 2N`.
+    u: Vec<f64>,
+    /// `∫_0^{t_k} u_i`, global frame, `(steps + 1) × 2N`.
+    u_integral: Vec<f64>,
+    /// `α^τ_i(t_k)` of (8), each in agent i's own frame, `steps × N`.
+    alpha: Vec<f64>,
+    /// `τ_a(t_k)`, `steps × N̄`, when recorded.
+    taus: Option<Vec<f64>>,
+    diverged: bool,
+}
+
+impl Trajectory {
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Number of input steps taken; positions exist at `0..=steps()`.
+    pub fn steps(&self) -> usize {
+        self.u.len() / (2 * self.n)
+    }
+
+    pub fn time(&self, k: usize) -> f64 {
+        k as f64 * self.dt
+    }
+
+    /// True when the run was stopped because positions blew up or stopped being finite.
+    pub fn diverged(&self) -> bool {
+        self.diverged
+    }
+
+    pub fn history(&self) -> &InitialHistory {
+        &self.history
+    }
+
+    pub fn q(&self, k: usize, i: usize) -> Vec2 {
+        let o = k * 2 * self.n + 2 * i;
+        Vec2::new(self.q[o], self.q[o + 1])
+    }
+
+    pub fn positions(&self, k: usize) -> Vec<Vec2> {
+        (0..self.n).map(|i| self.q(k, i)).collect()
+    }
+
+    pub fn u(&self, k: usize, i: usize) -> Vec2 {
+        let o = k * 2 * self.n + 2 * i;
+        Vec2::new(self.u[o], self.u[o + 1])
+    }
+
+    pub fn alpha(&self, k: usize, i: usize) -> f64 {
+        self.alpha[k * self.n + i]
+    }
+
+    /// `τ_a(t_k)` if the run recorded its delays.
+    pub fn tau(&self, k: usize, a: usize) -> Option<f64> {
+        let pairs = self.n * (self.n - 1);
+        self.taus.as_ref().map(|t| t[k * pairs + a])
+    }
+
+    /// `q_i(s)` for any `s ≤ t_steps`: the initial history for `s < 0`, else linear
+    /// interpolation (exact for the zero-order-hold trajectory).
+    pub fn position_at(&self, i: usize, s: f64) -> Vec2 {
+        interpolate(&self.q, self.n, self.steps(), self.dt, i, s, self.history_offset(i, s, true))
+    }
+
+    /// `∫_0^s u_i` (negative for `s < 0`), exact for the zero-order hold.
+    pub fn input_integral_to(&self, i: usize, s: f64) -> Vec2 {
+        interpolate(&self.u_integral, self.n, self.steps(), self.dt, i, s, self.history_offset(i, s, false))
+    }
+
+    fn history_offset(&self, i: usize, s: f64, with_start: bool) -> Vec2 {
+        if s >= 0.0 {
+            return Vec2::zeros();
+        }
+        let start = if with_start { Vec2::new(self.q[2 * i], self.q[2 * i + 1]) } else { Vec2::zeros() };
+        match &self.history {
+            InitialHistory::AtRest => start,
+            InitialHistory::ConstantVelocity(v) => start + v[i] * s,
+        }
+    }
+}
+
+/// Linear interpolation of sample rows (`2N` values per time step) at time `s`; `before`
+/// is returned for `s < 0`.
+#[inline]
+fn interpolate(rows: &[f64], n: usize, last: usize, dt: f64, i: usize, s: f64, before: Vec2) -> Vec2 {
+    if s < 0.0 {
+        return before;
+    }
+    let x = s / dt;
+    let k = x.floor() as usize;
+    let w = 2 * n;
+    if k >= last {
+        let o = last * w + 2 * i;
+        return Vec2::new(rows[o], rows[o + 1]);
+    }
+    let f = x - k as f64;
+    let (o0, o1) = (k * w + 2 * i, (k + 1) * w + 2 * i);
+    Vec2::new(rows[o0] + f * (rows[o1] - rows[o0]), rows[o0 + 1] + f * (rows[o1 + 1] - rows[o0 + 1]))
+}
+
+/// Options of a run that do not change the physics.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SimOptions {
+    /// Keep every `τ_a(t_k)` (memory `steps × N̄`).
+    pub record_delays: bool,
+}
+
+/// Positions beyond this multiple of the initial spread count as divergence.
+const DIVERGENCE_FACTOR: f64 = 1e6;
+
+/// Runs the closed loop (1) + (6)–(8) with the delays the schedule chooses.
+pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimOptions) -> Result<Trajectory> {
+    system.validate()?;
+    let f = &system.formation;
+    let n = f.n();
+    let w = 2 * n;
+    let pairs = n * (n - 1);
+    let steps = system.steps();
+    let dt = system.dt;
+    let ctrl = &system.controller;
+    let (k_gain, gamma) = (ctrl.gain(), ctrl.gamma());
+    let (tau_lo, tau_hi) = (ctrl.bounds().lo(), ctrl.bounds().hi());
+    let conv = ctrl.convention();
+    let rows = row_sums(f);
+    let rows_perp: Vec<Vec2> = rows.iter().map(|s| conv.perp(*s)).collect();
+    let sum_c: Vec<Vec2> = (0..n).map(|i| f.sum_c_into(i)).collect();
+    let cos_sin: Vec<(f64, f64)> = system.frames.angles().iter().map(|t| (t.cos(), t.sin())).collect();
+    let hist_v: Vec<Vec2> = match &system.history {
+        InitialHistory::AtRest => vec![Vec2::zeros(); n],
+        InitialHistory::ConstantVelocity(v) => v.clone(),
+    };
+    let spread = system.initial.iter().map(|p| p.norm()).fold(1.0, f64::max);
+    let limit = DIVERGENCE_FACTOR * spread;
+
+    let mut traj = Trajectory {
+        n,
+        dt,
+        history: system.history.clone(),
+        q: Vec::with_capacity((steps + 1) * w),
+        u: Vec::with_capacity(steps * w),
+        u_integral: Vec::with_capacity((steps + 1) * w),
+        alpha: Vec::with_capacity(steps * n),
+        taus: options.record_delays.then(|| Vec::with_capacity(steps * pairs)),
+        diverged: false,
+    };
+    for p in &system.initial {
+        traj.q.extend_from_slice(&[p.x, p.y]);
+    }
+    traj.u_integral.resize(w, 0.0);
+    let mut taus = vec![0.0; pairs];
+    let mut u_now = vec![0.0; w];
+
+    for step in 0..steps {
+        let t = step as f64 * dt;
+        schedule.delays(step, t, &Past { traj: &traj }, &mut taus);
+        if let Some((a, &v)) = taus.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= 0.0)) {
+            return Err(ModelError::DelayOutOfBounds { pair: a, value: v, lo: 0.0, hi: f64::INFINITY });
+        }
+        if let Some(rec) = traj.taus.as_mut() {
+            rec.extend_from_slice(&taus);
+        }
+        let q_at = |i: usize, s: f64| {
+            let before = system.initial[i] + hist_v[i] * s.min(0.0);
+            interpolate(&traj.q, n, step, dt, i, s, before)
+        };
+        let integral_since = |i: usize, tau: f64| -> Vec2 {
+            let s = t - tau;
+            let now = Vec2::new(traj.u_integral[step * w + 2 * i], traj.u_integral[step * w + 2 * i + 1]);
+            now - interpolate(&traj.u_integral, n, step, dt, i, s, hist_v[i] * s.min(0.0))
+        };
+        for i in 0..n {
+            let (c, s) = cos_sin[i];
+            let to_local = |v: Vec2| Vec2::new(c * v.x + s * v.y, -s * v.x + c * v.y);
+            let (mut sum_m, mut x, mut y) = (Vec2::zeros(), 0.0, 0.0);
+            let group = &taus[i * (n - 1)..(i + 1) * (n - 1)];
+            for (r, &tau) in group.iter().enumerate() {
+                let j = if r < i { r } else { r + 1 };
+                let s_del = t - tau;
+                // (7): the delayed relative measurement q_ji(t − τ_ji(t)), in agent i's frame
+                let m = to_local(q_at(j, s_del) - q_at(i, s_del));
+                sum_m += m;
+                x += m.dot(&rows[j]);
+                y += m.dot(&rows_perp[j]);
+            }
+            // (8), factored: Σ_k Σ_j (q^τ_ki − q^τ_ji)' c_kj = 2 Σ_k q^τ_ki' s_k
+            let alpha = atan2_paper(2.0 * y, 2.0 * x);
+            let (ca, sa) = (alpha.cos(), alpha.sin());
+            let rc = Vec2::new(ca * sum_c[i].x - sa * sum_c[i].y, sa * sum_c[i].x + ca * sum_c[i].y);
+            let mut e = sum_m - rc;
+            if gamma != 0.0 {
+                // the predictor of (6): −γ (N/2) (∫_{t−τ_lo}^t u_i + ∫_{t−τ_hi}^t u_i)
+                let integrals = to_local(integral_since(i, tau_lo) + integral_since(i, tau_hi));
+                e -= integrals * (gamma * n as f64 / 2.0);
+            }
+            let u_local = e * k_gain;
+            u_now[2 * i] = c * u_local.x - s * u_local.y;
+            u_now[2 * i + 1] = s * u_local.x + c * u_local.y;
+            traj.alpha.push(alpha);
+        }
+        let base = step * w;
+        for o in 0..w {
+            let next_q = traj.q[base + o] + dt * u_now[o];
+            let next_i = traj.u_integral[base + o] + dt * u_now[o];
+            traj.q.push(next_q);
+            traj.u_integral.push(next_i);
+        }
+        traj.u.extend_from_slice(&u_now);
+        let last = &traj.q[(step + 1) * w..];
+        if last.iter().any(|v| !v.is_finite() || v.abs() > limit) {
+            traj.diverged = true;
+            break;
+        }
+    }
+    Ok(traj)
+}
+
+/// Convenience: simulate with a [`DelayPattern`] whose values must lie in `bounds`.
+pub fn simulate_pattern(
+    system: &System,
+    pattern: &DelayPattern,
+    bounds: DelayBounds,
+    options: SimOptions,
+) -> Result<Trajectory> {
+    let mut schedule = PatternSchedule::new(pattern.clone(), bounds, system.formation.n() * (system.formation.n() - 1))?;
+    simulate(system, &mut schedule, options)
+}
