@@ -91,6 +91,8 @@ pub struct PatternSchedule {
     bounds: DelayBounds,
     phases: Vec<f64>,
     segments: Vec<u64>,
+    /// Before this time pair a's segment cannot have changed (exact check only after it).
+    recheck: Vec<f64>,
     filled: bool,
 }
 
@@ -101,7 +103,7 @@ impl PatternSchedule {
             DelayPattern::Random { seed, dwell } => (0..pairs).map(|a| random_phase(*seed, a, *dwell)).collect(),
             _ => Vec::new(),
         };
-        Ok(Self { pattern, bounds, phases, segments: vec![u64::MAX; pairs], filled: false })
+        Ok(Self { pattern, bounds, phases, segments: vec![u64::MAX; pairs], recheck: vec![f64::NEG_INFINITY; pairs], filled: false })
     }
 
     pub fn pattern(&self) -> &DelayPattern {
@@ -116,7 +118,11 @@ impl DelaySchedule for PatternSchedule {
             DelayPattern::Random { seed, dwell } => {
                 let (lo, hi) = (self.bounds.lo(), self.bounds.hi());
                 for (a, tau) in taus.iter_mut().enumerate() {
+                    if t < self.recheck[a] {
+                        continue;
+                    }
                     let segment = random_segment(t, self.phases[a], *dwell);
+                    self.recheck[a] = (segment + 1) as f64 * dwell - self.phases[a] - 1e-6 * dwell;
                     if segment != self.segments[a] {
                         self.segments[a] = segment;
                         *tau = lo + (hi - lo) * unit_hash(*seed, a as u64, segment);
@@ -245,6 +251,27 @@ fn interpolate(rows: &[f64], n: usize, last: usize, dt: f64, i: usize, s: f64, b
     Vec2::new(rows[o0] + f * (rows[o1] - rows[o0]), rows[o0 + 1] + f * (rows[o1 + 1] - rows[o0 + 1]))
 }
 
+/// `q_j(s) − q_i(s)` from the samples up to row `last` (the initial history for `s < 0`),
+/// interpolating both agents with one index computation.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn relative_at(rows: &[f64], w: usize, last: usize, inv_dt: f64, s: f64, j: usize, i: usize, q0: &[Vec2], v: &[Vec2]) -> Vec2 {
+    if s < 0.0 {
+        return q0[j] - q0[i] + (v[j] - v[i]) * s;
+    }
+    let x = s * inv_dt;
+    let k = (x as usize).min(last);
+    let f = x - k as f64;
+    let o = k * w;
+    let d0 = Vec2::new(rows[o + 2 * j] - rows[o + 2 * i], rows[o + 2 * j + 1] - rows[o + 2 * i + 1]);
+    if k == last {
+        return d0;
+    }
+    let o = o + w;
+    let d1 = Vec2::new(rows[o + 2 * j] - rows[o + 2 * i], rows[o + 2 * j + 1] - rows[o + 2 * i + 1]);
+    d0 + (d1 - d0) * f
+}
+
 /// Options of a run that do not change the physics.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SimOptions {
@@ -272,6 +299,14 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
     let rows_perp: Vec<Vec2> = rows.iter().map(|s| conv.perp(*s)).collect();
     let sum_c: Vec<Vec2> = (0..n).map(|i| f.sum_c_into(i)).collect();
     let cos_sin: Vec<(f64, f64)> = system.frames.angles().iter().map(|t| (t.cos(), t.sin())).collect();
+    // R(θ_i) s_j and R(θ_i) s⊥_j, so that (8)'s sums need no rotation per pair
+    let rows_turned: Vec<(Vec2, Vec2)> = (0..n)
+        .flat_map(|i| {
+            let r = nalgebra::Rotation2::new(system.frames.angles()[i]);
+            rows.iter().zip(&rows_perp).map(move |(a, b)| (r * a, r * b)).collect::<Vec<_>>()
+        })
+        .collect();
+    let inv_dt = 1.0 / dt;
     let hist_v: Vec<Vec2> = match &system.history {
         InitialHistory::AtRest => vec![Vec2::zeros(); n],
         InitialHistory::ConstantVelocity(v) => v.clone(),
@@ -306,10 +341,6 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
         if let Some(rec) = traj.taus.as_mut() {
             rec.extend_from_slice(&taus);
         }
-        let q_at = |i: usize, s: f64| {
-            let before = system.initial[i] + hist_v[i] * s.min(0.0);
-            interpolate(&traj.q, n, step, dt, i, s, before)
-        };
         let integral_since = |i: usize, tau: f64| -> Vec2 {
             let s = t - tau;
             let now = Vec2::new(traj.u_integral[step * w + 2 * i], traj.u_integral[step * w + 2 * i + 1]);
@@ -318,17 +349,19 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
         for i in 0..n {
             let (c, s) = cos_sin[i];
             let to_local = |v: Vec2| Vec2::new(c * v.x + s * v.y, -s * v.x + c * v.y);
-            let (mut sum_m, mut x, mut y) = (Vec2::zeros(), 0.0, 0.0);
+            let (mut sum_d, mut x, mut y) = (Vec2::zeros(), 0.0, 0.0);
             let group = &taus[i * (n - 1)..(i + 1) * (n - 1)];
+            let turned = &rows_turned[i * n..(i + 1) * n];
             for (r, &tau) in group.iter().enumerate() {
                 let j = if r < i { r } else { r + 1 };
-                let s_del = t - tau;
-                // (7): the delayed relative measurement q_ji(t − τ_ji(t)), in agent i's frame
-                let m = to_local(q_at(j, s_del) - q_at(i, s_del));
-                sum_m += m;
-                x += m.dot(&rows[j]);
-                y += m.dot(&rows_perp[j]);
+                // (7): the delayed relative measurement q_ji(t − τ_ji(t)), global frame here
+                let d = relative_at(&traj.q, w, step, inv_dt, t - tau, j, i, &system.initial, &hist_v);
+                sum_d += d;
+                // m = R(−θ_i) d is what agent i sees; m's_j = d'R(θ_i)s_j
+                x += d.dot(&turned[j].0);
+                y += d.dot(&turned[j].1);
             }
+            let sum_m = to_local(sum_d);
             // (8), factored: Σ_k Σ_j (q^τ_ki − q^τ_ji)' c_kj = 2 Σ_k q^τ_ki' s_k
             let alpha = atan2_paper(2.0 * y, 2.0 * x);
             let (ca, sa) = (alpha.cos(), alpha.sin());

@@ -221,3 +221,22 @@ fn bad_systems_are_errors_not_panics() {
     sys.initial.pop();
     assert!(simulate_pattern(&sys, &DelayPattern::Constant { tau: 1.5 }, b, SimOptions::default()).is_err());
 }
+
+#[test]
+fn the_step_schedule_gives_exactly_the_random_access_delays() {
+    let b = DelayBounds::new(60.0, 90.0).unwrap();
+    let sys = system(Formation::circle(4, 6.0).unwrap(), 5e-3, 1.0, b, 50.0, 0.01);
+    for pattern in [
+        DelayPattern::Random { seed: 2, dwell: 0.013 },
+        DelayPattern::Random { seed: 2, dwell: 0.01 },
+        DelayPattern::Square { half_period: 0.03, seed: Some(1) },
+        DelayPattern::Sinusoid { period: 7.0, seed: 4 },
+    ] {
+        let tr = simulate_pattern(&sys, &pattern, b, SimOptions { record_delays: true }).unwrap();
+        for k in 0..tr.steps() {
+            for a in 0..12 {
+                assert_eq!(tr.tau(k, a).unwrap().to_bits(), pattern.tau(&b, a, tr.time(k)).to_bits(), "{pattern:?} k={k} a={a}");
+            }
+        }
+    }
+}
