@@ -1,11 +1,110 @@
-//! Command-line interface (in progress).
-use clap::Parser;
+//! The command-line program: parses arguments, runs one command, prints a human summary or
+//! (with `--json`) one JSON object, and turns every error into a message on stderr.
+
+use crate::simulate::RunSummary;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
 
 #[derive(Parser)]
-#[command(name = "pfc", about = "Proof-check toolkit for predictor-feedback formation control under time-varying delays")]
-struct Cli {}
+#[command(
+    name = "pfc",
+    version,
+    about = "Proof-check toolkit for predictor-feedback formation control under time-varying delays",
+    long_about = "Implements the closed loop of the paper (N single-integrator agents, local frames, unknown \
+                  time-varying delays, predictor feedback (6)-(8)) and checks its claims: Lemmas 1-2, \
+                  Theorem 2's LMI, Corollary 1, Algorithms 1-2 and the examples of Section 6."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
 
+#[derive(Subcommand)]
+enum Command {
+    /// Simulate one scenario file (TOML or JSON): writes timeseries.csv, summary.json and SVG figures.
+    Simulate {
+        /// Scenario file (see README, "Scenario files"); examples in scenarios/.
+        #[arg(long)]
+        scenario: PathBuf,
+        /// Output folder (created if needed); default: out/<scenario name>.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the summary as one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Regenerate REPORT.md and its figures from the checkers.
+    Report {
+        /// Print the report's summary as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Model(#[from] pfc_models::ModelError),
+    #[error("cannot write {path}: {source}")]
+    Write { path: String, source: std::io::Error },
+}
+
+fn print_json(value: &impl serde::Serialize) {
+    println!("{}", serde_json::to_string_pretty(value).expect("outputs serialise"));
+}
+
+fn human_run(s: &RunSummary, files: &[PathBuf]) {
+    println!("{}: N = {}, K = {:e}, γ = {}, c⊥ {}, delays in [{}, {}] s, {} s at dt = {} s", s.name, s.n, s.gain, s.gamma, s.convention, s.tau_lo, s.tau_hi, s.duration, s.dt);
+    println!("  J(T)/J(0)            {:.3e}", s.final_cost_ratio);
+    println!("  ‖ē(T)‖/‖ē(0)‖        {:.3e}", s.final_error_ratio);
+    match s.error_decay_rate {
+        Some(r) => println!("  decay rate of ‖ē‖    {r:.4e} 1/s (J decays at {:.4e})", 2.0 * r),
+        None => println!("  decay rate of ‖ē‖    (not enough samples)"),
+    }
+    println!("  min Assumption-1 sum {:.4e} m²", s.min_assumption1_sum);
+    println!("  max ‖u‖              {:.4e} m/s", s.max_input_norm);
+    println!("  diverged             {}", s.diverged);
+    for f in files {
+        println!("  wrote {}", f.display());
+    }
+}
+
+fn simulate(scenario: PathBuf, out: Option<PathBuf>, json: bool) -> Result<(), CliError> {
+    let sc = pfc_models::scenario::load(&scenario)?;
+    let (summary, files) = crate::simulate::run(&sc)?;
+    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
+    let written = files.write_all(&dir).map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
+    if json {
+        print_json(&serde_json::json!({ "summary": summary, "files": written }));
+    } else {
+        human_run(&summary, &written);
+    }
+    Ok(())
+}
+
+fn report(json: bool) -> Result<(), CliError> {
+    let missing = "the verification report needs the claim checkers (Lemma 1, Lemma 2, Theorem 2, Corollary 1), \
+                   which are not built yet; REPORT.md was left unchanged. `simulate` works today.";
+    if json {
+        print_json(&serde_json::json!({ "report": null, "written": false, "reason": missing }));
+    } else {
+        println!("report: {missing}");
+    }
+    Ok(())
+}
+
+/// Runs the program; returns the process exit code.
 pub fn run() -> i32 {
-    let _ = Cli::parse();
-    0
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Simulate { scenario, out, json } => simulate(scenario, out, json),
+        Command::Report { json } => report(json),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            2
+        }
+    }
 }

@@ -1,0 +1,116 @@
+//! The command-line program end to end: outputs, JSON, and bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn pfc(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_pfc")).args(args).output().expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("pfc-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const SHORT: &str = r#"
+name = "short"
+[formation]
+kind = "circle"
+n = 4
+radius = 6.0
+[frames]
+kind = "seeded"
+seed = 1
+[initial]
+kind = "paper"
+seed = 1
+[controller]
+gain = 5e-3
+gamma = 1.0
+[delay]
+lo = 12.0
+hi = 18.0
+pattern = "random"
+seed = 2
+dwell = 1.0
+[simulation]
+duration = 30.0
+dt = 0.05
+"#;
+
+fn write_scenario(dir: &Path, text: &str) -> String {
+    let path = dir.join("s.toml");
+    std::fs::write(&path, text).unwrap();
+    path.display().to_string()
+}
+
+#[test]
+fn simulate_writes_csv_summary_and_figures_and_json_on_request() {
+    let dir = scratch("ok");
+    let scenario = write_scenario(&dir, SHORT);
+    let out = dir.join("out");
+    let o = pfc(&["simulate", "--scenario", &scenario, "--out", out.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
+    assert_eq!(v["summary"]["n"], 4);
+    for f in ["timeseries.csv", "summary.json", "trajectories.svg", "cost.svg", "speed.svg", "alpha.svg"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    assert!(csv.starts_with("t,J_over_J0,error_over_error0,assumption1_sum,q1_x"));
+    assert_eq!(csv.lines().count(), 1 + 600 / 10 + 1, "header + a sample every 10 of the 600 steps, both ends included");
+}
+
+#[test]
+fn simulate_is_byte_deterministic() {
+    let dir = scratch("det");
+    let scenario = write_scenario(&dir, SHORT);
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    for d in [&a, &b] {
+        assert!(pfc(&["simulate", "--scenario", &scenario, "--out", d.to_str().unwrap()]).status.success());
+    }
+    for f in ["timeseries.csv", "summary.json", "trajectories.svg", "cost.svg"] {
+        assert_eq!(std::fs::read(a.join(f)).unwrap(), std::fs::read(b.join(f)).unwrap(), "{f} differs");
+    }
+}
+
+#[test]
+fn bad_scenarios_fail_with_a_message_and_write_nothing() {
+    let dir = scratch("bad");
+    let cases = [
+        ("n = 4", "n = 1", "at least 2"),
+        ("lo = 12.0", "lo = 20.0", "tau_lo <= tau_hi"),
+        ("dt = 0.05", "dt = -0.05", "dt"),
+        ("gain = 5e-3", "gain = nan", "gain"),
+        ("dwell = 1.0", "dwell = 1.0\nspeed = 3", "unknown field"),
+        ("kind = \"circle\"\nn = 4\nradius = 6.0", "kind = \"points\"\npoints = [[0.0, 0.0], [1.0, 1.0], [0.0, 0.0]]", "coincide"),
+    ];
+    for (from, to, says) in cases {
+        let scenario = write_scenario(&dir, &SHORT.replace(from, to));
+        let out = dir.join("never");
+        let o = pfc(&["simulate", "--scenario", &scenario, "--out", out.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        assert!(err.contains(says), "{to}: message `{err}` should mention `{says}`");
+        assert!(!err.contains("panicked"), "{to} panicked");
+        assert!(!out.exists(), "{to}: output written despite the error");
+    }
+    let o = pfc(&["simulate", "--scenario", "/no/such/file.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn every_shipped_scenario_parses() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            pfc_models::scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            count += 1;
+        }
+    }
+    assert!(count >= 12, "Section 6 needs 12 scenario files, found {count}");
+}
