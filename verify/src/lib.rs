@@ -1,1 +1,7 @@
-//! Independent checkers of the paper's claims (in progress).
+//! Independent checkers of the paper's claims. Each returns a [`ClaimReport`] with a typed
+//! [`Verdict`] and the evidence behind it; each takes a route independent of the code that
+//! produced the claim.
+
+pub mod verdict;
+
+pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};

@@ -1,0 +1,138 @@
+//! What a checker returns: a typed verdict with the evidence behind it. The report renders
+//! these values and nothing else.
+
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// How much effort a check spends: `Quick` for `cargo test`, `Full` for the report.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Profile {
+    Quick,
+    Full,
+}
+
+impl Profile {
+    /// `quick` in the quick profile, `full` otherwise.
+    pub fn pick<T>(self, quick: T, full: T) -> T {
+        match self {
+            Self::Quick => quick,
+            Self::Full => full,
+        }
+    }
+}
+
+/// The outcome of checking one claim.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum Verdict {
+    /// Holds: backed by a checked certificate or by the stated sampling budget.
+    Verified,
+    /// Fails: with a counterexample that reproduces it.
+    Refuted { counterexample: Counterexample },
+    /// Neither: why not.
+    Inconclusive { why: String },
+}
+
+impl Verdict {
+    pub fn label(&self) -> &'static str {
+        match self {
+            Self::Verified => "verified",
+            Self::Refuted { .. } => "refuted",
+            Self::Inconclusive { .. } => "inconclusive",
+        }
+    }
+}
+
+/// A reproducible failure: what was run, with every parameter, and where applicable a scenario
+/// file (TOML) that `pfc simulate --scenario` replays, with its delay table.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct Counterexample {
+    pub description: String,
+    pub parameters: BTreeMap<String, String>,
+    /// A scenario file (TOML text) that replays the failure, if it is a simulation.
+    pub scenario: Option<String>,
+    /// The replay CSV the scenario refers to (file name, text).
+    pub replay: Option<(String, String)>,
+}
+
+/// A table of numbers, rendered as Markdown.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct Table {
+    pub caption: String,
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+/// A figure as data; the report renders it to SVG.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Figure {
+    /// File name under `figures/`, e.g. `lemma1-gains.svg`.
+    pub file: String,
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_y: bool,
+    pub kind: FigureKind,
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FigureKind {
+    /// Curves y(x).
+    Lines,
+    /// Planar paths (x, y), start and end marked.
+    Paths,
+}
+
+/// One claim of the paper, checked.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClaimReport {
+    /// Short id used for anchors and snapshots, e.g. `lemma1`.
+    pub id: String,
+    /// The claim's name, e.g. "Lemma 1".
+    pub title: String,
+    /// What the paper states, in one or two sentences.
+    pub statement: String,
+    pub verdict: Verdict,
+    /// The one number that matters most, with its meaning, e.g. "largest L2 gain found 0.998".
+    pub key_number: String,
+    /// How the check was made: the independent route, budgets, tolerances.
+    pub method: String,
+    /// Named numbers behind the verdict (sorted by name for stable output).
+    pub numbers: BTreeMap<String, f64>,
+    pub tables: Vec<Table>,
+    pub figures: Vec<Figure>,
+    /// Free-form remarks (ambiguities settled, modelling choices, differences from the paper).
+    pub notes: Vec<String>,
+    /// Commands that reproduce the numbers.
+    pub commands: Vec<String>,
+}
+
+impl ClaimReport {
+    pub fn new(id: &str, title: &str, statement: &str) -> Self {
+        Self {
+            id: id.into(),
+            title: title.into(),
+            statement: statement.into(),
+            verdict: Verdict::Inconclusive { why: "not checked".into() },
+            key_number: String::new(),
+            method: String::new(),
+            numbers: BTreeMap::new(),
+            tables: Vec::new(),
+            figures: Vec::new(),
+            notes: Vec::new(),
+            commands: Vec::new(),
+        }
+    }
+}
+
+/// Rounds to `digits` significant digits, for snapshots and tables that must not flicker in
+/// the last bits.
+pub fn sig(x: f64, digits: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    format!("{:.*e}", digits.saturating_sub(1), x)
+}
