@@ -1,7 +1,7 @@
 //! The command-line program: parses arguments, runs one command, prints a human summary or
 //! (with `--json`) one JSON object, and turns every error into a message on stderr.
 
-use crate::simulate::RunSummary;
+use pfc_models::summary::RunSummary;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 

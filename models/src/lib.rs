@@ -11,6 +11,7 @@ pub mod metrics;
 pub mod rng;
 pub mod scenario;
 pub mod sim;
+pub mod summary;
 
 pub use controller::{Controller, PerpConvention};
 pub use delay::{DelayBounds, DelayPattern, ReplayTable};

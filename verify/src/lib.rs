@@ -2,6 +2,8 @@
 //! [`Verdict`] and the evidence behind it; each takes a route independent of the code that
 //! produced the claim.
 
+pub mod conventions;
+pub mod scenarios;
 pub mod verdict;
 
 pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};

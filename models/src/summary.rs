@@ -1,0 +1,114 @@
+//! What one run amounts to: sampled time series and a summary, shared by `simulate`, the
+//! checkers and the report.
+
+use crate::metrics::{assumption1_sum, cost, error_norm_sq, fitted_decay_rate};
+use crate::scenario::Scenario;
+use crate::sim::Trajectory;
+use serde::Serialize;
+
+/// What a run amounts to; `--json` prints this.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    pub name: String,
+    pub n: usize,
+    pub gain: f64,
+    pub gamma: f64,
+    pub convention: String,
+    pub tau_lo: f64,
+    pub tau_hi: f64,
+    pub duration: f64,
+    pub dt: f64,
+    pub steps: usize,
+    /// `J(T)/J(0)` with each agent's own α (the cost of the paper's Figs 5 and 10).
+    pub final_cost_ratio: f64,
+    /// `‖ē(T)‖ / ‖ē(0)‖`, ē with the current best α.
+    pub final_error_ratio: f64,
+    /// Least-squares rate r of `‖ē(t)‖ ≈ ‖ē(0)‖ e^{−r t}` over `t ≥ τ_hi` (J and V decay at 2r).
+    pub error_decay_rate: Option<f64>,
+    /// Smallest `|Σ_j Σ_i q_ji' c_ji|` along the run (Assumption 1 needs it ≥ H).
+    pub min_assumption1_sum: f64,
+    pub max_input_norm: f64,
+    pub diverged: bool,
+}
+
+/// Time series sampled from a trajectory, shared by the CSV, the figures and the summary.
+pub struct Samples {
+    pub t: Vec<f64>,
+    pub cost_ratio: Vec<f64>,
+    pub error_ratio: Vec<f64>,
+    pub assumption1: Vec<f64>,
+    /// per sample, per agent: (q, u, α in own frame)
+    pub agents: Vec<Vec<([f64; 2], [f64; 2], f64)>>,
+}
+
+/// Samples every `every` steps and the last one.
+pub fn sample(sc: &Scenario, tr: &Trajectory, every: usize) -> Samples {
+    let f = &sc.system.formation;
+    let theta = sc.system.frames.angles();
+    let mut ks: Vec<usize> = (0..=tr.steps()).step_by(every.max(1)).collect();
+    if ks.last() != Some(&tr.steps()) {
+        ks.push(tr.steps());
+    }
+    let last_input = tr.steps().saturating_sub(1);
+    let paper_cost = |k: usize| {
+        let q = tr.positions(k);
+        (0..tr.n()).map(|i| cost(&q, f, tr.alpha(k.min(last_input), i) + theta[i])).sum::<f64>()
+    };
+    let (j0, e0) = (paper_cost(0), error_norm_sq(&tr.positions(0), f).sqrt());
+    let mut s = Samples { t: vec![], cost_ratio: vec![], error_ratio: vec![], assumption1: vec![], agents: vec![] };
+    for &k in &ks {
+        let q = tr.positions(k);
+        s.t.push(tr.time(k));
+        s.cost_ratio.push(paper_cost(k) / j0);
+        s.error_ratio.push(error_norm_sq(&q, f).sqrt() / e0);
+        s.assumption1.push(assumption1_sum(&q, f));
+        let kk = k.min(last_input);
+        s.agents.push(
+            (0..tr.n())
+                .map(|i| {
+                    let u = tr.u(kk, i);
+                    ([q[i].x, q[i].y], [u.x, u.y], tr.alpha(kk, i))
+                })
+                .collect(),
+        );
+    }
+    s
+}
+
+pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
+    let ctrl = &sc.system.controller;
+    let every_step: Vec<(f64, f64)> = (0..=tr.steps())
+        .step_by((tr.steps() / 4000).max(1))
+        .map(|k| (tr.time(k), error_norm_sq(&tr.positions(k), &sc.system.formation).sqrt()))
+        .collect();
+    let e0 = every_step[0].1;
+    let t_start = if ctrl.bounds().hi() < 0.5 * sc.system.duration { ctrl.bounds().hi() } else { 0.0 };
+    let max_u = (0..tr.steps()).flat_map(|k| (0..tr.n()).map(move |i| (k, i))).map(|(k, i)| tr.u(k, i).norm()).fold(0.0, f64::max);
+    RunSummary {
+        name: sc.name.clone(),
+        n: tr.n(),
+        gain: ctrl.gain(),
+        gamma: ctrl.gamma(),
+        convention: format!("{:?}", ctrl.convention()).to_lowercase(),
+        tau_lo: sc.bounds.lo(),
+        tau_hi: sc.bounds.hi(),
+        duration: sc.system.duration,
+        dt: sc.system.dt,
+        steps: tr.steps(),
+        final_cost_ratio: *s.cost_ratio.last().unwrap_or(&f64::NAN),
+        final_error_ratio: *s.error_ratio.last().unwrap_or(&f64::NAN),
+        error_decay_rate: fitted_decay_rate(&every_step, t_start, 1e-10 * e0),
+        min_assumption1_sum: s.assumption1.iter().map(|v| v.abs()).fold(f64::INFINITY, f64::min),
+        max_input_norm: max_u,
+        diverged: tr.diverged(),
+    }
+}
+
+
+/// Simulates a scenario with its own delay pattern and samples it at its output rate.
+pub fn run_scenario(sc: &Scenario) -> crate::Result<(Trajectory, Samples, RunSummary)> {
+    let tr = crate::sim::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, crate::sim::SimOptions::default())?;
+    let s = sample(sc, &tr, sc.output_every);
+    let summary = summarise(sc, &tr, &s);
+    Ok((tr, s, summary))
+}

@@ -1,0 +1,213 @@
+//! Conventions and assumptions (issue 5, item 5): which sign of c⊥ makes (8) the minimiser
+//! of `J_i`, what the printed sign does in closed loop, and whether Assumption 1 holds along
+//! the simulated trajectories for the H the analysis uses.
+
+use crate::scenarios;
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use pfc_models::controller::{alpha_double_sum, rot, PerpConvention};
+use pfc_models::initial::paper_random;
+use pfc_models::metrics::{alignment_sums, assumption1_sum, assumption1_sum_in_frame};
+use pfc_models::summary::run_scenario;
+use pfc_models::{Formation, Vec2};
+
+/// `J_i(α)` by the double sum of its definition (not the factored form the simulator uses).
+fn cost_by_definition(q: &[Vec2], f: &Formation, a: f64) -> f64 {
+    let r = rot(a);
+    let n = f.n();
+    (0..n).flat_map(|k| (0..n).map(move |j| (k, j))).map(|(k, j)| (q[k] - q[j] - r * f.c(k, j)).norm_squared()).sum()
+}
+
+/// `argmin_α J_i(α)` by brute force: a 3600-point grid, then golden-section refinement.
+fn argmin_by_search(q: &[Vec2], f: &Formation) -> f64 {
+    let grid = 3600;
+    let step = 2.0 * std::f64::consts::PI / grid as f64;
+    let best = (0..grid).map(|s| -std::f64::consts::PI + s as f64 * step).min_by(|a, b| {
+        cost_by_definition(q, f, *a).total_cmp(&cost_by_definition(q, f, *b))
+    });
+    let (mut lo, mut hi) = (best.unwrap_or(0.0) - step, best.unwrap_or(0.0) + step);
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..80 {
+        let (x1, x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        if cost_by_definition(q, f, x1) < cost_by_definition(q, f, x2) {
+            hi = x2;
+        } else {
+            lo = x1;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+fn wrap(a: f64) -> f64 {
+    (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
+}
+
+/// The worst angle error of (8) against the brute-force minimiser over random configurations.
+pub fn worst_alpha_error(convention: PerpConvention, trials: usize) -> (f64, Vec<Vec2>, Formation) {
+    let mut worst = (0.0, Vec::new(), Formation::twelve());
+    for t in 0..trials {
+        let f = if t % 2 == 0 { Formation::twelve() } else { Formation::circle(3 + t % 6, 6.0).expect("valid") };
+        let q = paper_random(f.n(), 15.0, 1000 + t as u64).expect("valid");
+        let m: Vec<Vec2> = q.iter().map(|qk| qk - q[0]).collect();
+        let err = wrap(alpha_double_sum(&m, &f, convention) - argmin_by_search(&q, &f)).abs();
+        if err > worst.0 {
+            worst = (err, q, f);
+        }
+    }
+    worst
+}
+
+/// The c⊥ sign: (8) with each convention against a brute-force minimiser of `J_i`, and the
+/// printed sign in closed loop.
+pub fn check_perp_sign(profile: Profile) -> ClaimReport {
+    let mut r = ClaimReport::new(
+        "cperp",
+        "(8) returns argmin J_i",
+        "α_i of (8), with c⊥' = [c^y, −c^x] as printed, is the minimiser of J_i = Σ_k Σ_j ‖q_kj − R(α_i) c_kj‖² \
+         (used in the proof of Theorem 2: ∂V/∂α_i = 0).",
+    );
+    let trials = profile.pick(20, 200);
+    let (printed_err, printed_q, printed_f) = worst_alpha_error(PerpConvention::Printed, trials);
+    let (corrected_err, _, _) = worst_alpha_error(PerpConvention::Corrected, trials);
+    r.method = format!(
+        "{trials} seeded random configurations (12-agent shape and circles of 3–8 agents, q_i uniform on a 15 m square); \
+         α of (8) by its double sum against a brute-force minimiser of J_i (3600-point grid on (−π, π], then golden \
+         section on the definition of J_i). Then Example 1 (N = 4) in closed loop with each sign."
+    );
+    r.numbers.insert("worst |α(8) − argmin| printed [rad]".into(), printed_err);
+    r.numbers.insert("worst |α(8) − argmin| corrected [rad]".into(), corrected_err);
+
+    let name = "example1-n4-gamma1";
+    let mut file = scenarios::file(name);
+    let corrected = run_scenario(&scenarios::build(&file)).expect("shipped scenario runs");
+    file.controller.convention = PerpConvention::Printed;
+    file.name = Some(format!("{name}-printed-cperp"));
+    let printed = run_scenario(&scenarios::build(&file)).expect("shipped scenario runs");
+    r.numbers.insert("Example 1 N=4 final J/J0 corrected".into(), corrected.2.final_cost_ratio);
+    r.numbers.insert("Example 1 N=4 final J/J0 printed".into(), printed.2.final_cost_ratio);
+    r.figures.push(Figure {
+        file: "cperp-cost.svg".into(),
+        title: "Example 1, N = 4: J(t)/J(0) with each sign of c⊥".into(),
+        x_label: "t [s]".into(),
+        y_label: "J/J0".into(),
+        log_y: true,
+        kind: FigureKind::Lines,
+        series: vec![
+            ("corrected c⊥ = [−c^y, c^x]".into(), corrected.1.t.iter().copied().zip(corrected.1.cost_ratio.iter().copied()).collect()),
+            ("printed c⊥ = [c^y, −c^x]".into(), printed.1.t.iter().copied().zip(printed.1.cost_ratio.iter().copied()).collect()),
+        ],
+    });
+    let tolerance = 1e-6;
+    r.verdict = if printed_err > tolerance {
+        let points: Vec<String> = printed_q.iter().map(|p| format!("[{:?}, {:?}]", p.x, p.y)).collect();
+        Verdict::Refuted {
+            counterexample: Counterexample {
+                description: format!(
+                    "with the printed c⊥, (8) misses argmin J_i by {} rad (it returns −argmin); positions below, \
+                     formation of {} agents",
+                    sig(printed_err, 4),
+                    printed_f.n()
+                ),
+                parameters: [("positions".to_string(), points.join(", ")), ("agents".to_string(), printed_f.n().to_string())]
+                    .into_iter()
+                    .collect(),
+                scenario: Some(file.to_toml()),
+                replay: None,
+            },
+        }
+    } else {
+        Verdict::Verified
+    };
+    r.key_number = format!(
+        "printed sign misses argmin by up to {} rad; corrected sign within {} rad",
+        sig(printed_err, 3),
+        sig(corrected_err, 2)
+    );
+    r.notes.push(
+        "J_i(α) = const − 2(cos α Σ q_kj'c_kj + sin α Σ q_kj' R(π/2) c_kj) is minimised at \
+         α = atan2(Σ q_kj' R(π/2)c_kj, Σ q_kj' c_kj): the minimiser needs c⊥ = R(π/2)c = [−c^y, c^x]. \
+         The printed c⊥ = −R(π/2)c returns −argmin. The toolkit simulates with the corrected sign by default; \
+         the LMI of Theorem 2 is unaffected (c̄ enters it only through congruences that flip its sign)."
+            .into(),
+    );
+    r.commands.push(scenarios::command(name));
+    r
+}
+
+/// Assumption 1 along the Section 6 runs for `H = Σ_j Σ_i ‖c_ji‖²` (the analysis's default).
+pub fn check_assumption1(profile: Profile) -> ClaimReport {
+    let mut r = ClaimReport::new(
+        "assumption1",
+        "Assumption 1 along trajectories",
+        "|Σ_j Σ_i q_ji' c_ji| ≥ H > 0 for all t ≥ 0 (used for the gain claim (20) and hence Theorem 2).",
+    );
+    let names: Vec<&str> = scenarios::SECTION6
+        .iter()
+        .map(|(n, _)| *n)
+        .filter(|n| n.ends_with("gamma1"))
+        .take(profile.pick(2, 6))
+        .collect();
+    let mut table = Table {
+        caption: "Smallest Assumption-1 sum along each predictor run, relative to H = Σ‖c_ji‖²".into(),
+        header: vec![
+            "scenario".into(),
+            "H [m²]".into(),
+            "min global-frame sum / H".into(),
+            "min own-frame sum / H (worst agent)".into(),
+            "min rotation-invariant |S| / H".into(),
+        ],
+        rows: vec![],
+    };
+    let mut worst_ratio = f64::INFINITY;
+    for name in &names {
+        let sc = scenarios::build(&scenarios::file(name));
+        let (tr, _, _) = run_scenario(&sc).expect("shipped scenario runs");
+        let f = &sc.system.formation;
+        let h = f.assumption1_sum_at_target();
+        let (mut global, mut own, mut invariant) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        for k in (0..=tr.steps()).step_by(10) {
+            let q = tr.positions(k);
+            global = global.min(assumption1_sum(&q, f).abs());
+            for &theta in sc.system.frames.angles() {
+                own = own.min(assumption1_sum_in_frame(&q, f, theta).abs());
+            }
+            let (x, y) = alignment_sums(&q, f);
+            invariant = invariant.min(x.hypot(y));
+        }
+        worst_ratio = worst_ratio.min(own / h);
+        table.rows.push(vec![name.to_string(), sig(h, 4), sig(global / h, 3), sig(own / h, 3), sig(invariant / h, 3)]);
+        r.numbers.insert(format!("{name} min own-frame sum / H"), own / h);
+        r.numbers.insert(format!("{name} min invariant |S| / H"), invariant / h);
+    }
+    r.tables.push(table);
+    r.method = "The shipped Section 6 predictor runs, sampled every 10 steps: the sum in the global frame, in each \
+                agent's own frame (what agent i could evaluate), and its rotation-invariant magnitude \
+                |S| = |(Σ q'c, Σ q'R(π/2)c)| = max over frames."
+        .into();
+    r.verdict = if worst_ratio >= 1.0 {
+        Verdict::Verified
+    } else {
+        Verdict::Refuted {
+            counterexample: Counterexample {
+                description: format!(
+                    "along {} the own-frame Assumption-1 sum drops to {} × H with H = Σ‖c_ji‖²: Assumption 1 does not \
+                     hold for the H the analysis uses by default; only H below the minimum of each run is justified",
+                    names[0],
+                    sig(worst_ratio, 3)
+                ),
+                parameters: [("H".to_string(), "sum of ‖c_ji‖² over ordered pairs".to_string())].into_iter().collect(),
+                scenario: Some(scenarios::file(names[0]).to_toml()),
+                replay: None,
+            },
+        }
+    };
+    r.key_number = format!("smallest own-frame sum {} × H", sig(worst_ratio, 3));
+    r.notes.push(
+        "In a frame turned by θ the sum at the target shape is cos(α − θ)·Σ‖c_ji‖²: it equals the default H only \
+         when the formation ends exactly aligned with that frame, so Assumption 1 with that H fails in general; \
+         the LMI's H must be read as a lower bound of the sum along the run, and the report shows the sensitivity \
+         of δ_max to smaller H."
+            .into(),
+    );
+    r.commands.extend(names.iter().map(|n| scenarios::command(n)));
+    r
+}
