@@ -2,7 +2,10 @@
 //! [`Verdict`] and the evidence behind it; each takes a route independent of the code that
 //! produced the claim.
 
+pub mod adversary;
 pub mod conventions;
+pub mod decay;
+pub mod fuzz;
 pub mod scenarios;
 pub mod verdict;
 

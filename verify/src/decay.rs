@@ -1,0 +1,160 @@
+//! Simulated decay under many delay patterns inside one interval: the evidence behind
+//! Theorem 2's check and the fuzzing of issue 6.
+
+use crate::adversary::GreedyAdversary;
+use pfc_models::initial::paper_random;
+use pfc_models::metrics::{error_norm_sq, fitted_decay_rate};
+use pfc_models::scenario::{ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec};
+use pfc_models::{
+    simulate, Controller, DelayBounds, DelayPattern, DelaySchedule, Formation, Frames, InitialHistory, PatternSchedule,
+    PerpConvention, ReplayTable, SimOptions, System, Trajectory,
+};
+use serde::Serialize;
+
+/// How the delays of one trial are chosen.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum DelayKind {
+    Pattern(DelayPattern),
+    /// [`GreedyAdversary`] deciding every `every` steps.
+    Adversary { every: usize },
+}
+
+/// One closed-loop run and its decay.
+#[derive(Debug, Clone, Serialize)]
+pub struct DecayTrial {
+    pub kind: DelayKind,
+    pub seed: u64,
+    /// Least-squares rate of ‖ē‖ over t ≥ τ_hi (or over the run when τ_hi ≥ half of it).
+    pub rate: Option<f64>,
+    /// `min_{t ≥ T/4} −ln(‖ē(t)‖/‖ē(0)‖)/t`: the rate a constant-free bound ‖ē(t)‖ ≤ ‖ē(0)‖e^{−βt} needs.
+    pub envelope_rate: f64,
+    pub diverged: bool,
+}
+
+/// The fixed part of every trial: formation, gain, interval, horizon.
+#[derive(Debug, Clone)]
+pub struct TrialSetup {
+    pub formation: Formation,
+    pub gain: f64,
+    pub gamma: f64,
+    pub bounds: DelayBounds,
+    pub duration: f64,
+    pub dt: f64,
+}
+
+impl TrialSetup {
+    /// The system of trial `seed`: seeded frames and the paper's random initial positions.
+    pub fn system(&self, seed: u64) -> System {
+        let n = self.formation.n();
+        System {
+            formation: self.formation.clone(),
+            frames: Frames::seeded(n, seed),
+            initial: paper_random(n, 15.0, seed).expect("D_max = 15 is valid"),
+            controller: Controller::new(self.gain, self.gamma, PerpConvention::Corrected, self.bounds).expect("checked gains"),
+            history: InitialHistory::AtRest,
+            duration: self.duration,
+            dt: self.dt,
+        }
+    }
+
+    /// Runs one trial; `record` keeps the delays (for replay files).
+    pub fn run(&self, kind: &DelayKind, seed: u64, record: bool) -> pfc_models::Result<(DecayTrial, Trajectory)> {
+        let sys = self.system(seed);
+        let pairs = self.formation.n() * (self.formation.n() - 1);
+        let mut schedule: Box<dyn DelaySchedule> = match kind {
+            DelayKind::Pattern(p) => Box::new(PatternSchedule::new(p.clone(), self.bounds, pairs)?),
+            DelayKind::Adversary { every } => Box::new(GreedyAdversary::new(self.formation.clone(), self.bounds, *every)),
+        };
+        let tr = simulate(&sys, schedule.as_mut(), SimOptions { record_delays: record })?;
+        let trial = measure(&tr, &self.formation, kind.clone(), seed, self.bounds.hi());
+        Ok((trial, tr))
+    }
+
+    /// A scenario file that replays a trial bit for bit (`replay_file` names the delay CSV
+    /// written beside it).
+    pub fn scenario(&self, name: &str, seed: u64, tr: &Trajectory, replay_file: &str) -> (ScenarioFile, String) {
+        let order = self.formation.pairs();
+        let labels: Vec<String> = order.iter().map(|(j, i)| format!("tau_{}_{}", j + 1, i + 1)).collect();
+        let table = ReplayTable {
+            times: (0..tr.steps()).map(|k| tr.time(k)).collect(),
+            taus: (0..tr.steps()).map(|k| (0..order.len()).map(|a| tr.tau(k, a).expect("recorded")).collect()).collect(),
+        };
+        let points: Vec<[f64; 2]> = self.formation.points().iter().map(|p| [p.x, p.y]).collect();
+        let file = ScenarioFile {
+            name: Some(name.into()),
+            description: Some(format!("replay of a decay trial (seed {seed})")),
+            formation: FormationSpec { kind: "points".into(), n: None, radius: None, points: Some(points) },
+            frames: FramesSpec { kind: "seeded".into(), angles: None, seed: Some(seed) },
+            initial: InitialSpec { kind: "paper".into(), seed: Some(seed), d_max: Some(15.0), points: None },
+            controller: ControllerSpec {
+                gain: self.gain,
+                gamma: self.gamma,
+                convention: PerpConvention::Corrected,
+                tau_lo: None,
+                tau_hi: None,
+            },
+            delay: DelaySpec {
+                lo: self.bounds.lo(),
+                hi: self.bounds.hi(),
+                pattern: "replay".into(),
+                tau: None,
+                taus: None,
+                seed: None,
+                dwell: None,
+                half_period: None,
+                period: None,
+                file: Some(replay_file.into()),
+            },
+            simulation: SimulationSpec {
+                duration: self.duration,
+                dt: self.dt,
+                history: "rest".into(),
+                velocities: None,
+                output_every: (tr.steps() / 1000).max(1),
+            },
+        };
+        (file, table.to_csv(&labels))
+    }
+}
+
+/// The decay rates of a finished run.
+pub fn measure(tr: &Trajectory, f: &Formation, kind: DelayKind, seed: u64, tau_hi: f64) -> DecayTrial {
+    let stride = (tr.steps() / 3000).max(1);
+    let samples: Vec<(f64, f64)> =
+        (0..=tr.steps()).step_by(stride).map(|k| (tr.time(k), error_norm_sq(&tr.positions(k), f).sqrt())).collect();
+    let e0 = samples[0].1;
+    let end = tr.time(tr.steps());
+    let t_start = if tau_hi < 0.5 * end { tau_hi } else { 0.0 };
+    let envelope_rate = samples
+        .iter()
+        .filter(|(t, _)| *t >= 0.25 * end && *t > 0.0)
+        .map(|(t, e)| -(e / e0).ln() / t)
+        .fold(f64::INFINITY, f64::min);
+    DecayTrial {
+        kind,
+        seed,
+        rate: if tr.diverged() { Some(f64::NEG_INFINITY) } else { fitted_decay_rate(&samples, t_start, 1e-10 * e0) },
+        envelope_rate: if tr.diverged() { f64::NEG_INFINITY } else { envelope_rate },
+        diverged: tr.diverged(),
+    }
+}
+
+/// The delay kinds of a trial budget, cycling through slow and fast random switching,
+/// one-step square waves and the adversary at several decision rates.
+pub fn trial_kinds(bounds: DelayBounds, dt: f64, budget: usize, seed: u64) -> Vec<(DelayKind, u64)> {
+    let delta = bounds.delta().max(dt);
+    (0..budget)
+        .map(|t| {
+            let s = seed.wrapping_mul(1_000_003).wrapping_add(t as u64);
+            let kind = match t % 6 {
+                0 => DelayKind::Pattern(DelayPattern::Random { seed: s, dwell: 0.1 * delta }),
+                1 => DelayKind::Pattern(DelayPattern::Random { seed: s, dwell: dt }),
+                2 => DelayKind::Pattern(DelayPattern::Square { half_period: dt, seed: Some(s) }),
+                3 => DelayKind::Adversary { every: 1 },
+                4 => DelayKind::Pattern(DelayPattern::Square { half_period: 0.5 * delta, seed: Some(s) }),
+                _ => DelayKind::Adversary { every: 100 },
+            };
+            (kind, s)
+        })
+        .collect()
+}

@@ -1,0 +1,340 @@
+//! Property-based fuzzing of delay patterns (issue 6): proptest strategies for delays,
+//! formations, frames and initial conditions; properties tied to the paper's claims; a runner
+//! with a seed and a budget whose failures shrink to minimal patterns and are written as
+//! scenario files that `pfc simulate --scenario` replays bit for bit; and an adversarial
+//! search to compare with random sampling at equal simulation budget.
+
+use crate::decay::{measure, DelayKind, TrialSetup};
+use pfc_models::{simulate, DelayBounds, DelayPattern, Formation, PatternSchedule, ReplayTable, SimOptions, Trajectory, Vec2};
+use proptest::prelude::*;
+use proptest::strategy::ValueTree;
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
+use serde::Serialize;
+use std::cell::RefCell;
+
+/// A delay pattern as proptest generates and shrinks it: for each ordered pair, segments of
+/// `(length in steps, level in [0, 1])`, the level mapping to `τ_lo + level·δ`; after its last
+/// segment a pair keeps its last level. Shrinking shortens the lists and lowers the levels.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum DelayGenome {
+    Piecewise(Vec<Vec<(u32, f64)>>),
+    /// Square wave between the bounds with a half period of `half_steps` steps, pair phases seeded.
+    Square { half_steps: u32, seed: u64 },
+    /// One constant level per pair.
+    Constant(Vec<f64>),
+}
+
+impl DelayGenome {
+    /// The concrete pattern for `bounds`, at step `dt`, over `steps` steps.
+    pub fn pattern(&self, bounds: DelayBounds, dt: f64) -> DelayPattern {
+        let level = |x: f64| (bounds.lo() + x.clamp(0.0, 1.0) * bounds.delta()).clamp(bounds.lo(), bounds.hi());
+        match self {
+            Self::Square { half_steps, seed } => DelayPattern::Square { half_period: *half_steps as f64 * dt, seed: Some(*seed) },
+            Self::Constant(levels) => DelayPattern::PerPair { taus: levels.iter().map(|x| level(*x)).collect() },
+            Self::Piecewise(pairs) => {
+                let mut switch_steps: Vec<u64> = vec![0];
+                for segments in pairs {
+                    let mut at = 0u64;
+                    for (len, _) in segments {
+                        at += *len as u64;
+                        switch_steps.push(at);
+                    }
+                }
+                switch_steps.sort_unstable();
+                switch_steps.dedup();
+                let value_at = |segments: &[(u32, f64)], step: u64| {
+                    let mut end = 0u64;
+                    for (len, x) in segments {
+                        end += *len as u64;
+                        if step < end {
+                            return level(*x);
+                        }
+                    }
+                    segments.last().map_or(bounds.lo(), |s| level(s.1))
+                };
+                DelayPattern::Replay(ReplayTable {
+                    times: switch_steps.iter().map(|s| *s as f64 * dt).collect(),
+                    taus: switch_steps.iter().map(|s| pairs.iter().map(|seg| value_at(seg, *s)).collect()).collect(),
+                })
+            }
+        }
+    }
+
+    /// Number of switching segments, a measure of how small a shrunk counterexample is.
+    pub fn size(&self) -> usize {
+        match self {
+            Self::Piecewise(p) => p.iter().map(Vec::len).sum(),
+            Self::Square { .. } => 1,
+            Self::Constant(_) => 0,
+        }
+    }
+}
+
+/// Delay genomes for `pairs` ordered pairs over about `steps` steps: piecewise constant with
+/// switching down to one step, one-step to long square waves, and constants, mixed.
+pub fn delay_genome(pairs: usize, steps: u32) -> impl Strategy<Value = DelayGenome> {
+    let segment = (1..=steps.max(2) / 4, 0.0..=1.0f64);
+    let fast = (1..=20u32, 0.0..=1.0f64);
+    prop_oneof![
+        3 => proptest::collection::vec(proptest::collection::vec(segment, 0..8), pairs).prop_map(DelayGenome::Piecewise),
+        2 => proptest::collection::vec(proptest::collection::vec(fast, 0..40), pairs).prop_map(DelayGenome::Piecewise),
+        2 => (1..=steps.max(2) / 2, any::<u64>()).prop_map(|(half_steps, seed)| DelayGenome::Square { half_steps, seed }),
+        1 => proptest::collection::vec(0.0..=1.0f64, pairs).prop_map(DelayGenome::Constant),
+    ]
+}
+
+/// Non-degenerate formations of `n` agents: a circle, or random points at least 1 m apart.
+pub fn formation(n: usize) -> impl Strategy<Value = Formation> {
+    let circle = (2.0..10.0f64).prop_map(move |r| Formation::circle(n, r).expect("n ≥ 2, r > 0"));
+    let points = proptest::collection::vec((-10.0..10.0f64, -10.0..10.0f64), n)
+        .prop_filter("points at least 1 m apart", |p| {
+            p.iter().enumerate().all(|(i, a)| p[..i].iter().all(|b| (a.0 - b.0).hypot(a.1 - b.1) >= 1.0))
+        })
+        .prop_map(|p| Formation::from_points(p.into_iter().map(|(x, y)| Vec2::new(x, y)).collect()).expect("distinct"));
+    prop_oneof![circle, points]
+}
+
+/// One generated trial: delays, seeds of frames and initial positions, and the mean delay.
+#[derive(Debug, Clone, Serialize)]
+pub struct Case {
+    pub genome: DelayGenome,
+    pub seed: u64,
+    /// `τ_lo` of the interval; δ is fixed by the certificate.
+    pub tau_lo: f64,
+}
+
+/// A certified point `(K, β, δ)` for a formation (from Theorem 2's LMI), which the
+/// `theorem2` property tests in simulation.
+#[derive(Debug, Clone, Serialize)]
+pub struct Certified {
+    #[serde(skip)]
+    pub formation: Formation,
+    pub gain: f64,
+    pub beta: f64,
+    pub delta: f64,
+    /// γ of the simulated controller: 1 as the theorem assumes; 0 plants a bug.
+    pub gamma: f64,
+    /// Delays are drawn from an interval this many times wider than δ (1 = as certified).
+    pub widen: f64,
+}
+
+/// What the fuzzer tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Property {
+    /// Theorem 2: the simulated decay rate of ‖ē‖ is at least the certified β.
+    Theorem2,
+    /// Local frames do not change global trajectories.
+    FrameInvariance,
+}
+
+impl Property {
+    pub fn parse(name: &str) -> Option<Self> {
+        match name {
+            "theorem2" => Some(Self::Theorem2),
+            "frame-invariance" => Some(Self::FrameInvariance),
+            _ => None,
+        }
+    }
+
+    pub const NAMES: [&'static str; 2] = ["theorem2", "frame-invariance"];
+}
+
+/// Settings of one fuzzing run.
+#[derive(Debug, Clone)]
+pub struct FuzzSettings {
+    pub budget: u32,
+    pub seed: u64,
+    pub duration: f64,
+    pub dt: f64,
+    /// Slack under β before a trial counts as a failure (fit noise, O(dt) discretisation).
+    pub rate_tolerance: f64,
+}
+
+/// The worst trial of a run, and the shrunk counterexample if a trial failed.
+#[derive(Debug, Clone, Serialize)]
+pub struct FuzzOutcome {
+    pub property: Property,
+    pub trials: u32,
+    pub simulations: u32,
+    /// The smallest decay rate (theorem2) or the largest gap (invariance) met.
+    pub worst_metric: f64,
+    pub worst_case: Case,
+    pub failed: bool,
+    /// The minimal failing case after shrinking, with its metric.
+    pub counterexample: Option<(Case, f64)>,
+    pub message: String,
+}
+
+fn seed_bytes(seed: u64) -> [u8; 32] {
+    let mut b = [0u8; 32];
+    for (k, chunk) in b.chunks_mut(8).enumerate() {
+        chunk.copy_from_slice(&seed.wrapping_add(0x9E37_79B9_7F4A_7C15u64.wrapping_mul(k as u64 + 1)).to_le_bytes());
+    }
+    b
+}
+
+impl Certified {
+    /// The simulated interval of a case: `[τ_lo, τ_lo + widen·δ]`.
+    pub fn bounds(&self, case: &Case) -> DelayBounds {
+        DelayBounds::new(case.tau_lo, case.tau_lo + self.widen * self.delta).expect("generated bounds are valid")
+    }
+
+    pub fn setup(&self, case: &Case, s: &FuzzSettings) -> TrialSetup {
+        let bounds = self.bounds(case);
+        TrialSetup {
+            formation: self.formation.clone(),
+            gain: self.gain,
+            gamma: self.gamma,
+            bounds,
+            duration: s.duration.max(3.0 * bounds.hi()),
+            dt: s.dt,
+        }
+    }
+
+    /// Simulates a case; returns its decay rate of ‖ē‖ (−∞ if it diverged) and the run.
+    pub fn rate(&self, case: &Case, s: &FuzzSettings, record: bool) -> (f64, Trajectory) {
+        let setup = self.setup(case, s);
+        let pattern = case.genome.pattern(setup.bounds, s.dt);
+        let pairs = setup.formation.n() * (setup.formation.n() - 1);
+        let mut schedule = PatternSchedule::new(pattern.clone(), setup.bounds, pairs).expect("genomes stay in bounds");
+        let tr = simulate(&setup.system(case.seed), &mut schedule, SimOptions { record_delays: record }).expect("valid system");
+        let trial = measure(&tr, &setup.formation, DelayKind::Pattern(pattern), case.seed, setup.bounds.hi());
+        (trial.rate.unwrap_or(f64::NEG_INFINITY), tr)
+    }
+}
+
+/// Runs a property for `budget` generated cases; `progress` is called after every simulation.
+pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> FuzzOutcome {
+    let n = cert.formation.n();
+    let pairs = n * (n - 1);
+    let steps = (s.duration / s.dt) as u32;
+    let strategy = (delay_genome(pairs, steps), any::<u64>(), 0.0..200.0f64)
+        .prop_map(|(genome, seed, tau_lo)| Case { genome, seed: seed % 1_000_000, tau_lo });
+    let config = Config {
+        cases: s.budget,
+        failure_persistence: None,
+        max_shrink_iters: 256,
+        max_global_rejects: 100_000,
+        ..Config::default()
+    };
+    let mut runner = TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(s.seed)));
+    let state = RefCell::new((0u32, None::<(f64, Case)>));
+    let progress = RefCell::new(progress);
+    let metric = |case: &Case| -> (f64, bool) {
+        match property {
+            Property::Theorem2 => {
+                let (rate, _) = cert.rate(case, s, false);
+                (rate, rate >= cert.beta - s.rate_tolerance)
+            }
+            Property::FrameInvariance => {
+                let gap = frame_gap(cert, case, s);
+                (-gap, gap < 1e-8)
+            }
+        }
+    };
+    let result = runner.run(&strategy, |case| {
+        let (m, ok) = metric(&case);
+        let mut st = state.borrow_mut();
+        st.0 += 1;
+        if st.1.as_ref().is_none_or(|(w, _)| m < *w) {
+            st.1 = Some((m, case.clone()));
+        }
+        (progress.borrow_mut())(st.0);
+        if ok {
+            Ok(())
+        } else {
+            Err(TestCaseError::fail(format!("metric {m}")))
+        }
+    });
+    let (simulations, worst) = state.into_inner();
+    let (worst_metric, worst_case) = worst.expect("at least one case ran");
+    let (failed, counterexample, message) = match result {
+        Ok(()) => (false, None, format!("{} cases passed", s.budget)),
+        Err(TestError::Fail(why, case)) => {
+            let m = metric(&case).0;
+            (true, Some((case, m)), format!("failed: {why}"))
+        }
+        Err(TestError::Abort(why)) => (false, None, format!("aborted: {why}")),
+    };
+    let sign = if property == Property::FrameInvariance { -1.0 } else { 1.0 };
+    FuzzOutcome {
+        property,
+        trials: s.budget,
+        simulations,
+        worst_metric: sign * worst_metric,
+        worst_case,
+        failed,
+        counterexample: counterexample.map(|(c, m)| (c, sign * m)),
+        message,
+    }
+}
+
+/// Largest global position gap between the run in seeded local frames and in one shared frame.
+fn frame_gap(cert: &Certified, case: &Case, s: &FuzzSettings) -> f64 {
+    let setup = cert.setup(case, s);
+    let pattern = case.genome.pattern(setup.bounds, s.dt);
+    let pairs = setup.formation.n() * (setup.formation.n() - 1);
+    let mut sys = setup.system(case.seed);
+    let run = |sys: &pfc_models::System| {
+        let mut schedule = PatternSchedule::new(pattern.clone(), setup.bounds, pairs).expect("in bounds");
+        simulate(sys, &mut schedule, SimOptions::default()).expect("valid system")
+    };
+    let turned = run(&sys);
+    sys.frames = pfc_models::Frames::identity(setup.formation.n());
+    let shared = run(&sys);
+    let scale = 1.0 + (0..setup.formation.n()).map(|i| shared.q(0, i).norm()).fold(0.0, f64::max);
+    (0..=turned.steps().min(shared.steps()))
+        .step_by(7)
+        .flat_map(|k| (0..setup.formation.n()).map(move |i| (k, i)))
+        .map(|(k, i)| (turned.q(k, i) - shared.q(k, i)).norm() / scale)
+        .fold(0.0, f64::max)
+}
+
+/// Files that replay a case: a scenario TOML and its delay CSV (named `<name>.delays.csv`).
+pub fn replay_files(cert: &Certified, case: &Case, s: &FuzzSettings, name: &str) -> Vec<(String, String)> {
+    let setup = cert.setup(case, s);
+    let (_, tr) = cert.rate(case, s, true);
+    let csv_name = format!("{name}.delays.csv");
+    let (file, csv) = setup.scenario(name, case.seed, &tr, &csv_name);
+    vec![(format!("{name}.toml"), file.to_toml()), (csv_name, csv)]
+}
+
+/// Adversarial search at a budget of simulations: the greedy bang-bang adversary of
+/// [`crate::adversary`] at several decision periods and initial conditions.
+pub fn adversarial(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> (f64, DelayKind, u64) {
+    let mut used = 0u32;
+    let mut worst = (f64::INFINITY, DelayKind::Adversary { every: 1 }, 0u64);
+    let periods = [1usize, 10, 100, 1000];
+    while used < s.budget {
+        let every = periods[used as usize % periods.len()];
+        let case = Case { genome: DelayGenome::Constant(vec![]), seed: s.seed.wrapping_add(used as u64), tau_lo: 150.0 - 0.5 * cert.delta };
+        let setup = cert.setup(&case, s);
+        let kind = DelayKind::Adversary { every };
+        if let Ok((trial, _)) = setup.run(&kind, case.seed, false) {
+            let rate = trial.rate.unwrap_or(f64::NEG_INFINITY);
+            if rate < worst.0 {
+                worst = (rate, kind, case.seed);
+            }
+        }
+        used += 1;
+        progress(used);
+    }
+    worst
+}
+
+/// Random sampling at the same budget and on the same interval as [`adversarial`]: the
+/// generated genomes, with `τ_lo` fixed so that the comparison is like for like.
+pub fn random_worst(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> f64 {
+    let n = cert.formation.n();
+    let mut runner = TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(s.seed)));
+    let strategy = delay_genome(n * (n - 1), (s.duration / s.dt) as u32);
+    let mut worst = f64::INFINITY;
+    for k in 0..s.budget {
+        let genome = strategy.new_tree(&mut runner).expect("strategy has no filters").current();
+        let case = Case { genome, seed: s.seed.wrapping_add(k as u64), tau_lo: 150.0 - 0.5 * cert.delta };
+        worst = worst.min(cert.rate(&case, s, false).0);
+        progress(k + 1);
+    }
+    worst
+}
