@@ -33,9 +33,15 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Regenerate REPORT.md and its figures from the checkers.
+    /// Regenerate REPORT.md, figures/ and counterexamples/ from the claim checkers.
     Report {
-        /// Print the report's summary as JSON.
+        /// Folder to write into (default: the current folder, i.e. the repository root).
+        #[arg(long, default_value = ".")]
+        out: PathBuf,
+        /// Small budgets (what `cargo test` uses) instead of the full ones.
+        #[arg(long)]
+        quick: bool,
+        /// Print the summary table as JSON.
         #[arg(long)]
         json: bool,
     },
@@ -82,13 +88,22 @@ fn simulate(scenario: PathBuf, out: Option<PathBuf>, json: bool) -> Result<(), C
     Ok(())
 }
 
-fn report(json: bool) -> Result<(), CliError> {
-    let missing = "the verification report needs the claim checkers (Lemma 1, Lemma 2, Theorem 2, Corollary 1), \
-                   which are not built yet; REPORT.md was left unchanged. `simulate` works today.";
+fn report(out: PathBuf, quick: bool, json: bool) -> Result<(), CliError> {
+    let profile = if quick { pfc_verify::Profile::Quick } else { pfc_verify::Profile::Full };
+    let claims = crate::claims::run_all(profile, !json);
+    let files = crate::report::render(&claims, &crate::claims::preamble());
+    let written = files.write_all(&out).map_err(|source| CliError::Write { path: out.display().to_string(), source })?;
     if json {
-        print_json(&serde_json::json!({ "report": null, "written": false, "reason": missing }));
+        let rows: Vec<_> = crate::report::summary_rows(&claims)
+            .into_iter()
+            .map(|(claim, verdict, key)| serde_json::json!({ "claim": claim, "verdict": verdict, "key_number": key }))
+            .collect();
+        print_json(&serde_json::json!({ "claims": rows, "files": written.len() }));
     } else {
-        println!("report: {missing}");
+        for (claim, verdict, key) in crate::report::summary_rows(&claims) {
+            println!("{verdict:>12}  {claim}: {key}");
+        }
+        println!("wrote {} files under {}", written.len(), out.display());
     }
     Ok(())
 }
@@ -98,7 +113,7 @@ pub fn run() -> i32 {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate { scenario, out, json } => simulate(scenario, out, json),
-        Command::Report { json } => report(json),
+        Command::Report { out, quick, json } => report(out, quick, json),
     };
     match result {
         Ok(()) => 0,

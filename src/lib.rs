@@ -1,5 +1,7 @@
-//! The command-line program of the toolkit and what it renders: figures, output files.
+//! The command-line program of the toolkit and what it renders: figures, output files, the report.
+pub mod claims;
 pub mod cli;
 pub mod figures;
 pub mod output;
+pub mod report;
 pub mod simulate;
