@@ -1,12 +1,16 @@
 //! The list of claim checkers the report runs, in the order the report shows them.
 
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_verify::{conventions, ClaimReport, Profile};
+use pfc_verify::{conventions, section6, ClaimReport, Profile};
 
-type Checker = fn(Profile) -> ClaimReport;
+type Checker = fn(Profile) -> Vec<ClaimReport>;
 
-const CHECKERS: [(&str, Checker); 2] =
-    [("c⊥ sign of (8)", conventions::check_perp_sign), ("Assumption 1", conventions::check_assumption1)];
+const CHECKERS: [(&str, Checker); 4] = [
+    ("c⊥ sign of (8)", |p| vec![conventions::check_perp_sign(p)]),
+    ("Assumption 1", |p| vec![conventions::check_assumption1(p)]),
+    ("γ = 0 claims of Example 1", section6::check_uncompensated),
+    ("Section 6 runs", |p| vec![section6::check_examples(p)]),
+];
 
 /// Runs every checker; shows a progress bar on stderr when `progress`.
 pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
@@ -14,7 +18,7 @@ pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
     bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").expect("valid template"));
     let out = CHECKERS
         .iter()
-        .map(|(name, check)| {
+        .flat_map(|(name, check)| {
             bar.set_message(*name);
             let r = check(profile);
             bar.inc(1);

@@ -7,6 +7,7 @@ pub mod conventions;
 pub mod decay;
 pub mod fuzz;
 pub mod scenarios;
+pub mod section6;
 pub mod verdict;
 
 pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};

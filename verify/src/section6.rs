@@ -1,0 +1,296 @@
+//! Section 6 reproduced: the shipped Example 1 and 2 runs (Figs 4–10), and the paper's
+//! statements about the uncompensated controller (γ = 0) of its reference [9].
+//!
+//! With γ = 0 and one constant delay τ for every pair, (6) gives `ė = −NK e(t − τ)` for every
+//! `e_ji` (α stays constant), whose characteristic equation `s + a e^{−sτ} = 0`, `a = NK`, is
+//! solved here by Newton's method: an independent route to stability (`aτ < π/2`) and decay.
+
+use crate::scenarios;
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use nalgebra::Complex;
+use pfc_models::metrics::error_norm_sq;
+use pfc_models::scenario::ScenarioFile;
+use pfc_models::summary::run_scenario;
+
+/// β of Section 6 (settling time ≈ 300 s).
+const BETA: f64 = 0.01;
+
+/// The rightmost root of `s + a e^{−sτ} = 0`: its real part is the decay rate's negative.
+pub fn rightmost_root(a: f64, tau: f64) -> Complex<f64> {
+    // Below aτ = 1/e the rightmost root is real, in (−1/τ, 0); above, a complex pair whose
+    // imaginary part lies in (0, π/τ). Start Newton in the right region and polish.
+    let f = |s: Complex<f64>| s + (-s * tau).exp() * a;
+    let df = |s: Complex<f64>| Complex::new(1.0, 0.0) - (-s * tau).exp() * (a * tau);
+    let mut s = if a * tau <= (-1.0f64).exp() { Complex::new(-a, 0.0) } else { Complex::new(0.0, a.min(0.99 * std::f64::consts::PI / tau)) };
+    for _ in 0..200 {
+        let step = f(s) / df(s);
+        s -= step;
+        if step.norm() < 1e-15 * (1.0 + s.norm()) {
+            break;
+        }
+    }
+    s
+}
+
+/// The decay rate of ‖e‖ for `ė = −a e(t − τ)`: `−Re` of the rightmost root.
+pub fn constant_delay_rate(a: f64, tau: f64) -> f64 {
+    -rightmost_root(a, tau).re
+}
+
+/// Example 1's claim about [9]: "all three systems become unstable for delays larger than
+/// 150 s … with any control gain K larger than" β/N, and "a settling time of 300 s is not
+/// possible without delay compensation".
+pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
+    let beta = BETA;
+    let mut unstable = ClaimReport::new(
+        "gamma0-unstable",
+        "Example 1: γ = 0 unstable above 150 s",
+        "Without compensation (γ = 0) the Example 1 systems (N = 4, 6, 8) are unstable for delays larger than 150 s \
+         with any K above β/N (β = 0.01).",
+    );
+    let mut slow = ClaimReport::new(
+        "gamma0-slow",
+        "Example 1: β = 0.01 unreachable with γ = 0",
+        "A settling time of 300 s (β = 0.01) is not possible without delay compensation for delays in (120, 180) s.",
+    );
+    let mut table = Table {
+        caption: "γ = 0, one constant delay τ for all pairs: decay rate of ‖ē‖ = −Re(rightmost root of s + NK e^{−sτ})".into(),
+        header: vec!["N".into(), "β/N".into(), "K".into(), "τ [s]".into(), "NKτ".into(), "root decay rate [1/s]".into(), "simulated rate [1/s]".into()],
+        rows: vec![],
+    };
+    let mut counter: Option<(usize, f64, f64, f64, f64)> = None;
+    for n in [4usize, 6, 8] {
+        let k = 1.01 * beta / n as f64;
+        for tau in [150.0, 152.0, 156.0, 158.0] {
+            let a = n as f64 * k;
+            let root = constant_delay_rate(a, tau);
+            let sim = simulate_constant(n, k, tau, profile);
+            table.rows.push(vec![n.to_string(), sig(beta / n as f64, 3), sig(k, 4), format!("{tau}"), sig(a * tau, 4), sig(root, 3), sig(sim, 3)]);
+            if tau > 150.0 && root > 0.0 && sim > 0.0 && counter.is_none() {
+                counter = Some((n, k, tau, root, sim));
+            }
+        }
+    }
+    unstable.tables.push(table.clone());
+    unstable.method = "Constant delays are one admissible pattern. For them the error obeys ė = −NK e(t − τ) exactly \
+                       (derived and tested in models/tests/closed_loop.rs), stable iff NKτ < π/2; the rightmost \
+                       characteristic root is found by Newton's method, and the delayed closed loop is simulated \
+                       (shipped simulator, γ = 0) to confirm the sign of the rate."
+        .into();
+    unstable.numbers.insert("π/(2β) [s]: longest constant delay with a stable K > β/N".into(), std::f64::consts::FRAC_PI_2 / beta);
+    match counter {
+        Some((n, k, tau, root, sim)) => {
+            let file = constant_scenario(n, k, tau, profile);
+            unstable.verdict = Verdict::Refuted {
+                counterexample: Counterexample {
+                    description: format!(
+                        "N = {n}, K = {} (> β/N), one constant delay τ = {tau} s > 150 s for every pair, γ = 0: \
+                         stable (root decay rate {}, simulated {} 1/s); every K ∈ (β/N, π/(2Nτ)) is stable for \
+                         τ < π/(2β) = {} s",
+                        sig(k, 4),
+                        sig(root, 3),
+                        sig(sim, 3),
+                        sig(std::f64::consts::FRAC_PI_2 / beta, 5)
+                    ),
+                    parameters: [("N", n.to_string()), ("K", format!("{k:?}")), ("tau", format!("{tau}"))]
+                        .into_iter()
+                        .map(|(a, b)| (a.to_string(), b))
+                        .collect(),
+                    scenario: Some(file.to_toml()),
+                    replay: None,
+                },
+            };
+            unstable.key_number = format!("stable at τ = {tau} s with K = 1.01 β/N (rate {} 1/s)", sig(root, 2));
+        }
+        None => {
+            unstable.verdict = Verdict::Verified;
+            unstable.key_number = "no stable constant-delay case above 150 s".into();
+        }
+    }
+    unstable.notes.push(
+        "The claim holds in the slightly weaker form 'unstable for delays above π/(2β) ≈ 157 s', or read as \
+         'not β-stable', which the next claim checks."
+            .into(),
+    );
+
+    // β-stability: the best decay rate of ė = −a e(t − τ) over a is 1/τ (at aτ = 1/e).
+    let best_rate = |tau: f64| {
+        let grid = profile.pick(200, 2000);
+        (1..=grid).map(|g| 3.0 * g as f64 / grid as f64 / tau).map(|a| constant_delay_rate(a, tau)).fold(f64::NEG_INFINITY, f64::max)
+    };
+    let rates: Vec<(f64, f64)> = [120.0, 150.0, 180.0].iter().map(|t| (*t, best_rate(*t))).collect();
+    for (t, r) in &rates {
+        slow.numbers.insert(format!("best γ = 0 rate over K at constant τ = {t} s [1/s]"), *r);
+    }
+    let worst = rates.iter().map(|r| r.1).fold(f64::NEG_INFINITY, f64::max);
+    slow.verdict = if worst < beta { Verdict::Verified } else { Verdict::Inconclusive { why: format!("a constant delay reaches rate {worst}") } };
+    slow.key_number = format!("best rate over all K at τ = 120 s is {} < β = {beta}", sig(rates[0].1, 3));
+    slow.method = "For any constant delay τ in (120, 180) s (admissible patterns) the best decay rate of ė = −NK e(t − τ) \
+                   over all gains is 1/τ, reached at NKτ = 1/e; scanned over NKτ ∈ (0, 3] with the characteristic roots."
+        .into();
+    slow.tables.push(table);
+    vec![unstable, slow]
+}
+
+fn constant_scenario(n: usize, k: f64, tau: f64, profile: Profile) -> ScenarioFile {
+    let mut file = scenarios::file(&format!("example1-n{n}-gamma0"));
+    file.name = Some(format!("example1-n{n}-gamma0-constant-{tau}s"));
+    file.description = Some(format!("γ = 0 with one constant delay {tau} s and K = {k:e}: stable although τ > 150 s"));
+    file.controller.gain = k;
+    file.delay.lo = tau;
+    file.delay.hi = tau;
+    file.delay.pattern = "constant".into();
+    file.delay.tau = Some(tau);
+    file.delay.seed = None;
+    file.delay.dwell = None;
+    file.simulation.duration = profile.pick(6000.0, 30000.0);
+    file.simulation.dt = 0.1;
+    file.simulation.output_every = 100;
+    file
+}
+
+/// Simulated decay rate of ‖ē‖ for a constant delay (fit of the log of the peaks).
+fn simulate_constant(n: usize, k: f64, tau: f64, profile: Profile) -> f64 {
+    let sc = scenarios::build(&constant_scenario(n, k, tau, profile));
+    let (tr, _, _) = run_scenario(&sc).expect("scenario runs");
+    // oscillating decay: compare the peaks of ‖ē‖ over the second and last quarters
+    let e = |k: usize| error_norm_sq(&tr.positions(k), &sc.system.formation).sqrt();
+    let q = tr.steps() / 4;
+    let peak = |a: usize, b: usize| (a..b).step_by(5).map(e).fold(0.0, f64::max);
+    let (p1, p2) = (peak(q, 2 * q), peak(3 * q, 4 * q));
+    -(p2 / p1).ln() / (2.0 * q as f64 * tr.dt())
+}
+
+/// The shipped Section 6 runs: trajectories, J/J0, ‖v_i‖, α_i, and what the paper says of each.
+pub fn check_examples(_profile: Profile) -> ClaimReport {
+    let mut r = ClaimReport::new(
+        "section6",
+        "Section 6 simulations",
+        "Example 1 (Figs 4–5): with the designed gains the predictor converges for N = 4, 6, 8 under delays in \
+         (120, 180) s and γ = 0 is unstable. Example 2 (Figs 7–10, N = 12, delays in (60, 90) s): γ = 0 is too slow \
+         (K = 0.4e-3) or unstable (K = 1.7e-3, 10e-3); γ = 1 improves, K = 1.7e-3 best.",
+    );
+    let names: Vec<&str> = scenarios::SECTION6.iter().map(|(n, _)| *n).collect();
+    let mut table = Table {
+        caption: "The shipped scenarios (300 s for Example 2, 600 s for Example 1)".into(),
+        header: vec!["scenario".into(), "K".into(), "γ".into(), "J(T)/J(0)".into(), "decay rate of ‖ē‖ [1/s]".into(), "diverged".into(), "paper says".into()],
+        rows: vec![],
+    };
+    let mut cost1 = vec![];
+    let mut cost2 = vec![];
+    let runs: Vec<_> = names
+        .iter()
+        .map(|name| {
+            let sc = scenarios::build(&scenarios::file(name));
+            let (tr, s, sum) = run_scenario(&sc).expect("shipped scenario runs");
+            (name, tr, s, sum)
+        })
+        .collect();
+    let rate = |sum: &pfc_models::summary::RunSummary| if sum.diverged { f64::NEG_INFINITY } else { sum.error_decay_rate.unwrap_or(f64::NAN) };
+    let final_cost = |name: &str| runs.iter().find(|r| *r.0 == name).map_or(f64::NAN, |r| r.3.final_cost_ratio);
+    let mut expectations_met = 0;
+    for (name, tr, s, sum) in &runs {
+        let paper = paper_expectation(name);
+        let r_e = rate(sum);
+        let met = match paper {
+            "converges" => r_e >= BETA,
+            "converges, best" => {
+                r_e >= BETA
+                    && runs.iter().filter(|o| o.0.starts_with("example2") && o.0.ends_with("gamma1")).all(|o| o.3.final_cost_ratio >= sum.final_cost_ratio)
+            }
+            "unstable" => r_e <= 0.0,
+            "too slow" => r_e > 0.0 && r_e < BETA,
+            _ => sum.final_cost_ratio < final_cost(&name.replace("gamma1", "gamma0")),
+        };
+        expectations_met += met as usize;
+        table.rows.push(vec![
+            name.to_string(),
+            sig(sum.gain, 2),
+            format!("{}", sum.gamma),
+            sig(sum.final_cost_ratio, 3),
+            sum.error_decay_rate.map_or("—".into(), |v| sig(v, 3)),
+            sum.diverged.to_string(),
+            format!("{paper}{}", if met { "" } else { " (NOT reproduced)" }),
+        ]);
+        let series = (format!("K = {}, γ = {}", sig(sum.gain, 2), sum.gamma), s.t.iter().copied().zip(s.cost_ratio.iter().copied()).collect());
+        if name.starts_with("example1") {
+            cost1.push(series);
+        } else {
+            cost2.push(series);
+        }
+        let paths = (0..tr.n()).map(|i| (format!("agent {}", i + 1), s.agents.iter().map(|a| (a[i].0[0], a[i].0[1])).collect())).collect();
+        r.figures.push(Figure {
+            file: format!("{name}-trajectories.svg"),
+            title: format!("{name}: trajectories (o start, × end)"),
+            x_label: "x [m]".into(),
+            y_label: "y [m]".into(),
+            log_y: false,
+            kind: FigureKind::Paths,
+            series: paths,
+        });
+        if name.starts_with("example2-k1.7e-3") || name.starts_with("example2-k10e-3") {
+            let per_agent = |f: &dyn Fn(&([f64; 2], [f64; 2], f64)) -> f64| -> Vec<(String, Vec<(f64, f64)>)> {
+                (0..tr.n()).map(|i| (format!("agent {}", i + 1), s.t.iter().zip(&s.agents).map(|(t, a)| (*t, f(&a[i]))).collect())).collect()
+            };
+            r.figures.push(Figure {
+                file: format!("{name}-speed.svg"),
+                title: format!("{name}: velocity norms ‖v_i‖ (Fig. 8)"),
+                x_label: "t [s]".into(),
+                y_label: "‖v_i‖ [m/s]".into(),
+                log_y: false,
+                kind: FigureKind::Lines,
+                series: per_agent(&|a| a.1[0].hypot(a.1[1])),
+            });
+            r.figures.push(Figure {
+                file: format!("{name}-alpha.svg"),
+                title: format!("{name}: α_i in each agent's frame (Fig. 9)"),
+                x_label: "t [s]".into(),
+                y_label: "α_i [rad]".into(),
+                log_y: false,
+                kind: FigureKind::Lines,
+                series: per_agent(&|a| a.2),
+            });
+        }
+        r.commands.push(scenarios::command(name));
+    }
+    for (file, title, series) in [("example1-cost.svg", "Example 1: J(t)/J(0) (Fig. 5)", cost1), ("example2-cost.svg", "Example 2: J(t)/J(0) (Fig. 10)", cost2)] {
+        r.figures.insert(0, Figure { file: file.into(), title: title.into(), x_label: "t [s]".into(), y_label: "J/J0".into(), log_y: true, kind: FigureKind::Lines, series });
+    }
+    r.tables.push(table);
+    let a_tau = 12.0 * 1.7e-3 * 75.0;
+    r.notes.push(format!(
+        "Example 2, K = 1.7e-3, γ = 0: the paper reports instability; here J decays slowly. With every delay at the \
+         mean 75 s the loop would be stable (NKτ = {} < π/2, root decay rate {} 1/s): instability needs delay \
+         variation the toolkit's seeded 1 s-dwell pattern does not produce, and the paper's own pattern and \
+         shape are not given.",
+        sig(a_tau, 3),
+        sig(constant_delay_rate(12.0 * 1.7e-3, 75.0), 3)
+    ));
+    r.numbers.insert("paper statements reproduced (of 12)".into(), expectations_met as f64);
+    r.verdict = if expectations_met == names.len() {
+        Verdict::Verified
+    } else {
+        Verdict::Inconclusive { why: format!("{} of {} runs behave as the paper says; see the table", expectations_met, names.len()) }
+    };
+    r.key_number = format!("{expectations_met} of {} runs behave as the paper describes", names.len());
+    r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \
+                against the paper's β = 0.01 (settling ≈ 300 s): 'converges' r ≥ β, 'too slow' 0 < r < β, 'unstable' \
+                r ≤ 0 or divergence; 'best' = smallest J(T)/J(0) of the Example 2 predictor runs; 'improves' = \
+                smaller J(T)/J(0) than the same K with γ = 0. The shape of Example 2, the initial positions, \
+                frames and delay samples are the toolkit's (seeded), so curves are comparable in kind, not point by \
+                point."
+        .into();
+    r
+}
+
+/// What the paper reports for a shipped scenario.
+fn paper_expectation(name: &str) -> &'static str {
+    match name {
+        n if n.starts_with("example1") && n.ends_with("gamma1") => "converges",
+        n if n.starts_with("example1") => "unstable",
+        "example2-k0.4e-3-gamma0" | "example2-k0.4e-3-gamma1" => "too slow",
+        n if n.starts_with("example2") && n.ends_with("gamma0") => "unstable",
+        "example2-k1.7e-3-gamma1" => "converges, best",
+        _ => "improves on γ = 0",
+    }
+}
