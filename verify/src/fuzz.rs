@@ -13,21 +13,25 @@ use serde::Serialize;
 use std::cell::RefCell;
 
 /// A delay pattern as proptest generates and shrinks it: for each ordered pair, segments of
-/// `(length in steps, level in [0, 1])`, the level mapping to `τ_lo + level·δ`; after its last
-/// segment a pair keeps its last level. Shrinking shortens the lists and lowers the levels.
+/// `(length in steps, level)`, the level `l ∈ 0..=LEVELS` mapping to `τ_lo + (l/LEVELS)·δ`;
+/// after its last segment a pair keeps its last level. Shrinking shortens the lists and lowers
+/// the levels (integers, so that shrinking a level costs a few trials, not fifty).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum DelayGenome {
-    Piecewise(Vec<Vec<(u32, f64)>>),
+    Piecewise(Vec<Vec<(u32, u8)>>),
     /// Square wave between the bounds with a half period of `half_steps` steps, pair phases seeded.
     Square { half_steps: u32, seed: u64 },
     /// One constant level per pair.
-    Constant(Vec<f64>),
+    Constant(Vec<u8>),
 }
+
+/// Number of delay levels above `τ_lo`: `τ = τ_lo + (l / LEVELS) δ`.
+pub const LEVELS: u8 = 32;
 
 impl DelayGenome {
     /// The concrete pattern for `bounds`, at step `dt`, over `steps` steps.
     pub fn pattern(&self, bounds: DelayBounds, dt: f64) -> DelayPattern {
-        let level = |x: f64| (bounds.lo() + x.clamp(0.0, 1.0) * bounds.delta()).clamp(bounds.lo(), bounds.hi());
+        let level = |l: u8| (bounds.lo() + (l.min(LEVELS) as f64 / LEVELS as f64) * bounds.delta()).clamp(bounds.lo(), bounds.hi());
         match self {
             Self::Square { half_steps, seed } => DelayPattern::Square { half_period: *half_steps as f64 * dt, seed: Some(*seed) },
             Self::Constant(levels) => DelayPattern::PerPair { taus: levels.iter().map(|x| level(*x)).collect() },
@@ -42,7 +46,7 @@ impl DelayGenome {
                 }
                 switch_steps.sort_unstable();
                 switch_steps.dedup();
-                let value_at = |segments: &[(u32, f64)], step: u64| {
+                let value_at = |segments: &[(u32, u8)], step: u64| {
                     let mut end = 0u64;
                     for (len, x) in segments {
                         end += *len as u64;
@@ -73,13 +77,13 @@ impl DelayGenome {
 /// Delay genomes for `pairs` ordered pairs over about `steps` steps: piecewise constant with
 /// switching down to one step, one-step to long square waves, and constants, mixed.
 pub fn delay_genome(pairs: usize, steps: u32) -> impl Strategy<Value = DelayGenome> {
-    let segment = (1..=steps.max(2) / 4, 0.0..=1.0f64);
-    let fast = (1..=20u32, 0.0..=1.0f64);
+    let segment = (1..=steps.max(2) / 4, 0..=LEVELS);
+    let fast = (1..=20u32, 0..=LEVELS);
     prop_oneof![
         3 => proptest::collection::vec(proptest::collection::vec(segment, 0..8), pairs).prop_map(DelayGenome::Piecewise),
         2 => proptest::collection::vec(proptest::collection::vec(fast, 0..40), pairs).prop_map(DelayGenome::Piecewise),
         2 => (1..=steps.max(2) / 2, any::<u64>()).prop_map(|(half_steps, seed)| DelayGenome::Square { half_steps, seed }),
-        1 => proptest::collection::vec(0.0..=1.0f64, pairs).prop_map(DelayGenome::Constant),
+        1 => proptest::collection::vec(0..=LEVELS, pairs).prop_map(DelayGenome::Constant),
     ]
 }
 
@@ -214,7 +218,7 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
     let config = Config {
         cases: s.budget,
         failure_persistence: None,
-        max_shrink_iters: 256,
+        max_shrink_iters: 4096,
         max_global_rejects: 100_000,
         ..Config::default()
     };

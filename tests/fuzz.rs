@@ -1,0 +1,45 @@
+//! The fuzzer can fail, shrinks, and its counterexamples replay bit for bit (issue 6).
+
+use pfc_models::Formation;
+use pfc_verify::fuzz::{replay_files, run, Certified, FuzzSettings, Property};
+
+fn settings(budget: u32) -> FuzzSettings {
+    FuzzSettings { budget, seed: 7, duration: 300.0, dt: 0.05, rate_tolerance: 1e-3 }
+}
+
+fn planted(gamma: f64) -> Certified {
+    Certified { formation: Formation::circle(4, 6.0).unwrap(), gain: 5e-3, beta: 0.01, delta: 10.0, gamma, widen: 1.0 }
+}
+
+#[test]
+fn theorem2_property_catches_a_predictor_forced_off_and_shrinks_it() {
+    let out = run(Property::Theorem2, &planted(0.0), &settings(64), &mut |_| {});
+    assert!(out.failed, "γ = 0 must fail within the quick budget: {}", out.message);
+    let (case, rate) = out.counterexample.expect("a shrunk case");
+    assert!(rate < 0.01 - 1e-3, "shrunk case must still fail, rate {rate}");
+    assert!(case.genome.size() <= 4, "shrinking should leave a small pattern, got {} segments: {:?}", case.genome.size(), case.genome);
+}
+
+#[test]
+fn written_counterexample_replays_the_same_decay_rate_exactly() {
+    let cert = planted(0.0);
+    let s = settings(16);
+    let out = run(Property::Theorem2, &cert, &s, &mut |_| {});
+    let (case, rate) = out.counterexample.expect("fails");
+    let dir = std::env::temp_dir().join(format!("pfc-fuzz-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, text) in replay_files(&cert, &case, &s, "cx") {
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    let sc = pfc_models::scenario::load(&dir.join("cx.toml")).unwrap();
+    let tr = pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default()).unwrap();
+    let replayed = pfc_verify::decay::measure(&tr, &sc.system.formation, pfc_verify::decay::DelayKind::Adversary { every: 0 }, 0, sc.bounds.hi());
+    assert_eq!(replayed.rate.unwrap().to_bits(), rate.to_bits(), "replay {} vs found {rate}", replayed.rate.unwrap());
+}
+
+#[test]
+fn frame_invariance_holds_on_generated_cases() {
+    let out = run(Property::FrameInvariance, &planted(1.0), &settings(16), &mut |_| {});
+    assert!(!out.failed, "{}", out.message);
+    assert!(out.worst_metric < 1e-8);
+}
