@@ -1,4 +1,24 @@
-//! The mathematics of Sections 4–5 of the paper: Lemma-2 matrices, Ω of (27), the exact
+//! The mathematics of Sections 4–5 of the paper: Lemma-2 matrices, Ω of (27) and its exact
 //! decomposition that the solver sees, certificates with a rigorous check, Algorithms 1–2.
 
 use lapack_faer as _;
+
+pub mod ball;
+pub mod certificate;
+pub mod check;
+pub mod decomposition;
+pub mod error;
+pub mod lemma2;
+pub mod omega;
+pub mod theorem2;
+pub mod units;
+
+#[cfg(test)]
+mod testing;
+
+pub use certificate::{Certificate, Multipliers};
+pub use check::Check;
+pub use decomposition::Formulation;
+pub use error::{AnalysisError, Result};
+pub use lemma2::{Lemma2, PerpConvention};
+pub use theorem2::LmiData;

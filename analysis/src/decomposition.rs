@@ -1,0 +1,665 @@
+//! What the solver sees: Theorem 2's LMI as a set of small LMIs
+//! (`shared/design/lmi-decomposition.md`), or, for reference, the printed Ω of (27) as one.
+//!
+//! Every block is stored as a quadratic form `Q(x)` (affine in the decision variables x) that
+//! must be negative definite; the solver is asked for `Q(x) + tI ⪯ 0` with the margin t
+//! maximised. Starting from the form `F` of Ω after the Schur complement on −W2,
+//! `F = Σ_a f_a(e_a, v_a) + δ²Σ_m x_m ζ_m² − Σ_a ω_a'S_aω_a − Σ_m x_m‖ρ_m‖²`, with
+//! `f_a = 2µK e'(v − Ne) + 2µβ‖e‖² + K²(v − Ne)'S_a(v − Ne)`, `v_(j,i) = φ_j − φ_i`,
+//! `φ_m = (δ/2)Ω_m − h_mρ_m`, `Ω_m = Σ_k ω_km`, `ζ_m = Σ_{k≠m} c̄_k'ω_km`:
+//!
+//! - pair block a (4×4, in (e_a, v_a)): `f_a − v'P_a v`;
+//! - group block m (2(N−1) square, in ω_m): `w_m'R_m w_m − ω_m'Z_mω_m`, `w_m = A_mω_m = (Ω_m, ζ_m)`;
+//! - arrow block (k,m) (5×5, in (ω_km, y)): `−[ω; y]'[[S_km, A_k'R_m], [R_mA_k, R_km]][ω; y]`,
+//!   `Σ_k R_km = R_m` (the chordal split of the group block);
+//! - global block (5N square, in u = (Ω_m, ζ_m, ρ_m)_m):
+//!   `Σ_a v_a'P_a v_a + Σ_m g_m`, `g_m = δ²x_mζ_m² − x_m‖ρ_m‖² − w_m'R_m w_m`;
+//! - agent block m (5×5, in u_m): `g_m + φ_m'T_mφ_m`; Laplacian block (2N square, in φ):
+//!   `Σ_a v_a'P_a v_a − Σ_m φ_m'T_mφ_m` (the split of the global block).
+//!
+//! Summing the blocks over the coordinates that link them gives F back exactly (tests below),
+//! which is the (⇐) direction of every split; the (⇒) directions are checked numerically by
+//! comparing the δ_max of each formulation.
+
+use crate::certificate::Multipliers;
+use crate::error::{AnalysisError, Result};
+use crate::lemma2::Lemma2;
+use crate::omega::{omega, omega_size};
+use crate::theorem2::LmiData;
+use nalgebra::{DMatrix, Vector2};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Which form of Theorem 2's LMI the solver is given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Formulation {
+    /// The printed Ω of (27) as a single cone of size 6N̄ + 3N (small N only).
+    Full,
+    /// Pair blocks, group blocks, one 5N × 5N global block.
+    Unsplit,
+    /// Pair blocks, group blocks, agent blocks and the 2N × 2N Laplacian block.
+    GlobalSplit,
+    /// Pair blocks, arrow blocks, agent blocks and the Laplacian block: the default.
+    Decomposed,
+}
+
+impl Formulation {
+    pub const ALL: [Formulation; 4] =
+        [Formulation::Full, Formulation::Unsplit, Formulation::GlobalSplit, Formulation::Decomposed];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Formulation::Full => "full",
+            Formulation::Unsplit => "unsplit",
+            Formulation::GlobalSplit => "global-split",
+            Formulation::Decomposed => "decomposed",
+        }
+    }
+}
+
+/// Index of a scalar decision variable of the system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct VarId(pub usize);
+
+/// A symmetric matrix variable: its upper-triangle entries, row by row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SymVars {
+    dim: usize,
+    ids: Vec<VarId>,
+}
+
+impl SymVars {
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// The variable of entry (i, j) = entry (j, i).
+    pub fn entry(&self, i: usize, j: usize) -> VarId {
+        let (r, c) = if i <= j { (i, j) } else { (j, i) };
+        self.ids[r * self.dim - r * (r + 1) / 2 + c]
+    }
+
+    /// The matrix of values of this variable in `x`.
+    pub fn value(&self, x: &[f64]) -> DMatrix<f64> {
+        DMatrix::from_fn(self.dim, self.dim, |i, j| x[self.entry(i, j).0])
+    }
+}
+
+/// The decision variables of a formulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variables {
+    /// µ of Theorem 2.
+    pub mu: VarId,
+    /// µ_1 … µ_{N−1}.
+    pub mus: Vec<VarId>,
+    /// S_a, in the pair order of (9).
+    pub s: Vec<SymVars>,
+    /// P_a (2×2), one per pair (not in [`Formulation::Full`]).
+    pub p: Vec<SymVars>,
+    /// R_m (3×3), one per agent (not in [`Formulation::Full`]).
+    pub r: Vec<SymVars>,
+    /// R_(k,m) (3×3), one per pair, summing to R_m ([`Formulation::Decomposed`] only).
+    pub r_parts: Vec<SymVars>,
+    /// T_m (2×2), one per agent (the split formulations only).
+    pub t: Vec<SymVars>,
+    /// The margin t: every block must satisfy `Q + tI ⪯ 0`.
+    pub margin: VarId,
+    pub count: usize,
+}
+
+struct Allocator(usize);
+
+impl Allocator {
+    fn scalar(&mut self) -> VarId {
+        self.0 += 1;
+        VarId(self.0 - 1)
+    }
+
+    fn sym(&mut self, dim: usize) -> SymVars {
+        SymVars { dim, ids: (0..dim * (dim + 1) / 2).map(|_| self.scalar()).collect() }
+    }
+
+    fn syms(&mut self, count: usize, dim: usize) -> Vec<SymVars> {
+        (0..count).map(|_| self.sym(dim)).collect()
+    }
+}
+
+impl Variables {
+    fn new(n: usize, formulation: Formulation) -> Self {
+        let nb = n * (n - 1);
+        let mut a = Allocator(0);
+        let mu = a.scalar();
+        let mus = (1..n).map(|_| a.scalar()).collect();
+        let s = a.syms(nb, 2);
+        let decomposed = formulation != Formulation::Full;
+        let p = if decomposed { a.syms(nb, 2) } else { vec![] };
+        let r = if decomposed { a.syms(n, 3) } else { vec![] };
+        let r_parts = if formulation == Formulation::Decomposed { a.syms(nb, 3) } else { vec![] };
+        let split = matches!(formulation, Formulation::GlobalSplit | Formulation::Decomposed);
+        let t = if split { a.syms(n, 2) } else { vec![] };
+        let margin = a.scalar();
+        Self { mu, mus, s, p, r, r_parts, t, margin, count: a.0 }
+    }
+
+    /// `x_m`: 1 for the first agent, `µ_m` otherwise (X1, X2 of (27)).
+    fn weight(&self, m: usize) -> Weight {
+        if m == 0 {
+            Weight::One
+        } else {
+            Weight::Var(self.mus[m - 1])
+        }
+    }
+
+    /// Theorem 2's multipliers `(µ, µ_i, S_a)` read from a solution vector.
+    pub fn multipliers(&self, x: &[f64]) -> Multipliers {
+        let s = self
+            .s
+            .iter()
+            .map(|s| {
+                let v = s.value(x);
+                [[v[(0, 0)], v[(0, 1)]], [v[(1, 0)], v[(1, 1)]]]
+            })
+            .collect();
+        Multipliers { mu: x[self.mu.0], mus: self.mus.iter().map(|v| x[v.0]).collect(), s }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Weight {
+    One,
+    Var(VarId),
+}
+
+impl Weight {
+    fn var(self) -> Option<VarId> {
+        match self {
+            Weight::One => None,
+            Weight::Var(v) => Some(v),
+        }
+    }
+}
+
+/// Which block of which formulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BlockKind {
+    Omega,
+    Pair(usize),
+    Group(usize),
+    Arrow(usize),
+    Global,
+    Agent(usize),
+    Laplacian,
+}
+
+/// A sparse linear form on a block's coordinates: `(coordinate, coefficient)` pairs.
+type Row = Vec<(usize, f64)>;
+
+/// The identity rows of coordinates `offset .. offset + len`.
+fn select(offset: usize, len: usize) -> Vec<Row> {
+    (offset..offset + len).map(|p| vec![(p, 1.0)]).collect()
+}
+
+/// One entry of an affine symmetric matrix: `Q_rc = Q_cr += coef · x_var` (or `coef`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Entry {
+    pub row: usize,
+    pub col: usize,
+    pub var: Option<VarId>,
+    pub coef: f64,
+}
+
+/// A block `Q(x)` of the system, required `Q(x) + tI ⪯ 0`; entries on the upper triangle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Block {
+    pub kind: BlockKind,
+    pub dim: usize,
+    entries: BTreeMap<(usize, usize, Option<VarId>), f64>,
+}
+
+impl Block {
+    fn new(kind: BlockKind, dim: usize, margin: VarId) -> Self {
+        let mut b = Self { kind, dim, entries: BTreeMap::new() };
+        for p in 0..dim {
+            b.add_outer(&vec![(p, 1.0)], &vec![(p, 1.0)], Some(margin), 1.0);
+        }
+        b
+    }
+
+    /// The entries, merged and without zeros, in a fixed order.
+    pub fn entries(&self) -> impl Iterator<Item = Entry> + '_ {
+        self.entries
+            .iter()
+            .filter(|(_, &c)| c != 0.0)
+            .map(|(&(row, col, var), &coef)| Entry { row, col, var, coef })
+    }
+
+    /// `x'Qx += coef · var · (f·x)(g·x)`.
+    fn add_outer(&mut self, f: &Row, g: &Row, var: Option<VarId>, coef: f64) {
+        for &(p, fp) in f {
+            for &(q, gq) in g {
+                let c = coef * fp * gq;
+                let (key, value) = if p == q { ((p, p, var), c) } else { ((p.min(q), p.max(q), var), c / 2.0) };
+                *self.entries.entry(key).or_insert(0.0) += value;
+            }
+        }
+    }
+
+    /// `x'Qx += coef · (Fx)'V(Gx)` for a symmetric matrix variable V.
+    fn add_sym_form(&mut self, f: &[Row], v: &SymVars, g: &[Row], coef: f64) {
+        for (a, fa) in f.iter().enumerate() {
+            for (b, gb) in g.iter().enumerate() {
+                self.add_outer(fa, gb, Some(v.entry(a, b)), coef);
+            }
+        }
+    }
+
+    /// `x'Qx += coef · w · (Fx)'(Gx)` for a scalar weight w.
+    fn add_weighted_form(&mut self, f: &[Row], g: &[Row], w: Weight, coef: f64) {
+        for (fa, ga) in f.iter().zip(g) {
+            self.add_outer(fa, ga, w.var(), coef);
+        }
+    }
+
+    /// The symmetric matrix `Q(x) + x_t I` at a point x.
+    pub fn matrix(&self, x: &[f64]) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(self.dim, self.dim);
+        for e in self.entries() {
+            let v = e.coef * e.var.map_or(1.0, |v| x[v.0]);
+            m[(e.row, e.col)] += v;
+            if e.row != e.col {
+                m[(e.col, e.row)] += v;
+            }
+        }
+        m
+    }
+}
+
+/// A formulation built for given (scaled) data: blocks, linear equalities `Σ coef·x = 0`,
+/// and the constraint µ ≥ 0 (Theorem 2's µ > 0; strict follows from Ω ≺ 0 when K > β/N).
+#[derive(Debug, Clone)]
+pub struct LmiSystem {
+    pub formulation: Formulation,
+    pub vars: Variables,
+    pub blocks: Vec<Block>,
+    pub equalities: Vec<Vec<(VarId, f64)>>,
+}
+
+/// The scalars of the data that the blocks use.
+struct Coefficients {
+    n: usize,
+    k: f64,
+    beta: f64,
+    delta: f64,
+    /// c̄_k = Σ_j c⊥_kj with c⊥' = [c^y, −c^x].
+    c_bar: Vec<Vector2<f64>>,
+    /// h_m = ‖Σ_k c_km‖ / H.
+    h: Vec<f64>,
+}
+
+impl Coefficients {
+    fn new(data: &LmiData) -> Self {
+        let f = &data.formation;
+        let n = f.n();
+        let c_bar = (0..n)
+            .map(|k| {
+                let s: Vector2<f64> = (0..n).map(|j| f.c(k, j)).sum();
+                Vector2::new(s.y, -s.x)
+            })
+            .collect();
+        let h = (0..n).map(|m| f.sum_c_into(m).norm() / data.h).collect();
+        Self { n, k: data.k, beta: data.beta, delta: data.delta, c_bar, h }
+    }
+
+    /// `A_k ω = (ω, c̄_k'ω)` as rows on the coordinates `offset, offset + 1`.
+    fn a_rows(&self, k: usize, offset: usize) -> Vec<Row> {
+        let c = self.c_bar[k];
+        vec![vec![(offset, 1.0)], vec![(offset + 1, 1.0)], vec![(offset, c.x), (offset + 1, c.y)]]
+    }
+
+    /// `φ_m = (δ/2)Ω_m − h_mρ_m` on an agent's coordinates `u_m = (Ω, ζ, ρ)` at `offset`.
+    fn phi_rows(&self, m: usize, offset: usize, sign: f64) -> Vec<Row> {
+        (0..2).map(|c| vec![(offset + c, sign * self.delta / 2.0), (offset + 3 + c, -sign * self.h[m])]).collect()
+    }
+}
+
+impl LmiSystem {
+    /// The blocks of `formulation` for `data` (give it scaled data: see [`crate::units`]).
+    pub fn build(data: &LmiData, formulation: Formulation) -> Result<Self> {
+        let n = data.formation.n();
+        if formulation != Formulation::Full && n < 3 {
+            // A_m of the group block has rank 2 < 3 at N = 2: the split would lose feasibility.
+            return Err(AnalysisError::TooFewAgentsFor { formulation: formulation.name(), min: 3, n });
+        }
+        let vars = Variables::new(n, formulation);
+        let co = Coefficients::new(data);
+        let mut blocks = Vec::new();
+        let mut equalities = Vec::new();
+        match formulation {
+            Formulation::Full => blocks.push(full_block(data, &vars)?),
+            _ => {
+                let pairs = data.formation.pairs();
+                blocks.extend((0..pairs.len()).map(|a| pair_block(&co, &vars, a)));
+                if formulation == Formulation::Decomposed {
+                    blocks.extend((0..pairs.len()).map(|a| arrow_block(&co, &vars, pairs.pair(a), a)));
+                    equalities.extend(arrow_sums(&vars, n));
+                } else {
+                    blocks.extend((0..n).map(|m| group_block(&co, &vars, m)));
+                }
+                if formulation == Formulation::Unsplit {
+                    blocks.push(global_block(&co, &vars));
+                } else {
+                    blocks.extend((0..n).map(|m| agent_block(&co, &vars, m)));
+                    blocks.push(laplacian_block(&co, &vars));
+                }
+            }
+        }
+        Ok(Self { formulation, vars, blocks, equalities })
+    }
+}
+
+/// Pair block a = (j, i), coordinates (e, v):
+/// `[[(2µβ − 2µKN)I + K²N²S_a, µKI − K²NS_a], [∗, K²S_a − P_a]]`.
+fn pair_block(co: &Coefficients, vars: &Variables, a: usize) -> Block {
+    let (k, nf) = (co.k, co.n as f64);
+    let mut b = Block::new(BlockKind::Pair(a), 4, vars.margin);
+    let (e, v) = (select(0, 2), select(2, 2));
+    b.add_weighted_form(&e, &v, Weight::Var(vars.mu), 2.0 * k);
+    b.add_weighted_form(&e, &e, Weight::Var(vars.mu), 2.0 * co.beta - 2.0 * k * nf);
+    let v_minus_ne: Vec<Row> = (0..2).map(|c| vec![(c, -nf), (2 + c, 1.0)]).collect();
+    b.add_sym_form(&v_minus_ne, &vars.s[a], &v_minus_ne, k * k);
+    b.add_sym_form(&v, &vars.p[a], &v, -1.0);
+    b
+}
+
+/// The other agents k ≠ m of group m, in increasing order.
+fn others(n: usize, m: usize) -> impl Iterator<Item = usize> {
+    (0..n).filter(move |&k| k != m)
+}
+
+/// Group block m, coordinates ω_m = (ω_km)_{k≠m}: `A_m'R_mA_m − Z_m`.
+fn group_block(co: &Coefficients, vars: &Variables, m: usize) -> Block {
+    let n = co.n;
+    let pairs = pfc_models::PairOrder::new(n);
+    let mut b = Block::new(BlockKind::Group(m), 2 * (n - 1), vars.margin);
+    let mut a_m: Vec<Row> = vec![vec![]; 3];
+    for (l, k) in others(n, m).enumerate() {
+        for (row, part) in a_m.iter_mut().zip(co.a_rows(k, 2 * l)) {
+            row.extend(part);
+        }
+        let e = select(2 * l, 2);
+        b.add_sym_form(&e, &vars.s[pairs.index(k, m)], &e, -1.0);
+    }
+    b.add_sym_form(&a_m, &vars.r[m], &a_m, 1.0);
+    b
+}
+
+/// Arrow block a = (k, m), coordinates (ω, y): `−[[S_a, A_k'R_m], [R_mA_k, R_a]]`.
+fn arrow_block(co: &Coefficients, vars: &Variables, (k, m): (usize, usize), a: usize) -> Block {
+    let mut b = Block::new(BlockKind::Arrow(a), 5, vars.margin);
+    let (omega, y) = (select(0, 2), select(2, 3));
+    b.add_sym_form(&omega, &vars.s[a], &omega, -1.0);
+    b.add_sym_form(&co.a_rows(k, 0), &vars.r[m], &y, -2.0);
+    b.add_sym_form(&y, &vars.r_parts[a], &y, -1.0);
+    b
+}
+
+/// `R_m − Σ_k R_(k,m) = 0`, entry by entry.
+fn arrow_sums(vars: &Variables, n: usize) -> Vec<Vec<(VarId, f64)>> {
+    let pairs = pfc_models::PairOrder::new(n);
+    let mut out = Vec::new();
+    for m in 0..n {
+        for i in 0..3 {
+            for j in i..3 {
+                let mut eq = vec![(vars.r[m].entry(i, j), 1.0)];
+                eq.extend(others(n, m).map(|k| (vars.r_parts[pairs.index(k, m)].entry(i, j), -1.0)));
+                out.push(eq);
+            }
+        }
+    }
+    out
+}
+
+/// `g_m = δ²x_mζ_m² − x_m‖ρ_m‖² − w_m'R_m w_m` on the agent coordinates at `offset`.
+fn add_agent_terms(b: &mut Block, co: &Coefficients, vars: &Variables, m: usize, offset: usize) {
+    let zeta = vec![vec![(offset + 2, 1.0)]];
+    let rho = select(offset + 3, 2);
+    let w = select(offset, 3);
+    b.add_weighted_form(&zeta, &zeta, vars.weight(m), co.delta * co.delta);
+    b.add_weighted_form(&rho, &rho, vars.weight(m), -1.0);
+    b.add_sym_form(&w, &vars.r[m], &w, -1.0);
+}
+
+/// The global block, coordinates u = (Ω_m, ζ_m, ρ_m)_m: `Σ_a v_a'P_a v_a + Σ_m g_m`.
+fn global_block(co: &Coefficients, vars: &Variables) -> Block {
+    let n = co.n;
+    let mut b = Block::new(BlockKind::Global, 5 * n, vars.margin);
+    for (a, (j, i)) in pfc_models::PairOrder::new(n).iter().enumerate() {
+        let v: Vec<Row> =
+            co.phi_rows(j, 5 * j, 1.0).into_iter().zip(co.phi_rows(i, 5 * i, -1.0)).map(|(x, y)| [x, y].concat()).collect();
+        b.add_sym_form(&v, &vars.p[a], &v, 1.0);
+    }
+    for m in 0..n {
+        add_agent_terms(&mut b, co, vars, m, 5 * m);
+    }
+    b
+}
+
+/// Agent block m, coordinates u_m: `g_m + φ_m'T_mφ_m`.
+fn agent_block(co: &Coefficients, vars: &Variables, m: usize) -> Block {
+    let mut b = Block::new(BlockKind::Agent(m), 5, vars.margin);
+    add_agent_terms(&mut b, co, vars, m, 0);
+    let phi = co.phi_rows(m, 0, 1.0);
+    b.add_sym_form(&phi, &vars.t[m], &phi, 1.0);
+    b
+}
+
+/// The Laplacian block, coordinates φ = (φ_m)_m: `Σ_a v_a'P_a v_a − Σ_m φ_m'T_mφ_m`.
+fn laplacian_block(co: &Coefficients, vars: &Variables) -> Block {
+    let n = co.n;
+    let mut b = Block::new(BlockKind::Laplacian, 2 * n, vars.margin);
+    for (a, (j, i)) in pfc_models::PairOrder::new(n).iter().enumerate() {
+        let v: Vec<Row> = (0..2).map(|c| vec![(2 * j + c, 1.0), (2 * i + c, -1.0)]).collect();
+        b.add_sym_form(&v, &vars.p[a], &v, 1.0);
+    }
+    for m in 0..n {
+        let phi = select(2 * m, 2);
+        b.add_sym_form(&phi, &vars.t[m], &phi, -1.0);
+    }
+    b
+}
+
+/// The printed Ω of (27) as one block: Ω is affine in (µ, µ_i, S_a) (x_1 = 1 is its constant
+/// part), so its coefficient matrices are read off the printed assembly at unit multipliers.
+fn full_block(data: &LmiData, vars: &Variables) -> Result<Block> {
+    let n = data.formation.n();
+    let lemma2 = Lemma2::new(&data.formation, data.h)?;
+    let at = |m: &Multipliers| omega(&lemma2, data.k, data.beta, data.delta, m).mid;
+    let zero = Multipliers { mu: 0.0, mus: vec![0.0; n - 1], s: vec![[[0.0; 2]; 2]; n * (n - 1)] };
+    let constant = at(&zero);
+    let mut b = Block::new(BlockKind::Omega, omega_size(n), vars.margin);
+    let mut add = |matrix: &DMatrix<f64>, var: Option<VarId>| {
+        for c in 0..matrix.ncols() {
+            for r in 0..=c {
+                if matrix[(r, c)] != 0.0 {
+                    b.entries.insert((r, c, var), matrix[(r, c)]);
+                }
+            }
+        }
+    };
+    add(&constant, None);
+    let mut unit = |set: &dyn Fn(&mut Multipliers), var: VarId| {
+        let mut m = zero.clone();
+        set(&mut m);
+        add(&(at(&m) - &constant), Some(var));
+    };
+    unit(&|m| m.mu = 1.0, vars.mu);
+    for (i, &v) in vars.mus.iter().enumerate() {
+        unit(&|m| m.mus[i] = 1.0, v);
+    }
+    for (a, s) in vars.s.iter().enumerate() {
+        unit(&|m| m.s[a][0][0] = 1.0, s.entry(0, 0));
+        unit(&|m| (m.s[a][0][1], m.s[a][1][0]) = (1.0, 1.0), s.entry(0, 1));
+        unit(&|m| m.s[a][1][1] = 1.0, s.entry(1, 1));
+    }
+    Ok(b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::{random_formation, random_multipliers, written_out_form};
+    use nalgebra::DVector;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn quad(q: &DMatrix<f64>, z: &[f64]) -> f64 {
+        let z = DVector::from_column_slice(z);
+        (z.transpose() * q * &z)[(0, 0)]
+    }
+
+    /// A solution vector with the given multipliers, random P, R, R_parts, T, and t = 0.
+    fn point(vars: &Variables, m: &Multipliers, rng: &mut ChaCha8Rng) -> Vec<f64> {
+        let mut x: Vec<f64> = (0..vars.count).map(|_| rng.gen_range(-1.0..1.0)).collect();
+        x[vars.mu.0] = m.mu;
+        for (v, &val) in vars.mus.iter().zip(&m.mus) {
+            x[v.0] = val;
+        }
+        for (s, val) in vars.s.iter().zip(&m.s) {
+            x[s.entry(0, 0).0] = val[0][0];
+            x[s.entry(0, 1).0] = val[0][1];
+            x[s.entry(1, 1).0] = val[1][1];
+        }
+        x[vars.margin.0] = 0.0;
+        x
+    }
+
+    struct Coordinates {
+        e: DVector<f64>,
+        w: DVector<f64>,
+        r: DVector<f64>,
+    }
+
+    impl Coordinates {
+        fn pair(&self, v: &DVector<f64>, a: usize) -> Vector2<f64> {
+            Vector2::new(v[2 * a], v[2 * a + 1])
+        }
+        fn omega_sum(&self, n: usize, m: usize) -> Vector2<f64> {
+            let p = pfc_models::PairOrder::new(n);
+            others(n, m).map(|k| self.pair(&self.w, p.index(k, m))).sum()
+        }
+        fn zeta(&self, co: &Coefficients, m: usize) -> f64 {
+            let p = pfc_models::PairOrder::new(co.n);
+            others(co.n, m).map(|k| co.c_bar[k].dot(&self.pair(&self.w, p.index(k, m)))).sum()
+        }
+        fn phi(&self, co: &Coefficients, m: usize) -> Vector2<f64> {
+            self.omega_sum(co.n, m) * (co.delta / 2.0) - self.pair(&self.r, m) * co.h[m]
+        }
+        /// u_m = (Ω_m, ζ_m, ρ_m).
+        fn agent(&self, co: &Coefficients, m: usize) -> Vec<f64> {
+            let (o, rho) = (self.omega_sum(co.n, m), self.pair(&self.r, m));
+            vec![o.x, o.y, self.zeta(co, m), rho.x, rho.y]
+        }
+    }
+
+    /// The coordinates on which each block is evaluated, from (ē, ω̄, ρ̄).
+    fn block_coordinates(kind: BlockKind, co: &Coefficients, z: &Coordinates) -> Vec<f64> {
+        let n = co.n;
+        let p = pfc_models::PairOrder::new(n);
+        match kind {
+            BlockKind::Pair(a) => {
+                let (j, i) = p.pair(a);
+                let (e, v) = (z.pair(&z.e, a), z.phi(co, j) - z.phi(co, i));
+                vec![e.x, e.y, v.x, v.y]
+            }
+            BlockKind::Group(m) => others(n, m).flat_map(|k| z.pair(&z.w, p.index(k, m)).as_slice().to_vec()).collect(),
+            BlockKind::Arrow(a) => {
+                // y = −A_mω_m: the vector that turns Σ_k arrow forms into the group form
+                let (_, m) = p.pair(a);
+                let (o, w) = (z.pair(&z.w, a), z.agent(co, m));
+                vec![o.x, o.y, -w[0], -w[1], -w[2]]
+            }
+            BlockKind::Global => (0..n).flat_map(|m| z.agent(co, m)).collect(),
+            BlockKind::Agent(m) => z.agent(co, m),
+            BlockKind::Laplacian => (0..n).flat_map(|m| z.phi(co, m).as_slice().to_vec()).collect(),
+            BlockKind::Omega => unreachable!("the full block is tested against Ω itself"),
+        }
+    }
+
+    /// The (⇐) direction of every split, as an identity: the blocks' forms, evaluated on the
+    /// coordinates that link them, sum to the written-out F of Ω for any multipliers and any
+    /// P, R, R_(k,m) (with Σ_k R_(k,m) = R_m), T.
+    #[test]
+    fn blocks_sum_to_the_form_of_omega() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        for formulation in [Formulation::Unsplit, Formulation::GlobalSplit, Formulation::Decomposed] {
+            for n in [3, 4, 6] {
+                let f = random_formation(&mut rng, n);
+                let h = f.assumption1_sum_at_target() * 0.7;
+                let data = LmiData::new(f.clone(), 0.3, 0.05, 1.7, h).unwrap();
+                let sys = LmiSystem::build(&data, formulation).unwrap();
+                let m = random_multipliers(&mut rng, n);
+                let mut x = point(&sys.vars, &m, &mut rng);
+                // make the arrow parts sum to R_m
+                for eq in &sys.equalities {
+                    let rest: f64 = eq[1..].iter().map(|(v, c)| c * x[v.0]).sum();
+                    x[eq[0].0 .0] = -rest;
+                }
+                let co = Coefficients::new(&data);
+                let nb2 = 2 * n * (n - 1);
+                let z = Coordinates {
+                    e: DVector::from_fn(nb2, |_, _| rng.gen_range(-1.0..1.0)),
+                    w: DVector::from_fn(nb2, |_, _| rng.gen_range(-1.0..1.0)),
+                    r: DVector::from_fn(2 * n, |_, _| rng.gen_range(-1.0..1.0)),
+                };
+                let total: f64 = sys.blocks.iter().map(|b| quad(&b.matrix(&x), &block_coordinates(b.kind, &co, &z))).sum();
+                let expected = written_out_form(&f, h, data.k, data.beta, data.delta, &m, &z.e, &z.w, &z.r);
+                assert!(
+                    (total - expected).abs() < 1e-9 * (1.0 + expected.abs()),
+                    "{formulation:?}, N = {n}: {total} vs {expected}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn full_block_reproduces_omega() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let f = random_formation(&mut rng, 4);
+        let h = f.assumption1_sum_at_target();
+        let data = LmiData::new(f.clone(), 0.2, 0.01, 2.5, h).unwrap();
+        let sys = LmiSystem::build(&data, Formulation::Full).unwrap();
+        let m = random_multipliers(&mut rng, 4);
+        let x = point(&sys.vars, &m, &mut rng);
+        let expected = omega(&Lemma2::new(&f, h).unwrap(), 0.2, 0.01, 2.5, &m).mid;
+        let got = sys.blocks[0].matrix(&x);
+        assert!((got - &expected).abs().max() < 1e-12 * (1.0 + expected.abs().max()));
+    }
+
+    #[test]
+    fn block_counts_and_sizes() {
+        let f = pfc_models::Formation::circle(12, 6.0).unwrap();
+        let data = LmiData::new(f, 1e-3, 0.01, 60.0, 100.0).unwrap();
+        let sizes = |form| {
+            let sys = LmiSystem::build(&data, form).unwrap();
+            let mut s: Vec<usize> = sys.blocks.iter().map(|b| b.dim).collect();
+            s.sort();
+            s.dedup_by(|a, b| a == b);
+            (sys.blocks.len(), s)
+        };
+        assert_eq!(sizes(Formulation::Unsplit), (132 + 12 + 1, vec![4, 22, 60]));
+        assert_eq!(sizes(Formulation::GlobalSplit), (132 + 12 + 12 + 1, vec![4, 5, 22, 24]));
+        assert_eq!(sizes(Formulation::Decomposed), (132 + 132 + 12 + 1, vec![4, 5, 24]));
+    }
+
+    #[test]
+    fn two_agents_need_the_full_formulation() {
+        let f = pfc_models::Formation::circle(2, 1.0).unwrap();
+        let data = LmiData::new(f, 1.0, 0.1, 1.0, 8.0).unwrap();
+        assert!(matches!(
+            LmiSystem::build(&data, Formulation::Decomposed),
+            Err(AnalysisError::TooFewAgentsFor { min: 3, n: 2, .. })
+        ));
+        assert!(LmiSystem::build(&data, Formulation::Full).is_ok());
+    }
+}
