@@ -2,6 +2,8 @@
 //! [`Verdict`] and the evidence behind it; each takes a route independent of the code that
 //! produced the claim.
 
+pub mod lemma1;
+pub mod lemma2;
 pub mod verdict;
 
 pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};

@@ -1,0 +1,1 @@
+//! Lemma 2 (in progress).
