@@ -1,1 +1,104 @@
-//! Lemma 2 (in progress).
+//! Lemma 2: the delayed loop (1) + (6) with γ = 1 equals the delay-free interconnection
+//! (11)/(25), `q̄̇ = −N K ē + (δK/2) B1 ω̄ + K B2 ρ̄`, with `η = (ω̄, ρ̄) = Δ y` and `‖Δ‖ ≤ 1`.
+//!
+//! Route: simulate the delayed loop (models crate), recompute every signal of the proof from
+//! the record alone ([`signals`]), check (15), (16), (25), (26) pointwise with the printed
+//! matrices (analysis crate), integrate (25) with Dopri5 driven by the recorded η ([`ode`]),
+//! and measure the gain claim of (20) in every global frame ([`gain`]), also under delays
+//! chosen by an adversary ([`adversary`]).
+
+pub mod adversary;
+pub mod gain;
+pub mod ode;
+pub mod run;
+pub mod signals;
+
+use nalgebra::DMatrix;
+use pfc_models::{Formation, ModelError};
+use serde::Serialize;
+use thiserror::Error;
+
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum Lemma2Error {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error(transparent)]
+    Analysis(#[from] pfc_analysis::AnalysisError),
+    #[error("H of Assumption 1 must be a finite number > 0, got {0}")]
+    AssumptionH(f64),
+    #[error("agent {0} sits at the formation's centroid: h_i = 0 and rho_i of (18) is undefined")]
+    CentroidAgent(usize),
+    #[error("the run did not record its delays (use SimOptions {{ record_delays: true }})")]
+    DelaysNotRecorded,
+    #[error("the run has gamma = {0}; Lemma 2 is about the predictor, gamma = 1")]
+    NotPredictor(f64),
+    #[error("delta = tau_hi - tau_lo must be > 0 (omega of (17) divides by it), got {0}")]
+    NoDelayInterval(f64),
+    #[error("matrix {name} is {rows}x{cols}, expected {expected_rows}x{expected_cols}")]
+    MatrixShape { name: &'static str, rows: usize, cols: usize, expected_rows: usize, expected_cols: usize },
+    #[error("the delay-free model could not be integrated: {0}")]
+    Ode(String),
+    #[error("{what} needs at least {min}, got {got}")]
+    TooFew { what: &'static str, min: usize, got: usize },
+}
+
+pub type Result<T> = std::result::Result<T, Lemma2Error>;
+
+/// Which α the proof's "computed assuming no delays" means (the same for every agent).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AlphaReading {
+    /// `argmin_α J` of the current positions `q(t)`.
+    Current,
+    /// `argmin_α J` of the mid-delay positions `½(q(t − τ_lo) + q(t − τ_hi))`.
+    MidDelay,
+}
+
+impl AlphaReading {
+    pub const BOTH: [Self; 2] = [Self::Current, Self::MidDelay];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Current => "current positions",
+            Self::MidDelay => "mid-delay positions",
+        }
+    }
+
+    pub fn key(self) -> &'static str {
+        match self {
+            Self::Current => "current",
+            Self::MidDelay => "mid_delay",
+        }
+    }
+}
+
+/// The matrices of (13) that (25) and (26) use. [`Matrices::printed`] takes them from the
+/// analysis crate; tests plant bugs by editing entries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Matrices {
+    /// (13): `B1`, 2N̄ × 2N̄.
+    pub b1: DMatrix<f64>,
+    /// (13): `B2`, 2N̄ × 2N.
+    pub b2: DMatrix<f64>,
+    /// (13): `D`, N × 2N̄.
+    pub d: DMatrix<f64>,
+}
+
+impl Matrices {
+    /// The matrices as printed, for a formation and H.
+    pub fn printed(formation: &Formation, h: f64) -> Result<Self> {
+        let l = pfc_analysis::Lemma2::new(formation, h)?;
+        Ok(Self { b1: l.b1.mid, b2: l.b2.mid, d: l.d.mid })
+    }
+
+    /// Checks the shapes against N.
+    pub fn validate(&self, n: usize) -> Result<()> {
+        let pairs = n * (n - 1);
+        for (name, m, rows, cols) in [("B1", &self.b1, 2 * pairs, 2 * pairs), ("B2", &self.b2, 2 * pairs, 2 * n), ("D", &self.d, n, 2 * pairs)] {
+            if m.shape() != (rows, cols) {
+                return Err(Lemma2Error::MatrixShape { name, rows: m.nrows(), cols: m.ncols(), expected_rows: rows, expected_cols: cols });
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,168 @@
+//! The delayed runs Lemma 2 is checked on: a scenario file first (so that every run is
+//! replayable by `pfc simulate --scenario`), then the simulation with recorded delays.
+
+use super::{Lemma2Error, Result};
+use pfc_models::scenario::{ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec};
+use pfc_models::sim::{simulate, DelaySchedule, PatternSchedule};
+use pfc_models::{DelayBounds, DelayPattern, PerpConvention, ReplayTable, SimOptions, System, Trajectory, Vec2};
+use std::path::Path;
+
+/// The file name a replay scenario refers to.
+pub const REPLAY_FILE: &str = "lemma2-adversary.csv";
+
+/// Example 1 of the paper (circle, predictor on) with its delays as a seeded random pattern.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSpec {
+    pub n: usize,
+    pub radius: f64,
+    /// `K` of (6).
+    pub gain: f64,
+    pub tau_lo: f64,
+    pub tau_hi: f64,
+    /// Seeds the frames, the initial positions and the delay pattern.
+    pub seed: u64,
+    /// Dwell of the random delay pattern, s.
+    pub dwell: f64,
+    pub duration: f64,
+    pub dt: f64,
+}
+
+impl RunSpec {
+    /// The scenario file of this run (random delays).
+    pub fn scenario(&self) -> ScenarioFile {
+        ScenarioFile {
+            name: Some(format!("lemma2-n{}-seed{}", self.n, self.seed)),
+            description: Some("Lemma 2 check: Example 1 circle, predictor on, random delays".into()),
+            formation: FormationSpec { kind: "circle".into(), n: Some(self.n), radius: Some(self.radius), points: None },
+            frames: FramesSpec { kind: "seeded".into(), angles: None, seed: Some(self.seed) },
+            initial: InitialSpec { kind: "paper".into(), seed: Some(self.seed), d_max: Some(15.0), points: None },
+            controller: ControllerSpec {
+                gain: self.gain,
+                gamma: 1.0,
+                convention: PerpConvention::Corrected,
+                tau_lo: None,
+                tau_hi: None,
+            },
+            delay: DelaySpec {
+                lo: self.tau_lo,
+                hi: self.tau_hi,
+                pattern: "random".into(),
+                tau: None,
+                taus: None,
+                seed: Some(self.seed + 100),
+                dwell: Some(self.dwell),
+                half_period: None,
+                period: None,
+                file: None,
+            },
+            simulation: SimulationSpec {
+                duration: self.duration,
+                dt: self.dt,
+                history: "rest".into(),
+                velocities: None,
+                output_every: 10,
+            },
+        }
+    }
+}
+
+/// A simulated run with the scenario that reproduces it.
+#[derive(Debug, Clone)]
+pub struct DelayedRun {
+    pub scenario: ScenarioFile,
+    /// The replay CSV the scenario refers to, when the delays came from a schedule.
+    pub replay: Option<String>,
+    pub system: System,
+    pub bounds: DelayBounds,
+    pub trajectory: Trajectory,
+}
+
+/// The system and delay bounds a scenario describes (a replay scenario's delays are not read).
+fn system_of(scenario: &ScenarioFile) -> Result<(System, DelayBounds)> {
+    let mut plain = scenario.clone();
+    if plain.delay.pattern == "replay" {
+        plain.delay = DelaySpec { pattern: "constant".into(), tau: Some(plain.delay.lo), file: None, ..plain.delay };
+    }
+    let built = plain.build(Path::new("."))?;
+    Ok((built.system, built.bounds))
+}
+
+/// Simulates a scenario's own delay pattern, recording the delays.
+pub fn run_scenario(scenario: &ScenarioFile) -> Result<DelayedRun> {
+    let built = scenario.build(Path::new("."))?;
+    let pairs = built.system.formation.pairs().len();
+    let mut schedule = PatternSchedule::new(built.pattern, built.bounds, pairs)?;
+    let trajectory = simulate(&built.system, &mut schedule, SimOptions { record_delays: true })?;
+    Ok(DelayedRun { scenario: scenario.clone(), replay: None, system: built.system, bounds: built.bounds, trajectory })
+}
+
+/// Simulates a scenario's system under another delay schedule (an adversary); the returned
+/// scenario replays the recorded delays from [`REPLAY_FILE`].
+pub fn run_with_schedule(scenario: &ScenarioFile, schedule: &mut dyn DelaySchedule) -> Result<DelayedRun> {
+    let (system, bounds) = system_of(scenario)?;
+    let trajectory = simulate(&system, schedule, SimOptions { record_delays: true })?;
+    let table = replay_table(&trajectory)?;
+    let labels: Vec<String> = system.formation.pairs().iter().map(|(j, i)| format!("tau_{}_{}", j + 1, i + 1)).collect();
+    let mut replayed = scenario.clone();
+    replayed.name = Some(format!("{}-adversary", scenario.name.clone().unwrap_or_default()));
+    replayed.delay = DelaySpec {
+        lo: bounds.lo(),
+        hi: bounds.hi(),
+        pattern: "replay".into(),
+        tau: None,
+        taus: None,
+        seed: None,
+        dwell: None,
+        half_period: None,
+        period: None,
+        file: Some(REPLAY_FILE.into()),
+    };
+    Ok(DelayedRun { scenario: replayed, replay: Some(table.to_csv(&labels)), system, bounds, trajectory })
+}
+
+/// The recorded delays as a replay table: row k holds `τ_a(t_k)`, `t_k = k·dt` exactly as the
+/// simulator computes it, so a replay picks the same row at every step.
+fn replay_table(trajectory: &Trajectory) -> Result<ReplayTable> {
+    let pairs = trajectory.n() * (trajectory.n() - 1);
+    let mut table = ReplayTable { times: Vec::new(), taus: Vec::new() };
+    for k in 0..trajectory.steps() {
+        let row: Option<Vec<f64>> = (0..pairs).map(|a| trajectory.tau(k, a)).collect();
+        table.times.push(k as f64 * trajectory.dt());
+        table.taus.push(row.ok_or(Lemma2Error::DelaysNotRecorded)?);
+    }
+    Ok(table)
+}
+
+/// Runs a scenario again: its own pattern, or the replay CSV for a replay scenario.
+pub fn rerun(scenario: &ScenarioFile, replay: Option<&str>) -> Result<DelayedRun> {
+    let Some(csv) = replay else { return run_scenario(scenario) };
+    let (system, bounds) = system_of(scenario)?;
+    let pattern = DelayPattern::Replay(ReplayTable::from_csv(csv, system.formation.pairs().len())?);
+    let trajectory = pfc_models::simulate_pattern(&system, &pattern, bounds, SimOptions { record_delays: true })?;
+    Ok(DelayedRun { scenario: scenario.clone(), replay: Some(csv.to_string()), system, bounds, trajectory })
+}
+
+/// Whether a run's scenario (and replay CSV) reproduces its positions bit for bit.
+pub fn replays_exactly(run: &DelayedRun) -> Result<bool> {
+    let again = rerun(&run.scenario, run.replay.as_deref())?.trajectory;
+    let (a, b) = (&again, &run.trajectory);
+    Ok(a.steps() == b.steps()
+        && (0..=a.steps()).all(|k| (0..a.n()).all(|i| a.q(k, i).iter().zip(b.q(k, i).iter()).all(|(x, y)| x.to_bits() == y.to_bits()))))
+}
+
+/// The same run seen from a global frame turned by `φ`: every vector `v` becomes `R(−φ) v`,
+/// so the initial positions turn by `−φ` and every agent's frame angle by `−φ`; the agents
+/// measure and do exactly the same.
+pub fn turned_scenario(run: &DelayedRun, phi: f64) -> ScenarioFile {
+    let back = pfc_models::controller::rot(-phi);
+    let points: Vec<[f64; 2]> = run.system.initial.iter().map(|q| {
+        let v: Vec2 = back * q;
+        [v.x, v.y]
+    }).collect();
+    let angles: Vec<f64> = run.system.frames.angles().iter().map(|t| t - phi).collect();
+    let mut turned = run.scenario.clone();
+    turned.name = Some(format!("{}-frame-turned", run.scenario.name.clone().unwrap_or_default()));
+    turned.initial = InitialSpec { kind: "points".into(), seed: None, d_max: None, points: Some(points) };
+    turned.frames = FramesSpec { kind: "given".into(), angles: Some(angles), seed: None };
+    turned
+}
