@@ -120,14 +120,20 @@ impl GainStudy {
         self.alignment.iter().map(|(x, y)| (phi.cos() * x + phi.sin() * y).abs()).fold(f64::INFINITY, f64::min)
     }
 
-    /// The ratio at the largest admissible H, `min(h_cap, Assumption 1's H)` in frame φ.
-    pub fn admissible_ratio(&self, phi: f64, h_cap: f64) -> f64 {
-        self.worst_agent(|_| phi).1 * h_cap.min(self.assumption1_h(phi)) / self.h
+    /// The H tested in frame φ: `min(h_cap, safety · Assumption 1's H)`.
+    pub fn admissible_h(&self, phi: f64, h_cap: f64, safety: f64) -> f64 {
+        h_cap.min(safety * self.assumption1_h(phi))
     }
 
-    /// The frame where the ratio at the largest admissible H is worst: `(φ, agent, ratio)`.
-    pub fn worst_admissible_frame(&self, h_cap: f64) -> (f64, usize, f64) {
-        self.extreme(true, |phi| h_cap.min(self.assumption1_h(phi)) / self.h)
+    /// `(agent, ratio)` in frame φ at [`GainStudy::admissible_h`] (ρ scales with H).
+    pub fn admissible_ratio(&self, phi: f64, h_cap: f64, safety: f64) -> (usize, f64) {
+        let (i, r) = self.worst_agent(|_| phi);
+        (i, r * self.admissible_h(phi, h_cap, safety) / self.h)
+    }
+
+    /// The frame where the ratio at the admissible H is worst: `(φ, agent, ratio)`.
+    pub fn worst_admissible_frame(&self, h_cap: f64, safety: f64) -> (f64, usize, f64) {
+        self.extreme(true, |phi| self.admissible_h(phi, h_cap, safety) / self.h)
     }
 
     /// Fraction of (agent, time) samples with `‖ρ_i(t)‖ > |ξ_i(t)|`.

@@ -8,6 +8,7 @@
 //! chosen by an adversary ([`adversary`]).
 
 pub mod adversary;
+pub mod check;
 pub mod gain;
 pub mod ode;
 pub mod run;
@@ -43,6 +44,8 @@ pub enum Lemma2Error {
 }
 
 pub type Result<T> = std::result::Result<T, Lemma2Error>;
+
+pub use check::{check, check_with, Lemma2Setup};
 
 /// Which α the proof's "computed assuming no delays" means (the same for every agent).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

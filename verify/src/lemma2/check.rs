@@ -1,0 +1,589 @@
+//! Lemma 2's checker: runs, findings, verdict, report.
+
+use super::adversary::{Adversary, Goal};
+use super::gain::GainStudy;
+use super::ode::{self, OdeComparison};
+use super::run::{rerun, replays_exactly, run_scenario, run_with_schedule, turned_scenario, DelayedRun, RunSpec, REPLAY_FILE};
+use super::signals::{signals, Residuals, Signals};
+use super::{AlphaReading, Lemma2Error, Matrices, Result};
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use std::collections::BTreeMap;
+
+/// Slack on the relative residuals of (15), (16), (25), (26): they are identities of the
+/// zero-order-hold trajectory, so only rounding (≲ 10⁻¹¹ after cancellations) remains.
+pub const RESIDUAL_TOLERANCE: f64 = 1e-9;
+
+/// Slack on `|α^τ_i` recomputed − recorded`|` (radians): both are atan2 of the same sums.
+pub const ALPHA_TOLERANCE: f64 = 1e-9;
+
+/// The gain claim counts as violated above `1 + GAIN_MARGIN`: the L2 norms are rectangle
+/// sums on the grid of the run, whose relative error is O(dt · rate of change).
+pub const GAIN_MARGIN: f64 = 1e-2;
+
+/// Assumption 1 is checked at the grid times only; the H tested is this fraction of its
+/// grid minimum so that it also holds between them.
+pub const ASSUMPTION1_SAFETY: f64 = 0.95;
+
+/// The smallest observed order of the ODE comparison accepted as O(dt).
+pub const MIN_ORDER: f64 = 0.8;
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Lemma2Setup {
+    /// Runs with random delays; the first one's system also serves the ODE study and the
+    /// adversaries.
+    pub runs: Vec<RunSpec>,
+    /// H of Assumption 1 and (13); `None`: `Σ_j Σ_i ‖c_ji‖²` of the formation.
+    pub h: Option<f64>,
+    /// Time steps of the ODE comparison (first run), decreasing.
+    pub ode_dts: Vec<f64>,
+    /// Time steps of the adversarial runs, decreasing: the violation must persist as dt shrinks.
+    pub adversary_dts: Vec<f64>,
+    pub adversary_goals: Vec<Goal>,
+    /// Delay candidates per pair of the adversary, evenly spaced in `[τ_lo, τ_hi]`.
+    pub candidates: usize,
+}
+
+/// Example 1 of the paper: K from its Fig. 4/5 (inputs to the check, not results).
+fn example1(n: usize, gain: f64, dt: f64, duration: f64) -> RunSpec {
+    RunSpec { n, radius: 6.0, gain, tau_lo: 120.0, tau_hi: 180.0, seed: 4, dwell: 1.0, duration, dt }
+}
+
+impl Lemma2Setup {
+    pub fn for_profile(profile: Profile) -> Self {
+        let runs = match profile {
+            Profile::Quick => vec![example1(4, 5.0e-3, 0.2, 600.0)],
+            Profile::Full => vec![example1(4, 5.0e-3, 0.05, 600.0), example1(6, 3.3e-3, 0.1, 600.0), example1(8, 2.6e-3, 0.1, 600.0)],
+        };
+        Self {
+            runs,
+            h: None,
+            ode_dts: profile.pick(vec![0.4, 0.2, 0.1], vec![0.4, 0.2, 0.1, 0.05, 0.025]),
+            adversary_dts: profile.pick(vec![0.5, 0.25], vec![0.5, 0.25, 0.125]),
+            adversary_goals: profile.pick(vec![Goal::RhoOverXi], vec![Goal::RhoOverXi, Goal::Rotation]),
+            candidates: profile.pick(5, 9),
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        for (what, got) in [("runs", self.runs.len()), ("ode_dts", self.ode_dts.len()), ("adversary_dts", self.adversary_dts.len())] {
+            if got < 1 {
+                return Err(Lemma2Error::TooFew { what, min: 1, got });
+            }
+        }
+        if self.ode_dts.len() < 2 {
+            return Err(Lemma2Error::TooFew { what: "ode_dts (a convergence study)", min: 2, got: self.ode_dts.len() });
+        }
+        Ok(())
+    }
+}
+
+/// One run, analysed under both readings.
+#[derive(Debug, Clone)]
+pub struct RunFindings {
+    pub label: String,
+    pub run: DelayedRun,
+    /// The H the signals were computed with.
+    pub h: f64,
+    pub residuals: Vec<(AlphaReading, Residuals)>,
+    pub gains: Vec<GainStudy>,
+}
+
+/// Everything the checker found.
+#[derive(Debug, Clone)]
+pub struct Lemma2Findings {
+    pub runs: Vec<RunFindings>,
+    pub ode: Vec<OdeComparison>,
+}
+
+fn h_of(setup: &Lemma2Setup, run: &DelayedRun) -> f64 {
+    setup.h.unwrap_or_else(|| run.system.formation.assumption1_sum_at_target())
+}
+
+/// Both readings' residuals and gain studies of one run.
+pub fn analyse(label: String, run: DelayedRun, h: f64, matrices: &Matrices) -> Result<RunFindings> {
+    matrices.validate(run.system.formation.n())?;
+    let gamma = run.system.controller.gamma();
+    if gamma != 1.0 {
+        return Err(Lemma2Error::NotPredictor(gamma));
+    }
+    let delta = run.system.controller.bounds().delta();
+    if delta <= 0.0 {
+        return Err(Lemma2Error::NoDelayInterval(delta));
+    }
+    let mut found = RunFindings { label, h, residuals: Vec::new(), gains: Vec::new(), run };
+    for reading in AlphaReading::BOTH {
+        let s = signals(&found.run, matrices, h, reading)?;
+        found.residuals.push((reading, s.residuals));
+        let frames = found.run.system.frames.angles();
+        found.gains.push(GainStudy::new(&s, &found.run.system.formation, h, frames, found.run.trajectory.dt()));
+    }
+    Ok(found)
+}
+
+/// (25) integrated and compared at every time step of `dts`, both readings.
+pub fn ode_study(spec: &RunSpec, dts: &[f64], h: f64, matrices: &Matrices) -> Result<Vec<OdeComparison>> {
+    let mut out = Vec::new();
+    for dt in dts {
+        let run = run_scenario(&RunSpec { dt: *dt, ..spec.clone() }.scenario())?;
+        for reading in AlphaReading::BOTH {
+            let s: Signals = signals(&run, matrices, h, reading)?;
+            let model = ode::integrate(&run, &s, matrices)?;
+            out.push(OdeComparison { reading, dt: *dt, deviation: ode::deviation(&model, &s) });
+        }
+    }
+    Ok(out)
+}
+
+/// Runs the setup's nominal and adversarial runs and the ODE study with the given matrices
+/// (built for the first run's formation; the other runs get the printed ones).
+pub fn investigate(setup: &Lemma2Setup, first_matrices: &Matrices) -> Result<Lemma2Findings> {
+    setup.validate()?;
+    let mut runs = Vec::new();
+    for (r, spec) in setup.runs.iter().enumerate() {
+        let run = run_scenario(&spec.scenario())?;
+        let h = h_of(setup, &run);
+        let printed;
+        let matrices = if r == 0 {
+            first_matrices
+        } else {
+            printed = Matrices::printed(&run.system.formation, h)?;
+            &printed
+        };
+        runs.push(analyse(format!("N={} random delays, dt={}", spec.n, spec.dt), run, h, matrices)?);
+    }
+    let first = &setup.runs[0];
+    let h = runs[0].h;
+    for goal in &setup.adversary_goals {
+        for reading in AlphaReading::BOTH {
+            for dt in &setup.adversary_dts {
+                let scenario = RunSpec { dt: *dt, ..first.clone() }.scenario();
+                let base = rerun(&scenario, None)?;
+                let sys = &base.system;
+                let mut adversary =
+                    Adversary::new(&sys.formation, sys.frames.angles(), base.bounds, sys.controller.convention(), reading, h, *goal, setup.candidates);
+                let run = run_with_schedule(&scenario, &mut adversary)?;
+                let label = format!("N={} adversary {} ({}), dt={}", first.n, goal.label(), reading.label(), dt);
+                runs.push(analyse(label, run, h, first_matrices)?);
+            }
+        }
+    }
+    let ode = ode_study(first, &setup.ode_dts, h, first_matrices)?;
+    Ok(Lemma2Findings { runs, ode })
+}
+
+// ---------------------------------------------------------------------------------------------
+// verdict
+
+fn max_residual(findings: &Lemma2Findings, pick: impl Fn(&Residuals) -> f64) -> (f64, usize, AlphaReading) {
+    let mut worst = (0.0, 0, AlphaReading::Current);
+    for (r, run) in findings.runs.iter().enumerate() {
+        for (reading, res) in &run.residuals {
+            if pick(res) > worst.0 {
+                worst = (pick(res), r, *reading);
+            }
+        }
+    }
+    worst
+}
+
+fn scenario_counterexample(run: &RunFindings, description: String, mut parameters: BTreeMap<String, String>) -> Counterexample {
+    let spec = &run.run.scenario;
+    parameters.insert("run".into(), run.label.clone());
+    parameters.insert("dt".into(), spec.simulation.dt.to_string());
+    parameters.insert("duration".into(), spec.simulation.duration.to_string());
+    parameters.insert("seed".into(), spec.frames.seed.or(spec.initial.seed).map_or("given".into(), |s| s.to_string()));
+    parameters.insert("replays_bit_for_bit".into(), replays_exactly(&run.run).map_or_else(|e| e.to_string(), |b| b.to_string()));
+    Counterexample {
+        description,
+        parameters,
+        scenario: Some(spec.to_toml()),
+        replay: run.run.replay.clone().map(|csv| (REPLAY_FILE.to_string(), csv)),
+    }
+}
+
+/// The identity part: (15), (16), (25), (26) at rounding level, α of (8) as recorded.
+pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
+    let (alpha, r, _) = max_residual(findings, |x| x.alpha_record);
+    if alpha > ALPHA_TOLERANCE {
+        return Verdict::Inconclusive {
+            why: format!("alpha of (8) recomputed differs from the simulator's by {} rad in run {}", sig(alpha, 3), findings.runs[r].label),
+        };
+    }
+    let parts: [(&str, fn(&Residuals) -> f64); 4] = [
+        ("(15) z_j - z_i = -N q_ji", |x| x.artstein),
+        ("(16) u_i = K z_i + (delta K/2) sum omega_ki - K R(alpha) sum c_ki - K h_i rho_i", |x| x.control),
+        ("(25) q_bar' = -N K e_bar + (delta K/2) B1 omega_bar + K B2 rho_bar", |x| x.model),
+        ("(26) xi_bar = delta D omega_bar against (20)", |x| x.xi),
+    ];
+    for (name, pick) in parts {
+        let (value, r, reading) = max_residual(findings, pick);
+        if value > RESIDUAL_TOLERANCE {
+            let description = format!(
+                "{name} fails: relative residual {} (tolerance {RESIDUAL_TOLERANCE:e}) with alpha of the {}",
+                sig(value, 3),
+                reading.label()
+            );
+            let parameters = BTreeMap::from([("residual".to_string(), sig(value, 6)), ("reading".to_string(), reading.key().to_string())]);
+            return Verdict::Refuted { counterexample: scenario_counterexample(&findings.runs[r], description, parameters) };
+        }
+    }
+    Verdict::Verified
+}
+
+fn ode_of(findings: &Lemma2Findings, reading: AlphaReading) -> Vec<OdeComparison> {
+    findings.ode.iter().filter(|c| c.reading == reading).copied().collect()
+}
+
+/// The ODE part: the deviation of (25) integrated from the simulation falls like O(dt).
+pub fn ode_verdict(findings: &Lemma2Findings) -> Verdict {
+    for reading in AlphaReading::BOTH {
+        let comparisons = ode_of(findings, reading);
+        let orders = ode::observed_orders(&comparisons);
+        let last = orders.last().copied().unwrap_or(f64::NAN);
+        if !(last >= MIN_ORDER) {
+            let description = format!(
+                "(25) integrated from the recorded eta does not approach the delayed simulation as dt halves ({} reading): \
+                 deviations {:?}, last observed order {}",
+                reading.label(),
+                comparisons.iter().map(|c| sig(c.deviation, 3)).collect::<Vec<_>>(),
+                sig(last, 3)
+            );
+            let parameters = BTreeMap::from([("reading".to_string(), reading.key().to_string())]);
+            return Verdict::Refuted { counterexample: scenario_counterexample(&findings.runs[0], description, parameters) };
+        }
+    }
+    Verdict::Verified
+}
+
+/// A sampled case of the gain claim: the largest ratio of one run, reading and frame at the
+/// admissible H.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GainCase {
+    pub run: usize,
+    pub agent: usize,
+    /// Turn of the global frame (0: the simulation's).
+    pub phi: f64,
+    /// `‖ρ_i‖_2 / ‖ξ_i‖_2` at `h`.
+    pub ratio: f64,
+    /// `min(H, 0.95 · Assumption 1's grid minimum in that frame)`.
+    pub h: f64,
+    /// Assumption 1's grid minimum in that frame.
+    pub h_assumption1: f64,
+}
+
+fn gain_case(findings: &Lemma2Findings, r: usize, g: &GainStudy, phi: f64) -> GainCase {
+    let cap = findings.runs[r].h;
+    let (agent, ratio) = g.admissible_ratio(phi, cap, ASSUMPTION1_SAFETY);
+    GainCase { run: r, agent, phi, ratio, h: g.admissible_h(phi, cap, ASSUMPTION1_SAFETY), h_assumption1: g.assumption1_h(phi) }
+}
+
+/// The worst case of a reading: in the simulation frame if some run violates the claim there,
+/// else in the worst turned frame of any run.
+pub fn worst_gain(findings: &Lemma2Findings, reading: AlphaReading) -> Option<GainCase> {
+    let studies = || findings.runs.iter().enumerate().filter_map(|(r, run)| run.gains.iter().find(|g| g.reading == reading).map(|g| (r, g)));
+    let largest = |cases: Vec<GainCase>| cases.into_iter().max_by(|a, b| a.ratio.total_cmp(&b.ratio));
+    let in_simulation = largest(studies().map(|(r, g)| gain_case(findings, r, g, 0.0)).collect())?;
+    if in_simulation.ratio > 1.0 + GAIN_MARGIN {
+        return Some(in_simulation);
+    }
+    largest(studies().map(|(r, g)| gain_case(findings, r, g, g.worst_admissible_frame(findings.runs[r].h, ASSUMPTION1_SAFETY).0)).collect())
+}
+
+/// The gain claim of (20): refuted when it fails under both readings of α.
+pub fn gain_verdict(findings: &Lemma2Findings) -> Verdict {
+    let (Some(current), Some(mid)) = (worst_gain(findings, AlphaReading::Current), worst_gain(findings, AlphaReading::MidDelay)) else {
+        return Verdict::Inconclusive { why: "no run to measure the gain claim on".into() };
+    };
+    if current.ratio <= 1.0 + GAIN_MARGIN || mid.ratio <= 1.0 + GAIN_MARGIN {
+        return Verdict::Verified;
+    }
+    let found = &findings.runs[mid.run];
+    let mut parameters = BTreeMap::from([
+        ("reading".to_string(), "mid_delay (the current-positions reading fails too)".to_string()),
+        ("agent".to_string(), (mid.agent + 1).to_string()),
+        ("H".to_string(), sig(mid.h, 6)),
+        ("H_assumption1_grid_min".to_string(), sig(mid.h_assumption1, 6)),
+        ("l2_ratio".to_string(), sig(mid.ratio, 6)),
+        ("l2_ratio_current_reading".to_string(), sig(current.ratio, 6)),
+        ("frame_turn_rad".to_string(), sig(mid.phi, 6)),
+    ]);
+    let description = format!(
+        "||rho_{i}||_2 / ||xi_{i}||_2 = {} > 1 at H = {} (Assumption 1 holds along the run: its minimum on the grid is {}), \
+         alpha of the mid-delay positions{}, delays of run \"{}\"; with alpha of the current positions the worst ratio is {}",
+        sig(mid.ratio, 4),
+        sig(mid.h, 4),
+        sig(mid.h_assumption1, 4),
+        if mid.phi == 0.0 { String::new() } else { format!(", global frame turned by {} rad", sig(mid.phi, 4)) },
+        found.label,
+        sig(current.ratio, 4),
+        i = mid.agent + 1,
+    );
+    let mut cx = scenario_counterexample(found, description, parameters.clone());
+    if mid.phi != 0.0 {
+        let turned = turned_scenario(&found.run, mid.phi);
+        let replays = rerun(&turned, found.run.replay.as_deref()).map_or_else(|e| e.to_string(), |_| "yes".into());
+        parameters.insert("turned_scenario_runs".into(), replays);
+        cx.parameters.extend(parameters);
+        cx.scenario = Some(turned.to_toml());
+    }
+    Verdict::Refuted { counterexample: cx }
+}
+
+/// The overall verdict: the identities, then the ODE, then the gain claim.
+pub fn verdict(findings: &Lemma2Findings) -> Verdict {
+    for v in [identity_verdict(findings), ode_verdict(findings)] {
+        if v != Verdict::Verified {
+            return v;
+        }
+    }
+    gain_verdict(findings)
+}
+
+// ---------------------------------------------------------------------------------------------
+// report
+
+/// The printed matrices for the first run of a setup.
+pub fn printed_for(setup: &Lemma2Setup) -> Result<Matrices> {
+    setup.validate()?;
+    let spec = &setup.runs[0];
+    let formation = pfc_models::Formation::circle(spec.n, spec.radius)?;
+    let h = setup.h.unwrap_or_else(|| formation.assumption1_sum_at_target());
+    Matrices::printed(&formation, h)
+}
+
+/// Lemma 2 with the printed matrices.
+pub fn check(profile: Profile) -> ClaimReport {
+    let setup = Lemma2Setup::for_profile(profile);
+    match printed_for(&setup) {
+        Ok(m) => check_with(&setup, &m),
+        Err(e) => inconclusive(e),
+    }
+}
+
+fn blank() -> ClaimReport {
+    let mut report = ClaimReport::new(
+        "lemma2",
+        "Lemma 2",
+        "The loop (1) + (6) with gamma = 1 equals the delay-free interconnection (11): q_bar' = -N K e_bar + (delta K/2) B1 \
+         omega_bar + K B2 rho_bar (25), eta = (omega_bar, rho_bar) = Delta y with ||Delta|| <= 1, where rho_i = Delta_rho,i xi_i \
+         has L2 gain <= 1 (20).",
+    );
+    report.method = format!(
+        "Delayed runs of Example 1 (models crate; random delays, and adversaries that pick every delay at every step to \
+         maximise |rho_i| - |xi_i| or the turn of alpha_tau_i). From each record, in the global frame: omega (17), alpha_tau of \
+         (8) from each agent's own-frame measurements, rho (18), xi (20), z (15), for alpha = argmin J of the current or of the \
+         mid-delay positions. Pointwise: (15), (16), (25) with B1, B2 of the analysis crate, (26) with its D, relative \
+         tolerance {RESIDUAL_TOLERANCE:e}. (25) integrated by Dopri5 (rtol 1e-10) driven by the recorded eta held on each step, \
+         compared with the simulation at dt halving (expected O(dt), observed order >= {MIN_ORDER}). Gain claim: L2 norms on the \
+         grid; xi in every global frame (xi_i(phi) = cos phi xi_i + sin phi xi_perp_i, 0.5 degree grid); H capped by \
+         {ASSUMPTION1_SAFETY} x Assumption 1's minimum along the run; violation above 1 + {GAIN_MARGIN}."
+    );
+    report.commands = vec!["cargo test -p pfc-verify --test lemma2".into(), "cargo run --release -- report".into()];
+    report
+}
+
+fn inconclusive(e: Lemma2Error) -> ClaimReport {
+    let mut report = blank();
+    report.verdict = Verdict::Inconclusive { why: e.to_string() };
+    report
+}
+
+/// Lemma 2 with explicit matrices for the first run (tests plant bugs in them).
+pub fn check_with(setup: &Lemma2Setup, first_matrices: &Matrices) -> ClaimReport {
+    let findings = match investigate(setup, first_matrices) {
+        Ok(f) => f,
+        Err(e) => return inconclusive(e),
+    };
+    let mut report = blank();
+    report.verdict = verdict(&findings);
+    fill(&mut report, &findings);
+    report
+}
+
+fn residual_table(findings: &Lemma2Findings) -> Table {
+    let mut rows = Vec::new();
+    for run in &findings.runs {
+        for (reading, r) in &run.residuals {
+            rows.push(vec![
+                run.label.clone(),
+                reading.label().into(),
+                sig(r.artstein, 2),
+                sig(r.control, 2),
+                sig(r.model, 2),
+                sig(r.xi, 2),
+                sig(r.alpha_record, 2),
+            ]);
+        }
+    }
+    Table {
+        caption: "Largest relative residuals over all grid times".into(),
+        header: ["run", "alpha of", "(15)", "(16)", "(25)", "(26)", "alpha (8) vs record [rad]"].map(String::from).to_vec(),
+        rows,
+    }
+}
+
+fn ode_table(findings: &Lemma2Findings) -> Table {
+    let mut rows = Vec::new();
+    for reading in AlphaReading::BOTH {
+        let comparisons = ode_of(findings, reading);
+        let orders = ode::observed_orders(&comparisons);
+        for (c, comparison) in comparisons.iter().enumerate() {
+            let order = if c == 0 { "-".to_string() } else { sig(orders[c - 1], 3) };
+            rows.push(vec![reading.label().into(), comparison.dt.to_string(), sig(comparison.deviation, 3), order]);
+        }
+    }
+    Table {
+        caption: "Delay-free model (25) by Dopri5 vs the delayed simulation: max |q_bar_model - q_bar_sim| / max |q_bar_sim|".into(),
+        header: ["alpha of", "dt [s]", "deviation", "observed order"].map(String::from).to_vec(),
+        rows,
+    }
+}
+
+fn gain_table(findings: &Lemma2Findings) -> Table {
+    let mut rows = Vec::new();
+    for (r, run) in findings.runs.iter().enumerate() {
+        for g in &run.gains {
+            let sim = g.in_simulation_frame().1;
+            let case = gain_case(findings, r, g, 0.0);
+            let worst_frame = g.worst_admissible_frame(run.h, ASSUMPTION1_SAFETY);
+            rows.push(vec![
+                run.label.clone(),
+                g.reading.label().into(),
+                sig(sim, 4),
+                sig(g.in_own_frames().1, 4),
+                sig(g.extreme_frame(true).2, 4),
+                sig(g.extreme_frame(false).2, 4),
+                sig(g.largest_h(sim), 4),
+                sig(case.h_assumption1, 4),
+                sig(case.ratio, 4),
+                sig(worst_frame.2, 4),
+                sig(g.pointwise_fraction(), 3),
+            ]);
+        }
+    }
+    let h = findings.runs.first().map_or(f64::NAN, |r| r.h);
+    Table {
+        caption: format!(
+            "Gain claim of (20): L2 ratio max_i ||rho_i|| / ||xi_i|| at H = {} (simulation frame, agents' own frames, worst and best \
+             global frame), the largest H with ratio <= 1, Assumption 1's minimum, the ratio at the admissible H (simulation frame, \
+             worst frame), and the fraction of samples with |rho_i(t)| > |xi_i(t)|",
+            sig(h, 4)
+        ),
+        header: [
+            "run", "alpha of", "ratio", "own frames", "worst frame", "best frame", "largest H", "Assumption 1 min", "ratio at admissible H",
+            "worst frame, admissible H", "pointwise",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    }
+}
+
+/// `|ρ_i(t)|` at the tested H and `|ξ_i(t)|` of the worst mid-delay case, at most 400 points.
+fn case_figure(findings: &Lemma2Findings, case: &GainCase, matrices: &Matrices) -> Option<Figure> {
+    let found = &findings.runs[case.run];
+    let s = signals(&found.run, matrices, found.h, AlphaReading::MidDelay).ok()?;
+    let every = (s.steps.len() / 400).max(1);
+    let i = case.agent;
+    let (c, sn) = (case.phi.cos(), case.phi.sin());
+    let rho = s.steps.iter().step_by(every).map(|x| (x.t, x.rho_bar.rows(2 * i, 2).norm() * case.h / found.h)).collect();
+    let xi = s.steps.iter().step_by(every).map(|x| (x.t, (c * x.xi[i] + sn * x.xi_perp[i]).abs())).collect();
+    Some(Figure {
+        file: "lemma2-rho-xi.svg".into(),
+        title: format!("Lemma 2: |rho_{}(t)| at H = {} and |xi_{}(t)|, {}", i + 1, sig(case.h, 3), i + 1, found.label),
+        x_label: "t [s]".into(),
+        y_label: "magnitude".into(),
+        log_y: false,
+        kind: FigureKind::Lines,
+        series: vec![("|rho_i|".into(), rho), ("|xi_i|".into(), xi)],
+    })
+}
+
+fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
+    let worst_res = |pick: fn(&Residuals) -> f64| max_residual(findings, pick).0;
+    let n = &mut report.numbers;
+    n.insert("residual_15_artstein".into(), worst_res(|r| r.artstein));
+    n.insert("residual_16_control".into(), worst_res(|r| r.control));
+    n.insert("residual_25_model".into(), worst_res(|r| r.model));
+    n.insert("residual_26_xi".into(), worst_res(|r| r.xi));
+    n.insert("alpha_record_difference".into(), worst_res(|r| r.alpha_record));
+    for c in &findings.ode {
+        n.insert(format!("ode_deviation_{}_dt_{}", c.reading.key(), c.dt), c.deviation);
+    }
+    let mut cases = Vec::new();
+    for reading in AlphaReading::BOTH {
+        if let Some(o) = ode::observed_orders(&ode_of(findings, reading)).last() {
+            n.insert(format!("ode_order_{}", reading.key()), *o);
+        }
+        let studies: Vec<(&RunFindings, &GainStudy)> =
+            findings.runs.iter().filter_map(|r| r.gains.iter().find(|g| g.reading == reading).map(|g| (r, g))).collect();
+        let h_max = studies.iter().map(|(_, g)| g.largest_h(g.in_simulation_frame().1)).fold(f64::INFINITY, f64::min);
+        let h_max_frames = studies.iter().map(|(_, g)| g.largest_h(g.extreme_frame(true).2)).fold(f64::INFINITY, f64::min);
+        n.insert(format!("largest_h_{}", reading.key()), h_max);
+        n.insert(format!("largest_h_every_frame_{}", reading.key()), h_max_frames);
+        if let Some((_, g)) = studies.first() {
+            n.insert(format!("ratio_nominal_default_h_{}", reading.key()), g.in_simulation_frame().1);
+        }
+        if let Some(case) = worst_gain(findings, reading) {
+            n.insert(format!("ratio_worst_admissible_h_{}", reading.key()), case.ratio);
+            n.insert(format!("h_tested_{}", reading.key()), case.h);
+            cases.push((reading, case));
+        }
+    }
+    if let Some(run) = findings.runs.first() {
+        n.insert("h_default".into(), run.h);
+        if let Some(g) = run.gains.first() {
+            n.insert("h_assumption1_nominal".into(), g.assumption1_h(0.0));
+        }
+    }
+    let ratio = |r: AlphaReading| cases.iter().find(|c| c.0 == r).map_or(f64::NAN, |c| c.1.ratio);
+    report.key_number = format!(
+        "L2 gain ||rho_i|| / ||xi_i|| up to {} (alpha of mid-delay positions), {} (current positions) at an H satisfying \
+         Assumption 1; (25) residual {}",
+        sig(ratio(AlphaReading::MidDelay), 3),
+        sig(ratio(AlphaReading::Current), 3),
+        sig(worst_res(|r| r.model), 2)
+    );
+    report.tables = vec![residual_table(findings), ode_table(findings), gain_table(findings)];
+    report.figures.push(Figure {
+        file: "lemma2-ode.svg".into(),
+        title: "Lemma 2: delay-free model (25) vs delayed simulation".into(),
+        x_label: "dt [s]".into(),
+        y_label: "relative deviation".into(),
+        log_y: true,
+        kind: FigureKind::Lines,
+        series: AlphaReading::BOTH
+            .iter()
+            .map(|r| (format!("alpha of {}", r.label()), ode_of(findings, *r).iter().map(|c| (c.dt, c.deviation)).collect()))
+            .collect(),
+    });
+    if let Some((_, case)) = cases.iter().find(|c| c.0 == AlphaReading::MidDelay) {
+        if let Some(m) = findings.runs.get(case.run).and_then(|r| Matrices::printed(&r.run.system.formation, r.h).ok()) {
+            report.figures.extend(case_figure(findings, case, &m));
+        }
+    }
+    report.notes = notes();
+}
+
+fn notes() -> Vec<String> {
+    vec![
+        "(15), (16) and (25) hold at rounding level for either reading of alpha: (25) only needs one alpha common to all agents. \
+         With the mid-delay reading e_bar depends on delayed positions, so the 'delay-free' model still has delays (in alpha); \
+         the model integration takes them from its own past."
+            .into(),
+        "Why the gain claim of (20) fails. With S = sum_k sum_j (q_ki - q_ji) conj(c_kj) (complex notation), alpha = arg S. \
+         For the mid-delay reading the delayed sum of agent i is S + dS_i with dS_i = delta sum_k omega_ki conj(S_k), \
+         S_k = sum_j c_kj, exactly, and xi_i = -Im dS_i. But rho_i turns by arg(1 + dS_i/S), about Im(dS_i e^{-i alpha}) / |S|: \
+         xi_i sees the right component only in a global frame turned to alpha (mod pi), and the bound |rho_i| <= |xi_i| needs \
+         |1 + dS_i/S| cos(turn/2) >= H/|S|, which fails when the delayed sum shrinks. An adversary achieves both."
+            .into(),
+        "Assumption 1's sum sum q_ji' c_ji = Re S depends on the global frame too (it vanishes where alpha = pi/2), and for the \
+         paper's random initial positions it is far below the default H = sum ||c_ji||^2 at t = 0: the gain claim is therefore \
+         tested at the admissible H = min(default, 0.95 x its minimum along the run)."
+            .into(),
+        "The simulator's alpha of (8) (factored sums) and this checker's (double sum of (8) on own-frame measurements) agree to \
+         rounding; both use the corrected c_perp (the printed one turns (8) into -argmin J, see the conventions check)."
+            .into(),
+    ]
+}
