@@ -332,7 +332,8 @@ pub fn check_integral_form(
                 worst.samples += 1;
                 if error > worst.worst_relative_error {
                     worst.worst_relative_error = error;
-                    worst.worst_case = format!("{}, {}, t = {} s, tau = {} s", input.label(), delay.label(), sig(t, 6), sig(tau, 6));
+                    worst.worst_case =
+                        format!("{}, {}, t = {} s, tau = {} s", input.label(), delay.label(), sig(t, 6), sig(tau, 6));
                 }
             }
         }
@@ -390,7 +391,12 @@ impl Grid {
     fn cell_ends(&self, q: &[f64], m: usize, p: usize, omega: &OmegaMap) -> (f64, f64) {
         let at = |end: isize| {
             let m = m as isize + end;
-            omega(Self::q_at(q, m - p as isize), Self::q_at(q, m - self.lo as isize), Self::q_at(q, m - self.hi as isize), self.delta())
+            omega(
+                Self::q_at(q, m - p as isize),
+                Self::q_at(q, m - self.lo as isize),
+                Self::q_at(q, m - self.hi as isize),
+                self.delta(),
+            )
         };
         (at(0), at(1))
     }
@@ -532,7 +538,11 @@ pub fn singular_values(grid: &Grid, delays: &[GridDelay], omega: &OmegaMap) -> R
         })
         .map(|d| {
             let taus = d.delays(grid, &constant, omega)?;
-            Ok(GainSample { input: "top singular vector".into(), delay: d.label(), gain: grid.largest_singular_value(&taus, omega).0 })
+            Ok(GainSample {
+                input: "top singular vector".into(),
+                delay: d.label(),
+                gain: grid.largest_singular_value(&taus, omega).0,
+            })
         })
         .collect()
 }
@@ -627,7 +637,8 @@ impl Lemma1Findings {
     /// The largest gain of all samples, singular values and search rounds.
     pub fn largest_gain(&self) -> GainSample {
         let search = self.search.iter().copied().fold(0.0, f64::max);
-        let from_search = GainSample { input: "alternating search".into(), delay: "worst case for the input".into(), gain: search };
+        let from_search =
+            GainSample { input: "alternating search".into(), delay: "worst case for the input".into(), gain: search };
         self.samples.iter().chain(&self.singular).cloned().chain([from_search]).fold(
             GainSample { input: String::new(), delay: String::new(), gain: f64::NEG_INFINITY },
             |a, b| if b.gain > a.gain { b } else { a },
@@ -792,6 +803,7 @@ fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings
     ));
     report.notes.push(
         "Vector signals (the paper's 2-D omega_ji) need no separate check: for every fixed delay function the operator on R^2 \
-         is Delta_d (x) I_2, whose norm is that of Delta_d, so the supremum over delays is the same.".into(),
+         is Delta_d (x) I_2, whose norm is that of Delta_d, so the supremum over delays is the same."
+            .into(),
     );
 }

@@ -45,7 +45,8 @@ fn omega_scaled_by_1_1_is_refuted_with_a_gain_above_one() {
     let report = check_with(&setup, &scaled);
     let Verdict::Refuted { counterexample } = report.verdict else { panic!("scaled omega not refuted") };
     assert!(counterexample.description.contains("integral form") || counterexample.description.contains("> 1"));
-    let gain_only = Lemma1Findings { integral: IntegralFormCheck { worst_relative_error: 0.0, ..findings.integral.clone() }, ..findings };
+    let gain_only =
+        Lemma1Findings { integral: IntegralFormCheck { worst_relative_error: 0.0, ..findings.integral.clone() }, ..findings };
     let Verdict::Refuted { counterexample } = verdict(&setup, &gain_only) else { panic!("gain above 1 not refuted") };
     assert!(counterexample.description.contains("> 1"), "{}", counterexample.description);
     assert!(counterexample.parameters.contains_key("gain"));

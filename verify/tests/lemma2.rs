@@ -124,7 +124,13 @@ fn counterexample_replays_from_its_scenario_file_and_csv() {
         std::fs::write(dir.join(file), csv).unwrap();
     }
     let loaded = pfc_models::scenario::load(&dir.join("scenario.toml")).unwrap();
-    let trajectory = pfc_models::simulate_pattern(&loaded.system, &loaded.pattern, loaded.bounds, pfc_models::SimOptions { record_delays: true }).unwrap();
+    let trajectory = pfc_models::simulate_pattern(
+        &loaded.system,
+        &loaded.pattern,
+        loaded.bounds,
+        pfc_models::SimOptions { record_delays: true },
+    )
+    .unwrap();
     let file = pfc_models::scenario::ScenarioFile::parse(toml).unwrap();
     let original = rerun(&file, counterexample.replay.as_ref().map(|r| r.1.as_str())).unwrap();
     assert_eq!(trajectory.steps(), original.trajectory.steps());
@@ -163,7 +169,13 @@ fn xi_is_minus_the_imaginary_part_of_the_delayed_sums_change() {
                 (0..n).flat_map(|a| (0..n).map(move |b| (a, b))).map(|(a, b)| to_c(m(a) - m(b)) * to_c(f.c(a, b)).conj()).sum()
             };
             let mid = sum(&|a| 0.5 * (rel(a, t - lo) + rel(a, t - hi)));
-            let delayed = sum(&|a| if a == i { pfc_models::Vec2::zeros() } else { rel(a, t - run.trajectory.tau(k, f.pairs().index(a, i)).unwrap()) });
+            let delayed = sum(&|a| {
+                if a == i {
+                    pfc_models::Vec2::zeros()
+                } else {
+                    rel(a, t - run.trajectory.tau(k, f.pairs().index(a, i)).unwrap())
+                }
+            });
             let ds = delayed - mid;
             let scale = ds.norm().max(1e-9 * mid.norm());
             assert!((step.xi[i] + ds.im).abs() <= 1e-9 * scale.max(1.0), "xi {} vs -Im dS {}", step.xi[i], -ds.im);

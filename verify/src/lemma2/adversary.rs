@@ -6,10 +6,10 @@
 
 use super::signals::{c_bar, no_delay_alpha, wrap};
 use super::AlphaReading;
+use nalgebra::Rotation2;
 use pfc_models::controller::atan2_paper;
 use pfc_models::sim::{DelaySchedule, Past};
 use pfc_models::{DelayBounds, Formation, PerpConvention, Vec2};
-use nalgebra::Rotation2;
 use serde::Serialize;
 
 /// What the adversary maximises at each step.

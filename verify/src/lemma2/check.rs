@@ -3,7 +3,7 @@
 use super::adversary::{Adversary, Goal};
 use super::gain::GainStudy;
 use super::ode::{self, OdeComparison};
-use super::run::{rerun, replays_exactly, run_scenario, run_with_schedule, turned_scenario, DelayedRun, RunSpec, REPLAY_FILE};
+use super::run::{replays_exactly, rerun, run_scenario, run_with_schedule, turned_scenario, DelayedRun, RunSpec, REPLAY_FILE};
 use super::signals::{signals, Residuals, Signals};
 use super::{AlphaReading, Lemma2Error, Matrices, Result};
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
@@ -53,7 +53,9 @@ impl Lemma2Setup {
     pub fn for_profile(profile: Profile) -> Self {
         let runs = match profile {
             Profile::Quick => vec![example1(4, 5.0e-3, 0.2, 600.0)],
-            Profile::Full => vec![example1(4, 5.0e-3, 0.05, 600.0), example1(6, 3.3e-3, 0.1, 600.0), example1(8, 2.6e-3, 0.1, 600.0)],
+            Profile::Full => {
+                vec![example1(4, 5.0e-3, 0.05, 600.0), example1(6, 3.3e-3, 0.1, 600.0), example1(8, 2.6e-3, 0.1, 600.0)]
+            }
         };
         Self {
             runs,
@@ -66,7 +68,9 @@ impl Lemma2Setup {
     }
 
     fn validate(&self) -> Result<()> {
-        for (what, got) in [("runs", self.runs.len()), ("ode_dts", self.ode_dts.len()), ("adversary_dts", self.adversary_dts.len())] {
+        for (what, got) in
+            [("runs", self.runs.len()), ("ode_dts", self.ode_dts.len()), ("adversary_dts", self.adversary_dts.len())]
+        {
             if got < 1 {
                 return Err(Lemma2Error::TooFew { what, min: 1, got });
             }
@@ -160,8 +164,16 @@ pub fn investigate(setup: &Lemma2Setup, first_matrices: &Matrices) -> Result<Lem
                 let scenario = RunSpec { dt: *dt, ..first.clone() }.scenario();
                 let base = rerun(&scenario, None)?;
                 let sys = &base.system;
-                let mut adversary =
-                    Adversary::new(&sys.formation, sys.frames.angles(), base.bounds, sys.controller.convention(), reading, h, *goal, setup.candidates);
+                let mut adversary = Adversary::new(
+                    &sys.formation,
+                    sys.frames.angles(),
+                    base.bounds,
+                    sys.controller.convention(),
+                    reading,
+                    h,
+                    *goal,
+                    setup.candidates,
+                );
                 let run = run_with_schedule(&scenario, &mut adversary)?;
                 let label = format!("N={} adversary {} ({}), dt={}", first.n, goal.label(), reading.label(), dt);
                 runs.push(analyse(label, run, h, first_matrices)?);
@@ -207,10 +219,15 @@ pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
     let (alpha, r, _) = max_residual(findings, |x| x.alpha_record);
     if alpha > ALPHA_TOLERANCE {
         return Verdict::Inconclusive {
-            why: format!("alpha of (8) recomputed differs from the simulator's by {} rad in run {}", sig(alpha, 3), findings.runs[r].label),
+            why: format!(
+                "alpha of (8) recomputed differs from the simulator's by {} rad in run {}",
+                sig(alpha, 3),
+                findings.runs[r].label
+            ),
         };
     }
-    let parts: [(&str, fn(&Residuals) -> f64); 4] = [
+    type Pick = fn(&Residuals) -> f64;
+    let parts: [(&str, Pick); 4] = [
         ("(15) z_j - z_i = -N q_ji", |x| x.artstein),
         ("(16) u_i = K z_i + (delta K/2) sum omega_ki - K R(alpha) sum c_ki - K h_i rho_i", |x| x.control),
         ("(25) q_bar' = -N K e_bar + (delta K/2) B1 omega_bar + K B2 rho_bar", |x| x.model),
@@ -224,7 +241,8 @@ pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
                 sig(value, 3),
                 reading.label()
             );
-            let parameters = BTreeMap::from([("residual".to_string(), sig(value, 6)), ("reading".to_string(), reading.key().to_string())]);
+            let parameters =
+                BTreeMap::from([("residual".to_string(), sig(value, 6)), ("reading".to_string(), reading.key().to_string())]);
             return Verdict::Refuted { counterexample: scenario_counterexample(&findings.runs[r], description, parameters) };
         }
     }
@@ -241,7 +259,7 @@ pub fn ode_verdict(findings: &Lemma2Findings) -> Verdict {
         let comparisons = ode_of(findings, reading);
         let orders = ode::observed_orders(&comparisons);
         let last = orders.last().copied().unwrap_or(f64::NAN);
-        if !(last >= MIN_ORDER) {
+        if last.is_nan() || last < MIN_ORDER {
             let description = format!(
                 "(25) integrated from the recorded eta does not approach the delayed simulation as dt halves ({} reading): \
                  deviations {:?}, last observed order {}",
@@ -281,18 +299,25 @@ fn gain_case(findings: &Lemma2Findings, r: usize, g: &GainStudy, phi: f64) -> Ga
 /// The worst case of a reading: in the simulation frame if some run violates the claim there,
 /// else in the worst turned frame of any run.
 pub fn worst_gain(findings: &Lemma2Findings, reading: AlphaReading) -> Option<GainCase> {
-    let studies = || findings.runs.iter().enumerate().filter_map(|(r, run)| run.gains.iter().find(|g| g.reading == reading).map(|g| (r, g)));
+    let studies = || {
+        findings.runs.iter().enumerate().filter_map(|(r, run)| run.gains.iter().find(|g| g.reading == reading).map(|g| (r, g)))
+    };
     let largest = |cases: Vec<GainCase>| cases.into_iter().max_by(|a, b| a.ratio.total_cmp(&b.ratio));
     let in_simulation = largest(studies().map(|(r, g)| gain_case(findings, r, g, 0.0)).collect())?;
     if in_simulation.ratio > 1.0 + GAIN_MARGIN {
         return Some(in_simulation);
     }
-    largest(studies().map(|(r, g)| gain_case(findings, r, g, g.worst_admissible_frame(findings.runs[r].h, ASSUMPTION1_SAFETY).0)).collect())
+    largest(
+        studies()
+            .map(|(r, g)| gain_case(findings, r, g, g.worst_admissible_frame(findings.runs[r].h, ASSUMPTION1_SAFETY).0))
+            .collect(),
+    )
 }
 
 /// The gain claim of (20): refuted when it fails under both readings of α.
 pub fn gain_verdict(findings: &Lemma2Findings) -> Verdict {
-    let (Some(current), Some(mid)) = (worst_gain(findings, AlphaReading::Current), worst_gain(findings, AlphaReading::MidDelay)) else {
+    let (Some(current), Some(mid)) = (worst_gain(findings, AlphaReading::Current), worst_gain(findings, AlphaReading::MidDelay))
+    else {
         return Verdict::Inconclusive { why: "no run to measure the gain claim on".into() };
     };
     if current.ratio <= 1.0 + GAIN_MARGIN || mid.ratio <= 1.0 + GAIN_MARGIN {
@@ -434,7 +459,8 @@ fn ode_table(findings: &Lemma2Findings) -> Table {
         }
     }
     Table {
-        caption: "Delay-free model (25) by Dopri5 vs the delayed simulation: max |q_bar_model - q_bar_sim| / max |q_bar_sim|".into(),
+        caption: "Delay-free model (25) by Dopri5 vs the delayed simulation: max |q_bar_model - q_bar_sim| / max |q_bar_sim|"
+            .into(),
         header: ["alpha of", "dt [s]", "deviation", "observed order"].map(String::from).to_vec(),
         rows,
     }

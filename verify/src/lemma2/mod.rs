@@ -97,9 +97,17 @@ impl Matrices {
     /// Checks the shapes against N.
     pub fn validate(&self, n: usize) -> Result<()> {
         let pairs = n * (n - 1);
-        for (name, m, rows, cols) in [("B1", &self.b1, 2 * pairs, 2 * pairs), ("B2", &self.b2, 2 * pairs, 2 * n), ("D", &self.d, n, 2 * pairs)] {
+        for (name, m, rows, cols) in
+            [("B1", &self.b1, 2 * pairs, 2 * pairs), ("B2", &self.b2, 2 * pairs, 2 * n), ("D", &self.d, n, 2 * pairs)]
+        {
             if m.shape() != (rows, cols) {
-                return Err(Lemma2Error::MatrixShape { name, rows: m.nrows(), cols: m.ncols(), expected_rows: rows, expected_cols: cols });
+                return Err(Lemma2Error::MatrixShape {
+                    name,
+                    rows: m.nrows(),
+                    cols: m.ncols(),
+                    expected_rows: rows,
+                    expected_cols: cols,
+                });
             }
         }
         Ok(())

@@ -31,10 +31,16 @@ fn forcing(run: &DelayedRun, signals: &Signals, matrices: &Matrices) -> Vec<DVec
 /// `R(α) c̄`: the target relative positions turned by α, pairs in the order of (9).
 fn turned_targets(formation: &Formation, alpha: f64) -> DVector<f64> {
     let r = rot(alpha);
-    DVector::from_vec(formation.pairs().iter().flat_map(|(j, i)| {
-        let v: Vec2 = r * formation.c(j, i);
-        [v.x, v.y]
-    }).collect())
+    DVector::from_vec(
+        formation
+            .pairs()
+            .iter()
+            .flat_map(|(j, i)| {
+                let v: Vec2 = r * formation.c(j, i);
+                [v.x, v.y]
+            })
+            .collect(),
+    )
 }
 
 /// The model's own `q̄` at time s from its grid samples (linear in between; `q̄(0)` before 0,
@@ -69,7 +75,9 @@ impl HoldInterval<'_> {
         match self.reading {
             AlphaReading::Current => no_delay_alpha_stacked(q_bar, self.formation),
             AlphaReading::MidDelay => {
-                let mid = 0.5 * (past_value(self.history, self.dt, t - self.bounds.0) + past_value(self.history, self.dt, t - self.bounds.1));
+                let mid = 0.5
+                    * (past_value(self.history, self.dt, t - self.bounds.0)
+                        + past_value(self.history, self.dt, t - self.bounds.1));
                 no_delay_alpha_stacked(&mid, self.formation)
             }
         }

@@ -147,7 +147,8 @@ pub fn replays_exactly(run: &DelayedRun) -> Result<bool> {
     let again = rerun(&run.scenario, run.replay.as_deref())?.trajectory;
     let (a, b) = (&again, &run.trajectory);
     Ok(a.steps() == b.steps()
-        && (0..=a.steps()).all(|k| (0..a.n()).all(|i| a.q(k, i).iter().zip(b.q(k, i).iter()).all(|(x, y)| x.to_bits() == y.to_bits()))))
+        && (0..=a.steps())
+            .all(|k| (0..a.n()).all(|i| a.q(k, i).iter().zip(b.q(k, i).iter()).all(|(x, y)| x.to_bits() == y.to_bits()))))
 }
 
 /// The same run seen from a global frame turned by `φ`: every vector `v` becomes `R(−φ) v`,
@@ -155,10 +156,15 @@ pub fn replays_exactly(run: &DelayedRun) -> Result<bool> {
 /// measure and do exactly the same.
 pub fn turned_scenario(run: &DelayedRun, phi: f64) -> ScenarioFile {
     let back = pfc_models::controller::rot(-phi);
-    let points: Vec<[f64; 2]> = run.system.initial.iter().map(|q| {
-        let v: Vec2 = back * q;
-        [v.x, v.y]
-    }).collect();
+    let points: Vec<[f64; 2]> = run
+        .system
+        .initial
+        .iter()
+        .map(|q| {
+            let v: Vec2 = back * q;
+            [v.x, v.y]
+        })
+        .collect();
     let angles: Vec<f64> = run.system.frames.angles().iter().map(|t| t - phi).collect();
     let mut turned = run.scenario.clone();
     turned.name = Some(format!("{}-frame-turned", run.scenario.name.clone().unwrap_or_default()));

@@ -246,14 +246,22 @@ fn residual_stacked(lhs: &DVector<f64>, terms: &[DVector<f64>]) -> f64 {
 }
 
 /// One grid time: signals and residuals.
-fn step_signals(run: &DelayedRun, matrices: &Matrices, h: f64, reading: AlphaReading, sums: &[Vec2], k: usize) -> (StepSignals, Residuals) {
+fn step_signals(
+    run: &DelayedRun,
+    matrices: &Matrices,
+    h: f64,
+    reading: AlphaReading,
+    sums: &[Vec2],
+    k: usize,
+) -> (StepSignals, Residuals) {
     let (f, traj) = (&run.system.formation, &run.trajectory);
     let (n, pairs) = (f.n(), f.pairs());
     let nf = n as f64;
     let ctrl = &run.system.controller;
     let (delta, gain) = (ctrl.bounds().delta(), ctrl.gain());
     let t = traj.time(k);
-    let (p_now, p_lo, p_hi) = (traj.positions(k), positions_at(run, t - ctrl.bounds().lo()), positions_at(run, t - ctrl.bounds().hi()));
+    let (p_now, p_lo, p_hi) =
+        (traj.positions(k), positions_at(run, t - ctrl.bounds().lo()), positions_at(run, t - ctrl.bounds().hi()));
     let (delayed, omega) = measurements(run, k, &p_lo, &p_hi);
     let (alpha_tau, alpha_record) = alpha_tau_global(run, k, &delayed);
     let alpha = match reading {
@@ -292,7 +300,7 @@ fn step_signals(run: &DelayedRun, matrices: &Matrices, h: f64, reading: AlphaRea
     };
     let xi = DVector::from_fn(n, |i, _| xi_sum(&|w| w, i));
     let xi_perp = DVector::from_fn(n, |i, _| -xi_sum(&quarter_turn, i));
-    residuals.xi = residual_stacked(&(delta * (&matrices.d * &omega_bar)), &[xi.clone()]);
+    residuals.xi = residual_stacked(&(delta * (&matrices.d * &omega_bar)), std::slice::from_ref(&xi));
 
     let step = StepSignals { t, q_bar, q_bar_dot, e_bar, omega_bar, rho_bar, xi, xi_perp, alpha, alpha_tau };
     (step, residuals)
