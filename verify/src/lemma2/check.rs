@@ -476,6 +476,7 @@ fn gain_table(findings: &Lemma2Findings) -> Table {
             rows.push(vec![
                 run.label.clone(),
                 g.reading.label().into(),
+                sig(run.h, 4),
                 sig(sim, 4),
                 sig(g.in_own_frames().1, 4),
                 sig(g.extreme_frame(true).2, 4),
@@ -488,17 +489,26 @@ fn gain_table(findings: &Lemma2Findings) -> Table {
             ]);
         }
     }
-    let h = findings.runs.first().map_or(f64::NAN, |r| r.h);
     Table {
-        caption: format!(
-            "Gain claim of (20): L2 ratio max_i ||rho_i|| / ||xi_i|| at H = {} (simulation frame, agents' own frames, worst and best \
-             global frame), the largest H with ratio <= 1, Assumption 1's minimum, the ratio at the admissible H (simulation frame, \
-             worst frame), and the fraction of samples with |rho_i(t)| > |xi_i(t)|",
-            sig(h, 4)
-        ),
+        caption:
+            "Gain claim of (20): L2 ratio max_i ||rho_i|| / ||xi_i|| at the formation's default H = sum ||c_ji||^2 (simulation \
+             frame, agents' own frames, worst and best global frame), the largest H with ratio <= 1 (simulation frame), \
+             Assumption 1's minimum along the run, the ratio at the admissible H (simulation frame, worst frame), and the \
+             fraction of samples with |rho_i(t)| > |xi_i(t)|"
+                .into(),
         header: [
-            "run", "alpha of", "ratio", "own frames", "worst frame", "best frame", "largest H", "Assumption 1 min", "ratio at admissible H",
-            "worst frame, admissible H", "pointwise",
+            "run",
+            "alpha of",
+            "default H",
+            "ratio",
+            "own frames",
+            "worst frame",
+            "best frame",
+            "largest H",
+            "Assumption 1 min",
+            "ratio at admissible H",
+            "worst frame, admissible H",
+            "pointwise",
         ]
         .map(String::from)
         .to_vec(),
@@ -542,8 +552,14 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
         if let Some(o) = ode::observed_orders(&ode_of(findings, reading)).last() {
             n.insert(format!("ode_order_{}", reading.key()), *o);
         }
-        let studies: Vec<(&RunFindings, &GainStudy)> =
-            findings.runs.iter().filter_map(|r| r.gains.iter().find(|g| g.reading == reading).map(|g| (r, g))).collect();
+        // the largest H is compared within the first run's formation (other N have other H scales)
+        let first_n = findings.runs.first().map_or(0, |r| r.run.system.formation.n());
+        let studies: Vec<(&RunFindings, &GainStudy)> = findings
+            .runs
+            .iter()
+            .filter(|r| r.run.system.formation.n() == first_n)
+            .filter_map(|r| r.gains.iter().find(|g| g.reading == reading).map(|g| (r, g)))
+            .collect();
         let h_max = studies.iter().map(|(_, g)| g.largest_h(g.in_simulation_frame().1)).fold(f64::INFINITY, f64::min);
         let h_max_frames = studies.iter().map(|(_, g)| g.largest_h(g.extreme_frame(true).2)).fold(f64::INFINITY, f64::min);
         n.insert(format!("largest_h_{}", reading.key()), h_max);
