@@ -6,6 +6,8 @@ pub mod adversary;
 pub mod conventions;
 pub mod decay;
 pub mod fuzz;
+pub mod lemma1;
+pub mod lemma2;
 pub mod scenarios;
 pub mod section6;
 pub mod verdict;
