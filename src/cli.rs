@@ -33,6 +33,27 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Largest delay interval δ that Theorem 2 certifies for a gain K (Algorithm 1 or a fast search).
+    MaxDelay {
+        /// The control gain K [1/s].
+        #[arg(long)]
+        gain: f64,
+        #[command(flatten)]
+        design: crate::design_cmd::DesignArgs,
+    },
+    /// The gain K that maximises the certified δ for a decay rate β (Algorithm 2 or a fast search).
+    Synthesize {
+        #[command(flatten)]
+        design: crate::design_cmd::DesignArgs,
+    },
+    /// Check a certificate file {K, β, δ, H, points, µ, µ_i, S_a} rigorously against the printed Ω of (27).
+    Certify {
+        /// Certificate JSON (as written by --certificate-out).
+        #[arg(long)]
+        certificate: PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
     /// Regenerate REPORT.md, figures/ and counterexamples/ from the claim checkers.
     Report {
         /// Folder to write into (default: the current folder, i.e. the repository root).
@@ -51,6 +72,12 @@ enum Command {
 pub enum CliError {
     #[error(transparent)]
     Model(#[from] pfc_models::ModelError),
+    #[error(transparent)]
+    Analysis(#[from] pfc_analysis::AnalysisError),
+    #[error("{0}")]
+    Usage(String),
+    #[error("the certificate does not prove Ω ≺ 0")]
+    NotProven,
     #[error("cannot write {path}: {source}")]
     Write { path: String, source: std::io::Error },
 }
@@ -113,6 +140,9 @@ pub fn run() -> i32 {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate { scenario, out, json } => simulate(scenario, out, json),
+        Command::MaxDelay { gain, design } => crate::design_cmd::max_delay_cmd(&design, gain),
+        Command::Synthesize { design } => crate::design_cmd::synthesize_cmd(&design),
+        Command::Certify { certificate, json } => crate::design_cmd::certify_cmd(&certificate, json),
         Command::Report { out, quick, json } => report(out, quick, json),
     };
     match result {

@@ -1,6 +1,7 @@
 //! The command-line program of the toolkit and what it renders: figures, output files, the report.
 pub mod claims;
 pub mod cli;
+pub mod design_cmd;
 pub mod figures;
 pub mod output;
 pub mod report;

@@ -4,12 +4,14 @@
 
 pub mod adversary;
 pub mod conventions;
+pub mod corollary1;
 pub mod decay;
 pub mod fuzz;
 pub mod lemma1;
 pub mod lemma2;
 pub mod scenarios;
 pub mod section6;
+pub mod theorem2;
 pub mod verdict;
 
 pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};

@@ -1,0 +1,132 @@
+//! Corollary 1: for every K > β/N, Ω ≺ 0 is feasible for all δ below some δ* > 0.
+//!
+//! Route 1 (no solver): the proof's construction made explicit. At δ = 0 the ω̄ columns of
+//! (27) vanish but for −Z, and with `µ_i = 1`, `S_a = w1 I` the Schur complement of Ω is
+//! `F = −2µ(NK−β)‖ē‖² + 2µK ē'B2ρ̄ + K²w1‖B2ρ̄ − Nē‖² − w1‖ω̄‖² − ‖ρ̄‖²`. With
+//! `b ≥ ‖B2‖₂`, `µ = (NK−β)/(8K²b²)` and `w1 ≤ ½ min(µ(NK−β)/(K²N²), 1/(2K²b²), µ/(KN))`,
+//! every cross term is dominated: `(µK + K²w1N)² b² ≤ 2.25µ²K²b² < ½ µ(NK−β)`. The proof's
+//! "w1 and 1/w2 small" is the same certificate after normalising X1's fixed first block to 1.
+//! These multipliers are checked rigorously against the printed Ω at δ = 0, and the largest δ
+//! for which the *same* multipliers still pass is found by bisection: a δ* by continuity.
+//!
+//! Route 2 (solver): on a grid of K ∈ (β/N, 10β/N] the largest certified δ is positive, and at
+//! K ≤ β/N every δ is infeasible — Ω's leading diagonal block is 2µ(β − NK) I.
+
+use crate::verdict::{sig, ClaimReport, Profile, Table, Verdict};
+use pfc_analysis::theorem2::certify;
+use pfc_analysis::{lmi_settings, max_delay, Certificate, DesignProblem, Multipliers, SearchOptions};
+use pfc_models::Formation;
+
+/// `‖B2‖_F = (4(N−1) Σ_m h_m²)^{1/2} ≥ ‖B2‖₂`, from (13) written out: row (j,i) of B2ρ̄ is
+/// `−(h_j ρ_j − h_i ρ_i)`.
+pub fn b2_frobenius(f: &Formation, h: f64) -> f64 {
+    let n = f.n();
+    let sum: f64 = (0..n).map(|m| (f.sum_c_into(m).norm() / h).powi(2)).sum();
+    (4.0 * (n - 1) as f64 * sum).sqrt()
+}
+
+/// The explicit δ = 0 certificate of the proof of Corollary 1 (K > β/N required).
+pub fn proof_multipliers(f: &Formation, k: f64, beta: f64, h: f64) -> Multipliers {
+    let n = f.n() as f64;
+    let gap = n * k - beta;
+    let b = b2_frobenius(f, h).max(1e-300);
+    let mu = gap / (8.0 * k * k * b * b);
+    let w1 = 0.5 * (mu * gap / (k * k * n * n)).min(1.0 / (2.0 * k * k * b * b)).min(mu / (k * n));
+    Multipliers { mu, mus: vec![1.0; f.n() - 1], s: vec![[[w1, 0.0], [0.0, w1]]; f.n() * (f.n() - 1)] }
+}
+
+fn certificate(f: &Formation, k: f64, beta: f64, delta: f64, h: f64, m: &Multipliers) -> Certificate {
+    Certificate { n: f.n(), k, beta, delta, h, points: f.points().iter().map(|p| [p.x, p.y]).collect(), multipliers: m.clone() }
+}
+
+fn proven(f: &Formation, k: f64, beta: f64, delta: f64, h: f64, m: &Multipliers) -> bool {
+    certify(&certificate(f, k, beta, delta, h, m), false).is_ok_and(|c| c.rigorous)
+}
+
+/// The largest δ (to 1 %) for which the fixed multipliers `m` still prove Ω ≺ 0.
+pub fn continuity_delta(f: &Formation, k: f64, beta: f64, h: f64, m: &Multipliers) -> f64 {
+    let (mut lo, mut hi) = (0.0, 1.0);
+    while proven(f, k, beta, hi, h, m) && hi < 1e6 {
+        lo = hi;
+        hi *= 4.0;
+    }
+    while hi - lo > 0.01 * hi {
+        let mid = 0.5 * (lo + hi);
+        if proven(f, k, beta, mid, h, m) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+pub fn check(profile: Profile) -> ClaimReport {
+    let mut r = ClaimReport::new(
+        "corollary1",
+        "Corollary 1",
+        "Ω ≺ 0 of Theorem 2 holds for every δ < δ* with δ* > 0 small enough, provided K > β/N (γ = 1).",
+    );
+    let beta = 0.01;
+    let shapes: Vec<(String, Formation)> = profile.pick(
+        vec![("circle N=4".to_string(), Formation::circle(4, 6.0).expect("valid"))],
+        vec![
+            ("circle N=4".to_string(), Formation::circle(4, 6.0).expect("valid")),
+            ("circle N=8".to_string(), Formation::circle(8, 6.0).expect("valid")),
+            ("twelve".to_string(), Formation::twelve()),
+        ],
+    );
+    let factors: Vec<f64> = profile.pick(vec![1.01, 2.0, 10.0], vec![1.001, 1.01, 1.5, 2.0, 3.0, 5.0, 10.0]);
+    let below: Vec<f64> = vec![0.5, 0.9, 1.0];
+    let mut proof_table = Table {
+        caption: "Route 1: the proof's explicit multipliers (no solver), checked rigorously".into(),
+        header: vec!["formation".into(), "K / (β/N)".into(), "µ".into(), "w1".into(), "proven at δ = 0".into(), "same multipliers proven up to δ [s]".into()],
+        rows: vec![],
+    };
+    let mut grid_table = Table {
+        caption: "Route 2: largest δ with a rigorously checked solver certificate (fast search, decomposed LMI)".into(),
+        header: vec!["formation".into(), "K / (β/N)".into(), "K [1/s]".into(), "δ_max [s]".into(), "LMI solves".into()],
+        rows: vec![],
+    };
+    let mut ok = true;
+    let mut smallest_star = f64::INFINITY;
+    for (name, f) in &shapes {
+        let n = f.n() as f64;
+        let h = f.assumption1_sum_at_target();
+        let problem = DesignProblem::new(f.clone(), beta, Some(h)).expect("valid problem");
+        let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
+        for &factor in &factors {
+            let k = factor * beta / n;
+            if factor <= 2.0 {
+                let m = proof_multipliers(f, k, beta, h);
+                let at_zero = proven(f, k, beta, 0.0, h, &m);
+                let star = if at_zero { continuity_delta(f, k, beta, h, &m) } else { 0.0 };
+                ok &= at_zero && star > 0.0;
+                smallest_star = smallest_star.min(star);
+                proof_table.rows.push(vec![name.clone(), format!("{factor}"), sig(m.mu, 3), sig(m.s[0][0][0], 3), at_zero.to_string(), sig(star, 3)]);
+            }
+            let rep = max_delay(&problem, k, &options, &mut |_| {});
+            let (delta, solves) = rep.as_ref().map_or((f64::NAN, 0), |d| (d.delta_max, d.lmi_solves));
+            ok &= delta > 0.0;
+            grid_table.rows.push(vec![name.clone(), format!("{factor}"), sig(k, 4), sig(delta, 4), solves.to_string()]);
+        }
+        for &factor in &below {
+            let k = factor * beta / n;
+            let rep = max_delay(&problem, k, &options, &mut |_| {});
+            let delta = rep.as_ref().map_or(f64::NAN, |d| d.delta_max);
+            ok &= delta == 0.0;
+            grid_table.rows.push(vec![name.clone(), format!("{factor}"), sig(k, 4), format!("{} (infeasible)", sig(delta, 2)), rep.map_or(0, |d| d.lmi_solves).to_string()]);
+        }
+    }
+    r.tables.push(proof_table);
+    r.tables.push(grid_table);
+    r.numbers.insert("smallest continuity δ* of the explicit certificates [s]".into(), smallest_star);
+    r.verdict = if ok { Verdict::Verified } else { Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() } };
+    r.key_number = format!("explicit certificates proven at δ = 0 and up to δ* ≥ {} s; K ≤ β/N infeasible", sig(smallest_star, 3));
+    r.method = "Two independent routes: the proof's construction made explicit and checked rigorously (no solver), \
+                then the solver on a K grid above and below β/N. Ω's leading block 2µK As + 2µβI = 2µ(β − NK)I \
+                forbids Ω ≺ 0 for K ≤ β/N whatever the multipliers."
+        .into();
+    r.commands.push("cargo run --release -- max-delay --n 4 --gain 2.5e-3 --beta 0.01".into());
+    r
+}

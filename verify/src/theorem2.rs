@@ -1,0 +1,197 @@
+//! Theorem 2 against simulated decay (issue 5, item 4): for certified (K, δ), the delayed
+//! closed loop — simulated, not the delay-free model — must decay at rate ≥ β for every delay
+//! pattern in [τ̄ − δ/2, τ̄ + δ/2]: random, fast-switching, and adversarial.
+
+use crate::decay::{trial_kinds, DecayTrial, DelayKind, TrialSetup};
+use crate::scenarios;
+use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Verdict};
+use pfc_analysis::{lmi_settings, max_delay, DesignProblem, DesignReport, SearchOptions};
+use pfc_models::{DelayBounds, Formation};
+
+/// A fitted rate counts as below β only beyond this relative slack (fit noise, O(dt)).
+const RATE_SLACK: f64 = 0.02;
+
+/// One certified case of the check.
+pub struct Case {
+    pub name: &'static str,
+    pub formation: Formation,
+    pub gain: f64,
+    pub dt: f64,
+}
+
+fn cases(profile: Profile) -> Vec<Case> {
+    let circle = |n| Formation::circle(n, 6.0).expect("valid");
+    let all = vec![
+        Case { name: "circle N=4, K=5.0e-3", formation: circle(4), gain: 5.0e-3, dt: 0.01 },
+        Case { name: "circle N=6, K=3.3e-3", formation: circle(6), gain: 3.3e-3, dt: 0.01 },
+        Case { name: "circle N=8, K=2.6e-3", formation: circle(8), gain: 2.6e-3, dt: 0.02 },
+        Case { name: "twelve, K=1.7e-3", formation: Formation::twelve(), gain: 1.7e-3, dt: 0.02 },
+    ];
+    all.into_iter().take(profile.pick(1, 4)).collect()
+}
+
+/// The certified δ_max of a gain (β = 0.01, default H).
+pub fn certified(f: &Formation, k: f64, beta: f64) -> Option<DesignReport> {
+    let problem = DesignProblem::new(f.clone(), beta, None).ok()?;
+    let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
+    max_delay(&problem, k, &options, &mut |_| {}).ok()
+}
+
+/// Runs `budget` trials in `[τ̄ − δ/2, τ̄ + δ/2]`; returns them with the worst first.
+pub fn trials(case: &Case, mean: f64, delta: f64, budget: usize, seed: u64) -> (TrialSetup, Vec<DecayTrial>) {
+    let bounds = DelayBounds::centred(mean, delta).expect("δ ≤ 2τ̄ by construction");
+    let setup = TrialSetup {
+        formation: case.formation.clone(),
+        gain: case.gain,
+        gamma: 1.0,
+        bounds,
+        duration: (3.0 * bounds.hi()).max(300.0),
+        dt: case.dt,
+    };
+    let mut out: Vec<DecayTrial> = trial_kinds(bounds, case.dt, budget, seed)
+        .into_iter()
+        .filter_map(|(kind, s)| setup.run(&kind, s, false).ok().map(|(t, _)| t))
+        .collect();
+    out.sort_by(|a, b| rate_of(a).total_cmp(&rate_of(b)));
+    (setup, out)
+}
+
+fn rate_of(t: &DecayTrial) -> f64 {
+    t.rate.unwrap_or(f64::NEG_INFINITY)
+}
+
+fn kind_label(k: &DelayKind) -> String {
+    match k {
+        DelayKind::Pattern(p) => format!("{p:?}").chars().take(60).collect(),
+        DelayKind::Adversary { every } => format!("greedy adversary, decides every {every} steps"),
+    }
+}
+
+pub fn check(profile: Profile) -> ClaimReport {
+    let beta = 0.01;
+    let mut r = ClaimReport::new(
+        "theorem2",
+        "Theorem 2",
+        "If Ω ≺ 0 of (27) is feasible for (K, δ, β), the loop (1) + (6) with γ = 1 is robustly β-stable for all delays \
+         τ_ji(t) ∈ [τ_lo, τ_hi] with τ_hi − τ_lo = δ (V of (28) decays at 2β, so ‖ē‖ at β).",
+    );
+    let budget = profile.pick(6, 24);
+    let mut table = Table {
+        caption: format!("Certified δ_max (β = {beta}, H = Σ‖c_ji‖²) and the simulated decay of ‖ē‖ over {budget} trials per mean delay"),
+        header: vec!["case".into(), "δ_max [s]".into(), "rigorous".into(), "τ̄ [s]".into(), "worst fitted rate [1/s]".into(), "worst envelope rate [1/s]".into(), "worst trial".into()],
+        rows: vec![],
+    };
+    let mut conservatism = Table {
+        caption: "Conservatism: the smallest tested δ at which some trial decays slower than β (τ̄ = 150 s)".into(),
+        header: vec!["case".into(), "δ_max certified [s]".into(), "first δ with a trial below β [s]".into(), "ratio".into()],
+        rows: vec![],
+    };
+    let mut failure: Option<Counterexample> = None;
+    let mut worst_overall = f64::INFINITY;
+    let mut uncertified = 0;
+    for case in cases(profile) {
+        let Some(rep) = certified(&case.formation, case.gain, beta) else {
+            uncertified += 1;
+            continue;
+        };
+        let delta = rep.delta_max;
+        let rigorous = rep.check.as_ref().is_some_and(|c| c.rigorous);
+        if delta <= 0.0 || !rigorous {
+            uncertified += 1;
+            table.rows.push(vec![case.name.into(), sig(delta, 4), rigorous.to_string(), "—".into(), "—".into(), "—".into(), "no certificate".into()]);
+            continue;
+        }
+        for mean in [0.5 * delta, 150.0_f64.max(0.5 * delta)] {
+            let (setup, ts) = trials(&case, mean, delta, budget, 17);
+            let Some(worst) = ts.first() else { continue };
+            let envelope = ts.iter().map(|t| t.envelope_rate).fold(f64::INFINITY, f64::min);
+            worst_overall = worst_overall.min(rate_of(worst));
+            table.rows.push(vec![case.name.into(), sig(delta, 4), rigorous.to_string(), sig(mean, 4), sig(rate_of(worst), 4), sig(envelope, 4), kind_label(&worst.kind)]);
+            if rate_of(worst) < beta * (1.0 - RATE_SLACK) && failure.is_none() {
+                failure = Some(counterexample(&case, &setup, worst, delta, mean));
+            }
+        }
+        if profile == Profile::Full || conservatism.rows.is_empty() {
+            let first_bad = [1.5, 2.0, 3.0, 4.0, 6.0]
+                .iter()
+                .map(|m| m * delta)
+                .filter(|d| *d <= 300.0)
+                .find(|d| trials(&case, 150.0, *d, profile.pick(4, 12), 5).1.first().is_some_and(|t| rate_of(t) < beta));
+            conservatism.rows.push(vec![
+                case.name.into(),
+                sig(delta, 4),
+                first_bad.map_or("none up to 6 δ_max (or 300 s)".into(), |d| sig(d, 4)),
+                first_bad.map_or("—".into(), |d| sig(d / delta, 3)),
+            ]);
+        }
+        r.numbers.insert(format!("{} δ_max [s]", case.name), delta);
+    }
+    r.tables.push(table);
+    r.tables.push(conservatism);
+    r.tables.push(paper_scenarios_inside(profile));
+    r.numbers.insert("worst fitted decay rate over all certified trials [1/s]".into(), worst_overall);
+    r.verdict = match (failure, uncertified) {
+        (Some(cx), _) => Verdict::Refuted { counterexample: cx },
+        (None, 0) => Verdict::Verified,
+        (None, u) => Verdict::Inconclusive { why: format!("{u} case(s) had no rigorous certificate to test") },
+    };
+    r.key_number = format!("worst simulated rate {} 1/s vs β = {beta} at the certified δ_max", sig(worst_overall, 3));
+    r.method = format!(
+        "For each case, δ_max of the decomposed LMI (fast search; every certificate re-checked rigorously against the \
+         printed Ω). Then the delayed closed loop is simulated with delays in [τ̄ − δ/2, τ̄ + δ/2] for τ̄ = δ/2 \
+         (τ_lo = 0) and τ̄ = 150 s: uniform random with dwell δ/10 and one step, one-step square waves, slow square \
+         waves, and a greedy adversary choosing τ_lo or τ_hi per pair to maximise the growth of V (every step and \
+         every 100 steps). Fitted rate: least squares of ln‖ē‖ over t ≥ τ_hi; verified when every trial reaches β \
+         within {}%. Envelope rate: min over t ≥ T/4 of −ln(‖ē(t)‖/‖ē(0)‖)/t, the constant-free form.",
+        RATE_SLACK * 100.0
+    );
+    r.notes.push(
+        "The fitted rate of a single run can exceed β by much even when the certificate is tight: the check can refute \
+         Theorem 2 (a certified δ with a slower trial) but a pass only means no counterexample was found within the \
+         budget."
+            .into(),
+    );
+    r
+}
+
+fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f64, mean: f64) -> Counterexample {
+    let name = "theorem2-counterexample";
+    let replay = setup.run(&worst.kind, worst.seed, true).ok().map(|(_, tr)| setup.scenario(name, worst.seed, &tr, &format!("{name}.delays.csv")));
+    Counterexample {
+        description: format!(
+            "{}: certified δ_max = {} s, delays in [{}, {}] s ({}), seed {}: fitted decay rate {} 1/s < β",
+            case.name,
+            sig(delta, 4),
+            sig(mean - delta / 2.0, 4),
+            sig(mean + delta / 2.0, 4),
+            kind_label(&worst.kind),
+            worst.seed,
+            sig(rate_of(worst), 4)
+        ),
+        parameters: [("K", format!("{:?}", case.gain)), ("delta", format!("{delta:?}")), ("mean delay", format!("{mean:?}"))]
+            .into_iter()
+            .map(|(a, b)| (a.to_string(), b))
+            .collect(),
+        scenario: replay.as_ref().map(|(file, _)| file.to_toml()),
+        replay: replay.map(|(_, csv)| (format!("{name}.delays.csv"), csv)),
+    }
+}
+
+/// Whether each of the paper's own simulated predictor scenarios lies inside the region its
+/// theorem certifies: δ of the scenario ≤ δ_max(K).
+fn paper_scenarios_inside(profile: Profile) -> Table {
+    let mut t = Table {
+        caption: "The paper's simulated predictor runs (Section 6) against the interval Theorem 2 certifies for their gain (β = 0.01, H = Σ‖c_ji‖²)".into(),
+        header: vec!["scenario".into(), "K".into(), "δ simulated [s]".into(), "δ_max certified [s]".into(), "inside".into()],
+        rows: vec![],
+    };
+    let names: Vec<&str> = scenarios::SECTION6.iter().map(|(n, _)| *n).filter(|n| n.ends_with("gamma1")).collect();
+    for name in names.into_iter().take(profile.pick(1, 6)) {
+        let sc = scenarios::build(&scenarios::file(name));
+        let k = sc.system.controller.gain();
+        let delta = sc.bounds.delta();
+        let dmax = certified(&sc.system.formation, k, 0.01).map_or(f64::NAN, |r| r.delta_max);
+        t.rows.push(vec![name.into(), sig(k, 2), sig(delta, 3), sig(dmax, 4), if dmax >= delta { "yes".into() } else { "NO".into() }]);
+    }
+    t
+}
