@@ -10,6 +10,7 @@ pub mod decomposition;
 pub mod error;
 pub mod lemma2;
 pub mod omega;
+pub mod search;
 pub mod theorem2;
 pub mod units;
 

@@ -1,0 +1,741 @@
+//! Algorithms 1 and 2 of Section 5, exactly as printed, and a faster search that reaches the
+//! same answer with far fewer LMI solves. Both run on a feasibility oracle `(K, δ) ↦ Decision`
+//! (one LMI solve per call), so they are testable without a solver.
+//!
+//! Clarabel has no warm start: every solve starts from scratch. The fast search saves solves
+//! instead: it brackets δ_max and then interpolates the solver's margin t*(δ), which crosses
+//! zero at δ_max; it warm-starts each bracket from the previous gain's δ_max; and it maximises
+//! δ_max(K) by Brent's method on K.
+
+use crate::certificate::Certificate;
+use crate::check::Check;
+use crate::error::{AnalysisError, Result};
+use serde::{Deserialize, Serialize};
+
+/// The verdict of one LMI solve at (K, δ).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Decision {
+    /// True only when the solver's certificate passed the rigorous check against Ω of (27).
+    pub feasible: bool,
+    /// The solver's optimal margin t* (nondimensional); t* > 0 claims feasibility.
+    pub solver_margin: f64,
+    /// The certificate, when feasible.
+    pub certificate: Option<Certificate>,
+    /// The rigorous check, when one was run (t* > 0).
+    pub check: Option<Check>,
+    /// The solver's status.
+    pub status: String,
+    pub iterations: u32,
+}
+
+/// One report per LMI solve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Progress {
+    pub solves: usize,
+    pub k: f64,
+    pub delta: f64,
+    pub feasible: bool,
+}
+
+/// The printed algorithms or the fast search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    Printed,
+    Fast,
+}
+
+/// Why a search stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stop {
+    /// The algorithm's own stopping rule.
+    Converged,
+    /// The iteration limit p_max.
+    IterationLimit,
+    /// Algorithm 1's start δ* was infeasible (Corollary 1 needs K > β/N): δ_max = 0.
+    StartInfeasible,
+}
+
+/// The parameters of Algorithms 1–2; the defaults are the paper's (Section 6.1), except the
+/// iteration limits p_max, which the paper does not give.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PrintedParameters {
+    /// ΔK = 1e-3 (1/s).
+    pub delta_k: f64,
+    /// γK = 0.5.
+    pub gamma_k: f64,
+    /// Δδ = 1 s.
+    pub delta_delta: f64,
+    /// γδ = 0.5.
+    pub gamma_delta: f64,
+    /// εK = 1 (%).
+    pub eps_k_percent: f64,
+    /// εδ = 1 (%).
+    pub eps_delta_percent: f64,
+    /// K* = β/N + 1e-6: this is the 1e-6.
+    pub k_start_offset: f64,
+    /// δ* = 1e-6 s.
+    pub delta_start: f64,
+    /// p_max of Algorithm 1 (each iteration one solve); 1000.
+    pub p_max_delay: usize,
+    /// p_max of Algorithm 2; 25, the top of the paper's reported 15–25 iterations. It matters:
+    /// Algorithm 1 returns δ on a grid of its step sizes, so near the optimum neighbouring
+    /// gains tie, a tie counts as "no increase", and the K loop reverses and halves its step
+    /// without ever meeting its stopping test.
+    pub p_max_gain: usize,
+}
+
+impl Default for PrintedParameters {
+    fn default() -> Self {
+        Self {
+            delta_k: 1e-3,
+            gamma_k: 0.5,
+            delta_delta: 1.0,
+            gamma_delta: 0.5,
+            eps_k_percent: 1.0,
+            eps_delta_percent: 1.0,
+            k_start_offset: 1e-6,
+            delta_start: 1e-6,
+            p_max_delay: 1000,
+            p_max_gain: 25,
+        }
+    }
+}
+
+impl PrintedParameters {
+    pub fn validate(&self) -> Result<()> {
+        let positive = [
+            ("delta_k", self.delta_k),
+            ("delta_delta", self.delta_delta),
+            ("eps_k_percent", self.eps_k_percent),
+            ("eps_delta_percent", self.eps_delta_percent),
+            ("k_start_offset", self.k_start_offset),
+            ("delta_start", self.delta_start),
+        ];
+        for (what, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(AnalysisError::SearchParameter { what, why: format!("must be finite and > 0, got {v}") });
+            }
+        }
+        for (what, v) in [("gamma_k", self.gamma_k), ("gamma_delta", self.gamma_delta)] {
+            if !(v > 0.0 && v < 1.0) {
+                return Err(AnalysisError::SearchParameter { what, why: format!("must lie in (0, 1), got {v}") });
+            }
+        }
+        for (what, v) in [("p_max_delay", self.p_max_delay), ("p_max_gain", self.p_max_gain)] {
+            if v == 0 {
+                return Err(AnalysisError::SearchParameter { what, why: "must be at least 1".into() });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The parameters of the fast search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FastParameters {
+    /// Relative width of the final δ bracket: `δ_hi/δ_lo ≤ 1 + delta_tolerance`.
+    pub delta_tolerance: f64,
+    /// Relative width of the final K bracket.
+    pub k_tolerance: f64,
+    /// The smallest δ tried before declaring δ_max = 0 (as δ* of the printed algorithm).
+    pub delta_floor: f64,
+    /// A limit on solves per δ search.
+    pub max_solves: usize,
+}
+
+impl Default for FastParameters {
+    fn default() -> Self {
+        Self { delta_tolerance: 1e-2, k_tolerance: 1e-2, delta_floor: 1e-6, max_solves: 60 }
+    }
+}
+
+impl FastParameters {
+    pub fn validate(&self) -> Result<()> {
+        for (what, v) in [("delta_tolerance", self.delta_tolerance), ("k_tolerance", self.k_tolerance)] {
+            if !(v > 0.0 && v < 1.0) {
+                return Err(AnalysisError::SearchParameter { what, why: format!("must lie in (0, 1), got {v}") });
+            }
+        }
+        if !(self.delta_floor.is_finite() && self.delta_floor > 0.0) {
+            return Err(AnalysisError::SearchParameter {
+                what: "delta_floor",
+                why: format!("must be finite and > 0, got {}", self.delta_floor),
+            });
+        }
+        if self.max_solves < 2 {
+            return Err(AnalysisError::SearchParameter { what: "max_solves", why: "must be at least 2".into() });
+        }
+        Ok(())
+    }
+}
+
+/// The feasibility oracle: one LMI solve at (K, δ).
+pub type Oracle<'a> = dyn FnMut(f64, f64) -> Result<Decision> + 'a;
+
+/// Counts solves and reports progress.
+pub struct Session<'a, 'b> {
+    oracle: &'a mut Oracle<'b>,
+    progress: &'a mut dyn FnMut(Progress),
+    pub solves: usize,
+}
+
+impl<'a, 'b> Session<'a, 'b> {
+    pub fn new(oracle: &'a mut Oracle<'b>, progress: &'a mut dyn FnMut(Progress)) -> Self {
+        Self { oracle, progress, solves: 0 }
+    }
+
+    fn decide(&mut self, k: f64, delta: f64) -> Result<Decision> {
+        let d = (self.oracle)(k, delta)?;
+        self.solves += 1;
+        (self.progress)(Progress { solves: self.solves, k, delta, feasible: d.feasible });
+        Ok(d)
+    }
+}
+
+/// The largest δ found feasible for one K.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DelaySearch {
+    pub k: f64,
+    /// The certified δ_max (0 if none was found feasible).
+    pub delta_max: f64,
+    /// The smallest δ found infeasible, if any (δ_max lies in `[delta_max, delta_upper)`).
+    pub delta_upper: Option<f64>,
+    /// The solver-margin interpolation of the crossing (fast search only).
+    pub delta_estimate: Option<f64>,
+    pub certificate: Option<Certificate>,
+    pub solves: usize,
+    pub iterations: usize,
+    pub stop: Stop,
+}
+
+/// Algorithm 1, as printed: from δ* step up by Δδ while feasible; on an infeasible step go
+/// back and shrink the step by γδ; stop at a feasible δ with `|δ − δ_prev|/δ < εδ/100` and
+/// return δ_prev. If δ* itself is infeasible the printed loop would step to negative δ;
+/// this returns δ_max = 0 with [`Stop::StartInfeasible`] instead.
+pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters) -> Result<DelaySearch> {
+    par.validate()?;
+    let start = session.solves;
+    let (mut delta_prev, mut delta, mut step) = (0.0, par.delta_start, par.delta_delta);
+    let mut certificate = None;
+    let mut upper: Option<f64> = None;
+    let mut p = 0;
+    let mut stop = Stop::IterationLimit;
+    while p < par.p_max_delay {
+        let d = session.decide(k, delta)?;
+        if d.feasible {
+            if ((delta - delta_prev) / delta).abs() < par.eps_delta_percent / 100.0 {
+                stop = Stop::Converged;
+                break;
+            }
+            delta_prev = delta;
+            certificate = d.certificate;
+        } else {
+            upper = Some(upper.map_or(delta, |u| u.min(delta)));
+            if delta_prev == 0.0 {
+                stop = Stop::StartInfeasible;
+                p += 1;
+                break;
+            }
+            delta -= step;
+            step *= par.gamma_delta;
+        }
+        delta += step;
+        p += 1;
+    }
+    Ok(DelaySearch {
+        k,
+        delta_max: delta_prev,
+        delta_upper: upper,
+        delta_estimate: None,
+        certificate,
+        solves: session.solves - start,
+        iterations: p,
+        stop,
+    })
+}
+
+/// The gain that maximises δ_max, with the evaluated curve.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GainSearch {
+    pub k: f64,
+    pub delta: DelaySearch,
+    /// Every (K, δ_max) evaluated, in order.
+    pub curve: Vec<(f64, f64)>,
+    pub solves: usize,
+    /// Iterations of the K loop.
+    pub iterations: usize,
+    pub stop: Stop,
+}
+
+/// Algorithm 2, as printed: from K* = β/N + 1e-6 step K by ΔK; whenever δ_max does not
+/// increase, reverse and shrink the step (ΔK := −γK ΔK); stop when δ_max increased and
+/// `|K − K_prev|/K < εK/100`, returning that K. A K ≤ 0 (Theorem 2 needs K > 0) counts as
+/// δ_max = 0 without a solve. When p_max is reached, the gain of the last increase is returned.
+pub fn algorithm2_printed(session: &mut Session, n: usize, beta: f64, par: &PrintedParameters) -> Result<GainSearch> {
+    par.validate()?;
+    let start = session.solves;
+    let (mut k_prev, mut delta_prev) = (0.0, 0.0);
+    let mut k = beta / n as f64 + par.k_start_offset;
+    let mut step = par.delta_k;
+    let mut curve = Vec::new();
+    let mut best: Option<DelaySearch> = None;
+    let mut p = 0;
+    let mut stop = Stop::IterationLimit;
+    while p < par.p_max_gain {
+        let search = if k > 0.0 { algorithm1_printed(session, k, par)? } else { zero_delay(k) };
+        curve.push((k, search.delta_max));
+        let delta = search.delta_max;
+        if delta > delta_prev {
+            let converged = ((k - k_prev) / k).abs() < par.eps_k_percent / 100.0;
+            best = Some(search);
+            if converged {
+                stop = Stop::Converged;
+                p += 1;
+                break;
+            }
+            k_prev = k;
+        } else {
+            step = -par.gamma_k * step;
+        }
+        k += step;
+        delta_prev = delta;
+        p += 1;
+    }
+    let delta = best.unwrap_or_else(|| zero_delay(k_prev));
+    Ok(GainSearch { k: delta.k, delta, curve, solves: session.solves - start, iterations: p, stop })
+}
+
+fn zero_delay(k: f64) -> DelaySearch {
+    DelaySearch {
+        k,
+        delta_max: 0.0,
+        delta_upper: None,
+        delta_estimate: None,
+        certificate: None,
+        solves: 0,
+        iterations: 0,
+        stop: Stop::StartInfeasible,
+    }
+}
+
+/// A probed point of the δ search: δ and the solver margin t*(δ), taken positive when the
+/// certificate passed the rigorous check and ≤ 0 otherwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Probe {
+    delta: f64,
+    margin: f64,
+}
+
+/// The zero of the line through `(lo, t_lo)` and `(hi, t_hi)`, `t_lo > 0 ≥ t_hi`.
+fn secant_root(lo: Probe, hi: Probe) -> f64 {
+    lo.delta + (hi.delta - lo.delta) * lo.margin / (lo.margin - hi.margin)
+}
+
+/// The state of one fast δ search.
+struct DelayRun<'s, 'a, 'b> {
+    session: &'s mut Session<'a, 'b>,
+    k: f64,
+    par: FastParameters,
+    lo: Option<Probe>,
+    hi: Option<Probe>,
+    certificate: Option<Certificate>,
+    start: usize,
+}
+
+impl DelayRun<'_, '_, '_> {
+    fn budget_left(&self) -> bool {
+        self.session.solves - self.start < self.par.max_solves
+    }
+
+    /// One solve; keeps the largest feasible and the smallest infeasible δ.
+    fn probe(&mut self, delta: f64) -> Result<bool> {
+        let d = self.session.decide(self.k, delta)?;
+        if d.feasible {
+            let p = Probe { delta, margin: d.solver_margin.max(f64::MIN_POSITIVE) };
+            if self.lo.is_none_or(|l| delta > l.delta) {
+                self.lo = Some(p);
+                self.certificate = d.certificate;
+            }
+        } else {
+            let p = Probe { delta, margin: d.solver_margin.min(0.0) };
+            if self.hi.is_none_or(|h| delta < h.delta) {
+                self.hi = Some(p);
+            }
+        }
+        Ok(d.feasible)
+    }
+
+    /// Geometric expansion (feasible) or contraction (infeasible) from the guess, by factors
+    /// 1.25, 1.25², 1.25⁴, … until δ_max is bracketed. `Some(stop)` if it cannot be.
+    fn bracket(&mut self, guess: f64) -> Result<Option<Stop>> {
+        let mut delta = guess.max(self.par.delta_floor);
+        let mut factor = 1.25f64;
+        while self.lo.is_none() || self.hi.is_none() {
+            if !self.budget_left() {
+                return Ok(Some(if self.lo.is_some() { Stop::IterationLimit } else { Stop::StartInfeasible }));
+            }
+            if self.probe(delta)? {
+                delta *= factor;
+            } else if delta <= self.par.delta_floor {
+                return Ok(Some(Stop::StartInfeasible));
+            } else {
+                delta = (delta / factor).max(self.par.delta_floor);
+            }
+            factor = (factor * factor).min(1e3);
+        }
+        Ok(None)
+    }
+
+    /// Probes just beyond the secant root, on the side opposite to the last move, so that
+    /// two good probes close the bracket; bisects (geometrically) after a poor step.
+    fn refine(&mut self) -> Result<Stop> {
+        let tol = self.par.delta_tolerance;
+        let (mut aim_above, mut bisect) = (true, false);
+        while let (Some(l), Some(h)) = (self.lo, self.hi) {
+            if h.delta <= l.delta * (1.0 + tol) {
+                return Ok(Stop::Converged);
+            }
+            if !self.budget_left() {
+                return Ok(Stop::IterationLimit);
+            }
+            let width = (h.delta / l.delta).ln();
+            let next = if bisect {
+                (l.delta * h.delta).sqrt()
+            } else {
+                let offset = if aim_above { 1.0 + tol / 3.0 } else { 1.0 - tol / 3.0 };
+                let (min, max) = (l.delta * (1.0 + tol / 4.0), h.delta / (1.0 + tol / 4.0));
+                if min < max {
+                    (secant_root(l, h) * offset).clamp(min, max)
+                } else {
+                    (l.delta * h.delta).sqrt()
+                }
+            };
+            aim_above = self.probe(next)?;
+            let (l, h) = (self.lo.unwrap_or(l), self.hi.unwrap_or(h));
+            bisect = (h.delta / l.delta).ln() > 0.5 * width;
+        }
+        Ok(Stop::Converged)
+    }
+}
+
+/// The fast δ search for one K: bracket δ_max from `guess` (e.g. the previous gain's
+/// δ_max), then close the bracket `[lo, hi)` (lo certified feasible, hi not) around the
+/// zero of the solver margin t*(δ) until `hi/lo ≤ 1 + delta_tolerance`.
+pub fn max_delay_fast(session: &mut Session, k: f64, guess: f64, par: &FastParameters) -> Result<DelaySearch> {
+    par.validate()?;
+    if !(guess.is_finite() && guess > 0.0) {
+        return Err(AnalysisError::SearchParameter { what: "guess", why: format!("must be finite and > 0, got {guess}") });
+    }
+    let start = session.solves;
+    let mut run = DelayRun { session, k, par: *par, lo: None, hi: None, certificate: None, start };
+    let stop = match run.bracket(guess)? {
+        Some(stop) => stop,
+        None => run.refine()?,
+    };
+    let solves = run.session.solves - start;
+    Ok(DelaySearch {
+        k,
+        delta_max: run.lo.map_or(0.0, |p| p.delta),
+        delta_upper: run.hi.map(|p| p.delta),
+        delta_estimate: run.lo.zip(run.hi).map(|(l, h)| secant_root(l, h)),
+        certificate: run.certificate,
+        solves,
+        iterations: solves,
+        stop,
+    })
+}
+
+/// The value a K search compares: the margin-interpolated crossing when bracketed.
+fn delay_value(d: &DelaySearch) -> f64 {
+    d.delta_estimate.unwrap_or(d.delta_max)
+}
+
+/// The fast K search: maximise δ_max(K) over K > β/N by bracketing and Brent's method on
+/// κ = KN/β, each δ_max warm-started from the nearest gain already evaluated; the first one
+/// starts from δ = 1/(NK) (one nondimensional time unit). Needs β > 0: with β = 0 the LMI is
+/// invariant under (K, δ) ↦ (λK, δ/λ), so δ_max(K) ∝ 1/K has no maximum.
+pub fn algorithm2_fast(session: &mut Session, n: usize, beta: f64, par: &FastParameters) -> Result<GainSearch> {
+    par.validate()?;
+    if !(beta.is_finite() && beta > 0.0) {
+        return Err(AnalysisError::SearchParameter {
+            what: "beta",
+            why: format!(
+                "the gain search needs beta > 0, got {beta}: at beta = 0, delta_max(K) is proportional to 1/K and has no maximum"
+            ),
+        });
+    }
+    let start = session.solves;
+    let mut gains = GainEvaluator { n, beta, par: *par, evaluated: Vec::new() };
+    let stop = match gains.bracket(session)? {
+        Some(bracket) => {
+            gains.brent(session, bracket)?;
+            Stop::Converged
+        }
+        None => Stop::IterationLimit,
+    };
+    let best = gains.best();
+    let curve = gains.evaluated.iter().map(|d| (d.k, d.delta_max)).collect();
+    let iterations = gains.evaluated.len();
+    Ok(GainSearch { k: best.k, delta: best, curve, solves: session.solves - start, iterations, stop })
+}
+
+/// The K points of a fast gain search, in the variable κ = KN/β.
+struct GainEvaluator {
+    n: usize,
+    beta: f64,
+    par: FastParameters,
+    evaluated: Vec<DelaySearch>,
+}
+
+impl GainEvaluator {
+    fn k_of(&self, kappa: f64) -> f64 {
+        kappa * self.beta / self.n as f64
+    }
+
+    /// δ_max at κ (cached), from the nearest evaluated gain's δ_max.
+    fn value(&mut self, session: &mut Session, kappa: f64) -> Result<f64> {
+        let k = self.k_of(kappa);
+        if let Some(d) = self.evaluated.iter().find(|d| d.k == k) {
+            return Ok(delay_value(d));
+        }
+        let nearest = self
+            .evaluated
+            .iter()
+            .filter(|d| d.delta_max > 0.0)
+            .min_by(|a, b| (a.k / k).ln().abs().total_cmp(&(b.k / k).ln().abs()));
+        let guess = nearest.map_or(1.0 / (self.n as f64 * k), delay_value);
+        let d = max_delay_fast(session, k, guess, &self.par)?;
+        let v = delay_value(&d);
+        self.evaluated.push(d);
+        Ok(v)
+    }
+
+    fn best(&self) -> DelaySearch {
+        self.evaluated
+            .iter()
+            .max_by(|a, b| delay_value(a).total_cmp(&delay_value(b)))
+            .cloned()
+            .unwrap_or_else(|| zero_delay(self.k_of(2.0)))
+    }
+
+    /// `(a, b, c)`, a < b < c in κ, with δ(b) ≥ δ(a), δ(c): from κ = 2 and 3 upwards by
+    /// golden steps, or downwards halving the distance to κ = 1 (where δ_max → 0).
+    fn bracket(&mut self, session: &mut Session) -> Result<Option<(f64, f64, f64)>> {
+        const GOLDEN: f64 = 1.618_033_988_749_895;
+        let (mut a, mut b, mut c) = (1.5, 2.0, 3.0);
+        let (mut fb, mut fc) = (self.value(session, b)?, self.value(session, c)?);
+        for _ in 0..40 {
+            if fc > fb {
+                (a, b, fb) = (b, c, fc);
+                c = b + GOLDEN * (b - a);
+                fc = self.value(session, c)?;
+                continue;
+            }
+            let fa = self.value(session, a)?;
+            if fa > fb {
+                (c, fc, b, fb) = (b, fb, a, fa);
+                a = 1.0 + (a - 1.0) / 2.0;
+                continue;
+            }
+            return Ok((fb > 0.0).then_some((a, b, c)));
+        }
+        Ok(None)
+    }
+
+    /// Brent's method (golden section with parabolic steps; Brent, *Algorithms for
+    /// Minimization without Derivatives*, 1973, ch. 5) maximising δ_max on the bracket, to a
+    /// final bracket of relative width k_tolerance.
+    fn brent(&mut self, session: &mut Session, (mut a, b, mut c): (f64, f64, f64)) -> Result<()> {
+        const CGOLD: f64 = 0.381_966_011_250_105;
+        let tol = self.par.k_tolerance / 4.0;
+        let (mut x, mut w, mut v) = (b, b, b);
+        let fb = -self.value(session, b)?;
+        let (mut fx, mut fw, mut fv) = (fb, fb, fb);
+        let (mut d, mut e) = (0.0f64, 0.0f64);
+        for _ in 0..100 {
+            let xm = 0.5 * (a + c);
+            let tol1 = tol * x.abs();
+            let tol2 = 2.0 * tol1;
+            if (x - xm).abs() <= tol2 - 0.5 * (c - a) {
+                break;
+            }
+            let mut golden = true;
+            if e.abs() > tol1 {
+                let r = (x - w) * (fx - fv);
+                let q = (x - v) * (fx - fw);
+                let mut p = (x - v) * q - (x - w) * r;
+                let mut q = 2.0 * (q - r);
+                if q > 0.0 {
+                    p = -p;
+                }
+                q = q.abs();
+                let e_old = e;
+                e = d;
+                if p.abs() < (0.5 * q * e_old).abs() && p > q * (a - x) && p < q * (c - x) {
+                    d = p / q;
+                    let u = x + d;
+                    if u - a < tol2 || c - u < tol2 {
+                        d = tol1.copysign(xm - x);
+                    }
+                    golden = false;
+                }
+            }
+            if golden {
+                e = if x >= xm { a - x } else { c - x };
+                d = CGOLD * e;
+            }
+            let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
+            let fu = -self.value(session, u)?;
+            if fu <= fx {
+                if u >= x {
+                    a = x;
+                } else {
+                    c = x;
+                }
+                (v, w, x) = (w, x, u);
+                (fv, fw, fx) = (fw, fx, fu);
+            } else {
+                if u < x {
+                    a = u;
+                } else {
+                    c = u;
+                }
+                if fu <= fw || w == x {
+                    (v, w) = (w, u);
+                    (fv, fw) = (fw, fu);
+                } else if fu <= fv || v == x || v == w {
+                    v = u;
+                    fv = fu;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BETA: f64 = 0.01;
+    const N: usize = 4;
+
+    /// A synthetic δ_max(K) = D(κ − 1)/κ², κ = KN/β, maximal (D/4) at κ = 2, zero at κ ≤ 1.
+    fn truth(k: f64, d: f64) -> f64 {
+        let kappa = k * N as f64 / BETA;
+        if kappa <= 1.0 {
+            0.0
+        } else {
+            d * (kappa - 1.0) / (kappa * kappa)
+        }
+    }
+
+    /// An oracle feasible exactly below `truth`, with a margin linear in δ (curved in K).
+    fn oracle(d: f64) -> impl FnMut(f64, f64) -> Result<Decision> {
+        move |k, delta| {
+            let t = truth(k, d);
+            let margin = if t > 0.0 { 0.1 * (t - delta) / t } else { -1.0 };
+            Ok(Decision {
+                feasible: delta < t,
+                solver_margin: margin,
+                certificate: None,
+                check: None,
+                status: "synthetic".into(),
+                iterations: 0,
+            })
+        }
+    }
+
+    fn run<T>(d: f64, f: impl FnOnce(&mut Session) -> Result<T>) -> (T, Vec<Progress>) {
+        let mut o = oracle(d);
+        let mut log = Vec::new();
+        let mut progress = |p: Progress| log.push(p);
+        let mut session = Session::new(&mut o, &mut progress);
+        let out = f(&mut session).unwrap();
+        (out, log)
+    }
+
+    #[test]
+    fn algorithm1_printed_ends_within_twice_eps_below_delta_max() {
+        let k = 2.0 * BETA / N as f64;
+        let t = truth(k, 320.0); // 80 s
+        let (r, log) = run(320.0, |s| algorithm1_printed(s, k, &PrintedParameters::default()));
+        assert_eq!(r.stop, Stop::Converged);
+        assert!(r.delta_max < t && r.delta_max > t * (1.0 - 0.02), "{} vs {t}", r.delta_max);
+        assert_eq!(r.solves, log.len());
+        // 1 s steps up to 80 s, then halvings: about 80 solves
+        assert!(r.solves > 80 && r.solves < 100, "{}", r.solves);
+    }
+
+    /// A property of the printed Algorithm 1 with Δδ = 1 s and εδ = 1 %: once δ ≥ 100 s a
+    /// feasible 1-s step passes the stopping test, so it never returns more than ~100 s.
+    #[test]
+    fn algorithm1_printed_saturates_near_one_hundred_seconds() {
+        let k = 2.0 * BETA / N as f64;
+        assert!(truth(k, 2000.0) > 400.0);
+        let (r, _) = run(2000.0, |s| algorithm1_printed(s, k, &PrintedParameters::default()));
+        assert!(r.delta_max >= 99.0 && r.delta_max <= 101.0, "{}", r.delta_max);
+    }
+
+    #[test]
+    fn algorithm1_printed_with_an_infeasible_start_returns_zero() {
+        let (r, log) = run(320.0, |s| algorithm1_printed(s, 0.5 * BETA / N as f64, &PrintedParameters::default()));
+        assert_eq!((r.delta_max, r.stop, log.len()), (0.0, Stop::StartInfeasible, 1));
+    }
+
+    #[test]
+    fn printed_and_fast_gain_searches_agree_and_fast_needs_far_fewer_solves() {
+        let (printed, _) = run(320.0, |s| algorithm2_printed(s, N, BETA, &PrintedParameters::default()));
+        let (fast, _) = run(320.0, |s| algorithm2_fast(s, N, BETA, &FastParameters::default()));
+        let k_opt = 2.0 * BETA / N as f64;
+        // Algorithm 1's quantised δ ties near the optimum: the printed K loop never stops
+        assert_eq!(printed.stop, Stop::IterationLimit);
+        assert_eq!(printed.iterations, 25);
+        assert_eq!(fast.stop, Stop::Converged);
+        assert!((printed.k / k_opt - 1.0).abs() < 0.1, "printed K = {}", printed.k);
+        assert!((fast.k / k_opt - 1.0).abs() < 0.01, "fast K = {}", fast.k);
+        let best = truth(k_opt, 320.0);
+        assert!(fast.delta.delta_max > best * 0.99 && fast.delta.delta_max <= best);
+        assert!(printed.delta.delta_max > best * 0.97 && printed.delta.delta_max <= best);
+        assert!(fast.solves * 10 < printed.solves, "fast {} vs printed {}", fast.solves, printed.solves);
+    }
+
+    #[test]
+    fn fast_delay_search_brackets_delta_max_tightly() {
+        let k = 1.5 * BETA / N as f64;
+        let t = truth(k, 320.0);
+        for guess in [1.0, t * 0.9, t * 1.2, 1e4] {
+            let (r, _) = run(320.0, |s| max_delay_fast(s, k, guess, &FastParameters::default()));
+            let hi = r.delta_upper.unwrap();
+            assert!(r.delta_max < t && t <= hi && hi <= r.delta_max * 1.01, "guess {guess}: {r:?}");
+            assert!(r.solves <= 14, "guess {guess}: {} solves", r.solves);
+        }
+        let (near, _) = run(320.0, |s| max_delay_fast(s, k, t * 0.9, &FastParameters::default()));
+        assert!(near.solves <= 5, "{}", near.solves);
+    }
+
+    #[test]
+    fn fast_delay_search_with_nothing_feasible_returns_zero() {
+        let (r, _) = run(320.0, |s| max_delay_fast(s, 0.9 * BETA / N as f64, 10.0, &FastParameters::default()));
+        assert_eq!((r.delta_max, r.stop), (0.0, Stop::StartInfeasible));
+    }
+
+    #[test]
+    fn bad_search_parameters_are_errors() {
+        let mut p = PrintedParameters::default();
+        p.gamma_delta = 1.0;
+        assert!(p.validate().unwrap_err().to_string().contains("gamma_delta"));
+        let p = PrintedParameters { p_max_gain: 0, ..Default::default() };
+        assert!(p.validate().unwrap_err().to_string().contains("p_max_gain"));
+        let mut f = FastParameters::default();
+        f.delta_tolerance = 0.0;
+        assert!(f.validate().is_err());
+        let mut o = oracle(1.0);
+        let mut progress = |_: Progress| {};
+        let mut s = Session::new(&mut o, &mut progress);
+        assert!(algorithm2_fast(&mut s, N, 0.0, &FastParameters::default()).unwrap_err().to_string().contains("beta"));
+        assert!(max_delay_fast(&mut s, 1.0, f64::NAN, &FastParameters::default()).is_err());
+    }
+}
