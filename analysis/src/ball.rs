@@ -41,26 +41,6 @@ impl Ball {
         Self { mid: x, rad: 0.0 }
     }
 
-    pub fn add(self, other: Self) -> Self {
-        let mid = self.mid + other.mid;
-        Self { mid, rad: upper_bound(self.rad + other.rad + gamma(1) * mid.abs(), 3) }
-    }
-
-    pub fn sub(self, other: Self) -> Self {
-        self.add(other.neg())
-    }
-
-    pub fn neg(self) -> Self {
-        Self { mid: -self.mid, rad: self.rad }
-    }
-
-    /// `|XY − fl(xy)| ≤ |x| r_Y + |y| r_X + r_X r_Y + γ₁ |fl(xy)|`.
-    pub fn mul(self, other: Self) -> Self {
-        let mid = self.mid * other.mid;
-        let spread = self.mid.abs() * other.rad + other.mid.abs() * self.rad + self.rad * other.rad;
-        Self { mid, rad: upper_bound(spread + gamma(1) * mid.abs(), 7) }
-    }
-
     /// Division by an exact, non-zero floating-point number.
     pub fn div_exact(self, divisor: f64) -> Self {
         let mid = self.mid / divisor;
@@ -76,6 +56,42 @@ impl Ball {
             upper_bound((self.mid + self.rad).max(0.0).sqrt() * (1.0 + gamma(1)) + mid, 6)
         };
         Self { mid, rad }
+    }
+}
+
+impl std::ops::Add for Ball {
+    type Output = Ball;
+
+    fn add(self, other: Ball) -> Ball {
+        let mid = self.mid + other.mid;
+        Ball { mid, rad: upper_bound(self.rad + other.rad + gamma(1) * mid.abs(), 3) }
+    }
+}
+
+impl std::ops::Neg for Ball {
+    type Output = Ball;
+
+    fn neg(self) -> Ball {
+        Ball { mid: -self.mid, rad: self.rad }
+    }
+}
+
+impl std::ops::Sub for Ball {
+    type Output = Ball;
+
+    fn sub(self, other: Ball) -> Ball {
+        self + (-other)
+    }
+}
+
+impl std::ops::Mul for Ball {
+    type Output = Ball;
+
+    /// `|XY − fl(xy)| ≤ |x| r_Y + |y| r_X + r_X r_Y + γ₁ |fl(xy)|`.
+    fn mul(self, other: Ball) -> Ball {
+        let mid = self.mid * other.mid;
+        let spread = self.mid.abs() * other.rad + other.mid.abs() * self.rad + self.rad * other.rad;
+        Ball { mid, rad: upper_bound(spread + gamma(1) * mid.abs(), 7) }
     }
 }
 
@@ -259,7 +275,7 @@ mod tests {
     fn inexact_sum_is_enclosed_with_a_positive_radius() {
         let (hi, lo) = two_sum(0.1, 0.2);
         assert_ne!(lo, 0.0, "the test needs an inexact sum");
-        let s = Ball::exact(0.1).add(Ball::exact(0.2));
+        let s = Ball::exact(0.1) + Ball::exact(0.2);
         assert!(((hi - s.mid) + lo).abs() <= s.rad);
         assert!(s.rad < 1e-15);
     }
@@ -268,7 +284,7 @@ mod tests {
     fn inexact_product_is_enclosed() {
         let (p, e) = two_prod(0.1, 0.3);
         assert_ne!(e, 0.0);
-        let b = Ball::exact(0.1).mul(Ball::exact(0.3));
+        let b = Ball::exact(0.1) * Ball::exact(0.3);
         assert!(((p - b.mid) + e).abs() <= b.rad);
     }
 

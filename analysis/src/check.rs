@@ -101,7 +101,7 @@ fn cholesky_completes(omega_s: &nalgebra::DMatrix<f64>, shift: f64) -> bool {
             let (row_i, row_j) = (&l[i * n..i * n + j], &l[j * n..j * n + j]);
             let s = l[i * n + j] - dot(row_i, row_j);
             if i == j {
-                if !(s > 0.0) || !s.is_finite() {
+                if s.is_nan() || s <= 0.0 || s.is_infinite() {
                     return false;
                 }
                 l[i * n + i] = s.sqrt();

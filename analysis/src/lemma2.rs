@@ -154,14 +154,14 @@ fn q2(n: usize) -> BallMatrix {
 /// `c_kj = c_k − c_j` of (2), in ball arithmetic.
 fn c_ball(formation: &Formation, k: usize, j: usize) -> [Ball; 2] {
     let (ck, cj) = (formation.points()[k], formation.points()[j]);
-    [Ball::exact(ck.x).sub(Ball::exact(cj.x)), Ball::exact(ck.y).sub(Ball::exact(cj.y))]
+    [Ball::exact(ck.x) - Ball::exact(cj.x), Ball::exact(ck.y) - Ball::exact(cj.y)]
 }
 
 /// `c⊥` of a vector, with the chosen sign.
 fn perp(c: [Ball; 2], convention: PerpConvention) -> [Ball; 2] {
     match convention {
-        PerpConvention::Printed => [c[1], c[0].neg()],
-        PerpConvention::Opposite => [c[1].neg(), c[0]],
+        PerpConvention::Printed => [c[1], -c[0]],
+        PerpConvention::Opposite => [-c[1], c[0]],
     }
 }
 
@@ -172,7 +172,7 @@ fn c_bar(formation: &Formation, convention: PerpConvention) -> BallMatrix {
         .flat_map(|k| {
             let sum = (0..n).fold([Ball::exact(0.0); 2], |acc, j| {
                 let p = perp(c_ball(formation, k, j), convention);
-                [acc[0].add(p[0]), acc[1].add(p[1])]
+                [acc[0] + p[0], acc[1] + p[1]]
             });
             sum.into_iter()
         })
@@ -187,9 +187,9 @@ fn h_bar(formation: &Formation, h: f64) -> Vec<Ball> {
         .map(|i| {
             let s = (0..n).fold([Ball::exact(0.0); 2], |acc, k| {
                 let c = c_ball(formation, k, i);
-                [acc[0].add(c[0]), acc[1].add(c[1])]
+                [acc[0] + c[0], acc[1] + c[1]]
             });
-            s[0].mul(s[0]).add(s[1].mul(s[1])).sqrt().div_exact(h)
+            (s[0] * s[0] + s[1] * s[1]).sqrt().div_exact(h)
         })
         .collect()
 }

@@ -21,13 +21,13 @@ pub fn omega(l: &Lemma2, k: f64, beta: f64, delta: f64, m: &Multipliers) -> Ball
     let (nb2, n) = (2 * l.n_bar(), l.n());
     let mu = Ball::exact(m.mu);
     let (kb, betab) = (Ball::exact(k), Ball::exact(beta));
-    let two_mu = mu.add(mu);
+    let two_mu = mu + mu;
     let w1 = w1(m);
     let w2 = w2(m);
     let l_k = l.l_k(k);
     let l_delta = l.l_delta(delta);
-    let omega11 = l.a_s().scale(two_mu.mul(kb)).add(&BallMatrix::identity(nb2).scale(two_mu.mul(betab)));
-    let omega12 = l.b_s().mul(&l_delta).scale(mu.mul(kb));
+    let omega11 = l.a_s().scale(two_mu * kb).add(&BallMatrix::identity(nb2).scale(two_mu * betab));
+    let omega12 = l.b_s().mul(&l_delta).scale(mu * kb);
     let omega13 = l.c_s().transpose().mul(&l_k).mul(&w2);
     let omega23 = l_delta.mul(&l.d_s().transpose()).mul(&l_k).mul(&w2);
     let sizes = [nb2, nb2 + 2 * n, nb2 + n];

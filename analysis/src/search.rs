@@ -297,7 +297,7 @@ pub fn algorithm2_printed(session: &mut Session, n: usize, beta: f64, par: &Prin
             }
             k_prev = k;
         } else {
-            step = -par.gamma_k * step;
+            step *= -par.gamma_k;
         }
         k += step;
         delta_prev = delta;
@@ -724,13 +724,11 @@ mod tests {
 
     #[test]
     fn bad_search_parameters_are_errors() {
-        let mut p = PrintedParameters::default();
-        p.gamma_delta = 1.0;
+        let p = PrintedParameters { gamma_delta: 1.0, ..Default::default() };
         assert!(p.validate().unwrap_err().to_string().contains("gamma_delta"));
         let p = PrintedParameters { p_max_gain: 0, ..Default::default() };
         assert!(p.validate().unwrap_err().to_string().contains("p_max_gain"));
-        let mut f = FastParameters::default();
-        f.delta_tolerance = 0.0;
+        let f = FastParameters { delta_tolerance: 0.0, ..Default::default() };
         assert!(f.validate().is_err());
         let mut o = oracle(1.0);
         let mut progress = |_: Progress| {};
