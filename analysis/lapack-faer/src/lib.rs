@@ -1,1 +1,298 @@
-//! Pure-Rust providers of the Fortran BLAS/LAPACK symbols used by Clarabel's PSD cones (in progress).
+//! The f64 BLAS/LAPACK routines Clarabel's PSD cones link against, in pure Rust on
+//! top of [faer]: `dgemm_ dsyrk_ dsyr2k_ dpotrf_ dpotrs_ dsyevr_ dgesdd_ dgesvd_`.
+//!
+//! Clarabel (feature `sdp`) calls these through `blas-sys` 0.7 / `lapack-sys` 0.14
+//! declarations: every argument by pointer, `i32` integers, one `c_char` per flag, no
+//! hidden string lengths, column-major arrays with leading dimensions. This crate
+//! exports them under those unmangled names so that the build needs nothing but cargo.
+//! A crate that uses Clarabel must reference this one (`use lapack_faer as _;`) or the
+//! linker drops it.
+//!
+//! Semantics follow reference BLAS/LAPACK:
+//! * all `trans` (`N`, `T`, `C`), `uplo` (`U`, `L`), `jobz`/`jobu`/`jobvt` (`N`, `S`,
+//!   `A`, `O`) and `range` (`A`, `V`, `I`) flags, case-insensitive;
+//! * BLAS `beta = 0`: C is overwritten, never read (NaN in C does not leak);
+//!   `alpha = 0`: A and B are not read;
+//! * `dpotrf_` writes only the requested triangle (it factors a private copy) and
+//!   returns `info = k > 0` if the leading minor of order `k` is not positive definite,
+//!   leaving A unchanged in that case;
+//! * workspace queries (`lwork = -1` / `liwork = -1`) report at least LAPACK's
+//!   documented minimums, and undersized real calls are rejected with the LAPACK
+//!   `info` code;
+//! * an invalid argument never panics: LAPACK routines return `info = -i`, BLAS
+//!   routines return without touching their output; both record the event like
+//!   `xerbla` would (see [`take_xerbla`]). Overlap between an output array and another
+//!   array is treated as an invalid argument of the output.
+//!
+//! Deviations, all harmless for Clarabel: `dsyevr_` ignores `abstol` (faer's accuracy)
+//! and leaves A intact instead of destroying it; `dgesdd_`/`dgesvd_` do not use
+//! `work`/`iwork` beyond reporting sizes in `work[0]`; `dgesdd_` returns `info = -4`
+//! for any non-finite entry (LAPACK: NaN only).
+//!
+//! With the feature `system-lapack` the symbols are not exported (the functions stay
+//! callable from Rust), and the build script links the system libraries named by
+//! `LAPACK_FAER_SYSTEM_LIBS` (default `lapack,blas`) instead.
+//!
+//! All `unsafe` code lives in the private `raw` module (pointers to checked faer views)
+//! and in the argument-checking layer that uses it; every block carries a SAFETY note.
+
+#![deny(unsafe_op_in_unsafe_fn)]
+
+use core::ffi::{c_char, c_int};
+use std::cell::Cell;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+mod ffi;
+mod kernels;
+mod raw;
+
+/// `info` returned by a LAPACK routine if an internal panic was caught (none is known;
+/// this only keeps a bug from unwinding across the FFI boundary).
+pub const INTERNAL_ERROR_INFO: c_int = -1000;
+
+/// What `xerbla` would have been told: the routine and the number of the first invalid
+/// argument (`0` for a caught internal panic).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub struct Xerbla {
+    pub routine: &'static str,
+    pub arg: i32,
+}
+
+thread_local! {
+    static LAST_XERBLA: Cell<Option<Xerbla>> = const { Cell::new(None) };
+}
+
+fn record(routine: &'static str, arg: i32) {
+    LAST_XERBLA.with(|c| c.set(Some(Xerbla { routine, arg })));
+}
+
+/// Takes (and clears) the last invalid-argument report on this thread.
+pub fn take_xerbla() -> Option<Xerbla> {
+    LAST_XERBLA.with(|c| c.take())
+}
+
+fn blas_guard(routine: &'static str, f: impl FnOnce() -> Result<(), i32>) {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(())) => {}
+        Ok(Err(arg)) => record(routine, arg),
+        Err(_) => record(routine, 0),
+    }
+}
+
+/// # Safety
+/// `info` must be null or valid for a write of `c_int`.
+unsafe fn lapack_guard(routine: &'static str, info: *mut c_int, f: impl FnOnce() -> Result<c_int, i32>) {
+    let v = match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(Ok(v)) => v,
+        Ok(Err(arg)) => {
+            record(routine, arg);
+            -arg
+        }
+        Err(_) => {
+            record(routine, 0);
+            INTERNAL_ERROR_INFO
+        }
+    };
+    // SAFETY: caller's contract; a null or misaligned info is skipped by `raw::write`.
+    unsafe { raw::write(info, v) };
+}
+
+/// BLAS `DGEMM`: `C := alpha·op(A)·op(B) + beta·C`.
+///
+/// # Safety
+/// The BLAS calling contract: every pointer valid for the array or scalar it denotes
+/// (`A`: `lda × ka`, `B`: `ldb × kb`, `C`: `ldc × n`), initialised, and the output not
+/// accessed by anyone else during the call.
+#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn dgemm_(
+    transa: *const c_char,
+    transb: *const c_char,
+    m: *const c_int,
+    n: *const c_int,
+    k: *const c_int,
+    alpha: *const f64,
+    a: *const f64,
+    lda: *const c_int,
+    b: *const f64,
+    ldb: *const c_int,
+    beta: *const f64,
+    c: *mut f64,
+    ldc: *const c_int,
+) {
+    // SAFETY: forwarded BLAS contract.
+    blas_guard("DGEMM", || unsafe { ffi::dgemm(transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc) })
+}
+
+/// BLAS `DSYRK`: one triangle of `C := alpha·op(A)·op(A)ᵀ + beta·C`.
+///
+/// # Safety
+/// As for [`dgemm_`].
+#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn dsyrk_(
+    uplo: *const c_char,
+    trans: *const c_char,
+    n: *const c_int,
+    k: *const c_int,
+    alpha: *const f64,
+    a: *const f64,
+    lda: *const c_int,
+    beta: *const f64,
+    c: *mut f64,
+    ldc: *const c_int,
+) {
+    // SAFETY: forwarded BLAS contract.
+    blas_guard("DSYRK", || unsafe { ffi::dsyrk(uplo, trans, n, k, alpha, a, lda, beta, c, ldc) })
+}
+
+/// BLAS `DSYR2K`: one triangle of `C := alpha·(op(A)·op(B)ᵀ + op(B)·op(A)ᵀ) + beta·C`.
+///
+/// # Safety
+/// As for [`dgemm_`].
+#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn dsyr2k_(
+    uplo: *const c_char,
+    trans: *const c_char,
+    n: *const c_int,
+    k: *const c_int,
+    alpha: *const f64,
+    a: *const f64,
+    lda: *const c_int,
+    b: *const f64,
+    ldb: *const c_int,
+    beta: *const f64,
+    c: *mut f64,
+    ldc: *const c_int,
+) {
+    // SAFETY: forwarded BLAS contract.
+    blas_guard("DSYR2K", || unsafe { ffi::dsyr2k(uplo, trans, n, k, alpha, a, lda, b, ldb, beta, c, ldc) })
+}
+
+/// LAPACK `DPOTRF`: Cholesky factorisation of one triangle, in place.
+///
+/// # Safety
+/// The LAPACK calling contract (as for [`dgemm_`]).
+#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
+pub unsafe extern "C" fn dpotrf_(uplo: *const c_char, n: *const c_int, a: *mut f64, lda: *const c_int, info: *mut c_int) {
+    // SAFETY: forwarded LAPACK contract.
+    unsafe { lapack_guard("DPOTRF", info, || ffi::dpotrf(uplo, n, a, lda)) }
+}
+
+/// LAPACK `DPOTRS`: solves `A X = B` with the factor from [`dpotrf_`].
+///
+/// # Safety
+/// The LAPACK calling contract.
+#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn dpotrs_(
+    uplo: *const c_char,
+    n: *const c_int,
+    nrhs: *const c_int,
+    a: *const f64,
+    lda: *const c_int,
+    b: *mut f64,
+    ldb: *const c_int,
+    info: *mut c_int,
+) {
+    // SAFETY: forwarded LAPACK contract.
+    unsafe { lapack_guard("DPOTRS", info, || ffi::dpotrs(uplo, n, nrhs, a, lda, b, ldb)) }
+}
+
+/// LAPACK `DSYEVR`: selected eigenvalues (and eigenvectors) of a symmetric matrix.
+///
+/// # Safety
+/// The LAPACK calling contract. With `jobz = 'N'`, `z` is not accessed (it may be a
+/// one-element dummy, as Clarabel passes); `vl`/`vu` are read only for `range = 'V'`,
+/// `il`/`iu` only for `range = 'I'`, `abstol` never.
+#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn dsyevr_(
+    jobz: *const c_char,
+    range: *const c_char,
+    uplo: *const c_char,
+    n: *const c_int,
+    a: *mut f64,
+    lda: *const c_int,
+    vl: *const f64,
+    vu: *const f64,
+    il: *const c_int,
+    iu: *const c_int,
+    abstol: *const f64,
+    m: *mut c_int,
+    w: *mut f64,
+    z: *mut f64,
+    ldz: *const c_int,
+    isuppz: *mut c_int,
+    work: *mut f64,
+    lwork: *const c_int,
+    iwork: *mut c_int,
+    liwork: *const c_int,
+    info: *mut c_int,
+) {
+    // SAFETY: forwarded LAPACK contract.
+    unsafe {
+        lapack_guard("DSYEVR", info, || {
+            ffi::dsyevr(
+                jobz, range, uplo, n, a, lda, vl, vu, il, iu, abstol, m, w, z, ldz, isuppz, work, lwork, iwork, liwork,
+            )
+        })
+    }
+}
+
+/// LAPACK `DGESDD`: singular value decomposition (divide-and-conquer driver).
+///
+/// # Safety
+/// The LAPACK calling contract.
+#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn dgesdd_(
+    jobz: *const c_char,
+    m: *const c_int,
+    n: *const c_int,
+    a: *mut f64,
+    lda: *const c_int,
+    s: *mut f64,
+    u: *mut f64,
+    ldu: *const c_int,
+    vt: *mut f64,
+    ldvt: *const c_int,
+    work: *mut f64,
+    lwork: *const c_int,
+    iwork: *mut c_int,
+    info: *mut c_int,
+) {
+    // SAFETY: forwarded LAPACK contract.
+    unsafe {
+        lapack_guard("DGESDD", info, || ffi::dgesdd(jobz, m, n, a, lda, s, u, ldu, vt, ldvt, work, lwork, iwork))
+    }
+}
+
+/// LAPACK `DGESVD`: singular value decomposition (QR driver).
+///
+/// # Safety
+/// The LAPACK calling contract.
+#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn dgesvd_(
+    jobu: *const c_char,
+    jobvt: *const c_char,
+    m: *const c_int,
+    n: *const c_int,
+    a: *mut f64,
+    lda: *const c_int,
+    s: *mut f64,
+    u: *mut f64,
+    ldu: *const c_int,
+    vt: *mut f64,
+    ldvt: *const c_int,
+    work: *mut f64,
+    lwork: *const c_int,
+    info: *mut c_int,
+) {
+    // SAFETY: forwarded LAPACK contract.
+    unsafe {
+        lapack_guard("DGESVD", info, || ffi::dgesvd(jobu, jobvt, m, n, a, lda, s, u, ldu, vt, ldvt, work, lwork))
+    }
+}
