@@ -2,3 +2,5 @@
 //! decomposition that the solver sees, certificates with a rigorous check, Algorithms 1–2.
 
 use lapack_faer as _;
+
+pub mod sdp;

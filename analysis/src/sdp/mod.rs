@@ -1,0 +1,130 @@
+//! A small SDP front end over Clarabel's PSD cones.
+//!
+//! Build a problem from scalar variables ([`Var`]), symmetric matrix variables
+//! ([`SymVar`]), affine symmetric matrix expressions ([`Lmi`], `M = F0 + Σ_k x_k F_k`)
+//! constrained `M ⪰ 0`, linear equalities and inequalities, and a linear objective;
+//! then [`SdpProblem::solve`] returns a typed [`SdpOutcome`].
+//!
+//! Conventions (all checked against Clarabel 0.11's source):
+//! * Clarabel solves `min qᵀx  s.t.  b − A x ∈ K`. Equalities are zero-cone rows,
+//!   `≤` constraints non-negative-cone rows, and each LMI one PSD-triangle cone whose
+//!   slack is `svec(M(x))`: `b = svec(F0)`, column `k` of `A` is `−svec(F_k)`.
+//! * `svec` is the scaled upper triangle in column-major order,
+//!   `(0,0), (0,1), (1,1), (0,2), (1,2), (2,2), …`, off-diagonals multiplied by √2, so
+//!   that `svec(X)ᵀsvec(Y) = ⟨X, Y⟩`.
+//! * Duals: the Lagrangian is
+//!   `cᵀx − Σ_i ⟨M_i(x), Z_i⟩ − Σ_j λ_j (r_j − a_jᵀx) − Σ_e y_e (h_e − g_eᵀx)`
+//!   with `Z_i ⪰ 0`, `λ ≥ 0`, `y` free ([`DualSolution`]).
+//!
+//! Nothing here turns "almost solved" into "solved": Clarabel's reduced-accuracy and
+//! limit statuses come back as [`SdpOutcome::Inaccurate`], an infeasibility
+//! certificate as [`SdpOutcome::Infeasible`] with a [`InfeasibilityCertificate::check`]
+//! that recomputes its residuals from the problem data.
+//!
+//! Bad input never panics: builder methods record the first error, and `solve`
+//! returns [`SdpOutcome::Failed`] (see [`SdpProblem::validate`] for the typed
+//! [`SdpError`]). A panic inside Clarabel is caught and reported as `Failed` too.
+
+mod lmi;
+mod outcome;
+mod problem;
+mod settings;
+mod solve;
+
+pub use lmi::Lmi;
+pub use outcome::{CertificateCheck, DualSolution, InfeasibilityCertificate, SdpOutcome};
+pub use problem::SdpProblem;
+pub use settings::{KktSolver, SdpSettings};
+
+/// A scalar decision variable: an index into the problem's variables.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Var(pub usize);
+
+impl Var {
+    /// The marker [`SymVar::entry`] returns for indices out of range; any use of it
+    /// makes the problem invalid.
+    pub const INVALID: Var = Var(usize::MAX);
+}
+
+/// A symmetric `dim × dim` matrix variable: `dim(dim+1)/2` scalar variables, one per
+/// entry of the upper triangle.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SymVar {
+    dim: usize,
+    /// Upper triangle, column-major: entry (i, j), i <= j, at `j(j+1)/2 + i`.
+    vars: Vec<Var>,
+}
+
+impl SymVar {
+    pub(crate) fn new(dim: usize, first: usize) -> SymVar {
+        let len = dim * (dim + 1) / 2;
+        SymVar { dim, vars: (first..first + len).map(Var).collect() }
+    }
+
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// The variable of entry `(i, j)` (either order). Out of range gives
+    /// [`Var::INVALID`], which makes any problem using it fail validation.
+    pub fn entry(&self, i: usize, j: usize) -> Var {
+        self.try_entry(i, j).unwrap_or(Var::INVALID)
+    }
+
+    /// The variable of entry `(i, j)`, or `None` if out of range.
+    pub fn try_entry(&self, i: usize, j: usize) -> Option<Var> {
+        if i >= self.dim || j >= self.dim {
+            return None;
+        }
+        let (i, j) = if i <= j { (i, j) } else { (j, i) };
+        Some(self.vars[j * (j + 1) / 2 + i])
+    }
+
+    /// All variables, upper triangle in column-major order.
+    pub fn vars(&self) -> &[Var] {
+        &self.vars
+    }
+
+    /// The symmetric matrix of this variable's values in `x`; `None` if `x` is too short.
+    pub fn value(&self, x: &[f64]) -> Option<nalgebra::DMatrix<f64>> {
+        let mut m = nalgebra::DMatrix::zeros(self.dim, self.dim);
+        for j in 0..self.dim {
+            for i in 0..=j {
+                let v = *x.get(self.vars[j * (j + 1) / 2 + i].0)?;
+                m[(i, j)] = v;
+                m[(j, i)] = v;
+            }
+        }
+        Some(m)
+    }
+}
+
+/// Identifies an LMI constraint of a problem (in the order added).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct LmiId(pub usize);
+
+/// Why a problem cannot be solved as given.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SdpError {
+    #[error("non-finite value {value} in {context}")]
+    NonFinite { context: String, value: f64 },
+    #[error("variable {var} out of range ({num_vars} variables) in {context}")]
+    VarOutOfRange { context: String, var: usize, num_vars: usize },
+    #[error("entry ({i}, {j}) out of range for a {dim}x{dim} LMI")]
+    IndexOutOfRange { i: usize, j: usize, dim: usize },
+    #[error("block of size {size} at ({row0}, {col0}) does not fit a {dim}x{dim} LMI")]
+    BlockOutOfRange { row0: usize, col0: usize, size: usize, dim: usize },
+    #[error("off-diagonal block of size {size} at ({row0}, {col0}) overlaps the diagonal")]
+    BlockOverlapsDiagonal { row0: usize, col0: usize, size: usize },
+    #[error("LMI of dimension 0")]
+    EmptyLmi,
+    #[error("empty problem: {0}")]
+    Empty(&'static str),
+    #[error("too large for Clarabel's index types: {0}")]
+    TooLarge(&'static str),
+    #[error("invalid settings: {0}")]
+    Settings(String),
+}
+
+#[cfg(test)]
+mod tests;

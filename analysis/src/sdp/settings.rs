@@ -1,0 +1,90 @@
+//! Solver settings.
+
+/// Clarabel's sparse LDLᵀ solver for the KKT system.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash)]
+pub enum KktSolver {
+    /// Clarabel's default, QDLDL.
+    Qdldl,
+    /// faer's sparse LDLᵀ (`direct_solve_method = "faer"`).
+    Faer,
+}
+
+impl KktSolver {
+    pub(crate) fn clarabel_name(self) -> &'static str {
+        match self {
+            KktSolver::Qdldl => "qdldl",
+            KktSolver::Faer => "faer",
+        }
+    }
+}
+
+/// Settings passed to Clarabel. The defaults are the measured best choices for the
+/// Theorem-2 block structure (`cargo bench --bench sdp`): faer's KKT solver on one
+/// thread, no iterative refinement (identical iterates, 15–30 % faster), Clarabel's
+/// default 1e-8 tolerances.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SdpSettings {
+    pub max_iter: u32,
+    /// Seconds; `f64::INFINITY` for none.
+    pub time_limit: f64,
+    pub verbose: bool,
+    pub tol_gap_abs: f64,
+    pub tol_gap_rel: f64,
+    pub tol_feas: f64,
+    pub tol_infeas_abs: f64,
+    pub tol_infeas_rel: f64,
+    pub tol_ktratio: f64,
+    pub kkt_solver: KktSolver,
+    /// Threads for the faer KKT solver (0 = Clarabel's choice). 1 keeps runs
+    /// deterministic and was as fast on this 2-core machine.
+    pub max_threads: u32,
+    pub iterative_refinement: bool,
+    pub presolve: bool,
+    pub chordal_decomposition: bool,
+    pub equilibrate: bool,
+}
+
+impl Default for SdpSettings {
+    fn default() -> Self {
+        SdpSettings {
+            max_iter: 200,
+            time_limit: f64::INFINITY,
+            verbose: false,
+            tol_gap_abs: 1e-8,
+            tol_gap_rel: 1e-8,
+            tol_feas: 1e-8,
+            tol_infeas_abs: 1e-8,
+            tol_infeas_rel: 1e-8,
+            tol_ktratio: 1e-6,
+            kkt_solver: KktSolver::Faer,
+            max_threads: 1,
+            iterative_refinement: false,
+            presolve: true,
+            chordal_decomposition: true,
+            equilibrate: true,
+        }
+    }
+}
+
+impl SdpSettings {
+    pub(crate) fn to_clarabel(&self) -> clarabel::solver::DefaultSettings<f64> {
+        clarabel::solver::DefaultSettings {
+            max_iter: self.max_iter,
+            time_limit: self.time_limit,
+            verbose: self.verbose,
+            tol_gap_abs: self.tol_gap_abs,
+            tol_gap_rel: self.tol_gap_rel,
+            tol_feas: self.tol_feas,
+            tol_infeas_abs: self.tol_infeas_abs,
+            tol_infeas_rel: self.tol_infeas_rel,
+            tol_ktratio: self.tol_ktratio,
+            direct_solve_method: self.kkt_solver.clarabel_name().to_string(),
+            max_threads: self.max_threads,
+            iterative_refinement_enable: self.iterative_refinement,
+            presolve_enable: self.presolve,
+            chordal_decomposition_enable: self.chordal_decomposition,
+            equilibrate_enable: self.equilibrate,
+            ..Default::default()
+        }
+    }
+}
