@@ -41,6 +41,8 @@
 use core::ffi::{c_char, c_int};
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
 
 mod ffi;
 mod kernels;
@@ -71,7 +73,44 @@ pub fn take_xerbla() -> Option<Xerbla> {
     LAST_XERBLA.with(|c| c.take())
 }
 
+/// The exported routines, in the order of [`call_stats`].
+pub const ROUTINES: [&str; 8] = ["DGEMM", "DSYRK", "DSYR2K", "DPOTRF", "DPOTRS", "DSYEVR", "DGESDD", "DGESVD"];
+
+static CALLS: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
+static NANOS: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
+
+/// Process-wide `(routine, calls, total seconds)` for each exported routine since start
+/// (or the last [`reset_call_stats`]); used to measure the shim's share of solve time.
+pub fn call_stats() -> Vec<(&'static str, u64, f64)> {
+    ROUTINES
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (*r, CALLS[i].load(Ordering::Relaxed), NANOS[i].load(Ordering::Relaxed) as f64 * 1e-9))
+        .collect()
+}
+
+pub fn reset_call_stats() {
+    for i in 0..8 {
+        CALLS[i].store(0, Ordering::Relaxed);
+        NANOS[i].store(0, Ordering::Relaxed);
+    }
+}
+
+struct Timed(usize, Instant);
+
+impl Drop for Timed {
+    fn drop(&mut self) {
+        CALLS[self.0].fetch_add(1, Ordering::Relaxed);
+        NANOS[self.0].fetch_add(self.1.elapsed().as_nanos() as u64, Ordering::Relaxed);
+    }
+}
+
+fn timed(routine: &'static str) -> Timed {
+    Timed(ROUTINES.iter().position(|r| *r == routine).unwrap_or(0), Instant::now())
+}
+
 fn blas_guard(routine: &'static str, f: impl FnOnce() -> Result<(), i32>) {
+    let _t = timed(routine);
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(())) => {}
         Ok(Err(arg)) => record(routine, arg),
@@ -82,6 +121,7 @@ fn blas_guard(routine: &'static str, f: impl FnOnce() -> Result<(), i32>) {
 /// # Safety
 /// `info` must be null or valid for a write of `c_int`.
 unsafe fn lapack_guard(routine: &'static str, info: *mut c_int, f: impl FnOnce() -> Result<c_int, i32>) {
+    let _t = timed(routine);
     let v = match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(v)) => v,
         Ok(Err(arg)) => {
