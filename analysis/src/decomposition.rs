@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Which form of Theorem 2's LMI the solver is given.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Formulation {
     /// The printed Ω of (27) as a single cone of size 6N̄ + 3N (small N only).
@@ -41,6 +41,7 @@ pub enum Formulation {
     /// Pair blocks, group blocks, agent blocks and the 2N × 2N Laplacian block.
     GlobalSplit,
     /// Pair blocks, arrow blocks, agent blocks and the Laplacian block: the default.
+    #[default]
     Decomposed,
 }
 
@@ -95,8 +96,14 @@ pub struct Variables {
     pub mus: Vec<VarId>,
     /// S_a, in the pair order of (9).
     pub s: Vec<SymVars>,
-    /// P_a (2×2), one per pair (not in [`Formulation::Full`]).
+    /// P_(j,i) (2×2) for the pairs with j > i (not in [`Formulation::Full`]). The reversed
+    /// pair's matrix is `P_(i,j) = W_{ij} − P_(j,i)`: see [`Variables::pair_weight`].
     pub p: Vec<SymVars>,
+    /// W_{ij} = P_(j,i) + P_(i,j) (2×2), one per unordered pair i < j: the edge weights of the
+    /// Laplacian `Σ_a v_a'P_a v_a = Σ_{i<j} (φ_j − φ_i)'W_{ij}(φ_j − φ_i)`. Only these enter the
+    /// Laplacian (or global) block, which halves the variables coupled there (a lossless,
+    /// invertible change of variables).
+    pub w: Vec<SymVars>,
     /// R_m (3×3), one per agent (not in [`Formulation::Full`]).
     pub r: Vec<SymVars>,
     /// R_(k,m) (3×3), one per pair, summing to R_m ([`Formulation::Decomposed`] only).
@@ -133,13 +140,25 @@ impl Variables {
         let mus = (1..n).map(|_| a.scalar()).collect();
         let s = a.syms(nb, 2);
         let decomposed = formulation != Formulation::Full;
-        let p = if decomposed { a.syms(nb, 2) } else { vec![] };
+        let p = if decomposed { a.syms(nb / 2, 2) } else { vec![] };
+        let w = if decomposed { a.syms(nb / 2, 2) } else { vec![] };
         let r = if decomposed { a.syms(n, 3) } else { vec![] };
         let r_parts = if formulation == Formulation::Decomposed { a.syms(nb, 3) } else { vec![] };
         let split = matches!(formulation, Formulation::GlobalSplit | Formulation::Decomposed);
         let t = if split { a.syms(n, 2) } else { vec![] };
         let margin = a.scalar();
-        Self { mu, mus, s, p, r, r_parts, t, margin, count: a.0 }
+        Self { mu, mus, s, p, w, r, r_parts, t, margin, count: a.0 }
+    }
+
+    /// `P_a` of pair a = (j, i) as a combination of variables: `P_(j,i)` if j > i, else
+    /// `W_{ji} − P_(i,j)`.
+    fn pair_weight(&self, (j, i): (usize, usize)) -> Vec<(&SymVars, f64)> {
+        let e = edge_index(i.min(j), i.max(j));
+        if j > i {
+            vec![(&self.p[e], 1.0)]
+        } else {
+            vec![(&self.w[e], 1.0), (&self.p[e], -1.0)]
+        }
     }
 
     /// `x_m`: 1 for the first agent, `µ_m` otherwise (X1, X2 of (27)).
@@ -178,6 +197,16 @@ impl Weight {
             Weight::Var(v) => Some(v),
         }
     }
+}
+
+/// The position of the unordered pair {i, j}, i < j, in the order (0,1), (0,2), (1,2), (0,3), …
+fn edge_index(i: usize, j: usize) -> usize {
+    j * (j - 1) / 2 + i
+}
+
+/// The unordered pairs i < j in the order of [`edge_index`].
+fn edges(n: usize) -> impl Iterator<Item = (usize, usize)> {
+    (1..n).flat_map(|j| (0..j).map(move |i| (i, j)))
 }
 
 /// Which block of which formulation.
@@ -247,9 +276,16 @@ impl Block {
 
     /// `x'Qx += coef · (Fx)'V(Gx)` for a symmetric matrix variable V.
     fn add_sym_form(&mut self, f: &[Row], v: &SymVars, g: &[Row], coef: f64) {
+        self.add_sym_combination(f, &[(v, 1.0)], g, coef);
+    }
+
+    /// `x'Qx += coef · (Fx)'(Σ c_k V_k)(Gx)` for symmetric matrix variables V_k.
+    fn add_sym_combination(&mut self, f: &[Row], v: &[(&SymVars, f64)], g: &[Row], coef: f64) {
         for (a, fa) in f.iter().enumerate() {
             for (b, gb) in g.iter().enumerate() {
-                self.add_outer(fa, gb, Some(v.entry(a, b)), coef);
+                for &(vk, ck) in v {
+                    self.add_outer(fa, gb, Some(vk.entry(a, b)), coef * ck);
+                }
             }
         }
     }
@@ -368,7 +404,7 @@ fn pair_block(co: &Coefficients, vars: &Variables, a: usize) -> Block {
     b.add_weighted_form(&e, &e, Weight::Var(vars.mu), 2.0 * co.beta - 2.0 * k * nf);
     let v_minus_ne: Vec<Row> = (0..2).map(|c| vec![(c, -nf), (2 + c, 1.0)]).collect();
     b.add_sym_form(&v_minus_ne, &vars.s[a], &v_minus_ne, k * k);
-    b.add_sym_form(&v, &vars.p[a], &v, -1.0);
+    b.add_sym_combination(&v, &vars.pair_weight(pfc_models::PairOrder::new(co.n).pair(a)), &v, -1.0);
     b
 }
 
@@ -430,14 +466,15 @@ fn add_agent_terms(b: &mut Block, co: &Coefficients, vars: &Variables, m: usize,
     b.add_sym_form(&w, &vars.r[m], &w, -1.0);
 }
 
-/// The global block, coordinates u = (Ω_m, ζ_m, ρ_m)_m: `Σ_a v_a'P_a v_a + Σ_m g_m`.
+/// The global block, coordinates u = (Ω_m, ζ_m, ρ_m)_m: `Σ_{i<j} v'W_{ij}v + Σ_m g_m`,
+/// `v = φ_j − φ_i`.
 fn global_block(co: &Coefficients, vars: &Variables) -> Block {
     let n = co.n;
     let mut b = Block::new(BlockKind::Global, 5 * n, vars.margin);
-    for (a, (j, i)) in pfc_models::PairOrder::new(n).iter().enumerate() {
+    for (e, (i, j)) in edges(n).enumerate() {
         let v: Vec<Row> =
             co.phi_rows(j, 5 * j, 1.0).into_iter().zip(co.phi_rows(i, 5 * i, -1.0)).map(|(x, y)| [x, y].concat()).collect();
-        b.add_sym_form(&v, &vars.p[a], &v, 1.0);
+        b.add_sym_form(&v, &vars.w[e], &v, 1.0);
     }
     for m in 0..n {
         add_agent_terms(&mut b, co, vars, m, 5 * m);
@@ -454,13 +491,13 @@ fn agent_block(co: &Coefficients, vars: &Variables, m: usize) -> Block {
     b
 }
 
-/// The Laplacian block, coordinates φ = (φ_m)_m: `Σ_a v_a'P_a v_a − Σ_m φ_m'T_mφ_m`.
+/// The Laplacian block, coordinates φ = (φ_m)_m: `Σ_{i<j} v'W_{ij}v − Σ_m φ_m'T_mφ_m`.
 fn laplacian_block(co: &Coefficients, vars: &Variables) -> Block {
     let n = co.n;
     let mut b = Block::new(BlockKind::Laplacian, 2 * n, vars.margin);
-    for (a, (j, i)) in pfc_models::PairOrder::new(n).iter().enumerate() {
+    for (e, (i, j)) in edges(n).enumerate() {
         let v: Vec<Row> = (0..2).map(|c| vec![(2 * j + c, 1.0), (2 * i + c, -1.0)]).collect();
-        b.add_sym_form(&v, &vars.p[a], &v, 1.0);
+        b.add_sym_form(&v, &vars.w[e], &v, 1.0);
     }
     for m in 0..n {
         let phi = select(2 * m, 2);

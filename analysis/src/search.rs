@@ -13,7 +13,7 @@ use crate::error::{AnalysisError, Result};
 use serde::{Deserialize, Serialize};
 
 /// The verdict of one LMI solve at (K, δ).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Decision {
     /// True only when the solver's certificate passed the rigorous check against Ω of (27).
     pub feasible: bool,
@@ -38,10 +38,11 @@ pub struct Progress {
 }
 
 /// The printed algorithms or the fast search.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Algorithm {
     Printed,
+    #[default]
     Fast,
 }
 
