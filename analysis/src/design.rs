@@ -8,7 +8,8 @@ use crate::decomposition::Formulation;
 use crate::error::{check_decay_rate, check_gain, check_h, Result};
 use crate::sdp::SdpSettings;
 use crate::search::{
-    algorithm1_printed, algorithm2_fast, algorithm2_printed, max_delay_fast, Algorithm, DelaySearch, FastParameters,
+    algorithm1_printed, algorithm2_fast, algorithm2_printed, max_delay_fast, Algorithm, DelayGuess, DelaySearch,
+    FastParameters,
     GainSearch, PrintedParameters, Progress, Session, Stop,
 };
 use crate::theorem2::{certify, decide, LmiData};
@@ -39,13 +40,41 @@ impl DesignProblem {
 }
 
 /// How to search: algorithm, formulation, their parameters, the solver's settings.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SearchOptions {
     pub algorithm: Algorithm,
     pub formulation: Formulation,
     pub printed: PrintedParameters,
     pub fast: FastParameters,
     pub settings: SdpSettings,
+}
+
+impl Default for SearchOptions {
+    /// The fast search on the decomposed system, the paper's parameters for the printed
+    /// algorithms, and [`lmi_settings`] for the solver.
+    fn default() -> Self {
+        Self {
+            algorithm: Algorithm::Fast,
+            formulation: Formulation::Decomposed,
+            printed: PrintedParameters::default(),
+            fast: FastParameters::default(),
+            settings: lmi_settings(),
+        }
+    }
+}
+
+/// Clarabel's defaults with tolerances 1e-7 instead of 1e-8: one to three iterations fewer.
+/// Safe, because no decision rests on the solver's accuracy: every certificate is checked
+/// rigorously against the printed Ω.
+pub fn lmi_settings() -> SdpSettings {
+    SdpSettings {
+        tol_gap_abs: 1e-7,
+        tol_gap_rel: 1e-7,
+        tol_feas: 1e-7,
+        tol_infeas_abs: 1e-7,
+        tol_infeas_rel: 1e-7,
+        ..SdpSettings::default()
+    }
 }
 
 /// The result of `max-delay` or `synthesize`, in SI units.
@@ -97,7 +126,7 @@ pub fn max_delay(
 ) -> Result<DesignReport> {
     check_gain(k)?;
     let start = Instant::now();
-    let guess = 1.0 / (problem.formation.n() as f64 * k);
+    let guess = DelayGuess { delta: 1.0 / (problem.formation.n() as f64 * k), model: None };
     let search = with_session(problem, options, progress, |s| match options.algorithm {
         Algorithm::Printed => algorithm1_printed(s, k, &options.printed),
         Algorithm::Fast => max_delay_fast(s, k, guess, &options.fast),

@@ -205,6 +205,8 @@ pub struct DelaySearch {
     pub delta_upper: Option<f64>,
     /// The solver-margin interpolation of the crossing (fast search only).
     pub delta_estimate: Option<f64>,
+    /// The solver margin near the crossing, from the probes (fast search only).
+    pub margin_model: Option<MarginModel>,
     pub certificate: Option<Certificate>,
     pub solves: usize,
     pub iterations: usize,
@@ -250,6 +252,7 @@ pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters
         delta_max: delta_prev,
         delta_upper: upper,
         delta_estimate: None,
+        margin_model: None,
         certificate,
         solves: session.solves - start,
         iterations: p,
@@ -314,6 +317,7 @@ fn zero_delay(k: f64) -> DelaySearch {
         delta_max: 0.0,
         delta_upper: None,
         delta_estimate: None,
+        margin_model: None,
         certificate: None,
         solves: 0,
         iterations: 0,
@@ -334,6 +338,46 @@ fn secant_root(lo: Probe, hi: Probe) -> f64 {
     lo.delta + (hi.delta - lo.delta) * lo.margin / (lo.margin - hi.margin)
 }
 
+/// The solver margin t*(δ) near its zero crossing, as two lines: it is typically kinked
+/// there (the constraint that binds changes), steeper on the feasible side.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MarginModel {
+    /// `δ · dt*/dδ` on the feasible side of the crossing (negative).
+    pub elasticity: f64,
+    /// The feasible-side slope over the infeasible-side slope (clamped to [1/16, 16]).
+    pub kink: f64,
+}
+
+impl MarginModel {
+    /// The model seen by a search's probes: one-sided slopes from the two probes nearest the
+    /// crossing on each side, the chord where a side has only one.
+    fn fit(feasible: &[Probe], infeasible: &[Probe]) -> Option<Self> {
+        let (lo, hi) = (*feasible.last()?, *infeasible.first()?);
+        let chord = (hi.margin - lo.margin) / (hi.delta - lo.delta);
+        let slope = |a: Probe, b: Probe| (b.margin - a.margin) / (b.delta - a.delta);
+        let s_f = if feasible.len() >= 2 { slope(feasible[feasible.len() - 2], lo) } else { chord };
+        let s_i = if infeasible.len() >= 2 { slope(hi, infeasible[1]) } else { chord };
+        let (s_f, s_i) = (if s_f < 0.0 { s_f } else { chord }, if s_i < 0.0 { s_i } else { chord });
+        let root = secant_root(lo, hi);
+        (chord < 0.0).then(|| Self { elasticity: root * s_f, kink: (s_f / s_i).clamp(1.0 / 16.0, 16.0) })
+    }
+}
+
+/// Where a δ search starts: a δ and, if known, the margin model of a neighbouring gain,
+/// which predicts the crossing from a single probe.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DelayGuess {
+    pub delta: f64,
+    pub model: Option<MarginModel>,
+}
+
+/// Which end of the bracket the last probe moved (for the Illinois rule).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    Lo,
+    Hi,
+}
+
 /// The state of one fast δ search.
 struct DelayRun<'s, 'a, 'b> {
     session: &'s mut Session<'a, 'b>,
@@ -341,6 +385,9 @@ struct DelayRun<'s, 'a, 'b> {
     par: FastParameters,
     lo: Option<Probe>,
     hi: Option<Probe>,
+    /// Every feasible probe, by increasing δ, and every infeasible one.
+    feasible: Vec<Probe>,
+    infeasible: Vec<Probe>,
     certificate: Option<Certificate>,
     start: usize,
 }
@@ -351,49 +398,76 @@ impl DelayRun<'_, '_, '_> {
     }
 
     /// One solve; keeps the largest feasible and the smallest infeasible δ.
-    fn probe(&mut self, delta: f64) -> Result<bool> {
+    fn probe(&mut self, delta: f64) -> Result<Probe> {
         let d = self.session.decide(self.k, delta)?;
-        if d.feasible {
-            let p = Probe { delta, margin: d.solver_margin.max(f64::MIN_POSITIVE) };
-            if self.lo.is_none_or(|l| delta > l.delta) {
-                self.lo = Some(p);
-                self.certificate = d.certificate;
-            }
-        } else {
-            let p = Probe { delta, margin: d.solver_margin.min(0.0) };
-            if self.hi.is_none_or(|h| delta < h.delta) {
-                self.hi = Some(p);
-            }
+        let p = Probe {
+            delta,
+            margin: if d.feasible { d.solver_margin.max(f64::MIN_POSITIVE) } else { d.solver_margin.min(0.0) },
+        };
+        if d.feasible && self.lo.is_none_or(|l| delta > l.delta) {
+            self.lo = Some(p);
+            self.certificate = d.certificate;
         }
-        Ok(d.feasible)
+        if !d.feasible && self.hi.is_none_or(|h| delta < h.delta) {
+            self.hi = Some(p);
+        }
+        let side = if d.feasible { &mut self.feasible } else { &mut self.infeasible };
+        side.push(p);
+        side.sort_by(|a, b| a.delta.total_cmp(&b.delta));
+        Ok(p)
     }
 
-    /// Geometric expansion (feasible) or contraction (infeasible) from the guess, by factors
-    /// 1.25, 1.25², 1.25⁴, … until δ_max is bracketed. `Some(stop)` if it cannot be.
-    fn bracket(&mut self, guess: f64) -> Result<Option<Stop>> {
-        let mut delta = guess.max(self.par.delta_floor);
-        let mut factor = 1.25f64;
+    /// A point just beyond the predicted crossing `root`, on the far side from `from`, so
+    /// that the probe there is expected to close the bracket.
+    fn beyond(&self, root: f64, from: Probe) -> f64 {
+        let offset = self.par.delta_tolerance / 3.0;
+        if from.margin > 0.0 {
+            root * (1.0 + offset)
+        } else {
+            root * (1.0 - offset)
+        }
+    }
+
+    /// Probe the guess, then just beyond the crossing the margin model predicts (or by a
+    /// factor 1.1), then geometrically with factors growing as 1.1, 1.1², 1.1⁴, … until
+    /// δ_max is bracketed. `Some(stop)` if it cannot be.
+    fn bracket(&mut self, guess: DelayGuess) -> Result<Option<Stop>> {
+        let floor = self.par.delta_floor;
+        let mut delta = guess.delta.max(floor);
+        let mut factor = 1.1f64;
+        let mut model = guess.model;
         while self.lo.is_none() || self.hi.is_none() {
             if !self.budget_left() {
                 return Ok(Some(if self.lo.is_some() { Stop::IterationLimit } else { Stop::StartInfeasible }));
             }
-            if self.probe(delta)? {
-                delta *= factor;
-            } else if delta <= self.par.delta_floor {
+            let p = self.probe(delta)?;
+            if p.margin <= 0.0 && delta <= floor {
                 return Ok(Some(Stop::StartInfeasible));
-            } else {
-                delta = (delta / factor).max(self.par.delta_floor);
             }
+            let predicted = model.take().map(|m| {
+                let elasticity = if p.margin > 0.0 { m.elasticity } else { m.elasticity / m.kink };
+                delta * (1.0 - p.margin / elasticity)
+            });
+            delta = match predicted {
+                Some(root) => self.beyond(root, p).clamp(delta / 4.0, delta * 4.0),
+                None if p.margin > 0.0 => delta * factor,
+                None => delta / factor,
+            }
+            .max(floor);
             factor = (factor * factor).min(1e3);
         }
         Ok(None)
     }
 
-    /// Probes just beyond the secant root, on the side opposite to the last move, so that
-    /// two good probes close the bracket; bisects (geometrically) after a poor step.
-    fn refine(&mut self) -> Result<Stop> {
+    /// Illinois-type regula falsi on t*(δ): probe just beyond the root of the chord, with
+    /// the infeasible margin weighted by the model's kink (on the side opposite to the last
+    /// move, so that two good probes close the bracket); when the same end moved twice in a
+    /// row, halve the stale end's weight. Stops when `hi/lo ≤ 1 + delta_tolerance`.
+    fn refine(&mut self, model: Option<MarginModel>) -> Result<Stop> {
         let tol = self.par.delta_tolerance;
-        let (mut aim_above, mut bisect) = (true, false);
+        let mut last: Option<Side> = None;
+        let kink = model.map_or(1.0, |m| m.kink);
+        let (mut lo_weight, mut hi_weight) = (1.0, kink);
         while let (Some(l), Some(h)) = (self.lo, self.hi) {
             if h.delta <= l.delta * (1.0 + tol) {
                 return Ok(Stop::Converged);
@@ -401,46 +475,63 @@ impl DelayRun<'_, '_, '_> {
             if !self.budget_left() {
                 return Ok(Stop::IterationLimit);
             }
-            let width = (h.delta / l.delta).ln();
-            let next = if bisect {
-                (l.delta * h.delta).sqrt()
-            } else {
-                let offset = if aim_above { 1.0 + tol / 3.0 } else { 1.0 - tol / 3.0 };
-                let (min, max) = (l.delta * (1.0 + tol / 4.0), h.delta / (1.0 + tol / 4.0));
-                if min < max {
-                    (secant_root(l, h) * offset).clamp(min, max)
-                } else {
-                    (l.delta * h.delta).sqrt()
-                }
+            let weighted_lo = Probe { margin: l.margin * lo_weight, ..l };
+            let weighted_hi = Probe { margin: h.margin * hi_weight, ..h };
+            let root = secant_root(weighted_lo, weighted_hi);
+            let toward = if last == Some(Side::Hi) { h } else { l };
+            let (min, max) = (l.delta * (1.0 + tol / 4.0), h.delta / (1.0 + tol / 4.0));
+            let next = if min < max { self.beyond(root, toward).clamp(min, max) } else { (l.delta * h.delta).sqrt() };
+            let side = if self.probe(next)?.margin > 0.0 { Side::Lo } else { Side::Hi };
+            (lo_weight, hi_weight) = match (last == Some(side), side) {
+                (true, Side::Lo) => (1.0, hi_weight / 2.0),
+                (true, Side::Hi) => (lo_weight / 2.0, kink),
+                (false, _) => (1.0, kink),
             };
-            aim_above = self.probe(next)?;
-            let (l, h) = (self.lo.unwrap_or(l), self.hi.unwrap_or(h));
-            bisect = (h.delta / l.delta).ln() > 0.5 * width;
+            last = Some(side);
         }
         Ok(Stop::Converged)
     }
 }
 
-/// The fast δ search for one K: bracket δ_max from `guess` (e.g. the previous gain's
-/// δ_max), then close the bracket `[lo, hi)` (lo certified feasible, hi not) around the
-/// zero of the solver margin t*(δ) until `hi/lo ≤ 1 + delta_tolerance`.
-pub fn max_delay_fast(session: &mut Session, k: f64, guess: f64, par: &FastParameters) -> Result<DelaySearch> {
+/// The fast δ search for one K: bracket δ_max from a guess (e.g. from neighbouring gains),
+/// then close the bracket `[lo, hi)` (lo certified feasible, hi not) around the zero of the
+/// solver margin t*(δ) until `hi/lo ≤ 1 + delta_tolerance`.
+pub fn max_delay_fast(session: &mut Session, k: f64, guess: DelayGuess, par: &FastParameters) -> Result<DelaySearch> {
     par.validate()?;
-    if !(guess.is_finite() && guess > 0.0) {
-        return Err(AnalysisError::SearchParameter { what: "guess", why: format!("must be finite and > 0, got {guess}") });
+    if !(guess.delta.is_finite() && guess.delta > 0.0) {
+        return Err(AnalysisError::SearchParameter {
+            what: "guess",
+            why: format!("must be finite and > 0, got {}", guess.delta),
+        });
     }
     let start = session.solves;
-    let mut run = DelayRun { session, k, par: *par, lo: None, hi: None, certificate: None, start };
+    let mut run = DelayRun {
+        session,
+        k,
+        par: *par,
+        lo: None,
+        hi: None,
+        feasible: Vec::new(),
+        infeasible: Vec::new(),
+        certificate: None,
+        start,
+    };
     let stop = match run.bracket(guess)? {
         Some(stop) => stop,
-        None => run.refine()?,
+        None => run.refine(guess.model)?,
     };
     let solves = run.session.solves - start;
+    let model = MarginModel::fit(&run.feasible, &run.infeasible);
+    let estimate = run.lo.zip(run.hi).map(|(l, h)| {
+        let kink = model.map_or(1.0, |m| m.kink);
+        secant_root(l, Probe { margin: h.margin * kink, ..h })
+    });
     Ok(DelaySearch {
         k,
         delta_max: run.lo.map_or(0.0, |p| p.delta),
         delta_upper: run.hi.map(|p| p.delta),
-        delta_estimate: run.lo.zip(run.hi).map(|(l, h)| secant_root(l, h)),
+        delta_estimate: estimate,
+        margin_model: model,
         certificate: run.certificate,
         solves,
         iterations: solves,
@@ -501,16 +592,26 @@ impl GainEvaluator {
         if let Some(d) = self.evaluated.iter().find(|d| d.k == k) {
             return Ok(delay_value(d));
         }
-        let nearest = self
-            .evaluated
-            .iter()
-            .filter(|d| d.delta_max > 0.0)
-            .min_by(|a, b| (a.k / k).ln().abs().total_cmp(&(b.k / k).ln().abs()));
-        let guess = nearest.map_or(1.0 / (self.n as f64 * k), delay_value);
-        let d = max_delay_fast(session, k, guess, &self.par)?;
+        let d = max_delay_fast(session, k, self.guess(k), &self.par)?;
         let v = delay_value(&d);
         self.evaluated.push(d);
         Ok(v)
+    }
+
+    /// The δ_max at K interpolated (linearly in log K, or extrapolated) from the two nearest
+    /// evaluated gains, with the nearest one's margin model; δ = 1/(NK) at first.
+    fn guess(&self, k: f64) -> DelayGuess {
+        let mut near: Vec<&DelaySearch> = self.evaluated.iter().filter(|d| d.delta_max > 0.0).collect();
+        near.sort_by(|a, b| (a.k / k).ln().abs().total_cmp(&(b.k / k).ln().abs()));
+        let delta = match near[..] {
+            [] => 1.0 / (self.n as f64 * k),
+            [a] => delay_value(a),
+            [a, b, ..] => {
+                let s = (k / a.k).ln() / (b.k / a.k).ln();
+                (delay_value(a) + s * (delay_value(b) - delay_value(a))).max(0.25 * delay_value(a))
+            }
+        };
+        DelayGuess { delta, model: near.first().and_then(|d| d.margin_model) }
     }
 
     fn best(&self) -> DelaySearch {
@@ -708,18 +809,26 @@ mod tests {
         let k = 1.5 * BETA / N as f64;
         let t = truth(k, 320.0);
         for guess in [1.0, t * 0.9, t * 1.2, 1e4] {
-            let (r, _) = run(320.0, |s| max_delay_fast(s, k, guess, &FastParameters::default()));
+            let g = DelayGuess { delta: guess, model: None };
+            let (r, _) = run(320.0, |s| max_delay_fast(s, k, g, &FastParameters::default()));
             let hi = r.delta_upper.unwrap();
             assert!(r.delta_max < t && t <= hi && hi <= r.delta_max * 1.01, "guess {guess}: {r:?}");
             assert!(r.solves <= 14, "guess {guess}: {} solves", r.solves);
         }
-        let (near, _) = run(320.0, |s| max_delay_fast(s, k, t * 0.9, &FastParameters::default()));
+        let g = DelayGuess { delta: t * 0.9, model: None };
+        let (near, _) = run(320.0, |s| max_delay_fast(s, k, g, &FastParameters::default()));
         assert!(near.solves <= 5, "{}", near.solves);
+        // the margin's elasticity δ·dt*/dδ at the crossing is −0.1, without a kink: from a
+        // probe near the crossing the prediction lands just beyond it, one more closes it
+        let g = DelayGuess { delta: t * 0.97, model: Some(MarginModel { elasticity: -0.1, kink: 1.0 }) };
+        let (predicted, _) = run(320.0, |s| max_delay_fast(s, k, g, &FastParameters::default()));
+        assert!(predicted.solves <= 3, "{}", predicted.solves);
     }
 
     #[test]
     fn fast_delay_search_with_nothing_feasible_returns_zero() {
-        let (r, _) = run(320.0, |s| max_delay_fast(s, 0.9 * BETA / N as f64, 10.0, &FastParameters::default()));
+        let g = DelayGuess { delta: 10.0, model: None };
+        let (r, _) = run(320.0, |s| max_delay_fast(s, 0.9 * BETA / N as f64, g, &FastParameters::default()));
         assert_eq!((r.delta_max, r.stop), (0.0, Stop::StartInfeasible));
     }
 
@@ -735,6 +844,7 @@ mod tests {
         let mut progress = |_: Progress| {};
         let mut s = Session::new(&mut o, &mut progress);
         assert!(algorithm2_fast(&mut s, N, 0.0, &FastParameters::default()).unwrap_err().to_string().contains("beta"));
-        assert!(max_delay_fast(&mut s, 1.0, f64::NAN, &FastParameters::default()).is_err());
+        let g = DelayGuess { delta: f64::NAN, model: None };
+        assert!(max_delay_fast(&mut s, 1.0, g, &FastParameters::default()).is_err());
     }
 }
