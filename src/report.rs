@@ -6,16 +6,31 @@ use crate::output::FileSet;
 use pfc_verify::{ClaimReport, Figure, FigureKind, Table, Verdict};
 use std::fmt::Write;
 
+/// At most this many points per curve reach an SVG (the report's figures stay small).
+const MAX_POINTS: usize = 400;
+
+/// Every k-th point, keeping the last, so that a curve has at most [`MAX_POINTS`].
+fn thin(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let stride = points.len().div_ceil(MAX_POINTS).max(1);
+    let mut out: Vec<(f64, f64)> = points.iter().copied().step_by(stride).collect();
+    if let (Some(last), Some(kept)) = (points.last(), out.last()) {
+        if last != kept {
+            out.push(*last);
+        }
+    }
+    out
+}
+
 /// Renders one figure to SVG.
 pub fn render_figure(fig: &Figure) -> String {
     match fig.kind {
         FigureKind::Lines => {
             let series: Vec<Series> =
-                fig.series.iter().map(|(label, points)| Series { label: label.clone(), points: points.clone() }).collect();
+                fig.series.iter().map(|(label, points)| Series { label: label.clone(), points: thin(points) }).collect();
             line_chart(&Chart { title: &fig.title, x_label: &fig.x_label, y_label: &fig.y_label, log_y: fig.log_y }, &series)
         }
         FigureKind::Paths => {
-            let paths: Vec<Vec<(f64, f64)>> = fig.series.iter().map(|(_, p)| p.clone()).collect();
+            let paths: Vec<Vec<(f64, f64)>> = fig.series.iter().map(|(_, p)| thin(p)).collect();
             trajectories(&fig.title, &paths, None)
         }
     }

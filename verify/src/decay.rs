@@ -75,10 +75,15 @@ impl TrialSetup {
     pub fn scenario(&self, name: &str, seed: u64, tr: &Trajectory, replay_file: &str) -> (ScenarioFile, String) {
         let order = self.formation.pairs();
         let labels: Vec<String> = order.iter().map(|(j, i)| format!("tau_{}_{}", j + 1, i + 1)).collect();
-        let table = ReplayTable {
-            times: (0..tr.steps()).map(|k| tr.time(k)).collect(),
-            taus: (0..tr.steps()).map(|k| (0..order.len()).map(|a| tr.tau(k, a).expect("recorded")).collect()).collect(),
-        };
+        // zero-order hold: a row only where some delay changes
+        let mut table = ReplayTable { times: Vec::new(), taus: Vec::new() };
+        for k in 0..tr.steps() {
+            let row: Vec<f64> = (0..order.len()).map(|a| tr.tau(k, a).expect("recorded")).collect();
+            if table.taus.last() != Some(&row) {
+                table.times.push(tr.time(k));
+                table.taus.push(row);
+            }
+        }
         let points: Vec<[f64; 2]> = self.formation.points().iter().map(|p| [p.x, p.y]).collect();
         let file = ScenarioFile {
             name: Some(name.into()),
