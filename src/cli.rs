@@ -54,6 +54,12 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Hunt for delay patterns that break a claim: property-based search with shrinking, replayable
+    /// counterexamples (scenario + delay CSV) and an optional adversarial comparison.
+    Fuzz {
+        #[command(flatten)]
+        args: crate::fuzz_cmd::FuzzArgs,
+    },
     /// Regenerate REPORT.md, figures/ and counterexamples/ from the claim checkers.
     Report {
         /// Folder to write into (default: the current folder, i.e. the repository root).
@@ -143,6 +149,7 @@ pub fn run() -> i32 {
         Command::MaxDelay { gain, design } => crate::design_cmd::max_delay_cmd(&design, gain),
         Command::Synthesize { design } => crate::design_cmd::synthesize_cmd(&design),
         Command::Certify { certificate, json } => crate::design_cmd::certify_cmd(&certificate, json),
+        Command::Fuzz { args } => crate::fuzz_cmd::fuzz_cmd(&args),
         Command::Report { out, quick, json } => report(out, quick, json),
     };
     match result {

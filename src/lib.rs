@@ -3,6 +3,7 @@ pub mod claims;
 pub mod cli;
 pub mod design_cmd;
 pub mod figures;
+pub mod fuzz_cmd;
 pub mod output;
 pub mod report;
 pub mod simulate;

@@ -144,19 +144,22 @@ pub fn measure(tr: &Trajectory, f: &Formation, kind: DelayKind, seed: u64, tau_h
     }
 }
 
-/// The delay kinds of a trial budget, cycling through slow and fast random switching,
-/// one-step square waves and the adversary at several decision rates.
+/// The delay kinds of a trial budget, cycling through constant delays at either bound, slow
+/// and fast random switching, one-step and slow square waves, and the adversary at two
+/// decision rates.
 pub fn trial_kinds(bounds: DelayBounds, dt: f64, budget: usize, seed: u64) -> Vec<(DelayKind, u64)> {
     let delta = bounds.delta().max(dt);
     (0..budget)
         .map(|t| {
             let s = seed.wrapping_mul(1_000_003).wrapping_add(t as u64);
-            let kind = match t % 6 {
-                0 => DelayKind::Pattern(DelayPattern::Random { seed: s, dwell: 0.1 * delta }),
-                1 => DelayKind::Pattern(DelayPattern::Random { seed: s, dwell: dt }),
-                2 => DelayKind::Pattern(DelayPattern::Square { half_period: dt, seed: Some(s) }),
-                3 => DelayKind::Adversary { every: 1 },
-                4 => DelayKind::Pattern(DelayPattern::Square { half_period: 0.5 * delta, seed: Some(s) }),
+            let kind = match t % 8 {
+                0 => DelayKind::Pattern(DelayPattern::Constant { tau: bounds.lo() }),
+                1 => DelayKind::Pattern(DelayPattern::Random { seed: s, dwell: 0.1 * delta }),
+                2 => DelayKind::Pattern(DelayPattern::Random { seed: s, dwell: dt }),
+                3 => DelayKind::Pattern(DelayPattern::Square { half_period: dt, seed: Some(s) }),
+                4 => DelayKind::Adversary { every: 1 },
+                5 => DelayKind::Pattern(DelayPattern::Square { half_period: 0.5 * delta, seed: Some(s) }),
+                6 => DelayKind::Pattern(DelayPattern::Constant { tau: bounds.hi() }),
                 _ => DelayKind::Adversary { every: 100 },
             };
             (kind, s)

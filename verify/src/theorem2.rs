@@ -56,6 +56,36 @@ pub fn trials(case: &Case, mean: f64, delta: f64, budget: usize, seed: u64) -> (
     (setup, out)
 }
 
+/// The slowest decay among characteristic roots of the loop when every delay equals `tau`:
+/// with `a = NK`, each error obeys `ė = −a e − a e(t−τ) + (a/2)(e(t−τ_lo) + e(t−τ_hi))`
+/// (derived from (6) with γ = 1), so `s + a + a e^{−sτ} − (a/2)(e^{−sτ_lo} + e^{−sτ_hi}) = 0`.
+/// Newton's method from a grid of starts; returns `−max Re s` over the roots found, an
+/// independent route to the decay rate of a constant-delay trial.
+pub fn constant_delay_rate(a: f64, tau: f64, lo: f64, hi: f64) -> f64 {
+    use nalgebra::Complex;
+    let e = |s: Complex<f64>, t: f64| (-s * t).exp();
+    let f = |s: Complex<f64>| s + a + e(s, tau) * a - (e(s, lo) + e(s, hi)) * (a / 2.0);
+    let df = |s: Complex<f64>| Complex::new(1.0, 0.0) - e(s, tau) * (a * tau) + (e(s, lo) * lo + e(s, hi) * hi) * (a / 2.0);
+    let mut best = f64::NEG_INFINITY;
+    let top = 40.0 * std::f64::consts::PI / lo.max(1.0);
+    for wi in 0..=160 {
+        for si in 0..=4 {
+            let mut s = Complex::new(-0.005 * si as f64 - a * (si == 4) as u8 as f64, top * wi as f64 / 160.0);
+            for _ in 0..100 {
+                let step = f(s) / df(s);
+                s -= step;
+                if !s.re.is_finite() || step.norm() < 1e-14 {
+                    break;
+                }
+            }
+            if s.re.is_finite() && f(s).norm() < 1e-10 && s.re < 1.0 {
+                best = best.max(s.re);
+            }
+        }
+    }
+    -best
+}
+
 fn rate_of(t: &DecayTrial) -> f64 {
     t.rate.unwrap_or(f64::NEG_INFINITY)
 }
@@ -78,7 +108,16 @@ pub fn check(profile: Profile) -> ClaimReport {
     let budget = profile.pick(6, 24);
     let mut table = Table {
         caption: format!("Certified δ_max (β = {beta}, H = Σ‖c_ji‖²) and the simulated decay of ‖ē‖ over {budget} trials per mean delay"),
-        header: vec!["case".into(), "δ_max [s]".into(), "rigorous".into(), "τ̄ [s]".into(), "worst fitted rate [1/s]".into(), "worst envelope rate [1/s]".into(), "worst trial".into()],
+        header: vec![
+            "case".into(),
+            "δ_max [s]".into(),
+            "rigorous".into(),
+            "τ̄ [s]".into(),
+            "worst fitted rate [1/s]".into(),
+            "worst envelope rate [1/s]".into(),
+            "worst trial".into(),
+            "all delays = τ_lo: simulated / characteristic-root rate [1/s]".into(),
+        ],
         rows: vec![],
     };
     let mut conservatism = Table {
@@ -98,7 +137,7 @@ pub fn check(profile: Profile) -> ClaimReport {
         let rigorous = rep.check.as_ref().is_some_and(|c| c.rigorous);
         if delta <= 0.0 || !rigorous {
             uncertified += 1;
-            table.rows.push(vec![case.name.into(), sig(delta, 4), rigorous.to_string(), "—".into(), "—".into(), "—".into(), "no certificate".into()]);
+            table.rows.push(vec![case.name.into(), sig(delta, 4), rigorous.to_string(), "—".into(), "—".into(), "—".into(), "no certificate".into(), "—".into()]);
             continue;
         }
         for mean in [0.5 * delta, 150.0_f64.max(0.5 * delta)] {
@@ -106,7 +145,19 @@ pub fn check(profile: Profile) -> ClaimReport {
             let Some(worst) = ts.first() else { continue };
             let envelope = ts.iter().map(|t| t.envelope_rate).fold(f64::INFINITY, f64::min);
             worst_overall = worst_overall.min(rate_of(worst));
-            table.rows.push(vec![case.name.into(), sig(delta, 4), rigorous.to_string(), sig(mean, 4), sig(rate_of(worst), 4), sig(envelope, 4), kind_label(&worst.kind)]);
+            let lo = mean - 0.5 * delta;
+            let at_lo = ts.iter().find(|t| t.kind == DelayKind::Pattern(pfc_models::DelayPattern::Constant { tau: setup.bounds.lo() }));
+            let root = constant_delay_rate(case.formation.n() as f64 * case.gain, lo, lo, lo + delta);
+            table.rows.push(vec![
+                case.name.into(),
+                sig(delta, 4),
+                rigorous.to_string(),
+                sig(mean, 4),
+                sig(rate_of(worst), 4),
+                sig(envelope, 4),
+                kind_label(&worst.kind),
+                format!("{} / {}", at_lo.map_or("—".into(), |t| sig(rate_of(t), 3)), sig(root, 3)),
+            ]);
             if rate_of(worst) < beta * (1.0 - RATE_SLACK) && failure.is_none() {
                 failure = Some(counterexample(&case, &setup, worst, delta, mean));
             }
@@ -144,6 +195,14 @@ pub fn check(profile: Profile) -> ClaimReport {
          every 100 steps). Fitted rate: least squares of ln‖ē‖ over t ≥ τ_hi; verified when every trial reaches β \
          within {}%. Envelope rate: min over t ≥ T/4 of −ln(‖ē(t)‖/‖ē(0)‖)/t, the constant-free form.",
         RATE_SLACK * 100.0
+    );
+    r.notes.push(
+        "Why Theorem 2 can fail: its β enters (32) with the unweighted bounds ‖Δ‖ ≤ 1 of Lemma 1 and (20), but an \
+         exponential-decay certificate needs the weighted operators e^{βt}Δe^{−βt}, whose gain for a delay up to τ_hi \
+         is up to e^{βτ_hi} (4.5 at τ_hi = 150 s, β = 0.01). The LMI does not depend on the mean delay, the closed \
+         loop does: with every delay at τ_lo the predictor's two integrals leave ė = −a e + (a/2)(e(t−τ_hi) − \
+         e(t−τ_lo)), whose delay-chain roots decay only at about ln(2|s+a|/a)/τ, slower than β once τ is large."
+            .into(),
     );
     r.notes.push(
         "The fitted rate of a single run can exceed β by much even when the certificate is tight: the check can refute \

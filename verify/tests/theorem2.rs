@@ -1,0 +1,34 @@
+use pfc_models::{DelayBounds, DelayPattern, Formation};
+use pfc_verify::decay::{DelayKind, TrialSetup};
+use pfc_verify::theorem2::{check, constant_delay_rate};
+use pfc_verify::Profile;
+
+#[test]
+fn equal_bounds_leave_only_the_delay_free_root() {
+    let rate = constant_delay_rate(0.02, 150.0, 150.0, 150.0);
+    assert!((rate - 0.02).abs() < 1e-9, "{rate}");
+}
+
+#[test]
+fn characteristic_roots_predict_the_simulated_decay_at_the_lower_bound() {
+    let (lo, hi) = (125.0, 175.0);
+    let setup = TrialSetup {
+        formation: Formation::circle(4, 6.0).unwrap(),
+        gain: 5e-3,
+        gamma: 1.0,
+        bounds: DelayBounds::new(lo, hi).unwrap(),
+        duration: 1500.0,
+        dt: 0.02,
+    };
+    let (trial, _) = setup.run(&DelayKind::Pattern(DelayPattern::Constant { tau: lo }), 3, false).unwrap();
+    let simulated = trial.rate.unwrap();
+    let root = constant_delay_rate(0.02, lo, lo, hi);
+    assert!((simulated - root).abs() < 0.1 * root, "simulated {simulated} vs root {root}");
+    assert!(root < 0.01, "this constant pattern decays slower than β = 0.01: {root}");
+}
+
+#[test]
+fn theorem2_quick_check_reports_a_counterexample_or_a_budgeted_pass() {
+    let r = check(Profile::Quick);
+    insta::assert_snapshot!(format!("{}: {}", r.verdict.label(), r.key_number));
+}
