@@ -1,15 +1,16 @@
 //! The list of claim checkers the report runs, in the order the report shows them.
 
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_verify::{conventions, corollary1, lemma1, lemma2, section6, theorem2, ClaimReport, Profile};
+use pfc_verify::{conventions, corollary1, fuzz, lemma1, lemma2, section6, theorem2, ClaimReport, Profile};
 
 type Checker = fn(Profile) -> Vec<ClaimReport>;
 
-const CHECKERS: [(&str, Checker); 8] = [
+const CHECKERS: [(&str, Checker); 9] = [
     ("Lemma 1", |p| vec![lemma1::check(p)]),
     ("Lemma 2", |p| vec![lemma2::check(p)]),
     ("Theorem 2", |p| vec![theorem2::check(p)]),
     ("Corollary 1", |p| vec![corollary1::check(p)]),
+    ("fuzzing", |p| vec![fuzz::check(p)]),
     ("c⊥ sign of (8)", |p| vec![conventions::check_perp_sign(p)]),
     ("Assumption 1", |p| vec![conventions::check_assumption1(p)]),
     ("γ = 0 claims of Example 1", section6::check_uncompensated),

@@ -342,3 +342,90 @@ pub fn random_worst(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut
     }
     worst
 }
+
+/// The report's fuzzing section: Theorem 2's property over generated patterns (random with
+/// shrinking, and the adversary at the same budget), frame invariance, and a planted bug that
+/// the property must catch.
+pub fn check(profile: crate::Profile) -> crate::ClaimReport {
+    use crate::verdict::{sig, ClaimReport, Counterexample, Table, Verdict};
+    let mut r = ClaimReport::new(
+        "fuzz",
+        "Fuzzing: Theorem 2 over generated delay patterns",
+        "Theorem 2 promises decay at rate β for every delay pattern in the certified interval, however fast it switches.",
+    );
+    let formation = Formation::circle(4, 6.0).expect("valid");
+    let (beta, gain) = (0.01, 5e-3);
+    let problem = pfc_analysis::DesignProblem::new(formation.clone(), beta, None).expect("valid");
+    let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
+    let delta = pfc_analysis::max_delay(&problem, gain, &options, &mut |_| {}).map_or(0.0, |d| d.delta_max);
+    let budget = profile.pick(24, 300);
+    let settings = FuzzSettings { budget, seed: 1, duration: 300.0, dt: 0.02, rate_tolerance: 0.02 * beta };
+    let cert = Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0 };
+    let random = run(Property::Theorem2, &cert, &settings, &mut |_| {});
+    let fixed_interval = random_worst(&cert, &settings, &mut |_| {});
+    let (adv, adv_kind, adv_seed) = adversarial(&cert, &settings, &mut |_| {});
+    let invariance = run(Property::FrameInvariance, &cert, &FuzzSettings { budget: profile.pick(8, 60), ..settings.clone() }, &mut |_| {});
+    let planted_cert = Certified { gamma: 0.0, ..cert.clone() };
+    let planted = run(Property::Theorem2, &planted_cert, &FuzzSettings { budget: profile.pick(16, 64), ..settings.clone() }, &mut |_| {});
+    let mut t = Table {
+        caption: format!("N = 4 circle, K = {gain}, β = {beta}, certified δ = {} s; each method gets {budget} simulations", sig(delta, 4)),
+        header: vec!["search".into(), "interval".into(), "worst decay rate of ‖ē‖ [1/s]".into(), "cases below β".into()],
+        rows: vec![],
+    };
+    t.rows.push(vec!["proptest random + shrinking".into(), "τ_lo ∈ [0, 200) s, width δ".into(), sig(random.worst_metric, 4), if random.failed { "yes".into() } else { "none".into() }]);
+    t.rows.push(vec!["proptest random".into(), "τ̄ = 150 s".into(), sig(fixed_interval, 4), (fixed_interval < beta * 0.98).to_string()]);
+    t.rows.push(vec![format!("greedy adversary ({adv_kind:?}, seed {adv_seed})"), "τ̄ = 150 s".into(), sig(adv, 4), (adv < beta * 0.98).to_string()]);
+    r.tables.push(t);
+    r.tables.push(Table {
+        caption: "Other properties and the planted bug".into(),
+        header: vec!["property".into(), "cases".into(), "outcome".into()],
+        rows: vec![
+            vec!["frame invariance (global trajectories unchanged by local frames)".into(), invariance.trials.to_string(), format!("{} (largest relative gap {})", if invariance.failed { "FAILED" } else { "holds" }, sig(invariance.worst_metric, 2))],
+            vec![
+                "planted bug: γ forced to 0, Theorem 2 property".into(),
+                planted.trials.to_string(),
+                match &planted.counterexample {
+                    Some((case, m)) => format!("caught; shrunk to {} switching segments, rate {}", case.genome.size(), sig(*m, 3)),
+                    None => "NOT caught".into(),
+                },
+            ],
+        ],
+    });
+    r.numbers.insert("certified delta [s]".into(), delta);
+    r.numbers.insert("random worst rate [1/s]".into(), random.worst_metric.min(fixed_interval));
+    r.numbers.insert("adversarial worst rate [1/s]".into(), adv);
+    r.numbers.insert("simulations of the random search incl. shrinking".into(), random.simulations as f64);
+    r.verdict = match &random.counterexample {
+        Some((case, m)) => {
+            let files = replay_files(&cert, case, &settings, "fuzz");
+            Verdict::Refuted {
+                counterexample: Counterexample {
+                    description: format!(
+                        "shrunk to {} switching segments (τ_lo = {} s, interval width δ = {} s): decay rate {} 1/s < β",
+                        case.genome.size(),
+                        sig(case.tau_lo, 4),
+                        sig(delta, 4),
+                        sig(*m, 4)
+                    ),
+                    parameters: [("genome".to_string(), format!("{:?}", case.genome)), ("seed".to_string(), case.seed.to_string())].into_iter().collect(),
+                    scenario: files.iter().find(|f| f.0.ends_with(".toml")).map(|f| f.1.clone()),
+                    replay: files.into_iter().find(|f| f.0.ends_with(".csv")),
+                },
+            }
+        }
+        None => Verdict::Verified,
+    };
+    r.key_number = format!(
+        "worst rate {} (random) vs {} (adversarial) at equal budget; β = {beta}",
+        sig(random.worst_metric.min(fixed_interval), 3),
+        sig(adv, 3)
+    );
+    r.method = "proptest strategies over per-pair piecewise-constant delays (switching down to one step), square waves \
+                and constants, seeded frames and initial positions; failures shrink to the smallest pattern that still \
+                fails. The adversary is the greedy bang-bang schedule of the Theorem 2 check. Counterexamples are \
+                written as scenario + delay CSV, replayed bit for bit by `simulate`; proptest regression files are \
+                committed under proptest-regressions/."
+        .into();
+    r.commands.push("cargo run --release -- fuzz --property theorem2 --budget 300 --seed 1 --compare".into());
+    r
+}

@@ -1,0 +1,43 @@
+use pfc_analysis::theorem2::certify;
+use pfc_analysis::Certificate;
+use pfc_models::Formation;
+use pfc_verify::corollary1::{b2_frobenius, check, proof_multipliers};
+use pfc_verify::Profile;
+
+fn cert(f: &Formation, k: f64, delta: f64, m: pfc_analysis::Multipliers) -> Certificate {
+    let h = f.assumption1_sum_at_target();
+    Certificate { n: f.n(), k, beta: 0.01, delta, h, points: f.points().iter().map(|p| [p.x, p.y]).collect(), multipliers: m }
+}
+
+#[test]
+fn the_proofs_explicit_multipliers_prove_omega_negative_at_delta_zero() {
+    let f = Formation::twelve();
+    let k = 2.0 * 0.01 / 12.0;
+    let m = proof_multipliers(&f, k, 0.01, f.assumption1_sum_at_target());
+    assert!(certify(&cert(&f, k, 0.0, m), false).unwrap().rigorous);
+}
+
+#[test]
+fn the_explicit_multipliers_fail_when_mu_is_too_large() {
+    // the construction needs µ ≤ (NK − β)/(8K²b²); a thousand times that must break the proof
+    let f = Formation::circle(4, 6.0).unwrap();
+    let k = 5e-3;
+    let mut m = proof_multipliers(&f, k, 0.01, f.assumption1_sum_at_target());
+    m.mu *= 1000.0;
+    assert!(!certify(&cert(&f, k, 0.0, m), false).unwrap().rigorous);
+}
+
+#[test]
+fn frobenius_bound_of_b2_matches_the_printed_matrix() {
+    let f = Formation::twelve();
+    let h = f.assumption1_sum_at_target();
+    let l = pfc_analysis::Lemma2::new(&f, h).unwrap();
+    let b2 = l.b_s().mid.columns(2 * 12 * 11, 2 * 12).into_owned();
+    assert!((b2.norm() - b2_frobenius(&f, h)).abs() < 1e-12 * b2.norm());
+}
+
+#[test]
+fn corollary1_quick_check_is_verified() {
+    let r = check(Profile::Quick);
+    insta::assert_snapshot!(format!("{}: {}", r.verdict.label(), r.key_number));
+}
