@@ -8,6 +8,8 @@ use faer::linalg::svd::ComputeSvdVectors;
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 
+use crate::small;
+
 /// `C := beta·C`, with BLAS semantics for `beta = 0` (C is overwritten, never read).
 fn scale_in_place(mut c: MatMut<'_, f64>, beta: f64) {
     if beta == 0.0 {
@@ -28,6 +30,16 @@ pub(crate) fn gemm(alpha: f64, op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, bet
     }
     scale_in_place(c.rb_mut(), beta);
     if alpha == 0.0 || op_a.ncols() == 0 {
+        return;
+    }
+    let (m, n, k) = (c.nrows(), c.ncols(), op_a.ncols());
+    if m * n * k <= small::LOOP_MAX_FLOPS {
+        let t = small::ab(op_a, op_b);
+        for j in 0..n {
+            for i in 0..m {
+                c[(i, j)] += alpha * t[i + j * m];
+            }
+        }
         return;
     }
     matmul(c, Accum::Add, op_a, op_b, alpha, Par::Seq);
@@ -52,10 +64,7 @@ pub(crate) fn syrk(upper: bool, alpha: f64, op_a: MatRef<'_, f64>, beta: f64, c:
     if n == 0 {
         return;
     }
-    let mut t = Mat::<f64>::zeros(n, n);
-    if alpha != 0.0 && op_a.ncols() > 0 {
-        matmul(t.as_mut(), Accum::Replace, op_a, op_a.transpose(), 1.0, Par::Seq);
-    }
+    let t = product_abt(op_a, op_a, alpha);
     update_triangle(upper, alpha, beta, c, |i, j| t[(i, j)]);
 }
 
@@ -72,11 +81,22 @@ pub(crate) fn syr2k(
     if n == 0 {
         return;
     }
-    let mut t = Mat::<f64>::zeros(n, n);
-    if alpha != 0.0 && op_a.ncols() > 0 {
-        matmul(t.as_mut(), Accum::Replace, op_a, op_b.transpose(), 1.0, Par::Seq);
-    }
+    let t = product_abt(op_a, op_b, alpha);
     update_triangle(upper, alpha, beta, c, |i, j| t[(i, j)] + t[(j, i)]);
+}
+
+/// `opA·opBᵀ` (zero if `alpha = 0` or `k = 0`, without reading A or B).
+fn product_abt(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, alpha: f64) -> Mat<f64> {
+    let (n, k) = (op_a.nrows(), op_a.ncols());
+    if alpha == 0.0 || k == 0 {
+        return Mat::zeros(n, n);
+    }
+    if n * n * k <= small::LOOP_MAX_FLOPS {
+        return small::to_mat(n, n, &small::abt(op_a, op_b));
+    }
+    let mut t = Mat::<f64>::zeros(n, n);
+    matmul(t.as_mut(), Accum::Replace, op_a, op_b.transpose(), 1.0, Par::Seq);
+    t
 }
 
 /// A private lower-triangular copy of the requested triangle of `a` (zeros above):
@@ -166,6 +186,20 @@ pub(crate) fn sym_eig(upper: bool, a: MatRef<'_, f64>, vectors: bool) -> Result<
     if n == 0 {
         return Ok((Vec::new(), vectors.then(|| Mat::zeros(0, 0))));
     }
+    if n <= small::JACOBI_MAX {
+        let mut dense = small::dense(full.as_ref());
+        let scale = small::pow2_scale(&dense);
+        dense.iter_mut().for_each(|x| *x /= scale);
+        if let Some((vals, vecs)) = small::jacobi_eig(n, &mut dense, vectors) {
+            let mut order: Vec<usize> = (0..n).collect();
+            order.sort_by(|&i, &j| vals[i].total_cmp(&vals[j]));
+            let w = order.iter().map(|&i| vals[i] * scale).collect();
+            let z = vecs.map(|v| Mat::from_fn(n, n, |i, j| v[i + order[j] * n]));
+            return Ok((w, z));
+        }
+    }
+    let scale = small::pow2_scale(&small::dense(full.as_ref()));
+    let full = Mat::from_fn(n, n, |i, j| full[(i, j)] / scale);
     let mut s = Diag::<f64>::zeros(n);
     let mut u = vectors.then(|| Mat::<f64>::zeros(n, n));
     let job = if vectors { ComputeEigenvectors::Yes } else { ComputeEigenvectors::No };
@@ -179,7 +213,7 @@ pub(crate) fn sym_eig(upper: bool, a: MatRef<'_, f64>, vectors: bool) -> Result<
         Default::default(),
     )
     .map_err(|_| ())?;
-    let vals: Vec<f64> = (0..n).map(|i| s.column_vector()[i]).collect();
+    let vals: Vec<f64> = (0..n).map(|i| s.column_vector()[i] * scale).collect();
     // faer documents nondecreasing order; sort anyway so the contract does not rest on it.
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&i, &j| vals[i].total_cmp(&vals[j]));
@@ -242,6 +276,15 @@ pub(crate) fn svd(a: MatRef<'_, f64>, ju: SvdVectors, jv: SvdVectors) -> Result<
         let v = (jv != SvdVectors::None).then(|| Mat::from_fn(n, vcols, |i, j| if i == j { 1.0 } else { 0.0 }));
         return Ok(SvdOut { s: Vec::new(), u, v });
     }
+    if mn <= small::JACOBI_MAX && (ju != SvdVectors::Full || m <= n) && (jv != SvdVectors::Full || n <= m) {
+        if let Some(out) = small_svd(a, ju, jv) {
+            return Ok(out);
+        }
+    }
+    // Scale to unit magnitude by a power of two (exact), as LAPACK does for tiny or huge
+    // norms: faer 0.21 loses accuracy on entries near 1e-200 (found by the tests).
+    let scale = small::pow2_scale(&small::dense(a));
+    let scaled = Mat::from_fn(m, n, |i, j| a[(i, j)] / scale);
     let mut s = Diag::<f64>::zeros(mn);
     let mut u = (ju != SvdVectors::None).then(|| Mat::<f64>::zeros(m, ucols));
     let mut v = (jv != SvdVectors::None).then(|| Mat::<f64>::zeros(n, vcols));
@@ -254,7 +297,7 @@ pub(crate) fn svd(a: MatRef<'_, f64>, ju: SvdVectors, jv: SvdVectors) -> Result<
         Default::default(),
     ));
     faer::linalg::svd::svd(
-        a,
+        scaled.as_ref(),
         s.as_mut(),
         u.as_mut().map(|u| u.as_mut()),
         v.as_mut().map(|v| v.as_mut()),
@@ -263,7 +306,7 @@ pub(crate) fn svd(a: MatRef<'_, f64>, ju: SvdVectors, jv: SvdVectors) -> Result<
         Default::default(),
     )
     .map_err(|_| SvdFail::NoConvergence)?;
-    let vals: Vec<f64> = (0..mn).map(|i| s.column_vector()[i]).collect();
+    let vals: Vec<f64> = (0..mn).map(|i| s.column_vector()[i] * scale).collect();
     if vals.iter().any(|x| !x.is_finite() || *x < 0.0) {
         return Err(SvdFail::NoConvergence);
     }
@@ -276,4 +319,29 @@ pub(crate) fn svd(a: MatRef<'_, f64>, ju: SvdVectors, jv: SvdVectors) -> Result<
     let u = u.map(|u| Mat::from_fn(u.nrows(), u.ncols(), |i, j| u[(i, perm(j))]));
     let v = v.map(|v| Mat::from_fn(v.nrows(), v.ncols(), |i, j| v[(i, perm(j))]));
     Ok(SvdOut { s, u, v })
+}
+
+/// One-sided Jacobi SVD for small matrices (thin factors only; the caller checked that
+/// thin = requested). `None` to fall back to faer.
+fn small_svd(a: MatRef<'_, f64>, ju: SvdVectors, jv: SvdVectors) -> Option<SvdOut> {
+    let (m, n) = (a.nrows(), a.ncols());
+    let mn = m.min(n);
+    // Work on the tall one: A = U Σ Vᵀ, or Aᵀ = V Σ Uᵀ.
+    let tall = if m >= n { a } else { a.transpose() };
+    let (tm, tn) = (tall.nrows(), tall.ncols());
+    let mut dense = small::dense(tall);
+    let scale = small::pow2_scale(&dense);
+    dense.iter_mut().for_each(|x| *x /= scale);
+    let (sig, left, right) = small::jacobi_svd(tm, tn, &dense)?;
+    let mut order: Vec<usize> = (0..mn).collect();
+    order.sort_by(|&i, &j| sig[j].total_cmp(&sig[i]));
+    let s = order.iter().map(|&i| sig[i] * scale).collect();
+    let left = Mat::from_fn(tm, mn, |i, j| left[i + order[j] * tm]);
+    let right = Mat::from_fn(tn, mn, |i, j| right[i + order[j] * tn]);
+    let (u, v) = if m >= n { (left, right) } else { (right, left) };
+    Some(SvdOut {
+        s,
+        u: (ju != SvdVectors::None).then_some(u),
+        v: (jv != SvdVectors::None).then_some(v),
+    })
 }

@@ -47,6 +47,7 @@ use std::time::Instant;
 mod ffi;
 mod kernels;
 mod raw;
+mod small;
 
 /// `info` returned by a LAPACK routine if an internal panic was caught (none is known;
 /// this only keeps a bug from unwinding across the FFI boundary).

@@ -605,3 +605,112 @@ fn dgesvd_rejects_two_overwrites_and_small_workspace() {
     run(b'S', b'S', 20, &mut a, &mut s, &mut u, &mut vt, &mut work, &mut info);
     assert_eq!(info, 0);
 }
+
+/// Matrices that stress the small-size Jacobi kernels (n <= 8) and their fallback to
+/// faer: repeated eigenvalues, zero and rank-deficient matrices, extreme scales.
+fn special_matrices(r: &mut rand_chacha::ChaCha8Rng, m: usize, n: usize) -> Vec<(String, Cm)> {
+    let mut out = Vec::new();
+    out.push(("zero".into(), Cm::filled(m, n, m, 0.0)));
+    let mut id = Cm::filled(m, n, m, 0.0);
+    for i in 0..m.min(n) {
+        id.set(i, i, 1.0);
+    }
+    out.push(("identity".into(), id));
+    let u = Cm::random(r, m, 1, m);
+    let v = Cm::random(r, 1, n, 1);
+    out.push(("rank one".into(), u.mul(&v)));
+    let mut graded = Cm::random(r, m, n, m);
+    for j in 0..n {
+        for i in 0..m {
+            graded.set(i, j, graded.get(i, j) * 10f64.powi(i as i32 * 3 - 10));
+        }
+    }
+    out.push(("graded rows".into(), graded));
+    for &sc in &[1e-200, 1e200] {
+        let mut a = Cm::random(r, m, n, m);
+        for x in a.data.iter_mut() {
+            *x *= sc;
+        }
+        out.push((format!("scaled {sc:e}"), a));
+    }
+    out
+}
+
+fn symmetrize(a: &Cm) -> Cm {
+    let n = a.n;
+    let mut s = Cm::filled(n, n, n, 0.0);
+    for j in 0..n {
+        for i in 0..n {
+            s.set(i, j, 0.5 * (a.get(i, j) + a.get(j, i)));
+        }
+    }
+    s
+}
+
+#[test]
+fn dsyevr_special_matrices_every_small_size() {
+    let mut r = rng(20);
+    for n in 1..=10usize {
+        for (name, a) in special_matrices(&mut r, n, n) {
+            let sym = symmetrize(&a);
+            let scale = sym.data.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
+            let reference = nalgebra_eigs(&sym);
+            for &jobz in &[b'N', b'V'] {
+                let e = syevr(jobz, b'A', b'L', &mut sym.clone(), 0.0, 0.0, 0, 0);
+                assert_eq!(e.info, 0, "{name} n={n}");
+                for i in 0..n {
+                    assert!((e.w[i] - reference[i]).abs() <= 1e-13 * n as f64 * scale, "{name} n={n} {jobz}: {} vs {}", e.w[i], reference[i]);
+                }
+                if let Some(z) = &e.z {
+                    let z = z.sub(0, 0, n, n);
+                    assert!(z.orthonormality_error() < 1e-13 * n as f64, "{name} n={n}");
+                    let az = sym.mul(&z);
+                    for j in 0..n {
+                        for i in 0..n {
+                            assert!((az.get(i, j) - e.w[j] * z.get(i, j)).abs() <= 1e-13 * n as f64 * scale, "{name} n={n}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn dgesdd_special_matrices_every_small_shape() {
+    let mut r = rng(21);
+    for m in 1..=9usize {
+        for n in [1, m.saturating_sub(2).max(1), m, m + 3] {
+            for (name, a0) in special_matrices(&mut r, m, n) {
+                let scale = a0.data.iter().fold(0.0f64, |mx, x| mx.max(x.abs())).max(f64::MIN_POSITIVE);
+                let mn = m.min(n);
+                for &job in &[b'S', b'A', b'N'] {
+                    let out = gesdd(job, &a0, 1);
+                    assert_eq!(out.info, 0);
+                    let reference = nalgebra_svals(&a0);
+                    for i in 0..mn {
+                        assert!((out.s[i] - reference[i]).abs() <= 1e-13 * (m + n) as f64 * scale, "{name} {m}x{n} {job}: {:?} vs {:?}", &out.s[..mn], &reference);
+                    }
+                    if job == b'N' {
+                        continue;
+                    }
+                    let (u, vt) = if job == b'S' {
+                        (out.u.sub(0, 0, m, mn), out.vt.sub(0, 0, mn, n))
+                    } else {
+                        (out.u.sub(0, 0, m, m), out.vt.sub(0, 0, n, n))
+                    };
+                    assert!(u.orthonormality_error() < 1e-12 * (m + n) as f64, "{name} {m}x{n} {job}: U");
+                    assert!(vt.transpose().orthonormality_error() < 1e-12 * (m + n) as f64, "{name} {m}x{n} {job}: V");
+                    let mut us = u.sub(0, 0, m, mn);
+                    for j in 0..mn {
+                        for i in 0..m {
+                            us.set(i, j, us.get(i, j) * out.s[j]);
+                        }
+                    }
+                    let rec = us.mul(&vt.sub(0, 0, mn, n));
+                    assert!(rec.max_abs_diff(&a0) <= 1e-13 * (m + n) as f64 * scale, "{name} {m}x{n} {job}: reconstruction");
+                }
+            }
+        }
+    }
+}

@@ -30,6 +30,7 @@ mod outcome;
 mod problem;
 mod settings;
 mod solve;
+pub mod synthetic;
 
 pub use lmi::Lmi;
 pub use outcome::{CertificateCheck, DualSolution, InfeasibilityCertificate, SdpOutcome};
