@@ -16,6 +16,7 @@ use faer::{Mat, MatRef};
 
 use crate::kernels::{self, SvdFail, SvdVectors};
 use crate::raw::{self, any_overlap, mat_len, Region};
+use crate::small;
 
 type Res<T> = Result<T, i32>;
 
@@ -370,6 +371,55 @@ pub(crate) unsafe fn dsyevr(
         }
         report(work, iwork);
         return Ok(0);
+    }
+    if !wantz && n <= small::EIG_MAX {
+        // Clarabel's call (eigenvalues only, several per cone and iteration): no heap
+        // allocation for n <= 8. Falls through to faer if the QL iteration fails.
+        let mut full = small::Buf::zeros(n * n);
+        {
+            // SAFETY: A is n×n with leading dimension lda (checked); the view is
+            // dropped at the end of this block, before any output is written.
+            let av = unsafe { raw::mat_ref(a, n, n, lda) }.map_err(|_| 5)?;
+            for j in 0..n {
+                for i in 0..n {
+                    let (r, c) = if (i <= j) == upper { (i, j) } else { (j, i) };
+                    full[i + j * n] = av[(r, c)];
+                }
+            }
+        }
+        let mut d = [0.0; small::EIG_MAX];
+        let finite = full.iter().all(|x| x.is_finite());
+        let scale = small::pow2_scale(&full);
+        full.iter_mut().for_each(|x| *x /= scale);
+        if !finite || small::sym_eigenvalues(n, &mut full, &mut d[..n]) {
+            if !finite {
+                d[..n].fill(f64::NAN);
+            }
+            let order = small::order_by(n, |i| d[i]);
+            let mut wsel = [0.0; small::EIG_MAX];
+            let mut mcount = 0;
+            for (k, &i) in order[..n].iter().enumerate() {
+                let x = d[i] * scale;
+                let keep = match range {
+                    b'A' => true,
+                    b'V' => x > interval.0 && x <= interval.1,
+                    _ => k + 1 >= index.0 && k < index.1,
+                };
+                if keep {
+                    wsel[mcount] = x;
+                    mcount += 1;
+                }
+            }
+            // SAFETY: M is a scalar output; W has n >= mcount elements.
+            unsafe {
+                if !raw::write(m, mcount as c_int) {
+                    return Err(12);
+                }
+                store_slice(w, &wsel[..mcount], 13)?;
+            }
+            report(work, iwork);
+            return Ok(0);
+        }
     }
     // SAFETY: A is n×n with leading dimension lda (checked); read into owned memory.
     let amat = unsafe { load(a, n, n, lda, 5) }?;

@@ -34,12 +34,7 @@ pub(crate) fn gemm(alpha: f64, op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, bet
     }
     let (m, n, k) = (c.nrows(), c.ncols(), op_a.ncols());
     if m * n * k <= small::LOOP_MAX_FLOPS {
-        let t = small::ab(op_a, op_b);
-        for j in 0..n {
-            for i in 0..m {
-                c[(i, j)] += alpha * t[i + j * m];
-            }
-        }
+        small::gemm_acc(alpha, op_a, op_b, c);
         return;
     }
     matmul(c, Accum::Add, op_a, op_b, alpha, Par::Seq);
@@ -65,7 +60,7 @@ pub(crate) fn syrk(upper: bool, alpha: f64, op_a: MatRef<'_, f64>, beta: f64, c:
         return;
     }
     let t = product_abt(op_a, op_a, alpha);
-    update_triangle(upper, alpha, beta, c, |i, j| t[(i, j)]);
+    update_triangle(upper, alpha, beta, c, |i, j| t[i + j * n]);
 }
 
 /// Symmetric rank-2k update of one triangle: `C := alpha·(opA·opBᵀ + opB·opAᵀ) + beta·C`.
@@ -82,21 +77,21 @@ pub(crate) fn syr2k(
         return;
     }
     let t = product_abt(op_a, op_b, alpha);
-    update_triangle(upper, alpha, beta, c, |i, j| t[(i, j)] + t[(j, i)]);
+    update_triangle(upper, alpha, beta, c, |i, j| t[i + j * n] + t[j + i * n]);
 }
 
-/// `opA·opBᵀ` (zero if `alpha = 0` or `k = 0`, without reading A or B).
-fn product_abt(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, alpha: f64) -> Mat<f64> {
+/// `opA·opBᵀ` (zero if `alpha = 0` or `k = 0`, without reading A or B), column-major.
+fn product_abt(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, alpha: f64) -> small::Buf {
     let (n, k) = (op_a.nrows(), op_a.ncols());
     if alpha == 0.0 || k == 0 {
-        return Mat::zeros(n, n);
+        return small::Buf::zeros(n * n);
     }
     if n * n * k <= small::LOOP_MAX_FLOPS {
-        return small::to_mat(n, n, &small::abt(op_a, op_b));
+        return small::abt(op_a, op_b);
     }
     let mut t = Mat::<f64>::zeros(n, n);
     matmul(t.as_mut(), Accum::Replace, op_a, op_b.transpose(), 1.0, Par::Seq);
-    t
+    small::dense(t.as_ref())
 }
 
 /// A private lower-triangular copy of the requested triangle of `a` (zeros above):
@@ -185,18 +180,6 @@ pub(crate) fn sym_eig(upper: bool, a: MatRef<'_, f64>, vectors: bool) -> Result<
     }
     if n == 0 {
         return Ok((Vec::new(), vectors.then(|| Mat::zeros(0, 0))));
-    }
-    if n <= small::JACOBI_MAX {
-        let mut dense = small::dense(full.as_ref());
-        let scale = small::pow2_scale(&dense);
-        dense.iter_mut().for_each(|x| *x /= scale);
-        if let Some((vals, vecs)) = small::jacobi_eig(n, &mut dense, vectors) {
-            let mut order: Vec<usize> = (0..n).collect();
-            order.sort_by(|&i, &j| vals[i].total_cmp(&vals[j]));
-            let w = order.iter().map(|&i| vals[i] * scale).collect();
-            let z = vecs.map(|v| Mat::from_fn(n, n, |i, j| v[i + order[j] * n]));
-            return Ok((w, z));
-        }
     }
     let scale = small::pow2_scale(&small::dense(full.as_ref()));
     let full = Mat::from_fn(n, n, |i, j| full[(i, j)] / scale);
@@ -329,13 +312,16 @@ fn small_svd(a: MatRef<'_, f64>, ju: SvdVectors, jv: SvdVectors) -> Option<SvdOu
     // Work on the tall one: A = U Σ Vᵀ, or Aᵀ = V Σ Uᵀ.
     let tall = if m >= n { a } else { a.transpose() };
     let (tm, tn) = (tall.nrows(), tall.ncols());
-    let mut dense = small::dense(tall);
-    let scale = small::pow2_scale(&dense);
-    dense.iter_mut().for_each(|x| *x /= scale);
-    let (sig, left, right) = small::jacobi_svd(tm, tn, &dense)?;
-    let mut order: Vec<usize> = (0..mn).collect();
-    order.sort_by(|&i, &j| sig[j].total_cmp(&sig[i]));
-    let s = order.iter().map(|&i| sig[i] * scale).collect();
+    let mut left = small::dense(tall);
+    let scale = small::pow2_scale(&left);
+    left.iter_mut().for_each(|x| *x /= scale);
+    let mut right = small::Buf::zeros(tn * tn);
+    let mut sig = [0.0; small::JACOBI_MAX];
+    if !small::jacobi_svd(tm, tn, &mut left, &mut right, &mut sig[..tn]) {
+        return None;
+    }
+    let order = small::order_by(mn, |i| -sig[i]);
+    let s = order[..mn].iter().map(|&i| sig[i] * scale).collect();
     let left = Mat::from_fn(tm, mn, |i, j| left[i + order[j] * tm]);
     let right = Mat::from_fn(tn, mn, |i, j| right[i + order[j] * tn]);
     let (u, v) = if m >= n { (left, right) } else { (right, left) };

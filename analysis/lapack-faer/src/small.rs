@@ -1,34 +1,77 @@
-//! Kernels for the tiny matrices that dominate Clarabel's PSD cones (n = 4, 5 for the
-//! split Theorem-2 LMI). faer 0.21's dense eigen/SVD drivers cost 2.5–7 µs at these
-//! sizes (measured: `examples/micro.rs`), which made the shim ~60 % of solve time;
-//! these are 5–10× faster. Larger matrices, and anything these kernels do not
-//! converge on, go to faer.
+//! Kernels for the small matrices that dominate Clarabel's PSD cones (n = 4, 5 and the
+//! 2N × 2N Laplacian block for the split Theorem-2 LMI). faer 0.21's dense eigen/SVD
+//! drivers cost 2.5–7 µs at n = 4–5 and ~50 µs for eigenvalues at n = 24 (measured:
+//! `examples/micro.rs`), which made the shim ~60 % of solve time. Larger matrices, and
+//! anything these kernels do not converge on, go to faer.
 
-use faer::{Mat, MatRef};
+use faer::MatRef;
 
-/// Largest dimension handled by the Jacobi kernels.
-pub(crate) const JACOBI_MAX: usize = 8;
+/// Largest dimension handled by the one-sided Jacobi SVD (at n = 8 it is no faster
+/// than faer).
+pub(crate) const JACOBI_MAX: usize = 6;
+
+/// Largest dimension handled by the tridiagonal-QL eigenvalue kernel (covers the
+/// 2N × 2N Laplacian block up to N = 32).
+pub(crate) const EIG_MAX: usize = 64;
 
 /// Largest `m·n·k` for which the BLAS-3 kernels use plain loops instead of faer.
 pub(crate) const LOOP_MAX_FLOPS: usize = 12 * 12 * 12;
 
-/// Column-major owned copy of a (possibly transposed, strided) view.
-pub(crate) fn dense(a: MatRef<'_, f64>) -> Vec<f64> {
+/// A scratch buffer on the stack when small (no allocation in the hot path), on the heap
+/// otherwise.
+pub(crate) enum Buf {
+    Stack([f64; STACK], usize),
+    Heap(Vec<f64>),
+}
+
+const STACK: usize = 64;
+
+impl Buf {
+    pub(crate) fn zeros(len: usize) -> Buf {
+        if len <= STACK {
+            Buf::Stack([0.0; STACK], len)
+        } else {
+            Buf::Heap(vec![0.0; len])
+        }
+    }
+}
+
+impl core::ops::Deref for Buf {
+    type Target = [f64];
+    fn deref(&self) -> &[f64] {
+        match self {
+            Buf::Stack(a, n) => &a[..*n],
+            Buf::Heap(v) => v,
+        }
+    }
+}
+
+impl core::ops::DerefMut for Buf {
+    fn deref_mut(&mut self) -> &mut [f64] {
+        match self {
+            Buf::Stack(a, n) => &mut a[..*n],
+            Buf::Heap(v) => v,
+        }
+    }
+}
+
+/// Column-major copy of a (possibly transposed, strided) view.
+pub(crate) fn dense(a: MatRef<'_, f64>) -> Buf {
     let (m, n) = (a.nrows(), a.ncols());
-    let mut v = Vec::with_capacity(m * n);
+    let mut v = Buf::zeros(m * n);
     for j in 0..n {
         for i in 0..m {
-            v.push(a[(i, j)]);
+            v[i + j * m] = a[(i, j)];
         }
     }
     v
 }
 
 /// `T = opA · opBᵀ` (`n × n`, column-major) by plain loops; `opA`, `opB` are `n × k`.
-pub(crate) fn abt(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>) -> Vec<f64> {
+pub(crate) fn abt(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>) -> Buf {
     let (n, k) = (op_a.nrows(), op_a.ncols());
     let (a, b) = (dense(op_a), dense(op_b));
-    let mut t = vec![0.0; n * n];
+    let mut t = Buf::zeros(n * n);
     for p in 0..k {
         let ap = &a[p * n..(p + 1) * n];
         let bp = &b[p * n..(p + 1) * n];
@@ -43,129 +86,153 @@ pub(crate) fn abt(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>) -> Vec<f64> {
     t
 }
 
-/// `opA · opB` (`m × n`, column-major) by plain loops.
-pub(crate) fn ab(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>) -> Vec<f64> {
+/// `C += alpha · opA · opB` by plain loops.
+pub(crate) fn gemm_acc(alpha: f64, op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, mut c: faer::MatMut<'_, f64>) {
     let (m, k, n) = (op_a.nrows(), op_a.ncols(), op_b.ncols());
     let a = dense(op_a);
-    let mut t = vec![0.0; m * n];
+    let mut col = Buf::zeros(m);
     for j in 0..n {
-        let col = &mut t[j * m..(j + 1) * m];
+        col.fill(0.0);
         for p in 0..k {
             let bpj = op_b[(p, j)];
-            if bpj != 0.0 {
-                for (c, &x) in col.iter_mut().zip(&a[p * m..(p + 1) * m]) {
-                    *c += x * bpj;
-                }
+            for (ci, &x) in col.iter_mut().zip(&a[p * m..(p + 1) * m]) {
+                *ci += x * bpj;
             }
+        }
+        for i in 0..m {
+            c[(i, j)] += alpha * col[i];
         }
     }
-    t
 }
 
-/// Eigenvalues (unsorted) and optionally eigenvectors (columns) of the symmetric `n × n`
-/// matrix `a` (full storage, column-major) by the cyclic Jacobi method with threshold
-/// (Rutishauser's `jacobi`, as in Numerical Recipes §11.1). `None` if it has not
-/// converged after 50 sweeps.
-pub(crate) fn jacobi_eig(n: usize, a: &mut [f64], vectors: bool) -> Option<(Vec<f64>, Option<Vec<f64>>)> {
-    let idx = |i: usize, j: usize| i + j * n;
-    let mut v = if vectors {
-        let mut v = vec![0.0; n * n];
-        for i in 0..n {
-            v[idx(i, i)] = 1.0;
-        }
-        Some(v)
-    } else {
-        None
-    };
-    let mut d: Vec<f64> = (0..n).map(|i| a[idx(i, i)]).collect();
-    let mut b = d.clone();
-    let mut z = vec![0.0; n];
-    // Only the strict upper triangle a[(p, q)], p < q, is used as the off-diagonal.
-    let rot = |a: &mut [f64], s: f64, tau: f64, i: usize, j: usize, k: usize, l: usize| {
-        let g = a[idx(i, j)];
-        let h = a[idx(k, l)];
-        a[idx(i, j)] = g - s * (h + g * tau);
-        a[idx(k, l)] = h + s * (g - h * tau);
-    };
-    for sweep in 1..=50 {
-        let mut sm = 0.0;
-        for q in 1..n {
-            for p in 0..q {
-                sm += a[idx(p, q)].abs();
-            }
-        }
-        if sm == 0.0 {
-            if d.iter().chain(v.iter().flatten()).any(|x| !x.is_finite()) {
-                return None;
-            }
-            return Some((d, v));
-        }
-        if !sm.is_finite() {
-            return None;
-        }
-        let tresh = if sweep < 4 { 0.2 * sm / (n * n) as f64 } else { 0.0 };
-        for p in 0..n.saturating_sub(1) {
-            for q in p + 1..n {
-                let apq = a[idx(p, q)];
-                let g = 100.0 * apq.abs();
-                if sweep > 4 && d[p].abs() + g == d[p].abs() && d[q].abs() + g == d[q].abs() {
-                    a[idx(p, q)] = 0.0;
-                } else if apq.abs() > tresh {
-                    let h = d[q] - d[p];
-                    let t = if h.abs() + g == h.abs() {
-                        apq / h
-                    } else {
-                        let theta = 0.5 * h / apq;
-                        let t = 1.0 / (theta.abs() + (1.0 + theta * theta).sqrt());
-                        if theta < 0.0 {
-                            -t
-                        } else {
-                            t
-                        }
-                    };
-                    let c = 1.0 / (1.0 + t * t).sqrt();
-                    let s = t * c;
-                    let tau = s / (1.0 + c);
-                    let h = t * apq;
-                    z[p] -= h;
-                    z[q] += h;
-                    d[p] -= h;
-                    d[q] += h;
-                    a[idx(p, q)] = 0.0;
-                    for j in 0..p {
-                        rot(a, s, tau, j, p, j, q);
+/// Eigenvalues (unsorted, into `d`) of the symmetric `n × n` matrix `a` (full storage,
+/// column-major, destroyed), `n <= EIG_MAX`: Householder tridiagonalisation and the
+/// implicit QL iteration with Wilkinson-type shifts (`tred2` + `tqli` without
+/// eigenvectors, Numerical Recipes §11.2–11.3; the same Pal–Walker–Kahan family as
+/// LAPACK's `dsterf`). `false` if an eigenvalue needs more than 30 iterations or the
+/// result is not finite; the caller then uses faer.
+pub(crate) fn sym_eigenvalues(n: usize, a: &mut [f64], d: &mut [f64]) -> bool {
+    debug_assert!(n <= EIG_MAX && a.len() == n * n && d.len() == n);
+    if n == 0 {
+        return true;
+    }
+    // a[i][k] is row i, column k; the matrix is symmetric, so storage order is moot.
+    let at = |i: usize, k: usize| i + k * n;
+    let mut e = [0.0f64; EIG_MAX];
+    for i in (1..n).rev() {
+        let l = i - 1;
+        let mut h = 0.0;
+        if l > 0 {
+            let scale: f64 = (0..=l).map(|k| a[at(i, k)].abs()).sum();
+            if scale == 0.0 {
+                e[i] = a[at(i, l)];
+            } else {
+                for k in 0..=l {
+                    a[at(i, k)] /= scale;
+                    h += a[at(i, k)] * a[at(i, k)];
+                }
+                let f = a[at(i, l)];
+                let g = if f >= 0.0 { -h.sqrt() } else { h.sqrt() };
+                e[i] = scale * g;
+                h -= f * g;
+                a[at(i, l)] = f - g;
+                let mut f = 0.0;
+                for j in 0..=l {
+                    let mut g = 0.0;
+                    for k in 0..=j {
+                        g += a[at(j, k)] * a[at(i, k)];
                     }
-                    for j in p + 1..q {
-                        rot(a, s, tau, p, j, j, q);
+                    for k in j + 1..=l {
+                        g += a[at(k, j)] * a[at(i, k)];
                     }
-                    for j in q + 1..n {
-                        rot(a, s, tau, p, j, q, j);
-                    }
-                    if let Some(v) = v.as_mut() {
-                        for j in 0..n {
-                            rot(v, s, tau, j, p, j, q);
-                        }
+                    e[j] = g / h;
+                    f += e[j] * a[at(i, j)];
+                }
+                let hh = f / (h + h);
+                for j in 0..=l {
+                    let f = a[at(i, j)];
+                    let g = e[j] - hh * f;
+                    e[j] = g;
+                    for k in 0..=j {
+                        a[at(j, k)] -= f * e[k] + g * a[at(i, k)];
                     }
                 }
             }
-        }
-        for p in 0..n {
-            b[p] += z[p];
-            d[p] = b[p];
-            z[p] = 0.0;
+        } else {
+            e[i] = a[at(i, l)];
         }
     }
-    None
+    for (i, di) in d.iter_mut().enumerate() {
+        *di = a[at(i, i)];
+    }
+    // QL on the tridiagonal (d, e): shift the subdiagonal down first.
+    for i in 1..n {
+        e[i - 1] = e[i];
+    }
+    e[n - 1] = 0.0;
+    for l in 0..n {
+        let mut iter = 0;
+        loop {
+            let mut m = l;
+            while m + 1 < n {
+                let dd = d[m].abs() + d[m + 1].abs();
+                if e[m].abs() + dd == dd {
+                    break;
+                }
+                m += 1;
+            }
+            if m == l {
+                break;
+            }
+            iter += 1;
+            if iter > 30 {
+                return false;
+            }
+            let mut g = (d[l + 1] - d[l]) / (2.0 * e[l]);
+            let mut r = g.hypot(1.0);
+            g = d[m] - d[l] + e[l] / (g + r.copysign(g));
+            let (mut s, mut c, mut p) = (1.0, 1.0, 0.0);
+            let mut underflow = false;
+            let mut i = m;
+            while i > l {
+                i -= 1;
+                let f = s * e[i];
+                let b = c * e[i];
+                r = f.hypot(g);
+                e[i + 1] = r;
+                if r == 0.0 {
+                    d[i + 1] -= p;
+                    e[m] = 0.0;
+                    underflow = true;
+                    break;
+                }
+                s = f / r;
+                c = g / r;
+                g = d[i + 1] - p;
+                r = (d[i] - g) * s + 2.0 * c * b;
+                p = s * r;
+                d[i + 1] = g + p;
+                g = c * r - b;
+            }
+            if underflow {
+                continue;
+            }
+            d[l] -= p;
+            e[l] = g;
+            e[m] = 0.0;
+        }
+    }
+    d.iter().all(|x| x.is_finite())
 }
 
-/// Thin SVD of the `m × n` matrix `a` (column-major), `m >= n`, by one-sided (Hestenes)
-/// Jacobi: returns unsorted `(σ, U (m × n), V (n × n))`. `None` if it did not converge
-/// in 60 sweeps or `a` is numerically rank deficient (U's columns would not be
-/// well defined); the caller then uses faer.
-pub(crate) fn jacobi_svd(m: usize, n: usize, a: &[f64]) -> Option<(Vec<f64>, Vec<f64>, Vec<f64>)> {
-    debug_assert!(m >= n);
-    let mut u = a.to_vec();
-    let mut v = vec![0.0; n * n];
+/// Thin SVD of the `m × n` matrix in `u` (column-major), `m >= n`, n <= 8, by one-sided
+/// (Hestenes) Jacobi: on success `u` holds U (`m × n`), `v` V (`n × n`) and `sigma` the
+/// singular values, unsorted. `false` if it did not converge in 60 sweeps or the matrix
+/// is numerically rank deficient (U's columns would not be well defined); the caller
+/// then uses faer.
+pub(crate) fn jacobi_svd(m: usize, n: usize, u: &mut [f64], v: &mut [f64], sigma: &mut [f64]) -> bool {
+    debug_assert!(m >= n && n <= JACOBI_MAX && u.len() == m * n && v.len() == n * n && sigma.len() == n);
+    v.fill(0.0);
     for i in 0..n {
         v[i + i * n] = 1.0;
     }
@@ -208,12 +275,17 @@ pub(crate) fn jacobi_svd(m: usize, n: usize, a: &[f64]) -> Option<(Vec<f64>, Vec
         }
     }
     if !converged {
-        return None;
+        return false;
     }
-    let sigma: Vec<f64> = (0..n).map(|j| u[j * m..(j + 1) * m].iter().map(|x| x * x).sum::<f64>().sqrt()).collect();
+    for j in 0..n {
+        sigma[j] = u[j * m..(j + 1) * m].iter().map(|x| x * x).sum::<f64>().sqrt();
+    }
     let smax = sigma.iter().copied().fold(0.0, f64::max);
-    if sigma.iter().chain(&v).any(|x| !x.is_finite()) || !(smax > 0.0) || sigma.iter().any(|&s| s <= (m as f64) * eps * smax) {
-        return None;
+    if sigma.iter().chain(v.iter()).any(|x| !x.is_finite())
+        || !(smax > 0.0)
+        || sigma.iter().any(|&s| s <= (m as f64) * eps * smax)
+    {
+        return false;
     }
     for j in 0..n {
         let inv = 1.0 / sigma[j];
@@ -221,12 +293,19 @@ pub(crate) fn jacobi_svd(m: usize, n: usize, a: &[f64]) -> Option<(Vec<f64>, Vec
             *x *= inv;
         }
     }
-    Some((sigma, u, v))
+    true
 }
 
-pub(crate) fn to_mat(m: usize, n: usize, v: &[f64]) -> Mat<f64> {
-    Mat::from_fn(m, n, |i, j| v[i + j * m])
+/// Sorts `0..n` by `key` (ascending) into a fixed array: the permutation for n <= 64.
+pub(crate) fn order_by(n: usize, key: impl Fn(usize) -> f64) -> [usize; EIG_MAX] {
+    let mut o = [0usize; EIG_MAX];
+    for (i, x) in o.iter_mut().enumerate().take(n) {
+        *x = i;
+    }
+    o[..n].sort_by(|&i, &j| key(i).total_cmp(&key(j)));
+    o
 }
+
 
 /// A power of two close to `max |a_ij|` (1 for a zero matrix), so that scaling by it is
 /// exact and keeps the Jacobi kernels away from overflow and underflow.
@@ -236,4 +315,45 @@ pub(crate) fn pow2_scale(a: &[f64]) -> f64 {
         return 1.0;
     }
     2f64.powi(amax.log2().round() as i32)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// The fast paths must actually be taken on ordinary input (not silently fall back).
+    #[test]
+    fn kernels_converge_on_random_input() {
+        let mut seed = 7;
+        for n in 1..=EIG_MAX {
+            let mut a = vec![0.0; n * n];
+            for j in 0..n {
+                for i in 0..=j {
+                    let v = lcg(&mut seed);
+                    a[i + j * n] = v;
+                    a[j + i * n] = v;
+                }
+            }
+            let trace: f64 = (0..n).map(|i| a[i + i * n]).sum();
+            let frob2: f64 = a.iter().map(|x| x * x).sum();
+            let mut d = vec![0.0; n];
+            assert!(sym_eigenvalues(n, &mut a.clone(), &mut d), "n={n}");
+            assert!((d.iter().sum::<f64>() - trace).abs() < 1e-12 * n as f64);
+            assert!((d.iter().map(|x| x * x).sum::<f64>() - frob2).abs() < 1e-12 * n as f64 * frob2.max(1.0));
+        }
+        for n in 1..=JACOBI_MAX {
+            for m in [n, n + 3] {
+                let mut u: Vec<f64> = (0..m * n).map(|_| lcg(&mut seed)).collect();
+                let frob2: f64 = u.iter().map(|x| x * x).sum();
+                let (mut v, mut s) = (vec![0.0; n * n], vec![0.0; n]);
+                assert!(jacobi_svd(m, n, &mut u, &mut v, &mut s), "{m}x{n}");
+                assert!((s.iter().map(|x| x * x).sum::<f64>() - frob2).abs() < 1e-12 * frob2);
+            }
+        }
+    }
 }

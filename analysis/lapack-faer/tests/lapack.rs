@@ -650,7 +650,7 @@ fn symmetrize(a: &Cm) -> Cm {
 #[test]
 fn dsyevr_special_matrices_every_small_size() {
     let mut r = rng(20);
-    for n in 1..=10usize {
+    for n in (1..=10usize).chain([16, 24, 33, 48, 64, 65]) {
         for (name, a) in special_matrices(&mut r, n, n) {
             let sym = symmetrize(&a);
             let scale = sym.data.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(f64::MIN_POSITIVE);
