@@ -33,9 +33,11 @@ fn report(n: usize, kkt: KktSolver) {
     let t = theorem2_like(n, 1);
     let s = &t.shape;
     lapack_faer::reset_call_stats();
+    lapack_faer::set_timing(true);
     let start = Instant::now();
     let out = t.problem.solve(&settings(kkt));
     let wall = start.elapsed().as_secs_f64();
+    lapack_faer::set_timing(false);
     let shim: f64 = lapack_faer::call_stats().iter().map(|c| c.2).sum();
     let (status, iters, clarabel_time) = match &out {
         SdpOutcome::Solved { iterations, solve_time, .. } => ("Solved".to_string(), *iterations, *solve_time),

@@ -41,7 +41,6 @@
 use core::ffi::{c_char, c_int};
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 mod ffi;
@@ -77,41 +76,55 @@ pub fn take_xerbla() -> Option<Xerbla> {
 /// The exported routines, in the order of [`call_stats`].
 pub const ROUTINES: [&str; 8] = ["DGEMM", "DSYRK", "DSYR2K", "DPOTRF", "DPOTRS", "DSYEVR", "DGESDD", "DGESVD"];
 
-static CALLS: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
-static NANOS: [AtomicU64; 8] = [const { AtomicU64::new(0) }; 8];
+thread_local! {
+    static CALLS: [Cell<u64>; 8] = const { [const { Cell::new(0) }; 8] };
+    static NANOS: [Cell<u64>; 8] = const { [const { Cell::new(0) }; 8] };
+    static TIMING: Cell<bool> = const { Cell::new(false) };
+}
 
-/// Process-wide `(routine, calls, total seconds)` for each exported routine since start
-/// (or the last [`reset_call_stats`]); used to measure the shim's share of solve time.
+/// `(routine, calls, total seconds)` for each exported routine, counted on the calling
+/// thread since it started (or the last [`reset_call_stats`]). Seconds are only
+/// accumulated while [`set_timing`] is on (off by default: it costs two clock reads per
+/// call). Clarabel runs on the thread that calls `solve`, so this measures the shim's
+/// share of a solve.
 pub fn call_stats() -> Vec<(&'static str, u64, f64)> {
     ROUTINES
         .iter()
         .enumerate()
-        .map(|(i, r)| (*r, CALLS[i].load(Ordering::Relaxed), NANOS[i].load(Ordering::Relaxed) as f64 * 1e-9))
+        .map(|(i, r)| (*r, CALLS.with(|c| c[i].get()), NANOS.with(|c| c[i].get()) as f64 * 1e-9))
         .collect()
 }
 
+/// Resets this thread's [`call_stats`].
 pub fn reset_call_stats() {
-    for i in 0..8 {
-        CALLS[i].store(0, Ordering::Relaxed);
-        NANOS[i].store(0, Ordering::Relaxed);
-    }
+    CALLS.with(|c| c.iter().for_each(|x| x.set(0)));
+    NANOS.with(|c| c.iter().for_each(|x| x.set(0)));
 }
 
-struct Timed(usize, Instant);
+/// Turns per-routine timing on or off for this thread.
+pub fn set_timing(on: bool) {
+    TIMING.with(|t| t.set(on));
+}
+
+struct Timed(usize, Option<Instant>);
 
 impl Drop for Timed {
     fn drop(&mut self) {
-        CALLS[self.0].fetch_add(1, Ordering::Relaxed);
-        NANOS[self.0].fetch_add(self.1.elapsed().as_nanos() as u64, Ordering::Relaxed);
+        let i = self.0;
+        CALLS.with(|c| c[i].set(c[i].get() + 1));
+        if let Some(t) = self.1 {
+            let ns = t.elapsed().as_nanos() as u64;
+            NANOS.with(|c| c[i].set(c[i].get() + ns));
+        }
     }
 }
 
-fn timed(routine: &'static str) -> Timed {
-    Timed(ROUTINES.iter().position(|r| *r == routine).unwrap_or(0), Instant::now())
+fn timed(index: usize) -> Timed {
+    Timed(index, TIMING.with(|t| t.get()).then(Instant::now))
 }
 
-fn blas_guard(routine: &'static str, f: impl FnOnce() -> Result<(), i32>) {
-    let _t = timed(routine);
+fn blas_guard(routine: &'static str, index: usize, f: impl FnOnce() -> Result<(), i32>) {
+    let _t = timed(index);
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(())) => {}
         Ok(Err(arg)) => record(routine, arg),
@@ -121,8 +134,8 @@ fn blas_guard(routine: &'static str, f: impl FnOnce() -> Result<(), i32>) {
 
 /// # Safety
 /// `info` must be null or valid for a write of `c_int`.
-unsafe fn lapack_guard(routine: &'static str, info: *mut c_int, f: impl FnOnce() -> Result<c_int, i32>) {
-    let _t = timed(routine);
+unsafe fn lapack_guard(routine: &'static str, index: usize, info: *mut c_int, f: impl FnOnce() -> Result<c_int, i32>) {
+    let _t = timed(index);
     let v = match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(v)) => v,
         Ok(Err(arg)) => {
@@ -162,7 +175,7 @@ pub unsafe extern "C" fn dgemm_(
     ldc: *const c_int,
 ) {
     // SAFETY: forwarded BLAS contract.
-    blas_guard("DGEMM", || unsafe { ffi::dgemm(transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc) })
+    blas_guard("DGEMM", 0, || unsafe { ffi::dgemm(transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc) })
 }
 
 /// BLAS `DSYRK`: one triangle of `C := alpha·op(A)·op(A)ᵀ + beta·C`.
@@ -184,7 +197,7 @@ pub unsafe extern "C" fn dsyrk_(
     ldc: *const c_int,
 ) {
     // SAFETY: forwarded BLAS contract.
-    blas_guard("DSYRK", || unsafe { ffi::dsyrk(uplo, trans, n, k, alpha, a, lda, beta, c, ldc) })
+    blas_guard("DSYRK", 1, || unsafe { ffi::dsyrk(uplo, trans, n, k, alpha, a, lda, beta, c, ldc) })
 }
 
 /// BLAS `DSYR2K`: one triangle of `C := alpha·(op(A)·op(B)ᵀ + op(B)·op(A)ᵀ) + beta·C`.
@@ -208,7 +221,7 @@ pub unsafe extern "C" fn dsyr2k_(
     ldc: *const c_int,
 ) {
     // SAFETY: forwarded BLAS contract.
-    blas_guard("DSYR2K", || unsafe { ffi::dsyr2k(uplo, trans, n, k, alpha, a, lda, b, ldb, beta, c, ldc) })
+    blas_guard("DSYR2K", 2, || unsafe { ffi::dsyr2k(uplo, trans, n, k, alpha, a, lda, b, ldb, beta, c, ldc) })
 }
 
 /// LAPACK `DPOTRF`: Cholesky factorisation of one triangle, in place.
@@ -218,7 +231,7 @@ pub unsafe extern "C" fn dsyr2k_(
 #[cfg_attr(not(feature = "system-lapack"), no_mangle)]
 pub unsafe extern "C" fn dpotrf_(uplo: *const c_char, n: *const c_int, a: *mut f64, lda: *const c_int, info: *mut c_int) {
     // SAFETY: forwarded LAPACK contract.
-    unsafe { lapack_guard("DPOTRF", info, || ffi::dpotrf(uplo, n, a, lda)) }
+    unsafe { lapack_guard("DPOTRF", 3, info, || ffi::dpotrf(uplo, n, a, lda)) }
 }
 
 /// LAPACK `DPOTRS`: solves `A X = B` with the factor from [`dpotrf_`].
@@ -238,7 +251,7 @@ pub unsafe extern "C" fn dpotrs_(
     info: *mut c_int,
 ) {
     // SAFETY: forwarded LAPACK contract.
-    unsafe { lapack_guard("DPOTRS", info, || ffi::dpotrs(uplo, n, nrhs, a, lda, b, ldb)) }
+    unsafe { lapack_guard("DPOTRS", 4, info, || ffi::dpotrs(uplo, n, nrhs, a, lda, b, ldb)) }
 }
 
 /// LAPACK `DSYEVR`: selected eigenvalues (and eigenvectors) of a symmetric matrix.
@@ -274,7 +287,7 @@ pub unsafe extern "C" fn dsyevr_(
 ) {
     // SAFETY: forwarded LAPACK contract.
     unsafe {
-        lapack_guard("DSYEVR", info, || {
+        lapack_guard("DSYEVR", 5, info, || {
             ffi::dsyevr(
                 jobz, range, uplo, n, a, lda, vl, vu, il, iu, abstol, m, w, z, ldz, isuppz, work, lwork, iwork, liwork,
             )
@@ -306,7 +319,7 @@ pub unsafe extern "C" fn dgesdd_(
 ) {
     // SAFETY: forwarded LAPACK contract.
     unsafe {
-        lapack_guard("DGESDD", info, || ffi::dgesdd(jobz, m, n, a, lda, s, u, ldu, vt, ldvt, work, lwork, iwork))
+        lapack_guard("DGESDD", 6, info, || ffi::dgesdd(jobz, m, n, a, lda, s, u, ldu, vt, ldvt, work, lwork, iwork))
     }
 }
 
@@ -334,6 +347,6 @@ pub unsafe extern "C" fn dgesvd_(
 ) {
     // SAFETY: forwarded LAPACK contract.
     unsafe {
-        lapack_guard("DGESVD", info, || ffi::dgesvd(jobu, jobvt, m, n, a, lda, s, u, ldu, vt, ldvt, work, lwork))
+        lapack_guard("DGESVD", 7, info, || ffi::dgesvd(jobu, jobvt, m, n, a, lda, s, u, ldu, vt, ldvt, work, lwork))
     }
 }

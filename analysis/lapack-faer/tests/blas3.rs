@@ -260,3 +260,23 @@ fn dsyrk_rejects_bad_flags() {
     assert_eq!(take_xerbla(), Some(Xerbla { routine: "DSYR2K", arg: 2 }));
     assert_eq!(cc.data, before);
 }
+
+#[test]
+fn call_stats_count_calls_on_this_thread() {
+    use lapack_faer::{call_stats, reset_call_stats, set_timing, ROUTINES};
+    assert_eq!(ROUTINES[0], "DGEMM");
+    reset_call_stats();
+    set_timing(true);
+    let mut r = rng(7);
+    let a = Cm::random(&mut r, 30, 30, 30);
+    let mut cc = Cm::filled(30, 30, 30, 0.0);
+    call_gemm(b'N', b'N', 30, 30, 30, 1.0, &a, &a, 0.0, &mut cc);
+    call_gemm(b'N', b'N', 30, 30, 30, 1.0, &a, &a, 0.0, &mut cc);
+    set_timing(false);
+    let s = call_stats();
+    assert_eq!(s[0].0, "DGEMM");
+    assert_eq!(s[0].1, 2);
+    assert!(s[0].2 > 0.0);
+    assert!(s[1..].iter().all(|x| x.1 == 0));
+    std::thread::spawn(|| assert_eq!(lapack_faer::call_stats()[0].1, 0)).join().unwrap();
+}
