@@ -68,7 +68,12 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10).warm_up_time(Duration::from_millis(500)).measurement_time(Duration::from_secs(3));
     for n in agent_counts() {
         let t = theorem2_like(n, 1);
-        g.bench_with_input(BenchmarkId::new("build", n), &n, |b, &n| b.iter(|| theorem2_like(n, 1)));
+        let st = t.problem.assembly_stats().expect("valid problem");
+        eprintln!(
+            "sdp N={n:2}: {} rows x {} columns, {} nonzeros, {} PSD cones (largest {}), sum of KKT block entries {}",
+            st.rows, st.columns, st.nonzeros, st.psd_cones, st.largest_psd_cone, st.kkt_block_entries
+        );
+        g.bench_with_input(BenchmarkId::new("assemble", n), &n, |b, _| b.iter(|| t.problem.assembly_stats()));
         for kkt in [KktSolver::Faer, KktSolver::Qdldl] {
             report(n, kkt);
             let s = settings(kkt);

@@ -34,7 +34,7 @@ pub mod synthetic;
 
 pub use lmi::Lmi;
 pub use outcome::{CertificateCheck, DualSolution, InfeasibilityCertificate, SdpOutcome};
-pub use problem::SdpProblem;
+pub use problem::{AssemblyStats, SdpProblem};
 pub use settings::{KktSolver, SdpSettings};
 
 /// A scalar decision variable: an index into the problem's variables.

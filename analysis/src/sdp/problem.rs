@@ -160,8 +160,45 @@ impl SdpProblem {
         Ok(())
     }
 
+    /// Builds Clarabel's data (without solving) and reports its size: what dominates
+    /// solve time is `kkt_block_entries`, the sum over PSD cones of `d²` with
+    /// `d = n(n+1)/2` (each cone's dense Hessian block in the KKT matrix).
+    pub fn assembly_stats(&self) -> Result<AssemblyStats, SdpError> {
+        self.validate()?;
+        let a = super::solve::assemble(self)?;
+        let kkt_block_entries = self
+            .lmis
+            .iter()
+            .map(|l| {
+                let d = l.dim() * (l.dim() + 1) / 2;
+                d * d
+            })
+            .sum();
+        Ok(AssemblyStats {
+            rows: a.a.m,
+            columns: a.a.n,
+            nonzeros: a.a.nzval.len(),
+            psd_cones: self.lmis.len(),
+            largest_psd_cone: self.lmis.iter().map(|l| l.dim()).max().unwrap_or(0),
+            kkt_block_entries,
+        })
+    }
+
     /// Solves with Clarabel. Never panics; see [`SdpOutcome`].
     pub fn solve(&self, settings: &SdpSettings) -> SdpOutcome {
         super::solve::solve(self, settings)
     }
+}
+
+/// Size of the data handed to Clarabel (see [`SdpProblem::assembly_stats`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AssemblyStats {
+    /// Constraint rows (equalities, inequalities, svec entries of every LMI).
+    pub rows: usize,
+    /// Variables that appear in some constraint (the others are fixed at 0).
+    pub columns: usize,
+    pub nonzeros: usize,
+    pub psd_cones: usize,
+    pub largest_psd_cone: usize,
+    pub kkt_block_entries: usize,
 }

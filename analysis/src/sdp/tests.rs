@@ -125,3 +125,24 @@ fn sym_block_off_diagonal_places_s_and_its_transpose() {
     assert_eq!(m[(2, 1)], -2.0);
     assert_eq!(m[(2, 2)], -3.0);
 }
+
+#[test]
+fn unused_variables_are_fixed_at_zero_and_stats_count_cones() {
+    let mut p = SdpProblem::new();
+    let unused = p.add_var();
+    let x = p.add_var();
+    let mut l = Lmi::new(1);
+    l.term(0, 0, x, 1.0);
+    l.constant(0, 0, -1.0); // x - 1 >= 0, a 1x1 PSD cone
+    p.add_psd(l);
+    p.minimize(&[(x, 1.0)]);
+    let st = p.assembly_stats().unwrap();
+    assert_eq!((st.rows, st.columns, st.nonzeros, st.psd_cones, st.kkt_block_entries), (1, 1, 1, 1, 1));
+    let out = p.solve(&SdpSettings::default());
+    let SdpOutcome::Solved { x: sol, primal, .. } = &out else { panic!("{}", out.status()) };
+    assert_eq!(sol[unused.0], 0.0);
+    assert!((sol[x.0] - 1.0).abs() < 1e-7 && (primal - 1.0).abs() < 1e-7);
+    // An unused variable with a cost: unbounded, reported as Failed.
+    p.minimize(&[(x, 1.0), (unused, 1.0)]);
+    assert!(matches!(p.solve(&SdpSettings::default()), SdpOutcome::Failed { .. }));
+}
