@@ -33,8 +33,7 @@ pub(crate) fn gemm(alpha: f64, op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, bet
         return;
     }
     let (m, n, k) = (c.nrows(), c.ncols(), op_a.ncols());
-    if m * n * k <= small::LOOP_MAX_FLOPS {
-        small::gemm_acc(alpha, op_a, op_b, c);
+    if m * n * k <= small::LOOP_MAX_FLOPS && small::gemm_acc(alpha, op_a, op_b, c.rb_mut()) {
         return;
     }
     matmul(c, Accum::Add, op_a, op_b, alpha, Par::Seq);
@@ -87,7 +86,10 @@ fn product_abt(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, alpha: f64) -> smal
         return small::Buf::zeros(n * n);
     }
     if n * n * k <= small::LOOP_MAX_FLOPS {
-        return small::abt(op_a, op_b);
+        let mut t = small::Buf::zeros(n * n);
+        if small::gemm_acc(1.0, op_a, op_b.transpose(), MatMut::from_column_major_slice_mut(&mut t, n, n)) {
+            return t;
+        }
     }
     let mut t = Mat::<f64>::zeros(n, n);
     matmul(t.as_mut(), Accum::Replace, op_a, op_b.transpose(), 1.0, Par::Seq);

@@ -4,6 +4,7 @@
 //! `examples/micro.rs`), which made the shim ~60 % of solve time. Larger matrices, and
 //! anything these kernels do not converge on, go to faer.
 
+use faer::reborrow::ReborrowMut;
 use faer::MatRef;
 
 /// Largest dimension handled by the one-sided Jacobi SVD (at n = 8 it is no faster
@@ -67,42 +68,64 @@ pub(crate) fn dense(a: MatRef<'_, f64>) -> Buf {
     v
 }
 
-/// `T = opA · opBᵀ` (`n × n`, column-major) by plain loops; `opA`, `opB` are `n × k`.
-pub(crate) fn abt(op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>) -> Buf {
-    let (n, k) = (op_a.nrows(), op_a.ncols());
-    let (a, b) = (dense(op_a), dense(op_b));
-    let mut t = Buf::zeros(n * n);
-    for p in 0..k {
-        let ap = &a[p * n..(p + 1) * n];
-        let bp = &b[p * n..(p + 1) * n];
-        for j in 0..n {
-            let bj = bp[j];
-            let col = &mut t[j * n..(j + 1) * n];
-            for (c, &x) in col.iter_mut().zip(ap) {
-                *c += x * bj;
-            }
-        }
-    }
-    t
+/// Column `j` of a view with unit row stride, as a slice.
+fn col(a: MatRef<'_, f64>, j: usize) -> Option<&[f64]> {
+    a.col(j).try_as_col_major().map(|c| c.as_slice())
 }
 
-/// `C += alpha · opA · opB` by plain loops.
-pub(crate) fn gemm_acc(alpha: f64, op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, mut c: faer::MatMut<'_, f64>) {
+/// `C += alpha · opA · opB` by plain loops over contiguous columns (the views come from
+/// column-major arrays, so `opX` or `opXᵀ` has unit row stride). Returns `false`, having
+/// changed nothing, for any other layout.
+pub(crate) fn gemm_acc(alpha: f64, op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>, mut c: faer::MatMut<'_, f64>) -> bool {
     let (m, k, n) = (op_a.nrows(), op_a.ncols(), op_b.ncols());
-    let a = dense(op_a);
-    let mut col = Buf::zeros(m);
+    // Exactly the condition under which `col` (faer's `try_as_col_major`) succeeds, so
+    // the loops below never meet a `None` after C has been changed.
+    let unit = |a: MatRef<'_, f64>| a.row_stride() == 1;
+    let a_cols = unit(op_a);
+    let b_cols = unit(op_b);
+    if c.row_stride() != 1
+        || !(a_cols || unit(op_a.transpose()))
+        || !(b_cols || unit(op_b.transpose()))
+    {
+        return false;
+    }
+    let (at, bt) = (op_a.transpose(), op_b.transpose());
+    let mut gathered = Buf::zeros(if b_cols { 0 } else { k });
     for j in 0..n {
-        col.fill(0.0);
-        for p in 0..k {
-            let bpj = op_b[(p, j)];
-            for (ci, &x) in col.iter_mut().zip(&a[p * m..(p + 1) * m]) {
-                *ci += x * bpj;
+        // opB(:, j): a column of B, or row j of the stored Bᵀ gathered.
+        let bj: &[f64] = if b_cols {
+            match col(op_b, j) {
+                Some(s) => s,
+                None => return false,
+            }
+        } else {
+            for p in 0..k {
+                gathered[p] = col(bt, p).map_or(f64::NAN, |s| s[j]);
+            }
+            &gathered
+        };
+        let Some(cj) = c.rb_mut().col_mut(j).try_as_col_major_mut().map(|c| c.as_slice_mut()) else {
+            return false;
+        };
+        if a_cols {
+            for (p, &b) in bj.iter().enumerate() {
+                let s = alpha * b;
+                if let Some(ap) = col(op_a, p) {
+                    for (ci, &x) in cj.iter_mut().zip(ap) {
+                        *ci += s * x;
+                    }
+                }
+            }
+        } else {
+            for (i, ci) in cj.iter_mut().enumerate().take(m) {
+                if let Some(ai) = col(at, i) {
+                    let dot: f64 = ai.iter().zip(bj).map(|(x, y)| x * y).sum();
+                    *ci += alpha * dot;
+                }
             }
         }
-        for i in 0..m {
-            c[(i, j)] += alpha * col[i];
-        }
     }
+    true
 }
 
 /// Eigenvalues (unsorted, into `d`) of the symmetric `n × n` matrix `a` (full storage,
