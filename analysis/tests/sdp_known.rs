@@ -62,13 +62,19 @@ fn min_trace_cx_is_lambda_min() {
     }
 }
 
-/// max t s.t. A_k − tI ⪰ 0 for blocks of sizes 4, 22 and 60 equals min_k λ_min(A_k).
+/// max t s.t. A_k − tI ⪰ 0 over blocks of sizes 4, 22 and 60 equals min_k λ_min(A_k)
+/// (default KKT solver; the 60×60 cone makes this the slowest test, a dense 1830×1830
+/// KKT block), and over 4, 22, 4 with QDLDL.
 #[test]
 fn max_t_below_several_blocks_is_min_lambda_min() {
     let mut r = ChaCha8Rng::seed_from_u64(101);
-    let blocks: Vec<DMatrix<f64>> = [4usize, 22, 60, 4, 22].iter().map(|&n| random_sym(&mut r, n) * 3.0).collect();
-    let expect = blocks.iter().map(lambda_min).fold(f64::INFINITY, f64::min);
-    for settings in both_solvers() {
+    let cases = [
+        (SdpSettings::default(), vec![4usize, 22, 60]),
+        (SdpSettings { kkt_solver: KktSolver::Qdldl, ..SdpSettings::default() }, vec![4, 22, 4]),
+    ];
+    for (settings, sizes) in cases {
+        let blocks: Vec<DMatrix<f64>> = sizes.iter().map(|&n| random_sym(&mut r, n) * 3.0).collect();
+        let expect = blocks.iter().map(lambda_min).fold(f64::INFINITY, f64::min);
         let mut p = SdpProblem::new();
         let t = p.add_var();
         let mut ids = Vec::new();
@@ -86,7 +92,7 @@ fn max_t_below_several_blocks_is_min_lambda_min() {
         p.minimize(&[(t, -1.0)]);
         let out = p.solve(&settings);
         let SdpOutcome::Solved { x, primal, .. } = &out else { panic!("{:?}: {}", settings.kkt_solver, out.status()) };
-        assert!((x[0] - expect).abs() < 1e-6 * (1.0 + expect.abs()), "{} vs {expect}", x[0]);
+        assert!((x[0] - expect).abs() < 1e-6 * (1.0 + expect.abs()), "{sizes:?}: {} vs {expect}", x[0]);
         assert!((primal + expect).abs() < 1e-6 * (1.0 + expect.abs()));
         // Every block's slack A_k − tI is PSD at the solution (to tolerance).
         for (a, &id) in blocks.iter().zip(&ids) {

@@ -325,6 +325,8 @@ pub(crate) unsafe fn dsyevr(
     if range == b'V' {
         let l = unsafe { dbl(vl, 7) }?;
         let u = unsafe { dbl(vu, 8) }?;
+        // Negated so that a NaN bound is rejected too.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if n > 0 && !(u > l) {
             return Err(8);
         }

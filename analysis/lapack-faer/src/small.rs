@@ -18,6 +18,7 @@ pub(crate) const EIG_MAX: usize = 64;
 /// Largest `m·n·k` for which the BLAS-3 kernels use plain loops instead of faer.
 pub(crate) const LOOP_MAX_FLOPS: usize = 12 * 12 * 12;
 
+#[allow(clippy::large_enum_variant)] // the point: 512 bytes on the stack, no allocation
 /// A scratch buffer on the stack when small (no allocation in the hot path), on the heap
 /// otherwise.
 pub(crate) enum Buf {
@@ -305,7 +306,7 @@ pub(crate) fn jacobi_svd(m: usize, n: usize, u: &mut [f64], v: &mut [f64], sigma
     }
     let smax = sigma.iter().copied().fold(0.0, f64::max);
     if sigma.iter().chain(v.iter()).any(|x| !x.is_finite())
-        || !(smax > 0.0)
+        || smax <= 0.0
         || sigma.iter().any(|&s| s <= (m as f64) * eps * smax)
     {
         return false;

@@ -1,4 +1,5 @@
 //! dgemm_, dsyrk_, dsyr2k_ against naive references.
+#![allow(clippy::too_many_arguments, clippy::type_complexity, clippy::byte_char_slices, clippy::manual_ignore_case_cmp, clippy::needless_range_loop)]
 
 mod common;
 use common::*;

@@ -1,5 +1,6 @@
 //! dpotrf_, dpotrs_, dsyevr_, dgesdd_, dgesvd_ against references (naive products,
 //! nalgebra eigen/singular values).
+#![allow(clippy::too_many_arguments, clippy::type_complexity, clippy::byte_char_slices, clippy::manual_ignore_case_cmp, clippy::needless_range_loop)]
 
 mod common;
 use common::*;
@@ -488,7 +489,7 @@ fn dgesdd_workspace_and_errors() {
     assert_eq!(call(b'S', &mut a0.clone(), 6, 4, 4 * 16 + 7 * 4).0, 0);
     assert_eq!(call(b'N', &mut a0.clone(), 1, 1, 3 * 4 + 28 - 1).0, -12);
     assert_eq!(call(b'A', &mut a0.clone(), 6, 4, 4 * 16 + 24 + 6 - 1).0, -12);
-    assert_eq!(call(b'O', &mut a0.clone(), 1, 4, 3 * 4 + 6.max(5 * 16 + 16) - 1).0, -12);
+    assert_eq!(call(b'O', &mut a0.clone(), 1, 4, 3 * 4 + (5 * 16 + 16) - 1).0, -12); // 3mn + max(mx, 5mn² + 4mn)
     assert_eq!(call(b'X', &mut a0.clone(), 6, 4, 500).0, -1);
     assert_eq!(call(b'S', &mut a0.clone(), 5, 4, 500).0, -8);
     assert_eq!(call(b'S', &mut a0.clone(), 6, 3, 500).0, -10);

@@ -180,8 +180,8 @@ pub fn theorem2_like(n: usize, seed: u64) -> Theorem2Like {
     }
     // Laplacian block: blkdiag(T_m) − L_P ⪰ 0.
     let mut lap = Lmi::new(2 * n);
-    for m in 0..n {
-        lap.sym_block(2 * m, 2 * m, &tm[m], 1.0);
+    for (m, t) in tm.iter().enumerate() {
+        lap.sym_block(2 * m, 2 * m, t, 1.0);
     }
     for (a, &(k, m)) in pairs.iter().enumerate() {
         lap.sym_block(2 * k, 2 * k, &pp[a], -1.0);
@@ -193,10 +193,10 @@ pub fn theorem2_like(n: usize, seed: u64) -> Theorem2Like {
 
     // Equalities Σ_k R_(k,m) − R_m = 0.
     let mut eqs: Vec<Vec<(Var, f64)>> = Vec::new();
-    for m in 0..n {
+    for (m, r) in rm.iter().enumerate() {
         for j in 0..3 {
             for i in 0..=j {
-                let mut row = vec![(rm[m].entry(i, j), -1.0)];
+                let mut row = vec![(r.entry(i, j), -1.0)];
                 for (a, &(_, mm)) in pairs.iter().enumerate() {
                     if mm == m {
                         row.push((rkm[a].entry(i, j), 1.0));

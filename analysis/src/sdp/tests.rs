@@ -34,7 +34,7 @@ fn lmi_rows_are_minus_scaled_svec_and_b_is_svec_f0() {
     assert_eq!(a.b.len(), 1 + 6);
     assert_eq!(a.b[0], 7.0);
     let s2 = std::f64::consts::SQRT_2;
-    let mut expect_b = vec![0.0; 6];
+    let mut expect_b = [0.0; 6];
     expect_b[svec_index(0, 0)] = 2.0;
     expect_b[svec_index(1, 2)] = 0.5 * s2;
     assert_eq!(&a.b[1..], &expect_b[..]);
