@@ -29,6 +29,14 @@
 //! `work`/`iwork` beyond reporting sizes in `work[0]`; `dgesdd_` returns `info = -4`
 //! for any non-finite entry (LAPACK: NaN only).
 //!
+//! Implementation: faer for everything except the small sizes that dominate Clarabel's
+//! PSD cones, where faer 0.21's drivers cost several microseconds per call: eigenvalues
+//! (`dsyevr_` with `jobz = 'N'`, n ≤ 64) by Householder tridiagonalisation + implicit
+//! QL, SVDs with n ≤ 6 by one-sided Jacobi (full rank only), and BLAS-3 products with
+//! `m·n·k ≤ 1728` by plain loops. Any failure of a small kernel falls back to faer.
+//! Inputs to the eigen/SVD drivers are scaled by a power of two first (faer's SVD lost
+//! accuracy on entries near 1e-200). See `examples/micro.rs` for per-call costs.
+//!
 //! With the feature `system-lapack` the symbols are not exported (the functions stay
 //! callable from Rust), and the build script links the system libraries named by
 //! `LAPACK_FAER_SYSTEM_LIBS` (default `lapack,blas`) instead.

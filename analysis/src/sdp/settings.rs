@@ -18,10 +18,16 @@ impl KktSolver {
     }
 }
 
-/// Settings passed to Clarabel. The defaults are the measured best choices for the
-/// Theorem-2 block structure (`cargo bench --bench sdp`): faer's KKT solver on one
-/// thread, no iterative refinement (identical iterates, 15–30 % faster), Clarabel's
-/// default 1e-8 tolerances.
+/// Settings passed to Clarabel. The defaults are the measured best choices on the
+/// fully split Theorem-2 structure (`cargo bench --bench sdp`, 2 shared cores):
+/// * `kkt_solver = Faer`: per solve 48 / 184 / 1140 ms at N = 8 / 12 / 24 against
+///   QDLDL's 46 / 186 / 4100 ms (a tie at N ≤ 12, 3.6× faster at N = 24);
+/// * `max_threads = 1`: deterministic, and 2 threads were slower on this machine;
+/// * `iterative_refinement = false`: identical iterates, ~25 % faster (N = 12);
+/// * tolerances at Clarabel's 1e-8: 1e-7 saves one of 13 iterations (~10 %) at N = 12
+///   but the certificates downstream want the accuracy;
+/// * chordal decomposition on: it finds nothing to split in the fully split LMI
+///   (~5 % overhead) but matters for the printed, sparse Ω used as a reference.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SdpSettings {
     pub max_iter: u32,
