@@ -20,8 +20,8 @@ impl KktSolver {
 
 /// Settings passed to Clarabel. The defaults are the measured best choices on the
 /// fully split Theorem-2 structure (`cargo bench --bench sdp`, 2 shared cores):
-/// * `kkt_solver = Faer`: per solve 48 / 184 / 1140 ms at N = 8 / 12 / 24 against
-///   QDLDL's 46 / 186 / 4100 ms (a tie at N ≤ 12, 3.6× faster at N = 24);
+/// * `kkt_solver = Faer`: per solve 42 / 171 / 1290 ms at N = 8 / 12 / 24 against
+///   QDLDL's 42 / 196 / 4150 ms (a tie at N = 8, 3.2× faster at N = 24);
 /// * `max_threads = 1`: deterministic, and 2 threads were slower on this machine;
 /// * `iterative_refinement = false`: identical iterates, ~25 % faster (N = 12);
 /// * tolerances at Clarabel's 1e-8: 1e-7 saves one of 13 iterations (~10 %) at N = 12
