@@ -34,7 +34,7 @@ fn lmi_rows_are_minus_scaled_svec_and_b_is_svec_f0() {
     assert_eq!(a.b.len(), 1 + 6);
     assert_eq!(a.b[0], 7.0);
     let s2 = std::f64::consts::SQRT_2;
-    let mut expect_b = vec![0.0; 6];
+    let mut expect_b = [0.0; 6];
     expect_b[svec_index(0, 0)] = 2.0;
     expect_b[svec_index(1, 2)] = 0.5 * s2;
     assert_eq!(&a.b[1..], &expect_b[..]);
@@ -124,4 +124,25 @@ fn sym_block_off_diagonal_places_s_and_its_transpose() {
     assert_eq!(m[(1, 2)], -2.0);
     assert_eq!(m[(2, 1)], -2.0);
     assert_eq!(m[(2, 2)], -3.0);
+}
+
+#[test]
+fn unused_variables_are_fixed_at_zero_and_stats_count_cones() {
+    let mut p = SdpProblem::new();
+    let unused = p.add_var();
+    let x = p.add_var();
+    let mut l = Lmi::new(1);
+    l.term(0, 0, x, 1.0);
+    l.constant(0, 0, -1.0); // x - 1 >= 0, a 1x1 PSD cone
+    p.add_psd(l);
+    p.minimize(&[(x, 1.0)]);
+    let st = p.assembly_stats().unwrap();
+    assert_eq!((st.rows, st.columns, st.nonzeros, st.psd_cones, st.kkt_block_entries), (1, 1, 1, 1, 1));
+    let out = p.solve(&SdpSettings::default());
+    let SdpOutcome::Solved { x: sol, primal, .. } = &out else { panic!("{}", out.status()) };
+    assert_eq!(sol[unused.0], 0.0);
+    assert!((sol[x.0] - 1.0).abs() < 1e-7 && (primal - 1.0).abs() < 1e-7);
+    // An unused variable with a cost: unbounded, reported as Failed.
+    p.minimize(&[(x, 1.0), (unused, 1.0)]);
+    assert!(matches!(p.solve(&SdpSettings::default()), SdpOutcome::Failed { .. }));
 }
