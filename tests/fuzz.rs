@@ -43,3 +43,26 @@ fn frame_invariance_holds_on_generated_cases() {
     assert!(!out.failed, "{}", out.message);
     assert!(out.worst_metric < 1e-8);
 }
+
+/// Every counterexample the fuzzer found and shrank is kept in tests/regressions/ and re-run
+/// forever: the refutation of Theorem 2 must persist, bit for bit.
+#[test]
+fn committed_fuzz_counterexamples_still_refute_theorem2() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/regressions");
+    let mut found = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let sc = pfc_models::scenario::load(&path).unwrap();
+            let rate = |_: ()| {
+                let tr = pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default()).unwrap();
+                pfc_verify::decay::measure(&tr, &sc.system.formation, pfc_verify::decay::DelayKind::Adversary { every: 0 }, 0, sc.bounds.hi()).rate.unwrap()
+            };
+            let (a, b) = (rate(()), rate(()));
+            assert_eq!(a.to_bits(), b.to_bits());
+            assert!(a < 0.01 * 0.98, "{}: rate {a} no longer below β = 0.01", path.display());
+            found += 1;
+        }
+    }
+    assert!(found >= 1, "no committed counterexample in {}", dir.display());
+}

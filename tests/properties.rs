@@ -102,3 +102,46 @@ proptest! {
         }
     }
 }
+
+mod claims {
+    use pfc_verify::fuzz::delay_genome;
+    use pfc_verify::lemma1::{omega_definition, Lemma1Setup};
+    use pfc_verify::lemma2::run::{run_with_schedule, RunSpec};
+    use pfc_verify::lemma2::signals::signals;
+    use pfc_verify::lemma2::{AlphaReading, Matrices};
+    use pfc_verify::Profile;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+        /// Lemma 1: ‖Δ_d y‖ ≤ ‖y‖ for any input and any delay function (exact on the grid).
+        #[test]
+        fn lemma1_gain_never_exceeds_one(
+            y in proptest::collection::vec(-1.0..1.0f64, 120),
+            delays in proptest::collection::vec(30usize..=45, 120 + 45),
+        ) {
+            let setup = Lemma1Setup { tau_lo: 120.0, tau_hi: 180.0, h: 4.0, horizon: 480.0, ..Lemma1Setup::for_profile(Profile::Quick) };
+            let grid = setup.grid().unwrap();
+            let delays = &delays[..grid.output_cells()];
+            let gain = grid.gain(&y, delays, &omega_definition).unwrap();
+            prop_assert!(gain <= 1.0 + 1e-9, "gain {gain}");
+        }
+
+        /// Lemma 2: the delayed loop satisfies (25) at rounding level for generated delay patterns.
+        #[test]
+        fn lemma2_model_residual_is_at_rounding_level(genome in delay_genome(12, 2000), seed in 0..1000u64) {
+            let spec = RunSpec { n: 4, radius: 6.0, gain: 5e-3, tau_lo: 10.0, tau_hi: 25.0, seed, dwell: 1.0, duration: 100.0, dt: 0.05 };
+            let file = spec.scenario();
+            let bounds = pfc_models::DelayBounds::new(spec.tau_lo, spec.tau_hi).unwrap();
+            let pattern = genome.pattern(bounds, spec.dt);
+            let mut schedule = pfc_models::PatternSchedule::new(pattern, bounds, 12).unwrap();
+            let run = run_with_schedule(&file, &mut schedule).unwrap();
+            let f = pfc_models::Formation::circle(4, 6.0).unwrap();
+            let h = f.assumption1_sum_at_target();
+            let s = signals(&run, &Matrices::printed(&f, h).unwrap(), h, AlphaReading::Current).unwrap();
+            prop_assert!(s.residuals.model < 1e-9, "(25) residual {}", s.residuals.model);
+            prop_assert!(s.residuals.artstein < 1e-9, "(15) residual {}", s.residuals.artstein);
+        }
+    }
+}
