@@ -144,10 +144,6 @@ impl BallMatrix {
         self.mid.ncols()
     }
 
-    pub fn is_exact(&self) -> bool {
-        self.rad.iter().all(|&r| r == 0.0)
-    }
-
     pub fn transpose(&self) -> Self {
         Self { mid: self.mid.transpose(), rad: self.rad.transpose() }
     }
@@ -178,22 +174,45 @@ impl BallMatrix {
         Self { mid, rad }
     }
 
-    /// `AB` with `|ÂB̂ − fl(ab)| ≤ γ_n |a||b| + |a| r_B + r_A (|b| + r_B)` (Higham (3.13)),
-    /// `n` the inner dimension.
+    /// `AB` with `|ÂB̂ − fl(ab)| ≤ γ_m |a||b| + |a| r_B + r_A (|b| + r_B)` (Higham (3.13)),
+    /// where m is the number of terms of the inner product that are not exactly zero: terms
+    /// with a zero factor are skipped, which changes no rounding. Column j of the product is
+    /// `Σ_k A[:, k] B[k, j]` over the structurally non-zero k, in increasing order.
     pub fn mul(&self, other: &Self) -> Self {
-        let mid = &self.mid * &other.mid;
-        let n = self.ncols();
-        let abs_a = self.mid.abs();
-        let abs_b = other.mid.abs();
-        let mut spread = (&abs_a * &abs_b) * gamma(n);
-        if !other.is_exact() {
-            spread += &abs_a * &other.rad;
+        let (rows, cols) = (self.nrows(), other.ncols());
+        let a_columns = self.column_patterns();
+        let b_columns = other.column_patterns();
+        let mut mid = DMatrix::zeros(rows, cols);
+        let mut rad = DMatrix::zeros(rows, cols);
+        let mut abs_sum = vec![0.0; rows];
+        let mut spread = vec![0.0; rows];
+        for (j, b_pattern) in b_columns.iter().enumerate() {
+            abs_sum.iter_mut().for_each(|x| *x = 0.0);
+            spread.iter_mut().for_each(|x| *x = 0.0);
+            let mut out = mid.column_mut(j);
+            for &k in b_pattern {
+                let (b, rb) = (other.mid[(k, j)], other.rad[(k, j)]);
+                for &i in &a_columns[k] {
+                    let (a, ra) = (self.mid[(i, k)], self.rad[(i, k)]);
+                    out[i] += a * b;
+                    abs_sum[i] += a.abs() * b.abs();
+                    spread[i] += a.abs() * rb + ra * (b.abs() + rb);
+                }
+            }
+            let m = b_pattern.len();
+            let g = gamma(m);
+            for i in 0..rows {
+                rad[(i, j)] = upper_bound(g * abs_sum[i] + spread[i], m + 6);
+            }
         }
-        if !self.is_exact() {
-            spread += &self.rad * (abs_b + &other.rad);
-        }
-        let rad = spread.map(|s| upper_bound(s, n + 4));
         Self { mid, rad }
+    }
+
+    /// For each column, the rows where the midpoint or the radius is not zero.
+    fn column_patterns(&self) -> Vec<Vec<usize>> {
+        (0..self.ncols())
+            .map(|j| (0..self.nrows()).filter(|&i| self.mid[(i, j)] != 0.0 || self.rad[(i, j)] != 0.0).collect())
+            .collect()
     }
 
     /// The Kronecker product `A ⊗ B`: one product per entry.

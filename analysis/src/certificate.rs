@@ -121,6 +121,21 @@ mod tests {
         assert!(c.to_json().contains("\"mus\"") && c.to_json().contains("\"S\""));
     }
 
+    /// Certificates are proven as read: a round trip through JSON must not move any number
+    /// (serde_json's `float_roundtrip` parsing).
+    #[test]
+    fn json_round_trip_keeps_every_bit_of_random_numbers() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut c = sample();
+        for _ in 0..2000 {
+            let x = f64::from_bits(rng.gen::<u64>() >> 2 | 0x3000_0000_0000_0000);
+            c.multipliers.mu = x;
+            let back = Certificate::from_json(&c.to_json()).unwrap();
+            assert_eq!(back.multipliers.mu.to_bits(), x.to_bits(), "{x:e}");
+        }
+    }
+
     #[test]
     fn malformed_certificates_are_errors_that_say_what_to_fix() {
         let mut c = sample();

@@ -14,6 +14,7 @@
 
 use crate::ball::{gamma, upper_bound, BallMatrix, UNIT_ROUNDOFF};
 use faer::Side;
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 /// The outcome of the rigorous check, with the margin of the balanced matrix.
@@ -85,48 +86,90 @@ fn proof_shift(balanced: &BallMatrix) -> f64 {
     2.0 * (cholesky + UNIT_ROUNDOFF * max_diagonal + assembly + underflow)
 }
 
-/// Whether the floating-point Cholesky factorisation of `−Ω_s − cI` runs to completion
-/// (every pivot positive). Row-major lower triangle, inner products in four partial sums.
-fn cholesky_completes(omega_s: &nalgebra::DMatrix<f64>, shift: f64) -> bool {
+/// The block size of the Cholesky factorisation.
+const BLOCK: usize = 64;
+
+/// Whether the floating-point Cholesky factorisation of `A = −Ω_s − cI` runs to completion
+/// (every pivot positive and finite). Blocked, right-looking: each diagonal block and its
+/// panel by scalar loops, the trailing matrix by matrix products (matrixmultiply's GEMM, which
+/// evaluates inner products in some order, with or without fused multiply–adds). Every entry
+/// is still `l_ij = (a_ij − Σ_k l_ik l_jk)/l_jj` (or its square root on the diagonal), the sum
+/// evaluated in some order — all that Thm 10.3 (through Higham's Lemma 8.4) assumes.
+fn cholesky_completes(omega_s: &DMatrix<f64>, shift: f64) -> bool {
     let n = omega_s.nrows();
-    let mut l = vec![0.0; n * n];
+    let mut a = -omega_s;
     for i in 0..n {
-        for j in 0..i {
-            l[i * n + j] = -omega_s[(i, j)];
-        }
-        l[i * n + i] = -omega_s[(i, i)] - shift;
+        a[(i, i)] -= shift;
     }
-    for i in 0..n {
-        for j in 0..=i {
-            let (row_i, row_j) = (&l[i * n..i * n + j], &l[j * n..j * n + j]);
-            let s = l[i * n + j] - dot(row_i, row_j);
-            if i == j {
-                if s.is_nan() || s <= 0.0 || s.is_infinite() {
-                    return false;
-                }
-                l[i * n + i] = s.sqrt();
-            } else {
-                l[i * n + j] = s / l[j * n + j];
+    for k0 in (0..n).step_by(BLOCK) {
+        let kb = BLOCK.min(n - k0);
+        if !factor_diagonal_block(&mut a, k0, kb) {
+            return false;
+        }
+        solve_panel(&mut a, k0, kb);
+        update_trailing(&mut a, k0, kb);
+    }
+    true
+}
+
+/// Unblocked Cholesky of the diagonal block at (k0, k0) of size kb, in place (lower).
+fn factor_diagonal_block(a: &mut DMatrix<f64>, k0: usize, kb: usize) -> bool {
+    for j in k0..k0 + kb {
+        let mut d = a[(j, j)];
+        for t in k0..j {
+            d -= a[(j, t)] * a[(j, t)];
+        }
+        if d.is_nan() || d <= 0.0 || d.is_infinite() {
+            return false;
+        }
+        let pivot = d.sqrt();
+        a[(j, j)] = pivot;
+        for i in j + 1..k0 + kb {
+            let mut s = a[(i, j)];
+            for t in k0..j {
+                s -= a[(i, t)] * a[(j, t)];
             }
+            a[(i, j)] = s / pivot;
         }
     }
     true
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let chunks = a.len() / 4;
-    for c in 0..chunks {
-        for t in 0..4 {
-            acc[t] += a[4 * c + t] * b[4 * c + t];
+/// The panel below the diagonal block: `l_ij = (a_ij − Σ_{k0 ≤ t < j} l_it l_jt)/l_jj`.
+fn solve_panel(a: &mut DMatrix<f64>, k0: usize, kb: usize) {
+    let n = a.nrows();
+    for j in k0..k0 + kb {
+        let pivot = a[(j, j)];
+        for i in k0 + kb..n {
+            let mut s = a[(i, j)];
+            for t in k0..j {
+                s -= a[(i, t)] * a[(j, t)];
+            }
+            a[(i, j)] = s / pivot;
         }
     }
-    let tail: f64 = a[4 * chunks..].iter().zip(&b[4 * chunks..]).map(|(x, y)| x * y).sum();
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
+}
+
+/// `A22 ← A22 − L21 L21'` on the lower triangle, block column by block column.
+fn update_trailing(a: &mut DMatrix<f64>, k0: usize, kb: usize) {
+    let n = a.nrows();
+    let start = k0 + kb;
+    if start >= n {
+        return;
+    }
+    let panel = a.view((start, k0), (n - start, kb)).clone_owned();
+    let panel_t = panel.transpose();
+    for j0 in (start..n).step_by(BLOCK) {
+        let jb = BLOCK.min(n - j0);
+        let rows = n - j0;
+        let left = panel.view((j0 - start, 0), (rows, kb));
+        let right = panel_t.view((0, j0 - start), (kb, jb));
+        a.view_mut((j0, j0), (rows, jb)).gemm(-1.0, &left, &right, 1.0);
+    }
 }
 
 /// `(λ_max, max |λ|)` of a symmetric matrix (faer's self-adjoint eigensolver).
-fn extreme_eigenvalues(a: &nalgebra::DMatrix<f64>) -> (f64, f64) {
+fn extreme_eigenvalues(a: &DMatrix<f64>) -> (f64, f64) {
     let m = faer::Mat::<f64>::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)]);
     match m.self_adjoint_eigenvalues(Side::Lower) {
         Ok(ev) => {

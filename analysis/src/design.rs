@@ -106,7 +106,7 @@ pub struct DesignReport {
 }
 
 /// Runs a search with an oracle that solves `options.formulation` at (K, δ).
-fn with_session<T>(
+pub(crate) fn with_session<T>(
     problem: &DesignProblem,
     options: &SearchOptions,
     progress: &mut dyn FnMut(Progress),

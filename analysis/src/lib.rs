@@ -9,6 +9,7 @@ pub mod check;
 pub mod decomposition;
 pub mod design;
 pub mod error;
+pub mod figures;
 pub mod lemma2;
 pub mod omega;
 pub mod sdp;

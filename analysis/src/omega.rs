@@ -126,6 +126,25 @@ mod tests {
         }
     }
 
+    /// Flipping the sign of c⊥ negates c̄ and D; Ω changes by the congruence J Ω J with
+    /// J = −1 on the N entries of the ξ part of the last block row, +1 elsewhere: the LMI's
+    /// feasibility cannot depend on the convention.
+    #[test]
+    fn opposite_perp_convention_is_a_congruence() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let f = random_formation(&mut rng, 5);
+        let m = random_multipliers(&mut rng, 5);
+        let h = f.assumption1_sum_at_target();
+        let printed = omega(&Lemma2::new(&f, h).unwrap(), 2e-3, 0.01, 40.0, &m).mid;
+        let opposite =
+            omega(&Lemma2::with_perp(&f, h, crate::PerpConvention::Opposite).unwrap(), 2e-3, 0.01, 40.0, &m).mid;
+        let size = printed.nrows();
+        let j = DVector::from_fn(size, |i, _| if i >= size - 5 { -1.0 } else { 1.0 });
+        let congruent = DMatrix::from_fn(size, size, |r, c| j[r] * printed[(r, c)] * j[c]);
+        assert_ne!(printed, opposite);
+        assert_eq!(congruent, opposite);
+    }
+
     #[test]
     fn omega_is_symmetric_with_the_printed_size() {
         let f = Formation::circle(4, 6.0).unwrap();

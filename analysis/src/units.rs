@@ -57,3 +57,58 @@ impl Units {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lemma2::Lemma2;
+    use crate::omega::omega;
+    use crate::testing::{random_formation, random_multipliers};
+    use nalgebra::{DMatrix, DVector};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    /// `C Ω_SI C = L₀⁴ Ω̃` with `C = diag(L₀ on ē, L₀/T₀ on ω̄, L₀² on ρ̄, L₀/T₀ on ψ, L₀² on ξ)`:
+    /// Ω in SI and Ω in other units, at multipliers mapped by [`Units::multipliers_to_si`], are
+    /// congruent (any units, here not powers of two).
+    #[test]
+    fn a_change_of_units_is_a_congruence_of_omega() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let n = 4;
+        let f = random_formation(&mut rng, n);
+        let si = LmiData::new(f.clone(), 3e-3, 0.02, 70.0, f.assumption1_sum_at_target() * 0.6).unwrap();
+        let units = Units { time: 37.0, length: 5.3 };
+        let scaled = units.scale(&si).unwrap();
+        let m_scaled = random_multipliers(&mut rng, n);
+        let m_si = units.multipliers_to_si(&m_scaled);
+        let omega_si = omega(&Lemma2::new(&si.formation, si.h).unwrap(), si.k, si.beta, si.delta, &m_si).mid;
+        let omega_scaled =
+            omega(&Lemma2::new(&scaled.formation, scaled.h).unwrap(), scaled.k, scaled.beta, scaled.delta, &m_scaled).mid;
+        let (l, t) = (units.length, units.time);
+        let nb2 = 2 * n * (n - 1);
+        let c = DVector::from_iterator(
+            omega_si.nrows(),
+            std::iter::repeat_n(l, nb2)
+                .chain(std::iter::repeat_n(l / t, nb2))
+                .chain(std::iter::repeat_n(l * l, 2 * n))
+                .chain(std::iter::repeat_n(l / t, nb2))
+                .chain(std::iter::repeat_n(l * l, n)),
+        );
+        let congruent = DMatrix::from_fn(omega_si.nrows(), omega_si.ncols(), |r, k| c[r] * omega_si[(r, k)] * c[k]);
+        let expected = omega_scaled * l.powi(4);
+        let scale = expected.abs().max();
+        assert!((congruent - &expected).abs().max() < 1e-12 * scale);
+    }
+
+    #[test]
+    fn natural_units_are_powers_of_two_and_exact() {
+        let f = Formation::circle(12, 6.0).unwrap();
+        let data = LmiData::new(f.clone(), 1.7e-3, 0.01, 44.0, f.assumption1_sum_at_target()).unwrap();
+        let u = Units::natural(&data);
+        assert_eq!(u.time, 64.0); // 1/(12 · 1.7e-3) = 49
+        assert_eq!(u.length.log2().fract(), 0.0);
+        let back = u.scale(&data).unwrap();
+        assert_eq!(back.delta * u.time, data.delta);
+        assert_eq!(back.k / u.time, data.k);
+    }
+}

@@ -1,0 +1,92 @@
+//! Theorem 2's LMI at scale: one decomposed solve (N = 8, 12), the rigorous check, and —
+//! measured once, printed — the fast synthesis at N = 12, a solve at N = 24, and the solve
+//! counts and times of Algorithm 2 as printed against the fast search.
+//!
+//! `cargo bench -p pfc-analysis --bench lmi`; `LMI_BENCH_ONCE=0` skips the one-shot part.
+
+use criterion::{BenchmarkId, Criterion};
+use pfc_analysis::decomposition::LmiSystem;
+use pfc_analysis::theorem2::{certify, decide, LmiData};
+use pfc_analysis::units::Units;
+use pfc_analysis::{lmi_settings, synthesize, Algorithm, DesignProblem, Formulation, SearchOptions};
+use pfc_models::Formation;
+use std::time::Instant;
+
+const BETA: f64 = 0.01;
+
+/// Theorem 2's data at the designed gain 2β/N and δ = 40 s (feasible, δ_max ≈ 44–50 s).
+fn data(formation: Formation) -> LmiData {
+    let k = 2.0 * BETA / formation.n() as f64;
+    let h = formation.assumption1_sum_at_target();
+    LmiData::new(formation, k, BETA, 40.0, h).unwrap()
+}
+
+fn cases() -> Vec<(&'static str, LmiData)> {
+    vec![("N=8 circle", data(Formation::circle(8, 6.0).unwrap())), ("N=12 twelve", data(Formation::twelve()))]
+}
+
+fn solves(c: &mut Criterion) {
+    let mut group = c.benchmark_group("decomposed solve");
+    for (name, d) in cases() {
+        let problem = LmiSystem::build(&Units::natural(&d).scale(&d).unwrap(), Formulation::Decomposed).unwrap().to_sdp();
+        group.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| problem.solve(&lmi_settings())));
+    }
+    group.finish();
+    let mut group = c.benchmark_group("solve and rigorous check");
+    for (name, d) in cases() {
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap())
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("rigorous check");
+    for (name, d) in cases() {
+        let cert = decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap().certificate.unwrap();
+        group.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| certify(&cert, false).unwrap()));
+    }
+    group.finish();
+}
+
+fn seconds(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64()
+}
+
+/// Measured once: too slow for criterion's ten samples.
+fn once() {
+    let start = Instant::now();
+    let d = data(Formation::circle(24, 6.0).unwrap());
+    let r = decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap();
+    println!(
+        "once: N=24 circle, K = 2β/N, δ = 40 s: feasible {}, status {}, {} iterations, solve + check {:.1} s",
+        r.feasible,
+        r.status,
+        r.iterations,
+        seconds(start)
+    );
+    let twelve = DesignProblem::new(Formation::twelve(), BETA, None).unwrap();
+    let r = synthesize(&twelve, &SearchOptions::default(), &mut |_| {}).unwrap();
+    println!(
+        "once: synthesize fast, N=12 twelve, β = {BETA}: K = {:.4e}, δ_max = {:.3} s, {} solves, {:.1} s",
+        r.k, r.delta_max, r.lmi_solves, r.time_s
+    );
+    for n in [4, 6] {
+        let p = DesignProblem::new(Formation::circle(n, 6.0).unwrap(), BETA, None).unwrap();
+        for algorithm in [Algorithm::Printed, Algorithm::Fast] {
+            let r = synthesize(&p, &SearchOptions { algorithm, ..Default::default() }, &mut |_| {}).unwrap();
+            println!(
+                "once: Algorithm 2 {algorithm:?}, N={n} circle: K = {:.4e}, δ_max = {:.3} s, {} solves, {} iterations, {:?}, {:.1} s (paper says 200-300 solves, 15-25 iterations)",
+                r.k, r.delta_max, r.lmi_solves, r.iterations, r.stop, r.time_s
+            );
+        }
+    }
+}
+
+fn main() {
+    let mut c = Criterion::default().sample_size(10).configure_from_args();
+    solves(&mut c);
+    c.final_summary();
+    let benching = std::env::args().any(|a| a == "--bench");
+    if benching && std::env::var("LMI_BENCH_ONCE").map_or(true, |v| v != "0") {
+        once();
+    }
+}
