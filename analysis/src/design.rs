@@ -63,16 +63,16 @@ impl Default for SearchOptions {
     }
 }
 
-/// Clarabel's defaults with tolerances 1e-7 instead of 1e-8: one to three iterations fewer.
+/// Clarabel's defaults with tolerances 1e-6 instead of 1e-8: four to six iterations fewer (of ~30).
 /// Safe, because no decision rests on the solver's accuracy: every certificate is checked
 /// rigorously against the printed Ω.
 pub fn lmi_settings() -> SdpSettings {
     SdpSettings {
-        tol_gap_abs: 1e-7,
-        tol_gap_rel: 1e-7,
-        tol_feas: 1e-7,
-        tol_infeas_abs: 1e-7,
-        tol_infeas_rel: 1e-7,
+        tol_gap_abs: 1e-6,
+        tol_gap_rel: 1e-6,
+        tol_feas: 1e-6,
+        tol_infeas_abs: 1e-6,
+        tol_infeas_rel: 1e-6,
         ..SdpSettings::default()
     }
 }

@@ -417,6 +417,13 @@ impl DelayRun<'_, '_, '_> {
         Ok(p)
     }
 
+    /// The kink of the margin seen so far, once one side of the crossing has two probes.
+    fn kink(&self) -> Option<f64> {
+        (self.feasible.len() >= 2 || self.infeasible.len() >= 2)
+            .then(|| MarginModel::fit(&self.feasible, &self.infeasible).map(|m| m.kink))
+            .flatten()
+    }
+
     /// A point just beyond the predicted crossing `root`, on the far side from `from`, so
     /// that the probe there is expected to close the bracket.
     fn beyond(&self, root: f64, from: Probe) -> f64 {
@@ -428,14 +435,14 @@ impl DelayRun<'_, '_, '_> {
         }
     }
 
-    /// Probe the guess, then just beyond the crossing the margin model predicts (or by a
-    /// factor 1.1), then geometrically with factors growing as 1.1, 1.1², 1.1⁴, … until
-    /// δ_max is bracketed. `Some(stop)` if it cannot be.
+    /// Probe the guess; then just beyond the crossing predicted by the line through the two
+    /// probes nearest to it on the side reached so far, or by the guess's margin model after
+    /// one probe, or else by a factor 1.1, squared at each step (which also bounds the
+    /// predicted steps, by at least 1.5), until δ_max is bracketed. `Some(stop)` if it cannot be.
     fn bracket(&mut self, guess: DelayGuess) -> Result<Option<Stop>> {
         let floor = self.par.delta_floor;
         let mut delta = guess.delta.max(floor);
         let mut factor = 1.1f64;
-        let mut model = guess.model;
         while self.lo.is_none() || self.hi.is_none() {
             if !self.budget_left() {
                 return Ok(Some(if self.lo.is_some() { Stop::IterationLimit } else { Stop::StartInfeasible }));
@@ -444,12 +451,21 @@ impl DelayRun<'_, '_, '_> {
             if p.margin <= 0.0 && delta <= floor {
                 return Ok(Some(Stop::StartInfeasible));
             }
-            let predicted = model.take().map(|m| {
-                let elasticity = if p.margin > 0.0 { m.elasticity } else { m.elasticity / m.kink };
-                delta * (1.0 - p.margin / elasticity)
-            });
+            let (side, nearest) = if p.margin > 0.0 {
+                (&self.feasible, self.feasible.iter().rev().take(2).copied().collect::<Vec<_>>())
+            } else {
+                (&self.infeasible, self.infeasible.iter().take(2).copied().collect::<Vec<_>>())
+            };
+            let predicted = match (side.len(), guess.model) {
+                (2.., _) => Some(secant_root(nearest[0], nearest[1])).filter(|r| r.is_finite() && *r > 0.0),
+                (_, Some(m)) => {
+                    let elasticity = if p.margin > 0.0 { m.elasticity } else { m.elasticity / m.kink };
+                    Some(delta * (1.0 - p.margin / elasticity))
+                }
+                _ => None,
+            };
             delta = match predicted {
-                Some(root) => self.beyond(root, p).clamp(delta / 4.0, delta * 4.0),
+                Some(root) => self.beyond(root, p).clamp(delta / factor.max(1.5), delta * factor.max(1.5)),
                 None if p.margin > 0.0 => delta * factor,
                 None => delta / factor,
             }
@@ -460,15 +476,16 @@ impl DelayRun<'_, '_, '_> {
     }
 
     /// Illinois-type regula falsi on t*(δ): probe just beyond the root of the chord, with
-    /// the infeasible margin weighted by the model's kink (on the side opposite to the last
-    /// move, so that two good probes close the bracket); when the same end moved twice in a
-    /// row, halve the stale end's weight. Stops when `hi/lo ≤ 1 + delta_tolerance`.
+    /// the infeasible margin weighted by the kink (as seen by this search's probes once a
+    /// side has two, else the guess's), on the side opposite to the last move, so that two
+    /// good probes close the bracket; when the same end moved twice in a row, halve the stale
+    /// end's weight. Stops when `hi/lo ≤ 1 + delta_tolerance`.
     fn refine(&mut self, model: Option<MarginModel>) -> Result<Stop> {
         let tol = self.par.delta_tolerance;
         let mut last: Option<Side> = None;
-        let kink = model.map_or(1.0, |m| m.kink);
-        let (mut lo_weight, mut hi_weight) = (1.0, kink);
+        let (mut lo_weight, mut hi_weight) = (1.0, 1.0);
         while let (Some(l), Some(h)) = (self.lo, self.hi) {
+            let kink = self.kink().or(model.map(|m| m.kink)).unwrap_or(1.0);
             if h.delta <= l.delta * (1.0 + tol) {
                 return Ok(Stop::Converged);
             }
@@ -476,7 +493,7 @@ impl DelayRun<'_, '_, '_> {
                 return Ok(Stop::IterationLimit);
             }
             let weighted_lo = Probe { margin: l.margin * lo_weight, ..l };
-            let weighted_hi = Probe { margin: h.margin * hi_weight, ..h };
+            let weighted_hi = Probe { margin: h.margin * hi_weight * kink, ..h };
             let root = secant_root(weighted_lo, weighted_hi);
             let toward = if last == Some(Side::Hi) { h } else { l };
             let (min, max) = (l.delta * (1.0 + tol / 4.0), h.delta / (1.0 + tol / 4.0));
@@ -484,8 +501,8 @@ impl DelayRun<'_, '_, '_> {
             let side = if self.probe(next)?.margin > 0.0 { Side::Lo } else { Side::Hi };
             (lo_weight, hi_weight) = match (last == Some(side), side) {
                 (true, Side::Lo) => (1.0, hi_weight / 2.0),
-                (true, Side::Hi) => (lo_weight / 2.0, kink),
-                (false, _) => (1.0, kink),
+                (true, Side::Hi) => (lo_weight / 2.0, 1.0),
+                (false, _) => (1.0, 1.0),
             };
             last = Some(side);
         }
@@ -568,7 +585,7 @@ pub fn algorithm2_fast(session: &mut Session, n: usize, beta: f64, par: &FastPar
         None => Stop::IterationLimit,
     };
     let best = gains.best();
-    let curve = gains.evaluated.iter().map(|d| (d.k, d.delta_max)).collect();
+    let curve = gains.evaluated.iter().map(|(d, _)| (d.k, d.delta_max)).collect();
     let iterations = gains.evaluated.len();
     Ok(GainSearch { k: best.k, delta: best, curve, solves: session.solves - start, iterations, stop })
 }
@@ -578,30 +595,56 @@ struct GainEvaluator {
     n: usize,
     beta: f64,
     par: FastParameters,
-    evaluated: Vec<DelaySearch>,
+    /// Every δ search made, with the δ tolerance it was made to.
+    evaluated: Vec<(DelaySearch, f64)>,
 }
+
+/// The δ tolerance of the points that only bracket the optimal gain: their δ_max are compared
+/// once, and far apart unless they are close to the optimum (then they are refined).
+const BRACKET_TOLERANCE: f64 = 0.05;
 
 impl GainEvaluator {
     fn k_of(&self, kappa: f64) -> f64 {
         kappa * self.beta / self.n as f64
     }
 
-    /// δ_max at κ (cached), from the nearest evaluated gain's δ_max.
-    fn value(&mut self, session: &mut Session, kappa: f64) -> Result<f64> {
+    /// δ_max at κ to the given δ tolerance (cached; a coarser result is refined, starting
+    /// from itself), else from the gains evaluated nearby.
+    fn value(&mut self, session: &mut Session, kappa: f64, tolerance: f64) -> Result<f64> {
         let k = self.k_of(kappa);
-        if let Some(d) = self.evaluated.iter().find(|d| d.k == k) {
-            return Ok(delay_value(d));
+        let cached = self.evaluated.iter().position(|(d, _)| d.k == k);
+        if let Some(i) = cached.filter(|&i| self.evaluated[i].1 <= tolerance) {
+            return Ok(delay_value(&self.evaluated[i].0));
         }
-        let d = max_delay_fast(session, k, self.guess(k), &self.par)?;
+        let guess = match cached {
+            Some(i) => {
+                let (d, _) = self.evaluated.remove(i);
+                DelayGuess { delta: delay_value(&d), model: d.margin_model }
+            }
+            None => self.guess(k),
+        };
+        let d = max_delay_fast(session, k, guess, &FastParameters { delta_tolerance: tolerance, ..self.par })?;
         let v = delay_value(&d);
-        self.evaluated.push(d);
+        self.evaluated.push((d, tolerance));
         Ok(v)
+    }
+
+    /// `δ(x) > δ(y)`, refining both to the fine tolerance when their coarse values are within
+    /// the coarse tolerance of each other.
+    fn greater(&mut self, session: &mut Session, x: f64, y: f64) -> Result<bool> {
+        let (fx, fy) = (self.value(session, x, BRACKET_TOLERANCE)?, self.value(session, y, BRACKET_TOLERANCE)?);
+        if (fx - fy).abs() > BRACKET_TOLERANCE * fx.max(fy) {
+            return Ok(fx > fy);
+        }
+        let fine = self.par.delta_tolerance;
+        Ok(self.value(session, x, fine)? > self.value(session, y, fine)?)
     }
 
     /// The δ_max at K interpolated (linearly in log K, or extrapolated) from the two nearest
     /// evaluated gains, with the nearest one's margin model; δ = 1/(NK) at first.
     fn guess(&self, k: f64) -> DelayGuess {
-        let mut near: Vec<&DelaySearch> = self.evaluated.iter().filter(|d| d.delta_max > 0.0).collect();
+        let mut near: Vec<&DelaySearch> =
+            self.evaluated.iter().map(|(d, _)| d).filter(|d| d.delta_max > 0.0).collect();
         near.sort_by(|a, b| (a.k / k).ln().abs().total_cmp(&(b.k / k).ln().abs()));
         let delta = match near[..] {
             [] => 1.0 / (self.n as f64 * k),
@@ -614,9 +657,12 @@ impl GainEvaluator {
         DelayGuess { delta, model: near.first().and_then(|d| d.margin_model) }
     }
 
+    /// The best gain evaluated to the fine tolerance.
     fn best(&self) -> DelaySearch {
         self.evaluated
             .iter()
+            .filter(|(_, t)| *t <= self.par.delta_tolerance)
+            .map(|(d, _)| d)
             .max_by(|a, b| delay_value(a).total_cmp(&delay_value(b)))
             .cloned()
             .unwrap_or_else(|| zero_delay(self.k_of(2.0)))
@@ -627,21 +673,17 @@ impl GainEvaluator {
     fn bracket(&mut self, session: &mut Session) -> Result<Option<(f64, f64, f64)>> {
         const GOLDEN: f64 = 1.618_033_988_749_895;
         let (mut a, mut b, mut c) = (1.5, 2.0, 3.0);
-        let (mut fb, mut fc) = (self.value(session, b)?, self.value(session, c)?);
         for _ in 0..40 {
-            if fc > fb {
-                (a, b, fb) = (b, c, fc);
+            if self.greater(session, c, b)? {
+                (a, b) = (b, c);
                 c = b + GOLDEN * (b - a);
-                fc = self.value(session, c)?;
-                continue;
-            }
-            let fa = self.value(session, a)?;
-            if fa > fb {
-                (c, fc, b, fb) = (b, fb, a, fa);
+            } else if self.greater(session, a, b)? {
+                (c, b) = (b, a);
                 a = 1.0 + (a - 1.0) / 2.0;
-                continue;
+            } else {
+                let fb = self.value(session, b, BRACKET_TOLERANCE)?;
+                return Ok((fb > 0.0).then_some((a, b, c)));
             }
-            return Ok((fb > 0.0).then_some((a, b, c)));
         }
         Ok(None)
     }
@@ -653,7 +695,8 @@ impl GainEvaluator {
         const CGOLD: f64 = 0.381_966_011_250_105;
         let tol = self.par.k_tolerance / 4.0;
         let (mut x, mut w, mut v) = (b, b, b);
-        let fb = -self.value(session, b)?;
+        let fine = self.par.delta_tolerance;
+        let fb = -self.value(session, b, fine)?;
         let (mut fx, mut fw, mut fv) = (fb, fb, fb);
         let (mut d, mut e) = (0.0f64, 0.0f64);
         for _ in 0..100 {
@@ -689,7 +732,7 @@ impl GainEvaluator {
                 d = CGOLD * e;
             }
             let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
-            let fu = -self.value(session, u)?;
+            let fu = -self.value(session, u, fine)?;
             if fu <= fx {
                 if u >= x {
                     a = x;
