@@ -2,6 +2,7 @@
 //! `(µ, µ_i, S_a)` for which Ω of (27) is claimed negative definite, as JSON.
 
 use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, AnalysisError, Result};
+use crate::theorem2::LmiData;
 use pfc_models::{Formation, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -59,6 +60,19 @@ pub struct Certificate {
 }
 
 impl Certificate {
+    /// The certificate of the given SI multipliers for `data`.
+    pub fn new(data: &LmiData, multipliers: Multipliers) -> Self {
+        Certificate {
+            n: data.formation.n(),
+            k: data.k,
+            beta: data.beta,
+            delta: data.delta,
+            h: data.h,
+            points: data.formation.points().iter().map(|p| [p.x, p.y]).collect(),
+            multipliers,
+        }
+    }
+
     /// Reads and validates a certificate; every malformation is an error saying what to fix.
     pub fn from_json(text: &str) -> Result<Self> {
         let cert: Self = serde_json::from_str(text).map_err(|e| AnalysisError::Certificate(e.to_string()))?;

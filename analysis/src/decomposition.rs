@@ -25,6 +25,7 @@ use crate::certificate::Multipliers;
 use crate::error::{AnalysisError, Result};
 use crate::lemma2::Lemma2;
 use crate::omega::{omega, omega_size};
+use crate::sdp::{Lmi, SdpProblem, Var};
 use crate::theorem2::LmiData;
 use nalgebra::{DMatrix, Vector2};
 use serde::{Deserialize, Serialize};
@@ -56,6 +57,18 @@ impl Formulation {
             Formulation::GlobalSplit => "global-split",
             Formulation::Decomposed => "decomposed",
         }
+    }
+}
+
+impl std::str::FromStr for Formulation {
+    type Err = AnalysisError;
+
+    /// `full`, `unsplit`, `global-split` or `decomposed`.
+    fn from_str(s: &str) -> Result<Self> {
+        Formulation::ALL.into_iter().find(|f| f.name() == s).ok_or_else(|| AnalysisError::SearchParameter {
+            what: "formulation",
+            why: format!("unknown formulation \"{s}\"; use full, unsplit, global-split or decomposed"),
+        })
     }
 }
 
@@ -394,6 +407,32 @@ impl LmiSystem {
     }
 }
 
+impl LmiSystem {
+    /// The SDP: every block as `−(Q + tI) ⪰ 0`, the equalities, µ ≥ 0, maximise t.
+    /// Variable `VarId(i)` becomes `Var(i)`.
+    pub fn to_sdp(&self) -> SdpProblem {
+        let mut problem = SdpProblem::new();
+        let vars: Vec<Var> = (0..self.vars.count).map(|_| problem.add_var()).collect();
+        for block in &self.blocks {
+            let mut lmi = Lmi::new(block.dim);
+            for e in block.entries() {
+                match e.var {
+                    None => lmi.constant(e.row, e.col, -e.coef),
+                    Some(v) => lmi.term(e.row, e.col, vars[v.0], -e.coef),
+                }
+            }
+            problem.add_psd(lmi);
+        }
+        for eq in &self.equalities {
+            let terms: Vec<(Var, f64)> = eq.iter().map(|&(v, c)| (vars[v.0], c)).collect();
+            problem.add_eq(&terms, 0.0);
+        }
+        problem.add_le(&[(vars[self.vars.mu.0], -1.0)], 0.0);
+        problem.minimize(&[(vars[self.vars.margin.0], -1.0)]);
+        problem
+    }
+}
+
 /// Pair block a = (j, i), coordinates (e, v):
 /// `[[(2µβ − 2µKN)I + K²N²S_a, µKI − K²NS_a], [∗, K²S_a − P_a]]`.
 fn pair_block(co: &Coefficients, vars: &Variables, a: usize) -> Block {
@@ -687,6 +726,14 @@ mod tests {
         assert_eq!(sizes(Formulation::Unsplit), (132 + 12 + 1, vec![4, 22, 60]));
         assert_eq!(sizes(Formulation::GlobalSplit), (132 + 12 + 12 + 1, vec![4, 5, 22, 24]));
         assert_eq!(sizes(Formulation::Decomposed), (132 + 132 + 12 + 1, vec![4, 5, 24]));
+    }
+
+    #[test]
+    fn formulations_parse_from_their_names() {
+        for f in Formulation::ALL {
+            assert_eq!(f.name().parse::<Formulation>(), Ok(f));
+        }
+        assert!("split".parse::<Formulation>().unwrap_err().to_string().contains("global-split"));
     }
 
     #[test]

@@ -46,6 +46,22 @@ pub enum Algorithm {
     Fast,
 }
 
+impl std::str::FromStr for Algorithm {
+    type Err = AnalysisError;
+
+    /// `printed` or `fast`.
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "printed" => Ok(Algorithm::Printed),
+            "fast" => Ok(Algorithm::Fast),
+            _ => Err(AnalysisError::SearchParameter {
+                what: "algorithm",
+                why: format!("unknown algorithm \"{s}\"; use printed or fast"),
+            }),
+        }
+    }
+}
+
 /// Why a search stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -873,6 +889,13 @@ mod tests {
         let g = DelayGuess { delta: 10.0, model: None };
         let (r, _) = run(320.0, |s| max_delay_fast(s, 0.9 * BETA / N as f64, g, &FastParameters::default()));
         assert_eq!((r.delta_max, r.stop), (0.0, Stop::StartInfeasible));
+    }
+
+    #[test]
+    fn algorithms_parse_from_their_names() {
+        assert_eq!("printed".parse::<Algorithm>(), Ok(Algorithm::Printed));
+        assert_eq!("fast".parse::<Algorithm>(), Ok(Algorithm::Fast));
+        assert!("quick".parse::<Algorithm>().unwrap_err().to_string().contains("printed or fast"));
     }
 
     #[test]

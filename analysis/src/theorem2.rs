@@ -1,13 +1,13 @@
 //! Theorem 2's data and the feasibility decision at one point (K, δ): scale, solve, map the
 //! multipliers back to SI, check them rigorously against the printed Ω of (27).
 
-use crate::certificate::{Certificate, Multipliers};
+use crate::certificate::Certificate;
 use crate::check::{check_negative_definite, Check};
 use crate::decomposition::{Formulation, LmiSystem};
 use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, AnalysisError, Result};
 use crate::lemma2::Lemma2;
 use crate::omega::omega;
-use crate::sdp::{Lmi, SdpOutcome, SdpProblem, SdpSettings, Var};
+use crate::sdp::{SdpOutcome, SdpSettings};
 use crate::search::Decision;
 use crate::units::Units;
 use pfc_models::Formation;
@@ -43,47 +43,6 @@ pub fn certify(cert: &Certificate, with_margin: bool) -> Result<Check> {
     let omega = omega(&lemma2, cert.k, cert.beta, cert.delta, &cert.multipliers);
     let check = check_negative_definite(&omega, with_margin);
     Ok(Check { rigorous: check.rigorous && cert.multipliers.mu > 0.0, ..check })
-}
-
-impl Certificate {
-    /// The certificate of the given SI multipliers for `data`.
-    pub fn new(data: &LmiData, multipliers: Multipliers) -> Self {
-        Certificate {
-            n: data.formation.n(),
-            k: data.k,
-            beta: data.beta,
-            delta: data.delta,
-            h: data.h,
-            points: data.formation.points().iter().map(|p| [p.x, p.y]).collect(),
-            multipliers,
-        }
-    }
-}
-
-impl LmiSystem {
-    /// The SDP: every block as `−(Q + tI) ⪰ 0`, the equalities, µ ≥ 0, maximise t.
-    /// Variable `VarId(i)` becomes `Var(i)`.
-    pub fn to_sdp(&self) -> SdpProblem {
-        let mut problem = SdpProblem::new();
-        let vars: Vec<Var> = (0..self.vars.count).map(|_| problem.add_var()).collect();
-        for block in &self.blocks {
-            let mut lmi = Lmi::new(block.dim);
-            for e in block.entries() {
-                match e.var {
-                    None => lmi.constant(e.row, e.col, -e.coef),
-                    Some(v) => lmi.term(e.row, e.col, vars[v.0], -e.coef),
-                }
-            }
-            problem.add_psd(lmi);
-        }
-        for eq in &self.equalities {
-            let terms: Vec<(Var, f64)> = eq.iter().map(|&(v, c)| (vars[v.0], c)).collect();
-            problem.add_eq(&terms, 0.0);
-        }
-        problem.add_le(&[(vars[self.vars.mu.0], -1.0)], 0.0);
-        problem.minimize(&[(vars[self.vars.margin.0], -1.0)]);
-        problem
-    }
 }
 
 /// One LMI solve at the data's (K, δ): nondimensionalise ([`Units`]), solve `formulation`
