@@ -413,12 +413,18 @@ impl DelayRun<'_, '_, '_> {
         self.session.solves - self.start < self.par.max_solves
     }
 
-    /// One solve; keeps the largest feasible and the smallest infeasible δ.
+    /// One solve; keeps the largest feasible and the smallest infeasible δ. A solve without
+    /// a margin (no primal point) counts as infeasible with margin 0 and is left out of the
+    /// margin model.
     fn probe(&mut self, delta: f64) -> Result<Probe> {
         let d = self.session.decide(self.k, delta)?;
         let p = Probe {
             delta,
-            margin: if d.feasible { d.solver_margin.max(f64::MIN_POSITIVE) } else { d.solver_margin.min(0.0) },
+            margin: match (d.feasible, d.solver_margin.is_finite()) {
+                (true, _) => d.solver_margin.max(f64::MIN_POSITIVE),
+                (false, true) => d.solver_margin.min(0.0),
+                (false, false) => 0.0,
+            },
         };
         if d.feasible && self.lo.is_none_or(|l| delta > l.delta) {
             self.lo = Some(p);
@@ -427,9 +433,11 @@ impl DelayRun<'_, '_, '_> {
         if !d.feasible && self.hi.is_none_or(|h| delta < h.delta) {
             self.hi = Some(p);
         }
-        let side = if d.feasible { &mut self.feasible } else { &mut self.infeasible };
-        side.push(p);
-        side.sort_by(|a, b| a.delta.total_cmp(&b.delta));
+        if d.solver_margin.is_finite() {
+            let side = if d.feasible { &mut self.feasible } else { &mut self.infeasible };
+            side.push(p);
+            side.sort_by(|a, b| a.delta.total_cmp(&b.delta));
+        }
         Ok(p)
     }
 
@@ -882,6 +890,23 @@ mod tests {
         let g = DelayGuess { delta: t * 0.97, model: Some(MarginModel { elasticity: -0.1, kink: 1.0 }) };
         let (predicted, _) = run(320.0, |s| max_delay_fast(s, k, g, &FastParameters::default()));
         assert!(predicted.solves <= 3, "{}", predicted.solves);
+    }
+
+    /// Infeasible solves that return no primal point (margin −∞) still bracket δ_max.
+    #[test]
+    fn fast_delay_search_survives_solves_without_a_margin() {
+        let k = 2.0 * BETA / N as f64;
+        let t = truth(k, 320.0);
+        let mut inner = oracle(320.0);
+        let mut o = |k: f64, delta: f64| {
+            let d = inner(k, delta)?;
+            Ok(if d.feasible { d } else { Decision { solver_margin: f64::NEG_INFINITY, ..d } })
+        };
+        let mut progress = |_: Progress| {};
+        let mut s = Session::new(&mut o, &mut progress);
+        let r = max_delay_fast(&mut s, k, DelayGuess { delta: 10.0, model: None }, &FastParameters::default()).unwrap();
+        let hi = r.delta_upper.unwrap();
+        assert!(r.delta_max < t && t <= hi && hi <= r.delta_max * 1.01, "{r:?}");
     }
 
     #[test]
