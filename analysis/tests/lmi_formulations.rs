@@ -2,6 +2,7 @@
 //! same δ_max: the (⇒) directions of the splits, checked numerically (the (⇐) directions are
 //! identities, tested in the unit tests of `decomposition`).
 
+use pfc_analysis::decomposition::LmiSystem;
 use pfc_analysis::theorem2::decide;
 use pfc_analysis::{lmi_settings, max_delay, DesignProblem, DesignReport, FastParameters, Formulation, SearchOptions};
 use pfc_models::Formation;
@@ -58,4 +59,18 @@ fn every_split_is_lossless_at_n4_and_n6() {
             assert!(lo < hi, "N = {n}, K = {k}: brackets do not overlap: {brackets:?}");
         }
     }
+}
+
+/// Why the solver gets nondimensional data: in SI units (K ~ 1e-3 1/s, δ ~ 10 s, H ~ 1e3 m²)
+/// the uniform margin `Q + tI ⪯ 0` weighs blocks of very different scales, and at N = 8,
+/// K = 2β/N the margin turns negative at δ = 30 s, although δ_max ≈ 50 s (the scaled
+/// problem certifies 40 s).
+#[test]
+fn without_nondimensionalisation_the_margin_loses_delta_max() {
+    let p = circle(8);
+    let data = p.at(2.0 * BETA / 8.0, 30.0).unwrap();
+    let sys = LmiSystem::build(&data, Formulation::Decomposed).unwrap();
+    let outcome = sys.to_sdp().solve(&lmi_settings());
+    assert!(outcome.x().unwrap()[sys.vars.margin.0] < 0.0);
+    assert!(decide(&p.at(2.0 * BETA / 8.0, 40.0).unwrap(), Formulation::Decomposed, &lmi_settings()).unwrap().feasible);
 }
