@@ -2,6 +2,7 @@
 //! `(µ, µ_i, S_a)` for which Ω of (27) is claimed negative definite, as JSON.
 
 use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, AnalysisError, Result};
+use crate::theorem2::LmiData;
 use pfc_models::{Formation, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -59,6 +60,19 @@ pub struct Certificate {
 }
 
 impl Certificate {
+    /// The certificate of the given SI multipliers for `data`.
+    pub fn new(data: &LmiData, multipliers: Multipliers) -> Self {
+        Certificate {
+            n: data.formation.n(),
+            k: data.k,
+            beta: data.beta,
+            delta: data.delta,
+            h: data.h,
+            points: data.formation.points().iter().map(|p| [p.x, p.y]).collect(),
+            multipliers,
+        }
+    }
+
     /// Reads and validates a certificate; every malformation is an error saying what to fix.
     pub fn from_json(text: &str) -> Result<Self> {
         let cert: Self = serde_json::from_str(text).map_err(|e| AnalysisError::Certificate(e.to_string()))?;
@@ -119,6 +133,21 @@ mod tests {
         assert_eq!(back, c);
         assert_eq!(back.delta.to_bits(), c.delta.to_bits());
         assert!(c.to_json().contains("\"mus\"") && c.to_json().contains("\"S\""));
+    }
+
+    /// Certificates are proven as read: a round trip through JSON must not move any number
+    /// (serde_json's `float_roundtrip` parsing).
+    #[test]
+    fn json_round_trip_keeps_every_bit_of_random_numbers() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut c = sample();
+        for _ in 0..2000 {
+            let x = f64::from_bits(rng.gen::<u64>() >> 2 | 0x3000_0000_0000_0000);
+            c.multipliers.mu = x;
+            let back = Certificate::from_json(&c.to_json()).unwrap();
+            assert_eq!(back.multipliers.mu.to_bits(), x.to_bits(), "{x:e}");
+        }
     }
 
     #[test]
