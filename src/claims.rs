@@ -1,37 +1,50 @@
 //! The list of claim checkers the report runs, in the order the report shows them.
 
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_verify::{conventions, corollary1, fuzz, lemma1, lemma2, section6, theorem2, ClaimReport, Profile};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use pfc_verify::{conventions, corollary1, design, fuzz, lemma1, lemma2, section6, theorem2, ClaimReport, Profile};
 
 type Checker = fn(Profile) -> Vec<ClaimReport>;
 
-const CHECKERS: [(&str, Checker); 9] = [
+const CHECKERS: [(&str, Checker); 12] = [
     ("Lemma 1", |p| vec![lemma1::check(p)]),
     ("Lemma 2", |p| vec![lemma2::check(p)]),
     ("Theorem 2", |p| vec![theorem2::check(p)]),
     ("Corollary 1", |p| vec![corollary1::check(p)]),
     ("fuzzing", |p| vec![fuzz::check(p)]),
+    ("designed gains", |p| vec![design::check_gains(p)]),
+    ("Algorithms 1-2 as printed", |p| vec![design::check_algorithms(p)]),
+    ("Figs 2, 3, 6", |p| vec![design::check_figures(p)]),
     ("c⊥ sign of (8)", |p| vec![conventions::check_perp_sign(p)]),
     ("Assumption 1", |p| vec![conventions::check_assumption1(p)]),
     ("γ = 0 claims of Example 1", section6::check_uncompensated),
     ("Section 6 runs", |p| vec![section6::check_examples(p)]),
 ];
 
-/// Runs every checker; shows a progress bar on stderr when `progress`.
+/// Runs every checker, on as many threads as the machine has cores (each checker is
+/// deterministic and single-threaded, and the results keep the list's order); shows a
+/// progress bar on stderr when `progress`.
 pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
     let bar = if progress { ProgressBar::new(CHECKERS.len() as u64) } else { ProgressBar::hidden() };
-    bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").expect("valid template"));
-    let out = CHECKERS
-        .iter()
-        .flat_map(|(name, check)| {
-            bar.set_message(*name);
-            let r = check(profile);
-            bar.inc(1);
-            r
-        })
-        .collect();
+    bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} checkers done, running {msg}").expect("valid template"));
+    let next = AtomicUsize::new(0);
+    let results: Vec<Mutex<Vec<ClaimReport>>> = CHECKERS.iter().map(|_| Mutex::new(Vec::new())).collect();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(CHECKERS.len());
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some((name, check)) = CHECKERS.get(i) else { break };
+                bar.set_message(*name);
+                let reports = check(profile);
+                *results[i].lock().expect("no checker panics while holding the lock") = reports;
+                bar.inc(1);
+            });
+        }
+    });
     bar.finish_and_clear();
-    out
+    results.into_iter().flat_map(|m| m.into_inner().expect("not poisoned")).collect()
 }
 
 /// What the reader needs before the claims: the modelling choices.

@@ -6,6 +6,7 @@ pub mod adversary;
 pub mod conventions;
 pub mod corollary1;
 pub mod decay;
+pub mod design;
 pub mod fuzz;
 pub mod lemma1;
 pub mod lemma2;
