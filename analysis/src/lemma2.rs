@@ -8,18 +8,12 @@ use crate::ball::{Ball, BallMatrix};
 use crate::error::{check_h, Result};
 use nalgebra::DMatrix;
 use pfc_models::Formation;
-use serde::{Deserialize, Serialize};
 
-/// The sign of `c⊥`. As printed below (8): `c⊥_kj' = [c^y_kj, −c^x_kj]`. The opposite choice
-/// negates c̄, which maps Ω onto a congruent matrix (the ξ rows change sign), so the LMI's
-/// feasibility does not depend on it; the controller's α of (8) does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum PerpConvention {
-    /// `c⊥' = [c^y, −c^x]`, as printed.
-    Printed,
-    /// `c⊥' = [−c^y, c^x]`.
-    Opposite,
-}
+/// The sign of `c⊥` is the controller's [`PerpConvention`]: as printed below (8),
+/// `c⊥_kj' = [c^y_kj, −c^x_kj]`. The opposite choice negates c̄, which maps Ω onto a congruent
+/// matrix (the ξ rows change sign), so the LMI's feasibility does not depend on it; the
+/// controller's α of (8) does.
+pub use pfc_models::PerpConvention;
 
 /// The matrices of Lemma 2 that depend only on the formation and H.
 #[derive(Debug, Clone)]
@@ -161,7 +155,7 @@ fn c_ball(formation: &Formation, k: usize, j: usize) -> [Ball; 2] {
 fn perp(c: [Ball; 2], convention: PerpConvention) -> [Ball; 2] {
     match convention {
         PerpConvention::Printed => [c[1], -c[0]],
-        PerpConvention::Opposite => [-c[1], c[0]],
+        PerpConvention::Corrected => [-c[1], c[0]],
     }
 }
 
@@ -282,7 +276,7 @@ mod tests {
     fn opposite_perp_negates_c_bar() {
         let f = Formation::twelve();
         let a = Lemma2::new(&f, 10.0).unwrap();
-        let b = Lemma2::with_perp(&f, 10.0, PerpConvention::Opposite).unwrap();
+        let b = Lemma2::with_perp(&f, 10.0, PerpConvention::Corrected).unwrap();
         assert_eq!(a.c_bar.mid, -b.c_bar.mid);
         assert_eq!(a.d.mid, -b.d.mid);
     }

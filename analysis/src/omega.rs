@@ -137,7 +137,7 @@ mod tests {
         let h = f.assumption1_sum_at_target();
         let printed = omega(&Lemma2::new(&f, h).unwrap(), 2e-3, 0.01, 40.0, &m).mid;
         let opposite =
-            omega(&Lemma2::with_perp(&f, h, crate::PerpConvention::Opposite).unwrap(), 2e-3, 0.01, 40.0, &m).mid;
+            omega(&Lemma2::with_perp(&f, h, crate::PerpConvention::Corrected).unwrap(), 2e-3, 0.01, 40.0, &m).mid;
         let size = printed.nrows();
         let j = DVector::from_fn(size, |i, _| if i >= size - 5 { -1.0 } else { 1.0 });
         let congruent = DMatrix::from_fn(size, size, |r, c| j[r] * printed[(r, c)] * j[c]);
