@@ -61,3 +61,64 @@ pub fn preamble() -> String {
      - Delay patterns of Section 6: uniform random, piecewise constant with a 1 s dwell, seeded.\n\n"
         .to_string()
 }
+
+/// Every number the paper states, beside ours (taken from the checkers' reports by key).
+pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
+    use pfc_verify::verdict::sig;
+    let number = |id: &str, key: &str| claims.iter().find(|c| c.id == id).and_then(|c| c.numbers.get(key).copied());
+    let shown = |v: Option<f64>, digits: usize| v.map_or("not computed (quick profile)".to_string(), |x| sig(x, digits));
+    let mut rows = Vec::new();
+    for (n, paper) in [(4usize, "2.5e-3"), (6, "1.7e-3"), (8, "1.3e-3")] {
+        rows.push(vec![
+            format!("minimum gain β/N, N = {n} (Example 1)"),
+            paper.into(),
+            sig(0.01 / n as f64, 4),
+            "β/N; Ω's leading block 2µ(β − NK) forbids K ≤ β/N (Corollary 1 section)".into(),
+        ]);
+    }
+    for (name, beta, paper) in [
+        ("circle N = 4", 0.01, "5.0e-3"),
+        ("circle N = 6", 0.01, "3.3e-3"),
+        ("circle N = 8", 0.01, "2.6e-3"),
+        ("12 agents (shape differs)", 0.01, "1.7e-3"),
+        ("12 agents (shape differs)", 0.1, "1.6e-2"),
+    ] {
+        rows.push(vec![
+            format!("designed K, {name}, β = {beta}"),
+            paper.into(),
+            shown(number("designs", &format!("{name} β={beta} K")), 4),
+            "fast synthesis, H = Σ‖c_ji‖²".into(),
+        ]);
+    }
+    rows.push(vec![
+        "LMI solves of Algorithms 1 + 2".into(),
+        "200–300".into(),
+        shown(number("algorithms", "printed: LMI solves"), 4),
+        "printed algorithms, N = 4, β = 0.01; Algorithm 1 walks in 1-s steps".into(),
+    ]);
+    rows.push(vec![
+        "iterations of Algorithm 2".into(),
+        "15–25".into(),
+        shown(number("algorithms", "printed: iterations"), 3),
+        "printed Algorithm 2, N = 4".into(),
+    ]);
+    for (case, n) in [("circle N=4, K=5.0e-3", 4), ("circle N=6, K=3.3e-3", 6), ("circle N=8, K=2.6e-3", 8)] {
+        rows.push(vec![
+            format!("simulated δ of Example 1, N = {n} (120–180 s), inside Theorem 2's certified interval"),
+            "60 s, implied certified".into(),
+            format!("δ_max = {} s", shown(number("theorem2", &format!("{case} δ_max [s]")), 4)),
+            "the paper's own simulation lies outside the interval its theorem certifies".into(),
+        ]);
+    }
+    rows.push(vec![
+        "γ = 0 unstable for delays above 150 s (any K > β/N)".into(),
+        "150 s".into(),
+        format!("π/(2β) = {} s", shown(number("gamma0-unstable", "π/(2β) [s]: longest constant delay with a stable K > β/N"), 5)),
+        "constant delays between 150 s and π/(2β) are stable for K just above β/N".into(),
+    ]);
+    pfc_verify::Table {
+        caption: "Every number the paper states, beside this toolkit's".into(),
+        header: vec!["quantity".into(), "paper".into(), "this toolkit".into(), "how / why they differ".into()],
+        rows,
+    }
+}

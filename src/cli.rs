@@ -124,7 +124,7 @@ fn simulate(scenario: PathBuf, out: Option<PathBuf>, json: bool) -> Result<(), C
 fn report(out: PathBuf, quick: bool, json: bool) -> Result<(), CliError> {
     let profile = if quick { pfc_verify::Profile::Quick } else { pfc_verify::Profile::Full };
     let claims = crate::claims::run_all(profile, !json);
-    let files = crate::report::render(&claims, &crate::claims::preamble());
+    let files = crate::report::render(&claims, &crate::claims::preamble(), &crate::claims::paper_vs_toolkit(&claims));
     let written = files.write_all(&out).map_err(|source| CliError::Write { path: out.display().to_string(), source })?;
     if json {
         let rows: Vec<_> = crate::report::summary_rows(&claims)

@@ -1,7 +1,7 @@
 //! The report in the quick profile: every checker runs, the summary table is snapshot-tested,
 //! and the rendering is byte-deterministic.
 
-use pfc::claims::{preamble, run_all};
+use pfc::claims::{paper_vs_toolkit, preamble, run_all};
 use pfc::report::{render, summary_rows};
 use pfc_verify::Profile;
 
@@ -10,8 +10,9 @@ fn quick_report_summary_table_matches_its_snapshot_and_renders_deterministically
     let claims = run_all(Profile::Quick, false);
     let rows: Vec<String> = summary_rows(&claims).into_iter().map(|(c, v, _)| format!("{v:>12}  {c}")).collect();
     insta::assert_snapshot!(rows.join("\n"));
-    let a = render(&claims, &preamble());
-    let b = render(&claims, &preamble());
+    let paper = paper_vs_toolkit(&claims);
+    let a = render(&claims, &preamble(), &paper);
+    let b = render(&claims, &preamble(), &paper);
     assert_eq!(a.names(), b.names());
     let dir = std::env::temp_dir().join(format!("pfc-report-{}", std::process::id()));
     let (da, db) = (dir.join("a"), dir.join("b"));

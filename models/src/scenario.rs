@@ -403,6 +403,14 @@ dt = 0.01
     }
 
     #[test]
+    fn json_scenarios_build_like_toml_ones() {
+        let file = ScenarioFile::parse(GOOD).unwrap();
+        let json = serde_json::to_string(&file).unwrap();
+        assert_eq!(ScenarioFile::parse(&json).unwrap(), file);
+        assert!(ScenarioFile::parse(&json.replace("\"dwell\"", "\"dwel\"")).is_err());
+    }
+
+    #[test]
     fn unknown_or_misplaced_keys_are_errors() {
         let typo = GOOD.replace("dwell = 2.0", "dwel = 2.0");
         assert!(ScenarioFile::parse(&typo).unwrap_err().to_string().contains("dwel"));

@@ -2,7 +2,7 @@
 //! as printed, and the data of Figs 2, 3 and 6.
 
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
-use pfc_analysis::figures::{delay_versus_gain, designs_versus_beta, designs_versus_n, FigurePoint};
+use pfc_analysis::figures::{csv, delay_versus_gain, designs_versus_beta, designs_versus_n, FigurePoint};
 use pfc_analysis::{lmi_settings, max_delay, synthesize, Algorithm, DesignProblem, SearchOptions};
 use pfc_models::Formation;
 
@@ -189,6 +189,8 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     r.figures.push(fig("fig2-delta-vs-n.svg", "Fig. 2: δ_max vs N (circles, β = 0.01)", "N", "δ_max [s]", false, lines(&versus_n, |p| p.n as f64, |p| p.delta_max, h_label)));
     r.figures.push(fig("fig2-k-vs-beta.svg", "Fig. 2: designed K vs β (N = 4)", "β [1/s]", "K [1/s]", true, lines(&versus_beta, |p| p.beta, |p| p.k, |_| "N = 4".into())));
     r.figures.push(fig("fig2-delta-vs-beta.svg", "Fig. 2: δ_max vs β (N = 4)", "β [1/s]", "δ_max [s]", true, lines(&versus_beta, |p| p.beta, |p| p.delta_max, |_| "N = 4".into())));
+    r.data.push(("fig2-versus-n.csv".into(), csv(&versus_n)));
+    r.data.push(("fig2-versus-beta.csv".into(), csv(&versus_beta)));
     let mut t = Table {
         caption: "Designs: Fig. 2's data".into(),
         header: vec!["N".into(), "β".into(), "H / Σ‖c_ji‖²".into(), "K".into(), "δ_max [s]".into(), "LMI solves".into()],
@@ -205,6 +207,7 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         let f = Formation::circle(n, 6.0).expect("valid");
         let gains: Vec<f64> = gain_factors.iter().map(|g| g * 0.01 / n as f64).collect();
         let pts = delay_versus_gain(&f, 0.01, &gains, &fig3_h, &opt, &mut |_| {}).unwrap_or_default();
+        r.data.push((format!("fig3-n{n}.csv"), csv(&pts)));
         r.figures.push(fig(&format!("fig3-n{n}.svg"), &format!("Fig. 3: δ_max vs K, N = {n} (β = 0.01)"), "K [1/s]", "δ_max [s]", false, lines(&pts, |p| p.k, |p| p.delta_max, h_label)));
     }
     if profile == Profile::Full {
@@ -213,6 +216,7 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         for beta in [0.01, 0.1] {
             let gains: Vec<f64> = [1.1, 1.5, 2.0, 2.5, 3.0, 4.0].iter().map(|g| g * beta / 12.0).collect();
             let pts = delay_versus_gain(&f, beta, &gains, &[1.0], &opt, &mut |_| {}).unwrap_or_default();
+            r.data.push((format!("fig6-beta{beta}.csv"), csv(&pts)));
             series.extend(lines(&pts, |p| p.k, |p| p.delta_max, |p| format!("β = {}", p.beta)));
         }
         r.figures.push(fig("fig6-twelve.svg", "Fig. 6: δ_max vs K, 12-agent shape", "K [1/s]", "δ_max [s]", false, series));

@@ -104,6 +104,8 @@ pub struct ClaimReport {
     pub numbers: BTreeMap<String, f64>,
     pub tables: Vec<Table>,
     pub figures: Vec<Figure>,
+    /// Data files written beside the figures: `(file name under figures/, CSV text)`.
+    pub data: Vec<(String, String)>,
     /// Free-form remarks (ambiguities settled, modelling choices, differences from the paper).
     pub notes: Vec<String>,
     /// Commands that reproduce the numbers.
@@ -122,6 +124,7 @@ impl ClaimReport {
             numbers: BTreeMap::new(),
             tables: Vec::new(),
             figures: Vec::new(),
+            data: Vec::new(),
             notes: Vec::new(),
             commands: Vec::new(),
         }
