@@ -36,7 +36,7 @@ enum Command {
     /// Largest delay interval δ that Theorem 2 certifies for a gain K (Algorithm 1 or a fast search).
     MaxDelay {
         /// The control gain K [1/s].
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         gain: f64,
         #[command(flatten)]
         design: crate::design_cmd::DesignArgs,

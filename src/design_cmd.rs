@@ -17,7 +17,7 @@ pub struct FormationArgs {
     #[arg(long, conflicts_with_all = ["shape", "scenario"])]
     pub n: Option<usize>,
     /// Radius of the circle formation [m].
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = 6.0, allow_hyphen_values = true)]
     pub radius: f64,
     /// A built-in shape: `twelve` (Example 2).
     #[arg(long, conflicts_with = "scenario")]
@@ -47,12 +47,12 @@ pub struct DesignArgs {
     #[command(flatten)]
     pub formation: FormationArgs,
     /// Decay rate β [1/s] that Theorem 2 certifies.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub beta: f64,
     /// H of Assumption 1 [m²]; default Σ_j Σ_i ‖c_ji‖².
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub h: Option<f64>,
-    /// The LMI form given to the solver: full (printed Ω, N ≤ 5), unsplit, global-split, decomposed.
+    /// The LMI form given to the solver: full (the printed Ω as one cone; practical at N = 4), unsplit, global-split, decomposed.
     #[arg(long, default_value = "decomposed", value_parser = parse_formulation)]
     pub formulation: Formulation,
     /// `printed`: Algorithms 1–2 exactly as in the paper; `fast`: bisection/bracketing with far fewer solves.

@@ -24,21 +24,21 @@ pub struct FuzzArgs {
     #[command(flatten)]
     pub formation: FormationArgs,
     /// Gain K [1/s]; default 2β/N.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gain: Option<f64>,
     #[arg(long, default_value_t = 0.01)]
     pub beta: f64,
     /// Delay interval δ [s]; default: the δ_max that Theorem 2 certifies for (K, β).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub delta: Option<f64>,
     /// γ of the simulated controller (0 plants a bug: the predictor off).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub gamma: f64,
     /// Draw delays from an interval this many times wider than δ (> 1 plants a bug).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub widen: f64,
     /// Simulation step [s].
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
     pub dt: f64,
     /// Also compare random sampling with the greedy adversary at the same budget.
     #[arg(long)]
