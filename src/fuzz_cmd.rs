@@ -60,7 +60,8 @@ fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
 pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let property = Property::parse(&a.property)
         .ok_or_else(|| CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", "))))?;
-    if a.budget == 0 || !(a.dt > 0.0 && a.dt.is_finite()) || !(a.widen >= 1.0 && a.widen.is_finite()) || !(0.0..=1.0).contains(&a.gamma) {
+    let valid = a.budget > 0 && a.dt > 0.0 && a.dt.is_finite() && a.widen >= 1.0 && a.widen.is_finite() && (0.0..=1.0).contains(&a.gamma);
+    if !valid {
         return Err(CliError::Usage("need --budget ≥ 1, --dt > 0, --widen ≥ 1 and --gamma in [0, 1]".into()));
     }
     let formation = if a.formation.n.is_none() && a.formation.shape.is_none() && a.formation.scenario.is_none() {

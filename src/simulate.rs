@@ -28,7 +28,7 @@ pub fn csv(s: &Samples) -> String {
     out
 }
 
-fn per_agent(s: &Samples, value: impl Fn(&([f64; 2], [f64; 2], f64)) -> f64) -> Vec<Series> {
+fn per_agent(s: &Samples, value: impl Fn(&pfc_models::summary::AgentSample) -> f64) -> Vec<Series> {
     let n = s.agents.first().map_or(0, Vec::len);
     (0..n)
         .map(|i| Series {

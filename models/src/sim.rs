@@ -378,9 +378,9 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
             traj.alpha.push(alpha);
         }
         let base = step * w;
-        for o in 0..w {
-            let next_q = traj.q[base + o] + dt * u_now[o];
-            let next_i = traj.u_integral[base + o] + dt * u_now[o];
+        for (o, u) in u_now.iter().enumerate() {
+            let next_q = traj.q[base + o] + dt * u;
+            let next_i = traj.u_integral[base + o] + dt * u;
             traj.q.push(next_q);
             traj.u_integral.push(next_i);
         }

@@ -37,9 +37,12 @@ pub struct Samples {
     pub cost_ratio: Vec<f64>,
     pub error_ratio: Vec<f64>,
     pub assumption1: Vec<f64>,
-    /// per sample, per agent: (q, u, α in own frame)
-    pub agents: Vec<Vec<([f64; 2], [f64; 2], f64)>>,
+    /// per sample, per agent
+    pub agents: Vec<Vec<AgentSample>>,
 }
+
+/// One agent at one sample time: `(q, u, α in its own frame)`, global frame for q and u.
+pub type AgentSample = ([f64; 2], [f64; 2], f64);
 
 /// Samples every `every` steps and the last one.
 pub fn sample(sc: &Scenario, tr: &Trajectory, every: usize) -> Samples {

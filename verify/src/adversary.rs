@@ -26,7 +26,7 @@ impl GreedyAdversary {
 
 impl DelaySchedule for GreedyAdversary {
     fn delays(&mut self, step: usize, t: f64, past: &Past<'_>, taus: &mut [f64]) {
-        if step % self.every != 0 {
+        if !step.is_multiple_of(self.every) {
             return;
         }
         let tr = past.trajectory();

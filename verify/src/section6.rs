@@ -229,7 +229,7 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
             series: paths,
         });
         if name.starts_with("example2-k1.7e-3") || name.starts_with("example2-k10e-3") {
-            let per_agent = |f: &dyn Fn(&([f64; 2], [f64; 2], f64)) -> f64| -> Vec<(String, Vec<(f64, f64)>)> {
+            let per_agent = |f: &dyn Fn(&pfc_models::summary::AgentSample) -> f64| -> Vec<(String, Vec<(f64, f64)>)> {
                 (0..tr.n()).map(|i| (format!("agent {}", i + 1), s.t.iter().zip(&s.agents).map(|(t, a)| (*t, f(&a[i]))).collect())).collect()
             };
             r.figures.push(Figure {
