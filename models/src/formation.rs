@@ -138,6 +138,11 @@ impl PairOrder {
     pub fn iter(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.len()).map(|a| self.pair(a))
     }
+
+    /// Column labels `tau_j_i` (1-based) of a delay table, in the order of (9).
+    pub fn delay_labels(&self) -> Vec<String> {
+        self.iter().map(|(j, i)| format!("tau_{}_{}", j + 1, i + 1)).collect()
+    }
 }
 
 #[cfg(test)]

@@ -249,6 +249,22 @@ impl InitialSpec {
 }
 
 impl DelaySpec {
+    /// A `replay` section: delays read from `file` (relative to the scenario file).
+    pub fn replay(bounds: DelayBounds, file: &str) -> Self {
+        Self {
+            lo: bounds.lo(),
+            hi: bounds.hi(),
+            pattern: "replay".into(),
+            tau: None,
+            taus: None,
+            seed: None,
+            dwell: None,
+            half_period: None,
+            period: None,
+            file: Some(file.into()),
+        }
+    }
+
     /// The delay bounds and pattern; `base` is the scenario file's folder (for `replay`).
     pub fn build(&self, pairs: usize, base: &Path) -> Result<(DelayBounds, DelayPattern)> {
         let bounds = DelayBounds::new(self.lo, self.hi)?;

@@ -209,6 +209,22 @@ impl Trajectory {
         self.taus.as_ref().map(|t| t[k * pairs + a])
     }
 
+    /// The recorded delays as a replay table (zero-order hold: a row only where some delay
+    /// changes, at `t_k = k·dt` exactly as the simulator computes it), or `None` if the run did
+    /// not record them. Replaying it reproduces the run bit for bit.
+    pub fn replay_table(&self) -> Option<crate::delay::ReplayTable> {
+        let pairs = self.n * (self.n - 1);
+        let mut table = crate::delay::ReplayTable { times: Vec::new(), taus: Vec::new() };
+        for k in 0..self.steps() {
+            let row: Vec<f64> = (0..pairs).map(|a| self.tau(k, a)).collect::<Option<_>>()?;
+            if table.taus.last() != Some(&row) {
+                table.times.push(self.time(k));
+                table.taus.push(row);
+            }
+        }
+        Some(table)
+    }
+
     /// `q_i(s)` for any `s ≤ t_steps`: the initial history for `s < 0`, else linear
     /// interpolation (exact for the zero-order-hold trajectory).
     pub fn position_at(&self, i: usize, s: f64) -> Vec2 {

@@ -240,3 +240,22 @@ fn the_step_schedule_gives_exactly_the_random_access_delays() {
         }
     }
 }
+
+#[test]
+fn a_recorded_runs_replay_table_reproduces_it_bit_for_bit() {
+    let b = DelayBounds::new(2.0, 6.0).unwrap();
+    let sys = system(Formation::circle(4, 6.0).unwrap(), 1e-2, 1.0, b, 30.0, 0.01);
+    let pattern = DelayPattern::Random { seed: 5, dwell: 0.73 };
+    let first = simulate_pattern(&sys, &pattern, b, SimOptions { record_delays: true }).unwrap();
+    let table = first.replay_table().unwrap();
+    assert!(table.times.len() < first.steps() / 3, "rows only where a delay switches");
+    let csv = table.to_csv(&PairOrder::new(4).delay_labels());
+    let replay = DelayPattern::Replay(ReplayTable::from_csv(&csv, 12).unwrap());
+    let second = simulate_pattern(&sys, &replay, b, SimOptions::default()).unwrap();
+    for k in 0..=first.steps() {
+        for i in 0..4 {
+            assert_eq!(first.q(k, i).x.to_bits(), second.q(k, i).x.to_bits());
+        }
+    }
+    assert!(simulate_pattern(&sys, &pattern, b, SimOptions::default()).unwrap().replay_table().is_none());
+}

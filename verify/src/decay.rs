@@ -7,7 +7,7 @@ use pfc_models::metrics::{error_norm_sq, fitted_decay_rate};
 use pfc_models::scenario::{ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec};
 use pfc_models::{
     simulate, Controller, DelayBounds, DelayPattern, DelaySchedule, Formation, Frames, InitialHistory, PatternSchedule,
-    PerpConvention, ReplayTable, SimOptions, System, Trajectory,
+    PerpConvention, SimOptions, System, Trajectory,
 };
 use serde::Serialize;
 
@@ -73,17 +73,7 @@ impl TrialSetup {
     /// A scenario file that replays a trial bit for bit (`replay_file` names the delay CSV
     /// written beside it).
     pub fn scenario(&self, name: &str, seed: u64, tr: &Trajectory, replay_file: &str) -> (ScenarioFile, String) {
-        let order = self.formation.pairs();
-        let labels: Vec<String> = order.iter().map(|(j, i)| format!("tau_{}_{}", j + 1, i + 1)).collect();
-        // zero-order hold: a row only where some delay changes
-        let mut table = ReplayTable { times: Vec::new(), taus: Vec::new() };
-        for k in 0..tr.steps() {
-            let row: Vec<f64> = (0..order.len()).map(|a| tr.tau(k, a).expect("recorded")).collect();
-            if table.taus.last() != Some(&row) {
-                table.times.push(tr.time(k));
-                table.taus.push(row);
-            }
-        }
+        let table = tr.replay_table().expect("the trial recorded its delays");
         let points: Vec<[f64; 2]> = self.formation.points().iter().map(|p| [p.x, p.y]).collect();
         let file = ScenarioFile {
             name: Some(name.into()),
@@ -98,18 +88,7 @@ impl TrialSetup {
                 tau_lo: None,
                 tau_hi: None,
             },
-            delay: DelaySpec {
-                lo: self.bounds.lo(),
-                hi: self.bounds.hi(),
-                pattern: "replay".into(),
-                tau: None,
-                taus: None,
-                seed: None,
-                dwell: None,
-                half_period: None,
-                period: None,
-                file: Some(replay_file.into()),
-            },
+            delay: DelaySpec::replay(self.bounds, replay_file),
             simulation: SimulationSpec {
                 duration: self.duration,
                 dt: self.dt,
@@ -118,7 +97,7 @@ impl TrialSetup {
                 output_every: (tr.steps() / 1000).max(1),
             },
         };
-        (file, table.to_csv(&labels))
+        (file, table.to_csv(&self.formation.pairs().delay_labels()))
     }
 }
 

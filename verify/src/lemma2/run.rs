@@ -101,36 +101,12 @@ pub fn run_scenario(scenario: &ScenarioFile) -> Result<DelayedRun> {
 pub fn run_with_schedule(scenario: &ScenarioFile, schedule: &mut dyn DelaySchedule) -> Result<DelayedRun> {
     let (system, bounds) = system_of(scenario)?;
     let trajectory = simulate(&system, schedule, SimOptions { record_delays: true })?;
-    let table = replay_table(&trajectory)?;
-    let labels: Vec<String> = system.formation.pairs().iter().map(|(j, i)| format!("tau_{}_{}", j + 1, i + 1)).collect();
+    let table = trajectory.replay_table().ok_or(Lemma2Error::DelaysNotRecorded)?;
+    let labels = system.formation.pairs().delay_labels();
     let mut replayed = scenario.clone();
     replayed.name = Some(format!("{}-adversary", scenario.name.clone().unwrap_or_default()));
-    replayed.delay = DelaySpec {
-        lo: bounds.lo(),
-        hi: bounds.hi(),
-        pattern: "replay".into(),
-        tau: None,
-        taus: None,
-        seed: None,
-        dwell: None,
-        half_period: None,
-        period: None,
-        file: Some(REPLAY_FILE.into()),
-    };
+    replayed.delay = DelaySpec::replay(bounds, REPLAY_FILE);
     Ok(DelayedRun { scenario: replayed, replay: Some(table.to_csv(&labels)), system, bounds, trajectory })
-}
-
-/// The recorded delays as a replay table: row k holds `τ_a(t_k)`, `t_k = k·dt` exactly as the
-/// simulator computes it, so a replay picks the same row at every step.
-fn replay_table(trajectory: &Trajectory) -> Result<ReplayTable> {
-    let pairs = trajectory.n() * (trajectory.n() - 1);
-    let mut table = ReplayTable { times: Vec::new(), taus: Vec::new() };
-    for k in 0..trajectory.steps() {
-        let row: Option<Vec<f64>> = (0..pairs).map(|a| trajectory.tau(k, a)).collect();
-        table.times.push(k as f64 * trajectory.dt());
-        table.taus.push(row.ok_or(Lemma2Error::DelaysNotRecorded)?);
-    }
-    Ok(table)
 }
 
 /// Runs a scenario again: its own pattern, or the replay CSV for a replay scenario.
