@@ -109,7 +109,7 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
         println!("  infeasible {up:.4} s");
     }
     if let Some(c) = &report.check {
-        println!("  check      rigorous = {}, margin = {:?}", c.rigorous, c.margin);
+        println!("  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin));
     }
     println!("  LMI solves {}, iterations {}, stop {:?}, {} / {}", report.lmi_solves, report.iterations, report.stop, report.formulation.name(), match report.algorithm { Algorithm::Printed => "printed", Algorithm::Fast => "fast" });
     println!("  time       {:.2} s", report.time_s);
@@ -119,22 +119,27 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
     Ok(())
 }
 
+fn show(bar: &ProgressBar, p: &Progress) {
+    let verdict = if p.feasible { "feasible" } else { "infeasible" };
+    bar.set_message(format!("solve {}: K = {:.4e}, δ = {:.4} s, {verdict}", p.solves, p.k, p.delta));
+    bar.tick();
+}
+
+/// A margin for people: `1.234e-5`, or `not computed`.
+fn margin_text(m: Option<f64>) -> String {
+    m.map_or_else(|| "not computed".to_string(), |m| format!("{m:.3e}"))
+}
+
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
     let bar = progress_bar(args.json);
-    let report = max_delay(&args.problem()?, gain, &args.options(), &mut |p: Progress| {
-        bar.set_message(format!("solve {}: K = {:.4e}, δ = {:.4} s, {}", p.solves, p.k, p.delta, if p.feasible { "feasible" } else { "infeasible" }));
-        bar.tick();
-    })?;
+    let report = max_delay(&args.problem()?, gain, &args.options(), &mut |p: Progress| show(&bar, &p))?;
     bar.finish_and_clear();
     finish(args, &report)
 }
 
 pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
     let bar = progress_bar(args.json);
-    let report = synthesize(&args.problem()?, &args.options(), &mut |p: Progress| {
-        bar.set_message(format!("solve {}: K = {:.4e}, δ = {:.4} s, {}", p.solves, p.k, p.delta, if p.feasible { "feasible" } else { "infeasible" }));
-        bar.tick();
-    })?;
+    let report = synthesize(&args.problem()?, &args.options(), &mut |p: Progress| show(&bar, &p))?;
     bar.finish_and_clear();
     finish(args, &report)
 }
@@ -147,10 +152,10 @@ pub fn certify_cmd(path: &PathBuf, json: bool) -> Result<(), CliError> {
     } else {
         println!("N = {}, K = {:.4e}, β = {}, δ = {} s, H = {:.4e}", report.n, report.k, report.beta, report.delta, report.h);
         println!(
-            "  Ω ≺ 0 {} (margin {:?}, needed {:?})",
+            "  Ω ≺ 0 {} (margin {}, needed {})",
             if report.check.rigorous { "PROVEN" } else { "NOT proven" },
-            report.check.margin,
-            report.check.needed
+            margin_text(report.check.margin),
+            margin_text(report.check.needed)
         );
     }
     if report.check.rigorous {
