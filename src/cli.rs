@@ -88,6 +88,16 @@ pub enum CliError {
     Write { path: String, source: std::io::Error },
 }
 
+impl CliError {
+    /// 1: the check ran and did not prove the claim; 2: the input or a write failed.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::NotProven => 1,
+            _ => 2,
+        }
+    }
+}
+
 fn print_json(value: &impl serde::Serialize) {
     println!("{}", serde_json::to_string_pretty(value).expect("outputs serialise"));
 }
@@ -156,7 +166,7 @@ pub fn run() -> i32 {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("error: {e}");
-            2
+            e.exit_code()
         }
     }
 }

@@ -114,3 +114,54 @@ fn every_shipped_scenario_parses() {
     }
     assert!(count >= 12, "Section 6 needs 12 scenario files, found {count}");
 }
+
+#[test]
+fn max_delay_certificate_is_proven_by_certify_and_a_tampered_one_is_not() {
+    let dir = scratch("cert");
+    let cert = dir.join("cert.json");
+    let cert_s = cert.to_str().unwrap();
+    let o = pfc(&["max-delay", "--n", "4", "--radius", "6", "--gain", "5e-3", "--beta", "0.01", "--certificate-out", cert_s, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
+    assert!(report["delta_max"].as_f64().unwrap() > 0.0);
+    assert_eq!(pfc(&["certify", "--certificate", cert_s]).status.code(), Some(0));
+
+    let mut tampered: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
+    tampered["delta"] = serde_json::json!(4.0 * report["delta_max"].as_f64().unwrap());
+    std::fs::write(&cert, tampered.to_string()).unwrap();
+    let o = pfc(&["certify", "--certificate", cert_s]);
+    assert_eq!(o.status.code(), Some(1), "a certificate moved to 4 δ_max must not be proven");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("NOT proven"));
+}
+
+#[test]
+fn design_commands_reject_bad_input_with_a_message_and_write_nothing() {
+    let dir = scratch("design-bad");
+    let cert = dir.join("never.json");
+    let base = ["--n", "4", "--radius", "6", "--gain", "5e-3", "--beta", "0.01"];
+    let cases: [(&str, &str, &str); 5] = [
+        ("--n", "1", "at least 2"),
+        ("--gain", "-5e-3", "gain K"),
+        ("--gain", "NaN", "gain K"),
+        ("--beta", "-1", "beta"),
+        ("--radius", "0", "radius"),
+    ];
+    for (flag, value, says) in cases {
+        let mut args = vec!["max-delay"];
+        for pair in base.chunks(2) {
+            args.extend([pair[0], if pair[0] == flag { value } else { pair[1] }]);
+        }
+        args.extend(["--certificate-out", cert.to_str().unwrap()]);
+        let o = pfc(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {err}");
+        assert!(err.contains(says), "{flag} {value}: message `{err}` should mention `{says}`");
+        assert!(!err.contains("panicked"), "{flag} {value} panicked");
+        assert!(!cert.exists(), "{flag} {value}: certificate written despite the error");
+    }
+    let not_json = dir.join("s.toml");
+    std::fs::write(&not_json, SHORT).unwrap();
+    let o = pfc(&["certify", "--certificate", not_json.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not a certificate"));
+}
