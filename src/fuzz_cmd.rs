@@ -26,7 +26,8 @@ pub struct FuzzArgs {
     /// Gain K [1/s]; default 2β/N.
     #[arg(long, allow_hyphen_values = true)]
     pub gain: Option<f64>,
-    #[arg(long, default_value_t = 0.01)]
+    /// Decay rate β [1/s] the property demands.
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub beta: f64,
     /// Delay interval δ [s]; default: the δ_max that Theorem 2 certifies for (K, β).
     #[arg(long, allow_hyphen_values = true)]
@@ -60,10 +61,6 @@ fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
 pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let property = Property::parse(&a.property)
         .ok_or_else(|| CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", "))))?;
-    let valid = a.budget > 0 && a.dt > 0.0 && a.dt.is_finite() && a.widen >= 1.0 && a.widen.is_finite() && (0.0..=1.0).contains(&a.gamma);
-    if !valid {
-        return Err(CliError::Usage("need --budget ≥ 1, --dt > 0, --widen ≥ 1 and --gamma in [0, 1]".into()));
-    }
     let formation = if a.formation.n.is_none() && a.formation.shape.is_none() && a.formation.scenario.is_none() {
         pfc_models::Formation::circle(4, a.formation.radius)?
     } else {
@@ -71,17 +68,15 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     };
     let n = formation.n() as f64;
     let gain = a.gain.unwrap_or(2.0 * a.beta / n);
-    let delta = match a.delta {
-        Some(d) if d.is_finite() && d >= 0.0 => d,
-        Some(d) => return Err(CliError::Usage(format!("--delta must be a finite number ≥ 0, got {d}"))),
-        None => {
-            let problem = DesignProblem::new(formation.clone(), a.beta, None)?;
-            let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
-            max_delay(&problem, gain, &options, &mut |_| {})?.delta_max
-        }
-    };
-    let cert = Certified { formation, gain, beta: a.beta, delta, gamma: a.gamma, widen: a.widen };
     let settings = FuzzSettings { budget: a.budget, seed: a.seed, duration: 300.0, dt: a.dt, rate_tolerance: 0.02 * a.beta };
+    let mut cert = Certified { formation, gain, beta: a.beta, delta: a.delta.unwrap_or(0.0), gamma: a.gamma, widen: a.widen };
+    cert.validate(&settings).map_err(CliError::Usage)?;
+    if a.delta.is_none() {
+        let problem = DesignProblem::new(cert.formation.clone(), a.beta, None)?;
+        let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
+        cert.delta = max_delay(&problem, gain, &options, &mut |_| {})?.delta_max;
+        cert.validate(&settings).map_err(CliError::Usage)?;
+    }
     let start = Instant::now();
     let b = bar(a.json, a.budget as u64, "random + shrink");
     let outcome = run(property, &cert, &settings, &mut |k| {
@@ -123,7 +118,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             .expect("serialises")
         );
     } else {
-        println!("{}: N = {}, K = {:.4e}, β = {}, δ = {:.4} s (×{} drawn), γ = {}", a.property, cert.formation.n(), gain, a.beta, delta, a.widen, a.gamma);
+        println!("{}: N = {}, K = {:.4e}, β = {}, δ = {:.4} s (×{} drawn), γ = {}", a.property, cert.formation.n(), gain, a.beta, cert.delta, a.widen, a.gamma);
         println!("  {} ({} simulations in {:.1} s, {:.0} per minute)", outcome.message, outcome.simulations, elapsed, per_minute);
         println!("  worst metric {:.5e} (decay rate of ‖ē‖ for theorem2, position gap for frame-invariance)", outcome.worst_metric);
         if let Some((case, m)) = &outcome.counterexample {

@@ -165,3 +165,29 @@ fn design_commands_reject_bad_input_with_a_message_and_write_nothing() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("not a certificate"));
 }
+
+#[test]
+fn fuzz_rejects_bad_numbers_with_a_message_instead_of_panicking() {
+    let dir = scratch("fuzz-bad");
+    let out = dir.join("never");
+    let cases: [(&[&str], &str); 8] = [
+        (&["--gain", "0", "--delta", "10"], "gain K"),
+        (&["--gain", "-1", "--delta", "10"], "gain K"),
+        (&["--beta", "NaN", "--delta", "10"], "β"),
+        (&["--delta", "-1"], "δ"),
+        (&["--delta", "1e300"], "steps"),
+        (&["--widen", "1e300", "--delta", "10"], "steps"),
+        (&["--dt", "1e-9", "--delta", "10"], "steps"),
+        (&["--dt", "100", "--delta", "10"], "fewer than 8 steps"),
+    ];
+    for (extra, says) in cases {
+        let mut args = vec!["fuzz", "--property", "theorem2", "--budget", "2", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = pfc(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains(says), "{extra:?}: message `{err}` should mention `{says}`");
+        assert!(!err.contains("panicked"), "{extra:?} panicked");
+        assert!(!out.exists(), "{extra:?}: output written despite the error");
+    }
+}

@@ -178,7 +178,52 @@ fn seed_bytes(seed: u64) -> [u8; 32] {
     b
 }
 
+/// The largest lower delay bound a generated case draws (`τ_lo ∈ [0, 200)` s).
+const TAU_LO_MAX: f64 = 200.0;
+/// Runs longer than this many steps are refused rather than attempted.
+const MAX_STEPS: f64 = 5e6;
+/// τ_lo of the random-vs-adversary comparison: `τ̄ − δ/2` at Example 1's τ̄ = 150 s, or 0 when δ/2 > 150 s.
+fn comparison_tau_lo(delta: f64) -> f64 {
+    (150.0 - 0.5 * delta).max(0.0)
+}
+
+/// The simulation methods below assume [`Certified::validate`] passed: their `expect`s state
+/// what it guarantees.
 impl Certified {
+    /// Every number a fuzz run needs, checked before any simulation: the errors say what to fix.
+    pub fn validate(&self, s: &FuzzSettings) -> Result<(), String> {
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !(self.beta.is_finite() && self.beta >= 0.0) {
+            return Err(format!("β must be a finite number ≥ 0, got {}", self.beta));
+        }
+        if !positive(self.gain) {
+            return Err(format!("the gain K must be a finite number > 0, got {}", self.gain));
+        }
+        if !(self.delta.is_finite() && self.delta >= 0.0) {
+            return Err(format!("δ must be a finite number ≥ 0, got {}", self.delta));
+        }
+        if !(self.widen.is_finite() && self.widen >= 1.0) {
+            return Err(format!("--widen must be a finite number ≥ 1, got {}", self.widen));
+        }
+        if !(0.0..=1.0).contains(&self.gamma) {
+            return Err(format!("γ must lie in [0, 1], got {}", self.gamma));
+        }
+        if s.budget == 0 || !positive(s.dt) || !positive(s.duration) {
+            return Err(format!("need a budget ≥ 1 and dt, duration > 0, got {}, {}, {}", s.budget, s.dt, s.duration));
+        }
+        let longest = s.duration.max(3.0 * (TAU_LO_MAX + self.widen * self.delta));
+        if longest / s.dt > MAX_STEPS {
+            return Err(format!(
+                "a run of {longest:.3e} s at dt = {} s takes more than {MAX_STEPS:.0} steps: raise dt or lower δ / --widen",
+                s.dt
+            ));
+        }
+        if s.duration / s.dt < 8.0 {
+            return Err(format!("dt = {} s leaves fewer than 8 steps in {} s: lower dt", s.dt, s.duration));
+        }
+        Ok(())
+    }
+
     /// The simulated interval of a case: `[τ_lo, τ_lo + widen·δ]`.
     pub fn bounds(&self, case: &Case) -> DelayBounds {
         DelayBounds::new(case.tau_lo, case.tau_lo + self.widen * self.delta).expect("generated bounds are valid")
@@ -213,7 +258,7 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
     let n = cert.formation.n();
     let pairs = n * (n - 1);
     let steps = (s.duration / s.dt) as u32;
-    let strategy = (delay_genome(pairs, steps), any::<u64>(), 0.0..200.0f64)
+    let strategy = (delay_genome(pairs, steps), any::<u64>(), 0.0..TAU_LO_MAX)
         .prop_map(|(genome, seed, tau_lo)| Case { genome, seed: seed % 1_000_000, tau_lo });
     let config = Config {
         cases: s.budget,
@@ -312,7 +357,7 @@ pub fn adversarial(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(
     let periods = [1usize, 10, 100, 1000];
     while used < s.budget {
         let every = periods[used as usize % periods.len()];
-        let case = Case { genome: DelayGenome::Constant(vec![]), seed: s.seed.wrapping_add(used as u64), tau_lo: 150.0 - 0.5 * cert.delta };
+        let case = Case { genome: DelayGenome::Constant(vec![]), seed: s.seed.wrapping_add(used as u64), tau_lo: comparison_tau_lo(cert.delta) };
         let setup = cert.setup(&case, s);
         let kind = DelayKind::Adversary { every };
         if let Ok((trial, _)) = setup.run(&kind, case.seed, false) {
@@ -336,7 +381,7 @@ pub fn random_worst(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut
     let mut worst = f64::INFINITY;
     for k in 0..s.budget {
         let genome = strategy.new_tree(&mut runner).expect("strategy has no filters").current();
-        let case = Case { genome, seed: s.seed.wrapping_add(k as u64), tau_lo: 150.0 - 0.5 * cert.delta };
+        let case = Case { genome, seed: s.seed.wrapping_add(k as u64), tau_lo: comparison_tau_lo(cert.delta) };
         worst = worst.min(cert.rate(&case, s, false).0);
         progress(k + 1);
     }
