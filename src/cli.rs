@@ -135,7 +135,13 @@ fn report(out: PathBuf, quick: bool, json: bool) -> Result<(), CliError> {
     let profile = if quick { pfc_verify::Profile::Quick } else { pfc_verify::Profile::Full };
     let claims = crate::claims::run_all(profile, !json);
     let files = crate::report::render(&claims, &crate::claims::preamble(), &crate::claims::paper_vs_toolkit(&claims));
-    let written = files.write_all(&out).map_err(|source| CliError::Write { path: out.display().to_string(), source })?;
+    let write_error = |source| CliError::Write { path: out.display().to_string(), source };
+    let written = files.write_all(&out).map_err(write_error)?;
+    for sub in ["figures", "counterexamples"] {
+        for stale in files.remove_stale(&out, sub).map_err(write_error)? {
+            eprintln!("removed stale {}", stale.display());
+        }
+    }
     if json {
         let rows: Vec<_> = crate::report::summary_rows(&claims)
             .into_iter()

@@ -104,7 +104,11 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
         return Ok(());
     }
     println!("N = {}, K = {:.4e} 1/s, β = {} 1/s, H = {:.4e} m²", report.n, report.k, report.beta, report.h);
-    println!("  δ_max      {:.4} s  (certificate checked rigorously against the printed Ω of (27))", report.delta_max);
+    if report.certificate.is_some() {
+        println!("  δ_max      {:.4} s  (certificate checked rigorously against the printed Ω of (27))", report.delta_max);
+    } else {
+        println!("  δ_max      none: no δ tried was certified (no certificate)");
+    }
     if let Some(up) = report.delta_upper {
         println!("  infeasible {up:.4} s");
     }
@@ -114,7 +118,10 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
     println!("  LMI solves {}, iterations {}, stop {:?}, {} / {}", report.lmi_solves, report.iterations, report.stop, report.formulation.name(), match report.algorithm { Algorithm::Printed => "printed", Algorithm::Fast => "fast" });
     println!("  time       {:.2} s", report.time_s);
     if let Some(path) = &args.certificate_out {
-        println!("  wrote      {}", path.display());
+        match report.certificate {
+            Some(_) => println!("  wrote      {}", path.display()),
+            None => println!("  not written {} (nothing to certify)", path.display()),
+        }
     }
     Ok(())
 }
