@@ -1,6 +1,7 @@
 //! Property-based tests of the simulator's invariants over generated delay patterns,
-//! formations, frames and initial conditions (issue 6). Failures shrink and are stored in
-//! `proptest-regressions/`, which is committed so that every found case is re-run forever.
+//! formations, frames and initial conditions (issue 6). Failures shrink, and proptest stores
+//! them in a regression file beside this source (none has been found yet): commit that file
+//! so that every found case is re-run forever.
 
 use pfc_models::initial::paper_random;
 use pfc_models::{simulate, Controller, DelayBounds, Frames, InitialHistory, PatternSchedule, PerpConvention, SimOptions, System};

@@ -157,7 +157,7 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
         ],
         rows: vec![],
     };
-    let mut worst_ratio = f64::INFINITY;
+    let (mut worst_ratio, mut worst_run) = (f64::INFINITY, names[0]);
     for name in &names {
         let sc = scenarios::build(&scenarios::file(name));
         let (tr, _, _) = run_scenario(&sc).expect("shipped scenario runs");
@@ -173,7 +173,9 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
             let (x, y) = alignment_sums(&q, f);
             invariant = invariant.min(x.hypot(y));
         }
-        worst_ratio = worst_ratio.min(own / h);
+        if own / h < worst_ratio {
+            (worst_ratio, worst_run) = (own / h, name);
+        }
         table.rows.push(vec![name.to_string(), sig(h, 4), sig(global / h, 3), sig(own / h, 3), sig(invariant / h, 3)]);
         r.numbers.insert(format!("{name} min own-frame sum / H"), own / h);
         r.numbers.insert(format!("{name} min invariant |S| / H"), invariant / h);
@@ -191,11 +193,11 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
                 description: format!(
                     "along {} the own-frame Assumption-1 sum drops to {} × H with H = Σ‖c_ji‖²: Assumption 1 does not \
                      hold for the H the analysis uses by default; only H below the minimum of each run is justified",
-                    names[0],
+                    worst_run,
                     sig(worst_ratio, 3)
                 ),
                 parameters: [("H".to_string(), "sum of ‖c_ji‖² over ordered pairs".to_string())].into_iter().collect(),
-                scenario: Some(scenarios::file(names[0]).to_toml()),
+                scenario: Some(scenarios::file(worst_run).to_toml()),
                 replay: None,
             },
         }

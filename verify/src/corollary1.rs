@@ -88,7 +88,7 @@ pub fn check(profile: Profile) -> ClaimReport {
         header: vec!["formation".into(), "K / (β/N)".into(), "K [1/s]".into(), "δ_max [s]".into(), "LMI solves".into()],
         rows: vec![],
     };
-    let mut ok = true;
+    let (mut ok, mut proofs_hold, mut below_infeasible) = (true, true, true);
     let mut smallest_star = f64::INFINITY;
     for (name, f) in &shapes {
         let n = f.n() as f64;
@@ -101,7 +101,7 @@ pub fn check(profile: Profile) -> ClaimReport {
                 let m = proof_multipliers(f, k, beta, h);
                 let at_zero = proven(f, k, beta, 0.0, h, &m);
                 let star = if at_zero { continuity_delta(f, k, beta, h, &m) } else { 0.0 };
-                ok &= at_zero && star > 0.0;
+                proofs_hold &= at_zero && star > 0.0;
                 smallest_star = smallest_star.min(star);
                 proof_table.rows.push(vec![name.clone(), format!("{factor}"), sig(m.mu, 3), sig(m.s[0][0][0], 3), at_zero.to_string(), sig(star, 3)]);
             }
@@ -114,15 +114,22 @@ pub fn check(profile: Profile) -> ClaimReport {
             let k = factor * beta / n;
             let rep = max_delay(&problem, k, &options, &mut |_| {});
             let delta = rep.as_ref().map_or(f64::NAN, |d| d.delta_max);
-            ok &= delta == 0.0;
-            grid_table.rows.push(vec![name.clone(), format!("{factor}"), sig(k, 4), format!("{} (infeasible)", sig(delta, 2)), rep.map_or(0, |d| d.lmi_solves).to_string()]);
+            below_infeasible &= delta == 0.0;
+            let label = if delta == 0.0 { "0 (infeasible)".to_string() } else { format!("{} (NOT infeasible)", sig(delta, 3)) };
+            grid_table.rows.push(vec![name.clone(), format!("{factor}"), sig(k, 4), label, rep.map_or(0, |d| d.lmi_solves).to_string()]);
         }
     }
     r.tables.push(proof_table);
     r.tables.push(grid_table);
     r.numbers.insert("smallest continuity δ* of the explicit certificates [s]".into(), smallest_star);
+    let ok = ok && proofs_hold && below_infeasible;
     r.verdict = if ok { Verdict::Verified } else { Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() } };
-    r.key_number = format!("explicit certificates proven at δ = 0 and up to δ* ≥ {} s; K ≤ β/N infeasible", sig(smallest_star, 3));
+    r.key_number = format!(
+        "explicit certificates {} at δ = 0 and up to δ* ≥ {} s; K ≤ β/N {}",
+        if proofs_hold { "proven" } else { "NOT all proven" },
+        sig(smallest_star, 3),
+        if below_infeasible { "infeasible" } else { "NOT always infeasible" }
+    );
     r.method = "Two independent routes: the proof's construction made explicit and checked rigorously (no solver), \
                 then the solver on a K grid above and below β/N. Ω's leading block 2µK As + 2µβI = 2µ(β − NK)I \
                 forbids Ω ≺ 0 for K ≤ β/N whatever the multipliers."

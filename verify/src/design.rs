@@ -36,13 +36,25 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
         rows: vec![],
     };
     let mut worst = 0.0_f64;
+    let mut failures = Vec::new();
+    // Largest |K / (2β/N) − 1| and the range of δ_max·2β over the designs: the pattern every design follows.
+    let (mut off_two_beta_over_n, mut delta_times_2beta) = (0.0_f64, (f64::INFINITY, 0.0_f64));
     for (name, f, beta, paper_k) in paper_gains().into_iter().take(profile.pick(1, 5)) {
         let problem = DesignProblem::new(f.clone(), beta, None).expect("valid");
-        let Ok(rep) = synthesize(&problem, &options(Algorithm::Fast), &mut |_| {}) else { continue };
+        let rep = match synthesize(&problem, &options(Algorithm::Fast), &mut |_| {}) {
+            Ok(rep) => rep,
+            Err(e) => {
+                failures.push(format!("{name}, β = {beta}: {e}"));
+                continue;
+            }
+        };
         let diff = (rep.k - paper_k) / paper_k;
         if !name.contains("differs") {
             worst = worst.max(diff.abs());
         }
+        off_two_beta_over_n = off_two_beta_over_n.max((rep.k * f.n() as f64 / (2.0 * beta) - 1.0).abs());
+        let scaled = rep.delta_max * 2.0 * beta;
+        delta_times_2beta = (delta_times_2beta.0.min(scaled), delta_times_2beta.1.max(scaled));
         t.rows.push(vec![
             name.into(),
             format!("{beta}"),
@@ -58,21 +70,27 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
     }
     r.tables.push(t);
     r.numbers.insert("largest relative gap to the paper's K (circles)".into(), worst);
-    r.verdict = if worst <= 0.15 {
+    r.numbers.insert("largest |K / (2β/N) − 1|".into(), off_two_beta_over_n);
+    r.verdict = if !failures.is_empty() {
+        Verdict::Inconclusive { why: format!("synthesis failed: {}", failures.join("; ")) }
+    } else if worst <= 0.15 {
         Verdict::Verified
     } else {
         Verdict::Inconclusive { why: format!("designed K differs from the paper's by {:.0} %", 100.0 * worst) }
     };
-    r.key_number = format!("circles: within {:.1} % of the paper's gains; ours are K = 2β/N", 100.0 * worst);
+    let pattern = if off_two_beta_over_n <= 0.01 { "; ours are K = 2β/N" } else { "" };
+    r.key_number = format!("circles: within {:.1} % of the paper's gains{pattern}", 100.0 * worst);
     r.method = "The fast gain search (Brent on K over δ_max(K), each δ_max a bisection on rigorously checked \
                 certificates) at β = 0.01 (and 0.1 for the 12-agent shape). The 12-agent rows are recorded, not \
                 compared: the paper's shape is only drawn."
         .into();
-    r.notes.push(
-        "Every design found here is K = 2β/N (to the 1 % search tolerance), with δ_max ≈ 1/(2β) = 50 s for the \
-         circles whatever N: the paper's 2.6e-3 for N = 8 is 2β/N = 2.5e-3 rounded up."
-            .into(),
-    );
+    r.notes.push(format!(
+        "Every design found here lies within {:.2} % of K = 2β/N, and δ_max · 2β lies in [{}, {}] (δ_max ≈ 1/(2β) when \
+         both ends are near 1).",
+        100.0 * off_two_beta_over_n,
+        sig(delta_times_2beta.0, 3),
+        sig(delta_times_2beta.1, 3)
+    ));
     r.commands.push("cargo run --release -- synthesize --n 4 --beta 0.01".into());
     r.commands.push("cargo run --release -- synthesize --shape twelve --beta 0.1".into());
     r
@@ -121,7 +139,9 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
             vec!["fast".into(), sig(df, 5), fast.as_ref().map_or(0, |d| d.lmi_solves).to_string()],
         ],
     });
-    r.verdict = if dp < 0.95 * df {
+    r.verdict = if !(dp.is_finite() && df.is_finite()) {
+        Verdict::Inconclusive { why: "a search failed: see the table".into() }
+    } else if dp < 0.95 * df {
         Verdict::Refuted {
             counterexample: Counterexample {
                 description: format!(
@@ -210,59 +230,100 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         r.data.push((format!("fig3-n{n}.csv"), csv(&pts)));
         r.figures.push(fig(&format!("fig3-n{n}.svg"), &format!("Fig. 3: δ_max vs K, N = {n} (β = 0.01)"), "K [1/s]", "δ_max [s]", false, lines(&pts, |p| p.k, |p| p.delta_max, h_label)));
     }
+    let mut fig6_peaks: Vec<(f64, f64)> = Vec::new();
     if profile == Profile::Full {
         let f = Formation::twelve();
         let mut series = Vec::new();
         for beta in [0.01, 0.1] {
             let gains: Vec<f64> = [1.1, 1.5, 2.0, 2.5, 3.0, 4.0].iter().map(|g| g * beta / 12.0).collect();
             let pts = delay_versus_gain(&f, beta, &gains, &[1.0], &opt, &mut |_| {}).unwrap_or_default();
+            if !pts.is_empty() {
+                fig6_peaks.push((beta, pts.iter().map(|p| p.delta_max).fold(0.0, f64::max)));
+            }
             r.data.push((format!("fig6-beta{beta}.csv"), csv(&pts)));
             series.extend(lines(&pts, |p| p.k, |p| p.delta_max, |p| format!("β = {}", p.beta)));
         }
         r.figures.push(fig("fig6-twelve.svg", "Fig. 6: δ_max vs K, 12-agent shape", "K [1/s]", "δ_max [s]", false, series));
     }
-    let decreasing_in_beta = versus_beta.windows(2).all(|w| w[1].delta_max <= w[0].delta_max);
+    // Each trend is None when this profile computed too few points to test it.
+    let trend = |values: &[f64], holds: fn(f64, f64) -> bool| (values.len() >= 2).then(|| values.windows(2).all(|w| holds(w[0], w[1])));
+    let by_beta: Vec<f64> = versus_beta.iter().map(|p| p.delta_max).collect();
+    let decreasing_in_beta = trend(&by_beta, |a, b| b <= a);
     let at = |n: usize, h: f64| versus_n.iter().find(|p| p.n == n && p.h_fraction == h);
-    let (mut smaller_h_smaller_delta, mut same_k) = (true, true);
-    for &n in &ns {
-        if let (Some(full), Some(half)) = (at(n, 1.0), at(n, 0.5)) {
-            smaller_h_smaller_delta &= half.delta_max < full.delta_max;
-            same_k &= ((half.k - full.k) / full.k).abs() < 0.05;
+    let h_pairs: Vec<(&FigurePoint, &FigurePoint)> = ns.iter().filter_map(|&n| Some((at(n, 1.0)?, at(n, 0.5)?))).collect();
+    let h_tested = (!h_pairs.is_empty()).then_some(());
+    let smaller_h_smaller_delta = h_tested.map(|_| h_pairs.iter().all(|(full, half)| half.delta_max < full.delta_max));
+    let same_k = h_tested.map(|_| h_pairs.iter().all(|(full, half)| ((half.k - full.k) / full.k).abs() < 0.05));
+    let by_n: Vec<f64> = versus_n.iter().filter(|p| p.h_fraction == 1.0).map(|p| p.delta_max).collect();
+    let decreasing_in_n = trend(&by_n, |a, b| b < a);
+    let spread_n = by_n.iter().fold(0.0_f64, |m, v| m.max(*v)) / by_n.iter().fold(f64::INFINITY, |m, v| m.min(*v)) - 1.0;
+    let fig6_smaller_at_larger_beta = trend(&fig6_peaks.iter().map(|p| p.1).collect::<Vec<_>>(), |a, b| b < a);
+    let flags = [
+        ("δ_max decreasing in β (1 = yes)", decreasing_in_beta),
+        ("smaller H gives smaller δ_max (1 = yes)", smaller_h_smaller_delta),
+        ("designed K within 5 % at H and H/2 (1 = yes)", same_k),
+        ("δ_max strictly decreasing in N at H = Σ‖c_ji‖² (1 = yes)", decreasing_in_n),
+        ("Fig. 6: largest δ_max smaller at β = 0.1 than at 0.01 (1 = yes)", fig6_smaller_at_larger_beta),
+    ];
+    for (name, t) in flags {
+        if let Some(holds) = t {
+            r.numbers.insert(name.into(), holds as u8 as f64);
         }
     }
-    let by_n: Vec<f64> = versus_n.iter().filter(|p| p.h_fraction == 1.0).map(|p| p.delta_max).collect();
-    let decreasing_in_n = by_n.windows(2).all(|w| w[1] < w[0]);
-    let spread_n = by_n.iter().fold(0.0_f64, |m, v| m.max(*v)) / by_n.iter().fold(f64::INFINITY, |m, v| m.min(*v)) - 1.0;
-    r.numbers.insert("δ_max decreasing in β (1 = yes)".into(), decreasing_in_beta as u8 as f64);
-    r.numbers.insert("smaller H gives smaller δ_max (1 = yes)".into(), smaller_h_smaller_delta as u8 as f64);
-    r.numbers.insert("designed K within 5 % at H and H/2 (1 = yes)".into(), same_k as u8 as f64);
-    r.numbers.insert("δ_max strictly decreasing in N at H = Σ‖c_ji‖² (1 = yes)".into(), decreasing_in_n as u8 as f64);
     r.numbers.insert("relative spread of δ_max over N at H = Σ‖c_ji‖²".into(), spread_n);
-    r.verdict = if decreasing_in_beta && smaller_h_smaller_delta && same_k {
-        Verdict::Verified
-    } else {
+    for (beta, peak) in &fig6_peaks {
+        r.numbers.insert(format!("Fig. 6: largest δ_max over the gain grid at β = {beta} [s]"), *peak);
+    }
+    // The trends the paper states whatever H is; the N trend depends on the H of each N, which the
+    // paper never gives, so it cannot refute the claim, only fail to confirm it.
+    let checks = [
+        ("δ_max decreasing in β", decreasing_in_beta),
+        ("smaller δ_max at H/2", smaller_h_smaller_delta),
+        ("same K at H/2", same_k),
+        ("Fig. 6: smaller δ_max at β = 0.1", fig6_smaller_at_larger_beta),
+    ];
+    let failed: Vec<&str> = checks.iter().filter(|(_, t)| *t == Some(false)).map(|(name, _)| *name).collect();
+    let untested: Vec<&str> = checks.iter().filter(|(_, t)| t.is_none()).map(|(name, _)| *name).collect();
+    r.verdict = if !failed.is_empty() {
         Verdict::Refuted {
-            counterexample: Counterexample {
-                description: format!(
-                    "trend not reproduced: δ_max decreasing in β {decreasing_in_beta}, smaller H smaller δ_max \
-                     {smaller_h_smaller_delta}, same K at H/2 {same_k}"
-                ),
-                ..Default::default()
-            },
+            counterexample: Counterexample { description: format!("trend not reproduced: {}", failed.join(", ")), ..Default::default() },
         }
+    } else if !untested.is_empty() {
+        Verdict::Inconclusive { why: format!("too few points in this profile to test: {}", untested.join(", ")) }
+    } else if decreasing_in_n != Some(true) {
+        Verdict::Inconclusive {
+            why: format!(
+                "every H-independent trend holds, but 'δ_max diminishes as N grows' is not reproduced at H = Σ‖c_ji‖² of \
+                 each N (spread {:.2} %), and the paper's H is unknown",
+                100.0 * spread_n
+            ),
+        }
+    } else {
+        Verdict::Verified
+    };
+    let word = |t: Option<bool>| match t {
+        Some(true) => "yes",
+        Some(false) => "NO",
+        None => "untested",
     };
     r.key_number = format!(
-        "β: δ_max decreases {}; H/2: smaller δ_max {}, same K {}; N: δ_max flat within {:.2} % at each N's default H",
-        if decreasing_in_beta { "yes" } else { "NO" },
-        if smaller_h_smaller_delta { "yes" } else { "NO" },
-        if same_k { "yes" } else { "NO" },
+        "β: δ_max decreases {}; H/2: smaller δ_max {}, same K {}; Fig. 6 {}; N: δ_max decreasing {} (spread {:.2} % at each N's default H)",
+        word(decreasing_in_beta),
+        word(smaller_h_smaller_delta),
+        word(same_k),
+        word(fig6_smaller_at_larger_beta),
+        word(decreasing_in_n),
         100.0 * spread_n
     );
-    r.notes.push(
-        "The paper's 'δ_max diminishes when N grows' is not reproduced with H = Σ‖c_ji‖² of each N (which grows with N): \
-         δ_max stays ≈ 1/(2β). The paper never states its H, so this trend cannot be checked as printed."
-            .into(),
-    );
+    if decreasing_in_n == Some(false) {
+        r.notes.push(format!(
+            "The paper's 'δ_max diminishes when N grows' is not reproduced with H = Σ‖c_ji‖² of each N (which grows with \
+             N): δ_max varies by {:.2} % over N = {}…{}. The paper never states its H, so this trend cannot be checked as printed.",
+            100.0 * spread_n,
+            ns.first().copied().unwrap_or(0),
+            ns.last().copied().unwrap_or(0)
+        ));
+    }
     r.method = "Fast synthesis for each N and β (Fig. 2) and fast δ_max along gain grids for several fractions of \
                 H = Σ‖c_ji‖² (Figs 3 and 6). Each H fraction here scales the default H of each N, so the dependence on \
                 N at one absolute H is not what these curves show."

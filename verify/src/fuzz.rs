@@ -402,7 +402,14 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
     let (beta, gain) = (0.01, 5e-3);
     let problem = pfc_analysis::DesignProblem::new(formation.clone(), beta, None).expect("valid");
     let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
-    let delta = pfc_analysis::max_delay(&problem, gain, &options, &mut |_| {}).map_or(0.0, |d| d.delta_max);
+    let delta = match pfc_analysis::max_delay(&problem, gain, &options, &mut |_| {}) {
+        Ok(d) if d.delta_max > 0.0 => d.delta_max,
+        other => {
+            r.verdict = Verdict::Inconclusive { why: format!("no certified δ to fuzz: {:?}", other.map(|d| d.stop)) };
+            r.key_number = "no certified δ".into();
+            return r;
+        }
+    };
     let budget = profile.pick(24, 300);
     let settings = FuzzSettings { budget, seed: 1, duration: 300.0, dt: 0.02, rate_tolerance: 0.02 * beta };
     let cert = Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0 };
@@ -413,22 +420,32 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
     let planted_cert = Certified { gamma: 0.0, ..cert.clone() };
     let planted = run(Property::Theorem2, &planted_cert, &FuzzSettings { budget: profile.pick(16, 64), ..settings.clone() }, &mut |_| {});
     let mut t = Table {
-        caption: format!("N = 4 circle, K = {gain}, β = {beta}, certified δ = {} s; each method gets {budget} simulations", sig(delta, 4)),
-        header: vec!["search".into(), "interval".into(), "worst decay rate of ‖ē‖ [1/s]".into(), "cases below β".into()],
+        caption: format!(
+            "N = 4 circle, K = {gain}, β = {beta}, certified δ = {} s; budget {budget} cases per method (the first row stops \
+             at its first failure, then shrinks)",
+            sig(delta, 4)
+        ),
+        header: vec!["search".into(), "interval".into(), "simulations".into(), "worst decay rate of ‖ē‖ [1/s]".into(), "cases below β".into()],
         rows: vec![],
     };
-    t.rows.push(vec!["proptest random + shrinking".into(), "τ_lo ∈ [0, 200) s, width δ".into(), sig(random.worst_metric, 4), if random.failed { "yes".into() } else { "none".into() }]);
-    t.rows.push(vec!["proptest random".into(), "τ̄ = 150 s".into(), sig(fixed_interval, 4), (fixed_interval < beta * 0.98).to_string()]);
-    t.rows.push(vec![format!("greedy adversary ({adv_kind:?}, seed {adv_seed})"), "τ̄ = 150 s".into(), sig(adv, 4), (adv < beta * 0.98).to_string()]);
+    t.rows.push(vec![
+        "proptest random + shrinking".into(),
+        "τ_lo ∈ [0, 200) s, width δ".into(),
+        random.simulations.to_string(),
+        sig(random.worst_metric, 4),
+        if random.failed { "yes".into() } else { "none".into() },
+    ]);
+    t.rows.push(vec!["proptest random".into(), "τ̄ = 150 s".into(), budget.to_string(), sig(fixed_interval, 4), (fixed_interval < beta * 0.98).to_string()]);
+    t.rows.push(vec![format!("greedy adversary ({adv_kind:?}, seed {adv_seed})"), "τ̄ = 150 s".into(), budget.to_string(), sig(adv, 4), (adv < beta * 0.98).to_string()]);
     r.tables.push(t);
     r.tables.push(Table {
         caption: "Other properties and the planted bug".into(),
-        header: vec!["property".into(), "cases".into(), "outcome".into()],
+        header: vec!["property".into(), "simulations".into(), "outcome".into()],
         rows: vec![
-            vec!["frame invariance (global trajectories unchanged by local frames)".into(), invariance.trials.to_string(), format!("{} (largest relative gap {})", if invariance.failed { "FAILED" } else { "holds" }, sig(invariance.worst_metric, 2))],
+            vec!["frame invariance (global trajectories unchanged by local frames)".into(), invariance.simulations.to_string(), format!("{} (largest relative gap {})", if invariance.failed { "FAILED" } else { "holds" }, sig(invariance.worst_metric, 2))],
             vec![
                 "planted bug: γ forced to 0, Theorem 2 property".into(),
-                planted.trials.to_string(),
+                planted.simulations.to_string(),
                 match &planted.counterexample {
                     Some((case, m)) => format!("caught; shrunk to {} switching segments, rate {}", case.genome.size(), sig(*m, 3)),
                     None => "NOT caught".into(),
@@ -467,9 +484,11 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
     );
     r.method = "proptest strategies over per-pair piecewise-constant delays (switching down to one step), square waves \
                 and constants, seeded frames and initial positions; failures shrink to the smallest pattern that still \
-                fails. The adversary is the greedy bang-bang schedule of the Theorem 2 check. Counterexamples are \
-                written as scenario + delay CSV, replayed bit for bit by `simulate`; proptest regression files are \
-                committed under proptest-regressions/."
+                fails. The adversary is the greedy bang-bang schedule (for each pair, the bound τ_lo or τ_hi that makes \
+                V = ‖ē‖² grow fastest), with decisions every 1, 10, 100 and 1000 steps in turn. Counterexamples are written as \
+                scenario + delay CSV, replayed bit for bit by `simulate`; the fuzz runs keep no proptest regression \
+                file (a run is a function of its seed), and the Theorem 2 counterexample is committed under \
+                tests/regressions/ and re-run by `cargo test`."
         .into();
     r.commands.push("cargo run --release -- fuzz --property theorem2 --budget 300 --seed 1 --compare".into());
     r

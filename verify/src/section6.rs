@@ -188,21 +188,25 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
         .collect();
     let rate = |sum: &pfc_models::summary::RunSummary| if sum.diverged { f64::NEG_INFINITY } else { sum.error_decay_rate.unwrap_or(f64::NAN) };
     let final_cost = |name: &str| runs.iter().find(|r| *r.0 == name).map_or(f64::NAN, |r| r.3.final_cost_ratio);
-    let mut expectations_met = 0;
+    let (mut statements_met, mut statements) = (0, 0);
     for (name, tr, s, sum) in &runs {
-        let paper = paper_expectation(name);
         let r_e = rate(sum);
-        let met = match paper {
-            "converges" => r_e >= BETA,
-            "converges, best" => {
-                r_e >= BETA
-                    && runs.iter().filter(|o| o.0.starts_with("example2") && o.0.ends_with("gamma1")).all(|o| o.3.final_cost_ratio >= sum.final_cost_ratio)
-            }
-            "unstable" => r_e <= 0.0,
-            "too slow" => r_e > 0.0 && r_e < BETA,
-            _ => sum.final_cost_ratio < final_cost(&name.replace("gamma1", "gamma0")),
-        };
-        expectations_met += met as usize;
+        let mut said = Vec::new();
+        for &paper in paper_expectations(name) {
+            let met = match paper {
+                "converges" => r_e >= BETA,
+                "converges, best" => {
+                    r_e >= BETA
+                        && runs.iter().filter(|o| o.0.starts_with("example2") && o.0.ends_with("gamma1")).all(|o| o.3.final_cost_ratio >= sum.final_cost_ratio)
+                }
+                "unstable" => r_e <= 0.0,
+                "too slow" => r_e > 0.0 && r_e < BETA,
+                _ => sum.final_cost_ratio < final_cost(&name.replace("gamma1", "gamma0")),
+            };
+            statements += 1;
+            statements_met += met as usize;
+            said.push(format!("{paper}{}", if met { "" } else { " (NOT reproduced)" }));
+        }
         table.rows.push(vec![
             name.to_string(),
             sig(sum.gain, 2),
@@ -210,7 +214,7 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
             sig(sum.final_cost_ratio, 3),
             sum.error_decay_rate.map_or("—".into(), |v| sig(v, 3)),
             sum.diverged.to_string(),
-            format!("{paper}{}", if met { "" } else { " (NOT reproduced)" }),
+            said.join("; "),
         ]);
         let series = (format!("K = {}, γ = {}", sig(sum.gain, 2), sum.gamma), s.t.iter().copied().zip(s.cost_ratio.iter().copied()).collect());
         if name.starts_with("example1") {
@@ -258,21 +262,28 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     }
     r.tables.push(table);
     let a_tau = 12.0 * 1.7e-3 * 75.0;
-    r.notes.push(format!(
-        "Example 2, K = 1.7e-3, γ = 0: the paper reports instability; here J decays slowly. With every delay at the \
-         mean 75 s the loop would be stable (NKτ = {} < π/2, root decay rate {} 1/s): instability needs delay \
-         variation the toolkit's seeded 1 s-dwell pattern does not produce, and the paper's own pattern and \
-         shape are not given.",
-        sig(a_tau, 3),
-        sig(constant_delay_rate(12.0 * 1.7e-3, 75.0), 3)
-    ));
-    r.numbers.insert("paper statements reproduced (of 12)".into(), expectations_met as f64);
-    r.verdict = if expectations_met == names.len() {
+    if let Some(run) = runs.iter().find(|r| *r.0 == "example2-k1.7e-3-gamma0") {
+        let r_e = rate(&run.3);
+        if r_e > 0.0 {
+            r.notes.push(format!(
+                "Example 2, K = 1.7e-3, γ = 0: the paper reports instability; here ‖ē‖ decays at {} 1/s. With every delay \
+                 at the mean 75 s the loop would be stable (NKτ = {} < π/2, root decay rate {} 1/s): instability needs \
+                 delay variation the toolkit's seeded 1 s-dwell pattern does not produce, and the paper's own pattern \
+                 and shape are not given.",
+                sig(r_e, 3),
+                sig(a_tau, 3),
+                sig(constant_delay_rate(12.0 * 1.7e-3, 75.0), 3)
+            ));
+        }
+    }
+    r.numbers.insert("paper statements reproduced".into(), statements_met as f64);
+    r.numbers.insert("paper statements checked".into(), statements as f64);
+    r.verdict = if statements_met == statements {
         Verdict::Verified
     } else {
-        Verdict::Inconclusive { why: format!("{} of {} runs behave as the paper says; see the table", expectations_met, names.len()) }
+        Verdict::Inconclusive { why: format!("{statements_met} of {statements} statements on the runs reproduced; see the table") }
     };
-    r.key_number = format!("{expectations_met} of {} runs behave as the paper describes", names.len());
+    r.key_number = format!("{statements_met} of {statements} statements on the {} runs reproduced", names.len());
     r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \
                 against the paper's β = 0.01 (settling ≈ 300 s): 'converges' r ≥ β, 'too slow' 0 < r < β, 'unstable' \
                 r ≤ 0 or divergence; 'best' = smallest J(T)/J(0) of the Example 2 predictor runs; 'improves' = \
@@ -283,14 +294,15 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     r
 }
 
-/// What the paper reports for a shipped scenario.
-fn paper_expectation(name: &str) -> &'static str {
+/// What the paper reports of a shipped scenario (Section 6): one or more statements.
+fn paper_expectations(name: &str) -> &'static [&'static str] {
     match name {
-        n if n.starts_with("example1") && n.ends_with("gamma1") => "converges",
-        n if n.starts_with("example1") => "unstable",
-        "example2-k0.4e-3-gamma0" | "example2-k0.4e-3-gamma1" => "too slow",
-        n if n.starts_with("example2") && n.ends_with("gamma0") => "unstable",
-        "example2-k1.7e-3-gamma1" => "converges, best",
-        _ => "improves on γ = 0",
+        n if n.starts_with("example1") && n.ends_with("gamma1") => &["converges"],
+        n if n.starts_with("example1") => &["unstable"],
+        "example2-k0.4e-3-gamma0" => &["too slow"],
+        "example2-k0.4e-3-gamma1" => &["too slow", "improves on γ = 0"],
+        n if n.starts_with("example2") && n.ends_with("gamma0") => &["unstable"],
+        "example2-k1.7e-3-gamma1" => &["converges, best", "improves on γ = 0"],
+        _ => &["improves on γ = 0"],
     }
 }

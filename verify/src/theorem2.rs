@@ -97,6 +97,10 @@ fn kind_label(k: &DelayKind) -> String {
     }
 }
 
+/// The multiples of δ_max at which the conservatism search simulates (below 1: inside the
+/// certified interval, where a slow trial means the certificate is wrong, not conservative).
+const CONSERVATISM_GRID: [f64; 8] = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0];
+
 pub fn check(profile: Profile) -> ClaimReport {
     let beta = 0.01;
     let mut r = ClaimReport::new(
@@ -121,13 +125,18 @@ pub fn check(profile: Profile) -> ClaimReport {
         rows: vec![],
     };
     let mut conservatism = Table {
-        caption: "Conservatism: the smallest tested δ at which some trial decays slower than β (τ̄ = 150 s)".into(),
+        caption: format!(
+            "Conservatism: the smallest δ on the grid {{{}}} × δ_max at which some trial decays slower than β (within {}%), τ̄ = 150 s",
+            CONSERVATISM_GRID.map(|m| m.to_string()).join(", "),
+            RATE_SLACK * 100.0
+        ),
         header: vec!["case".into(), "δ_max certified [s]".into(), "first δ with a trial below β [s]".into(), "ratio".into()],
         rows: vec![],
     };
     let mut failure: Option<Counterexample> = None;
     let mut worst_overall = f64::INFINITY;
     let mut uncertified = 0;
+    let mut largest_root_gap = 0.0_f64;
     for case in cases(profile) {
         let Some(rep) = certified(&case.formation, case.gain, beta) else {
             uncertified += 1;
@@ -148,6 +157,9 @@ pub fn check(profile: Profile) -> ClaimReport {
             let lo = mean - 0.5 * delta;
             let at_lo = ts.iter().find(|t| t.kind == DelayKind::Pattern(pfc_models::DelayPattern::Constant { tau: setup.bounds.lo() }));
             let root = constant_delay_rate(case.formation.n() as f64 * case.gain, lo, lo, lo + delta);
+            if let Some(t) = at_lo {
+                largest_root_gap = largest_root_gap.max((rate_of(t) - root).abs() / root);
+            }
             table.rows.push(vec![
                 case.name.into(),
                 sig(delta, 4),
@@ -163,15 +175,15 @@ pub fn check(profile: Profile) -> ClaimReport {
             }
         }
         if profile == Profile::Full || conservatism.rows.is_empty() {
-            let first_bad = [1.5, 2.0, 3.0, 4.0, 6.0]
+            let first_bad = CONSERVATISM_GRID
                 .iter()
                 .map(|m| m * delta)
                 .filter(|d| *d <= 300.0)
-                .find(|d| trials(&case, 150.0, *d, profile.pick(4, 12), 5).1.first().is_some_and(|t| rate_of(t) < beta));
+                .find(|d| trials(&case, 150.0, *d, profile.pick(4, 12), 5).1.first().is_some_and(|t| rate_of(t) < beta * (1.0 - RATE_SLACK)));
             conservatism.rows.push(vec![
                 case.name.into(),
                 sig(delta, 4),
-                first_bad.map_or("none up to 6 δ_max (or 300 s)".into(), |d| sig(d, 4)),
+                first_bad.map_or("none up to 4 δ_max (or 300 s)".into(), |d| sig(d, 4)),
                 first_bad.map_or("—".into(), |d| sig(d / delta, 3)),
             ]);
         }
@@ -204,6 +216,15 @@ pub fn check(profile: Profile) -> ClaimReport {
          e(t−τ_lo)), whose delay-chain roots decay only at about ln(2|s+a|/a)/τ, slower than β once τ is large."
             .into(),
     );
+    if largest_root_gap > 0.1 {
+        r.notes.push(format!(
+            "The simulated and characteristic-root rates of the all-τ_lo trial differ by up to {:.0} %: the root gives the \
+             asymptotic rate, while the fit over [τ_hi, 3τ_hi] still sees faster modes. On a 1500 s run they agree within \
+             10 % (`cargo test`, test characteristic_roots_predict_the_simulated_decay_at_the_lower_bound); where the \
+             root rate is below β, so is the true asymptotic decay of that constant-delay loop.",
+            100.0 * largest_root_gap
+        ));
+    }
     r.notes.push(
         "The fitted rate of a single run can exceed β by much even when the certificate is tight: the check can refute \
          Theorem 2 (a certified δ with a slower trial) but a pass only means no counterexample was found within the \

@@ -27,5 +27,6 @@ fn section6_runs_are_classified_as_snapshotted() {
     let r = check_examples(Profile::Quick);
     let rows: Vec<String> = r.tables[0].rows.iter().map(|row| format!("{} {} {}", row[0], row[3], row[6])).collect();
     insta::assert_snapshot!(format!("{}\n{}", r.verdict.label(), rows.join("\n")));
-    assert!(r.numbers["paper statements reproduced (of 12)"] >= 10.0, "{}", sig(r.numbers["paper statements reproduced (of 12)"], 2));
+    assert_eq!(r.numbers["paper statements checked"], 14.0);
+    assert!(r.numbers["paper statements reproduced"] >= 11.0, "{}", sig(r.numbers["paper statements reproduced"], 2));
 }
