@@ -85,9 +85,10 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
                 compared: the paper's shape is only drawn."
         .into();
     r.notes.push(format!(
-        "Every design found here lies within {:.2} % of K = 2β/N, and δ_max · 2β lies in [{}, {}] (δ_max ≈ 1/(2β) when \
-         both ends are near 1).",
+        "Every design found here lies within {:.2} % of K = 2β/N (the gain search resolves K to {} %), and δ_max · 2β \
+         lies in [{}, {}] (δ_max ≈ 1/(2β) when both ends are near 1).",
         100.0 * off_two_beta_over_n,
+        100.0 * options(Algorithm::Fast).fast.k_tolerance,
         sig(delta_times_2beta.0, 3),
         sig(delta_times_2beta.1, 3)
     ));
