@@ -45,7 +45,8 @@ fn frame_invariance_holds_on_generated_cases() {
 }
 
 /// Every counterexample the fuzzer found and shrank is kept in tests/regressions/ and re-run
-/// forever: the refutation of Theorem 2 must persist, bit for bit.
+/// forever: its delay interval must still be one Theorem 2 certifies for its gain (β = 0.01),
+/// and its decay must still be slower than β.
 #[test]
 fn committed_fuzz_counterexamples_still_refute_theorem2() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/regressions");
@@ -58,8 +59,15 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
                 let tr = pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default()).unwrap();
                 pfc_verify::decay::measure(&tr, &sc.system.formation, pfc_verify::decay::DelayKind::Adversary { every: 0 }, 0, sc.bounds.hi()).rate.unwrap()
             };
-            let (a, b) = (rate(()), rate(()));
-            assert_eq!(a.to_bits(), b.to_bits());
+            let problem = pfc_analysis::DesignProblem::new(sc.system.formation.clone(), 0.01, None).unwrap();
+            let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
+            let design = pfc_analysis::max_delay(&problem, sc.system.controller.gain(), &options, &mut |_| {}).unwrap();
+            // The certificate, moved to the scenario's own width hi − lo (which may differ from δ_max by rounding).
+            let mut at_scenario = design.certificate.expect("a certified δ for the counterexample's gain");
+            at_scenario.delta = sc.bounds.delta();
+            let check = pfc_analysis::theorem2::certify(&at_scenario, false).unwrap();
+            assert!(check.rigorous, "{}: Ω ≺ 0 is no longer proven at the scenario's δ = {}", path.display(), at_scenario.delta);
+            let a = rate(());
             assert!(a < 0.01 * 0.98, "{}: rate {a} no longer below β = 0.01", path.display());
             found += 1;
         }

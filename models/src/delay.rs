@@ -23,13 +23,25 @@ impl DelayBounds {
     }
 
     /// The interval `[τ̄ − δ/2, τ̄ + δ/2]` of Theorem 2 around a mean delay; δ > 2τ̄ is rejected.
+    /// Its floating-point width never exceeds δ (see [`DelayBounds::with_width`]).
     pub fn centred(mean: f64, delta: f64) -> Result<Self> {
         finite("mean delay", mean)?;
         finite("delta", delta)?;
         if delta < 0.0 || delta > 2.0 * mean {
             return Err(ModelError::DelayBounds { lo: mean - delta / 2.0, hi: mean + delta / 2.0 });
         }
-        Self::new(mean - delta / 2.0, mean + delta / 2.0)
+        Self::with_width((mean - delta / 2.0).max(0.0), delta)
+    }
+
+    /// `[τ_lo, τ_lo + δ]` with `τ_hi` rounded down where needed so that `τ_hi − τ_lo ≤ δ` holds
+    /// in floating point: an interval a certificate for δ covers, to the last bit.
+    pub fn with_width(lo: f64, delta: f64) -> Result<Self> {
+        finite("delta", delta)?;
+        let mut hi = lo + delta;
+        while hi - lo > delta && hi > lo {
+            hi = hi.next_down();
+        }
+        Self::new(lo, hi)
     }
 
     pub fn lo(&self) -> f64 {
@@ -223,6 +235,11 @@ mod tests {
         assert!(DelayBounds::new(f64::NAN, 2.0).is_err());
         assert!(DelayBounds::centred(10.0, 21.0).is_err());
         assert_eq!(DelayBounds::centred(150.0, 60.0).unwrap(), DelayBounds::new(120.0, 180.0).unwrap());
+        // 111.43… + 49.875… rounds up in floating point: the width is brought back to at most δ.
+        let (lo, delta) = (111.4305073023089, 49.87531172069826);
+        assert!((lo + delta) - lo > delta);
+        let b = DelayBounds::with_width(lo, delta).unwrap();
+        assert!(b.delta() <= delta && b.delta() > delta - 1e-13 && b.lo() == lo);
     }
 
     #[test]

@@ -226,7 +226,7 @@ impl Certified {
 
     /// The simulated interval of a case: `[τ_lo, τ_lo + widen·δ]`.
     pub fn bounds(&self, case: &Case) -> DelayBounds {
-        DelayBounds::new(case.tau_lo, case.tau_lo + self.widen * self.delta).expect("generated bounds are valid")
+        DelayBounds::with_width(case.tau_lo, self.widen * self.delta).expect("generated bounds are valid")
     }
 
     pub fn setup(&self, case: &Case, s: &FuzzSettings) -> TrialSetup {
