@@ -68,12 +68,16 @@ pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
     let number = |id: &str, key: &str| claims.iter().find(|c| c.id == id).and_then(|c| c.numbers.get(key).copied());
     let shown = |v: Option<f64>, digits: usize| v.map_or("not computed (quick profile)".to_string(), |x| sig(x, digits));
     let mut rows = Vec::new();
+    let corollary1 = claims.iter().find(|c| c.id == "corollary1").map_or("not run", |c| c.verdict.label());
     for (n, paper) in [(4usize, "2.5e-3"), (6, "1.7e-3"), (8, "1.3e-3")] {
         rows.push(vec![
             format!("minimum gain β/N, N = {n} (Example 1)"),
             paper.into(),
-            sig(0.01 / n as f64, 4),
-            "β/N; Ω's leading block 2µ(β − NK) forbids K ≤ β/N (Corollary 1 section)".into(),
+            format!("β/N = {}", sig(0.01 / n as f64, 4)),
+            format!(
+                "Ω's leading block 2µ(β − NK) forbids K ≤ β/N; the Corollary 1 check of infeasibility below and \
+                 feasibility above (circles N = 4, 6, 8 and the 12-agent shape): {corollary1}"
+            ),
         ]);
     }
     for (name, beta, paper) in [
@@ -103,18 +107,27 @@ pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
         "printed Algorithm 2, N = 4".into(),
     ]);
     for (case, n) in [("circle N=4, K=5.0e-3", 4), ("circle N=6, K=3.3e-3", 6), ("circle N=8, K=2.6e-3", 8)] {
+        let delta_max = number("theorem2", &format!("{case} δ_max [s]"));
         rows.push(vec![
             format!("simulated δ of Example 1, N = {n} (120–180 s), inside Theorem 2's certified interval"),
             "60 s, implied certified".into(),
-            format!("δ_max = {} s", shown(number("theorem2", &format!("{case} δ_max [s]")), 4)),
-            "the paper's own simulation lies outside the interval its theorem certifies".into(),
+            format!("δ_max = {} s", shown(delta_max, 4)),
+            match delta_max {
+                Some(d) if d < 60.0 => "the paper's own simulation lies outside the interval its theorem certifies".into(),
+                Some(_) => "inside the certified interval".into(),
+                None => "—".into(),
+            },
         ]);
     }
     rows.push(vec![
         "γ = 0 unstable for delays above 150 s (any K > β/N)".into(),
         "150 s".into(),
         format!("π/(2β) = {} s", shown(number("gamma0-unstable", "π/(2β) [s]: longest constant delay with a stable K > β/N"), 5)),
-        "constant delays between 150 s and π/(2β) are stable for K just above β/N".into(),
+        match claims.iter().find(|c| c.id == "gamma0-unstable").map(|c| c.verdict.label()) {
+            Some("refuted") => "constant delays between 150 s and π/(2β) are stable for K just above β/N (see that section)".into(),
+            Some(label) => format!("the γ = 0 check says: {label}"),
+            None => "not run".into(),
+        },
     ]);
     pfc_verify::Table {
         caption: "Every number the paper states, beside this toolkit's".into(),

@@ -72,6 +72,7 @@ pub fn check(profile: Profile) -> ClaimReport {
         vec![("circle N=4".to_string(), Formation::circle(4, 6.0).expect("valid"))],
         vec![
             ("circle N=4".to_string(), Formation::circle(4, 6.0).expect("valid")),
+            ("circle N=6".to_string(), Formation::circle(6, 6.0).expect("valid")),
             ("circle N=8".to_string(), Formation::circle(8, 6.0).expect("valid")),
             ("twelve".to_string(), Formation::twelve()),
         ],
