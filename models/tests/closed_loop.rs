@@ -66,7 +66,8 @@ fn zero_delays_printed_convention_misses_the_closed_form() {
     let q_end = tr.positions(tr.steps());
     let ratio = error_norm_sq(&q_end, &sys.formation) / error_norm_sq(&tr.positions(0), &sys.formation);
     let closed = (-2.0 * n as f64 * k * 300.0).exp();
-    assert!(ratio > 100.0 * closed, "printed c⊥ with local frames should not reach the formation: {ratio} vs {closed}");
+    // The corrected sign reaches `closed` (6e-6); the printed one does not even shrink the error by 10×.
+    assert!(ratio > 0.1, "printed c⊥ with local frames should not reach the formation: {ratio} vs {closed}");
 }
 
 #[test]
