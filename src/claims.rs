@@ -1,9 +1,9 @@
 //! The list of claim checkers the report runs, in the order the report shows them.
 
 use indicatif::{ProgressBar, ProgressStyle};
+use pfc_verify::{conventions, corollary1, design, fuzz, lemma1, lemma2, section6, theorem2, ClaimReport, Profile};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-use pfc_verify::{conventions, corollary1, design, fuzz, lemma1, lemma2, section6, theorem2, ClaimReport, Profile};
 
 type Checker = fn(Profile) -> Vec<ClaimReport>;
 
@@ -27,7 +27,9 @@ const CHECKERS: [(&str, Checker); 12] = [
 /// progress bar on stderr when `progress`.
 pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
     let bar = if progress { ProgressBar::new(CHECKERS.len() as u64) } else { ProgressBar::hidden() };
-    bar.set_style(ProgressStyle::with_template("{bar:30} {pos}/{len} checkers done, running {msg}").expect("valid template"));
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} checkers done, running {msg}").expect("valid template"),
+    );
     let next = AtomicUsize::new(0);
     let results: Vec<Mutex<Vec<ClaimReport>>> = CHECKERS.iter().map(|_| Mutex::new(Vec::new())).collect();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(CHECKERS.len());
@@ -66,7 +68,8 @@ pub fn preamble() -> String {
 pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
     use pfc_verify::verdict::sig;
     let number = |id: &str, key: &str| claims.iter().find(|c| c.id == id).and_then(|c| c.numbers.get(key).copied());
-    let shown = |v: Option<f64>, digits: usize| v.map_or("not computed (quick profile)".to_string(), |x| sig(x, digits));
+    let shown =
+        |v: Option<f64>, digits: usize| v.map_or("not computed (quick profile)".to_string(), |x| sig(x, digits));
     let mut rows = Vec::new();
     let corollary1 = claims.iter().find(|c| c.id == "corollary1").map_or("not run", |c| c.verdict.label());
     for (n, paper) in [(4usize, "2.5e-3"), (6, "1.7e-3"), (8, "1.3e-3")] {
@@ -113,7 +116,9 @@ pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
             "60 s, implied certified".into(),
             format!("δ_max = {} s", shown(delta_max, 4)),
             match delta_max {
-                Some(d) if d < 60.0 => "the paper's own simulation lies outside the interval its theorem certifies".into(),
+                Some(d) if d < 60.0 => {
+                    "the paper's own simulation lies outside the interval its theorem certifies".into()
+                }
                 Some(_) => "inside the certified interval".into(),
                 None => "—".into(),
             },
@@ -122,9 +127,14 @@ pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
     rows.push(vec![
         "γ = 0 unstable for delays above 150 s (any K > β/N)".into(),
         "150 s".into(),
-        format!("π/(2β) = {} s", shown(number("gamma0-unstable", "π/(2β) [s]: longest constant delay with a stable K > β/N"), 5)),
+        format!(
+            "π/(2β) = {} s",
+            shown(number("gamma0-unstable", "π/(2β) [s]: longest constant delay with a stable K > β/N"), 5)
+        ),
         match claims.iter().find(|c| c.id == "gamma0-unstable").map(|c| c.verdict.label()) {
-            Some("refuted") => "constant delays between 150 s and π/(2β) are stable for K just above β/N (see that section)".into(),
+            Some("refuted") => {
+                "constant delays between 150 s and π/(2β) are stable for K just above β/N (see that section)".into()
+            }
             Some(label) => format!("the γ = 0 check says: {label}"),
             None => "not run".into(),
         },

@@ -1,8 +1,8 @@
 //! The command-line program: parses arguments, runs one command, prints a human summary or
 //! (with `--json`) one JSON object, and turns every error into a message on stderr.
 
-use pfc_models::summary::RunSummary;
 use clap::{Parser, Subcommand};
+use pfc_models::summary::RunSummary;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -103,7 +103,10 @@ fn print_json(value: &impl serde::Serialize) {
 }
 
 fn human_run(s: &RunSummary, files: &[PathBuf]) {
-    println!("{}: N = {}, K = {:e}, γ = {}, c⊥ {}, delays in [{}, {}] s, {} s at dt = {} s", s.name, s.n, s.gain, s.gamma, s.convention, s.tau_lo, s.tau_hi, s.duration, s.dt);
+    println!(
+        "{}: N = {}, K = {:e}, γ = {}, c⊥ {}, delays in [{}, {}] s, {} s at dt = {} s",
+        s.name, s.n, s.gain, s.gamma, s.convention, s.tau_lo, s.tau_hi, s.duration, s.dt
+    );
     println!("  J(T)/J(0)            {:.3e}", s.final_cost_ratio);
     println!("  ‖ē(T)‖/‖ē(0)‖        {:.3e}", s.final_error_ratio);
     match s.error_decay_rate {
@@ -122,7 +125,8 @@ fn simulate(scenario: PathBuf, out: Option<PathBuf>, json: bool) -> Result<(), C
     let sc = pfc_models::scenario::load(&scenario)?;
     let (summary, files) = crate::simulate::run(&sc)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
-    let written = files.write_all(&dir).map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
+    let written =
+        files.write_all(&dir).map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
     if json {
         print_json(&serde_json::json!({ "summary": summary, "files": written }));
     } else {

@@ -4,8 +4,8 @@ use crate::cli::CliError;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::{
-    certify_json, lmi_settings, max_delay, synthesize, Algorithm, CertifyReport, DesignProblem, DesignReport, Formulation,
-    Progress, SearchOptions,
+    certify_json, lmi_settings, max_delay, synthesize, Algorithm, CertifyReport, DesignProblem, DesignReport,
+    Formulation, Progress, SearchOptions,
 };
 use pfc_models::Formation;
 use std::path::PathBuf;
@@ -35,8 +35,12 @@ impl FormationArgs {
         match (self.n, self.shape.as_deref()) {
             (Some(n), None) => Ok(Formation::circle(n, self.radius)?),
             (None, Some("twelve")) => Ok(Formation::twelve()),
-            (None, Some(other)) => Err(CliError::Usage(format!("unknown shape `{other}` (the built-in shape is `twelve`)"))),
-            _ => Err(CliError::Usage("choose a formation: --n N [--radius R], --shape twelve or --scenario FILE".into())),
+            (None, Some(other)) => {
+                Err(CliError::Usage(format!("unknown shape `{other}` (the built-in shape is `twelve`)")))
+            }
+            _ => {
+                Err(CliError::Usage("choose a formation: --n N [--radius R], --shape twelve or --scenario FILE".into()))
+            }
         }
     }
 }
@@ -67,7 +71,10 @@ pub struct DesignArgs {
 }
 
 fn parse_formulation(s: &str) -> Result<Formulation, String> {
-    Formulation::ALL.into_iter().find(|f| f.name() == s).ok_or_else(|| format!("use one of full, unsplit, global-split, decomposed (got `{s}`)"))
+    Formulation::ALL
+        .into_iter()
+        .find(|f| f.name() == s)
+        .ok_or_else(|| format!("use one of full, unsplit, global-split, decomposed (got `{s}`)"))
 }
 
 fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
@@ -84,7 +91,12 @@ impl DesignArgs {
     }
 
     fn options(&self) -> SearchOptions {
-        SearchOptions { algorithm: self.algorithm, formulation: self.formulation, settings: lmi_settings(), ..SearchOptions::default() }
+        SearchOptions {
+            algorithm: self.algorithm,
+            formulation: self.formulation,
+            settings: lmi_settings(),
+            ..SearchOptions::default()
+        }
     }
 }
 
@@ -97,7 +109,8 @@ fn progress_bar(json: bool) -> ProgressBar {
 
 fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
     if let (Some(path), Some(cert)) = (&args.certificate_out, &report.certificate) {
-        std::fs::write(path, cert.to_json()).map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
+        std::fs::write(path, cert.to_json())
+            .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(report).expect("reports serialise"));
@@ -105,7 +118,10 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
     }
     println!("N = {}, K = {:.4e} 1/s, β = {} 1/s, H = {:.4e} m²", report.n, report.k, report.beta, report.h);
     if report.certificate.is_some() {
-        println!("  δ_max      {:.4} s  (certificate checked rigorously against the printed Ω of (27))", report.delta_max);
+        println!(
+            "  δ_max      {:.4} s  (certificate checked rigorously against the printed Ω of (27))",
+            report.delta_max
+        );
     } else {
         println!("  δ_max      none: no δ tried was certified (no certificate)");
     }
@@ -115,7 +131,17 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
     if let Some(c) = &report.check {
         println!("  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin));
     }
-    println!("  LMI solves {}, iterations {}, stop {:?}, {} / {}", report.lmi_solves, report.iterations, report.stop, report.formulation.name(), match report.algorithm { Algorithm::Printed => "printed", Algorithm::Fast => "fast" });
+    println!(
+        "  LMI solves {}, iterations {}, stop {:?}, {} / {}",
+        report.lmi_solves,
+        report.iterations,
+        report.stop,
+        report.formulation.name(),
+        match report.algorithm {
+            Algorithm::Printed => "printed",
+            Algorithm::Fast => "fast",
+        }
+    );
     println!("  time       {:.2} s", report.time_s);
     if let Some(path) = &args.certificate_out {
         match report.certificate {
@@ -152,12 +178,16 @@ pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
 }
 
 pub fn certify_cmd(path: &PathBuf, json: bool) -> Result<(), CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("cannot read {}: {e}", path.display())))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("cannot read {}: {e}", path.display())))?;
     let report: CertifyReport = certify_json(&text)?;
     if json {
         println!("{}", serde_json::to_string_pretty(&report).expect("reports serialise"));
     } else {
-        println!("N = {}, K = {:.4e}, β = {}, δ = {} s, H = {:.4e}", report.n, report.k, report.beta, report.delta, report.h);
+        println!(
+            "N = {}, K = {:.4e}, β = {}, δ = {} s, H = {:.4e}",
+            report.n, report.k, report.beta, report.delta, report.h
+        );
         println!(
             "  Ω ≺ 0 {} (margin {}, needed {})",
             if report.check.rigorous { "PROVEN" } else { "NOT proven" },

@@ -75,7 +75,9 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> String {
                     let c = colour(k);
                     let pts = s.points.iter().copied().filter(|p| p.1.is_finite() && (!chart.log_y || p.1 > 0.0));
                     if let Ok(drawn) = ctx.draw_series(LineSeries::new(pts, c.stroke_width(2))) {
-                        drawn.label(s.label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c));
+                        drawn
+                            .label(s.label.clone())
+                            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c));
                     }
                 }
                 if legend_needed(series) {

@@ -53,14 +53,17 @@ pub struct FuzzArgs {
 
 fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
     let b = if json { ProgressBar::hidden() } else { ProgressBar::new(len) };
-    b.set_style(ProgressStyle::with_template("{msg} {bar:30} {pos}/{len} simulations ({per_sec})").expect("valid template"));
+    b.set_style(
+        ProgressStyle::with_template("{msg} {bar:30} {pos}/{len} simulations ({per_sec})").expect("valid template"),
+    );
     b.set_message(what.to_string());
     b
 }
 
 pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
-    let property = Property::parse(&a.property)
-        .ok_or_else(|| CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", "))))?;
+    let property = Property::parse(&a.property).ok_or_else(|| {
+        CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", ")))
+    })?;
     let formation = if a.formation.n.is_none() && a.formation.shape.is_none() && a.formation.scenario.is_none() {
         pfc_models::Formation::circle(4, a.formation.radius)?
     } else {
@@ -68,8 +71,10 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     };
     let n = formation.n() as f64;
     let gain = a.gain.unwrap_or(2.0 * a.beta / n);
-    let settings = FuzzSettings { budget: a.budget, seed: a.seed, duration: 300.0, dt: a.dt, rate_tolerance: 0.02 * a.beta };
-    let mut cert = Certified { formation, gain, beta: a.beta, delta: a.delta.unwrap_or(0.0), gamma: a.gamma, widen: a.widen };
+    let settings =
+        FuzzSettings { budget: a.budget, seed: a.seed, duration: 300.0, dt: a.dt, rate_tolerance: 0.02 * a.beta };
+    let mut cert =
+        Certified { formation, gain, beta: a.beta, delta: a.delta.unwrap_or(0.0), gamma: a.gamma, widen: a.widen };
     cert.validate(&settings).map_err(CliError::Usage)?;
     if a.delta.is_none() {
         let problem = DesignProblem::new(cert.formation.clone(), a.beta, None)?;
@@ -106,7 +111,8 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             files.add(name, text);
         }
     }
-    let written = files.write_all(&dir).map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
+    let written =
+        files.write_all(&dir).map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
     let per_minute = outcome.simulations as f64 / elapsed * 60.0;
     if a.json {
         println!(
@@ -118,14 +124,36 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             .expect("serialises")
         );
     } else {
-        println!("{}: N = {}, K = {:.4e}, β = {}, δ = {:.4} s (×{} drawn), γ = {}", a.property, cert.formation.n(), gain, a.beta, cert.delta, a.widen, a.gamma);
-        println!("  {} ({} simulations in {:.1} s, {:.0} per minute)", outcome.message, outcome.simulations, elapsed, per_minute);
-        println!("  worst metric {:.5e} (decay rate of ‖ē‖ for theorem2, position gap for frame-invariance)", outcome.worst_metric);
+        println!(
+            "{}: N = {}, K = {:.4e}, β = {}, δ = {:.4} s (×{} drawn), γ = {}",
+            a.property,
+            cert.formation.n(),
+            gain,
+            a.beta,
+            cert.delta,
+            a.widen,
+            a.gamma
+        );
+        println!(
+            "  {} ({} simulations in {:.1} s, {:.0} per minute)",
+            outcome.message, outcome.simulations, elapsed, per_minute
+        );
+        println!(
+            "  worst metric {:.5e} (decay rate of ‖ē‖ for theorem2, position gap for frame-invariance)",
+            outcome.worst_metric
+        );
         if let Some((case, m)) = &outcome.counterexample {
-            println!("  shrunk counterexample: metric {m:.5e}, {} switching segments, τ_lo = {:.3} s", case.genome.size(), case.tau_lo);
+            println!(
+                "  shrunk counterexample: metric {m:.5e}, {} switching segments, τ_lo = {:.3} s",
+                case.genome.size(),
+                case.tau_lo
+            );
         }
         if let Some(c) = &compare {
-            println!("  random worst rate {}, adversarial worst rate {} (same budget)", c["random_worst_rate"], c["adversarial_worst_rate"]);
+            println!(
+                "  random worst rate {}, adversarial worst rate {} (same budget)",
+                c["random_worst_rate"], c["adversarial_worst_rate"]
+            );
         }
         for f in &written {
             println!("  wrote {} (replay: pfc simulate --scenario …)", f.display());

@@ -32,10 +32,8 @@ impl FileSet {
                 if let Some(parent) = target.parent() {
                     fs::create_dir_all(parent)?;
                 }
-                let tmp = target.with_extension(format!(
-                    "{}.partial",
-                    target.extension().and_then(|e| e.to_str()).unwrap_or("")
-                ));
+                let tmp = target
+                    .with_extension(format!("{}.partial", target.extension().and_then(|e| e.to_str()).unwrap_or("")));
                 staged.push((tmp.clone(), target));
                 fs::write(&tmp, content)?;
             }
@@ -59,7 +57,8 @@ impl FileSet {
         if !folder.is_dir() {
             return Ok(vec![]);
         }
-        let mut entries: Vec<PathBuf> = fs::read_dir(&folder)?.map(|e| e.map(|e| e.path())).collect::<Result<_, _>>()?;
+        let mut entries: Vec<PathBuf> =
+            fs::read_dir(&folder)?.map(|e| e.map(|e| e.path())).collect::<Result<_, _>>()?;
         entries.sort();
         let mut removed = Vec::new();
         for path in entries.into_iter().filter(|p| p.is_file()) {

@@ -25,9 +25,15 @@ fn thin(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 pub fn render_figure(fig: &Figure) -> String {
     match fig.kind {
         FigureKind::Lines => {
-            let series: Vec<Series> =
-                fig.series.iter().map(|(label, points)| Series { label: label.clone(), points: thin(points) }).collect();
-            line_chart(&Chart { title: &fig.title, x_label: &fig.x_label, y_label: &fig.y_label, log_y: fig.log_y }, &series)
+            let series: Vec<Series> = fig
+                .series
+                .iter()
+                .map(|(label, points)| Series { label: label.clone(), points: thin(points) })
+                .collect();
+            line_chart(
+                &Chart { title: &fig.title, x_label: &fig.x_label, y_label: &fig.y_label, log_y: fig.log_y },
+                &series,
+            )
         }
         FigureKind::Paths => {
             let paths: Vec<Vec<(f64, f64)>> = fig.series.iter().map(|(_, p)| thin(p)).collect();
@@ -74,7 +80,8 @@ fn claim_section(out: &mut String, r: &ClaimReport) {
                 out.push('\n');
             }
             if counterexample.scenario.is_some() {
-                writeln!(out, "Replay: `cargo run --release -- simulate --scenario counterexamples/{}.toml`\n", r.id).ok();
+                writeln!(out, "Replay: `cargo run --release -- simulate --scenario counterexamples/{}.toml`\n", r.id)
+                    .ok();
             }
         }
         Verdict::Inconclusive { why } => {
@@ -119,7 +126,15 @@ pub fn render(claims: &[ClaimReport], preamble: &str, paper: &Table) -> FileSet 
     md.push_str(preamble);
     writeln!(md, "## Summary\n\n| claim | verdict | key number | evidence |\n|---|---|---|---|").ok();
     for r in claims {
-        writeln!(md, "| {} | {} | {} | [details](#{}) |", escape(&r.title), r.verdict.label(), escape(&r.key_number), r.id).ok();
+        writeln!(
+            md,
+            "| {} | {} | {} | [details](#{}) |",
+            escape(&r.title),
+            r.verdict.label(),
+            escape(&r.key_number),
+            r.id
+        )
+        .ok();
     }
     md.push('\n');
     writeln!(md, "## Paper vs this toolkit\n").ok();

@@ -48,25 +48,46 @@ pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Vec<(String, Stri
     let r = pfc_models::controller::rot(best_alpha(&q_end, f));
     let centre_q: pfc_models::Vec2 = q_end.iter().sum::<pfc_models::Vec2>() / tr.n() as f64;
     let centre_c: pfc_models::Vec2 = f.points().iter().sum::<pfc_models::Vec2>() / tr.n() as f64;
-    let target: Vec<(f64, f64)> = f.points().iter().map(|c| r * (c - centre_c) + centre_q).map(|p| (p.x, p.y)).collect();
+    let target: Vec<(f64, f64)> =
+        f.points().iter().map(|c| r * (c - centre_c) + centre_q).map(|p| (p.x, p.y)).collect();
     let cost = Series { label: "J/J0".into(), points: s.t.iter().copied().zip(s.cost_ratio.iter().copied()).collect() };
     vec![
-        ("trajectories.svg".into(), trajectories(&title("trajectories (o start, × end, grey: target)"), &paths, (!tr.diverged()).then_some(&target[..]))),
+        (
+            "trajectories.svg".into(),
+            trajectories(
+                &title("trajectories (o start, × end, grey: target)"),
+                &paths,
+                (!tr.diverged()).then_some(&target[..]),
+            ),
+        ),
         (
             "cost.svg".into(),
-            line_chart(&Chart { title: &title("normalised cost J(t)/J(0)"), x_label: "t [s]", y_label: "J/J0", log_y: true }, &[cost]),
+            line_chart(
+                &Chart { title: &title("normalised cost J(t)/J(0)"), x_label: "t [s]", y_label: "J/J0", log_y: true },
+                &[cost],
+            ),
         ),
         (
             "speed.svg".into(),
             line_chart(
-                &Chart { title: &title("velocity norms ‖v_i‖"), x_label: "t [s]", y_label: "‖v_i‖ [m/s]", log_y: false },
+                &Chart {
+                    title: &title("velocity norms ‖v_i‖"),
+                    x_label: "t [s]",
+                    y_label: "‖v_i‖ [m/s]",
+                    log_y: false,
+                },
                 &per_agent(s, |a| (a.1[0] * a.1[0] + a.1[1] * a.1[1]).sqrt()),
             ),
         ),
         (
             "alpha.svg".into(),
             line_chart(
-                &Chart { title: &title("rotation angles α_i (own frames)"), x_label: "t [s]", y_label: "α_i [rad]", log_y: false },
+                &Chart {
+                    title: &title("rotation angles α_i (own frames)"),
+                    x_label: "t [s]",
+                    y_label: "α_i [rad]",
+                    log_y: false,
+                },
                 &per_agent(s, |a| a.2),
             ),
         ),

@@ -60,7 +60,11 @@ fn simulate_writes_csv_summary_and_figures_and_json_on_request() {
     }
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     assert!(csv.starts_with("t,J_over_J0,error_over_error0,assumption1_sum,q1_x"));
-    assert_eq!(csv.lines().count(), 1 + 600 / 10 + 1, "header + a sample every 10 of the 600 steps, both ends included");
+    assert_eq!(
+        csv.lines().count(),
+        1 + 600 / 10 + 1,
+        "header + a sample every 10 of the 600 steps, both ends included"
+    );
 }
 
 #[test]
@@ -85,7 +89,11 @@ fn bad_scenarios_fail_with_a_message_and_write_nothing() {
         ("dt = 0.05", "dt = -0.05", "dt"),
         ("gain = 5e-3", "gain = nan", "gain"),
         ("dwell = 1.0", "dwell = 1.0\nspeed = 3", "unknown field"),
-        ("kind = \"circle\"\nn = 4\nradius = 6.0", "kind = \"points\"\npoints = [[0.0, 0.0], [1.0, 1.0], [0.0, 0.0]]", "coincide"),
+        (
+            "kind = \"circle\"\nn = 4\nradius = 6.0",
+            "kind = \"points\"\npoints = [[0.0, 0.0], [1.0, 1.0], [0.0, 0.0]]",
+            "coincide",
+        ),
     ];
     for (from, to, says) in cases {
         let scenario = write_scenario(&dir, &SHORT.replace(from, to));
@@ -120,7 +128,20 @@ fn max_delay_certificate_is_proven_by_certify_and_a_tampered_one_is_not() {
     let dir = scratch("cert");
     let cert = dir.join("cert.json");
     let cert_s = cert.to_str().unwrap();
-    let o = pfc(&["max-delay", "--n", "4", "--radius", "6", "--gain", "5e-3", "--beta", "0.01", "--certificate-out", cert_s, "--json"]);
+    let o = pfc(&[
+        "max-delay",
+        "--n",
+        "4",
+        "--radius",
+        "6",
+        "--gain",
+        "5e-3",
+        "--beta",
+        "0.01",
+        "--certificate-out",
+        cert_s,
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
     assert!(report["delta_max"].as_f64().unwrap() > 0.0);

@@ -17,7 +17,12 @@ fn theorem2_property_catches_a_predictor_forced_off_and_shrinks_it() {
     assert!(out.failed, "γ = 0 must fail within the quick budget: {}", out.message);
     let (case, rate) = out.counterexample.expect("a shrunk case");
     assert!(rate < 0.01 - 1e-3, "shrunk case must still fail, rate {rate}");
-    assert!(case.genome.size() <= 4, "shrinking should leave a small pattern, got {} segments: {:?}", case.genome.size(), case.genome);
+    assert!(
+        case.genome.size() <= 4,
+        "shrinking should leave a small pattern, got {} segments: {:?}",
+        case.genome.size(),
+        case.genome
+    );
 }
 
 #[test]
@@ -32,8 +37,15 @@ fn written_counterexample_replays_the_same_decay_rate_exactly() {
         std::fs::write(dir.join(name), text).unwrap();
     }
     let sc = pfc_models::scenario::load(&dir.join("cx.toml")).unwrap();
-    let tr = pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default()).unwrap();
-    let replayed = pfc_verify::decay::measure(&tr, &sc.system.formation, pfc_verify::decay::DelayKind::Adversary { every: 0 }, 0, sc.bounds.hi());
+    let tr =
+        pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default()).unwrap();
+    let replayed = pfc_verify::decay::measure(
+        &tr,
+        &sc.system.formation,
+        pfc_verify::decay::DelayKind::Adversary { every: 0 },
+        0,
+        sc.bounds.hi(),
+    );
     assert_eq!(replayed.rate.unwrap().to_bits(), rate.to_bits(), "replay {} vs found {rate}", replayed.rate.unwrap());
 }
 
@@ -56,8 +68,18 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
         if path.extension().is_some_and(|e| e == "toml") {
             let sc = pfc_models::scenario::load(&path).unwrap();
             let rate = |_: ()| {
-                let tr = pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default()).unwrap();
-                pfc_verify::decay::measure(&tr, &sc.system.formation, pfc_verify::decay::DelayKind::Adversary { every: 0 }, 0, sc.bounds.hi()).rate.unwrap()
+                let tr =
+                    pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default())
+                        .unwrap();
+                pfc_verify::decay::measure(
+                    &tr,
+                    &sc.system.formation,
+                    pfc_verify::decay::DelayKind::Adversary { every: 0 },
+                    0,
+                    sc.bounds.hi(),
+                )
+                .rate
+                .unwrap()
             };
             let problem = pfc_analysis::DesignProblem::new(sc.system.formation.clone(), 0.01, None).unwrap();
             let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
@@ -66,7 +88,12 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
             let mut at_scenario = design.certificate.expect("a certified δ for the counterexample's gain");
             at_scenario.delta = sc.bounds.delta();
             let check = pfc_analysis::theorem2::certify(&at_scenario, false).unwrap();
-            assert!(check.rigorous, "{}: Ω ≺ 0 is no longer proven at the scenario's δ = {}", path.display(), at_scenario.delta);
+            assert!(
+                check.rigorous,
+                "{}: Ω ≺ 0 is no longer proven at the scenario's δ = {}",
+                path.display(),
+                at_scenario.delta
+            );
             let a = rate(());
             assert!(a < 0.01 * 0.98, "{}: rate {a} no longer below β = 0.01", path.display());
             found += 1;

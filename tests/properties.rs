@@ -4,7 +4,9 @@
 //! so that every found case is re-run forever.
 
 use pfc_models::initial::paper_random;
-use pfc_models::{simulate, Controller, DelayBounds, Frames, InitialHistory, PatternSchedule, PerpConvention, SimOptions, System};
+use pfc_models::{
+    simulate, Controller, DelayBounds, Frames, InitialHistory, PatternSchedule, PerpConvention, SimOptions, System,
+};
 use pfc_verify::fuzz::{delay_genome, formation, DelayGenome};
 use proptest::prelude::*;
 

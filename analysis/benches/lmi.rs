@@ -28,7 +28,8 @@ fn cases() -> Vec<(&'static str, LmiData)> {
 fn solves(c: &mut Criterion) {
     let mut group = c.benchmark_group("decomposed solve");
     for (name, d) in cases() {
-        let problem = LmiSystem::build(&Units::natural(&d).scale(&d).unwrap(), Formulation::Decomposed).unwrap().to_sdp();
+        let problem =
+            LmiSystem::build(&Units::natural(&d).scale(&d).unwrap(), Formulation::Decomposed).unwrap().to_sdp();
         group.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| problem.solve(&lmi_settings())));
     }
     group.finish();

@@ -76,7 +76,9 @@ impl Certificate {
     /// Reads and validates a certificate; every malformation is an error saying what to fix.
     pub fn from_json(text: &str) -> Result<Self> {
         let cert: Self = serde_json::from_str(text).map_err(|e| {
-            AnalysisError::Certificate(format!("not a certificate in the JSON format `max-delay --certificate-out` writes: {e}"))
+            AnalysisError::Certificate(format!(
+                "not a certificate in the JSON format `max-delay --certificate-out` writes: {e}"
+            ))
         })?;
         cert.validate()?;
         Ok(cert)

@@ -270,10 +270,7 @@ impl Block {
 
     /// The entries, merged and without zeros, in a fixed order.
     pub fn entries(&self) -> impl Iterator<Item = Entry> + '_ {
-        self.entries
-            .iter()
-            .filter(|(_, &c)| c != 0.0)
-            .map(|(&(row, col, var), &coef)| Entry { row, col, var, coef })
+        self.entries.iter().filter(|(_, &c)| c != 0.0).map(|(&(row, col, var), &coef)| Entry { row, col, var, coef })
     }
 
     /// `x'Qx += coef · var · (f·x)(g·x)`.
@@ -511,8 +508,12 @@ fn global_block(co: &Coefficients, vars: &Variables) -> Block {
     let n = co.n;
     let mut b = Block::new(BlockKind::Global, 5 * n, vars.margin);
     for (e, (i, j)) in edges(n).enumerate() {
-        let v: Vec<Row> =
-            co.phi_rows(j, 5 * j, 1.0).into_iter().zip(co.phi_rows(i, 5 * i, -1.0)).map(|(x, y)| [x, y].concat()).collect();
+        let v: Vec<Row> = co
+            .phi_rows(j, 5 * j, 1.0)
+            .into_iter()
+            .zip(co.phi_rows(i, 5 * i, -1.0))
+            .map(|(x, y)| [x, y].concat())
+            .collect();
         b.add_sym_form(&v, &vars.w[e], &v, 1.0);
     }
     for m in 0..n {
@@ -688,7 +689,8 @@ mod tests {
                     w: DVector::from_fn(nb2, |_, _| rng.gen_range(-1.0..1.0)),
                     r: DVector::from_fn(2 * n, |_, _| rng.gen_range(-1.0..1.0)),
                 };
-                let total: f64 = sys.blocks.iter().map(|b| quad(&b.matrix(&x), &block_coordinates(b.kind, &co, &z))).sum();
+                let total: f64 =
+                    sys.blocks.iter().map(|b| quad(&b.matrix(&x), &block_coordinates(b.kind, &co, &z))).sum();
                 let expected = written_out_form(&f, h, data.k, data.beta, data.delta, &m, &z.e, &z.w, &z.r);
                 assert!(
                     (total - expected).abs() < 1e-9 * (1.0 + expected.abs()),

@@ -9,8 +9,7 @@ use crate::error::{check_decay_rate, check_gain, check_h, Result};
 use crate::sdp::SdpSettings;
 use crate::search::{
     algorithm1_printed, algorithm2_fast, algorithm2_printed, max_delay_fast, Algorithm, DelayGuess, DelaySearch,
-    FastParameters,
-    GainSearch, PrintedParameters, Progress, Session, Stop,
+    FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop,
 };
 use crate::theorem2::{certify, decide, LmiData};
 use pfc_models::Formation;

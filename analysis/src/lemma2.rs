@@ -218,7 +218,13 @@ mod tests {
         let incidence = &l.q1.mid - &l.q2.mid;
         for (a, (j, i)) in f.pairs().iter().enumerate() {
             for m in 0..4 {
-                let expected = if m == j { 1.0 } else if m == i { -1.0 } else { 0.0 };
+                let expected = if m == j {
+                    1.0
+                } else if m == i {
+                    -1.0
+                } else {
+                    0.0
+                };
                 assert_eq!(incidence[(a, m)], expected, "row ({j},{i}) column {m}");
             }
         }

@@ -23,7 +23,9 @@ mod testing;
 pub use certificate::{Certificate, Multipliers};
 pub use check::Check;
 pub use decomposition::Formulation;
-pub use design::{certify_json, lmi_settings, max_delay, synthesize, CertifyReport, DesignProblem, DesignReport, SearchOptions};
+pub use design::{
+    certify_json, lmi_settings, max_delay, synthesize, CertifyReport, DesignProblem, DesignReport, SearchOptions,
+};
 pub use error::{AnalysisError, Result};
 pub use lemma2::{Lemma2, PerpConvention};
 pub use search::{Algorithm, FastParameters, PrintedParameters, Progress, Stop};

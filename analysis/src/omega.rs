@@ -33,14 +33,8 @@ pub fn omega(l: &Lemma2, k: f64, beta: f64, delta: f64, m: &Multipliers) -> Ball
     let sizes = [nb2, nb2 + 2 * n, nb2 + n];
     let offsets = [0, sizes[0], sizes[0] + sizes[1]];
     let mut out = BallMatrix::zeros(omega_size(n), omega_size(n));
-    let blocks = [
-        (0, 0, omega11),
-        (0, 1, omega12),
-        (0, 2, omega13),
-        (1, 1, w1.neg()),
-        (1, 2, omega23),
-        (2, 2, w2.neg()),
-    ];
+    let blocks =
+        [(0, 0, omega11), (0, 1, omega12), (0, 2, omega13), (1, 1, w1.neg()), (1, 2, omega23), (2, 2, w2.neg())];
     for (r, c, block) in blocks {
         if r != c {
             out.set_block(offsets[c], offsets[r], &block.transpose());

@@ -667,8 +667,7 @@ impl GainEvaluator {
     /// The δ_max at K interpolated (linearly in log K, or extrapolated) from the two nearest
     /// evaluated gains, with the nearest one's margin model; δ = 1/(NK) at first.
     fn guess(&self, k: f64) -> DelayGuess {
-        let mut near: Vec<&DelaySearch> =
-            self.evaluated.iter().map(|(d, _)| d).filter(|d| d.delta_max > 0.0).collect();
+        let mut near: Vec<&DelaySearch> = self.evaluated.iter().map(|(d, _)| d).filter(|d| d.delta_max > 0.0).collect();
         near.sort_by(|a, b| (a.k / k).ln().abs().total_cmp(&(b.k / k).ln().abs()));
         let delta = match near[..] {
             [] => 1.0 / (self.n as f64 * k),

@@ -66,4 +66,3 @@ pub fn written_out_form(
     }
     total
 }
-

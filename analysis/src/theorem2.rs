@@ -71,12 +71,5 @@ pub fn decide(data: &LmiData, formulation: Formulation, settings: &SdpSettings) 
     let certificate = Certificate::new(data, units.multipliers_to_si(&system.vars.multipliers(x)));
     let check = if solver_margin > 0.0 { Some(certify(&certificate, false)?) } else { None };
     let feasible = check.is_some_and(|c| c.rigorous);
-    Ok(Decision {
-        feasible,
-        solver_margin,
-        certificate: feasible.then_some(certificate),
-        check,
-        status,
-        iterations,
-    })
+    Ok(Decision { feasible, solver_margin, certificate: feasible.then_some(certificate), check, status, iterations })
 }

@@ -83,7 +83,8 @@ mod tests {
         let m_si = units.multipliers_to_si(&m_scaled);
         let omega_si = omega(&Lemma2::new(&si.formation, si.h).unwrap(), si.k, si.beta, si.delta, &m_si).mid;
         let omega_scaled =
-            omega(&Lemma2::new(&scaled.formation, scaled.h).unwrap(), scaled.k, scaled.beta, scaled.delta, &m_scaled).mid;
+            omega(&Lemma2::new(&scaled.formation, scaled.h).unwrap(), scaled.k, scaled.beta, scaled.delta, &m_scaled)
+                .mid;
         let (l, t) = (units.length, units.time);
         let nb2 = 2 * n * (n - 1);
         let c = DVector::from_iterator(

@@ -18,7 +18,8 @@ fn circle(n: usize) -> DesignProblem {
 #[test]
 fn designed_gains_match_example_1_within_15_percent() {
     let paper_says = [(4, 5.0e-3), (6, 3.3e-3), (8, 2.6e-3)];
-    let options = SearchOptions { fast: FastParameters { k_tolerance: 0.02, ..Default::default() }, ..Default::default() };
+    let options =
+        SearchOptions { fast: FastParameters { k_tolerance: 0.02, ..Default::default() }, ..Default::default() };
     for (n, paper_k) in paper_says {
         let r = synthesize(&circle(n), &options, &mut |_| {}).unwrap();
         assert_eq!(r.stop, Stop::Converged);
@@ -35,8 +36,9 @@ fn designed_gains_match_example_1_within_15_percent() {
 fn printed_and_fast_algorithm_1_agree() {
     let p = circle(4);
     for k in [4e-3, 5e-3] {
-        let printed = max_delay(&p, k, &SearchOptions { algorithm: Algorithm::Printed, ..Default::default() }, &mut |_| {})
-            .unwrap();
+        let printed =
+            max_delay(&p, k, &SearchOptions { algorithm: Algorithm::Printed, ..Default::default() }, &mut |_| {})
+                .unwrap();
         let fast = max_delay(&p, k, &SearchOptions::default(), &mut |_| {}).unwrap();
         let upper = fast.delta_upper.unwrap();
         assert!(printed.delta_max < upper && printed.delta_max > fast.delta_max * (1.0 - 0.02), "{printed:?} {fast:?}");
@@ -49,7 +51,8 @@ fn printed_and_fast_algorithm_1_agree() {
 #[test]
 fn printed_and_fast_algorithm_2_agree() {
     let p = circle(3);
-    let printed = synthesize(&p, &SearchOptions { algorithm: Algorithm::Printed, ..Default::default() }, &mut |_| {}).unwrap();
+    let printed =
+        synthesize(&p, &SearchOptions { algorithm: Algorithm::Printed, ..Default::default() }, &mut |_| {}).unwrap();
     let fast = synthesize(&p, &SearchOptions::default(), &mut |_| {}).unwrap();
     assert!((printed.k / fast.k - 1.0).abs() < 0.02, "K: printed {:.4e}, fast {:.4e}", printed.k, fast.k);
     assert!((printed.delta_max / fast.delta_max - 1.0).abs() < 0.02, "δ: {} vs {}", printed.delta_max, fast.delta_max);

@@ -14,7 +14,13 @@ fn smaller_h_gives_smaller_delay_but_the_same_best_gain() {
     let (full, half): (Vec<&FigurePoint>, Vec<&FigurePoint>) = rows.iter().partition(|r| r.h_fraction == 1.0);
     for (a, b) in full.iter().zip(&half) {
         assert_eq!(a.k, b.k);
-        assert!(b.delta_upper.unwrap() < a.delta_max, "K = {}: H/2 must certify less ({} vs {})", a.k, b.delta_max, a.delta_max);
+        assert!(
+            b.delta_upper.unwrap() < a.delta_max,
+            "K = {}: H/2 must certify less ({} vs {})",
+            a.k,
+            b.delta_max,
+            a.delta_max
+        );
     }
     let best = |curve: &[&FigurePoint]| curve.iter().max_by(|a, b| a.delta_max.total_cmp(&b.delta_max)).unwrap().k;
     assert_eq!(best(&full), 5e-3);

@@ -34,7 +34,12 @@ fn printed_omega_and_decomposed_system_agree_at_n4() {
         let hi = r.delta_upper.expect("bracketed");
         let below = decide(&p.at(k, r.delta_max * 0.99).unwrap(), Formulation::Full, &lmi_settings()).unwrap();
         let above = decide(&p.at(k, hi * 1.01).unwrap(), Formulation::Full, &lmi_settings()).unwrap();
-        assert!(below.feasible, "K = {k}: printed Ω infeasible at {} (decomposed δ_max {})", r.delta_max * 0.99, r.delta_max);
+        assert!(
+            below.feasible,
+            "K = {k}: printed Ω infeasible at {} (decomposed δ_max {})",
+            r.delta_max * 0.99,
+            r.delta_max
+        );
         assert!(!above.feasible, "K = {k}: printed Ω feasible at {} (decomposed bound {hi})", hi * 1.01);
     }
 }

@@ -42,7 +42,9 @@ fn block_structure_and_coupling_match_the_fully_split_lmi() {
                 "laplacian"
             }
         };
-        let kinds = |v: usize| -> Vec<&str> { touch.get(&v).map(|ks| ks.iter().map(|&k| kind(k)).collect()).unwrap_or_default() };
+        let kinds = |v: usize| -> Vec<&str> {
+            touch.get(&v).map(|ks| ks.iter().map(|&k| kind(k)).collect()).unwrap_or_default()
+        };
         let base = n; // µ and x_2..x_N come first
         for a in 0..pairs {
             let s = base + 3 * a;

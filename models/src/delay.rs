@@ -129,7 +129,11 @@ impl ReplayTable {
                 return Err(ModelError::Replay(format!("times must increase strictly (row {})", k + 1)));
             }
             if row.len() != pairs {
-                return Err(ModelError::WrongLength { what: "replay delays per row".into(), expected: pairs, got: row.len() });
+                return Err(ModelError::WrongLength {
+                    what: "replay delays per row".into(),
+                    expected: pairs,
+                    got: row.len(),
+                });
             }
             for (a, v) in row.iter().enumerate() {
                 bounds.check(a, *v)?;
@@ -184,7 +188,11 @@ impl DelayPattern {
             Self::Constant { tau } => bounds.check(0, *tau).map(|_| ()),
             Self::PerPair { taus } => {
                 if taus.len() != pairs {
-                    return Err(ModelError::WrongLength { what: "per-pair delays".into(), expected: pairs, got: taus.len() });
+                    return Err(ModelError::WrongLength {
+                        what: "per-pair delays".into(),
+                        expected: pairs,
+                        got: taus.len(),
+                    });
                 }
                 taus.iter().enumerate().try_for_each(|(a, v)| bounds.check(a, *v).map(|_| ()))
             }

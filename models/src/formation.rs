@@ -42,12 +42,7 @@ impl Formation {
         for i in 0..points.len() {
             for j in i + 1..points.len() {
                 if points[i] == points[j] {
-                    return Err(ModelError::CoincidentPoints {
-                        i: i + 1,
-                        j: j + 1,
-                        x: points[i].x,
-                        y: points[i].y,
-                    });
+                    return Err(ModelError::CoincidentPoints { i: i + 1, j: j + 1, x: points[i].x, y: points[i].y });
                 }
             }
         }

@@ -18,4 +18,6 @@ pub use delay::{DelayBounds, DelayPattern, ReplayTable};
 pub use error::{ModelError, Result};
 pub use formation::{Formation, PairOrder, Vec2};
 pub use frames::Frames;
-pub use sim::{simulate, simulate_pattern, DelaySchedule, InitialHistory, Past, PatternSchedule, SimOptions, System, Trajectory};
+pub use sim::{
+    simulate, simulate_pattern, DelaySchedule, InitialHistory, Past, PatternSchedule, SimOptions, System, Trajectory,
+};

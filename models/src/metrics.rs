@@ -57,8 +57,11 @@ pub fn assumption1_sum_in_frame(q: &[Vec2], f: &Formation, theta: f64) -> f64 {
 /// Least-squares decay rate `r` of `y(t) ≈ y0 e^{−r t}` over the samples with `t ≥ t_start`
 /// and `y` above `floor` (below it, rounding dominates). `None` with fewer than 3 samples.
 pub fn fitted_decay_rate(samples: &[(f64, f64)], t_start: f64, floor: f64) -> Option<f64> {
-    let pts: Vec<(f64, f64)> =
-        samples.iter().filter(|(t, y)| *t >= t_start && *y > floor && y.is_finite()).map(|(t, y)| (*t, y.ln())).collect();
+    let pts: Vec<(f64, f64)> = samples
+        .iter()
+        .filter(|(t, y)| *t >= t_start && *y > floor && y.is_finite())
+        .map(|(t, y)| (*t, y.ln()))
+        .collect();
     if pts.len() < 3 {
         return None;
     }
@@ -76,7 +79,8 @@ mod tests {
     #[test]
     fn factored_cost_equals_the_double_sum() {
         let f = Formation::twelve();
-        let q: Vec<Vec2> = (0..12).map(|k| Vec2::new((k as f64 * 1.3).sin() * 5.0, (k as f64 * 0.7).cos() * 4.0)).collect();
+        let q: Vec<Vec2> =
+            (0..12).map(|k| Vec2::new((k as f64 * 1.3).sin() * 5.0, (k as f64 * 0.7).cos() * 4.0)).collect();
         for &a in &[0.0, 0.4, -2.0] {
             let direct: f64 = (0..12)
                 .flat_map(|k| (0..12).map(move |j| (k, j)))
@@ -84,14 +88,16 @@ mod tests {
                 .sum();
             assert!((cost(&q, &f, a) - direct).abs() < 1e-9 * direct);
         }
-        let direct: f64 = (0..12).flat_map(|k| (0..12).map(move |j| (k, j))).map(|(k, j)| (q[k] - q[j]).dot(&f.c(k, j))).sum();
+        let direct: f64 =
+            (0..12).flat_map(|k| (0..12).map(move |j| (k, j))).map(|(k, j)| (q[k] - q[j]).dot(&f.c(k, j))).sum();
         assert!((assumption1_sum(&q, &f) - direct).abs() < 1e-9 * direct.abs());
     }
 
     #[test]
     fn best_alpha_minimises_the_cost() {
         let f = Formation::circle(6, 6.0).unwrap();
-        let q: Vec<Vec2> = f.points().iter().enumerate().map(|(k, c)| rot(2.5) * c + Vec2::new(0.3 * k as f64, 0.0)).collect();
+        let q: Vec<Vec2> =
+            f.points().iter().enumerate().map(|(k, c)| rot(2.5) * c + Vec2::new(0.3 * k as f64, 0.0)).collect();
         let a = best_alpha(&q, &f);
         for d in [-1e-3, 1e-3] {
             assert!(cost(&q, &f, a) < cost(&q, &f, a + d));

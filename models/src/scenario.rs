@@ -193,7 +193,10 @@ impl FormationSpec {
         match self.kind.as_str() {
             "circle" => {
                 only("formation", "circle", &present, &["n", "radius"])?;
-                Formation::circle(need(&self.n, "n", "formation", "circle")?, need(&self.radius, "radius", "formation", "circle")?)
+                Formation::circle(
+                    need(&self.n, "n", "formation", "circle")?,
+                    need(&self.radius, "radius", "formation", "circle")?,
+                )
             }
             "points" => {
                 only("formation", "points", &present, &["points"])?;
@@ -233,7 +236,8 @@ impl FramesSpec {
 
 impl InitialSpec {
     pub fn build(&self, n: usize) -> Result<Vec<Vec2>> {
-        let present = [("seed", self.seed.is_some()), ("d_max", self.d_max.is_some()), ("points", self.points.is_some())];
+        let present =
+            [("seed", self.seed.is_some()), ("d_max", self.d_max.is_some()), ("points", self.points.is_some())];
         match self.kind.as_str() {
             "paper" => {
                 only("initial", "paper", &present, &["seed", "d_max"])?;
@@ -289,15 +293,24 @@ impl DelaySpec {
             }
             "random" => {
                 only("delay", kind, &present, &["seed", "dwell"])?;
-                DelayPattern::Random { seed: need(&self.seed, "seed", "delay", kind)?, dwell: need(&self.dwell, "dwell", "delay", kind)? }
+                DelayPattern::Random {
+                    seed: need(&self.seed, "seed", "delay", kind)?,
+                    dwell: need(&self.dwell, "dwell", "delay", kind)?,
+                }
             }
             "square" => {
                 only("delay", kind, &present, &["half_period", "seed"])?;
-                DelayPattern::Square { half_period: need(&self.half_period, "half_period", "delay", kind)?, seed: self.seed }
+                DelayPattern::Square {
+                    half_period: need(&self.half_period, "half_period", "delay", kind)?,
+                    seed: self.seed,
+                }
             }
             "sinusoid" => {
                 only("delay", kind, &present, &["period", "seed"])?;
-                DelayPattern::Sinusoid { period: need(&self.period, "period", "delay", kind)?, seed: self.seed.unwrap_or(0) }
+                DelayPattern::Sinusoid {
+                    period: need(&self.period, "period", "delay", kind)?,
+                    seed: self.seed.unwrap_or(0),
+                }
             }
             "replay" => {
                 only("delay", kind, &present, &["file"])?;
@@ -355,7 +368,9 @@ impl ScenarioFile {
                 "simulation",
                 "constant_velocity",
             )?)),
-            other => return Err(err(format!("[simulation] unknown history \"{other}\" (use rest or constant_velocity)"))),
+            other => {
+                return Err(err(format!("[simulation] unknown history \"{other}\" (use rest or constant_velocity)")))
+            }
         };
         if s.output_every == 0 {
             return Err(err("[simulation] output_every must be at least 1"));

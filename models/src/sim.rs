@@ -41,7 +41,11 @@ impl System {
         let n = self.formation.n();
         self.frames.check_len(n)?;
         if self.initial.len() != n {
-            return Err(ModelError::WrongLength { what: "initial positions".into(), expected: n, got: self.initial.len() });
+            return Err(ModelError::WrongLength {
+                what: "initial positions".into(),
+                expected: n,
+                got: self.initial.len(),
+            });
         }
         for (i, q) in self.initial.iter().enumerate() {
             finite(&format!("initial x of agent {}", i + 1), q.x)?;
@@ -58,7 +62,10 @@ impl System {
         positive("dt", self.dt)?;
         positive("duration", self.duration)?;
         if self.duration / self.dt > 1e9 {
-            return Err(ModelError::Scenario(format!("duration / dt = {:e} steps is too many", self.duration / self.dt)));
+            return Err(ModelError::Scenario(format!(
+                "duration / dt = {:e} steps is too many",
+                self.duration / self.dt
+            )));
         }
         Ok(())
     }
@@ -103,7 +110,14 @@ impl PatternSchedule {
             DelayPattern::Random { seed, dwell } => (0..pairs).map(|a| random_phase(*seed, a, *dwell)).collect(),
             _ => Vec::new(),
         };
-        Ok(Self { pattern, bounds, phases, segments: vec![u64::MAX; pairs], recheck: vec![f64::NEG_INFINITY; pairs], filled: false })
+        Ok(Self {
+            pattern,
+            bounds,
+            phases,
+            segments: vec![u64::MAX; pairs],
+            recheck: vec![f64::NEG_INFINITY; pairs],
+            filled: false,
+        })
     }
 
     pub fn pattern(&self) -> &DelayPattern {
@@ -271,7 +285,17 @@ fn interpolate(rows: &[f64], n: usize, last: usize, dt: f64, i: usize, s: f64, b
 /// interpolating both agents with one index computation.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn relative_at(rows: &[f64], w: usize, last: usize, inv_dt: f64, s: f64, j: usize, i: usize, q0: &[Vec2], v: &[Vec2]) -> Vec2 {
+fn relative_at(
+    rows: &[f64],
+    w: usize,
+    last: usize,
+    inv_dt: f64,
+    s: f64,
+    j: usize,
+    i: usize,
+    q0: &[Vec2],
+    v: &[Vec2],
+) -> Vec2 {
     if s < 0.0 {
         return q0[j] - q0[i] + (v[j] - v[i]) * s;
     }
@@ -417,6 +441,7 @@ pub fn simulate_pattern(
     bounds: DelayBounds,
     options: SimOptions,
 ) -> Result<Trajectory> {
-    let mut schedule = PatternSchedule::new(pattern.clone(), bounds, system.formation.n() * (system.formation.n() - 1))?;
+    let mut schedule =
+        PatternSchedule::new(pattern.clone(), bounds, system.formation.n() * (system.formation.n() - 1))?;
     simulate(system, &mut schedule, options)
 }

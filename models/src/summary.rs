@@ -86,7 +86,10 @@ pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
         .collect();
     let e0 = every_step[0].1;
     let t_start = if ctrl.bounds().hi() < 0.5 * sc.system.duration { ctrl.bounds().hi() } else { 0.0 };
-    let max_u = (0..tr.steps()).flat_map(|k| (0..tr.n()).map(move |i| (k, i))).map(|(k, i)| tr.u(k, i).norm()).fold(0.0, f64::max);
+    let max_u = (0..tr.steps())
+        .flat_map(|k| (0..tr.n()).map(move |i| (k, i)))
+        .map(|(k, i)| tr.u(k, i).norm())
+        .fold(0.0, f64::max);
     RunSummary {
         name: sc.name.clone(),
         n: tr.n(),
@@ -106,7 +109,6 @@ pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
         diverged: tr.diverged(),
     }
 }
-
 
 /// Simulates a scenario with its own delay pattern and samples it at its output rate.
 pub fn run_scenario(sc: &Scenario) -> crate::Result<(Trajectory, Samples, RunSummary)> {

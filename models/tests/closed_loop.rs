@@ -236,7 +236,11 @@ fn the_step_schedule_gives_exactly_the_random_access_delays() {
         let tr = simulate_pattern(&sys, &pattern, b, SimOptions { record_delays: true }).unwrap();
         for k in 0..tr.steps() {
             for a in 0..12 {
-                assert_eq!(tr.tau(k, a).unwrap().to_bits(), pattern.tau(&b, a, tr.time(k)).to_bits(), "{pattern:?} k={k} a={a}");
+                assert_eq!(
+                    tr.tau(k, a).unwrap().to_bits(),
+                    pattern.tau(&b, a, tr.time(k)).to_bits(),
+                    "{pattern:?} k={k} a={a}"
+                );
             }
         }
     }

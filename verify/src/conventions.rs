@@ -21,9 +21,9 @@ fn cost_by_definition(q: &[Vec2], f: &Formation, a: f64) -> f64 {
 fn argmin_by_search(q: &[Vec2], f: &Formation) -> f64 {
     let grid = 3600;
     let step = 2.0 * std::f64::consts::PI / grid as f64;
-    let best = (0..grid).map(|s| -std::f64::consts::PI + s as f64 * step).min_by(|a, b| {
-        cost_by_definition(q, f, *a).total_cmp(&cost_by_definition(q, f, *b))
-    });
+    let best = (0..grid)
+        .map(|s| -std::f64::consts::PI + s as f64 * step)
+        .min_by(|a, b| cost_by_definition(q, f, *a).total_cmp(&cost_by_definition(q, f, *b)));
     let (mut lo, mut hi) = (best.unwrap_or(0.0) - step, best.unwrap_or(0.0) + step);
     let g = 0.5 * (5f64.sqrt() - 1.0);
     for _ in 0..80 {
@@ -92,8 +92,14 @@ pub fn check_perp_sign(profile: Profile) -> ClaimReport {
         log_y: true,
         kind: FigureKind::Lines,
         series: vec![
-            ("corrected c⊥ = [−c^y, c^x]".into(), corrected.1.t.iter().copied().zip(corrected.1.cost_ratio.iter().copied()).collect()),
-            ("printed c⊥ = [c^y, −c^x]".into(), printed.1.t.iter().copied().zip(printed.1.cost_ratio.iter().copied()).collect()),
+            (
+                "corrected c⊥ = [−c^y, c^x]".into(),
+                corrected.1.t.iter().copied().zip(corrected.1.cost_ratio.iter().copied()).collect(),
+            ),
+            (
+                "printed c⊥ = [c^y, −c^x]".into(),
+                printed.1.t.iter().copied().zip(printed.1.cost_ratio.iter().copied()).collect(),
+            ),
         ],
     });
     let tolerance = 1e-6;
@@ -107,9 +113,12 @@ pub fn check_perp_sign(profile: Profile) -> ClaimReport {
                     sig(printed_err, 4),
                     printed_f.n()
                 ),
-                parameters: [("positions".to_string(), points.join(", ")), ("agents".to_string(), printed_f.n().to_string())]
-                    .into_iter()
-                    .collect(),
+                parameters: [
+                    ("positions".to_string(), points.join(", ")),
+                    ("agents".to_string(), printed_f.n().to_string()),
+                ]
+                .into_iter()
+                .collect(),
                 scenario: Some(file.to_toml()),
                 replay: None,
             },

@@ -36,7 +36,15 @@ pub fn proof_multipliers(f: &Formation, k: f64, beta: f64, h: f64) -> Multiplier
 }
 
 fn certificate(f: &Formation, k: f64, beta: f64, delta: f64, h: f64, m: &Multipliers) -> Certificate {
-    Certificate { n: f.n(), k, beta, delta, h, points: f.points().iter().map(|p| [p.x, p.y]).collect(), multipliers: m.clone() }
+    Certificate {
+        n: f.n(),
+        k,
+        beta,
+        delta,
+        h,
+        points: f.points().iter().map(|p| [p.x, p.y]).collect(),
+        multipliers: m.clone(),
+    }
 }
 
 fn proven(f: &Formation, k: f64, beta: f64, delta: f64, h: f64, m: &Multipliers) -> bool {
@@ -81,7 +89,14 @@ pub fn check(profile: Profile) -> ClaimReport {
     let below: Vec<f64> = vec![0.5, 0.9, 1.0];
     let mut proof_table = Table {
         caption: "Route 1: the proof's explicit multipliers (no solver), checked rigorously".into(),
-        header: vec!["formation".into(), "K / (β/N)".into(), "µ".into(), "w1".into(), "proven at δ = 0".into(), "same multipliers proven up to δ [s]".into()],
+        header: vec![
+            "formation".into(),
+            "K / (β/N)".into(),
+            "µ".into(),
+            "w1".into(),
+            "proven at δ = 0".into(),
+            "same multipliers proven up to δ [s]".into(),
+        ],
         rows: vec![],
     };
     let mut grid_table = Table {
@@ -104,7 +119,14 @@ pub fn check(profile: Profile) -> ClaimReport {
                 let star = if at_zero { continuity_delta(f, k, beta, h, &m) } else { 0.0 };
                 proofs_hold &= at_zero && star > 0.0;
                 smallest_star = smallest_star.min(star);
-                proof_table.rows.push(vec![name.clone(), format!("{factor}"), sig(m.mu, 3), sig(m.s[0][0][0], 3), at_zero.to_string(), sig(star, 3)]);
+                proof_table.rows.push(vec![
+                    name.clone(),
+                    format!("{factor}"),
+                    sig(m.mu, 3),
+                    sig(m.s[0][0][0], 3),
+                    at_zero.to_string(),
+                    sig(star, 3),
+                ]);
             }
             let rep = max_delay(&problem, k, &options, &mut |_| {});
             let (delta, solves) = rep.as_ref().map_or((f64::NAN, 0), |d| (d.delta_max, d.lmi_solves));
@@ -116,15 +138,26 @@ pub fn check(profile: Profile) -> ClaimReport {
             let rep = max_delay(&problem, k, &options, &mut |_| {});
             let delta = rep.as_ref().map_or(f64::NAN, |d| d.delta_max);
             below_infeasible &= delta == 0.0;
-            let label = if delta == 0.0 { "0 (infeasible)".to_string() } else { format!("{} (NOT infeasible)", sig(delta, 3)) };
-            grid_table.rows.push(vec![name.clone(), format!("{factor}"), sig(k, 4), label, rep.map_or(0, |d| d.lmi_solves).to_string()]);
+            let label =
+                if delta == 0.0 { "0 (infeasible)".to_string() } else { format!("{} (NOT infeasible)", sig(delta, 3)) };
+            grid_table.rows.push(vec![
+                name.clone(),
+                format!("{factor}"),
+                sig(k, 4),
+                label,
+                rep.map_or(0, |d| d.lmi_solves).to_string(),
+            ]);
         }
     }
     r.tables.push(proof_table);
     r.tables.push(grid_table);
     r.numbers.insert("smallest continuity δ* of the explicit certificates [s]".into(), smallest_star);
     let ok = ok && proofs_hold && below_infeasible;
-    r.verdict = if ok { Verdict::Verified } else { Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() } };
+    r.verdict = if ok {
+        Verdict::Verified
+    } else {
+        Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() }
+    };
     r.key_number = format!(
         "explicit certificates {} at δ = 0 and up to δ* ≥ {} s; K ≤ β/N {}",
         if proofs_hold { "proven" } else { "NOT all proven" },

@@ -4,7 +4,9 @@
 use crate::adversary::GreedyAdversary;
 use pfc_models::initial::paper_random;
 use pfc_models::metrics::{error_norm_sq, fitted_decay_rate};
-use pfc_models::scenario::{ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec};
+use pfc_models::scenario::{
+    ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec,
+};
 use pfc_models::{
     simulate, Controller, DelayBounds, DelayPattern, DelaySchedule, Formation, Frames, InitialHistory, PatternSchedule,
     PerpConvention, SimOptions, System, Trajectory,
@@ -16,7 +18,9 @@ use serde::Serialize;
 pub enum DelayKind {
     Pattern(DelayPattern),
     /// [`GreedyAdversary`] deciding every `every` steps.
-    Adversary { every: usize },
+    Adversary {
+        every: usize,
+    },
 }
 
 /// One closed-loop run and its decay.
@@ -50,7 +54,8 @@ impl TrialSetup {
             formation: self.formation.clone(),
             frames: Frames::seeded(n, seed),
             initial: paper_random(n, 15.0, seed).expect("D_max = 15 is valid"),
-            controller: Controller::new(self.gain, self.gamma, PerpConvention::Corrected, self.bounds).expect("checked gains"),
+            controller: Controller::new(self.gain, self.gamma, PerpConvention::Corrected, self.bounds)
+                .expect("checked gains"),
             history: InitialHistory::AtRest,
             duration: self.duration,
             dt: self.dt,
@@ -63,7 +68,9 @@ impl TrialSetup {
         let pairs = self.formation.n() * (self.formation.n() - 1);
         let mut schedule: Box<dyn DelaySchedule> = match kind {
             DelayKind::Pattern(p) => Box::new(PatternSchedule::new(p.clone(), self.bounds, pairs)?),
-            DelayKind::Adversary { every } => Box::new(GreedyAdversary::new(self.formation.clone(), self.bounds, *every)),
+            DelayKind::Adversary { every } => {
+                Box::new(GreedyAdversary::new(self.formation.clone(), self.bounds, *every))
+            }
         };
         let tr = simulate(&sys, schedule.as_mut(), SimOptions { record_delays: record })?;
         let trial = measure(&tr, &self.formation, kind.clone(), seed, self.bounds.hi());

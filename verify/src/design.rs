@@ -31,8 +31,18 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
          1.6e-2 (β = 0.1) for Example 2's 12-agent shape.",
     );
     let mut t = Table {
-        caption: "Paper vs this toolkit (fast search, decomposed LMI, H = Σ‖c_ji‖²; every δ_max rigorously certified)".into(),
-        header: vec!["formation".into(), "β".into(), "paper: K".into(), "ours: K".into(), "difference".into(), "ours: δ_max [s]".into(), "ours: 2β/N".into(), "LMI solves".into()],
+        caption: "Paper vs this toolkit (fast search, decomposed LMI, H = Σ‖c_ji‖²; every δ_max rigorously certified)"
+            .into(),
+        header: vec![
+            "formation".into(),
+            "β".into(),
+            "paper: K".into(),
+            "ours: K".into(),
+            "difference".into(),
+            "ours: δ_max [s]".into(),
+            "ours: 2β/N".into(),
+            "LMI solves".into(),
+        ],
         rows: vec![],
     };
     let mut worst = 0.0_f64;
@@ -110,14 +120,28 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
     let problem = DesignProblem::new(f.clone(), 0.01, None).expect("valid");
     let mut t = Table {
         caption: "Algorithm 2, N = 4 circle, β = 0.01: printed vs fast".into(),
-        header: vec!["algorithm".into(), "K".into(), "δ_max [s]".into(), "LMI solves".into(), "iterations".into(), "paper says".into()],
+        header: vec![
+            "algorithm".into(),
+            "K".into(),
+            "δ_max [s]".into(),
+            "LMI solves".into(),
+            "iterations".into(),
+            "paper says".into(),
+        ],
         rows: vec![],
     };
     let algorithms: Vec<Algorithm> = profile.pick(vec![Algorithm::Fast], vec![Algorithm::Printed, Algorithm::Fast]);
     for a in algorithms {
         if let Ok(rep) = synthesize(&problem, &options(a), &mut |_| {}) {
             let label = if a == Algorithm::Printed { "printed" } else { "fast" };
-            t.rows.push(vec![label.into(), sig(rep.k, 4), sig(rep.delta_max, 4), rep.lmi_solves.to_string(), rep.iterations.to_string(), if a == Algorithm::Printed { "200–300 solves, 15–25 iterations".into() } else { "—".into() }]);
+            t.rows.push(vec![
+                label.into(),
+                sig(rep.k, 4),
+                sig(rep.delta_max, 4),
+                rep.lmi_solves.to_string(),
+                rep.iterations.to_string(),
+                if a == Algorithm::Printed { "200–300 solves, 15–25 iterations".into() } else { "—".into() },
+            ]);
             r.numbers.insert(format!("{label}: LMI solves"), rep.lmi_solves as f64);
             r.numbers.insert(format!("{label}: iterations"), rep.iterations as f64);
         }
@@ -129,7 +153,8 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
     let k = 2.0 * beta / 4.0;
     let printed = max_delay(&small_beta, k, &options(Algorithm::Printed), &mut |_| {});
     let fast = max_delay(&small_beta, k, &options(Algorithm::Fast), &mut |_| {});
-    let (dp, df) = (printed.as_ref().map_or(f64::NAN, |d| d.delta_max), fast.as_ref().map_or(f64::NAN, |d| d.delta_max));
+    let (dp, df) =
+        (printed.as_ref().map_or(f64::NAN, |d| d.delta_max), fast.as_ref().map_or(f64::NAN, |d| d.delta_max));
     r.numbers.insert("β = 0.004: Algorithm 1 printed δ [s]".into(), dp);
     r.numbers.insert("β = 0.004: certified δ_max (fast) [s]".into(), df);
     r.tables.push(Table {
@@ -161,9 +186,10 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
         Verdict::Verified
     };
     r.key_number = format!("Algorithm 1 stops at {} s where {} s is certified (β = {beta})", sig(dp, 4), sig(df, 4));
-    r.method = "The printed algorithms, step by step, with the paper's parameters (p_max, which the paper omits: 1000 for \
+    r.method =
+        "The printed algorithms, step by step, with the paper's parameters (p_max, which the paper omits: 1000 for \
                 Algorithm 1, 25 for Algorithm 2), each LMI solve counted, against the fast search on the same LMI."
-        .into();
+            .into();
     r.notes.push(
         "Algorithm 1 walks up from δ* in steps of Δδ = 1 s, so each call costs about δ_max solves: ~50 calls of ~50 s \
          make the printed Algorithm 2 cost far more than the 200–300 solves the paper reports. Algorithm 2 can also \
@@ -175,7 +201,12 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
     r
 }
 
-fn lines(points: &[FigurePoint], x: impl Fn(&FigurePoint) -> f64, y: impl Fn(&FigurePoint) -> f64, group: impl Fn(&FigurePoint) -> String) -> Vec<(String, Vec<(f64, f64)>)> {
+fn lines(
+    points: &[FigurePoint],
+    x: impl Fn(&FigurePoint) -> f64,
+    y: impl Fn(&FigurePoint) -> f64,
+    group: impl Fn(&FigurePoint) -> String,
+) -> Vec<(String, Vec<(f64, f64)>)> {
     let mut out: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
     for p in points {
         let g = group(p);
@@ -187,8 +218,23 @@ fn lines(points: &[FigurePoint], x: impl Fn(&FigurePoint) -> f64, y: impl Fn(&Fi
     out
 }
 
-fn fig(file: &str, title: &str, x_label: &str, y_label: &str, log_y: bool, series: Vec<(String, Vec<(f64, f64)>)>) -> Figure {
-    Figure { file: file.into(), title: title.into(), x_label: x_label.into(), y_label: y_label.into(), log_y, kind: FigureKind::Lines, series }
+fn fig(
+    file: &str,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    log_y: bool,
+    series: Vec<(String, Vec<(f64, f64)>)>,
+) -> Figure {
+    Figure {
+        file: file.into(),
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        log_y,
+        kind: FigureKind::Lines,
+        series,
+    }
 }
 
 /// Figs 2, 3 and 6 recomputed.
@@ -204,21 +250,65 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     let h_fractions = profile.pick(vec![1.0], vec![1.0, 0.5]);
     let versus_n = designs_versus_n(&ns, 6.0, 0.01, &h_fractions, &opt, &mut |_| {}).unwrap_or_default();
     let betas = profile.pick(vec![0.01], vec![0.005, 0.01, 0.02, 0.05, 0.1]);
-    let versus_beta = designs_versus_beta(&Formation::circle(4, 6.0).expect("valid"), &betas, &[1.0], &opt, &mut |_| {}).unwrap_or_default();
+    let versus_beta =
+        designs_versus_beta(&Formation::circle(4, 6.0).expect("valid"), &betas, &[1.0], &opt, &mut |_| {})
+            .unwrap_or_default();
     let h_label = |p: &FigurePoint| format!("H × {}", p.h_fraction);
-    r.figures.push(fig("fig2-k-vs-n.svg", "Fig. 2: designed K vs N (circles, β = 0.01)", "N", "K [1/s]", true, lines(&versus_n, |p| p.n as f64, |p| p.k, h_label)));
-    r.figures.push(fig("fig2-delta-vs-n.svg", "Fig. 2: δ_max vs N (circles, β = 0.01)", "N", "δ_max [s]", false, lines(&versus_n, |p| p.n as f64, |p| p.delta_max, h_label)));
-    r.figures.push(fig("fig2-k-vs-beta.svg", "Fig. 2: designed K vs β (N = 4)", "β [1/s]", "K [1/s]", true, lines(&versus_beta, |p| p.beta, |p| p.k, |_| "N = 4".into())));
-    r.figures.push(fig("fig2-delta-vs-beta.svg", "Fig. 2: δ_max vs β (N = 4)", "β [1/s]", "δ_max [s]", true, lines(&versus_beta, |p| p.beta, |p| p.delta_max, |_| "N = 4".into())));
+    r.figures.push(fig(
+        "fig2-k-vs-n.svg",
+        "Fig. 2: designed K vs N (circles, β = 0.01)",
+        "N",
+        "K [1/s]",
+        true,
+        lines(&versus_n, |p| p.n as f64, |p| p.k, h_label),
+    ));
+    r.figures.push(fig(
+        "fig2-delta-vs-n.svg",
+        "Fig. 2: δ_max vs N (circles, β = 0.01)",
+        "N",
+        "δ_max [s]",
+        false,
+        lines(&versus_n, |p| p.n as f64, |p| p.delta_max, h_label),
+    ));
+    r.figures.push(fig(
+        "fig2-k-vs-beta.svg",
+        "Fig. 2: designed K vs β (N = 4)",
+        "β [1/s]",
+        "K [1/s]",
+        true,
+        lines(&versus_beta, |p| p.beta, |p| p.k, |_| "N = 4".into()),
+    ));
+    r.figures.push(fig(
+        "fig2-delta-vs-beta.svg",
+        "Fig. 2: δ_max vs β (N = 4)",
+        "β [1/s]",
+        "δ_max [s]",
+        true,
+        lines(&versus_beta, |p| p.beta, |p| p.delta_max, |_| "N = 4".into()),
+    ));
     r.data.push(("fig2-versus-n.csv".into(), csv(&versus_n)));
     r.data.push(("fig2-versus-beta.csv".into(), csv(&versus_beta)));
     let mut t = Table {
         caption: "Designs: Fig. 2's data".into(),
-        header: vec!["N".into(), "β".into(), "H / Σ‖c_ji‖²".into(), "K".into(), "δ_max [s]".into(), "LMI solves".into()],
+        header: vec![
+            "N".into(),
+            "β".into(),
+            "H / Σ‖c_ji‖²".into(),
+            "K".into(),
+            "δ_max [s]".into(),
+            "LMI solves".into(),
+        ],
         rows: vec![],
     };
     for p in versus_n.iter().chain(&versus_beta) {
-        t.rows.push(vec![p.n.to_string(), format!("{}", p.beta), format!("{}", p.h_fraction), sig(p.k, 4), sig(p.delta_max, 4), p.lmi_solves.to_string()]);
+        t.rows.push(vec![
+            p.n.to_string(),
+            format!("{}", p.beta),
+            format!("{}", p.h_fraction),
+            sig(p.k, 4),
+            sig(p.delta_max, 4),
+            p.lmi_solves.to_string(),
+        ]);
     }
     r.tables.push(t);
     let fig3_ns: Vec<usize> = profile.pick(vec![4], vec![4, 6, 8]);
@@ -229,7 +319,14 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         let gains: Vec<f64> = gain_factors.iter().map(|g| g * 0.01 / n as f64).collect();
         let pts = delay_versus_gain(&f, 0.01, &gains, &fig3_h, &opt, &mut |_| {}).unwrap_or_default();
         r.data.push((format!("fig3-n{n}.csv"), csv(&pts)));
-        r.figures.push(fig(&format!("fig3-n{n}.svg"), &format!("Fig. 3: δ_max vs K, N = {n} (β = 0.01)"), "K [1/s]", "δ_max [s]", false, lines(&pts, |p| p.k, |p| p.delta_max, h_label)));
+        r.figures.push(fig(
+            &format!("fig3-n{n}.svg"),
+            &format!("Fig. 3: δ_max vs K, N = {n} (β = 0.01)"),
+            "K [1/s]",
+            "δ_max [s]",
+            false,
+            lines(&pts, |p| p.k, |p| p.delta_max, h_label),
+        ));
     }
     let mut fig6_peaks: Vec<(f64, f64)> = Vec::new();
     if profile == Profile::Full {
@@ -244,20 +341,31 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
             r.data.push((format!("fig6-beta{beta}.csv"), csv(&pts)));
             series.extend(lines(&pts, |p| p.k, |p| p.delta_max, |p| format!("β = {}", p.beta)));
         }
-        r.figures.push(fig("fig6-twelve.svg", "Fig. 6: δ_max vs K, 12-agent shape", "K [1/s]", "δ_max [s]", false, series));
+        r.figures.push(fig(
+            "fig6-twelve.svg",
+            "Fig. 6: δ_max vs K, 12-agent shape",
+            "K [1/s]",
+            "δ_max [s]",
+            false,
+            series,
+        ));
     }
     // Each trend is None when this profile computed too few points to test it.
-    let trend = |values: &[f64], holds: fn(f64, f64) -> bool| (values.len() >= 2).then(|| values.windows(2).all(|w| holds(w[0], w[1])));
+    let trend = |values: &[f64], holds: fn(f64, f64) -> bool| {
+        (values.len() >= 2).then(|| values.windows(2).all(|w| holds(w[0], w[1])))
+    };
     let by_beta: Vec<f64> = versus_beta.iter().map(|p| p.delta_max).collect();
     let decreasing_in_beta = trend(&by_beta, |a, b| b <= a);
     let at = |n: usize, h: f64| versus_n.iter().find(|p| p.n == n && p.h_fraction == h);
-    let h_pairs: Vec<(&FigurePoint, &FigurePoint)> = ns.iter().filter_map(|&n| Some((at(n, 1.0)?, at(n, 0.5)?))).collect();
+    let h_pairs: Vec<(&FigurePoint, &FigurePoint)> =
+        ns.iter().filter_map(|&n| Some((at(n, 1.0)?, at(n, 0.5)?))).collect();
     let h_tested = (!h_pairs.is_empty()).then_some(());
     let smaller_h_smaller_delta = h_tested.map(|_| h_pairs.iter().all(|(full, half)| half.delta_max < full.delta_max));
     let same_k = h_tested.map(|_| h_pairs.iter().all(|(full, half)| ((half.k - full.k) / full.k).abs() < 0.05));
     let by_n: Vec<f64> = versus_n.iter().filter(|p| p.h_fraction == 1.0).map(|p| p.delta_max).collect();
     let decreasing_in_n = trend(&by_n, |a, b| b < a);
-    let spread_n = by_n.iter().fold(0.0_f64, |m, v| m.max(*v)) / by_n.iter().fold(f64::INFINITY, |m, v| m.min(*v)) - 1.0;
+    let spread_n =
+        by_n.iter().fold(0.0_f64, |m, v| m.max(*v)) / by_n.iter().fold(f64::INFINITY, |m, v| m.min(*v)) - 1.0;
     let fig6_smaller_at_larger_beta = trend(&fig6_peaks.iter().map(|p| p.1).collect::<Vec<_>>(), |a, b| b < a);
     let flags = [
         ("δ_max decreasing in β (1 = yes)", decreasing_in_beta),
@@ -287,7 +395,10 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     let untested: Vec<&str> = checks.iter().filter(|(_, t)| t.is_none()).map(|(name, _)| *name).collect();
     r.verdict = if !failed.is_empty() {
         Verdict::Refuted {
-            counterexample: Counterexample { description: format!("trend not reproduced: {}", failed.join(", ")), ..Default::default() },
+            counterexample: Counterexample {
+                description: format!("trend not reproduced: {}", failed.join(", ")),
+                ..Default::default()
+            },
         }
     } else if !untested.is_empty() {
         Verdict::Inconclusive { why: format!("too few points in this profile to test: {}", untested.join(", ")) }

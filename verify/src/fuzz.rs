@@ -5,7 +5,9 @@
 //! search to compare with random sampling at equal simulation budget.
 
 use crate::decay::{measure, DelayKind, TrialSetup};
-use pfc_models::{simulate, DelayBounds, DelayPattern, Formation, PatternSchedule, ReplayTable, SimOptions, Trajectory, Vec2};
+use pfc_models::{
+    simulate, DelayBounds, DelayPattern, Formation, PatternSchedule, ReplayTable, SimOptions, Trajectory, Vec2,
+};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestError, TestRng, TestRunner};
@@ -20,7 +22,10 @@ use std::cell::RefCell;
 pub enum DelayGenome {
     Piecewise(Vec<Vec<(u32, u8)>>),
     /// Square wave between the bounds with a half period of `half_steps` steps, pair phases seeded.
-    Square { half_steps: u32, seed: u64 },
+    Square {
+        half_steps: u32,
+        seed: u64,
+    },
     /// One constant level per pair.
     Constant(Vec<u8>),
 }
@@ -31,9 +36,13 @@ pub const LEVELS: u8 = 32;
 impl DelayGenome {
     /// The concrete pattern for `bounds`, at step `dt`, over `steps` steps.
     pub fn pattern(&self, bounds: DelayBounds, dt: f64) -> DelayPattern {
-        let level = |l: u8| (bounds.lo() + (l.min(LEVELS) as f64 / LEVELS as f64) * bounds.delta()).clamp(bounds.lo(), bounds.hi());
+        let level = |l: u8| {
+            (bounds.lo() + (l.min(LEVELS) as f64 / LEVELS as f64) * bounds.delta()).clamp(bounds.lo(), bounds.hi())
+        };
         match self {
-            Self::Square { half_steps, seed } => DelayPattern::Square { half_period: *half_steps as f64 * dt, seed: Some(*seed) },
+            Self::Square { half_steps, seed } => {
+                DelayPattern::Square { half_period: *half_steps as f64 * dt, seed: Some(*seed) }
+            }
             Self::Constant(levels) => DelayPattern::PerPair { taus: levels.iter().map(|x| level(*x)).collect() },
             Self::Piecewise(pairs) => {
                 let mut switch_steps: Vec<u64> = vec![0];
@@ -247,7 +256,8 @@ impl Certified {
         let pattern = case.genome.pattern(setup.bounds, s.dt);
         let pairs = setup.formation.n() * (setup.formation.n() - 1);
         let mut schedule = PatternSchedule::new(pattern.clone(), setup.bounds, pairs).expect("genomes stay in bounds");
-        let tr = simulate(&setup.system(case.seed), &mut schedule, SimOptions { record_delays: record }).expect("valid system");
+        let tr = simulate(&setup.system(case.seed), &mut schedule, SimOptions { record_delays: record })
+            .expect("valid system");
         let trial = measure(&tr, &setup.formation, DelayKind::Pattern(pattern), case.seed, setup.bounds.hi());
         (trial.rate.unwrap_or(f64::NEG_INFINITY), tr)
     }
@@ -357,7 +367,11 @@ pub fn adversarial(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(
     let periods = [1usize, 10, 100, 1000];
     while used < s.budget {
         let every = periods[used as usize % periods.len()];
-        let case = Case { genome: DelayGenome::Constant(vec![]), seed: s.seed.wrapping_add(used as u64), tau_lo: comparison_tau_lo(cert.delta) };
+        let case = Case {
+            genome: DelayGenome::Constant(vec![]),
+            seed: s.seed.wrapping_add(used as u64),
+            tau_lo: comparison_tau_lo(cert.delta),
+        };
         let setup = cert.setup(&case, s);
         let kind = DelayKind::Adversary { every };
         if let Ok((trial, _)) = setup.run(&kind, case.seed, false) {
@@ -376,7 +390,8 @@ pub fn adversarial(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(
 /// generated genomes, with `τ_lo` fixed so that the comparison is like for like.
 pub fn random_worst(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> f64 {
     let n = cert.formation.n();
-    let mut runner = TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(s.seed)));
+    let mut runner =
+        TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(s.seed)));
     let strategy = delay_genome(n * (n - 1), (s.duration / s.dt) as u32);
     let mut worst = f64::INFINITY;
     for k in 0..s.budget {
@@ -416,9 +431,19 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
     let random = run(Property::Theorem2, &cert, &settings, &mut |_| {});
     let fixed_interval = random_worst(&cert, &settings, &mut |_| {});
     let (adv, adv_kind, adv_seed) = adversarial(&cert, &settings, &mut |_| {});
-    let invariance = run(Property::FrameInvariance, &cert, &FuzzSettings { budget: profile.pick(8, 60), ..settings.clone() }, &mut |_| {});
+    let invariance = run(
+        Property::FrameInvariance,
+        &cert,
+        &FuzzSettings { budget: profile.pick(8, 60), ..settings.clone() },
+        &mut |_| {},
+    );
     let planted_cert = Certified { gamma: 0.0, ..cert.clone() };
-    let planted = run(Property::Theorem2, &planted_cert, &FuzzSettings { budget: profile.pick(16, 64), ..settings.clone() }, &mut |_| {});
+    let planted = run(
+        Property::Theorem2,
+        &planted_cert,
+        &FuzzSettings { budget: profile.pick(16, 64), ..settings.clone() },
+        &mut |_| {},
+    );
     let mut t = Table {
         caption: format!(
             "N = 4 circle, K = {gain}, β = {beta}, certified δ = {} s; budget {budget} cases per method (the first row stops \
@@ -435,19 +460,41 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
         sig(random.worst_metric, 4),
         if random.failed { "yes".into() } else { "none".into() },
     ]);
-    t.rows.push(vec!["proptest random".into(), "τ̄ = 150 s".into(), budget.to_string(), sig(fixed_interval, 4), (fixed_interval < beta * 0.98).to_string()]);
-    t.rows.push(vec![format!("greedy adversary ({adv_kind:?}, seed {adv_seed})"), "τ̄ = 150 s".into(), budget.to_string(), sig(adv, 4), (adv < beta * 0.98).to_string()]);
+    t.rows.push(vec![
+        "proptest random".into(),
+        "τ̄ = 150 s".into(),
+        budget.to_string(),
+        sig(fixed_interval, 4),
+        (fixed_interval < beta * 0.98).to_string(),
+    ]);
+    t.rows.push(vec![
+        format!("greedy adversary ({adv_kind:?}, seed {adv_seed})"),
+        "τ̄ = 150 s".into(),
+        budget.to_string(),
+        sig(adv, 4),
+        (adv < beta * 0.98).to_string(),
+    ]);
     r.tables.push(t);
     r.tables.push(Table {
         caption: "Other properties and the planted bug".into(),
         header: vec!["property".into(), "simulations".into(), "outcome".into()],
         rows: vec![
-            vec!["frame invariance (global trajectories unchanged by local frames)".into(), invariance.simulations.to_string(), format!("{} (largest relative gap {})", if invariance.failed { "FAILED" } else { "holds" }, sig(invariance.worst_metric, 2))],
+            vec![
+                "frame invariance (global trajectories unchanged by local frames)".into(),
+                invariance.simulations.to_string(),
+                format!(
+                    "{} (largest relative gap {})",
+                    if invariance.failed { "FAILED" } else { "holds" },
+                    sig(invariance.worst_metric, 2)
+                ),
+            ],
             vec![
                 "planted bug: γ forced to 0, Theorem 2 property".into(),
                 planted.simulations.to_string(),
                 match &planted.counterexample {
-                    Some((case, m)) => format!("caught; shrunk to {} switching segments, rate {}", case.genome.size(), sig(*m, 3)),
+                    Some((case, m)) => {
+                        format!("caught; shrunk to {} switching segments, rate {}", case.genome.size(), sig(*m, 3))
+                    }
                     None => "NOT caught".into(),
                 },
             ],
@@ -469,7 +516,12 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
                         sig(delta, 4),
                         sig(*m, 4)
                     ),
-                    parameters: [("genome".to_string(), format!("{:?}", case.genome)), ("seed".to_string(), case.seed.to_string())].into_iter().collect(),
+                    parameters: [
+                        ("genome".to_string(), format!("{:?}", case.genome)),
+                        ("seed".to_string(), case.seed.to_string()),
+                    ]
+                    .into_iter()
+                    .collect(),
                     scenario: files.iter().find(|f| f.0.ends_with(".toml")).map(|f| f.1.clone()),
                     replay: files.into_iter().find(|f| f.0.ends_with(".csv")),
                 },

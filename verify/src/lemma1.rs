@@ -152,8 +152,9 @@ impl Input {
     /// Tones of total amplitude 1, frequencies uniform in `(0, f_max)`, seeded.
     pub fn random_band_limited(seed: u64, tones: usize, f_max: f64, until: f64) -> Self {
         let mut rng = seeded(seed, 0x6c31_696e);
-        let raw: Vec<(f64, f64, f64)> =
-            (0..tones).map(|_| (rng.gen_range(-1.0..1.0), rng.gen_range(0.0..f_max), rng.gen_range(0.0..2.0 * PI))).collect();
+        let raw: Vec<(f64, f64, f64)> = (0..tones)
+            .map(|_| (rng.gen_range(-1.0..1.0), rng.gen_range(0.0..f_max), rng.gen_range(0.0..2.0 * PI)))
+            .collect();
         let total: f64 = raw.iter().map(|t| t.0.abs()).sum();
         Self::BandLimited { tones: raw.into_iter().map(|(a, f, p)| (a / total, f, p)).collect(), until }
     }
@@ -252,7 +253,8 @@ impl DelayFunction {
             Self::WorstCase => (0..=512)
                 .map(|s| lo + (hi - lo) * s as f64 / 512.0)
                 .max_by(|a, b| {
-                    let w = |tau: f64| omega_definition(input.q(t - tau), input.q(t - lo), input.q(t - hi), hi - lo).abs();
+                    let w =
+                        |tau: f64| omega_definition(input.q(t - tau), input.q(t - lo), input.q(t - hi), hi - lo).abs();
                     w(*a).total_cmp(&w(*b))
                 })
                 .unwrap_or(lo),
@@ -492,11 +494,14 @@ impl GridDelay {
         let span = (grid.hi - grid.lo + 1) as f64;
         Ok(match self {
             Self::Random { seed, dwell } => (0..grid.output_cells())
-                .map(|m| grid.lo + ((unit_hash(*seed, 1, (m / (*dwell).max(1)) as u64) * span) as usize).min(grid.hi - grid.lo))
+                .map(|m| {
+                    grid.lo
+                        + ((unit_hash(*seed, 1, (m / (*dwell).max(1)) as u64) * span) as usize).min(grid.hi - grid.lo)
+                })
                 .collect(),
-            Self::Square { half_period } => {
-                (0..grid.output_cells()).map(|m| if (m / (*half_period).max(1)) % 2 == 0 { grid.hi } else { grid.lo }).collect()
-            }
+            Self::Square { half_period } => (0..grid.output_cells())
+                .map(|m| if (m / (*half_period).max(1)) % 2 == 0 { grid.hi } else { grid.lo })
+                .collect(),
             Self::WorstCase => grid.worst_delays(y, omega)?,
         })
     }
@@ -595,8 +600,9 @@ pub fn gap_exponent(points: &[(f64, f64)]) -> Option<f64> {
 /// The inputs of (a) and (b): random band-limited (up to 4 cycles per δ), two chirps, two steps.
 pub fn test_inputs(setup: &Lemma1Setup) -> Vec<Input> {
     let (t, delta) = (setup.horizon, setup.delta());
-    let mut inputs: Vec<Input> =
-        (0..setup.random_inputs).map(|r| Input::random_band_limited(setup.seed + r as u64, 6, 4.0 / delta, t)).collect();
+    let mut inputs: Vec<Input> = (0..setup.random_inputs)
+        .map(|r| Input::random_band_limited(setup.seed + r as u64, 6, 4.0 / delta, t))
+        .collect();
     inputs.push(Input::Chirp { f0: 0.0, f1: 4.0 / delta, until: t });
     inputs.push(Input::Chirp { f0: 0.05 / delta, f1: 0.5 / delta, until: t });
     inputs.push(Input::Step { start: 0.0, until: t });
@@ -693,7 +699,8 @@ pub fn verdict(setup: &Lemma1Setup, findings: &Lemma1Findings) -> Verdict {
         parameters.insert("input".into(), top.input.clone());
         parameters.insert("delay".into(), top.delay.clone());
         parameters.insert("gain".into(), sig(top.gain, 12));
-        let description = format!("||omega|| / ||y_d|| = {} > 1 for {} under {}", sig(top.gain, 6), top.input, top.delay);
+        let description =
+            format!("||omega|| / ||y_d|| = {} > 1 for {} under {}", sig(top.gain, 6), top.input, top.delay);
         return Verdict::Refuted { counterexample: Counterexample { description, parameters, ..Default::default() } };
     }
     Verdict::Verified
@@ -784,7 +791,8 @@ fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings
     });
     report.figures.push(Figure {
         file: "lemma1-gap.svg".into(),
-        title: "Lemma 1: 1 - largest singular value vs horizon (tau = tau_lo, the worst delay of a constant input)".into(),
+        title: "Lemma 1: 1 - largest singular value vs horizon (tau = tau_lo, the worst delay of a constant input)"
+            .into(),
         x_label: "horizon / delta".into(),
         y_label: "1 - sigma_max".into(),
         log_y: true,

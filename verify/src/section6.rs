@@ -21,7 +21,11 @@ pub fn rightmost_root(a: f64, tau: f64) -> Complex<f64> {
     // imaginary part lies in (0, π/τ). Start Newton in the right region and polish.
     let f = |s: Complex<f64>| s + (-s * tau).exp() * a;
     let df = |s: Complex<f64>| Complex::new(1.0, 0.0) - (-s * tau).exp() * (a * tau);
-    let mut s = if a * tau <= (-1.0f64).exp() { Complex::new(-a, 0.0) } else { Complex::new(0.0, a.min(0.99 * std::f64::consts::PI / tau)) };
+    let mut s = if a * tau <= (-1.0f64).exp() {
+        Complex::new(-a, 0.0)
+    } else {
+        Complex::new(0.0, a.min(0.99 * std::f64::consts::PI / tau))
+    };
     for _ in 0..200 {
         let step = f(s) / df(s);
         s -= step;
@@ -54,8 +58,17 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
         "A settling time of 300 s (β = 0.01) is not possible without delay compensation for delays in (120, 180) s.",
     );
     let mut table = Table {
-        caption: "γ = 0, one constant delay τ for all pairs: decay rate of ‖ē‖ = −Re(rightmost root of s + NK e^{−sτ})".into(),
-        header: vec!["N".into(), "β/N".into(), "K".into(), "τ [s]".into(), "NKτ".into(), "root decay rate [1/s]".into(), "simulated rate [1/s]".into()],
+        caption: "γ = 0, one constant delay τ for all pairs: decay rate of ‖ē‖ = −Re(rightmost root of s + NK e^{−sτ})"
+            .into(),
+        header: vec![
+            "N".into(),
+            "β/N".into(),
+            "K".into(),
+            "τ [s]".into(),
+            "NKτ".into(),
+            "root decay rate [1/s]".into(),
+            "simulated rate [1/s]".into(),
+        ],
         rows: vec![],
     };
     let mut counter: Option<(usize, f64, f64, f64, f64)> = None;
@@ -65,7 +78,15 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
             let a = n as f64 * k;
             let root = constant_delay_rate(a, tau);
             let sim = simulate_constant(n, k, tau, profile);
-            table.rows.push(vec![n.to_string(), sig(beta / n as f64, 3), sig(k, 4), format!("{tau}"), sig(a * tau, 4), sig(root, 3), sig(sim, 3)]);
+            table.rows.push(vec![
+                n.to_string(),
+                sig(beta / n as f64, 3),
+                sig(k, 4),
+                format!("{tau}"),
+                sig(a * tau, 4),
+                sig(root, 3),
+                sig(sim, 3),
+            ]);
             if tau > 150.0 && root > 0.0 && sim > 0.0 && counter.is_none() {
                 counter = Some((n, k, tau, root, sim));
             }
@@ -77,7 +98,9 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
                        characteristic root is found by Newton's method, and the delayed closed loop is simulated \
                        (shipped simulator, γ = 0) to confirm the sign of the rate."
         .into();
-    unstable.numbers.insert("π/(2β) [s]: longest constant delay with a stable K > β/N".into(), std::f64::consts::FRAC_PI_2 / beta);
+    unstable
+        .numbers
+        .insert("π/(2β) [s]: longest constant delay with a stable K > β/N".into(), std::f64::consts::FRAC_PI_2 / beta);
     match counter {
         Some((n, k, tau, root, sim)) => {
             let file = constant_scenario(n, k, tau, profile);
@@ -116,14 +139,21 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
     // β-stability: the best decay rate of ė = −a e(t − τ) over a is 1/τ (at aτ = 1/e).
     let best_rate = |tau: f64| {
         let grid = profile.pick(200, 2000);
-        (1..=grid).map(|g| 3.0 * g as f64 / grid as f64 / tau).map(|a| constant_delay_rate(a, tau)).fold(f64::NEG_INFINITY, f64::max)
+        (1..=grid)
+            .map(|g| 3.0 * g as f64 / grid as f64 / tau)
+            .map(|a| constant_delay_rate(a, tau))
+            .fold(f64::NEG_INFINITY, f64::max)
     };
     let rates: Vec<(f64, f64)> = [120.0, 150.0, 180.0].iter().map(|t| (*t, best_rate(*t))).collect();
     for (t, r) in &rates {
         slow.numbers.insert(format!("best γ = 0 rate over K at constant τ = {t} s [1/s]"), *r);
     }
     let worst = rates.iter().map(|r| r.1).fold(f64::NEG_INFINITY, f64::max);
-    slow.verdict = if worst < beta { Verdict::Verified } else { Verdict::Inconclusive { why: format!("a constant delay reaches rate {worst}") } };
+    slow.verdict = if worst < beta {
+        Verdict::Verified
+    } else {
+        Verdict::Inconclusive { why: format!("a constant delay reaches rate {worst}") }
+    };
     slow.key_number = format!("best rate over all K at τ = 120 s is {} < β = {beta}", sig(rates[0].1, 3));
     slow.method = "For any constant delay τ in (120, 180) s (admissible patterns) the best decay rate of ė = −NK e(t − τ) \
                    over all gains is 1/τ, reached at NKτ = 1/e; scanned over NKτ ∈ (0, 3] with the characteristic roots."
@@ -173,7 +203,15 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     let names: Vec<&str> = scenarios::SECTION6.iter().map(|(n, _)| *n).collect();
     let mut table = Table {
         caption: "The shipped scenarios (300 s for Example 2, 600 s for Example 1)".into(),
-        header: vec!["scenario".into(), "K".into(), "γ".into(), "J(T)/J(0)".into(), "decay rate of ‖ē‖ [1/s]".into(), "diverged".into(), "paper says".into()],
+        header: vec![
+            "scenario".into(),
+            "K".into(),
+            "γ".into(),
+            "J(T)/J(0)".into(),
+            "decay rate of ‖ē‖ [1/s]".into(),
+            "diverged".into(),
+            "paper says".into(),
+        ],
         rows: vec![],
     };
     let mut cost1 = vec![];
@@ -186,7 +224,13 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
             (name, tr, s, sum)
         })
         .collect();
-    let rate = |sum: &pfc_models::summary::RunSummary| if sum.diverged { f64::NEG_INFINITY } else { sum.error_decay_rate.unwrap_or(f64::NAN) };
+    let rate = |sum: &pfc_models::summary::RunSummary| {
+        if sum.diverged {
+            f64::NEG_INFINITY
+        } else {
+            sum.error_decay_rate.unwrap_or(f64::NAN)
+        }
+    };
     let final_cost = |name: &str| runs.iter().find(|r| *r.0 == name).map_or(f64::NAN, |r| r.3.final_cost_ratio);
     let (mut statements_met, mut statements) = (0, 0);
     for (name, tr, s, sum) in &runs {
@@ -197,7 +241,10 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
                 "converges" => r_e >= BETA,
                 "converges, best" => {
                     r_e >= BETA
-                        && runs.iter().filter(|o| o.0.starts_with("example2") && o.0.ends_with("gamma1")).all(|o| o.3.final_cost_ratio >= sum.final_cost_ratio)
+                        && runs
+                            .iter()
+                            .filter(|o| o.0.starts_with("example2") && o.0.ends_with("gamma1"))
+                            .all(|o| o.3.final_cost_ratio >= sum.final_cost_ratio)
                 }
                 "unstable" => r_e <= 0.0,
                 "too slow" => r_e > 0.0 && r_e < BETA,
@@ -216,13 +263,18 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
             sum.diverged.to_string(),
             said.join("; "),
         ]);
-        let series = (format!("K = {}, γ = {}", sig(sum.gain, 2), sum.gamma), s.t.iter().copied().zip(s.cost_ratio.iter().copied()).collect());
+        let series = (
+            format!("K = {}, γ = {}", sig(sum.gain, 2), sum.gamma),
+            s.t.iter().copied().zip(s.cost_ratio.iter().copied()).collect(),
+        );
         if name.starts_with("example1") {
             cost1.push(series);
         } else {
             cost2.push(series);
         }
-        let paths = (0..tr.n()).map(|i| (format!("agent {}", i + 1), s.agents.iter().map(|a| (a[i].0[0], a[i].0[1])).collect())).collect();
+        let paths = (0..tr.n())
+            .map(|i| (format!("agent {}", i + 1), s.agents.iter().map(|a| (a[i].0[0], a[i].0[1])).collect()))
+            .collect();
         r.figures.push(Figure {
             file: format!("{name}-trajectories.svg"),
             title: format!("{name}: trajectories (o start, × end)"),
@@ -234,7 +286,11 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
         });
         if name.starts_with("example2-k1.7e-3") || name.starts_with("example2-k10e-3") {
             let per_agent = |f: &dyn Fn(&pfc_models::summary::AgentSample) -> f64| -> Vec<(String, Vec<(f64, f64)>)> {
-                (0..tr.n()).map(|i| (format!("agent {}", i + 1), s.t.iter().zip(&s.agents).map(|(t, a)| (*t, f(&a[i]))).collect())).collect()
+                (0..tr.n())
+                    .map(|i| {
+                        (format!("agent {}", i + 1), s.t.iter().zip(&s.agents).map(|(t, a)| (*t, f(&a[i]))).collect())
+                    })
+                    .collect()
             };
             r.figures.push(Figure {
                 file: format!("{name}-speed.svg"),
@@ -257,8 +313,22 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
         }
         r.commands.push(scenarios::command(name));
     }
-    for (file, title, series) in [("example1-cost.svg", "Example 1: J(t)/J(0) (Fig. 5)", cost1), ("example2-cost.svg", "Example 2: J(t)/J(0) (Fig. 10)", cost2)] {
-        r.figures.insert(0, Figure { file: file.into(), title: title.into(), x_label: "t [s]".into(), y_label: "J/J0".into(), log_y: true, kind: FigureKind::Lines, series });
+    for (file, title, series) in [
+        ("example1-cost.svg", "Example 1: J(t)/J(0) (Fig. 5)", cost1),
+        ("example2-cost.svg", "Example 2: J(t)/J(0) (Fig. 10)", cost2),
+    ] {
+        r.figures.insert(
+            0,
+            Figure {
+                file: file.into(),
+                title: title.into(),
+                x_label: "t [s]".into(),
+                y_label: "J/J0".into(),
+                log_y: true,
+                kind: FigureKind::Lines,
+                series,
+            },
+        );
     }
     r.tables.push(table);
     let a_tau = 12.0 * 1.7e-3 * 75.0;
@@ -281,7 +351,9 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     r.verdict = if statements_met == statements {
         Verdict::Verified
     } else {
-        Verdict::Inconclusive { why: format!("{statements_met} of {statements} statements on the runs reproduced; see the table") }
+        Verdict::Inconclusive {
+            why: format!("{statements_met} of {statements} statements on the runs reproduced; see the table"),
+        }
     };
     r.key_number = format!("{statements_met} of {statements} statements on the {} runs reproduced", names.len());
     r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \

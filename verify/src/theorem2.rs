@@ -65,7 +65,8 @@ pub fn constant_delay_rate(a: f64, tau: f64, lo: f64, hi: f64) -> f64 {
     use nalgebra::Complex;
     let e = |s: Complex<f64>, t: f64| (-s * t).exp();
     let f = |s: Complex<f64>| s + a + e(s, tau) * a - (e(s, lo) + e(s, hi)) * (a / 2.0);
-    let df = |s: Complex<f64>| Complex::new(1.0, 0.0) - e(s, tau) * (a * tau) + (e(s, lo) * lo + e(s, hi) * hi) * (a / 2.0);
+    let df =
+        |s: Complex<f64>| Complex::new(1.0, 0.0) - e(s, tau) * (a * tau) + (e(s, lo) * lo + e(s, hi) * hi) * (a / 2.0);
     let mut best = f64::NEG_INFINITY;
     let top = 40.0 * std::f64::consts::PI / lo.max(1.0);
     for wi in 0..=160 {
@@ -146,7 +147,16 @@ pub fn check(profile: Profile) -> ClaimReport {
         let rigorous = rep.check.as_ref().is_some_and(|c| c.rigorous);
         if delta <= 0.0 || !rigorous {
             uncertified += 1;
-            table.rows.push(vec![case.name.into(), sig(delta, 4), rigorous.to_string(), "—".into(), "—".into(), "—".into(), "no certificate".into(), "—".into()]);
+            table.rows.push(vec![
+                case.name.into(),
+                sig(delta, 4),
+                rigorous.to_string(),
+                "—".into(),
+                "—".into(),
+                "—".into(),
+                "no certificate".into(),
+                "—".into(),
+            ]);
             continue;
         }
         for mean in [0.5 * delta, 150.0_f64.max(0.5 * delta)] {
@@ -155,7 +165,9 @@ pub fn check(profile: Profile) -> ClaimReport {
             let envelope = ts.iter().map(|t| t.envelope_rate).fold(f64::INFINITY, f64::min);
             worst_overall = worst_overall.min(rate_of(worst));
             let lo = mean - 0.5 * delta;
-            let at_lo = ts.iter().find(|t| t.kind == DelayKind::Pattern(pfc_models::DelayPattern::Constant { tau: setup.bounds.lo() }));
+            let at_lo = ts
+                .iter()
+                .find(|t| t.kind == DelayKind::Pattern(pfc_models::DelayPattern::Constant { tau: setup.bounds.lo() }));
             let root = constant_delay_rate(case.formation.n() as f64 * case.gain, lo, lo, lo + delta);
             if let Some(t) = at_lo {
                 largest_root_gap = largest_root_gap.max((rate_of(t) - root).abs() / root);
@@ -175,11 +187,12 @@ pub fn check(profile: Profile) -> ClaimReport {
             }
         }
         if profile == Profile::Full || conservatism.rows.is_empty() {
-            let first_bad = CONSERVATISM_GRID
-                .iter()
-                .map(|m| m * delta)
-                .filter(|d| *d <= 300.0)
-                .find(|d| trials(&case, 150.0, *d, profile.pick(4, 12), 5).1.first().is_some_and(|t| rate_of(t) < beta * (1.0 - RATE_SLACK)));
+            let first_bad = CONSERVATISM_GRID.iter().map(|m| m * delta).filter(|d| *d <= 300.0).find(|d| {
+                trials(&case, 150.0, *d, profile.pick(4, 12), 5)
+                    .1
+                    .first()
+                    .is_some_and(|t| rate_of(t) < beta * (1.0 - RATE_SLACK))
+            });
             conservatism.rows.push(vec![
                 case.name.into(),
                 sig(delta, 4),
@@ -236,7 +249,10 @@ pub fn check(profile: Profile) -> ClaimReport {
 
 fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f64, mean: f64) -> Counterexample {
     let name = "theorem2-counterexample";
-    let replay = setup.run(&worst.kind, worst.seed, true).ok().map(|(_, tr)| setup.scenario(name, worst.seed, &tr, &format!("{name}.delays.csv")));
+    let replay = setup
+        .run(&worst.kind, worst.seed, true)
+        .ok()
+        .map(|(_, tr)| setup.scenario(name, worst.seed, &tr, &format!("{name}.delays.csv")));
     Counterexample {
         description: format!(
             "{}: certified δ_max = {} s, delays in [{}, {}] s ({}), seed {}: fitted decay rate {} 1/s < β",
@@ -248,10 +264,14 @@ fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f6
             worst.seed,
             sig(rate_of(worst), 4)
         ),
-        parameters: [("K", format!("{:?}", case.gain)), ("delta", format!("{delta:?}")), ("mean delay", format!("{mean:?}"))]
-            .into_iter()
-            .map(|(a, b)| (a.to_string(), b))
-            .collect(),
+        parameters: [
+            ("K", format!("{:?}", case.gain)),
+            ("delta", format!("{delta:?}")),
+            ("mean delay", format!("{mean:?}")),
+        ]
+        .into_iter()
+        .map(|(a, b)| (a.to_string(), b))
+        .collect(),
         scenario: replay.as_ref().map(|(file, _)| file.to_toml()),
         replay: replay.map(|(_, csv)| (format!("{name}.delays.csv"), csv)),
     }
@@ -271,7 +291,13 @@ fn paper_scenarios_inside(profile: Profile) -> Table {
         let k = sc.system.controller.gain();
         let delta = sc.bounds.delta();
         let dmax = certified(&sc.system.formation, k, 0.01).map_or(f64::NAN, |r| r.delta_max);
-        t.rows.push(vec![name.into(), sig(k, 2), sig(delta, 3), sig(dmax, 4), if dmax >= delta { "yes".into() } else { "NO".into() }]);
+        t.rows.push(vec![
+            name.into(),
+            sig(k, 2),
+            sig(delta, 3),
+            sig(dmax, 4),
+            if dmax >= delta { "yes".into() } else { "NO".into() },
+        ]);
     }
     t
 }

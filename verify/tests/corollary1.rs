@@ -6,7 +6,15 @@ use pfc_verify::Profile;
 
 fn cert(f: &Formation, k: f64, delta: f64, m: pfc_analysis::Multipliers) -> Certificate {
     let h = f.assumption1_sum_at_target();
-    Certificate { n: f.n(), k, beta: 0.01, delta, h, points: f.points().iter().map(|p| [p.x, p.y]).collect(), multipliers: m }
+    Certificate {
+        n: f.n(),
+        k,
+        beta: 0.01,
+        delta,
+        h,
+        points: f.points().iter().map(|p| [p.x, p.y]).collect(),
+        multipliers: m,
+    }
 }
 
 #[test]

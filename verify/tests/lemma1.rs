@@ -45,8 +45,10 @@ fn omega_scaled_by_1_1_is_refuted_with_a_gain_above_one() {
     let report = check_with(&setup, &scaled);
     let Verdict::Refuted { counterexample } = report.verdict else { panic!("scaled omega not refuted") };
     assert!(counterexample.description.contains("integral form") || counterexample.description.contains("> 1"));
-    let gain_only =
-        Lemma1Findings { integral: IntegralFormCheck { worst_relative_error: 0.0, ..findings.integral.clone() }, ..findings };
+    let gain_only = Lemma1Findings {
+        integral: IntegralFormCheck { worst_relative_error: 0.0, ..findings.integral.clone() },
+        ..findings
+    };
     let Verdict::Refuted { counterexample } = verdict(&setup, &gain_only) else { panic!("gain above 1 not refuted") };
     assert!(counterexample.description.contains("> 1"), "{}", counterexample.description);
     assert!(counterexample.parameters.contains_key("gain"));
@@ -66,7 +68,8 @@ fn a_kernel_with_the_wrong_sign_fails_the_integral_form_though_its_gain_is_below
 fn integral_form_matches_the_definition_for_every_input_and_delay_kind() {
     let setup = quick();
     let inputs = test_inputs(&setup);
-    let delays = [DelayFunction::Random { seed: 3 }, DelayFunction::Square { half_period: 11.0 }, DelayFunction::WorstCase];
+    let delays =
+        [DelayFunction::Random { seed: 3 }, DelayFunction::Square { half_period: 11.0 }, DelayFunction::WorstCase];
     let found = check_integral_form(&setup, &inputs, &delays, &omega_definition).unwrap();
     assert_eq!(found.samples, inputs.len() * delays.len() * setup.integral_times);
     assert!(found.worst_relative_error < INTEGRAL_TOLERANCE, "{} at {}", found.worst_relative_error, found.worst_case);

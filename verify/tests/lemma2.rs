@@ -144,7 +144,8 @@ fn counterexample_replays_from_its_scenario_file_and_csv() {
     let replayed = DelayedRun { trajectory, ..original };
     let m = Matrices::printed(&replayed.system.formation, h).unwrap();
     let s = signals(&replayed, &m, h, AlphaReading::MidDelay).unwrap();
-    let g = GainStudy::new(&s, &replayed.system.formation, h, replayed.system.frames.angles(), replayed.trajectory.dt());
+    let g =
+        GainStudy::new(&s, &replayed.system.formation, h, replayed.system.frames.angles(), replayed.trajectory.dt());
     let phi: f64 = counterexample.parameters["frame_turn_rad"].parse().unwrap();
     assert!(g.ratio(agent, phi) > 1.0 + check::GAIN_MARGIN, "replayed ratio {}", g.ratio(agent, phi));
 }
@@ -166,7 +167,10 @@ fn xi_is_minus_the_imaginary_part_of_the_delayed_sums_change() {
         for i in 0..n {
             let rel = |kk: usize, at: f64| run.trajectory.position_at(kk, at) - run.trajectory.position_at(i, at);
             let sum = |m: &dyn Fn(usize) -> pfc_models::Vec2| -> Complex<f64> {
-                (0..n).flat_map(|a| (0..n).map(move |b| (a, b))).map(|(a, b)| to_c(m(a) - m(b)) * to_c(f.c(a, b)).conj()).sum()
+                (0..n)
+                    .flat_map(|a| (0..n).map(move |b| (a, b)))
+                    .map(|(a, b)| to_c(m(a) - m(b)) * to_c(f.c(a, b)).conj())
+                    .sum()
             };
             let mid = sum(&|a| 0.5 * (rel(a, t - lo) + rel(a, t - hi)));
             let delayed = sum(&|a| {

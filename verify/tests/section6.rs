@@ -18,7 +18,8 @@ fn characteristic_roots_match_the_known_limits() {
 #[test]
 fn uncompensated_claims_have_the_expected_verdicts() {
     let r = check_uncompensated(Profile::Quick);
-    let summary: Vec<String> = r.iter().map(|c| format!("{}: {} ({})", c.id, c.verdict.label(), c.key_number)).collect();
+    let summary: Vec<String> =
+        r.iter().map(|c| format!("{}: {} ({})", c.id, c.verdict.label(), c.key_number)).collect();
     insta::assert_snapshot!(summary.join("\n"));
 }
 

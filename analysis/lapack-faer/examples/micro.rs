@@ -28,9 +28,11 @@ fn main() {
         let ni = n as i32;
 
         let mut s = faer::diag::Diag::<f64>::zeros(n);
-        let mut buf = MemBuffer::new(self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::No, Par::Seq, Default::default()));
+        let mut buf =
+            MemBuffer::new(self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::No, Par::Seq, Default::default()));
         let faer_evd = per_call(iters, || {
-            self_adjoint_evd(a.as_ref(), s.as_mut(), None, Par::Seq, MemStack::new(&mut buf), Default::default()).unwrap();
+            self_adjoint_evd(a.as_ref(), s.as_mut(), None, Par::Seq, MemStack::new(&mut buf), Default::default())
+                .unwrap();
         });
         let faer_svd = per_call(iters, || {
             let _ = a.thin_svd().unwrap();
@@ -43,9 +45,29 @@ fn main() {
             let mut x = data.clone();
             // SAFETY: arrays sized per LAPACK's documented minimums for n.
             unsafe {
-                dsyevr_(&(b'N' as _), &(b'A' as _), &(b'U' as _), &ni, x.as_mut_ptr(), &ni, &0.0, &0.0, &0, &0, &-1.0, &mut m,
-                    w.as_mut_ptr(), z.as_mut_ptr(), &ni, isuppz.as_mut_ptr(), work.as_mut_ptr(), &lw, iwork.as_mut_ptr(), &liw,
-                    &mut info);
+                dsyevr_(
+                    &(b'N' as _),
+                    &(b'A' as _),
+                    &(b'U' as _),
+                    &ni,
+                    x.as_mut_ptr(),
+                    &ni,
+                    &0.0,
+                    &0.0,
+                    &0,
+                    &0,
+                    &-1.0,
+                    &mut m,
+                    w.as_mut_ptr(),
+                    z.as_mut_ptr(),
+                    &ni,
+                    isuppz.as_mut_ptr(),
+                    work.as_mut_ptr(),
+                    &lw,
+                    iwork.as_mut_ptr(),
+                    &liw,
+                    &mut info,
+                );
             }
         });
 
@@ -57,8 +79,22 @@ fn main() {
             let mut x = data.clone();
             // SAFETY: arrays sized per LAPACK's documented minimums for n.
             unsafe {
-                dgesdd_(&(b'S' as _), &ni, &ni, x.as_mut_ptr(), &ni, sv.as_mut_ptr(), u.as_mut_ptr(), &ni, vt.as_mut_ptr(), &ni,
-                    work.as_mut_ptr(), &lws, iwork.as_mut_ptr(), &mut info);
+                dgesdd_(
+                    &(b'S' as _),
+                    &ni,
+                    &ni,
+                    x.as_mut_ptr(),
+                    &ni,
+                    sv.as_mut_ptr(),
+                    u.as_mut_ptr(),
+                    &ni,
+                    vt.as_mut_ptr(),
+                    &ni,
+                    work.as_mut_ptr(),
+                    &lws,
+                    iwork.as_mut_ptr(),
+                    &mut info,
+                );
             }
         });
         let potrf = per_call(iters, || {
@@ -70,8 +106,21 @@ fn main() {
         let gemm = per_call(iters, || {
             // SAFETY: n×n arrays.
             unsafe {
-                dgemm_(&(b'N' as _), &(b'N' as _), &ni, &ni, &ni, &1.0, data.as_ptr(), &ni, data.as_ptr(), &ni, &0.0,
-                    c.as_mut_ptr(), &ni);
+                dgemm_(
+                    &(b'N' as _),
+                    &(b'N' as _),
+                    &ni,
+                    &ni,
+                    &ni,
+                    &1.0,
+                    data.as_ptr(),
+                    &ni,
+                    data.as_ptr(),
+                    &ni,
+                    &0.0,
+                    c.as_mut_ptr(),
+                    &ni,
+                );
             }
         });
         println!("{n:4} | {faer_evd:8.2} | {syevr:9.2} | {faer_svd:8.2} | {gesdd:9.2} | {potrf:7.2} | {gemm:9.2}");

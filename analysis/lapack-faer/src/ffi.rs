@@ -360,9 +360,8 @@ pub(crate) unsafe fn dsyevr(
         return Err(20);
     }
     // SAFETY: WORK and IWORK have at least one element (LAPACK: dimension max(1, LWORK)).
-    let report = |pw: *mut f64, pi: *mut c_int| unsafe {
-        raw::write(pw, lwopt as f64) && raw::write(pi, liwopt as c_int)
-    };
+    let report =
+        |pw: *mut f64, pi: *mut c_int| unsafe { raw::write(pw, lwopt as f64) && raw::write(pi, liwopt as c_int) };
     if lquery {
         return if report(work, iwork) { Ok(0) } else { Err(17) };
     }

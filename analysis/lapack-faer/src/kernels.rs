@@ -273,14 +273,8 @@ pub(crate) fn svd(a: MatRef<'_, f64>, ju: SvdVectors, jv: SvdVectors) -> Result<
     let mut s = Diag::<f64>::zeros(mn);
     let mut u = (ju != SvdVectors::None).then(|| Mat::<f64>::zeros(m, ucols));
     let mut v = (jv != SvdVectors::None).then(|| Mat::<f64>::zeros(n, vcols));
-    let mut buf = MemBuffer::new(faer::linalg::svd::svd_scratch::<f64>(
-        m,
-        n,
-        ju.faer(),
-        jv.faer(),
-        Par::Seq,
-        Default::default(),
-    ));
+    let mut buf =
+        MemBuffer::new(faer::linalg::svd::svd_scratch::<f64>(m, n, ju.faer(), jv.faer(), Par::Seq, Default::default()));
     faer::linalg::svd::svd(
         scaled.as_ref(),
         s.as_mut(),
@@ -327,9 +321,5 @@ fn small_svd(a: MatRef<'_, f64>, ju: SvdVectors, jv: SvdVectors) -> Option<SvdOu
     let left = Mat::from_fn(tm, mn, |i, j| left[i + order[j] * tm]);
     let right = Mat::from_fn(tn, mn, |i, j| right[i + order[j] * tn]);
     let (u, v) = if m >= n { (left, right) } else { (right, left) };
-    Some(SvdOut {
-        s,
-        u: (ju != SvdVectors::None).then_some(u),
-        v: (jv != SvdVectors::None).then_some(v),
-    })
+    Some(SvdOut { s, u: (ju != SvdVectors::None).then_some(u), v: (jv != SvdVectors::None).then_some(v) })
 }

@@ -237,7 +237,13 @@ pub unsafe extern "C" fn dsyr2k_(
 /// # Safety
 /// The LAPACK calling contract (as for [`dgemm_`]).
 #[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-pub unsafe extern "C" fn dpotrf_(uplo: *const c_char, n: *const c_int, a: *mut f64, lda: *const c_int, info: *mut c_int) {
+pub unsafe extern "C" fn dpotrf_(
+    uplo: *const c_char,
+    n: *const c_int,
+    a: *mut f64,
+    lda: *const c_int,
+    info: *mut c_int,
+) {
     // SAFETY: forwarded LAPACK contract.
     unsafe { lapack_guard("DPOTRF", 3, info, || ffi::dpotrf(uplo, n, a, lda)) }
 }

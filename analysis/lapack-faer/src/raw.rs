@@ -42,10 +42,7 @@ pub(crate) struct Region {
 
 impl Region {
     pub(crate) fn of<T>(ptr: *const T, len: usize) -> Region {
-        Region {
-            start: ptr as usize,
-            bytes: len.saturating_mul(core::mem::size_of::<T>()),
-        }
+        Region { start: ptr as usize, bytes: len.saturating_mul(core::mem::size_of::<T>()) }
     }
 
     pub(crate) fn overlaps(&self, other: &Region) -> bool {

@@ -84,10 +84,7 @@ pub(crate) fn gemm_acc(alpha: f64, op_a: MatRef<'_, f64>, op_b: MatRef<'_, f64>,
     let unit = |a: MatRef<'_, f64>| a.row_stride() == 1;
     let a_cols = unit(op_a);
     let b_cols = unit(op_b);
-    if c.row_stride() != 1
-        || !(a_cols || unit(op_a.transpose()))
-        || !(b_cols || unit(op_b.transpose()))
-    {
+    if c.row_stride() != 1 || !(a_cols || unit(op_a.transpose())) || !(b_cols || unit(op_b.transpose())) {
         return false;
     }
     let (at, bt) = (op_a.transpose(), op_b.transpose());
@@ -329,7 +326,6 @@ pub(crate) fn order_by(n: usize, key: impl Fn(usize) -> f64) -> [usize; EIG_MAX]
     o[..n].sort_by(|&i, &j| key(i).total_cmp(&key(j)));
     o
 }
-
 
 /// A power of two close to `max |a_ij|` (1 for a zero matrix), so that scaling by it is
 /// exact and keeps the Jacobi kernels away from overflow and underflow.

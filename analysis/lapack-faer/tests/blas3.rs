@@ -1,5 +1,11 @@
 //! dgemm_, dsyrk_, dsyr2k_ against naive references.
-#![allow(clippy::too_many_arguments, clippy::type_complexity, clippy::byte_char_slices, clippy::manual_ignore_case_cmp, clippy::needless_range_loop)]
+#![allow(
+    clippy::too_many_arguments,
+    clippy::type_complexity,
+    clippy::byte_char_slices,
+    clippy::manual_ignore_case_cmp,
+    clippy::needless_range_loop
+)]
 
 mod common;
 use common::*;
@@ -46,7 +52,9 @@ fn dgemm_matches_naive_for_every_flag_and_shape() {
     for &ta in &TRANS {
         for &tb in &TRANS {
             let (tat, tbt) = (ta.to_ascii_uppercase() != b'N', tb.to_ascii_uppercase() != b'N');
-            for &(m, n, k) in &[(1, 1, 1), (3, 5, 2), (7, 4, 9), (17, 13, 11), (0, 3, 2), (4, 0, 3), (4, 3, 0), (70, 65, 66)] {
+            for &(m, n, k) in
+                &[(1, 1, 1), (3, 5, 2), (7, 4, 9), (17, 13, 11), (0, 3, 2), (4, 0, 3), (4, 3, 0), (70, 65, 66)]
+            {
                 for &(alpha, beta) in &[(1.0, 0.0), (-0.7, 0.0), (1.3, 1.0), (0.5, -2.0), (0.0, 0.3), (0.0, 0.0)] {
                     let pad = r.gen_range(0..4);
                     let (ra, ca) = if tat { (k, m) } else { (m, k) };
@@ -104,7 +112,7 @@ fn dgemm_rejects_bad_arguments_without_touching_c() {
     call_gemm(b'N', b'Q', 4, 4, 4, 1.0, &a, &b, 0.0, &mut cc);
     assert_eq!(take_xerbla(), Some(Xerbla { routine: "DGEMM", arg: 2 }));
     let (m, n, k, lda, ldb, ldc) = (4, 4, 4, 3, 4, 4); // lda < m
-    // SAFETY: arrays are 4x4 with ld 4; the invalid lda is rejected before any access.
+                                                       // SAFETY: arrays are 4x4 with ld 4; the invalid lda is rejected before any access.
     unsafe {
         dgemm_(&c(b'N'), &c(b'N'), &m, &n, &k, &1.0, a.ptr(), &lda, b.ptr(), &ldb, &0.0, cc.mptr(), &ldc);
     }
@@ -129,7 +137,21 @@ fn dgemm_rejects_bad_arguments_without_touching_c() {
     // Null scalar pointer: rejected, not dereferenced.
     // SAFETY: the null pointer is checked before use.
     unsafe {
-        dgemm_(&c(b'N'), &c(b'N'), &four, core::ptr::null(), &four, &1.0, a.ptr(), &four, b.ptr(), &four, &zero, cc.mptr(), &four);
+        dgemm_(
+            &c(b'N'),
+            &c(b'N'),
+            &four,
+            core::ptr::null(),
+            &four,
+            &1.0,
+            a.ptr(),
+            &four,
+            b.ptr(),
+            &four,
+            &zero,
+            cc.mptr(),
+            &four,
+        );
     }
     assert_eq!(take_xerbla(), Some(Xerbla { routine: "DGEMM", arg: 4 }));
     assert_eq!(cc.data, before);
@@ -195,7 +217,20 @@ fn dsyrk_and_dsyr2k_match_naive_and_leave_the_other_triangle_alone() {
                         // SAFETY: arrays sized for their shapes and leading dimensions.
                         unsafe {
                             if two {
-                                dsyr2k_(&c(ul), &c(t), &ni, &ki, &alpha, a.ptr(), &lda, b.ptr(), &ldb, &beta, cc.mptr(), &ldc);
+                                dsyr2k_(
+                                    &c(ul),
+                                    &c(t),
+                                    &ni,
+                                    &ki,
+                                    &alpha,
+                                    a.ptr(),
+                                    &lda,
+                                    b.ptr(),
+                                    &ldb,
+                                    &beta,
+                                    cc.mptr(),
+                                    &ldc,
+                                );
                             } else {
                                 dsyrk_(&c(ul), &c(t), &ni, &ki, &alpha, a.ptr(), &lda, &beta, cc.mptr(), &ldc);
                             }
@@ -209,7 +244,11 @@ fn dsyrk_and_dsyr2k_match_naive_and_leave_the_other_triangle_alone() {
                                     let e = (got.get(i, j) - expect.get(i, j)).abs();
                                     assert!(e <= 1e-12 * (k as f64 + 1.0), "two={two} {ul} {t} n={n} k={k}: err {e}");
                                 } else {
-                                    assert_eq!(got.get(i, j).to_bits(), SENTINEL.to_bits(), "wrote outside the triangle");
+                                    assert_eq!(
+                                        got.get(i, j).to_bits(),
+                                        SENTINEL.to_bits(),
+                                        "wrote outside the triangle"
+                                    );
                                 }
                             }
                         }
@@ -257,7 +296,9 @@ fn dsyrk_rejects_bad_flags() {
     unsafe { dsyrk_(&c(b'X'), &c(b'N'), &three, &three, &1.0, a.ptr(), &three, &0.0, cc.mptr(), &three) };
     assert_eq!(take_xerbla(), Some(Xerbla { routine: "DSYRK", arg: 1 }));
     // SAFETY: as above.
-    unsafe { dsyr2k_(&c(b'U'), &c(b'Z'), &three, &three, &1.0, a.ptr(), &three, a.ptr(), &three, &0.0, cc.mptr(), &three) };
+    unsafe {
+        dsyr2k_(&c(b'U'), &c(b'Z'), &three, &three, &1.0, a.ptr(), &three, a.ptr(), &three, &0.0, cc.mptr(), &three)
+    };
     assert_eq!(take_xerbla(), Some(Xerbla { routine: "DSYR2K", arg: 2 }));
     assert_eq!(cc.data, before);
 }

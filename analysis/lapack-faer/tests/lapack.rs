@@ -1,6 +1,12 @@
 //! dpotrf_, dpotrs_, dsyevr_, dgesdd_, dgesvd_ against references (naive products,
 //! nalgebra eigen/singular values).
-#![allow(clippy::too_many_arguments, clippy::type_complexity, clippy::byte_char_slices, clippy::manual_ignore_case_cmp, clippy::needless_range_loop)]
+#![allow(
+    clippy::too_many_arguments,
+    clippy::type_complexity,
+    clippy::byte_char_slices,
+    clippy::manual_ignore_case_cmp,
+    clippy::needless_range_loop
+)]
 
 mod common;
 use common::*;
@@ -35,7 +41,11 @@ fn dpotrf_factors_and_writes_only_the_requested_triangle() {
                     if in_triangle(upper, i, j) {
                         f.set(i, j, a.get(i, j));
                     } else if i != j {
-                        assert_eq!(a.get(i, j).to_bits(), SENTINEL.to_bits(), "{ul} n={n}: other triangle written at ({i},{j})");
+                        assert_eq!(
+                            a.get(i, j).to_bits(),
+                            SENTINEL.to_bits(),
+                            "{ul} n={n}: other triangle written at ({i},{j})"
+                        );
                     }
                 }
             }
@@ -169,8 +179,29 @@ fn syevr(jobz: u8, range: u8, ul: u8, a: &mut Cm, vl: f64, vu: f64, il: i32, iu:
     let ldzi = ldz as i32;
     // SAFETY: all arrays sized as LAPACK documents; query touches only work[0], iwork[0].
     unsafe {
-        dsyevr_(&c(jobz), &c(range), &c(ul), &ni, a.mptr(), &lda, &vl, &vu, &il, &iu, &abstol, &mut m, w.as_mut_ptr(),
-            z.mptr(), &ldzi, isuppz.as_mut_ptr(), work.as_mut_ptr(), &q, iwork.as_mut_ptr(), &q, &mut info);
+        dsyevr_(
+            &c(jobz),
+            &c(range),
+            &c(ul),
+            &ni,
+            a.mptr(),
+            &lda,
+            &vl,
+            &vu,
+            &il,
+            &iu,
+            &abstol,
+            &mut m,
+            w.as_mut_ptr(),
+            z.mptr(),
+            &ldzi,
+            isuppz.as_mut_ptr(),
+            work.as_mut_ptr(),
+            &q,
+            iwork.as_mut_ptr(),
+            &q,
+            &mut info,
+        );
     }
     assert_eq!(info, 0, "query failed");
     let (lw, liw) = (work[0] as usize, iwork[0] as usize);
@@ -180,15 +211,37 @@ fn syevr(jobz: u8, range: u8, ul: u8, a: &mut Cm, vl: f64, vu: f64, il: i32, iu:
     let (lwi, liwi) = (lw as i32, liw as i32);
     // SAFETY: as above, with the queried sizes.
     unsafe {
-        dsyevr_(&c(jobz), &c(range), &c(ul), &ni, a.mptr(), &lda, &vl, &vu, &il, &iu, &abstol, &mut m, w.as_mut_ptr(),
-            z.mptr(), &ldzi, isuppz.as_mut_ptr(), work.as_mut_ptr(), &lwi, iwork.as_mut_ptr(), &liwi, &mut info);
+        dsyevr_(
+            &c(jobz),
+            &c(range),
+            &c(ul),
+            &ni,
+            a.mptr(),
+            &lda,
+            &vl,
+            &vu,
+            &il,
+            &iu,
+            &abstol,
+            &mut m,
+            w.as_mut_ptr(),
+            z.mptr(),
+            &ldzi,
+            isuppz.as_mut_ptr(),
+            work.as_mut_ptr(),
+            &lwi,
+            iwork.as_mut_ptr(),
+            &liwi,
+            &mut info,
+        );
     }
     let m = m.max(0) as usize;
     Eig { info, m, w, z: wantz.then_some(z), isuppz }
 }
 
 fn nalgebra_eigs(a: &Cm) -> Vec<f64> {
-    let mut e: Vec<f64> = nalgebra::SymmetricEigen::new(a.sub(0, 0, a.n, a.n).to_na()).eigenvalues.iter().copied().collect();
+    let mut e: Vec<f64> =
+        nalgebra::SymmetricEigen::new(a.sub(0, 0, a.n, a.n).to_na()).eigenvalues.iter().copied().collect();
     e.sort_by(f64::total_cmp);
     e
 }
@@ -249,8 +302,29 @@ fn dsyevr_clarabel_dummy_z() {
     for i in 0..2 {
         // SAFETY: as Clarabel calls it: arrays sized per the query; z unused for jobz = 'N'.
         unsafe {
-            dsyevr_(&c(b'N'), &c(b'A'), &c(b'U'), &ni, a.mptr(), &ni, &0.0, &0.0, &0, &0, &-1.0, &mut m, w.as_mut_ptr(),
-                z.as_mut_ptr(), &ni, isuppz.as_mut_ptr(), work.as_mut_ptr(), &lwork, iwork.as_mut_ptr(), &liwork, &mut info);
+            dsyevr_(
+                &c(b'N'),
+                &c(b'A'),
+                &c(b'U'),
+                &ni,
+                a.mptr(),
+                &ni,
+                &0.0,
+                &0.0,
+                &0,
+                &0,
+                &-1.0,
+                &mut m,
+                w.as_mut_ptr(),
+                z.as_mut_ptr(),
+                &ni,
+                isuppz.as_mut_ptr(),
+                work.as_mut_ptr(),
+                &lwork,
+                iwork.as_mut_ptr(),
+                &liwork,
+                &mut info,
+            );
         }
         assert_eq!(info, 0);
         if i == 0 {
@@ -318,7 +392,17 @@ fn dsyevr_argument_and_workspace_errors() {
     let mut r = rng(16);
     let mut a = random_symmetric(&mut r, n, n);
     let ni = n as i32;
-    let call = |a: &mut Cm, jobz: u8, range: u8, ul: u8, vl: f64, vu: f64, il: i32, iu: i32, ldz: i32, lwork: i32, liwork: i32| {
+    let call = |a: &mut Cm,
+                jobz: u8,
+                range: u8,
+                ul: u8,
+                vl: f64,
+                vu: f64,
+                il: i32,
+                iu: i32,
+                ldz: i32,
+                lwork: i32,
+                liwork: i32| {
         let (mut m, mut info) = (0, 0);
         let mut w = vec![0.0; n];
         let mut z = vec![0.0; (n + 1) * n];
@@ -327,8 +411,29 @@ fn dsyevr_argument_and_workspace_errors() {
         let mut iwork = vec![0; 10 * n];
         // SAFETY: arrays are at least as large as LAPACK's minimums for n.
         unsafe {
-            dsyevr_(&c(jobz), &c(range), &c(ul), &ni, a.mptr(), &ni, &vl, &vu, &il, &iu, &-1.0, &mut m, w.as_mut_ptr(),
-                z.as_mut_ptr(), &ldz, isuppz.as_mut_ptr(), work.as_mut_ptr(), &lwork, iwork.as_mut_ptr(), &liwork, &mut info);
+            dsyevr_(
+                &c(jobz),
+                &c(range),
+                &c(ul),
+                &ni,
+                a.mptr(),
+                &ni,
+                &vl,
+                &vu,
+                &il,
+                &iu,
+                &-1.0,
+                &mut m,
+                w.as_mut_ptr(),
+                z.as_mut_ptr(),
+                &ldz,
+                isuppz.as_mut_ptr(),
+                work.as_mut_ptr(),
+                &lwork,
+                iwork.as_mut_ptr(),
+                &liwork,
+                &mut info,
+            );
         }
         info
     };
@@ -383,8 +488,22 @@ fn gesdd(jobz: u8, a0: &Cm, pad: usize) -> Svd {
     let q = -1;
     // SAFETY: arrays sized for full U (m×m) and VT (n×n) with their leading dimensions.
     unsafe {
-        dgesdd_(&c(jobz), &mi, &ni, a.mptr(), &lda, s.as_mut_ptr(), u.mptr(), &ldu, vt.mptr(), &ldvt, work.as_mut_ptr(), &q,
-            iwork.as_mut_ptr(), &mut info);
+        dgesdd_(
+            &c(jobz),
+            &mi,
+            &ni,
+            a.mptr(),
+            &lda,
+            s.as_mut_ptr(),
+            u.mptr(),
+            &ldu,
+            vt.mptr(),
+            &ldvt,
+            work.as_mut_ptr(),
+            &q,
+            iwork.as_mut_ptr(),
+            &mut info,
+        );
     }
     assert_eq!(info, 0);
     let lw = work[0] as usize;
@@ -392,8 +511,22 @@ fn gesdd(jobz: u8, a0: &Cm, pad: usize) -> Svd {
     let lwi = lw as i32;
     // SAFETY: as above.
     unsafe {
-        dgesdd_(&c(jobz), &mi, &ni, a.mptr(), &lda, s.as_mut_ptr(), u.mptr(), &ldu, vt.mptr(), &ldvt, work.as_mut_ptr(), &lwi,
-            iwork.as_mut_ptr(), &mut info);
+        dgesdd_(
+            &c(jobz),
+            &mi,
+            &ni,
+            a.mptr(),
+            &lda,
+            s.as_mut_ptr(),
+            u.mptr(),
+            &ldu,
+            vt.mptr(),
+            &ldvt,
+            work.as_mut_ptr(),
+            &lwi,
+            iwork.as_mut_ptr(),
+            &mut info,
+        );
     }
     Svd { info, s, u, vt, a }
 }
@@ -476,8 +609,22 @@ fn dgesdd_workspace_and_errors() {
         let (mi, ni, lda, mut info) = (m as i32, n as i32, m as i32, 0);
         // SAFETY: arrays far larger than any shape used here.
         unsafe {
-            dgesdd_(&c(job), &mi, &ni, a.mptr(), &lda, s.as_mut_ptr(), u.as_mut_ptr(), &ldu, vt.as_mut_ptr(), &ldvt,
-                work.as_mut_ptr(), &lwork, iwork.as_mut_ptr(), &mut info);
+            dgesdd_(
+                &c(job),
+                &mi,
+                &ni,
+                a.mptr(),
+                &lda,
+                s.as_mut_ptr(),
+                u.as_mut_ptr(),
+                &ldu,
+                vt.as_mut_ptr(),
+                &ldvt,
+                work.as_mut_ptr(),
+                &lwork,
+                iwork.as_mut_ptr(),
+                &mut info,
+            );
         }
         (info, work[0])
     };
@@ -517,8 +664,22 @@ fn gesvd(ju: u8, jv: u8, a0: &Cm) -> Svd {
     let q = -1;
     // SAFETY: arrays sized for full U and VT with their leading dimensions.
     unsafe {
-        dgesvd_(&c(ju), &c(jv), &mi, &ni, a.mptr(), &lda, s.as_mut_ptr(), u.mptr(), &ldu, vt.mptr(), &ldvt, work.as_mut_ptr(),
-            &q, &mut info);
+        dgesvd_(
+            &c(ju),
+            &c(jv),
+            &mi,
+            &ni,
+            a.mptr(),
+            &lda,
+            s.as_mut_ptr(),
+            u.mptr(),
+            &ldu,
+            vt.mptr(),
+            &ldvt,
+            work.as_mut_ptr(),
+            &q,
+            &mut info,
+        );
     }
     assert_eq!(info, 0);
     let lw = work[0] as usize;
@@ -527,8 +688,22 @@ fn gesvd(ju: u8, jv: u8, a0: &Cm) -> Svd {
     let lwi = lw as i32;
     // SAFETY: as above.
     unsafe {
-        dgesvd_(&c(ju), &c(jv), &mi, &ni, a.mptr(), &lda, s.as_mut_ptr(), u.mptr(), &ldu, vt.mptr(), &ldvt, work.as_mut_ptr(),
-            &lwi, &mut info);
+        dgesvd_(
+            &c(ju),
+            &c(jv),
+            &mi,
+            &ni,
+            a.mptr(),
+            &lda,
+            s.as_mut_ptr(),
+            u.mptr(),
+            &ldu,
+            vt.mptr(),
+            &ldvt,
+            work.as_mut_ptr(),
+            &lwi,
+            &mut info,
+        );
     }
     Svd { info, s, u, vt, a }
 }
@@ -592,11 +767,33 @@ fn dgesvd_rejects_two_overwrites_and_small_workspace() {
     let mut vt = vec![0.0; 16];
     let mut work = vec![0.0; 100];
     let (four, mut info) = (4, 0);
-    let run = |ju: u8, jv: u8, lwork: i32, a: &mut Cm, s: &mut [f64], u: &mut [f64], vt: &mut [f64], work: &mut [f64], info: &mut i32| {
+    let run = |ju: u8,
+               jv: u8,
+               lwork: i32,
+               a: &mut Cm,
+               s: &mut [f64],
+               u: &mut [f64],
+               vt: &mut [f64],
+               work: &mut [f64],
+               info: &mut i32| {
         // SAFETY: 4×4 arrays with ld 4, work of 100.
         unsafe {
-            dgesvd_(&c(ju), &c(jv), &four, &four, a.mptr(), &four, s.as_mut_ptr(), u.as_mut_ptr(), &four, vt.as_mut_ptr(),
-                &four, work.as_mut_ptr(), &lwork, info);
+            dgesvd_(
+                &c(ju),
+                &c(jv),
+                &four,
+                &four,
+                a.mptr(),
+                &four,
+                s.as_mut_ptr(),
+                u.as_mut_ptr(),
+                &four,
+                vt.as_mut_ptr(),
+                &four,
+                work.as_mut_ptr(),
+                &lwork,
+                info,
+            );
         }
     };
     run(b'O', b'O', 100, &mut a, &mut s, &mut u, &mut vt, &mut work, &mut info);
@@ -660,7 +857,12 @@ fn dsyevr_special_matrices_every_small_size() {
                 let e = syevr(jobz, b'A', b'L', &mut sym.clone(), 0.0, 0.0, 0, 0);
                 assert_eq!(e.info, 0, "{name} n={n}");
                 for i in 0..n {
-                    assert!((e.w[i] - reference[i]).abs() <= 1e-13 * n as f64 * scale, "{name} n={n} {jobz}: {} vs {}", e.w[i], reference[i]);
+                    assert!(
+                        (e.w[i] - reference[i]).abs() <= 1e-13 * n as f64 * scale,
+                        "{name} n={n} {jobz}: {} vs {}",
+                        e.w[i],
+                        reference[i]
+                    );
                 }
                 if let Some(z) = &e.z {
                     let z = z.sub(0, 0, n, n);
@@ -668,7 +870,10 @@ fn dsyevr_special_matrices_every_small_size() {
                     let az = sym.mul(&z);
                     for j in 0..n {
                         for i in 0..n {
-                            assert!((az.get(i, j) - e.w[j] * z.get(i, j)).abs() <= 1e-13 * n as f64 * scale, "{name} n={n}");
+                            assert!(
+                                (az.get(i, j) - e.w[j] * z.get(i, j)).abs() <= 1e-13 * n as f64 * scale,
+                                "{name} n={n}"
+                            );
                         }
                     }
                 }
@@ -690,7 +895,12 @@ fn dgesdd_special_matrices_every_small_shape() {
                     assert_eq!(out.info, 0);
                     let reference = nalgebra_svals(&a0);
                     for i in 0..mn {
-                        assert!((out.s[i] - reference[i]).abs() <= 1e-13 * (m + n) as f64 * scale, "{name} {m}x{n} {job}: {:?} vs {:?}", &out.s[..mn], &reference);
+                        assert!(
+                            (out.s[i] - reference[i]).abs() <= 1e-13 * (m + n) as f64 * scale,
+                            "{name} {m}x{n} {job}: {:?} vs {:?}",
+                            &out.s[..mn],
+                            &reference
+                        );
                     }
                     if job == b'N' {
                         continue;
@@ -709,7 +919,10 @@ fn dgesdd_special_matrices_every_small_shape() {
                         }
                     }
                     let rec = us.mul(&vt.sub(0, 0, mn, n));
-                    assert!(rec.max_abs_diff(&a0) <= 1e-13 * (m + n) as f64 * scale, "{name} {m}x{n} {job}: reconstruction");
+                    assert!(
+                        rec.max_abs_diff(&a0) <= 1e-13 * (m + n) as f64 * scale,
+                        "{name} {m}x{n} {job}: reconstruction"
+                    );
                 }
             }
         }

@@ -82,13 +82,17 @@ impl Lmi {
     /// transpose at `(col0, row0)`. An off-diagonal block must not overlap the diagonal.
     pub fn sym_block(&mut self, row0: usize, col0: usize, s: &SymVar, coef: f64) {
         let d = s.dim();
-        let fits = row0.checked_add(d).is_some_and(|r| r <= self.dim) && col0.checked_add(d).is_some_and(|c| c <= self.dim);
+        let fits =
+            row0.checked_add(d).is_some_and(|r| r <= self.dim) && col0.checked_add(d).is_some_and(|c| c <= self.dim);
         if !fits {
             self.fail(SdpError::BlockOutOfRange { row0, col0, size: d, dim: self.dim });
             return;
         }
         if !coef.is_finite() {
-            self.fail(SdpError::NonFinite { context: format!("sym_block coefficient at ({row0}, {col0})"), value: coef });
+            self.fail(SdpError::NonFinite {
+                context: format!("sym_block coefficient at ({row0}, {col0})"),
+                value: coef,
+            });
             return;
         }
         if row0 == col0 {

@@ -74,7 +74,8 @@ pub fn theorem2_like(n: usize, seed: u64) -> Theorem2Like {
     let mut p = SdpProblem::new();
     let mu = p.add_var();
     let xs: Vec<Option<Var>> = (0..n).map(|m| if m == 0 { None } else { Some(p.add_var()) }).collect();
-    let pairs: Vec<(usize, usize)> = (0..n).flat_map(|m| (0..n).filter(move |&k| k != m).map(move |k| (k, m))).collect();
+    let pairs: Vec<(usize, usize)> =
+        (0..n).flat_map(|m| (0..n).filter(move |&k| k != m).map(move |k| (k, m))).collect();
     let s: Vec<SymVar> = pairs.iter().map(|_| p.add_sym(2)).collect();
     let pp: Vec<SymVar> = pairs.iter().map(|_| p.add_sym(2)).collect();
     let rkm: Vec<SymVar> = pairs.iter().map(|_| p.add_sym(3)).collect();
@@ -215,7 +216,8 @@ pub fn theorem2_like(n: usize, seed: u64) -> Theorem2Like {
     for l in &mut lmis {
         let d = l.dim();
         let q = rng.pd(d, 0.5, 1.5);
-        let mx = l.evaluate(&x_star).unwrap_or_else(|| DMatrix::zeros(d, d)) - l.evaluate(&zero).unwrap_or_else(|| DMatrix::zeros(d, d));
+        let mx = l.evaluate(&x_star).unwrap_or_else(|| DMatrix::zeros(d, d))
+            - l.evaluate(&zero).unwrap_or_else(|| DMatrix::zeros(d, d));
         // Replace F0 by Q − Σ x*_k F_k: clear the structural constants first.
         l.constants.clear();
         let f0 = q - mx;

@@ -74,7 +74,17 @@ impl Adversary {
         let count = candidates.max(2);
         let candidates = (0..count).map(|c| bounds.lo() + bounds.delta() * c as f64 / (count - 1) as f64).collect();
         let row_sums = (0..formation.n()).map(|k| (0..formation.n()).map(|j| formation.c(k, j)).sum()).collect();
-        Self { formation: formation.clone(), frames: frames.to_vec(), bounds, convention, reading, h, goal, candidates, row_sums }
+        Self {
+            formation: formation.clone(),
+            frames: frames.to_vec(),
+            bounds,
+            convention,
+            reading,
+            h,
+            goal,
+            candidates,
+            row_sums,
+        }
     }
 
     /// The goal for agent i with delay choice `choice[k]` (candidate indices).

@@ -3,7 +3,9 @@
 use super::adversary::{Adversary, Goal};
 use super::gain::GainStudy;
 use super::ode::{self, OdeComparison};
-use super::run::{replays_exactly, rerun, run_scenario, run_with_schedule, turned_scenario, DelayedRun, RunSpec, REPLAY_FILE};
+use super::run::{
+    replays_exactly, rerun, run_scenario, run_with_schedule, turned_scenario, DelayedRun, RunSpec, REPLAY_FILE,
+};
 use super::signals::{signals, Residuals, Signals};
 use super::{AlphaReading, Lemma2Error, Matrices, Result};
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
@@ -199,13 +201,20 @@ fn max_residual(findings: &Lemma2Findings, pick: impl Fn(&Residuals) -> f64) -> 
     worst
 }
 
-fn scenario_counterexample(run: &RunFindings, description: String, mut parameters: BTreeMap<String, String>) -> Counterexample {
+fn scenario_counterexample(
+    run: &RunFindings,
+    description: String,
+    mut parameters: BTreeMap<String, String>,
+) -> Counterexample {
     let spec = &run.run.scenario;
     parameters.insert("run".into(), run.label.clone());
     parameters.insert("dt".into(), spec.simulation.dt.to_string());
     parameters.insert("duration".into(), spec.simulation.duration.to_string());
     parameters.insert("seed".into(), spec.frames.seed.or(spec.initial.seed).map_or("given".into(), |s| s.to_string()));
-    parameters.insert("replays_bit_for_bit".into(), replays_exactly(&run.run).map_or_else(|e| e.to_string(), |b| b.to_string()));
+    parameters.insert(
+        "replays_bit_for_bit".into(),
+        replays_exactly(&run.run).map_or_else(|e| e.to_string(), |b| b.to_string()),
+    );
     Counterexample {
         description,
         parameters,
@@ -241,9 +250,13 @@ pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
                 sig(value, 3),
                 reading.label()
             );
-            let parameters =
-                BTreeMap::from([("residual".to_string(), sig(value, 6)), ("reading".to_string(), reading.key().to_string())]);
-            return Verdict::Refuted { counterexample: scenario_counterexample(&findings.runs[r], description, parameters) };
+            let parameters = BTreeMap::from([
+                ("residual".to_string(), sig(value, 6)),
+                ("reading".to_string(), reading.key().to_string()),
+            ]);
+            return Verdict::Refuted {
+                counterexample: scenario_counterexample(&findings.runs[r], description, parameters),
+            };
         }
     }
     Verdict::Verified
@@ -268,7 +281,9 @@ pub fn ode_verdict(findings: &Lemma2Findings) -> Verdict {
                 sig(last, 3)
             );
             let parameters = BTreeMap::from([("reading".to_string(), reading.key().to_string())]);
-            return Verdict::Refuted { counterexample: scenario_counterexample(&findings.runs[0], description, parameters) };
+            return Verdict::Refuted {
+                counterexample: scenario_counterexample(&findings.runs[0], description, parameters),
+            };
         }
     }
     Verdict::Verified
@@ -293,14 +308,25 @@ pub struct GainCase {
 fn gain_case(findings: &Lemma2Findings, r: usize, g: &GainStudy, phi: f64) -> GainCase {
     let cap = findings.runs[r].h;
     let (agent, ratio) = g.admissible_ratio(phi, cap, ASSUMPTION1_SAFETY);
-    GainCase { run: r, agent, phi, ratio, h: g.admissible_h(phi, cap, ASSUMPTION1_SAFETY), h_assumption1: g.assumption1_h(phi) }
+    GainCase {
+        run: r,
+        agent,
+        phi,
+        ratio,
+        h: g.admissible_h(phi, cap, ASSUMPTION1_SAFETY),
+        h_assumption1: g.assumption1_h(phi),
+    }
 }
 
 /// The worst case of a reading: in the simulation frame if some run violates the claim there,
 /// else in the worst turned frame of any run.
 pub fn worst_gain(findings: &Lemma2Findings, reading: AlphaReading) -> Option<GainCase> {
     let studies = || {
-        findings.runs.iter().enumerate().filter_map(|(r, run)| run.gains.iter().find(|g| g.reading == reading).map(|g| (r, g)))
+        findings
+            .runs
+            .iter()
+            .enumerate()
+            .filter_map(|(r, run)| run.gains.iter().find(|g| g.reading == reading).map(|g| (r, g)))
     };
     let largest = |cases: Vec<GainCase>| cases.into_iter().max_by(|a, b| a.ratio.total_cmp(&b.ratio));
     let in_simulation = largest(studies().map(|(r, g)| gain_case(findings, r, g, 0.0)).collect())?;
@@ -316,7 +342,8 @@ pub fn worst_gain(findings: &Lemma2Findings, reading: AlphaReading) -> Option<Ga
 
 /// The gain claim of (20): refuted when it fails under both readings of α.
 pub fn gain_verdict(findings: &Lemma2Findings) -> Verdict {
-    let (Some(current), Some(mid)) = (worst_gain(findings, AlphaReading::Current), worst_gain(findings, AlphaReading::MidDelay))
+    let (Some(current), Some(mid)) =
+        (worst_gain(findings, AlphaReading::Current), worst_gain(findings, AlphaReading::MidDelay))
     else {
         return Verdict::Inconclusive { why: "no run to measure the gain claim on".into() };
     };
@@ -443,7 +470,9 @@ fn residual_table(findings: &Lemma2Findings) -> Table {
     }
     Table {
         caption: "Largest relative residuals over all grid times".into(),
-        header: ["run", "alpha of", "(15)", "(16)", "(25)", "(26)", "alpha (8) vs record [rad]"].map(String::from).to_vec(),
+        header: ["run", "alpha of", "(15)", "(16)", "(25)", "(26)", "alpha (8) vs record [rad]"]
+            .map(String::from)
+            .to_vec(),
         rows,
     }
 }
@@ -459,8 +488,9 @@ fn ode_table(findings: &Lemma2Findings) -> Table {
         }
     }
     Table {
-        caption: "Delay-free model (25) by Dopri5 vs the delayed simulation: max |q_bar_model - q_bar_sim| / max |q_bar_sim|"
-            .into(),
+        caption:
+            "Delay-free model (25) by Dopri5 vs the delayed simulation: max |q_bar_model - q_bar_sim| / max |q_bar_sim|"
+                .into(),
         header: ["alpha of", "dt [s]", "deviation", "observed order"].map(String::from).to_vec(),
         rows,
     }
@@ -523,7 +553,8 @@ fn case_figure(findings: &Lemma2Findings, case: &GainCase, matrices: &Matrices) 
     let every = (s.steps.len() / 400).max(1);
     let i = case.agent;
     let (c, sn) = (case.phi.cos(), case.phi.sin());
-    let rho = s.steps.iter().step_by(every).map(|x| (x.t, x.rho_bar.rows(2 * i, 2).norm() * case.h / found.h)).collect();
+    let rho =
+        s.steps.iter().step_by(every).map(|x| (x.t, x.rho_bar.rows(2 * i, 2).norm() * case.h / found.h)).collect();
     let xi = s.steps.iter().step_by(every).map(|x| (x.t, (c * x.xi[i] + sn * x.xi_perp[i]).abs())).collect();
     Some(Figure {
         file: "lemma2-rho-xi.svg".into(),
@@ -561,7 +592,8 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
             .filter_map(|r| r.gains.iter().find(|g| g.reading == reading).map(|g| (r, g)))
             .collect();
         let h_max = studies.iter().map(|(_, g)| g.largest_h(g.in_simulation_frame().1)).fold(f64::INFINITY, f64::min);
-        let h_max_frames = studies.iter().map(|(_, g)| g.largest_h(g.extreme_frame(true).2)).fold(f64::INFINITY, f64::min);
+        let h_max_frames =
+            studies.iter().map(|(_, g)| g.largest_h(g.extreme_frame(true).2)).fold(f64::INFINITY, f64::min);
         n.insert(format!("largest_h_{}", reading.key()), h_max);
         n.insert(format!("largest_h_every_frame_{}", reading.key()), h_max_frames);
         if let Some((_, g)) = studies.first() {
@@ -597,11 +629,14 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
         kind: FigureKind::Lines,
         series: AlphaReading::BOTH
             .iter()
-            .map(|r| (format!("alpha of {}", r.label()), ode_of(findings, *r).iter().map(|c| (c.dt, c.deviation)).collect()))
+            .map(|r| {
+                (format!("alpha of {}", r.label()), ode_of(findings, *r).iter().map(|c| (c.dt, c.deviation)).collect())
+            })
             .collect(),
     });
     if let Some((_, case)) = cases.iter().find(|c| c.0 == AlphaReading::MidDelay) {
-        if let Some(m) = findings.runs.get(case.run).and_then(|r| Matrices::printed(&r.run.system.formation, r.h).ok()) {
+        if let Some(m) = findings.runs.get(case.run).and_then(|r| Matrices::printed(&r.run.system.formation, r.h).ok())
+        {
             report.figures.extend(case_figure(findings, case, &m));
         }
     }

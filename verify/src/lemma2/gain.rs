@@ -81,9 +81,13 @@ impl GainStudy {
     }
 
     fn worst_agent(&self, phi: impl Fn(usize) -> f64) -> (usize, f64) {
-        (0..self.agents.len())
-            .map(|i| (i, self.ratio(i, phi(i))))
-            .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a })
+        (0..self.agents.len()).map(|i| (i, self.ratio(i, phi(i)))).fold((0, f64::NEG_INFINITY), |a, b| {
+            if b.1 > a.1 {
+                b
+            } else {
+                a
+            }
+        })
     }
 
     /// The largest ratio over the agents in the simulation's global frame, and its agent.

@@ -2,7 +2,9 @@
 //! replayable by `pfc simulate --scenario`), then the simulation with recorded delays.
 
 use super::{Lemma2Error, Result};
-use pfc_models::scenario::{ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec};
+use pfc_models::scenario::{
+    ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec,
+};
 use pfc_models::sim::{simulate, DelaySchedule, PatternSchedule};
 use pfc_models::{DelayBounds, DelayPattern, PerpConvention, ReplayTable, SimOptions, System, Trajectory, Vec2};
 use std::path::Path;
@@ -33,7 +35,12 @@ impl RunSpec {
         ScenarioFile {
             name: Some(format!("lemma2-n{}-seed{}", self.n, self.seed)),
             description: Some("Lemma 2 check: Example 1 circle, predictor on, random delays".into()),
-            formation: FormationSpec { kind: "circle".into(), n: Some(self.n), radius: Some(self.radius), points: None },
+            formation: FormationSpec {
+                kind: "circle".into(),
+                n: Some(self.n),
+                radius: Some(self.radius),
+                points: None,
+            },
             frames: FramesSpec { kind: "seeded".into(), angles: None, seed: Some(self.seed) },
             initial: InitialSpec { kind: "paper".into(), seed: Some(self.seed), d_max: Some(15.0), points: None },
             controller: ControllerSpec {
@@ -123,8 +130,9 @@ pub fn replays_exactly(run: &DelayedRun) -> Result<bool> {
     let again = rerun(&run.scenario, run.replay.as_deref())?.trajectory;
     let (a, b) = (&again, &run.trajectory);
     Ok(a.steps() == b.steps()
-        && (0..=a.steps())
-            .all(|k| (0..a.n()).all(|i| a.q(k, i).iter().zip(b.q(k, i).iter()).all(|(x, y)| x.to_bits() == y.to_bits()))))
+        && (0..=a.steps()).all(|k| {
+            (0..a.n()).all(|i| a.q(k, i).iter().zip(b.q(k, i).iter()).all(|(x, y)| x.to_bits() == y.to_bits()))
+        }))
 }
 
 /// The same run seen from a global frame turned by `φ`: every vector `v` becomes `R(−φ) v`,

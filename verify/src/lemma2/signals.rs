@@ -173,7 +173,8 @@ pub fn signals(run: &DelayedRun, matrices: &Matrices, h: f64, reading: AlphaRead
     if run.trajectory.steps() > 0 && run.trajectory.tau(0, 0).is_none() {
         return Err(Lemma2Error::DelaysNotRecorded);
     }
-    let mut out = Signals { reading, steps: Vec::with_capacity(run.trajectory.steps()), residuals: Residuals::default() };
+    let mut out =
+        Signals { reading, steps: Vec::with_capacity(run.trajectory.steps()), residuals: Residuals::default() };
     for k in 0..run.trajectory.steps() {
         let (step, residuals) = step_signals(run, matrices, h, reading, &sums, k);
         out.residuals.absorb(&residuals);
@@ -282,7 +283,8 @@ fn step_signals(
         residuals.artstein = residuals.artstein.max(residual2(z[j] - z[i], &[-nf * (p_now[j] - p_now[i])]));
     }
     for i in 0..n {
-        let terms = [gain * z[i], (delta * gain / 2.0) * omega_into(i), -gain * (rot(alpha) * sums[i]), -gain * h_rho[i]];
+        let terms =
+            [gain * z[i], (delta * gain / 2.0) * omega_into(i), -gain * (rot(alpha) * sums[i]), -gain * h_rho[i]];
         residuals.control = residuals.control.max(residual2(traj.u(k, i), &terms));
     }
     let q_bar = stack(pairs.iter().map(|(j, i)| p_now[j] - p_now[i]));
