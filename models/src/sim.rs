@@ -242,12 +242,12 @@ impl Trajectory {
     /// `q_i(s)` for any `s ≤ t_steps`: the initial history for `s < 0`, else linear
     /// interpolation (exact for the zero-order-hold trajectory).
     pub fn position_at(&self, i: usize, s: f64) -> Vec2 {
-        interpolate(&self.q, self.n, self.steps(), self.dt, i, s, self.history_offset(i, s, true))
+        interpolate(&self.q, self.n, self.steps(), 1.0 / self.dt, i, s, self.history_offset(i, s, true))
     }
 
     /// `∫_0^s u_i` (negative for `s < 0`), exact for the zero-order hold.
     pub fn input_integral_to(&self, i: usize, s: f64) -> Vec2 {
-        interpolate(&self.u_integral, self.n, self.steps(), self.dt, i, s, self.history_offset(i, s, false))
+        interpolate(&self.u_integral, self.n, self.steps(), 1.0 / self.dt, i, s, self.history_offset(i, s, false))
     }
 
     fn history_offset(&self, i: usize, s: f64, with_start: bool) -> Vec2 {
@@ -265,12 +265,12 @@ impl Trajectory {
 /// Linear interpolation of sample rows (`2N` values per time step) at time `s`; `before`
 /// is returned for `s < 0`.
 #[inline]
-fn interpolate(rows: &[f64], n: usize, last: usize, dt: f64, i: usize, s: f64, before: Vec2) -> Vec2 {
+fn interpolate(rows: &[f64], n: usize, last: usize, inv_dt: f64, i: usize, s: f64, before: Vec2) -> Vec2 {
     if s < 0.0 {
         return before;
     }
-    let x = s / dt;
-    let k = x.floor() as usize;
+    let x = s * inv_dt;
+    let k = x as usize;
     let w = 2 * n;
     if k >= last {
         let o = last * w + 2 * i;
@@ -384,7 +384,7 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
         let integral_since = |i: usize, tau: f64| -> Vec2 {
             let s = t - tau;
             let now = Vec2::new(traj.u_integral[step * w + 2 * i], traj.u_integral[step * w + 2 * i + 1]);
-            now - interpolate(&traj.u_integral, n, step, dt, i, s, hist_v[i] * s.min(0.0))
+            now - interpolate(&traj.u_integral, n, step, inv_dt, i, s, hist_v[i] * s.min(0.0))
         };
         for i in 0..n {
             let (c, s) = cos_sin[i];
@@ -404,7 +404,9 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
             let sum_m = to_local(sum_d);
             // (8), factored: Σ_k Σ_j (q^τ_ki − q^τ_ji)' c_kj = 2 Σ_k q^τ_ki' s_k
             let alpha = atan2_paper(2.0 * y, 2.0 * x);
-            let (ca, sa) = (alpha.cos(), alpha.sin());
+            // cos α, sin α of α = atan2(y, x) without evaluating them (α = 0 when x = y = 0)
+            let r = x.hypot(y);
+            let (ca, sa) = if r > 0.0 { (x / r, y / r) } else { (1.0, 0.0) };
             let rc = Vec2::new(ca * sum_c[i].x - sa * sum_c[i].y, sa * sum_c[i].x + ca * sum_c[i].y);
             let mut e = sum_m - rc;
             if gamma != 0.0 {
