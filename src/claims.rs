@@ -67,11 +67,13 @@ pub fn preamble() -> String {
 /// Every number the paper states, beside ours (taken from the checkers' reports by key).
 pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
     use pfc_verify::verdict::sig;
-    let number = |id: &str, key: &str| claims.iter().find(|c| c.id == id).and_then(|c| c.numbers.get(key).copied());
+    let claim = |id: &str| claims.iter().find(|c| c.id == id);
+    let verdict = |id: &str| claim(id).map(|c| c.verdict.label());
+    let number = |id: &str, key: &str| claim(id).and_then(|c| c.numbers.get(key).copied());
     let shown =
         |v: Option<f64>, digits: usize| v.map_or("not computed (quick profile)".to_string(), |x| sig(x, digits));
     let mut rows = Vec::new();
-    let corollary1 = claims.iter().find(|c| c.id == "corollary1").map_or("not run", |c| c.verdict.label());
+    let corollary1 = verdict("corollary1").unwrap_or("not run");
     for (n, paper) in [(4usize, "2.5e-3"), (6, "1.7e-3"), (8, "1.3e-3")] {
         rows.push(vec![
             format!("minimum gain β/N, N = {n} (Example 1)"),
@@ -131,7 +133,7 @@ pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
             "π/(2β) = {} s",
             shown(number("gamma0-unstable", "π/(2β) [s]: longest constant delay with a stable K > β/N"), 5)
         ),
-        match claims.iter().find(|c| c.id == "gamma0-unstable").map(|c| c.verdict.label()) {
+        match verdict("gamma0-unstable") {
             Some("refuted") => {
                 "constant delays between 150 s and π/(2β) are stable for K just above β/N (see that section)".into()
             }

@@ -67,20 +67,6 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let sc = pfc_models::scenario::load(&path).unwrap();
-            let rate = |_: ()| {
-                let tr =
-                    pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default())
-                        .unwrap();
-                pfc_verify::decay::measure(
-                    &tr,
-                    &sc.system.formation,
-                    pfc_verify::decay::DelayKind::Adversary { every: 0 },
-                    0,
-                    sc.bounds.hi(),
-                )
-                .rate
-                .unwrap()
-            };
             let problem = pfc_analysis::DesignProblem::new(sc.system.formation.clone(), 0.01, None).unwrap();
             let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
             let design = pfc_analysis::max_delay(&problem, sc.system.controller.gain(), &options, &mut |_| {}).unwrap();
@@ -94,7 +80,11 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
                 path.display(),
                 at_scenario.delta
             );
-            let a = rate(());
+            let tr =
+                pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default())
+                    .unwrap();
+            let kind = pfc_verify::decay::DelayKind::Adversary { every: 0 };
+            let a = pfc_verify::decay::measure(&tr, &sc.system.formation, kind, 0, sc.bounds.hi()).rate.unwrap();
             assert!(a < 0.01 * 0.98, "{}: rate {a} no longer below β = 0.01", path.display());
             found += 1;
         }

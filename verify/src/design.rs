@@ -359,9 +359,11 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     let at = |n: usize, h: f64| versus_n.iter().find(|p| p.n == n && p.h_fraction == h);
     let h_pairs: Vec<(&FigurePoint, &FigurePoint)> =
         ns.iter().filter_map(|&n| Some((at(n, 1.0)?, at(n, 0.5)?))).collect();
-    let h_tested = (!h_pairs.is_empty()).then_some(());
-    let smaller_h_smaller_delta = h_tested.map(|_| h_pairs.iter().all(|(full, half)| half.delta_max < full.delta_max));
-    let same_k = h_tested.map(|_| h_pairs.iter().all(|(full, half)| ((half.k - full.k) / full.k).abs() < 0.05));
+    let at_every_n = |holds: fn(&FigurePoint, &FigurePoint) -> bool| {
+        (!h_pairs.is_empty()).then(|| h_pairs.iter().all(|(full, half)| holds(full, half)))
+    };
+    let smaller_h_smaller_delta = at_every_n(|full, half| half.delta_max < full.delta_max);
+    let same_k = at_every_n(|full, half| ((half.k - full.k) / full.k).abs() < 0.05);
     let by_n: Vec<f64> = versus_n.iter().filter(|p| p.h_fraction == 1.0).map(|p| p.delta_max).collect();
     let decreasing_in_n = trend(&by_n, |a, b| b < a);
     let spread_n =

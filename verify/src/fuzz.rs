@@ -191,6 +191,11 @@ fn seed_bytes(seed: u64) -> [u8; 32] {
 const TAU_LO_MAX: f64 = 200.0;
 /// Runs longer than this many steps are refused rather than attempted.
 const MAX_STEPS: f64 = 5e6;
+/// A case's simulated time: the settings' duration, or three times its largest delay.
+fn run_duration(s: &FuzzSettings, tau_hi: f64) -> f64 {
+    s.duration.max(3.0 * tau_hi)
+}
+
 /// τ_lo of the random-vs-adversary comparison: `τ̄ − δ/2` at Example 1's τ̄ = 150 s, or 0 when δ/2 > 150 s.
 fn comparison_tau_lo(delta: f64) -> f64 {
     (150.0 - 0.5 * delta).max(0.0)
@@ -220,7 +225,7 @@ impl Certified {
         if s.budget == 0 || !positive(s.dt) || !positive(s.duration) {
             return Err(format!("need a budget ≥ 1 and dt, duration > 0, got {}, {}, {}", s.budget, s.dt, s.duration));
         }
-        let longest = s.duration.max(3.0 * (TAU_LO_MAX + self.widen * self.delta));
+        let longest = run_duration(s, TAU_LO_MAX + self.widen * self.delta);
         if longest / s.dt > MAX_STEPS {
             return Err(format!(
                 "a run of {longest:.3e} s at dt = {} s takes more than {MAX_STEPS:.0} steps: raise dt or lower δ / --widen",
@@ -245,7 +250,7 @@ impl Certified {
             gain: self.gain,
             gamma: self.gamma,
             bounds,
-            duration: s.duration.max(3.0 * bounds.hi()),
+            duration: run_duration(s, bounds.hi()),
             dt: s.dt,
         }
     }
