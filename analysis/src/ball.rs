@@ -59,6 +59,27 @@ impl Ball {
     }
 }
 
+impl Ball {
+    /// `e^X`. Assumes the platform's `exp` is accurate to 1 ulp (glibc's is, with margin); the
+    /// radius allows 2 ulp for it, and `e^{x ± r} ⊂ e^x [e^{−r}, e^{r}]` for the input's radius.
+    pub fn exp(self) -> Self {
+        let mid = self.mid.exp();
+        let spread = mid * self.rad.exp_m1() * (1.0 + gamma(2));
+        Self { mid, rad: upper_bound(spread + 2.0 * f64::EPSILON * mid, 4) }
+    }
+
+    /// `(e^Y − 1)/Y` (1 at Y = 0), for `Y` of modest size: the gain factor of an exponentially
+    /// weighted window. Assumes `exp_m1` accurate to 1 ulp (the radius allows 4 ulp for it and
+    /// the division). Its derivative is at most `e^{|y|}`, so the input's radius r adds at most
+    /// `r e^{|y| + r}`.
+    pub fn exp_m1_ratio(self) -> Self {
+        let y = self.mid;
+        let mid = if y == 0.0 { 1.0 } else { y.exp_m1() / y };
+        let spread = self.rad * (y.abs() + self.rad).exp() * (1.0 + gamma(2));
+        Self { mid, rad: upper_bound(spread + 4.0 * f64::EPSILON * mid.abs(), 4) }
+    }
+}
+
 impl std::ops::Add for Ball {
     type Output = Ball;
 
@@ -266,6 +287,29 @@ impl BallMatrix {
     }
 
     /// Overwrites the block starting at `(row0, col0)` with `block`.
+    /// `(A + Aᵀ)/2` of a matrix whose exact value is symmetric: each entry's two enclosures
+    /// enclose the same number, so their mean does, with the mean's rounding added.
+    pub fn symmetrize(&self) -> Self {
+        let n = self.nrows();
+        let mut out = self.clone();
+        for i in 0..n {
+            for j in 0..i {
+                let mid = 0.5 * (self.mid[(i, j)] + self.mid[(j, i)]);
+                let rad = upper_bound(
+                    0.5 * (self.rad[(i, j)] + self.rad[(j, i)])
+                        + 0.5 * (self.mid[(i, j)] - self.mid[(j, i)]).abs()
+                        + gamma(1) * mid.abs(),
+                    4,
+                );
+                for (r, c) in [(i, j), (j, i)] {
+                    out.mid[(r, c)] = mid;
+                    out.rad[(r, c)] = rad;
+                }
+            }
+        }
+        out
+    }
+
     pub fn set_block(&mut self, row0: usize, col0: usize, block: &Self) {
         let (r, c) = (block.nrows(), block.ncols());
         self.mid.view_mut((row0, col0), (r, c)).copy_from(&block.mid);

@@ -1,22 +1,43 @@
-//! Certificates of Theorem 2: the data `(N, K, β, δ, H, formation)` and the multipliers
-//! `(µ, µ_i, S_a)` for which Ω of (27) is claimed negative definite, as JSON.
+//! Certificates of Theorem 2 or 2′: the theorem, the data `(N, K, β, δ, τ_lo, τ_hi, H,
+//! formation)` and the multipliers `(µ, µ_i, S_a[, S^λ_a])` for which Ω of (27), or Ω′ of (T′7),
+//! is claimed negative definite, as JSON.
 
-use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, AnalysisError, Result};
+use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, check_tau_lo, AnalysisError, Result};
+use crate::theorem::Theorem;
 use crate::theorem2::LmiData;
 use pfc_models::{Formation, Vec2};
 use serde::{Deserialize, Serialize};
 
 /// The decision variables of Theorem 2: `µ > 0`, `µ_1 … µ_{N−1}`, and the symmetric 2×2
-/// matrices `S_1 … S_N̄`, `S_a` belonging to the pair at position `a` of (9).
+/// matrices `S_1 … S_N̄`, `S_a` belonging to the pair at position `a` of (9); Theorem 2′ adds
+/// the lag channel's `S^λ_1 … S^λ_N̄` (empty for the paper's theorem).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Multipliers {
     pub mu: f64,
     pub mus: Vec<f64>,
     #[serde(rename = "S")]
     pub s: Vec<[[f64; 2]; 2]>,
+    #[serde(rename = "S_lambda", default, skip_serializing_if = "Vec::is_empty")]
+    pub s_lambda: Vec<[[f64; 2]; 2]>,
 }
 
 impl Multipliers {
+    /// Lengths of `theorem` for N agents, finite entries, exactly symmetric S_a (and S^λ_a).
+    pub fn validate_for(&self, n: usize, theorem: Theorem) -> Result<()> {
+        self.validate(n)?;
+        let expected = match theorem {
+            Theorem::Paper => 0,
+            Theorem::Corrected => n * (n - 1),
+        };
+        if self.s_lambda.len() != expected {
+            return Err(AnalysisError::Certificate(format!(
+                "theorem \"{theorem}\" needs {expected} matrices in \"S_lambda\", got {}",
+                self.s_lambda.len()
+            )));
+        }
+        check_symmetric_finite("S_lambda", &self.s_lambda)
+    }
+
     /// Lengths of Theorem 2 for N agents, finite entries, exactly symmetric S_a.
     pub fn validate(&self, n: usize) -> Result<()> {
         let bad = |why: String| Err(AnalysisError::Certificate(why));
@@ -29,22 +50,35 @@ impl Multipliers {
         if !self.mu.is_finite() || self.mus.iter().any(|x| !x.is_finite()) {
             return bad("\"mu\" and \"mus\" must be finite numbers".into());
         }
-        for (a, s) in self.s.iter().enumerate() {
-            if s.iter().flatten().any(|x| !x.is_finite()) {
-                return bad(format!("S[{a}] has a non-finite entry"));
-            }
-            if s[0][1] != s[1][0] {
-                return bad(format!("S[{a}] must be symmetric, got off-diagonal {} and {}", s[0][1], s[1][0]));
-            }
-        }
-        Ok(())
+        check_symmetric_finite("S", &self.s)
     }
+}
+
+fn check_symmetric_finite(name: &str, matrices: &[[[f64; 2]; 2]]) -> Result<()> {
+    for (a, s) in matrices.iter().enumerate() {
+        if s.iter().flatten().any(|x| !x.is_finite()) {
+            return Err(AnalysisError::Certificate(format!("{name}[{a}] has a non-finite entry")));
+        }
+        if s[0][1] != s[1][0] {
+            return Err(AnalysisError::Certificate(format!(
+                "{name}[{a}] must be symmetric, got off-diagonal {} and {}",
+                s[0][1], s[1][0]
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// A claimed solution of Theorem 2's LMI, in SI units (m, s), self-contained: the formation
 /// points travel with it, so a certificate can be checked without any other input.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
+    /// The theorem whose LMI the multipliers solve; `certify` checks against that one.
+    pub theorem: Theorem,
+    /// The delay interval `[τ_lo, τ_hi]` (s) the certificate is for; `δ = τ_hi − τ_lo`. The
+    /// paper's Ω depends on δ alone; Ω′ on both bounds.
+    pub tau_lo: f64,
+    pub tau_hi: f64,
     #[serde(rename = "N")]
     pub n: usize,
     #[serde(rename = "K")]
@@ -63,6 +97,9 @@ impl Certificate {
     /// The certificate of the given SI multipliers for `data`.
     pub fn new(data: &LmiData, multipliers: Multipliers) -> Self {
         Certificate {
+            theorem: data.theorem,
+            tau_lo: data.tau_lo,
+            tau_hi: data.tau_hi(),
             n: data.formation.n(),
             k: data.k,
             beta: data.beta,
@@ -75,7 +112,23 @@ impl Certificate {
 
     /// Reads and validates a certificate; every malformation is an error saying what to fix.
     pub fn from_json(text: &str) -> Result<Self> {
-        let cert: Self = serde_json::from_str(text).map_err(|e| {
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| AnalysisError::Certificate(format!("not JSON: {e}")))?;
+        const FIELDS: [&str; 12] =
+            ["theorem", "tau_lo", "tau_hi", "N", "K", "beta", "delta", "H", "points", "mu", "mus", "S"];
+        if let Some(object) = value.as_object() {
+            if let Some(unknown) = object.keys().find(|k| !FIELDS.contains(&k.as_str()) && *k != "S_lambda") {
+                return Err(AnalysisError::Certificate(format!("unknown field \"{unknown}\"")));
+            }
+        }
+        for field in ["theorem", "tau_lo", "tau_hi"] {
+            if value.get(field).is_none() {
+                return Err(AnalysisError::Certificate(format!(
+                    "the file has no \"{field}\": a certificate must name its theorem (\"corrected\" or \"paper\") and its delay interval (\"tau_lo\", \"tau_hi\"); regenerate it with `max-delay --certificate-out`"
+                )));
+            }
+        }
+        let cert: Self = serde_json::from_value(value).map_err(|e| {
             AnalysisError::Certificate(format!(
                 "not a certificate in the JSON format `max-delay --certificate-out` writes: {e}"
             ))
@@ -109,8 +162,24 @@ impl Certificate {
         check_decay_rate(self.beta)?;
         check_delay_interval(self.delta)?;
         check_h(self.h)?;
+        check_tau_lo(self.tau_lo)?;
+        let width = self.tau_hi - self.tau_lo;
+        if !(self.tau_hi.is_finite() && (width - self.delta).abs() <= 4.0 * f64::EPSILON * self.tau_hi.abs()) {
+            return Err(AnalysisError::Certificate(format!(
+                "\"tau_hi\" - \"tau_lo\" = {width} must equal \"delta\" = {}",
+                self.delta
+            )));
+        }
+        if self.theorem == Theorem::Corrected && self.tau_hi <= 0.0 {
+            return Err(AnalysisError::Certificate("Theorem 2' needs tau_hi > 0".into()));
+        }
         self.formation()?;
-        self.multipliers.validate(self.n)
+        self.multipliers.validate_for(self.n, self.theorem)
+    }
+
+    /// The data of the certificate (theorem, interval and all).
+    pub fn data(&self) -> Result<LmiData> {
+        LmiData::new(self.formation()?, self.k, self.beta, self.delta, self.h)?.with_theorem(self.theorem, self.tau_lo)
     }
 }
 
@@ -120,13 +189,21 @@ mod tests {
 
     fn sample() -> Certificate {
         Certificate {
+            theorem: Theorem::Paper,
+            tau_lo: 0.0,
+            tau_hi: 0.1 + 0.2,
             n: 2,
             k: 1e-3,
             beta: 0.01,
             delta: 0.1 + 0.2,
             h: 72.0,
             points: vec![[6.0, 0.0], [-6.0, 1.0 / 3.0]],
-            multipliers: Multipliers { mu: 1.0 / 7.0, mus: vec![2.0f64.sqrt()], s: vec![[[1.0, 0.1], [0.1, 2.0]]; 2] },
+            multipliers: Multipliers {
+                mu: 1.0 / 7.0,
+                mus: vec![2.0f64.sqrt()],
+                s: vec![[[1.0, 0.1], [0.1, 2.0]]; 2],
+                s_lambda: vec![],
+            },
         }
     }
 
@@ -169,7 +246,30 @@ mod tests {
         let mut c = sample();
         c.n = 3;
         assert!(Certificate::from_json(&c.to_json()).unwrap_err().to_string().contains("points"));
-        assert!(Certificate::from_json("{\"N\": 2}").unwrap_err().to_string().contains("missing field"));
+        assert!(Certificate::from_json("{\"N\": 2}").unwrap_err().to_string().contains("\"theorem\""));
+        let mut v: serde_json::Value = serde_json::from_str(&sample().to_json()).unwrap();
+        v.as_object_mut().unwrap().remove("K");
+        assert!(Certificate::from_json(&v.to_string()).unwrap_err().to_string().contains("missing field"));
         assert!(Certificate::from_json("not json").is_err());
+    }
+
+    #[test]
+    fn a_certificate_without_theorem_or_interval_is_an_error_that_says_so() {
+        for field in ["theorem", "tau_lo", "tau_hi"] {
+            let mut v: serde_json::Value = serde_json::from_str(&sample().to_json()).unwrap();
+            v.as_object_mut().unwrap().remove(field);
+            let e = Certificate::from_json(&v.to_string()).unwrap_err().to_string();
+            assert!(e.contains(field) && e.contains("theorem"), "{e}");
+        }
+        let mut c = sample();
+        c.theorem = Theorem::Corrected;
+        let e = Certificate::from_json(&c.to_json()).unwrap_err().to_string();
+        assert!(e.contains("S_lambda"), "{e}");
+        let mut c = sample();
+        c.tau_hi = 5.0;
+        assert!(Certificate::from_json(&c.to_json()).unwrap_err().to_string().contains("tau_hi"));
+        let mut v: serde_json::Value = serde_json::from_str(&sample().to_json()).unwrap();
+        v.as_object_mut().unwrap().insert("extra".into(), 1.into());
+        assert!(Certificate::from_json(&v.to_string()).is_err(), "unknown fields are rejected");
     }
 }

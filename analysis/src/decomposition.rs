@@ -23,9 +23,12 @@
 
 use crate::certificate::Multipliers;
 use crate::error::{AnalysisError, Result};
+use crate::gains::{lambda_gain, omega_gain};
 use crate::lemma2::Lemma2;
 use crate::omega::{omega, omega_size};
+use crate::omega_corrected::{omega_corrected, omega_corrected_size, CorrectedData};
 use crate::sdp::{Lmi, SdpProblem, Var};
+use crate::theorem::Theorem;
 use crate::theorem2::LmiData;
 use nalgebra::{DMatrix, Vector2};
 use serde::{Deserialize, Serialize};
@@ -109,6 +112,8 @@ pub struct Variables {
     pub mus: Vec<VarId>,
     /// S_a, in the pair order of (9).
     pub s: Vec<SymVars>,
+    /// S^λ_a of the lag channel, in the pair order of (9) (Theorem 2′ only).
+    pub s_lambda: Vec<SymVars>,
     /// P_(j,i) (2×2) for the pairs with j > i (not in [`Formulation::Full`]). The reversed
     /// pair's matrix is `P_(i,j) = W_{ij} − P_(j,i)`: see [`Variables::pair_weight`].
     pub p: Vec<SymVars>,
@@ -117,10 +122,14 @@ pub struct Variables {
     /// Laplacian (or global) block, which halves the variables coupled there (a lossless,
     /// invertible change of variables).
     pub w: Vec<SymVars>,
-    /// R_m (3×3), one per agent (not in [`Formulation::Full`]).
+    /// R_m (3×3 for Theorem 2, 2×2 for 2′, whose w_m = Ω_m has no ζ_m), one per agent (not in
+    /// [`Formulation::Full`]).
     pub r: Vec<SymVars>,
-    /// R_(k,m) (3×3), one per pair, summing to R_m ([`Formulation::Decomposed`] only).
+    /// R_(k,m) (as R_m), one per pair, summing to R_m ([`Formulation::Decomposed`] only).
     pub r_parts: Vec<SymVars>,
+    /// R^λ_(k,m) (2×2), one per pair, summing to `x_m (2Nτ_hi)² I2` (Theorem 2′,
+    /// [`Formulation::Decomposed`] only).
+    pub lambda_parts: Vec<SymVars>,
     /// T_m (2×2), one per agent (the split formulations only).
     pub t: Vec<SymVars>,
     /// The margin t: every block must satisfy `Q + tI ⪯ 0`.
@@ -146,21 +155,26 @@ impl Allocator {
 }
 
 impl Variables {
-    fn new(n: usize, formulation: Formulation) -> Self {
+    fn new(n: usize, formulation: Formulation, theorem: Theorem) -> Self {
         let nb = n * (n - 1);
+        let corrected = theorem == Theorem::Corrected;
+        let wdim = w_dim(theorem);
         let mut a = Allocator(0);
         let mu = a.scalar();
         let mus = (1..n).map(|_| a.scalar()).collect();
         let s = a.syms(nb, 2);
+        let s_lambda = if corrected { a.syms(nb, 2) } else { vec![] };
         let decomposed = formulation != Formulation::Full;
         let p = if decomposed { a.syms(nb / 2, 2) } else { vec![] };
         let w = if decomposed { a.syms(nb / 2, 2) } else { vec![] };
-        let r = if decomposed { a.syms(n, 3) } else { vec![] };
-        let r_parts = if formulation == Formulation::Decomposed { a.syms(nb, 3) } else { vec![] };
+        let r = if decomposed { a.syms(n, wdim) } else { vec![] };
+        let arrows = formulation == Formulation::Decomposed;
+        let r_parts = if arrows { a.syms(nb, wdim) } else { vec![] };
+        let lambda_parts = if arrows && corrected { a.syms(nb, 2) } else { vec![] };
         let split = matches!(formulation, Formulation::GlobalSplit | Formulation::Decomposed);
         let t = if split { a.syms(n, 2) } else { vec![] };
         let margin = a.scalar();
-        Self { mu, mus, s, p, w, r, r_parts, t, margin, count: a.0 }
+        Self { mu, mus, s, s_lambda, p, w, r, r_parts, lambda_parts, t, margin, count: a.0 }
     }
 
     /// `P_a` of pair a = (j, i) as a combination of variables: `P_(j,i)` if j > i, else
@@ -183,17 +197,22 @@ impl Variables {
         }
     }
 
-    /// Theorem 2's multipliers `(µ, µ_i, S_a)` read from a solution vector.
+    /// The theorem's multipliers `(µ, µ_i, S_a[, S^λ_a])` read from a solution vector.
     pub fn multipliers(&self, x: &[f64]) -> Multipliers {
-        let s = self
-            .s
-            .iter()
-            .map(|s| {
-                let v = s.value(x);
-                [[v[(0, 0)], v[(0, 1)]], [v[(1, 0)], v[(1, 1)]]]
-            })
-            .collect();
-        Multipliers { mu: x[self.mu.0], mus: self.mus.iter().map(|v| x[v.0]).collect(), s }
+        let two_by_two = |list: &[SymVars]| {
+            list.iter()
+                .map(|s| {
+                    let v = s.value(x);
+                    [[v[(0, 0)], v[(0, 1)]], [v[(1, 0)], v[(1, 1)]]]
+                })
+                .collect()
+        };
+        Multipliers {
+            mu: x[self.mu.0],
+            mus: self.mus.iter().map(|v| x[v.0]).collect(),
+            s: two_by_two(&self.s),
+            s_lambda: two_by_two(&self.s_lambda),
+        }
     }
 }
 
@@ -222,10 +241,23 @@ fn edges(n: usize) -> impl Iterator<Item = (usize, usize)> {
     (1..n).flat_map(|j| (0..j).map(move |i| (i, j)))
 }
 
+/// The dimension of `w_m`: `(Ω_m, ζ_m)` for Theorem 2, `Ω_m` for Theorem 2′ (whose ρ bound
+/// does not use ζ).
+fn w_dim(theorem: Theorem) -> usize {
+    match theorem {
+        Theorem::Paper => 3,
+        Theorem::Corrected => 2,
+    }
+}
+
 /// Which block of which formulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum BlockKind {
     Omega,
+    /// Theorem 2′'s lag group m: `x_m‖ξ′_m‖² − λ_m'Z^λ_mλ_m`.
+    LambdaGroup(usize),
+    /// Theorem 2′'s lag arrow block of pair a (the chordal split of the lag group).
+    LambdaArrow(usize),
     Pair(usize),
     Group(usize),
     Arrow(usize),
@@ -321,14 +353,22 @@ impl Block {
     }
 }
 
-/// A formulation built for given (scaled) data: blocks, linear equalities `Σ coef·x = 0`,
-/// and the constraint µ ≥ 0 (Theorem 2's µ > 0; strict follows from Ω ≺ 0 when K > β/N).
+/// A linear equality `Σ coef·x = rhs`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equality {
+    pub terms: Vec<(VarId, f64)>,
+    pub rhs: f64,
+}
+
+/// A formulation built for given (scaled) data: blocks, linear equalities, and the constraint
+/// µ ≥ 0 (Theorem 2's µ > 0; strict follows from Ω ≺ 0 when K > β/N).
 #[derive(Debug, Clone)]
 pub struct LmiSystem {
     pub formulation: Formulation,
+    pub theorem: Theorem,
     pub vars: Variables,
     pub blocks: Vec<Block>,
-    pub equalities: Vec<Vec<(VarId, f64)>>,
+    pub equalities: Vec<Equality>,
 }
 
 /// The scalars of the data that the blocks use.
@@ -337,10 +377,16 @@ struct Coefficients {
     k: f64,
     beta: f64,
     delta: f64,
+    theorem: Theorem,
     /// c̄_k = Σ_j c⊥_kj with c⊥' = [c^y, −c^x].
     c_bar: Vec<Vector2<f64>>,
     /// h_m = ‖Σ_k c_km‖ / H.
     h: Vec<f64>,
+    /// The weights of S_a and S^λ_a on ψ_a: 1, 0 (Theorem 2); g_ω², g_λ² (Theorem 2′).
+    psi_weights: (f64, f64),
+    /// `2Nτ_hi` and the centred target points c̃_k of the lag matrix E of (T′5).
+    lag: f64,
+    c_tilde: Vec<Vector2<f64>>,
 }
 
 impl Coefficients {
@@ -354,18 +400,59 @@ impl Coefficients {
             })
             .collect();
         let h = (0..n).map(|m| f.sum_c_into(m).norm() / data.h).collect();
-        Self { n, k: data.k, beta: data.beta, delta: data.delta, c_bar, h }
+        let mean: Vector2<f64> = f.points().iter().sum::<Vector2<f64>>() / n as f64;
+        let c_tilde = f.points().iter().map(|p| p - mean).collect();
+        let psi_weights = match data.theorem {
+            Theorem::Paper => (1.0, 0.0),
+            Theorem::Corrected => (
+                omega_gain(data.beta, data.tau_lo, data.tau_hi()).powi(2),
+                lambda_gain(data.beta, data.tau_hi()).powi(2),
+            ),
+        };
+        Self {
+            n,
+            k: data.k,
+            beta: data.beta,
+            delta: data.delta,
+            theorem: data.theorem,
+            c_bar,
+            h,
+            psi_weights,
+            lag: 2.0 * n as f64 * data.tau_hi(),
+            c_tilde,
+        }
     }
 
-    /// `A_k ω = (ω, c̄_k'ω)` as rows on the coordinates `offset, offset + 1`.
+    fn w_dim(&self) -> usize {
+        w_dim(self.theorem)
+    }
+
+    /// `A_k ω = (ω, c̄_k'ω)` (Theorem 2) or `ω` (Theorem 2′) as rows on the coordinates
+    /// `offset, offset + 1`.
     fn a_rows(&self, k: usize, offset: usize) -> Vec<Row> {
         let c = self.c_bar[k];
-        vec![vec![(offset, 1.0)], vec![(offset + 1, 1.0)], vec![(offset, c.x), (offset + 1, c.y)]]
+        let mut rows = vec![vec![(offset, 1.0)], vec![(offset + 1, 1.0)]];
+        if self.theorem == Theorem::Paper {
+            rows.push(vec![(offset, c.x), (offset + 1, c.y)]);
+        }
+        rows
     }
 
-    /// `φ_m = (δ/2)Ω_m − h_mρ_m` on an agent's coordinates `u_m = (Ω, ζ, ρ)` at `offset`.
+    /// `C_k λ = (c̃_k'λ, c̃⊥_k'λ)` as rows on the coordinates `offset, offset + 1`.
+    fn lag_rows(&self, k: usize, offset: usize) -> Vec<Row> {
+        let c = self.c_tilde[k];
+        vec![vec![(offset, c.x), (offset + 1, c.y)], vec![(offset, -c.y), (offset + 1, c.x)]]
+    }
+
+    /// `φ_m = (δ/2)Ω_m − h_mρ_m` on an agent's coordinates `u_m = (w, ρ)` at `offset`.
     fn phi_rows(&self, m: usize, offset: usize, sign: f64) -> Vec<Row> {
-        (0..2).map(|c| vec![(offset + c, sign * self.delta / 2.0), (offset + 3 + c, -sign * self.h[m])]).collect()
+        let rho = offset + self.w_dim();
+        (0..2).map(|c| vec![(offset + c, sign * self.delta / 2.0), (rho + c, -sign * self.h[m])]).collect()
+    }
+
+    /// The agent coordinates' dimension, `dim w + 2`.
+    fn agent_dim(&self) -> usize {
+        self.w_dim() + 2
     }
 }
 
@@ -373,12 +460,13 @@ impl LmiSystem {
     /// The blocks of `formulation` for `data` (give it scaled data: see [`crate::units`]).
     pub fn build(data: &LmiData, formulation: Formulation) -> Result<Self> {
         let n = data.formation.n();
-        if formulation != Formulation::Full && n < 3 {
+        if formulation != Formulation::Full && n < 3 && data.theorem == Theorem::Paper {
             // A_m of the group block has rank 2 < 3 at N = 2: the split would lose feasibility.
             return Err(AnalysisError::TooFewAgentsFor { formulation: formulation.name(), min: 3, n });
         }
-        let vars = Variables::new(n, formulation);
+        let vars = Variables::new(n, formulation, data.theorem);
         let co = Coefficients::new(data);
+        let corrected = data.theorem == Theorem::Corrected;
         let mut blocks = Vec::new();
         let mut equalities = Vec::new();
         match formulation {
@@ -388,9 +476,16 @@ impl LmiSystem {
                 blocks.extend((0..pairs.len()).map(|a| pair_block(&co, &vars, a)));
                 if formulation == Formulation::Decomposed {
                     blocks.extend((0..pairs.len()).map(|a| arrow_block(&co, &vars, pairs.pair(a), a)));
-                    equalities.extend(arrow_sums(&vars, n));
+                    equalities.extend(arrow_sums(&vars, n, co.w_dim()));
+                    if corrected {
+                        blocks.extend((0..pairs.len()).map(|a| lambda_arrow_block(&co, &vars, pairs.pair(a), a)));
+                        equalities.extend(lambda_arrow_sums(&co, &vars));
+                    }
                 } else {
                     blocks.extend((0..n).map(|m| group_block(&co, &vars, m)));
+                    if corrected {
+                        blocks.extend((0..n).map(|m| lambda_group_block(&co, &vars, m)));
+                    }
                 }
                 if formulation == Formulation::Unsplit {
                     blocks.push(global_block(&co, &vars));
@@ -400,7 +495,7 @@ impl LmiSystem {
                 }
             }
         }
-        Ok(Self { formulation, vars, blocks, equalities })
+        Ok(Self { formulation, theorem: data.theorem, vars, blocks, equalities })
     }
 }
 
@@ -421,8 +516,8 @@ impl LmiSystem {
             problem.add_psd(lmi);
         }
         for eq in &self.equalities {
-            let terms: Vec<(Var, f64)> = eq.iter().map(|&(v, c)| (vars[v.0], c)).collect();
-            problem.add_eq(&terms, 0.0);
+            let terms: Vec<(Var, f64)> = eq.terms.iter().map(|&(v, c)| (vars[v.0], c)).collect();
+            problem.add_eq(&terms, eq.rhs);
         }
         problem.add_le(&[(vars[self.vars.mu.0], -1.0)], 0.0);
         problem.minimize(&[(vars[self.vars.margin.0], -1.0)]);
@@ -431,7 +526,8 @@ impl LmiSystem {
 }
 
 /// Pair block a = (j, i), coordinates (e, v):
-/// `[[(2µβ − 2µKN)I + K²N²S_a, µKI − K²NS_a], [∗, K²S_a − P_a]]`.
+/// `[[(2µβ − 2µKN)I + K²N²S̃_a, µKI − K²NS̃_a], [∗, K²S̃_a − P_a]]`, with the weight of ψ_a
+/// `S̃_a = S_a` (Theorem 2) or `g_ω²S_a + g_λ²S^λ_a` (Theorem 2′, (T′7)).
 fn pair_block(co: &Coefficients, vars: &Variables, a: usize) -> Block {
     let (k, nf) = (co.k, co.n as f64);
     let mut b = Block::new(BlockKind::Pair(a), 4, vars.margin);
@@ -439,7 +535,12 @@ fn pair_block(co: &Coefficients, vars: &Variables, a: usize) -> Block {
     b.add_weighted_form(&e, &v, Weight::Var(vars.mu), 2.0 * k);
     b.add_weighted_form(&e, &e, Weight::Var(vars.mu), 2.0 * co.beta - 2.0 * k * nf);
     let v_minus_ne: Vec<Row> = (0..2).map(|c| vec![(c, -nf), (2 + c, 1.0)]).collect();
-    b.add_sym_form(&v_minus_ne, &vars.s[a], &v_minus_ne, k * k);
+    let (w_omega, w_lambda) = co.psi_weights;
+    let mut psi_weight = vec![(&vars.s[a], w_omega)];
+    if co.theorem == Theorem::Corrected {
+        psi_weight.push((&vars.s_lambda[a], w_lambda));
+    }
+    b.add_sym_combination(&v_minus_ne, &psi_weight, &v_minus_ne, k * k);
     b.add_sym_combination(&v, &vars.pair_weight(pfc_models::PairOrder::new(co.n).pair(a)), &v, -1.0);
     b
 }
@@ -454,7 +555,7 @@ fn group_block(co: &Coefficients, vars: &Variables, m: usize) -> Block {
     let n = co.n;
     let pairs = pfc_models::PairOrder::new(n);
     let mut b = Block::new(BlockKind::Group(m), 2 * (n - 1), vars.margin);
-    let mut a_m: Vec<Row> = vec![vec![]; 3];
+    let mut a_m: Vec<Row> = vec![vec![]; co.w_dim()];
     for (l, k) in others(n, m).enumerate() {
         for (row, part) in a_m.iter_mut().zip(co.a_rows(k, 2 * l)) {
             row.extend(part);
@@ -468,8 +569,9 @@ fn group_block(co: &Coefficients, vars: &Variables, m: usize) -> Block {
 
 /// Arrow block a = (k, m), coordinates (ω, y): `−[[S_a, A_k'R_m], [R_mA_k, R_a]]`.
 fn arrow_block(co: &Coefficients, vars: &Variables, (k, m): (usize, usize), a: usize) -> Block {
-    let mut b = Block::new(BlockKind::Arrow(a), 5, vars.margin);
-    let (omega, y) = (select(0, 2), select(2, 3));
+    let wdim = co.w_dim();
+    let mut b = Block::new(BlockKind::Arrow(a), 2 + wdim, vars.margin);
+    let (omega, y) = (select(0, 2), select(2, wdim));
     b.add_sym_form(&omega, &vars.s[a], &omega, -1.0);
     b.add_sym_form(&co.a_rows(k, 0), &vars.r[m], &y, -2.0);
     b.add_sym_form(&y, &vars.r_parts[a], &y, -1.0);
@@ -477,54 +579,113 @@ fn arrow_block(co: &Coefficients, vars: &Variables, (k, m): (usize, usize), a: u
 }
 
 /// `R_m − Σ_k R_(k,m) = 0`, entry by entry.
-fn arrow_sums(vars: &Variables, n: usize) -> Vec<Vec<(VarId, f64)>> {
+fn arrow_sums(vars: &Variables, n: usize, wdim: usize) -> Vec<Equality> {
     let pairs = pfc_models::PairOrder::new(n);
     let mut out = Vec::new();
     for m in 0..n {
-        for i in 0..3 {
-            for j in i..3 {
-                let mut eq = vec![(vars.r[m].entry(i, j), 1.0)];
-                eq.extend(others(n, m).map(|k| (vars.r_parts[pairs.index(k, m)].entry(i, j), -1.0)));
-                out.push(eq);
+        for i in 0..wdim {
+            for j in i..wdim {
+                let mut terms = vec![(vars.r[m].entry(i, j), 1.0)];
+                terms.extend(others(n, m).map(|k| (vars.r_parts[pairs.index(k, m)].entry(i, j), -1.0)));
+                out.push(Equality { terms, rhs: 0.0 });
             }
         }
     }
     out
 }
 
-/// `g_m = δ²x_mζ_m² − x_m‖ρ_m‖² − w_m'R_m w_m` on the agent coordinates at `offset`.
+/// Lag group block m (Theorem 2′), coordinates λ_m = (λ_km)_{k≠m}:
+/// `x_m‖ξ′_m‖² − λ_m'Z^λ_mλ_m`, `ξ′_m = 2Nτ_hi Σ_k C_kλ_km` ((T′5); the λ̄ block of (T′7)).
+fn lambda_group_block(co: &Coefficients, vars: &Variables, m: usize) -> Block {
+    let n = co.n;
+    let pairs = pfc_models::PairOrder::new(n);
+    let mut b = Block::new(BlockKind::LambdaGroup(m), 2 * (n - 1), vars.margin);
+    let mut xi: Vec<Row> = vec![vec![]; 2];
+    for (l, k) in others(n, m).enumerate() {
+        for (row, part) in xi.iter_mut().zip(co.lag_rows(k, 2 * l)) {
+            row.extend(part);
+        }
+        let e = select(2 * l, 2);
+        b.add_sym_form(&e, &vars.s_lambda[pairs.index(k, m)], &e, -1.0);
+    }
+    b.add_weighted_form(&xi, &xi, vars.weight(m), co.lag * co.lag);
+    b
+}
+
+/// Lag arrow block a = (k, m) (Theorem 2′), coordinates (λ, y):
+/// `−[λ; y]'[[S^λ_a, C_k'R], [RC_k, R^λ_a]][λ; y]` with `R = x_m(2Nτ_hi)² I2` and
+/// `Σ_k R^λ_(k,m) = R`: the chordal split of the lag group block, as for the ω groups.
+fn lambda_arrow_block(co: &Coefficients, vars: &Variables, (k, m): (usize, usize), a: usize) -> Block {
+    let mut b = Block::new(BlockKind::LambdaArrow(a), 4, vars.margin);
+    let (lambda, y) = (select(0, 2), select(2, 2));
+    b.add_sym_form(&lambda, &vars.s_lambda[a], &lambda, -1.0);
+    b.add_weighted_form(&co.lag_rows(k, 0), &y, vars.weight(m), -2.0 * co.lag * co.lag);
+    b.add_sym_form(&y, &vars.lambda_parts[a], &y, -1.0);
+    b
+}
+
+/// `Σ_k R^λ_(k,m) = x_m(2Nτ_hi)² I2`, entry by entry (x_1 = 1 gives a constant right side).
+fn lambda_arrow_sums(co: &Coefficients, vars: &Variables) -> Vec<Equality> {
+    let n = co.n;
+    let pairs = pfc_models::PairOrder::new(n);
+    let c2 = co.lag * co.lag;
+    let mut out = Vec::new();
+    for m in 0..n {
+        for (i, j) in [(0, 0), (0, 1), (1, 1)] {
+            let mut terms: Vec<(VarId, f64)> =
+                others(n, m).map(|k| (vars.lambda_parts[pairs.index(k, m)].entry(i, j), 1.0)).collect();
+            let diagonal = i == j;
+            let rhs = match (diagonal, vars.weight(m)) {
+                (false, _) => 0.0,
+                (true, Weight::One) => c2,
+                (true, Weight::Var(x)) => {
+                    terms.push((x, -c2));
+                    0.0
+                }
+            };
+            out.push(Equality { terms, rhs });
+        }
+    }
+    out
+}
+
+/// `g_m = δ²x_mζ_m² − x_m‖ρ_m‖² − w_m'R_m w_m` (Theorem 2), or `−x_m‖ρ_m‖² − Ω_m'R_mΩ_m`
+/// (Theorem 2′, where ρ is bounded through λ, not ζ) on the agent coordinates at `offset`.
 fn add_agent_terms(b: &mut Block, co: &Coefficients, vars: &Variables, m: usize, offset: usize) {
-    let zeta = vec![vec![(offset + 2, 1.0)]];
-    let rho = select(offset + 3, 2);
-    let w = select(offset, 3);
-    b.add_weighted_form(&zeta, &zeta, vars.weight(m), co.delta * co.delta);
+    let wdim = co.w_dim();
+    let rho = select(offset + wdim, 2);
+    let w = select(offset, wdim);
+    if co.theorem == Theorem::Paper {
+        let zeta = vec![vec![(offset + 2, 1.0)]];
+        b.add_weighted_form(&zeta, &zeta, vars.weight(m), co.delta * co.delta);
+    }
     b.add_weighted_form(&rho, &rho, vars.weight(m), -1.0);
     b.add_sym_form(&w, &vars.r[m], &w, -1.0);
 }
 
-/// The global block, coordinates u = (Ω_m, ζ_m, ρ_m)_m: `Σ_{i<j} v'W_{ij}v + Σ_m g_m`,
+/// The global block, coordinates u = (w_m, ρ_m)_m: `Σ_{i<j} v'W_{ij}v + Σ_m g_m`,
 /// `v = φ_j − φ_i`.
 fn global_block(co: &Coefficients, vars: &Variables) -> Block {
-    let n = co.n;
-    let mut b = Block::new(BlockKind::Global, 5 * n, vars.margin);
+    let (n, d) = (co.n, co.agent_dim());
+    let mut b = Block::new(BlockKind::Global, d * n, vars.margin);
     for (e, (i, j)) in edges(n).enumerate() {
         let v: Vec<Row> = co
-            .phi_rows(j, 5 * j, 1.0)
+            .phi_rows(j, d * j, 1.0)
             .into_iter()
-            .zip(co.phi_rows(i, 5 * i, -1.0))
+            .zip(co.phi_rows(i, d * i, -1.0))
             .map(|(x, y)| [x, y].concat())
             .collect();
         b.add_sym_form(&v, &vars.w[e], &v, 1.0);
     }
     for m in 0..n {
-        add_agent_terms(&mut b, co, vars, m, 5 * m);
+        add_agent_terms(&mut b, co, vars, m, d * m);
     }
     b
 }
 
 /// Agent block m, coordinates u_m: `g_m + φ_m'T_mφ_m`.
 fn agent_block(co: &Coefficients, vars: &Variables, m: usize) -> Block {
-    let mut b = Block::new(BlockKind::Agent(m), 5, vars.margin);
+    let mut b = Block::new(BlockKind::Agent(m), co.agent_dim(), vars.margin);
     add_agent_terms(&mut b, co, vars, m, 0);
     let phi = co.phi_rows(m, 0, 1.0);
     b.add_sym_form(&phi, &vars.t[m], &phi, 1.0);
@@ -546,15 +707,27 @@ fn laplacian_block(co: &Coefficients, vars: &Variables) -> Block {
     b
 }
 
-/// The printed Ω of (27) as one block: Ω is affine in (µ, µ_i, S_a) (x_1 = 1 is its constant
-/// part), so its coefficient matrices are read off the printed assembly at unit multipliers.
+/// The printed Ω of (27), or Ω′ of (T′7), as one block: it is affine in the multipliers
+/// (x_1 = 1 is its constant part), so its coefficient matrices are read off the literal
+/// assembly at unit multipliers.
 fn full_block(data: &LmiData, vars: &Variables) -> Result<Block> {
     let n = data.formation.n();
     let lemma2 = Lemma2::new(&data.formation, data.h)?;
-    let at = |m: &Multipliers| omega(&lemma2, data.k, data.beta, data.delta, m).mid;
-    let zero = Multipliers { mu: 0.0, mus: vec![0.0; n - 1], s: vec![[[0.0; 2]; 2]; n * (n - 1)] };
+    let corrected = data.theorem == Theorem::Corrected;
+    let at = |m: &Multipliers| match data.theorem {
+        Theorem::Paper => omega(&lemma2, data.k, data.beta, data.delta, m).mid,
+        Theorem::Corrected => omega_corrected(&lemma2, &data.formation, corrected_data(data), m).mid,
+    };
+    let nb = n * (n - 1);
+    let zero = Multipliers {
+        mu: 0.0,
+        mus: vec![0.0; n - 1],
+        s: vec![[[0.0; 2]; 2]; nb],
+        s_lambda: if corrected { vec![[[0.0; 2]; 2]; nb] } else { vec![] },
+    };
     let constant = at(&zero);
-    let mut b = Block::new(BlockKind::Omega, omega_size(n), vars.margin);
+    let size = if corrected { omega_corrected_size(n) } else { omega_size(n) };
+    let mut b = Block::new(BlockKind::Omega, size, vars.margin);
     let mut add = |matrix: &DMatrix<f64>, var: Option<VarId>| {
         for c in 0..matrix.ncols() {
             for r in 0..=c {
@@ -579,7 +752,17 @@ fn full_block(data: &LmiData, vars: &Variables) -> Result<Block> {
         unit(&|m| (m.s[a][0][1], m.s[a][1][0]) = (1.0, 1.0), s.entry(0, 1));
         unit(&|m| m.s[a][1][1] = 1.0, s.entry(1, 1));
     }
+    for (a, s) in vars.s_lambda.iter().enumerate() {
+        unit(&|m| m.s_lambda[a][0][0] = 1.0, s.entry(0, 0));
+        unit(&|m| (m.s_lambda[a][0][1], m.s_lambda[a][1][0]) = (1.0, 1.0), s.entry(0, 1));
+        unit(&|m| m.s_lambda[a][1][1] = 1.0, s.entry(1, 1));
+    }
     Ok(b)
+}
+
+/// The scalars of Ω′ for Theorem-2′ data.
+pub fn corrected_data(data: &LmiData) -> CorrectedData {
+    CorrectedData { k: data.k, beta: data.beta, tau_lo: data.tau_lo, tau_hi: data.tau_hi() }
 }
 
 #[cfg(test)]
@@ -602,13 +785,141 @@ mod tests {
         for (v, &val) in vars.mus.iter().zip(&m.mus) {
             x[v.0] = val;
         }
-        for (s, val) in vars.s.iter().zip(&m.s) {
+        for (s, val) in vars.s.iter().zip(&m.s).chain(vars.s_lambda.iter().zip(&m.s_lambda)) {
             x[s.entry(0, 0).0] = val[0][0];
             x[s.entry(0, 1).0] = val[0][1];
             x[s.entry(1, 1).0] = val[1][1];
         }
         x[vars.margin.0] = 0.0;
         x
+    }
+
+    /// Sets the first variable of every equality so that it holds (the arrow parts sum to R_m).
+    fn satisfy_equalities(sys: &LmiSystem, x: &mut [f64]) {
+        for eq in &sys.equalities {
+            let (first, c0) = eq.terms[0];
+            let rest: f64 = eq.terms[1..].iter().map(|(v, c)| c * x[v.0]).sum();
+            x[first.0] = (eq.rhs - rest) / c0;
+        }
+    }
+
+    /// Theorem 2′: the blocks of every formulation, evaluated on the coordinates that link them
+    /// (y = −Ω_m on ω arrows, y = −Σ_k C_kλ_km on lag arrows), sum to the Schur complement of
+    /// the literal Ω′ of (T′7) on its last block, for random data and multipliers.
+    #[test]
+    fn corrected_blocks_sum_to_the_schur_form_of_omega_corrected() {
+        let mut rng = ChaCha8Rng::seed_from_u64(31);
+        for formulation in [Formulation::Unsplit, Formulation::GlobalSplit, Formulation::Decomposed, Formulation::Full]
+        {
+            for n in [2, 3, 5] {
+                let f = random_formation(&mut rng, n);
+                let h = f.assumption1_sum_at_target() * 0.7;
+                let data =
+                    LmiData::new(f.clone(), 0.3, 0.05, 1.7, h).unwrap().with_theorem(Theorem::Corrected, 0.9).unwrap();
+                let sys = LmiSystem::build(&data, formulation).unwrap();
+                let mut m = random_multipliers(&mut rng, n);
+                m.s_lambda = random_multipliers(&mut rng, n).s;
+                let mut x = point(&sys.vars, &m, &mut rng);
+                satisfy_equalities(&sys, &mut x);
+                let nb2 = 2 * n * (n - 1);
+                let rand_vec =
+                    |len: usize, rng: &mut ChaCha8Rng| DVector::from_fn(len, |_, _| rng.gen_range(-1.0..1.0));
+                let (e, w, lam, r) = (
+                    rand_vec(nb2, &mut rng),
+                    rand_vec(nb2, &mut rng),
+                    rand_vec(nb2, &mut rng),
+                    rand_vec(2 * n, &mut rng),
+                );
+                let om = omega_corrected(&Lemma2::new(&f, h).unwrap(), &f, corrected_data(&data), &m).mid;
+                let top = 3 * nb2 + 2 * n;
+                let schur = om.view((0, 0), (top, top))
+                    + om.view((0, top), (top, nb2))
+                        * (-om.view((top, top), (nb2, nb2))).try_inverse().unwrap()
+                        * om.view((0, top), (top, nb2)).transpose();
+                let z =
+                    DVector::from_iterator(top, e.iter().chain(w.iter()).chain(lam.iter()).chain(r.iter()).copied());
+                let expected = (z.transpose() * &schur * &z)[(0, 0)];
+                let co = Coefficients::new(&data);
+                let total: f64 = sys
+                    .blocks
+                    .iter()
+                    .map(|b| {
+                        let coords = if b.kind == BlockKind::Omega {
+                            let s = DVector::from_iterator(
+                                top + nb2,
+                                z.iter().copied().chain(std::iter::repeat_n(0.0, nb2)),
+                            );
+                            let best = (-om.view((top, top), (nb2, nb2))).try_inverse().unwrap()
+                                * om.view((0, top), (top, nb2)).transpose()
+                                * &z;
+                            let mut s = s;
+                            s.rows_mut(top, nb2).copy_from(&best);
+                            s.as_slice().to_vec()
+                        } else {
+                            corrected_coordinates(b.kind, &co, &e, &w, &lam, &r)
+                        };
+                        quad(&b.matrix(&x), &coords)
+                    })
+                    .sum();
+                assert!(
+                    (total - expected).abs() < 1e-8 * (1.0 + expected.abs()),
+                    "{formulation:?}, N = {n}: {total} vs {expected}"
+                );
+            }
+        }
+    }
+
+    /// The coordinates of a Theorem-2′ block from (ē, ω̄, λ̄, ρ̄).
+    fn corrected_coordinates(
+        kind: BlockKind,
+        co: &Coefficients,
+        e: &DVector<f64>,
+        w: &DVector<f64>,
+        lam: &DVector<f64>,
+        r: &DVector<f64>,
+    ) -> Vec<f64> {
+        let n = co.n;
+        let p = pfc_models::PairOrder::new(n);
+        let two = |v: &DVector<f64>, a: usize| Vector2::new(v[2 * a], v[2 * a + 1]);
+        let omega_sum = |m: usize| -> Vector2<f64> { others(n, m).map(|k| two(w, p.index(k, m))).sum() };
+        let phi = |m: usize| omega_sum(m) * (co.delta / 2.0) - two(r, m) * co.h[m];
+        let lag = |m: usize| -> Vector2<f64> {
+            others(n, m)
+                .map(|k| {
+                    let (c, l) = (co.c_tilde[k], two(lam, p.index(k, m)));
+                    Vector2::new(c.x * l.x + c.y * l.y, -c.y * l.x + c.x * l.y)
+                })
+                .sum()
+        };
+        let agent = |m: usize| {
+            let (o, rho) = (omega_sum(m), two(r, m));
+            vec![o.x, o.y, rho.x, rho.y]
+        };
+        match kind {
+            BlockKind::Pair(a) => {
+                let (j, i) = p.pair(a);
+                let (ea, va) = (two(e, a), phi(j) - phi(i));
+                vec![ea.x, ea.y, va.x, va.y]
+            }
+            BlockKind::Group(m) => others(n, m).flat_map(|k| two(w, p.index(k, m)).as_slice().to_vec()).collect(),
+            BlockKind::Arrow(a) => {
+                let (_, m) = p.pair(a);
+                let (o, s) = (two(w, a), omega_sum(m));
+                vec![o.x, o.y, -s.x, -s.y]
+            }
+            BlockKind::LambdaGroup(m) => {
+                others(n, m).flat_map(|k| two(lam, p.index(k, m)).as_slice().to_vec()).collect()
+            }
+            BlockKind::LambdaArrow(a) => {
+                let (_, m) = p.pair(a);
+                let (l, s) = (two(lam, a), lag(m));
+                vec![l.x, l.y, -s.x, -s.y]
+            }
+            BlockKind::Global => (0..n).flat_map(agent).collect(),
+            BlockKind::Agent(m) => agent(m),
+            BlockKind::Laplacian => (0..n).flat_map(|m| phi(m).as_slice().to_vec()).collect(),
+            BlockKind::Omega => unreachable!("handled by the caller"),
+        }
     }
 
     struct Coordinates {
@@ -660,6 +971,7 @@ mod tests {
             BlockKind::Agent(m) => z.agent(co, m),
             BlockKind::Laplacian => (0..n).flat_map(|m| z.phi(co, m).as_slice().to_vec()).collect(),
             BlockKind::Omega => unreachable!("the full block is tested against Ω itself"),
+            BlockKind::LambdaGroup(_) | BlockKind::LambdaArrow(_) => unreachable!("Theorem 2 has no lag blocks"),
         }
     }
 
@@ -677,11 +989,7 @@ mod tests {
                 let sys = LmiSystem::build(&data, formulation).unwrap();
                 let m = random_multipliers(&mut rng, n);
                 let mut x = point(&sys.vars, &m, &mut rng);
-                // make the arrow parts sum to R_m
-                for eq in &sys.equalities {
-                    let rest: f64 = eq[1..].iter().map(|(v, c)| c * x[v.0]).sum();
-                    x[eq[0].0 .0] = -rest;
-                }
+                satisfy_equalities(&sys, &mut x);
                 let co = Coefficients::new(&data);
                 let nb2 = 2 * n * (n - 1);
                 let z = Coordinates {

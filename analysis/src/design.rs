@@ -5,36 +5,100 @@
 use crate::certificate::Certificate;
 use crate::check::Check;
 use crate::decomposition::Formulation;
-use crate::error::{check_decay_rate, check_gain, check_h, Result};
+use crate::error::{check_decay_rate, check_gain, check_h, AnalysisError, Result};
 use crate::sdp::SdpSettings;
+use crate::search::Decision;
 use crate::search::{
     algorithm1_printed, algorithm2_fast, algorithm2_printed, max_delay_fast, Algorithm, DelayGuess, DelaySearch,
     FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop,
 };
+use crate::theorem::Theorem;
 use crate::theorem2::{certify, decide, LmiData};
 use pfc_models::Formation;
 use serde::Serialize;
 use std::time::Instant;
 
-/// What stays fixed during a design: the formation, the decay rate β (1/s) and H (m²).
+/// Where a delay interval of width δ sits: Theorem 2′ depends on both bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DelayFrame {
+    /// Centred on the mean delay τ̄: `τ_lo = τ̄ − δ/2`, so δ ≤ 2τ̄.
+    TauMean(f64),
+    /// A fixed lower bound: `τ_lo` given, `τ_hi = τ_lo + δ`.
+    TauLo(f64),
+}
+
+impl DelayFrame {
+    /// τ_lo for width δ, or `None` when δ does not fit (δ > 2τ̄).
+    pub fn tau_lo(self, delta: f64) -> Option<f64> {
+        match self {
+            DelayFrame::TauMean(mean) => Some(mean - delta / 2.0).filter(|&lo| lo >= 0.0),
+            DelayFrame::TauLo(lo) => Some(lo),
+        }
+    }
+
+    fn validate(self) -> Result<Self> {
+        let (name, v) = match self {
+            DelayFrame::TauMean(v) => ("--tau-mean", v),
+            DelayFrame::TauLo(v) => ("--tau-lo", v),
+        };
+        if v.is_finite() && v >= 0.0 && !(matches!(self, DelayFrame::TauMean(_)) && v == 0.0) {
+            Ok(self)
+        } else {
+            Err(AnalysisError::DelayBounds(format!(
+                "{name} must be a finite number > 0 (>= 0 for --tau-lo), in s, got {v}"
+            )))
+        }
+    }
+}
+
+/// What stays fixed during a design: the formation, the decay rate β (1/s), H (m²), the
+/// theorem and, for Theorem 2′, where the delay interval sits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignProblem {
     pub formation: Formation,
     pub beta: f64,
     pub h: f64,
+    pub theorem: Theorem,
+    pub frame: Option<DelayFrame>,
 }
 
 impl DesignProblem {
-    /// β ≥ 0; H defaults to Assumption 1's sum at the target shape, Σ_j Σ_i ‖c_ji‖².
+    /// The paper's Theorem 2 (δ only); β ≥ 0; H defaults to Assumption 1's sum at the target
+    /// shape, Σ_j Σ_i ‖c_ji‖². Use [`DesignProblem::with_theorem`] for Theorem 2′.
     pub fn new(formation: Formation, beta: f64, h: Option<f64>) -> Result<Self> {
         check_decay_rate(beta)?;
         let h = check_h(h.unwrap_or_else(|| formation.assumption1_sum_at_target()))?;
-        Ok(Self { formation, beta, h })
+        Ok(Self { formation, beta, h, theorem: Theorem::Paper, frame: None })
     }
 
-    /// Theorem 2's data at (K, δ).
-    pub fn at(&self, k: f64, delta: f64) -> Result<LmiData> {
-        LmiData::new(self.formation.clone(), k, self.beta, delta, self.h)
+    /// The same problem for `theorem`; Theorem 2′ needs a frame (the paper's theorem takes
+    /// one too, for the interval its certificates name; without one that is `[0, δ]`).
+    pub fn with_theorem(self, theorem: Theorem, frame: Option<DelayFrame>) -> Result<Self> {
+        let frame = frame.map(DelayFrame::validate).transpose()?;
+        if theorem == Theorem::Corrected && frame.is_none() {
+            return Err(AnalysisError::DelayBounds(
+                "Theorem 2' depends on where the delays lie, not only on delta: give --tau-mean T (the interval [T - delta/2, T + delta/2]) or --tau-lo A (the interval [A, A + delta])".into(),
+            ));
+        }
+        Ok(Self { theorem, frame, ..self })
+    }
+
+    /// The fast search's parameters with the frame's largest δ (2τ̄) as its cap.
+    fn capped(&self, fast: &FastParameters) -> FastParameters {
+        let cap = match self.frame {
+            Some(DelayFrame::TauMean(mean)) => Some(2.0 * mean),
+            _ => None,
+        };
+        FastParameters { delta_cap: cap.or(fast.delta_cap), ..*fast }
+    }
+
+    /// The theorem's data at (K, δ); `None` when δ does not fit the frame (δ > 2τ̄).
+    pub fn at(&self, k: f64, delta: f64) -> Result<Option<LmiData>> {
+        let Some(tau_lo) = self.frame.map_or(Some(0.0), |f| f.tau_lo(delta)) else {
+            return Ok(None);
+        };
+        Ok(Some(LmiData::new(self.formation.clone(), k, self.beta, delta, self.h)?.with_theorem(self.theorem, tau_lo)?))
     }
 }
 
@@ -86,6 +150,9 @@ pub struct DesignReport {
     pub beta: f64,
     #[serde(rename = "H")]
     pub h: f64,
+    pub theorem: Theorem,
+    /// Where the interval sits (`tau_mean` or `tau_lo`), when given.
+    pub frame: Option<DelayFrame>,
     /// The largest δ (s) with a rigorously checked certificate (0 if none).
     pub delta_max: f64,
     /// The smallest δ found infeasible, when the search found one.
@@ -111,7 +178,10 @@ pub(crate) fn with_session<T>(
     progress: &mut dyn FnMut(Progress),
     search: impl FnOnce(&mut Session) -> Result<T>,
 ) -> Result<T> {
-    let mut oracle = |k: f64, delta: f64| decide(&problem.at(k, delta)?, options.formulation, &options.settings);
+    let mut oracle = |k: f64, delta: f64| match problem.at(k, delta)? {
+        Some(data) => decide(&data, options.formulation, &options.settings),
+        None => Ok(Decision::outside_frame()),
+    };
     let mut session = Session::new(&mut oracle, progress);
     search(&mut session)
 }
@@ -126,9 +196,10 @@ pub fn max_delay(
     check_gain(k)?;
     let start = Instant::now();
     let guess = DelayGuess { delta: 1.0 / (problem.formation.n() as f64 * k), model: None };
+    let fast = problem.capped(&options.fast);
     let search = with_session(problem, options, progress, |s| match options.algorithm {
         Algorithm::Printed => algorithm1_printed(s, k, &options.printed),
-        Algorithm::Fast => max_delay_fast(s, k, guess, &options.fast),
+        Algorithm::Fast => max_delay_fast(s, k, guess, &fast),
     })?;
     report(problem, options, search.solves, search.iterations, search.stop, search, Vec::new(), start)
 }
@@ -142,9 +213,10 @@ pub fn synthesize(
 ) -> Result<DesignReport> {
     let start = Instant::now();
     let n = problem.formation.n();
+    let fast = problem.capped(&options.fast);
     let gain: GainSearch = with_session(problem, options, progress, |s| match options.algorithm {
         Algorithm::Printed => algorithm2_printed(s, n, problem.beta, &options.printed),
-        Algorithm::Fast => algorithm2_fast(s, n, problem.beta, &options.fast),
+        Algorithm::Fast => algorithm2_fast(s, n, problem.beta, &fast),
     })?;
     report(problem, options, gain.solves, gain.iterations, gain.stop, gain.delta, gain.curve, start)
 }
@@ -166,6 +238,8 @@ fn report(
         k: search.k,
         beta: problem.beta,
         h: problem.h,
+        theorem: problem.theorem,
+        frame: problem.frame,
         delta_max: search.delta_max,
         delta_upper: search.delta_upper,
         lmi_solves,
@@ -191,6 +265,9 @@ pub struct CertifyReport {
     pub delta: f64,
     #[serde(rename = "H")]
     pub h: f64,
+    pub theorem: Theorem,
+    pub tau_lo: f64,
+    pub tau_hi: f64,
     pub check: Check,
     pub time_s: f64,
 }
@@ -206,6 +283,112 @@ pub fn certify_json(text: &str) -> Result<CertifyReport> {
         beta: cert.beta,
         delta: cert.delta,
         h: cert.h,
+        theorem: cert.theorem,
+        tau_lo: cert.tau_lo,
+        tau_hi: cert.tau_hi,
+        check,
+        time_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// The result of `max-rate`: the largest β that the theorem certifies for a gain on a delay
+/// interval, in SI units.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RateReport {
+    #[serde(rename = "N")]
+    pub n: usize,
+    #[serde(rename = "K")]
+    pub k: f64,
+    #[serde(rename = "H")]
+    pub h: f64,
+    pub theorem: Theorem,
+    pub tau_lo: f64,
+    pub tau_hi: f64,
+    /// The largest β (1/s) with a rigorously checked certificate; `None` if not even β = 0 is
+    /// certified.
+    pub beta_max: Option<f64>,
+    /// The smallest β tried whose certificate was not proven (β_max lies in
+    /// `[beta_max, beta_upper)`); NK at most, where the LMI's leading block is singular.
+    pub beta_upper: f64,
+    pub lmi_solves: usize,
+    pub certificate: Option<Certificate>,
+    pub check: Option<Check>,
+    pub time_s: f64,
+}
+
+/// The largest β that `theorem` certifies for gain K on `[τ_lo, τ_hi]`: bisection on
+/// β ∈ [0, NK) (every certificate at β is one at any β′ < β, since β enters Ω and Ω′
+/// monotonically), to a relative width `rate_tolerance` of NK.
+#[allow(clippy::too_many_arguments)]
+pub fn max_rate(
+    formation: &Formation,
+    k: f64,
+    h: Option<f64>,
+    theorem: Theorem,
+    tau_lo: f64,
+    tau_hi: f64,
+    options: &SearchOptions,
+    rate_tolerance: f64,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<RateReport> {
+    check_gain(k)?;
+    let start = Instant::now();
+    if !(tau_hi.is_finite() && tau_hi >= tau_lo) {
+        return Err(AnalysisError::DelayBounds(format!(
+            "--tau-hi must be finite and >= --tau-lo = {tau_lo}, got {tau_hi}"
+        )));
+    }
+    if !(rate_tolerance > 0.0 && rate_tolerance < 1.0) {
+        return Err(AnalysisError::SearchParameter {
+            what: "rate_tolerance",
+            why: format!("must lie in (0, 1), got {rate_tolerance}"),
+        });
+    }
+    let problem =
+        DesignProblem::new(formation.clone(), 0.0, h)?.with_theorem(theorem, Some(DelayFrame::TauLo(tau_lo)))?;
+    let ceiling = formation.n() as f64 * k;
+    let mut solves = 0;
+    let mut decide_at = |beta: f64| -> Result<Decision> {
+        let data = DesignProblem { beta, ..problem.clone() }
+            .at(k, tau_hi - tau_lo)?
+            .ok_or_else(|| AnalysisError::DelayBounds("a fixed tau_lo fits every delta".into()))?;
+        let d = decide(&data, options.formulation, &options.settings)?;
+        solves += 1;
+        progress(Progress { solves, k, delta: beta, feasible: d.feasible });
+        Ok(d)
+    };
+    let mut best: Option<(f64, Decision)> = None;
+    let first = decide_at(0.0)?;
+    let mut upper = ceiling;
+    if first.feasible {
+        best = Some((0.0, first));
+        let mut lower = 0.0;
+        while upper - lower > rate_tolerance * ceiling {
+            let mid = 0.5 * (lower + upper);
+            let d = decide_at(mid)?;
+            if d.feasible {
+                lower = mid;
+                best = Some((mid, d));
+            } else {
+                upper = mid;
+            }
+        }
+    } else {
+        upper = 0.0;
+    }
+    let certificate = best.as_ref().and_then(|(_, d)| d.certificate.clone());
+    let check = certificate.as_ref().map(|c| certify(c, true)).transpose()?;
+    Ok(RateReport {
+        n: formation.n(),
+        k,
+        h: problem.h,
+        theorem,
+        tau_lo,
+        tau_hi,
+        beta_max: best.map(|(b, _)| b),
+        beta_upper: upper,
+        lmi_solves: solves,
+        certificate,
         check,
         time_s: start.elapsed().as_secs_f64(),
     })

@@ -12,6 +12,8 @@ pub enum AnalysisError {
     DecayRate(f64),
     #[error("the delay interval delta = tau_hi - tau_lo must be a finite number >= 0 (in s), got {0}")]
     DelayInterval(f64),
+    #[error("delay bounds: {0}")]
+    DelayBounds(String),
     #[error("H of Assumption 1 must be a finite number > 0 (in m^2), got {0}")]
     AssumptionH(f64),
     #[error("the {formulation} formulation needs N >= {min} agents, got N = {n}; use the printed formulation")]
@@ -61,5 +63,16 @@ pub fn check_h(h: f64) -> Result<f64> {
         Ok(h)
     } else {
         Err(AnalysisError::AssumptionH(h))
+    }
+}
+
+/// `0 ≤ τ_lo`, finite; with δ ≥ 0 the interval is `[τ_lo, τ_lo + δ]`.
+pub fn check_tau_lo(tau_lo: f64) -> Result<f64> {
+    if tau_lo.is_finite() && tau_lo >= 0.0 {
+        Ok(tau_lo)
+    } else {
+        Err(AnalysisError::DelayBounds(format!(
+            "the lower delay bound tau_lo must be a finite number >= 0 (in s), got {tau_lo}"
+        )))
     }
 }

@@ -10,10 +10,13 @@ pub mod decomposition;
 pub mod design;
 pub mod error;
 pub mod figures;
+pub mod gains;
 pub mod lemma2;
 pub mod omega;
+pub mod omega_corrected;
 pub mod sdp;
 pub mod search;
+pub mod theorem;
 pub mod theorem2;
 pub mod units;
 
@@ -24,9 +27,11 @@ pub use certificate::{Certificate, Multipliers};
 pub use check::Check;
 pub use decomposition::Formulation;
 pub use design::{
-    certify_json, lmi_settings, max_delay, synthesize, CertifyReport, DesignProblem, DesignReport, SearchOptions,
+    certify_json, lmi_settings, max_delay, max_rate, synthesize, CertifyReport, DelayFrame, DesignProblem,
+    DesignReport, RateReport, SearchOptions,
 };
 pub use error::{AnalysisError, Result};
 pub use lemma2::{Lemma2, PerpConvention};
 pub use search::{Algorithm, FastParameters, PrintedParameters, Progress, Stop};
+pub use theorem::Theorem;
 pub use theorem2::LmiData;

@@ -28,6 +28,21 @@ pub struct Decision {
     pub iterations: u32,
 }
 
+impl Decision {
+    /// The decision at a δ that does not fit the delay frame (δ > 2τ̄): nothing solved,
+    /// nothing proven.
+    pub fn outside_frame() -> Self {
+        Self {
+            feasible: false,
+            solver_margin: f64::NEG_INFINITY,
+            certificate: None,
+            check: None,
+            status: "delta > 2 tau_mean: outside the delay frame".into(),
+            iterations: 0,
+        }
+    }
+}
+
 /// One report per LMI solve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Progress {
@@ -160,11 +175,15 @@ pub struct FastParameters {
     pub delta_floor: f64,
     /// A limit on solves per δ search.
     pub max_solves: usize,
+    /// The largest δ the delay frame admits (2τ̄ when the interval is centred on τ̄): a
+    /// certificate at the cap ends the search there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_cap: Option<f64>,
 }
 
 impl Default for FastParameters {
     fn default() -> Self {
-        Self { delta_tolerance: 1e-2, k_tolerance: 1e-2, delta_floor: 1e-6, max_solves: 60 }
+        Self { delta_tolerance: 1e-2, k_tolerance: 1e-2, delta_floor: 1e-6, max_solves: 60, delta_cap: None }
     }
 }
 
@@ -465,7 +484,8 @@ impl DelayRun<'_, '_, '_> {
     /// predicted steps, by at least 1.5), until δ_max is bracketed. `Some(stop)` if it cannot be.
     fn bracket(&mut self, guess: DelayGuess) -> Result<Option<Stop>> {
         let floor = self.par.delta_floor;
-        let mut delta = guess.delta.max(floor);
+        let cap = self.par.delta_cap.unwrap_or(f64::INFINITY);
+        let mut delta = guess.delta.max(floor).min(cap);
         let mut factor = 1.1f64;
         while self.lo.is_none() || self.hi.is_none() {
             if !self.budget_left() {
@@ -474,6 +494,9 @@ impl DelayRun<'_, '_, '_> {
             let p = self.probe(delta)?;
             if p.margin <= 0.0 && delta <= floor {
                 return Ok(Some(Stop::StartInfeasible));
+            }
+            if p.margin > 0.0 && delta >= cap {
+                return Ok(Some(Stop::Converged));
             }
             let (side, nearest) = if p.margin > 0.0 {
                 (&self.feasible, self.feasible.iter().rev().take(2).copied().collect::<Vec<_>>())
@@ -493,7 +516,8 @@ impl DelayRun<'_, '_, '_> {
                 None if p.margin > 0.0 => delta * factor,
                 None => delta / factor,
             }
-            .max(floor);
+            .max(floor)
+            .min(cap);
             factor = (factor * factor).min(1e3);
         }
         Ok(None)

@@ -20,7 +20,12 @@ pub fn random_multipliers(rng: &mut ChaCha8Rng, n: usize) -> Multipliers {
             [[a, b], [b, c]]
         })
         .collect();
-    Multipliers { mu: rng.gen_range(0.5..2.0), mus: (1..n).map(|_| rng.gen_range(0.5..2.0)).collect(), s }
+    Multipliers {
+        mu: rng.gen_range(0.5..2.0),
+        mus: (1..n).map(|_| rng.gen_range(0.5..2.0)).collect(),
+        s,
+        s_lambda: vec![],
+    }
 }
 
 /// The written-out quadratic form that the decomposition starts from:

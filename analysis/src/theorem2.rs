@@ -4,16 +4,18 @@
 use crate::certificate::Certificate;
 use crate::check::{check_negative_definite, Check};
 use crate::decomposition::{Formulation, LmiSystem};
-use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, AnalysisError, Result};
+use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, check_tau_lo, AnalysisError, Result};
 use crate::lemma2::Lemma2;
 use crate::omega::omega;
+use crate::omega_corrected::{omega_corrected, CorrectedData};
 use crate::sdp::{SdpOutcome, SdpSettings};
 use crate::search::Decision;
+use crate::theorem::Theorem;
 use crate::units::Units;
 use pfc_models::Formation;
 
-/// The data of Theorem 2: formation, gain K (1/s), decay rate β (1/s), delay interval
-/// δ = τ_hi − τ_lo (s), and H of Assumption 1 (m²).
+/// The data of Theorem 2 or 2′: formation, gain K (1/s), decay rate β (1/s), delay interval
+/// δ = τ_hi − τ_lo (s), H of Assumption 1 (m²), the lower delay bound τ_lo (s) and the theorem.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LmiData {
     pub formation: Formation,
@@ -21,27 +23,58 @@ pub struct LmiData {
     pub beta: f64,
     pub delta: f64,
     pub h: f64,
+    /// τ_lo: the paper's Ω depends on δ only, Ω′ on τ_lo and τ_hi = τ_lo + δ.
+    pub tau_lo: f64,
+    pub theorem: Theorem,
 }
 
 impl LmiData {
-    /// Validated data: K > 0, β ≥ 0, δ ≥ 0, H > 0, all finite.
+    /// Validated data of the paper's Theorem 2 on `[0, δ]`: K > 0, β ≥ 0, δ ≥ 0, H > 0, all
+    /// finite. Use [`LmiData::with_theorem`] for Theorem 2′ or another interval.
     pub fn new(formation: Formation, k: f64, beta: f64, delta: f64, h: f64) -> Result<Self> {
         check_gain(k)?;
         check_decay_rate(beta)?;
         check_delay_interval(delta)?;
         check_h(h)?;
-        Ok(Self { formation, k, beta, delta, h })
+        Ok(Self { formation, k, beta, delta, h, tau_lo: 0.0, theorem: Theorem::Paper })
+    }
+
+    /// The same data for `theorem` on the interval `[τ_lo, τ_lo + δ]`: τ_lo ≥ 0 finite, and
+    /// τ_hi > 0 for Theorem 2′ (whose lag channel needs a delay).
+    pub fn with_theorem(self, theorem: Theorem, tau_lo: f64) -> Result<Self> {
+        check_tau_lo(tau_lo)?;
+        let data = Self { tau_lo, theorem, ..self };
+        if theorem == Theorem::Corrected && !(data.tau_hi() > 0.0 && data.tau_hi().is_finite()) {
+            return Err(AnalysisError::DelayBounds(format!(
+                "Theorem 2' needs a finite tau_hi = tau_lo + delta > 0, got {}",
+                data.tau_hi()
+            )));
+        }
+        Ok(data)
+    }
+
+    /// τ_hi = τ_lo + δ.
+    pub fn tau_hi(&self) -> f64 {
+        self.tau_lo + self.delta
     }
 }
 
-/// Checks a certificate rigorously against the printed Ω of (27) (SI data, ball arithmetic):
-/// proven when µ > 0 and Ω ≺ 0 with all rounding accounted for. `with_margin` adds the
-/// eigenvalue-based margin report (O(n³) more work).
+/// Checks a certificate rigorously against the LMI of the theorem it names (SI data, ball
+/// arithmetic): the printed Ω of (27), or Ω′ of (T′7) assembled literally on the
+/// certificate's `[τ_lo, τ_hi]`. Proven when µ > 0 and the matrix is ≺ 0 with all rounding
+/// accounted for. `with_margin` adds the eigenvalue-based margin report (O(n³) more work).
 pub fn certify(cert: &Certificate, with_margin: bool) -> Result<Check> {
     cert.validate()?;
-    let lemma2 = Lemma2::new(&cert.formation()?, cert.h)?;
-    let omega = omega(&lemma2, cert.k, cert.beta, cert.delta, &cert.multipliers);
-    let check = check_negative_definite(&omega, with_margin);
+    let formation = cert.formation()?;
+    let lemma2 = Lemma2::new(&formation, cert.h)?;
+    let matrix = match cert.theorem {
+        Theorem::Paper => omega(&lemma2, cert.k, cert.beta, cert.delta, &cert.multipliers),
+        Theorem::Corrected => {
+            let d = CorrectedData { k: cert.k, beta: cert.beta, tau_lo: cert.tau_lo, tau_hi: cert.tau_hi };
+            omega_corrected(&lemma2, &formation, d, &cert.multipliers)
+        }
+    };
+    let check = check_negative_definite(&matrix, with_margin);
     Ok(Check { rigorous: check.rigorous && cert.multipliers.mu > 0.0, ..check })
 }
 

@@ -33,8 +33,8 @@ impl Units {
         Self { time: nearest_power_of_two(1.0 / (n * data.k)), length: nearest_power_of_two(data.h.sqrt()) }
     }
 
-    /// The same data in these units: `K T₀, β T₀, δ/T₀, c/L₀, H/L₀²` (all exact barring
-    /// under- or overflow, which the validation of the scaled data would report).
+    /// The same data in these units: `K T₀, β T₀, δ/T₀, τ_lo/T₀, c/L₀, H/L₀²` (all exact
+    /// barring under- or overflow, which the validation of the scaled data would report).
     pub fn scale(&self, data: &LmiData) -> Result<LmiData> {
         let points: Vec<Vec2> = data.formation.points().iter().map(|p| p / self.length).collect();
         LmiData::new(
@@ -43,17 +43,21 @@ impl Units {
             data.beta * self.time,
             data.delta / self.time,
             data.h / (self.length * self.length),
-        )
+        )?
+        .with_theorem(data.theorem, data.tau_lo / self.time)
     }
 
-    /// Multipliers found in these units, back in SI: `µ = µ̃T₀L₀², µ_i = µ̃_i, S = S̃T₀²L₀²`.
+    /// Multipliers found in these units, back in SI: `µ = µ̃T₀L₀², µ_i = µ̃_i, S = S̃T₀²L₀²`,
+    /// and `S^λ` as S (λ has the units of ω).
     pub fn multipliers_to_si(&self, scaled: &Multipliers) -> Multipliers {
         let l2 = self.length * self.length;
         let s_factor = self.time * self.time * l2;
+        let scale = |list: &[[[f64; 2]; 2]]| list.iter().map(|s| s.map(|row| row.map(|x| x * s_factor))).collect();
         Multipliers {
             mu: scaled.mu * self.time * l2,
             mus: scaled.mus.clone(),
-            s: scaled.s.iter().map(|s| s.map(|row| row.map(|x| x * s_factor))).collect(),
+            s: scale(&scaled.s),
+            s_lambda: scale(&scaled.s_lambda),
         }
     }
 }

@@ -32,8 +32,8 @@ fn printed_omega_and_decomposed_system_agree_at_n4() {
     for k in [3.5e-3, 5e-3, 6e-3] {
         let r = search(&p, k, Formulation::Decomposed, 0.01);
         let hi = r.delta_upper.expect("bracketed");
-        let below = decide(&p.at(k, r.delta_max * 0.99).unwrap(), Formulation::Full, &lmi_settings()).unwrap();
-        let above = decide(&p.at(k, hi * 1.01).unwrap(), Formulation::Full, &lmi_settings()).unwrap();
+        let below = decide(&p.at(k, r.delta_max * 0.99).unwrap().unwrap(), Formulation::Full, &lmi_settings()).unwrap();
+        let above = decide(&p.at(k, hi * 1.01).unwrap().unwrap(), Formulation::Full, &lmi_settings()).unwrap();
         assert!(
             below.feasible,
             "K = {k}: printed Ω infeasible at {} (decomposed δ_max {})",
@@ -77,5 +77,9 @@ fn without_nondimensionalisation_the_margin_loses_delta_max() {
     let sys = LmiSystem::build(&data, Formulation::Decomposed).unwrap();
     let outcome = sys.to_sdp().solve(&lmi_settings());
     assert!(outcome.x().unwrap()[sys.vars.margin.0] < 0.0);
-    assert!(decide(&p.at(2.0 * BETA / 8.0, 40.0).unwrap(), Formulation::Decomposed, &lmi_settings()).unwrap().feasible);
+    assert!(
+        decide(&p.at(2.0 * BETA / 8.0, 40.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings())
+            .unwrap()
+            .feasible
+    );
 }

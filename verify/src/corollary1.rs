@@ -32,7 +32,12 @@ pub fn proof_multipliers(f: &Formation, k: f64, beta: f64, h: f64) -> Multiplier
     let b = b2_frobenius(f, h).max(1e-300);
     let mu = gap / (8.0 * k * k * b * b);
     let w1 = 0.5 * (mu * gap / (k * k * n * n)).min(1.0 / (2.0 * k * k * b * b)).min(mu / (k * n));
-    Multipliers { mu, mus: vec![1.0; f.n() - 1], s: vec![[[w1, 0.0], [0.0, w1]]; f.n() * (f.n() - 1)] }
+    Multipliers {
+        mu,
+        mus: vec![1.0; f.n() - 1],
+        s: vec![[[w1, 0.0], [0.0, w1]]; f.n() * (f.n() - 1)],
+        s_lambda: vec![],
+    }
 }
 
 fn certificate(f: &Formation, k: f64, beta: f64, delta: f64, h: f64, m: &Multipliers) -> Certificate {
