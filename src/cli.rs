@@ -33,7 +33,7 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Largest delay interval δ that Theorem 2 certifies for a gain K (Algorithm 1 or a fast search).
+    /// Largest delay interval δ that Theorem 2′ (or, with --theorem paper, the paper's Theorem 2) certifies for a gain K.
     MaxDelay {
         /// The control gain K [1/s].
         #[arg(long, allow_hyphen_values = true)]
@@ -46,7 +46,12 @@ enum Command {
         #[command(flatten)]
         design: crate::design_cmd::DesignArgs,
     },
-    /// Check a certificate file {K, β, δ, H, points, µ, µ_i, S_a} rigorously against the printed Ω of (27).
+    /// Largest decay rate β that Theorem 2′ certifies for a gain K on a known delay interval [τ_lo, τ_hi].
+    MaxRate {
+        #[command(flatten)]
+        args: crate::design_cmd::RateArgs,
+    },
+    /// Check a certificate file rigorously against the LMI of the theorem it names (Ω′ of Theorem 2′ or Ω of (27)).
     Certify {
         /// Certificate JSON (as written by --certificate-out).
         #[arg(long)]
@@ -168,6 +173,7 @@ pub fn run() -> i32 {
         Command::Simulate { scenario, out, json } => simulate(scenario, out, json),
         Command::MaxDelay { gain, design } => crate::design_cmd::max_delay_cmd(&design, gain),
         Command::Synthesize { design } => crate::design_cmd::synthesize_cmd(&design),
+        Command::MaxRate { args } => crate::design_cmd::max_rate_cmd(&args),
         Command::Certify { certificate, json } => crate::design_cmd::certify_cmd(&certificate, json),
         Command::Fuzz { args } => crate::fuzz_cmd::fuzz_cmd(&args),
         Command::Report { out, quick, json } => report(out, quick, json),

@@ -1,11 +1,12 @@
-//! `max-delay`, `synthesize` and `certify`: Theorem 2's LMI from the command line.
+//! `max-delay`, `synthesize`, `max-rate` and `certify`: the LMI of Theorem 2′ (default) or of the
+//! paper's Theorem 2 from the command line.
 
 use crate::cli::CliError;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::{
-    certify_json, lmi_settings, max_delay, synthesize, Algorithm, CertifyReport, DesignProblem, DesignReport,
-    Formulation, Progress, SearchOptions,
+    certify_json, lmi_settings, max_delay, max_rate, synthesize, Algorithm, CertifyReport, DelayFrame, DesignProblem,
+    DesignReport, Formulation, Progress, RateReport, SearchOptions, Theorem,
 };
 use pfc_models::Formation;
 use std::path::PathBuf;
@@ -50,17 +51,22 @@ impl FormationArgs {
 pub struct DesignArgs {
     #[command(flatten)]
     pub formation: FormationArgs,
-    /// Decay rate β [1/s] that Theorem 2 certifies.
+    /// Decay rate β [1/s] to certify.
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub beta: f64,
-    /// H of Assumption 1 [m²]; default Σ_j Σ_i ‖c_ji‖².
+    /// H of Assumption 1 (1′ for Theorem 2′) [m²]; default Σ_j Σ_i ‖c_ji‖².
     #[arg(long, allow_hyphen_values = true)]
     pub h: Option<f64>,
-    /// The LMI form given to the solver: full (the printed Ω as one cone; practical at N = 4), unsplit, global-split, decomposed.
-    #[arg(long, default_value = "decomposed", value_parser = parse_formulation)]
-    pub formulation: Formulation,
+    #[command(flatten)]
+    pub lmi: LmiArgs,
+    /// Theorem 2′ needs where the delays lie: the mean delay T [s]; δ is searched on [T − δ/2, T + δ/2] (δ ≤ 2T).
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "tau_lo")]
+    pub tau_mean: Option<f64>,
+    /// ... or the lower delay bound A [s]; δ is searched on [A, A + δ].
+    #[arg(long, allow_hyphen_values = true)]
+    pub tau_lo: Option<f64>,
     /// `printed`: Algorithms 1–2 exactly as in the paper; `fast`: bisection/bracketing with far fewer solves.
-    #[arg(long, default_value = "fast", value_parser = parse_algorithm)]
+    #[arg(long, default_value = "fast", value_parser = parse::<Algorithm>)]
     pub algorithm: Algorithm,
     /// Write the certificate of the result to this JSON file (for `certify`).
     #[arg(long)]
@@ -70,33 +76,48 @@ pub struct DesignArgs {
     pub json: bool,
 }
 
-fn parse_formulation(s: &str) -> Result<Formulation, String> {
-    Formulation::ALL
-        .into_iter()
-        .find(|f| f.name() == s)
-        .ok_or_else(|| format!("use one of full, unsplit, global-split, decomposed (got `{s}`)"))
+/// The theorem and the solver's form of its LMI (shared by every design command).
+#[derive(Args, Debug, Clone)]
+pub struct LmiArgs {
+    /// `corrected`: Theorem 2′ (docs/theorem2-corrected.md), sound; `paper`: the paper's Theorem 2, which this
+    /// toolkit's report refutes (for comparison only).
+    #[arg(long, default_value = "corrected", value_parser = parse::<Theorem>)]
+    pub theorem: Theorem,
+    /// The LMI form given to the solver: full (the literal Ω or Ω′ as one cone; practical at N = 4), unsplit, global-split, decomposed.
+    #[arg(long, default_value = "decomposed", value_parser = parse::<Formulation>)]
+    pub formulation: Formulation,
 }
 
-fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
-    match s {
-        "printed" => Ok(Algorithm::Printed),
-        "fast" => Ok(Algorithm::Fast),
-        _ => Err(format!("use printed or fast (got `{s}`)")),
-    }
+/// Parses a value through its `FromStr` (whose error names the values that exist).
+fn parse<T: std::str::FromStr<Err = pfc_analysis::AnalysisError>>(s: &str) -> Result<T, String> {
+    s.parse::<T>().map_err(|e| e.to_string())
 }
 
 impl DesignArgs {
+    fn frame(&self) -> Option<DelayFrame> {
+        self.tau_mean.map(DelayFrame::TauMean).or(self.tau_lo.map(DelayFrame::TauLo))
+    }
+
     fn problem(&self) -> Result<DesignProblem, CliError> {
-        Ok(DesignProblem::new(self.formation.formation()?, self.beta, self.h)?)
+        Ok(DesignProblem::new(self.formation.formation()?, self.beta, self.h)?.with_theorem(self.lmi.theorem, self.frame())?)
     }
 
     fn options(&self) -> SearchOptions {
-        SearchOptions {
-            algorithm: self.algorithm,
-            formulation: self.formulation,
-            settings: lmi_settings(),
-            ..SearchOptions::default()
-        }
+        SearchOptions { algorithm: self.algorithm, ..self.lmi.options() }
+    }
+}
+
+impl LmiArgs {
+    fn options(&self) -> SearchOptions {
+        SearchOptions { formulation: self.formulation, settings: lmi_settings(), ..SearchOptions::default() }
+    }
+}
+
+/// What a certificate of `theorem` says, for the human summaries.
+fn theorem_text(theorem: Theorem) -> &'static str {
+    match theorem {
+        Theorem::Corrected => "Theorem 2′: Ω′ ≺ 0 proven rigorously",
+        Theorem::Paper => "the paper's Theorem 2, refuted by this toolkit's REPORT.md: Ω ≺ 0 proven, which certifies nothing",
     }
 }
 
@@ -116,17 +137,27 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
         println!("{}", serde_json::to_string_pretty(report).expect("reports serialise"));
         return Ok(());
     }
-    println!("N = {}, K = {:.4e} 1/s, β = {} 1/s, H = {:.4e} m²", report.n, report.k, report.beta, report.h);
-    if report.certificate.is_some() {
-        println!(
-            "  δ_max      {:.4} s  (certificate checked rigorously against the printed Ω of (27))",
-            report.delta_max
-        );
-    } else {
-        println!("  δ_max      none: no δ tried was certified (no certificate)");
+    println!(
+        "N = {}, K = {:.4e} 1/s, β = {} 1/s, H = {:.4e} m², theorem {}{}",
+        report.n,
+        report.k,
+        report.beta,
+        report.h,
+        report.theorem,
+        frame_text(report.frame)
+    );
+    match &report.certificate {
+        Some(c) => println!(
+            "  δ_max      {:.4} s on [{:.4}, {:.4}] s  ({})",
+            report.delta_max,
+            c.tau_lo,
+            c.tau_hi,
+            theorem_text(report.theorem)
+        ),
+        None => println!("  δ_max      none: no δ tried was certified (no certificate)"),
     }
     if let Some(up) = report.delta_upper {
-        println!("  infeasible {up:.4} s");
+        println!("  not proven {up:.4} s (solver gave no certificate that passed the rigorous check; not a proof of infeasibility)");
     }
     if let Some(c) = &report.check {
         println!("  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin));
@@ -153,9 +184,17 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
 }
 
 fn show(bar: &ProgressBar, p: &Progress) {
-    let verdict = if p.feasible { "feasible" } else { "infeasible" };
+    let verdict = if p.feasible { "certified" } else { "not proven" };
     bar.set_message(format!("solve {}: K = {:.4e}, δ = {:.4} s, {verdict}", p.solves, p.k, p.delta));
     bar.tick();
+}
+
+fn frame_text(frame: Option<DelayFrame>) -> String {
+    match frame {
+        Some(DelayFrame::TauMean(t)) => format!(", delays centred on τ̄ = {t} s"),
+        Some(DelayFrame::TauLo(a)) => format!(", delays from τ_lo = {a} s"),
+        None => String::new(),
+    }
 }
 
 /// A margin for people: `1.234e-5`, or `not computed`.
@@ -185,11 +224,15 @@ pub fn certify_cmd(path: &PathBuf, json: bool) -> Result<(), CliError> {
         println!("{}", serde_json::to_string_pretty(&report).expect("reports serialise"));
     } else {
         println!(
-            "N = {}, K = {:.4e}, β = {}, δ = {} s, H = {:.4e}",
-            report.n, report.k, report.beta, report.delta, report.h
+            "N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}",
+            report.n, report.k, report.beta, report.delta, report.tau_lo, report.tau_hi, report.h, report.theorem
         );
+        let lmi = match report.theorem {
+            Theorem::Corrected => "Ω′ ≺ 0 (Theorem 2′)",
+            Theorem::Paper => "Ω ≺ 0 (the paper's Theorem 2, refuted: certifies nothing)",
+        };
         println!(
-            "  Ω ≺ 0 {} (margin {}, needed {})",
+            "  {lmi} {} (margin {}, needed {})",
             if report.check.rigorous { "PROVEN" } else { "NOT proven" },
             margin_text(report.check.margin),
             margin_text(report.check.needed)
@@ -199,5 +242,88 @@ pub fn certify_cmd(path: &PathBuf, json: bool) -> Result<(), CliError> {
         Ok(())
     } else {
         Err(CliError::NotProven)
+    }
+}
+
+/// The arguments of `max-rate`.
+#[derive(Args, Debug, Clone)]
+pub struct RateArgs {
+    /// The control gain K [1/s].
+    #[arg(long, allow_hyphen_values = true)]
+    pub gain: f64,
+    #[command(flatten)]
+    pub formation: FormationArgs,
+    /// Lower delay bound τ_lo [s].
+    #[arg(long, allow_hyphen_values = true)]
+    pub tau_lo: f64,
+    /// Upper delay bound τ_hi [s].
+    #[arg(long, allow_hyphen_values = true)]
+    pub tau_hi: f64,
+    /// H of Assumption 1′ [m²]; default Σ_j Σ_i ‖c_ji‖².
+    #[arg(long, allow_hyphen_values = true)]
+    pub h: Option<f64>,
+    #[command(flatten)]
+    pub lmi: LmiArgs,
+    /// Stop when the bracket of β is narrower than this fraction of NK.
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
+    pub rate_tolerance: f64,
+    /// Write the certificate at β_max to this JSON file (for `certify`).
+    #[arg(long)]
+    pub certificate_out: Option<PathBuf>,
+    /// Print one JSON object instead of a summary (no progress bar).
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
+    let bar = progress_bar(args.json);
+    let mut show_rate = |p: Progress| {
+        let verdict = if p.feasible { "certified" } else { "not proven" };
+        bar.set_message(format!("solve {}: β = {:.4e} 1/s, {verdict}", p.solves, p.delta));
+        bar.tick();
+    };
+    let report = max_rate(
+        &args.formation.formation()?,
+        args.gain,
+        args.h,
+        args.lmi.theorem,
+        args.tau_lo,
+        args.tau_hi,
+        &args.lmi.options(),
+        args.rate_tolerance,
+        &mut show_rate,
+    )?;
+    bar.finish_and_clear();
+    if let (Some(path), Some(cert)) = (&args.certificate_out, &report.certificate) {
+        std::fs::write(path, cert.to_json())
+            .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialise"));
+        return Ok(());
+    }
+    human_rate(&report, args.certificate_out.as_ref());
+    Ok(())
+}
+
+fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) {
+    println!(
+        "N = {}, K = {:.4e} 1/s, delays in [{}, {}] s, H = {:.4e} m², theorem {}",
+        report.n, report.k, report.tau_lo, report.tau_hi, report.h, report.theorem
+    );
+    match report.beta_max {
+        Some(b) => println!("  β_max      {b:.4e} 1/s  ({})", theorem_text(report.theorem)),
+        None => println!("  β_max      none: not even β = 0 is certified for this gain and interval (no certificate)"),
+    }
+    println!("  not proven {:.4e} 1/s (the first β whose certificate was not proven; NK = {:.4e})", report.beta_upper, report.n as f64 * report.k);
+    if let Some(c) = &report.check {
+        println!("  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin));
+    }
+    println!("  LMI solves {}, time {:.2} s", report.lmi_solves, report.time_s);
+    if let Some(path) = certificate_out {
+        match report.certificate {
+            Some(_) => println!("  wrote      {}", path.display()),
+            None => println!("  not written {} (nothing to certify)", path.display()),
+        }
     }
 }
