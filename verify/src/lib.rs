@@ -13,6 +13,7 @@ pub mod lemma2;
 pub mod scenarios;
 pub mod section6;
 pub mod theorem2;
+pub mod theorem2_corrected;
 pub mod verdict;
 
 pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};

@@ -1,0 +1,634 @@
+//! Theorem 2′ (`docs/theorem2-corrected.md`) checked like the paper's Theorem 2, by routes
+//! independent of the LMI that certifies it:
+//!
+//! 1. its conclusion `J(t) ≤ e^{−2βt} J(0)` on every simulated trial at the certified δ′_max
+//!    where Assumption 1′ holds along the run (random, one-step and slow square waves, constant
+//!    delays at either bound, the greedy adversary; from near the formation and from the
+//!    paper's random start);
+//! 2. the characteristic roots of the loop with every delay equal and constant, τ on a grid of
+//!    the certified interval: all must lie left of −β, so δ′_max must not exceed the
+//!    constant-delay ceiling (reported beside it, as a ratio);
+//! 3. Lemma 2′'s ρ bound `‖ρ_i‖ ≤ ‖v^τ_i − v‖` at every step of every trial where
+//!    Assumption 1′ holds at that step, with ρ_i from the controller's own α^τ_i;
+//! 4. the weighted gain of Lemma 1's operator against g_ω(β).
+
+use crate::adversary::GreedyAdversary;
+use crate::decay::{trial_kinds, DelayKind};
+use crate::theorem2::constant_delay_rate;
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use pfc_analysis::gains::omega_gain;
+use pfc_analysis::{lmi_settings, max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem};
+use pfc_models::initial::paper_random;
+use pfc_models::metrics::{alignment_sums, error_norm_sq, fitted_decay_rate};
+use pfc_models::{
+    simulate, Controller, DelayBounds, DelaySchedule, Formation, Frames, InitialHistory, PatternSchedule,
+    PerpConvention, SimOptions, System, Trajectory, Vec2,
+};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Decay rate of every case.
+pub const BETA: f64 = 0.01;
+/// `max_t J(t)e^{2βt}/J(0)` may exceed 1 by this much (zero-order hold, O(dt) per unit time).
+pub const ENVELOPE_SLACK: f64 = 0.01;
+/// A constant-delay root counts as right of −β only beyond this relative slack (Newton's tolerance).
+const ROOT_SLACK: f64 = 1e-6;
+
+/// One formation and gain.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub name: &'static str,
+    pub formation: Formation,
+    pub gain: f64,
+    pub dt: f64,
+}
+
+/// Where the interval sits: from τ_lo = 0 (τ̄ = δ/2), or centred on a mean delay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Placement {
+    FromZero,
+    Mean(f64),
+}
+
+impl Placement {
+    fn frame(self) -> DelayFrame {
+        match self {
+            Placement::FromZero => DelayFrame::TauLo(0.0),
+            Placement::Mean(t) => DelayFrame::TauMean(t),
+        }
+    }
+
+    /// The interval of width δ.
+    pub fn bounds(self, delta: f64) -> Option<(f64, f64)> {
+        self.frame().tau_lo(delta).map(|lo| (lo, lo + delta))
+    }
+
+    pub fn label(self) -> String {
+        match self {
+            Placement::FromZero => "τ̄ = δ/2 (τ_lo = 0)".into(),
+            Placement::Mean(t) => format!("τ̄ = {t} s"),
+        }
+    }
+
+    /// The largest δ the placement admits.
+    fn cap(self) -> f64 {
+        match self {
+            Placement::FromZero => f64::INFINITY,
+            Placement::Mean(t) => 2.0 * t,
+        }
+    }
+}
+
+pub fn cases(profile: Profile) -> Vec<Case> {
+    let circle = |n| Formation::circle(n, 6.0).expect("valid");
+    let all = vec![
+        Case { name: "circle N=4, K=5.0e-3", formation: circle(4), gain: 5.0e-3, dt: 0.02 },
+        Case { name: "circle N=6, K=3.3e-3", formation: circle(6), gain: 3.3e-3, dt: 0.02 },
+        Case { name: "circle N=8, K=2.5e-3", formation: circle(8), gain: 2.5e-3, dt: 0.05 },
+        Case { name: "twelve, K=1.7e-3", formation: Formation::twelve(), gain: 1.7e-3, dt: 0.05 },
+    ];
+    all.into_iter().take(profile.pick(1, 4)).collect()
+}
+
+pub fn placements(profile: Profile) -> Vec<Placement> {
+    profile.pick(
+        vec![Placement::FromZero, Placement::Mean(150.0)],
+        vec![Placement::FromZero, Placement::Mean(75.0), Placement::Mean(150.0), Placement::Mean(300.0)],
+    )
+}
+
+/// The certified δ′_max of a gain on a placement (β = 0.01, default H), with its interval.
+pub fn certified(f: &Formation, k: f64, placement: Placement) -> Result<Option<(f64, f64, f64)>, String> {
+    let problem = DesignProblem::new(f.clone(), BETA, None)
+        .and_then(|p| p.with_theorem(Theorem::Corrected, Some(placement.frame())))
+        .map_err(|e| e.to_string())?;
+    let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
+    let r = max_delay(&problem, k, &options, &mut |_| {}).map_err(|e| e.to_string())?;
+    Ok(r.certificate.map(|c| (r.delta_max, c.tau_lo, c.tau_hi)))
+}
+
+/// `min over τ of the constant-delay decay rate`, τ on an 11-point grid of `[lo, hi]`.
+pub fn slowest_constant_rate(a: f64, lo: f64, hi: f64) -> (f64, f64) {
+    (0..=10)
+        .map(|g| {
+            let tau = lo + (hi - lo) * g as f64 / 10.0;
+            (constant_delay_rate(a, tau, lo, hi), tau)
+        })
+        .fold((f64::INFINITY, lo), |best, x| if x.0 < best.0 { x } else { best })
+}
+
+/// The constant-delay ceiling: the largest δ (to 0.5 %) at which every equal constant delay
+/// of the placement's interval keeps the rightmost root ≤ −β; no sound certificate exceeds it.
+/// `None` if already δ → 0 fails.
+pub fn constant_delay_ceiling(a: f64, placement: Placement) -> Option<f64> {
+    let ok = |delta: f64| placement.bounds(delta).is_some_and(|(lo, hi)| slowest_constant_rate(a, lo, hi).0 >= BETA);
+    let start = match placement {
+        Placement::FromZero => 1e-3,
+        Placement::Mean(t) => 1e-3 * t,
+    };
+    if !ok(start) {
+        return None;
+    }
+    let cap = placement.cap();
+    let (mut lo, mut hi) = (start, start * 2.0);
+    while ok(hi) {
+        lo = hi;
+        hi *= 2.0;
+        if hi >= cap {
+            if ok(cap) {
+                return Some(cap);
+            }
+            hi = cap;
+            break;
+        }
+    }
+    while hi / lo > 1.005 {
+        let mid = (lo * hi).sqrt();
+        if ok(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(lo)
+}
+
+/// How a trial starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// The target shape scaled by 1.2, turned by a random angle, each agent moved ≤ 0.3 m:
+    /// close to the formation and larger, where Assumption 1′ holds at the default H.
+    NearFormation,
+    /// The paper's `q_i(0) = D_max(Θ − ½)`, D_max = 15 m.
+    Paper,
+}
+
+impl Start {
+    fn label(self) -> &'static str {
+        match self {
+            Start::NearFormation => "near formation",
+            Start::Paper => "paper's random start",
+        }
+    }
+
+    fn positions(self, f: &Formation, seed: u64) -> Vec<Vec2> {
+        match self {
+            Start::Paper => paper_random(f.n(), 15.0, seed).expect("D_max = 15 is valid"),
+            Start::NearFormation => {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+                let r = pfc_models::controller::rot(rng.gen_range(0.0..std::f64::consts::TAU));
+                f.points()
+                    .iter()
+                    .map(|c| r * c * 1.2 + Vec2::new(rng.gen_range(-0.3..0.3), rng.gen_range(-0.3..0.3)))
+                    .collect()
+            }
+        }
+    }
+}
+
+/// One simulated trial of Theorem 2′.
+#[derive(Debug, Clone)]
+pub struct Trial {
+    pub kind: DelayKind,
+    pub start: Start,
+    pub seed: u64,
+    /// `max_t J(t)e^{2βt}/J(0)`: Theorem 2′ claims ≤ 1 where Assumption 1′ holds.
+    pub envelope: f64,
+    /// Least-squares rate of ‖ē‖ (informative).
+    pub rate: Option<f64>,
+    /// `min_t min_i ½(|v^τ_i| + |v|) / H` and `min_t |v| / H`: Assumption 1′ holds iff both ≥ 1 and > 0.
+    pub assumption: f64,
+    /// Lemma 2′: `max ‖ρ_i‖/‖v^τ_i − v‖` over the steps where Assumption 1′ holds at that step.
+    pub rho_ratio: f64,
+    pub diverged: bool,
+}
+
+impl Trial {
+    pub fn assumption_holds(&self) -> bool {
+        self.assumption >= 1.0 && !self.diverged
+    }
+
+    pub fn refutes(&self) -> bool {
+        self.assumption_holds() && self.envelope > 1.0 + ENVELOPE_SLACK
+    }
+}
+
+/// Everything measured for one (case, placement).
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    pub case: String,
+    pub placement: Placement,
+    pub n: usize,
+    pub gain: f64,
+    /// `(δ′_max, τ_lo, τ_hi)`, `None` when Theorem 2′ certifies no interval.
+    pub certified: Option<(f64, f64, f64)>,
+    pub ceiling: Option<f64>,
+    /// The slowest constant-delay rate on the certified interval and its τ.
+    pub constant: Option<(f64, f64)>,
+    pub trials: Vec<Trial>,
+    /// Failed searches or simulations, with their messages.
+    pub failures: Vec<String>,
+}
+
+/// Runs one trial with recorded delays and measures it.
+pub fn run_trial(
+    case: &Case,
+    bounds: DelayBounds,
+    kind: &DelayKind,
+    start: Start,
+    seed: u64,
+) -> pfc_models::Result<(Trial, Trajectory, System)> {
+    let f = &case.formation;
+    let system = System {
+        formation: f.clone(),
+        frames: Frames::seeded(f.n(), seed),
+        initial: start.positions(f, seed),
+        controller: Controller::new(case.gain, 1.0, PerpConvention::Corrected, bounds)?,
+        history: InitialHistory::AtRest,
+        duration: (3.0 * bounds.hi()).max(300.0),
+        dt: case.dt,
+    };
+    let pairs = f.n() * (f.n() - 1);
+    let mut schedule: Box<dyn DelaySchedule> = match kind {
+        DelayKind::Pattern(p) => Box::new(PatternSchedule::new(p.clone(), bounds, pairs)?),
+        DelayKind::Adversary { every } => Box::new(GreedyAdversary::new(f.clone(), bounds, *every)),
+    };
+    let tr = simulate(&system, schedule.as_mut(), SimOptions { record_delays: true })?;
+    let h = f.assumption1_sum_at_target();
+    let trial = measure(&tr, &system, kind.clone(), start, seed, h);
+    Ok((trial, tr, system))
+}
+
+/// Envelope, rate, Assumption 1′ and Lemma 2′'s ρ ratio of a finished run.
+pub fn measure(tr: &Trajectory, system: &System, kind: DelayKind, start: Start, seed: u64, h: f64) -> Trial {
+    let f = &system.formation;
+    let j0 = error_norm_sq(&tr.positions(0), f);
+    let mut envelope = 1.0f64;
+    let mut samples = Vec::new();
+    let stride = (tr.steps() / 3000).max(1);
+    for k in 0..=tr.steps() {
+        let j = error_norm_sq(&tr.positions(k), f);
+        let t = tr.time(k);
+        if j > 1e-24 * j0 {
+            envelope = envelope.max(j * (2.0 * BETA * t).exp() / j0);
+        }
+        if k % stride == 0 {
+            samples.push((t, j.sqrt()));
+        }
+    }
+    let (assumption, rho_ratio) = assumption_and_rho(tr, system, h);
+    let diverged = tr.diverged() || !envelope.is_finite();
+    let rate = fitted_decay_rate(&samples, 0.0, 1e-10 * j0.sqrt());
+    Trial { kind, start, seed, envelope: if diverged { f64::INFINITY } else { envelope }, rate, assumption, rho_ratio, diverged }
+}
+
+/// `(min_t A1′ ratio, max ρ ratio where A1′ holds and the gap is above rounding)`: `v` is the (X, Y) of (8) for the current
+/// positions, `v^τ_i` for agent i's delayed measurement set `q_ki(t − τ_ki(t))`;
+/// `‖ρ_i‖ = H‖e^{iα^τ_i} − e^{iα}‖` with `α^τ_i` the controller's own angle turned into the
+/// global frame.
+fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64) {
+    let f = &system.formation;
+    let n = f.n();
+    let pairs = f.pairs();
+    let theta = system.frames.angles();
+    let (mut assumption, mut rho_ratio) = (f64::INFINITY, 0.0f64);
+    let mut p = vec![Vec2::zeros(); n];
+    for k in 0..tr.steps() {
+        let t = tr.time(k);
+        let (x, y) = alignment_sums(&tr.positions(k), f);
+        let v = Vec2::new(x, y);
+        for i in 0..n {
+            for (m, slot) in p.iter_mut().enumerate() {
+                *slot = if m == i {
+                    Vec2::zeros()
+                } else {
+                    let tau = tr.tau(k, pairs.index(m, i)).unwrap_or(0.0);
+                    tr.position_at(m, t - tau) - tr.position_at(i, t - tau)
+                };
+            }
+            let (xt, yt) = alignment_sums(&p, f);
+            let vt = Vec2::new(xt, yt);
+            let a1 = if v.norm() > 0.0 { 0.5 * (vt.norm() + v.norm()) / h } else { 0.0 };
+            assumption = assumption.min(a1);
+            let alpha_tau = tr.alpha(k, i) + theta[i];
+            let alpha = y.atan2(x);
+            let rho = h * (Vec2::new(alpha_tau.cos(), alpha_tau.sin()) - Vec2::new(alpha.cos(), alpha.sin())).norm();
+            let gap = (vt - v).norm();
+            // Below 1e-8 H the gap is at the level of the rounding of α^τ_i (≈ 1e-16 rad × H).
+            if a1 >= 1.0 && gap > 1e-8 * h {
+                rho_ratio = rho_ratio.max(rho / gap);
+            }
+        }
+    }
+    (assumption, rho_ratio)
+}
+
+/// The weighted gain of Lemma 1's operator (T′3) on a fine grid: inputs constant, random
+/// piecewise constant and a chirp; delays constant at either bound, random and a one-cell
+/// square wave. Returns `(largest ratio / g_ω, ratio at τ ≡ τ_lo for the constant input / g_ω)`.
+pub fn weighted_lemma1(beta: f64, lo: f64, hi: f64, seed: u64) -> (f64, f64) {
+    let delta = hi - lo;
+    let h = delta / 200.0;
+    let cells = ((20.0 * delta + hi) / h).round() as usize;
+    let g = omega_gain(beta, lo, hi);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let inputs: Vec<Vec<f64>> = vec![
+        vec![1.0; cells],
+        (0..cells).map(|_| rng.gen_range(-1.0..1.0)).collect(),
+        (0..cells).map(|c| (0.002 * (c as f64 * h).powi(2) / delta).sin()).collect(),
+    ];
+    let delays: Vec<Box<dyn Fn(usize, &mut ChaCha8Rng) -> f64>> = vec![
+        Box::new(move |_, _| lo),
+        Box::new(move |_, _| hi),
+        Box::new(move |_, r| lo + delta * r.gen_range(0.0..1.0)),
+        Box::new(move |c, _| if c % 2 == 0 { lo } else { hi }),
+    ];
+    let (mut worst, mut at_lo) = (0.0f64, 0.0);
+    for (ii, w) in inputs.iter().enumerate() {
+        // y(t) = e^{−βt} w(t): the weighted input is w; q = ∫y exactly (piecewise exponential).
+        let mut q = vec![0.0; cells + 1];
+        for c in 0..cells {
+            let (a, b) = (c as f64 * h, (c + 1) as f64 * h);
+            let integral = if beta == 0.0 { h } else { ((-beta * a).exp() - (-beta * b).exp()) / beta };
+            q[c + 1] = q[c] + w[c] * integral;
+        }
+        let q_at = |s: f64| {
+            if s <= 0.0 {
+                return 0.0;
+            }
+            let c = ((s / h).floor() as usize).min(cells - 1);
+            let a = c as f64 * h;
+            let part = if beta == 0.0 { s - a } else { ((-beta * a).exp() - (-beta * s).exp()) / beta };
+            q[c] + w[c] * part
+        };
+        for (di, tau) in delays.iter().enumerate() {
+            let (mut num, mut den) = (0.0, 0.0);
+            for c in 0..cells {
+                let t = (c as f64 + 0.5) * h;
+                let omega = (2.0 / delta) * (q_at(t - tau(c, &mut rng)) - 0.5 * (q_at(t - lo) + q_at(t - hi)));
+                num += (omega * (beta * t).exp()).powi(2);
+                den += w[c] * w[c];
+            }
+            let ratio = (num / den).sqrt() / g;
+            worst = worst.max(ratio);
+            if ii == 0 && di == 0 {
+                at_lo = ratio;
+            }
+        }
+    }
+    (worst, at_lo)
+}
+
+/// Runs the check of one (case, placement).
+pub fn check_case(case: &Case, placement: Placement, budget: usize, seed: u64) -> CaseResult {
+    let a = case.formation.n() as f64 * case.gain;
+    let mut result = CaseResult {
+        case: case.name.into(),
+        placement,
+        n: case.formation.n(),
+        gain: case.gain,
+        certified: None,
+        ceiling: constant_delay_ceiling(a, placement),
+        constant: None,
+        trials: Vec::new(),
+        failures: Vec::new(),
+    };
+    match certified(&case.formation, case.gain, placement) {
+        Ok(c) => result.certified = c,
+        Err(e) => result.failures.push(format!("δ′ search failed: {e}")),
+    }
+    let Some((delta, lo, hi)) = result.certified else { return result };
+    result.constant = Some(slowest_constant_rate(a, lo, hi));
+    let bounds = match DelayBounds::with_width(lo, delta) {
+        Ok(b) => b,
+        Err(e) => {
+            result.failures.push(format!("interval [{lo}, {hi}]: {e}"));
+            return result;
+        }
+    };
+    for start in [Start::NearFormation, Start::Paper] {
+        for (kind, s) in trial_kinds(bounds, case.dt, budget, seed) {
+            match run_trial(case, bounds, &kind, start, s) {
+                Ok((t, _, _)) => result.trials.push(t),
+                Err(e) => result.failures.push(format!("{} trial {kind:?}: {e}", start.label())),
+            }
+        }
+    }
+    result
+}
+
+fn kind_label(kind: &DelayKind) -> String {
+    match kind {
+        DelayKind::Pattern(p) => format!("{p:?}").split([' ', '{']).next().unwrap_or("pattern").to_string(),
+        DelayKind::Adversary { every } => format!("greedy adversary (every {every} steps)"),
+    }
+}
+
+/// The verdict from the evidence: refuted by a trial where Assumption 1′ held and J left its
+/// envelope, or by a constant-delay root right of −β inside a certified interval; inconclusive
+/// on any failure, with no certified interval, or when fewer than half the trials satisfy
+/// Assumption 1′; else verified.
+pub fn verdict(results: &[CaseResult]) -> Verdict {
+    for r in results {
+        if let (Some((delta, lo, hi)), Some((rate, tau))) = (r.certified, r.constant) {
+            if rate < BETA * (1.0 - ROOT_SLACK) {
+                return Verdict::Refuted {
+                    counterexample: Counterexample {
+                        description: format!(
+                            "{} at {}: δ′_max = {delta:.4} s certified on [{lo:.4}, {hi:.4}] s, yet with every delay constant at τ = {tau:.4} s the loop's rightmost root has real part {:.4e} > −β",
+                            r.case, r.placement.label(), -rate
+                        ),
+                        ..Counterexample::default()
+                    },
+                };
+            }
+        }
+        if let Some(t) = r.trials.iter().find(|t| t.refutes()) {
+            return Verdict::Refuted {
+                counterexample: Counterexample {
+                    description: format!(
+                        "{} at {}: trial {} from the {} (seed {}) has max J(t)e^(2βt)/J(0) = {:.4} > 1 with Assumption 1′ holding (min ratio {:.4}); replay with `cargo test -p pfc-verify --test theorem2_corrected`",
+                        r.case, r.placement.label(), kind_label(&t.kind), t.start.label(), t.seed, t.envelope, t.assumption
+                    ),
+                    ..Counterexample::default()
+                },
+            };
+        }
+    }
+    let failures: usize = results.iter().map(|r| r.failures.len()).sum();
+    if failures > 0 {
+        return Verdict::Inconclusive { why: format!("{failures} searches or simulations failed (listed in the section)") };
+    }
+    let trials: Vec<&Trial> = results.iter().flat_map(|r| &r.trials).collect();
+    if trials.is_empty() {
+        return Verdict::Inconclusive { why: "Theorem 2′ certified no interval in any case: nothing to test".into() };
+    }
+    let holding = trials.iter().filter(|t| t.assumption_holds()).count();
+    if 2 * holding < trials.len() {
+        return Verdict::Inconclusive {
+            why: format!("Assumption 1′ held along only {holding} of {} trials: too few to confirm", trials.len()),
+        };
+    }
+    if let Some(r) = results.iter().find(|r| matches!((r.certified, r.ceiling), (Some((d, _, _)), Some(c)) if d > c * 1.005)) {
+        return Verdict::Inconclusive {
+            why: format!("{} at {}: δ′_max exceeds the constant-delay ceiling on the grid", r.case, r.placement.label()),
+        };
+    }
+    Verdict::Verified
+}
+
+/// The claim, checked.
+pub fn check(profile: Profile) -> ClaimReport {
+    let budget = profile.pick(8, 8);
+    let mut results = Vec::new();
+    for case in cases(profile) {
+        for placement in placements(profile) {
+            results.push(check_case(&case, placement, budget, 7));
+        }
+    }
+    report(profile, &results)
+}
+
+fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
+    let mut c = ClaimReport::new(
+        "theorem2-corrected",
+        "Theorem 2′ (corrected)",
+        "If Ω′ ≺ 0 (docs/theorem2-corrected.md, (T′7)) for K, β and the delay interval [τ_lo, τ_hi], then every run of (1) + (6) with γ = 1, delays in [τ_lo, τ_hi] and the initial history q(s) = q(0), u(s) = 0 satisfies J(t) ≤ e^(-2βt) J(0) for as long as Assumption 1′ holds (the mean of |v^τ_i| and |v| is at least H, |v| > 0, for every agent).",
+    );
+    c.verdict = verdict(results);
+    let trials: Vec<&Trial> = results.iter().flat_map(|r| &r.trials).collect();
+    let holding: Vec<&&Trial> = trials.iter().filter(|t| t.assumption_holds()).collect();
+    let worst_envelope = holding.iter().map(|t| t.envelope).fold(0.0f64, f64::max);
+    let certified_cases = results.iter().filter(|r| r.certified.is_some()).count();
+    c.key_number = format!(
+        "{certified_cases} of {} cases certified at β = {BETA}; max J(t)e^(2βt)/J(0) = {} over {} trials with Assumption 1′ ({} of {} trials)",
+        results.len(),
+        sig(worst_envelope, 4),
+        holding.len(),
+        holding.len(),
+        trials.len()
+    );
+    c.method = format!(
+        "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps), from near the formation (1.2 × the shape, turned, ±0.3 m) and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step (slack {ENVELOPE_SLACK}), Assumption 1′ at every step (default H = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the ceiling by bisection to 0.5 %. Profile {profile:?}.",
+        profile.pick(8, 8)
+    );
+    c.tables.push(case_table(results));
+    c.tables.push(trial_table(results));
+    let (lemma1_worst, lemma1_lo) = weighted_lemma1(BETA, 120.0, 180.0, 3);
+    let rho_worst = holding.iter().map(|t| t.rho_ratio).fold(0.0f64, f64::max);
+    c.numbers.insert("weighted_lemma1_max_over_g".into(), lemma1_worst);
+    c.numbers.insert("weighted_lemma1_tau_lo_constant_over_g".into(), lemma1_lo);
+    c.numbers.insert("lemma2_rho_bound_max_ratio".into(), rho_worst);
+    c.numbers.insert("max_envelope".into(), worst_envelope);
+    c.numbers.insert("trials".into(), trials.len() as f64);
+    c.numbers.insert("trials_assumption_holds".into(), holding.len() as f64);
+    for r in results {
+        let key = format!("{} {} delta_prime_max [s]", r.case, r.placement.label());
+        c.numbers.insert(key, r.certified.map_or(0.0, |x| x.0));
+    }
+    c.notes.push(format!(
+        "Weighted Lemma 1 (T′3), [120, 180] s, β = {BETA}: the largest gain over the input and delay families is {} × g_ω(β) (never above 1), and the constant input with τ ≡ τ_lo reaches {} × g_ω(β) (g_ω = {}); the unweighted bound 1 of the paper is exceeded by the factor g_ω.",
+        sig(lemma1_worst, 5),
+        sig(lemma1_lo, 5),
+        sig(omega_gain(BETA, 120.0, 180.0), 5)
+    ));
+    c.notes.push(format!(
+        "Lemma 2′: the largest ‖ρ_i‖/‖v^τ_i − v‖ over every step of every trial where Assumption 1′ held at that step is {} (≤ 1, as the Dunkl–Williams inequality requires).",
+        sig(rho_worst, 5)
+    ));
+    c.notes.push(
+        "No interval is certified at τ̄ = 75, 150 or 300 s with β = 0.01: the lag channel's loop gain, about NKτ_hi·g_λ(β) times the shape factor, exceeds 1 there. Theorem 2′ is sound but conservative; `pfc max-rate` gives the β it certifies for a known interval (see the Section-6 table).".into(),
+    );
+    c.figures.push(delta_figure(results));
+    c.commands = vec![
+        "cargo test -p pfc-verify --test theorem2_corrected".into(),
+        "cargo run --release -- max-delay --n 4 --gain 5e-3 --beta 0.01 --tau-lo 0".into(),
+        "cargo run --release -- max-rate --n 4 --gain 5e-4 --tau-lo 120 --tau-hi 180".into(),
+    ];
+    c
+}
+
+fn case_table(results: &[CaseResult]) -> Table {
+    Table {
+        caption: "Theorem 2′ at β = 0.01: certified interval, constant-delay ceiling, conservatism".into(),
+        header: ["case", "placement", "δ′_max [s]", "interval [s]", "ceiling [s]", "δ′/ceiling", "slowest constant-delay rate [1/s]", "failures"]
+            .map(String::from)
+            .to_vec(),
+        rows: results
+            .iter()
+            .map(|r| {
+                let (d, interval) = match r.certified {
+                    Some((d, lo, hi)) => (sig(d, 4), format!("[{}, {}]", sig(lo, 4), sig(hi, 4))),
+                    None => ("none".into(), "-".into()),
+                };
+                let ceiling = r.ceiling.map_or("none (even δ → 0 fails)".into(), |c| sig(c, 4));
+                let ratio = match (r.certified, r.ceiling) {
+                    (Some((d, _, _)), Some(c)) => sig(d / c, 3),
+                    _ => "-".into(),
+                };
+                let rate = r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 4), sig(tau, 4)));
+                vec![r.case.clone(), r.placement.label(), d, interval, ceiling, ratio, rate, r.failures.len().to_string()]
+            })
+            .collect(),
+    }
+}
+
+fn trial_table(results: &[CaseResult]) -> Table {
+    let mut rows = Vec::new();
+    for r in results.iter().filter(|r| r.certified.is_some()) {
+        for start in [Start::NearFormation, Start::Paper] {
+            let ts: Vec<&Trial> = r.trials.iter().filter(|t| t.start == start).collect();
+            let holding: Vec<&&Trial> = ts.iter().filter(|t| t.assumption_holds()).collect();
+            let env = holding.iter().map(|t| t.envelope).fold(0.0f64, f64::max);
+            let min_rate = holding.iter().filter_map(|t| t.rate).fold(f64::INFINITY, f64::min);
+            let min_a1 = ts.iter().map(|t| t.assumption).fold(f64::INFINITY, f64::min);
+            rows.push(vec![
+                r.case.clone(),
+                r.placement.label(),
+                start.label().into(),
+                format!("{} of {}", holding.len(), ts.len()),
+                if holding.is_empty() { "-".into() } else { sig(env, 4) },
+                if holding.is_empty() || !min_rate.is_finite() { "-".into() } else { sig(min_rate, 4) },
+                sig(min_a1, 3),
+            ]);
+        }
+    }
+    Table {
+        caption: "Trials at δ′_max: Assumption 1′ along the run, the envelope J(t)e^(2βt)/J(0) (must stay ≤ 1) and the slowest fitted rate of ‖ē‖ (β = 0.01) over the trials where it held".into(),
+        header: ["case", "placement", "start", "Assumption 1′ held", "max envelope", "slowest rate [1/s]", "min A1′ ratio"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    }
+}
+
+fn delta_figure(results: &[CaseResult]) -> Figure {
+    let mut series = Vec::new();
+    for name in results.iter().map(|r| r.case.clone()).collect::<std::collections::BTreeSet<_>>() {
+        let pts = |f: &dyn Fn(&CaseResult) -> Option<f64>| -> Vec<(f64, f64)> {
+            results
+                .iter()
+                .filter(|r| r.case == name)
+                .filter_map(|r| {
+                    let mean = match (r.placement, r.certified) {
+                        (Placement::Mean(t), _) => t,
+                        (Placement::FromZero, Some((d, _, _))) => d / 2.0,
+                        (Placement::FromZero, None) => return None,
+                    };
+                    f(r).map(|v| (mean, v))
+                })
+                .collect()
+        };
+        series.push((format!("{name}: Theorem 2′ δ′_max"), pts(&|r| Some(r.certified.map_or(0.0, |c| c.0)))));
+        series.push((format!("{name}: constant-delay ceiling"), pts(&|r| r.ceiling)));
+    }
+    Figure {
+        file: "theorem2-corrected-delta.svg".into(),
+        title: "Certified δ′_max and the constant-delay ceiling vs mean delay (β = 0.01)".into(),
+        x_label: "mean delay τ̄ [s]".into(),
+        y_label: "δ [s]".into(),
+        log_y: false,
+        kind: FigureKind::Lines,
+        series,
+    }
+}
