@@ -42,6 +42,9 @@ pub fn proof_multipliers(f: &Formation, k: f64, beta: f64, h: f64) -> Multiplier
 
 fn certificate(f: &Formation, k: f64, beta: f64, delta: f64, h: f64, m: &Multipliers) -> Certificate {
     Certificate {
+        theorem: pfc_analysis::Theorem::Paper,
+        tau_lo: 0.0,
+        tau_hi: delta,
         n: f.n(),
         k,
         beta,
