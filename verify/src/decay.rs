@@ -35,6 +35,37 @@ pub struct DecayTrial {
     pub diverged: bool,
 }
 
+/// A run that gave no usable decay rate, and why: the simulator returned an error, the run
+/// diverged, or no finite rate could be fitted.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FailedRun {
+    pub kind: DelayKind,
+    pub seed: u64,
+    pub why: String,
+}
+
+/// Sorts the results of a batch of runs into usable trials and failed runs; no run vanishes.
+pub fn classify(results: Vec<(DelayKind, u64, Result<DecayTrial, String>)>) -> (Vec<DecayTrial>, Vec<FailedRun>) {
+    let mut ok = Vec::new();
+    let mut failed = Vec::new();
+    for (kind, seed, result) in results {
+        let why = match result {
+            Err(e) => format!("simulation error: {e}"),
+            Ok(t) if t.diverged => "diverged".to_string(),
+            Ok(t) => match t.rate {
+                Some(r) if r.is_finite() => {
+                    ok.push(t);
+                    continue;
+                }
+                Some(r) => format!("fitted rate is {r}"),
+                None => "no decay rate could be fitted".to_string(),
+            },
+        };
+        failed.push(FailedRun { kind, seed, why });
+    }
+    (ok, failed)
+}
+
 /// The fixed part of every trial: formation, gain, interval, horizon.
 #[derive(Debug, Clone)]
 pub struct TrialSetup {

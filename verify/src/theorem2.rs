@@ -2,7 +2,7 @@
 //! closed loop — simulated, not the delay-free model — must decay at rate ≥ β for every delay
 //! pattern in [τ̄ − δ/2, τ̄ + δ/2]: random, fast-switching, and adversarial.
 
-use crate::decay::{trial_kinds, DecayTrial, DelayKind, TrialSetup};
+use crate::decay::{classify, trial_kinds, DecayTrial, DelayKind, FailedRun, TrialSetup};
 use crate::scenarios;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Verdict};
 use pfc_analysis::{lmi_settings, max_delay, DesignProblem, DesignReport, SearchOptions};
@@ -30,15 +30,48 @@ fn cases(profile: Profile) -> Vec<Case> {
     all.into_iter().take(profile.pick(1, 4)).collect()
 }
 
-/// The certified δ_max of a gain (β = 0.01, default H).
-pub fn certified(f: &Formation, k: f64, beta: f64) -> Option<DesignReport> {
-    let problem = DesignProblem::new(f.clone(), beta, None).ok()?;
+/// The certified δ_max of a gain (β = 0.01, default H), or why the search failed.
+pub fn certified(f: &Formation, k: f64, beta: f64) -> Result<DesignReport, String> {
+    let problem = DesignProblem::new(f.clone(), beta, None).map_err(|e| e.to_string())?;
     let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
-    max_delay(&problem, k, &options, &mut |_| {}).ok()
+    max_delay(&problem, k, &options, &mut |_| {}).map_err(|e| e.to_string())
 }
 
-/// Runs `budget` trials in `[τ̄ − δ/2, τ̄ + δ/2]`; returns them with the worst first.
-pub fn trials(case: &Case, mean: f64, delta: f64, budget: usize, seed: u64) -> (TrialSetup, Vec<DecayTrial>) {
+/// The runs of one interval: the usable trials, worst first, and every run that failed.
+pub struct Batch {
+    pub setup: TrialSetup,
+    pub trials: Vec<DecayTrial>,
+    pub failed: Vec<FailedRun>,
+}
+
+impl Batch {
+    /// Sorts raw run results (as [`TrialSetup::run`] gives them, errors as text) into a batch.
+    pub fn from_results(setup: TrialSetup, results: Vec<(DelayKind, u64, Result<DecayTrial, String>)>) -> Self {
+        let (mut trials, failed) = classify(results);
+        trials.sort_by(|a, b| rate_of(a).total_cmp(&rate_of(b)));
+        Self { setup, trials, failed }
+    }
+
+    pub fn runs(&self) -> usize {
+        self.trials.len() + self.failed.len()
+    }
+
+    /// `" (k of n runs failed)"`, or nothing when every run gave a rate.
+    fn failed_suffix(&self) -> String {
+        failed_suffix(self.failed.len(), self.runs())
+    }
+}
+
+fn failed_suffix(failed: usize, runs: usize) -> String {
+    if failed == 0 {
+        String::new()
+    } else {
+        format!(" ({failed} of {runs} runs failed)")
+    }
+}
+
+/// Runs `budget` trials in `[τ̄ − δ/2, τ̄ + δ/2]`; returns them with the worst first, and the failed runs.
+pub fn trials(case: &Case, mean: f64, delta: f64, budget: usize, seed: u64) -> Batch {
     let bounds = DelayBounds::centred(mean, delta).expect("δ ≤ 2τ̄ by construction");
     let setup = TrialSetup {
         formation: case.formation.clone(),
@@ -48,12 +81,70 @@ pub fn trials(case: &Case, mean: f64, delta: f64, budget: usize, seed: u64) -> (
         duration: (3.0 * bounds.hi()).max(300.0),
         dt: case.dt,
     };
-    let mut out: Vec<DecayTrial> = trial_kinds(bounds, case.dt, budget, seed)
+    let results = trial_kinds(bounds, case.dt, budget, seed)
         .into_iter()
-        .filter_map(|(kind, s)| setup.run(&kind, s, false).ok().map(|(t, _)| t))
+        .map(|(kind, s)| {
+            let result = setup.run(&kind, s, false).map(|(t, _)| t).map_err(|e| e.to_string());
+            (kind, s, result)
+        })
         .collect();
-    out.sort_by(|a, b| rate_of(a).total_cmp(&rate_of(b)));
-    (setup, out)
+    Batch::from_results(setup, results)
+}
+
+/// Everything Theorem 2's verdict rests on.
+#[derive(Debug, Clone, Default)]
+pub struct Evidence {
+    /// Cases with no rigorous certificate to test, each with its reason.
+    pub uncertified: Vec<String>,
+    /// Simulations attempted at certified intervals.
+    pub runs: usize,
+    /// Simulations that gave no usable decay rate, described.
+    pub failed: Vec<String>,
+    /// The first trial slower than β, as a counterexample.
+    pub counterexample: Option<Counterexample>,
+}
+
+impl Evidence {
+    /// Counts the runs of a batch of `case` and keeps every failure.
+    pub fn record(&mut self, case: &str, batch: &Batch) {
+        self.runs += batch.runs();
+        self.failed.extend(
+            batch.failed.iter().map(|f| format!("{case}, {}, seed {}: {}", kind_label(&f.kind), f.seed, f.why)),
+        );
+    }
+}
+
+/// The verdict the evidence supports: refuted only by a counterexample that replays, verified
+/// only when every case was certified and every simulation gave a rate, inconclusive otherwise.
+pub fn verdict_from(e: &Evidence) -> Verdict {
+    if let Some(cx) = &e.counterexample {
+        if !cx.description.is_empty() && cx.scenario.is_some() {
+            return Verdict::Refuted { counterexample: cx.clone() };
+        }
+    }
+    let mut why = Vec::new();
+    if let Some(cx) = &e.counterexample {
+        let error = cx.parameters.get("replay error").map_or("no scenario", String::as_str);
+        why.push(format!("a trial decays slower than β but cannot be replayed ({error}): {}", cx.description));
+    }
+    if !e.failed.is_empty() {
+        why.push(format!("failed runs: {} of {} ({})", e.failed.len(), e.runs, e.failed.join("; ")));
+    }
+    if !e.uncertified.is_empty() {
+        why.push(format!(
+            "{} case(s) had no rigorous certificate to test ({})",
+            e.uncertified.len(),
+            e.uncertified.join("; ")
+        ));
+    }
+    if e.runs == 0 && e.uncertified.is_empty() {
+        why.push("no simulation ran".into());
+    }
+    if why.is_empty() {
+        Verdict::Verified
+    } else {
+        Verdict::Inconclusive { why: why.join("; ") }
+    }
 }
 
 /// The slowest decay among characteristic roots of the loop when every delay equals `tau`:
@@ -134,19 +225,32 @@ pub fn check(profile: Profile) -> ClaimReport {
         header: vec!["case".into(), "δ_max certified [s]".into(), "first δ with a trial below β [s]".into(), "ratio".into()],
         rows: vec![],
     };
-    let mut failure: Option<Counterexample> = None;
+    let mut evidence = Evidence::default();
     let mut worst_overall = f64::INFINITY;
-    let mut uncertified = 0;
     let mut largest_root_gap = 0.0_f64;
+    let (mut conservatism_runs, mut conservatism_failed) = (0usize, Vec::new());
     for case in cases(profile) {
-        let Some(rep) = certified(&case.formation, case.gain, beta) else {
-            uncertified += 1;
-            continue;
+        let rep = match certified(&case.formation, case.gain, beta) {
+            Ok(rep) => rep,
+            Err(e) => {
+                evidence.uncertified.push(format!("{}: the δ_max search failed: {e}", case.name));
+                table.rows.push(vec![
+                    case.name.into(),
+                    "—".into(),
+                    "—".into(),
+                    "—".into(),
+                    "—".into(),
+                    "—".into(),
+                    format!("no certificate: the search failed ({e})"),
+                    "—".into(),
+                ]);
+                continue;
+            }
         };
         let delta = rep.delta_max;
         let rigorous = rep.check.as_ref().is_some_and(|c| c.rigorous);
         if delta <= 0.0 || !rigorous {
-            uncertified += 1;
+            evidence.uncertified.push(format!("{}: δ_max = {}, rigorous = {rigorous}", case.name, sig(delta, 4)));
             table.rows.push(vec![
                 case.name.into(),
                 sig(delta, 4),
@@ -160,8 +264,22 @@ pub fn check(profile: Profile) -> ClaimReport {
             continue;
         }
         for mean in [0.5 * delta, 150.0_f64.max(0.5 * delta)] {
-            let (setup, ts) = trials(&case, mean, delta, budget, 17);
-            let Some(worst) = ts.first() else { continue };
+            let batch = trials(&case, mean, delta, budget, 17);
+            evidence.record(case.name, &batch);
+            let (setup, ts) = (&batch.setup, &batch.trials);
+            let Some(worst) = ts.first() else {
+                table.rows.push(vec![
+                    case.name.into(),
+                    sig(delta, 4),
+                    rigorous.to_string(),
+                    sig(mean, 4),
+                    "—".into(),
+                    "—".into(),
+                    format!("all {} runs failed", batch.runs()),
+                    "—".into(),
+                ]);
+                continue;
+            };
             let envelope = ts.iter().map(|t| t.envelope_rate).fold(f64::INFINITY, f64::min);
             worst_overall = worst_overall.min(rate_of(worst));
             let lo = mean - 0.5 * delta;
@@ -179,24 +297,28 @@ pub fn check(profile: Profile) -> ClaimReport {
                 sig(mean, 4),
                 sig(rate_of(worst), 4),
                 sig(envelope, 4),
-                kind_label(&worst.kind),
+                format!("{}{}", kind_label(&worst.kind), batch.failed_suffix()),
                 format!("{} / {}", at_lo.map_or("—".into(), |t| sig(rate_of(t), 3)), sig(root, 3)),
             ]);
-            if rate_of(worst) < beta * (1.0 - RATE_SLACK) && failure.is_none() {
-                failure = Some(counterexample(&case, &setup, worst, delta, mean));
+            if rate_of(worst) < beta * (1.0 - RATE_SLACK) && evidence.counterexample.is_none() {
+                evidence.counterexample = Some(counterexample(&case, setup, worst, delta, mean));
             }
         }
         if profile == Profile::Full || conservatism.rows.is_empty() {
+            let (runs_before, failed_before) = (conservatism_runs, conservatism_failed.len());
             let first_bad = CONSERVATISM_GRID.iter().map(|m| m * delta).filter(|d| *d <= 300.0).find(|d| {
-                trials(&case, 150.0, *d, profile.pick(4, 12), 5)
-                    .1
-                    .first()
-                    .is_some_and(|t| rate_of(t) < beta * (1.0 - RATE_SLACK))
+                let batch = trials(&case, 150.0, *d, profile.pick(4, 12), 5);
+                conservatism_runs += batch.runs();
+                conservatism_failed.extend(batch.failed.iter().map(|f| {
+                    format!("{}, δ = {} s, {}, seed {}: {}", case.name, sig(*d, 4), kind_label(&f.kind), f.seed, f.why)
+                }));
+                batch.trials.first().is_some_and(|t| rate_of(t) < beta * (1.0 - RATE_SLACK))
             });
+            let suffix = failed_suffix(conservatism_failed.len() - failed_before, conservatism_runs - runs_before);
             conservatism.rows.push(vec![
                 case.name.into(),
                 sig(delta, 4),
-                first_bad.map_or("none up to 4 δ_max (or 300 s)".into(), |d| sig(d, 4)),
+                first_bad.map_or("none up to 4 δ_max (or 300 s)".into(), |d| sig(d, 4)) + &suffix,
                 first_bad.map_or("—".into(), |d| sig(d / delta, 3)),
             ]);
         }
@@ -206,11 +328,23 @@ pub fn check(profile: Profile) -> ClaimReport {
     r.tables.push(conservatism);
     r.tables.push(paper_scenarios_inside(profile));
     r.numbers.insert("worst fitted decay rate over all certified trials [1/s]".into(), worst_overall);
-    r.verdict = match (failure, uncertified) {
-        (Some(cx), _) => Verdict::Refuted { counterexample: cx },
-        (None, 0) => Verdict::Verified,
-        (None, u) => Verdict::Inconclusive { why: format!("{u} case(s) had no rigorous certificate to test") },
-    };
+    r.verdict = verdict_from(&evidence);
+    if !evidence.failed.is_empty() {
+        r.notes.push(format!(
+            "Failed runs: {} of {} simulations at certified intervals gave no usable decay rate: {}.",
+            evidence.failed.len(),
+            evidence.runs,
+            evidence.failed.join("; ")
+        ));
+    }
+    if !conservatism_failed.is_empty() {
+        r.notes.push(format!(
+            "Failed runs in the conservatism search: {} of {}: {}.",
+            conservatism_failed.len(),
+            conservatism_runs,
+            conservatism_failed.join("; ")
+        ));
+    }
     r.key_number = format!("worst simulated rate {} 1/s vs β = {beta} at the certified δ_max", sig(worst_overall, 3));
     r.method = format!(
         "For each case, δ_max of the decomposed LMI (fast search; every certificate re-checked rigorously against the \
@@ -251,8 +385,19 @@ fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f6
     let name = "theorem2-counterexample";
     let replay = setup
         .run(&worst.kind, worst.seed, true)
-        .ok()
         .map(|(_, tr)| setup.scenario(name, worst.seed, &tr, &format!("{name}.delays.csv")));
+    let mut parameters: std::collections::BTreeMap<String, String> =
+        [("K", format!("{:?}", case.gain)), ("delta", format!("{delta:?}")), ("mean delay", format!("{mean:?}"))]
+            .into_iter()
+            .map(|(a, b)| (a.to_string(), b))
+            .collect();
+    let replay = match replay {
+        Ok(r) => Some(r),
+        Err(e) => {
+            parameters.insert("replay error".into(), e.to_string());
+            None
+        }
+    };
     Counterexample {
         description: format!(
             "{}: certified δ_max = {} s, delays in [{}, {}] s ({}), seed {}: fitted decay rate {} 1/s < β",
@@ -264,14 +409,7 @@ fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f6
             worst.seed,
             sig(rate_of(worst), 4)
         ),
-        parameters: [
-            ("K", format!("{:?}", case.gain)),
-            ("delta", format!("{delta:?}")),
-            ("mean delay", format!("{mean:?}")),
-        ]
-        .into_iter()
-        .map(|(a, b)| (a.to_string(), b))
-        .collect(),
+        parameters,
         scenario: replay.as_ref().map(|(file, _)| file.to_toml()),
         replay: replay.map(|(_, csv)| (format!("{name}.delays.csv"), csv)),
     }
@@ -290,14 +428,14 @@ fn paper_scenarios_inside(profile: Profile) -> Table {
         let sc = scenarios::build(&scenarios::file(name));
         let k = sc.system.controller.gain();
         let delta = sc.bounds.delta();
-        let dmax = certified(&sc.system.formation, k, 0.01).map_or(f64::NAN, |r| r.delta_max);
-        t.rows.push(vec![
-            name.into(),
-            sig(k, 2),
-            sig(delta, 3),
-            sig(dmax, 4),
-            if dmax >= delta { "yes".into() } else { "NO".into() },
-        ]);
+        let row = match certified(&sc.system.formation, k, 0.01) {
+            Ok(rep) => {
+                let dmax = rep.delta_max;
+                vec![sig(dmax, 4), if dmax >= delta { "yes".into() } else { "NO".into() }]
+            }
+            Err(e) => vec!["—".into(), format!("unknown: the δ_max search failed ({e})")],
+        };
+        t.rows.push([vec![name.into(), sig(k, 2), sig(delta, 3)], row].concat());
     }
     t
 }
