@@ -4,7 +4,8 @@
 //! scenario files that `pfc simulate --scenario` replays bit for bit; and an adversarial
 //! search to compare with random sampling at equal simulation budget.
 
-use crate::decay::{measure, DelayKind, TrialSetup};
+use crate::decay::{measure, DecayTrial, DelayKind, TrialSetup};
+use crate::verdict::{Counterexample, Verdict};
 use pfc_models::{
     simulate, DelayBounds, DelayPattern, Formation, PatternSchedule, ReplayTable, SimOptions, Trajectory, Vec2,
 };
@@ -177,6 +178,13 @@ pub struct FuzzOutcome {
     /// The minimal failing case after shrinking, with its metric.
     pub counterexample: Option<(Case, f64)>,
     pub message: String,
+    /// Cases whose metric could not be measured (no finite decay rate, or a NaN gap): passed to
+    /// the runner so that the search goes on, but counted here so that they cannot vanish.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub unmeasured: Vec<String>,
+    /// Why the runner aborted before its budget, if it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aborted: Option<String>,
 }
 
 fn seed_bytes(seed: u64) -> [u8; 32] {
@@ -255,8 +263,15 @@ impl Certified {
         }
     }
 
-    /// Simulates a case; returns its decay rate of ‖ē‖ (−∞ if it diverged) and the run.
+    /// Simulates a case; returns its decay rate of ‖ē‖ (−∞ if it diverged, and also −∞ if no
+    /// rate could be fitted: use [`Certified::trial`] to tell the two apart) and the run.
     pub fn rate(&self, case: &Case, s: &FuzzSettings, record: bool) -> (f64, Trajectory) {
+        let (trial, tr) = self.trial(case, s, record);
+        (trial.rate.unwrap_or(f64::NEG_INFINITY), tr)
+    }
+
+    /// Simulates a case; returns its measured trial (`rate` is `None` when none could be fitted) and the run.
+    pub fn trial(&self, case: &Case, s: &FuzzSettings, record: bool) -> (DecayTrial, Trajectory) {
         let setup = self.setup(case, s);
         let pattern = case.genome.pattern(setup.bounds, s.dt);
         let pairs = setup.formation.n() * (setup.formation.n() - 1);
@@ -264,7 +279,7 @@ impl Certified {
         let tr = simulate(&setup.system(case.seed), &mut schedule, SimOptions { record_delays: record })
             .expect("valid system");
         let trial = measure(&tr, &setup.formation, DelayKind::Pattern(pattern), case.seed, setup.bounds.hi());
-        (trial.rate.unwrap_or(f64::NEG_INFINITY), tr)
+        (trial, tr)
     }
 }
 
@@ -284,21 +299,28 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
     };
     let mut runner = TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(s.seed)));
     let state = RefCell::new((0u32, None::<(f64, Case)>));
+    let unmeasured = RefCell::new(Vec::new());
     let progress = RefCell::new(progress);
-    let metric = |case: &Case| -> (f64, bool) {
+    // The metric, whether the property holds, and whether it could be measured at all.
+    let metric = |case: &Case| -> (f64, bool, bool) {
         match property {
             Property::Theorem2 => {
-                let (rate, _) = cert.rate(case, s, false);
-                (rate, rate >= cert.beta - s.rate_tolerance)
+                let (trial, _) = cert.trial(case, s, false);
+                let rate = if trial.diverged { f64::NEG_INFINITY } else { trial.rate.unwrap_or(f64::NAN) };
+                (rate, rate >= cert.beta - s.rate_tolerance, !rate.is_nan())
             }
             Property::FrameInvariance => {
                 let gap = frame_gap(cert, case, s);
-                (-gap, gap < 1e-8)
+                (-gap, gap < 1e-8, !gap.is_nan())
             }
         }
     };
     let result = runner.run(&strategy, |case| {
-        let (m, ok) = metric(&case);
+        let (m, holds, measured) = metric(&case);
+        let ok = holds || !measured;
+        if !measured {
+            unmeasured.borrow_mut().push(format!("τ_lo = {} s, seed {}: no finite metric", case.tau_lo, case.seed));
+        }
         let mut st = state.borrow_mut();
         st.0 += 1;
         if st.1.as_ref().is_none_or(|(w, _)| m < *w) {
@@ -313,13 +335,13 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
     });
     let (simulations, worst) = state.into_inner();
     let (worst_metric, worst_case) = worst.expect("at least one case ran");
-    let (failed, counterexample, message) = match result {
-        Ok(()) => (false, None, format!("{} cases passed", s.budget)),
+    let (failed, counterexample, message, aborted) = match result {
+        Ok(()) => (false, None, format!("{} cases passed", s.budget), None),
         Err(TestError::Fail(why, case)) => {
             let m = metric(&case).0;
-            (true, Some((case, m)), format!("failed: {why}"))
+            (true, Some((case, m)), format!("failed: {why}"), None)
         }
-        Err(TestError::Abort(why)) => (false, None, format!("aborted: {why}")),
+        Err(TestError::Abort(why)) => (false, None, format!("aborted: {why}"), Some(why.to_string())),
     };
     let sign = if property == Property::FrameInvariance { -1.0 } else { 1.0 };
     FuzzOutcome {
@@ -331,6 +353,8 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
         failed,
         counterexample: counterexample.map(|(c, m)| (c, sign * m)),
         message,
+        unmeasured: unmeasured.into_inner(),
+        aborted,
     }
 }
 
@@ -347,12 +371,17 @@ fn frame_gap(cert: &Certified, case: &Case, s: &FuzzSettings) -> f64 {
     let turned = run(&sys);
     sys.frames = pfc_models::Frames::identity(setup.formation.n());
     let shared = run(&sys);
+    if turned.steps() != shared.steps() {
+        // One run stopped early (diverged) and the other did not: the frames changed the run.
+        return f64::INFINITY;
+    }
     let scale = 1.0 + (0..setup.formation.n()).map(|i| shared.q(0, i).norm()).fold(0.0, f64::max);
-    (0..=turned.steps().min(shared.steps()))
+    // A NaN gap propagates (f64::max would drop it and report a clean run).
+    (0..=turned.steps())
         .step_by(7)
         .flat_map(|k| (0..setup.formation.n()).map(move |i| (k, i)))
         .map(|(k, i)| (turned.q(k, i) - shared.q(k, i)).norm() / scale)
-        .fold(0.0, f64::max)
+        .fold(0.0, |m: f64, g: f64| if m.is_nan() || g.is_nan() { f64::NAN } else { m.max(g) })
 }
 
 /// Files that replay a case: a scenario TOML and its delay CSV (named `<name>.delays.csv`).
@@ -364,11 +393,34 @@ pub fn replay_files(cert: &Certified, case: &Case, s: &FuzzSettings, name: &str)
     vec![(format!("{name}.toml"), file.to_toml()), (csv_name, csv)]
 }
 
+/// What a search at a fixed budget found: the worst decay rate, the run that gave it, and every
+/// run that gave no rate.
+#[derive(Debug, Clone)]
+pub struct SearchOutcome<W> {
+    pub worst_rate: f64,
+    /// What reproduces the worst run (`None` if no run gave a rate).
+    pub worst: Option<W>,
+    pub runs: u32,
+    /// Runs with no usable rate (simulation error, or no finite fitted rate), described.
+    pub failed: Vec<String>,
+}
+
 /// Adversarial search at a budget of simulations: the greedy bang-bang adversary of
 /// [`crate::adversary`] at several decision periods and initial conditions.
 pub fn adversarial(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> (f64, DelayKind, u64) {
+    let o = adversarial_search(cert, s, progress);
+    let (kind, seed) = o.worst.unwrap_or((DelayKind::Adversary { every: 1 }, 0));
+    (o.worst_rate, kind, seed)
+}
+
+/// [`adversarial`], with the runs that failed (a diverged run counts, with rate −∞).
+pub fn adversarial_search(
+    cert: &Certified,
+    s: &FuzzSettings,
+    progress: &mut dyn FnMut(u32),
+) -> SearchOutcome<(DelayKind, u64)> {
     let mut used = 0u32;
-    let mut worst = (f64::INFINITY, DelayKind::Adversary { every: 1 }, 0u64);
+    let mut out = SearchOutcome { worst_rate: f64::INFINITY, worst: None, runs: 0, failed: Vec::new() };
     let periods = [1usize, 10, 100, 1000];
     while used < s.budget {
         let every = periods[used as usize % periods.len()];
@@ -379,40 +431,173 @@ pub fn adversarial(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(
         };
         let setup = cert.setup(&case, s);
         let kind = DelayKind::Adversary { every };
-        if let Ok((trial, _)) = setup.run(&kind, case.seed, false) {
-            let rate = trial.rate.unwrap_or(f64::NEG_INFINITY);
-            if rate < worst.0 {
-                worst = (rate, kind, case.seed);
+        let rate = match setup.run(&kind, case.seed, false) {
+            Ok((trial, _)) if trial.diverged => Ok(f64::NEG_INFINITY),
+            Ok((trial, _)) => trial.rate.filter(|r| r.is_finite()).ok_or("no finite decay rate".to_string()),
+            Err(e) => Err(format!("simulation error: {e}")),
+        };
+        match rate {
+            Ok(rate) if rate < out.worst_rate || out.worst.is_none() => {
+                out.worst_rate = rate;
+                out.worst = Some((kind, case.seed));
             }
+            Ok(_) => {}
+            Err(why) => out.failed.push(format!("adversary every {every} steps, seed {}: {why}", case.seed)),
         }
         used += 1;
+        out.runs = used;
         progress(used);
     }
-    worst
+    out
 }
 
 /// Random sampling at the same budget and on the same interval as [`adversarial`]: the
 /// generated genomes, with `τ_lo` fixed so that the comparison is like for like.
 pub fn random_worst(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> f64 {
+    random_search(cert, s, progress).worst_rate
+}
+
+/// [`random_worst`], with the worst case and the runs that failed (a diverged run counts, with rate −∞).
+pub fn random_search(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> SearchOutcome<Case> {
     let n = cert.formation.n();
     let mut runner =
         TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(s.seed)));
     let strategy = delay_genome(n * (n - 1), (s.duration / s.dt) as u32);
-    let mut worst = f64::INFINITY;
+    let mut out = SearchOutcome { worst_rate: f64::INFINITY, worst: None, runs: 0, failed: Vec::new() };
     for k in 0..s.budget {
         let genome = strategy.new_tree(&mut runner).expect("strategy has no filters").current();
         let case = Case { genome, seed: s.seed.wrapping_add(k as u64), tau_lo: comparison_tau_lo(cert.delta) };
-        worst = worst.min(cert.rate(&case, s, false).0);
+        let (trial, _) = cert.trial(&case, s, false);
+        let rate = if trial.diverged { Some(f64::NEG_INFINITY) } else { trial.rate.filter(|r| r.is_finite()) };
+        match rate {
+            Some(rate) if rate < out.worst_rate || out.worst.is_none() => {
+                out.worst_rate = rate;
+                out.worst = Some(case);
+            }
+            Some(_) => {}
+            None => out.failed.push(format!("random case {k}, seed {}: no finite decay rate", case.seed)),
+        }
+        out.runs = k + 1;
         progress(k + 1);
     }
-    worst
+    out
+}
+
+/// Everything the fuzzing verdict rests on.
+#[derive(Debug, Clone, Default)]
+pub struct FuzzEvidence {
+    /// Whether the planted bug (γ = 0) failed the property, as it must if the checker works.
+    pub planted_caught: bool,
+    /// Why frame invariance did not hold, if it did not (its gap, or that it could not be measured).
+    pub invariance_broken: Option<String>,
+    /// Counterexamples below β, in order of preference: the shrunk random one, the worst random
+    /// case at τ̄ = 150 s, the adversary's worst run.
+    pub counterexamples: Vec<Counterexample>,
+    /// Simulations that gave no usable metric, and searches that aborted, described.
+    pub failed: Vec<String>,
+    /// Simulations made by the searches behind the verdict.
+    pub runs: u32,
+}
+
+/// The verdict the evidence supports: a checker that misses the planted bug, or a simulator
+/// that is not frame-invariant, gives no verdict; a counterexample refutes only if it replays;
+/// any failed run leaves the claim inconclusive; verified only when all evidence is complete.
+pub fn verdict_from(e: &FuzzEvidence) -> Verdict {
+    if !e.planted_caught {
+        return Verdict::Inconclusive {
+            why: "the planted bug (γ = 0) was NOT caught: the property checker is broken, so its passes prove nothing"
+                .into(),
+        };
+    }
+    if let Some(why) = &e.invariance_broken {
+        return Verdict::Inconclusive {
+            why: format!("frame invariance failed ({why}): the simulated decay rates are not trustworthy evidence"),
+        };
+    }
+    if let Some(cx) = e.counterexamples.iter().find(|c| !c.description.is_empty() && c.scenario.is_some()) {
+        return Verdict::Refuted { counterexample: cx.clone() };
+    }
+    let mut why = Vec::new();
+    if let Some(cx) = e.counterexamples.first() {
+        why.push(format!("a case decays slower than β but cannot be replayed: {}", cx.description));
+    }
+    if !e.failed.is_empty() {
+        why.push(format!("failed runs: {} of {} ({})", e.failed.len(), e.runs, e.failed.join("; ")));
+    }
+    if e.runs == 0 {
+        why.push("no simulation ran".into());
+    }
+    if why.is_empty() {
+        Verdict::Verified
+    } else {
+        Verdict::Inconclusive { why: why.join("; ") }
+    }
+}
+
+/// `", k runs unmeasured"` (and the abort) for a table cell, or nothing when every run was measured.
+fn unmeasured_suffix(o: &FuzzOutcome) -> String {
+    let mut out = String::new();
+    if !o.unmeasured.is_empty() {
+        out += &format!(" ({} of {} runs unmeasured)", o.unmeasured.len(), o.simulations);
+    }
+    if let Some(why) = &o.aborted {
+        out += &format!(" (aborted: {why})");
+    }
+    out
+}
+
+/// A counterexample from a generated case, with the files that replay it.
+fn case_counterexample(cert: &Certified, case: &Case, s: &FuzzSettings, description: String) -> Counterexample {
+    let files = replay_files(cert, case, s, "fuzz");
+    Counterexample {
+        description,
+        parameters: [("genome".to_string(), format!("{:?}", case.genome)), ("seed".to_string(), case.seed.to_string())]
+            .into_iter()
+            .collect(),
+        scenario: files.iter().find(|f| f.0.ends_with(".toml")).map(|f| f.1.clone()),
+        replay: files.into_iter().find(|f| f.0.ends_with(".csv")),
+    }
+}
+
+/// A counterexample from the adversary's worst run, with the files that replay it (none if the
+/// replay run fails: the error is kept as a parameter).
+fn adversary_counterexample(
+    cert: &Certified,
+    s: &FuzzSettings,
+    kind: &DelayKind,
+    seed: u64,
+    rate: f64,
+) -> Counterexample {
+    let name = "fuzz-adversary";
+    let case = Case { genome: DelayGenome::Constant(vec![]), seed, tau_lo: comparison_tau_lo(cert.delta) };
+    let setup = cert.setup(&case, s);
+    let mut parameters: std::collections::BTreeMap<String, String> =
+        [("adversary".to_string(), format!("{kind:?}")), ("seed".to_string(), seed.to_string())].into_iter().collect();
+    let replay = match setup.run(kind, seed, true) {
+        Ok((_, tr)) => Some(setup.scenario(name, seed, &tr, &format!("{name}.delays.csv"))),
+        Err(e) => {
+            parameters.insert("replay error".into(), e.to_string());
+            None
+        }
+    };
+    Counterexample {
+        description: format!(
+            "greedy adversary ({kind:?}, seed {seed}), τ_lo = {} s, interval width δ = {} s: decay rate {} 1/s < β",
+            crate::verdict::sig(case.tau_lo, 4),
+            crate::verdict::sig(cert.delta, 4),
+            crate::verdict::sig(rate, 4)
+        ),
+        parameters,
+        scenario: replay.as_ref().map(|(file, _)| file.to_toml()),
+        replay: replay.map(|(_, csv)| (format!("{name}.delays.csv"), csv)),
+    }
 }
 
 /// The report's fuzzing section: Theorem 2's property over generated patterns (random with
 /// shrinking, and the adversary at the same budget), frame invariance, and a planted bug that
 /// the property must catch.
 pub fn check(profile: crate::Profile) -> crate::ClaimReport {
-    use crate::verdict::{sig, ClaimReport, Counterexample, Table, Verdict};
+    use crate::verdict::{sig, ClaimReport, Table};
     let mut r = ClaimReport::new(
         "fuzz",
         "Fuzzing: Theorem 2 over generated delay patterns",
@@ -434,8 +619,11 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
     let settings = FuzzSettings { budget, seed: 1, duration: 300.0, dt: 0.02, rate_tolerance: 0.02 * beta };
     let cert = Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0 };
     let random = run(Property::Theorem2, &cert, &settings, &mut |_| {});
-    let fixed_interval = random_worst(&cert, &settings, &mut |_| {});
-    let (adv, adv_kind, adv_seed) = adversarial(&cert, &settings, &mut |_| {});
+    let fixed = random_search(&cert, &settings, &mut |_| {});
+    let fixed_interval = fixed.worst_rate;
+    let adversary = adversarial_search(&cert, &settings, &mut |_| {});
+    let adv = adversary.worst_rate;
+    let (adv_kind, adv_seed) = adversary.worst.clone().unwrap_or((DelayKind::Adversary { every: 1 }, 0));
     let invariance = run(
         Property::FrameInvariance,
         &cert,
@@ -463,7 +651,7 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
         "τ_lo ∈ [0, 200) s, width δ".into(),
         random.simulations.to_string(),
         sig(random.worst_metric, 4),
-        if random.failed { "yes".into() } else { "none".into() },
+        format!("{}{}", if random.failed { "yes" } else { "none" }, unmeasured_suffix(&random)),
     ]);
     t.rows.push(vec![
         "proptest random".into(),
@@ -488,9 +676,10 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
                 "frame invariance (global trajectories unchanged by local frames)".into(),
                 invariance.simulations.to_string(),
                 format!(
-                    "{} (largest relative gap {})",
+                    "{} (largest relative gap {}){}",
                     if invariance.failed { "FAILED" } else { "holds" },
-                    sig(invariance.worst_metric, 2)
+                    sig(invariance.worst_metric, 2),
+                    unmeasured_suffix(&invariance)
                 ),
             ],
             vec![
@@ -501,7 +690,7 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
                         format!("caught; shrunk to {} switching segments, rate {}", case.genome.size(), sig(*m, 3))
                     }
                     None => "NOT caught".into(),
-                },
+                } + &unmeasured_suffix(&planted),
             ],
         ],
     });
@@ -509,31 +698,60 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
     r.numbers.insert("random worst rate [1/s]".into(), random.worst_metric.min(fixed_interval));
     r.numbers.insert("adversarial worst rate [1/s]".into(), adv);
     r.numbers.insert("simulations of the random search incl. shrinking".into(), random.simulations as f64);
-    r.verdict = match &random.counterexample {
-        Some((case, m)) => {
-            let files = replay_files(&cert, case, &settings, "fuzz");
-            Verdict::Refuted {
-                counterexample: Counterexample {
-                    description: format!(
-                        "shrunk to {} switching segments (τ_lo = {} s, interval width δ = {} s): decay rate {} 1/s < β",
-                        case.genome.size(),
-                        sig(case.tau_lo, 4),
-                        sig(delta, 4),
-                        sig(*m, 4)
-                    ),
-                    parameters: [
-                        ("genome".to_string(), format!("{:?}", case.genome)),
-                        ("seed".to_string(), case.seed.to_string()),
-                    ]
-                    .into_iter()
-                    .collect(),
-                    scenario: files.iter().find(|f| f.0.ends_with(".toml")).map(|f| f.1.clone()),
-                    replay: files.into_iter().find(|f| f.0.ends_with(".csv")),
-                },
-            }
-        }
-        None => Verdict::Verified,
+    let mut evidence = FuzzEvidence {
+        planted_caught: planted.counterexample.is_some(),
+        invariance_broken: if invariance.failed {
+            Some(format!("largest relative gap {}", sig(invariance.worst_metric, 2)))
+        } else if !invariance.unmeasured.is_empty() || invariance.aborted.is_some() {
+            Some(format!(
+                "{} of {} runs unmeasured{}",
+                invariance.unmeasured.len(),
+                invariance.simulations,
+                invariance.aborted.as_ref().map_or(String::new(), |a| format!(", aborted: {a}"))
+            ))
+        } else {
+            None
+        },
+        counterexamples: Vec::new(),
+        failed: [&random.unmeasured, &fixed.failed, &adversary.failed].into_iter().flatten().cloned().collect(),
+        runs: random.simulations + fixed.runs + adversary.runs,
     };
+    if let Some(why) = &random.aborted {
+        evidence.failed.push(format!("the random search aborted: {why}"));
+    }
+    // Counterexamples are built (one replay simulation each) only until one is found.
+    if let Some((case, m)) = &random.counterexample {
+        let description = format!(
+            "shrunk to {} switching segments (τ_lo = {} s, interval width δ = {} s): decay rate {} 1/s < β",
+            case.genome.size(),
+            sig(case.tau_lo, 4),
+            sig(delta, 4),
+            sig(*m, 4)
+        );
+        evidence.counterexamples.push(case_counterexample(&cert, case, &settings, description));
+    }
+    if let (true, Some(case)) = (evidence.counterexamples.is_empty() && fixed_interval < beta * 0.98, &fixed.worst) {
+        let description = format!(
+            "worst random case at τ̄ = 150 s (τ_lo = {} s, interval width δ = {} s, seed {}): decay rate {} 1/s < β",
+            sig(case.tau_lo, 4),
+            sig(delta, 4),
+            case.seed,
+            sig(fixed_interval, 4)
+        );
+        evidence.counterexamples.push(case_counterexample(&cert, case, &settings, description));
+    }
+    if let (true, Some((kind, seed))) = (evidence.counterexamples.is_empty() && adv < beta * 0.98, &adversary.worst) {
+        evidence.counterexamples.push(adversary_counterexample(&cert, &settings, kind, *seed, adv));
+    }
+    if !evidence.failed.is_empty() {
+        r.notes.push(format!(
+            "Failed runs: {} of {} simulations gave no usable decay rate: {}.",
+            evidence.failed.len(),
+            evidence.runs,
+            evidence.failed.join("; ")
+        ));
+    }
+    r.verdict = verdict_from(&evidence);
     r.key_number = format!(
         "worst rate {} (random) vs {} (adversarial) at equal budget; β = {beta}",
         sig(random.worst_metric.min(fixed_interval), 3),
