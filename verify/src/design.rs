@@ -131,19 +131,33 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
         rows: vec![],
     };
     let algorithms: Vec<Algorithm> = profile.pick(vec![Algorithm::Fast], vec![Algorithm::Printed, Algorithm::Fast]);
+    let mut synthesis_failures = Vec::new();
     for a in algorithms {
-        if let Ok(rep) = synthesize(&problem, &options(a), &mut |_| {}) {
-            let label = if a == Algorithm::Printed { "printed" } else { "fast" };
-            t.rows.push(vec![
-                label.into(),
-                sig(rep.k, 4),
-                sig(rep.delta_max, 4),
-                rep.lmi_solves.to_string(),
-                rep.iterations.to_string(),
-                if a == Algorithm::Printed { "200–300 solves, 15–25 iterations".into() } else { "—".into() },
-            ]);
-            r.numbers.insert(format!("{label}: LMI solves"), rep.lmi_solves as f64);
-            r.numbers.insert(format!("{label}: iterations"), rep.iterations as f64);
+        let label = if a == Algorithm::Printed { "printed" } else { "fast" };
+        match synthesize(&problem, &options(a), &mut |_| {}) {
+            Err(e) => {
+                synthesis_failures.push(format!("Algorithm 2 ({label}): {e}"));
+                t.rows.push(vec![
+                    label.into(),
+                    "—".into(),
+                    "—".into(),
+                    "—".into(),
+                    "—".into(),
+                    format!("search failed: {e}"),
+                ]);
+            }
+            Ok(rep) => {
+                t.rows.push(vec![
+                    label.into(),
+                    sig(rep.k, 4),
+                    sig(rep.delta_max, 4),
+                    rep.lmi_solves.to_string(),
+                    rep.iterations.to_string(),
+                    if a == Algorithm::Printed { "200–300 solves, 15–25 iterations".into() } else { "—".into() },
+                ]);
+                r.numbers.insert(format!("{label}: LMI solves"), rep.lmi_solves as f64);
+                r.numbers.insert(format!("{label}: iterations"), rep.iterations as f64);
+            }
         }
     }
     r.tables.push(t);
@@ -165,9 +179,12 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
             vec!["fast".into(), sig(df, 5), fast.as_ref().map_or(0, |d| d.lmi_solves).to_string()],
         ],
     });
-    r.verdict = if !(dp.is_finite() && df.is_finite()) {
-        Verdict::Inconclusive { why: "a search failed: see the table".into() }
-    } else if dp < 0.95 * df {
+    let search = |name: &str, d: &Result<pfc_analysis::DesignReport, pfc_analysis::AnalysisError>| {
+        d.as_ref().err().map(|e| format!("Algorithm 1 ({name}): {e}"))
+    };
+    let search_failures: Vec<String> =
+        [search("printed", &printed), search("fast", &fast)].into_iter().flatten().chain(synthesis_failures).collect();
+    r.verdict = algorithms_verdict(dp, df, &search_failures, || {
         Verdict::Refuted {
             counterexample: Counterexample {
                 description: format!(
@@ -182,9 +199,7 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
                 replay: None,
             },
         }
-    } else {
-        Verdict::Verified
-    };
+    });
     r.key_number = format!("Algorithm 1 stops at {} s where {} s is certified (β = {beta})", sig(dp, 4), sig(df, 4));
     r.method =
         "The printed algorithms, step by step, with the paper's parameters (p_max, which the paper omits: 1000 for \
@@ -199,6 +214,57 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
     r.commands.push("cargo run --release -- synthesize --n 4 --algorithm printed".into());
     r.commands.push(format!("cargo run --release -- max-delay --n 4 --beta {beta} --gain {k} --algorithm printed"));
     r
+}
+
+/// Algorithms 1–2's verdict from Algorithm 1's δ (printed `dp`, fast `df`) and every failed
+/// search: refuted (by `refutation`) when the printed stop falls short of the certified δ,
+/// inconclusive when a δ is missing or any search failed, verified otherwise.
+pub fn algorithms_verdict(dp: f64, df: f64, failures: &[String], refutation: impl FnOnce() -> Verdict) -> Verdict {
+    if !(dp.is_finite() && df.is_finite()) {
+        let detail = if failures.is_empty() { String::new() } else { format!(" ({})", failures.join("; ")) };
+        Verdict::Inconclusive { why: format!("a search failed: see the table{detail}") }
+    } else if dp < 0.95 * df {
+        refutation()
+    } else if !failures.is_empty() {
+        Verdict::Inconclusive { why: format!("a search failed: {}", failures.join("; ")) }
+    } else {
+        Verdict::Verified
+    }
+}
+
+/// Figs 2, 3 and 6's verdict from the H-independent trends (`None`: untested), every failed
+/// search, and the N trend: a failed search makes the claim inconclusive with its error, never
+/// "too few points".
+pub fn figures_verdict(
+    checks: &[(&str, Option<bool>)],
+    search_failures: &[String],
+    decreasing_in_n: Option<bool>,
+    spread_n: f64,
+) -> Verdict {
+    let failed: Vec<&str> = checks.iter().filter(|(_, t)| *t == Some(false)).map(|(name, _)| *name).collect();
+    let untested: Vec<&str> = checks.iter().filter(|(_, t)| t.is_none()).map(|(name, _)| *name).collect();
+    if !failed.is_empty() {
+        Verdict::Refuted {
+            counterexample: Counterexample {
+                description: format!("trend not reproduced: {}", failed.join(", ")),
+                ..Default::default()
+            },
+        }
+    } else if !search_failures.is_empty() {
+        Verdict::Inconclusive { why: format!("a search failed: {}", search_failures.join("; ")) }
+    } else if !untested.is_empty() {
+        Verdict::Inconclusive { why: format!("too few points in this profile to test: {}", untested.join(", ")) }
+    } else if decreasing_in_n != Some(true) {
+        Verdict::Inconclusive {
+            why: format!(
+                "every H-independent trend holds, but 'δ_max diminishes as N grows' is not reproduced at H = Σ‖c_ji‖² of \
+                 each N (spread {:.2} %), and the paper's H is unknown",
+                100.0 * spread_n
+            ),
+        }
+    } else {
+        Verdict::Verified
+    }
 }
 
 fn lines(
@@ -248,11 +314,20 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     let opt = options(Algorithm::Fast);
     let ns: Vec<usize> = profile.pick(vec![4], (4..=12).collect());
     let h_fractions = profile.pick(vec![1.0], vec![1.0, 0.5]);
-    let versus_n = designs_versus_n(&ns, 6.0, 0.01, &h_fractions, &opt, &mut |_| {}).unwrap_or_default();
+    // A failed search leaves its points empty but is kept here, so that it cannot pass for "too few points".
+    let mut search_failures: Vec<String> = Vec::new();
+    let mut points = |what: String, result: pfc_analysis::Result<Vec<FigurePoint>>| {
+        result.unwrap_or_else(|e| {
+            search_failures.push(format!("{what}: {e}"));
+            Vec::new()
+        })
+    };
+    let versus_n = points("designs versus N".into(), designs_versus_n(&ns, 6.0, 0.01, &h_fractions, &opt, &mut |_| {}));
     let betas = profile.pick(vec![0.01], vec![0.005, 0.01, 0.02, 0.05, 0.1]);
-    let versus_beta =
-        designs_versus_beta(&Formation::circle(4, 6.0).expect("valid"), &betas, &[1.0], &opt, &mut |_| {})
-            .unwrap_or_default();
+    let versus_beta = points(
+        "designs versus β".into(),
+        designs_versus_beta(&Formation::circle(4, 6.0).expect("valid"), &betas, &[1.0], &opt, &mut |_| {}),
+    );
     let h_label = |p: &FigurePoint| format!("H × {}", p.h_fraction);
     r.figures.push(fig(
         "fig2-k-vs-n.svg",
@@ -317,7 +392,7 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     for n in fig3_ns {
         let f = Formation::circle(n, 6.0).expect("valid");
         let gains: Vec<f64> = gain_factors.iter().map(|g| g * 0.01 / n as f64).collect();
-        let pts = delay_versus_gain(&f, 0.01, &gains, &fig3_h, &opt, &mut |_| {}).unwrap_or_default();
+        let pts = points(format!("Fig. 3, N = {n}"), delay_versus_gain(&f, 0.01, &gains, &fig3_h, &opt, &mut |_| {}));
         r.data.push((format!("fig3-n{n}.csv"), csv(&pts)));
         r.figures.push(fig(
             &format!("fig3-n{n}.svg"),
@@ -334,7 +409,8 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         let mut series = Vec::new();
         for beta in [0.01, 0.1] {
             let gains: Vec<f64> = [1.1, 1.5, 2.0, 2.5, 3.0, 4.0].iter().map(|g| g * beta / 12.0).collect();
-            let pts = delay_versus_gain(&f, beta, &gains, &[1.0], &opt, &mut |_| {}).unwrap_or_default();
+            let pts =
+                points(format!("Fig. 6, β = {beta}"), delay_versus_gain(&f, beta, &gains, &[1.0], &opt, &mut |_| {}));
             if !pts.is_empty() {
                 fig6_peaks.push((beta, pts.iter().map(|p| p.delta_max).fold(0.0, f64::max)));
             }
@@ -393,28 +469,10 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         ("same K at H/2", same_k),
         ("Fig. 6: smaller δ_max at β = 0.1", fig6_smaller_at_larger_beta),
     ];
-    let failed: Vec<&str> = checks.iter().filter(|(_, t)| *t == Some(false)).map(|(name, _)| *name).collect();
-    let untested: Vec<&str> = checks.iter().filter(|(_, t)| t.is_none()).map(|(name, _)| *name).collect();
-    r.verdict = if !failed.is_empty() {
-        Verdict::Refuted {
-            counterexample: Counterexample {
-                description: format!("trend not reproduced: {}", failed.join(", ")),
-                ..Default::default()
-            },
-        }
-    } else if !untested.is_empty() {
-        Verdict::Inconclusive { why: format!("too few points in this profile to test: {}", untested.join(", ")) }
-    } else if decreasing_in_n != Some(true) {
-        Verdict::Inconclusive {
-            why: format!(
-                "every H-independent trend holds, but 'δ_max diminishes as N grows' is not reproduced at H = Σ‖c_ji‖² of \
-                 each N (spread {:.2} %), and the paper's H is unknown",
-                100.0 * spread_n
-            ),
-        }
-    } else {
-        Verdict::Verified
-    };
+    r.verdict = figures_verdict(&checks, &search_failures, decreasing_in_n, spread_n);
+    if !search_failures.is_empty() {
+        r.notes.push(format!("Failed searches (their points are missing): {}.", search_failures.join("; ")));
+    }
     let word = |t: Option<bool>| match t {
         Some(true) => "yes",
         Some(false) => "NO",
