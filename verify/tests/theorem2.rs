@@ -1,7 +1,7 @@
 use pfc_models::{DelayBounds, DelayPattern, Formation};
 use pfc_verify::decay::{DelayKind, TrialSetup};
 use pfc_verify::theorem2::{check, constant_delay_rate};
-use pfc_verify::Profile;
+use pfc_verify::{Profile, Verdict};
 
 #[test]
 fn equal_bounds_leave_only_the_delay_free_root() {
@@ -31,4 +31,8 @@ fn characteristic_roots_predict_the_simulated_decay_at_the_lower_bound() {
 fn theorem2_quick_check_reports_a_counterexample_or_a_budgeted_pass() {
     let r = check(Profile::Quick);
     insta::assert_snapshot!(format!("{}: {}", r.verdict.label(), r.key_number));
+    if let Verdict::Refuted { counterexample } = &r.verdict {
+        assert!(!counterexample.description.is_empty(), "a refutation says what failed");
+        assert!(counterexample.scenario.is_some(), "a simulated refutation replays: {counterexample:?}");
+    }
 }
