@@ -105,6 +105,8 @@ pub fn check(profile: Profile) -> ClaimReport {
         rows: vec![],
     };
     let (mut ok, mut proofs_hold, mut below_infeasible) = (true, true, true);
+    // Failed δ_max searches: named in their row and in the verdict, never read as a number.
+    let mut search_failures: Vec<String> = Vec::new();
     let mut smallest_star = f64::INFINITY;
     for (name, f) in &shapes {
         let n = f.n() as f64;
@@ -131,15 +133,28 @@ pub fn check(profile: Profile) -> ClaimReport {
             let rep = max_delay(&problem, k, &options, &mut |_| {});
             let (delta, solves) = rep.as_ref().map_or((f64::NAN, 0), |d| (d.delta_max, d.lmi_solves));
             ok &= delta > 0.0;
-            grid_table.rows.push(vec![name.clone(), format!("{factor}"), sig(k, 4), sig(delta, 4), solves.to_string()]);
+            let shown = match &rep {
+                Ok(_) => sig(delta, 4),
+                Err(e) => {
+                    search_failures.push(format!("{name}, K = {}: {e}", sig(k, 4)));
+                    format!("search failed: {e}")
+                }
+            };
+            grid_table.rows.push(vec![name.clone(), format!("{factor}"), sig(k, 4), shown, solves.to_string()]);
         }
         for &factor in &below {
             let k = factor * beta / n;
             let rep = max_delay(&problem, k, &options, &mut |_| {});
             let delta = rep.as_ref().map_or(f64::NAN, |d| d.delta_max);
             below_infeasible &= delta == 0.0;
-            let label =
-                if delta == 0.0 { "0 (infeasible)".to_string() } else { format!("{} (NOT infeasible)", sig(delta, 3)) };
+            let label = match &rep {
+                Err(e) => {
+                    search_failures.push(format!("{name}, K = {}: {e}", sig(k, 4)));
+                    format!("search failed: {e}")
+                }
+                Ok(_) if delta == 0.0 => "0 (infeasible)".to_string(),
+                Ok(_) => format!("{} (NOT infeasible)", sig(delta, 3)),
+            };
             grid_table.rows.push(vec![
                 name.clone(),
                 format!("{factor}"),
@@ -153,11 +168,10 @@ pub fn check(profile: Profile) -> ClaimReport {
     r.tables.push(grid_table);
     r.numbers.insert("smallest continuity δ* of the explicit certificates [s]".into(), smallest_star);
     let ok = ok && proofs_hold && below_infeasible;
-    r.verdict = if ok {
-        Verdict::Verified
-    } else {
-        Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() }
-    };
+    r.verdict = if ok { Verdict::Verified } else { corollary1_shortfall(&search_failures) };
+    if !search_failures.is_empty() {
+        r.notes.push(format!("Failed δ_max searches: {}.", search_failures.join("; ")));
+    }
     r.key_number = format!(
         "explicit certificates {} at δ = 0 and up to δ* ≥ {} s; K ≤ β/N {}",
         if proofs_hold { "proven" } else { "NOT all proven" },
@@ -170,4 +184,16 @@ pub fn check(profile: Profile) -> ClaimReport {
         .into();
     r.commands.push("cargo run --release -- max-delay --n 4 --gain 2.5e-3 --beta 0.01".into());
     r
+}
+
+/// The verdict when some grid point or proof did not behave as the corollary says: inconclusive,
+/// naming the failed searches when there were any.
+fn corollary1_shortfall(search_failures: &[String]) -> Verdict {
+    if search_failures.is_empty() {
+        Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() }
+    } else {
+        Verdict::Inconclusive {
+            why: format!("a δ_max search failed ({}); see the tables", search_failures.join("; "))
+        }
+    }
 }
