@@ -547,16 +547,16 @@ fn gain_table(findings: &Lemma2Findings) -> Table {
 }
 
 /// `|ρ_i(t)|` at the tested H and `|ξ_i(t)|` of the worst mid-delay case, at most 400 points.
-fn case_figure(findings: &Lemma2Findings, case: &GainCase, matrices: &Matrices) -> Option<Figure> {
+fn case_figure(findings: &Lemma2Findings, case: &GainCase, matrices: &Matrices) -> std::result::Result<Figure, String> {
     let found = &findings.runs[case.run];
-    let s = signals(&found.run, matrices, found.h, AlphaReading::MidDelay).ok()?;
+    let s = signals(&found.run, matrices, found.h, AlphaReading::MidDelay).map_err(|e| e.to_string())?;
     let every = (s.steps.len() / 400).max(1);
     let i = case.agent;
     let (c, sn) = (case.phi.cos(), case.phi.sin());
     let rho =
         s.steps.iter().step_by(every).map(|x| (x.t, x.rho_bar.rows(2 * i, 2).norm() * case.h / found.h)).collect();
     let xi = s.steps.iter().step_by(every).map(|x| (x.t, (c * x.xi[i] + sn * x.xi_perp[i]).abs())).collect();
-    Some(Figure {
+    Ok(Figure {
         file: "lemma2-rho-xi.svg".into(),
         title: format!("Lemma 2: |rho_{}(t)| at H = {} and |xi_{}(t)|, {}", i + 1, sig(case.h, 3), i + 1, found.label),
         x_label: "t [s]".into(),
@@ -634,13 +634,23 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
             })
             .collect(),
     });
+    let mut figure_error = None;
     if let Some((_, case)) = cases.iter().find(|c| c.0 == AlphaReading::MidDelay) {
-        if let Some(m) = findings.runs.get(case.run).and_then(|r| Matrices::printed(&r.run.system.formation, r.h).ok())
-        {
-            report.figures.extend(case_figure(findings, case, &m));
+        let figure = findings
+            .runs
+            .get(case.run)
+            .ok_or_else(|| format!("run {} is missing", case.run))
+            .and_then(|r| Matrices::printed(&r.run.system.formation, r.h).map_err(|e| e.to_string()))
+            .and_then(|m| case_figure(findings, case, &m));
+        match figure {
+            Ok(f) => report.figures.push(f),
+            Err(e) => figure_error = Some(e),
         }
     }
     report.notes = notes();
+    if let Some(e) = figure_error {
+        report.notes.push(format!("The ρ/ξ figure of the worst mid-delay case could not be computed: {e}."));
+    }
 }
 
 fn notes() -> Vec<String> {
