@@ -499,6 +499,18 @@ pub struct FuzzEvidence {
     pub runs: u32,
 }
 
+/// The section's line on failed runs, `None` when every simulation gave a rate.
+pub fn failed_runs_note(e: &FuzzEvidence) -> Option<String> {
+    (!e.failed.is_empty()).then(|| {
+        format!(
+            "Failed runs: {} of {} simulations gave no usable decay rate: {}.",
+            e.failed.len(),
+            e.runs,
+            e.failed.join("; ")
+        )
+    })
+}
+
 /// The verdict the evidence supports: a checker that misses the planted bug, or a simulator
 /// that is not frame-invariant, gives no verdict; a counterexample refutes only if it replays;
 /// any failed run leaves the claim inconclusive; verified only when all evidence is complete.
@@ -743,14 +755,7 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
     if let (true, Some((kind, seed))) = (evidence.counterexamples.is_empty() && adv < beta * 0.98, &adversary.worst) {
         evidence.counterexamples.push(adversary_counterexample(&cert, &settings, kind, *seed, adv));
     }
-    if !evidence.failed.is_empty() {
-        r.notes.push(format!(
-            "Failed runs: {} of {} simulations gave no usable decay rate: {}.",
-            evidence.failed.len(),
-            evidence.runs,
-            evidence.failed.join("; ")
-        ));
-    }
+    r.notes.extend(failed_runs_note(&evidence));
     r.verdict = verdict_from(&evidence);
     r.key_number = format!(
         "worst rate {} (random) vs {} (adversarial) at equal budget; β = {beta}",

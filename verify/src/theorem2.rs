@@ -114,6 +114,18 @@ impl Evidence {
     }
 }
 
+/// The section's line on failed runs, `None` when every simulation gave a rate.
+pub fn failed_runs_note(e: &Evidence) -> Option<String> {
+    (!e.failed.is_empty()).then(|| {
+        format!(
+            "Failed runs: {} of {} simulations at certified intervals gave no usable decay rate: {}.",
+            e.failed.len(),
+            e.runs,
+            e.failed.join("; ")
+        )
+    })
+}
+
 /// The verdict the evidence supports: refuted only by a counterexample that replays, verified
 /// only when every case was certified and every simulation gave a rate, inconclusive otherwise.
 pub fn verdict_from(e: &Evidence) -> Verdict {
@@ -329,14 +341,7 @@ pub fn check(profile: Profile) -> ClaimReport {
     r.tables.push(paper_scenarios_inside(profile));
     r.numbers.insert("worst fitted decay rate over all certified trials [1/s]".into(), worst_overall);
     r.verdict = verdict_from(&evidence);
-    if !evidence.failed.is_empty() {
-        r.notes.push(format!(
-            "Failed runs: {} of {} simulations at certified intervals gave no usable decay rate: {}.",
-            evidence.failed.len(),
-            evidence.runs,
-            evidence.failed.join("; ")
-        ));
-    }
+    r.notes.extend(failed_runs_note(&evidence));
     if !conservatism_failed.is_empty() {
         r.notes.push(format!(
             "Failed runs in the conservatism search: {} of {}: {}.",

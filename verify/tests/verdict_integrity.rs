@@ -65,6 +65,10 @@ fn theorem2_verdict_is_inconclusive_when_every_simulation_fails() {
     e.record("case", &batch);
     assert_eq!(e.runs, 3);
     assert_inconclusive(&theorem2::verdict_from(&e), "failed runs: 3 of 3");
+    let note = theorem2::failed_runs_note(&e).expect("failed runs are shown in the section");
+    assert!(note.starts_with("Failed runs: 3 of 3"), "{note}");
+    assert!(note.contains("step size too large"), "the note says why: {note}");
+    assert_eq!(theorem2::failed_runs_note(&theorem2::Evidence { runs: 3, ..Default::default() }), None);
 }
 
 #[test]
@@ -169,6 +173,9 @@ fn fuzz_counterexample_without_a_replay_is_inconclusive() {
 fn fuzz_verdict_is_inconclusive_when_runs_fail_or_nothing_ran() {
     let e = fuzz::FuzzEvidence { failed: vec!["adversary seed 3: no finite decay rate".into()], ..complete_fuzz() };
     assert_inconclusive(&fuzz::verdict_from(&e), "failed runs: 1 of 60");
+    let note = fuzz::failed_runs_note(&e).expect("failed runs are shown in the section");
+    assert!(note.contains("1 of 60") && note.contains("adversary seed 3"), "{note}");
+    assert_eq!(fuzz::failed_runs_note(&complete_fuzz()), None);
     let e = fuzz::FuzzEvidence { runs: 0, ..complete_fuzz() };
     assert_inconclusive(&fuzz::verdict_from(&e), "no simulation ran");
 }
