@@ -213,3 +213,46 @@ fn fuzz_quick_refutation_carries_a_description_and_a_replay_scenario() {
     let r = fuzz::check(Profile::Quick);
     assert_honest_refutation(&r.verdict, true);
 }
+
+fn circle_case(gain: f64, dt: f64) -> theorem2::Case {
+    theorem2::Case { name: "circle N=4", formation: Formation::circle(4, 6.0).unwrap(), gain, dt }
+}
+
+#[test]
+fn theorem2_trials_keep_simulations_that_error_out() {
+    let batch = theorem2::trials(&circle_case(5e-3, -1.0), 150.0, 50.0, 3, 1);
+    assert_eq!(batch.runs(), 3, "no run vanishes");
+    assert!(batch.trials.is_empty());
+    assert!(batch.failed.iter().all(|f| f.why.starts_with("simulation error")), "{:?}", batch.failed);
+    let mut e = theorem2::Evidence::default();
+    e.record("circle N=4", &batch);
+    assert_inconclusive(&theorem2::verdict_from(&e), "failed runs: 3 of 3");
+}
+
+#[test]
+fn theorem2_trials_keep_simulations_that_diverge() {
+    let batch = theorem2::trials(&circle_case(1e3, 0.02), 150.0, 50.0, 2, 1);
+    assert_eq!(batch.runs(), 2, "no run vanishes");
+    assert!(batch.failed.iter().any(|f| f.why == "diverged"), "{:?}", batch.failed);
+    let mut e = theorem2::Evidence::default();
+    e.record("circle N=4", &batch);
+    assert!(!matches!(theorem2::verdict_from(&e), Verdict::Verified));
+}
+
+#[test]
+fn fuzz_adversarial_search_keeps_simulations_that_error_out() {
+    let cert = fuzz::Certified {
+        formation: Formation::circle(4, 6.0).unwrap(),
+        gain: 5e-3,
+        beta: 0.01,
+        delta: 50.0,
+        gamma: 1.0,
+        widen: 1.0,
+    };
+    let settings = fuzz::FuzzSettings { budget: 3, seed: 1, duration: 300.0, dt: -1.0, rate_tolerance: 2e-4 };
+    let o = fuzz::adversarial_search(&cert, &settings, &mut |_| {});
+    assert_eq!((o.runs, o.failed.len()), (3, 3), "every failed run is kept: {:?}", o.failed);
+    assert!(o.worst.is_none(), "no run gave a rate, so there is no worst run");
+    let e = fuzz::FuzzEvidence { failed: o.failed, runs: o.runs, ..complete_fuzz() };
+    assert_inconclusive(&fuzz::verdict_from(&e), "failed runs: 3 of 3");
+}
