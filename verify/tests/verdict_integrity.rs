@@ -256,3 +256,26 @@ fn fuzz_adversarial_search_keeps_simulations_that_error_out() {
     let e = fuzz::FuzzEvidence { failed: o.failed, runs: o.runs, ..complete_fuzz() };
     assert_inconclusive(&fuzz::verdict_from(&e), "failed runs: 3 of 3");
 }
+
+#[test]
+fn lemma2_verdicts_are_inconclusive_when_nothing_was_run() {
+    use pfc_verify::lemma2::check::{identity_verdict, ode_verdict, Lemma2Findings};
+    let empty = Lemma2Findings { runs: vec![], ode: vec![] };
+    assert_inconclusive(&identity_verdict(&empty), "no run gave residuals");
+    // Before: an empty ODE comparison gave the observed order NaN and a refutation.
+    assert_inconclusive(&ode_verdict(&empty), "no observed order");
+}
+
+#[test]
+fn lemma2_ode_verdict_is_inconclusive_when_an_integration_fails() {
+    use pfc_verify::lemma2::check::{ode_verdict, Lemma2Findings};
+    use pfc_verify::lemma2::ode::OdeComparison;
+    use pfc_verify::lemma2::AlphaReading;
+    let ode = AlphaReading::BOTH
+        .iter()
+        .flat_map(|r| {
+            [(0.04, 1e-3), (0.02, f64::NAN)].map(|(dt, deviation)| OdeComparison { reading: *r, dt, deviation })
+        })
+        .collect();
+    assert_inconclusive(&ode_verdict(&Lemma2Findings { runs: vec![], ode }), "no observed order");
+}

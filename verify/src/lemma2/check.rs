@@ -225,6 +225,21 @@ fn scenario_counterexample(
 
 /// The identity part: (15), (16), (25), (26) at rounding level, α of (8) as recorded.
 pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
+    if findings.runs.iter().all(|r| r.residuals.is_empty()) {
+        return Verdict::Inconclusive { why: "no run gave residuals to check the identities on".into() };
+    }
+    let finite = |x: &Residuals| [x.artstein, x.control, x.model, x.xi, x.alpha_record].iter().all(|v| v.is_finite());
+    for run in &findings.runs {
+        if let Some((reading, _)) = run.residuals.iter().find(|(_, x)| !finite(x)) {
+            return Verdict::Inconclusive {
+                why: format!(
+                    "a residual is not finite in run {} (alpha of the {}): the identities could not be evaluated",
+                    run.label,
+                    reading.label()
+                ),
+            };
+        }
+    }
     let (alpha, r, _) = max_residual(findings, |x| x.alpha_record);
     if alpha > ALPHA_TOLERANCE {
         return Verdict::Inconclusive {
@@ -270,6 +285,17 @@ fn ode_of(findings: &Lemma2Findings, reading: AlphaReading) -> Vec<OdeComparison
 pub fn ode_verdict(findings: &Lemma2Findings) -> Verdict {
     for reading in AlphaReading::BOTH {
         let comparisons = ode_of(findings, reading);
+        if comparisons.len() < 2 || comparisons.iter().any(|c| !c.deviation.is_finite()) {
+            // No observed order to judge (too few step sizes, or a failed integration): not a refutation.
+            return Verdict::Inconclusive {
+                why: format!(
+                    "the ODE comparison ({} reading) has {} step size(s) with deviations {:?}: no observed order",
+                    reading.label(),
+                    comparisons.len(),
+                    comparisons.iter().map(|c| sig(c.deviation, 3)).collect::<Vec<_>>()
+                ),
+            };
+        }
         let orders = ode::observed_orders(&comparisons);
         let last = orders.last().copied().unwrap_or(f64::NAN);
         if last.is_nan() || last < MIN_ORDER {

@@ -56,11 +56,13 @@ pub struct Residuals {
 
 impl Residuals {
     fn absorb(&mut self, other: &Self) {
-        self.artstein = self.artstein.max(other.artstein);
-        self.control = self.control.max(other.control);
-        self.model = self.model.max(other.model);
-        self.xi = self.xi.max(other.xi);
-        self.alpha_record = self.alpha_record.max(other.alpha_record);
+        // A NaN residual propagates: f64::max would drop it and leave a clean-looking maximum.
+        let max = |a: f64, b: f64| if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) };
+        self.artstein = max(self.artstein, other.artstein);
+        self.control = max(self.control, other.control);
+        self.model = max(self.model, other.model);
+        self.xi = max(self.xi, other.xi);
+        self.alpha_record = max(self.alpha_record, other.alpha_record);
     }
 }
 
