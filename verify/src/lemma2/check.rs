@@ -225,6 +225,21 @@ fn scenario_counterexample(
 
 /// The identity part: (15), (16), (25), (26) at rounding level, α of (8) as recorded.
 pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
+    if findings.runs.iter().all(|r| r.residuals.is_empty()) {
+        return Verdict::Inconclusive { why: "no run gave residuals to check the identities on".into() };
+    }
+    let finite = |x: &Residuals| [x.artstein, x.control, x.model, x.xi, x.alpha_record].iter().all(|v| v.is_finite());
+    for run in &findings.runs {
+        if let Some((reading, _)) = run.residuals.iter().find(|(_, x)| !finite(x)) {
+            return Verdict::Inconclusive {
+                why: format!(
+                    "a residual is not finite in run {} (alpha of the {}): the identities could not be evaluated",
+                    run.label,
+                    reading.label()
+                ),
+            };
+        }
+    }
     let (alpha, r, _) = max_residual(findings, |x| x.alpha_record);
     if alpha > ALPHA_TOLERANCE {
         return Verdict::Inconclusive {
@@ -270,6 +285,17 @@ fn ode_of(findings: &Lemma2Findings, reading: AlphaReading) -> Vec<OdeComparison
 pub fn ode_verdict(findings: &Lemma2Findings) -> Verdict {
     for reading in AlphaReading::BOTH {
         let comparisons = ode_of(findings, reading);
+        if comparisons.len() < 2 || comparisons.iter().any(|c| !c.deviation.is_finite()) {
+            // No observed order to judge (too few step sizes, or a failed integration): not a refutation.
+            return Verdict::Inconclusive {
+                why: format!(
+                    "the ODE comparison ({} reading) has {} step size(s) with deviations {:?}: no observed order",
+                    reading.label(),
+                    comparisons.len(),
+                    comparisons.iter().map(|c| sig(c.deviation, 3)).collect::<Vec<_>>()
+                ),
+            };
+        }
         let orders = ode::observed_orders(&comparisons);
         let last = orders.last().copied().unwrap_or(f64::NAN);
         if last.is_nan() || last < MIN_ORDER {
@@ -547,16 +573,16 @@ fn gain_table(findings: &Lemma2Findings) -> Table {
 }
 
 /// `|ρ_i(t)|` at the tested H and `|ξ_i(t)|` of the worst mid-delay case, at most 400 points.
-fn case_figure(findings: &Lemma2Findings, case: &GainCase, matrices: &Matrices) -> Option<Figure> {
+fn case_figure(findings: &Lemma2Findings, case: &GainCase, matrices: &Matrices) -> std::result::Result<Figure, String> {
     let found = &findings.runs[case.run];
-    let s = signals(&found.run, matrices, found.h, AlphaReading::MidDelay).ok()?;
+    let s = signals(&found.run, matrices, found.h, AlphaReading::MidDelay).map_err(|e| e.to_string())?;
     let every = (s.steps.len() / 400).max(1);
     let i = case.agent;
     let (c, sn) = (case.phi.cos(), case.phi.sin());
     let rho =
         s.steps.iter().step_by(every).map(|x| (x.t, x.rho_bar.rows(2 * i, 2).norm() * case.h / found.h)).collect();
     let xi = s.steps.iter().step_by(every).map(|x| (x.t, (c * x.xi[i] + sn * x.xi_perp[i]).abs())).collect();
-    Some(Figure {
+    Ok(Figure {
         file: "lemma2-rho-xi.svg".into(),
         title: format!("Lemma 2: |rho_{}(t)| at H = {} and |xi_{}(t)|, {}", i + 1, sig(case.h, 3), i + 1, found.label),
         x_label: "t [s]".into(),
@@ -634,13 +660,23 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
             })
             .collect(),
     });
+    let mut figure_error = None;
     if let Some((_, case)) = cases.iter().find(|c| c.0 == AlphaReading::MidDelay) {
-        if let Some(m) = findings.runs.get(case.run).and_then(|r| Matrices::printed(&r.run.system.formation, r.h).ok())
-        {
-            report.figures.extend(case_figure(findings, case, &m));
+        let figure = findings
+            .runs
+            .get(case.run)
+            .ok_or_else(|| format!("run {} is missing", case.run))
+            .and_then(|r| Matrices::printed(&r.run.system.formation, r.h).map_err(|e| e.to_string()))
+            .and_then(|m| case_figure(findings, case, &m));
+        match figure {
+            Ok(f) => report.figures.push(f),
+            Err(e) => figure_error = Some(e),
         }
     }
     report.notes = notes();
+    if let Some(e) = figure_error {
+        report.notes.push(format!("The ρ/ξ figure of the worst mid-delay case could not be computed: {e}."));
+    }
 }
 
 fn notes() -> Vec<String> {
