@@ -83,12 +83,30 @@ impl ReplayTable {
     /// Reads `t,tau_2_1,tau_3_1,…` rows (a header line first, pairs in the order of (9)).
     pub fn from_csv(text: &str, pairs: usize) -> Result<Self> {
         let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(text.as_bytes());
-        let headers = reader.headers().map_err(|e| ModelError::Replay(e.to_string()))?.len();
-        if headers != pairs + 1 {
+        let header = reader.headers().map_err(|e| ModelError::Replay(e.to_string()))?.clone();
+        if header.len() != pairs + 1 {
             return Err(ModelError::Replay(format!(
-                "expected {} columns (t and one per ordered pair), found {headers}",
-                pairs + 1
+                "expected {} columns (t and one per ordered pair), found {}",
+                pairs + 1,
+                header.len()
             )));
+        }
+        // N from N(N − 1) = pairs; the labels name the pairs in the order of (9)
+        let n = (1..=pairs + 1).find(|n| n * (n - 1) >= pairs).unwrap_or(2);
+        if n * (n - 1) != pairs {
+            return Err(ModelError::Replay(format!("{pairs} delay columns is not N(N − 1) for any N")));
+        }
+        let expected: Vec<String> =
+            std::iter::once("t".to_string()).chain(crate::formation::PairOrder::new(n).delay_labels()).collect();
+        for (k, (got, want)) in header.iter().zip(&expected).enumerate() {
+            if got != want {
+                return Err(ModelError::Replay(format!(
+                    "column {} of the header is `{got}`, expected `{want}`: the header must be `{}` \
+                     (pairs in the order of (9))",
+                    k + 1,
+                    expected[..expected.len().min(4)].join(",") + if expected.len() > 4 { ",…" } else { "" }
+                )));
+            }
         }
         let (mut times, mut taus) = (Vec::new(), Vec::new());
         for (line, record) in reader.records().enumerate() {
@@ -293,6 +311,10 @@ mod tests {
         let text = table.to_csv(&["tau_2_1".into(), "tau_1_2".into()]);
         assert_eq!(ReplayTable::from_csv(&text, 2).unwrap(), table);
         assert!(ReplayTable::from_csv(&text, 3).is_err());
+        let swapped = text.replacen("t,tau_2_1,tau_1_2", "t,tau_1_2,tau_2_1", 1);
+        let e = ReplayTable::from_csv(&swapped, 2).unwrap_err().to_string();
+        assert!(e.contains("column 2") && e.contains("tau_2_1"), "{e}");
+        assert!(ReplayTable::from_csv(&text.replacen("t,", "time,", 1), 2).is_err());
         let b = DelayBounds::new(1.0, 2.0).unwrap();
         let p = DelayPattern::Replay(table);
         p.validate(&b, 2).unwrap();

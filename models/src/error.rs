@@ -26,6 +26,10 @@ pub enum ModelError {
     Replay(String),
     #[error("scenario file: {0}")]
     Scenario(String),
+    /// A run or an input file above a documented resource limit; the message names the limit
+    /// and what raises it.
+    #[error("too large: {0}")]
+    Limit(String),
 }
 
 pub type Result<T> = std::result::Result<T, ModelError>;

@@ -33,7 +33,7 @@
 
 use crate::controller::{Controller, PerpConvention};
 use crate::delay::{DelayBounds, DelayPattern, ReplayTable};
-use crate::error::{ModelError, Result};
+use crate::error::{positive, ModelError, Result};
 use crate::formation::{Formation, Vec2};
 use crate::frames::Frames;
 use crate::initial::paper_random;
@@ -65,7 +65,7 @@ pub struct FormationSpec {
     pub n: Option<usize>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
     pub points: Option<Vec<[f64; 2]>>,
 }
 
@@ -93,7 +93,7 @@ pub struct InitialSpec {
     pub seed: Option<u64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub d_max: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
     pub points: Option<Vec<[f64; 2]>>,
 }
 
@@ -140,10 +140,105 @@ pub struct SimulationSpec {
     pub dt: f64,
     #[serde(default = "default_history")]
     pub history: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
     pub velocities: Option<Vec<[f64; 2]>>,
     #[serde(default = "default_every")]
     pub output_every: usize,
+}
+
+/// `[[x, y], …]` with exactly two numbers per vector, in TOML as in JSON (serde's `[f64; 2]`
+/// would silently drop extra elements in TOML).
+fn strict_pairs<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<Vec<[f64; 2]>>, D::Error> {
+    let rows: Vec<Vec<f64>> = Vec::deserialize(d)?;
+    rows.iter()
+        .enumerate()
+        .map(|(k, r)| match r[..] {
+            [x, y] => Ok([x, y]),
+            _ => Err(serde::de::Error::custom(format!(
+                "2-D vector {} has {} elements, expected exactly 2 ([x, y])",
+                k + 1,
+                r.len()
+            ))),
+        })
+        .collect::<std::result::Result<Vec<_>, _>>()
+        .map(Some)
+}
+
+/// The largest scenario file read, in bytes.
+pub const MAX_SCENARIO_BYTES: u64 = 16 << 20;
+
+/// The largest replay CSV read, in bytes.
+pub const MAX_REPLAY_BYTES: u64 = 256 << 20;
+
+/// Reads a text file of at most `cap` bytes, without reading further than that: larger files,
+/// endless ones (`/dev/zero`) and files with NUL bytes (not text) are refused with `what` in
+/// the message.
+pub fn read_capped(path: &Path, cap: u64, what: &str) -> Result<String> {
+    use std::io::Read;
+    let fail = |why: String| err(format!("cannot read {what} {}: {why}", path.display()));
+    let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    if let Ok(meta) = file.metadata() {
+        if meta.is_dir() {
+            return Err(fail("it is a folder".into()));
+        }
+        if meta.is_file() && meta.len() > cap {
+            return Err(ModelError::Limit(format!(
+                "{what} {} has {} bytes, above the limit of {cap} bytes",
+                path.display(),
+                meta.len()
+            )));
+        }
+    }
+    let mut bytes = Vec::new();
+    let mut chunk = vec![0u8; 64 << 10];
+    let mut reader = file.take(cap + 1);
+    loop {
+        let got = match reader.read(&mut chunk) {
+            Ok(0) => break,
+            Ok(k) => k,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(fail(e.to_string())),
+        };
+        if chunk[..got].contains(&0) {
+            return Err(fail("it contains NUL bytes, so it is not a text file".into()));
+        }
+        bytes.extend_from_slice(&chunk[..got]);
+        if bytes.len() as u64 > cap {
+            return Err(ModelError::Limit(format!(
+                "{what} {} is longer than the limit of {cap} bytes",
+                path.display()
+            )));
+        }
+    }
+    String::from_utf8(bytes).map_err(|_| fail("it is not UTF-8 text".into()))
+}
+
+/// A scenario name becomes a folder under `out/`: it must be one plain path component.
+pub fn check_name(name: &str) -> Result<()> {
+    let bad = |why: &str| {
+        Err(err(format!(
+            "name {name:?} {why}; the name becomes the output folder out/<name>, so use letters, digits, `-`, `_` and `.`"
+        )))
+    };
+    if name.is_empty() || name.trim().is_empty() {
+        return bad("is empty");
+    }
+    if name.chars().any(char::is_control) {
+        return bad("contains a control character (newline, tab, …)");
+    }
+    if name.contains('/') || name.contains('\\') {
+        return bad("contains a path separator");
+    }
+    if name.contains("..") || name == "." {
+        return bad("contains `..` or is `.`");
+    }
+    if Path::new(name).is_absolute() || name.contains(':') {
+        return bad("is an absolute path or names a drive");
+    }
+    if name.len() > 200 {
+        return bad("is longer than 200 bytes");
+    }
+    Ok(())
 }
 
 fn default_history() -> String {
@@ -315,8 +410,7 @@ impl DelaySpec {
             "replay" => {
                 only("delay", kind, &present, &["file"])?;
                 let path = base.join(need(&self.file, "file", "delay", kind)?);
-                let text = std::fs::read_to_string(&path)
-                    .map_err(|e| err(format!("[delay] cannot read replay file {}: {e}", path.display())))?;
+                let text = read_capped(&path, MAX_REPLAY_BYTES, "[delay] replay file")?;
                 DelayPattern::Replay(ReplayTable::from_csv(&text, pairs)?)
             }
             other => {
@@ -344,8 +438,42 @@ impl ScenarioFile {
         toml::to_string(self).expect("a scenario always serialises")
     }
 
+    /// The number of agents the formation section asks for, before anything is built.
+    fn agents(&self) -> usize {
+        match self.formation.kind.as_str() {
+            "twelve" => 12,
+            "points" => self.formation.points.as_ref().map_or(0, Vec::len),
+            _ => self.formation.n.unwrap_or(0),
+        }
+    }
+
+    /// Refuses, before allocating anything, a run whose memory estimate is above the limit
+    /// ([`crate::sim::memory_limit_mib`]) and a `dt` that does not divide `duration`. Replay
+    /// scenarios are exempt from the second rule: the fuzzer writes runs of `3 τ_hi` s, which are
+    /// rarely whole numbers of steps, and they replay over `round(duration / dt)` steps.
+    fn check_size(&self) -> Result<()> {
+        let s = &self.simulation;
+        positive("dt", s.dt)?;
+        positive("duration", s.duration)?;
+        if self.delay.pattern != "replay" {
+            crate::sim::check_step_grid(s.duration, s.dt)?;
+        }
+        let steps = (s.duration / s.dt).round();
+        let n = self.agents();
+        let estimate = crate::sim::memory_estimate(n, steps, false, s.output_every);
+        crate::sim::check_memory(
+            estimate,
+            crate::sim::memory_limit_mib(),
+            &format!("a run of N = {n} agents over {steps:e} steps (duration / dt)"),
+            &format!("the environment variable {} (in MiB)", crate::sim::MEMORY_LIMIT_ENV),
+        )
+    }
+
     /// Builds the run; `base` is the folder that relative file names refer to.
     pub fn build(&self, base: &Path) -> Result<Scenario> {
+        let name = self.name.clone().unwrap_or_else(|| "scenario".into());
+        check_name(&name)?;
+        self.check_size()?;
         let formation = self.formation.build()?;
         let n = formation.n();
         let frames = self.frames.build(n)?;
@@ -377,19 +505,13 @@ impl ScenarioFile {
         }
         let system = System { formation, frames, initial, controller, history, duration: s.duration, dt: s.dt };
         system.validate()?;
-        Ok(Scenario {
-            name: self.name.clone().unwrap_or_else(|| "scenario".into()),
-            system,
-            pattern,
-            bounds,
-            output_every: s.output_every,
-        })
+        Ok(Scenario { name, system, pattern, bounds, output_every: s.output_every })
     }
 }
 
 /// Reads and builds a scenario file.
 pub fn load(path: &Path) -> Result<Scenario> {
-    let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read {}: {e}", path.display())))?;
+    let text = read_capped(path, MAX_SCENARIO_BYTES, "file")?;
     let file = ScenarioFile::parse(&text)?;
     file.build(path.parent().unwrap_or(Path::new(".")))
 }
@@ -462,5 +584,68 @@ dt = 0.01
             let text = GOOD.replace(from, to);
             assert!(ScenarioFile::parse(&text).and_then(|f| f.build(Path::new("."))).is_err(), "{to} accepted");
         }
+    }
+
+    #[test]
+    fn two_d_vectors_with_extra_elements_are_rejected_in_toml_as_in_json() {
+        let text = GOOD.replace(
+            "kind = \"circle\"\nn = 4\nradius = 6.0",
+            "kind = \"points\"\npoints = [[0.0, 0.0, 9.0], [1.0, 0.0], [0.0, 1.0]]",
+        );
+        let e = ScenarioFile::parse(&text).unwrap_err().to_string();
+        assert!(e.contains("expected exactly 2"), "{e}");
+        let good = GOOD.replace(
+            "kind = \"circle\"\nn = 4\nradius = 6.0",
+            "kind = \"points\"\npoints = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]]",
+        );
+        let mut json: serde_json::Value = serde_json::to_value(ScenarioFile::parse(&good).unwrap()).unwrap();
+        json["formation"]["points"][0] = serde_json::json!([0.0, 0.0, 9.0]);
+        assert!(ScenarioFile::parse(&json.to_string()).is_err());
+        json["formation"]["points"][0] = serde_json::json!([0.0]);
+        assert!(ScenarioFile::parse(&json.to_string()).is_err());
+    }
+
+    #[test]
+    fn names_that_are_not_one_plain_folder_name_are_rejected() {
+        for bad in ["/abs/path", "../../x", "a/b", "a\\b", "..", ".", "", "two\nlines", "tab\there", "C:x"] {
+            let text = GOOD.replace("name = \"t\"", &format!("name = {bad:?}"));
+            let e = ScenarioFile::parse(&text).unwrap().build(Path::new(".")).unwrap_err().to_string();
+            assert!(e.contains("name"), "{bad:?}: {e}");
+        }
+        for good in ["example2-k0.4e-3-gamma0", "example1-n4-gamma0-constant-152s", "a_b.c"] {
+            check_name(good).unwrap();
+        }
+    }
+
+    #[test]
+    fn dt_must_divide_duration() {
+        for (duration, ok) in [("10.0", true), ("10.005", false), ("10.0000001", false), ("0.005", false)] {
+            let text = GOOD.replace("duration = 10.0", &format!("duration = {duration}"));
+            let r = ScenarioFile::parse(&text).unwrap().build(Path::new("."));
+            assert_eq!(r.is_ok(), ok, "{duration}: {r:?}");
+            if !ok {
+                assert!(r.unwrap_err().to_string().contains("does not divide"));
+            }
+        }
+        crate::sim::check_step_grid(600.0, 0.2).unwrap();
+        crate::sim::check_step_grid(0.3, 0.1).unwrap();
+    }
+
+    #[test]
+    fn runs_above_the_memory_limit_are_refused_before_allocating() {
+        for (from, to) in [("duration = 10.0", "duration = 1e6"), ("n = 4", "n = 20000")] {
+            let text = GOOD.replace(from, to);
+            let e = ScenarioFile::parse(&text).unwrap().build(Path::new(".")).unwrap_err().to_string();
+            assert!(e.contains("MiB") && e.contains(crate::sim::MEMORY_LIMIT_ENV), "{to}: {e}");
+        }
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn endless_or_binary_files_are_refused_at_once() {
+        let e = load(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(e.contains("NUL"), "{e}");
+        let e = read_capped(Path::new("/dev/zero"), 10, "x").unwrap_err().to_string();
+        assert!(e.contains("NUL"), "{e}");
     }
 }

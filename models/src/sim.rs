@@ -70,10 +70,68 @@ impl System {
         Ok(())
     }
 
+    /// Checks that `dt` divides `duration` (to a relative tolerance of 1e-9 steps per step), so
+    /// that the run ends at the time asked for instead of a rounded one.
+    pub fn check_step_grid(&self) -> Result<()> {
+        check_step_grid(self.duration, self.dt)
+    }
+
     /// Number of steps: `round(duration / dt)`.
     pub fn steps(&self) -> usize {
         (self.duration / self.dt).round().max(1.0) as usize
     }
+}
+
+/// `dt` must divide `duration`: `|duration/dt − round(duration/dt)| ≤ 1e-9 · duration/dt`.
+pub fn check_step_grid(duration: f64, dt: f64) -> Result<()> {
+    positive("dt", dt)?;
+    positive("duration", duration)?;
+    let ratio = duration / dt;
+    if (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) || ratio.round() < 1.0 {
+        return Err(ModelError::Scenario(format!(
+            "[simulation] dt = {dt} does not divide duration = {duration} (duration / dt = {ratio}); \
+             the run would end at {} s instead: choose a duration that is a whole number of steps",
+            ratio.round().max(1.0) * dt
+        )));
+    }
+    Ok(())
+}
+
+/// The memory limit of one run, in MiB, unless raised (`[simulation] max_memory_mib` for
+/// `simulate`, the environment variable `PFC_MAX_MEMORY_MIB` for every command).
+pub const DEFAULT_MEMORY_LIMIT_MIB: u64 = 2048;
+
+/// The environment variable that raises (or lowers) [`DEFAULT_MEMORY_LIMIT_MIB`].
+pub const MEMORY_LIMIT_ENV: &str = "PFC_MAX_MEMORY_MIB";
+
+/// The memory limit in MiB: `PFC_MAX_MEMORY_MIB` when it is set to a number, else the default.
+pub fn memory_limit_mib() -> u64 {
+    std::env::var(MEMORY_LIMIT_ENV).ok().and_then(|v| v.trim().parse().ok()).unwrap_or(DEFAULT_MEMORY_LIMIT_MIB)
+}
+
+/// An upper estimate, in bytes, of what one run of `steps` steps with N agents holds: the
+/// trajectory (`q`, `u`, `∫u`, `α`: 7 N f64 per step), the per-pair tables (N(N−1) pairs), the
+/// recorded delays when asked for, and the output samples every `output_every` steps
+/// (in memory and as CSV/SVG text). Computed in f64 so that absurd inputs cannot overflow.
+pub fn memory_estimate(n: usize, steps: f64, record_delays: bool, output_every: usize) -> f64 {
+    let (n, pairs) = (n as f64, n as f64 * (n as f64 - 1.0));
+    let trajectory = 8.0 * 7.0 * n * (steps + 1.0);
+    let per_pair = 8.0 * 10.0 * pairs;
+    let recorded = if record_delays { 8.0 * pairs * steps } else { 0.0 };
+    let samples = (steps / output_every.max(1) as f64 + 2.0) * (64.0 + 400.0 * n);
+    trajectory + per_pair + recorded + samples
+}
+
+/// Refuses a run whose [`memory_estimate`] exceeds `limit_mib`; `raise` says how to raise it.
+pub fn check_memory(estimate: f64, limit_mib: u64, what: &str, raise: &str) -> Result<()> {
+    let mib = estimate / (1024.0 * 1024.0);
+    if !(mib <= limit_mib as f64) {
+        return Err(ModelError::Limit(format!(
+            "{what} needs about {mib:.0} MiB of memory, above the limit of {limit_mib} MiB; \
+             make the run smaller or raise the limit with {raise}"
+        )));
+    }
+    Ok(())
 }
 
 /// The trajectory so far, as a delay schedule may look at it (adversarial schedules do).
@@ -330,6 +388,12 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
     let w = 2 * n;
     let pairs = n * (n - 1);
     let steps = system.steps();
+    check_memory(
+        memory_estimate(n, steps as f64, options.record_delays, usize::MAX),
+        memory_limit_mib(),
+        &format!("a run of N = {n} agents over {steps} steps"),
+        &format!("the environment variable {MEMORY_LIMIT_ENV} (in MiB)"),
+    )?;
     let dt = system.dt;
     let ctrl = &system.controller;
     let (k_gain, gamma) = (ctrl.gain(), ctrl.gamma());

@@ -44,19 +44,34 @@ pub struct Samples {
 /// One agent at one sample time: `(q, u, α in its own frame)`, global frame for q and u.
 pub type AgentSample = ([f64; 2], [f64; 2], f64);
 
+/// The paper's cost `J(t_k)` with each agent's own α.
+fn paper_cost(sc: &Scenario, tr: &Trajectory, k: usize) -> f64 {
+    let (f, theta) = (&sc.system.formation, sc.system.frames.angles());
+    let q = tr.positions(k);
+    let kk = k.min(tr.steps().saturating_sub(1));
+    (0..tr.n()).map(|i| cost(&q, f, tr.alpha(kk, i) + theta[i])).sum::<f64>()
+}
+
+/// True when J (at t = 0, at the end, or at a sample), ‖u‖ or a position is not finite.
+fn non_finite(sc: &Scenario, tr: &Trajectory, s: &Samples, max_u: f64) -> bool {
+    let positions = (0..=tr.steps()).any(|k| (0..tr.n()).any(|i| !tr.q(k, i).iter().all(|v| v.is_finite())));
+    let inputs = (0..tr.steps()).any(|k| (0..tr.n()).any(|i| !tr.u(k, i).norm().is_finite()));
+    let j0 = paper_cost(sc, tr, 0);
+    let j_ends = !j0.is_finite() || !paper_cost(sc, tr, tr.steps()).is_finite();
+    // J/J0 is finite whenever J and J0 are, unless J0 = 0 (a start in formation)
+    let j_samples = j0 != 0.0 && s.cost_ratio.iter().any(|r| !r.is_finite());
+    positions || inputs || !max_u.is_finite() || j_ends || j_samples
+}
+
 /// Samples every `every` steps and the last one.
 pub fn sample(sc: &Scenario, tr: &Trajectory, every: usize) -> Samples {
     let f = &sc.system.formation;
-    let theta = sc.system.frames.angles();
     let mut ks: Vec<usize> = (0..=tr.steps()).step_by(every.max(1)).collect();
     if ks.last() != Some(&tr.steps()) {
         ks.push(tr.steps());
     }
     let last_input = tr.steps().saturating_sub(1);
-    let paper_cost = |k: usize| {
-        let q = tr.positions(k);
-        (0..tr.n()).map(|i| cost(&q, f, tr.alpha(k.min(last_input), i) + theta[i])).sum::<f64>()
-    };
+    let paper_cost = |k: usize| paper_cost(sc, tr, k);
     let (j0, e0) = (paper_cost(0), error_norm_sq(&tr.positions(0), f).sqrt());
     let mut s = Samples { t: vec![], cost_ratio: vec![], error_ratio: vec![], assumption1: vec![], agents: vec![] };
     for &k in &ks {
@@ -106,7 +121,7 @@ pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
         error_decay_rate: fitted_decay_rate(&every_step, t_start, 1e-10 * e0),
         min_assumption1_sum: s.assumption1.iter().map(|v| v.abs()).fold(f64::INFINITY, f64::min),
         max_input_norm: max_u,
-        diverged: tr.diverged(),
+        diverged: tr.diverged() || non_finite(sc, tr, s, max_u),
     }
 }
 
