@@ -12,7 +12,11 @@ use std::path::PathBuf;
     about = "Proof-check toolkit for predictor-feedback formation control under time-varying delays",
     long_about = "Implements the closed loop of the paper (N single-integrator agents, local frames, unknown \
                   time-varying delays, predictor feedback (6)-(8)) and checks its claims: Lemmas 1-2, \
-                  Theorem 2's LMI, Corollary 1, Algorithms 1-2 and the examples of Section 6."
+                  Theorem 2's LMI, Corollary 1, Algorithms 1-2 and the examples of Section 6.",
+    after_help = "Exit codes: 0 success; 1 the check ran and the claim did not hold (certify: Ω ≺ 0 not proven; \
+                  fuzz: the property failed, its counterexample is written); 2 bad input, a resource limit \
+                  exceeded (memory: raise it with PFC_MAX_MEMORY_MIB, in MiB, default 2048), or an output file \
+                  or standard output could not be written (e.g. `> /dev/full`)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -86,53 +90,71 @@ pub enum CliError {
     NotProven,
     #[error("cannot write {path}: {source}")]
     Write { path: String, source: std::io::Error },
+    #[error("cannot write to standard output: {0}")]
+    Stdout(std::io::Error),
+    /// The command ran and found what it looks for (a fuzzed property that fails).
+    #[error("{0}")]
+    Failed(String),
 }
 
 impl CliError {
-    /// 1: the check ran and did not prove the claim; 2: the input or a write failed.
+    /// 1: the check ran and did not prove the claim (or found a counterexample); 2: the input,
+    /// a resource limit, or a write (a file or standard output) failed.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::NotProven => 1,
+            CliError::NotProven | CliError::Failed(_) => 1,
             _ => 2,
         }
     }
 }
 
-fn print_json(value: &impl serde::Serialize) {
-    println!("{}", serde_json::to_string_pretty(value).expect("outputs serialise"));
+/// Prints text on stdout; a failed write becomes [`CliError::Stdout`].
+pub fn emit(text: &str) -> Result<(), CliError> {
+    crate::output::emit(text).map_err(CliError::Stdout)
 }
 
-fn human_run(s: &RunSummary, files: &[PathBuf]) {
-    println!(
+/// Prints one JSON object (and a newline) on stdout.
+pub fn emit_json(value: &impl serde::Serialize) -> Result<(), CliError> {
+    emit(&(serde_json::to_string_pretty(value).expect("outputs serialise") + "\n"))
+}
+
+fn human_run(s: &RunSummary, files: &[PathBuf]) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    writeln!(
+        o,
         "{}: N = {}, K = {:e}, γ = {}, c⊥ {}, delays in [{}, {}] s, {} s at dt = {} s",
         s.name, s.n, s.gain, s.gamma, s.convention, s.tau_lo, s.tau_hi, s.duration, s.dt
-    );
-    println!("  J(T)/J(0)            {:.3e}", s.final_cost_ratio);
-    println!("  ‖ē(T)‖/‖ē(0)‖        {:.3e}", s.final_error_ratio);
+    )
+    .ok();
+    writeln!(o, "  J(T)/J(0)            {:.3e}", s.final_cost_ratio).ok();
+    writeln!(o, "  ‖ē(T)‖/‖ē(0)‖        {:.3e}", s.final_error_ratio).ok();
     match s.error_decay_rate {
-        Some(r) => println!("  decay rate of ‖ē‖    {r:.4e} 1/s (J decays at {:.4e})", 2.0 * r),
-        None => println!("  decay rate of ‖ē‖    (not enough samples)"),
+        Some(r) => writeln!(o, "  decay rate of ‖ē‖    {r:.4e} 1/s (J decays at {:.4e})", 2.0 * r),
+        None => writeln!(o, "  decay rate of ‖ē‖    (not enough samples)"),
     }
-    println!("  min Assumption-1 sum {:.4e} m²", s.min_assumption1_sum);
-    println!("  max ‖u‖              {:.4e} m/s", s.max_input_norm);
-    println!("  diverged             {}", s.diverged);
+    .ok();
+    writeln!(o, "  min Assumption-1 sum {:.4e} m²", s.min_assumption1_sum).ok();
+    writeln!(o, "  max ‖u‖              {:.4e} m/s", s.max_input_norm).ok();
+    writeln!(o, "  diverged             {}", s.diverged).ok();
     for f in files {
-        println!("  wrote {}", f.display());
+        writeln!(o, "  wrote {}", f.display()).ok();
     }
+    o
 }
 
 fn simulate(scenario: PathBuf, out: Option<PathBuf>, json: bool) -> Result<(), CliError> {
     let sc = pfc_models::scenario::load(&scenario)?;
     let (summary, files) = crate::simulate::run(&sc)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
-    let written =
-        files.write_all(&dir).map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
+    let written = files
+        .replace_dir(&dir, &crate::simulate::is_output)
+        .map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
     if json {
-        print_json(&serde_json::json!({ "summary": summary, "files": written }));
+        emit_json(&serde_json::json!({ "summary": summary, "files": written }))
     } else {
-        human_run(&summary, &written);
+        emit(&human_run(&summary, &written))
     }
-    Ok(())
 }
 
 fn report(out: PathBuf, quick: bool, json: bool) -> Result<(), CliError> {
@@ -143,7 +165,7 @@ fn report(out: PathBuf, quick: bool, json: bool) -> Result<(), CliError> {
     let written = files.write_all(&out).map_err(write_error)?;
     for sub in ["figures", "counterexamples"] {
         for stale in files.remove_stale(&out, sub).map_err(write_error)? {
-            eprintln!("removed stale {}", stale.display());
+            crate::output::warn(&format!("removed stale {}", stale.display()));
         }
     }
     if json {
@@ -151,14 +173,15 @@ fn report(out: PathBuf, quick: bool, json: bool) -> Result<(), CliError> {
             .into_iter()
             .map(|(claim, verdict, key)| serde_json::json!({ "claim": claim, "verdict": verdict, "key_number": key }))
             .collect();
-        print_json(&serde_json::json!({ "claims": rows, "files": written.len() }));
+        emit_json(&serde_json::json!({ "claims": rows, "files": written.len() }))
     } else {
+        let mut text = String::new();
         for (claim, verdict, key) in crate::report::summary_rows(&claims) {
-            println!("{verdict:>12}  {claim}: {key}");
+            text += &format!("{verdict:>12}  {claim}: {key}\n");
         }
-        println!("wrote {} files under {}", written.len(), out.display());
+        text += &format!("wrote {} files under {}\n", written.len(), out.display());
+        emit(&text)
     }
-    Ok(())
 }
 
 /// Runs the program; returns the process exit code.
@@ -175,7 +198,7 @@ pub fn run() -> i32 {
     match result {
         Ok(()) => 0,
         Err(e) => {
-            eprintln!("error: {e}");
+            crate::output::warn(&format!("error: {e}"));
             e.exit_code()
         }
     }

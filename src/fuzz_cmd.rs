@@ -60,6 +60,29 @@ fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
     b
 }
 
+/// The longest delay a fuzz case draws its lower bound from (verify's `TAU_LO_MAX`).
+const TAU_LO_MAX: f64 = 200.0;
+
+/// Refuses a fuzz run whose largest simulation (N agents, the longest case, its delays
+/// recorded for the replay files) and per-case bookkeeping (`--budget`) would not fit the
+/// memory limit, before anything is allocated.
+fn check_memory(cert: &Certified, s: &FuzzSettings) -> Result<(), CliError> {
+    let longest = s.duration.max(3.0 * (TAU_LO_MAX + cert.widen * cert.delta));
+    let steps = (longest / s.dt).ceil();
+    let n = cert.formation.n();
+    let estimate = pfc_models::sim::memory_estimate(n, steps, true, usize::MAX) + 256.0 * s.budget as f64;
+    pfc_models::sim::check_memory(
+        estimate,
+        pfc_models::sim::memory_limit_mib(),
+        &format!("a fuzz run of N = {n} agents, up to {steps:e} steps per case and --budget {}", s.budget),
+        &format!(
+            "the environment variable {} (in MiB), or use a smaller --n, δ, --widen, --budget or a larger --dt",
+            pfc_models::sim::MEMORY_LIMIT_ENV
+        ),
+    )
+    .map_err(CliError::Model)
+}
+
 pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let property = Property::parse(&a.property).ok_or_else(|| {
         CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", ")))
@@ -69,6 +92,9 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     } else {
         a.formation.formation()?
     };
+    if !(a.beta.is_finite() && a.beta > 0.0) {
+        return Err(CliError::Usage(format!("β (--beta) must be a positive, finite decay rate [1/s], got {}", a.beta)));
+    }
     let n = formation.n() as f64;
     let gain = a.gain.unwrap_or(2.0 * a.beta / n);
     let settings =
@@ -76,11 +102,13 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let mut cert =
         Certified { formation, gain, beta: a.beta, delta: a.delta.unwrap_or(0.0), gamma: a.gamma, widen: a.widen };
     cert.validate(&settings).map_err(CliError::Usage)?;
+    check_memory(&cert, &settings)?;
     if a.delta.is_none() {
         let problem = DesignProblem::new(cert.formation.clone(), a.beta, None)?;
         let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
         cert.delta = max_delay(&problem, gain, &options, &mut |_| {})?.delta_max;
         cert.validate(&settings).map_err(CliError::Usage)?;
+        check_memory(&cert, &settings)?;
     }
     let start = Instant::now();
     let b = bar(a.json, a.budget as u64, "random + shrink");
@@ -111,20 +139,20 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             files.add(name, text);
         }
     }
-    let written =
-        files.write_all(&dir).map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
+    let written = files
+        .replace_dir(&dir, &|name| name.starts_with("worst.") || name.starts_with("counterexample."))
+        .map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
     let per_minute = outcome.simulations as f64 / elapsed * 60.0;
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({
-                "outcome": outcome, "certified": cert, "time_s": elapsed, "simulations_per_minute": per_minute,
-                "compare": compare, "files": written,
-            }))
-            .expect("serialises")
-        );
+        crate::cli::emit_json(&serde_json::json!({
+            "outcome": outcome, "certified": cert, "time_s": elapsed, "simulations_per_minute": per_minute,
+            "compare": compare, "files": written,
+        }))?;
     } else {
-        println!(
+        use std::fmt::Write;
+        let mut o = String::new();
+        writeln!(
+            o,
             "{}: N = {}, K = {:.4e}, β = {}, δ = {:.4} s (×{} drawn), γ = {}",
             a.property,
             cert.formation.n(),
@@ -133,31 +161,49 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             cert.delta,
             a.widen,
             a.gamma
-        );
-        println!(
+        )
+        .ok();
+        writeln!(
+            o,
             "  {} ({} simulations in {:.1} s, {:.0} per minute)",
             outcome.message, outcome.simulations, elapsed, per_minute
-        );
-        println!(
+        )
+        .ok();
+        writeln!(
+            o,
             "  worst metric {:.5e} (decay rate of ‖ē‖ for theorem2, position gap for frame-invariance)",
             outcome.worst_metric
-        );
+        )
+        .ok();
         if let Some((case, m)) = &outcome.counterexample {
-            println!(
+            writeln!(
+                o,
                 "  shrunk counterexample: metric {m:.5e}, {} switching segments, τ_lo = {:.3} s",
                 case.genome.size(),
                 case.tau_lo
-            );
+            )
+            .ok();
         }
         if let Some(c) = &compare {
-            println!(
+            writeln!(
+                o,
                 "  random worst rate {}, adversarial worst rate {} (same budget)",
                 c["random_worst_rate"], c["adversarial_worst_rate"]
-            );
+            )
+            .ok();
         }
         for f in &written {
-            println!("  wrote {} (replay: pfc simulate --scenario …)", f.display());
+            writeln!(o, "  wrote {} (replay: pfc simulate --scenario …)", f.display()).ok();
         }
+        crate::cli::emit(&o)?;
+    }
+    if outcome.failed {
+        return Err(CliError::Failed(format!(
+            "property `{}` failed: {} (counterexample written under {})",
+            a.property,
+            outcome.message,
+            dir.display()
+        )));
     }
     Ok(())
 }

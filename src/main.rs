@@ -5,5 +5,21 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    // A print path that still uses println! and meets a full or closed stdout (`> /dev/full`)
+    // exits like every other failed write, with code 2 and a message, not a panic (code 101).
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to std") {
+            pfc::output::warn(&format!("error: cannot write to standard output: {message}"));
+            std::process::exit(2);
+        }
+        default_hook(info);
+    }));
     std::process::exit(pfc::cli::run());
 }

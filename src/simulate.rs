@@ -94,6 +94,15 @@ pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Vec<(String, Stri
     ]
 }
 
+/// The files `simulate` writes into its output folder (an earlier run's may be replaced).
+pub const OUTPUTS: [&str; 6] =
+    ["timeseries.csv", "summary.json", "trajectories.svg", "cost.svg", "speed.svg", "alpha.svg"];
+
+/// True for a file name `simulate` writes.
+pub fn is_output(name: &str) -> bool {
+    OUTPUTS.contains(&name)
+}
+
 /// Runs a scenario; returns its summary and the files it produces.
 pub fn run(sc: &Scenario) -> Result<(RunSummary, FileSet), pfc_models::ModelError> {
     let (tr, s, summary) = run_scenario(sc)?;
