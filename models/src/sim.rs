@@ -125,7 +125,7 @@ pub fn memory_estimate(n: usize, steps: f64, record_delays: bool, output_every: 
 /// Refuses a run whose [`memory_estimate`] exceeds `limit_mib`; `raise` says how to raise it.
 pub fn check_memory(estimate: f64, limit_mib: u64, what: &str, raise: &str) -> Result<()> {
     let mib = estimate / (1024.0 * 1024.0);
-    if !(mib <= limit_mib as f64) {
+    if mib.is_nan() || mib > limit_mib as f64 {
         return Err(ModelError::Limit(format!(
             "{what} needs about {mib:.0} MiB of memory, above the limit of {limit_mib} MiB; \
              make the run smaller or raise the limit with {raise}"
