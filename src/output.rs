@@ -134,7 +134,9 @@ impl FileSet {
     /// accepts (what an earlier run wrote), so that `--out` pointing at a folder of other files
     /// never deletes them. Returns the paths of the written files.
     pub fn replace_dir(&self, dir: &Path, owned: &dyn Fn(&str) -> bool) -> io::Result<Vec<PathBuf>> {
-        let dir = if dir.file_name().is_none() { fs::canonicalize(dir)? } else { dir.to_path_buf() };
+        // a link to a folder is followed: the folder it names is the one replaced, the link stays
+        let is_link = fs::symlink_metadata(dir).is_ok_and(|m| m.file_type().is_symlink());
+        let dir = if dir.file_name().is_none() || is_link { fs::canonicalize(dir)? } else { dir.to_path_buf() };
         let base = dir
             .file_name()
             .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "the output folder needs a name"))?
@@ -338,6 +340,15 @@ mod tests {
         assert_eq!(fs::read_to_string(dir.join("a.txt")).unwrap(), "2");
         assert_eq!(listing(&root), ["run"], "no staging folder left beside the target");
         // a folder of other files is never replaced
+        #[cfg(unix)]
+        {
+            let link = root.join("link");
+            std::os::unix::fs::symlink(&dir, &link).unwrap();
+            first.replace_dir(&link, &owned).unwrap();
+            assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link stays a link");
+            assert_eq!(listing(&dir), ["a.txt", "b.txt"]);
+            fs::remove_file(&link).unwrap();
+        }
         fs::write(dir.join("notes.md"), "mine").unwrap();
         let e = second.replace_dir(&dir, &owned).unwrap_err().to_string();
         assert!(e.contains("notes.md"), "{e}");
