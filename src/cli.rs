@@ -186,7 +186,19 @@ fn report(out: PathBuf, quick: bool, json: bool) -> Result<(), CliError> {
 
 /// Runs the program; returns the process exit code.
 pub fn run() -> i32 {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help, --version and usage errors: clap's own text, but a failed write is reported
+        Err(e) => {
+            return match e.print() {
+                Ok(()) => e.exit_code(),
+                Err(io) => {
+                    crate::output::warn(&format!("error: cannot write to standard output: {io}"));
+                    2
+                }
+            }
+        }
+    };
     let result = match cli.command {
         Command::Simulate { scenario, out, json } => simulate(scenario, out, json),
         Command::MaxDelay { gain, design } => crate::design_cmd::max_delay_cmd(&design, gain),

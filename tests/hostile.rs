@@ -187,7 +187,8 @@ fn a_full_stdout_is_an_error_with_exit_code_2_not_a_panic() {
     let dir = scratch("full");
     let scenario = write(&dir, "s.toml", SHORT);
     let out = dir.join("out");
-    let runs: [Vec<&str>; 3] = [
+    let runs: [Vec<&str>; 4] = [
+        vec!["--help"],
         vec!["simulate", "--scenario", &scenario, "--out", out.to_str().unwrap()],
         vec!["simulate", "--scenario", &scenario, "--out", out.to_str().unwrap(), "--json"],
         vec!["fuzz", "--property", "frame-invariance", "--budget", "2", "--delta", "10", "--dt", "0.5", "--out"],
