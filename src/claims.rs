@@ -1,13 +1,16 @@
 //! The list of claim checkers the report runs, in the order the report shows them.
 
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_verify::{conventions, corollary1, design, fuzz, lemma1, lemma2, section6, theorem2, ClaimReport, Profile};
+use pfc_verify::{
+    conventions, corollary1, design, fuzz, lemma1, lemma2, section6, theorem2, theorem2_corrected, ClaimReport, Profile,
+};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 type Checker = fn(Profile) -> Vec<ClaimReport>;
 
-const CHECKERS: [(&str, Checker); 12] = [
+const CHECKERS: [(&str, Checker); 13] = [
+    ("Theorem 2′ (corrected)", |p| vec![theorem2_corrected::check(p)]),
     ("Lemma 1", |p| vec![lemma1::check(p)]),
     ("Lemma 2", |p| vec![lemma2::check(p)]),
     ("Theorem 2", |p| vec![theorem2::check(p)]),
@@ -141,9 +144,61 @@ pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
             None => "not run".into(),
         },
     ]);
+    for row in &mut rows {
+        let sound = sound_value(&row[0], &number);
+        row.insert(3, sound);
+    }
     pfc_verify::Table {
         caption: "Every number the paper states, beside this toolkit's".into(),
-        header: vec!["quantity".into(), "paper".into(), "this toolkit".into(), "how / why they differ".into()],
+        header: vec![
+            "quantity".into(),
+            "paper".into(),
+            "this toolkit".into(),
+            "Theorem 2′ (sound)".into(),
+            "how / why they differ".into(),
+        ],
         rows,
     }
+}
+
+/// The sound (Theorem 2′) value beside a row of the paper-vs-toolkit table, from the
+/// corrected checker's numbers: gains and intervals at τ̄ = 150 s (Example 1's delays), β = 0.01.
+fn sound_value(quantity: &str, number: &dyn Fn(&str, &str) -> Option<f64>) -> String {
+    use pfc_verify::verdict::sig;
+    let id = "theorem2-corrected";
+    let none_or = |v: Option<f64>, unit: &str| match v {
+        None => "not computed (quick profile)".to_string(),
+        Some(x) if x == 0.0 => "none certified".to_string(),
+        Some(x) => format!("{}{unit}", sig(x, 4)),
+    };
+    if quantity.starts_with("minimum gain") {
+        return "β/N (Ω′ has the same leading block)".into();
+    }
+    if let Some(rest) = quantity.strip_prefix("designed K, circle N = ") {
+        let n = rest.split(',').next().unwrap_or("");
+        let beta = if quantity.ends_with("β = 0.01") { "0.01" } else { "other" };
+        return format!(
+            "{} at τ̄ = 150 s",
+            none_or(number(id, &format!("corrected design N={n} beta={beta} K")), " 1/s")
+        );
+    }
+    if quantity.starts_with("designed K, 12 agents") && quantity.ends_with("β = 0.01") {
+        return format!("{} at τ̄ = 150 s", none_or(number(id, "corrected design N=12 beta=0.01 K"), " 1/s"));
+    }
+    if let Some(rest) = quantity.strip_prefix("simulated δ of Example 1, N = ") {
+        let n = rest.split(' ').next().unwrap_or("");
+        let (k, run_k) = match n {
+            "4" => ("5.0e-3", "5.0e-3"),
+            "6" => ("3.3e-3", "3.3e-3"),
+            _ => ("2.5e-3", "2.6e-3"),
+        };
+        let delta = number(id, &format!("circle N={n}, K={k} τ̄ = 150 s delta_prime_max [s]"));
+        let beta = number(id, &format!("Example 1, N = {n}, K = {run_k} beta_max [1/s]"));
+        return format!(
+            "δ′_max at τ̄ = 150 s: {}; β certified on 120–180 s: {}",
+            none_or(delta, " s"),
+            none_or(beta, " 1/s")
+        );
+    }
+    "—".into()
 }

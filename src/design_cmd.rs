@@ -99,7 +99,8 @@ impl DesignArgs {
     }
 
     fn problem(&self) -> Result<DesignProblem, CliError> {
-        Ok(DesignProblem::new(self.formation.formation()?, self.beta, self.h)?.with_theorem(self.lmi.theorem, self.frame())?)
+        Ok(DesignProblem::new(self.formation.formation()?, self.beta, self.h)?
+            .with_theorem(self.lmi.theorem, self.frame())?)
     }
 
     fn options(&self) -> SearchOptions {
@@ -117,7 +118,9 @@ impl LmiArgs {
 fn theorem_text(theorem: Theorem) -> &'static str {
     match theorem {
         Theorem::Corrected => "Theorem 2′: Ω′ ≺ 0 proven rigorously",
-        Theorem::Paper => "the paper's Theorem 2, refuted by this toolkit's REPORT.md: Ω ≺ 0 proven, which certifies nothing",
+        Theorem::Paper => {
+            "the paper's Theorem 2, refuted by this toolkit's REPORT.md: Ω ≺ 0 proven, which certifies nothing"
+        }
     }
 }
 
@@ -315,7 +318,11 @@ fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) {
         Some(b) => println!("  β_max      {b:.4e} 1/s  ({})", theorem_text(report.theorem)),
         None => println!("  β_max      none: not even β = 0 is certified for this gain and interval (no certificate)"),
     }
-    println!("  not proven {:.4e} 1/s (the first β whose certificate was not proven; NK = {:.4e})", report.beta_upper, report.n as f64 * report.k);
+    println!(
+        "  not proven {:.4e} 1/s (the first β whose certificate was not proven; NK = {:.4e})",
+        report.beta_upper,
+        report.n as f64 * report.k
+    );
     if let Some(c) = &report.check {
         println!("  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin));
     }

@@ -128,39 +128,89 @@ fn max_delay_certificate_is_proven_by_certify_and_a_tampered_one_is_not() {
     let dir = scratch("cert");
     let cert = dir.join("cert.json");
     let cert_s = cert.to_str().unwrap();
+    let design = ["max-delay", "--n", "4", "--radius", "6", "--gain", "5e-3", "--beta", "0.01"];
+    let o = pfc(&[&design[..], &["--tau-lo", "0", "--certificate-out", cert_s, "--json"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
+    assert!(report["delta_max"].as_f64().unwrap() > 0.0);
+    assert_eq!(report["theorem"], "corrected");
+    let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
+    assert_eq!(written["theorem"], "corrected");
+    assert_eq!(written["tau_lo"], 0.0);
+    assert_eq!(pfc(&["certify", "--certificate", cert_s]).status.code(), Some(0));
+
+    // the same width moved to later delays is not covered: Theorem 2′ depends on τ_lo, τ_hi
+    let mut moved = written.clone();
+    moved["tau_lo"] = serde_json::json!(100.0);
+    moved["tau_hi"] = serde_json::json!(100.0 + written["delta"].as_f64().unwrap());
+    std::fs::write(&cert, moved.to_string()).unwrap();
+    let o = pfc(&["certify", "--certificate", cert_s]);
+    assert_eq!(o.status.code(), Some(1), "a certificate moved to [100, 100 + δ] s must not be proven");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("NOT proven"));
+
+    let mut no_theorem = written.clone();
+    no_theorem.as_object_mut().unwrap().remove("theorem");
+    std::fs::write(&cert, no_theorem.to_string()).unwrap();
+    let o = pfc(&["certify", "--certificate", cert_s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("theorem"));
+}
+
+#[test]
+fn a_paper_certificate_is_not_valid_for_theorem_2_prime() {
+    let dir = scratch("paper-cert");
+    let cert = dir.join("paper.json");
+    let cert_s = cert.to_str().unwrap();
     let o = pfc(&[
         "max-delay",
         "--n",
         "4",
-        "--radius",
-        "6",
         "--gain",
         "5e-3",
         "--beta",
         "0.01",
+        "--theorem",
+        "paper",
+        "--tau-mean",
+        "150",
         "--certificate-out",
         cert_s,
         "--json",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
-    assert!(report["delta_max"].as_f64().unwrap() > 0.0);
+    let mut c: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
+    assert_eq!(c["theorem"], "paper");
     assert_eq!(pfc(&["certify", "--certificate", cert_s]).status.code(), Some(0));
-
-    let mut tampered: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
-    tampered["delta"] = serde_json::json!(4.0 * report["delta_max"].as_f64().unwrap());
-    std::fs::write(&cert, tampered.to_string()).unwrap();
+    c["theorem"] = "corrected".into();
+    std::fs::write(&cert, c.to_string()).unwrap();
     let o = pfc(&["certify", "--certificate", cert_s]);
-    assert_eq!(o.status.code(), Some(1), "a certificate moved to 4 δ_max must not be proven");
-    assert!(String::from_utf8_lossy(&o.stdout).contains("NOT proven"));
+    assert_eq!(o.status.code(), Some(2), "a paper certificate has no S_lambda");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("S_lambda"));
+    c["S_lambda"] = c["S"].clone();
+    std::fs::write(&cert, c.to_string()).unwrap();
+    let o = pfc(&["certify", "--certificate", cert_s]);
+    assert_eq!(o.status.code(), Some(1), "the paper's δ_max at τ̄ = 150 s is not certified by Theorem 2′");
+}
+
+#[test]
+fn max_rate_prints_beta_max_and_theorem_2_prime_needs_an_interval() {
+    let o = pfc(&["max-rate", "--n", "4", "--gain", "5e-4", "--tau-lo", "120", "--tau-hi", "180", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let beta = r["beta_max"].as_f64().expect("Theorem 2′ certifies a small β here");
+    assert!(beta > 0.0 && beta < 4.0 * 5e-4, "{beta}");
+    let o = pfc(&["max-delay", "--n", "4", "--gain", "5e-3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--tau-mean"));
 }
 
 #[test]
 fn design_commands_reject_bad_input_with_a_message_and_write_nothing() {
     let dir = scratch("design-bad");
     let cert = dir.join("never.json");
-    let base = ["--n", "4", "--radius", "6", "--gain", "5e-3", "--beta", "0.01"];
-    let cases: [(&str, &str, &str); 5] = [
+    let base = ["--n", "4", "--radius", "6", "--gain", "5e-3", "--beta", "0.01", "--tau-lo", "0"];
+    let cases: [(&str, &str, &str); 6] = [
+        ("--tau-lo", "-1", "tau"),
         ("--n", "1", "at least 2"),
         ("--gain", "-5e-3", "gain K"),
         ("--gain", "NaN", "gain K"),

@@ -1,4 +1,4 @@
-//! The fuzzer can fail, shrinks, and its counterexamples replay bit for bit (issue 6).
+//! The fuzzer can fail, shrinks, and its counterexamples replay bit for bit.
 
 use pfc_models::Formation;
 use pfc_verify::fuzz::{replay_files, run, Certified, FuzzSettings, Property};

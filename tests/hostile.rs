@@ -1,4 +1,4 @@
-//! Hostile input is refused (issue 11): unsafe names, mixed output folders, inputs that would
+//! Hostile input is refused: unsafe names, mixed output folders, inputs that would
 //! exhaust memory or never end, unwritable stdout, and silent wrong successes.
 
 use std::path::{Path, PathBuf};

@@ -1,5 +1,5 @@
 //! Property-based tests of the simulator's invariants over generated delay patterns,
-//! formations, frames and initial conditions (issue 6). Failures shrink, and proptest stores
+//! formations, frames and initial conditions. Failures shrink, and proptest stores
 //! them in a regression file beside this source (none has been found yet): commit that file
 //! so that every found case is re-run forever.
 

@@ -112,13 +112,16 @@ impl Certificate {
 
     /// Reads and validates a certificate; every malformation is an error saying what to fix.
     pub fn from_json(text: &str) -> Result<Self> {
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| AnalysisError::Certificate(format!("not JSON: {e}")))?;
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| AnalysisError::Certificate(format!("not a certificate (not JSON): {e}")))?;
         const FIELDS: [&str; 12] =
             ["theorem", "tau_lo", "tau_hi", "N", "K", "beta", "delta", "H", "points", "mu", "mus", "S"];
         if let Some(object) = value.as_object() {
             if let Some(unknown) = object.keys().find(|k| !FIELDS.contains(&k.as_str()) && *k != "S_lambda") {
-                return Err(AnalysisError::Certificate(format!("unknown field \"{unknown}\"")));
+                return Err(AnalysisError::Certificate(format!(
+                    "unknown field \"{unknown}\" (the fields are {}, S_lambda)",
+                    FIELDS.join(", ")
+                )));
             }
         }
         for field in ["theorem", "tau_lo", "tau_hi"] {

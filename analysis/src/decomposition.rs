@@ -1,5 +1,5 @@
 //! What the solver sees: Theorem 2's LMI as a set of small LMIs
-//! (`shared/design/lmi-decomposition.md`), or, for reference, the printed Ω of (27) as one.
+//! (`docs/lmi-decomposition.md`), or, for reference, the printed Ω of (27) as one.
 //!
 //! Every block is stored as a quadratic form `Q(x)` (affine in the decision variables x) that
 //! must be negative definite; the solver is asked for `Q(x) + tI ⪯ 0` with the margin t
@@ -459,13 +459,28 @@ impl Coefficients {
 impl LmiSystem {
     /// The blocks of `formulation` for `data` (give it scaled data: see [`crate::units`]).
     pub fn build(data: &LmiData, formulation: Formulation) -> Result<Self> {
+        Self::build_with(data, formulation, None)
+    }
+
+    /// As [`LmiSystem::build`], with Theorem 2′'s gains `(g_ω, g_λ)` replaced: for the test
+    /// that the weighting matters (with `(1, 1)` the solver may claim intervals that the
+    /// constant-delay loop refutes). Solutions are not certificates: [`crate::theorem2::certify`]
+    /// always uses the true gains.
+    pub fn build_with_gains(data: &LmiData, formulation: Formulation, gains: (f64, f64)) -> Result<Self> {
+        Self::build_with(data, formulation, Some(gains))
+    }
+
+    fn build_with(data: &LmiData, formulation: Formulation, gains: Option<(f64, f64)>) -> Result<Self> {
         let n = data.formation.n();
         if formulation != Formulation::Full && n < 3 && data.theorem == Theorem::Paper {
             // A_m of the group block has rank 2 < 3 at N = 2: the split would lose feasibility.
             return Err(AnalysisError::TooFewAgentsFor { formulation: formulation.name(), min: 3, n });
         }
         let vars = Variables::new(n, formulation, data.theorem);
-        let co = Coefficients::new(data);
+        let mut co = Coefficients::new(data);
+        if let (Some((g_omega, g_lambda)), Theorem::Corrected) = (gains, data.theorem) {
+            co.psi_weights = (g_omega * g_omega, g_lambda * g_lambda);
+        }
         let corrected = data.theorem == Theorem::Corrected;
         let mut blocks = Vec::new();
         let mut equalities = Vec::new();

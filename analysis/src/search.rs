@@ -667,7 +667,10 @@ impl GainEvaluator {
         let guess = match cached {
             Some(i) => {
                 let (d, _) = self.evaluated.remove(i);
-                DelayGuess { delta: delay_value(&d), model: d.margin_model }
+                match delay_value(&d) {
+                    v if v > 0.0 => DelayGuess { delta: v, model: d.margin_model },
+                    _ => self.guess(k),
+                }
             }
             None => self.guess(k),
         };

@@ -39,6 +39,7 @@ fn altered_certificates_fail_the_check() {
     // the same multipliers do not certify twice the delay interval
     let mut c = cert.clone();
     c.delta *= 2.0;
+    c.tau_hi = c.tau_lo + c.delta;
     assert!(!certify(&c, true).unwrap().rigorous);
     // nor a gain at β/N, where the (1,1) block of the Schur complement is positive definite
     let mut c = cert.clone();
@@ -51,7 +52,9 @@ fn malformed_certificate_files_are_errors_that_name_the_problem() {
     let cert = certificate(Formation::circle(4, 6.0).unwrap());
     let json = cert.to_json();
     let missing = json.replacen("\"mu\"", "\"nu\"", 1);
-    assert!(matches!(certify_json(&missing), Err(AnalysisError::Certificate(m)) if m.contains("mu")));
+    assert!(matches!(certify_json(&missing), Err(AnalysisError::Certificate(m)) if m.contains("\"nu\"")));
+    let without_mu = json.replacen("\"mu\"", "\"S_lambda\"", 1);
+    assert!(certify_json(&without_mu).is_err());
     let mut short = cert.clone();
     short.multipliers.s.pop();
     assert!(matches!(certify_json(&short.to_json()), Err(AnalysisError::Certificate(m)) if m.contains("S")));

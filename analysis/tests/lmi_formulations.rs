@@ -73,7 +73,7 @@ fn every_split_is_lossless_at_n4_and_n6() {
 #[test]
 fn without_nondimensionalisation_the_margin_loses_delta_max() {
     let p = circle(8);
-    let data = p.at(2.0 * BETA / 8.0, 30.0).unwrap();
+    let data = p.at(2.0 * BETA / 8.0, 30.0).unwrap().unwrap();
     let sys = LmiSystem::build(&data, Formulation::Decomposed).unwrap();
     let outcome = sys.to_sdp().solve(&lmi_settings());
     assert!(outcome.x().unwrap()[sys.vars.margin.0] < 0.0);

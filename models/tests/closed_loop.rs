@@ -1,4 +1,4 @@
-//! The simulator against what can be derived by hand (issue 2's list).
+//! The simulator against what can be derived by hand.
 
 use pfc_models::controller::alpha_double_sum;
 use pfc_models::initial::paper_random;

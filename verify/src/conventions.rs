@@ -1,4 +1,4 @@
-//! Conventions and assumptions (issue 5, item 5): which sign of c⊥ makes (8) the minimiser
+//! Conventions and assumptions: which sign of c⊥ makes (8) the minimiser
 //! of `J_i`, what the printed sign does in closed loop, and whether Assumption 1 holds along
 //! the simulated trajectories for the H the analysis uses.
 

@@ -1,5 +1,5 @@
 //! Simulated decay under many delay patterns inside one interval: the evidence behind
-//! Theorem 2's check and the fuzzing of issue 6.
+//! Theorem 2's check and of the fuzzing.
 
 use crate::adversary::GreedyAdversary;
 use pfc_models::initial::paper_random;

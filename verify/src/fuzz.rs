@@ -1,4 +1,4 @@
-//! Property-based fuzzing of delay patterns (issue 6): proptest strategies for delays,
+//! Property-based fuzzing of delay patterns: proptest strategies for delays,
 //! formations, frames and initial conditions; properties tied to the paper's claims; a runner
 //! with a seed and a budget whose failures shrink to minimal patterns and are written as
 //! scenario files that `pfc simulate --scenario` replays bit for bit; and an adversarial

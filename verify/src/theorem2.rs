@@ -1,4 +1,4 @@
-//! Theorem 2 against simulated decay (issue 5, item 4): for certified (K, δ), the delayed
+//! Theorem 2 against simulated decay: for certified (K, δ), the delayed
 //! closed loop — simulated, not the delay-free model — must decay at rate ≥ β for every delay
 //! pattern in [τ̄ − δ/2, τ̄ + δ/2]: random, fast-switching, and adversarial.
 

@@ -17,7 +17,7 @@ use crate::decay::{trial_kinds, DelayKind};
 use crate::theorem2::constant_delay_rate;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 use pfc_analysis::gains::omega_gain;
-use pfc_analysis::{lmi_settings, max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem};
+use pfc_analysis::{lmi_settings, max_delay, max_rate, synthesize, DelayFrame, DesignProblem, SearchOptions, Theorem};
 use pfc_models::initial::paper_random;
 use pfc_models::metrics::{alignment_sums, error_norm_sq, fitted_decay_rate};
 use pfc_models::{
@@ -279,7 +279,16 @@ pub fn measure(tr: &Trajectory, system: &System, kind: DelayKind, start: Start, 
     let (assumption, rho_ratio) = assumption_and_rho(tr, system, h);
     let diverged = tr.diverged() || !envelope.is_finite();
     let rate = fitted_decay_rate(&samples, 0.0, 1e-10 * j0.sqrt());
-    Trial { kind, start, seed, envelope: if diverged { f64::INFINITY } else { envelope }, rate, assumption, rho_ratio, diverged }
+    Trial {
+        kind,
+        start,
+        seed,
+        envelope: if diverged { f64::INFINITY } else { envelope },
+        rate,
+        assumption,
+        rho_ratio,
+        diverged,
+    }
 }
 
 /// `(min_t A1′ ratio, max ρ ratio where A1′ holds and the gap is above rounding)`: `v` is the (X, Y) of (8) for the current
@@ -457,7 +466,9 @@ pub fn verdict(results: &[CaseResult]) -> Verdict {
     }
     let failures: usize = results.iter().map(|r| r.failures.len()).sum();
     if failures > 0 {
-        return Verdict::Inconclusive { why: format!("{failures} searches or simulations failed (listed in the section)") };
+        return Verdict::Inconclusive {
+            why: format!("{failures} searches or simulations failed (listed in the section)"),
+        };
     }
     let trials: Vec<&Trial> = results.iter().flat_map(|r| &r.trials).collect();
     if trials.is_empty() {
@@ -469,12 +480,70 @@ pub fn verdict(results: &[CaseResult]) -> Verdict {
             why: format!("Assumption 1′ held along only {holding} of {} trials: too few to confirm", trials.len()),
         };
     }
-    if let Some(r) = results.iter().find(|r| matches!((r.certified, r.ceiling), (Some((d, _, _)), Some(c)) if d > c * 1.005)) {
+    if let Some(r) =
+        results.iter().find(|r| matches!((r.certified, r.ceiling), (Some((d, _, _)), Some(c)) if d > c * 1.005))
+    {
         return Verdict::Inconclusive {
-            why: format!("{} at {}: δ′_max exceeds the constant-delay ceiling on the grid", r.case, r.placement.label()),
+            why: format!(
+                "{} at {}: δ′_max exceeds the constant-delay ceiling on the grid",
+                r.case,
+                r.placement.label()
+            ),
         };
     }
     Verdict::Verified
+}
+
+/// The β that Theorem 2′ certifies for one of Section 6's runs (`max-rate`).
+#[derive(Debug, Clone)]
+pub struct RunCoverage {
+    pub run: String,
+    pub interval: (f64, f64),
+    /// `Ok(None)`: not even β = 0 is certified.
+    pub beta_max: Result<Option<f64>, String>,
+}
+
+/// Section 6's runs: Example 1 at 120–180 s with the paper's gains, Example 2 at 60–90 s.
+pub fn section6_coverage(profile: Profile) -> Vec<RunCoverage> {
+    let circle = |n| Formation::circle(n, 6.0).expect("valid");
+    let runs: Vec<(String, Formation, f64, (f64, f64))> = vec![
+        ("Example 1, N = 4, K = 5.0e-3".into(), circle(4), 5.0e-3, (120.0, 180.0)),
+        ("Example 1, N = 6, K = 3.3e-3".into(), circle(6), 3.3e-3, (120.0, 180.0)),
+        ("Example 1, N = 8, K = 2.6e-3".into(), circle(8), 2.6e-3, (120.0, 180.0)),
+        ("Example 2, K = 0.4e-3".into(), Formation::twelve(), 0.4e-3, (60.0, 90.0)),
+        ("Example 2, K = 1.7e-3".into(), Formation::twelve(), 1.7e-3, (60.0, 90.0)),
+        ("Example 2, K = 10e-3".into(), Formation::twelve(), 10e-3, (60.0, 90.0)),
+    ];
+    let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
+    runs.into_iter()
+        .take(profile.pick(2, 6))
+        .map(|(run, f, k, (lo, hi))| {
+            let beta_max = max_rate(&f, k, None, Theorem::Corrected, lo, hi, &options, 1e-2, &mut |_| {})
+                .map(|r| r.beta_max)
+                .map_err(|e| e.to_string());
+            RunCoverage { run, interval: (lo, hi), beta_max }
+        })
+        .collect()
+}
+
+/// The corrected design (`synthesize --theorem corrected`) at τ̄ = 150 s: `(N, β, K′, δ′_max)`,
+/// K′ and δ′ `None` when no gain is certified.
+pub fn corrected_designs(profile: Profile) -> Vec<(usize, f64, Result<Option<(f64, f64)>, String>)> {
+    let mut out = Vec::new();
+    let formations: Vec<Formation> = cases(profile).into_iter().map(|c| c.formation).collect();
+    for beta in [BETA, 1e-3] {
+        for f in &formations {
+            let design = DesignProblem::new(f.clone(), beta, None)
+                .and_then(|p| p.with_theorem(Theorem::Corrected, Some(DelayFrame::TauMean(150.0))))
+                .and_then(|p| {
+                    synthesize(&p, &SearchOptions { settings: lmi_settings(), ..SearchOptions::default() }, &mut |_| {})
+                })
+                .map(|r| r.certificate.map(|_| (r.k, r.delta_max)))
+                .map_err(|e| e.to_string());
+            out.push((f.n(), beta, design));
+        }
+    }
+    out
 }
 
 /// The claim, checked.
@@ -486,7 +555,75 @@ pub fn check(profile: Profile) -> ClaimReport {
             results.push(check_case(&case, placement, budget, 7));
         }
     }
-    report(profile, &results)
+    let coverage = section6_coverage(profile);
+    let designs = corrected_designs(profile);
+    let mut c = report(profile, &results);
+    add_designs(&mut c, &designs);
+    add_coverage(&mut c, &coverage);
+    c
+}
+
+fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
+    let mut rows = Vec::new();
+    for r in coverage {
+        let (text, value) = match &r.beta_max {
+            Ok(Some(b)) => (format!("β_max = {}", sig(*b, 3)), *b),
+            Ok(None) => ("not covered: no β ≥ 0 certified".into(), 0.0),
+            Err(e) => (format!("search failed: {e}"), f64::NAN),
+        };
+        c.numbers.insert(format!("{} beta_max [1/s]", r.run), value);
+        rows.push(vec![r.run.clone(), format!("[{}, {}]", r.interval.0, r.interval.1), text]);
+    }
+    c.tables.push(Table {
+        caption: "Section 6's runs: the largest β Theorem 2′ certifies for each (`max-rate`, default H)".into(),
+        header: ["run", "delays [s]", "Theorem 2′"].map(String::from).to_vec(),
+        rows,
+    });
+    if coverage.iter().any(|r| r.beta_max.is_err()) {
+        c.verdict = Verdict::Inconclusive { why: "a max-rate search failed (see the Section-6 table)".into() };
+    }
+}
+
+fn add_designs(c: &mut ClaimReport, designs: &[(usize, f64, Result<Option<(f64, f64)>, String>)]) {
+    let mut rows = Vec::new();
+    let mut k_series = Vec::new();
+    let mut d_series = Vec::new();
+    for (n, beta, d) in designs {
+        let (k, delta) = match d {
+            Ok(Some((k, delta))) => {
+                if *beta != BETA {
+                    k_series.push((*n as f64, *k * 1e3));
+                    d_series.push((*n as f64, *delta));
+                }
+                (sig(*k, 3), sig(*delta, 4))
+            }
+            Ok(None) => ("none certified".into(), "-".into()),
+            Err(e) => (format!("failed: {e}"), "-".into()),
+        };
+        c.numbers.insert(
+            format!("corrected design N={n} beta={beta} K"),
+            d.as_ref().ok().and_then(|x| x.map(|x| x.0)).unwrap_or(0.0),
+        );
+        rows.push(vec![n.to_string(), sig(*beta, 2), k, delta]);
+    }
+    c.tables.push(Table {
+        caption: "The corrected design (`synthesize --theorem corrected --tau-mean 150`): the gain maximising δ′_max"
+            .into(),
+        header: ["N", "β [1/s]", "K′ [1/s]", "δ′_max [s]"].map(String::from).to_vec(),
+        rows,
+    });
+    if designs.iter().any(|(_, _, d)| d.is_err()) {
+        c.verdict = Verdict::Inconclusive { why: "a corrected synthesis failed (see the design table)".into() };
+    }
+    c.figures.push(Figure {
+        file: "theorem2-corrected-design.svg".into(),
+        title: "Corrected design at τ̄ = 150 s, β = 1e-3: K′ [1e-3/s] and δ′_max [s] vs N".into(),
+        x_label: "N".into(),
+        y_label: "K′ × 1e3 [1/s], δ′_max [s]".into(),
+        log_y: false,
+        kind: FigureKind::Lines,
+        series: vec![("K′ × 1e3".into(), k_series), ("δ′_max".into(), d_series)],
+    });
 }
 
 fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
@@ -551,9 +688,18 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
 fn case_table(results: &[CaseResult]) -> Table {
     Table {
         caption: "Theorem 2′ at β = 0.01: certified interval, constant-delay ceiling, conservatism".into(),
-        header: ["case", "placement", "δ′_max [s]", "interval [s]", "ceiling [s]", "δ′/ceiling", "slowest constant-delay rate [1/s]", "failures"]
-            .map(String::from)
-            .to_vec(),
+        header: [
+            "case",
+            "placement",
+            "δ′_max [s]",
+            "interval [s]",
+            "ceiling [s]",
+            "δ′/ceiling",
+            "slowest constant-delay rate [1/s]",
+            "failures",
+        ]
+        .map(String::from)
+        .to_vec(),
         rows: results
             .iter()
             .map(|r| {
@@ -566,8 +712,18 @@ fn case_table(results: &[CaseResult]) -> Table {
                     (Some((d, _, _)), Some(c)) => sig(d / c, 3),
                     _ => "-".into(),
                 };
-                let rate = r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 4), sig(tau, 4)));
-                vec![r.case.clone(), r.placement.label(), d, interval, ceiling, ratio, rate, r.failures.len().to_string()]
+                let rate =
+                    r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 4), sig(tau, 4)));
+                vec![
+                    r.case.clone(),
+                    r.placement.label(),
+                    d,
+                    interval,
+                    ceiling,
+                    ratio,
+                    rate,
+                    r.failures.len().to_string(),
+                ]
             })
             .collect(),
     }

@@ -7,6 +7,9 @@ use pfc_verify::Profile;
 fn cert(f: &Formation, k: f64, delta: f64, m: pfc_analysis::Multipliers) -> Certificate {
     let h = f.assumption1_sum_at_target();
     Certificate {
+        theorem: pfc_analysis::Theorem::Paper,
+        tau_lo: 0.0,
+        tau_hi: delta,
         n: f.n(),
         k,
         beta: 0.01,

@@ -1,5 +1,5 @@
 //! Random, strictly feasible SDPs with the block structure and variable coupling of the
-//! fully split Theorem-2 LMI (`shared/design/lmi-decomposition.md`), for benches and
+//! fully split Theorem-2 LMI (`docs/lmi-decomposition.md`), for benches and
 //! tests. The *data* are random; only the structure is the paper's.
 //!
 //! For `N` agents and the `N(N−1)` ordered pairs `a = (k, m)`, the variables are

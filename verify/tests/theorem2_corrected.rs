@@ -1,0 +1,57 @@
+//! Theorem 2′ survives the checks that refute the paper's Theorem 2.
+
+use pfc_models::Formation;
+use pfc_verify::theorem2_corrected::{check, check_case, constant_delay_ceiling, Case, Placement};
+use pfc_verify::{Profile, Verdict};
+
+#[test]
+fn theorem2_corrected_quick_check_is_verified() {
+    let c = check(Profile::Quick);
+    assert_eq!(c.verdict, Verdict::Verified, "{}", c.key_number);
+    assert!(c.numbers["lemma2_rho_bound_max_ratio"] <= 1.0);
+    assert!(c.numbers["weighted_lemma1_max_over_g"] <= 1.0 + 1e-9);
+    assert!(c.numbers["weighted_lemma1_tau_lo_constant_over_g"] > 0.9, "the weighted bound is nearly reached");
+}
+
+/// No sound certificate exceeds the constant-delay ceiling, and every certified interval keeps
+/// the constant-delay roots left of −β, for several formations, gains and placements.
+#[test]
+fn corrected_delta_max_never_exceeds_the_constant_delay_ceiling() {
+    let circle = |n| Formation::circle(n, 6.0).unwrap();
+    let cases = [
+        (circle(4), 5e-3, Placement::FromZero),
+        (circle(4), 5e-3, Placement::Mean(15.0)),
+        (circle(6), 3.3e-3, Placement::Mean(10.0)),
+        (circle(4), 2e-3, Placement::FromZero),
+    ];
+    let mut certified = 0;
+    for (f, k, placement) in cases {
+        let case = Case { name: "test", formation: f, gain: k, dt: 0.05 };
+        let r = check_case(&case, placement, 0, 1);
+        assert!(r.failures.is_empty(), "{:?}", r.failures);
+        if let Some((delta, _, _)) = r.certified {
+            certified += 1;
+            let ceiling = r.ceiling.expect("a certified case has a ceiling");
+            assert!(delta <= ceiling * 1.005, "δ′ = {delta} > ceiling {ceiling} ({placement:?}, K = {k})");
+            let (rate, tau) = r.constant.unwrap();
+            assert!(rate >= 0.01 * (1.0 - 1e-6), "constant delay {tau}: rate {rate} < β");
+        }
+    }
+    assert!(certified >= 3, "the test must certify something to test");
+}
+
+/// The ceiling test can fail: the paper's Theorem 2 certifies, at τ̄ = 150 s (N = 4,
+/// K = 5e-3, β = 0.01), a δ_max above the constant-delay ceiling, which is how it fails.
+#[test]
+fn the_paper_theorem_exceeds_the_constant_delay_ceiling_where_theorem_2_prime_certifies_nothing() {
+    let f = Formation::circle(4, 6.0).unwrap();
+    let problem = pfc_analysis::DesignProblem::new(f.clone(), 0.01, None)
+        .unwrap()
+        .with_theorem(pfc_analysis::Theorem::Paper, Some(pfc_analysis::DelayFrame::TauMean(150.0)))
+        .unwrap();
+    let paper = pfc_analysis::max_delay(&problem, 5e-3, &pfc_analysis::SearchOptions::default(), &mut |_| {}).unwrap();
+    let ceiling = constant_delay_ceiling(4.0 * 5e-3, Placement::Mean(150.0)).unwrap();
+    assert!(paper.delta_max > ceiling, "paper {} vs ceiling {ceiling}", paper.delta_max);
+    let corrected = check_case(&Case { name: "N=4", formation: f, gain: 5e-3, dt: 0.05 }, Placement::Mean(150.0), 0, 1);
+    assert!(corrected.certified.is_none_or(|(d, _, _)| d <= ceiling));
+}
