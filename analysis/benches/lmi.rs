@@ -1,4 +1,4 @@
-//! Theorem 2's LMI at scale: one decomposed solve (N = 8, 12), the rigorous check, and —
+//! Theorem 2's and Theorem 2′'s LMIs at scale: one decomposed solve (N = 8, 12), the rigorous check, and —
 //! measured once, printed — the fast synthesis at N = 12, a solve at N = 24, and the solve
 //! counts and times of Algorithm 2 as printed against the fast search.
 //!
@@ -8,7 +8,9 @@ use criterion::{BenchmarkId, Criterion};
 use pfc_analysis::decomposition::LmiSystem;
 use pfc_analysis::theorem2::{certify, decide, LmiData};
 use pfc_analysis::units::Units;
-use pfc_analysis::{lmi_settings, synthesize, Algorithm, DesignProblem, Formulation, SearchOptions};
+use pfc_analysis::{
+    lmi_settings, synthesize, Algorithm, DelayFrame, DesignProblem, Formulation, SearchOptions, Theorem,
+};
 use pfc_models::Formation;
 use std::time::Instant;
 
@@ -25,6 +27,17 @@ fn cases() -> Vec<(&'static str, LmiData)> {
     vec![("N=8 circle", data(Formation::circle(8, 6.0).unwrap())), ("N=12 twelve", data(Formation::twelve()))]
 }
 
+/// Theorem 2′'s data at the same gains on [0, δ] just inside δ′_max (22.4 s at N = 8, 19.2 s
+/// at N = 12): feasible, so every solve ends with a certificate.
+fn corrected_cases() -> Vec<(&'static str, LmiData)> {
+    let at = |f: Formation, delta: f64| {
+        let k = 2.0 * BETA / f.n() as f64;
+        let h = f.assumption1_sum_at_target();
+        LmiData::new(f, k, BETA, delta, h).unwrap().with_theorem(Theorem::Corrected, 0.0).unwrap()
+    };
+    vec![("N=8 circle", at(Formation::circle(8, 6.0).unwrap(), 20.0)), ("N=12 twelve", at(Formation::twelve(), 17.0))]
+}
+
 fn solves(c: &mut Criterion) {
     let mut group = c.benchmark_group("decomposed solve");
     for (name, d) in cases() {
@@ -35,6 +48,21 @@ fn solves(c: &mut Criterion) {
     group.finish();
     let mut group = c.benchmark_group("solve and rigorous check");
     for (name, d) in cases() {
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap())
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("corrected decomposed solve");
+    for (name, d) in corrected_cases() {
+        let problem =
+            LmiSystem::build(&Units::natural(&d).scale(&d).unwrap(), Formulation::Decomposed).unwrap().to_sdp();
+        group.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| problem.solve(&lmi_settings())));
+    }
+    group.finish();
+    let mut group = c.benchmark_group("corrected solve and rigorous check");
+    for (name, d) in corrected_cases() {
+        assert!(decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap().feasible, "{name}");
         group.bench_function(BenchmarkId::from_parameter(name), |b| {
             b.iter(|| decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap())
         });
@@ -70,6 +98,17 @@ fn once() {
         "once: synthesize fast, N=12 twelve, β = {BETA}: K = {:.4e}, δ_max = {:.3} s, {} solves, {:.1} s",
         r.k, r.delta_max, r.lmi_solves, r.time_s
     );
+    for (beta, frame) in [(BETA, DelayFrame::TauLo(0.0)), (1e-3, DelayFrame::TauMean(150.0))] {
+        let p = DesignProblem::new(Formation::twelve(), beta, None)
+            .unwrap()
+            .with_theorem(Theorem::Corrected, Some(frame))
+            .unwrap();
+        let r = synthesize(&p, &SearchOptions::default(), &mut |_| {}).unwrap();
+        println!(
+            "once: synthesize --theorem corrected, N=12 twelve, β = {beta}, {frame:?}: K = {:.4e}, δ′_max = {:.3} s, {} solves, {:.1} s",
+            r.k, r.delta_max, r.lmi_solves, r.time_s
+        );
+    }
     for n in [4, 6] {
         let p = DesignProblem::new(Formation::circle(n, 6.0).unwrap(), BETA, None).unwrap();
         for algorithm in [Algorithm::Printed, Algorithm::Fast] {

@@ -97,10 +97,16 @@ pub fn placements(profile: Profile) -> Vec<Placement> {
     )
 }
 
-/// The certified δ′_max of a gain on a placement (β = 0.01, default H), with its interval.
-pub fn certified(f: &Formation, k: f64, placement: Placement) -> Result<Option<(f64, f64, f64)>, String> {
+/// The δ_max that `theorem` certifies for a gain on a placement (β = 0.01, default H), with
+/// its interval.
+pub fn certified(
+    f: &Formation,
+    k: f64,
+    placement: Placement,
+    theorem: Theorem,
+) -> Result<Option<(f64, f64, f64)>, String> {
     let problem = DesignProblem::new(f.clone(), BETA, None)
-        .and_then(|p| p.with_theorem(Theorem::Corrected, Some(placement.frame())))
+        .and_then(|p| p.with_theorem(theorem, Some(placement.frame())))
         .map_err(|e| e.to_string())?;
     let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
     let r = max_delay(&problem, k, &options, &mut |_| {}).map_err(|e| e.to_string())?;
@@ -222,6 +228,8 @@ pub struct CaseResult {
     pub gain: f64,
     /// `(δ′_max, τ_lo, τ_hi)`, `None` when Theorem 2′ certifies no interval.
     pub certified: Option<(f64, f64, f64)>,
+    /// The paper's Theorem 2 on the same placement, for comparison (`None`: nothing certified).
+    pub paper: Option<f64>,
     pub ceiling: Option<f64>,
     /// The slowest constant-delay rate on the certified interval and its τ.
     pub constant: Option<(f64, f64)>,
@@ -397,14 +405,19 @@ pub fn check_case(case: &Case, placement: Placement, budget: usize, seed: u64) -
         n: case.formation.n(),
         gain: case.gain,
         certified: None,
+        paper: None,
         ceiling: constant_delay_ceiling(a, placement),
         constant: None,
         trials: Vec::new(),
         failures: Vec::new(),
     };
-    match certified(&case.formation, case.gain, placement) {
+    match certified(&case.formation, case.gain, placement, Theorem::Corrected) {
         Ok(c) => result.certified = c,
         Err(e) => result.failures.push(format!("δ′ search failed: {e}")),
+    }
+    match certified(&case.formation, case.gain, placement, Theorem::Paper) {
+        Ok(c) => result.paper = c.map(|c| c.0),
+        Err(e) => result.failures.push(format!("the paper's δ search failed: {e}")),
     }
     let Some((delta, lo, hi)) = result.certified else { return result };
     result.constant = Some(slowest_constant_rate(a, lo, hi));
@@ -673,6 +686,18 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         "Lemma 2′: the largest ‖ρ_i‖/‖v^τ_i − v‖ over every step of every trial where Assumption 1′ held at that step is {} (≤ 1, as the Dunkl–Williams inequality requires).",
         sig(rho_worst, 5)
     ));
+    let paper_starts: Vec<&&Trial> = trials.iter().filter(|t| t.start == Start::Paper).collect();
+    let needed = paper_starts.iter().map(|t| t.assumption).fold(f64::INFINITY, f64::min);
+    if needed.is_finite() {
+        c.numbers.insert("paper_start_min_assumption_ratio".into(), needed);
+        c.notes.push(format!(
+            "Assumption 1′ on the paper's own runs (random start, D_max = 15 m): it held along {} of {} of them at the default H; the smallest ½(|v^τ_i| + |v|)/H seen is {}, so those runs need H ≤ {} Σ‖c_ji‖², which weakens the ρ bound by the same factor.",
+            paper_starts.iter().filter(|t| t.assumption_holds()).count(),
+            paper_starts.len(),
+            sig(needed, 3),
+            sig(needed, 2)
+        ));
+    }
     c.notes.push(
         "No interval is certified at τ̄ = 75, 150 or 300 s with β = 0.01: the lag channel's loop gain, about NKτ_hi·g_λ(β) times the shape factor, exceeds 1 there. Theorem 2′ is sound but conservative; `pfc max-rate` gives the β it certifies for a known interval (see the Section-6 table).".into(),
     );
@@ -695,6 +720,7 @@ fn case_table(results: &[CaseResult]) -> Table {
             "interval [s]",
             "ceiling [s]",
             "δ′/ceiling",
+            "paper's δ_max [s]",
             "slowest constant-delay rate [1/s]",
             "failures",
         ]
@@ -714,6 +740,10 @@ fn case_table(results: &[CaseResult]) -> Table {
                 };
                 let rate =
                     r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 4), sig(tau, 4)));
+                let paper = r.paper.map_or("none".into(), |p| {
+                    let above = r.ceiling.is_none_or(|c| p > c);
+                    format!("{}{}", sig(p, 4), if above { " (above the ceiling)" } else { "" })
+                });
                 vec![
                     r.case.clone(),
                     r.placement.label(),
@@ -721,6 +751,7 @@ fn case_table(results: &[CaseResult]) -> Table {
                     interval,
                     ceiling,
                     ratio,
+                    paper,
                     rate,
                     r.failures.len().to_string(),
                 ]
@@ -777,10 +808,11 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
         };
         series.push((format!("{name}: Theorem 2′ δ′_max"), pts(&|r| Some(r.certified.map_or(0.0, |c| c.0)))));
         series.push((format!("{name}: constant-delay ceiling"), pts(&|r| r.ceiling)));
+        series.push((format!("{name}: paper's Theorem 2"), pts(&|r| r.paper)));
     }
     Figure {
         file: "theorem2-corrected-delta.svg".into(),
-        title: "Certified δ′_max and the constant-delay ceiling vs mean delay (β = 0.01)".into(),
+        title: "δ vs mean delay (β = 0.01): Theorem 2′, the ceiling, the paper".into(),
         x_label: "mean delay τ̄ [s]".into(),
         y_label: "δ [s]".into(),
         log_y: false,
