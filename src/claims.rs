@@ -26,10 +26,14 @@ const CHECKERS: [(&str, Checker); 13] = [
 ];
 
 /// Runs every checker, on as many threads as the machine has cores (each checker is
-/// deterministic and single-threaded, and the results keep the list's order); shows a
-/// progress bar on stderr when `progress`.
+/// deterministic and single-threaded, and the results keep the list's order); shows progress
+/// on stderr when `progress`: a bar on a terminal, a line per checker otherwise.
 pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
-    let bar = if progress { ProgressBar::new(CHECKERS.len() as u64) } else { ProgressBar::hidden() };
+    use std::io::IsTerminal;
+    // A bar on a terminal; one plain line per checker started and finished elsewhere (CI logs).
+    let terminal = std::io::stderr().is_terminal();
+    let plain_lines = progress && !terminal;
+    let bar = if progress && terminal { ProgressBar::new(CHECKERS.len() as u64) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} checkers done, running {msg}").expect("valid template"),
     );
@@ -42,7 +46,14 @@ pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
                 let i = next.fetch_add(1, Ordering::SeqCst);
                 let Some((name, check)) = CHECKERS.get(i) else { break };
                 bar.set_message(*name);
+                let start = std::time::Instant::now();
+                if plain_lines {
+                    eprintln!("report: started {name}");
+                }
                 let reports = check(profile);
+                if plain_lines {
+                    eprintln!("report: finished {name} in {:.1} s", start.elapsed().as_secs_f64());
+                }
                 *results[i].lock().expect("no checker panics while holding the lock") = reports;
                 bar.inc(1);
             });

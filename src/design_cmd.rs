@@ -17,9 +17,9 @@ pub struct FormationArgs {
     /// Number of agents of a circle formation (with --radius).
     #[arg(long, conflicts_with_all = ["shape", "scenario"])]
     pub n: Option<usize>,
-    /// Radius of the circle formation [m].
-    #[arg(long, default_value_t = 6.0, allow_hyphen_values = true)]
-    pub radius: f64,
+    /// Radius of the circle formation [m] (default 6; only with --n).
+    #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["shape", "scenario"])]
+    pub radius: Option<f64>,
     /// A built-in shape: `twelve` (Example 2).
     #[arg(long, conflicts_with = "scenario")]
     pub shape: Option<String>,
@@ -34,7 +34,7 @@ impl FormationArgs {
             return Ok(pfc_models::scenario::load(path)?.system.formation);
         }
         match (self.n, self.shape.as_deref()) {
-            (Some(n), None) => Ok(Formation::circle(n, self.radius)?),
+            (Some(n), None) => Ok(Formation::circle(n, self.radius.unwrap_or(6.0))?),
             (None, Some("twelve")) => Ok(Formation::twelve()),
             (None, Some(other)) => {
                 Err(CliError::Usage(format!("unknown shape `{other}` (the built-in shape is `twelve`)")))
@@ -219,9 +219,11 @@ pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
     finish(args, &report)
 }
 
+/// Certificate files are read up to 64 MiB (N = 100 needs about 2 MiB).
+const CERTIFICATE_CAP: u64 = 64 << 20;
+
 pub fn certify_cmd(path: &PathBuf, json: bool) -> Result<(), CliError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| CliError::Usage(format!("cannot read {}: {e}", path.display())))?;
+    let text = pfc_models::scenario::read_capped(path, CERTIFICATE_CAP, "certificate")?;
     let report: CertifyReport = certify_json(&text)?;
     if json {
         println!("{}", serde_json::to_string_pretty(&report).expect("reports serialise"));

@@ -88,7 +88,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", ")))
     })?;
     let formation = if a.formation.n.is_none() && a.formation.shape.is_none() && a.formation.scenario.is_none() {
-        pfc_models::Formation::circle(4, a.formation.radius)?
+        pfc_models::Formation::circle(4, a.formation.radius.unwrap_or(6.0))?
     } else {
         a.formation.formation()?
     };

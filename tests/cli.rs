@@ -262,3 +262,23 @@ fn fuzz_rejects_bad_numbers_with_a_message_instead_of_panicking() {
         assert!(!out.exists(), "{extra:?}: output written despite the error");
     }
 }
+
+#[test]
+fn design_commands_refuse_impossible_h_oversized_lmis_and_conflicting_formations() {
+    let o = pfc(&["max-delay", "--n", "4", "--gain", "5e-3", "--tau-lo", "0", "--h", "1e300"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("cannot hold near the formation"));
+    let o = pfc(&["max-delay", "--n", "1000", "--gain", "5e-5", "--tau-lo", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("MiB") && err.contains("PFC_MAX_MEMORY_MIB"), "{err}");
+    let o = pfc(&["max-delay", "--shape", "twelve", "--gain", "1.7e-3", "--tau-lo", "0", "--formulation", "full"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("decomposed"));
+    let o = pfc(&["max-delay", "--shape", "twelve", "--radius", "3", "--gain", "1.7e-3", "--tau-lo", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--radius"));
+    let o = pfc(&["certify", "--certificate", "/dev/zero"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
+}

@@ -5,7 +5,7 @@
 use crate::certificate::Certificate;
 use crate::check::Check;
 use crate::decomposition::Formulation;
-use crate::error::{check_decay_rate, check_gain, check_h, AnalysisError, Result};
+use crate::error::{check_decay_rate, check_gain, check_h, check_h_attainable, AnalysisError, Result};
 use crate::sdp::SdpSettings;
 use crate::search::Decision;
 use crate::search::{
@@ -69,6 +69,7 @@ impl DesignProblem {
     pub fn new(formation: Formation, beta: f64, h: Option<f64>) -> Result<Self> {
         check_decay_rate(beta)?;
         let h = check_h(h.unwrap_or_else(|| formation.assumption1_sum_at_target()))?;
+        check_h_attainable(&formation, h)?;
         Ok(Self { formation, beta, h, theorem: Theorem::Paper, frame: None })
     }
 

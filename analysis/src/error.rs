@@ -12,6 +12,10 @@ pub enum AnalysisError {
     DecayRate(f64),
     #[error("the delay interval delta = tau_hi - tau_lo must be a finite number >= 0 (in s), got {0}")]
     DelayInterval(f64),
+    #[error("H = {h:e} m^2 exceeds sum_j sum_i |c_ji|^2 = {at_target:e} m^2, the value of Assumption 1's sum at the formation: the assumption cannot hold near the formation; use --h <= {at_target:e}")]
+    HUnattainable { h: f64, at_target: f64 },
+    #[error("the LMI is too large: {0}")]
+    TooLarge(String),
     #[error("delay bounds: {0}")]
     DelayBounds(String),
     #[error("H of Assumption 1 must be a finite number > 0 (in m^2), got {0}")]
@@ -63,6 +67,17 @@ pub fn check_h(h: f64) -> Result<f64> {
         Ok(h)
     } else {
         Err(AnalysisError::AssumptionH(h))
+    }
+}
+
+/// `H ≤ Σ_j Σ_i ‖c_ji‖²`: at the formation the sums of Assumptions 1 and 1′ equal that value,
+/// so a larger H cannot hold near it (and would certify through an impossible assumption).
+pub fn check_h_attainable(formation: &pfc_models::Formation, h: f64) -> Result<f64> {
+    let at_target = formation.assumption1_sum_at_target();
+    if h <= at_target * (1.0 + 1e-12) {
+        Ok(h)
+    } else {
+        Err(AnalysisError::HUnattainable { h, at_target })
     }
 }
 

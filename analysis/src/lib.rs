@@ -14,6 +14,7 @@ pub mod gains;
 pub mod lemma2;
 pub mod omega;
 pub mod omega_corrected;
+pub mod roots;
 pub mod sdp;
 pub mod search;
 pub mod theorem;

@@ -82,6 +82,7 @@ pub fn certify(cert: &Certificate, with_margin: bool) -> Result<Check> {
 /// for the largest margin t, map (µ, µ_i, S_a) back to SI, and — when t > 0 — check the
 /// certificate rigorously against the printed Ω. Feasible only if that check passes.
 pub fn decide(data: &LmiData, formulation: Formulation, settings: &SdpSettings) -> Result<Decision> {
+    check_lmi_memory(data.formation.n(), formulation, data.theorem)?;
     let units = Units::natural(data);
     let system = LmiSystem::build(&units.scale(data)?, formulation)?;
     let outcome = system.to_sdp().solve(settings);
@@ -105,4 +106,42 @@ pub fn decide(data: &LmiData, formulation: Formulation, settings: &SdpSettings) 
     let check = if solver_margin > 0.0 { Some(certify(&certificate, false)?) } else { None };
     let feasible = check.is_some_and(|c| c.rigorous);
     Ok(Decision { feasible, solver_margin, certificate: feasible.then_some(certificate), check, status, iterations })
+}
+
+/// An upper estimate, in bytes, of one decision: the solver's dense NT-scaling block of its
+/// largest PSD cone (`(d(d+1)/2)²` f64 for a d × d cone: the literal matrix for
+/// [`Formulation::Full`], the 2N × 2N Laplacian or 5N global block otherwise, plus its small
+/// blocks), and the rigorous check's dense ball matrices (three n × n f64 copies of the
+/// literal matrix of size n).
+pub fn lmi_memory_estimate(n: usize, formulation: Formulation, theorem: Theorem) -> f64 {
+    let nf = n as f64;
+    let pairs = nf * (nf - 1.0);
+    let literal = match theorem {
+        Theorem::Paper => 6.0 * pairs + 3.0 * nf,
+        Theorem::Corrected => 8.0 * pairs + 2.0 * nf,
+    };
+    let largest = match formulation {
+        Formulation::Full => literal,
+        Formulation::Unsplit => 5.0 * nf,
+        Formulation::GlobalSplit | Formulation::Decomposed => 2.0 * nf,
+    };
+    let svec = |d: f64| d * (d + 1.0) / 2.0;
+    let solver = 8.0 * (svec(largest).powi(2) + 4.0 * pairs * svec(5.0).powi(2));
+    let check = 24.0 * literal * literal;
+    solver + check
+}
+
+/// Refuses a decision whose [`lmi_memory_estimate`] exceeds the memory limit
+/// (`PFC_MAX_MEMORY_MIB`, default 2048 MiB), before anything is allocated.
+fn check_lmi_memory(n: usize, formulation: Formulation, theorem: Theorem) -> Result<()> {
+    let limit = pfc_models::sim::memory_limit_mib();
+    let mib = lmi_memory_estimate(n, formulation, theorem) / (1024.0 * 1024.0);
+    if mib > limit as f64 {
+        return Err(AnalysisError::TooLarge(format!(
+            "N = {n} with the {} formulation needs about {mib:.0} MiB, above the limit of {limit} MiB; use --formulation decomposed, fewer agents, or raise the limit with the environment variable {}",
+            formulation.name(),
+            pfc_models::sim::MEMORY_LIMIT_ENV
+        )));
+    }
+    Ok(())
 }

@@ -5,8 +5,12 @@
 use crate::decay::{classify, trial_kinds, DecayTrial, DelayKind, FailedRun, TrialSetup};
 use crate::scenarios;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Verdict};
+use pfc_analysis::roots::{ConstantDelayLoop, RootEnclosure};
 use pfc_analysis::{lmi_settings, max_delay, DesignProblem, DesignReport, SearchOptions};
 use pfc_models::{DelayBounds, Formation};
+
+/// The decay rate the checked certificates claim.
+const BETA: f64 = 0.01;
 
 /// A fitted rate counts as below β only beyond this relative slack (fit noise, O(dt)).
 const RATE_SLACK: f64 = 0.02;
@@ -165,12 +169,18 @@ pub fn verdict_from(e: &Evidence) -> Verdict {
 /// Newton's method from a grid of starts; returns `−max Re s` over the roots found, an
 /// independent route to the decay rate of a constant-delay trial.
 pub fn constant_delay_rate(a: f64, tau: f64, lo: f64, hi: f64) -> f64 {
+    rightmost_constant_root(a, tau, lo, hi).map_or(f64::INFINITY, |s| -s.re)
+}
+
+/// The rightmost characteristic root that Newton's method finds from the grid of
+/// [`constant_delay_rate`] (a floating-point estimate: [`proven_root`] encloses it).
+pub fn rightmost_constant_root(a: f64, tau: f64, lo: f64, hi: f64) -> Option<nalgebra::Complex<f64>> {
     use nalgebra::Complex;
     let e = |s: Complex<f64>, t: f64| (-s * t).exp();
     let f = |s: Complex<f64>| s + a + e(s, tau) * a - (e(s, lo) + e(s, hi)) * (a / 2.0);
     let df =
         |s: Complex<f64>| Complex::new(1.0, 0.0) - e(s, tau) * (a * tau) + (e(s, lo) * lo + e(s, hi) * hi) * (a / 2.0);
-    let mut best = f64::NEG_INFINITY;
+    let mut best: Option<Complex<f64>> = None;
     let top = 40.0 * std::f64::consts::PI / lo.max(1.0);
     for wi in 0..=160 {
         for si in 0..=4 {
@@ -182,12 +192,19 @@ pub fn constant_delay_rate(a: f64, tau: f64, lo: f64, hi: f64) -> f64 {
                     break;
                 }
             }
-            if s.re.is_finite() && f(s).norm() < 1e-10 && s.re < 1.0 {
-                best = best.max(s.re);
+            if s.re.is_finite() && f(s).norm() < 1e-10 && s.re < 1.0 && best.is_none_or(|b| s.re > b.re) {
+                best = Some(Complex::new(s.re, s.im.abs()));
             }
         }
     }
-    -best
+    best
+}
+
+/// The rightmost root of the loop with every delay equal to `tau`, enclosed in a disc proven
+/// to hold exactly one root (`pfc_analysis::roots`).
+pub fn proven_root(a: f64, tau: f64, lo: f64, hi: f64) -> Option<RootEnclosure> {
+    let guess = rightmost_constant_root(a, tau, lo, hi)?;
+    ConstantDelayLoop { a, tau, lo, hi }.enclose(guess)
 }
 
 fn rate_of(t: &DecayTrial) -> f64 {
@@ -206,7 +223,7 @@ fn kind_label(k: &DelayKind) -> String {
 const CONSERVATISM_GRID: [f64; 8] = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0];
 
 pub fn check(profile: Profile) -> ClaimReport {
-    let beta = 0.01;
+    let beta = BETA;
     let mut r = ClaimReport::new(
         "theorem2",
         "Theorem 2",
@@ -350,7 +367,14 @@ pub fn check(profile: Profile) -> ClaimReport {
             conservatism_failed.join("; ")
         ));
     }
-    r.key_number = format!("worst simulated rate {} 1/s vs β = {beta} at the certified δ_max", sig(worst_overall, 3));
+    let proven = evidence.counterexample.as_ref().and_then(|c| c.parameters.get("proven root (every delay = tau_lo)"));
+    r.key_number = match proven {
+        Some(_) => format!(
+            "proven root right of −β with every delay at τ_lo; worst simulated rate {} 1/s vs β = {beta} at the certified δ_max",
+            sig(worst_overall, 3)
+        ),
+        None => format!("worst simulated rate {} 1/s vs β = {beta} at the certified δ_max", sig(worst_overall, 3)),
+    };
     r.method = format!(
         "For each case, δ_max of the decomposed LMI (fast search; every certificate re-checked rigorously against the \
          printed Ω). Then the delayed closed loop is simulated with delays in [τ̄ − δ/2, τ̄ + δ/2] for τ̄ = δ/2 \
@@ -403,9 +427,27 @@ fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f6
             None
         }
     };
+    let (lo, hi) = (mean - delta / 2.0, mean + delta / 2.0);
+    let proof = proven_root(case.formation.n() as f64 * case.gain, lo, lo, hi);
+    if let Some(root) = proof {
+        parameters.insert(
+            "proven root (every delay = tau_lo)".into(),
+            format!("disc centre {:?} + {:?}i, radius {:e}", root.re, root.im, root.radius),
+        );
+    }
+    let proven = match proof {
+        Some(root) if root.re_lower() > -BETA => format!(
+            "Proven: with every delay constant at τ_lo = {} s the loop has a characteristic root in the disc |s − ({} + {}i)| ≤ {} (real part > −β; docs/refutations.md carries it to the nonlinear loop). Corroborated by simulation: ",
+            sig(lo, 5),
+            sig(root.re, 4),
+            sig(root.im, 4),
+            sig(root.radius, 2)
+        ),
+        _ => String::new(),
+    };
     Counterexample {
         description: format!(
-            "{}: certified δ_max = {} s, delays in [{}, {}] s ({}), seed {}: fitted decay rate {} 1/s < β",
+            "{proven}{}: certified δ_max = {} s, delays in [{}, {}] s ({}), seed {}: fitted decay rate {} 1/s < β",
             case.name,
             sig(delta, 4),
             sig(mean - delta / 2.0, 4),
