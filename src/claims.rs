@@ -179,7 +179,7 @@ fn sound_value(quantity: &str, number: &dyn Fn(&str, &str) -> Option<f64>) -> St
     let id = "theorem2-corrected";
     let none_or = |v: Option<f64>, unit: &str| match v {
         None => "not computed (quick profile)".to_string(),
-        Some(x) if x == 0.0 => "none certified".to_string(),
+        Some(0.0) => "none certified".to_string(),
         Some(x) => format!("{}{unit}", sig(x, 4)),
     };
     if quantity.starts_with("minimum gain") {

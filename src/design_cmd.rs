@@ -222,7 +222,7 @@ pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
 /// Certificate files are read up to 64 MiB (N = 100 needs about 2 MiB).
 const CERTIFICATE_CAP: u64 = 64 << 20;
 
-pub fn certify_cmd(path: &PathBuf, json: bool) -> Result<(), CliError> {
+pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
     let text = pfc_models::scenario::read_capped(path, CERTIFICATE_CAP, "certificate")?;
     let report: CertifyReport = certify_json(&text)?;
     if json {

@@ -130,6 +130,6 @@ mod tests {
         // a function with no root near the start: Newton wanders off or the test fails
         let far = ConstantDelayLoop { a: 1e-9, tau: 1.0, lo: 1.0, hi: 1.0 };
         let r = far.enclose(Complex::new(5.0, 5.0));
-        assert!(r.is_none_or(|r| ((r.re + 1e-9).abs() < 1e-6 && r.im.abs() < 1e-6)), "{r:?}");
+        assert!(r.is_none_or(|r| (r.re + 1e-9).abs() < 1e-6 && r.im.abs() < 1e-6), "{r:?}");
     }
 }

@@ -314,7 +314,7 @@ fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64) {
         let t = tr.time(k);
         let (x, y) = alignment_sums(&tr.positions(k), f);
         let v = Vec2::new(x, y);
-        for i in 0..n {
+        for (i, theta_i) in theta.iter().enumerate() {
             for (m, slot) in p.iter_mut().enumerate() {
                 *slot = if m == i {
                     Vec2::zeros()
@@ -327,7 +327,7 @@ fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64) {
             let vt = Vec2::new(xt, yt);
             let a1 = if v.norm() > 0.0 { 0.5 * (vt.norm() + v.norm()) / h } else { 0.0 };
             assumption = assumption.min(a1);
-            let alpha_tau = tr.alpha(k, i) + theta[i];
+            let alpha_tau = tr.alpha(k, i) + theta_i;
             let alpha = y.atan2(x);
             let rho = h * (Vec2::new(alpha_tau.cos(), alpha_tau.sin()) - Vec2::new(alpha.cos(), alpha.sin())).norm();
             let gap = (vt - v).norm();
@@ -339,6 +339,9 @@ fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64) {
     }
     (assumption, rho_ratio)
 }
+
+/// A delay as a function of the cell index (and a random source).
+type DelayLaw = Box<dyn Fn(usize, &mut ChaCha8Rng) -> f64>;
 
 /// The weighted gain of Lemma 1's operator (T′3) on a fine grid: inputs constant, random
 /// piecewise constant and a chirp; delays constant at either bound, random and a one-cell
@@ -354,7 +357,7 @@ pub fn weighted_lemma1(beta: f64, lo: f64, hi: f64, seed: u64) -> (f64, f64) {
         (0..cells).map(|_| rng.gen_range(-1.0..1.0)).collect(),
         (0..cells).map(|c| (0.002 * (c as f64 * h).powi(2) / delta).sin()).collect(),
     ];
-    let delays: Vec<Box<dyn Fn(usize, &mut ChaCha8Rng) -> f64>> = vec![
+    let delays: Vec<DelayLaw> = vec![
         Box::new(move |_, _| lo),
         Box::new(move |_, _| hi),
         Box::new(move |_, r| lo + delta * r.gen_range(0.0..1.0)),
@@ -380,11 +383,11 @@ pub fn weighted_lemma1(beta: f64, lo: f64, hi: f64, seed: u64) -> (f64, f64) {
         };
         for (di, tau) in delays.iter().enumerate() {
             let (mut num, mut den) = (0.0, 0.0);
-            for c in 0..cells {
+            for (c, wc) in w.iter().enumerate() {
                 let t = (c as f64 + 0.5) * h;
                 let omega = (2.0 / delta) * (q_at(t - tau(c, &mut rng)) - 0.5 * (q_at(t - lo) + q_at(t - hi)));
                 num += (omega * (beta * t).exp()).powi(2);
-                den += w[c] * w[c];
+                den += wc * wc;
             }
             let ratio = (num / den).sqrt() / g;
             worst = worst.max(ratio);
@@ -539,9 +542,17 @@ pub fn section6_coverage(profile: Profile) -> Vec<RunCoverage> {
         .collect()
 }
 
-/// The corrected design (`synthesize --theorem corrected`) at τ̄ = 150 s: `(N, β, K′, δ′_max)`,
-/// K′ and δ′ `None` when no gain is certified.
-pub fn corrected_designs(profile: Profile) -> Vec<(usize, f64, Result<Option<(f64, f64)>, String>)> {
+/// One corrected design (`synthesize --theorem corrected --tau-mean 150`): `(K′, δ′_max)`,
+/// `Ok(None)` when no gain is certified.
+#[derive(Debug, Clone)]
+pub struct CorrectedDesign {
+    pub n: usize,
+    pub beta: f64,
+    pub design: Result<Option<(f64, f64)>, String>,
+}
+
+/// The corrected designs at τ̄ = 150 s for β = 0.01 and 1e-3.
+pub fn corrected_designs(profile: Profile) -> Vec<CorrectedDesign> {
     let mut out = Vec::new();
     let formations: Vec<Formation> = cases(profile).into_iter().map(|c| c.formation).collect();
     for beta in [BETA, 1e-3] {
@@ -553,7 +564,7 @@ pub fn corrected_designs(profile: Profile) -> Vec<(usize, f64, Result<Option<(f6
                 })
                 .map(|r| r.certificate.map(|_| (r.k, r.delta_max)))
                 .map_err(|e| e.to_string());
-            out.push((f.n(), beta, design));
+            out.push(CorrectedDesign { n: f.n(), beta, design });
         }
     }
     out
@@ -597,11 +608,11 @@ fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
     }
 }
 
-fn add_designs(c: &mut ClaimReport, designs: &[(usize, f64, Result<Option<(f64, f64)>, String>)]) {
+fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
     let mut rows = Vec::new();
     let mut k_series = Vec::new();
     let mut d_series = Vec::new();
-    for (n, beta, d) in designs {
+    for CorrectedDesign { n, beta, design: d } in designs {
         let (k, delta) = match d {
             Ok(Some((k, delta))) => {
                 if *beta != BETA {
@@ -625,7 +636,7 @@ fn add_designs(c: &mut ClaimReport, designs: &[(usize, f64, Result<Option<(f64, 
         header: ["N", "β [1/s]", "K′ [1/s]", "δ′_max [s]"].map(String::from).to_vec(),
         rows,
     });
-    if designs.iter().any(|(_, _, d)| d.is_err()) {
+    if designs.iter().any(|d| d.design.is_err()) {
         c.verdict = Verdict::Inconclusive { why: "a corrected synthesis failed (see the design table)".into() };
     }
     c.figures.push(Figure {
