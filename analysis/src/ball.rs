@@ -173,10 +173,13 @@ impl BallMatrix {
         Self { mid: -&self.mid, rad: self.rad.clone() }
     }
 
+    /// Exact zeros (mid and radius 0) stay exact: `0 + 0` and `0 · s` are exact, and keeping
+    /// them lets [`BallMatrix::mul`] skip them.
     pub fn add(&self, other: &Self) -> Self {
         let mid = &self.mid + &other.mid;
         let spread = &self.rad + &other.rad;
-        let rad = spread.zip_map(&mid, |s, m| upper_bound(s + gamma(1) * m.abs(), 3));
+        let rad = spread
+            .zip_map(&mid, |s, m| if s == 0.0 && m == 0.0 { 0.0 } else { upper_bound(s + gamma(1) * m.abs(), 3) });
         Self { mid, rad }
     }
 
@@ -189,6 +192,9 @@ impl BallMatrix {
         let mid = &self.mid * s.mid;
         let rad = DMatrix::from_fn(self.nrows(), self.ncols(), |i, j| {
             let (a, r) = (self.mid[(i, j)], self.rad[(i, j)]);
+            if a == 0.0 && r == 0.0 {
+                return 0.0;
+            }
             let spread = a.abs() * s.rad + s.mid.abs() * r + r * s.rad;
             upper_bound(spread + gamma(1) * mid[(i, j)].abs(), 7)
         });
