@@ -6,7 +6,7 @@ use crate::design_cmd::FormationArgs;
 use crate::output::FileSet;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_analysis::{lmi_settings, max_delay, DesignProblem, SearchOptions};
+use pfc_analysis::{lmi_settings, max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem};
 use pfc_verify::fuzz::{adversarial, random_worst, replay_files, run, Certified, FuzzSettings, Property};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -29,9 +29,16 @@ pub struct FuzzArgs {
     /// Decay rate β [1/s] the property demands.
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub beta: f64,
-    /// Delay interval δ [s]; default: the δ_max that Theorem 2 certifies for (K, β).
+    /// Delay interval δ [s]; default: the δ_max that the theorem certifies for (K, β).
     #[arg(long, allow_hyphen_values = true)]
     pub delta: Option<f64>,
+    /// `corrected` (Theorem 2′: delays in [--tau-lo, --tau-lo + δ], starts near the formation, judged by
+    /// J(t) ≤ e^(−2βt)J(0) where Assumption 1′ holds) or `paper` (Theorem 2: τ_lo drawn, decay rate judged).
+    #[arg(long, default_value = "corrected", value_parser = |s: &str| s.parse::<Theorem>().map_err(|e| e.to_string()))]
+    pub theorem: Theorem,
+    /// Lower delay bound τ_lo [s] of Theorem 2′'s interval.
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub tau_lo: f64,
     /// γ of the simulated controller (0 plants a bug: the predictor off).
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub gamma: f64,
@@ -99,14 +106,34 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let gain = a.gain.unwrap_or(2.0 * a.beta / n);
     let settings =
         FuzzSettings { budget: a.budget, seed: a.seed, duration: 300.0, dt: a.dt, rate_tolerance: 0.02 * a.beta };
-    let mut cert =
-        Certified { formation, gain, beta: a.beta, delta: a.delta.unwrap_or(0.0), gamma: a.gamma, widen: a.widen };
+    let corrected = a.theorem == Theorem::Corrected && property == Property::Theorem2;
+    if corrected && !(a.tau_lo.is_finite() && a.tau_lo >= 0.0) {
+        return Err(CliError::Usage(format!("--tau-lo must be a finite number >= 0 [s], got {}", a.tau_lo)));
+    }
+    let mut cert = Certified {
+        formation,
+        gain,
+        beta: a.beta,
+        delta: a.delta.unwrap_or(0.0),
+        gamma: a.gamma,
+        widen: a.widen,
+        tau_lo: corrected.then_some(a.tau_lo),
+    };
     cert.validate(&settings).map_err(CliError::Usage)?;
     check_memory(&cert, &settings)?;
     if a.delta.is_none() {
-        let problem = DesignProblem::new(cert.formation.clone(), a.beta, None)?;
+        let frame = corrected.then_some(DelayFrame::TauLo(a.tau_lo));
+        let theorem = if corrected { Theorem::Corrected } else { Theorem::Paper };
+        let problem = DesignProblem::new(cert.formation.clone(), a.beta, None)?.with_theorem(theorem, frame)?;
         let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
-        cert.delta = max_delay(&problem, gain, &options, &mut |_| {})?.delta_max;
+        let report = max_delay(&problem, gain, &options, &mut |_| {})?;
+        if report.certificate.is_none() {
+            return Err(CliError::Usage(format!(
+                "the {theorem} theorem certifies no delay interval for K = {gain:e}, β = {} (from τ_lo = {} s): give --delta, or a smaller --beta, --gain or --tau-lo",
+                a.beta, a.tau_lo
+            )));
+        }
+        cert.delta = report.delta_max;
         cert.validate(&settings).map_err(CliError::Usage)?;
         check_memory(&cert, &settings)?;
     }
@@ -169,12 +196,23 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             outcome.message, outcome.simulations, elapsed, per_minute
         )
         .ok();
-        writeln!(
-            o,
-            "  worst metric {:.5e} (decay rate of ‖ē‖ for theorem2, position gap for frame-invariance)",
-            outcome.worst_metric
-        )
-        .ok();
+        let meaning = match (property, cert.tau_lo) {
+            (Property::Theorem2, Some(lo)) => format!(
+                "max J(t)e^(2βt)/J(0) over the runs where Assumption 1′ held, Theorem 2′ on [{lo}, {}] s",
+                lo + cert.delta
+            ),
+            (Property::Theorem2, None) => "decay rate of ‖ē‖, the paper's Theorem 2".into(),
+            (Property::FrameInvariance, _) => "position gap".into(),
+        };
+        writeln!(o, "  worst metric {:.5e} ({meaning})", outcome.worst_metric).ok();
+        if let Some(k) = outcome.assumption_failed {
+            writeln!(
+                o,
+                "  Assumption 1′ failed along {k} of {} cases (they neither refute nor confirm)",
+                outcome.simulations
+            )
+            .ok();
+        }
         if let Some((case, m)) = &outcome.counterexample {
             writeln!(
                 o,

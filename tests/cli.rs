@@ -282,3 +282,38 @@ fn design_commands_refuse_impossible_h_oversized_lmis_and_conflicting_formations
     assert_eq!(o.status.code(), Some(2));
     assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
 }
+
+#[test]
+fn fuzz_tests_theorem_2_prime_by_default_on_its_certified_interval() {
+    let dir = scratch("fuzz-corrected");
+    let out = dir.join("out");
+    let o = pfc(&["fuzz", "--property", "theorem2", "--budget", "6", "--out", out.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["certified"]["tau_lo"], 0.0, "Theorem 2′'s interval starts at --tau-lo (default 0)");
+    let delta = r["certified"]["delta"].as_f64().unwrap();
+    assert!(delta > 10.0 && delta < 40.0, "δ′ of N = 4, K = 5e-3: {delta}");
+    assert!(r["outcome"]["assumption_failed"].is_u64());
+    assert!(!r["outcome"]["failed"].as_bool().unwrap());
+    let replay = pfc(&[
+        "simulate",
+        "--scenario",
+        out.join("worst.toml").to_str().unwrap(),
+        "--out",
+        dir.join("sim").to_str().unwrap(),
+    ]);
+    assert!(replay.status.success(), "{}", String::from_utf8_lossy(&replay.stderr));
+    let o = pfc(&[
+        "fuzz",
+        "--property",
+        "theorem2",
+        "--budget",
+        "2",
+        "--tau-lo",
+        "150",
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("certifies no delay interval"));
+}

@@ -8,7 +8,15 @@ fn settings(budget: u32) -> FuzzSettings {
 }
 
 fn planted(gamma: f64) -> Certified {
-    Certified { formation: Formation::circle(4, 6.0).unwrap(), gain: 5e-3, beta: 0.01, delta: 10.0, gamma, widen: 1.0 }
+    Certified {
+        formation: Formation::circle(4, 6.0).unwrap(),
+        gain: 5e-3,
+        beta: 0.01,
+        delta: 10.0,
+        gamma,
+        widen: 1.0,
+        tau_lo: None,
+    }
 }
 
 #[test]

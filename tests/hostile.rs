@@ -257,7 +257,21 @@ fn a_replay_header_in_another_pair_order_is_rejected() {
 fn fuzz_exits_with_code_1_when_its_property_fails_and_names_beta() {
     let dir = scratch("fuzz");
     let out = dir.join("out");
-    let args = ["fuzz", "--property", "theorem2", "--gamma", "0", "--gain", "5e-3", "--delta", "10", "--budget", "16"];
+    let args = [
+        "fuzz",
+        "--property",
+        "theorem2",
+        "--theorem",
+        "paper",
+        "--gamma",
+        "0",
+        "--gain",
+        "5e-3",
+        "--delta",
+        "10",
+        "--budget",
+        "16",
+    ];
     let mut all = args.to_vec();
     all.extend(["--dt", "0.05", "--out", out.to_str().unwrap()]);
     let o = pfc(&all);

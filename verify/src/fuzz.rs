@@ -130,6 +130,13 @@ pub struct Certified {
     pub gamma: f64,
     /// Delays are drawn from an interval this many times wider than δ (1 = as certified).
     pub widen: f64,
+    /// `Some(τ_lo)`: the certificate is Theorem 2′'s, on `[τ_lo, τ_lo + δ]`. Every case then uses
+    /// that interval, starts near the formation, and is judged by Theorem 2′'s conclusion
+    /// `J(t) ≤ e^{−2βt}J(0)` where Assumption 1′ held along the run (runs where it failed can
+    /// neither refute nor confirm, and are counted). `None`: the paper's Theorem 2 (δ only), with
+    /// τ_lo drawn from [0, 200) s and the decay rate judged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tau_lo: Option<f64>,
 }
 
 /// What the fuzzer tests.
@@ -185,6 +192,9 @@ pub struct FuzzOutcome {
     /// Why the runner aborted before its budget, if it did.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub aborted: Option<String>,
+    /// Theorem 2′ cases where Assumption 1′ failed along the run (they neither refute nor confirm).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub assumption_failed: Option<u32>,
 }
 
 fn seed_bytes(seed: u64) -> [u8; 32] {
@@ -270,6 +280,25 @@ impl Certified {
         (trial.rate.unwrap_or(f64::NEG_INFINITY), tr)
     }
 
+    /// Simulates a Theorem-2′ case (near-formation start, recorded delays): its envelope,
+    /// Assumption 1′ and the run, as the Theorem 2′ checker measures them.
+    pub fn corrected_trial(
+        &self,
+        case: &Case,
+        s: &FuzzSettings,
+    ) -> pfc_models::Result<(crate::theorem2_corrected::Trial, Trajectory, pfc_models::System)> {
+        let bounds = self.bounds(case);
+        let kind = DelayKind::Pattern(case.genome.pattern(bounds, s.dt));
+        let t2c = crate::theorem2_corrected::Case {
+            name: "fuzz",
+            formation: self.formation.clone(),
+            gain: self.gain,
+            dt: s.dt,
+        };
+        let start = crate::theorem2_corrected::Start::NearFormation;
+        crate::theorem2_corrected::run_trial_with_gamma(&t2c, bounds, &kind, start, case.seed, self.gamma)
+    }
+
     /// Simulates a case; returns its measured trial (`rate` is `None` when none could be fitted) and the run.
     pub fn trial(&self, case: &Case, s: &FuzzSettings, record: bool) -> (DecayTrial, Trajectory) {
         let setup = self.setup(case, s);
@@ -288,8 +317,14 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
     let n = cert.formation.n();
     let pairs = n * (n - 1);
     let steps = (s.duration / s.dt) as u32;
-    let strategy = (delay_genome(pairs, steps), any::<u64>(), 0.0..TAU_LO_MAX)
-        .prop_map(|(genome, seed, tau_lo)| Case { genome, seed: seed % 1_000_000, tau_lo });
+    let fixed = cert.tau_lo;
+    let strategy =
+        (delay_genome(pairs, steps), any::<u64>(), 0.0..TAU_LO_MAX).prop_map(move |(genome, seed, tau_lo)| Case {
+            genome,
+            seed: seed % 1_000_000,
+            tau_lo: fixed.unwrap_or(tau_lo),
+        });
+    let assumption_failed = RefCell::new(0u32);
     let config = Config {
         cases: s.budget,
         failure_persistence: None,
@@ -304,6 +339,17 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
     // The metric, whether the property holds, and whether it could be measured at all.
     let metric = |case: &Case| -> (f64, bool, bool) {
         match property {
+            Property::Theorem2 if cert.tau_lo.is_some() => match cert.corrected_trial(case, s) {
+                Ok((t, _, _)) => {
+                    if !t.assumption_holds() {
+                        // neither refutes nor confirms: the neutral envelope 1 (its value at t = 0)
+                        *assumption_failed.borrow_mut() += 1;
+                        return (-1.0, true, true);
+                    }
+                    (-t.envelope, !t.refutes(), !t.diverged)
+                }
+                Err(_) => (f64::NAN, true, false),
+            },
             Property::Theorem2 => {
                 let (trial, _) = cert.trial(case, s, false);
                 let rate = if trial.diverged { f64::NEG_INFINITY } else { trial.rate.unwrap_or(f64::NAN) };
@@ -343,7 +389,8 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
         }
         Err(TestError::Abort(why)) => (false, None, format!("aborted: {why}"), Some(why.to_string())),
     };
-    let sign = if property == Property::FrameInvariance { -1.0 } else { 1.0 };
+    let corrected = property == Property::Theorem2 && cert.tau_lo.is_some();
+    let sign = if property == Property::FrameInvariance || corrected { -1.0 } else { 1.0 };
     FuzzOutcome {
         property,
         trials: s.budget,
@@ -355,6 +402,7 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
         message,
         unmeasured: unmeasured.into_inner(),
         aborted,
+        assumption_failed: corrected.then(|| assumption_failed.into_inner()),
     }
 }
 
@@ -387,8 +435,21 @@ fn frame_gap(cert: &Certified, case: &Case, s: &FuzzSettings) -> f64 {
 /// Files that replay a case: a scenario TOML and its delay CSV (named `<name>.delays.csv`).
 pub fn replay_files(cert: &Certified, case: &Case, s: &FuzzSettings, name: &str) -> Vec<(String, String)> {
     let setup = cert.setup(case, s);
-    let (_, tr) = cert.rate(case, s, true);
     let csv_name = format!("{name}.delays.csv");
+    if cert.tau_lo.is_some() {
+        // Theorem 2′ cases start near the formation: the scenario carries the start points.
+        if let Ok((_, tr, system)) = cert.corrected_trial(case, s) {
+            let (mut file, csv) = setup.scenario(name, case.seed, &tr, &csv_name);
+            file.initial = pfc_models::scenario::InitialSpec {
+                kind: "points".into(),
+                seed: None,
+                d_max: None,
+                points: Some(system.initial.iter().map(|p| [p.x, p.y]).collect()),
+            };
+            return vec![(format!("{name}.toml"), file.to_toml()), (csv_name, csv)];
+        }
+    }
+    let (_, tr) = cert.rate(case, s, true);
     let (file, csv) = setup.scenario(name, case.seed, &tr, &csv_name);
     vec![(format!("{name}.toml"), file.to_toml()), (csv_name, csv)]
 }
@@ -629,7 +690,7 @@ pub fn check(profile: crate::Profile) -> crate::ClaimReport {
     };
     let budget = profile.pick(24, 300);
     let settings = FuzzSettings { budget, seed: 1, duration: 300.0, dt: 0.02, rate_tolerance: 0.02 * beta };
-    let cert = Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0 };
+    let cert = Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0, tau_lo: None };
     let random = run(Property::Theorem2, &cert, &settings, &mut |_| {});
     let fixed = random_search(&cert, &settings, &mut |_| {});
     let fixed_interval = fixed.worst_rate;

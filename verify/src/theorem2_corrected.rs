@@ -246,12 +246,24 @@ pub fn run_trial(
     start: Start,
     seed: u64,
 ) -> pfc_models::Result<(Trial, Trajectory, System)> {
+    run_trial_with_gamma(case, bounds, kind, start, seed, 1.0)
+}
+
+/// [`run_trial`] with the controller's γ (1 as Theorem 2′ assumes; 0 plants a bug).
+pub fn run_trial_with_gamma(
+    case: &Case,
+    bounds: DelayBounds,
+    kind: &DelayKind,
+    start: Start,
+    seed: u64,
+    gamma: f64,
+) -> pfc_models::Result<(Trial, Trajectory, System)> {
     let f = &case.formation;
     let system = System {
         formation: f.clone(),
         frames: Frames::seeded(f.n(), seed),
         initial: start.positions(f, seed),
-        controller: Controller::new(case.gain, 1.0, PerpConvention::Corrected, bounds)?,
+        controller: Controller::new(case.gain, gamma, PerpConvention::Corrected, bounds)?,
         history: InitialHistory::AtRest,
         duration: (3.0 * bounds.hi()).max(300.0),
         dt: case.dt,
