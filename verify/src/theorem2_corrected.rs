@@ -593,10 +593,83 @@ pub fn check(profile: Profile) -> ClaimReport {
     }
     let coverage = section6_coverage(profile);
     let designs = corrected_designs(profile);
+    let fuzzed = fuzz_cases(&results, profile.pick(8, 32));
     let mut c = report(profile, &results);
+    add_fuzz(&mut c, &fuzzed);
     add_designs(&mut c, &designs);
     add_coverage(&mut c, &coverage);
     c
+}
+
+/// The fuzzer (`fuzz --theorem corrected`) on every certified interval: proptest-generated
+/// delay patterns, near-formation starts, Theorem 2′'s conclusion judged where Assumption 1′ held.
+/// One fuzzed interval: its name, the outcome, and the replay files of a counterexample.
+pub type Fuzzed = (String, crate::fuzz::FuzzOutcome, Vec<(String, String)>);
+
+pub fn fuzz_cases(results: &[CaseResult], budget: u32) -> Vec<Fuzzed> {
+    let mut out = Vec::new();
+    for (r, case) in results.iter().filter_map(|r| r.certified.map(|c| (r, c))) {
+        let formation = match r.n {
+            12 => Formation::twelve(),
+            n => Formation::circle(n, 6.0).expect("valid"),
+        };
+        let cert = crate::fuzz::Certified {
+            formation,
+            gain: r.gain,
+            beta: BETA,
+            delta: case.0,
+            gamma: 1.0,
+            widen: 1.0,
+            tau_lo: Some(case.1),
+        };
+        let dt = if r.n > 6 { 0.05 } else { 0.02 };
+        let settings = crate::fuzz::FuzzSettings { budget, seed: 11, duration: 300.0, dt, rate_tolerance: 0.0 };
+        let outcome = crate::fuzz::run(crate::fuzz::Property::Theorem2, &cert, &settings, &mut |_| {});
+        let replay = outcome.counterexample.as_ref().map_or_else(Vec::new, |(case, _)| {
+            crate::fuzz::replay_files(&cert, case, &settings, "theorem2-corrected-fuzz")
+        });
+        out.push((format!("{}, {}", r.case, r.placement.label()), outcome, replay));
+    }
+    out
+}
+
+fn add_fuzz(c: &mut ClaimReport, fuzzed: &[Fuzzed]) {
+    let mut rows = Vec::new();
+    for (name, o, _) in fuzzed {
+        let failed_assumption = o.assumption_failed.unwrap_or(0);
+        rows.push(vec![
+            name.clone(),
+            o.simulations.to_string(),
+            format!("{} of {}", o.simulations.saturating_sub(failed_assumption), o.simulations),
+            sig(o.worst_metric, 4),
+            if o.failed { "FAILED".into() } else { "passed".into() },
+            o.unmeasured.len().to_string(),
+        ]);
+    }
+    c.tables.push(Table {
+        caption: "The fuzzer on every certified interval (proptest delay patterns, near-formation starts): Theorem 2′'s conclusion where Assumption 1′ held".into(),
+        header: ["case", "simulations", "Assumption 1′ held", "max envelope", "property", "unmeasured"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    });
+    if let Some((name, o, replay)) = fuzzed.iter().find(|(_, o, _)| o.failed) {
+        c.verdict = Verdict::Refuted {
+            counterexample: Counterexample {
+                description: format!(
+                    "the fuzzer found a case violating Theorem 2′'s conclusion on {name}: {}",
+                    o.message
+                ),
+                scenario: replay.first().map(|(_, toml)| toml.clone()),
+                replay: replay.get(1).cloned(),
+                ..Counterexample::default()
+            },
+        };
+    } else if fuzzed.iter().any(|(_, o, _)| !o.unmeasured.is_empty() || o.aborted.is_some())
+        && c.verdict == Verdict::Verified
+    {
+        c.verdict = Verdict::Inconclusive { why: "fuzz runs could not be measured (see the fuzz table)".into() };
+    }
 }
 
 fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
