@@ -315,7 +315,7 @@ pub fn measure(tr: &Trajectory, system: &System, kind: DelayKind, start: Start, 
 /// positions, `v^τ_i` for agent i's delayed measurement set `q_ki(t − τ_ki(t))`;
 /// `‖ρ_i‖ = H‖e^{iα^τ_i} − e^{iα}‖` with `α^τ_i` the controller's own angle turned into the
 /// global frame.
-fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64) {
+pub fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64) {
     let f = &system.formation;
     let n = f.n();
     let pairs = f.pairs();
@@ -594,8 +594,10 @@ pub fn check(profile: Profile) -> ClaimReport {
     let coverage = section6_coverage(profile);
     let designs = corrected_designs(profile);
     let fuzzed = fuzz_cases(&results, profile.pick(8, 32));
+    let lemma2 = lemma2_counterexample();
     let mut c = report(profile, &results);
     add_fuzz(&mut c, &fuzzed);
+    add_lemma2_counterexample(&mut c, &lemma2);
     add_designs(&mut c, &designs);
     add_coverage(&mut c, &coverage);
     c
@@ -914,5 +916,48 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
         log_y: false,
         kind: FigureKind::Lines,
         series,
+    }
+}
+
+/// The committed Lemma-2 counterexample (`counterexamples/lemma2.toml`, its replay CSV) and the
+/// H at which the paper's (20) fails there.
+const LEMMA2_SCENARIO: &str = include_str!("../../counterexamples/lemma2.toml");
+const LEMMA2_REPLAY: &str = include_str!("../../counterexamples/lemma2-adversary.csv");
+const LEMMA2_H: f64 = 73.1241;
+
+/// Lemma 2′'s ρ bound on the committed Lemma-2 counterexample: `(min A1′ ratio, max ρ ratio
+/// where A1′ holds at the step)` at the H of that counterexample.
+pub fn lemma2_counterexample() -> Result<(f64, f64), String> {
+    let scenario = pfc_models::scenario::ScenarioFile::parse(LEMMA2_SCENARIO).map_err(|e| e.to_string())?;
+    let run = crate::lemma2::run::rerun(&scenario, Some(LEMMA2_REPLAY)).map_err(|e| e.to_string())?;
+    Ok(assumption_and_rho(&run.trajectory, &run.system, LEMMA2_H))
+}
+
+fn add_lemma2_counterexample(c: &mut ClaimReport, r: &Result<(f64, f64), String>) {
+    match r {
+        Ok((assumption, holding)) => {
+            c.numbers.insert("lemma2_counterexample_min_assumption_ratio".into(), *assumption);
+            c.numbers.insert("lemma2_counterexample_rho_ratio_where_assumption_holds".into(), *holding);
+            c.notes.push(format!(
+                "The committed Lemma-2 counterexample (where ‖ρ_i‖/‖ξ_i‖ of (20) reaches 3.0, H = {LEMMA2_H}): Lemma 2′'s ratio ‖ρ_i‖/‖v^τ_i − v‖ is at most {} at the steps where Assumption 1′ holds; the smallest ½(|v^τ_i| + |v|)/H along the run is {}{}.",
+                sig(*holding, 4),
+                sig(*assumption, 3),
+                if *assumption < 1.0 { ", so Assumption 1′ fails on part of that run and the theorem makes no claim there" } else { "" }
+            ));
+            if *holding > 1.0 {
+                c.verdict = Verdict::Refuted {
+                    counterexample: Counterexample {
+                        description: format!("Lemma 2′'s ρ bound fails on the committed Lemma-2 counterexample: ratio {holding} > 1 where Assumption 1′ holds"),
+                        scenario: Some(LEMMA2_SCENARIO.into()),
+                        replay: Some(("lemma2-adversary.csv".into(), LEMMA2_REPLAY.into())),
+                        ..Counterexample::default()
+                    },
+                };
+            }
+        }
+        Err(e) => {
+            c.notes.push(format!("The committed Lemma-2 counterexample could not be replayed: {e}."));
+            c.verdict = Verdict::Inconclusive { why: format!("the Lemma-2 counterexample could not be replayed: {e}") };
+        }
     }
 }

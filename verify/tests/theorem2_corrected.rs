@@ -55,3 +55,13 @@ fn the_paper_theorem_exceeds_the_constant_delay_ceiling_where_theorem_2_prime_ce
     let corrected = check_case(&Case { name: "N=4", formation: f, gain: 5e-3, dt: 0.05 }, Placement::Mean(150.0), 0, 1);
     assert!(corrected.certified.is_none_or(|(d, _, _)| d <= ceiling));
 }
+
+/// Lemma 2′'s bound holds on the committed counterexample of the paper's (20), wherever
+/// Assumption 1′ holds on it.
+#[test]
+fn lemma2_prime_bound_holds_on_the_committed_lemma2_counterexample() {
+    let (assumption, ratio) = pfc_verify::theorem2_corrected::lemma2_counterexample().unwrap();
+    assert!(ratio <= 1.0, "ratio {ratio}");
+    assert!(assumption.is_finite());
+    eprintln!("lemma2 counterexample: min A1' ratio {assumption}, max rho ratio {ratio}");
+}
