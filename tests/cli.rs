@@ -1,49 +1,12 @@
 //! The command-line program end to end: outputs, JSON, and bad input.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn pfc(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_pfc")).args(args).output().expect("the binary runs")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("pfc-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-const SHORT: &str = r#"
-name = "short"
-[formation]
-kind = "circle"
-n = 4
-radius = 6.0
-[frames]
-kind = "seeded"
-seed = 1
-[initial]
-kind = "paper"
-seed = 1
-[controller]
-gain = 5e-3
-gamma = 1.0
-[delay]
-lo = 12.0
-hi = 18.0
-pattern = "random"
-seed = 2
-dwell = 1.0
-[simulation]
-duration = 30.0
-dt = 0.05
-"#;
+mod common;
+use common::{pfc, scratch, write, SHORT};
 
 fn write_scenario(dir: &Path, text: &str) -> String {
-    let path = dir.join("s.toml");
-    std::fs::write(&path, text).unwrap();
-    path.display().to_string()
+    write(dir, "s.toml", text)
 }
 
 #[test]

@@ -1,56 +1,12 @@
 //! Hostile input is refused: unsafe names, mixed output folders, inputs that would
 //! exhaust memory or never end, unwritable stdout, and silent wrong successes.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn pfc_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pfc")).args(args).current_dir(dir).output().expect("the binary runs")
-}
-
-fn pfc(args: &[&str]) -> Output {
-    pfc_in(Path::new("."), args)
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("pfc-hostile-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-const SHORT: &str = r#"
-name = "short"
-[formation]
-kind = "circle"
-n = 4
-radius = 6.0
-[frames]
-kind = "seeded"
-seed = 1
-[initial]
-kind = "paper"
-seed = 1
-[controller]
-gain = 5e-3
-gamma = 1.0
-[delay]
-lo = 12.0
-hi = 18.0
-pattern = "random"
-seed = 2
-dwell = 1.0
-[simulation]
-duration = 30.0
-dt = 0.05
-"#;
-
-fn write(dir: &Path, file: &str, text: &str) -> String {
-    let path = dir.join(file);
-    std::fs::write(&path, text).unwrap();
-    path.display().to_string()
-}
+mod common;
+use common::{pfc, pfc_in, scratch, write, SHORT};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
