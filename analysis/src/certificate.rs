@@ -114,12 +114,12 @@ impl Certificate {
     pub fn from_json(text: &str) -> Result<Self> {
         let value: serde_json::Value = serde_json::from_str(text)
             .map_err(|e| AnalysisError::Certificate(format!("not a certificate (not JSON): {e}")))?;
-        const FIELDS: [&str; 12] =
-            ["theorem", "tau_lo", "tau_hi", "N", "K", "beta", "delta", "H", "points", "mu", "mus", "S"];
+        const FIELDS: [&str; 13] =
+            ["theorem", "tau_lo", "tau_hi", "N", "K", "beta", "delta", "H", "points", "mu", "mus", "S", "S_lambda"];
         if let Some(object) = value.as_object() {
-            if let Some(unknown) = object.keys().find(|k| !FIELDS.contains(&k.as_str()) && *k != "S_lambda") {
+            if let Some(unknown) = object.keys().find(|k| !FIELDS.contains(&k.as_str())) {
                 return Err(AnalysisError::Certificate(format!(
-                    "unknown field \"{unknown}\" (the fields are {}, S_lambda)",
+                    "unknown field \"{unknown}\" (the fields are {})",
                     FIELDS.join(", ")
                 )));
             }

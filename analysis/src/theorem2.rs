@@ -6,8 +6,8 @@ use crate::check::{check_negative_definite, Check};
 use crate::decomposition::{Formulation, LmiSystem};
 use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, check_tau_lo, AnalysisError, Result};
 use crate::lemma2::Lemma2;
-use crate::omega::omega;
-use crate::omega_corrected::{omega_corrected, CorrectedData};
+use crate::omega::{omega, omega_size};
+use crate::omega_corrected::{omega_corrected, omega_corrected_size, CorrectedData};
 use crate::sdp::{SdpOutcome, SdpSettings};
 use crate::search::Decision;
 use crate::theorem::Theorem;
@@ -117,9 +117,9 @@ pub fn lmi_memory_estimate(n: usize, formulation: Formulation, theorem: Theorem)
     let nf = n as f64;
     let pairs = nf * (nf - 1.0);
     let literal = match theorem {
-        Theorem::Paper => 6.0 * pairs + 3.0 * nf,
-        Theorem::Corrected => 8.0 * pairs + 2.0 * nf,
-    };
+        Theorem::Paper => omega_size(n),
+        Theorem::Corrected => omega_corrected_size(n),
+    } as f64;
     let largest = match formulation {
         Formulation::Full => literal,
         Formulation::Unsplit => 5.0 * nf,

@@ -66,6 +66,18 @@ pub fn classify(results: Vec<(DelayKind, u64, Result<DecayTrial, String>)>) -> (
     (ok, failed)
 }
 
+/// A section's line on failed runs: `"Failed runs: k of n simulations{context} gave no usable
+/// decay rate: …."`, `None` when there were none.
+pub fn failed_runs_note(failed: &[String], runs: usize, context: &str) -> Option<String> {
+    (!failed.is_empty()).then(|| {
+        format!(
+            "Failed runs: {} of {runs} simulations{context} gave no usable decay rate: {}.",
+            failed.len(),
+            failed.join("; ")
+        )
+    })
+}
+
 /// The fixed part of every trial: formation, gain, interval, horizon.
 #[derive(Debug, Clone)]
 pub struct TrialSetup {

@@ -562,14 +562,7 @@ pub struct FuzzEvidence {
 
 /// The section's line on failed runs, `None` when every simulation gave a rate.
 pub fn failed_runs_note(e: &FuzzEvidence) -> Option<String> {
-    (!e.failed.is_empty()).then(|| {
-        format!(
-            "Failed runs: {} of {} simulations gave no usable decay rate: {}.",
-            e.failed.len(),
-            e.runs,
-            e.failed.join("; ")
-        )
-    })
+    crate::decay::failed_runs_note(&e.failed, e.runs as usize, "")
 }
 
 /// The verdict the evidence supports: a checker that misses the planted bug, or a simulator

@@ -15,7 +15,8 @@ const BETA: f64 = 0.01;
 /// A fitted rate counts as below β only beyond this relative slack (fit noise, O(dt)).
 const RATE_SLACK: f64 = 0.02;
 
-/// One certified case of the check.
+/// One formation, gain and simulation step (of this check and of Theorem 2′'s).
+#[derive(Debug, Clone)]
 pub struct Case {
     pub name: &'static str,
     pub formation: Formation,
@@ -120,14 +121,7 @@ impl Evidence {
 
 /// The section's line on failed runs, `None` when every simulation gave a rate.
 pub fn failed_runs_note(e: &Evidence) -> Option<String> {
-    (!e.failed.is_empty()).then(|| {
-        format!(
-            "Failed runs: {} of {} simulations at certified intervals gave no usable decay rate: {}.",
-            e.failed.len(),
-            e.runs,
-            e.failed.join("; ")
-        )
-    })
+    crate::decay::failed_runs_note(&e.failed, e.runs, " at certified intervals")
 }
 
 /// The verdict the evidence supports: refuted only by a counterexample that replays, verified
@@ -211,7 +205,7 @@ fn rate_of(t: &DecayTrial) -> f64 {
     t.rate.unwrap_or(f64::NEG_INFINITY)
 }
 
-fn kind_label(k: &DelayKind) -> String {
+pub(crate) fn kind_label(k: &DelayKind) -> String {
     match k {
         DelayKind::Pattern(p) => format!("{p:?}").chars().take(60).collect(),
         DelayKind::Adversary { every } => format!("greedy adversary, decides every {every} steps"),

@@ -14,7 +14,7 @@
 
 use crate::adversary::GreedyAdversary;
 use crate::decay::{trial_kinds, DelayKind};
-use crate::theorem2::constant_delay_rate;
+use crate::theorem2::{constant_delay_rate, kind_label};
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 use pfc_analysis::gains::omega_gain;
 use pfc_analysis::{lmi_settings, max_delay, max_rate, synthesize, DelayFrame, DesignProblem, SearchOptions, Theorem};
@@ -34,14 +34,7 @@ pub const ENVELOPE_SLACK: f64 = 0.01;
 /// A constant-delay root counts as right of −β only beyond this relative slack (Newton's tolerance).
 const ROOT_SLACK: f64 = 1e-6;
 
-/// One formation and gain.
-#[derive(Debug, Clone)]
-pub struct Case {
-    pub name: &'static str,
-    pub formation: Formation,
-    pub gain: f64,
-    pub dt: f64,
-}
+pub use crate::theorem2::Case;
 
 /// Where the interval sits: from τ_lo = 0 (τ̄ = δ/2), or centred on a mean delay.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -222,10 +215,8 @@ impl Trial {
 /// Everything measured for one (case, placement).
 #[derive(Debug, Clone)]
 pub struct CaseResult {
-    pub case: String,
+    pub case: Case,
     pub placement: Placement,
-    pub n: usize,
-    pub gain: f64,
     /// `(δ′_max, τ_lo, τ_hi)`, `None` when Theorem 2′ certifies no interval.
     pub certified: Option<(f64, f64, f64)>,
     /// The paper's Theorem 2 on the same placement, for comparison (`None`: nothing certified).
@@ -413,12 +404,27 @@ pub fn weighted_lemma1(beta: f64, lo: f64, hi: f64, seed: u64) -> (f64, f64) {
 
 /// Runs the check of one (case, placement).
 pub fn check_case(case: &Case, placement: Placement, budget: usize, seed: u64) -> CaseResult {
+    check_case_with(case, placement, budget, seed, &paper_delta(case))
+}
+
+/// The paper's δ_max for a case. Its LMI depends on δ alone, so one search serves every
+/// placement (each capped at the largest δ it admits).
+fn paper_delta(case: &Case) -> Result<Option<f64>, String> {
+    certified(&case.formation, case.gain, Placement::FromZero, Theorem::Paper).map(|c| c.map(|c| c.0))
+}
+
+/// [`check_case`] with the paper's δ_max already searched.
+fn check_case_with(
+    case: &Case,
+    placement: Placement,
+    budget: usize,
+    seed: u64,
+    paper: &Result<Option<f64>, String>,
+) -> CaseResult {
     let a = case.formation.n() as f64 * case.gain;
     let mut result = CaseResult {
-        case: case.name.into(),
+        case: case.clone(),
         placement,
-        n: case.formation.n(),
-        gain: case.gain,
         certified: None,
         paper: None,
         ceiling: constant_delay_ceiling(a, placement),
@@ -430,8 +436,8 @@ pub fn check_case(case: &Case, placement: Placement, budget: usize, seed: u64) -
         Ok(c) => result.certified = c,
         Err(e) => result.failures.push(format!("δ′ search failed: {e}")),
     }
-    match certified(&case.formation, case.gain, placement, Theorem::Paper) {
-        Ok(c) => result.paper = c.map(|c| c.0),
+    match paper {
+        Ok(d) => result.paper = d.map(|d| d.min(placement.cap())),
         Err(e) => result.failures.push(format!("the paper's δ search failed: {e}")),
     }
     let Some((delta, lo, hi)) = result.certified else { return result };
@@ -454,13 +460,6 @@ pub fn check_case(case: &Case, placement: Placement, budget: usize, seed: u64) -
     result
 }
 
-fn kind_label(kind: &DelayKind) -> String {
-    match kind {
-        DelayKind::Pattern(p) => format!("{p:?}").split([' ', '{']).next().unwrap_or("pattern").to_string(),
-        DelayKind::Adversary { every } => format!("greedy adversary (every {every} steps)"),
-    }
-}
-
 /// The verdict from the evidence: refuted by a trial where Assumption 1′ held and J left its
 /// envelope, or by a constant-delay root right of −β inside a certified interval; inconclusive
 /// on any failure, with no certified interval, or when fewer than half the trials satisfy
@@ -473,7 +472,7 @@ pub fn verdict(results: &[CaseResult]) -> Verdict {
                     counterexample: Counterexample {
                         description: format!(
                             "{} at {}: δ′_max = {delta:.4} s certified on [{lo:.4}, {hi:.4}] s, yet with every delay constant at τ = {tau:.4} s the loop's rightmost root has real part {:.4e} > −β",
-                            r.case, r.placement.label(), -rate
+                            r.case.name, r.placement.label(), -rate
                         ),
                         ..Counterexample::default()
                     },
@@ -485,7 +484,7 @@ pub fn verdict(results: &[CaseResult]) -> Verdict {
                 counterexample: Counterexample {
                     description: format!(
                         "{} at {}: trial {} from the {} (seed {}) has max J(t)e^(2βt)/J(0) = {:.4} > 1 with Assumption 1′ holding (min ratio {:.4}); replay with `cargo test -p pfc-verify --test theorem2_corrected`",
-                        r.case, r.placement.label(), kind_label(&t.kind), t.start.label(), t.seed, t.envelope, t.assumption
+                        r.case.name, r.placement.label(), kind_label(&t.kind), t.start.label(), t.seed, t.envelope, t.assumption
                     ),
                     ..Counterexample::default()
                 },
@@ -514,7 +513,7 @@ pub fn verdict(results: &[CaseResult]) -> Verdict {
         return Verdict::Inconclusive {
             why: format!(
                 "{} at {}: δ′_max exceeds the constant-delay ceiling on the grid",
-                r.case,
+                r.case.name,
                 r.placement.label()
             ),
         };
@@ -587,8 +586,9 @@ pub fn check(profile: Profile) -> ClaimReport {
     let budget = profile.pick(8, 8);
     let mut results = Vec::new();
     for case in cases(profile) {
+        let paper = paper_delta(&case);
         for placement in placements(profile) {
-            results.push(check_case(&case, placement, budget, 7));
+            results.push(check_case_with(&case, placement, budget, 7, &paper));
         }
     }
     let coverage = section6_coverage(profile);
@@ -610,27 +610,23 @@ pub type Fuzzed = (String, crate::fuzz::FuzzOutcome, Vec<(String, String)>);
 
 pub fn fuzz_cases(results: &[CaseResult], budget: u32) -> Vec<Fuzzed> {
     let mut out = Vec::new();
-    for (r, case) in results.iter().filter_map(|r| r.certified.map(|c| (r, c))) {
-        let formation = match r.n {
-            12 => Formation::twelve(),
-            n => Formation::circle(n, 6.0).expect("valid"),
-        };
+    for (r, (delta, tau_lo, _)) in results.iter().filter_map(|r| r.certified.map(|c| (r, c))) {
         let cert = crate::fuzz::Certified {
-            formation,
-            gain: r.gain,
+            formation: r.case.formation.clone(),
+            gain: r.case.gain,
             beta: BETA,
-            delta: case.0,
+            delta,
             gamma: 1.0,
             widen: 1.0,
-            tau_lo: Some(case.1),
+            tau_lo: Some(tau_lo),
         };
-        let dt = if r.n > 6 { 0.05 } else { 0.02 };
-        let settings = crate::fuzz::FuzzSettings { budget, seed: 11, duration: 300.0, dt, rate_tolerance: 0.0 };
+        let settings =
+            crate::fuzz::FuzzSettings { budget, seed: 11, duration: 300.0, dt: r.case.dt, rate_tolerance: 0.0 };
         let outcome = crate::fuzz::run(crate::fuzz::Property::Theorem2, &cert, &settings, &mut |_| {});
         let replay = outcome.counterexample.as_ref().map_or_else(Vec::new, |(case, _)| {
             crate::fuzz::replay_files(&cert, case, &settings, "theorem2-corrected-fuzz")
         });
-        out.push((format!("{}, {}", r.case, r.placement.label()), outcome, replay));
+        out.push((format!("{}, {}", r.case.name, r.placement.label()), outcome, replay));
     }
     out
 }
@@ -771,7 +767,7 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     c.numbers.insert("trials".into(), trials.len() as f64);
     c.numbers.insert("trials_assumption_holds".into(), holding.len() as f64);
     for r in results {
-        let key = format!("{} {} delta_prime_max [s]", r.case, r.placement.label());
+        let key = format!("{} {} delta_prime_max [s]", r.case.name, r.placement.label());
         c.numbers.insert(key, r.certified.map_or(0.0, |x| x.0));
     }
     c.notes.push(format!(
@@ -843,7 +839,7 @@ fn case_table(results: &[CaseResult]) -> Table {
                     format!("{}{}", sig(p, 4), if above { " (above the ceiling)" } else { "" })
                 });
                 vec![
-                    r.case.clone(),
+                    r.case.name.to_string(),
                     r.placement.label(),
                     d,
                     interval,
@@ -868,7 +864,7 @@ fn trial_table(results: &[CaseResult]) -> Table {
             let min_rate = holding.iter().filter_map(|t| t.rate).fold(f64::INFINITY, f64::min);
             let min_a1 = ts.iter().map(|t| t.assumption).fold(f64::INFINITY, f64::min);
             rows.push(vec![
-                r.case.clone(),
+                r.case.name.to_string(),
                 r.placement.label(),
                 start.label().into(),
                 format!("{} of {}", holding.len(), ts.len()),
@@ -889,11 +885,11 @@ fn trial_table(results: &[CaseResult]) -> Table {
 
 fn delta_figure(results: &[CaseResult]) -> Figure {
     let mut series = Vec::new();
-    for name in results.iter().map(|r| r.case.clone()).collect::<std::collections::BTreeSet<_>>() {
+    for name in results.iter().map(|r| r.case.name).collect::<std::collections::BTreeSet<_>>() {
         let pts = |f: &dyn Fn(&CaseResult) -> Option<f64>| -> Vec<(f64, f64)> {
             results
                 .iter()
-                .filter(|r| r.case == name)
+                .filter(|r| r.case.name == name)
                 .filter_map(|r| {
                     let mean = match (r.placement, r.certified) {
                         (Placement::Mean(t), _) => t,
