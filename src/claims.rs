@@ -1,8 +1,12 @@
 //! The list of claim checkers the report runs, in the order the report shows them.
 
 use indicatif::{ProgressBar, ProgressStyle};
+use pfc_verify::design::EXAMPLE2_LABEL;
+use pfc_verify::findings::{CorrectedFindings, Findings, SearchCost};
+use pfc_verify::verdict::sig;
 use pfc_verify::{
-    conventions, corollary1, design, fuzz, lemma1, lemma2, section6, theorem2, theorem2_corrected, ClaimReport, Profile,
+    conventions, corollary1, design, fuzz, lemma1, lemma2, paper, section6, theorem2, theorem2_corrected, ClaimReport,
+    Profile,
 };
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -78,87 +82,70 @@ pub fn preamble() -> String {
         .to_string()
 }
 
-/// Every number the paper states, beside ours (taken from the checkers' reports by key).
-pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
-    use pfc_verify::verdict::sig;
-    let claim = |id: &str| claims.iter().find(|c| c.id == id);
-    let verdict = |id: &str| claim(id).map(|c| c.verdict.label());
-    let number = |id: &str, key: &str| claim(id).and_then(|c| c.numbers.get(key).copied());
-    let shown =
-        |v: Option<f64>, digits: usize| v.map_or("not computed (quick profile)".to_string(), |x| sig(x, digits));
-    let mut rows = Vec::new();
-    let corollary1 = verdict("corollary1").unwrap_or("not run");
-    for (n, paper) in [(4usize, "2.5e-3"), (6, "1.7e-3"), (8, "1.3e-3")] {
-        rows.push(vec![
-            format!("minimum gain β/N, N = {n} (Example 1)"),
-            paper.into(),
-            format!("β/N = {}", sig(0.01 / n as f64, 4)),
-            format!(
-                "Ω's leading block 2µ(β − NK) forbids K ≤ β/N; the Corollary 1 check of infeasibility below and \
-                 feasibility above (circles N = 4, 6, 8 and the 12-agent shape): {corollary1}"
-            ),
-        ]);
+/// The claims' typed findings, looked up by kind (not by a number's name).
+struct Found<'a>(&'a [ClaimReport]);
+
+impl<'a> Found<'a> {
+    fn first<T>(&self, pick: impl Fn(&'a ClaimReport) -> Option<T>) -> Option<T> {
+        self.0.iter().find_map(pick)
     }
-    for (name, beta, paper) in [
-        ("circle N = 4", 0.01, "5.0e-3"),
-        ("circle N = 6", 0.01, "3.3e-3"),
-        ("circle N = 8", 0.01, "2.6e-3"),
-        ("12 agents (shape differs)", 0.01, "1.7e-3"),
-        ("12 agents (shape differs)", 0.1, "1.6e-2"),
-    ] {
-        rows.push(vec![
-            format!("designed K, {name}, β = {beta}"),
-            paper.into(),
-            shown(number("designs", &format!("{name} β={beta} K")), 4),
-            "fast synthesis, H = Σ‖c_ji‖²".into(),
-        ]);
+
+    fn verdict(&self, id: &str) -> Option<&'static str> {
+        self.0.iter().find(|c| c.id == id).map(|c| c.verdict.label())
     }
-    rows.push(vec![
-        "LMI solves of Algorithms 1 + 2".into(),
-        "200–300".into(),
-        shown(number("algorithms", "printed: LMI solves"), 4),
-        "printed algorithms, N = 4, β = 0.01; Algorithm 1 walks in 1-s steps".into(),
-    ]);
-    rows.push(vec![
-        "iterations of Algorithm 2".into(),
-        "15–25".into(),
-        shown(number("algorithms", "printed: iterations"), 3),
-        "printed Algorithm 2, N = 4".into(),
-    ]);
-    for (case, n) in [("circle N=4, K=5.0e-3", 4), ("circle N=6, K=3.3e-3", 6), ("circle N=8, K=2.6e-3", 8)] {
-        let delta_max = number("theorem2", &format!("{case} δ_max [s]"));
-        rows.push(vec![
-            format!("simulated δ of Example 1, N = {n} (120–180 s), inside Theorem 2's certified interval"),
-            "60 s, implied certified".into(),
-            format!("δ_max = {} s", shown(delta_max, 4)),
-            match delta_max {
-                Some(d) if d < 60.0 => {
-                    "the paper's own simulation lies outside the interval its theorem certifies".into()
-                }
-                Some(_) => "inside the certified interval".into(),
-                None => "—".into(),
-            },
-        ]);
+
+    fn theorem2_interval(&self, n: usize, k: f64) -> Option<f64> {
+        self.first(|c| c.findings.theorem2_interval(n, k))
     }
-    rows.push(vec![
-        "γ = 0 unstable for delays above 150 s (any K > β/N)".into(),
-        "150 s".into(),
-        format!(
-            "π/(2β) = {} s",
-            shown(number("gamma0-unstable", "π/(2β) [s]: longest constant delay with a stable K > β/N"), 5)
-        ),
-        match verdict("gamma0-unstable") {
-            Some("refuted") => {
-                "constant delays between 150 s and π/(2β) are stable for K just above β/N (see that section)".into()
+
+    fn designed_gain(&self, n: usize, beta: f64) -> Option<f64> {
+        self.first(|c| c.findings.designed_gain(n, beta))
+    }
+
+    fn printed_cost(&self) -> Option<SearchCost> {
+        self.first(|c| match c.findings {
+            Findings::Algorithms { printed } => printed,
+            _ => None,
+        })
+    }
+
+    fn gamma0(&self) -> Option<(f64, &'static str)> {
+        self.first(|c| match c.findings {
+            Findings::Gamma0 { longest_stable_constant_delay } => {
+                Some((longest_stable_constant_delay, c.verdict.label()))
             }
-            Some(label) => format!("the γ = 0 check says: {label}"),
-            None => "not run".into(),
-        },
-    ]);
-    for row in &mut rows {
-        let sound = sound_value(&row[0], &number);
-        row.insert(3, sound);
+            _ => None,
+        })
     }
+
+    fn corrected(&self) -> Option<&'a CorrectedFindings> {
+        self.first(|c| c.findings.corrected())
+    }
+}
+
+fn shown(v: Option<f64>, digits: usize) -> String {
+    v.map_or("not computed (quick profile)".to_string(), |x| sig(x, digits))
+}
+
+/// A Theorem 2′ value: "none certified" for zero, "not computed" when absent.
+fn sound(v: Option<f64>, unit: &str) -> String {
+    match v {
+        None => "not computed (quick profile)".to_string(),
+        Some(0.0) => "none certified".to_string(),
+        Some(x) => format!("{}{unit}", sig(x, 4)),
+    }
+}
+
+/// Every number the paper states ([`pfc_verify::paper`]), beside this toolkit's and Theorem 2′'s,
+/// from the checkers' typed findings.
+pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
+    let found = Found(claims);
+    let corrected = found.corrected();
+    let mut rows = minimum_gain_rows(&found);
+    rows.extend(design_rows(&found, corrected));
+    rows.extend(algorithm_rows(&found));
+    rows.extend(interval_rows(&found, corrected));
+    rows.push(gamma0_row(&found));
     pfc_verify::Table {
         caption: "Every number the paper states, beside this toolkit's".into(),
         header: vec![
@@ -172,44 +159,166 @@ pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
     }
 }
 
-/// The sound (Theorem 2′) value beside a row of the paper-vs-toolkit table, from the
-/// corrected checker's numbers: gains and intervals at τ̄ = 150 s (Example 1's delays), β = 0.01.
-fn sound_value(quantity: &str, number: &dyn Fn(&str, &str) -> Option<f64>) -> String {
-    use pfc_verify::verdict::sig;
-    let id = "theorem2-corrected";
-    let none_or = |v: Option<f64>, unit: &str| match v {
-        None => "not computed (quick profile)".to_string(),
-        Some(0.0) => "none certified".to_string(),
-        Some(x) => format!("{}{unit}", sig(x, 4)),
-    };
-    if quantity.starts_with("minimum gain") {
-        return "β/N (Ω′ has the same leading block)".into();
-    }
-    if let Some(rest) = quantity.strip_prefix("designed K, circle N = ") {
-        let n = rest.split(',').next().unwrap_or("");
-        let beta = if quantity.ends_with("β = 0.01") { "0.01" } else { "other" };
-        return format!(
-            "{} at τ̄ = 150 s",
-            none_or(number(id, &format!("corrected design N={n} beta={beta} K")), " 1/s")
-        );
-    }
-    if quantity.starts_with("designed K, 12 agents") && quantity.ends_with("β = 0.01") {
-        return format!("{} at τ̄ = 150 s", none_or(number(id, "corrected design N=12 beta=0.01 K"), " 1/s"));
-    }
-    if let Some(rest) = quantity.strip_prefix("simulated δ of Example 1, N = ") {
-        let n = rest.split(' ').next().unwrap_or("");
-        let (k, run_k) = match n {
-            "4" => ("5.0e-3", "5.0e-3"),
-            "6" => ("3.3e-3", "3.3e-3"),
-            _ => ("2.5e-3", "2.6e-3"),
+fn minimum_gain_rows(found: &Found) -> Vec<Vec<String>> {
+    let corollary1 = found.verdict("corollary1").unwrap_or("not run");
+    paper::EXAMPLE1
+        .iter()
+        .map(|c| {
+            vec![
+                format!("minimum gain β/N, N = {} (Example 1)", c.n),
+                paper::printed(c.minimum_gain),
+                format!("β/N = {}", sig(paper::EXAMPLE1_BETA / c.n as f64, 4)),
+                "β/N (Ω′ has the same leading block)".into(),
+                format!(
+                    "Ω's leading block 2µ(β − NK) forbids K ≤ β/N; the Corollary 1 check of infeasibility below and \
+                     feasibility above (circles N = 4, 6, 8 and the 12-agent shape): {corollary1}"
+                ),
+            ]
+        })
+        .collect()
+}
+
+fn design_rows(found: &Found, corrected: Option<&CorrectedFindings>) -> Vec<Vec<String>> {
+    let sound_at_mean = |n: usize| {
+        let k = match corrected.and_then(|f| f.design(n, paper::EXAMPLE1_BETA)) {
+            Some(None) => "the synthesis failed".into(),
+            k => sound(k.flatten(), " 1/s"),
         };
-        let delta = number(id, &format!("circle N={n}, K={k} τ̄ = 150 s delta_prime_max [s]"));
-        let beta = number(id, &format!("Example 1, N = {n}, K = {run_k} beta_max [1/s]"));
-        return format!(
-            "δ′_max at τ̄ = 150 s: {}; β certified on 120–180 s: {}",
-            none_or(delta, " s"),
-            none_or(beta, " 1/s")
-        );
+        format!("{k} at τ̄ = {} s", paper::EXAMPLE1_MEAN_DELAY)
+    };
+    let circles = paper::EXAMPLE1
+        .iter()
+        .map(|c| (format!("circle N = {}", c.n), c.n, paper::EXAMPLE1_BETA, c.designed_gain, sound_at_mean(c.n)));
+    // Theorem 2′'s designs are computed at Example 1's β only.
+    let twelve = paper::EXAMPLE2.iter().map(|d| {
+        let sound_cell = if d.beta == paper::EXAMPLE1_BETA { sound_at_mean(12) } else { "—".into() };
+        (EXAMPLE2_LABEL.to_string(), 12, d.beta, d.designed_gain, sound_cell)
+    });
+    circles
+        .chain(twelve)
+        .map(|(name, n, beta, paper_k, sound_cell)| {
+            vec![
+                format!("designed K, {name}, β = {beta}"),
+                paper::printed(paper_k),
+                shown(found.designed_gain(n, beta), 4),
+                sound_cell,
+                "fast synthesis, H = Σ‖c_ji‖²".into(),
+            ]
+        })
+        .collect()
+}
+
+fn algorithm_rows(found: &Found) -> Vec<Vec<String>> {
+    let cost = found.printed_cost();
+    let range = |r: (usize, usize)| format!("{}–{}", r.0, r.1);
+    vec![
+        vec![
+            "LMI solves of Algorithms 1 + 2".into(),
+            range(paper::LMI_SOLVES),
+            shown(cost.map(|c| c.lmi_solves as f64), 4),
+            "—".into(),
+            "printed algorithms, N = 4, β = 0.01; Algorithm 1 walks in 1-s steps".into(),
+        ],
+        vec![
+            "iterations of Algorithm 2".into(),
+            range(paper::ALGORITHM2_ITERATIONS),
+            shown(cost.map(|c| c.iterations as f64), 3),
+            "—".into(),
+            "printed Algorithm 2, N = 4".into(),
+        ],
+    ]
+}
+
+/// The gain Theorem 2′'s cases use for the circle with `n` agents (N = 8 uses 2.5e-3).
+fn corrected_case_gain(n: usize) -> f64 {
+    theorem2_corrected::cases(pfc_verify::Profile::Full)
+        .into_iter()
+        .find(|c| c.formation.n() == n)
+        .map_or(f64::NAN, |c| c.gain)
+}
+
+fn interval_rows(found: &Found, corrected: Option<&CorrectedFindings>) -> Vec<Vec<String>> {
+    let (lo, hi) = paper::EXAMPLE1_DELAYS;
+    let mean = paper::EXAMPLE1_MEAN_DELAY;
+    paper::EXAMPLE1
+        .iter()
+        .map(|c| {
+            let delta_max = found.theorem2_interval(c.n, c.designed_gain);
+            let delta_prime = corrected.and_then(|f| f.interval(c.n, corrected_case_gain(c.n), mean));
+            let beta = match corrected.and_then(|f| f.rate(c.n, c.designed_gain, paper::EXAMPLE1_DELAYS)) {
+                Some(None) => "the max-rate search failed".into(),
+                beta => sound(beta.flatten(), " 1/s"),
+            };
+            vec![
+                format!("simulated δ of Example 1, N = {} ({lo}–{hi} s), inside Theorem 2's certified interval", c.n),
+                format!("{} s, implied certified", hi - lo),
+                format!("δ_max = {} s", shown(delta_max, 4)),
+                format!("δ′_max at τ̄ = {mean} s: {}; β certified on {lo}–{hi} s: {}", sound(delta_prime, " s"), beta),
+                match delta_max {
+                    Some(d) if d < hi - lo => {
+                        "the paper's own simulation lies outside the interval its theorem certifies".into()
+                    }
+                    Some(_) => "inside the certified interval".into(),
+                    None => "—".into(),
+                },
+            ]
+        })
+        .collect()
+}
+
+fn gamma0_row(found: &Found) -> Vec<String> {
+    let gamma0 = found.gamma0();
+    let stated = paper::GAMMA0_UNSTABLE_ABOVE;
+    vec![
+        format!("γ = 0 unstable for delays above {stated} s (any K > β/N)"),
+        format!("{stated} s"),
+        format!("π/(2β) = {} s", shown(gamma0.map(|g| g.0), 5)),
+        "—".into(),
+        match gamma0.map(|g| g.1) {
+            Some("refuted") => {
+                format!(
+                    "constant delays between {stated} s and π/(2β) are stable for K just above β/N (see that section)"
+                )
+            }
+            Some(label) => format!("the γ = 0 check says: {label}"),
+            None => "not run".into(),
+        },
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pfc_verify::findings::{CertifiedInterval, DesignedGain};
+
+    fn claim(id: &str, findings: Findings) -> ClaimReport {
+        let mut c = ClaimReport::new(id, id, "");
+        c.findings = findings;
+        c
     }
-    "—".into()
+
+    fn row<'a>(table: &'a pfc_verify::Table, starts: &str) -> &'a [String] {
+        table.rows.iter().find(|r| r[0].starts_with(starts)).expect("row present")
+    }
+
+    #[test]
+    fn paper_table_reads_typed_findings_and_says_not_computed_when_absent() {
+        let theorem2 = Findings::Theorem2(vec![CertifiedInterval { n: 4, gain: 5.0e-3, delta_max: 43.0 }]);
+        let designs = Findings::Designs(vec![DesignedGain { n: 6, beta: 0.01, k: 3.2e-3, delta_max: 50.0 }]);
+        let t = paper_vs_toolkit(&[claim("theorem2", theorem2), claim("designs", designs)]);
+        let n4 = row(&t, "simulated δ of Example 1, N = 4");
+        assert_eq!(n4[2], "δ_max = 4.300e1 s");
+        assert!(n4[4].contains("outside the interval"), "{}", n4[4]);
+        assert!(row(&t, "simulated δ of Example 1, N = 6")[2].contains("not computed"));
+        assert_eq!(row(&t, "designed K, circle N = 6")[2], "3.200e-3");
+        assert!(row(&t, "designed K, circle N = 4")[2].contains("not computed"));
+    }
+
+    #[test]
+    fn paper_table_states_the_paper_numbers_from_the_paper_module() {
+        let t = paper_vs_toolkit(&[]);
+        assert_eq!(row(&t, "designed K, circle N = 8")[1], paper::printed(paper::EXAMPLE1[2].designed_gain));
+        assert_eq!(row(&t, "minimum gain β/N, N = 6")[1], "1.7e-3");
+        assert_eq!(row(&t, "LMI solves")[1], "200–300");
+    }
 }

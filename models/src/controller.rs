@@ -32,6 +32,17 @@ impl PerpConvention {
     }
 }
 
+/// An angle difference reduced to (−π, π], the range of [`atan2_paper`].
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if w == -PI {
+        PI
+    } else {
+        w
+    }
+}
+
 /// The paper's four-quadrant arctangent: values in (−π, π], `atan2(0, 0) = 0`.
 pub fn atan2_paper(y: f64, x: f64) -> f64 {
     if x == 0.0 && y == 0.0 {

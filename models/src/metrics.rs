@@ -54,6 +54,34 @@ pub fn assumption1_sum_in_frame(q: &[Vec2], f: &Formation, theta: f64) -> f64 {
     theta.cos() * x + theta.sin() * y
 }
 
+/// At most about this many samples of a run enter a decay fit.
+pub const DECAY_FIT_SAMPLES: usize = 3000;
+
+/// The samples `(t, ‖ē(t)‖)` a decay fit of a run uses: every k-th step from the first to the
+/// last, `k = max(1, ⌊steps / DECAY_FIT_SAMPLES⌋)`.
+pub fn error_samples(tr: &crate::sim::Trajectory, f: &Formation) -> Vec<(f64, f64)> {
+    let stride = (tr.steps() / DECAY_FIT_SAMPLES).max(1);
+    (0..=tr.steps()).step_by(stride).map(|k| (tr.time(k), error_norm_sq(&tr.positions(k), f).sqrt())).collect()
+}
+
+/// When a decay fit starts: after the largest delay `tau_hi` (the transient of the initial
+/// history) if that leaves at least half of the run, else at 0.
+pub fn fit_start(tau_hi: f64, end: f64) -> f64 {
+    if tau_hi < 0.5 * end {
+        tau_hi
+    } else {
+        0.0
+    }
+}
+
+/// The toolkit's one estimator of a run's decay rate: the least-squares rate of ‖ē‖
+/// ([`fitted_decay_rate`]) over [`error_samples`] from `t_start`, ignoring values below
+/// `1e-10 ‖ē(0)‖` (rounding). `None` with fewer than 3 usable samples.
+pub fn error_decay_rate(samples: &[(f64, f64)], t_start: f64) -> Option<f64> {
+    let e0 = samples.first()?.1;
+    fitted_decay_rate(samples, t_start, 1e-10 * e0)
+}
+
 /// Least-squares decay rate `r` of `y(t) ≈ y0 e^{−r t}` over the samples with `t ≥ t_start`
 /// and `y` above `floor` (below it, rounding dominates). `None` with fewer than 3 samples.
 pub fn fitted_decay_rate(samples: &[(f64, f64)], t_start: f64, floor: f64) -> Option<f64> {

@@ -1,7 +1,7 @@
 //! What one run amounts to: sampled time series and a summary, shared by `simulate`, the
 //! checkers and the report.
 
-use crate::metrics::{assumption1_sum, cost, error_norm_sq, fitted_decay_rate};
+use crate::metrics::{assumption1_sum, cost, error_decay_rate, error_norm_sq, error_samples, fit_start};
 use crate::scenario::Scenario;
 use crate::sim::Trajectory;
 use serde::Serialize;
@@ -95,12 +95,8 @@ pub fn sample(sc: &Scenario, tr: &Trajectory, every: usize) -> Samples {
 
 pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
     let ctrl = &sc.system.controller;
-    let every_step: Vec<(f64, f64)> = (0..=tr.steps())
-        .step_by((tr.steps() / 4000).max(1))
-        .map(|k| (tr.time(k), error_norm_sq(&tr.positions(k), &sc.system.formation).sqrt()))
-        .collect();
-    let e0 = every_step[0].1;
-    let t_start = if ctrl.bounds().hi() < 0.5 * sc.system.duration { ctrl.bounds().hi() } else { 0.0 };
+    let samples = error_samples(tr, &sc.system.formation);
+    let t_start = fit_start(ctrl.bounds().hi(), sc.system.duration);
     let max_u = (0..tr.steps())
         .flat_map(|k| (0..tr.n()).map(move |i| (k, i)))
         .map(|(k, i)| tr.u(k, i).norm())
@@ -118,7 +114,7 @@ pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
         steps: tr.steps(),
         final_cost_ratio: *s.cost_ratio.last().unwrap_or(&f64::NAN),
         final_error_ratio: *s.error_ratio.last().unwrap_or(&f64::NAN),
-        error_decay_rate: fitted_decay_rate(&every_step, t_start, 1e-10 * e0),
+        error_decay_rate: error_decay_rate(&samples, t_start),
         min_assumption1_sum: s.assumption1.iter().map(|v| v.abs()).fold(f64::INFINITY, f64::min),
         max_input_norm: max_u,
         diverged: tr.diverged() || non_finite(sc, tr, s, max_u),

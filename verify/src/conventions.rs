@@ -4,7 +4,7 @@
 
 use crate::scenarios;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
-use pfc_models::controller::{alpha_double_sum, rot, PerpConvention};
+use pfc_models::controller::{alpha_double_sum, rot, wrap_angle, PerpConvention};
 use pfc_models::initial::paper_random;
 use pfc_models::metrics::{alignment_sums, assumption1_sum, assumption1_sum_in_frame};
 use pfc_models::summary::run_scenario;
@@ -37,10 +37,6 @@ fn argmin_by_search(q: &[Vec2], f: &Formation) -> f64 {
     0.5 * (lo + hi)
 }
 
-fn wrap(a: f64) -> f64 {
-    (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
-}
-
 /// The worst angle error of (8) against the brute-force minimiser over random configurations.
 pub fn worst_alpha_error(convention: PerpConvention, trials: usize) -> (f64, Vec<Vec2>, Formation) {
     let mut worst = (0.0, Vec::new(), Formation::twelve());
@@ -48,7 +44,7 @@ pub fn worst_alpha_error(convention: PerpConvention, trials: usize) -> (f64, Vec
         let f = if t % 2 == 0 { Formation::twelve() } else { Formation::circle(3 + t % 6, 6.0).expect("valid") };
         let q = paper_random(f.n(), 15.0, 1000 + t as u64).expect("valid");
         let m: Vec<Vec2> = q.iter().map(|qk| qk - q[0]).collect();
-        let err = wrap(alpha_double_sum(&m, &f, convention) - argmin_by_search(&q, &f)).abs();
+        let err = wrap_angle(alpha_double_sum(&m, &f, convention) - argmin_by_search(&q, &f)).abs();
         if err > worst.0 {
             worst = (err, q, f);
         }

@@ -3,7 +3,7 @@
 
 use crate::adversary::GreedyAdversary;
 use pfc_models::initial::paper_random;
-use pfc_models::metrics::{error_norm_sq, fitted_decay_rate};
+use pfc_models::metrics::{error_decay_rate, error_samples, fit_start};
 use pfc_models::scenario::{
     ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec,
 };
@@ -153,12 +153,10 @@ impl TrialSetup {
 
 /// The decay rates of a finished run.
 pub fn measure(tr: &Trajectory, f: &Formation, kind: DelayKind, seed: u64, tau_hi: f64) -> DecayTrial {
-    let stride = (tr.steps() / 3000).max(1);
-    let samples: Vec<(f64, f64)> =
-        (0..=tr.steps()).step_by(stride).map(|k| (tr.time(k), error_norm_sq(&tr.positions(k), f).sqrt())).collect();
+    let samples = error_samples(tr, f);
     let e0 = samples[0].1;
     let end = tr.time(tr.steps());
-    let t_start = if tau_hi < 0.5 * end { tau_hi } else { 0.0 };
+    let t_start = fit_start(tau_hi, end);
     let envelope_rate = samples
         .iter()
         .filter(|(t, _)| *t >= 0.25 * end && *t > 0.0)
@@ -167,7 +165,7 @@ pub fn measure(tr: &Trajectory, f: &Formation, kind: DelayKind, seed: u64, tau_h
     DecayTrial {
         kind,
         seed,
-        rate: if tr.diverged() { Some(f64::NEG_INFINITY) } else { fitted_decay_rate(&samples, t_start, 1e-10 * e0) },
+        rate: if tr.diverged() { Some(f64::NEG_INFINITY) } else { error_decay_rate(&samples, t_start) },
         envelope_rate: if tr.diverged() { f64::NEG_INFINITY } else { envelope_rate },
         diverged: tr.diverged(),
     }

@@ -1,6 +1,8 @@
 //! Section 5–6 designs: the gains Algorithm 2 gives (paper vs this toolkit), Algorithms 1–2
 //! as printed, and the data of Figs 2, 3 and 6.
 
+use crate::findings::{DesignedGain, Findings, SearchCost};
+use crate::paper;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 use pfc_analysis::figures::{csv, delay_versus_gain, designs_versus_beta, designs_versus_n, FigurePoint};
 use pfc_analysis::{lmi_settings, max_delay, synthesize, Algorithm, DesignProblem, SearchOptions};
@@ -10,26 +12,41 @@ fn options(algorithm: Algorithm) -> SearchOptions {
     SearchOptions { algorithm, settings: lmi_settings(), ..SearchOptions::default() }
 }
 
-/// The numbers Section 6 prints for Algorithm 2's designs: (formation, N label, β, K).
-fn paper_gains() -> Vec<(&'static str, Formation, f64, f64)> {
-    let circle = |n| Formation::circle(n, 6.0).expect("valid");
-    vec![
-        ("circle N = 4", circle(4), 0.01, 5.0e-3),
-        ("circle N = 6", circle(6), 0.01, 3.3e-3),
-        ("circle N = 8", circle(8), 0.01, 2.6e-3),
-        ("12 agents (shape differs)", Formation::twelve(), 0.01, 1.7e-3),
-        ("12 agents (shape differs)", Formation::twelve(), 0.1, 1.6e-2),
-    ]
+/// The label of Example 2's shape, which is the toolkit's own.
+pub const EXAMPLE2_LABEL: &str = "12 agents (shape differs)";
+
+/// The designs Section 6 prints for Algorithm 2 ([`paper::EXAMPLE1`], [`paper::EXAMPLE2`]):
+/// (formation label, formation, β, K).
+fn paper_gains() -> Vec<(String, Formation, f64, f64)> {
+    let circles = paper::EXAMPLE1.iter().map(|c| {
+        let f = Formation::circle(c.n, paper::EXAMPLE1_RADIUS).expect("valid");
+        (format!("circle N = {}", c.n), f, paper::EXAMPLE1_BETA, c.designed_gain)
+    });
+    let twelve =
+        paper::EXAMPLE2.iter().map(|d| (EXAMPLE2_LABEL.to_string(), Formation::twelve(), d.beta, d.designed_gain));
+    circles.chain(twelve).collect()
+}
+
+/// The paper's cost of Algorithms 1 + 2, as it states it.
+fn paper_cost() -> String {
+    let (s, i) = (paper::LMI_SOLVES, paper::ALGORITHM2_ITERATIONS);
+    format!("{}–{} solves, {}–{} iterations", s.0, s.1, i.0, i.1)
 }
 
 /// Designed gains against the paper's.
 pub fn check_gains(profile: Profile) -> ClaimReport {
-    let mut r = ClaimReport::new(
-        "designs",
-        "Designed gains (Algorithm 2)",
-        "Algorithm 2 gives K = 5.0e-3, 3.3e-3, 2.6e-3 for the circles N = 4, 6, 8 (β = 0.01), and K = 1.7e-3 (β = 0.01), \
-         1.6e-2 (β = 0.1) for Example 2's 12-agent shape.",
+    let [a, b, c] = paper::EXAMPLE1.map(|c| paper::printed(c.designed_gain));
+    let [d, e] = paper::EXAMPLE2;
+    let statement = format!(
+        "Algorithm 2 gives K = {a}, {b}, {c} for the circles N = 4, 6, 8 (β = {}), and K = {} (β = {}), {} (β = {}) \
+         for Example 2's 12-agent shape.",
+        paper::EXAMPLE1_BETA,
+        paper::printed(d.designed_gain),
+        d.beta,
+        paper::printed(e.designed_gain),
+        e.beta
     );
+    let mut r = ClaimReport::new("designs", "Designed gains (Algorithm 2)", &statement);
     let mut t = Table {
         caption: "Paper vs this toolkit (fast search, decomposed LMI, H = Σ‖c_ji‖²; every δ_max rigorously certified)"
             .into(),
@@ -47,6 +64,7 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
     };
     let mut worst = 0.0_f64;
     let mut failures = Vec::new();
+    let mut designs = Vec::new();
     // Largest |K / (2β/N) − 1| and the range of δ_max·2β over the designs: the pattern every design follows.
     let (mut off_two_beta_over_n, mut delta_times_2beta) = (0.0_f64, (f64::INFINITY, 0.0_f64));
     for (name, f, beta, paper_k) in paper_gains().into_iter().take(profile.pick(1, 5)) {
@@ -59,14 +77,14 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
             }
         };
         let diff = (rep.k - paper_k) / paper_k;
-        if !name.contains("differs") {
+        if name != EXAMPLE2_LABEL {
             worst = worst.max(diff.abs());
         }
         off_two_beta_over_n = off_two_beta_over_n.max((rep.k * f.n() as f64 / (2.0 * beta) - 1.0).abs());
         let scaled = rep.delta_max * 2.0 * beta;
         delta_times_2beta = (delta_times_2beta.0.min(scaled), delta_times_2beta.1.max(scaled));
         t.rows.push(vec![
-            name.into(),
+            name.clone(),
             format!("{beta}"),
             sig(paper_k, 2),
             sig(rep.k, 4),
@@ -77,7 +95,9 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
         ]);
         r.numbers.insert(format!("{name} β={beta} K"), rep.k);
         r.numbers.insert(format!("{name} β={beta} δ_max [s]"), rep.delta_max);
+        designs.push(DesignedGain { n: f.n(), beta, k: rep.k, delta_max: rep.delta_max });
     }
+    r.findings = Findings::Designs(designs);
     r.tables.push(t);
     r.numbers.insert("largest relative gap to the paper's K (circles)".into(), worst);
     r.numbers.insert("largest |K / (2β/N) − 1|".into(), off_two_beta_over_n);
@@ -153,8 +173,12 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
                     sig(rep.delta_max, 4),
                     rep.lmi_solves.to_string(),
                     rep.iterations.to_string(),
-                    if a == Algorithm::Printed { "200–300 solves, 15–25 iterations".into() } else { "—".into() },
+                    if a == Algorithm::Printed { paper_cost() } else { "—".into() },
                 ]);
+                if a == Algorithm::Printed {
+                    let cost = SearchCost { lmi_solves: rep.lmi_solves, iterations: rep.iterations };
+                    r.findings = Findings::Algorithms { printed: Some(cost) };
+                }
                 r.numbers.insert(format!("{label}: LMI solves"), rep.lmi_solves as f64);
                 r.numbers.insert(format!("{label}: iterations"), rep.iterations as f64);
             }

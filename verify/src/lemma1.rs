@@ -767,6 +767,7 @@ fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings
     let top = findings.largest_gain();
     let singular = findings.singular.iter().map(|s| s.gain).fold(0.0, f64::max);
     report.key_number = format!("largest L2 gain found {} (1 - gain = {})", sig(top.gain, 6), sig(1.0 - top.gain, 3));
+    report.findings = crate::Findings::Lemma1 { largest_gain: top.gain };
     let n = &mut report.numbers;
     n.insert("largest_gain".into(), top.gain);
     n.insert("one_minus_largest_gain".into(), 1.0 - top.gain);

@@ -7,13 +7,16 @@ pub mod conventions;
 pub mod corollary1;
 pub mod decay;
 pub mod design;
+pub mod findings;
 pub mod fuzz;
 pub mod lemma1;
 pub mod lemma2;
+pub mod paper;
 pub mod scenarios;
 pub mod section6;
 pub mod theorem2;
 pub mod theorem2_corrected;
 pub mod verdict;
 
+pub use findings::Findings;
 pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};

@@ -98,9 +98,11 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
                        characteristic root is found by Newton's method, and the delayed closed loop is simulated \
                        (shipped simulator, γ = 0) to confirm the sign of the rate."
         .into();
+    let longest_stable_constant_delay = std::f64::consts::FRAC_PI_2 / beta;
+    unstable.findings = crate::Findings::Gamma0 { longest_stable_constant_delay };
     unstable
         .numbers
-        .insert("π/(2β) [s]: longest constant delay with a stable K > β/N".into(), std::f64::consts::FRAC_PI_2 / beta);
+        .insert("π/(2β) [s]: longest constant delay with a stable K > β/N".into(), longest_stable_constant_delay);
     match counter {
         Some((n, k, tau, root, sim)) => {
             let file = constant_scenario(n, k, tau, profile);
@@ -346,6 +348,7 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
             ));
         }
     }
+    r.findings = crate::Findings::Section6 { statements_checked: statements, statements_reproduced: statements_met };
     r.numbers.insert("paper statements reproduced".into(), statements_met as f64);
     r.numbers.insert("paper statements checked".into(), statements as f64);
     r.verdict = if statements_met == statements {

@@ -3,6 +3,8 @@
 //! pattern in [τ̄ − δ/2, τ̄ + δ/2]: random, fast-switching, and adversarial.
 
 use crate::decay::{classify, trial_kinds, DecayTrial, DelayKind, FailedRun, TrialSetup};
+use crate::findings::{CertifiedInterval, Findings};
+use crate::paper;
 use crate::scenarios;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Verdict};
 use pfc_analysis::roots::{ConstantDelayLoop, RootEnclosure};
@@ -10,7 +12,7 @@ use pfc_analysis::{lmi_settings, max_delay, DesignProblem, DesignReport, SearchO
 use pfc_models::{DelayBounds, Formation};
 
 /// The decay rate the checked certificates claim.
-const BETA: f64 = 0.01;
+const BETA: f64 = paper::EXAMPLE1_BETA;
 
 /// A fitted rate counts as below β only beyond this relative slack (fit noise, O(dt)).
 const RATE_SLACK: f64 = 0.02;
@@ -25,12 +27,18 @@ pub struct Case {
 }
 
 fn cases(profile: Profile) -> Vec<Case> {
-    let circle = |n| Formation::circle(n, 6.0).expect("valid");
+    let circle = |n| Formation::circle(n, paper::EXAMPLE1_RADIUS).expect("valid");
+    let [n4, n6, n8] = paper::EXAMPLE1.map(|c| c.designed_gain);
     let all = vec![
-        Case { name: "circle N=4, K=5.0e-3", formation: circle(4), gain: 5.0e-3, dt: 0.01 },
-        Case { name: "circle N=6, K=3.3e-3", formation: circle(6), gain: 3.3e-3, dt: 0.01 },
-        Case { name: "circle N=8, K=2.6e-3", formation: circle(8), gain: 2.6e-3, dt: 0.02 },
-        Case { name: "twelve, K=1.7e-3", formation: Formation::twelve(), gain: 1.7e-3, dt: 0.02 },
+        Case { name: "circle N=4, K=5.0e-3", formation: circle(4), gain: n4, dt: 0.01 },
+        Case { name: "circle N=6, K=3.3e-3", formation: circle(6), gain: n6, dt: 0.01 },
+        Case { name: "circle N=8, K=2.6e-3", formation: circle(8), gain: n8, dt: 0.02 },
+        Case {
+            name: "twelve, K=1.7e-3",
+            formation: Formation::twelve(),
+            gain: paper::EXAMPLE2[0].designed_gain,
+            dt: 0.02,
+        },
     ];
     all.into_iter().take(profile.pick(1, 4)).collect()
 }
@@ -252,6 +260,7 @@ pub fn check(profile: Profile) -> ClaimReport {
     let mut worst_overall = f64::INFINITY;
     let mut largest_root_gap = 0.0_f64;
     let (mut conservatism_runs, mut conservatism_failed) = (0usize, Vec::new());
+    let mut intervals = Vec::new();
     for case in cases(profile) {
         let rep = match certified(&case.formation, case.gain, beta) {
             Ok(rep) => rep,
@@ -286,7 +295,7 @@ pub fn check(profile: Profile) -> ClaimReport {
             ]);
             continue;
         }
-        for mean in [0.5 * delta, 150.0_f64.max(0.5 * delta)] {
+        for mean in [0.5 * delta, paper::EXAMPLE1_MEAN_DELAY.max(0.5 * delta)] {
             let batch = trials(&case, mean, delta, budget, 17);
             evidence.record(case.name, &batch);
             let (setup, ts) = (&batch.setup, &batch.trials);
@@ -330,7 +339,7 @@ pub fn check(profile: Profile) -> ClaimReport {
         if profile == Profile::Full || conservatism.rows.is_empty() {
             let (runs_before, failed_before) = (conservatism_runs, conservatism_failed.len());
             let first_bad = CONSERVATISM_GRID.iter().map(|m| m * delta).filter(|d| *d <= 300.0).find(|d| {
-                let batch = trials(&case, 150.0, *d, profile.pick(4, 12), 5);
+                let batch = trials(&case, paper::EXAMPLE1_MEAN_DELAY, *d, profile.pick(4, 12), 5);
                 conservatism_runs += batch.runs();
                 conservatism_failed.extend(batch.failed.iter().map(|f| {
                     format!("{}, δ = {} s, {}, seed {}: {}", case.name, sig(*d, 4), kind_label(&f.kind), f.seed, f.why)
@@ -346,7 +355,9 @@ pub fn check(profile: Profile) -> ClaimReport {
             ]);
         }
         r.numbers.insert(format!("{} δ_max [s]", case.name), delta);
+        intervals.push(CertifiedInterval { n: case.formation.n(), gain: case.gain, delta_max: delta });
     }
+    r.findings = Findings::Theorem2(intervals);
     r.tables.push(table);
     r.tables.push(conservatism);
     r.tables.push(paper_scenarios_inside(profile));
@@ -469,7 +480,7 @@ fn paper_scenarios_inside(profile: Profile) -> Table {
         let sc = scenarios::build(&scenarios::file(name));
         let k = sc.system.controller.gain();
         let delta = sc.bounds.delta();
-        let row = match certified(&sc.system.formation, k, 0.01) {
+        let row = match certified(&sc.system.formation, k, BETA) {
             Ok(rep) => {
                 let dmax = rep.delta_max;
                 vec![sig(dmax, 4), if dmax >= delta { "yes".into() } else { "NO".into() }]

@@ -14,12 +14,14 @@
 
 use crate::adversary::GreedyAdversary;
 use crate::decay::{trial_kinds, DelayKind};
+use crate::findings::{CertifiedRate, CorrectedDesignFinding, CorrectedFindings, CorrectedInterval, Findings};
+use crate::paper;
 use crate::theorem2::{constant_delay_rate, kind_label};
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 use pfc_analysis::gains::omega_gain;
 use pfc_analysis::{lmi_settings, max_delay, max_rate, synthesize, DelayFrame, DesignProblem, SearchOptions, Theorem};
 use pfc_models::initial::paper_random;
-use pfc_models::metrics::{alignment_sums, error_norm_sq, fitted_decay_rate};
+use pfc_models::metrics::{alignment_sums, error_decay_rate, error_norm_sq, error_samples};
 use pfc_models::{
     simulate, Controller, DelayBounds, DelaySchedule, Formation, Frames, InitialHistory, PatternSchedule,
     PerpConvention, SimOptions, System, Trajectory, Vec2,
@@ -28,7 +30,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// Decay rate of every case.
-pub const BETA: f64 = 0.01;
+pub const BETA: f64 = paper::EXAMPLE1_BETA;
 /// `max_t J(t)e^{2βt}/J(0)` may exceed 1 by this much (zero-order hold, O(dt) per unit time).
 pub const ENVELOPE_SLACK: f64 = 0.01;
 /// A constant-delay root counts as right of −β only beyond this relative slack (Newton's tolerance).
@@ -73,20 +75,31 @@ impl Placement {
 }
 
 pub fn cases(profile: Profile) -> Vec<Case> {
-    let circle = |n| Formation::circle(n, 6.0).expect("valid");
+    let circle = |n| Formation::circle(n, paper::EXAMPLE1_RADIUS).expect("valid");
+    let [n4, n6, _] = paper::EXAMPLE1.map(|c| c.designed_gain);
     let all = vec![
-        Case { name: "circle N=4, K=5.0e-3", formation: circle(4), gain: 5.0e-3, dt: 0.02 },
-        Case { name: "circle N=6, K=3.3e-3", formation: circle(6), gain: 3.3e-3, dt: 0.02 },
+        Case { name: "circle N=4, K=5.0e-3", formation: circle(4), gain: n4, dt: 0.02 },
+        Case { name: "circle N=6, K=3.3e-3", formation: circle(6), gain: n6, dt: 0.02 },
         Case { name: "circle N=8, K=2.5e-3", formation: circle(8), gain: 2.5e-3, dt: 0.05 },
-        Case { name: "twelve, K=1.7e-3", formation: Formation::twelve(), gain: 1.7e-3, dt: 0.05 },
+        Case {
+            name: "twelve, K=1.7e-3",
+            formation: Formation::twelve(),
+            gain: paper::EXAMPLE2[0].designed_gain,
+            dt: 0.05,
+        },
     ];
     all.into_iter().take(profile.pick(1, 4)).collect()
 }
 
 pub fn placements(profile: Profile) -> Vec<Placement> {
     profile.pick(
-        vec![Placement::FromZero, Placement::Mean(150.0)],
-        vec![Placement::FromZero, Placement::Mean(75.0), Placement::Mean(150.0), Placement::Mean(300.0)],
+        vec![Placement::FromZero, Placement::Mean(paper::EXAMPLE1_MEAN_DELAY)],
+        vec![
+            Placement::FromZero,
+            Placement::Mean(0.5 * paper::EXAMPLE1_MEAN_DELAY),
+            Placement::Mean(paper::EXAMPLE1_MEAN_DELAY),
+            Placement::Mean(2.0 * paper::EXAMPLE1_MEAN_DELAY),
+        ],
     )
 }
 
@@ -275,21 +288,16 @@ pub fn measure(tr: &Trajectory, system: &System, kind: DelayKind, start: Start, 
     let f = &system.formation;
     let j0 = error_norm_sq(&tr.positions(0), f);
     let mut envelope = 1.0f64;
-    let mut samples = Vec::new();
-    let stride = (tr.steps() / 3000).max(1);
     for k in 0..=tr.steps() {
         let j = error_norm_sq(&tr.positions(k), f);
         let t = tr.time(k);
         if j > 1e-24 * j0 {
             envelope = envelope.max(j * (2.0 * BETA * t).exp() / j0);
         }
-        if k % stride == 0 {
-            samples.push((t, j.sqrt()));
-        }
     }
     let (assumption, rho_ratio) = assumption_and_rho(tr, system, h);
     let diverged = tr.diverged() || !envelope.is_finite();
-    let rate = fitted_decay_rate(&samples, 0.0, 1e-10 * j0.sqrt());
+    let rate = error_decay_rate(&error_samples(tr, f), 0.0);
     Trial {
         kind,
         start,
@@ -525,6 +533,9 @@ pub fn verdict(results: &[CaseResult]) -> Verdict {
 #[derive(Debug, Clone)]
 pub struct RunCoverage {
     pub run: String,
+    /// The number of agents and the gain of the run.
+    pub n: usize,
+    pub gain: f64,
     pub interval: (f64, f64),
     /// `Ok(None)`: not even β = 0 is certified.
     pub beta_max: Result<Option<f64>, String>,
@@ -532,15 +543,15 @@ pub struct RunCoverage {
 
 /// Section 6's runs: Example 1 at 120–180 s with the paper's gains, Example 2 at 60–90 s.
 pub fn section6_coverage(profile: Profile) -> Vec<RunCoverage> {
-    let circle = |n| Formation::circle(n, 6.0).expect("valid");
-    let runs: Vec<(String, Formation, f64, (f64, f64))> = vec![
-        ("Example 1, N = 4, K = 5.0e-3".into(), circle(4), 5.0e-3, (120.0, 180.0)),
-        ("Example 1, N = 6, K = 3.3e-3".into(), circle(6), 3.3e-3, (120.0, 180.0)),
-        ("Example 1, N = 8, K = 2.6e-3".into(), circle(8), 2.6e-3, (120.0, 180.0)),
-        ("Example 2, K = 0.4e-3".into(), Formation::twelve(), 0.4e-3, (60.0, 90.0)),
-        ("Example 2, K = 1.7e-3".into(), Formation::twelve(), 1.7e-3, (60.0, 90.0)),
-        ("Example 2, K = 10e-3".into(), Formation::twelve(), 10e-3, (60.0, 90.0)),
-    ];
+    let example1 = paper::EXAMPLE1.iter().map(|c| {
+        let f = Formation::circle(c.n, paper::EXAMPLE1_RADIUS).expect("valid");
+        let name = format!("Example 1, N = {}, K = {}", c.n, paper::printed(c.designed_gain));
+        (name, f, c.designed_gain, paper::EXAMPLE1_DELAYS)
+    });
+    let example2 = paper::EXAMPLE2_RUN_GAINS
+        .iter()
+        .map(|&(k, printed)| (format!("Example 2, K = {printed}"), Formation::twelve(), k, paper::EXAMPLE2_DELAYS));
+    let runs: Vec<(String, Formation, f64, (f64, f64))> = example1.chain(example2).collect();
     let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
     runs.into_iter()
         .take(profile.pick(2, 6))
@@ -548,7 +559,7 @@ pub fn section6_coverage(profile: Profile) -> Vec<RunCoverage> {
             let beta_max = max_rate(&f, k, None, Theorem::Corrected, lo, hi, &options, 1e-2, &mut |_| {})
                 .map(|r| r.beta_max)
                 .map_err(|e| e.to_string());
-            RunCoverage { run, interval: (lo, hi), beta_max }
+            RunCoverage { run, n: f.n(), gain: k, interval: (lo, hi), beta_max }
         })
         .collect()
 }
@@ -569,7 +580,7 @@ pub fn corrected_designs(profile: Profile) -> Vec<CorrectedDesign> {
     for beta in [BETA, 1e-3] {
         for f in &formations {
             let design = DesignProblem::new(f.clone(), beta, None)
-                .and_then(|p| p.with_theorem(Theorem::Corrected, Some(DelayFrame::TauMean(150.0))))
+                .and_then(|p| p.with_theorem(Theorem::Corrected, Some(DelayFrame::TauMean(paper::EXAMPLE1_MEAN_DELAY))))
                 .and_then(|p| {
                     synthesize(&p, &SearchOptions { settings: lmi_settings(), ..SearchOptions::default() }, &mut |_| {})
                 })
@@ -670,6 +681,17 @@ fn add_fuzz(c: &mut ClaimReport, fuzzed: &[Fuzzed]) {
     }
 }
 
+/// The Theorem 2′ findings of a report that [`report`] made.
+fn found(c: &mut ClaimReport) -> &mut CorrectedFindings {
+    if !matches!(c.findings, Findings::Theorem2Corrected(_)) {
+        c.findings = Findings::Theorem2Corrected(CorrectedFindings::default());
+    }
+    match &mut c.findings {
+        Findings::Theorem2Corrected(f) => f,
+        _ => unreachable!("set just above"),
+    }
+}
+
 fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
     let mut rows = Vec::new();
     for r in coverage {
@@ -679,6 +701,8 @@ fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
             Err(e) => (format!("search failed: {e}"), f64::NAN),
         };
         c.numbers.insert(format!("{} beta_max [1/s]", r.run), value);
+        let beta_max = r.beta_max.as_ref().ok().copied();
+        found(c).rates.push(CertifiedRate { n: r.n, gain: r.gain, delays: r.interval, beta_max });
         rows.push(vec![r.run.clone(), format!("[{}, {}]", r.interval.0, r.interval.1), text]);
     }
     c.tables.push(Table {
@@ -707,10 +731,9 @@ fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
             Ok(None) => ("none certified".into(), "-".into()),
             Err(e) => (format!("failed: {e}"), "-".into()),
         };
-        c.numbers.insert(
-            format!("corrected design N={n} beta={beta} K"),
-            d.as_ref().ok().and_then(|x| x.map(|x| x.0)).unwrap_or(0.0),
-        );
+        let gain = d.as_ref().ok().map(|x| x.map(|x| x.0));
+        c.numbers.insert(format!("corrected design N={n} beta={beta} K"), gain.flatten().unwrap_or(0.0));
+        found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, k: gain });
         rows.push(vec![n.to_string(), sig(*beta, 2), k, delta]);
     }
     c.tables.push(Table {
@@ -758,7 +781,7 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     );
     c.tables.push(case_table(results));
     c.tables.push(trial_table(results));
-    let (lemma1_worst, lemma1_lo) = weighted_lemma1(BETA, 120.0, 180.0, 3);
+    let (lemma1_worst, lemma1_lo) = weighted_lemma1(BETA, paper::EXAMPLE1_DELAYS.0, paper::EXAMPLE1_DELAYS.1, 3);
     let rho_worst = holding.iter().map(|t| t.rho_ratio).fold(0.0f64, f64::max);
     c.numbers.insert("weighted_lemma1_max_over_g".into(), lemma1_worst);
     c.numbers.insert("weighted_lemma1_tau_lo_constant_over_g".into(), lemma1_lo);
@@ -770,11 +793,31 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         let key = format!("{} {} delta_prime_max [s]", r.case.name, r.placement.label());
         c.numbers.insert(key, r.certified.map_or(0.0, |x| x.0));
     }
+    let intervals = results
+        .iter()
+        .map(|r| CorrectedInterval {
+            n: r.case.formation.n(),
+            gain: r.case.gain,
+            tau_mean: match r.placement {
+                Placement::FromZero => None,
+                Placement::Mean(t) => Some(t),
+            },
+            delta_prime_max: r.certified.map(|x| x.0),
+        })
+        .collect();
+    c.findings = Findings::Theorem2Corrected(CorrectedFindings {
+        intervals,
+        weighted_lemma1_max_over_g: lemma1_worst,
+        weighted_lemma1_tau_lo_constant_over_g: lemma1_lo,
+        rho_bound_max_ratio: rho_worst,
+        max_envelope: worst_envelope,
+        ..CorrectedFindings::default()
+    });
     c.notes.push(format!(
         "Weighted Lemma 1 (T′3), [120, 180] s, β = {BETA}: the largest gain over the input and delay families is {} × g_ω(β) (never above 1), and the constant input with τ ≡ τ_lo reaches {} × g_ω(β) (g_ω = {}); the unweighted bound 1 of the paper is exceeded by the factor g_ω.",
         sig(lemma1_worst, 5),
         sig(lemma1_lo, 5),
-        sig(omega_gain(BETA, 120.0, 180.0), 5)
+        sig(omega_gain(BETA, paper::EXAMPLE1_DELAYS.0, paper::EXAMPLE1_DELAYS.1), 5)
     ));
     c.notes.push(format!(
         "Lemma 2′: the largest ‖ρ_i‖/‖v^τ_i − v‖ over every step of every trial where Assumption 1′ held at that step is {} (≤ 1, as the Dunkl–Williams inequality requires).",

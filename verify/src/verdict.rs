@@ -1,6 +1,7 @@
 //! What a checker returns: a typed verdict with the evidence behind it. The report renders
 //! these values and nothing else.
 
+use crate::findings::Findings;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -100,8 +101,11 @@ pub struct ClaimReport {
     pub key_number: String,
     /// How the check was made: the independent route, budgets, tolerances.
     pub method: String,
-    /// Named numbers behind the verdict (sorted by name for stable output).
+    /// Named numbers behind the verdict (sorted by name for stable output), for display only:
+    /// what other code reads is in [`ClaimReport::findings`].
     pub numbers: BTreeMap<String, f64>,
+    /// The typed findings the paper-vs-toolkit table and the tests read.
+    pub findings: Findings,
     pub tables: Vec<Table>,
     pub figures: Vec<Figure>,
     /// Data files written beside the figures: `(file name under figures/, CSV text)`.
@@ -122,6 +126,7 @@ impl ClaimReport {
             key_number: String::new(),
             method: String::new(),
             numbers: BTreeMap::new(),
+            findings: Findings::None,
             tables: Vec::new(),
             figures: Vec::new(),
             data: Vec::new(),

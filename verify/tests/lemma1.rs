@@ -22,6 +22,13 @@ fn rounded(report: &ClaimReport) -> String {
     out
 }
 
+fn largest_gain(report: &pfc_verify::ClaimReport) -> f64 {
+    match report.findings {
+        pfc_verify::Findings::Lemma1 { largest_gain } => largest_gain,
+        ref other => panic!("Lemma 1's checker reported {other:?}"),
+    }
+}
+
 fn quick() -> Lemma1Setup {
     Lemma1Setup::for_profile(Profile::Quick)
 }
@@ -30,7 +37,7 @@ fn quick() -> Lemma1Setup {
 fn quick_profile_verifies_lemma_1_with_these_numbers() {
     let report = check(Profile::Quick);
     assert_eq!(report.verdict, Verdict::Verified, "{:?}", report.verdict);
-    let gain = report.numbers["largest_gain"];
+    let gain = largest_gain(&report);
     assert!(gain > 0.99 && gain <= 1.0 + GAIN_TOLERANCE, "largest gain {gain}");
     insta::assert_snapshot!("lemma1_quick", rounded(&report));
 }
@@ -59,7 +66,7 @@ fn a_kernel_with_the_wrong_sign_fails_the_integral_form_though_its_gain_is_below
     // −ω has the same gains, so only (a) can tell it from ω
     let flipped = |a: f64, b: f64, c: f64, d: f64| -omega_definition(a, b, c, d);
     let report = check_with(&quick(), &flipped);
-    assert!(report.numbers["largest_gain"] <= 1.0 + GAIN_TOLERANCE);
+    assert!(largest_gain(&report) <= 1.0 + GAIN_TOLERANCE);
     let Verdict::Refuted { counterexample } = report.verdict else { panic!("wrong-sign kernel not refuted") };
     assert!(counterexample.description.contains("integral form"), "{}", counterexample.description);
 }

@@ -109,7 +109,8 @@ fn one_sign_flipped_in_b1_refutes_equation_25_and_the_whole_check() {
     let report = check_with(&setup, &m);
     let Verdict::Refuted { counterexample } = &report.verdict else { panic!("flipped B1 not refuted") };
     assert!(counterexample.description.starts_with("(25)"), "{}", counterexample.description);
-    assert!(report.numbers["residual_25_model"] > 1e-3);
+    let pfc_verify::Findings::Lemma2 { residual_25_model } = report.findings else { panic!("no Lemma 2 findings") };
+    assert!(residual_25_model > 1e-3);
 }
 
 #[test]

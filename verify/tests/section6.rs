@@ -1,5 +1,4 @@
 use pfc_verify::section6::{check_examples, check_uncompensated, constant_delay_rate, rightmost_root};
-use pfc_verify::verdict::sig;
 use pfc_verify::Profile;
 
 #[test]
@@ -28,6 +27,9 @@ fn section6_runs_are_classified_as_snapshotted() {
     let r = check_examples(Profile::Quick);
     let rows: Vec<String> = r.tables[0].rows.iter().map(|row| format!("{} {} {}", row[0], row[3], row[6])).collect();
     insta::assert_snapshot!(format!("{}\n{}", r.verdict.label(), rows.join("\n")));
-    assert_eq!(r.numbers["paper statements checked"], 14.0);
-    assert!(r.numbers["paper statements reproduced"] >= 11.0, "{}", sig(r.numbers["paper statements reproduced"], 2));
+    let pfc_verify::Findings::Section6 { statements_checked, statements_reproduced } = r.findings else {
+        panic!("no Section 6 findings")
+    };
+    assert_eq!(statements_checked, 14);
+    assert!(statements_reproduced >= 11, "{statements_reproduced}");
 }

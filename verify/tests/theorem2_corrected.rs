@@ -8,9 +8,10 @@ use pfc_verify::{Profile, Verdict};
 fn theorem2_corrected_quick_check_is_verified() {
     let c = check(Profile::Quick);
     assert_eq!(c.verdict, Verdict::Verified, "{}", c.key_number);
-    assert!(c.numbers["lemma2_rho_bound_max_ratio"] <= 1.0);
-    assert!(c.numbers["weighted_lemma1_max_over_g"] <= 1.0 + 1e-9);
-    assert!(c.numbers["weighted_lemma1_tau_lo_constant_over_g"] > 0.9, "the weighted bound is nearly reached");
+    let found = c.findings.corrected().expect("Theorem 2′ findings");
+    assert!(found.rho_bound_max_ratio <= 1.0);
+    assert!(found.weighted_lemma1_max_over_g <= 1.0 + 1e-9);
+    assert!(found.weighted_lemma1_tau_lo_constant_over_g > 0.9, "the weighted bound is nearly reached");
 }
 
 /// No sound certificate exceeds the constant-delay ceiling, and every certified interval keeps

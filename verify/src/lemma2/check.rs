@@ -595,6 +595,7 @@ fn case_figure(findings: &Lemma2Findings, case: &GainCase, matrices: &Matrices) 
 
 fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
     let worst_res = |pick: fn(&Residuals) -> f64| max_residual(findings, pick).0;
+    report.findings = crate::Findings::Lemma2 { residual_25_model: worst_res(|r| r.model) };
     let n = &mut report.numbers;
     n.insert("residual_15_artstein".into(), worst_res(|r| r.artstein));
     n.insert("residual_16_control".into(), worst_res(|r| r.control));

@@ -12,7 +12,6 @@ use crate::lemma2::run::DelayedRun;
 use nalgebra::{DVector, Rotation2};
 use pfc_models::controller::{atan2_paper, rot};
 use pfc_models::{Formation, Vec2};
-use std::f64::consts::PI;
 
 /// The proof's signals at one grid time.
 #[derive(Debug, Clone, PartialEq)]
@@ -90,15 +89,7 @@ fn relative(num: f64, scale: f64) -> f64 {
     }
 }
 
-/// Angle difference in (−π, π].
-pub fn wrap(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w == -PI {
-        PI
-    } else {
-        w
-    }
-}
+pub use pfc_models::controller::wrap_angle as wrap;
 
 /// `R(π/2) c`: the `c⊥` for which `atan2(Σ q'c⊥, Σ q'c)` is `argmin_α Σ ‖q − R(α) c‖²`.
 fn quarter_turn(c: Vec2) -> Vec2 {

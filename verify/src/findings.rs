@@ -1,0 +1,196 @@
+//! What a checker found, as typed values: the numbers that leave a checker for the
+//! paper-vs-toolkit table and the tests. [`ClaimReport::numbers`](crate::ClaimReport) is for
+//! display only; anything read back is a field here.
+
+use serde::Serialize;
+
+/// One checker's typed findings.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+#[serde(tag = "claim", rename_all = "snake_case")]
+pub enum Findings {
+    /// The checker exports nothing beyond its verdict and its report.
+    #[default]
+    None,
+    /// Lemma 1: the largest L2 gain of the delay operator found by the search.
+    Lemma1 {
+        /// The largest gain found (Lemma 1 says ≤ 1).
+        largest_gain: f64,
+    },
+    /// Lemma 2: how far the model's ρ is from the simulated one.
+    Lemma2 {
+        /// The largest residual of (25) along the model's run.
+        residual_25_model: f64,
+    },
+    /// Theorem 2: the intervals the paper's LMI certifies.
+    Theorem2(Vec<CertifiedInterval>),
+    /// Algorithm 2's designs beside the paper's.
+    Designs(Vec<DesignedGain>),
+    /// The cost of Algorithms 1–2 as printed (N = 4, β = 0.01).
+    Algorithms {
+        /// LMI solves and iterations of the printed algorithms, if the search ran.
+        printed: Option<SearchCost>,
+    },
+    /// The γ = 0 claims of Example 1.
+    Gamma0 {
+        /// π/(2β): the longest constant delay with a stable K > β/N (s).
+        longest_stable_constant_delay: f64,
+    },
+    /// Section 6's runs against the paper's statements about them.
+    Section6 {
+        /// Statements checked.
+        statements_checked: usize,
+        /// Statements the simulations reproduce.
+        statements_reproduced: usize,
+    },
+    /// Theorem 2′: what the sound theorem certifies.
+    Theorem2Corrected(CorrectedFindings),
+}
+
+impl Findings {
+    /// The certified interval of Theorem 2 for `n` agents at gain `k`, if computed.
+    pub fn theorem2_interval(&self, n: usize, k: f64) -> Option<f64> {
+        match self {
+            Findings::Theorem2(intervals) => {
+                intervals.iter().find(|i| i.n == n && same(i.gain, k)).map(|i| i.delta_max)
+            }
+            _ => None,
+        }
+    }
+
+    /// The designed gain for `n` agents at decay rate β, if computed.
+    pub fn designed_gain(&self, n: usize, beta: f64) -> Option<f64> {
+        match self {
+            Findings::Designs(designs) => designs.iter().find(|d| d.n == n && same(d.beta, beta)).map(|d| d.k),
+            _ => None,
+        }
+    }
+
+    /// The Theorem 2′ findings, if this is that checker's.
+    pub fn corrected(&self) -> Option<&CorrectedFindings> {
+        match self {
+            Findings::Theorem2Corrected(c) => Some(c),
+            _ => None,
+        }
+    }
+}
+
+/// Equal up to the last bits (the gains and rates here are typed as decimal constants).
+fn same(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+}
+
+/// δ_max of Theorem 2 for one formation and gain (β = 0.01, delays centred at τ̄ = 150 s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CertifiedInterval {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The largest δ whose certificate passed the rigorous check (s).
+    pub delta_max: f64,
+}
+
+/// One design of Algorithm 2 (fast search).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DesignedGain {
+    /// The number of agents (12 for Example 2's shape).
+    pub n: usize,
+    /// The decay rate (1/s).
+    pub beta: f64,
+    /// The designed gain (1/s).
+    pub k: f64,
+    /// Its certified δ_max (s).
+    pub delta_max: f64,
+}
+
+/// What a search cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct SearchCost {
+    /// LMI solves.
+    pub lmi_solves: usize,
+    /// Iterations of Algorithm 2.
+    pub iterations: usize,
+}
+
+/// What Theorem 2′ certifies, and the checks of its lemmas.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct CorrectedFindings {
+    /// δ′_max per formation, gain and delay placement.
+    pub intervals: Vec<CorrectedInterval>,
+    /// The corrected designs (`synthesize --theorem corrected`).
+    pub designs: Vec<CorrectedDesignFinding>,
+    /// The largest β certified for each of Section 6's runs.
+    pub rates: Vec<CertifiedRate>,
+    /// The largest weighted gain found over the input and delay families, over g_ω(β) (T′3).
+    pub weighted_lemma1_max_over_g: f64,
+    /// The weighted gain of the constant input with τ ≡ τ_lo, over g_ω(β).
+    pub weighted_lemma1_tau_lo_constant_over_g: f64,
+    /// The largest ‖ρ_i‖ / ‖v^τ_i − v‖ where Assumption 1′ held (Lemma 2′ says ≤ 1).
+    pub rho_bound_max_ratio: f64,
+    /// The largest J(t)e^{2βt}/J(0) over the trials where Assumption 1′ held.
+    pub max_envelope: f64,
+}
+
+impl CorrectedFindings {
+    /// δ′_max for `n` agents at gain `k` with delays centred at `tau_mean`, if computed
+    /// (`Some(0.0)`: none certified).
+    pub fn interval(&self, n: usize, k: f64, tau_mean: f64) -> Option<f64> {
+        self.intervals
+            .iter()
+            .find(|i| i.n == n && same(i.gain, k) && i.tau_mean.is_some_and(|t| same(t, tau_mean)))
+            .map(|i| i.delta_prime_max.unwrap_or(0.0))
+    }
+
+    /// The corrected design's gain for `n` agents at β, if computed: `Some(Some(0.0))` no gain
+    /// certifies any interval, `Some(None)` the synthesis failed.
+    pub fn design(&self, n: usize, beta: f64) -> Option<Option<f64>> {
+        self.designs.iter().find(|d| d.n == n && same(d.beta, beta)).map(|d| d.k.map(|k| k.unwrap_or(0.0)))
+    }
+
+    /// The largest β certified for `n` agents at gain `k` on `delays`, if computed:
+    /// `Some(Some(0.0))` none certified, `Some(None)` the search failed.
+    pub fn rate(&self, n: usize, k: f64, delays: (f64, f64)) -> Option<Option<f64>> {
+        self.rates
+            .iter()
+            .find(|r| r.n == n && same(r.gain, k) && r.delays == delays)
+            .map(|r| r.beta_max.map(|b| b.unwrap_or(0.0)))
+    }
+}
+
+/// δ′_max of one case and placement.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CorrectedInterval {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The delays' centre τ̄ (s); `None` for intervals starting at τ_lo = 0.
+    pub tau_mean: Option<f64>,
+    /// The largest certified δ′ (s), `None` if none is.
+    pub delta_prime_max: Option<f64>,
+}
+
+/// A corrected design.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CorrectedDesignFinding {
+    /// The number of agents.
+    pub n: usize,
+    /// The decay rate (1/s).
+    pub beta: f64,
+    /// The gain maximising δ′_max: `Some(None)` if no gain certifies any interval, `None` if
+    /// the synthesis failed.
+    pub k: Option<Option<f64>>,
+}
+
+/// The largest β Theorem 2′ certifies for a run's gain and delay interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CertifiedRate {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The delay interval [τ_lo, τ_hi] (s).
+    pub delays: (f64, f64),
+    /// `Some(None)`: searched, none certified; `None`: the search failed.
+    pub beta_max: Option<Option<f64>>,
+}
