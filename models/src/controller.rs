@@ -71,6 +71,9 @@ pub struct Controller {
 }
 
 impl Controller {
+    /// The controller (6) with gain `K > 0`, `γ ∈ [0, 1]` (0: no prediction, 1: the paper's
+    /// predictor), the sign convention of c⊥ in (8) and the delay bounds the predictor integrals use.
+    /// Errors: `K` not positive or not finite, `γ` outside [0, 1].
     pub fn new(gain: f64, gamma: f64, convention: PerpConvention, bounds: DelayBounds) -> Result<Self> {
         positive("gain K", gain)?;
         finite("gamma", gamma)?;
@@ -80,14 +83,17 @@ impl Controller {
         Ok(Self { gain, gamma, convention, bounds })
     }
 
+    /// The gain K of (6).
     pub fn gain(&self) -> f64 {
         self.gain
     }
 
+    /// The prediction weight γ of (6).
     pub fn gamma(&self) -> f64 {
         self.gamma
     }
 
+    /// The sign convention of c⊥ in (8).
     pub fn convention(&self) -> PerpConvention {
         self.convention
     }

@@ -13,6 +13,7 @@ pub struct DelayBounds {
 }
 
 impl DelayBounds {
+    /// `[τ_lo, τ_hi]`. Errors: a bound not finite, `τ_lo < 0` or `τ_lo > τ_hi`.
     pub fn new(lo: f64, hi: f64) -> Result<Self> {
         finite("tau_lo", lo)?;
         finite("tau_hi", hi)?;
@@ -44,10 +45,12 @@ impl DelayBounds {
         Self::new(lo, hi)
     }
 
+    /// `τ_lo`.
     pub fn lo(&self) -> f64 {
         self.lo
     }
 
+    /// `τ_hi`.
     pub fn hi(&self) -> f64 {
         self.hi
     }
@@ -57,6 +60,7 @@ impl DelayBounds {
         self.hi - self.lo
     }
 
+    /// `τ̄ = (τ_lo + τ_hi)/2`.
     pub fn mean(&self) -> f64 {
         0.5 * (self.lo + self.hi)
     }
@@ -74,6 +78,7 @@ impl DelayBounds {
 /// before the first sample the first row applies.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ReplayTable {
+    /// Sample times (s), increasing, the first at or before 0.
     pub times: Vec<f64>,
     /// `taus[k][a]`: the delay of pair a (order (9)) from `times[k]` on.
     pub taus: Vec<Vec<f64>>,
@@ -171,17 +176,38 @@ impl ReplayTable {
 #[serde(tag = "pattern", rename_all = "snake_case", deny_unknown_fields)]
 pub enum DelayPattern {
     /// One delay for every pair.
-    Constant { tau: f64 },
+    Constant {
+        /// τ (s), within the bounds.
+        tau: f64,
+    },
     /// One constant delay per ordered pair, in the order of (9).
-    PerPair { taus: Vec<f64> },
+    PerPair {
+        /// `τ_a` (s), one per pair.
+        taus: Vec<f64>,
+    },
     /// Piecewise constant: each pair switches every `dwell` seconds (with its own random
     /// phase) to a value drawn uniformly from `[τ_lo, τ_hi]`.
-    Random { seed: u64, dwell: f64 },
+    Random {
+        /// The seed of the draws and phases.
+        seed: u64,
+        /// The time between switches (s).
+        dwell: f64,
+    },
     /// Square wave between the bounds: `τ_hi` for `half_period` seconds, then `τ_lo`; a
     /// half-period of one step switches at every step. `seed` = Some gives each pair a random phase.
-    Square { half_period: f64, seed: Option<u64> },
+    Square {
+        /// The time at each bound (s).
+        half_period: f64,
+        /// `Some`: each pair gets a seeded random phase; `None`: all switch together.
+        seed: Option<u64>,
+    },
     /// `τ̄ + (δ/2) sin(2π t / period + φ_a)` with seeded phases φ_a.
-    Sinusoid { period: f64, seed: u64 },
+    Sinusoid {
+        /// The period (s).
+        period: f64,
+        /// The seed of the phases.
+        seed: u64,
+    },
     /// Recorded samples, zero-order hold.
     Replay(ReplayTable),
 }

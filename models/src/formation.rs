@@ -5,6 +5,7 @@ use crate::error::{finite, positive, ModelError, Result};
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
+/// A planar vector (positions, target points, inputs).
 pub type Vec2 = Vector2<f64>;
 
 /// A target shape of N ≥ 2 distinct, finite points.
@@ -63,6 +64,7 @@ impl Formation {
         Self { points }
     }
 
+    /// The number of agents N.
     pub fn n(&self) -> usize {
         self.points.len()
     }
@@ -103,6 +105,7 @@ pub struct PairOrder {
 }
 
 impl PairOrder {
+    /// The pair order (9) of N agents (N ≥ 2 for any pair to exist).
     pub fn new(n: usize) -> Self {
         Self { n }
     }
@@ -112,6 +115,7 @@ impl PairOrder {
         self.n * (self.n - 1)
     }
 
+    /// True when there are no pairs (N < 2).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -130,6 +134,7 @@ impl PairOrder {
         (j, i)
     }
 
+    /// The pairs `(j, i)` in the order of (9).
     pub fn iter(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         (0..self.len()).map(|a| self.pair(a))
     }

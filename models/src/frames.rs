@@ -34,10 +34,12 @@ impl Frames {
         Self { theta }
     }
 
+    /// The frame angles θ_i, one per agent.
     pub fn angles(&self) -> &[f64] {
         &self.theta
     }
 
+    /// Refuses a frame set whose length is not `n`.
     pub fn check_len(&self, n: usize) -> Result<()> {
         if self.theta.len() == n {
             Ok(())

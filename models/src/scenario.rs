@@ -41,41 +41,60 @@ use crate::sim::{InitialHistory, System};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// A scenario file (TOML or JSON) as written: the format in the module docs. [`ScenarioFile::build`]
+/// checks it and makes it a [`Scenario`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
     #[serde(default)]
+    /// The run's name: output file names derive from it (no path separators, `..` or newlines).
     pub name: Option<String>,
     #[serde(default)]
+    /// Free text for the reader.
     pub description: Option<String>,
+    /// The target formation.
     pub formation: FormationSpec,
     #[serde(default)]
+    /// The agents' local frames (default: identity).
     pub frames: FramesSpec,
+    /// The initial positions.
     pub initial: InitialSpec,
+    /// The control law (6).
     pub controller: ControllerSpec,
+    /// The delays.
     pub delay: DelaySpec,
+    /// Duration, step, history and output sampling.
     pub simulation: SimulationSpec,
 }
 
+/// `[formation]`: `kind` = `circle` (n, radius) | `points` (points) | `twelve`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FormationSpec {
+    /// `circle`, `points` or `twelve`.
     pub kind: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `circle`: the number of agents.
     pub n: Option<usize>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `circle`: the radius (m).
     pub radius: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
+    /// For `points`: the target points `c_i`.
     pub points: Option<Vec<[f64; 2]>>,
 }
 
+/// `[frames]`: `kind` = `identity` | `given` (angles) | `seeded` (seed).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FramesSpec {
+    /// `identity`, `given` or `seeded`.
     pub kind: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `given`: θ_i in radians, one per agent.
     pub angles: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `seeded`: the seed of uniformly drawn angles.
     pub seed: Option<u64>,
 }
 
@@ -85,64 +104,92 @@ impl Default for FramesSpec {
     }
 }
 
+/// `[initial]`: `kind` = `paper` (seed, d_max: the paper's random start) | `points` (points).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialSpec {
+    /// `paper` or `points`.
     pub kind: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `paper`: the seed.
     pub seed: Option<u64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `paper`: D_max (m), the largest distance between agents.
     pub d_max: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
+    /// For `points`: `q_i(0)`.
     pub points: Option<Vec<[f64; 2]>>,
 }
 
+/// `[controller]`: the gain, γ, the c⊥ convention, and the bounds the predictor uses (default:
+/// the delay section's).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
+    /// K > 0.
     pub gain: f64,
+    /// γ ∈ [0, 1].
     pub gamma: f64,
     #[serde(default)]
+    /// The c⊥ sign of (8) (default: corrected).
     pub convention: PerpConvention,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// τ_lo the predictor integrals of (6) use (default: the delay section's `lo`).
     pub tau_lo: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// τ_hi the predictor integrals of (6) use (default: the delay section's `hi`).
     pub tau_hi: Option<f64>,
 }
 
+/// `[delay]`: the bounds and a pattern (module docs) with the fields that pattern needs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DelaySpec {
+    /// τ_lo (s).
     pub lo: f64,
+    /// τ_hi (s).
     pub hi: f64,
+    /// `constant`, `per_pair`, `random`, `square`, `sinusoid` or `replay`.
     pub pattern: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `constant`: τ (s).
     pub tau: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `per_pair`: one τ per ordered pair, in the order of (9).
     pub taus: Option<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `random`, `sinusoid` and `square` (optional): the seed.
     pub seed: Option<u64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `random`: the time between switches (s).
     pub dwell: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `square`: the time at each bound (s).
     pub half_period: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// For `sinusoid`: the period (s).
     pub period: Option<f64>,
     /// For `replay`: a CSV file, relative to the scenario file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
 }
 
+/// `[simulation]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
+    /// Simulated time (s); `dt` must divide it.
     pub duration: f64,
+    /// The step (s).
     pub dt: f64,
     #[serde(default = "default_history")]
+    /// `rest` (q(s) = q(0), u(s) = 0 for s < 0) or `constant_velocity` (velocities).
     pub history: String,
     #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
+    /// For `constant_velocity`: `v_i`, one per agent.
     pub velocities: Option<Vec<[f64; 2]>>,
     #[serde(default = "default_every")]
+    /// Write every k-th step to the CSV (default 1).
     pub output_every: usize,
 }
 
@@ -252,11 +299,15 @@ fn default_every() -> usize {
 /// A scenario made concrete: the system, its delays and the output sampling.
 #[derive(Debug, Clone)]
 pub struct Scenario {
+    /// The run's name.
     pub name: String,
+    /// The closed-loop system.
     pub system: System,
+    /// The delays.
     pub pattern: DelayPattern,
     /// The bounds the delay pattern must respect.
     pub bounds: DelayBounds,
+    /// Write every k-th step.
     pub output_every: usize,
 }
 
@@ -283,6 +334,7 @@ fn to_vecs(points: &[[f64; 2]]) -> Vec<Vec2> {
 }
 
 impl FormationSpec {
+    /// The formation. Errors: a missing or stray field for the kind, an unknown kind, bad points.
     pub fn build(&self) -> Result<Formation> {
         let present = [("n", self.n.is_some()), ("radius", self.radius.is_some()), ("points", self.points.is_some())];
         match self.kind.as_str() {
@@ -307,6 +359,7 @@ impl FormationSpec {
 }
 
 impl FramesSpec {
+    /// The frames of `n` agents. Errors: a missing or stray field, an unknown kind, a wrong count.
     pub fn build(&self, n: usize) -> Result<Frames> {
         let present = [("angles", self.angles.is_some()), ("seed", self.seed.is_some())];
         let frames = match self.kind.as_str() {
@@ -330,6 +383,7 @@ impl FramesSpec {
 }
 
 impl InitialSpec {
+    /// `q_i(0)` of `n` agents. Errors: a missing or stray field, an unknown kind, a wrong count.
     pub fn build(&self, n: usize) -> Result<Vec<Vec2>> {
         let present =
             [("seed", self.seed.is_some()), ("d_max", self.d_max.is_some()), ("points", self.points.is_some())];
@@ -434,6 +488,7 @@ impl ScenarioFile {
         }
     }
 
+    /// The file as TOML (what `parse` reads back to the same value).
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("a scenario always serialises")
     }

@@ -25,13 +25,19 @@ pub enum InitialHistory {
 /// Everything that defines one closed-loop run except the delays.
 #[derive(Debug, Clone)]
 pub struct System {
+    /// The target formation `c_i`.
     pub formation: Formation,
+    /// Each agent's local frame (measurements arrive turned by θ_i).
     pub frames: Frames,
     /// `q_i(0)`, global frame.
     pub initial: Vec<Vec2>,
+    /// The control law (6).
     pub controller: Controller,
+    /// The history before time 0.
     pub history: InitialHistory,
+    /// Simulated time (s); a whole number of steps `dt`.
     pub duration: f64,
+    /// The step (s) of the zero-order hold.
     pub dt: f64,
 }
 
@@ -140,6 +146,7 @@ pub struct Past<'a> {
 }
 
 impl Past<'_> {
+    /// The run so far.
     pub fn trajectory(&self) -> &Trajectory {
         self.traj
     }
@@ -147,6 +154,7 @@ impl Past<'_> {
 
 /// Chooses `τ_a(t_n)` for every ordered pair a (order (9)) at each step.
 pub trait DelaySchedule {
+    /// Writes `τ_a(t)` for step `step` at time `t` into `taus`, given the run so far.
     fn delays(&mut self, step: usize, t: f64, past: &Past<'_>, taus: &mut [f64]);
 }
 
@@ -162,6 +170,8 @@ pub struct PatternSchedule {
 }
 
 impl PatternSchedule {
+    /// Evaluates `pattern` within `bounds` for `pairs` ordered pairs. Errors: the pattern does not fit
+    /// the bounds or the number of pairs.
     pub fn new(pattern: DelayPattern, bounds: DelayBounds, pairs: usize) -> Result<Self> {
         pattern.validate(&bounds, pairs)?;
         let phases = match &pattern {
@@ -178,6 +188,7 @@ impl PatternSchedule {
         })
     }
 
+    /// The pattern evaluated.
     pub fn pattern(&self) -> &DelayPattern {
         &self.pattern
     }
@@ -231,10 +242,12 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// The number of agents N.
     pub fn n(&self) -> usize {
         self.n
     }
 
+    /// The step (s).
     pub fn dt(&self) -> f64 {
         self.dt
     }
@@ -244,6 +257,7 @@ impl Trajectory {
         self.u.len() / (2 * self.n)
     }
 
+    /// The time `t_k = k·dt` of step k.
     pub fn time(&self, k: usize) -> f64 {
         k as f64 * self.dt
     }
@@ -253,24 +267,29 @@ impl Trajectory {
         self.diverged
     }
 
+    /// The history before time 0 the run used.
     pub fn history(&self) -> &InitialHistory {
         &self.history
     }
 
+    /// `q_i(t_k)`, global frame.
     pub fn q(&self, k: usize, i: usize) -> Vec2 {
         let o = k * 2 * self.n + 2 * i;
         Vec2::new(self.q[o], self.q[o + 1])
     }
 
+    /// Every `q_i(t_k)`, global frame.
     pub fn positions(&self, k: usize) -> Vec<Vec2> {
         (0..self.n).map(|i| self.q(k, i)).collect()
     }
 
+    /// `u_i(t_k)`, global frame (held on `[t_k, t_{k+1})`).
     pub fn u(&self, k: usize, i: usize) -> Vec2 {
         let o = k * 2 * self.n + 2 * i;
         Vec2::new(self.u[o], self.u[o + 1])
     }
 
+    /// `α^τ_i(t_k)` of (8), in agent i's own frame.
     pub fn alpha(&self, k: usize, i: usize) -> f64 {
         self.alpha[k * self.n + i]
     }

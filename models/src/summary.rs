@@ -9,15 +9,25 @@ use serde::Serialize;
 /// What a run amounts to; `--json` prints this.
 #[derive(Debug, Clone, Serialize)]
 pub struct RunSummary {
+    /// The scenario's name.
     pub name: String,
+    /// The number of agents N.
     pub n: usize,
+    /// The gain K.
     pub gain: f64,
+    /// The prediction weight γ.
     pub gamma: f64,
+    /// The c⊥ convention of (8).
     pub convention: String,
+    /// τ_lo (s).
     pub tau_lo: f64,
+    /// τ_hi (s).
     pub tau_hi: f64,
+    /// Simulated time (s).
     pub duration: f64,
+    /// The step (s).
     pub dt: f64,
+    /// Steps taken.
     pub steps: usize,
     /// `J(T)/J(0)` with each agent's own α (the cost of the paper's Figs 5 and 10).
     pub final_cost_ratio: f64,
@@ -27,15 +37,21 @@ pub struct RunSummary {
     pub error_decay_rate: Option<f64>,
     /// Smallest `|Σ_j Σ_i q_ji' c_ji|` along the run (Assumption 1 needs it ≥ H).
     pub min_assumption1_sum: f64,
+    /// The largest ‖u_i‖ along the run.
     pub max_input_norm: f64,
+    /// True when J, ‖u‖ or a position stopped being finite.
     pub diverged: bool,
 }
 
 /// Time series sampled from a trajectory, shared by the CSV, the figures and the summary.
 pub struct Samples {
+    /// Sample times (s).
     pub t: Vec<f64>,
+    /// `J(t)/J(0)` at each sample.
     pub cost_ratio: Vec<f64>,
+    /// `‖ē(t)‖/‖ē(0)‖` at each sample.
     pub error_ratio: Vec<f64>,
+    /// Assumption 1's sum `Σ_j Σ_i q_ji' c_ji` at each sample.
     pub assumption1: Vec<f64>,
     /// per sample, per agent
     pub agents: Vec<Vec<AgentSample>>,
@@ -93,6 +109,7 @@ pub fn sample(sc: &Scenario, tr: &Trajectory, every: usize) -> Samples {
     s
 }
 
+/// The summary of a finished run of `sc`, from its trajectory and samples.
 pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
     let ctrl = &sc.system.controller;
     let samples = error_samples(tr, &sc.system.formation);
