@@ -224,163 +224,217 @@ pub(crate) fn kind_label(k: &DelayKind) -> String {
 /// certified interval, where a slow trial means the certificate is wrong, not conservative).
 const CONSERVATISM_GRID: [f64; 8] = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0];
 
+/// The claim, checked: for each case, the certified δ_max, simulations inside it (two placements),
+/// and the conservatism search beyond it.
 pub fn check(profile: Profile) -> ClaimReport {
-    let beta = BETA;
-    let mut r = ClaimReport::new(
-        "theorem2",
-        "Theorem 2",
-        "If Ω ≺ 0 of (27) is feasible for (K, δ, β), the loop (1) + (6) with γ = 1 is robustly β-stable for all delays \
-         τ_ji(t) ∈ [τ_lo, τ_hi] with τ_hi − τ_lo = δ (V of (28) decays at 2β, so ‖ē‖ at β).",
-    );
-    let budget = profile.pick(6, 24);
-    let mut table = Table {
-        caption: format!("Certified δ_max (β = {beta}, H = Σ‖c_ji‖²) and the simulated decay of ‖ē‖ over {budget} trials per mean delay"),
-        header: vec![
-            "case".into(),
-            "δ_max [s]".into(),
-            "rigorous".into(),
-            "τ̄ [s]".into(),
-            "worst fitted rate [1/s]".into(),
-            "worst envelope rate [1/s]".into(),
-            "worst trial".into(),
-            "all delays = τ_lo: simulated / characteristic-root rate [1/s]".into(),
-        ],
-        rows: vec![],
-    };
-    let mut conservatism = Table {
-        caption: format!(
-            "Conservatism: the smallest δ on the grid {{{}}} × δ_max at which some trial decays slower than β (within {}%), τ̄ = 150 s",
-            CONSERVATISM_GRID.map(|m| m.to_string()).join(", "),
-            RATE_SLACK * 100.0
-        ),
-        header: vec!["case".into(), "δ_max certified [s]".into(), "first δ with a trial below β [s]".into(), "ratio".into()],
-        rows: vec![],
-    };
-    let mut evidence = Evidence::default();
-    let mut worst_overall = f64::INFINITY;
-    let mut largest_root_gap = 0.0_f64;
-    let (mut conservatism_runs, mut conservatism_failed) = (0usize, Vec::new());
-    let mut intervals = Vec::new();
+    let mut run = Theorem2Run::new(profile);
     for case in cases(profile) {
-        let rep = match certified(&case.formation, case.gain, beta) {
+        run.check_case(&case);
+    }
+    run.report()
+}
+
+/// What the check has found so far, case by case.
+struct Theorem2Run {
+    profile: Profile,
+    budget: usize,
+    table: Table,
+    conservatism: Table,
+    evidence: Evidence,
+    worst_overall: f64,
+    largest_root_gap: f64,
+    conservatism_runs: usize,
+    conservatism_failed: Vec<String>,
+    /// Each certified case's name and interval.
+    intervals: Vec<(&'static str, CertifiedInterval)>,
+}
+
+impl Theorem2Run {
+    fn new(profile: Profile) -> Self {
+        let beta = BETA;
+        let budget = profile.pick(6, 24);
+        let table = Table {
+            caption: format!("Certified δ_max (β = {beta}, H = Σ‖c_ji‖²) and the simulated decay of ‖ē‖ over {budget} trials per mean delay"),
+            header: vec![
+                "case".into(),
+                "δ_max [s]".into(),
+                "rigorous".into(),
+                "τ̄ [s]".into(),
+                "worst fitted rate [1/s]".into(),
+                "worst envelope rate [1/s]".into(),
+                "worst trial".into(),
+                "all delays = τ_lo: simulated / characteristic-root rate [1/s]".into(),
+            ],
+            rows: vec![],
+        };
+        let conservatism = Table {
+            caption: format!(
+                "Conservatism: the smallest δ on the grid {{{}}} × δ_max at which some trial decays slower than β (within {}%), τ̄ = 150 s",
+                CONSERVATISM_GRID.map(|m| m.to_string()).join(", "),
+                RATE_SLACK * 100.0
+            ),
+            header: vec!["case".into(), "δ_max certified [s]".into(), "first δ with a trial below β [s]".into(), "ratio".into()],
+            rows: vec![],
+        };
+        Self {
+            profile,
+            budget,
+            table,
+            conservatism,
+            evidence: Evidence::default(),
+            worst_overall: f64::INFINITY,
+            largest_root_gap: 0.0,
+            conservatism_runs: 0,
+            conservatism_failed: Vec::new(),
+            intervals: Vec::new(),
+        }
+    }
+
+    fn check_case(&mut self, case: &Case) {
+        let Some(delta) = self.certified_delta(case) else { return };
+        for mean in [0.5 * delta, paper::EXAMPLE1_MEAN_DELAY.max(0.5 * delta)] {
+            self.simulate_inside(case, mean, delta);
+        }
+        if self.profile == Profile::Full || self.conservatism.rows.is_empty() {
+            self.conservatism_row(case, delta);
+        }
+        self.intervals
+            .push((case.name, CertifiedInterval { n: case.formation.n(), gain: case.gain, delta_max: delta }));
+    }
+
+    /// The rigorously certified δ_max of a case, or a table row saying why there is none.
+    fn certified_delta(&mut self, case: &Case) -> Option<f64> {
+        let rep = match certified(&case.formation, case.gain, BETA) {
             Ok(rep) => rep,
             Err(e) => {
-                evidence.uncertified.push(format!("{}: the δ_max search failed: {e}", case.name));
-                table.rows.push(vec![
-                    case.name.into(),
-                    "—".into(),
-                    "—".into(),
-                    "—".into(),
+                self.evidence.uncertified.push(format!("{}: the δ_max search failed: {e}", case.name));
+                self.no_certificate_row(
+                    case,
                     "—".into(),
                     "—".into(),
                     format!("no certificate: the search failed ({e})"),
-                    "—".into(),
-                ]);
-                continue;
+                );
+                return None;
             }
         };
         let delta = rep.delta_max;
         let rigorous = rep.check.as_ref().is_some_and(|c| c.rigorous);
         if delta <= 0.0 || !rigorous {
-            evidence.uncertified.push(format!("{}: δ_max = {}, rigorous = {rigorous}", case.name, sig(delta, 4)));
-            table.rows.push(vec![
-                case.name.into(),
-                sig(delta, 4),
-                rigorous.to_string(),
-                "—".into(),
-                "—".into(),
-                "—".into(),
-                "no certificate".into(),
-                "—".into(),
-            ]);
-            continue;
+            self.evidence.uncertified.push(format!("{}: δ_max = {}, rigorous = {rigorous}", case.name, sig(delta, 4)));
+            self.no_certificate_row(case, sig(delta, 4), rigorous.to_string(), "no certificate".into());
+            return None;
         }
-        for mean in [0.5 * delta, paper::EXAMPLE1_MEAN_DELAY.max(0.5 * delta)] {
-            let batch = trials(&case, mean, delta, budget, 17);
-            evidence.record(case.name, &batch);
-            let (setup, ts) = (&batch.setup, &batch.trials);
-            let Some(worst) = ts.first() else {
-                table.rows.push(vec![
-                    case.name.into(),
-                    sig(delta, 4),
-                    rigorous.to_string(),
-                    sig(mean, 4),
-                    "—".into(),
-                    "—".into(),
-                    format!("all {} runs failed", batch.runs()),
-                    "—".into(),
-                ]);
-                continue;
-            };
-            let envelope = ts.iter().map(|t| t.envelope_rate).fold(f64::INFINITY, f64::min);
-            worst_overall = worst_overall.min(rate_of(worst));
-            let lo = mean - 0.5 * delta;
-            let at_lo = ts
-                .iter()
-                .find(|t| t.kind == DelayKind::Pattern(pfc_models::DelayPattern::Constant { tau: setup.bounds.lo() }));
-            let root = constant_delay_rate(case.formation.n() as f64 * case.gain, lo, lo, lo + delta);
-            if let Some(t) = at_lo {
-                largest_root_gap = largest_root_gap.max((rate_of(t) - root).abs() / root);
-            }
-            table.rows.push(vec![
+        Some(delta)
+    }
+
+    fn no_certificate_row(&mut self, case: &Case, delta: String, rigorous: String, why: String) {
+        let dash = || "—".to_string();
+        self.table.rows.push(vec![case.name.into(), delta, rigorous, dash(), dash(), dash(), why, dash()]);
+    }
+
+    /// Simulates the trials at mean delay `mean` inside the certified interval δ and records the
+    /// worst one (a counterexample if it decays slower than β).
+    fn simulate_inside(&mut self, case: &Case, mean: f64, delta: f64) {
+        let (beta, rigorous) = (BETA, true);
+        let batch = trials(case, mean, delta, self.budget, 17);
+        self.evidence.record(case.name, &batch);
+        let (setup, ts) = (&batch.setup, &batch.trials);
+        let Some(worst) = ts.first() else {
+            self.table.rows.push(vec![
                 case.name.into(),
                 sig(delta, 4),
                 rigorous.to_string(),
                 sig(mean, 4),
-                sig(rate_of(worst), 4),
-                sig(envelope, 4),
-                format!("{}{}", kind_label(&worst.kind), batch.failed_suffix()),
-                format!("{} / {}", at_lo.map_or("—".into(), |t| sig(rate_of(t), 3)), sig(root, 3)),
+                "—".into(),
+                "—".into(),
+                format!("all {} runs failed", batch.runs()),
+                "—".into(),
             ]);
-            if rate_of(worst) < beta * (1.0 - RATE_SLACK) && evidence.counterexample.is_none() {
-                evidence.counterexample = Some(counterexample(&case, setup, worst, delta, mean));
-            }
+            return;
+        };
+        let envelope = ts.iter().map(|t| t.envelope_rate).fold(f64::INFINITY, f64::min);
+        self.worst_overall = self.worst_overall.min(rate_of(worst));
+        let lo = mean - 0.5 * delta;
+        let at_lo = ts
+            .iter()
+            .find(|t| t.kind == DelayKind::Pattern(pfc_models::DelayPattern::Constant { tau: setup.bounds.lo() }));
+        let root = constant_delay_rate(case.formation.n() as f64 * case.gain, lo, lo, lo + delta);
+        if let Some(t) = at_lo {
+            self.largest_root_gap = self.largest_root_gap.max((rate_of(t) - root).abs() / root);
         }
-        if profile == Profile::Full || conservatism.rows.is_empty() {
-            let (runs_before, failed_before) = (conservatism_runs, conservatism_failed.len());
-            let first_bad = CONSERVATISM_GRID.iter().map(|m| m * delta).filter(|d| *d <= 300.0).find(|d| {
-                let batch = trials(&case, paper::EXAMPLE1_MEAN_DELAY, *d, profile.pick(4, 12), 5);
-                conservatism_runs += batch.runs();
-                conservatism_failed.extend(batch.failed.iter().map(|f| {
-                    format!("{}, δ = {} s, {}, seed {}: {}", case.name, sig(*d, 4), kind_label(&f.kind), f.seed, f.why)
-                }));
-                batch.trials.first().is_some_and(|t| rate_of(t) < beta * (1.0 - RATE_SLACK))
-            });
-            let suffix = failed_suffix(conservatism_failed.len() - failed_before, conservatism_runs - runs_before);
-            conservatism.rows.push(vec![
-                case.name.into(),
-                sig(delta, 4),
-                first_bad.map_or("none up to 4 δ_max (or 300 s)".into(), |d| sig(d, 4)) + &suffix,
-                first_bad.map_or("—".into(), |d| sig(d / delta, 3)),
-            ]);
+        self.table.rows.push(vec![
+            case.name.into(),
+            sig(delta, 4),
+            rigorous.to_string(),
+            sig(mean, 4),
+            sig(rate_of(worst), 4),
+            sig(envelope, 4),
+            format!("{}{}", kind_label(&worst.kind), batch.failed_suffix()),
+            format!("{} / {}", at_lo.map_or("—".into(), |t| sig(rate_of(t), 3)), sig(root, 3)),
+        ]);
+        if rate_of(worst) < beta * (1.0 - RATE_SLACK) && self.evidence.counterexample.is_none() {
+            self.evidence.counterexample = Some(counterexample(case, setup, worst, delta, mean));
         }
-        r.numbers.insert(format!("{} δ_max [s]", case.name), delta);
-        intervals.push(CertifiedInterval { n: case.formation.n(), gain: case.gain, delta_max: delta });
     }
-    r.findings = Findings::Theorem2(intervals);
-    r.tables.push(table);
-    r.tables.push(conservatism);
-    r.tables.push(paper_scenarios_inside(profile));
-    r.numbers.insert("worst fitted decay rate over all certified trials [1/s]".into(), worst_overall);
-    r.verdict = verdict_from(&evidence);
-    r.notes.extend(failed_runs_note(&evidence));
-    if !conservatism_failed.is_empty() {
-        r.notes.push(format!(
-            "Failed runs in the conservatism search: {} of {}: {}.",
-            conservatism_failed.len(),
-            conservatism_runs,
-            conservatism_failed.join("; ")
-        ));
+
+    /// The smallest multiple of δ_max on [`CONSERVATISM_GRID`] at which a trial decays slower than β.
+    fn conservatism_row(&mut self, case: &Case, delta: f64) {
+        let (beta, profile) = (BETA, self.profile);
+        let (runs_before, failed_before) = (self.conservatism_runs, self.conservatism_failed.len());
+        let first_bad = CONSERVATISM_GRID.iter().map(|m| m * delta).filter(|d| *d <= 300.0).find(|d| {
+            let batch = trials(case, paper::EXAMPLE1_MEAN_DELAY, *d, profile.pick(4, 12), 5);
+            self.conservatism_runs += batch.runs();
+            self.conservatism_failed.extend(batch.failed.iter().map(|f| {
+                format!("{}, δ = {} s, {}, seed {}: {}", case.name, sig(*d, 4), kind_label(&f.kind), f.seed, f.why)
+            }));
+            batch.trials.first().is_some_and(|t| rate_of(t) < beta * (1.0 - RATE_SLACK))
+        });
+        let suffix =
+            failed_suffix(self.conservatism_failed.len() - failed_before, self.conservatism_runs - runs_before);
+        self.conservatism.rows.push(vec![
+            case.name.into(),
+            sig(delta, 4),
+            first_bad.map_or("none up to 4 δ_max (or 300 s)".into(), |d| sig(d, 4)) + &suffix,
+            first_bad.map_or("—".into(), |d| sig(d / delta, 3)),
+        ]);
     }
-    let proven = evidence.counterexample.as_ref().and_then(|c| c.parameters.get("proven root (every delay = tau_lo)"));
-    r.key_number = match proven {
+
+    fn report(mut self) -> ClaimReport {
+        let (beta, profile) = (BETA, self.profile);
+        let mut r = ClaimReport::new(
+            "theorem2",
+            "Theorem 2",
+            "If Ω ≺ 0 of (27) is feasible for (K, δ, β), the loop (1) + (6) with γ = 1 is robustly β-stable for all delays \
+             τ_ji(t) ∈ [τ_lo, τ_hi] with τ_hi − τ_lo = δ (V of (28) decays at 2β, so ‖ē‖ at β).",
+        );
+        for (name, i) in &self.intervals {
+            r.numbers.insert(format!("{name} δ_max [s]"), i.delta_max);
+        }
+        r.findings = Findings::Theorem2(self.intervals.iter().map(|(_, i)| *i).collect());
+        r.tables.push(std::mem::take(&mut self.table));
+        r.tables.push(std::mem::take(&mut self.conservatism));
+        r.tables.push(paper_scenarios_inside(profile));
+        r.numbers.insert("worst fitted decay rate over all certified trials [1/s]".into(), self.worst_overall);
+        r.verdict = verdict_from(&self.evidence);
+        r.notes.extend(failed_runs_note(&self.evidence));
+        if !self.conservatism_failed.is_empty() {
+            r.notes.push(format!(
+                "Failed runs in the conservatism search: {} of {}: {}.",
+                self.conservatism_failed.len(),
+                self.conservatism_runs,
+                self.conservatism_failed.join("; ")
+            ));
+        }
+        let proven =
+            self.evidence.counterexample.as_ref().and_then(|c| c.parameters.get("proven root (every delay = tau_lo)"));
+        r.key_number = match proven {
         Some(_) => format!(
             "proven root right of −β with every delay at τ_lo; worst simulated rate {} 1/s vs β = {beta} at the certified δ_max",
-            sig(worst_overall, 3)
+            sig(self.worst_overall, 3)
         ),
-        None => format!("worst simulated rate {} 1/s vs β = {beta} at the certified δ_max", sig(worst_overall, 3)),
+        None => format!("worst simulated rate {} 1/s vs β = {beta} at the certified δ_max", sig(self.worst_overall, 3)),
     };
-    r.method = format!(
+        r.method = format!(
         "For each case, δ_max of the decomposed LMI (fast search; every certificate re-checked rigorously against the \
          printed Ω). Then the delayed closed loop is simulated with delays in [τ̄ − δ/2, τ̄ + δ/2] for τ̄ = δ/2 \
          (τ_lo = 0) and τ̄ = 150 s: uniform random with dwell δ/10 and one step, one-step square waves, slow square \
@@ -389,30 +443,31 @@ pub fn check(profile: Profile) -> ClaimReport {
          within {}%. Envelope rate: min over t ≥ T/4 of −ln(‖ē(t)‖/‖ē(0)‖)/t, the constant-free form.",
         RATE_SLACK * 100.0
     );
-    r.notes.push(
-        "Why Theorem 2 can fail: its β enters (32) with the unweighted bounds ‖Δ‖ ≤ 1 of Lemma 1 and (20), but an \
+        r.notes.push(
+            "Why Theorem 2 can fail: its β enters (32) with the unweighted bounds ‖Δ‖ ≤ 1 of Lemma 1 and (20), but an \
          exponential-decay certificate needs the weighted operators e^{βt}Δe^{−βt}, whose gain for a delay up to τ_hi \
          is up to e^{βτ_hi} (4.5 at τ_hi = 150 s, β = 0.01). The LMI does not depend on the mean delay, the closed \
          loop does: with every delay at τ_lo the predictor's two integrals leave ė = −a e + (a/2)(e(t−τ_hi) − \
          e(t−τ_lo)), whose delay-chain roots decay only at about ln(2|s+a|/a)/τ, slower than β once τ is large."
-            .into(),
-    );
-    if largest_root_gap > 0.1 {
-        r.notes.push(format!(
+                .into(),
+        );
+        if self.largest_root_gap > 0.1 {
+            r.notes.push(format!(
             "The simulated and characteristic-root rates of the all-τ_lo trial differ by up to {:.0} %: the root gives the \
              asymptotic rate, while the fit over [τ_hi, 3τ_hi] still sees faster modes. On a 1500 s run they agree within \
              10 % (`cargo test`, test characteristic_roots_predict_the_simulated_decay_at_the_lower_bound); where the \
              root rate is below β, so is the true asymptotic decay of that constant-delay loop.",
-            100.0 * largest_root_gap
+            100.0 * self.largest_root_gap
         ));
-    }
-    r.notes.push(
+        }
+        r.notes.push(
         "The fitted rate of a single run can exceed β by much even when the certificate is tight: the check can refute \
          Theorem 2 (a certified δ with a slower trial) but a pass only means no counterexample was found within the \
          budget."
             .into(),
     );
-    r
+        r
+    }
 }
 
 fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f64, mean: f64) -> Counterexample {
