@@ -5,15 +5,17 @@
 //! `e_ji` (α stays constant), whose characteristic equation `s + a e^{−sτ} = 0`, `a = NK`, is
 //! solved here by Newton's method: an independent route to stability (`aτ < π/2`) and decay.
 
+use crate::paper;
 use crate::scenarios;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 use nalgebra::Complex;
 use pfc_models::metrics::error_norm_sq;
 use pfc_models::scenario::ScenarioFile;
-use pfc_models::summary::run_scenario;
+use pfc_models::sim::Trajectory;
+use pfc_models::summary::{run_scenario, RunSummary, Samples};
 
 /// β of Section 6 (settling time ≈ 300 s).
-const BETA: f64 = 0.01;
+const BETA: f64 = paper::EXAMPLE1_BETA;
 
 /// The rightmost root of `s + a e^{−sτ} = 0`: its real part is the decay rate's negative.
 pub fn rightmost_root(a: f64, tau: f64) -> Complex<f64> {
@@ -194,6 +196,92 @@ fn simulate_constant(n: usize, k: f64, tau: f64, profile: Profile) -> f64 {
 }
 
 /// The shipped Section 6 runs: trajectories, J/J0, ‖v_i‖, α_i, and what the paper says of each.
+/// What the paper says about one of its runs (Section 6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PaperSays {
+    /// "the target formation is achieved": ‖ē‖ decays at β or faster.
+    Converges,
+    /// Converges, with the smallest J(T)/J(0) of Example 2's predictor runs.
+    ConvergesBest,
+    /// "unstable": ‖ē‖ does not decay (or the run diverges).
+    Unstable,
+    /// "slow convergence": ‖ē‖ decays, slower than β.
+    TooSlow,
+    /// γ = 1 ends with a smaller J(T)/J(0) than the same K with γ = 0.
+    ImprovesOnGamma0,
+}
+
+impl PaperSays {
+    /// The statement as the report's table shows it.
+    pub fn text(self) -> &'static str {
+        match self {
+            Self::Converges => "converges",
+            Self::ConvergesBest => "converges, best",
+            Self::Unstable => "unstable",
+            Self::TooSlow => "too slow",
+            Self::ImprovesOnGamma0 => "improves on γ = 0",
+        }
+    }
+
+    /// What the paper reports of a shipped scenario: one or more statements.
+    pub fn of(name: &str) -> &'static [PaperSays] {
+        use PaperSays::*;
+        let example1 = name.starts_with("example1");
+        let gamma1 = name.ends_with("gamma1");
+        match name {
+            _ if example1 && gamma1 => &[Converges],
+            _ if example1 => &[Unstable],
+            "example2-k0.4e-3-gamma0" => &[TooSlow],
+            "example2-k0.4e-3-gamma1" => &[TooSlow, ImprovesOnGamma0],
+            "example2-k1.7e-3-gamma1" => &[ConvergesBest, ImprovesOnGamma0],
+            _ if gamma1 => &[ImprovesOnGamma0],
+            _ => &[Unstable],
+        }
+    }
+}
+
+/// One shipped scenario, run (or why it could not be).
+struct Run {
+    name: &'static str,
+    result: Result<(Trajectory, Samples, RunSummary), String>,
+}
+
+impl Run {
+    fn summary(&self) -> Option<&RunSummary> {
+        self.result.as_ref().ok().map(|r| &r.2)
+    }
+
+    /// The fitted decay rate of ‖ē‖, −∞ for a diverged run.
+    fn rate(&self) -> Option<f64> {
+        self.summary().map(|s| if s.diverged { f64::NEG_INFINITY } else { s.error_decay_rate.unwrap_or(f64::NAN) })
+    }
+}
+
+/// Whether `run` shows what the paper says (false when a run it depends on failed).
+fn reproduced(says: PaperSays, run: &Run, runs: &[Run]) -> bool {
+    let (Some(rate), Some(sum)) = (run.rate(), run.summary()) else { return false };
+    match says {
+        PaperSays::Converges => rate >= BETA,
+        PaperSays::ConvergesBest => {
+            rate >= BETA
+                && runs
+                    .iter()
+                    .filter(|o| o.name.starts_with("example2") && o.name.ends_with("gamma1"))
+                    .all(|o| o.summary().is_some_and(|x| x.final_cost_ratio >= sum.final_cost_ratio))
+        }
+        PaperSays::Unstable => rate <= 0.0,
+        PaperSays::TooSlow => rate > 0.0 && rate < BETA,
+        PaperSays::ImprovesOnGamma0 => {
+            let gamma0 = run.name.replace("gamma1", "gamma0");
+            runs.iter()
+                .find(|o| o.name == gamma0)
+                .and_then(Run::summary)
+                .is_some_and(|o| sum.final_cost_ratio < o.final_cost_ratio)
+        }
+    }
+}
+
+/// Section 6's runs against what the paper says of each.
 pub fn check_examples(_profile: Profile) -> ClaimReport {
     let mut r = ClaimReport::new(
         "section6",
@@ -202,7 +290,42 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
          (120, 180) s and γ = 0 is unstable. Example 2 (Figs 7–10, N = 12, delays in (60, 90) s): γ = 0 is too slow \
          (K = 0.4e-3) or unstable (K = 1.7e-3, 10e-3); γ = 1 improves, K = 1.7e-3 best.",
     );
-    let names: Vec<&str> = scenarios::SECTION6.iter().map(|(n, _)| *n).collect();
+    let runs: Vec<Run> = scenarios::SECTION6
+        .iter()
+        .map(|(name, _)| Run {
+            name,
+            result: run_scenario(&scenarios::build(&scenarios::file(name))).map_err(|e| e.to_string()),
+        })
+        .collect();
+    let (met, checked) = add_run_table(&mut r, &runs);
+    add_run_figures(&mut r, &runs);
+    r.commands.extend(runs.iter().map(|run| scenarios::command(run.name)));
+    r.notes.extend(gamma0_note(&runs));
+    let failed: Vec<String> =
+        runs.iter().filter_map(|run| run.result.as_ref().err().map(|e| format!("{}: {e}", run.name))).collect();
+    r.findings = crate::Findings::Section6 { statements_checked: checked, statements_reproduced: met };
+    r.numbers.insert("paper statements reproduced".into(), met as f64);
+    r.numbers.insert("paper statements checked".into(), checked as f64);
+    r.verdict = if !failed.is_empty() {
+        Verdict::Inconclusive { why: format!("{} of {} runs failed: {}", failed.len(), runs.len(), failed.join("; ")) }
+    } else if met == checked {
+        Verdict::Verified
+    } else {
+        Verdict::Inconclusive { why: format!("{met} of {checked} statements on the runs reproduced; see the table") }
+    };
+    r.key_number = format!("{met} of {checked} statements on the {} runs reproduced", runs.len());
+    r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \
+                against the paper's β = 0.01 (settling ≈ 300 s): 'converges' r ≥ β, 'too slow' 0 < r < β, 'unstable' \
+                r ≤ 0 or divergence; 'best' = smallest J(T)/J(0) of the Example 2 predictor runs; 'improves' = \
+                smaller J(T)/J(0) than the same K with γ = 0. The shape of Example 2, the initial positions, \
+                frames and delay samples are the toolkit's (seeded), so curves are comparable in kind, not point by \
+                point."
+        .into();
+    r
+}
+
+/// The table of runs and what the paper says of each; returns (statements reproduced, checked).
+fn add_run_table(r: &mut ClaimReport, runs: &[Run]) -> (usize, usize) {
     let mut table = Table {
         caption: "The shipped scenarios (300 s for Example 2, 600 s for Example 1)".into(),
         header: vec![
@@ -216,55 +339,43 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
         ],
         rows: vec![],
     };
+    let (mut met, mut checked) = (0, 0);
+    for run in runs {
+        let mut said = Vec::new();
+        for &says in PaperSays::of(run.name) {
+            let ok = reproduced(says, run, runs);
+            checked += 1;
+            met += ok as usize;
+            said.push(format!("{}{}", says.text(), if ok { "" } else { " (NOT reproduced)" }));
+        }
+        let row = match &run.result {
+            Ok((_, _, sum)) => vec![
+                run.name.to_string(),
+                sig(sum.gain, 2),
+                format!("{}", sum.gamma),
+                sig(sum.final_cost_ratio, 3),
+                sum.error_decay_rate.map_or("—".into(), |v| sig(v, 3)),
+                sum.diverged.to_string(),
+                said.join("; "),
+            ],
+            Err(e) => {
+                let dash = || "—".to_string();
+                vec![run.name.to_string(), dash(), dash(), dash(), dash(), format!("run failed: {e}"), said.join("; ")]
+            }
+        };
+        table.rows.push(row);
+    }
+    r.tables.push(table);
+    (met, checked)
+}
+
+/// The cost curves of both examples (Figs 5, 10), every run's paths, and the speed and α plots
+/// of Example 2's K = 1.7e-3 and 10e-3 runs (Figs 8–9).
+fn add_run_figures(r: &mut ClaimReport, runs: &[Run]) {
     let mut cost1 = vec![];
     let mut cost2 = vec![];
-    let runs: Vec<_> = names
-        .iter()
-        .map(|name| {
-            let sc = scenarios::build(&scenarios::file(name));
-            let (tr, s, sum) = run_scenario(&sc).expect("shipped scenario runs");
-            (name, tr, s, sum)
-        })
-        .collect();
-    let rate = |sum: &pfc_models::summary::RunSummary| {
-        if sum.diverged {
-            f64::NEG_INFINITY
-        } else {
-            sum.error_decay_rate.unwrap_or(f64::NAN)
-        }
-    };
-    let final_cost = |name: &str| runs.iter().find(|r| *r.0 == name).map_or(f64::NAN, |r| r.3.final_cost_ratio);
-    let (mut statements_met, mut statements) = (0, 0);
-    for (name, tr, s, sum) in &runs {
-        let r_e = rate(sum);
-        let mut said = Vec::new();
-        for &paper in paper_expectations(name) {
-            let met = match paper {
-                "converges" => r_e >= BETA,
-                "converges, best" => {
-                    r_e >= BETA
-                        && runs
-                            .iter()
-                            .filter(|o| o.0.starts_with("example2") && o.0.ends_with("gamma1"))
-                            .all(|o| o.3.final_cost_ratio >= sum.final_cost_ratio)
-                }
-                "unstable" => r_e <= 0.0,
-                "too slow" => r_e > 0.0 && r_e < BETA,
-                _ => sum.final_cost_ratio < final_cost(&name.replace("gamma1", "gamma0")),
-            };
-            statements += 1;
-            statements_met += met as usize;
-            said.push(format!("{paper}{}", if met { "" } else { " (NOT reproduced)" }));
-        }
-        table.rows.push(vec![
-            name.to_string(),
-            sig(sum.gain, 2),
-            format!("{}", sum.gamma),
-            sig(sum.final_cost_ratio, 3),
-            sum.error_decay_rate.map_or("—".into(), |v| sig(v, 3)),
-            sum.diverged.to_string(),
-            said.join("; "),
-        ]);
+    for run in runs {
+        let (name, Ok((tr, s, sum))) = (run.name, &run.result) else { continue };
         let series = (
             format!("K = {}, γ = {}", sig(sum.gain, 2), sum.gamma),
             s.t.iter().copied().zip(s.cost_ratio.iter().copied()).collect(),
@@ -313,7 +424,6 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
                 series: per_agent(&|a| a.2),
             });
         }
-        r.commands.push(scenarios::command(name));
     }
     for (file, title, series) in [
         ("example1-cost.svg", "Example 1: J(t)/J(0) (Fig. 5)", cost1),
@@ -332,52 +442,23 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
             },
         );
     }
-    r.tables.push(table);
-    let a_tau = 12.0 * 1.7e-3 * 75.0;
-    if let Some(run) = runs.iter().find(|r| *r.0 == "example2-k1.7e-3-gamma0") {
-        let r_e = rate(&run.3);
-        if r_e > 0.0 {
-            r.notes.push(format!(
-                "Example 2, K = 1.7e-3, γ = 0: the paper reports instability; here ‖ē‖ decays at {} 1/s. With every delay \
-                 at the mean 75 s the loop would be stable (NKτ = {} < π/2, root decay rate {} 1/s): instability needs \
-                 delay variation the toolkit's seeded 1 s-dwell pattern does not produce, and the paper's own pattern \
-                 and shape are not given.",
-                sig(r_e, 3),
-                sig(a_tau, 3),
-                sig(constant_delay_rate(12.0 * 1.7e-3, 75.0), 3)
-            ));
-        }
-    }
-    r.findings = crate::Findings::Section6 { statements_checked: statements, statements_reproduced: statements_met };
-    r.numbers.insert("paper statements reproduced".into(), statements_met as f64);
-    r.numbers.insert("paper statements checked".into(), statements as f64);
-    r.verdict = if statements_met == statements {
-        Verdict::Verified
-    } else {
-        Verdict::Inconclusive {
-            why: format!("{statements_met} of {statements} statements on the runs reproduced; see the table"),
-        }
-    };
-    r.key_number = format!("{statements_met} of {statements} statements on the {} runs reproduced", names.len());
-    r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \
-                against the paper's β = 0.01 (settling ≈ 300 s): 'converges' r ≥ β, 'too slow' 0 < r < β, 'unstable' \
-                r ≤ 0 or divergence; 'best' = smallest J(T)/J(0) of the Example 2 predictor runs; 'improves' = \
-                smaller J(T)/J(0) than the same K with γ = 0. The shape of Example 2, the initial positions, \
-                frames and delay samples are the toolkit's (seeded), so curves are comparable in kind, not point by \
-                point."
-        .into();
-    r
 }
 
-/// What the paper reports of a shipped scenario (Section 6): one or more statements.
-fn paper_expectations(name: &str) -> &'static [&'static str] {
-    match name {
-        n if n.starts_with("example1") && n.ends_with("gamma1") => &["converges"],
-        n if n.starts_with("example1") => &["unstable"],
-        "example2-k0.4e-3-gamma0" => &["too slow"],
-        "example2-k0.4e-3-gamma1" => &["too slow", "improves on γ = 0"],
-        n if n.starts_with("example2") && n.ends_with("gamma0") => &["unstable"],
-        "example2-k1.7e-3-gamma1" => &["converges, best", "improves on γ = 0"],
-        _ => &["improves on γ = 0"],
-    }
+/// Why Example 2's K = 1.7e-3, γ = 0 run decays here though the paper reports instability.
+fn gamma0_note(runs: &[Run]) -> Option<String> {
+    let k = paper::EXAMPLE2[0].designed_gain;
+    let mean = 0.5 * (paper::EXAMPLE2_DELAYS.0 + paper::EXAMPLE2_DELAYS.1);
+    let a_tau = 12.0 * k * mean;
+    let rate = runs.iter().find(|r| r.name == "example2-k1.7e-3-gamma0").and_then(Run::rate)?;
+    (rate > 0.0).then(|| {
+        format!(
+            "Example 2, K = 1.7e-3, γ = 0: the paper reports instability; here ‖ē‖ decays at {} 1/s. With every delay \
+             at the mean 75 s the loop would be stable (NKτ = {} < π/2, root decay rate {} 1/s): instability needs \
+             delay variation the toolkit's seeded 1 s-dwell pattern does not produce, and the paper's own pattern \
+             and shape are not given.",
+            sig(rate, 3),
+            sig(a_tau, 3),
+            sig(constant_delay_rate(12.0 * k, mean), 3)
+        )
+    })
 }
