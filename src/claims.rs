@@ -9,42 +9,61 @@ use std::sync::Mutex;
 
 type Checker = fn(Profile) -> Vec<ClaimReport>;
 
-const CHECKERS: [(&str, Checker); 13] = [
-    ("Theorem 2′ (corrected)", |p| vec![theorem2_corrected::check(p)]),
-    ("Lemma 1", |p| vec![lemma1::check(p)]),
-    ("Lemma 2", |p| vec![lemma2::check(p)]),
-    ("Theorem 2", |p| vec![theorem2::check(p)]),
-    ("Corollary 1", |p| vec![corollary1::check(p)]),
-    ("fuzzing", |p| vec![fuzz::check(p)]),
-    ("designed gains", |p| vec![design::check_gains(p)]),
-    ("Algorithms 1-2 as printed", |p| vec![design::check_algorithms(p)]),
-    ("Figs 2, 3, 6", |p| vec![design::check_figures(p)]),
-    ("c⊥ sign of (8)", |p| vec![conventions::check_perp_sign(p)]),
-    ("Assumption 1", |p| vec![conventions::check_assumption1(p)]),
-    ("γ = 0 claims of Example 1", section6::check_uncompensated),
-    ("Section 6 runs", |p| vec![section6::check_examples(p)]),
+/// A checker: its name (for progress lines), the ids of the claims it reports, and the check.
+type Entry = (&'static str, &'static [&'static str], Checker);
+
+const CHECKERS: [Entry; 13] = [
+    ("Theorem 2′ (corrected)", &["theorem2-corrected"], |p| vec![theorem2_corrected::check(p)]),
+    ("Lemma 1", &["lemma1"], |p| vec![lemma1::check(p)]),
+    ("Lemma 2", &["lemma2"], |p| vec![lemma2::check(p)]),
+    ("Theorem 2", &["theorem2"], |p| vec![theorem2::check(p)]),
+    ("Corollary 1", &["corollary1"], |p| vec![corollary1::check(p)]),
+    ("fuzzing", &["fuzz"], |p| vec![fuzz::check(p)]),
+    ("designed gains", &["designs"], |p| vec![design::check_gains(p)]),
+    ("Algorithms 1-2 as printed", &["algorithms"], |p| vec![design::check_algorithms(p)]),
+    ("Figs 2, 3, 6", &["figures"], |p| vec![design::check_figures(p)]),
+    ("c⊥ sign of (8)", &["cperp"], |p| vec![conventions::check_perp_sign(p)]),
+    ("Assumption 1", &["assumption1"], |p| vec![conventions::check_assumption1(p)]),
+    ("γ = 0 claims of Example 1", &["gamma0-unstable", "gamma0-slow"], section6::check_uncompensated),
+    ("Section 6 runs", &["section6"], |p| vec![section6::check_examples(p)]),
 ];
+
+/// The id of every claim the report checks, in the report's order (`report --only` takes one).
+pub fn claim_ids() -> Vec<&'static str> {
+    CHECKERS.iter().flat_map(|(_, ids, _)| ids.iter().copied()).collect()
+}
 
 /// Runs every checker, on as many threads as the machine has cores (each checker is
 /// deterministic and single-threaded, and the results keep the list's order); shows progress
 /// on stderr when `progress`: a bar on a terminal, a line per checker otherwise.
 pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
+    run_checkers(&CHECKERS, profile, progress)
+}
+
+/// Runs only the checker that reports claim `id` and returns that claim's report; `None` for
+/// an id no checker reports (see [`claim_ids`]).
+pub fn run_one(id: &str, profile: Profile, progress: bool) -> Option<ClaimReport> {
+    let entry = CHECKERS.iter().find(|(_, ids, _)| ids.contains(&id))?;
+    run_checkers(std::slice::from_ref(entry), profile, progress).into_iter().find(|r| r.id == id)
+}
+
+fn run_checkers(checkers: &[Entry], profile: Profile, progress: bool) -> Vec<ClaimReport> {
     use std::io::IsTerminal;
     // A bar on a terminal; one plain line per checker started and finished elsewhere (CI logs).
     let terminal = std::io::stderr().is_terminal();
     let plain_lines = progress && !terminal;
-    let bar = if progress && terminal { ProgressBar::new(CHECKERS.len() as u64) } else { ProgressBar::hidden() };
+    let bar = if progress && terminal { ProgressBar::new(checkers.len() as u64) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} checkers done, running {msg}").expect("valid template"),
     );
     let next = AtomicUsize::new(0);
-    let results: Vec<Mutex<Vec<ClaimReport>>> = CHECKERS.iter().map(|_| Mutex::new(Vec::new())).collect();
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(CHECKERS.len());
+    let results: Vec<Mutex<Vec<ClaimReport>>> = checkers.iter().map(|_| Mutex::new(Vec::new())).collect();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(checkers.len());
     std::thread::scope(|scope| {
         for _ in 0..threads {
             scope.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::SeqCst);
-                let Some((name, check)) = CHECKERS.get(i) else { break };
+                let Some((name, _, check)) = checkers.get(i) else { break };
                 bar.set_message(*name);
                 let start = std::time::Instant::now();
                 if plain_lines {

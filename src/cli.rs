@@ -71,15 +71,21 @@ enum Command {
     },
     /// Regenerate REPORT.md, figures/ and counterexamples/ from the claim checkers.
     Report {
-        /// Folder to write into (default: the current folder, i.e. the repository root).
-        #[arg(long, default_value = ".")]
-        out: PathBuf,
+        /// Folder to write into (default: the current folder, i.e. the repository root; with
+        /// --only: out/report-only).
+        #[arg(long)]
+        out: Option<PathBuf>,
         /// Small budgets (what `cargo test` uses) instead of the full ones.
         #[arg(long)]
         quick: bool,
         /// Print the summary table as JSON.
         #[arg(long)]
         json: bool,
+        /// Run only the checker of this claim and write its section as <CLAIM>.md (never
+        /// REPORT.md), with its figures and counterexample files, into --out; nothing else there
+        /// is touched or removed.
+        #[arg(long, value_name = "CLAIM", value_parser = clap::builder::PossibleValuesParser::new(crate::claims::claim_ids()))]
+        only: Option<String>,
     },
 }
 
@@ -162,17 +168,34 @@ fn simulate(scenario: PathBuf, out: Option<PathBuf>, json: bool) -> Result<(), C
     }
 }
 
-fn report(out: PathBuf, quick: bool, json: bool) -> Result<(), CliError> {
+/// Where `report --only` writes when no `--out` is given.
+pub const REPORT_ONLY_DIR: &str = "out/report-only";
+
+fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String>) -> Result<(), CliError> {
     let profile = if quick { pfc_verify::Profile::Quick } else { pfc_verify::Profile::Full };
-    let claims = crate::claims::run_all(profile, !json);
-    let files = crate::report::render(&claims, &crate::claims::preamble(), &crate::claims::paper_vs_toolkit(&claims));
+    let out = out.unwrap_or_else(|| PathBuf::from(if only.is_some() { REPORT_ONLY_DIR } else { "." }));
     let write_error = |source| CliError::Write { path: out.display().to_string(), source };
-    let written = files.write_all(&out).map_err(write_error)?;
-    for sub in ["figures", "counterexamples"] {
-        for stale in files.remove_stale(&out, sub).map_err(write_error)? {
-            crate::output::warn(&format!("removed stale {}", stale.display()));
+    let (claims, written) = match &only {
+        Some(id) => {
+            let claim = crate::claims::run_one(id, profile, !json)
+                .ok_or_else(|| CliError::Usage(format!("no checker reports the claim {id:?}")))?;
+            let command = format!("pfc report --only {id}{}", if quick { " --quick" } else { "" });
+            let written = crate::report::render_only(&claim, &command).write_all(&out).map_err(write_error)?;
+            (vec![claim], written)
         }
-    }
+        None => {
+            let claims = crate::claims::run_all(profile, !json);
+            let paper = crate::claims::paper_vs_toolkit(&claims);
+            let files = crate::report::render(&claims, &crate::claims::preamble(), &paper);
+            let written = files.write_all(&out).map_err(write_error)?;
+            for sub in ["figures", "counterexamples"] {
+                for stale in files.remove_stale(&out, sub).map_err(write_error)? {
+                    crate::output::warn(&format!("removed stale {}", stale.display()));
+                }
+            }
+            (claims, written)
+        }
+    };
     if json {
         let rows: Vec<_> = crate::report::summary_rows(&claims)
             .into_iter()
@@ -211,7 +234,7 @@ pub fn run() -> i32 {
         Command::MaxRate { args } => crate::design_cmd::max_rate_cmd(&args),
         Command::Certify { certificate, json } => crate::design_cmd::certify_cmd(&certificate, json),
         Command::Fuzz { args } => crate::fuzz_cmd::fuzz_cmd(&args),
-        Command::Report { out, quick, json } => report(out, quick, json),
+        Command::Report { out, quick, json, only } => report(out, quick, json, only),
     };
     match result {
         Ok(()) => 0,

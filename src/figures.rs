@@ -1,6 +1,11 @@
 //! SVG figures with plotters: line charts (optionally log-scaled) and planar trajectories.
+//!
+//! Laid out for a reader: tick labels short (`1e-4`, `0.25`, `150`), titles shrunk or wrapped
+//! to the figure's width, legends in a margin of their own (right of the plot area, so that
+//! they never cover data), and trajectory plots with the achieved formation drawn.
 
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One named curve.
 pub struct Series {
@@ -16,7 +21,16 @@ pub struct Chart<'a> {
     pub log_y: bool,
 }
 
-const SIZE: (u32, u32) = (720, 440);
+/// The plot part of a line chart (title and legend come on top of it and beside it).
+const PLOT: (u32, u32) = (720, 440);
+/// The plot part of a trajectory figure.
+const PATHS_PLOT: (u32, u32) = (560, 560);
+/// Largest and smallest title font sizes, in px.
+const TITLE_FONT: (u32, u32) = (18, 12);
+/// Legend font size, in px.
+const LEGEND_FONT: u32 = 13;
+/// A conservative width of one sans-serif character, as a fraction of the font size.
+const CHAR_WIDTH: f64 = 0.62;
 
 fn colour(k: usize) -> RGBColor {
     const P: [RGBColor; 12] = [
@@ -57,74 +71,274 @@ fn legend_needed(series: &[Series]) -> bool {
     series.len() > 1 && series.len() <= 12
 }
 
-/// A line chart as an SVG document.
+/// A tick value as a reader writes it: at most 6 significant digits with trailing zeros
+/// dropped (so `9.999999999e-5` prints `1e-4` and `0.30000000000000004` prints `0.3`), plain
+/// for 0.01 ≤ |v| < 10⁴ and in scientific notation otherwise.
+pub fn tick_label(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    let sci = format!("{v:.5e}");
+    let (mantissa, exponent) = sci.split_once('e').expect("{:e} has an exponent");
+    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+    if mantissa == "0" || mantissa == "-0" {
+        return "0".into();
+    }
+    let exponent: i32 = exponent.parse().expect("{:e} writes an integer exponent");
+    if (-2..4).contains(&exponent) {
+        let rounded: f64 = format!("{mantissa}e{exponent}").parse().expect("a number");
+        let decimals = (mantissa.trim_start_matches('-').len().saturating_sub(2) as i32 - exponent).max(0);
+        format!("{rounded:.*}", decimals as usize)
+    } else {
+        format!("{mantissa}e{exponent}")
+    }
+}
+
+/// Tick values of a log axis on `[lo, hi]`: the decades inside it, thinned to at most eight,
+/// and, when fewer than three decades fall inside, the 2× and 5× (then every 1…9×) values too.
+/// Each value is the double nearest its decimal, so that it labels as `1e-4`, `2e-3`, ….
+pub fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let decimal = |m: u32, k: i32| -> f64 { format!("{m}e{k}").parse().expect("a number") };
+    let (k0, k1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+    let inside = |mults: &[u32]| -> Vec<f64> {
+        (k0..=k1).flat_map(|k| mults.iter().map(move |&m| decimal(m, k))).filter(|v| (lo..=hi).contains(v)).collect()
+    };
+    let decades = inside(&[1]);
+    if decades.len() >= 3 {
+        let stride = decades.len().div_ceil(8);
+        let first = decades.len() % stride;
+        return decades.into_iter().skip(first).step_by(stride).collect();
+    }
+    let some = inside(&[1, 2, 5]);
+    if some.len() >= 3 {
+        return some;
+    }
+    inside(&[1, 2, 3, 4, 5, 6, 7, 8, 9])
+}
+
+/// The estimated width of `text` at `size` px, in px.
+pub fn text_width(text: &str, size: u32) -> f64 {
+    text.chars().count() as f64 * CHAR_WIDTH * f64::from(size)
+}
+
+/// Breaks `text` at spaces into at most `lines` lines no wider than `width` px at `size` px;
+/// `None` when it does not fit.
+fn wrap(text: &str, size: u32, width: f64, lines: usize) -> Option<Vec<String>> {
+    let mut out: Vec<String> = Vec::new();
+    for word in text.split(' ') {
+        match out.last_mut() {
+            Some(line) if text_width(&format!("{line} {word}"), size) <= width => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => out.push(word.to_string()),
+        }
+    }
+    (out.len() <= lines && out.iter().all(|l| text_width(l, size) <= width)).then_some(out)
+}
+
+/// The title's font size and lines for a figure `width` px wide: the largest size at which it
+/// fits on one line, else on two, else three (down to the smallest size, where it is cut).
+pub fn title_layout(title: &str, width: u32) -> (u32, Vec<String>) {
+    let room = f64::from(width) - 24.0;
+    for lines in 1..=3 {
+        for size in (TITLE_FONT.1..=TITLE_FONT.0).rev() {
+            if lines > 1 && size > 16 {
+                continue;
+            }
+            if let Some(wrapped) = wrap(title, size, room, lines) {
+                return (size, wrapped);
+            }
+        }
+    }
+    let size = TITLE_FONT.1;
+    let fit = (room / (CHAR_WIDTH * f64::from(size))) as usize;
+    (size, vec![title.chars().take(fit.saturating_sub(1)).chain(['…']).collect()])
+}
+
+/// The title block's height in px.
+fn title_height(layout: &(u32, Vec<String>)) -> u32 {
+    8 + layout.1.len() as u32 * (layout.0 + 4)
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// Draws the title lines centred at the top of `area`.
+fn draw_title(area: &Area<'_>, layout: &(u32, Vec<String>)) {
+    let (size, lines) = layout;
+    let style = TextStyle::from(("sans-serif", *size).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+    let centre = area.dim_in_pixel().0 as i32 / 2;
+    for (k, line) in lines.iter().enumerate() {
+        area.draw_text(line, &style, (centre, 6 + k as i32 * (*size as i32 + 4))).ok();
+    }
+}
+
+/// One legend entry: its sample (a line, or a marker) and its label.
+enum Swatch {
+    Line(RGBColor),
+    Start,
+    End,
+    Target,
+}
+
+/// The grey ring that marks a target position.
+fn target_style() -> ShapeStyle {
+    BLACK.mix(0.4).stroke_width(1)
+}
+
+/// The legend margin's width for these labels, in px.
+fn legend_width(labels: &[String]) -> u32 {
+    let longest = labels.iter().map(|l| text_width(l, LEGEND_FONT)).fold(0.0, f64::max);
+    (longest + 48.0).clamp(80.0, 320.0) as u32
+}
+
+/// Draws a framed legend into `area` (a margin beside the plot, never over it).
+fn draw_legend(area: &Area<'_>, entries: &[(Swatch, String)]) {
+    let row = LEGEND_FONT as i32 + 7;
+    let (w, _) = area.dim_in_pixel();
+    let top = 24;
+    let bottom = top + row * entries.len() as i32 + 6;
+    area.draw(&Rectangle::new([(4, top), (w as i32 - 6, bottom)], BLACK.mix(0.5).stroke_width(1))).ok();
+    let style = TextStyle::from(("sans-serif", LEGEND_FONT).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    for (k, (swatch, label)) in entries.iter().enumerate() {
+        let y = top + 3 + row / 2 + k as i32 * row;
+        match swatch {
+            Swatch::Line(c) => {
+                area.draw(&PathElement::new(vec![(10, y), (30, y)], c.stroke_width(2))).ok();
+            }
+            Swatch::Start => {
+                area.draw(&Circle::new((20, y), 4, BLACK.stroke_width(2))).ok();
+            }
+            Swatch::End => {
+                area.draw(&Cross::new((20, y), 5, BLACK.stroke_width(2))).ok();
+            }
+            Swatch::Target => {
+                area.draw(&Circle::new((20, y), 7, target_style())).ok();
+            }
+        }
+        area.draw_text(label, &style, (36, y)).ok();
+    }
+}
+
+/// A line chart as an SVG document: the plot, the title above it and, for 2–12 curves, the
+/// legend in a margin on its right.
 pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> String {
+    let labels: Vec<String> = series.iter().map(|s| s.label.clone()).collect();
+    let legend_w = if legend_needed(series) { legend_width(&labels) } else { 0 };
+    let width = PLOT.0 + legend_w;
+    let title = title_layout(chart.title, width);
+    let title_h = title_height(&title);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (width, PLOT.1 + title_h)).into_drawing_area();
         root.fill(&WHITE).ok();
+        let (top, body) = root.split_vertically(title_h);
+        draw_title(&top, &title);
+        let (plot, legend) = body.split_horizontally(PLOT.0);
         let (x0, x1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), false);
         let (y0, y1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), chart.log_y);
-        let mut builder = ChartBuilder::on(&root);
-        builder.caption(chart.title, ("sans-serif", 18)).margin(12).x_label_area_size(36).y_label_area_size(64);
+        let mut builder = ChartBuilder::on(&plot);
+        builder.margin(12).x_label_area_size(40).y_label_area_size(64);
+        let x_fmt = |v: &f64| tick_label(*v);
+        let y_fmt = |v: &f64| tick_label(*v);
         macro_rules! draw {
             ($ctx:expr) => {{
                 let mut ctx = $ctx;
-                ctx.configure_mesh().x_desc(chart.x_label).y_desc(chart.y_label).draw().ok();
+                ctx.configure_mesh()
+                    .x_desc(chart.x_label)
+                    .y_desc(chart.y_label)
+                    .x_label_formatter(&x_fmt)
+                    .y_label_formatter(&y_fmt)
+                    .draw()
+                    .ok();
                 for (k, s) in series.iter().enumerate() {
-                    let c = colour(k);
                     let pts = s.points.iter().copied().filter(|p| p.1.is_finite() && (!chart.log_y || p.1 > 0.0));
-                    if let Ok(drawn) = ctx.draw_series(LineSeries::new(pts, c.stroke_width(2))) {
-                        drawn
-                            .label(s.label.clone())
-                            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], c));
-                    }
-                }
-                if legend_needed(series) {
-                    ctx.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().ok();
+                    ctx.draw_series(LineSeries::new(pts, colour(k).stroke_width(2))).ok();
                 }
             }};
         }
         if chart.log_y {
-            if let Ok(ctx) = builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale()) {
+            let y = (y0..y1).log_scale().with_key_points(log_ticks(y0, y1));
+            if let Ok(ctx) = builder.build_cartesian_2d(x0..x1, y) {
                 draw!(ctx);
             }
         } else if let Ok(ctx) = builder.build_cartesian_2d(x0..x1, y0..y1) {
             draw!(ctx);
+        }
+        if legend_w > 0 {
+            let entries: Vec<(Swatch, String)> =
+                labels.into_iter().enumerate().map(|(k, l)| (Swatch::Line(colour(k)), l)).collect();
+            draw_legend(&legend, &entries);
         }
         root.present().ok();
     }
     svg
 }
 
-/// Planar paths, one per agent, with "o" at the start and "+" at the end (as in the paper's
-/// Figs 4 and 7), and optionally the target shape placed where the agents ended.
+/// The legend label of the achieved-formation polygon.
+pub const FINAL_FORMATION_LABEL: &str = "final positions, agent order (closed)";
+
+/// Planar paths, one per agent, with "o" at the start and "×" at the end (as in the paper's
+/// Figs 4 and 7), and the achieved formation: the final positions joined in agent order as a
+/// closed polygon (the figure data carries no edge structure; for the circles of Example 1
+/// that polygon is the target shape). Optionally the target shape placed where the agents
+/// ended (grey rings). The legend, in a right-hand margin, says so.
 pub fn trajectories(title: &str, paths: &[Vec<(f64, f64)>], target: Option<&[(f64, f64)]>) -> String {
+    let finals: Vec<(f64, f64)> = paths.iter().filter_map(|p| p.last().copied()).collect();
+    let mut entries = vec![
+        (Swatch::Start, "start".to_string()),
+        (Swatch::End, "end".to_string()),
+        (Swatch::Line(BLACK), FINAL_FORMATION_LABEL.to_string()),
+    ];
+    if target.is_some() {
+        entries.push((Swatch::Target, "target shape, fitted".to_string()));
+    }
+    let legend_w = legend_width(&entries.iter().map(|e| e.1.clone()).collect::<Vec<_>>());
+    let width = PATHS_PLOT.0 + legend_w;
+    let layout = title_layout(title, width);
+    let title_h = title_height(&layout);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (560, 560)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (width, PATHS_PLOT.1 + title_h)).into_drawing_area();
         root.fill(&WHITE).ok();
+        let (top, body) = root.split_vertically(title_h);
+        draw_title(&top, &layout);
+        let (plot, legend) = body.split_horizontally(PATHS_PLOT.0);
         let all = paths.iter().flatten().chain(target.into_iter().flatten());
         let (x0, x1) = range(all.clone().map(|p| p.0), false);
         let (y0, y1) = range(all.map(|p| p.1), false);
         let half = 0.5 * (x1 - x0).max(y1 - y0);
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let mut builder = ChartBuilder::on(&root);
-        builder.caption(title, ("sans-serif", 18)).margin(12).x_label_area_size(36).y_label_area_size(48);
+        let mut builder = ChartBuilder::on(&plot);
+        builder.margin(12).x_label_area_size(40).y_label_area_size(52);
         if let Ok(mut ctx) = builder.build_cartesian_2d(cx - half..cx + half, cy - half..cy + half) {
-            ctx.configure_mesh().x_desc("x [m]").y_desc("y [m]").draw().ok();
+            let fmt = |v: &f64| tick_label(*v);
+            ctx.configure_mesh()
+                .x_desc("x [m]")
+                .y_desc("y [m]")
+                .x_label_formatter(&fmt)
+                .y_label_formatter(&fmt)
+                .draw()
+                .ok();
             if let Some(t) = target {
-                ctx.draw_series(t.iter().map(|p| Circle::new(*p, 7, BLACK.mix(0.4).stroke_width(1)))).ok();
+                ctx.draw_series(t.iter().map(|p| Circle::new(*p, 7, target_style()))).ok();
+            }
+            for (k, path) in paths.iter().enumerate() {
+                ctx.draw_series(LineSeries::new(path.iter().copied(), colour(k).stroke_width(1))).ok();
+            }
+            if finals.len() >= 2 {
+                let closed = finals.iter().chain(finals.first()).copied();
+                ctx.draw_series(LineSeries::new(closed, BLACK.stroke_width(2))).ok();
             }
             for (k, path) in paths.iter().enumerate() {
                 let c = colour(k);
-                ctx.draw_series(LineSeries::new(path.iter().copied(), c.stroke_width(1))).ok();
                 if let (Some(first), Some(last)) = (path.first(), path.last()) {
                     ctx.draw_series([Circle::new(*first, 4, c.stroke_width(2))]).ok();
                     ctx.draw_series([Cross::new(*last, 5, c.stroke_width(2))]).ok();
                 }
             }
         }
+        draw_legend(&legend, &entries);
         root.present().ok();
     }
     svg

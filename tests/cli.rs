@@ -280,3 +280,47 @@ fn fuzz_tests_theorem_2_prime_by_default_on_its_certified_interval() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("certifies no delay interval"));
 }
+
+#[test]
+fn report_only_writes_one_section_into_a_scratch_folder_and_never_report_md() {
+    let dir = scratch("report-only");
+    let o = common::pfc_in(&dir, &["report", "--only", "cperp", "--quick", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
+    let claims = v["claims"].as_array().expect("a claims list");
+    assert_eq!(claims.len(), 1, "{v}");
+    assert!(claims[0]["verdict"].is_string() && claims[0]["claim"].as_str().unwrap().contains("c⊥"), "{v}");
+    let out = dir.join("out/report-only");
+    let section = std::fs::read_to_string(out.join("cperp.md")).expect("the section file in the default folder");
+    assert!(section.contains("{#cperp}") && section.contains("**Verdict:**"), "{section}");
+    assert!(!section.contains("{#lemma1}"), "only the one claim's section");
+    assert!(out.join("figures/cperp-cost.svg").is_file(), "its figure");
+    assert!(!dir.join("REPORT.md").exists() && !out.join("REPORT.md").exists(), "REPORT.md is never written");
+    assert_eq!(
+        v["files"].as_u64(),
+        Some(
+            std::fs::read_dir(out.join("figures")).unwrap().count() as u64 + 1 + {
+                let cx = out.join("counterexamples");
+                if cx.is_dir() {
+                    std::fs::read_dir(cx).unwrap().count() as u64
+                } else {
+                    0
+                }
+            }
+        )
+    );
+}
+
+#[test]
+fn report_only_names_the_claim_ids_in_its_help_and_refuses_an_unknown_one() {
+    let o = pfc(&["report", "--only", "lemma3"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    for id in pfc::claims::claim_ids() {
+        assert!(err.contains(id), "the error lists {id}: {err}");
+    }
+    let help = String::from_utf8_lossy(&pfc(&["report", "--help"]).stdout).to_string();
+    for id in ["lemma1", "theorem2-corrected", "gamma0-slow", "section6"] {
+        assert!(help.contains(id), "--help lists {id}: {help}");
+    }
+}

@@ -99,3 +99,22 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
     }
     assert!(found >= 1, "no committed counterexample in {}", dir.display());
 }
+
+/// The fuzzer's run length `max(duration, 3 τ_hi)` is rounded up to whole steps, so its replay
+/// scenarios pass the step-grid rule that every scenario obeys.
+#[test]
+fn fuzz_run_lengths_are_whole_numbers_of_steps_at_least_three_delays_long() {
+    let cert = planted(1.0);
+    for (dt, tau_lo) in [(0.05, 111.4305073023089), (0.02, 125.06234413965088), (0.01, 0.3), (0.3, 97.0)] {
+        let s = FuzzSettings { dt, ..settings(1) };
+        let case = pfc_verify::fuzz::Case {
+            genome: pfc_verify::fuzz::DelayGenome::Constant(vec![]),
+            seed: 0,
+            tau_lo,
+        };
+        let setup = cert.setup(&case, &s);
+        let wanted = s.duration.max(3.0 * setup.bounds.hi());
+        pfc_models::sim::check_step_grid(setup.duration, dt).unwrap();
+        assert!(setup.duration >= wanted && setup.duration < wanted + dt, "{} for {wanted} at dt = {dt}", setup.duration);
+    }
+}

@@ -254,3 +254,19 @@ fn every_committed_scenario_still_loads() {
     }
     assert!(count >= 19, "found {count}");
 }
+
+#[test]
+fn a_replay_scenario_off_the_step_grid_is_refused_like_any_other() {
+    let dir = scratch("replay-grid");
+    let csv =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("counterexamples/fuzz.delays.csv")).unwrap();
+    write(&dir, "d.csv", &csv);
+    let text = SHORT
+        .replace("lo = 12.0\nhi = 18.0", "lo = 100.0\nhi = 170.0")
+        .replace("pattern = \"random\"\nseed = 2\ndwell = 1.0", "pattern = \"replay\"\nfile = \"d.csv\"");
+    let scenario = write(&dir, "s.toml", &text.replace("duration = 30.0", "duration = 20.01"));
+    refused(&pfc(&["simulate", "--scenario", &scenario, "--out", "never"]), "does not divide", "replay off the grid");
+    let scenario = write(&dir, "s.toml", &text.replace("duration = 30.0", "duration = 20.0"));
+    let o = pfc(&["simulate", "--scenario", &scenario, "--out", dir.join("ok").to_str().unwrap()]);
+    assert!(o.status.success(), "on the grid it runs: {}", stderr(&o));
+}

@@ -448,16 +448,13 @@ impl ScenarioFile {
     }
 
     /// Refuses, before allocating anything, a run whose memory estimate is above the limit
-    /// ([`crate::sim::memory_limit_mib`]) and a `dt` that does not divide `duration`. Replay
-    /// scenarios are exempt from the second rule: the fuzzer writes runs of `3 τ_hi` s, which are
-    /// rarely whole numbers of steps, and they replay over `round(duration / dt)` steps.
+    /// ([`crate::sim::memory_limit_mib`]) and a `dt` that does not divide `duration` (replay
+    /// scenarios included: the fuzzer rounds its run lengths up to the step grid).
     fn check_size(&self) -> Result<()> {
         let s = &self.simulation;
         positive("dt", s.dt)?;
         positive("duration", s.duration)?;
-        if self.delay.pattern != "replay" {
-            crate::sim::check_step_grid(s.duration, s.dt)?;
-        }
+        crate::sim::check_step_grid(s.duration, s.dt)?;
         let steps = (s.duration / s.dt).round();
         let n = self.agents();
         let estimate = crate::sim::memory_estimate(n, steps, false, s.output_every);

@@ -97,6 +97,15 @@ pub fn check_step_grid(duration: f64, dt: f64) -> Result<()> {
     Ok(())
 }
 
+/// The shortest run on the step grid that lasts at least `duration`: `⌈duration / dt⌉ · dt`
+/// (a duration already on the grid, to [`check_step_grid`]'s tolerance, is kept).
+pub fn round_up_to_step_grid(duration: f64, dt: f64) -> f64 {
+    let ratio = duration / dt;
+    let on_grid = (ratio - ratio.round()).abs() <= 1e-9 * ratio.max(1.0);
+    let steps = if on_grid { ratio.round() } else { ratio.ceil() };
+    steps.max(1.0) * dt
+}
+
 /// The memory limit of one run, in MiB, unless raised (`[simulation] max_memory_mib` for
 /// `simulate`, the environment variable `PFC_MAX_MEMORY_MIB` for every command).
 pub const DEFAULT_MEMORY_LIMIT_MIB: u64 = 2048;

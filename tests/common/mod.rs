@@ -1,6 +1,8 @@
 //! What the command-line tests share: the built binary, scratch folders, a short scenario.
 #![allow(dead_code)] // each test file uses part of it
 
+pub mod svg;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 

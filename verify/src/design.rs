@@ -304,6 +304,51 @@ fn fig(
 }
 
 /// Figs 2, 3 and 6 recomputed.
+/// Fig. 3's gains, as multiples of β/N: three in the quick profile; in the full profile 16
+/// spread over (β/N, 4β/N], denser near 2β/N where the earlier runs peaked.
+fn fig3_coarse_factors(profile: Profile) -> Vec<f64> {
+    profile.pick(
+        vec![1.5, 2.0, 3.0],
+        vec![1.05, 1.15, 1.25, 1.4, 1.55, 1.7, 1.85, 2.0, 2.2, 2.4, 2.6, 2.85, 3.1, 3.4, 3.7, 4.0],
+    )
+}
+
+/// How many gains the full profile adds between the coarse neighbours of the largest δ_max.
+const FIG3_REFINED: usize = 10;
+
+/// [`FIG3_REFINED`] evenly spaced factors strictly between the neighbours of the factor whose
+/// δ_max (`deltas`, in the order of `factors`) is largest: where the peak of δ_max(K) lies.
+fn refined_around_peak(factors: &[f64], deltas: &[f64]) -> Vec<f64> {
+    let Some(peak) = (0..deltas.len()).max_by(|&a, &b| deltas[a].total_cmp(&deltas[b])) else { return Vec::new() };
+    let (lo, hi) = (factors[peak.saturating_sub(1)], factors[(peak + 1).min(factors.len() - 1)]);
+    let step = (hi - lo) / (FIG3_REFINED + 1) as f64;
+    (1..=FIG3_REFINED).map(|i| lo + step * i as f64).filter(|g| !factors.contains(g)).collect()
+}
+
+/// Fig. 3's points for one formation: δ_max at the coarse gains and, in the full profile, at
+/// gains refined around the peak of the first H's curve; sorted by H (in `h_fractions`'
+/// order), then K.
+fn fig3_points(
+    f: &Formation,
+    beta: f64,
+    profile: Profile,
+    h_fractions: &[f64],
+    opt: &SearchOptions,
+) -> pfc_analysis::Result<Vec<FigurePoint>> {
+    let n = f.n() as f64;
+    let coarse = fig3_coarse_factors(profile);
+    let gains = |factors: &[f64]| -> Vec<f64> { factors.iter().map(|g| g * beta / n).collect() };
+    let mut pts = delay_versus_gain(f, beta, &gains(&coarse), h_fractions, opt, &mut |_| {})?;
+    if profile == Profile::Full {
+        let first: Vec<f64> = pts.iter().take(coarse.len()).map(|p| p.delta_max).collect();
+        let refined = refined_around_peak(&coarse, &first);
+        pts.extend(delay_versus_gain(f, beta, &gains(&refined), h_fractions, opt, &mut |_| {})?);
+    }
+    let rank = |p: &FigurePoint| h_fractions.iter().position(|h| *h == p.h_fraction).unwrap_or(usize::MAX);
+    pts.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.k.total_cmp(&b.k)));
+    Ok(pts)
+}
+
 pub fn check_figures(profile: Profile) -> ClaimReport {
     let mut r = ClaimReport::new(
         "figures",
@@ -388,11 +433,9 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     r.tables.push(t);
     let fig3_ns: Vec<usize> = profile.pick(vec![4], vec![4, 6, 8]);
     let fig3_h = profile.pick(vec![1.0], vec![1.0, 0.5, 0.25]);
-    let gain_factors: Vec<f64> = profile.pick(vec![1.5, 2.0, 3.0], vec![1.1, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0]);
     for n in fig3_ns {
         let f = Formation::circle(n, 6.0).expect("valid");
-        let gains: Vec<f64> = gain_factors.iter().map(|g| g * 0.01 / n as f64).collect();
-        let pts = points(format!("Fig. 3, N = {n}"), delay_versus_gain(&f, 0.01, &gains, &fig3_h, &opt, &mut |_| {}));
+        let pts = points(format!("Fig. 3, N = {n}"), fig3_points(&f, 0.01, profile, &fig3_h, &opt));
         r.data.push((format!("fig3-n{n}.csv"), csv(&pts)));
         r.figures.push(fig(
             &format!("fig3-n{n}.svg"),

@@ -209,9 +209,10 @@ fn seed_bytes(seed: u64) -> [u8; 32] {
 const TAU_LO_MAX: f64 = 200.0;
 /// Runs longer than this many steps are refused rather than attempted.
 const MAX_STEPS: f64 = 5e6;
-/// A case's simulated time: the settings' duration, or three times its largest delay.
+/// A case's simulated time: the settings' duration, or three times its largest delay, rounded
+/// up to a whole number of steps (so that its replay scenario passes the step-grid rule).
 fn run_duration(s: &FuzzSettings, tau_hi: f64) -> f64 {
-    s.duration.max(3.0 * tau_hi)
+    pfc_models::sim::round_up_to_step_grid(s.duration.max(3.0 * tau_hi), s.dt)
 }
 
 /// τ_lo of the random-vs-adversary comparison: `τ̄ − δ/2` at Example 1's τ̄ = 150 s, or 0 when δ/2 > 150 s.

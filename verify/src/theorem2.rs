@@ -83,7 +83,7 @@ pub fn trials(case: &Case, mean: f64, delta: f64, budget: usize, seed: u64) -> B
         gain: case.gain,
         gamma: 1.0,
         bounds,
-        duration: (3.0 * bounds.hi()).max(300.0),
+        duration: pfc_models::sim::round_up_to_step_grid((3.0 * bounds.hi()).max(300.0), case.dt),
         dt: case.dt,
     };
     let results = trial_kinds(bounds, case.dt, budget, seed)

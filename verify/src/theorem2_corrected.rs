@@ -256,7 +256,7 @@ pub fn run_trial_with_gamma(
         initial: start.positions(f, seed),
         controller: Controller::new(case.gain, gamma, PerpConvention::Corrected, bounds)?,
         history: InitialHistory::AtRest,
-        duration: (3.0 * bounds.hi()).max(300.0),
+        duration: pfc_models::sim::round_up_to_step_grid((3.0 * bounds.hi()).max(300.0), case.dt),
         dt: case.dt,
     };
     let pairs = f.n() * (f.n() - 1);
