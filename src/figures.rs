@@ -29,8 +29,10 @@ const PATHS_PLOT: (u32, u32) = (560, 560);
 const TITLE_FONT: (u32, u32) = (18, 12);
 /// Legend font size, in px.
 const LEGEND_FONT: u32 = 13;
-/// A conservative width of one sans-serif character, as a fraction of the font size.
-const CHAR_WIDTH: f64 = 0.62;
+/// A conservative width of one sans-serif character, as a fraction of the nominal font size
+/// (plotters writes SVG fonts at the nominal size / 1.24, and a sans-serif character averages
+/// about 0.55 of its rendered size).
+const CHAR_WIDTH: f64 = 0.5;
 
 fn colour(k: usize) -> RGBColor {
     const P: [RGBColor; 12] = [
@@ -189,7 +191,7 @@ fn target_style() -> ShapeStyle {
 /// The legend margin's width for these labels, in px.
 fn legend_width(labels: &[String]) -> u32 {
     let longest = labels.iter().map(|l| text_width(l, LEGEND_FONT)).fold(0.0, f64::max);
-    (longest + 48.0).clamp(80.0, 320.0) as u32
+    (longest + 44.0).clamp(80.0, 320.0) as u32
 }
 
 /// Draws a framed legend into `area` (a margin beside the plot, never over it).

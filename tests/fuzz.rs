@@ -107,14 +107,48 @@ fn fuzz_run_lengths_are_whole_numbers_of_steps_at_least_three_delays_long() {
     let cert = planted(1.0);
     for (dt, tau_lo) in [(0.05, 111.4305073023089), (0.02, 125.06234413965088), (0.01, 0.3), (0.3, 97.0)] {
         let s = FuzzSettings { dt, ..settings(1) };
-        let case = pfc_verify::fuzz::Case {
-            genome: pfc_verify::fuzz::DelayGenome::Constant(vec![]),
-            seed: 0,
-            tau_lo,
-        };
+        let case = pfc_verify::fuzz::Case { genome: pfc_verify::fuzz::DelayGenome::Constant(vec![]), seed: 0, tau_lo };
         let setup = cert.setup(&case, &s);
         let wanted = s.duration.max(3.0 * setup.bounds.hi());
         pfc_models::sim::check_step_grid(setup.duration, dt).unwrap();
-        assert!(setup.duration >= wanted && setup.duration < wanted + dt, "{} for {wanted} at dt = {dt}", setup.duration);
+        assert!(
+            setup.duration >= wanted && setup.duration < wanted + dt,
+            "{} for {wanted} at dt = {dt}",
+            setup.duration
+        );
     }
+}
+
+/// The decay rate a report section prints in its counterexample line (`… decay rate X 1/s …`).
+fn printed_rate(report: &str, id: &str) -> f64 {
+    let section = &report[report.find(&format!("{{#{id}}}")).unwrap_or_else(|| panic!("section {id}"))..];
+    let line = section.lines().find(|l| l.starts_with("**Counterexample.**")).expect("a counterexample line");
+    let after = &line[line.rfind("decay rate ").expect("a printed decay rate") + "decay rate ".len()..];
+    after.split_whitespace().next().unwrap().parse().unwrap()
+}
+
+/// `simulate --scenario counterexamples/<id>.toml` reproduces the decay rate the report prints
+/// for that counterexample (to the digits printed; the replay is bit for bit, so the rate is the
+/// checker's own).
+#[test]
+fn committed_replay_counterexamples_reproduce_the_rate_the_report_prints() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let report = std::fs::read_to_string(root.join("REPORT.md")).unwrap();
+    let mut checked = 0;
+    for id in ["fuzz", "theorem2"] {
+        let path = root.join(format!("counterexamples/{id}.toml"));
+        if !path.is_file() {
+            continue; // that claim is not refuted by a replayable run today
+        }
+        checked += 1;
+        let sc = pfc_models::scenario::load(&path).unwrap();
+        let (_, _, summary) = pfc_models::summary::run_scenario(&sc).unwrap();
+        let replayed = summary.error_decay_rate.expect("a fitted rate");
+        assert_eq!(
+            pfc_verify::verdict::sig(replayed, 4),
+            pfc_verify::verdict::sig(printed_rate(&report, id), 4),
+            "{id}: the replay's rate {replayed:e} is not the printed one"
+        );
+    }
+    assert!(checked >= 1, "no committed replay counterexample to check");
 }

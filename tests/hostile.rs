@@ -270,3 +270,45 @@ fn a_replay_scenario_off_the_step_grid_is_refused_like_any_other() {
     let o = pfc(&["simulate", "--scenario", &scenario, "--out", dir.join("ok").to_str().unwrap()]);
     assert!(o.status.success(), "on the grid it runs: {}", stderr(&o));
 }
+
+#[test]
+fn replaying_a_fuzz_counterexample_prints_the_fuzzers_metric_bit_for_bit() {
+    let dir = scratch("fuzz-replay");
+    let out = dir.join("out");
+    let o = pfc(&[
+        "fuzz",
+        "--property",
+        "theorem2",
+        "--theorem",
+        "paper",
+        "--gamma",
+        "0",
+        "--gain",
+        "5e-3",
+        "--delta",
+        "10",
+        "--budget",
+        "16",
+        "--dt",
+        "0.05",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "γ = 0 must fail: {}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
+    let printed = v["outcome"]["counterexample"][1].as_f64().expect("the counterexample's decay rate");
+    let scenario = out.join("counterexample.toml");
+    let o = pfc(&[
+        "simulate",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        dir.join("r").to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "the replay runs (its duration is on the step grid): {}", stderr(&o));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let replayed = s["summary"]["error_decay_rate"].as_f64().expect("a fitted rate");
+    assert_eq!(replayed.to_bits(), printed.to_bits(), "replay {replayed:e} vs fuzz {printed:e}");
+}

@@ -153,7 +153,9 @@ impl TrialSetup {
 
 /// The decay rates of a finished run.
 pub fn measure(tr: &Trajectory, f: &Formation, kind: DelayKind, seed: u64, tau_hi: f64) -> DecayTrial {
-    let stride = (tr.steps() / 3000).max(1);
+    // The samples `simulate`'s summary fits (every steps/4000-th step), so that replaying a
+    // trial's scenario prints the same rate, bit for bit.
+    let stride = (tr.steps() / 4000).max(1);
     let samples: Vec<(f64, f64)> =
         (0..=tr.steps()).step_by(stride).map(|k| (tr.time(k), error_norm_sq(&tr.positions(k), f).sqrt())).collect();
     let e0 = samples[0].1;
