@@ -139,15 +139,13 @@ fn wrap(text: &str, size: u32, width: f64, lines: usize) -> Option<Vec<String>> 
     (out.len() <= lines && out.iter().all(|l| text_width(l, size) <= width)).then_some(out)
 }
 
-/// The title's font size and lines for a figure `width` px wide: the largest size at which it
-/// fits on one line, else on two, else three (down to the smallest size, where it is cut).
+/// The title's font size and lines for a figure `width` px wide: one line at 18–15 px, else
+/// two at 16–13 px, else three at 14–12 px (the largest size that fits); a title that fits
+/// none of these is cut at the smallest size.
 pub fn title_layout(title: &str, width: u32) -> (u32, Vec<String>) {
     let room = f64::from(width) - 24.0;
-    for lines in 1..=3 {
-        for size in (TITLE_FONT.1..=TITLE_FONT.0).rev() {
-            if lines > 1 && size > 16 {
-                continue;
-            }
+    for (lines, sizes) in [(1, 15..=TITLE_FONT.0), (2, 13..=16), (3, TITLE_FONT.1..=14)] {
+        for size in sizes.rev() {
             if let Some(wrapped) = wrap(title, size, room, lines) {
                 return (size, wrapped);
             }
