@@ -313,6 +313,9 @@ fn fig3_coarse_factors(profile: Profile) -> Vec<f64> {
     )
 }
 
+/// The eight gains (multiples of β/N) of the smaller-H curves of Fig. 3 in the full profile.
+const FIG3_SMALLER_H_FACTORS: [f64; 8] = [1.1, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0];
+
 /// How many gains the full profile adds between the coarse neighbours of the largest δ_max.
 const FIG3_REFINED: usize = 10;
 
@@ -325,9 +328,10 @@ fn refined_around_peak(factors: &[f64], deltas: &[f64]) -> Vec<f64> {
     (1..=FIG3_REFINED).map(|i| lo + step * i as f64).filter(|g| !factors.contains(g)).collect()
 }
 
-/// Fig. 3's points for one formation: δ_max at the coarse gains and, in the full profile, at
-/// gains refined around the peak of the first H's curve; sorted by H (in `h_fractions`'
-/// order), then K.
+/// Fig. 3's points for one formation: the first H's curve at the coarse gains and, in the
+/// full profile, at gains refined around its peak (26 gains); the other H's curves at
+/// [`FIG3_SMALLER_H_FACTORS`] (the full report's time budget); sorted by H (in
+/// `h_fractions`' order), then K.
 fn fig3_points(
     f: &Formation,
     beta: f64,
@@ -336,13 +340,18 @@ fn fig3_points(
     opt: &SearchOptions,
 ) -> pfc_analysis::Result<Vec<FigurePoint>> {
     let n = f.n() as f64;
-    let coarse = fig3_coarse_factors(profile);
     let gains = |factors: &[f64]| -> Vec<f64> { factors.iter().map(|g| g * beta / n).collect() };
-    let mut pts = delay_versus_gain(f, beta, &gains(&coarse), h_fractions, opt, &mut |_| {})?;
+    let Some((first, rest)) = h_fractions.split_first() else { return Ok(Vec::new()) };
+    let coarse = fig3_coarse_factors(profile);
+    let mut pts = delay_versus_gain(f, beta, &gains(&coarse), &[*first], opt, &mut |_| {})?;
     if profile == Profile::Full {
-        let first: Vec<f64> = pts.iter().take(coarse.len()).map(|p| p.delta_max).collect();
-        let refined = refined_around_peak(&coarse, &first);
-        pts.extend(delay_versus_gain(f, beta, &gains(&refined), h_fractions, opt, &mut |_| {})?);
+        let deltas: Vec<f64> = pts.iter().map(|p| p.delta_max).collect();
+        let refined = refined_around_peak(&coarse, &deltas);
+        pts.extend(delay_versus_gain(f, beta, &gains(&refined), &[*first], opt, &mut |_| {})?);
+    }
+    if !rest.is_empty() {
+        let smaller = profile.pick(coarse.clone(), FIG3_SMALLER_H_FACTORS.to_vec());
+        pts.extend(delay_versus_gain(f, beta, &gains(&smaller), rest, opt, &mut |_| {})?);
     }
     let rank = |p: &FigurePoint| h_fractions.iter().position(|h| *h == p.h_fraction).unwrap_or(usize::MAX);
     pts.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.k.total_cmp(&b.k)));
