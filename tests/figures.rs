@@ -64,7 +64,9 @@ fn log_ticks_are_decades_or_round_multiples_inside_the_range() {
     assert!(narrow.len() >= 3, "{narrow:?}");
     for t in wide.iter().chain(&narrow) {
         let label = tick_label(*t);
-        assert!(label.starts_with(['1', '2', '3', '4', '5', '6', '7', '8', '9']) && label.len() <= 6, "{label}");
+        let leading = label.trim_start_matches(['0', '.']);
+        assert!(leading.starts_with(['1', '2', '3', '4', '5', '6', '7', '8', '9']) && label.len() <= 6, "{label}");
+        assert!(label.parse::<f64>().is_ok(), "{label}");
     }
     assert!(narrow.iter().all(|t| (8e-4..=7.5e-3).contains(t)));
 }
