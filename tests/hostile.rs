@@ -254,3 +254,61 @@ fn every_committed_scenario_still_loads() {
     }
     assert!(count >= 19, "found {count}");
 }
+
+#[test]
+fn a_replay_scenario_off_the_step_grid_is_refused_like_any_other() {
+    let dir = scratch("replay-grid");
+    let csv =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("counterexamples/fuzz.delays.csv")).unwrap();
+    write(&dir, "d.csv", &csv);
+    let text = SHORT
+        .replace("lo = 12.0\nhi = 18.0", "lo = 100.0\nhi = 170.0")
+        .replace("pattern = \"random\"\nseed = 2\ndwell = 1.0", "pattern = \"replay\"\nfile = \"d.csv\"");
+    let scenario = write(&dir, "s.toml", &text.replace("duration = 30.0", "duration = 20.01"));
+    refused(&pfc(&["simulate", "--scenario", &scenario, "--out", "never"]), "does not divide", "replay off the grid");
+    let scenario = write(&dir, "s.toml", &text.replace("duration = 30.0", "duration = 20.0"));
+    let o = pfc(&["simulate", "--scenario", &scenario, "--out", dir.join("ok").to_str().unwrap()]);
+    assert!(o.status.success(), "on the grid it runs: {}", stderr(&o));
+}
+
+#[test]
+fn replaying_a_fuzz_counterexample_prints_the_fuzzers_metric_bit_for_bit() {
+    let dir = scratch("fuzz-replay");
+    let out = dir.join("out");
+    let o = pfc(&[
+        "fuzz",
+        "--property",
+        "theorem2",
+        "--theorem",
+        "paper",
+        "--gamma",
+        "0",
+        "--gain",
+        "5e-3",
+        "--delta",
+        "10",
+        "--budget",
+        "16",
+        "--dt",
+        "0.05",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "γ = 0 must fail: {}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
+    let printed = v["outcome"]["counterexample"][1].as_f64().expect("the counterexample's decay rate");
+    let scenario = out.join("counterexample.toml");
+    let o = pfc(&[
+        "simulate",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        dir.join("r").to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "the replay runs (its duration is on the step grid): {}", stderr(&o));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let replayed = s["summary"]["error_decay_rate"].as_f64().expect("a fitted rate");
+    assert_eq!(replayed.to_bits(), printed.to_bits(), "replay {replayed:e} vs fuzz {printed:e}");
+}
