@@ -1,14 +1,15 @@
 //! `max-delay`, `synthesize`, `max-rate` and `certify`: the LMI of Theorem 2′ (default) or of the
 //! paper's Theorem 2 from the command line.
 
-use crate::cli::CliError;
+use crate::cli::{emit, emit_json, CliError};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::{
     certify_json, lmi_settings, max_delay, max_rate, synthesize, Algorithm, CertifyReport, DelayFrame, DesignProblem,
-    DesignReport, Formulation, Progress, RateReport, SearchOptions, Theorem,
+    DesignReport, Formulation, Progress, RateReport, SearchOptions, Theorem, UpperEvidence,
 };
 use pfc_models::Formation;
+use std::fmt::Write;
 use std::path::PathBuf;
 
 /// Which formation: a circle, the built-in 12-agent shape, or a scenario file's formation.
@@ -137,10 +138,17 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
             .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(report).expect("reports serialise"));
-        return Ok(());
+        return emit_json(report);
     }
-    println!(
+    emit(&human_design(report, args.certificate_out.as_ref()))
+}
+
+/// The human summary of `max-delay` / `synthesize`: the δ bracket, whose upper end is called
+/// infeasible only when a dual bound proves it.
+fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> String {
+    let mut o = String::new();
+    writeln!(
+        o,
         "N = {}, K = {:.4e} 1/s, β = {} 1/s, H = {:.4e} m², theorem {}{}",
         report.n,
         report.k,
@@ -148,24 +156,29 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
         report.h,
         report.theorem,
         frame_text(report.frame)
-    );
+    )
+    .ok();
     match &report.certificate {
-        Some(c) => println!(
+        Some(c) => writeln!(
+            o,
             "  δ_max      {:.4} s on [{:.4}, {:.4}] s  ({})",
             report.delta_max,
             c.tau_lo,
             c.tau_hi,
             theorem_text(report.theorem)
         ),
-        None => println!("  δ_max      none: no δ tried was certified (no certificate)"),
+        None => writeln!(o, "  δ_max      none: no δ tried was certified (no certificate)"),
     }
-    if let Some(up) = report.delta_upper {
-        println!("  not proven {up:.4} s (solver gave no certificate that passed the rigorous check; not a proof of infeasibility)");
+    .ok();
+    if let Some(up) = &report.upper_end {
+        writeln!(o, "  bracket    [{:.4}, {:.4}) s; at {:.4} s {}", report.delta_max, up.delta, up.delta, evidence_text(&up.evidence))
+            .ok();
     }
     if let Some(c) = &report.check {
-        println!("  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin));
+        writeln!(o, "  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin)).ok();
     }
-    println!(
+    writeln!(
+        o,
         "  LMI solves {}, iterations {}, stop {:?}, {} / {}",
         report.lmi_solves,
         report.iterations,
@@ -175,15 +188,37 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
             Algorithm::Printed => "printed",
             Algorithm::Fast => "fast",
         }
-    );
-    println!("  time       {:.2} s", report.time_s);
-    if let Some(path) = &args.certificate_out {
+    )
+    .ok();
+    writeln!(o, "  time       {:.2} s", report.time_s).ok();
+    if let Some(path) = certificate_out {
         match report.certificate {
-            Some(_) => println!("  wrote      {}", path.display()),
-            None => println!("  not written {} (nothing to certify)", path.display()),
+            Some(_) => writeln!(o, "  wrote      {}", path.display()),
+            None => writeln!(o, "  not written {} (nothing to certify)", path.display()),
         }
+        .ok();
     }
-    Ok(())
+    o
+}
+
+/// The upper end's evidence for people: "infeasible" only with a proof.
+fn evidence_text(e: &UpperEvidence) -> String {
+    match e {
+        UpperEvidence::ProvenInfeasible { bound } => format!(
+            "proven infeasible by a checked dual bound: no multipliers of the solved (nondimensional) system with every entry below R = {} in magnitude, X1's weight normalised to 1",
+            radius_text(bound.radius)
+        ),
+        UpperEvidence::NotProven { why } => format!("not proven either way ({why})"),
+    }
+}
+
+/// The dual bound's radius R for people (∞ when every residual is 0).
+fn radius_text(r: f64) -> String {
+    if r.is_infinite() {
+        "∞".to_string()
+    } else {
+        format!("{r:.3e}")
+    }
 }
 
 fn show(bar: &ProgressBar, p: &Progress) {
@@ -226,22 +261,26 @@ pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
     let text = pfc_models::scenario::read_capped(path, CERTIFICATE_CAP, "certificate")?;
     let report: CertifyReport = certify_json(&text)?;
     if json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialise"));
+        emit_json(&report)?;
     } else {
-        println!(
-            "N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}",
-            report.n, report.k, report.beta, report.delta, report.tau_lo, report.tau_hi, report.h, report.theorem
-        );
         let lmi = match report.theorem {
             Theorem::Corrected => "Ω′ ≺ 0 (Theorem 2′)",
             Theorem::Paper => "Ω ≺ 0 (the paper's Theorem 2, refuted: certifies nothing)",
         };
-        println!(
-            "  {lmi} {} (margin {}, needed {})",
+        emit(&format!(
+            "N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}\n  {lmi} {} (margin {}, needed {})\n",
+            report.n,
+            report.k,
+            report.beta,
+            report.delta,
+            report.tau_lo,
+            report.tau_hi,
+            report.h,
+            report.theorem,
             if report.check.rigorous { "PROVEN" } else { "NOT proven" },
             margin_text(report.check.margin),
             margin_text(report.check.needed)
-        );
+        ))?;
     }
     if report.check.rigorous {
         Ok(())
@@ -304,35 +343,39 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
             .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report).expect("reports serialise"));
-        return Ok(());
+        return emit_json(&report);
     }
-    human_rate(&report, args.certificate_out.as_ref());
-    Ok(())
+    emit(&human_rate(&report, args.certificate_out.as_ref()))
 }
 
-fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) {
-    println!(
+fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) -> String {
+    let mut o = String::new();
+    writeln!(o, 
         "N = {}, K = {:.4e} 1/s, delays in [{}, {}] s, H = {:.4e} m², theorem {}",
         report.n, report.k, report.tau_lo, report.tau_hi, report.h, report.theorem
-    );
+    )
+    .ok();
     match report.beta_max {
-        Some(b) => println!("  β_max      {b:.4e} 1/s  ({})", theorem_text(report.theorem)),
-        None => println!("  β_max      none: not even β = 0 is certified for this gain and interval (no certificate)"),
+        Some(b) => writeln!(o, "  β_max      {b:.4e} 1/s  ({})", theorem_text(report.theorem)),
+        None => writeln!(o, "  β_max      none: not even β = 0 is certified for this gain and interval (no certificate)"),
     }
-    println!(
+    .ok();
+    writeln!(o, 
         "  not proven {:.4e} 1/s (the first β whose certificate was not proven; NK = {:.4e})",
         report.beta_upper,
         report.n as f64 * report.k
-    );
+    )
+    .ok();
     if let Some(c) = &report.check {
-        println!("  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin));
+        writeln!(o, "  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin)).ok();
     }
-    println!("  LMI solves {}, time {:.2} s", report.lmi_solves, report.time_s);
+    writeln!(o, "  LMI solves {}, time {:.2} s", report.lmi_solves, report.time_s).ok();
     if let Some(path) = certificate_out {
         match report.certificate {
-            Some(_) => println!("  wrote      {}", path.display()),
-            None => println!("  not written {} (nothing to certify)", path.display()),
+            Some(_) => writeln!(o, "  wrote      {}", path.display()),
+            None => writeln!(o, "  not written {} (nothing to certify)", path.display()),
         }
+        .ok();
     }
+    o
 }

@@ -2,10 +2,12 @@
 //! measured once, printed — the fast synthesis at N = 12, a solve at N = 24, and the solve
 //! counts and times of Algorithm 2 as printed against the fast search.
 //!
-//! `cargo bench -p pfc-analysis --bench lmi`; `LMI_BENCH_ONCE=0` skips the one-shot part.
+//! `cargo bench -p pfc-analysis --bench lmi`; `LMI_BENCH_ONCE=0` skips the one-shot part;
+//! `cargo bench -p pfc-analysis --bench lmi -- dual` runs only the dual-bound check (N = 8, 12).
 
 use criterion::{BenchmarkId, Criterion};
 use pfc_analysis::decomposition::LmiSystem;
+use pfc_analysis::sdp::{prove_dual_bound, Var};
 use pfc_analysis::theorem2::{certify, decide, LmiData};
 use pfc_analysis::units::Units;
 use pfc_analysis::{
@@ -62,7 +64,7 @@ fn solves(c: &mut Criterion) {
     group.finish();
     let mut group = c.benchmark_group("corrected solve and rigorous check");
     for (name, d) in corrected_cases() {
-        assert!(decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap().feasible, "{name}");
+        assert!(decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap().is_proven_feasible(), "{name}");
         group.bench_function(BenchmarkId::from_parameter(name), |b| {
             b.iter(|| decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap())
         });
@@ -70,8 +72,26 @@ fn solves(c: &mut Criterion) {
     group.finish();
     let mut group = c.benchmark_group("rigorous check");
     for (name, d) in cases() {
-        let cert = decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap().certificate.unwrap();
+        let cert = decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap().certificate().cloned().unwrap();
         group.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| certify(&cert, false).unwrap()));
+    }
+    group.finish();
+}
+
+/// The dual check (`docs/lmi-infeasibility.md`) where the searches run it: above δ_max, where
+/// t* < 0 (Theorem 2 at δ = 80 s, about 1.6 δ_max). Compare with "decomposed solve".
+fn dual_checks(c: &mut Criterion) {
+    let mut group = c.benchmark_group("dual bound check");
+    for (name, d) in cases() {
+        let d = LmiData { delta: 80.0, ..d };
+        let system = LmiSystem::build(&Units::natural(&d).scale(&d).unwrap(), Formulation::Decomposed).unwrap();
+        let problem = system.to_sdp();
+        let out = problem.solve(&lmi_settings());
+        let duals = out.duals().expect("usable duals").clone();
+        let margin = Var(system.vars.margin.0);
+        let bound = prove_dual_bound(&problem, &duals, margin);
+        println!("dual bound check, {name}: t* = {:?}, {bound:?}", out.x().map(|x| x[margin.0]));
+        group.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| prove_dual_bound(&problem, &duals, margin)));
     }
     group.finish();
 }
@@ -86,8 +106,8 @@ fn once() {
     let d = data(Formation::circle(24, 6.0).unwrap());
     let r = decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap();
     println!(
-        "once: N=24 circle, K = 2β/N, δ = 40 s: feasible {}, status {}, {} iterations, solve + check {:.1} s",
-        r.feasible,
+        "once: N=24 circle, K = 2β/N, δ = 40 s: proven feasible {}, status {}, {} iterations, solve + check {:.1} s",
+        r.is_proven_feasible(),
         r.status,
         r.iterations,
         seconds(start)
@@ -124,6 +144,7 @@ fn once() {
 fn main() {
     let mut c = Criterion::default().sample_size(10).configure_from_args();
     solves(&mut c);
+    dual_checks(&mut c);
     c.final_summary();
     let benching = std::env::args().any(|a| a == "--bench");
     if benching && std::env::var("LMI_BENCH_ONCE").map_or(true, |v| v != "0") {

@@ -10,7 +10,7 @@ use crate::sdp::SdpSettings;
 use crate::search::Decision;
 use crate::search::{
     algorithm1_printed, algorithm2_fast, algorithm2_printed, max_delay_fast, Algorithm, DelayGuess, DelaySearch,
-    FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop,
+    FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop, UpperEnd,
 };
 use crate::theorem::Theorem;
 use crate::theorem2::{certify, decide, LmiData};
@@ -154,10 +154,15 @@ pub struct DesignReport {
     pub theorem: Theorem,
     /// Where the interval sits (`tau_mean` or `tau_lo`), when given.
     pub frame: Option<DelayFrame>,
-    /// The largest δ (s) with a rigorously checked certificate (0 if none).
+    /// The largest δ (s) with a rigorously checked certificate (0 if none): the bracket's
+    /// lower end.
     pub delta_max: f64,
-    /// The smallest δ found infeasible, when the search found one.
+    /// The first δ (s) tried above `delta_max` that was not proven feasible, when the search
+    /// tried one: the bracket `[delta_max, delta_upper)`. Not by itself a proof of anything.
     pub delta_upper: Option<f64>,
+    /// What is known at `delta_upper`: proven infeasible (a rigorously checked dual bound,
+    /// with its radius R) or not proven (why).
+    pub upper_end: Option<UpperEnd>,
     pub lmi_solves: usize,
     /// Iterations of the outer loop (Algorithm 2 or the K search; Algorithm 1 for max-delay).
     pub iterations: usize,
@@ -243,6 +248,7 @@ fn report(
         frame: problem.frame,
         delta_max: search.delta_max,
         delta_upper: search.delta_upper,
+        upper_end: search.upper_end,
         lmi_solves,
         iterations,
         formulation: options.formulation,
@@ -355,19 +361,19 @@ pub fn max_rate(
             .ok_or_else(|| AnalysisError::DelayBounds("a fixed tau_lo fits every delta".into()))?;
         let d = decide(&data, options.formulation, &options.settings)?;
         solves += 1;
-        progress(Progress { solves, k, delta: beta, feasible: d.feasible });
+        progress(Progress { solves, k, delta: beta, feasible: d.is_proven_feasible() });
         Ok(d)
     };
     let mut best: Option<(f64, Decision)> = None;
     let first = decide_at(0.0)?;
     let mut upper = ceiling;
-    if first.feasible {
+    if first.is_proven_feasible() {
         best = Some((0.0, first));
         let mut lower = 0.0;
         while upper - lower > rate_tolerance * ceiling {
             let mid = 0.5 * (lower + upper);
             let d = decide_at(mid)?;
-            if d.feasible {
+            if d.is_proven_feasible() {
                 lower = mid;
                 best = Some((mid, d));
             } else {
@@ -377,7 +383,7 @@ pub fn max_rate(
     } else {
         upper = 0.0;
     }
-    let certificate = best.as_ref().and_then(|(_, d)| d.certificate.clone());
+    let certificate = best.as_ref().and_then(|(_, d)| d.certificate().cloned());
     let check = certificate.as_ref().map(|c| certify(c, true)).transpose()?;
     Ok(RateReport {
         n: formation.n(),

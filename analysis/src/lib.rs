@@ -26,6 +26,7 @@ mod testing;
 
 pub use certificate::{Certificate, Multipliers};
 pub use check::Check;
+pub use sdp::{DualBound, DualBoundFailure};
 pub use decomposition::Formulation;
 pub use design::{
     certify_json, lmi_settings, max_delay, max_rate, synthesize, CertifyReport, DelayFrame, DesignProblem,
@@ -33,6 +34,9 @@ pub use design::{
 };
 pub use error::{AnalysisError, Result};
 pub use lemma2::{Lemma2, PerpConvention};
-pub use search::{Algorithm, FastParameters, PrintedParameters, Progress, Stop};
+pub use search::{
+    Algorithm, Decision, FastParameters, Feasibility, NotProvenReason, PrintedParameters, Progress, Stop, UpperEnd,
+    UpperEvidence,
+};
 pub use theorem::Theorem;
 pub use theorem2::LmiData;

@@ -10,22 +10,96 @@
 use crate::certificate::Certificate;
 use crate::check::Check;
 use crate::error::{AnalysisError, Result};
+use crate::sdp::{DualBound, DualBoundFailure};
 use serde::{Deserialize, Serialize};
 
-/// The verdict of one LMI solve at (K, δ).
+/// The verdict of one LMI solve at (K, δ): what was proven, and the solver's numbers.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Decision {
-    /// True only when the solver's certificate passed the rigorous check against Ω of (27).
-    pub feasible: bool,
-    /// The solver's optimal margin t* (nondimensional); t* > 0 claims feasibility.
+    /// Proven feasible (the certificate passed the rigorous check against the theorem's
+    /// matrix), proven infeasible (a rigorously checked dual bound), or neither, with why.
+    pub outcome: Feasibility,
+    /// The solver's optimal margin t* (nondimensional); t* > 0 claims feasibility. −∞ (null
+    /// in JSON) when the solver returned no primal point.
     pub solver_margin: f64,
-    /// The certificate, when feasible.
-    pub certificate: Option<Certificate>,
-    /// The rigorous check, when one was run (t* > 0).
-    pub check: Option<Check>,
     /// The solver's status.
     pub status: String,
     pub iterations: u32,
+}
+
+/// What one LMI solve proved. Only `ProvenFeasible` and `ProvenInfeasible` are proofs;
+/// "infeasible" is never said of `NotProven`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "outcome", rename_all = "snake_case")]
+pub enum Feasibility {
+    /// The solver's multipliers, mapped to SI, passed the rigorous check.
+    ProvenFeasible { certificate: Certificate, check: Check },
+    /// A dual bound (`docs/lmi-infeasibility.md`) proves that no multipliers of the solved
+    /// system with every entry below `bound.radius` in magnitude (nondimensional, X1's weight
+    /// normalised to 1) make every block negative definite.
+    ProvenInfeasible { bound: DualBound },
+    /// Neither: see the reason.
+    NotProven { why: NotProvenReason },
+}
+
+/// Why a solve proved neither feasibility nor infeasibility.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "reason", rename_all = "snake_case")]
+pub enum NotProvenReason {
+    /// δ > 2τ̄: the interval does not fit the delay frame; nothing was solved.
+    OutsideFrame,
+    /// The solver's margin t* > 0, but its certificate failed the rigorous check.
+    CheckFailed { check: Check },
+    /// t* ≤ 0 (or no primal point), and the dual bound was not proven.
+    DualBoundNotProven { failure: DualBoundFailure },
+    /// The solver returned neither a primal point nor usable multipliers.
+    NoSolution,
+}
+
+impl std::fmt::Display for NotProvenReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NotProvenReason::OutsideFrame => write!(f, "outside the delay frame (delta > 2 tau_mean)"),
+            NotProvenReason::CheckFailed { .. } => {
+                write!(f, "the solver claimed feasibility but its certificate failed the rigorous check")
+            }
+            NotProvenReason::DualBoundNotProven { failure } => write!(f, "no dual bound proven: {failure}"),
+            NotProvenReason::NoSolution => write!(f, "the solver returned no usable point or multipliers"),
+        }
+    }
+}
+
+impl Feasibility {
+    /// The evidence at a point that is not proven feasible (`None` if it is).
+    pub fn upper_evidence(&self) -> Option<UpperEvidence> {
+        match self {
+            Feasibility::ProvenFeasible { .. } => None,
+            Feasibility::ProvenInfeasible { bound } => Some(UpperEvidence::ProvenInfeasible { bound: *bound }),
+            Feasibility::NotProven { why } => Some(UpperEvidence::NotProven { why: why.clone() }),
+        }
+    }
+}
+
+/// What is known at the upper end of a δ bracket: the first δ above the last proven feasible
+/// one is either proven infeasible (with the dual bound's radius R) or not proven (why).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "outcome", rename_all = "snake_case")]
+pub enum UpperEvidence {
+    ProvenInfeasible { bound: DualBound },
+    NotProven { why: NotProvenReason },
+}
+
+impl UpperEvidence {
+    pub fn is_proven_infeasible(&self) -> bool {
+        matches!(self, UpperEvidence::ProvenInfeasible { .. })
+    }
+}
+
+/// The upper end of a δ bracket, with its evidence.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UpperEnd {
+    pub delta: f64,
+    pub evidence: UpperEvidence,
 }
 
 impl Decision {
@@ -33,12 +107,37 @@ impl Decision {
     /// nothing proven.
     pub fn outside_frame() -> Self {
         Self {
-            feasible: false,
+            outcome: Feasibility::NotProven { why: NotProvenReason::OutsideFrame },
             solver_margin: f64::NEG_INFINITY,
-            certificate: None,
-            check: None,
             status: "delta > 2 tau_mean: outside the delay frame".into(),
             iterations: 0,
+        }
+    }
+
+    /// True only when the certificate passed the rigorous check.
+    pub fn is_proven_feasible(&self) -> bool {
+        matches!(self.outcome, Feasibility::ProvenFeasible { .. })
+    }
+
+    pub fn is_proven_infeasible(&self) -> bool {
+        matches!(self.outcome, Feasibility::ProvenInfeasible { .. })
+    }
+
+    /// The checked certificate, when proven feasible.
+    pub fn certificate(&self) -> Option<&Certificate> {
+        match &self.outcome {
+            Feasibility::ProvenFeasible { certificate, .. } => Some(certificate),
+            _ => None,
+        }
+    }
+
+    /// The rigorous check of the primal certificate, when one was run (t* > 0).
+    pub fn check(&self) -> Option<&Check> {
+        match &self.outcome {
+            Feasibility::ProvenFeasible { check, .. } | Feasibility::NotProven { why: NotProvenReason::CheckFailed { check } } => {
+                Some(check)
+            }
+            _ => None,
         }
     }
 }
@@ -49,6 +148,7 @@ pub struct Progress {
     pub solves: usize,
     pub k: f64,
     pub delta: f64,
+    /// Proven feasible (a rigorously checked certificate).
     pub feasible: bool,
 }
 
@@ -85,7 +185,9 @@ pub enum Stop {
     Converged,
     /// The iteration limit p_max.
     IterationLimit,
-    /// Algorithm 1's start δ* was infeasible (Corollary 1 needs K > β/N): δ_max = 0.
+    /// Algorithm 1's start δ* (or the fast search's floor) was not proven feasible
+    /// (Corollary 1 needs K > β/N): δ_max = 0. The bracket's upper end says whether that
+    /// start was proven infeasible.
     StartInfeasible,
 }
 
@@ -225,19 +327,23 @@ impl<'a, 'b> Session<'a, 'b> {
     fn decide(&mut self, k: f64, delta: f64) -> Result<Decision> {
         let d = (self.oracle)(k, delta)?;
         self.solves += 1;
-        (self.progress)(Progress { solves: self.solves, k, delta, feasible: d.feasible });
+        (self.progress)(Progress { solves: self.solves, k, delta, feasible: d.is_proven_feasible() });
         Ok(d)
     }
 }
 
-/// The largest δ found feasible for one K.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The largest δ proven feasible for one K, and what is known just above it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DelaySearch {
     pub k: f64,
-    /// The certified δ_max (0 if none was found feasible).
+    /// The certified δ_max (0 if none was proven feasible).
     pub delta_max: f64,
-    /// The smallest δ found infeasible, if any (δ_max lies in `[delta_max, delta_upper)`).
+    /// The smallest δ tried above it that was not proven feasible, if any: the bracket
+    /// `[delta_max, delta_upper)`. Not a proof of infeasibility: see `upper_end`.
     pub delta_upper: Option<f64>,
+    /// The evidence at `delta_upper`: proven infeasible (with the dual bound's radius R) or
+    /// not proven, with why.
+    pub upper_end: Option<UpperEnd>,
     /// The solver-margin interpolation of the crossing (fast search only).
     pub delta_estimate: Option<f64>,
     /// The solver margin near the crossing, from the probes (fast search only).
@@ -257,20 +363,15 @@ pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters
     let start = session.solves;
     let (mut delta_prev, mut delta, mut step) = (0.0, par.delta_start, par.delta_delta);
     let mut certificate = None;
-    let mut upper: Option<f64> = None;
+    let mut upper: Option<UpperEnd> = None;
     let mut p = 0;
     let mut stop = Stop::IterationLimit;
     while p < par.p_max_delay {
         let d = session.decide(k, delta)?;
-        if d.feasible {
-            if ((delta - delta_prev) / delta).abs() < par.eps_delta_percent / 100.0 {
-                stop = Stop::Converged;
-                break;
+        if let Some(evidence) = d.outcome.upper_evidence() {
+            if upper.as_ref().is_none_or(|u| delta < u.delta) {
+                upper = Some(UpperEnd { delta, evidence });
             }
-            delta_prev = delta;
-            certificate = d.certificate;
-        } else {
-            upper = Some(upper.map_or(delta, |u| u.min(delta)));
             if delta_prev == 0.0 {
                 stop = Stop::StartInfeasible;
                 p += 1;
@@ -278,6 +379,13 @@ pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters
             }
             delta -= step;
             step *= par.gamma_delta;
+        } else {
+            if ((delta - delta_prev) / delta).abs() < par.eps_delta_percent / 100.0 {
+                stop = Stop::Converged;
+                break;
+            }
+            delta_prev = delta;
+            certificate = d.certificate().cloned();
         }
         delta += step;
         p += 1;
@@ -285,7 +393,8 @@ pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters
     Ok(DelaySearch {
         k,
         delta_max: delta_prev,
-        delta_upper: upper,
+        delta_upper: upper.as_ref().map(|u| u.delta),
+        upper_end: upper,
         delta_estimate: None,
         margin_model: None,
         certificate,
@@ -296,7 +405,7 @@ pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters
 }
 
 /// The gain that maximises δ_max, with the evaluated curve.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GainSearch {
     pub k: f64,
     pub delta: DelaySearch,
@@ -351,6 +460,7 @@ fn zero_delay(k: f64) -> DelaySearch {
         k,
         delta_max: 0.0,
         delta_upper: None,
+        upper_end: None,
         delta_estimate: None,
         margin_model: None,
         certificate: None,
@@ -420,6 +530,8 @@ struct DelayRun<'s, 'a, 'b> {
     par: FastParameters,
     lo: Option<Probe>,
     hi: Option<Probe>,
+    /// The evidence at `hi`.
+    hi_evidence: Option<UpperEvidence>,
     /// Every feasible probe, by increasing δ, and every infeasible one.
     feasible: Vec<Probe>,
     infeasible: Vec<Probe>,
@@ -437,23 +549,25 @@ impl DelayRun<'_, '_, '_> {
     /// margin model.
     fn probe(&mut self, delta: f64) -> Result<Probe> {
         let d = self.session.decide(self.k, delta)?;
+        let feasible = d.is_proven_feasible();
         let p = Probe {
             delta,
-            margin: match (d.feasible, d.solver_margin.is_finite()) {
+            margin: match (feasible, d.solver_margin.is_finite()) {
                 (true, _) => d.solver_margin.max(f64::MIN_POSITIVE),
                 (false, true) => d.solver_margin.min(0.0),
                 (false, false) => 0.0,
             },
         };
-        if d.feasible && self.lo.is_none_or(|l| delta > l.delta) {
+        if feasible && self.lo.is_none_or(|l| delta > l.delta) {
             self.lo = Some(p);
-            self.certificate = d.certificate;
+            self.certificate = d.certificate().cloned();
         }
-        if !d.feasible && self.hi.is_none_or(|h| delta < h.delta) {
+        if !feasible && self.hi.is_none_or(|h| delta < h.delta) {
             self.hi = Some(p);
+            self.hi_evidence = d.outcome.upper_evidence();
         }
         if d.solver_margin.is_finite() {
-            let side = if d.feasible { &mut self.feasible } else { &mut self.infeasible };
+            let side = if feasible { &mut self.feasible } else { &mut self.infeasible };
             side.push(p);
             side.sort_by(|a, b| a.delta.total_cmp(&b.delta));
         }
@@ -576,6 +690,7 @@ pub fn max_delay_fast(session: &mut Session, k: f64, guess: DelayGuess, par: &Fa
         par: *par,
         lo: None,
         hi: None,
+        hi_evidence: None,
         feasible: Vec::new(),
         infeasible: Vec::new(),
         certificate: None,
@@ -595,6 +710,7 @@ pub fn max_delay_fast(session: &mut Session, k: f64, guess: DelayGuess, par: &Fa
         k,
         delta_max: run.lo.map_or(0.0, |p| p.delta),
         delta_upper: run.hi.map(|p| p.delta),
+        upper_end: run.hi.zip(run.hi_evidence).map(|(p, evidence)| UpperEnd { delta: p.delta, evidence }),
         delta_estimate: estimate,
         margin_model: model,
         certificate: run.certificate,
@@ -827,19 +943,41 @@ mod tests {
         }
     }
 
+    /// A synthetic outcome: the searches never read the certificate, so the feasible side
+    /// carries a placeholder one and a passing check.
+    fn synthetic_outcome(feasible: bool) -> Feasibility {
+        if feasible {
+            Feasibility::ProvenFeasible {
+                certificate: Certificate {
+                    theorem: crate::theorem::Theorem::Paper,
+                    tau_lo: 0.0,
+                    tau_hi: 1.0,
+                    n: 2,
+                    k: 1.0,
+                    beta: 0.0,
+                    delta: 1.0,
+                    h: 1.0,
+                    points: vec![[0.0, 0.0], [1.0, 0.0]],
+                    multipliers: crate::certificate::Multipliers {
+                        mu: 1.0,
+                        mus: vec![1.0],
+                        s: vec![[[1.0, 0.0], [0.0, 1.0]]; 2],
+                        s_lambda: vec![],
+                    },
+                },
+                check: Check { margin: None, needed: None, rigorous: true },
+            }
+        } else {
+            Feasibility::NotProven { why: NotProvenReason::NoSolution }
+        }
+    }
+
     /// An oracle feasible exactly below `truth`, with a margin linear in δ (curved in K).
     fn oracle(d: f64) -> impl FnMut(f64, f64) -> Result<Decision> {
         move |k, delta| {
             let t = truth(k, d);
             let margin = if t > 0.0 { 0.1 * (t - delta) / t } else { -1.0 };
-            Ok(Decision {
-                feasible: delta < t,
-                solver_margin: margin,
-                certificate: None,
-                check: None,
-                status: "synthetic".into(),
-                iterations: 0,
-            })
+            Ok(Decision { outcome: synthetic_outcome(delta < t), solver_margin: margin, status: "synthetic".into(), iterations: 0 })
         }
     }
 
@@ -926,7 +1064,7 @@ mod tests {
         let mut inner = oracle(320.0);
         let mut o = |k: f64, delta: f64| {
             let d = inner(k, delta)?;
-            Ok(if d.feasible { d } else { Decision { solver_margin: f64::NEG_INFINITY, ..d } })
+            Ok(if d.is_proven_feasible() { d } else { Decision { solver_margin: f64::NEG_INFINITY, ..d } })
         };
         let mut progress = |_: Progress| {};
         let mut s = Session::new(&mut o, &mut progress);

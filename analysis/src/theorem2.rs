@@ -8,8 +8,8 @@ use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, 
 use crate::lemma2::Lemma2;
 use crate::omega::{omega, omega_size};
 use crate::omega_corrected::{omega_corrected, omega_corrected_size, CorrectedData};
-use crate::sdp::{SdpOutcome, SdpSettings};
-use crate::search::Decision;
+use crate::sdp::{prove_dual_bound, DualBoundFailure, SdpOutcome, SdpProblem, SdpSettings, Var};
+use crate::search::{Decision, Feasibility, NotProvenReason};
 use crate::theorem::Theorem;
 use crate::units::Units;
 use pfc_models::Formation;
@@ -80,32 +80,49 @@ pub fn certify(cert: &Certificate, with_margin: bool) -> Result<Check> {
 
 /// One LMI solve at the data's (K, δ): nondimensionalise ([`Units`]), solve `formulation`
 /// for the largest margin t, map (µ, µ_i, S_a) back to SI, and — when t > 0 — check the
-/// certificate rigorously against the printed Ω. Feasible only if that check passes.
+/// certificate rigorously against the printed Ω: proven feasible only if that check passes.
+/// When t* ≤ 0 (or the solver returned only a Farkas ray) the solver's multipliers are checked
+/// instead as a dual bound ([`prove_dual_bound`], `docs/lmi-infeasibility.md`): proven
+/// infeasible only if that bound proves D < 0. Otherwise not proven, with the reason.
 pub fn decide(data: &LmiData, formulation: Formulation, settings: &SdpSettings) -> Result<Decision> {
     check_lmi_memory(data.formation.n(), formulation, data.theorem)?;
     let units = Units::natural(data);
     let system = LmiSystem::build(&units.scale(data)?, formulation)?;
-    let outcome = system.to_sdp().solve(settings);
+    let sdp = system.to_sdp();
+    let outcome = sdp.solve(settings);
     let status = outcome.status().to_string();
     let iterations = outcome.iterations().unwrap_or(0);
     if let SdpOutcome::Failed { reason } = &outcome {
         return Err(AnalysisError::Solver(reason.clone()));
     }
-    let Some(x) = outcome.x() else {
-        return Ok(Decision {
-            feasible: false,
-            solver_margin: f64::NEG_INFINITY,
-            certificate: None,
-            check: None,
-            status,
-            iterations,
+    let solver_margin = outcome.x().map_or(f64::NEG_INFINITY, |x| x[system.vars.margin.0]);
+    let decided = |outcome| Ok(Decision { outcome, solver_margin, status: status.clone(), iterations });
+    if let Some(x) = outcome.x().filter(|_| solver_margin > 0.0) {
+        let certificate = Certificate::new(data, units.multipliers_to_si(&system.vars.multipliers(x)));
+        let check = certify(&certificate, false)?;
+        return decided(if check.rigorous {
+            Feasibility::ProvenFeasible { certificate, check }
+        } else {
+            Feasibility::NotProven { why: NotProvenReason::CheckFailed { check } }
         });
+    }
+    decided(dual_outcome(&sdp, &outcome, Var(system.vars.margin.0)))
+}
+
+/// The dual bound of a solve that did not claim feasibility: proven infeasible, or not proven.
+fn dual_outcome(sdp: &SdpProblem, outcome: &SdpOutcome, margin: Var) -> Feasibility {
+    let Some(duals) = outcome.duals() else {
+        return Feasibility::NotProven { why: NotProvenReason::NoSolution };
     };
-    let solver_margin = x[system.vars.margin.0];
-    let certificate = Certificate::new(data, units.multipliers_to_si(&system.vars.multipliers(x)));
-    let check = if solver_margin > 0.0 { Some(certify(&certificate, false)?) } else { None };
-    let feasible = check.is_some_and(|c| c.rigorous);
-    Ok(Decision { feasible, solver_margin, certificate: feasible.then_some(certificate), check, status, iterations })
+    match prove_dual_bound(sdp, duals, margin) {
+        Ok(bound) if bound.excludes_nonnegative_margin() => Feasibility::ProvenInfeasible { bound },
+        Ok(bound) => Feasibility::NotProven {
+            why: NotProvenReason::DualBoundNotProven {
+                failure: DualBoundFailure::ConstantNotNegative { constant_upper: bound.constant_upper },
+            },
+        },
+        Err(failure) => Feasibility::NotProven { why: NotProvenReason::DualBoundNotProven { failure } },
+    }
 }
 
 /// An upper estimate, in bytes, of one decision: the solver's dense NT-scaling block of its

@@ -12,8 +12,8 @@ fn certificate(formation: Formation) -> Certificate {
     let k = 2.0 * BETA / formation.n() as f64;
     let p = DesignProblem::new(formation, BETA, None).unwrap();
     let d = decide(&p.at(k, 40.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings()).unwrap();
-    assert!(d.feasible, "N = {}: {d:?}", p.formation.n());
-    d.certificate.unwrap()
+    assert!(d.is_proven_feasible(), "N = {}: {d:?}", p.formation.n());
+    d.certificate().cloned().unwrap()
 }
 
 #[test]

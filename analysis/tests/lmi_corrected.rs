@@ -43,13 +43,13 @@ fn decomposed_and_full_corrected_formulations_agree_and_certify_rigorously() {
     let d = data(20.0, 0.0);
     let decomposed = decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap();
     let full = decide(&d, Formulation::Full, &lmi_settings()).unwrap();
-    assert!(decomposed.feasible && full.feasible, "{decomposed:?} {full:?}");
-    let cert = decomposed.certificate.unwrap();
+    assert!(decomposed.is_proven_feasible() && full.is_proven_feasible(), "{decomposed:?} {full:?}");
+    let cert = decomposed.certificate().cloned().unwrap();
     assert_eq!(cert.theorem, Theorem::Corrected);
     assert_eq!(cert.multipliers.s_lambda.len(), 12);
     let beyond = data(40.0, 0.0);
-    assert!(!decide(&beyond, Formulation::Decomposed, &lmi_settings()).unwrap().feasible);
-    assert!(!decide(&beyond, Formulation::Full, &lmi_settings()).unwrap().feasible);
+    assert!(!decide(&beyond, Formulation::Decomposed, &lmi_settings()).unwrap().is_proven_feasible());
+    assert!(!decide(&beyond, Formulation::Full, &lmi_settings()).unwrap().is_proven_feasible());
 }
 
 /// Dropping the weighting (g_ω = g_λ = 1) lets the solver claim a longer interval than the
@@ -60,5 +60,5 @@ fn unit_gains_claim_more_than_the_weighted_condition() {
     let unit = solver_delta(Some((1.0, 1.0)));
     assert!(unit > 1.1 * weighted, "g = 1: {unit} s vs weighted {weighted} s");
     // and that claim is not a certificate: the rigorous check uses the true gains
-    assert!(!decide(&data(unit * 0.99, 0.0), Formulation::Decomposed, &lmi_settings()).unwrap().feasible);
+    assert!(!decide(&data(unit * 0.99, 0.0), Formulation::Decomposed, &lmi_settings()).unwrap().is_proven_feasible());
 }

@@ -35,12 +35,12 @@ fn printed_omega_and_decomposed_system_agree_at_n4() {
         let below = decide(&p.at(k, r.delta_max * 0.99).unwrap().unwrap(), Formulation::Full, &lmi_settings()).unwrap();
         let above = decide(&p.at(k, hi * 1.01).unwrap().unwrap(), Formulation::Full, &lmi_settings()).unwrap();
         assert!(
-            below.feasible,
+            below.is_proven_feasible(),
             "K = {k}: printed Ω infeasible at {} (decomposed δ_max {})",
             r.delta_max * 0.99,
             r.delta_max
         );
-        assert!(!above.feasible, "K = {k}: printed Ω feasible at {} (decomposed bound {hi})", hi * 1.01);
+        assert!(!above.is_proven_feasible(), "K = {k}: printed Ω feasible at {} (decomposed bound {hi})", hi * 1.01);
     }
 }
 
@@ -80,6 +80,6 @@ fn without_nondimensionalisation_the_margin_loses_delta_max() {
     assert!(
         decide(&p.at(2.0 * BETA / 8.0, 40.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings())
             .unwrap()
-            .feasible
+            .is_proven_feasible()
     );
 }

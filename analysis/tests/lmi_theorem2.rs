@@ -12,7 +12,7 @@ fn circle(n: usize, beta: f64) -> DesignProblem {
 }
 
 fn feasible(p: &DesignProblem, k: f64, delta: f64, formulation: Formulation) -> bool {
-    decide(&p.at(k, delta).unwrap().unwrap(), formulation, &lmi_settings()).unwrap().feasible
+    decide(&p.at(k, delta).unwrap().unwrap(), formulation, &lmi_settings()).unwrap().is_proven_feasible()
 }
 
 /// With µ > 0 the (1,1) block `2µ(β − KN)I + K²N²Z` of the Schur complement is positive

@@ -9,12 +9,21 @@
 //! These multipliers are checked rigorously against the printed Ω at δ = 0, and the largest δ
 //! for which the *same* multipliers still pass is found by bisection: a δ* by continuity.
 //!
-//! Route 2 (solver): on a grid of K ∈ (β/N, 10β/N] the largest certified δ is positive, and at
-//! K ≤ β/N every δ is infeasible — Ω's leading diagonal block is 2µ(β − NK) I.
+//! Route 2 (solver): on a grid of K ∈ (β/N, 10β/N] the largest certified δ is positive.
+//!
+//! K ≤ β/N, proven two ways (`docs/lmi-infeasibility.md` §4): analytically — the pair block's
+//! (e,e) entry of the decomposed system is `(2µβ − 2µKN)I + K²N²S_a` and its arrow block's
+//! (ω,ω) entry is `−S_a`, so with µ ≥ 0 no choice makes both negative definite (Ω's own leading
+//! block is `2µ(β − NK)I`); and by the solver — a dual bound checked in ball arithmetic at the
+//! δ search's probes, which proves that no multipliers of the solved system below its radius R
+//! make every block negative definite. Each K is labelled proven infeasible only with such a
+//! proof, and inconclusive otherwise, with the reason.
 
 use crate::verdict::{sig, ClaimReport, Profile, Table, Verdict};
 use pfc_analysis::theorem2::certify;
-use pfc_analysis::{lmi_settings, max_delay, Certificate, DesignProblem, Multipliers, SearchOptions};
+use pfc_analysis::{
+    lmi_settings, max_delay, Certificate, DesignProblem, DesignReport, Multipliers, SearchOptions, UpperEvidence,
+};
 use pfc_models::Formation;
 
 /// `‖B2‖_F = (4(N−1) Σ_m h_m²)^{1/2} ≥ ‖B2‖₂`, from (13) written out: row (j,i) of B2ρ̄ is
@@ -77,6 +86,38 @@ pub fn continuity_delta(f: &Formation, k: f64, beta: f64, h: f64, m: &Multiplier
     lo
 }
 
+/// Whether the exact data satisfy `NK ≤ β` (the analytic argument's hypothesis): the fused
+/// `N·K − β` is rounded once, and rounding keeps the sign.
+pub fn gain_at_most_beta_over_n(n: usize, k: f64, beta: f64) -> bool {
+    (n as f64).mul_add(k, -beta) <= 0.0
+}
+
+/// What the solver proved at K ≤ β/N: the dual bound at the δ search's upper end, as a
+/// label and whether it is a proof.
+pub fn dual_evidence(report: &DesignReport) -> (bool, String) {
+    if report.certificate.is_some() {
+        return (false, format!("a certificate passed at δ = {} (contradicts the corollary)", sig(report.delta_max, 3)));
+    }
+    match report.upper_end.as_ref() {
+        Some(up) => match &up.evidence {
+            UpperEvidence::ProvenInfeasible { bound } => (
+                true,
+                format!("proven infeasible at δ = {} s (dual bound, R = {})", sig(up.delta, 3), radius(bound.radius)),
+            ),
+            UpperEvidence::NotProven { why } => (false, format!("not proven at δ = {} s: {why}", sig(up.delta, 3))),
+        },
+        None => (false, "no δ probed".into()),
+    }
+}
+
+fn radius(r: f64) -> String {
+    if r.is_infinite() {
+        "∞".into()
+    } else {
+        sig(r, 3)
+    }
+}
+
 pub fn check(profile: Profile) -> ClaimReport {
     let mut r = ClaimReport::new(
         "corollary1",
@@ -112,7 +153,23 @@ pub fn check(profile: Profile) -> ClaimReport {
         header: vec!["formation".into(), "K / (β/N)".into(), "K [1/s]".into(), "δ_max [s]".into(), "LMI solves".into()],
         rows: vec![],
     };
+    let mut below_table = Table {
+        caption: "K ≤ β/N: proven infeasible analytically (pair and arrow blocks, µ ≥ 0) and by a checked dual bound of the solver".into(),
+        header: vec![
+            "formation".into(),
+            "K / (β/N)".into(),
+            "K [1/s]".into(),
+            "NK ≤ β (exact)".into(),
+            "solver's dual bound".into(),
+            "LMI solves".into(),
+        ],
+        rows: vec![],
+    };
     let (mut ok, mut proofs_hold, mut below_infeasible) = (true, true, true);
+    // K ≤ β/N cases without a proof of infeasibility, with the reason.
+    let mut below_unproven: Vec<String> = Vec::new();
+    let mut below_dual_proven = 0usize;
+    let mut below_cases = 0usize;
     // Failed δ_max searches: named in their row and in the verdict, never read as a number.
     let mut search_failures: Vec<String> = Vec::new();
     let mut smallest_star = f64::INFINITY;
@@ -152,21 +209,27 @@ pub fn check(profile: Profile) -> ClaimReport {
         }
         for &factor in &below {
             let k = factor * beta / n;
+            below_cases += 1;
+            let analytic = gain_at_most_beta_over_n(f.n(), k, beta);
             let rep = max_delay(&problem, k, &options, &mut |_| {});
-            let delta = rep.as_ref().map_or(f64::NAN, |d| d.delta_max);
-            below_infeasible &= delta == 0.0;
-            let label = match &rep {
+            let (dual, label) = match &rep {
                 Err(e) => {
                     search_failures.push(format!("{name}, K = {}: {e}", sig(k, 4)));
-                    format!("search failed: {e}")
+                    (false, format!("search failed: {e}"))
                 }
-                Ok(_) if delta == 0.0 => "0 (infeasible)".to_string(),
-                Ok(_) => format!("{} (NOT infeasible)", sig(delta, 3)),
+                Ok(d) => dual_evidence(d),
             };
-            grid_table.rows.push(vec![
+            let contradicted = rep.as_ref().is_ok_and(|d| d.certificate.is_some());
+            below_dual_proven += usize::from(dual);
+            if contradicted || !(analytic || dual) {
+                below_infeasible = false;
+                below_unproven.push(format!("{name}, K/(β/N) = {factor}: {label}"));
+            }
+            below_table.rows.push(vec![
                 name.clone(),
                 format!("{factor}"),
                 sig(k, 4),
+                analytic.to_string(),
                 label,
                 rep.map_or(0, |d| d.lmi_solves).to_string(),
             ]);
@@ -174,21 +237,27 @@ pub fn check(profile: Profile) -> ClaimReport {
     }
     r.tables.push(proof_table);
     r.tables.push(grid_table);
+    r.tables.push(below_table);
+    r.numbers.insert("K ≤ β/N cases with a checked dual bound".into(), below_dual_proven as f64);
+    r.numbers.insert("K ≤ β/N cases".into(), below_cases as f64);
     r.numbers.insert("smallest continuity δ* of the explicit certificates [s]".into(), smallest_star);
     let ok = ok && proofs_hold && below_infeasible;
-    r.verdict = if ok { Verdict::Verified } else { corollary1_shortfall(&search_failures) };
+    r.verdict = if ok { Verdict::Verified } else { corollary1_shortfall(&search_failures, &below_unproven) };
     if !search_failures.is_empty() {
         r.notes.push(format!("Failed δ_max searches: {}.", search_failures.join("; ")));
     }
     r.key_number = format!(
-        "explicit certificates {} at δ = 0 and up to δ* ≥ {} s; K ≤ β/N {}",
+        "explicit certificates {} at δ = 0 and up to δ* ≥ {} s; K ≤ β/N {} (dual bound checked in {below_dual_proven} of {below_cases})",
         if proofs_hold { "proven" } else { "NOT all proven" },
         sig(smallest_star, 3),
-        if below_infeasible { "infeasible" } else { "NOT always infeasible" }
+        if below_infeasible { "proven infeasible" } else { "NOT proven infeasible everywhere" }
     );
     r.method = "Two independent routes: the proof's construction made explicit and checked rigorously (no solver), \
-                then the solver on a K grid above and below β/N. Ω's leading block 2µK As + 2µβI = 2µ(β − NK)I \
-                forbids Ω ≺ 0 for K ≤ β/N whatever the multipliers."
+                then the solver on a K grid above and below β/N. For K ≤ β/N: Ω's leading block 2µK As + 2µβI = \
+                2µ(β − NK)I, and the decomposed pair block's (e,e) entry (2µβ − 2µKN)I + K²N²S_a with the arrow \
+                block's −S_a, forbid every block negative definite whatever the multipliers (µ ≥ 0); independently, \
+                the solver's dual multipliers at those K are checked in ball arithmetic as a dual bound \
+                (docs/lmi-infeasibility.md)."
         .into();
     r.commands.push("cargo run --release -- max-delay --n 4 --gain 2.5e-3 --beta 0.01".into());
     r
@@ -196,8 +265,12 @@ pub fn check(profile: Profile) -> ClaimReport {
 
 /// The verdict when some grid point or proof did not behave as the corollary says: inconclusive,
 /// naming the failed searches when there were any.
-fn corollary1_shortfall(search_failures: &[String]) -> Verdict {
-    if search_failures.is_empty() {
+fn corollary1_shortfall(search_failures: &[String], below_unproven: &[String]) -> Verdict {
+    if !below_unproven.is_empty() {
+        Verdict::Inconclusive {
+            why: format!("K ≤ β/N not proven infeasible for {}; see the tables", below_unproven.join("; ")),
+        }
+    } else if search_failures.is_empty() {
         Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() }
     } else {
         Verdict::Inconclusive {

@@ -25,6 +25,7 @@
 //! returns [`SdpOutcome::Failed`] (see [`SdpProblem::validate`] for the typed
 //! [`SdpError`]). A panic inside Clarabel is caught and reported as `Failed` too.
 
+mod dual_bound;
 mod lmi;
 mod outcome;
 mod problem;
@@ -32,6 +33,7 @@ mod settings;
 mod solve;
 pub mod synthetic;
 
+pub use dual_bound::{prove_dual_bound, DualBound, DualBoundFailure, SHIFT_TOLERANCE};
 pub use lmi::Lmi;
 pub use outcome::{CertificateCheck, DualSolution, InfeasibilityCertificate, SdpOutcome};
 pub use problem::{AssemblyStats, SdpProblem};

@@ -1,0 +1,121 @@
+//! The dual half of the rigorous checks (`docs/lmi-infeasibility.md`): a solve is called
+//! infeasible only with a checked dual bound, the bound refuses multipliers that are not
+//! admissible, and the δ brackets say which kind of upper end they have.
+
+use pfc_analysis::decomposition::LmiSystem;
+use pfc_analysis::sdp::{prove_dual_bound, DualBoundFailure, Var};
+use pfc_analysis::theorem2::{decide, LmiData};
+use pfc_analysis::units::Units;
+use pfc_analysis::{
+    lmi_settings, max_delay, DelayFrame, DesignProblem, Feasibility, Formulation, NotProvenReason, SearchOptions,
+    Theorem, UpperEvidence,
+};
+use pfc_models::Formation;
+
+const BETA: f64 = 0.01;
+
+fn circle(n: usize) -> Formation {
+    Formation::circle(n, 6.0).unwrap()
+}
+
+fn data(f: Formation, k: f64, delta: f64, theorem: Theorem) -> LmiData {
+    let h = f.assumption1_sum_at_target();
+    LmiData::new(f, k, BETA, delta, h).unwrap().with_theorem(theorem, 0.0).unwrap()
+}
+
+/// The SDP of a point, its solver outcome's duals, and the margin variable.
+fn solved(d: &LmiData, formulation: Formulation) -> (pfc_analysis::sdp::SdpProblem, pfc_analysis::sdp::DualSolution, Var) {
+    let system = LmiSystem::build(&Units::natural(d).scale(d).unwrap(), formulation).unwrap();
+    let sdp = system.to_sdp();
+    let duals = sdp.solve(&lmi_settings()).duals().expect("a usable outcome").clone();
+    (sdp, duals, Var(system.vars.margin.0))
+}
+
+#[test]
+fn dual_bound_proves_infeasible_below_beta_over_n() {
+    for theorem in [Theorem::Paper, Theorem::Corrected] {
+        for (n, formulation) in [(4, Formulation::Decomposed), (6, Formulation::Decomposed), (4, Formulation::Full)] {
+            for factor in [0.5, 0.9] {
+                let k = factor * BETA / n as f64;
+                let d = decide(&data(circle(n), k, 1.0, theorem), formulation, &lmi_settings()).unwrap();
+                let Feasibility::ProvenInfeasible { bound } = &d.outcome else {
+                    panic!("{theorem} N = {n} {formulation:?} K = {factor}β/N: {:?}", d.outcome)
+                };
+                assert!(bound.constant_upper < 0.0 && bound.radius > 1.0, "{bound:?}");
+                assert!(d.solver_margin < 0.0);
+            }
+        }
+    }
+}
+
+#[test]
+fn dual_bound_refuses_a_certificate_with_a_non_psd_z() {
+    let d = data(circle(4), 0.9 * BETA / 4.0, 1.0, Theorem::Paper);
+    let (sdp, duals, margin) = solved(&d, Formulation::Decomposed);
+    assert!(prove_dual_bound(&sdp, &duals, margin).unwrap().excludes_nonnegative_margin());
+    // the block with the largest dual matrix: flipping its sign must be caught
+    let block = (0..duals.lmi.len()).max_by(|&a, &b| duals.lmi[a].norm().total_cmp(&duals.lmi[b].norm())).unwrap();
+    let mut tampered = duals.clone();
+    tampered.lmi[block] = -&tampered.lmi[block];
+    let err = prove_dual_bound(&sdp, &tampered, margin).unwrap_err();
+    assert!(matches!(err, DualBoundFailure::NotPsd { block: b, .. } if b == block), "{err}");
+    // a negative diagonal entry alone (an indefinite Z) too
+    let mut tampered = duals.clone();
+    let z = &mut tampered.lmi[block];
+    z[(0, 0)] = -z.norm();
+    assert!(matches!(prove_dual_bound(&sdp, &tampered, margin), Err(DualBoundFailure::NotPsd { .. })));
+}
+
+#[test]
+fn dual_bound_is_not_proven_for_a_feasible_problem() {
+    let d = data(circle(4), 2.0 * BETA / 4.0, 10.0, Theorem::Paper);
+    let (sdp, duals, margin) = solved(&d, Formulation::Decomposed);
+    let err = prove_dual_bound(&sdp, &duals, margin).unwrap_err();
+    assert!(matches!(err, DualBoundFailure::ConstantNotNegative { constant_upper } if constant_upper > 0.0), "{err}");
+    assert!(decide(&d, Formulation::Decomposed, &lmi_settings()).unwrap().is_proven_feasible());
+}
+
+/// The dual check runs only when the primal is not proven: at a feasible point nothing
+/// infeasible is claimed, and above δ_max the outcome is one of the two typed non-proofs.
+#[test]
+fn delta_bracket_upper_end_is_proven_or_labelled_not_proven() {
+    let options = SearchOptions::default();
+    for theorem in [Theorem::Paper, Theorem::Corrected] {
+        let frame = (theorem == Theorem::Corrected).then_some(DelayFrame::TauLo(0.0));
+        let p = DesignProblem::new(circle(4), BETA, None).unwrap().with_theorem(theorem, frame).unwrap();
+        let r = max_delay(&p, 2.0 * BETA / 4.0, &options, &mut |_| {}).unwrap();
+        assert!(r.delta_max > 0.0 && r.certificate.is_some());
+        let up = r.upper_end.as_ref().expect("the fast search brackets δ_max");
+        assert_eq!(Some(up.delta), r.delta_upper);
+        assert!(up.delta > r.delta_max);
+        let json = serde_json::to_value(&r).unwrap();
+        let outcome = json["upper_end"]["evidence"]["outcome"].as_str().unwrap();
+        match &up.evidence {
+            UpperEvidence::ProvenInfeasible { bound } => {
+                assert_eq!(outcome, "proven_infeasible");
+                assert!(bound.constant_upper < 0.0 && bound.radius > 0.0);
+            }
+            UpperEvidence::NotProven { why } => {
+                assert_eq!(outcome, "not_proven");
+                assert!(!why.to_string().is_empty());
+            }
+        }
+        // below β/N nothing is feasible, and the bracket's upper end is a proof
+        let below = max_delay(&p, 0.5 * BETA / 4.0, &options, &mut |_| {}).unwrap();
+        assert_eq!(below.delta_max, 0.0);
+        let up = below.upper_end.expect("probed");
+        assert!(up.evidence.is_proven_infeasible(), "{:?}", up.evidence);
+    }
+}
+
+#[test]
+fn a_point_outside_the_frame_is_not_proven_with_that_reason() {
+    let p = DesignProblem::new(circle(4), BETA, None)
+        .unwrap()
+        .with_theorem(Theorem::Corrected, Some(DelayFrame::TauMean(1.0)))
+        .unwrap();
+    assert!(p.at(2.0 * BETA / 4.0, 3.0).unwrap().is_none());
+    let d = pfc_analysis::Decision::outside_frame();
+    assert_eq!(d.outcome, Feasibility::NotProven { why: NotProvenReason::OutsideFrame });
+    assert!(!d.is_proven_feasible() && !d.is_proven_infeasible());
+}
