@@ -171,8 +171,15 @@ fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> Str
     }
     .ok();
     if let Some(up) = &report.upper_end {
-        writeln!(o, "  bracket    [{:.4}, {:.4}) s; at {:.4} s {}", report.delta_max, up.delta, up.delta, evidence_text(&up.evidence))
-            .ok();
+        writeln!(
+            o,
+            "  bracket    [{:.4}, {:.4}) s; at {:.4} s {}",
+            report.delta_max,
+            up.delta,
+            up.delta,
+            evidence_text(&up.evidence)
+        )
+        .ok();
     }
     if let Some(c) = &report.check {
         writeln!(o, "  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin)).ok();
@@ -350,17 +357,21 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
 
 fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) -> String {
     let mut o = String::new();
-    writeln!(o, 
+    writeln!(
+        o,
         "N = {}, K = {:.4e} 1/s, delays in [{}, {}] s, H = {:.4e} m², theorem {}",
         report.n, report.k, report.tau_lo, report.tau_hi, report.h, report.theorem
     )
     .ok();
     match report.beta_max {
         Some(b) => writeln!(o, "  β_max      {b:.4e} 1/s  ({})", theorem_text(report.theorem)),
-        None => writeln!(o, "  β_max      none: not even β = 0 is certified for this gain and interval (no certificate)"),
+        None => {
+            writeln!(o, "  β_max      none: not even β = 0 is certified for this gain and interval (no certificate)")
+        }
     }
     .ok();
-    writeln!(o, 
+    writeln!(
+        o,
         "  not proven {:.4e} 1/s (the first β whose certificate was not proven; NK = {:.4e})",
         report.beta_upper,
         report.n as f64 * report.k

@@ -91,7 +91,9 @@ fn dual_checks(c: &mut Criterion) {
         let margin = Var(system.vars.margin.0);
         let bound = prove_dual_bound(&problem, &duals, margin);
         println!("dual bound check, {name}: t* = {:?}, {bound:?}", out.x().map(|x| x[margin.0]));
-        group.bench_function(BenchmarkId::from_parameter(name), |b| b.iter(|| prove_dual_bound(&problem, &duals, margin)));
+        group.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| prove_dual_bound(&problem, &duals, margin))
+        });
     }
     group.finish();
 }

@@ -26,7 +26,6 @@ mod testing;
 
 pub use certificate::{Certificate, Multipliers};
 pub use check::Check;
-pub use sdp::{DualBound, DualBoundFailure};
 pub use decomposition::Formulation;
 pub use design::{
     certify_json, lmi_settings, max_delay, max_rate, synthesize, CertifyReport, DelayFrame, DesignProblem,
@@ -34,6 +33,7 @@ pub use design::{
 };
 pub use error::{AnalysisError, Result};
 pub use lemma2::{Lemma2, PerpConvention};
+pub use sdp::{DualBound, DualBoundFailure};
 pub use search::{
     Algorithm, Decision, FastParameters, Feasibility, NotProvenReason, PrintedParameters, Progress, Stop, UpperEnd,
     UpperEvidence,

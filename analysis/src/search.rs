@@ -134,9 +134,8 @@ impl Decision {
     /// The rigorous check of the primal certificate, when one was run (t* > 0).
     pub fn check(&self) -> Option<&Check> {
         match &self.outcome {
-            Feasibility::ProvenFeasible { check, .. } | Feasibility::NotProven { why: NotProvenReason::CheckFailed { check } } => {
-                Some(check)
-            }
+            Feasibility::ProvenFeasible { check, .. }
+            | Feasibility::NotProven { why: NotProvenReason::CheckFailed { check } } => Some(check),
             _ => None,
         }
     }
@@ -977,7 +976,12 @@ mod tests {
         move |k, delta| {
             let t = truth(k, d);
             let margin = if t > 0.0 { 0.1 * (t - delta) / t } else { -1.0 };
-            Ok(Decision { outcome: synthetic_outcome(delta < t), solver_margin: margin, status: "synthetic".into(), iterations: 0 })
+            Ok(Decision {
+                outcome: synthetic_outcome(delta < t),
+                solver_margin: margin,
+                status: "synthetic".into(),
+                iterations: 0,
+            })
         }
     }
 

@@ -77,9 +77,7 @@ fn without_nondimensionalisation_the_margin_loses_delta_max() {
     let sys = LmiSystem::build(&data, Formulation::Decomposed).unwrap();
     let outcome = sys.to_sdp().solve(&lmi_settings());
     assert!(outcome.x().unwrap()[sys.vars.margin.0] < 0.0);
-    assert!(
-        decide(&p.at(2.0 * BETA / 8.0, 40.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings())
-            .unwrap()
-            .is_proven_feasible()
-    );
+    assert!(decide(&p.at(2.0 * BETA / 8.0, 40.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings())
+        .unwrap()
+        .is_proven_feasible());
 }

@@ -24,7 +24,10 @@ fn data(f: Formation, k: f64, delta: f64, theorem: Theorem) -> LmiData {
 }
 
 /// The SDP of a point, its solver outcome's duals, and the margin variable.
-fn solved(d: &LmiData, formulation: Formulation) -> (pfc_analysis::sdp::SdpProblem, pfc_analysis::sdp::DualSolution, Var) {
+fn solved(
+    d: &LmiData,
+    formulation: Formulation,
+) -> (pfc_analysis::sdp::SdpProblem, pfc_analysis::sdp::DualSolution, Var) {
     let system = LmiSystem::build(&Units::natural(d).scale(d).unwrap(), formulation).unwrap();
     let sdp = system.to_sdp();
     let duals = sdp.solve(&lmi_settings()).duals().expect("a usable outcome").clone();

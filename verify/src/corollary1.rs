@@ -96,7 +96,10 @@ pub fn gain_at_most_beta_over_n(n: usize, k: f64, beta: f64) -> bool {
 /// label and whether it is a proof.
 pub fn dual_evidence(report: &DesignReport) -> (bool, String) {
     if report.certificate.is_some() {
-        return (false, format!("a certificate passed at δ = {} (contradicts the corollary)", sig(report.delta_max, 3)));
+        return (
+            false,
+            format!("a certificate passed at δ = {} (contradicts the corollary)", sig(report.delta_max, 3)),
+        );
     }
     match report.upper_end.as_ref() {
         Some(up) => match &up.evidence {

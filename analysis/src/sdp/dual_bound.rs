@@ -162,7 +162,11 @@ fn enclose(problem: &SdpProblem, z: &[DMatrix<f64>], lambda: &[f64], y: &[f64]) 
 /// multipliers, its last iterate, or a Farkas ray), with `margin` the variable t that enters
 /// every block as `−tI`. Fails, with the reason, when the multipliers cannot be made
 /// admissible or `D < 0` is not proven: then nothing is claimed.
-pub fn prove_dual_bound(problem: &SdpProblem, duals: &DualSolution, margin: Var) -> Result<DualBound, DualBoundFailure> {
+pub fn prove_dual_bound(
+    problem: &SdpProblem,
+    duals: &DualSolution,
+    margin: Var,
+) -> Result<DualBound, DualBoundFailure> {
     if duals.lmi.len() != problem.lmis.len()
         || duals.le.len() != problem.les.len()
         || duals.eq.len() != problem.eqs.len()
@@ -292,7 +296,13 @@ mod tests {
     fn compensated(p: &SdpProblem, z: &[DMatrix<f64>], lambda: &[f64], y: &[f64]) -> (Dd, Vec<Dd>) {
         let mut constant = Dd::default();
         let mut res = vec![Dd::default(); p.num_vars];
-        let pair = |z: &DMatrix<f64>, i: usize, j: usize| if i == j { (z[(i, i)], 0.0) } else { two_sum(z[(i, j)], z[(j, i)]) };
+        let pair = |z: &DMatrix<f64>, i: usize, j: usize| {
+            if i == j {
+                (z[(i, i)], 0.0)
+            } else {
+                two_sum(z[(i, j)], z[(j, i)])
+            }
+        };
         for (lmi, z) in p.lmis.iter().zip(z) {
             for &(i, j, c) in &lmi.constants {
                 constant = constant.add_product(c, pair(z, i as usize, j as usize));
