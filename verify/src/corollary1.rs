@@ -20,9 +20,11 @@
 //! proof, and inconclusive otherwise, with the reason.
 
 use crate::verdict::{sig, ClaimReport, Profile, Table, Verdict};
-use pfc_analysis::theorem2::certify;
+use pfc_analysis::sdp::SdpSettings;
+use pfc_analysis::theorem2::{certify, decide};
 use pfc_analysis::{
-    lmi_settings, max_delay, Certificate, DesignProblem, DesignReport, Multipliers, SearchOptions, UpperEvidence,
+    lmi_settings, max_delay, Certificate, DesignProblem, DesignReport, Feasibility, Formulation, Multipliers,
+    SearchOptions, UpperEvidence,
 };
 use pfc_models::Formation;
 
@@ -110,6 +112,33 @@ pub fn dual_evidence(report: &DesignReport) -> (bool, String) {
             UpperEvidence::NotProven { why } => (false, format!("not proven at δ = {} s: {why}", sig(up.delta, 3))),
         },
         None => (false, "no δ probed".into()),
+    }
+}
+
+/// One solve at (K, δ) with the solver's default tolerances (1e-8, tighter than the search's
+/// 1e-6): at K < β/N the margin's supremum is only just below 0 (t* ≈ −1e-5), so the search's
+/// own dual bound may fall short where this one proves D < 0.
+pub fn tight_dual_evidence(problem: &DesignProblem, k: f64, delta: f64) -> (bool, String) {
+    let decided = problem.at(k, delta).and_then(|d| {
+        let d = d.ok_or_else(|| pfc_analysis::AnalysisError::DelayBounds("outside the frame".into()))?;
+        decide(&d, Formulation::Decomposed, &SdpSettings::default())
+    });
+    match decided {
+        Ok(d) => match d.outcome {
+            Feasibility::ProvenInfeasible { bound } => (
+                true,
+                format!(
+                    "proven infeasible at δ = {} s (dual bound at tolerance 1e-8, R = {})",
+                    sig(delta, 3),
+                    radius(bound.radius)
+                ),
+            ),
+            Feasibility::ProvenFeasible { .. } => {
+                (false, format!("a certificate passed at δ = {} s (contradicts the corollary)", sig(delta, 3)))
+            }
+            Feasibility::NotProven { why } => (false, format!("not proven at δ = {} s: {why}", sig(delta, 3))),
+        },
+        Err(e) => (false, format!("solve failed at δ = {} s: {e}", sig(delta, 3))),
     }
 }
 
@@ -220,7 +249,13 @@ pub fn check(profile: Profile) -> ClaimReport {
                     search_failures.push(format!("{name}, K = {}: {e}", sig(k, 4)));
                     (false, format!("search failed: {e}"))
                 }
-                Ok(d) => dual_evidence(d),
+                Ok(d) => match (dual_evidence(d), d.delta_upper) {
+                    ((false, first), Some(delta)) if d.certificate.is_none() => {
+                        let (proven, tight) = tight_dual_evidence(&problem, k, delta);
+                        (proven, format!("{first}; re-solved: {tight}"))
+                    }
+                    (evidence, _) => evidence,
+                },
             };
             let contradicted = rep.as_ref().is_ok_and(|d| d.certificate.is_some());
             below_dual_proven += usize::from(dual);
