@@ -187,7 +187,7 @@ pub enum Stop {
     /// Algorithm 1's start δ* (or the fast search's floor) was not proven feasible
     /// (Corollary 1 needs K > β/N): δ_max = 0. The bracket's upper end says whether that
     /// start was proven infeasible.
-    StartInfeasible,
+    StartNotProven,
 }
 
 /// The parameters of Algorithms 1–2; the defaults are the paper's (Section 6.1), except the
@@ -355,8 +355,10 @@ pub struct DelaySearch {
 
 /// Algorithm 1, as printed: from δ* step up by Δδ while feasible; on an infeasible step go
 /// back and shrink the step by γδ; stop at a feasible δ with `|δ − δ_prev|/δ < εδ/100` and
-/// return δ_prev. If δ* itself is infeasible the printed loop would step to negative δ;
-/// this returns δ_max = 0 with [`Stop::StartInfeasible`] instead.
+/// return δ_prev. "Feasible" is read as proven feasible, "infeasible" as not proven feasible
+/// (the upper end records which). If δ* itself is not proven the printed loop would step to
+/// negative δ;
+/// this returns δ_max = 0 with [`Stop::StartNotProven`] instead.
 pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters) -> Result<DelaySearch> {
     par.validate()?;
     let start = session.solves;
@@ -372,7 +374,7 @@ pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters
                 upper = Some(UpperEnd { delta, evidence });
             }
             if delta_prev == 0.0 {
-                stop = Stop::StartInfeasible;
+                stop = Stop::StartNotProven;
                 p += 1;
                 break;
             }
@@ -465,7 +467,7 @@ fn zero_delay(k: f64) -> DelaySearch {
         certificate: None,
         solves: 0,
         iterations: 0,
-        stop: Stop::StartInfeasible,
+        stop: Stop::StartNotProven,
     }
 }
 
@@ -602,11 +604,11 @@ impl DelayRun<'_, '_, '_> {
         let mut factor = 1.1f64;
         while self.lo.is_none() || self.hi.is_none() {
             if !self.budget_left() {
-                return Ok(Some(if self.lo.is_some() { Stop::IterationLimit } else { Stop::StartInfeasible }));
+                return Ok(Some(if self.lo.is_some() { Stop::IterationLimit } else { Stop::StartNotProven }));
             }
             let p = self.probe(delta)?;
             if p.margin <= 0.0 && delta <= floor {
-                return Ok(Some(Stop::StartInfeasible));
+                return Ok(Some(Stop::StartNotProven));
             }
             if p.margin > 0.0 && delta >= cap {
                 return Ok(Some(Stop::Converged));
@@ -1019,7 +1021,7 @@ mod tests {
     #[test]
     fn algorithm1_printed_with_an_infeasible_start_returns_zero() {
         let (r, log) = run(320.0, |s| algorithm1_printed(s, 0.5 * BETA / N as f64, &PrintedParameters::default()));
-        assert_eq!((r.delta_max, r.stop, log.len()), (0.0, Stop::StartInfeasible, 1));
+        assert_eq!((r.delta_max, r.stop, log.len()), (0.0, Stop::StartNotProven, 1));
     }
 
     #[test]
@@ -1081,7 +1083,7 @@ mod tests {
     fn fast_delay_search_with_nothing_feasible_returns_zero() {
         let g = DelayGuess { delta: 10.0, model: None };
         let (r, _) = run(320.0, |s| max_delay_fast(s, 0.9 * BETA / N as f64, g, &FastParameters::default()));
-        assert_eq!((r.delta_max, r.stop), (0.0, Stop::StartInfeasible));
+        assert_eq!((r.delta_max, r.stop), (0.0, Stop::StartNotProven));
     }
 
     #[test]
