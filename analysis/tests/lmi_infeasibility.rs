@@ -141,3 +141,30 @@ fn a_point_outside_the_frame_is_not_proven_with_that_reason() {
     assert_eq!(d.outcome, Feasibility::NotProven { why: NotProvenReason::OutsideFrame });
     assert!(!d.is_proven_feasible() && !d.is_proven_infeasible());
 }
+
+/// The dual check runs in the searches at every probe with t* ≤ 0: it must cost far less than
+/// the solve (Theorem 2 at K = 2β/N, δ = 80 s, above δ_max; N = 8 circle and N = 12 twelve).
+#[test]
+fn dual_check_costs_well_under_the_solve_at_n_8_and_12() {
+    use std::time::Instant;
+    for f in [circle(8), Formation::twelve()] {
+        let n = f.n();
+        let d = data(f, 2.0 * BETA / n as f64, 80.0, Theorem::Paper);
+        let system = LmiSystem::build(&Units::natural(&d).scale(&d).unwrap(), Formulation::Decomposed).unwrap();
+        let sdp = system.to_sdp();
+        let start = Instant::now();
+        let out = sdp.solve(&lmi_settings());
+        let solve = start.elapsed().as_secs_f64();
+        let duals = out.duals().unwrap().clone();
+        let margin = Var(system.vars.margin.0);
+        let start = Instant::now();
+        let reps = 5;
+        for _ in 0..reps {
+            std::hint::black_box(prove_dual_bound(&sdp, &duals, margin).ok());
+        }
+        let dual = start.elapsed().as_secs_f64() / reps as f64;
+        let bound = prove_dual_bound(&sdp, &duals, margin);
+        println!("N = {n}: solve {solve:.3} s, dual check {:.2} ms, t* = {:?}, {bound:?}", 1e3 * dual, out.x().map(|x| x[margin.0]));
+        assert!(dual < 0.1 * solve, "N = {n}: dual check {dual} s vs solve {solve} s");
+    }
+}
