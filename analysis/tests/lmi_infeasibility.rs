@@ -164,7 +164,11 @@ fn dual_check_costs_well_under_the_solve_at_n_8_and_12() {
         }
         let dual = start.elapsed().as_secs_f64() / reps as f64;
         let bound = prove_dual_bound(&sdp, &duals, margin);
-        println!("N = {n}: solve {solve:.3} s, dual check {:.2} ms, t* = {:?}, {bound:?}", 1e3 * dual, out.x().map(|x| x[margin.0]));
+        println!(
+            "N = {n}: solve {solve:.3} s, dual check {:.2} ms, t* = {:?}, {bound:?}",
+            1e3 * dual,
+            out.x().map(|x| x[margin.0])
+        );
         assert!(dual < 0.1 * solve, "N = {n}: dual check {dual} s vs solve {solve} s");
     }
 }

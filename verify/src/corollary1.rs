@@ -115,6 +115,11 @@ pub fn dual_evidence(report: &DesignReport) -> (bool, String) {
     }
 }
 
+/// The δ (s) of the re-solve when the search's own dual bound is not a proof: the search's
+/// last probe is its floor δ = 1e-6 s, where the margin's supremum is 0 to within 1e-9 and D
+/// cannot be proven negative; at δ = 1 s it is about −1e-5 (the bound proves it at 1e-8).
+pub const DUAL_DELTA: f64 = 1.0;
+
 /// One solve at (K, δ) with the solver's default tolerances (1e-8, tighter than the search's
 /// 1e-6): at K < β/N the margin's supremum is only just below 0 (t* ≈ −1e-5), so the search's
 /// own dual bound may fall short where this one proves D < 0.
@@ -249,12 +254,12 @@ pub fn check(profile: Profile) -> ClaimReport {
                     search_failures.push(format!("{name}, K = {}: {e}", sig(k, 4)));
                     (false, format!("search failed: {e}"))
                 }
-                Ok(d) => match (dual_evidence(d), d.delta_upper) {
-                    ((false, first), Some(delta)) if d.certificate.is_none() => {
-                        let (proven, tight) = tight_dual_evidence(&problem, k, delta);
+                Ok(d) => match dual_evidence(d) {
+                    (false, first) if d.certificate.is_none() => {
+                        let (proven, tight) = tight_dual_evidence(&problem, k, DUAL_DELTA);
                         (proven, format!("{first}; re-solved: {tight}"))
                     }
-                    (evidence, _) => evidence,
+                    evidence => evidence,
                 },
             };
             let contradicted = rep.as_ref().is_ok_and(|d| d.certificate.is_some());

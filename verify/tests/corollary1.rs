@@ -52,3 +52,21 @@ fn corollary1_quick_check_is_verified() {
     let r = check(Profile::Quick);
     insta::assert_snapshot!(format!("{}: {}", r.verdict.label(), r.key_number));
 }
+
+/// Every K ≤ β/N case of the quick check is proven infeasible twice: by the exact analytic
+/// argument (NK ≤ β decided with one rounding) and by a checked dual bound of the solver.
+#[test]
+fn gains_at_or_below_beta_over_n_are_proven_infeasible_in_every_case() {
+    let r = check(Profile::Quick);
+    let table = r.tables.iter().find(|t| t.caption.starts_with("K ≤ β/N")).expect("the K ≤ β/N table");
+    assert_eq!(table.rows.len(), 3);
+    for row in &table.rows {
+        println!("{row:?}");
+        assert_eq!(row[3], "true", "NK ≤ β must hold exactly: {row:?}");
+        // the search's own bound at its floor δ = 1e-6 s is not a proof (D ≈ +1e-9 there) and
+        // says so; the re-solve at δ = 1 s with tolerance 1e-8 is
+        assert!(row[4].contains("proven infeasible at δ = 1.00e0 s"), "{row:?}");
+    }
+    assert!(pfc_verify::corollary1::gain_at_most_beta_over_n(4, 0.01 / 4.0, 0.01));
+    assert!(!pfc_verify::corollary1::gain_at_most_beta_over_n(4, 1.001 * 0.01 / 4.0, 0.01));
+}
