@@ -199,10 +199,10 @@ pub fn prove_dual_bound(
         }
     }
     let residual_upper = upper_bound(residual_sum, terms);
-    if !(trace_lower >= 0.0) {
+    if trace_lower.is_nan() || trace_lower < 0.0 {
         return Err(DualBoundFailure::NoMarginCoefficient { trace_lower });
     }
-    if !(constant_upper < 0.0) {
+    if constant_upper.is_nan() || constant_upper >= 0.0 {
         return Err(DualBoundFailure::ConstantNotNegative { constant_upper });
     }
     let radius = if residual_upper == 0.0 {
