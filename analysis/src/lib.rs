@@ -33,6 +33,10 @@ pub use design::{
 };
 pub use error::{AnalysisError, Result};
 pub use lemma2::{Lemma2, PerpConvention};
-pub use search::{Algorithm, FastParameters, PrintedParameters, Progress, Stop};
+pub use sdp::{DualBound, DualBoundFailure};
+pub use search::{
+    Algorithm, Decision, FastParameters, Feasibility, NotProvenReason, PrintedParameters, Progress, Stop, UpperEnd,
+    UpperEvidence,
+};
 pub use theorem::Theorem;
 pub use theorem2::LmiData;
