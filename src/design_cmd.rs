@@ -143,6 +143,12 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
     emit(&human_design(report, args.certificate_out.as_ref()))
 }
 
+/// A number as a reader writes it: plain for 0.01 ≤ |x| < 10⁴, scientific otherwise
+/// (`1e-12`, not `0.000000000001`; `1.35385e8`, not `135385469.1341`).
+fn num(x: f64) -> String {
+    crate::figures::tick_label(x)
+}
+
 /// The human summary of `max-delay` / `synthesize`: the δ bracket, whose upper end is called
 /// infeasible only when a dual bound proves it.
 fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> String {
@@ -152,7 +158,7 @@ fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> Str
         "N = {}, K = {:.4e} 1/s, β = {} 1/s, H = {:.4e} m², theorem {}{}",
         report.n,
         report.k,
-        report.beta,
+        num(report.beta),
         report.h,
         report.theorem,
         frame_text(report.frame)
@@ -161,10 +167,10 @@ fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> Str
     match &report.certificate {
         Some(c) => writeln!(
             o,
-            "  δ_max      {:.4} s on [{:.4}, {:.4}] s  ({})",
-            report.delta_max,
-            c.tau_lo,
-            c.tau_hi,
+            "  δ_max      {} s on [{}, {}] s  ({})",
+            num(report.delta_max),
+            num(c.tau_lo),
+            num(c.tau_hi),
             theorem_text(report.theorem)
         ),
         None => writeln!(o, "  δ_max      none: no δ tried was certified (no certificate)"),
@@ -173,10 +179,10 @@ fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> Str
     if let Some(up) = &report.upper_end {
         writeln!(
             o,
-            "  bracket    [{:.4}, {:.4}) s; at {:.4} s {}",
-            report.delta_max,
-            up.delta,
-            up.delta,
+            "  bracket    [{}, {}) s; at {} s {}",
+            num(report.delta_max),
+            num(up.delta),
+            num(up.delta),
             evidence_text(&up.evidence)
         )
         .ok();
@@ -278,10 +284,10 @@ pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
             "N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}\n  {lmi} {} (margin {}, needed {})\n",
             report.n,
             report.k,
-            report.beta,
-            report.delta,
-            report.tau_lo,
-            report.tau_hi,
+            num(report.beta),
+            num(report.delta),
+            num(report.tau_lo),
+            num(report.tau_hi),
             report.h,
             report.theorem,
             if report.check.rigorous { "PROVEN" } else { "NOT proven" },
@@ -360,7 +366,12 @@ fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) -> String 
     writeln!(
         o,
         "N = {}, K = {:.4e} 1/s, delays in [{}, {}] s, H = {:.4e} m², theorem {}",
-        report.n, report.k, report.tau_lo, report.tau_hi, report.h, report.theorem
+        report.n,
+        report.k,
+        num(report.tau_lo),
+        num(report.tau_hi),
+        report.h,
+        report.theorem
     )
     .ok();
     match report.beta_max {

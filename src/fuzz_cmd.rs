@@ -180,12 +180,12 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         let mut o = String::new();
         writeln!(
             o,
-            "{}: N = {}, K = {:.4e}, β = {}, δ = {:.4} s (×{} drawn), γ = {}",
+            "{}: N = {}, K = {:.4e}, β = {}, δ = {} s (×{} drawn), γ = {}",
             a.property,
             cert.formation.n(),
             gain,
-            a.beta,
-            cert.delta,
+            crate::figures::tick_label(a.beta),
+            crate::figures::tick_label(cert.delta),
             a.widen,
             a.gamma
         )

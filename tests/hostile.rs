@@ -312,3 +312,12 @@ fn replaying_a_fuzz_counterexample_prints_the_fuzzers_metric_bit_for_bit() {
     let replayed = s["summary"]["error_decay_rate"].as_f64().expect("a fitted rate");
     assert_eq!(replayed.to_bits(), printed.to_bits(), "replay {replayed:e} vs fuzz {printed:e}");
 }
+
+#[test]
+fn design_commands_print_tiny_and_huge_numbers_in_scientific_notation() {
+    let out = pfc(&["max-rate", "--gain", "5e-3", "--n", "4", "--tau-lo", "1e-7", "--tau-hi", "2e-7"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(text.contains("delays in [1e-7, 2e-7] s"), "{text}");
+    assert!(!text.contains("0.0000001"), "{text}");
+}

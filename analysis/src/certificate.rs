@@ -3,8 +3,8 @@
 //! is claimed negative definite, as JSON.
 
 use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, check_tau_lo, AnalysisError, Result};
+use crate::lmi_data::LmiData;
 use crate::theorem::Theorem;
-use crate::theorem2::LmiData;
 use pfc_models::{Formation, Vec2};
 use serde::{Deserialize, Serialize};
 

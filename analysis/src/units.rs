@@ -10,7 +10,7 @@
 
 use crate::certificate::Multipliers;
 use crate::error::Result;
-use crate::theorem2::LmiData;
+use crate::lmi_data::LmiData;
 use pfc_models::{Formation, Vec2};
 
 /// The time and length units of the solver's problem, both powers of two.

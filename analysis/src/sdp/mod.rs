@@ -31,6 +31,7 @@ mod outcome;
 mod problem;
 mod settings;
 mod solve;
+#[cfg(any(test, feature = "fixtures"))]
 pub mod synthetic;
 
 pub use dual_bound::{prove_dual_bound, DualBound, DualBoundFailure, SHIFT_TOLERANCE};
