@@ -11,6 +11,8 @@ use pfc_models::controller::rot;
 use pfc_models::metrics::best_alpha;
 use pfc_models::{DelayBounds, DelaySchedule, Formation, Past, Vec2};
 
+/// The greedy delay adversary: every `every` steps it sets each τ_ji to whichever of τ_lo, τ_hi makes `V =
+/// ‖ē‖²` grow fastest (see the module doc).
 pub struct GreedyAdversary {
     formation: Formation,
     bounds: DelayBounds,
@@ -19,6 +21,7 @@ pub struct GreedyAdversary {
 }
 
 impl GreedyAdversary {
+    /// An adversary for `formation` with delays in `bounds`, deciding every `every` steps (0 is taken as 1).
     pub fn new(formation: Formation, bounds: DelayBounds, every: usize) -> Self {
         Self { formation, bounds, every: every.max(1) }
     }

@@ -155,6 +155,9 @@ fn radius(r: f64) -> String {
     }
 }
 
+/// Corollary 1, checked by both routes of the module doc (the proof's multipliers with their continuity δ*,
+/// and the solver on a grid of K > β/N), and K ≤ β/N proven infeasible (or labelled inconclusive, with the
+/// reason).
 pub fn check(profile: Profile) -> ClaimReport {
     let mut r = ClaimReport::new(
         "corollary1",

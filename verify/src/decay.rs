@@ -16,9 +16,11 @@ use serde::Serialize;
 /// How the delays of one trial are chosen.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum DelayKind {
+    /// A fixed delay pattern (constant, random switching or square wave) inside the interval.
     Pattern(DelayPattern),
     /// [`GreedyAdversary`] deciding every `every` steps.
     Adversary {
+        /// Steps between the adversary's decisions (1 = every step).
         every: usize,
     },
 }
@@ -26,12 +28,15 @@ pub enum DelayKind {
 /// One closed-loop run and its decay.
 #[derive(Debug, Clone, Serialize)]
 pub struct DecayTrial {
+    /// How the trial's delays were chosen.
     pub kind: DelayKind,
+    /// The seed of the trial's frames, initial positions and random delays.
     pub seed: u64,
     /// Least-squares rate of ‖ē‖ over t ≥ τ_hi (or over the run when τ_hi ≥ half of it).
     pub rate: Option<f64>,
     /// `min_{t ≥ T/4} −ln(‖ē(t)‖/‖ē(0)‖)/t`: the rate a constant-free bound ‖ē(t)‖ ≤ ‖ē(0)‖e^{−βt} needs.
     pub envelope_rate: f64,
+    /// Whether the simulator stopped the run as diverged.
     pub diverged: bool,
 }
 
@@ -39,8 +44,11 @@ pub struct DecayTrial {
 /// diverged, or no finite rate could be fitted.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FailedRun {
+    /// How the run's delays were chosen.
     pub kind: DelayKind,
+    /// The seed of the run.
     pub seed: u64,
+    /// Why the run gave no usable rate: the simulator's error, "diverged", or the unusable fit.
     pub why: String,
 }
 
@@ -81,11 +89,17 @@ pub fn failed_runs_note(failed: &[String], runs: usize, context: &str) -> Option
 /// The fixed part of every trial: formation, gain, interval, horizon.
 #[derive(Debug, Clone)]
 pub struct TrialSetup {
+    /// The target formation (points c_i).
     pub formation: Formation,
+    /// The gain K of (6) [1/s].
     pub gain: f64,
+    /// The prediction weight γ of (6) (0: no prediction, as in [9]).
     pub gamma: f64,
+    /// The delay interval [τ_lo, τ_hi] [s].
     pub bounds: DelayBounds,
+    /// The simulated horizon T [s].
     pub duration: f64,
+    /// The integration step [s].
     pub dt: f64,
 }
 

@@ -382,6 +382,8 @@ fn fig3_points(
     Ok(pts)
 }
 
+/// Figs 2, 3 and 6, checked: δ_max falls as β and N grow, a smaller H lowers δ_max but barely moves the
+/// designed K, and Example 2's δ_max is smaller at β = 0.1 than at β = 0.01.
 pub fn check_figures(profile: Profile) -> ClaimReport {
     let mut r = ClaimReport::new(
         "figures",

@@ -21,10 +21,13 @@ use std::cell::RefCell;
 /// the levels (integers, so that shrinking a level costs a few trials, not fifty).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub enum DelayGenome {
+    /// For each ordered pair, its segments `(length in steps, level)`.
     Piecewise(Vec<Vec<(u32, u8)>>),
     /// Square wave between the bounds with a half period of `half_steps` steps, pair phases seeded.
     Square {
+        /// The half period, in steps.
         half_steps: u32,
+        /// The seed of the pairs' phases.
         seed: u64,
     },
     /// One constant level per pair.
@@ -111,7 +114,9 @@ pub fn formation(n: usize) -> impl Strategy<Value = Formation> {
 /// One generated trial: delays, seeds of frames and initial positions, and the mean delay.
 #[derive(Debug, Clone, Serialize)]
 pub struct Case {
+    /// The delay pattern, as generated and shrunk.
     pub genome: DelayGenome,
+    /// The seed of the frames and initial positions.
     pub seed: u64,
     /// `τ_lo` of the interval; δ is fixed by the certificate.
     pub tau_lo: f64,
@@ -121,10 +126,14 @@ pub struct Case {
 /// `theorem2` property tests in simulation.
 #[derive(Debug, Clone, Serialize)]
 pub struct Certified {
+    /// The formation the certificate is for.
     #[serde(skip)]
     pub formation: Formation,
+    /// The certified gain K [1/s].
     pub gain: f64,
+    /// The certified decay rate β [1/s].
     pub beta: f64,
+    /// The certified interval width δ [s].
     pub delta: f64,
     /// γ of the simulated controller: 1 as the theorem assumes; 0 plants a bug.
     pub gamma: f64,
@@ -150,6 +159,7 @@ pub enum Property {
 }
 
 impl Property {
+    /// The property named `name` (one of [`Property::NAMES`]), `None` if there is none.
     pub fn parse(name: &str) -> Option<Self> {
         match name {
             "theorem2" => Some(Self::Theorem2),
@@ -158,15 +168,20 @@ impl Property {
         }
     }
 
+    /// The properties' names as the command line spells them.
     pub const NAMES: [&'static str; 2] = ["theorem2", "frame-invariance"];
 }
 
 /// Settings of one fuzzing run.
 #[derive(Debug, Clone)]
 pub struct FuzzSettings {
+    /// The number of generated cases to test.
     pub budget: u32,
+    /// The seed of the proptest runner (fixed, so runs reproduce).
     pub seed: u64,
+    /// The simulated horizon [s] (lengthened to at least 3 τ_hi).
     pub duration: f64,
+    /// The time step [s].
     pub dt: f64,
     /// Slack under β before a trial counts as a failure (fit noise, O(dt) discretisation).
     pub rate_tolerance: f64,
@@ -175,15 +190,21 @@ pub struct FuzzSettings {
 /// The worst trial of a run, and the shrunk counterexample if a trial failed.
 #[derive(Debug, Clone, Serialize)]
 pub struct FuzzOutcome {
+    /// The property tested.
     pub property: Property,
+    /// The cases requested (the budget).
     pub trials: u32,
+    /// The simulations made, shrinking included.
     pub simulations: u32,
     /// The smallest decay rate (theorem2) or the largest gap (invariance) met.
     pub worst_metric: f64,
+    /// The case that gave [`FuzzOutcome::worst_metric`].
     pub worst_case: Case,
+    /// Whether a case failed the property (an abort is not a failure: see [`FuzzOutcome::aborted`]).
     pub failed: bool,
     /// The minimal failing case after shrinking, with its metric.
     pub counterexample: Option<(Case, f64)>,
+    /// The runner's outcome in words: cases passed, the failure, or why it aborted.
     pub message: String,
     /// Cases whose metric could not be measured (no finite decay rate, or a NaN gap): passed to
     /// the runner so that the search goes on, but counted here so that they cannot vanish.
@@ -262,6 +283,8 @@ impl Certified {
         DelayBounds::with_width(case.tau_lo, self.widen * self.delta).expect("generated bounds are valid")
     }
 
+    /// The trial setup of `case`: the certified formation and gain, the case's interval
+    /// ([`Certified::bounds`]), the settings' step and a horizon of at least 3 τ_hi.
     pub fn setup(&self, case: &Case, s: &FuzzSettings) -> TrialSetup {
         let bounds = self.bounds(case);
         TrialSetup {
@@ -459,9 +482,11 @@ pub fn replay_files(cert: &Certified, case: &Case, s: &FuzzSettings, name: &str)
 /// run that gave no rate.
 #[derive(Debug, Clone)]
 pub struct SearchOutcome<W> {
+    /// The smallest decay rate of ‖ē‖ met [1/s] (∞ if no run gave a rate).
     pub worst_rate: f64,
     /// What reproduces the worst run (`None` if no run gave a rate).
     pub worst: Option<W>,
+    /// The simulations made.
     pub runs: u32,
     /// Runs with no usable rate (simulation error, or no finite fitted rate), described.
     pub failed: Vec<String>,

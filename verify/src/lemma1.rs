@@ -34,20 +34,58 @@ pub const GAIN_TOLERANCE: f64 = 1e-9;
 /// 5-point Gauss–Legendre rule on smooth pieces, panels ≤ δ/64, errs by ≲ 10⁻¹².
 pub const INTEGRAL_TOLERANCE: f64 = 1e-9;
 
+/// Why a Lemma 1 check could not run: its setup or input is inadmissible.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum Lemma1Error {
+    /// The delay bounds do not satisfy `0 ≤ τ_lo < τ_hi` (or are not finite).
     #[error("Lemma 1 needs 0 <= tau_lo < tau_hi (it divides by delta), got tau_lo = {lo}, tau_hi = {hi}")]
-    Bounds { lo: f64, hi: f64 },
+    Bounds {
+        /// The lower delay bound τ_lo given [s].
+        lo: f64,
+        /// The upper delay bound τ_hi given [s].
+        hi: f64,
+    },
+    /// A width or horizon (`h`, `horizon`) is not a finite number > 0.
     #[error("{what} must be a finite number > 0, got {value}")]
-    NotPositive { what: &'static str, value: f64 },
+    NotPositive {
+        /// The parameter's name.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The cell width `h` does not divide `τ_lo`, `τ_hi` and the horizon (or the grid is empty).
     #[error("the grid step h = {h} must divide tau_lo = {lo}, tau_hi = {hi} and the horizon {horizon}")]
-    Misaligned { h: f64, lo: f64, hi: f64, horizon: f64 },
+    Misaligned {
+        /// The cell width h [s].
+        h: f64,
+        /// τ_lo [s].
+        lo: f64,
+        /// τ_hi [s].
+        hi: f64,
+        /// The input horizon [s].
+        horizon: f64,
+    },
+    /// A gain's input does not have one value per input cell of the grid.
     #[error("the input of a gain must have {expected} cells, got {got}")]
-    InputLength { expected: usize, got: usize },
+    InputLength {
+        /// The grid's number of input cells.
+        expected: usize,
+        /// The input's length.
+        got: usize,
+    },
+    /// A count (`search_rounds`, `integral_times`) is below its minimum.
     #[error("{what} must be at least {min}, got {got}")]
-    TooFew { what: &'static str, min: usize, got: usize },
+    TooFew {
+        /// The count's name.
+        what: &'static str,
+        /// The smallest allowed value.
+        min: usize,
+        /// The value given.
+        got: usize,
+    },
 }
 
+/// The result of a Lemma 1 check.
 pub type Result<T> = std::result::Result<T, Lemma1Error>;
 
 /// The operator under test: `(q(t − τ(t)), q(t − τ_lo), q(t − τ_hi), δ) ↦ ω(t)`. A planted bug
@@ -62,15 +100,19 @@ pub fn omega_definition(q_tau: f64, q_lo: f64, q_hi: f64, delta: f64) -> f64 {
 /// What to check and with how much effort.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Lemma1Setup {
+    /// The lower delay bound τ_lo [s].
     pub tau_lo: f64,
+    /// The upper delay bound τ_hi [s].
     pub tau_hi: f64,
     /// Cell width of (b), dividing `τ_lo`, `τ_hi` and `horizon`.
     pub h: f64,
     /// Inputs live on `[0, horizon]`; outputs are kept on `[0, horizon + τ_hi]`, where they end.
     pub horizon: f64,
+    /// The seed of the random inputs and delays.
     pub seed: u64,
     /// Random band-limited inputs and random delay patterns sampled in (b).
     pub random_inputs: usize,
+    /// Random delay patterns sampled in (b).
     pub random_delays: usize,
     /// Rounds of the alternating worst-case search (delays ↔ top singular vector).
     pub search_rounds: usize,
@@ -97,6 +139,7 @@ impl Lemma1Setup {
         }
     }
 
+    /// The width of the delay interval δ = τ_hi − τ_lo [s].
     pub fn delta(&self) -> f64 {
         self.tau_hi - self.tau_lo
     }
@@ -141,11 +184,28 @@ impl Lemma1Setup {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Input {
     /// `y_d = Σ a cos(2π f t + φ)` over the tones `(a, f, φ)`.
-    BandLimited { tones: Vec<(f64, f64, f64)>, until: f64 },
+    BandLimited {
+        /// The tones `(a, f [Hz], φ [rad])`.
+        tones: Vec<(f64, f64, f64)>,
+        /// The end of the input's support [s].
+        until: f64,
+    },
     /// `q = sin(2π (f0 t + (f1 − f0) t² / (2 until)))`, frequency sweeping f0 → f1.
-    Chirp { f0: f64, f1: f64, until: f64 },
+    Chirp {
+        /// The start frequency [Hz].
+        f0: f64,
+        /// The end frequency, reached at `until` [Hz].
+        f1: f64,
+        /// The end of the input's support [s].
+        until: f64,
+    },
     /// `y_d = 1` on `[start, until]`.
-    Step { start: f64, until: f64 },
+    Step {
+        /// Where the step starts [s].
+        start: f64,
+        /// Where it ends [s].
+        until: f64,
+    },
 }
 
 impl Input {
@@ -159,6 +219,7 @@ impl Input {
         Self::BandLimited { tones: raw.into_iter().map(|(a, f, p)| (a / total, f, p)).collect(), until }
     }
 
+    /// A short description of the input, for tables and counterexamples.
     pub fn label(&self) -> String {
         match self {
             Self::BandLimited { tones, .. } => format!("band-limited ({} tones)", tones.len()),
@@ -224,14 +285,21 @@ impl Input {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DelayFunction {
     /// A fresh uniform value at every t (arbitrarily fast).
-    Random { seed: u64 },
+    Random {
+        /// The seed of the uniform values.
+        seed: u64,
+    },
     /// `τ_hi` for `half_period`, then `τ_lo`.
-    Square { half_period: f64 },
+    Square {
+        /// The time spent at each bound [s].
+        half_period: f64,
+    },
     /// The τ of a 513-point grid on `[τ_lo, τ_hi]` that maximises `|ω(t)|`.
     WorstCase,
 }
 
 impl DelayFunction {
+    /// A short description of the delay function, for tables and counterexamples.
     pub fn label(&self) -> String {
         match self {
             Self::Random { seed } => format!("random (seed {seed})"),
@@ -307,7 +375,9 @@ pub fn integral_form(input: &Input, t: f64, tau: f64, lo: f64, hi: f64) -> f64 {
 pub struct IntegralFormCheck {
     /// `max |integral form − ω| / max |y_d|` over all samples.
     pub worst_relative_error: f64,
+    /// The input, delay function, t and τ of the worst mismatch.
     pub worst_case: String,
+    /// The number of (input, delay, t) samples compared.
     pub samples: usize,
 }
 
@@ -361,6 +431,7 @@ impl Grid {
         self.cells + self.hi
     }
 
+    /// Input cells: the input lives on `[0, horizon]`.
     pub fn cells(&self) -> usize {
         self.cells
     }
@@ -474,14 +545,23 @@ impl Grid {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum GridDelay {
     /// Uniform in `[lo, hi]` cells, switching every `dwell` cells.
-    Random { seed: u64, dwell: usize },
+    Random {
+        /// The seed of the uniform values.
+        seed: u64,
+        /// Output cells between switches.
+        dwell: usize,
+    },
     /// `hi` for `half_period` cells, then `lo`.
-    Square { half_period: usize },
+    Square {
+        /// Output cells spent at each bound.
+        half_period: usize,
+    },
     /// [`Grid::worst_delays`] of the input.
     WorstCase,
 }
 
 impl GridDelay {
+    /// A short description of the delay pattern, for tables and counterexamples.
     pub fn label(&self) -> String {
         match self {
             Self::Random { seed, dwell } => format!("random (seed {seed}, dwell {dwell} cells)"),
@@ -490,6 +570,8 @@ impl GridDelay {
         }
     }
 
+    /// The delay of each output cell, in cells in `[lo, hi]`, for input `y`; fails only for
+    /// [`GridDelay::WorstCase`] with an input of the wrong length.
     pub fn delays(&self, grid: &Grid, y: &[f64], omega: &OmegaMap) -> Result<Vec<usize>> {
         let span = (grid.hi - grid.lo + 1) as f64;
         Ok(match self {
@@ -510,8 +592,11 @@ impl GridDelay {
 /// One gain found in (b).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GainSample {
+    /// The input, described.
     pub input: String,
+    /// The delay pattern, described.
     pub delay: String,
+    /// The L2 gain ‖ω‖/‖y_d‖ found (Lemma 1 says ≤ 1).
     pub gain: f64,
 }
 
@@ -631,9 +716,13 @@ fn delay_functions(setup: &Lemma1Setup) -> Vec<DelayFunction> {
 /// Everything (a) and (b) found, for a given ω map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Lemma1Findings {
+    /// (a): the integral form against the definition.
     pub integral: IntegralFormCheck,
+    /// (b): the gain of every sampled input under every delay pattern.
     pub samples: Vec<GainSample>,
+    /// (b): the largest singular value for each delay pattern.
     pub singular: Vec<GainSample>,
+    /// (b): the gain after each round of the alternating worst-case search.
     pub search: Vec<f64>,
     /// `(T/δ, 1 − σ_max)` of [`gap_scaling`].
     pub gaps: Vec<(f64, f64)>,

@@ -2,6 +2,8 @@
 //! [`Verdict`] and the evidence behind it; each takes a route independent of the code that
 //! produced the claim.
 
+#![warn(missing_docs)]
+
 pub mod adversary;
 pub mod conventions;
 pub mod corollary1;

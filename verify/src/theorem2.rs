@@ -20,9 +20,13 @@ const RATE_SLACK: f64 = 0.02;
 /// One formation, gain and simulation step (of this check and of Theorem 2′'s).
 #[derive(Debug, Clone)]
 pub struct Case {
+    /// The case's name, as tables show it (e.g. "circle N=4, K=5.0e-3").
     pub name: &'static str,
+    /// The target formation.
     pub formation: Formation,
+    /// The gain K of (6) [1/s].
     pub gain: f64,
+    /// The simulation's time step [s].
     pub dt: f64,
 }
 
@@ -52,8 +56,11 @@ pub fn certified(f: &Formation, k: f64, beta: f64) -> Result<DesignReport, Strin
 
 /// The runs of one interval: the usable trials, worst first, and every run that failed.
 pub struct Batch {
+    /// What every run of the batch shares: formation, gain, interval, horizon.
     pub setup: TrialSetup,
+    /// The runs that gave a decay rate, slowest first.
     pub trials: Vec<DecayTrial>,
+    /// The runs that gave no usable rate, and why.
     pub failed: Vec<FailedRun>,
 }
 
@@ -65,6 +72,7 @@ impl Batch {
         Self { setup, trials, failed }
     }
 
+    /// The number of runs made: usable trials plus failed runs.
     pub fn runs(&self) -> usize {
         self.trials.len() + self.failed.len()
     }

@@ -41,7 +41,9 @@ pub use crate::theorem2::Case;
 /// Where the interval sits: from τ_lo = 0 (τ̄ = δ/2), or centred on a mean delay.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Placement {
+    /// The interval `[0, δ]`: τ_lo = 0, τ̄ = δ/2.
     FromZero,
+    /// The interval `[τ̄ − δ/2, τ̄ + δ/2]` centred on the given mean delay τ̄ [s].
     Mean(f64),
 }
 
@@ -58,6 +60,7 @@ impl Placement {
         self.frame().tau_lo(delta).map(|lo| (lo, lo + delta))
     }
 
+    /// The placement as tables print it.
     pub fn label(self) -> String {
         match self {
             Placement::FromZero => "τ̄ = δ/2 (τ_lo = 0)".into(),
@@ -74,6 +77,8 @@ impl Placement {
     }
 }
 
+/// The cases of the check: Example 1's circles (N = 8 at K = 2.5e-3) and Example 2's shape; the quick profile
+/// keeps only the first.
 pub fn cases(profile: Profile) -> Vec<Case> {
     let circle = |n| Formation::circle(n, paper::EXAMPLE1_RADIUS).expect("valid");
     let [n4, n6, _] = paper::EXAMPLE1.map(|c| c.designed_gain);
@@ -91,6 +96,7 @@ pub fn cases(profile: Profile) -> Vec<Case> {
     all.into_iter().take(profile.pick(1, 4)).collect()
 }
 
+/// The placements checked: from zero and τ̄ = 150 s; the full profile adds τ̄ = 75 s and 300 s.
 pub fn placements(profile: Profile) -> Vec<Placement> {
     profile.pick(
         vec![Placement::FromZero, Placement::Mean(paper::EXAMPLE1_MEAN_DELAY)],
@@ -201,8 +207,11 @@ impl Start {
 /// One simulated trial of Theorem 2′.
 #[derive(Debug, Clone)]
 pub struct Trial {
+    /// How the trial's delays were chosen.
     pub kind: DelayKind,
+    /// Where the trial starts.
     pub start: Start,
+    /// The seed of the trial's frames, start and random delays.
     pub seed: u64,
     /// `max_t J(t)e^{2βt}/J(0)`: Theorem 2′ claims ≤ 1 where Assumption 1′ holds.
     pub envelope: f64,
@@ -212,14 +221,18 @@ pub struct Trial {
     pub assumption: f64,
     /// Lemma 2′: `max ‖ρ_i‖/‖v^τ_i − v‖` over the steps where Assumption 1′ holds at that step.
     pub rho_ratio: f64,
+    /// Whether the simulator stopped the run as diverged.
     pub diverged: bool,
 }
 
 impl Trial {
+    /// Whether Assumption 1′ held along the whole run (`assumption ≥ 1`) and the run did not diverge.
     pub fn assumption_holds(&self) -> bool {
         self.assumption >= 1.0 && !self.diverged
     }
 
+    /// Whether the trial contradicts Theorem 2′: Assumption 1′ held, yet `J(t)e^{2βt}/J(0)` exceeded `1 +
+    /// ENVELOPE_SLACK`.
     pub fn refutes(&self) -> bool {
         self.assumption_holds() && self.envelope > 1.0 + ENVELOPE_SLACK
     }
@@ -228,15 +241,19 @@ impl Trial {
 /// Everything measured for one (case, placement).
 #[derive(Debug, Clone)]
 pub struct CaseResult {
+    /// The formation, gain and time step.
     pub case: Case,
+    /// Where the delay interval sits.
     pub placement: Placement,
     /// `(δ′_max, τ_lo, τ_hi)`, `None` when Theorem 2′ certifies no interval.
     pub certified: Option<(f64, f64, f64)>,
     /// The paper's Theorem 2 on the same placement, for comparison (`None`: nothing certified).
     pub paper: Option<f64>,
+    /// The constant-delay ceiling on δ ([`constant_delay_ceiling`]) [s], `None` if even δ → 0 fails.
     pub ceiling: Option<f64>,
     /// The slowest constant-delay rate on the certified interval and its τ.
     pub constant: Option<(f64, f64)>,
+    /// The trials simulated at δ′_max.
     pub trials: Vec<Trial>,
     /// Failed searches or simulations, with their messages.
     pub failures: Vec<String>,
@@ -532,10 +549,13 @@ pub fn verdict(results: &[CaseResult]) -> Verdict {
 /// The β that Theorem 2′ certifies for one of Section 6's runs (`max-rate`).
 #[derive(Debug, Clone)]
 pub struct RunCoverage {
+    /// The run's name, e.g. "Example 1, N = 4, K = 5.0e-3".
     pub run: String,
     /// The number of agents and the gain of the run.
     pub n: usize,
+    /// The gain K [1/s].
     pub gain: f64,
+    /// The run's delay interval [τ_lo, τ_hi] [s].
     pub interval: (f64, f64),
     /// `Ok(None)`: not even β = 0 is certified.
     pub beta_max: Result<Option<f64>, String>,
@@ -568,8 +588,11 @@ pub fn section6_coverage(profile: Profile) -> Vec<RunCoverage> {
 /// `Ok(None)` when no gain is certified.
 #[derive(Debug, Clone)]
 pub struct CorrectedDesign {
+    /// The number of agents.
     pub n: usize,
+    /// The decay rate β [1/s].
     pub beta: f64,
+    /// `Ok(Some((K′ [1/s], δ′_max [s])))`, `Ok(None)` when no gain is certified, or the synthesis's error.
     pub design: Result<Option<(f64, f64)>, String>,
 }
 
@@ -614,11 +637,11 @@ pub fn check(profile: Profile) -> ClaimReport {
     c
 }
 
-/// The fuzzer (`fuzz --theorem corrected`) on every certified interval: proptest-generated
-/// delay patterns, near-formation starts, Theorem 2′'s conclusion judged where Assumption 1′ held.
 /// One fuzzed interval: its name, the outcome, and the replay files of a counterexample.
 pub type Fuzzed = (String, crate::fuzz::FuzzOutcome, Vec<(String, String)>);
 
+/// The fuzzer (`fuzz --theorem corrected`) on every certified interval: proptest-generated
+/// delay patterns, near-formation starts, Theorem 2′'s conclusion judged where Assumption 1′ held.
 pub fn fuzz_cases(results: &[CaseResult], budget: u32) -> Vec<Fuzzed> {
     let mut out = Vec::new();
     for (r, (delta, tau_lo, _)) in results.iter().filter_map(|r| r.certified.map(|c| (r, c))) {

@@ -9,7 +9,9 @@ use std::collections::BTreeMap;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Profile {
+    /// Small budgets, for `cargo test`.
     Quick,
+    /// The report's budgets.
     Full,
 }
 
@@ -30,12 +32,19 @@ pub enum Verdict {
     /// Holds: backed by a checked certificate or by the stated sampling budget.
     Verified,
     /// Fails: with a counterexample that reproduces it.
-    Refuted { counterexample: Counterexample },
+    Refuted {
+        /// The failing case, with everything needed to replay it.
+        counterexample: Counterexample,
+    },
     /// Neither: why not.
-    Inconclusive { why: String },
+    Inconclusive {
+        /// Why the check could neither confirm nor refute the claim.
+        why: String,
+    },
 }
 
 impl Verdict {
+    /// The verdict's status as the report prints it: `verified`, `refuted` or `inconclusive`.
     pub fn label(&self) -> &'static str {
         match self {
             Self::Verified => "verified",
@@ -49,7 +58,9 @@ impl Verdict {
 /// file (TOML) that `pfc simulate --scenario` replays, with its delay table.
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct Counterexample {
+    /// What was run and what failed, in words.
     pub description: String,
+    /// Every parameter of the failing run, by name (values as printed).
     pub parameters: BTreeMap<String, String>,
     /// A scenario file (TOML text) that replays the failure, if it is a simulation.
     pub scenario: Option<String>,
@@ -60,8 +71,11 @@ pub struct Counterexample {
 /// A table of numbers, rendered as Markdown.
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct Table {
+    /// The caption printed above the table.
     pub caption: String,
+    /// The column headings.
     pub header: Vec<String>,
+    /// The rows, one cell per column, already formatted.
     pub rows: Vec<Vec<String>>,
 }
 
@@ -70,14 +84,21 @@ pub struct Table {
 pub struct Figure {
     /// File name under `figures/`, e.g. `lemma1-gains.svg`.
     pub file: String,
+    /// The figure's title.
     pub title: String,
+    /// The x-axis label (with units).
     pub x_label: String,
+    /// The y-axis label (with units).
     pub y_label: String,
+    /// Whether the y axis is logarithmic.
     pub log_y: bool,
+    /// Whether the series are curves y(x) or planar paths.
     pub kind: FigureKind,
+    /// The named series, each a list of points `(x, y)`.
     pub series: Vec<(String, Vec<(f64, f64)>)>,
 }
 
+/// How a [`Figure`]'s series are drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FigureKind {
@@ -96,6 +117,7 @@ pub struct ClaimReport {
     pub title: String,
     /// What the paper states, in one or two sentences.
     pub statement: String,
+    /// The outcome: verified, refuted (with a counterexample) or inconclusive.
     pub verdict: Verdict,
     /// The one number that matters most, with its meaning, e.g. "largest L2 gain found 0.998".
     pub key_number: String,
@@ -106,7 +128,9 @@ pub struct ClaimReport {
     pub numbers: BTreeMap<String, f64>,
     /// The typed findings the paper-vs-toolkit table and the tests read.
     pub findings: Findings,
+    /// Tables of evidence, rendered in the report.
     pub tables: Vec<Table>,
+    /// Figures of evidence, rendered to SVG in the report.
     pub figures: Vec<Figure>,
     /// Data files written beside the figures: `(file name under figures/, CSV text)`.
     pub data: Vec<(String, String)>,
@@ -117,6 +141,8 @@ pub struct ClaimReport {
 }
 
 impl ClaimReport {
+    /// A report for claim `id` titled `title` stating `statement`, not yet checked: the verdict is
+    /// inconclusive ("not checked") and the evidence empty.
     pub fn new(id: &str, title: &str, statement: &str) -> Self {
         Self {
             id: id.into(),

@@ -23,6 +23,7 @@ pub enum Goal {
 }
 
 impl Goal {
+    /// The goal as the report prints it.
     pub fn label(self) -> &'static str {
         match self {
             Self::RhoOverXi => "max |rho_i| - |xi_i|",
@@ -60,6 +61,9 @@ struct AgentOptions {
 }
 
 impl Adversary {
+    /// An adversary for `formation` with frame angles `frames`, delays in `bounds` (`candidates` evenly
+    /// spaced values, at least 2), α read as `reading` with sign `convention`, H = `h` in (18), maximising
+    /// `goal`.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         formation: &Formation,

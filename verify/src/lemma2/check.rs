@@ -41,6 +41,7 @@ pub struct Lemma2Setup {
     pub ode_dts: Vec<f64>,
     /// Time steps of the adversarial runs, decreasing: the violation must persist as dt shrinks.
     pub adversary_dts: Vec<f64>,
+    /// What the adversarial runs maximise (one set of runs per goal).
     pub adversary_goals: Vec<Goal>,
     /// Delay candidates per pair of the adversary, evenly spaced in `[τ_lo, τ_hi]`.
     pub candidates: usize,
@@ -52,6 +53,8 @@ fn example1(n: usize, gain: f64, dt: f64, duration: f64) -> RunSpec {
 }
 
 impl Lemma2Setup {
+    /// Example 1's circles (N = 4; N = 4, 6, 8 in the full profile) with the paper's gains, and the profile's
+    /// time steps and budgets.
     pub fn for_profile(profile: Profile) -> Self {
         let runs = match profile {
             Profile::Quick => vec![example1(4, 5.0e-3, 0.2, 600.0)],
@@ -87,18 +90,24 @@ impl Lemma2Setup {
 /// One run, analysed under both readings.
 #[derive(Debug, Clone)]
 pub struct RunFindings {
+    /// The run's name, as the report shows it.
     pub label: String,
+    /// The run itself, with the scenario that reproduces it.
     pub run: DelayedRun,
     /// The H the signals were computed with.
     pub h: f64,
+    /// The largest residuals of (15), (16), (25), (26) under each α reading.
     pub residuals: Vec<(AlphaReading, Residuals)>,
+    /// The gain claim of (20) under each α reading.
     pub gains: Vec<GainStudy>,
 }
 
 /// Everything the checker found.
 #[derive(Debug, Clone)]
 pub struct Lemma2Findings {
+    /// Each random-delay run, analysed.
     pub runs: Vec<RunFindings>,
+    /// The deviation of the integrated model (25) from the first run, per time step and reading.
     pub ode: Vec<OdeComparison>,
 }
 
@@ -319,7 +328,9 @@ pub fn ode_verdict(findings: &Lemma2Findings) -> Verdict {
 /// admissible H.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GainCase {
+    /// The run's index in [`Lemma2Findings::runs`].
     pub run: usize,
+    /// The agent (0-based) with the largest ratio.
     pub agent: usize,
     /// Turn of the global frame (0: the simulation's).
     pub phi: f64,

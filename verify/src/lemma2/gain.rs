@@ -27,11 +27,15 @@ pub struct AgentSums {
 /// The gain claim's numbers for one run and reading, with the H they were computed at.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GainStudy {
+    /// The α reading the signals were computed under.
     pub reading: AlphaReading,
+    /// The H of Assumption 1 and (18) the signals were computed at [m²].
     pub h: f64,
+    /// Each agent's L2 sums.
     pub agents: Vec<AgentSums>,
     /// Frame angles θ_i (for the own-frame ratio).
     pub frames: Vec<f64>,
+    /// The number of grid times summed.
     pub steps: usize,
     /// Assumption 1's sums at every grid time, simulation frame: `(Σ q_ji' c_ji,
     /// Σ q_ji' R(π/2) c_ji)`; in a frame turned by φ the first becomes `cos φ X + sin φ Y`.
@@ -50,6 +54,8 @@ fn alignment(q_bar: &DVector<f64>, formation: &Formation) -> (f64, f64) {
 const FRAME_GRID: usize = 720;
 
 impl GainStudy {
+    /// The sums of `signals` (computed at `h`, run with frame angles `frames` and time step `dt`) for
+    /// `formation`.
     pub fn new(signals: &Signals, formation: &Formation, h: f64, frames: &[f64], dt: f64) -> Self {
         let n = frames.len();
         let mut agents = vec![AgentSums { rho: 0.0, xi_gram: [[0.0; 2]; 2], pointwise_violations: 0 }; n];

@@ -19,30 +19,60 @@ use pfc_models::{Formation, ModelError};
 use serde::Serialize;
 use thiserror::Error;
 
+/// Why a Lemma 2 check could not run.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum Lemma2Error {
+    /// The simulator (models crate) rejected the run.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// The analysis crate failed to build the matrices of (13).
     #[error(transparent)]
     Analysis(#[from] pfc_analysis::AnalysisError),
+    /// The H of Assumption 1 is not a finite number > 0.
     #[error("H of Assumption 1 must be a finite number > 0, got {0}")]
     AssumptionH(f64),
+    /// An agent (1-based) sits at the formation's centroid, so h_i = 0 and ρ_i of (18) is undefined.
     #[error("agent {0} sits at the formation's centroid: h_i = 0 and rho_i of (18) is undefined")]
     CentroidAgent(usize),
+    /// The run did not record its delays, so the signals of the proof cannot be recomputed.
     #[error("the run did not record its delays (use SimOptions {{ record_delays: true }})")]
     DelaysNotRecorded,
+    /// The run's γ is not 1: Lemma 2 is about the predictor.
     #[error("the run has gamma = {0}; Lemma 2 is about the predictor, gamma = 1")]
     NotPredictor(f64),
+    /// δ = τ_hi − τ_lo is not > 0, so ω of (17) is undefined.
     #[error("delta = tau_hi - tau_lo must be > 0 (omega of (17) divides by it), got {0}")]
     NoDelayInterval(f64),
+    /// A matrix of (13) has the wrong shape for the formation.
     #[error("matrix {name} is {rows}x{cols}, expected {expected_rows}x{expected_cols}")]
-    MatrixShape { name: &'static str, rows: usize, cols: usize, expected_rows: usize, expected_cols: usize },
+    MatrixShape {
+        /// The matrix's name in (13).
+        name: &'static str,
+        /// Its rows.
+        rows: usize,
+        /// Its columns.
+        cols: usize,
+        /// The rows the formation's size requires.
+        expected_rows: usize,
+        /// The columns the formation's size requires.
+        expected_cols: usize,
+    },
+    /// Dopri5 failed to integrate the delay-free model (25), or returned no output.
     #[error("the delay-free model could not be integrated: {0}")]
     Ode(String),
+    /// A setting has too few entries (budgets, or fewer than two `ode_dts` for a convergence study).
     #[error("{what} needs at least {min}, got {got}")]
-    TooFew { what: &'static str, min: usize, got: usize },
+    TooFew {
+        /// The setting's name.
+        what: &'static str,
+        /// The smallest allowed count.
+        min: usize,
+        /// The count given.
+        got: usize,
+    },
 }
 
+/// The result of a Lemma 2 check.
 pub type Result<T> = std::result::Result<T, Lemma2Error>;
 
 pub use check::{check, check_with, Lemma2Setup};
@@ -58,8 +88,10 @@ pub enum AlphaReading {
 }
 
 impl AlphaReading {
+    /// Both readings, in the order the report shows them.
     pub const BOTH: [Self; 2] = [Self::Current, Self::MidDelay];
 
+    /// The reading as the report prints it.
     pub fn label(self) -> &'static str {
         match self {
             Self::Current => "current positions",
@@ -67,6 +99,7 @@ impl AlphaReading {
         }
     }
 
+    /// The reading as a snake_case key, for number names and file names.
     pub fn key(self) -> &'static str {
         match self {
             Self::Current => "current",

@@ -133,8 +133,11 @@ pub fn deviation(model: &[DVector<f64>], signals: &Signals) -> f64 {
 /// The deviation of (25) integrated from the run, for one reading.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OdeComparison {
+    /// The α reading the model was driven under.
     pub reading: AlphaReading,
+    /// The run's time step [s].
     pub dt: f64,
+    /// The relative deviation of the model from the run ([`deviation`]).
     pub deviation: f64,
 }
 

@@ -15,17 +15,23 @@ pub const REPLAY_FILE: &str = "lemma2-adversary.csv";
 /// Example 1 of the paper (circle, predictor on) with its delays as a seeded random pattern.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSpec {
+    /// The number of agents N on the circle.
     pub n: usize,
+    /// The circle's radius [m].
     pub radius: f64,
     /// `K` of (6).
     pub gain: f64,
+    /// The lower delay bound τ_lo [s].
     pub tau_lo: f64,
+    /// The upper delay bound τ_hi [s].
     pub tau_hi: f64,
     /// Seeds the frames, the initial positions and the delay pattern.
     pub seed: u64,
     /// Dwell of the random delay pattern, s.
     pub dwell: f64,
+    /// The simulated horizon [s].
     pub duration: f64,
+    /// The time step [s].
     pub dt: f64,
 }
 
@@ -76,11 +82,15 @@ impl RunSpec {
 /// A simulated run with the scenario that reproduces it.
 #[derive(Debug, Clone)]
 pub struct DelayedRun {
+    /// The scenario file that reproduces the run.
     pub scenario: ScenarioFile,
     /// The replay CSV the scenario refers to, when the delays came from a schedule.
     pub replay: Option<String>,
+    /// The simulated system.
     pub system: System,
+    /// The delay interval [τ_lo, τ_hi] of the run.
     pub bounds: DelayBounds,
+    /// The simulated trajectory, with its recorded delays.
     pub trajectory: Trajectory,
 }
 

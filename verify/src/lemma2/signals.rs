@@ -16,6 +16,7 @@ use pfc_models::{Formation, Vec2};
 /// The proof's signals at one grid time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepSignals {
+    /// The grid time t [s].
     pub t: f64,
     /// (9): `q̄`, current relative positions.
     pub q_bar: DVector<f64>,
@@ -68,8 +69,11 @@ impl Residuals {
 /// Every step's signals and the largest residuals.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Signals {
+    /// The α reading the signals were computed under.
     pub reading: AlphaReading,
+    /// The signals at every grid time.
     pub steps: Vec<StepSignals>,
+    /// The largest residual of each checked equation over the run.
     pub residuals: Residuals,
 }
 
