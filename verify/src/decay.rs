@@ -91,15 +91,15 @@ pub fn failed_runs_note(failed: &[String], runs: usize, context: &str) -> Option
 pub struct TrialSetup {
     /// The target formation (points c_i).
     pub formation: Formation,
-    /// The gain K of (6) [1/s].
+    /// The gain K of (6) (1/s).
     pub gain: f64,
-    /// The prediction weight γ of (6) (0: no prediction, as in [9]).
+    /// The prediction weight γ of (6) (0: no prediction, as in \[9\]).
     pub gamma: f64,
-    /// The delay interval [τ_lo, τ_hi] [s].
+    /// The delay interval [τ_lo, τ_hi] (s).
     pub bounds: DelayBounds,
-    /// The simulated horizon T [s].
+    /// The simulated horizon T (s).
     pub duration: f64,
-    /// The integration step [s].
+    /// The integration step (s).
     pub dt: f64,
 }
 

@@ -129,11 +129,11 @@ pub struct Certified {
     /// The formation the certificate is for.
     #[serde(skip)]
     pub formation: Formation,
-    /// The certified gain K [1/s].
+    /// The certified gain K (1/s).
     pub gain: f64,
-    /// The certified decay rate β [1/s].
+    /// The certified decay rate β (1/s).
     pub beta: f64,
-    /// The certified interval width δ [s].
+    /// The certified interval width δ (s).
     pub delta: f64,
     /// γ of the simulated controller: 1 as the theorem assumes; 0 plants a bug.
     pub gamma: f64,
@@ -179,9 +179,9 @@ pub struct FuzzSettings {
     pub budget: u32,
     /// The seed of the proptest runner (fixed, so runs reproduce).
     pub seed: u64,
-    /// The simulated horizon [s] (lengthened to at least 3 τ_hi).
+    /// The simulated horizon (s) (lengthened to at least 3 τ_hi).
     pub duration: f64,
-    /// The time step [s].
+    /// The time step (s).
     pub dt: f64,
     /// Slack under β before a trial counts as a failure (fit noise, O(dt) discretisation).
     pub rate_tolerance: f64,
@@ -482,7 +482,7 @@ pub fn replay_files(cert: &Certified, case: &Case, s: &FuzzSettings, name: &str)
 /// run that gave no rate.
 #[derive(Debug, Clone)]
 pub struct SearchOutcome<W> {
-    /// The smallest decay rate of ‖ē‖ met [1/s] (∞ if no run gave a rate).
+    /// The smallest decay rate of ‖ē‖ met (1/s) (∞ if no run gave a rate).
     pub worst_rate: f64,
     /// What reproduces the worst run (`None` if no run gave a rate).
     pub worst: Option<W>,

@@ -40,9 +40,9 @@ pub enum Lemma1Error {
     /// The delay bounds do not satisfy `0 ≤ τ_lo < τ_hi` (or are not finite).
     #[error("Lemma 1 needs 0 <= tau_lo < tau_hi (it divides by delta), got tau_lo = {lo}, tau_hi = {hi}")]
     Bounds {
-        /// The lower delay bound τ_lo given [s].
+        /// The lower delay bound τ_lo given (s).
         lo: f64,
-        /// The upper delay bound τ_hi given [s].
+        /// The upper delay bound τ_hi given (s).
         hi: f64,
     },
     /// A width or horizon (`h`, `horizon`) is not a finite number > 0.
@@ -56,13 +56,13 @@ pub enum Lemma1Error {
     /// The cell width `h` does not divide `τ_lo`, `τ_hi` and the horizon (or the grid is empty).
     #[error("the grid step h = {h} must divide tau_lo = {lo}, tau_hi = {hi} and the horizon {horizon}")]
     Misaligned {
-        /// The cell width h [s].
+        /// The cell width h (s).
         h: f64,
-        /// τ_lo [s].
+        /// τ_lo (s).
         lo: f64,
-        /// τ_hi [s].
+        /// τ_hi (s).
         hi: f64,
-        /// The input horizon [s].
+        /// The input horizon (s).
         horizon: f64,
     },
     /// A gain's input does not have one value per input cell of the grid.
@@ -100,9 +100,9 @@ pub fn omega_definition(q_tau: f64, q_lo: f64, q_hi: f64, delta: f64) -> f64 {
 /// What to check and with how much effort.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Lemma1Setup {
-    /// The lower delay bound τ_lo [s].
+    /// The lower delay bound τ_lo (s).
     pub tau_lo: f64,
-    /// The upper delay bound τ_hi [s].
+    /// The upper delay bound τ_hi (s).
     pub tau_hi: f64,
     /// Cell width of (b), dividing `τ_lo`, `τ_hi` and `horizon`.
     pub h: f64,
@@ -139,7 +139,7 @@ impl Lemma1Setup {
         }
     }
 
-    /// The width of the delay interval δ = τ_hi − τ_lo [s].
+    /// The width of the delay interval δ = τ_hi − τ_lo (s).
     pub fn delta(&self) -> f64 {
         self.tau_hi - self.tau_lo
     }
@@ -187,23 +187,23 @@ pub enum Input {
     BandLimited {
         /// The tones `(a, f [Hz], φ [rad])`.
         tones: Vec<(f64, f64, f64)>,
-        /// The end of the input's support [s].
+        /// The end of the input's support (s).
         until: f64,
     },
     /// `q = sin(2π (f0 t + (f1 − f0) t² / (2 until)))`, frequency sweeping f0 → f1.
     Chirp {
-        /// The start frequency [Hz].
+        /// The start frequency (Hz).
         f0: f64,
-        /// The end frequency, reached at `until` [Hz].
+        /// The end frequency, reached at `until` (Hz).
         f1: f64,
-        /// The end of the input's support [s].
+        /// The end of the input's support (s).
         until: f64,
     },
     /// `y_d = 1` on `[start, until]`.
     Step {
-        /// Where the step starts [s].
+        /// Where the step starts (s).
         start: f64,
-        /// Where it ends [s].
+        /// Where it ends (s).
         until: f64,
     },
 }
@@ -291,7 +291,7 @@ pub enum DelayFunction {
     },
     /// `τ_hi` for `half_period`, then `τ_lo`.
     Square {
-        /// The time spent at each bound [s].
+        /// The time spent at each bound (s).
         half_period: f64,
     },
     /// The τ of a 513-point grid on `[τ_lo, τ_hi]` that maximises `|ω(t)|`.

@@ -16,7 +16,7 @@ pub const EXAMPLE1_MEAN_DELAY: f64 = 150.0;
 /// Example 2's delay range `60 s ≤ τ_ji(t) ≤ 90 s`.
 pub const EXAMPLE2_DELAYS: (f64, f64) = (60.0, 90.0);
 
-/// "all three systems become unstable for delays larger than 150 s using [9] with any control
+/// "all three systems become unstable for delays larger than 150 s using \[9\] with any control
 /// gain K larger than those values" (γ = 0), in seconds.
 pub const GAMMA0_UNSTABLE_ABOVE: f64 = 150.0;
 

@@ -1,5 +1,5 @@
 //! Section 6 reproduced: the shipped Example 1 and 2 runs (Figs 4–10), and the paper's
-//! statements about the uncompensated controller (γ = 0) of its reference [9].
+//! statements about the uncompensated controller (γ = 0) of its reference \[9\].
 //!
 //! With γ = 0 and one constant delay τ for every pair, (6) gives `ė = −NK e(t − τ)` for every
 //! `e_ji` (α stays constant), whose characteristic equation `s + a e^{−sτ} = 0`, `a = NK`, is
@@ -43,7 +43,7 @@ pub fn constant_delay_rate(a: f64, tau: f64) -> f64 {
     -rightmost_root(a, tau).re
 }
 
-/// Example 1's claim about [9]: "all three systems become unstable for delays larger than
+/// Example 1's claim about \[9\]: "all three systems become unstable for delays larger than
 /// 150 s … with any control gain K larger than" β/N, and "a settling time of 300 s is not
 /// possible without delay compensation".
 pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {

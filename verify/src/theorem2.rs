@@ -24,9 +24,9 @@ pub struct Case {
     pub name: &'static str,
     /// The target formation.
     pub formation: Formation,
-    /// The gain K of (6) [1/s].
+    /// The gain K of (6) (1/s).
     pub gain: f64,
-    /// The simulation's time step [s].
+    /// The simulation's time step (s).
     pub dt: f64,
 }
 

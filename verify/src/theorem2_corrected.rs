@@ -43,7 +43,7 @@ pub use crate::theorem2::Case;
 pub enum Placement {
     /// The interval `[0, δ]`: τ_lo = 0, τ̄ = δ/2.
     FromZero,
-    /// The interval `[τ̄ − δ/2, τ̄ + δ/2]` centred on the given mean delay τ̄ [s].
+    /// The interval `[τ̄ − δ/2, τ̄ + δ/2]` centred on the given mean delay τ̄ (s).
     Mean(f64),
 }
 
@@ -249,7 +249,7 @@ pub struct CaseResult {
     pub certified: Option<(f64, f64, f64)>,
     /// The paper's Theorem 2 on the same placement, for comparison (`None`: nothing certified).
     pub paper: Option<f64>,
-    /// The constant-delay ceiling on δ ([`constant_delay_ceiling`]) [s], `None` if even δ → 0 fails.
+    /// The constant-delay ceiling on δ ([`constant_delay_ceiling`]) (s), `None` if even δ → 0 fails.
     pub ceiling: Option<f64>,
     /// The slowest constant-delay rate on the certified interval and its τ.
     pub constant: Option<(f64, f64)>,
@@ -553,9 +553,9 @@ pub struct RunCoverage {
     pub run: String,
     /// The number of agents and the gain of the run.
     pub n: usize,
-    /// The gain K [1/s].
+    /// The gain K (1/s).
     pub gain: f64,
-    /// The run's delay interval [τ_lo, τ_hi] [s].
+    /// The run's delay interval [τ_lo, τ_hi] (s).
     pub interval: (f64, f64),
     /// `Ok(None)`: not even β = 0 is certified.
     pub beta_max: Result<Option<f64>, String>,
@@ -590,7 +590,7 @@ pub fn section6_coverage(profile: Profile) -> Vec<RunCoverage> {
 pub struct CorrectedDesign {
     /// The number of agents.
     pub n: usize,
-    /// The decay rate β [1/s].
+    /// The decay rate β (1/s).
     pub beta: f64,
     /// `Ok(Some((K′ [1/s], δ′_max [s])))`, `Ok(None)` when no gain is certified, or the synthesis's error.
     pub design: Result<Option<(f64, f64)>, String>,

@@ -29,7 +29,7 @@ pub struct AgentSums {
 pub struct GainStudy {
     /// The α reading the signals were computed under.
     pub reading: AlphaReading,
-    /// The H of Assumption 1 and (18) the signals were computed at [m²].
+    /// The H of Assumption 1 and (18) the signals were computed at (m²).
     pub h: f64,
     /// Each agent's L2 sums.
     pub agents: Vec<AgentSums>,

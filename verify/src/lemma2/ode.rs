@@ -135,7 +135,7 @@ pub fn deviation(model: &[DVector<f64>], signals: &Signals) -> f64 {
 pub struct OdeComparison {
     /// The α reading the model was driven under.
     pub reading: AlphaReading,
-    /// The run's time step [s].
+    /// The run's time step (s).
     pub dt: f64,
     /// The relative deviation of the model from the run ([`deviation`]).
     pub deviation: f64,

@@ -17,21 +17,21 @@ pub const REPLAY_FILE: &str = "lemma2-adversary.csv";
 pub struct RunSpec {
     /// The number of agents N on the circle.
     pub n: usize,
-    /// The circle's radius [m].
+    /// The circle's radius (m).
     pub radius: f64,
     /// `K` of (6).
     pub gain: f64,
-    /// The lower delay bound τ_lo [s].
+    /// The lower delay bound τ_lo (s).
     pub tau_lo: f64,
-    /// The upper delay bound τ_hi [s].
+    /// The upper delay bound τ_hi (s).
     pub tau_hi: f64,
     /// Seeds the frames, the initial positions and the delay pattern.
     pub seed: u64,
     /// Dwell of the random delay pattern, s.
     pub dwell: f64,
-    /// The simulated horizon [s].
+    /// The simulated horizon (s).
     pub duration: f64,
-    /// The time step [s].
+    /// The time step (s).
     pub dt: f64,
 }
 

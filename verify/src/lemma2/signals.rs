@@ -16,7 +16,7 @@ use pfc_models::{Formation, Vec2};
 /// The proof's signals at one grid time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepSignals {
-    /// The grid time t [s].
+    /// The grid time t (s).
     pub t: f64,
     /// (9): `q̄`, current relative positions.
     pub q_bar: DVector<f64>,
