@@ -235,6 +235,12 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         }
         crate::cli::emit(&o)?;
     }
+    if let Some(why) = &outcome.aborted {
+        return Err(CliError::Failed(format!(
+            "property `{}` not checked to its budget: the run aborted ({why}); nothing is verified",
+            a.property
+        )));
+    }
     if outcome.failed {
         return Err(CliError::Failed(format!(
             "property `{}` failed: {} (counterexample written under {})",

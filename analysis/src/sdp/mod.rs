@@ -33,6 +33,8 @@ mod settings;
 mod solve;
 #[cfg(any(test, feature = "fixtures"))]
 pub mod synthetic;
+#[cfg(test)]
+mod synthetic_tests;
 
 pub use dual_bound::{prove_dual_bound, DualBound, DualBoundFailure, SHIFT_TOLERANCE};
 pub use lmi::Lmi;

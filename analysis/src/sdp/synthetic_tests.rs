@@ -2,8 +2,8 @@
 //! counts, the coupling of the real LMI, strictly feasible, and solved to a point whose
 //! blocks are PSD with a matching dual.
 
-use pfc_analysis::sdp::synthetic::theorem2_like;
-use pfc_analysis::sdp::*;
+use super::synthetic::theorem2_like;
+use super::*;
 use std::collections::BTreeMap;
 
 #[test]
