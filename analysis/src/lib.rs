@@ -1,5 +1,21 @@
 //! The mathematics of Sections 4–5 of the paper: Lemma-2 matrices, Ω of (27) and its exact
 //! decomposition that the solver sees, certificates with a rigorous check, Algorithms 1–2.
+//!
+//! Solve Ω ≺ 0 of (27) at one point (K, β, δ) and check the certificate rigorously:
+//!
+//! ```
+//! use pfc_analysis::theorem2::{certify, decide};
+//! use pfc_analysis::{lmi_settings, Formulation, LmiData};
+//! use pfc_models::Formation;
+//!
+//! let formation = Formation::circle(4, 6.0)?;
+//! let h = formation.assumption1_sum_at_target();
+//! let data = LmiData::new(formation, 5.0e-3, 0.01, 10.0, h)?;
+//! let decision = decide(&data, Formulation::default(), &lmi_settings())?;
+//! let certificate = decision.certificate().expect("δ = 10 s is certified for K = 5e-3");
+//! assert!(certify(certificate, false)?.rigorous);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use lapack_faer as _;
 

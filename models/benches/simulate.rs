@@ -1,4 +1,4 @@
-//! Issue 2's speed targets: N = 12 and N = 48, 300 s at dt = 0.01 s, random piecewise-constant
+//! Speed targets of the simulator: N = 12 and N = 48, 300 s at dt = 0.01 s, random piecewise-constant
 //! delays (Example 2's interval, 60–90 s), predictor on.
 
 use criterion::{criterion_group, criterion_main, Criterion};
