@@ -327,18 +327,7 @@ impl BallMatrix {
 mod tests {
     use super::*;
 
-    /// Knuth's two-sum: `s + e` is exactly `a + b`.
-    fn two_sum(a: f64, b: f64) -> (f64, f64) {
-        let s = a + b;
-        let bb = s - a;
-        (s, (a - (s - bb)) + (b - bb))
-    }
-
-    /// `p + e` is exactly `a b` (fused multiply–add).
-    fn two_prod(a: f64, b: f64) -> (f64, f64) {
-        let p = a * b;
-        (p, a.mul_add(b, -p))
-    }
+    use crate::testing::{two_prod, two_sum};
 
     #[test]
     fn inexact_sum_is_enclosed_with_a_positive_radius() {

@@ -71,3 +71,16 @@ pub fn written_out_form(
     }
     total
 }
+
+/// Knuth's two-sum: `s + e` is exactly `a + b` (for exact reference recomputations in tests).
+pub fn two_sum(a: f64, b: f64) -> (f64, f64) {
+    let s = a + b;
+    let bb = s - a;
+    (s, (a - (s - bb)) + (b - bb))
+}
+
+/// `p + e` is exactly `a b` (fused multiply–add).
+pub fn two_prod(a: f64, b: f64) -> (f64, f64) {
+    let p = a * b;
+    (p, a.mul_add(b, -p))
+}

@@ -266,18 +266,7 @@ mod tests {
         assert!(matches!(err, DualBoundFailure::NotPsd { block: 0, .. }), "{err}");
     }
 
-    /// Knuth's two-sum: `s + e` is exactly `a + b`.
-    fn two_sum(a: f64, b: f64) -> (f64, f64) {
-        let s = a + b;
-        let bb = s - a;
-        (s, (a - (s - bb)) + (b - bb))
-    }
-
-    /// `p + e` is exactly `a b`.
-    fn two_prod(a: f64, b: f64) -> (f64, f64) {
-        let p = a * b;
-        (p, a.mul_add(b, -p))
-    }
+    use crate::testing::{two_prod, two_sum};
 
     /// A double-double accumulator (far more precise than the enclosure's radii), with the
     /// sum of the terms' magnitudes.
