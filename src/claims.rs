@@ -2,7 +2,7 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_verify::design::EXAMPLE2_LABEL;
-use pfc_verify::findings::{CorrectedFindings, Findings, SearchCost};
+use pfc_verify::findings::{Computed, CorrectedFindings, Findings, SearchCost};
 use pfc_verify::verdict::sig;
 use pfc_verify::{
     conventions, corollary1, design, fuzz, lemma1, lemma2, paper, section6, theorem2, theorem2_corrected, ClaimReport,
@@ -13,32 +13,45 @@ use std::sync::Mutex;
 
 type Checker = fn(Profile) -> Vec<ClaimReport>;
 
-/// A checker: its name (for progress lines), the ids of the claims it reports, and the check.
-type Entry = (&'static str, &'static [&'static str], Checker);
+/// A checker: its name (for progress lines), the ids of the claims it reports, the check, and
+/// its measured cost in the full profile (seconds on one core), which only orders the work.
+type Entry = (&'static str, &'static [&'static str], Checker, u32);
 
 const CHECKERS: [Entry; 13] = [
-    ("Theorem 2′ (corrected)", &["theorem2-corrected"], |p| vec![theorem2_corrected::check(p)]),
-    ("Lemma 1", &["lemma1"], |p| vec![lemma1::check(p)]),
-    ("Lemma 2", &["lemma2"], |p| vec![lemma2::check(p)]),
-    ("Theorem 2", &["theorem2"], |p| vec![theorem2::check(p)]),
-    ("Corollary 1", &["corollary1"], |p| vec![corollary1::check(p)]),
-    ("fuzzing", &["fuzz"], |p| vec![fuzz::check(p)]),
-    ("designed gains", &["designs"], |p| vec![design::check_gains(p)]),
-    ("Algorithms 1-2 as printed", &["algorithms"], |p| vec![design::check_algorithms(p)]),
-    ("Figs 2, 3, 6", &["figures"], |p| vec![design::check_figures(p)]),
-    ("c⊥ sign of (8)", &["cperp"], |p| vec![conventions::check_perp_sign(p)]),
-    ("Assumption 1", &["assumption1"], |p| vec![conventions::check_assumption1(p)]),
-    ("γ = 0 claims of Example 1", &["gamma0-unstable", "gamma0-slow"], section6::check_uncompensated),
-    ("Section 6 runs", &["section6"], |p| vec![section6::check_examples(p)]),
+    ("Theorem 2′ (corrected)", &["theorem2-corrected"], |p| vec![theorem2_corrected::check(p)], 230),
+    ("Lemma 1", &["lemma1"], |p| vec![lemma1::check(p)], 8),
+    ("Lemma 2", &["lemma2"], |p| vec![lemma2::check(p)], 7),
+    ("Theorem 2", &["theorem2"], |p| vec![theorem2::check(p)], 66),
+    ("Corollary 1", &["corollary1"], |p| vec![corollary1::check(p)], 106),
+    ("fuzzing", &["fuzz"], |p| vec![fuzz::check(p)], 44),
+    ("designed gains", &["designs"], |p| vec![design::check_gains(p)], 87),
+    ("Algorithms 1-2 as printed", &["algorithms"], |p| vec![design::check_algorithms(p)], 41),
+    ("Figs 2, 3, 6", &["figures"], |p| vec![design::check_figures(p)], FIGURES_COST),
+    ("c⊥ sign of (8)", &["cperp"], |p| vec![conventions::check_perp_sign(p)], 3),
+    ("Assumption 1", &["assumption1"], |p| vec![conventions::check_assumption1(p)], 1),
+    ("γ = 0 claims of Example 1", &["gamma0-unstable", "gamma0-slow"], section6::check_uncompensated, 8),
+    ("Section 6 runs", &["section6"], |p| vec![section6::check_examples(p)], 2),
 ];
+
+/// The figures checker's cost (s), the largest.
+const FIGURES_COST: u32 = 400;
+
+/// The order in which the workers take the checkers: the costliest first (longest processing
+/// time first), so that no long checker starts last and runs alone. The results keep the
+/// list's order whatever the schedule.
+fn start_order(checkers: &[Entry]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..checkers.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(checkers[i].3));
+    order
+}
 
 /// The id of every claim the report checks, in the report's order (`report --only` takes one).
 pub fn claim_ids() -> Vec<&'static str> {
-    CHECKERS.iter().flat_map(|(_, ids, _)| ids.iter().copied()).collect()
+    CHECKERS.iter().flat_map(|(_, ids, _, _)| ids.iter().copied()).collect()
 }
 
-/// Runs every checker, on as many threads as the machine has cores (each checker is
-/// deterministic and single-threaded, and the results keep the list's order); shows progress
+/// Runs every checker, on as many threads as the machine has cores, costliest first (each
+/// checker is deterministic and single-threaded, and the results keep the list's order); shows progress
 /// on stderr when `progress`: a bar on a terminal, a line per checker otherwise.
 pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
     run_checkers(&CHECKERS, profile, progress)
@@ -47,7 +60,7 @@ pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
 /// Runs only the checker that reports claim `id` and returns that claim's report; `None` for
 /// an id no checker reports (see [`claim_ids`]).
 pub fn run_one(id: &str, profile: Profile, progress: bool) -> Option<ClaimReport> {
-    let entry = CHECKERS.iter().find(|(_, ids, _)| ids.contains(&id))?;
+    let entry = CHECKERS.iter().find(|(_, ids, _, _)| ids.contains(&id))?;
     run_checkers(std::slice::from_ref(entry), profile, progress).into_iter().find(|r| r.id == id)
 }
 
@@ -60,14 +73,15 @@ fn run_checkers(checkers: &[Entry], profile: Profile, progress: bool) -> Vec<Cla
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} checkers done, running {msg}").expect("valid template"),
     );
+    let order = start_order(checkers);
     let next = AtomicUsize::new(0);
     let results: Vec<Mutex<Vec<ClaimReport>>> = checkers.iter().map(|_| Mutex::new(Vec::new())).collect();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(checkers.len());
     std::thread::scope(|scope| {
         for _ in 0..threads {
             scope.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::SeqCst);
-                let Some((name, _, check)) = checkers.get(i) else { break };
+                let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) else { break };
+                let (name, _, check, _) = &checkers[i];
                 bar.set_message(*name);
                 let start = std::time::Instant::now();
                 if plain_lines {
@@ -146,12 +160,14 @@ fn shown(v: Option<f64>, digits: usize) -> String {
     v.map_or("not computed (quick profile)".to_string(), |x| sig(x, digits))
 }
 
-/// A Theorem 2′ value: "none certified" for zero, "not computed" when absent.
-fn sound(v: Option<f64>, unit: &str) -> String {
+/// A Theorem 2′ value: the number, "none certified", "`search` failed", or "not computed" when
+/// absent.
+fn sound(v: Option<Computed<f64>>, unit: &str, search: &str) -> String {
     match v {
         None => "not computed (quick profile)".to_string(),
-        Some(0.0) => "none certified".to_string(),
-        Some(x) => format!("{}{unit}", sig(x, 4)),
+        Some(Computed::NoneCertified) => "none certified".to_string(),
+        Some(Computed::Failed) => format!("the {search} failed"),
+        Some(Computed::Certified(x)) => format!("{}{unit}", sig(x, 4)),
     }
 }
 
@@ -199,10 +215,7 @@ fn minimum_gain_rows(found: &Found) -> Vec<Vec<String>> {
 
 fn design_rows(found: &Found, corrected: Option<&CorrectedFindings>) -> Vec<Vec<String>> {
     let sound_at_mean = |n: usize| {
-        let k = match corrected.and_then(|f| f.design(n, paper::EXAMPLE1_BETA)) {
-            Some(None) => "the synthesis failed".into(),
-            k => sound(k.flatten(), " 1/s"),
-        };
+        let k = sound(corrected.and_then(|f| f.design(n, paper::EXAMPLE1_BETA)), " 1/s", "synthesis");
         format!("{k} at τ̄ = {} s", paper::EXAMPLE1_MEAN_DELAY)
     };
     let circles = paper::EXAMPLE1
@@ -264,15 +277,20 @@ fn interval_rows(found: &Found, corrected: Option<&CorrectedFindings>) -> Vec<Ve
         .map(|c| {
             let delta_max = found.theorem2_interval(c.n, c.designed_gain);
             let delta_prime = corrected.and_then(|f| f.interval(c.n, corrected_case_gain(c.n), mean));
-            let beta = match corrected.and_then(|f| f.rate(c.n, c.designed_gain, paper::EXAMPLE1_DELAYS)) {
-                Some(None) => "the max-rate search failed".into(),
-                beta => sound(beta.flatten(), " 1/s"),
-            };
+            let beta = sound(
+                corrected.and_then(|f| f.rate(c.n, c.designed_gain, paper::EXAMPLE1_DELAYS)),
+                " 1/s",
+                "max-rate search",
+            );
             vec![
                 format!("simulated δ of Example 1, N = {} ({lo}–{hi} s), inside Theorem 2's certified interval", c.n),
                 format!("{} s, implied certified", hi - lo),
                 format!("δ_max = {} s", shown(delta_max, 4)),
-                format!("δ′_max at τ̄ = {mean} s: {}; β certified on {lo}–{hi} s: {}", sound(delta_prime, " s"), beta),
+                format!(
+                    "δ′_max at τ̄ = {mean} s: {}; β certified on {lo}–{hi} s: {}",
+                    sound(delta_prime, " s", "δ′ search"),
+                    beta
+                ),
                 match delta_max {
                     Some(d) if d < hi - lo => {
                         "the paper's own simulation lies outside the interval its theorem certifies".into()
@@ -318,6 +336,16 @@ mod tests {
 
     fn row<'a>(table: &'a pfc_verify::Table, starts: &str) -> &'a [String] {
         table.rows.iter().find(|r| r[0].starts_with(starts)).expect("row present")
+    }
+
+    #[test]
+    fn checkers_start_costliest_first_and_each_exactly_once() {
+        let order = start_order(&CHECKERS);
+        let mut seen = order.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..CHECKERS.len()).collect::<Vec<_>>());
+        assert_eq!(CHECKERS[order[0]].0, "Figs 2, 3, 6");
+        assert!(order.windows(2).all(|w| CHECKERS[w[0]].3 >= CHECKERS[w[1]].3));
     }
 
     #[test]

@@ -6,7 +6,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::{
     certify_json, lmi_settings, max_delay, max_rate, synthesize, Algorithm, CertifyReport, DelayFrame, DesignProblem,
-    DesignReport, Formulation, Progress, RateReport, SearchOptions, Theorem, UpperEvidence,
+    DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem, UpperEvidence,
 };
 use pfc_models::Formation;
 use std::fmt::Write;
@@ -381,11 +381,17 @@ fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) -> String 
         }
     }
     .ok();
+    let up = &report.beta_upper;
+    let at = match &up.evidence {
+        RateEvidence::AtLeastNk => "β ≥ NK: proven infeasible analytically (Ω's leading block 2µ(β − NK)I ⪰ 0)".into(),
+        RateEvidence::Solved(e) => evidence_text(e),
+    };
     writeln!(
         o,
-        "  not proven {:.4e} 1/s (the first β whose certificate was not proven; NK = {:.4e})",
-        report.beta_upper,
-        report.n as f64 * report.k
+        "  bracket    [{}, {}) 1/s; at {} 1/s {at}",
+        report.beta_max.map_or("—".into(), num),
+        num(up.beta),
+        num(up.beta)
     )
     .ok();
     if let Some(c) = &report.check {

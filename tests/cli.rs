@@ -162,6 +162,14 @@ fn max_rate_prints_beta_max_and_theorem_2_prime_needs_an_interval() {
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let beta = r["beta_max"].as_f64().expect("Theorem 2′ certifies a small β here");
     assert!(beta > 0.0 && beta < 4.0 * 5e-4, "{beta}");
+    let upper = &r["beta_upper"];
+    let beta_upper = upper["beta"].as_f64().expect("the bracket's upper end");
+    assert!(beta < beta_upper && beta_upper <= 4.0 * 5e-4 * (1.0 + f64::EPSILON), "{upper}");
+    assert!(["at_least_nk", "solved"].contains(&upper["evidence"]["kind"].as_str().unwrap()), "{upper}");
+    let o = pfc(&["max-rate", "--n", "4", "--gain", "5e-4", "--tau-lo", "120", "--tau-hi", "180"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("bracket"), "{text}");
+    assert!(text.matches("infeasible").count() == text.matches("proven infeasible").count(), "{text}");
     let o = pfc(&["max-delay", "--n", "4", "--gain", "5e-3"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--tau-mean"));

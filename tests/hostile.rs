@@ -209,27 +209,31 @@ fn a_replay_header_in_another_pair_order_is_rejected() {
     refused(&pfc(&["simulate", "--scenario", &scenario, "--out", "never"]), "order of (9)", "swapped header");
 }
 
+/// A `fuzz` run whose property fails: Theorem 2's conclusion without the predictor (γ = 0).
+const FAILING_FUZZ: [&str; 15] = [
+    "fuzz",
+    "--property",
+    "theorem2",
+    "--theorem",
+    "paper",
+    "--gamma",
+    "0",
+    "--gain",
+    "5e-3",
+    "--delta",
+    "10",
+    "--budget",
+    "16",
+    "--dt",
+    "0.05",
+];
+
 #[test]
 fn fuzz_exits_with_code_1_when_its_property_fails_and_names_beta() {
     let dir = scratch("fuzz");
     let out = dir.join("out");
-    let args = [
-        "fuzz",
-        "--property",
-        "theorem2",
-        "--theorem",
-        "paper",
-        "--gamma",
-        "0",
-        "--gain",
-        "5e-3",
-        "--delta",
-        "10",
-        "--budget",
-        "16",
-    ];
-    let mut all = args.to_vec();
-    all.extend(["--dt", "0.05", "--out", out.to_str().unwrap()]);
+    let mut all = FAILING_FUZZ.to_vec();
+    all.extend(["--out", out.to_str().unwrap()]);
     let o = pfc(&all);
     assert_eq!(o.status.code(), Some(1), "γ = 0 must fail: {}", stderr(&o));
     assert!(stderr(&o).contains("failed"), "{}", stderr(&o));
@@ -275,26 +279,9 @@ fn a_replay_scenario_off_the_step_grid_is_refused_like_any_other() {
 fn replaying_a_fuzz_counterexample_prints_the_fuzzers_metric_bit_for_bit() {
     let dir = scratch("fuzz-replay");
     let out = dir.join("out");
-    let o = pfc(&[
-        "fuzz",
-        "--property",
-        "theorem2",
-        "--theorem",
-        "paper",
-        "--gamma",
-        "0",
-        "--gain",
-        "5e-3",
-        "--delta",
-        "10",
-        "--budget",
-        "16",
-        "--dt",
-        "0.05",
-        "--json",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let mut all = FAILING_FUZZ.to_vec();
+    all.extend(["--json", "--out", out.to_str().unwrap()]);
+    let o = pfc(&all);
     assert_eq!(o.status.code(), Some(1), "γ = 0 must fail: {}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
     let printed = v["outcome"]["counterexample"][1].as_f64().expect("the counterexample's decay rate");

@@ -28,7 +28,7 @@ use crate::lemma2::Lemma2;
 use crate::lmi_data::LmiData;
 use crate::omega::{omega, omega_size};
 use crate::omega_corrected::{omega_corrected, omega_corrected_size, CorrectedData};
-use crate::sdp::{Lmi, SdpProblem, Var};
+use crate::sdp::{Lmi, SdpProblem, SymVar, Var};
 use crate::theorem::Theorem;
 use nalgebra::{DMatrix, Vector2};
 use serde::{Deserialize, Serialize};
@@ -75,81 +75,57 @@ impl std::str::FromStr for Formulation {
     }
 }
 
-/// Index of a scalar decision variable of the system.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct VarId(pub usize);
-
-/// A symmetric matrix variable: its upper-triangle entries, row by row.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SymVars {
-    dim: usize,
-    ids: Vec<VarId>,
-}
-
-impl SymVars {
-    pub fn dim(&self) -> usize {
-        self.dim
-    }
-
-    /// The variable of entry (i, j) = entry (j, i).
-    pub fn entry(&self, i: usize, j: usize) -> VarId {
-        let (r, c) = if i <= j { (i, j) } else { (j, i) };
-        self.ids[r * self.dim - r * (r + 1) / 2 + c]
-    }
-
-    /// The matrix of values of this variable in `x`.
-    pub fn value(&self, x: &[f64]) -> DMatrix<f64> {
-        DMatrix::from_fn(self.dim, self.dim, |i, j| x[self.entry(i, j).0])
-    }
-}
-
 /// The decision variables of a formulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variables {
     /// µ of Theorem 2.
-    pub mu: VarId,
+    pub mu: Var,
     /// µ_1 … µ_{N−1}.
-    pub mus: Vec<VarId>,
+    pub mus: Vec<Var>,
     /// S_a, in the pair order of (9).
-    pub s: Vec<SymVars>,
+    pub s: Vec<SymVar>,
     /// S^λ_a of the lag channel, in the pair order of (9) (Theorem 2′ only).
-    pub s_lambda: Vec<SymVars>,
+    pub s_lambda: Vec<SymVar>,
     /// P_(j,i) (2×2) for the pairs with j > i (not in [`Formulation::Full`]). The reversed
     /// pair's matrix is `P_(i,j) = W_{ij} − P_(j,i)`: see [`Variables::pair_weight`].
-    pub p: Vec<SymVars>,
+    pub p: Vec<SymVar>,
     /// W_{ij} = P_(j,i) + P_(i,j) (2×2), one per unordered pair i < j: the edge weights of the
     /// Laplacian `Σ_a v_a'P_a v_a = Σ_{i<j} (φ_j − φ_i)'W_{ij}(φ_j − φ_i)`. Only these enter the
     /// Laplacian (or global) block, which halves the variables coupled there (a lossless,
     /// invertible change of variables).
-    pub w: Vec<SymVars>,
+    pub w: Vec<SymVar>,
     /// R_m (3×3 for Theorem 2, 2×2 for 2′, whose w_m = Ω_m has no ζ_m), one per agent (not in
     /// [`Formulation::Full`]).
-    pub r: Vec<SymVars>,
+    pub r: Vec<SymVar>,
     /// R_(k,m) (as R_m), one per pair, summing to R_m ([`Formulation::Decomposed`] only).
-    pub r_parts: Vec<SymVars>,
+    pub r_parts: Vec<SymVar>,
     /// R^λ_(k,m) (2×2), one per pair, summing to `x_m (2Nτ_hi)² I2` (Theorem 2′,
     /// [`Formulation::Decomposed`] only).
-    pub lambda_parts: Vec<SymVars>,
+    pub lambda_parts: Vec<SymVar>,
     /// T_m (2×2), one per agent (the split formulations only).
-    pub t: Vec<SymVars>,
+    pub t: Vec<SymVar>,
     /// The margin t: every block must satisfy `Q + tI ⪯ 0`.
-    pub margin: VarId,
+    pub margin: Var,
     pub count: usize,
 }
 
 struct Allocator(usize);
 
 impl Allocator {
-    fn scalar(&mut self) -> VarId {
+    fn scalar(&mut self) -> Var {
         self.0 += 1;
-        VarId(self.0 - 1)
+        Var(self.0 - 1)
     }
 
-    fn sym(&mut self, dim: usize) -> SymVars {
-        SymVars { dim, ids: (0..dim * (dim + 1) / 2).map(|_| self.scalar()).collect() }
+    /// The SDP's own layout ([`SymVar`]), so that variable `Var(i)` of the system is variable
+    /// `i` of [`LmiSystem::to_sdp`].
+    fn sym(&mut self, dim: usize) -> SymVar {
+        let v = SymVar::new(dim, self.0);
+        self.0 += v.vars().len();
+        v
     }
 
-    fn syms(&mut self, count: usize, dim: usize) -> Vec<SymVars> {
+    fn syms(&mut self, count: usize, dim: usize) -> Vec<SymVar> {
         (0..count).map(|_| self.sym(dim)).collect()
     }
 }
@@ -179,7 +155,7 @@ impl Variables {
 
     /// `P_a` of pair a = (j, i) as a combination of variables: `P_(j,i)` if j > i, else
     /// `W_{ji} − P_(i,j)`.
-    fn pair_weight(&self, (j, i): (usize, usize)) -> Vec<(&SymVars, f64)> {
+    fn pair_weight(&self, (j, i): (usize, usize)) -> Vec<(&SymVar, f64)> {
         let e = edge_index(i.min(j), i.max(j));
         if j > i {
             vec![(&self.p[e], 1.0)]
@@ -199,11 +175,11 @@ impl Variables {
 
     /// The theorem's multipliers `(µ, µ_i, S_a[, S^λ_a])` read from a solution vector.
     pub fn multipliers(&self, x: &[f64]) -> Multipliers {
-        let two_by_two = |list: &[SymVars]| {
+        let two_by_two = |list: &[SymVar]| {
             list.iter()
                 .map(|s| {
-                    let v = s.value(x);
-                    [[v[(0, 0)], v[(0, 1)]], [v[(1, 0)], v[(1, 1)]]]
+                    let v = |i, j| x[s.entry(i, j).0];
+                    [[v(0, 0), v(0, 1)], [v(1, 0), v(1, 1)]]
                 })
                 .collect()
         };
@@ -219,11 +195,11 @@ impl Variables {
 #[derive(Debug, Clone, Copy)]
 enum Weight {
     One,
-    Var(VarId),
+    Var(Var),
 }
 
 impl Weight {
-    fn var(self) -> Option<VarId> {
+    fn var(self) -> Option<Var> {
         match self {
             Weight::One => None,
             Weight::Var(v) => Some(v),
@@ -279,7 +255,7 @@ fn select(offset: usize, len: usize) -> Vec<Row> {
 pub struct Entry {
     pub row: usize,
     pub col: usize,
-    pub var: Option<VarId>,
+    pub var: Option<Var>,
     pub coef: f64,
 }
 
@@ -288,11 +264,11 @@ pub struct Entry {
 pub struct Block {
     pub kind: BlockKind,
     pub dim: usize,
-    entries: BTreeMap<(usize, usize, Option<VarId>), f64>,
+    entries: BTreeMap<(usize, usize, Option<Var>), f64>,
 }
 
 impl Block {
-    fn new(kind: BlockKind, dim: usize, margin: VarId) -> Self {
+    fn new(kind: BlockKind, dim: usize, margin: Var) -> Self {
         let mut b = Self { kind, dim, entries: BTreeMap::new() };
         for p in 0..dim {
             b.add_outer(&vec![(p, 1.0)], &vec![(p, 1.0)], Some(margin), 1.0);
@@ -306,7 +282,7 @@ impl Block {
     }
 
     /// `x'Qx += coef · var · (f·x)(g·x)`.
-    fn add_outer(&mut self, f: &Row, g: &Row, var: Option<VarId>, coef: f64) {
+    fn add_outer(&mut self, f: &Row, g: &Row, var: Option<Var>, coef: f64) {
         for &(p, fp) in f {
             for &(q, gq) in g {
                 let c = coef * fp * gq;
@@ -317,12 +293,12 @@ impl Block {
     }
 
     /// `x'Qx += coef · (Fx)'V(Gx)` for a symmetric matrix variable V.
-    fn add_sym_form(&mut self, f: &[Row], v: &SymVars, g: &[Row], coef: f64) {
+    fn add_sym_form(&mut self, f: &[Row], v: &SymVar, g: &[Row], coef: f64) {
         self.add_sym_combination(f, &[(v, 1.0)], g, coef);
     }
 
     /// `x'Qx += coef · (Fx)'(Σ c_k V_k)(Gx)` for symmetric matrix variables V_k.
-    fn add_sym_combination(&mut self, f: &[Row], v: &[(&SymVars, f64)], g: &[Row], coef: f64) {
+    fn add_sym_combination(&mut self, f: &[Row], v: &[(&SymVar, f64)], g: &[Row], coef: f64) {
         for (a, fa) in f.iter().enumerate() {
             for (b, gb) in g.iter().enumerate() {
                 for &(vk, ck) in v {
@@ -356,7 +332,7 @@ impl Block {
 /// A linear equality `Σ coef·x = rhs`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Equality {
-    pub terms: Vec<(VarId, f64)>,
+    pub terms: Vec<(Var, f64)>,
     pub rhs: f64,
 }
 
@@ -516,26 +492,27 @@ impl LmiSystem {
 
 impl LmiSystem {
     /// The SDP: every block as `−(Q + tI) ⪰ 0`, the equalities, µ ≥ 0, maximise t.
-    /// Variable `VarId(i)` becomes `Var(i)`.
+    /// Variable `Var(i)` of the system is variable `i` of the SDP.
     pub fn to_sdp(&self) -> SdpProblem {
         let mut problem = SdpProblem::new();
-        let vars: Vec<Var> = (0..self.vars.count).map(|_| problem.add_var()).collect();
+        for _ in 0..self.vars.count {
+            problem.add_var();
+        }
         for block in &self.blocks {
             let mut lmi = Lmi::new(block.dim);
             for e in block.entries() {
                 match e.var {
                     None => lmi.constant(e.row, e.col, -e.coef),
-                    Some(v) => lmi.term(e.row, e.col, vars[v.0], -e.coef),
+                    Some(v) => lmi.term(e.row, e.col, v, -e.coef),
                 }
             }
             problem.add_psd(lmi);
         }
         for eq in &self.equalities {
-            let terms: Vec<(Var, f64)> = eq.terms.iter().map(|&(v, c)| (vars[v.0], c)).collect();
-            problem.add_eq(&terms, eq.rhs);
+            problem.add_eq(&eq.terms, eq.rhs);
         }
-        problem.add_le(&[(vars[self.vars.mu.0], -1.0)], 0.0);
-        problem.minimize(&[(vars[self.vars.margin.0], -1.0)]);
+        problem.add_le(&[(self.vars.mu, -1.0)], 0.0);
+        problem.minimize(&[(self.vars.margin, -1.0)]);
         problem
     }
 }
@@ -647,7 +624,7 @@ fn lambda_arrow_sums(co: &Coefficients, vars: &Variables) -> Vec<Equality> {
     let mut out = Vec::new();
     for m in 0..n {
         for (i, j) in [(0, 0), (0, 1), (1, 1)] {
-            let mut terms: Vec<(VarId, f64)> =
+            let mut terms: Vec<(Var, f64)> =
                 others(n, m).map(|k| (vars.lambda_parts[pairs.index(k, m)].entry(i, j), 1.0)).collect();
             let diagonal = i == j;
             let rhs = match (diagonal, vars.weight(m)) {
@@ -743,7 +720,7 @@ fn full_block(data: &LmiData, vars: &Variables) -> Result<Block> {
     let constant = at(&zero);
     let size = if corrected { omega_corrected_size(n) } else { omega_size(n) };
     let mut b = Block::new(BlockKind::Omega, size, vars.margin);
-    let mut add = |matrix: &DMatrix<f64>, var: Option<VarId>| {
+    let mut add = |matrix: &DMatrix<f64>, var: Option<Var>| {
         for c in 0..matrix.ncols() {
             for r in 0..=c {
                 if matrix[(r, c)] != 0.0 {
@@ -753,7 +730,7 @@ fn full_block(data: &LmiData, vars: &Variables) -> Result<Block> {
         }
     };
     add(&constant, None);
-    let mut unit = |set: &dyn Fn(&mut Multipliers), var: VarId| {
+    let mut unit = |set: &dyn Fn(&mut Multipliers), var: Var| {
         let mut m = zero.clone();
         set(&mut m);
         add(&(at(&m) - &constant), Some(var));

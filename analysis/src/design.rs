@@ -10,7 +10,7 @@ use crate::sdp::SdpSettings;
 use crate::search::Decision;
 use crate::search::{
     algorithm1_printed, algorithm2_fast, algorithm2_printed, max_delay_fast, Algorithm, DelayGuess, DelaySearch,
-    FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop, UpperEnd,
+    FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop, UpperEnd, UpperEvidence,
 };
 use crate::theorem::Theorem;
 use crate::theorem2::{certify, decide, LmiData};
@@ -314,13 +314,54 @@ pub struct RateReport {
     /// The largest β (1/s) with a rigorously checked certificate; `None` if not even β = 0 is
     /// certified.
     pub beta_max: Option<f64>,
-    /// The smallest β tried whose certificate was not proven (β_max lies in
-    /// `[beta_max, beta_upper)`); NK at most, where the LMI's leading block is singular.
-    pub beta_upper: f64,
+    /// The upper end of the bracket `[beta_max, beta_upper)`: the smallest β tried whose
+    /// certificate was not proven, with what is known there.
+    pub beta_upper: RateUpperEnd,
     pub lmi_solves: usize,
     pub certificate: Option<Certificate>,
     pub check: Option<Check>,
     pub time_s: f64,
+}
+
+/// The upper end of a β bracket, with its evidence.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RateUpperEnd {
+    /// β (1/s).
+    pub beta: f64,
+    /// What is known at β.
+    pub evidence: RateEvidence,
+}
+
+/// What is known at the upper end of a β bracket.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum RateEvidence {
+    /// β ≥ NK exactly: Ω's (and Ω′'s) leading block `2µ(β − NK)I` is positive semidefinite for
+    /// every µ ≥ 0, so no certificate exists (docs/lmi-infeasibility.md §4). Not solved.
+    AtLeastNk,
+    /// The solve at β: proven infeasible (a checked dual bound) or not proven (why).
+    Solved(UpperEvidence),
+}
+
+impl RateEvidence {
+    /// Whether no certificate exists at the bracket's upper end.
+    pub fn is_proven_infeasible(&self) -> bool {
+        match self {
+            RateEvidence::AtLeastNk => true,
+            RateEvidence::Solved(e) => e.is_proven_infeasible(),
+        }
+    }
+}
+
+/// The smallest float β with `β ≥ NK` exactly: `fl(N·K)`, or the next float up when the
+/// rounding went down (decided exactly by one fused multiply-add).
+fn nk_ceiling(n: usize, k: f64) -> f64 {
+    let nk = n as f64 * k;
+    if (n as f64).mul_add(k, -nk) > 0.0 {
+        nk.next_up()
+    } else {
+        nk
+    }
 }
 
 /// The largest β that `theorem` certifies for gain K on `[τ_lo, τ_hi]`: bisection on
@@ -353,7 +394,7 @@ pub fn max_rate(
     }
     let problem =
         DesignProblem::new(formation.clone(), 0.0, h)?.with_theorem(theorem, Some(DelayFrame::TauLo(tau_lo)))?;
-    let ceiling = formation.n() as f64 * k;
+    let ceiling = nk_ceiling(formation.n(), k);
     let mut solves = 0;
     let mut decide_at = |beta: f64| -> Result<Decision> {
         let data = DesignProblem { beta, ..problem.clone() }
@@ -366,22 +407,24 @@ pub fn max_rate(
     };
     let mut best: Option<(f64, Decision)> = None;
     let first = decide_at(0.0)?;
-    let mut upper = ceiling;
-    if first.is_proven_feasible() {
-        best = Some((0.0, first));
-        let mut lower = 0.0;
-        while upper - lower > rate_tolerance * ceiling {
-            let mid = 0.5 * (lower + upper);
-            let d = decide_at(mid)?;
-            if d.is_proven_feasible() {
-                lower = mid;
-                best = Some((mid, d));
-            } else {
-                upper = mid;
+    let mut upper = RateUpperEnd { beta: ceiling, evidence: RateEvidence::AtLeastNk };
+    match first.outcome.upper_evidence() {
+        Some(evidence) => upper = RateUpperEnd { beta: 0.0, evidence: RateEvidence::Solved(evidence) },
+        None => {
+            best = Some((0.0, first));
+            let mut lower = 0.0;
+            while upper.beta - lower > rate_tolerance * ceiling {
+                let mid = 0.5 * (lower + upper.beta);
+                let d = decide_at(mid)?;
+                match d.outcome.upper_evidence() {
+                    Some(evidence) => upper = RateUpperEnd { beta: mid, evidence: RateEvidence::Solved(evidence) },
+                    None => {
+                        lower = mid;
+                        best = Some((mid, d));
+                    }
+                }
             }
         }
-    } else {
-        upper = 0.0;
     }
     let certificate = best.as_ref().and_then(|(_, d)| d.certificate().cloned());
     let check = certificate.as_ref().map(|c| certify(c, true)).transpose()?;

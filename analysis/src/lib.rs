@@ -46,7 +46,7 @@ pub use check::Check;
 pub use decomposition::Formulation;
 pub use design::{
     certify_json, lmi_settings, max_delay, max_rate, synthesize, CertifyReport, DelayFrame, DesignProblem,
-    DesignReport, RateReport, SearchOptions,
+    DesignReport, RateEvidence, RateReport, RateUpperEnd, SearchOptions,
 };
 pub use error::{AnalysisError, Result};
 pub use lemma2::{Lemma2, PerpConvention};

@@ -174,7 +174,7 @@ impl ReplayTable {
 /// How the delays vary in time, one function per ordered pair.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "pattern", rename_all = "snake_case", deny_unknown_fields)]
-pub enum DelayPattern {
+pub enum DelayPattern<R = ReplayTable> {
     /// One delay for every pair.
     Constant {
         /// τ (s), within the bounds.
@@ -199,17 +199,35 @@ pub enum DelayPattern {
         /// The time at each bound (s).
         half_period: f64,
         /// `Some`: each pair gets a seeded random phase; `None`: all switch together.
+        #[serde(default)]
         seed: Option<u64>,
     },
     /// `τ̄ + (δ/2) sin(2π t / period + φ_a)` with seeded phases φ_a.
     Sinusoid {
         /// The period (s).
         period: f64,
-        /// The seed of the phases.
+        /// The seed of the phases (default 0).
+        #[serde(default)]
         seed: u64,
     },
-    /// Recorded samples, zero-order hold.
-    Replay(ReplayTable),
+    /// Recorded samples, zero-order hold: the table, or in a scenario file the CSV's name
+    /// ([`crate::scenario::ReplayFile`]).
+    Replay(R),
+}
+
+impl<R> DelayPattern<R> {
+    /// The same pattern with the replay payload mapped by `f` (e.g. a file name read into a
+    /// table); the other patterns are unchanged.
+    pub fn map_replay<S>(self, f: impl FnOnce(R) -> Result<S>) -> Result<DelayPattern<S>> {
+        Ok(match self {
+            Self::Constant { tau } => DelayPattern::Constant { tau },
+            Self::PerPair { taus } => DelayPattern::PerPair { taus },
+            Self::Random { seed, dwell } => DelayPattern::Random { seed, dwell },
+            Self::Square { half_period, seed } => DelayPattern::Square { half_period, seed },
+            Self::Sinusoid { period, seed } => DelayPattern::Sinusoid { period, seed },
+            Self::Replay(r) => DelayPattern::Replay(f(r)?),
+        })
+    }
 }
 
 /// Guards `floor(t / T)` against `t = n·T` landing a rounding error below an integer.

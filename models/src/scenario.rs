@@ -19,7 +19,7 @@
 //! convention = "corrected"   # or "printed"
 //! # tau_lo, tau_hi: the predictor's bounds; default: the delay bounds below
 //! [delay]                # pattern = "constant" (tau) | "per_pair" (taus) | "random" (seed, dwell)
-//! lo = 120.0             #   | "square" (half_period, seed?) | "sinusoid" (period, seed) | "replay" (file)
+//! lo = 120.0             #   | "square" (half_period, seed?) | "sinusoid" (period, seed?) | "replay" (file)
 //! hi = 180.0
 //! pattern = "random"
 //! seed = 7
@@ -67,58 +67,69 @@ pub struct ScenarioFile {
     pub simulation: SimulationSpec,
 }
 
-/// `[formation]`: `kind` = `circle` (n, radius) | `points` (points) | `twelve`.
+/// `[formation]`, tagged by `kind`: `circle` (n, radius) | `points` (points) | `twelve`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FormationSpec {
-    /// `circle`, `points` or `twelve`.
-    pub kind: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `circle`: the number of agents.
-    pub n: Option<usize>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `circle`: the radius (m).
-    pub radius: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
-    /// For `points`: the target points `c_i`.
-    pub points: Option<Vec<[f64; 2]>>,
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FormationSpec {
+    /// A regular polygon.
+    Circle {
+        /// The number of agents.
+        n: usize,
+        /// The radius (m).
+        radius: f64,
+    },
+    /// Given target points.
+    Points {
+        /// The target points `c_i`.
+        #[serde(deserialize_with = "strict_pairs")]
+        points: Vec<[f64; 2]>,
+    },
+    /// Example 2's twelve-agent shape (no further keys).
+    Twelve {},
 }
 
-/// `[frames]`: `kind` = `identity` | `given` (angles) | `seeded` (seed).
+/// `[frames]`, tagged by `kind`: `identity` | `given` (angles) | `seeded` (seed).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FramesSpec {
-    /// `identity`, `given` or `seeded`.
-    pub kind: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `given`: θ_i in radians, one per agent.
-    pub angles: Option<Vec<f64>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `seeded`: the seed of uniformly drawn angles.
-    pub seed: Option<u64>,
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FramesSpec {
+    /// Every local frame is the global one.
+    Identity {},
+    /// Given angles.
+    Given {
+        /// θ_i in radians, one per agent.
+        angles: Vec<f64>,
+    },
+    /// Uniformly drawn angles.
+    Seeded {
+        /// The seed of the draws.
+        seed: u64,
+    },
 }
 
 impl Default for FramesSpec {
     fn default() -> Self {
-        Self { kind: "identity".into(), angles: None, seed: None }
+        Self::Identity {}
     }
 }
 
-/// `[initial]`: `kind` = `paper` (seed, d_max: the paper's random start) | `points` (points).
+/// `[initial]`, tagged by `kind`: `paper` (seed, d_max: the paper's random start) | `points` (points).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct InitialSpec {
-    /// `paper` or `points`.
-    pub kind: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `paper`: the seed.
-    pub seed: Option<u64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `paper`: D_max (m), the largest distance between agents.
-    pub d_max: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
-    /// For `points`: `q_i(0)`.
-    pub points: Option<Vec<[f64; 2]>>,
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum InitialSpec {
+    /// The paper's random start `q_i(0) = d_max (Θ − ½)`.
+    Paper {
+        /// The seed.
+        seed: u64,
+        /// D_max (m), the largest distance between agents (default 15).
+        #[serde(default = "default_d_max")]
+        d_max: f64,
+    },
+    /// Given positions.
+    Points {
+        /// `q_i(0)`.
+        #[serde(deserialize_with = "strict_pairs")]
+        points: Vec<[f64; 2]>,
+    },
 }
 
 /// `[controller]`: the gain, γ, the c⊥ convention, and the bounds the predictor uses (default:
@@ -141,37 +152,37 @@ pub struct ControllerSpec {
     pub tau_hi: Option<f64>,
 }
 
-/// `[delay]`: the bounds and a pattern (module docs) with the fields that pattern needs.
+/// `[delay]`: the bounds beside a [`DelayPattern`] tagged by `pattern` (module docs), whose
+/// `replay` names a CSV file instead of holding the table. Keys the pattern does not use are
+/// refused.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct DelaySpec {
     /// τ_lo (s).
     pub lo: f64,
     /// τ_hi (s).
     pub hi: f64,
-    /// `constant`, `per_pair`, `random`, `square`, `sinusoid` or `replay`.
-    pub pattern: String,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `constant`: τ (s).
-    pub tau: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `per_pair`: one τ per ordered pair, in the order of (9).
-    pub taus: Option<Vec<f64>>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `random`, `sinusoid` and `square` (optional): the seed.
-    pub seed: Option<u64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `random`: the time between switches (s).
-    pub dwell: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `square`: the time at each bound (s).
-    pub half_period: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    /// For `sinusoid`: the period (s).
-    pub period: Option<f64>,
-    /// For `replay`: a CSV file, relative to the scenario file.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub file: Option<String>,
+    /// The pattern and its keys.
+    #[serde(flatten)]
+    pub pattern: DelayPattern<ReplayFile>,
+}
+
+/// A `replay` pattern's file: a CSV, relative to the scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReplayFile {
+    /// The path, relative to the scenario file's folder.
+    pub file: String,
+}
+
+/// `[simulation]` `history`: what the agents did before t = 0.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HistoryKind {
+    /// `q(s) = q(0)`, `u(s) = 0` for s < 0.
+    #[default]
+    Rest,
+    /// Constant velocities (the `velocities` key) for s < 0.
+    ConstantVelocity,
 }
 
 /// `[simulation]`.
@@ -182,10 +193,10 @@ pub struct SimulationSpec {
     pub duration: f64,
     /// The step (s).
     pub dt: f64,
-    #[serde(default = "default_history")]
-    /// `rest` (q(s) = q(0), u(s) = 0 for s < 0) or `constant_velocity` (velocities).
-    pub history: String,
-    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs")]
+    #[serde(default)]
+    /// `rest` (default) or `constant_velocity` (with `velocities`).
+    pub history: HistoryKind,
+    #[serde(default, skip_serializing_if = "Option::is_none", deserialize_with = "strict_pairs_opt")]
     /// For `constant_velocity`: `v_i`, one per agent.
     pub velocities: Option<Vec<[f64; 2]>>,
     #[serde(default = "default_every")]
@@ -195,7 +206,7 @@ pub struct SimulationSpec {
 
 /// `[[x, y], …]` with exactly two numbers per vector, in TOML as in JSON (serde's `[f64; 2]`
 /// would silently drop extra elements in TOML).
-fn strict_pairs<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<Vec<[f64; 2]>>, D::Error> {
+fn strict_pairs<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Vec<[f64; 2]>, D::Error> {
     let rows: Vec<Vec<f64>> = Vec::deserialize(d)?;
     rows.iter()
         .enumerate()
@@ -207,8 +218,12 @@ fn strict_pairs<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<O
                 r.len()
             ))),
         })
-        .collect::<std::result::Result<Vec<_>, _>>()
-        .map(Some)
+        .collect()
+}
+
+/// [`strict_pairs`] for an optional key.
+fn strict_pairs_opt<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<Vec<[f64; 2]>>, D::Error> {
+    strict_pairs(d).map(Some)
 }
 
 /// The largest scenario file read, in bytes.
@@ -288,8 +303,8 @@ pub fn check_name(name: &str) -> Result<()> {
     Ok(())
 }
 
-fn default_history() -> String {
-    "rest".into()
+fn default_d_max() -> f64 {
+    15.0
 }
 
 fn default_every() -> usize {
@@ -315,67 +330,37 @@ fn err(msg: impl Into<String>) -> ModelError {
     ModelError::Scenario(msg.into())
 }
 
-fn need<T: Clone>(v: &Option<T>, key: &str, section: &str, kind: &str) -> Result<T> {
-    v.clone().ok_or_else(|| err(format!("[{section}] kind/pattern \"{kind}\" needs the key `{key}`")))
-}
-
-/// Rejects keys that the chosen kind does not use, so that a typo never goes unnoticed.
-fn only(section: &str, kind: &str, present: &[(&str, bool)], allowed: &[&str]) -> Result<()> {
-    for (key, is_set) in present {
-        if *is_set && !allowed.contains(key) {
-            return Err(err(format!("[{section}] key `{key}` has no meaning for \"{kind}\"")));
-        }
-    }
-    Ok(())
-}
-
 fn to_vecs(points: &[[f64; 2]]) -> Vec<Vec2> {
     points.iter().map(|p| Vec2::new(p[0], p[1])).collect()
 }
 
 impl FormationSpec {
-    /// The formation. Errors: a missing or stray field for the kind, an unknown kind, bad points.
+    /// The formation. Errors: bad points or a circle of fewer than two agents.
     pub fn build(&self) -> Result<Formation> {
-        let present = [("n", self.n.is_some()), ("radius", self.radius.is_some()), ("points", self.points.is_some())];
-        match self.kind.as_str() {
-            "circle" => {
-                only("formation", "circle", &present, &["n", "radius"])?;
-                Formation::circle(
-                    need(&self.n, "n", "formation", "circle")?,
-                    need(&self.radius, "radius", "formation", "circle")?,
-                )
-            }
-            "points" => {
-                only("formation", "points", &present, &["points"])?;
-                Formation::from_points(to_vecs(&need(&self.points, "points", "formation", "points")?))
-            }
-            "twelve" => {
-                only("formation", "twelve", &present, &[])?;
-                Ok(Formation::twelve())
-            }
-            other => Err(err(format!("[formation] unknown kind \"{other}\" (use circle, points or twelve)"))),
+        match self {
+            Self::Circle { n, radius } => Formation::circle(*n, *radius),
+            Self::Points { points } => Formation::from_points(to_vecs(points)),
+            Self::Twelve {} => Ok(Formation::twelve()),
+        }
+    }
+
+    /// The number of agents, before anything is built.
+    pub fn agents(&self) -> usize {
+        match self {
+            Self::Circle { n, .. } => *n,
+            Self::Points { points } => points.len(),
+            Self::Twelve {} => 12,
         }
     }
 }
 
 impl FramesSpec {
-    /// The frames of `n` agents. Errors: a missing or stray field, an unknown kind, a wrong count.
+    /// The frames of `n` agents. Errors: a wrong count of angles.
     pub fn build(&self, n: usize) -> Result<Frames> {
-        let present = [("angles", self.angles.is_some()), ("seed", self.seed.is_some())];
-        let frames = match self.kind.as_str() {
-            "identity" => {
-                only("frames", "identity", &present, &[])?;
-                Frames::identity(n)
-            }
-            "given" => {
-                only("frames", "given", &present, &["angles"])?;
-                Frames::given(need(&self.angles, "angles", "frames", "given")?)?
-            }
-            "seeded" => {
-                only("frames", "seeded", &present, &["seed"])?;
-                Frames::seeded(n, need(&self.seed, "seed", "frames", "seeded")?)
-            }
-            other => return Err(err(format!("[frames] unknown kind \"{other}\" (use identity, given or seeded)"))),
+        let frames = match self {
+            Self::Identity {} => Frames::identity(n),
+            Self::Given { angles } => Frames::given(angles.clone())?,
+            Self::Seeded { seed } => Frames::seeded(n, *seed),
         };
         frames.check_len(n)?;
         Ok(frames)
@@ -383,20 +368,11 @@ impl FramesSpec {
 }
 
 impl InitialSpec {
-    /// `q_i(0)` of `n` agents. Errors: a missing or stray field, an unknown kind, a wrong count.
+    /// `q_i(0)` of `n` agents. Errors: a bad `d_max`, a wrong count of points.
     pub fn build(&self, n: usize) -> Result<Vec<Vec2>> {
-        let present =
-            [("seed", self.seed.is_some()), ("d_max", self.d_max.is_some()), ("points", self.points.is_some())];
-        match self.kind.as_str() {
-            "paper" => {
-                only("initial", "paper", &present, &["seed", "d_max"])?;
-                paper_random(n, self.d_max.unwrap_or(15.0), need(&self.seed, "seed", "initial", "paper")?)
-            }
-            "points" => {
-                only("initial", "points", &present, &["points"])?;
-                Ok(to_vecs(&need(&self.points, "points", "initial", "points")?))
-            }
-            other => Err(err(format!("[initial] unknown kind \"{other}\" (use paper or points)"))),
+        match self {
+            Self::Paper { seed, d_max } => paper_random(n, *d_max, *seed),
+            Self::Points { points } => Ok(to_vecs(points)),
         }
     }
 }
@@ -404,75 +380,17 @@ impl InitialSpec {
 impl DelaySpec {
     /// A `replay` section: delays read from `file` (relative to the scenario file).
     pub fn replay(bounds: DelayBounds, file: &str) -> Self {
-        Self {
-            lo: bounds.lo(),
-            hi: bounds.hi(),
-            pattern: "replay".into(),
-            tau: None,
-            taus: None,
-            seed: None,
-            dwell: None,
-            half_period: None,
-            period: None,
-            file: Some(file.into()),
-        }
+        Self { lo: bounds.lo(), hi: bounds.hi(), pattern: DelayPattern::Replay(ReplayFile { file: file.into() }) }
     }
 
-    /// The delay bounds and pattern; `base` is the scenario file's folder (for `replay`).
+    /// The delay bounds and pattern, with a replay file read; `base` is the scenario file's
+    /// folder (for `replay`).
     pub fn build(&self, pairs: usize, base: &Path) -> Result<(DelayBounds, DelayPattern)> {
         let bounds = DelayBounds::new(self.lo, self.hi)?;
-        let present = [
-            ("tau", self.tau.is_some()),
-            ("taus", self.taus.is_some()),
-            ("seed", self.seed.is_some()),
-            ("dwell", self.dwell.is_some()),
-            ("half_period", self.half_period.is_some()),
-            ("period", self.period.is_some()),
-            ("file", self.file.is_some()),
-        ];
-        let kind = self.pattern.as_str();
-        let pattern = match kind {
-            "constant" => {
-                only("delay", kind, &present, &["tau"])?;
-                DelayPattern::Constant { tau: need(&self.tau, "tau", "delay", kind)? }
-            }
-            "per_pair" => {
-                only("delay", kind, &present, &["taus"])?;
-                DelayPattern::PerPair { taus: need(&self.taus, "taus", "delay", kind)? }
-            }
-            "random" => {
-                only("delay", kind, &present, &["seed", "dwell"])?;
-                DelayPattern::Random {
-                    seed: need(&self.seed, "seed", "delay", kind)?,
-                    dwell: need(&self.dwell, "dwell", "delay", kind)?,
-                }
-            }
-            "square" => {
-                only("delay", kind, &present, &["half_period", "seed"])?;
-                DelayPattern::Square {
-                    half_period: need(&self.half_period, "half_period", "delay", kind)?,
-                    seed: self.seed,
-                }
-            }
-            "sinusoid" => {
-                only("delay", kind, &present, &["period", "seed"])?;
-                DelayPattern::Sinusoid {
-                    period: need(&self.period, "period", "delay", kind)?,
-                    seed: self.seed.unwrap_or(0),
-                }
-            }
-            "replay" => {
-                only("delay", kind, &present, &["file"])?;
-                let path = base.join(need(&self.file, "file", "delay", kind)?);
-                let text = read_capped(&path, MAX_REPLAY_BYTES, "[delay] replay file")?;
-                DelayPattern::Replay(ReplayTable::from_csv(&text, pairs)?)
-            }
-            other => {
-                return Err(err(format!(
-                    "[delay] unknown pattern \"{other}\" (use constant, per_pair, random, square, sinusoid or replay)"
-                )))
-            }
-        };
+        let pattern = self.pattern.clone().map_replay(|r| {
+            let text = read_capped(&base.join(&r.file), MAX_REPLAY_BYTES, "[delay] replay file")?;
+            ReplayTable::from_csv(&text, pairs)
+        })?;
         pattern.validate(&bounds, pairs)?;
         Ok((bounds, pattern))
     }
@@ -493,15 +411,6 @@ impl ScenarioFile {
         toml::to_string(self).expect("a scenario always serialises")
     }
 
-    /// The number of agents the formation section asks for, before anything is built.
-    fn agents(&self) -> usize {
-        match self.formation.kind.as_str() {
-            "twelve" => 12,
-            "points" => self.formation.points.as_ref().map_or(0, Vec::len),
-            _ => self.formation.n.unwrap_or(0),
-        }
-    }
-
     /// Refuses, before allocating anything, a run whose memory estimate is above the limit
     /// ([`crate::sim::memory_limit_mib`]) and a `dt` that does not divide `duration` (replay
     /// scenarios included: the fuzzer rounds its run lengths up to the step grid).
@@ -511,7 +420,7 @@ impl ScenarioFile {
         positive("duration", s.duration)?;
         crate::sim::check_step_grid(s.duration, s.dt)?;
         let steps = (s.duration / s.dt).round();
-        let n = self.agents();
+        let n = self.formation.agents();
         let estimate = crate::sim::memory_estimate(n, steps, false, s.output_every);
         crate::sim::check_memory(
             estimate,
@@ -535,21 +444,14 @@ impl ScenarioFile {
         let predictor = DelayBounds::new(c.tau_lo.unwrap_or(bounds.lo()), c.tau_hi.unwrap_or(bounds.hi()))?;
         let controller = Controller::new(c.gain, c.gamma, c.convention, predictor)?;
         let s = &self.simulation;
-        let history = match s.history.as_str() {
-            "rest" => {
-                if s.velocities.is_some() {
-                    return Err(err("[simulation] `velocities` needs history = \"constant_velocity\""));
-                }
-                InitialHistory::AtRest
+        let history = match (s.history, &s.velocities) {
+            (HistoryKind::Rest, None) => InitialHistory::AtRest,
+            (HistoryKind::Rest, Some(_)) => {
+                return Err(err("[simulation] `velocities` needs history = \"constant_velocity\""))
             }
-            "constant_velocity" => InitialHistory::ConstantVelocity(to_vecs(&need(
-                &s.velocities,
-                "velocities",
-                "simulation",
-                "constant_velocity",
-            )?)),
-            other => {
-                return Err(err(format!("[simulation] unknown history \"{other}\" (use rest or constant_velocity)")))
+            (HistoryKind::ConstantVelocity, Some(v)) => InitialHistory::ConstantVelocity(to_vecs(v)),
+            (HistoryKind::ConstantVelocity, None) => {
+                return Err(err("[simulation] history = \"constant_velocity\" needs the key `velocities`"))
             }
         };
         if s.output_every == 0 {
@@ -620,8 +522,14 @@ dt = 0.01
         let typo = GOOD.replace("dwell = 2.0", "dwel = 2.0");
         assert!(ScenarioFile::parse(&typo).unwrap_err().to_string().contains("dwel"));
         let misplaced = GOOD.replace("dwell = 2.0", "dwell = 2.0\ntau = 150.0");
-        let e = ScenarioFile::parse(&misplaced).unwrap().build(Path::new(".")).unwrap_err();
+        let e = ScenarioFile::parse(&misplaced).unwrap_err();
         assert!(e.to_string().contains("`tau`"), "{e}");
+        let stray = GOOD.replace("kind = \"circle\"\nn = 4\nradius = 6.0", "kind = \"twelve\"\nn = 4");
+        let e = ScenarioFile::parse(&stray).unwrap_err();
+        assert!(e.to_string().contains("`n`"), "{e}");
+        let missing = GOOD.replace("dwell = 2.0", "");
+        let e = ScenarioFile::parse(&missing).unwrap_err();
+        assert!(e.to_string().contains("`dwell`"), "{e}");
     }
 
     #[test]

@@ -14,17 +14,17 @@
 //! K ≤ β/N, proven two ways (`docs/lmi-infeasibility.md` §4): analytically — the pair block's
 //! (e,e) entry of the decomposed system is `(2µβ − 2µKN)I + K²N²S_a` and its arrow block's
 //! (ω,ω) entry is `−S_a`, so with µ ≥ 0 no choice makes both negative definite (Ω's own leading
-//! block is `2µ(β − NK)I`); and by the solver — a dual bound checked in ball arithmetic at the
-//! δ search's probes, which proves that no multipliers of the solved system below its radius R
-//! make every block negative definite. Each K is labelled proven infeasible only with such a
+//! block is `2µ(β − NK)I`); and by the solver — two solves: one at the δ search's floor
+//! (no certificate may pass), one at δ = 1 s whose dual bound, checked in ball arithmetic, proves
+//! that no multipliers of the solved system below its radius R make every block negative
+//! definite. Each K is labelled proven infeasible only with such a
 //! proof, and inconclusive otherwise, with the reason.
 
 use crate::verdict::{sig, ClaimReport, Profile, Table, Verdict};
 use pfc_analysis::sdp::SdpSettings;
 use pfc_analysis::theorem2::{certify, decide};
 use pfc_analysis::{
-    lmi_settings, max_delay, Certificate, DesignProblem, DesignReport, Feasibility, Formulation, Multipliers,
-    SearchOptions, UpperEvidence,
+    lmi_settings, max_delay, Certificate, DesignProblem, Feasibility, Formulation, Multipliers, SearchOptions,
 };
 use pfc_models::Formation;
 
@@ -94,56 +94,68 @@ pub fn gain_at_most_beta_over_n(n: usize, k: f64, beta: f64) -> bool {
     (n as f64).mul_add(k, -beta) <= 0.0
 }
 
-/// What the solver proved at K ≤ β/N: the dual bound at the δ search's upper end, as a
-/// label and whether it is a proof.
-pub fn dual_evidence(report: &DesignReport) -> (bool, String) {
-    if report.certificate.is_some() {
-        return (
-            false,
-            format!("a certificate passed at δ = {} (contradicts the corollary)", sig(report.delta_max, 3)),
-        );
-    }
-    match report.upper_end.as_ref() {
-        Some(up) => match &up.evidence {
-            UpperEvidence::ProvenInfeasible { bound } => (
-                true,
-                format!("proven infeasible at δ = {} s (dual bound, R = {})", sig(up.delta, 3), radius(bound.radius)),
-            ),
-            UpperEvidence::NotProven { why } => (false, format!("not proven at δ = {} s: {why}", sig(up.delta, 3))),
-        },
-        None => (false, "no δ probed".into()),
-    }
-}
+/// The δ (s) of the solver's look for a certificate at K ≤ β/N: the δ search's floor, where
+/// Ω is closest to its δ = 0 form and a certificate, if any existed, would be easiest to find.
+pub const PROBE_DELTA: f64 = 1e-6;
 
-/// The δ (s) of the re-solve when the search's own dual bound is not a proof: the search's
-/// last probe is its floor δ = 1e-6 s, where the margin's supremum is 0 to within 1e-9 and D
-/// cannot be proven negative; at δ = 1 s it is about −1e-5 (the bound proves it at 1e-8).
+/// The δ (s) of the dual bound at K ≤ β/N. At the floor δ = 1e-6 s the margin's supremum is 0
+/// to within 1e-9 and D cannot be proven negative; at δ = 1 s it is about −1e-5 and the bound
+/// proves it at tolerance 1e-8.
 pub const DUAL_DELTA: f64 = 1.0;
 
-/// One solve at (K, δ) with the solver's default tolerances (1e-8, tighter than the search's
-/// 1e-6): at K < β/N the margin's supremum is only just below 0 (t* ≈ −1e-5), so the search's
-/// own dual bound may fall short where this one proves D < 0.
-pub fn tight_dual_evidence(problem: &DesignProblem, k: f64, delta: f64) -> (bool, String) {
-    let decided = problem.at(k, delta).and_then(|d| {
-        let d = d.ok_or_else(|| pfc_analysis::AnalysisError::DelayBounds("outside the frame".into()))?;
-        decide(&d, Formulation::Decomposed, &SdpSettings::default())
-    });
+/// One solve of the decomposed LMI at (K, δ) with `settings`.
+fn solve_once(
+    problem: &DesignProblem,
+    k: f64,
+    delta: f64,
+    settings: &SdpSettings,
+) -> pfc_analysis::Result<pfc_analysis::Decision> {
+    let d =
+        problem.at(k, delta)?.ok_or_else(|| pfc_analysis::AnalysisError::DelayBounds("outside the frame".into()))?;
+    decide(&d, Formulation::Decomposed, settings)
+}
+
+/// What the solver shows at K ≤ β/N: a probe at [`PROBE_DELTA`] with the search's settings
+/// (a certificate there would contradict the corollary), then a dual bound at [`DUAL_DELTA`]
+/// with the solver's default tolerances (1e-8, tighter than the search's 1e-6: the margin's
+/// supremum is only just below 0). The label says what each solve proved.
+pub fn below_evidence(problem: &DesignProblem, k: f64) -> BelowEvidence {
+    let probe = solve_once(problem, k, PROBE_DELTA, &lmi_settings());
+    let contradicted = probe.as_ref().is_ok_and(|d| matches!(d.outcome, Feasibility::ProvenFeasible { .. }));
+    let probe_label = outcome_label(PROBE_DELTA, &probe, "");
+    let tight = solve_once(problem, k, DUAL_DELTA, &SdpSettings::default());
+    let contradicted =
+        contradicted || tight.as_ref().is_ok_and(|d| matches!(d.outcome, Feasibility::ProvenFeasible { .. }));
+    let dual_proven = tight.as_ref().is_ok_and(|d| matches!(d.outcome, Feasibility::ProvenInfeasible { .. }));
+    let label = format!("{probe_label}; {}", outcome_label(DUAL_DELTA, &tight, " at tolerance 1e-8"));
+    BelowEvidence { contradicted, dual_proven, label, solve_failed: probe.is_err() || tight.is_err() }
+}
+
+/// The solver's evidence at one K ≤ β/N (two solves; see [`below_evidence`]).
+pub struct BelowEvidence {
+    /// A certificate passed at one of the two δ (contradicts the corollary).
+    pub contradicted: bool,
+    /// The dual bound at [`DUAL_DELTA`] was proven.
+    pub dual_proven: bool,
+    /// A solve returned an error.
+    pub solve_failed: bool,
+    /// What each solve proved, for the table.
+    pub label: String,
+}
+
+fn outcome_label(delta: f64, decided: &pfc_analysis::Result<pfc_analysis::Decision>, tolerance: &str) -> String {
+    let at = sig(delta, 3);
     match decided {
-        Ok(d) => match d.outcome {
-            Feasibility::ProvenInfeasible { bound } => (
-                true,
-                format!(
-                    "proven infeasible at δ = {} s (dual bound at tolerance 1e-8, R = {})",
-                    sig(delta, 3),
-                    radius(bound.radius)
-                ),
-            ),
-            Feasibility::ProvenFeasible { .. } => {
-                (false, format!("a certificate passed at δ = {} s (contradicts the corollary)", sig(delta, 3)))
+        Ok(d) => match &d.outcome {
+            Feasibility::ProvenInfeasible { bound } => {
+                format!("proven infeasible at δ = {at} s (dual bound{tolerance}, R = {})", radius(bound.radius))
             }
-            Feasibility::NotProven { why } => (false, format!("not proven at δ = {} s: {why}", sig(delta, 3))),
+            Feasibility::ProvenFeasible { .. } => {
+                format!("a certificate passed at δ = {at} s (contradicts the corollary)")
+            }
+            Feasibility::NotProven { why } => format!("not proven at δ = {at} s: {why}"),
         },
-        Err(e) => (false, format!("solve failed at δ = {} s: {e}", sig(delta, 3))),
+        Err(e) => format!("solve failed at δ = {at} s: {e}"),
     }
 }
 
@@ -200,8 +212,7 @@ pub fn check(profile: Profile) -> ClaimReport {
             "K / (β/N)".into(),
             "K [1/s]".into(),
             "NK ≤ β (exact)".into(),
-            "solver's dual bound".into(),
-            "LMI solves".into(),
+            format!("solver at δ = {} s and δ = {} s", sig(PROBE_DELTA, 1), sig(DUAL_DELTA, 1)),
         ],
         rows: vec![],
     };
@@ -251,33 +262,22 @@ pub fn check(profile: Profile) -> ClaimReport {
             let k = factor * beta / n;
             below_cases += 1;
             let analytic = gain_at_most_beta_over_n(f.n(), k, beta);
-            let rep = max_delay(&problem, k, &options, &mut |_| {});
-            let (dual, label) = match &rep {
-                Err(e) => {
-                    search_failures.push(format!("{name}, K = {}: {e}", sig(k, 4)));
-                    (false, format!("search failed: {e}"))
-                }
-                Ok(d) => match dual_evidence(d) {
-                    (false, first) if d.certificate.is_none() => {
-                        let (proven, tight) = tight_dual_evidence(&problem, k, DUAL_DELTA);
-                        (proven, format!("{first}; re-solved: {tight}"))
-                    }
-                    evidence => evidence,
-                },
-            };
-            let contradicted = rep.as_ref().is_ok_and(|d| d.certificate.is_some());
-            below_dual_proven += usize::from(dual);
-            if contradicted || !(analytic || dual) {
+            let evidence = below_evidence(&problem, k);
+            if evidence.solve_failed {
+                ok = false;
+                search_failures.push(format!("{name}, K = {}: {}", sig(k, 4), evidence.label));
+            }
+            below_dual_proven += usize::from(evidence.dual_proven);
+            if evidence.contradicted || !(analytic || evidence.dual_proven) {
                 below_infeasible = false;
-                below_unproven.push(format!("{name}, K/(β/N) = {factor}: {label}"));
+                below_unproven.push(format!("{name}, K/(β/N) = {factor}: {}", evidence.label));
             }
             below_table.rows.push(vec![
                 name.clone(),
                 format!("{factor}"),
                 sig(k, 4),
                 analytic.to_string(),
-                label,
-                rep.map_or(0, |d| d.lmi_solves).to_string(),
+                evidence.label,
             ]);
         }
     }
@@ -290,7 +290,7 @@ pub fn check(profile: Profile) -> ClaimReport {
     let ok = ok && proofs_hold && below_infeasible;
     r.verdict = if ok { Verdict::Verified } else { corollary1_shortfall(&search_failures, &below_unproven) };
     if !search_failures.is_empty() {
-        r.notes.push(format!("Failed δ_max searches: {}.", search_failures.join("; ")));
+        r.notes.push(format!("Failed searches or solves: {}.", search_failures.join("; ")));
     }
     r.key_number = format!(
         "explicit certificates {} at δ = 0 and up to δ* ≥ {} s; K ≤ β/N {} (dual bound checked in {below_dual_proven} of {below_cases})",
@@ -302,7 +302,8 @@ pub fn check(profile: Profile) -> ClaimReport {
                 then the solver on a K grid above and below β/N. For K ≤ β/N: Ω's leading block 2µK As + 2µβI = \
                 2µ(β − NK)I, and the decomposed pair block's (e,e) entry (2µβ − 2µKN)I + K²N²S_a with the arrow \
                 block's −S_a, forbid every block negative definite whatever the multipliers (µ ≥ 0); independently, \
-                the solver's dual multipliers at those K are checked in ball arithmetic as a dual bound \
+                the solver finds no certificate at the search's floor δ = 1e-6 s, and the dual multipliers of a \
+                solve at δ = 1 s (tolerance 1e-8) are checked in ball arithmetic as a dual bound \
                 (docs/lmi-infeasibility.md)."
         .into();
     r.commands.push("cargo run --release -- max-delay --n 4 --gain 2.5e-3 --beta 0.01".into());
@@ -320,7 +321,7 @@ fn corollary1_shortfall(search_failures: &[String], below_unproven: &[String]) -
         Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() }
     } else {
         Verdict::Inconclusive {
-            why: format!("a δ_max search failed ({}); see the tables", search_failures.join("; "))
+            why: format!("a search or solve failed ({}); see the tables", search_failures.join("; ")),
         }
     }
 }

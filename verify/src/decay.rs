@@ -5,7 +5,7 @@ use crate::adversary::GreedyAdversary;
 use pfc_models::initial::paper_random;
 use pfc_models::metrics::{error_decay_rate, error_samples, fit_start};
 use pfc_models::scenario::{
-    ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec,
+    ControllerSpec, DelaySpec, FormationSpec, FramesSpec, HistoryKind, InitialSpec, ScenarioFile, SimulationSpec,
 };
 use pfc_models::{
     simulate, Controller, DelayBounds, DelayPattern, DelaySchedule, Formation, Frames, InitialHistory, PatternSchedule,
@@ -142,9 +142,9 @@ impl TrialSetup {
         let file = ScenarioFile {
             name: Some(name.into()),
             description: Some(format!("replay of a decay trial (seed {seed})")),
-            formation: FormationSpec { kind: "points".into(), n: None, radius: None, points: Some(points) },
-            frames: FramesSpec { kind: "seeded".into(), angles: None, seed: Some(seed) },
-            initial: InitialSpec { kind: "paper".into(), seed: Some(seed), d_max: Some(15.0), points: None },
+            formation: FormationSpec::Points { points },
+            frames: FramesSpec::Seeded { seed },
+            initial: InitialSpec::Paper { seed, d_max: 15.0 },
             controller: ControllerSpec {
                 gain: self.gain,
                 gamma: self.gamma,
@@ -156,7 +156,7 @@ impl TrialSetup {
             simulation: SimulationSpec {
                 duration: self.duration,
                 dt: self.dt,
-                history: "rest".into(),
+                history: HistoryKind::Rest,
                 velocities: None,
                 output_every: (tr.steps() / 1000).max(1),
             },

@@ -353,7 +353,7 @@ fn refined_around_peak(factors: &[f64], deltas: &[f64]) -> Vec<f64> {
 }
 
 /// Fig. 3's points for one formation: the first H's curve at the coarse gains and, in the
-/// full profile, at gains refined around its peak (26 gains); the other H's curves at
+/// full profile up to [`FIG3_REFINED_UP_TO`] agents, at gains refined around its peak (26 gains); the other H's curves at
 /// [`FIG3_SMALLER_H_FACTORS`] (the full report's time budget); sorted by H (in
 /// `h_fractions`' order), then K.
 fn fig3_points(
@@ -368,7 +368,7 @@ fn fig3_points(
     let Some((first, rest)) = h_fractions.split_first() else { return Ok(Vec::new()) };
     let coarse = fig3_coarse_factors(profile);
     let mut pts = delay_versus_gain(f, beta, &gains(&coarse), &[*first], opt, &mut |_| {})?;
-    if profile == Profile::Full {
+    if profile == Profile::Full && f.n() <= FIG3_REFINED_UP_TO {
         let deltas: Vec<f64> = pts.iter().map(|p| p.delta_max).collect();
         let refined = refined_around_peak(&coarse, &deltas);
         pts.extend(delay_versus_gain(f, beta, &gains(&refined), &[*first], opt, &mut |_| {})?);
@@ -382,40 +382,155 @@ fn fig3_points(
     Ok(pts)
 }
 
-/// Figs 2, 3 and 6, checked: δ_max falls as β and N grow, a smaller H lowers δ_max but barely moves the
-/// designed K, and Example 2's δ_max is smaller at β = 0.1 than at β = 0.01.
-pub fn check_figures(profile: Profile) -> ClaimReport {
-    let mut r = ClaimReport::new(
-        "figures",
-        "Figs 2, 3 and 6 (designs and δ_max)",
-        "δ_max diminishes as β increases and as N grows; a smaller H gives a smaller δ_max but nearly the same designed K \
-         (Figs 2–3); for Example 2 the maximum δ is smaller at β = 0.1 than at β = 0.01 (Fig. 6).",
-    );
-    let opt = options(Algorithm::Fast);
-    let ns: Vec<usize> = profile.pick(vec![4], (4..=12).collect());
-    let h_fractions = profile.pick(vec![1.0], vec![1.0, 0.5]);
-    // A failed search leaves its points empty but is kept here, so that it cannot pass for "too few points".
-    let mut search_failures: Vec<String> = Vec::new();
-    let mut points = |what: String, result: pfc_analysis::Result<Vec<FigurePoint>>| {
+/// Fig. 2's H/2 curve stops at this N: a synthesis costs about N³ (36 s at N = 12), and
+/// N = 9…12 at H/2 would add a quarter of the report's time for the same trend.
+const FIG2_HALF_H_UP_TO: usize = 8;
+
+/// Fig. 3's gains are refined around the peak only up to this N (the time budget).
+const FIG3_REFINED_UP_TO: usize = 6;
+
+/// Figs 2, 3 and 6's points, as computed; a failed search leaves its points empty and is kept
+/// in `search_failures`, so that it cannot pass for "too few points".
+struct FigureData {
+    /// The circles' sizes of Fig. 2.
+    ns: Vec<usize>,
+    /// Fig. 2: designs versus N, at each H fraction.
+    versus_n: Vec<FigurePoint>,
+    /// Fig. 2: designs versus β (N = 4).
+    versus_beta: Vec<FigurePoint>,
+    /// Fig. 3: δ_max versus K for each N.
+    fig3: Vec<(usize, Vec<FigurePoint>)>,
+    /// Fig. 6: δ_max versus K for the 12-agent shape at each β (full profile only).
+    fig6: Vec<(f64, Vec<FigurePoint>)>,
+    /// Each failed search: what it computed, and its error.
+    search_failures: Vec<String>,
+}
+
+impl FigureData {
+    /// Runs every search of the three figures.
+    fn compute(profile: Profile) -> Self {
+        let opt = options(Algorithm::Fast);
+        let mut data = FigureData {
+            ns: profile.pick(vec![4], (4..=12).collect()),
+            versus_n: Vec::new(),
+            versus_beta: Vec::new(),
+            fig3: Vec::new(),
+            fig6: Vec::new(),
+            search_failures: Vec::new(),
+        };
+        for n in data.ns.clone() {
+            let h_fractions = if n <= FIG2_HALF_H_UP_TO { profile.pick(vec![1.0], vec![1.0, 0.5]) } else { vec![1.0] };
+            let pts = designs_versus_n(&[n], 6.0, 0.01, &h_fractions, &opt, &mut |_| {});
+            let pts = data.kept(&format!("designs versus N, N = {n}"), pts);
+            data.versus_n.extend(pts);
+        }
+        let betas = profile.pick(vec![0.01], vec![0.005, 0.01, 0.02, 0.05, 0.1]);
+        let circle4 = Formation::circle(4, 6.0).expect("valid");
+        data.versus_beta =
+            data.kept("designs versus β", designs_versus_beta(&circle4, &betas, &[1.0], &opt, &mut |_| {}));
+        let fig3_h = profile.pick(vec![1.0], vec![1.0, 0.5, 0.25]);
+        for n in profile.pick(vec![4], vec![4, 6, 8]) {
+            let f = Formation::circle(n, 6.0).expect("valid");
+            let pts = data.kept(&format!("Fig. 3, N = {n}"), fig3_points(&f, 0.01, profile, &fig3_h, &opt));
+            data.fig3.push((n, pts));
+        }
+        if profile == Profile::Full {
+            let f = Formation::twelve();
+            for beta in [0.01, 0.1] {
+                let gains: Vec<f64> = [1.1, 1.5, 2.0, 2.5, 3.0, 4.0].iter().map(|g| g * beta / 12.0).collect();
+                let pts = data.kept(
+                    &format!("Fig. 6, β = {beta}"),
+                    delay_versus_gain(&f, beta, &gains, &[1.0], &opt, &mut |_| {}),
+                );
+                data.fig6.push((beta, pts));
+            }
+        }
+        data
+    }
+
+    /// The points of a search, or none with the failure recorded.
+    fn kept(&mut self, what: &str, result: pfc_analysis::Result<Vec<FigurePoint>>) -> Vec<FigurePoint> {
         result.unwrap_or_else(|e| {
-            search_failures.push(format!("{what}: {e}"));
+            self.search_failures.push(format!("{what}: {e}"));
             Vec::new()
         })
-    };
-    let versus_n = points("designs versus N".into(), designs_versus_n(&ns, 6.0, 0.01, &h_fractions, &opt, &mut |_| {}));
-    let betas = profile.pick(vec![0.01], vec![0.005, 0.01, 0.02, 0.05, 0.1]);
-    let versus_beta = points(
-        "designs versus β".into(),
-        designs_versus_beta(&Formation::circle(4, 6.0).expect("valid"), &betas, &[1.0], &opt, &mut |_| {}),
-    );
-    let h_label = |p: &FigurePoint| format!("H × {}", p.h_fraction);
+    }
+
+    /// Fig. 6's largest δ_max over the gain grid at each β whose search returned points.
+    fn fig6_peaks(&self) -> Vec<(f64, f64)> {
+        self.fig6
+            .iter()
+            .filter(|(_, pts)| !pts.is_empty())
+            .map(|(beta, pts)| (*beta, pts.iter().map(|p| p.delta_max).fold(0.0, f64::max)))
+            .collect()
+    }
+}
+
+/// The trends the three figures state, each `None` when this profile computed too few points
+/// to test it.
+struct FigureTrends {
+    decreasing_in_beta: Option<bool>,
+    smaller_h_smaller_delta: Option<bool>,
+    same_k: Option<bool>,
+    /// Strictly decreasing in N at each N's default H (which the paper never gives).
+    decreasing_in_n: Option<bool>,
+    /// The relative spread of δ_max over N at each N's default H.
+    spread_n: f64,
+    fig6_smaller_at_larger_beta: Option<bool>,
+}
+
+impl FigureTrends {
+    fn of(data: &FigureData) -> Self {
+        let trend = |values: &[f64], holds: fn(f64, f64) -> bool| {
+            (values.len() >= 2).then(|| values.windows(2).all(|w| holds(w[0], w[1])))
+        };
+        let by_beta: Vec<f64> = data.versus_beta.iter().map(|p| p.delta_max).collect();
+        let at = |n: usize, h: f64| data.versus_n.iter().find(|p| p.n == n && p.h_fraction == h);
+        let h_pairs: Vec<(&FigurePoint, &FigurePoint)> =
+            data.ns.iter().filter_map(|&n| Some((at(n, 1.0)?, at(n, 0.5)?))).collect();
+        let at_every_n = |holds: fn(&FigurePoint, &FigurePoint) -> bool| {
+            (!h_pairs.is_empty()).then(|| h_pairs.iter().all(|(full, half)| holds(full, half)))
+        };
+        let by_n: Vec<f64> = data.versus_n.iter().filter(|p| p.h_fraction == 1.0).map(|p| p.delta_max).collect();
+        let spread_n =
+            by_n.iter().fold(0.0_f64, |m, v| m.max(*v)) / by_n.iter().fold(f64::INFINITY, |m, v| m.min(*v)) - 1.0;
+        let peaks: Vec<f64> = data.fig6_peaks().iter().map(|p| p.1).collect();
+        FigureTrends {
+            decreasing_in_beta: trend(&by_beta, |a, b| b <= a),
+            smaller_h_smaller_delta: at_every_n(|full, half| half.delta_max < full.delta_max),
+            same_k: at_every_n(|full, half| ((half.k - full.k) / full.k).abs() < 0.05),
+            decreasing_in_n: trend(&by_n, |a, b| b < a),
+            spread_n,
+            fig6_smaller_at_larger_beta: trend(&peaks, |a, b| b < a),
+        }
+    }
+
+    /// The trends the paper states whatever H is; the N trend depends on the H of each N, which
+    /// the paper never gives, so it cannot refute the claim, only fail to confirm it.
+    fn h_independent(&self) -> [(&'static str, Option<bool>); 4] {
+        [
+            ("δ_max decreasing in β", self.decreasing_in_beta),
+            ("smaller δ_max at H/2", self.smaller_h_smaller_delta),
+            ("same K at H/2", self.same_k),
+            ("Fig. 6: smaller δ_max at β = 0.1", self.fig6_smaller_at_larger_beta),
+        ]
+    }
+}
+
+fn h_label(p: &FigurePoint) -> String {
+    format!("H × {}", p.h_fraction)
+}
+
+/// Fig. 2's four plots, its CSVs and its table.
+fn add_fig2(r: &mut ClaimReport, data: &FigureData) {
+    let (versus_n, versus_beta) = (&data.versus_n, &data.versus_beta);
     r.figures.push(fig(
         "fig2-k-vs-n.svg",
         "Fig. 2: designed K vs N (circles, β = 0.01)",
         "N",
         "K [1/s]",
         true,
-        lines(&versus_n, |p| p.n as f64, |p| p.k, h_label),
+        lines(versus_n, |p| p.n as f64, |p| p.k, h_label),
     ));
     r.figures.push(fig(
         "fig2-delta-vs-n.svg",
@@ -423,7 +538,7 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         "N",
         "δ_max [s]",
         false,
-        lines(&versus_n, |p| p.n as f64, |p| p.delta_max, h_label),
+        lines(versus_n, |p| p.n as f64, |p| p.delta_max, h_label),
     ));
     r.figures.push(fig(
         "fig2-k-vs-beta.svg",
@@ -431,7 +546,7 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         "β [1/s]",
         "K [1/s]",
         true,
-        lines(&versus_beta, |p| p.beta, |p| p.k, |_| "N = 4".into()),
+        lines(versus_beta, |p| p.beta, |p| p.k, |_| "N = 4".into()),
     ));
     r.figures.push(fig(
         "fig2-delta-vs-beta.svg",
@@ -439,10 +554,10 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         "β [1/s]",
         "δ_max [s]",
         true,
-        lines(&versus_beta, |p| p.beta, |p| p.delta_max, |_| "N = 4".into()),
+        lines(versus_beta, |p| p.beta, |p| p.delta_max, |_| "N = 4".into()),
     ));
-    r.data.push(("fig2-versus-n.csv".into(), csv(&versus_n)));
-    r.data.push(("fig2-versus-beta.csv".into(), csv(&versus_beta)));
+    r.data.push(("fig2-versus-n.csv".into(), csv(versus_n)));
+    r.data.push(("fig2-versus-beta.csv".into(), csv(versus_beta)));
     let mut t = Table {
         caption: "Designs: Fig. 2's data".into(),
         header: vec![
@@ -455,7 +570,7 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         ],
         rows: vec![],
     };
-    for p in versus_n.iter().chain(&versus_beta) {
+    for p in versus_n.iter().chain(versus_beta) {
         t.rows.push(vec![
             p.n.to_string(),
             format!("{}", p.beta),
@@ -466,90 +581,57 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
         ]);
     }
     r.tables.push(t);
-    let fig3_ns: Vec<usize> = profile.pick(vec![4], vec![4, 6, 8]);
-    let fig3_h = profile.pick(vec![1.0], vec![1.0, 0.5, 0.25]);
-    for n in fig3_ns {
-        let f = Formation::circle(n, 6.0).expect("valid");
-        let pts = points(format!("Fig. 3, N = {n}"), fig3_points(&f, 0.01, profile, &fig3_h, &opt));
-        r.data.push((format!("fig3-n{n}.csv"), csv(&pts)));
+}
+
+/// Fig. 3's plot and CSV for each N.
+fn add_fig3(r: &mut ClaimReport, data: &FigureData) {
+    for (n, pts) in &data.fig3 {
+        r.data.push((format!("fig3-n{n}.csv"), csv(pts)));
         r.figures.push(fig(
             &format!("fig3-n{n}.svg"),
             &format!("Fig. 3: δ_max vs K, N = {n} (β = 0.01)"),
             "K [1/s]",
             "δ_max [s]",
             false,
-            lines(&pts, |p| p.k, |p| p.delta_max, h_label),
+            lines(pts, |p| p.k, |p| p.delta_max, h_label),
         ));
     }
-    let mut fig6_peaks: Vec<(f64, f64)> = Vec::new();
-    if profile == Profile::Full {
-        let f = Formation::twelve();
-        let mut series = Vec::new();
-        for beta in [0.01, 0.1] {
-            let gains: Vec<f64> = [1.1, 1.5, 2.0, 2.5, 3.0, 4.0].iter().map(|g| g * beta / 12.0).collect();
-            let pts =
-                points(format!("Fig. 6, β = {beta}"), delay_versus_gain(&f, beta, &gains, &[1.0], &opt, &mut |_| {}));
-            if !pts.is_empty() {
-                fig6_peaks.push((beta, pts.iter().map(|p| p.delta_max).fold(0.0, f64::max)));
-            }
-            r.data.push((format!("fig6-beta{beta}.csv"), csv(&pts)));
-            series.extend(lines(&pts, |p| p.k, |p| p.delta_max, |p| format!("β = {}", p.beta)));
-        }
-        r.figures.push(fig(
-            "fig6-twelve.svg",
-            "Fig. 6: δ_max vs K, 12-agent shape",
-            "K [1/s]",
-            "δ_max [s]",
-            false,
-            series,
-        ));
+}
+
+/// Fig. 6's plot and CSVs (full profile only).
+fn add_fig6(r: &mut ClaimReport, data: &FigureData) {
+    if data.fig6.is_empty() {
+        return;
     }
-    // Each trend is None when this profile computed too few points to test it.
-    let trend = |values: &[f64], holds: fn(f64, f64) -> bool| {
-        (values.len() >= 2).then(|| values.windows(2).all(|w| holds(w[0], w[1])))
-    };
-    let by_beta: Vec<f64> = versus_beta.iter().map(|p| p.delta_max).collect();
-    let decreasing_in_beta = trend(&by_beta, |a, b| b <= a);
-    let at = |n: usize, h: f64| versus_n.iter().find(|p| p.n == n && p.h_fraction == h);
-    let h_pairs: Vec<(&FigurePoint, &FigurePoint)> =
-        ns.iter().filter_map(|&n| Some((at(n, 1.0)?, at(n, 0.5)?))).collect();
-    let at_every_n = |holds: fn(&FigurePoint, &FigurePoint) -> bool| {
-        (!h_pairs.is_empty()).then(|| h_pairs.iter().all(|(full, half)| holds(full, half)))
-    };
-    let smaller_h_smaller_delta = at_every_n(|full, half| half.delta_max < full.delta_max);
-    let same_k = at_every_n(|full, half| ((half.k - full.k) / full.k).abs() < 0.05);
-    let by_n: Vec<f64> = versus_n.iter().filter(|p| p.h_fraction == 1.0).map(|p| p.delta_max).collect();
-    let decreasing_in_n = trend(&by_n, |a, b| b < a);
-    let spread_n =
-        by_n.iter().fold(0.0_f64, |m, v| m.max(*v)) / by_n.iter().fold(f64::INFINITY, |m, v| m.min(*v)) - 1.0;
-    let fig6_smaller_at_larger_beta = trend(&fig6_peaks.iter().map(|p| p.1).collect::<Vec<_>>(), |a, b| b < a);
+    let mut series = Vec::new();
+    for (beta, pts) in &data.fig6 {
+        r.data.push((format!("fig6-beta{beta}.csv"), csv(pts)));
+        series.extend(lines(pts, |p| p.k, |p| p.delta_max, |p| format!("β = {}", p.beta)));
+    }
+    r.figures.push(fig("fig6-twelve.svg", "Fig. 6: δ_max vs K, 12-agent shape", "K [1/s]", "δ_max [s]", false, series));
+}
+
+/// The trends as numbers, the verdict, the key number and the notes.
+fn add_trends(r: &mut ClaimReport, data: &FigureData, t: &FigureTrends) {
     let flags = [
-        ("δ_max decreasing in β (1 = yes)", decreasing_in_beta),
-        ("smaller H gives smaller δ_max (1 = yes)", smaller_h_smaller_delta),
-        ("designed K within 5 % at H and H/2 (1 = yes)", same_k),
-        ("δ_max strictly decreasing in N at H = Σ‖c_ji‖² (1 = yes)", decreasing_in_n),
-        ("Fig. 6: largest δ_max smaller at β = 0.1 than at 0.01 (1 = yes)", fig6_smaller_at_larger_beta),
+        ("δ_max decreasing in β (1 = yes)", t.decreasing_in_beta),
+        ("smaller H gives smaller δ_max (1 = yes)", t.smaller_h_smaller_delta),
+        ("designed K within 5 % at H and H/2 (1 = yes)", t.same_k),
+        ("δ_max strictly decreasing in N at H = Σ‖c_ji‖² (1 = yes)", t.decreasing_in_n),
+        ("Fig. 6: largest δ_max smaller at β = 0.1 than at 0.01 (1 = yes)", t.fig6_smaller_at_larger_beta),
     ];
-    for (name, t) in flags {
-        if let Some(holds) = t {
+    for (name, holds) in flags {
+        if let Some(holds) = holds {
             r.numbers.insert(name.into(), holds as u8 as f64);
         }
     }
-    r.numbers.insert("relative spread of δ_max over N at H = Σ‖c_ji‖²".into(), spread_n);
-    for (beta, peak) in &fig6_peaks {
-        r.numbers.insert(format!("Fig. 6: largest δ_max over the gain grid at β = {beta} [s]"), *peak);
+    r.numbers.insert("relative spread of δ_max over N at H = Σ‖c_ji‖²".into(), t.spread_n);
+    for (beta, peak) in data.fig6_peaks() {
+        r.numbers.insert(format!("Fig. 6: largest δ_max over the gain grid at β = {beta} [s]"), peak);
     }
-    // The trends the paper states whatever H is; the N trend depends on the H of each N, which the
-    // paper never gives, so it cannot refute the claim, only fail to confirm it.
-    let checks = [
-        ("δ_max decreasing in β", decreasing_in_beta),
-        ("smaller δ_max at H/2", smaller_h_smaller_delta),
-        ("same K at H/2", same_k),
-        ("Fig. 6: smaller δ_max at β = 0.1", fig6_smaller_at_larger_beta),
-    ];
-    r.verdict = figures_verdict(&checks, &search_failures, decreasing_in_n, spread_n);
-    if !search_failures.is_empty() {
-        r.notes.push(format!("Failed searches (their points are missing): {}.", search_failures.join("; ")));
+    r.verdict = figures_verdict(&t.h_independent(), &data.search_failures, t.decreasing_in_n, t.spread_n);
+    if !data.search_failures.is_empty() {
+        r.notes.push(format!("Failed searches (their points are missing): {}.", data.search_failures.join("; ")));
     }
     let word = |t: Option<bool>| match t {
         Some(true) => "yes",
@@ -558,24 +640,40 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     };
     r.key_number = format!(
         "β: δ_max decreases {}; H/2: smaller δ_max {}, same K {}; Fig. 6 {}; N: δ_max decreasing {} (spread {:.2} % at each N's default H)",
-        word(decreasing_in_beta),
-        word(smaller_h_smaller_delta),
-        word(same_k),
-        word(fig6_smaller_at_larger_beta),
-        word(decreasing_in_n),
-        100.0 * spread_n
+        word(t.decreasing_in_beta),
+        word(t.smaller_h_smaller_delta),
+        word(t.same_k),
+        word(t.fig6_smaller_at_larger_beta),
+        word(t.decreasing_in_n),
+        100.0 * t.spread_n
     );
-    if decreasing_in_n == Some(false) {
+    if t.decreasing_in_n == Some(false) {
         r.notes.push(format!(
             "The paper's 'δ_max diminishes when N grows' is not reproduced with H = Σ‖c_ji‖² of each N (which grows with \
              N): δ_max varies by {:.2} % over N = {}…{}. The paper never states its H, so this trend cannot be checked as printed.",
-            100.0 * spread_n,
-            ns.first().copied().unwrap_or(0),
-            ns.last().copied().unwrap_or(0)
+            100.0 * t.spread_n,
+            data.ns.first().copied().unwrap_or(0),
+            data.ns.last().copied().unwrap_or(0)
         ));
     }
-    r.method = "Fast synthesis for each N and β (Fig. 2) and fast δ_max along gain grids for several fractions of \
-                H = Σ‖c_ji‖² (Figs 3 and 6). Each H fraction here scales the default H of each N, so the dependence on \
+}
+
+/// Figs 2, 3 and 6, checked: δ_max falls as β and N grow, a smaller H lowers δ_max but barely moves the
+/// designed K, and Example 2's δ_max is smaller at β = 0.1 than at β = 0.01.
+pub fn check_figures(profile: Profile) -> ClaimReport {
+    let mut r = ClaimReport::new(
+        "figures",
+        "Figs 2, 3 and 6 (designs and δ_max)",
+        "δ_max diminishes as β increases and as N grows; a smaller H gives a smaller δ_max but nearly the same designed K \
+         (Figs 2–3); for Example 2 the maximum δ is smaller at β = 0.1 than at β = 0.01 (Fig. 6).",
+    );
+    let data = FigureData::compute(profile);
+    add_fig2(&mut r, &data);
+    add_fig3(&mut r, &data);
+    add_fig6(&mut r, &data);
+    add_trends(&mut r, &data, &FigureTrends::of(&data));
+    r.method = "Fast synthesis for each N and β (Fig. 2; the H/2 curve up to N = 8) and fast δ_max along gain grids for \
+                several fractions of H = Σ‖c_ji‖² (Figs 3 and 6). Each H fraction here scales the default H of each N, so the dependence on \
                 N at one absolute H is not what these curves show."
         .into();
     r

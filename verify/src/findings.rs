@@ -132,28 +132,47 @@ pub struct CorrectedFindings {
 }
 
 impl CorrectedFindings {
-    /// δ′_max for `n` agents at gain `k` with delays centred at `tau_mean`, if computed
-    /// (`Some(0.0)`: none certified).
-    pub fn interval(&self, n: usize, k: f64, tau_mean: f64) -> Option<f64> {
+    /// δ′_max for `n` agents at gain `k` with delays centred at `tau_mean`; `None` if not
+    /// computed (quick profile).
+    pub fn interval(&self, n: usize, k: f64, tau_mean: f64) -> Option<Computed<f64>> {
         self.intervals
             .iter()
             .find(|i| i.n == n && same(i.gain, k) && i.tau_mean.is_some_and(|t| same(t, tau_mean)))
-            .map(|i| i.delta_prime_max.unwrap_or(0.0))
+            .map(|i| i.delta_prime_max)
     }
 
-    /// The corrected design's gain for `n` agents at β, if computed: `Some(Some(0.0))` no gain
-    /// certifies any interval, `Some(None)` the synthesis failed.
-    pub fn design(&self, n: usize, beta: f64) -> Option<Option<f64>> {
-        self.designs.iter().find(|d| d.n == n && same(d.beta, beta)).map(|d| d.k.map(|k| k.unwrap_or(0.0)))
+    /// The corrected design's gain for `n` agents at β; `None` if not computed.
+    pub fn design(&self, n: usize, beta: f64) -> Option<Computed<f64>> {
+        self.designs.iter().find(|d| d.n == n && same(d.beta, beta)).map(|d| d.k)
     }
 
-    /// The largest β certified for `n` agents at gain `k` on `delays`, if computed:
-    /// `Some(Some(0.0))` none certified, `Some(None)` the search failed.
-    pub fn rate(&self, n: usize, k: f64, delays: (f64, f64)) -> Option<Option<f64>> {
-        self.rates
-            .iter()
-            .find(|r| r.n == n && same(r.gain, k) && r.delays == delays)
-            .map(|r| r.beta_max.map(|b| b.unwrap_or(0.0)))
+    /// The largest β certified for `n` agents at gain `k` on `delays`; `None` if not computed.
+    pub fn rate(&self, n: usize, k: f64, delays: (f64, f64)) -> Option<Computed<f64>> {
+        self.rates.iter().find(|r| r.n == n && same(r.gain, k) && r.delays == delays).map(|r| r.beta_max)
+    }
+}
+
+/// What a search computed: a certified value, a completed search that certified nothing, or a
+/// search that failed (never read as "none certified").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "outcome", content = "value", rename_all = "snake_case")]
+pub enum Computed<T> {
+    /// The certified value.
+    Certified(T),
+    /// The search ran to its end and certified nothing.
+    NoneCertified,
+    /// The search failed (solver error, budget); its message is in the checker's notes.
+    Failed,
+}
+
+impl<T> Computed<T> {
+    /// `Certified(v)` for `Ok(Some(v))`, `NoneCertified` for `Ok(None)`, `Failed` for `Err`.
+    pub fn from_search<E>(r: Result<Option<T>, E>) -> Self {
+        match r {
+            Ok(Some(v)) => Self::Certified(v),
+            Ok(None) => Self::NoneCertified,
+            Err(_) => Self::Failed,
+        }
     }
 }
 
@@ -166,8 +185,8 @@ pub struct CorrectedInterval {
     pub gain: f64,
     /// The delays' centre τ̄ (s); `None` for intervals starting at τ_lo = 0.
     pub tau_mean: Option<f64>,
-    /// The largest certified δ′ (s), `None` if none is.
-    pub delta_prime_max: Option<f64>,
+    /// The largest certified δ′ (s).
+    pub delta_prime_max: Computed<f64>,
 }
 
 /// A corrected design.
@@ -177,9 +196,8 @@ pub struct CorrectedDesignFinding {
     pub n: usize,
     /// The decay rate (1/s).
     pub beta: f64,
-    /// The gain maximising δ′_max: `Some(None)` if no gain certifies any interval, `None` if
-    /// the synthesis failed.
-    pub k: Option<Option<f64>>,
+    /// The gain maximising δ′_max.
+    pub k: Computed<f64>,
 }
 
 /// The largest β Theorem 2′ certifies for a run's gain and delay interval.
@@ -191,6 +209,6 @@ pub struct CertifiedRate {
     pub gain: f64,
     /// The delay interval [τ_lo, τ_hi] (s).
     pub delays: (f64, f64),
-    /// `Some(None)`: searched, none certified; `None`: the search failed.
-    pub beta_max: Option<Option<f64>>,
+    /// The largest certified β (1/s).
+    pub beta_max: Computed<f64>,
 }

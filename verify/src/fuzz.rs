@@ -464,11 +464,8 @@ pub fn replay_files(cert: &Certified, case: &Case, s: &FuzzSettings, name: &str)
         // Theorem 2′ cases start near the formation: the scenario carries the start points.
         if let Ok((_, tr, system)) = cert.corrected_trial(case, s) {
             let (mut file, csv) = setup.scenario(name, case.seed, &tr, &csv_name);
-            file.initial = pfc_models::scenario::InitialSpec {
-                kind: "points".into(),
-                seed: None,
-                d_max: None,
-                points: Some(system.initial.iter().map(|p| [p.x, p.y]).collect()),
+            file.initial = pfc_models::scenario::InitialSpec::Points {
+                points: system.initial.iter().map(|p| [p.x, p.y]).collect(),
             };
             return vec![(format!("{name}.toml"), file.to_toml()), (csv_name, csv)];
         }
@@ -685,162 +682,250 @@ fn adversary_counterexample(
     }
 }
 
+/// Every search of the fuzzing section, at one certified interval.
+struct FuzzRun {
+    cert: Certified,
+    settings: FuzzSettings,
+    /// The proptest runner with shrinking, τ_lo ∈ [0, 200) s.
+    random: FuzzOutcome,
+    /// Random cases at τ̄ = 150 s.
+    fixed: SearchOutcome<Case>,
+    /// The greedy adversary at τ̄ = 150 s, at the same budget.
+    adversary: SearchOutcome<(DelayKind, u64)>,
+    /// Frame invariance.
+    invariance: FuzzOutcome,
+    /// The planted bug (γ = 0), which the property must catch.
+    planted: FuzzOutcome,
+}
+
+impl FuzzRun {
+    /// Runs every search at the certified δ of N = 4, K = 5e-3, β = 0.01.
+    fn new(cert: Certified, profile: crate::Profile) -> Self {
+        let settings = FuzzSettings {
+            budget: profile.pick(24, 300),
+            seed: 1,
+            duration: 300.0,
+            dt: 0.02,
+            rate_tolerance: 0.02 * cert.beta,
+        };
+        let random = run(Property::Theorem2, &cert, &settings, &mut |_| {});
+        let fixed = random_search(&cert, &settings, &mut |_| {});
+        let adversary = adversarial_search(&cert, &settings, &mut |_| {});
+        let invariance_settings = FuzzSettings { budget: profile.pick(8, 60), ..settings.clone() };
+        let invariance = run(Property::FrameInvariance, &cert, &invariance_settings, &mut |_| {});
+        let planted_cert = Certified { gamma: 0.0, ..cert.clone() };
+        let planted_settings = FuzzSettings { budget: profile.pick(16, 64), ..settings.clone() };
+        let planted = run(Property::Theorem2, &planted_cert, &planted_settings, &mut |_| {});
+        FuzzRun { cert, settings, random, fixed, adversary, invariance, planted }
+    }
+
+    /// The adversary's worst schedule (a placeholder when it ran nothing).
+    fn adversary_worst(&self) -> (DelayKind, u64) {
+        self.adversary.worst.clone().unwrap_or((DelayKind::Adversary { every: 1 }, 0))
+    }
+
+    /// The table of the three searches for Theorem 2's property.
+    fn search_table(&self) -> crate::verdict::Table {
+        use crate::verdict::sig;
+        let (beta, budget) = (self.cert.beta, self.settings.budget);
+        let (adv_kind, adv_seed) = self.adversary_worst();
+        let below = |rate: f64| (rate < beta * 0.98).to_string();
+        crate::verdict::Table {
+            caption: format!(
+                "N = 4 circle, K = {}, β = {beta}, certified δ = {} s; budget {budget} cases per method (the first row \
+                 stops at its first failure, then shrinks)",
+                self.cert.gain,
+                sig(self.cert.delta, 4)
+            ),
+            header: vec![
+                "search".into(),
+                "interval".into(),
+                "simulations".into(),
+                "worst decay rate of ‖ē‖ [1/s]".into(),
+                "cases below β".into(),
+            ],
+            rows: vec![
+                vec![
+                    "proptest random + shrinking".into(),
+                    "τ_lo ∈ [0, 200) s, width δ".into(),
+                    self.random.simulations.to_string(),
+                    sig(self.random.worst_metric, 4),
+                    format!("{}{}", if self.random.failed { "yes" } else { "none" }, unmeasured_suffix(&self.random)),
+                ],
+                vec![
+                    "proptest random".into(),
+                    "τ̄ = 150 s".into(),
+                    budget.to_string(),
+                    sig(self.fixed.worst_rate, 4),
+                    below(self.fixed.worst_rate),
+                ],
+                vec![
+                    format!("greedy adversary ({adv_kind:?}, seed {adv_seed})"),
+                    "τ̄ = 150 s".into(),
+                    budget.to_string(),
+                    sig(self.adversary.worst_rate, 4),
+                    below(self.adversary.worst_rate),
+                ],
+            ],
+        }
+    }
+
+    /// The table of frame invariance and the planted bug.
+    fn properties_table(&self) -> crate::verdict::Table {
+        use crate::verdict::sig;
+        let (invariance, planted) = (&self.invariance, &self.planted);
+        crate::verdict::Table {
+            caption: "Other properties and the planted bug".into(),
+            header: vec!["property".into(), "simulations".into(), "outcome".into()],
+            rows: vec![
+                vec![
+                    "frame invariance (global trajectories unchanged by local frames)".into(),
+                    invariance.simulations.to_string(),
+                    format!(
+                        "{} (largest relative gap {}){}",
+                        if invariance.failed { "FAILED" } else { "holds" },
+                        sig(invariance.worst_metric, 2),
+                        unmeasured_suffix(invariance)
+                    ),
+                ],
+                vec![
+                    "planted bug: γ forced to 0, Theorem 2 property".into(),
+                    planted.simulations.to_string(),
+                    match &planted.counterexample {
+                        Some((case, m)) => {
+                            format!("caught; shrunk to {} switching segments, rate {}", case.genome.size(), sig(*m, 3))
+                        }
+                        None => "NOT caught".into(),
+                    } + &unmeasured_suffix(planted),
+                ],
+            ],
+        }
+    }
+
+    /// Why frame invariance is not established, if it is not: its gap, or that runs went
+    /// unmeasured.
+    fn invariance_broken(&self) -> Option<String> {
+        let inv = &self.invariance;
+        if inv.failed {
+            Some(format!("largest relative gap {}", crate::verdict::sig(inv.worst_metric, 2)))
+        } else if !inv.unmeasured.is_empty() || inv.aborted.is_some() {
+            Some(format!(
+                "{} of {} runs unmeasured{}",
+                inv.unmeasured.len(),
+                inv.simulations,
+                inv.aborted.as_ref().map_or(String::new(), |a| format!(", aborted: {a}"))
+            ))
+        } else {
+            None
+        }
+    }
+
+    /// Everything the verdict rests on. Counterexamples are built (one replay simulation
+    /// each) only until one is found: the shrunk random case, the worst random case at
+    /// τ̄ = 150 s, the adversary's worst run.
+    fn evidence(&self) -> FuzzEvidence {
+        use crate::verdict::sig;
+        let (beta, delta) = (self.cert.beta, self.cert.delta);
+        let (random, fixed, adversary) = (&self.random, &self.fixed, &self.adversary);
+        let mut evidence = FuzzEvidence {
+            planted_caught: self.planted.counterexample.is_some(),
+            invariance_broken: self.invariance_broken(),
+            counterexamples: Vec::new(),
+            failed: [&random.unmeasured, &fixed.failed, &adversary.failed].into_iter().flatten().cloned().collect(),
+            runs: random.simulations + fixed.runs + adversary.runs,
+        };
+        if let Some(why) = &random.aborted {
+            evidence.failed.push(format!("the random search aborted: {why}"));
+        }
+        if let Some((case, m)) = &random.counterexample {
+            let description = format!(
+                "shrunk to {} switching segments (τ_lo = {} s, interval width δ = {} s): decay rate {} 1/s < β",
+                case.genome.size(),
+                sig(case.tau_lo, 4),
+                sig(delta, 4),
+                sig(*m, 4)
+            );
+            evidence.counterexamples.push(case_counterexample(&self.cert, case, &self.settings, description));
+        }
+        if let (true, Some(case)) =
+            (evidence.counterexamples.is_empty() && fixed.worst_rate < beta * 0.98, &fixed.worst)
+        {
+            let description = format!(
+                "worst random case at τ̄ = 150 s (τ_lo = {} s, interval width δ = {} s, seed {}): decay rate {} 1/s < β",
+                sig(case.tau_lo, 4),
+                sig(delta, 4),
+                case.seed,
+                sig(fixed.worst_rate, 4)
+            );
+            evidence.counterexamples.push(case_counterexample(&self.cert, case, &self.settings, description));
+        }
+        if let (true, Some((kind, seed))) =
+            (evidence.counterexamples.is_empty() && adversary.worst_rate < beta * 0.98, &adversary.worst)
+        {
+            evidence.counterexamples.push(adversary_counterexample(
+                &self.cert,
+                &self.settings,
+                kind,
+                *seed,
+                adversary.worst_rate,
+            ));
+        }
+        evidence
+    }
+
+    /// The worst rate of the two random searches.
+    fn random_worst(&self) -> f64 {
+        self.random.worst_metric.min(self.fixed.worst_rate)
+    }
+}
+
+/// The certified δ of the fuzzed case (N = 4, K = 5e-3, β = 0.01), or why there is none.
+fn fuzzed_interval() -> Result<Certified, String> {
+    let formation = Formation::circle(4, 6.0).expect("valid");
+    let (beta, gain) = (0.01, 5e-3);
+    let problem = pfc_analysis::DesignProblem::new(formation.clone(), beta, None).expect("valid");
+    let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
+    match pfc_analysis::max_delay(&problem, gain, &options, &mut |_| {}) {
+        Ok(d) if d.delta_max > 0.0 => {
+            Ok(Certified { formation, gain, beta, delta: d.delta_max, gamma: 1.0, widen: 1.0, tau_lo: None })
+        }
+        other => Err(format!("no certified δ to fuzz: {:?}", other.map(|d| d.stop))),
+    }
+}
+
 /// The report's fuzzing section: Theorem 2's property over generated patterns (random with
 /// shrinking, and the adversary at the same budget), frame invariance, and a planted bug that
 /// the property must catch.
 pub fn check(profile: crate::Profile) -> crate::ClaimReport {
-    use crate::verdict::{sig, ClaimReport, Table};
+    use crate::verdict::{sig, ClaimReport};
     let mut r = ClaimReport::new(
         "fuzz",
         "Fuzzing: Theorem 2 over generated delay patterns",
         "Theorem 2 promises decay at rate β for every delay pattern in the certified interval, however fast it switches.",
     );
-    let formation = Formation::circle(4, 6.0).expect("valid");
-    let (beta, gain) = (0.01, 5e-3);
-    let problem = pfc_analysis::DesignProblem::new(formation.clone(), beta, None).expect("valid");
-    let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
-    let delta = match pfc_analysis::max_delay(&problem, gain, &options, &mut |_| {}) {
-        Ok(d) if d.delta_max > 0.0 => d.delta_max,
-        other => {
-            r.verdict = Verdict::Inconclusive { why: format!("no certified δ to fuzz: {:?}", other.map(|d| d.stop)) };
+    let cert = match fuzzed_interval() {
+        Ok(cert) => cert,
+        Err(why) => {
+            r.verdict = Verdict::Inconclusive { why };
             r.key_number = "no certified δ".into();
             return r;
         }
     };
-    let budget = profile.pick(24, 300);
-    let settings = FuzzSettings { budget, seed: 1, duration: 300.0, dt: 0.02, rate_tolerance: 0.02 * beta };
-    let cert = Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0, tau_lo: None };
-    let random = run(Property::Theorem2, &cert, &settings, &mut |_| {});
-    let fixed = random_search(&cert, &settings, &mut |_| {});
-    let fixed_interval = fixed.worst_rate;
-    let adversary = adversarial_search(&cert, &settings, &mut |_| {});
-    let adv = adversary.worst_rate;
-    let (adv_kind, adv_seed) = adversary.worst.clone().unwrap_or((DelayKind::Adversary { every: 1 }, 0));
-    let invariance = run(
-        Property::FrameInvariance,
-        &cert,
-        &FuzzSettings { budget: profile.pick(8, 60), ..settings.clone() },
-        &mut |_| {},
-    );
-    let planted_cert = Certified { gamma: 0.0, ..cert.clone() };
-    let planted = run(
-        Property::Theorem2,
-        &planted_cert,
-        &FuzzSettings { budget: profile.pick(16, 64), ..settings.clone() },
-        &mut |_| {},
-    );
-    let mut t = Table {
-        caption: format!(
-            "N = 4 circle, K = {gain}, β = {beta}, certified δ = {} s; budget {budget} cases per method (the first row stops \
-             at its first failure, then shrinks)",
-            sig(delta, 4)
-        ),
-        header: vec!["search".into(), "interval".into(), "simulations".into(), "worst decay rate of ‖ē‖ [1/s]".into(), "cases below β".into()],
-        rows: vec![],
-    };
-    t.rows.push(vec![
-        "proptest random + shrinking".into(),
-        "τ_lo ∈ [0, 200) s, width δ".into(),
-        random.simulations.to_string(),
-        sig(random.worst_metric, 4),
-        format!("{}{}", if random.failed { "yes" } else { "none" }, unmeasured_suffix(&random)),
-    ]);
-    t.rows.push(vec![
-        "proptest random".into(),
-        "τ̄ = 150 s".into(),
-        budget.to_string(),
-        sig(fixed_interval, 4),
-        (fixed_interval < beta * 0.98).to_string(),
-    ]);
-    t.rows.push(vec![
-        format!("greedy adversary ({adv_kind:?}, seed {adv_seed})"),
-        "τ̄ = 150 s".into(),
-        budget.to_string(),
-        sig(adv, 4),
-        (adv < beta * 0.98).to_string(),
-    ]);
-    r.tables.push(t);
-    r.tables.push(Table {
-        caption: "Other properties and the planted bug".into(),
-        header: vec!["property".into(), "simulations".into(), "outcome".into()],
-        rows: vec![
-            vec![
-                "frame invariance (global trajectories unchanged by local frames)".into(),
-                invariance.simulations.to_string(),
-                format!(
-                    "{} (largest relative gap {}){}",
-                    if invariance.failed { "FAILED" } else { "holds" },
-                    sig(invariance.worst_metric, 2),
-                    unmeasured_suffix(&invariance)
-                ),
-            ],
-            vec![
-                "planted bug: γ forced to 0, Theorem 2 property".into(),
-                planted.simulations.to_string(),
-                match &planted.counterexample {
-                    Some((case, m)) => {
-                        format!("caught; shrunk to {} switching segments, rate {}", case.genome.size(), sig(*m, 3))
-                    }
-                    None => "NOT caught".into(),
-                } + &unmeasured_suffix(&planted),
-            ],
-        ],
-    });
+    let (beta, delta) = (cert.beta, cert.delta);
+    let fuzz = FuzzRun::new(cert, profile);
+    r.tables.push(fuzz.search_table());
+    r.tables.push(fuzz.properties_table());
     r.numbers.insert("certified delta [s]".into(), delta);
-    r.numbers.insert("random worst rate [1/s]".into(), random.worst_metric.min(fixed_interval));
-    r.numbers.insert("adversarial worst rate [1/s]".into(), adv);
-    r.numbers.insert("simulations of the random search incl. shrinking".into(), random.simulations as f64);
-    let mut evidence = FuzzEvidence {
-        planted_caught: planted.counterexample.is_some(),
-        invariance_broken: if invariance.failed {
-            Some(format!("largest relative gap {}", sig(invariance.worst_metric, 2)))
-        } else if !invariance.unmeasured.is_empty() || invariance.aborted.is_some() {
-            Some(format!(
-                "{} of {} runs unmeasured{}",
-                invariance.unmeasured.len(),
-                invariance.simulations,
-                invariance.aborted.as_ref().map_or(String::new(), |a| format!(", aborted: {a}"))
-            ))
-        } else {
-            None
-        },
-        counterexamples: Vec::new(),
-        failed: [&random.unmeasured, &fixed.failed, &adversary.failed].into_iter().flatten().cloned().collect(),
-        runs: random.simulations + fixed.runs + adversary.runs,
-    };
-    if let Some(why) = &random.aborted {
-        evidence.failed.push(format!("the random search aborted: {why}"));
-    }
-    // Counterexamples are built (one replay simulation each) only until one is found.
-    if let Some((case, m)) = &random.counterexample {
-        let description = format!(
-            "shrunk to {} switching segments (τ_lo = {} s, interval width δ = {} s): decay rate {} 1/s < β",
-            case.genome.size(),
-            sig(case.tau_lo, 4),
-            sig(delta, 4),
-            sig(*m, 4)
-        );
-        evidence.counterexamples.push(case_counterexample(&cert, case, &settings, description));
-    }
-    if let (true, Some(case)) = (evidence.counterexamples.is_empty() && fixed_interval < beta * 0.98, &fixed.worst) {
-        let description = format!(
-            "worst random case at τ̄ = 150 s (τ_lo = {} s, interval width δ = {} s, seed {}): decay rate {} 1/s < β",
-            sig(case.tau_lo, 4),
-            sig(delta, 4),
-            case.seed,
-            sig(fixed_interval, 4)
-        );
-        evidence.counterexamples.push(case_counterexample(&cert, case, &settings, description));
-    }
-    if let (true, Some((kind, seed))) = (evidence.counterexamples.is_empty() && adv < beta * 0.98, &adversary.worst) {
-        evidence.counterexamples.push(adversary_counterexample(&cert, &settings, kind, *seed, adv));
-    }
+    r.numbers.insert("random worst rate [1/s]".into(), fuzz.random_worst());
+    r.numbers.insert("adversarial worst rate [1/s]".into(), fuzz.adversary.worst_rate);
+    r.numbers.insert("simulations of the random search incl. shrinking".into(), fuzz.random.simulations as f64);
+    let evidence = fuzz.evidence();
     r.notes.extend(failed_runs_note(&evidence));
     r.verdict = verdict_from(&evidence);
     r.key_number = format!(
         "worst rate {} (random) vs {} (adversarial) at equal budget; β = {beta}",
-        sig(random.worst_metric.min(fixed_interval), 3),
-        sig(adv, 3)
+        sig(fuzz.random_worst(), 3),
+        sig(fuzz.adversary.worst_rate, 3)
     );
     r.method = "proptest strategies over per-pair piecewise-constant delays (switching down to one step), square waves \
                 and constants, seeded frames and initial positions; failures shrink to the smallest pattern that still \

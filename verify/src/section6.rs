@@ -173,10 +173,7 @@ fn constant_scenario(n: usize, k: f64, tau: f64, profile: Profile) -> ScenarioFi
     file.controller.gain = k;
     file.delay.lo = tau;
     file.delay.hi = tau;
-    file.delay.pattern = "constant".into();
-    file.delay.tau = Some(tau);
-    file.delay.seed = None;
-    file.delay.dwell = None;
+    file.delay.pattern = pfc_models::DelayPattern::Constant { tau };
     file.simulation.duration = profile.pick(6000.0, 30000.0);
     file.simulation.dt = 0.1;
     file.simulation.output_every = 100;

@@ -14,7 +14,9 @@
 
 use crate::adversary::GreedyAdversary;
 use crate::decay::{trial_kinds, DelayKind};
-use crate::findings::{CertifiedRate, CorrectedDesignFinding, CorrectedFindings, CorrectedInterval, Findings};
+use crate::findings::{
+    CertifiedRate, Computed, CorrectedDesignFinding, CorrectedFindings, CorrectedInterval, Findings,
+};
 use crate::paper;
 use crate::theorem2::{constant_delay_rate, kind_label};
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
@@ -245,8 +247,11 @@ pub struct CaseResult {
     pub case: Case,
     /// Where the delay interval sits.
     pub placement: Placement,
-    /// `(δ′_max, τ_lo, τ_hi)`, `None` when Theorem 2′ certifies no interval.
+    /// `(δ′_max, τ_lo, τ_hi)`, `None` when Theorem 2′ certifies no interval or the search failed.
     pub certified: Option<(f64, f64, f64)>,
+    /// The δ′ search failed (its message is in `failures`): `certified` is `None` for that
+    /// reason, not because nothing is certified.
+    pub search_failed: bool,
     /// The paper's Theorem 2 on the same placement, for comparison (`None`: nothing certified).
     pub paper: Option<f64>,
     /// The constant-delay ceiling on δ ([`constant_delay_ceiling`]) (s), `None` if even δ → 0 fails.
@@ -451,6 +456,7 @@ fn check_case_with(
         case: case.clone(),
         placement,
         certified: None,
+        search_failed: false,
         paper: None,
         ceiling: constant_delay_ceiling(a, placement),
         constant: None,
@@ -459,7 +465,10 @@ fn check_case_with(
     };
     match certified(&case.formation, case.gain, placement, Theorem::Corrected) {
         Ok(c) => result.certified = c,
-        Err(e) => result.failures.push(format!("δ′ search failed: {e}")),
+        Err(e) => {
+            result.search_failed = true;
+            result.failures.push(format!("δ′ search failed: {e}"));
+        }
     }
     match paper {
         Ok(d) => result.paper = d.map(|d| d.min(placement.cap())),
@@ -724,7 +733,7 @@ fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
             Err(e) => (format!("search failed: {e}"), f64::NAN),
         };
         c.numbers.insert(format!("{} beta_max [1/s]", r.run), value);
-        let beta_max = r.beta_max.as_ref().ok().copied();
+        let beta_max = Computed::from_search(r.beta_max.as_ref().map(|b| *b));
         found(c).rates.push(CertifiedRate { n: r.n, gain: r.gain, delays: r.interval, beta_max });
         rows.push(vec![r.run.clone(), format!("[{}, {}]", r.interval.0, r.interval.1), text]);
     }
@@ -754,9 +763,9 @@ fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
             Ok(None) => ("none certified".into(), "-".into()),
             Err(e) => (format!("failed: {e}"), "-".into()),
         };
-        let gain = d.as_ref().ok().map(|x| x.map(|x| x.0));
-        c.numbers.insert(format!("corrected design N={n} beta={beta} K"), gain.flatten().unwrap_or(0.0));
-        found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, k: gain });
+        let gain = d.as_ref().map(|x| x.map(|x| x.0));
+        c.numbers.insert(format!("corrected design N={n} beta={beta} K"), gain.clone().ok().flatten().unwrap_or(0.0));
+        found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, k: Computed::from_search(gain) });
         rows.push(vec![n.to_string(), sig(*beta, 2), k, delta]);
     }
     c.tables.push(Table {
@@ -825,7 +834,11 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
                 Placement::FromZero => None,
                 Placement::Mean(t) => Some(t),
             },
-            delta_prime_max: r.certified.map(|x| x.0),
+            delta_prime_max: if r.search_failed {
+                Computed::Failed
+            } else {
+                Computed::from_search(Ok::<_, ()>(r.certified.map(|x| x.0)))
+            },
         })
         .collect();
     c.findings = Findings::Theorem2Corrected(CorrectedFindings {

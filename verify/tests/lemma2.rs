@@ -223,6 +223,8 @@ fn bad_inputs_are_typed_errors_and_an_inconclusive_verdict() {
     let one_dt = Lemma2Setup { ode_dts: vec![0.1], ..Lemma2Setup::for_profile(Profile::Quick) };
     assert!(matches!(investigate(&one_dt, &m), Err(Lemma2Error::TooFew { .. })));
     assert!(matches!(check_with(&one_dt, &m).verdict, Verdict::Inconclusive { .. }));
+    let no_goal = Lemma2Setup { adversary_goals: vec![], ..Lemma2Setup::for_profile(Profile::Quick) };
+    assert!(matches!(investigate(&no_goal, &m), Err(Lemma2Error::TooFew { what: "adversary_goals", .. })));
 }
 
 #[test]

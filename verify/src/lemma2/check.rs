@@ -9,6 +9,7 @@ use super::run::{
 use super::signals::{signals, Residuals, Signals};
 use super::{AlphaReading, Lemma2Error, Matrices, Result};
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use pfc_models::scenario::{FramesSpec, InitialSpec};
 use std::collections::BTreeMap;
 
 /// Slack on the relative residuals of (15), (16), (25), (26): they are identities of the
@@ -73,9 +74,12 @@ impl Lemma2Setup {
     }
 
     fn validate(&self) -> Result<()> {
-        for (what, got) in
-            [("runs", self.runs.len()), ("ode_dts", self.ode_dts.len()), ("adversary_dts", self.adversary_dts.len())]
-        {
+        for (what, got) in [
+            ("runs", self.runs.len()),
+            ("ode_dts", self.ode_dts.len()),
+            ("adversary_dts", self.adversary_dts.len()),
+            ("adversary_goals", self.adversary_goals.len()),
+        ] {
             if got < 1 {
                 return Err(Lemma2Error::TooFew { what, min: 1, got });
             }
@@ -219,7 +223,11 @@ fn scenario_counterexample(
     parameters.insert("run".into(), run.label.clone());
     parameters.insert("dt".into(), spec.simulation.dt.to_string());
     parameters.insert("duration".into(), spec.simulation.duration.to_string());
-    parameters.insert("seed".into(), spec.frames.seed.or(spec.initial.seed).map_or("given".into(), |s| s.to_string()));
+    let seed = match (&spec.frames, &spec.initial) {
+        (FramesSpec::Seeded { seed }, _) | (_, InitialSpec::Paper { seed, .. }) => seed.to_string(),
+        _ => "given".into(),
+    };
+    parameters.insert("seed".into(), seed);
     parameters.insert(
         "replays_bit_for_bit".into(),
         replays_exactly(&run.run).map_or_else(|e| e.to_string(), |b| b.to_string()),

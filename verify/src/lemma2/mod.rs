@@ -31,8 +31,9 @@ pub enum Lemma2Error {
     /// The H of Assumption 1 is not a finite number > 0.
     #[error("H of Assumption 1 must be a finite number > 0, got {0}")]
     AssumptionH(f64),
-    /// An agent (1-based) sits at the formation's centroid, so h_i = 0 and ρ_i of (18) is undefined.
-    #[error("agent {0} sits at the formation's centroid: h_i = 0 and rho_i of (18) is undefined")]
+    /// An agent (index 0-based like every index of the API; the message numbers agents from 1
+    /// as the paper does) sits at the formation's centroid, so h_i = 0 and ρ_i of (18) is undefined.
+    #[error("agent {} sits at the formation's centroid: h_i = 0 and rho_i of (18) is undefined", .0 + 1)]
     CentroidAgent(usize),
     /// The run did not record its delays, so the signals of the proof cannot be recomputed.
     #[error("the run did not record its delays (use SimOptions {{ record_delays: true }})")]

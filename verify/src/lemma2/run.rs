@@ -3,7 +3,7 @@
 
 use super::{Lemma2Error, Result};
 use pfc_models::scenario::{
-    ControllerSpec, DelaySpec, FormationSpec, FramesSpec, InitialSpec, ScenarioFile, SimulationSpec,
+    ControllerSpec, DelaySpec, FormationSpec, FramesSpec, HistoryKind, InitialSpec, ScenarioFile, SimulationSpec,
 };
 use pfc_models::sim::{simulate, DelaySchedule, PatternSchedule};
 use pfc_models::{DelayBounds, DelayPattern, PerpConvention, ReplayTable, SimOptions, System, Trajectory, Vec2};
@@ -41,14 +41,9 @@ impl RunSpec {
         ScenarioFile {
             name: Some(format!("lemma2-n{}-seed{}", self.n, self.seed)),
             description: Some("Lemma 2 check: Example 1 circle, predictor on, random delays".into()),
-            formation: FormationSpec {
-                kind: "circle".into(),
-                n: Some(self.n),
-                radius: Some(self.radius),
-                points: None,
-            },
-            frames: FramesSpec { kind: "seeded".into(), angles: None, seed: Some(self.seed) },
-            initial: InitialSpec { kind: "paper".into(), seed: Some(self.seed), d_max: Some(15.0), points: None },
+            formation: FormationSpec::Circle { n: self.n, radius: self.radius },
+            frames: FramesSpec::Seeded { seed: self.seed },
+            initial: InitialSpec::Paper { seed: self.seed, d_max: 15.0 },
             controller: ControllerSpec {
                 gain: self.gain,
                 gamma: 1.0,
@@ -59,19 +54,12 @@ impl RunSpec {
             delay: DelaySpec {
                 lo: self.tau_lo,
                 hi: self.tau_hi,
-                pattern: "random".into(),
-                tau: None,
-                taus: None,
-                seed: Some(self.seed + 100),
-                dwell: Some(self.dwell),
-                half_period: None,
-                period: None,
-                file: None,
+                pattern: DelayPattern::Random { seed: self.seed + 100, dwell: self.dwell },
             },
             simulation: SimulationSpec {
                 duration: self.duration,
                 dt: self.dt,
-                history: "rest".into(),
+                history: HistoryKind::Rest,
                 velocities: None,
                 output_every: 10,
             },
@@ -97,8 +85,8 @@ pub struct DelayedRun {
 /// The system and delay bounds a scenario describes (a replay scenario's delays are not read).
 fn system_of(scenario: &ScenarioFile) -> Result<(System, DelayBounds)> {
     let mut plain = scenario.clone();
-    if plain.delay.pattern == "replay" {
-        plain.delay = DelaySpec { pattern: "constant".into(), tau: Some(plain.delay.lo), file: None, ..plain.delay };
+    if matches!(plain.delay.pattern, DelayPattern::Replay(_)) {
+        plain.delay.pattern = DelayPattern::Constant { tau: plain.delay.lo };
     }
     let built = plain.build(Path::new("."))?;
     Ok((built.system, built.bounds))
@@ -162,7 +150,7 @@ pub fn turned_scenario(run: &DelayedRun, phi: f64) -> ScenarioFile {
     let angles: Vec<f64> = run.system.frames.angles().iter().map(|t| t - phi).collect();
     let mut turned = run.scenario.clone();
     turned.name = Some(format!("{}-frame-turned", run.scenario.name.clone().unwrap_or_default()));
-    turned.initial = InitialSpec { kind: "points".into(), seed: None, d_max: None, points: Some(points) };
-    turned.frames = FramesSpec { kind: "given".into(), angles: Some(angles), seed: None };
+    turned.initial = InitialSpec::Points { points };
+    turned.frames = FramesSpec::Given { angles };
     turned
 }

@@ -162,7 +162,7 @@ pub fn signals(run: &DelayedRun, matrices: &Matrices, h: f64, reading: AlphaRead
     let n = run.system.formation.n();
     let sums: Vec<Vec2> = (0..n).map(|i| run.system.formation.sum_c_into(i)).collect();
     if let Some(i) = sums.iter().position(|s| s.norm() == 0.0) {
-        return Err(Lemma2Error::CentroidAgent(i + 1));
+        return Err(Lemma2Error::CentroidAgent(i));
     }
     if !(h.is_finite() && h > 0.0) {
         return Err(Lemma2Error::AssumptionH(h));
