@@ -79,20 +79,21 @@ fn run_checkers(checkers: &[Entry], profile: Profile, progress: bool) -> Vec<Cla
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(checkers.len());
     std::thread::scope(|scope| {
         for _ in 0..threads {
-            scope.spawn(|| loop {
-                let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) else { break };
-                let (name, _, check, _) = &checkers[i];
-                bar.set_message(*name);
-                let start = std::time::Instant::now();
-                if plain_lines {
-                    eprintln!("report: started {name}");
+            scope.spawn(|| {
+                while let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) {
+                    let (name, _, check, _) = &checkers[i];
+                    bar.set_message(*name);
+                    let start = std::time::Instant::now();
+                    if plain_lines {
+                        eprintln!("report: started {name}");
+                    }
+                    let reports = check(profile);
+                    if plain_lines {
+                        eprintln!("report: finished {name} in {:.1} s", start.elapsed().as_secs_f64());
+                    }
+                    *results[i].lock().expect("no checker panics while holding the lock") = reports;
+                    bar.inc(1);
                 }
-                let reports = check(profile);
-                if plain_lines {
-                    eprintln!("report: finished {name} in {:.1} s", start.elapsed().as_secs_f64());
-                }
-                *results[i].lock().expect("no checker panics while holding the lock") = reports;
-                bar.inc(1);
             });
         }
     });

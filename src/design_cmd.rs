@@ -386,13 +386,10 @@ fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) -> String 
         RateEvidence::AtLeastNk => "β ≥ NK: proven infeasible analytically (Ω's leading block 2µ(β − NK)I ⪰ 0)".into(),
         RateEvidence::Solved(e) => evidence_text(e),
     };
-    writeln!(
-        o,
-        "  bracket    [{}, {}) 1/s; at {} 1/s {at}",
-        report.beta_max.map_or("—".into(), num),
-        num(up.beta),
-        num(up.beta)
-    )
+    match report.beta_max {
+        Some(b) => writeln!(o, "  bracket    [{}, {}) 1/s; at {} 1/s {at}", num(b), num(up.beta), num(up.beta)),
+        None => writeln!(o, "  at β = {}   {at}", num(up.beta)),
+    }
     .ok();
     if let Some(c) = &report.check {
         writeln!(o, "  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin)).ok();

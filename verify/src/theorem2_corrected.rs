@@ -764,7 +764,7 @@ fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
             Err(e) => (format!("failed: {e}"), "-".into()),
         };
         let gain = d.as_ref().map(|x| x.map(|x| x.0));
-        c.numbers.insert(format!("corrected design N={n} beta={beta} K"), gain.clone().ok().flatten().unwrap_or(0.0));
+        c.numbers.insert(format!("corrected design N={n} beta={beta} K"), gain.ok().flatten().unwrap_or(0.0));
         found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, k: Computed::from_search(gain) });
         rows.push(vec![n.to_string(), sig(*beta, 2), k, delta]);
     }

@@ -63,8 +63,9 @@ fn gains_at_or_below_beta_over_n_are_proven_infeasible_in_every_case() {
     for row in &table.rows {
         println!("{row:?}");
         assert_eq!(row[3], "true", "NK ≤ β must hold exactly: {row:?}");
-        // the search's own bound at its floor δ = 1e-6 s is not a proof (D ≈ +1e-9 there) and
-        // says so; the re-solve at δ = 1 s with tolerance 1e-8 is
+        // the probe at the search's floor δ = 1e-6 s finds no certificate and no proof (D ≈ +1e-9
+        // there) and says so; the solve at δ = 1 s with tolerance 1e-8 is a proof
+        assert!(row[4].starts_with("not proven at δ = 1.00e-6 s"), "{row:?}");
         assert!(row[4].contains("proven infeasible at δ = 1.00e0 s"), "{row:?}");
     }
     assert!(pfc_verify::corollary1::gain_at_most_beta_over_n(4, 0.01 / 4.0, 0.01));

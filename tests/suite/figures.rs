@@ -1,9 +1,7 @@
 //! The report's figures read well: short tick labels, titles that fit, legends beside the
 //! data (never over it), and trajectory plots that show the achieved formation.
 
-mod common;
-
-use common::svg;
+use crate::common::svg;
 use pfc::figures::{line_chart, log_ticks, text_width, tick_label, title_layout, trajectories, Chart, Series};
 use pfc::report::render_figure;
 use pfc_verify::{Figure, FigureKind};

@@ -2,8 +2,7 @@
 
 use std::path::Path;
 
-mod common;
-use common::{pfc, scratch, write, SHORT};
+use crate::common::{pfc, scratch, write, SHORT};
 
 fn write_scenario(dir: &Path, text: &str) -> String {
     write(dir, "s.toml", text)
@@ -292,7 +291,7 @@ fn fuzz_tests_theorem_2_prime_by_default_on_its_certified_interval() {
 #[test]
 fn report_only_writes_one_section_into_a_scratch_folder_and_never_report_md() {
     let dir = scratch("report-only");
-    let o = common::pfc_in(&dir, &["report", "--only", "cperp", "--quick", "--json"]);
+    let o = crate::common::pfc_in(&dir, &["report", "--only", "cperp", "--quick", "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
     let claims = v["claims"].as_array().expect("a claims list");

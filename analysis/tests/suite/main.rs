@@ -1,0 +1,12 @@
+//! The analysis crate's integration tests, in one test binary (one link and one
+//! instantiation of the generics instead of one per file).
+
+mod lmi_certificates;
+mod lmi_corrected;
+mod lmi_design;
+mod lmi_figures;
+mod lmi_formulations;
+mod lmi_infeasibility;
+mod lmi_theorem2;
+mod module_graph;
+mod sdp_known;

@@ -1,0 +1,10 @@
+//! The command-line, report, figure, fuzzing and property tests of the `pfc` binary, in one
+//! test binary (one link and one instantiation of the libraries' generics instead of six).
+
+mod cli;
+mod common;
+mod figures;
+mod fuzz;
+mod hostile;
+mod properties;
+mod report;
