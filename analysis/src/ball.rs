@@ -31,7 +31,9 @@ pub fn upper_bound(computed: f64, roundings: usize) -> f64 {
 /// A real number known to lie in `[mid − rad, mid + rad]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Ball {
+    /// The floating-point midpoint.
     pub mid: f64,
+    /// The radius, ≥ 0: the exact value is within `rad` of `mid`.
     pub rad: f64,
 }
 
@@ -119,7 +121,9 @@ impl std::ops::Mul for Ball {
 /// A matrix of balls, stored as a matrix of midpoints and a matrix of radii.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BallMatrix {
+    /// The midpoints.
     pub mid: DMatrix<f64>,
+    /// The radii (non-negative), entry by entry.
     pub rad: DMatrix<f64>,
 }
 
@@ -130,10 +134,12 @@ impl BallMatrix {
         Self { mid, rad }
     }
 
+    /// The exact `rows × cols` zero matrix.
     pub fn zeros(rows: usize, cols: usize) -> Self {
         Self::exact(DMatrix::zeros(rows, cols))
     }
 
+    /// The exact `n × n` identity.
     pub fn identity(n: usize) -> Self {
         Self::exact(DMatrix::identity(n, n))
     }
@@ -157,18 +163,22 @@ impl BallMatrix {
         out
     }
 
+    /// The number of rows.
     pub fn nrows(&self) -> usize {
         self.mid.nrows()
     }
 
+    /// The number of columns.
     pub fn ncols(&self) -> usize {
         self.mid.ncols()
     }
 
+    /// `Aᵀ` (exact: no rounding).
     pub fn transpose(&self) -> Self {
         Self { mid: self.mid.transpose(), rad: self.rad.transpose() }
     }
 
+    /// `−A` (exact: no rounding).
     pub fn neg(&self) -> Self {
         Self { mid: -&self.mid, rad: self.rad.clone() }
     }
@@ -183,6 +193,7 @@ impl BallMatrix {
         Self { mid, rad }
     }
 
+    /// `A − B`, as `A + (−B)`.
     pub fn sub(&self, other: &Self) -> Self {
         self.add(&other.neg())
     }
@@ -292,7 +303,6 @@ impl BallMatrix {
         out
     }
 
-    /// Overwrites the block starting at `(row0, col0)` with `block`.
     /// `(A + Aᵀ)/2` of a matrix whose exact value is symmetric: each entry's two enclosures
     /// enclose the same number, so their mean does, with the mean's rounding added.
     pub fn symmetrize(&self) -> Self {
@@ -316,6 +326,7 @@ impl BallMatrix {
         out
     }
 
+    /// Overwrites the block starting at `(row0, col0)` with `block` (which must fit).
     pub fn set_block(&mut self, row0: usize, col0: usize, block: &Self) {
         let (r, c) = (block.nrows(), block.ncols());
         self.mid.view_mut((row0, col0), (r, c)).copy_from(&block.mid);

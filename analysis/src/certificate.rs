@@ -13,10 +13,15 @@ use serde::{Deserialize, Serialize};
 /// the lag channel's `S^λ_1 … S^λ_N̄` (empty for the paper's theorem).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Multipliers {
+    /// µ of Theorem 2 (the rigorous check requires µ > 0).
     pub mu: f64,
+    /// µ_1 … µ_{N−1}: the weights x_2 … x_N of X1 and X2 in (27) (x_1 = 1).
     pub mus: Vec<f64>,
+    /// S_a, N̄ = N(N − 1) symmetric 2×2 matrices in the pair order of (9) (`"S"` in JSON).
     #[serde(rename = "S")]
     pub s: Vec<[[f64; 2]; 2]>,
+    /// S^λ_a of Theorem 2′'s lag channel, N̄ matrices in the pair order of (9); empty for the
+    /// paper's theorem (`"S_lambda"` in JSON, omitted when empty).
     #[serde(rename = "S_lambda", default, skip_serializing_if = "Vec::is_empty")]
     pub s_lambda: Vec<[[f64; 2]; 2]>,
 }
@@ -78,17 +83,24 @@ pub struct Certificate {
     /// The delay interval `[τ_lo, τ_hi]` (s) the certificate is for; `δ = τ_hi − τ_lo`. The
     /// paper's Ω depends on δ alone; Ω′ on both bounds.
     pub tau_lo: f64,
+    /// τ_hi (s), the upper end of the delay interval.
     pub tau_hi: f64,
+    /// N, the number of agents (`"N"` in JSON).
     #[serde(rename = "N")]
     pub n: usize,
+    /// The control gain K (1/s) (`"K"` in JSON).
     #[serde(rename = "K")]
     pub k: f64,
+    /// The decay rate β (1/s).
     pub beta: f64,
+    /// The width δ = τ_hi − τ_lo (s) of the delay interval.
     pub delta: f64,
+    /// H of Assumption 1 (m²) (`"H"` in JSON).
     #[serde(rename = "H")]
     pub h: f64,
     /// The target points `c_i`, `[x, y]` in metres.
     pub points: Vec<[f64; 2]>,
+    /// The multipliers, flattened into the certificate's JSON object.
     #[serde(flatten)]
     pub multipliers: Multipliers,
 }
@@ -140,6 +152,8 @@ impl Certificate {
         Ok(cert)
     }
 
+    /// The certificate as pretty-printed JSON, the format [`Certificate::from_json`] reads; every
+    /// finite number round-trips bit for bit.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a certificate of finite numbers always serialises")
     }

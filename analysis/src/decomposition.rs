@@ -50,9 +50,11 @@ pub enum Formulation {
 }
 
 impl Formulation {
+    /// Every formulation, from the printed Ω to the default.
     pub const ALL: [Formulation; 4] =
         [Formulation::Full, Formulation::Unsplit, Formulation::GlobalSplit, Formulation::Decomposed];
 
+    /// The command-line name (`full`, `unsplit`, `global-split`, `decomposed`).
     pub fn name(self) -> &'static str {
         match self {
             Formulation::Full => "full",
@@ -106,6 +108,7 @@ pub struct Variables {
     pub t: Vec<SymVar>,
     /// The margin t: every block must satisfy `Q + tI ⪯ 0`.
     pub margin: Var,
+    /// The number of scalar variables: `Var(0) … Var(count − 1)`.
     pub count: usize,
 }
 
@@ -229,16 +232,23 @@ fn w_dim(theorem: Theorem) -> usize {
 /// Which block of which formulation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum BlockKind {
+    /// The printed Ω of (27) or Ω′ of (T′7) ([`Formulation::Full`]).
     Omega,
     /// Theorem 2′'s lag group m: `x_m‖ξ′_m‖² − λ_m'Z^λ_mλ_m`.
     LambdaGroup(usize),
     /// Theorem 2′'s lag arrow block of pair a (the chordal split of the lag group).
     LambdaArrow(usize),
+    /// Pair block a (4×4, in (e_a, v_a)).
     Pair(usize),
+    /// Group block m (2(N − 1) square, in ω_m).
     Group(usize),
+    /// Arrow block of pair a = (k, m) (in (ω_km, y)): group block m split chordally.
     Arrow(usize),
+    /// The global block (5N square for Theorem 2, 4N for 2′, in u = (w_m, ρ_m)_m).
     Global,
+    /// Agent block m (5×5 for Theorem 2, 4×4 for 2′, in u_m = (w_m, ρ_m)).
     Agent(usize),
+    /// The Laplacian block (2N square, in φ).
     Laplacian,
 }
 
@@ -253,16 +263,22 @@ fn select(offset: usize, len: usize) -> Vec<Row> {
 /// One entry of an affine symmetric matrix: `Q_rc = Q_cr += coef · x_var` (or `coef`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Entry {
+    /// The row, ≤ `col`.
     pub row: usize,
+    /// The column.
     pub col: usize,
+    /// The variable the coefficient multiplies; `None` for a constant.
     pub var: Option<Var>,
+    /// The coefficient.
     pub coef: f64,
 }
 
 /// A block `Q(x)` of the system, required `Q(x) + tI ⪯ 0`; entries on the upper triangle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Block {
+    /// Which block.
     pub kind: BlockKind,
+    /// Its size (the number of its coordinates).
     pub dim: usize,
     entries: BTreeMap<(usize, usize, Option<Var>), f64>,
 }
@@ -332,7 +348,9 @@ impl Block {
 /// A linear equality `Σ coef·x = rhs`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Equality {
+    /// The `(variable, coefficient)` terms.
     pub terms: Vec<(Var, f64)>,
+    /// The right-hand side.
     pub rhs: f64,
 }
 
@@ -340,10 +358,15 @@ pub struct Equality {
 /// µ ≥ 0 (Theorem 2's µ > 0; strict follows from Ω ≺ 0 when K > β/N).
 #[derive(Debug, Clone)]
 pub struct LmiSystem {
+    /// The formulation built.
     pub formulation: Formulation,
+    /// The theorem of the data.
     pub theorem: Theorem,
+    /// The decision variables.
     pub vars: Variables,
+    /// The blocks, each required `Q(x) + tI ⪯ 0`.
     pub blocks: Vec<Block>,
+    /// The linear equalities (the sums of the chordal splits).
     pub equalities: Vec<Equality>,
 }
 

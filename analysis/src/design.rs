@@ -56,10 +56,16 @@ impl DelayFrame {
 /// theorem and, for Theorem 2′, where the delay interval sits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignProblem {
+    /// The target formation.
     pub formation: Formation,
+    /// The decay rate β (1/s).
     pub beta: f64,
+    /// H of Assumption 1 (m²).
     pub h: f64,
+    /// The theorem whose LMI is solved.
     pub theorem: Theorem,
+    /// Where the delay interval sits; `None`: `[0, δ]` ([`DesignProblem::with_theorem`]
+    /// requires a frame for Theorem 2′).
     pub frame: Option<DelayFrame>,
 }
 
@@ -106,10 +112,15 @@ impl DesignProblem {
 /// How to search: algorithm, formulation, their parameters, the solver's settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SearchOptions {
+    /// The printed Algorithms 1–2 or the fast search.
     pub algorithm: Algorithm,
+    /// The form of the LMI given to the solver.
     pub formulation: Formulation,
+    /// The parameters of the printed algorithms.
     pub printed: PrintedParameters,
+    /// The parameters of the fast search.
     pub fast: FastParameters,
+    /// The solver's settings.
     pub settings: SdpSettings,
 }
 
@@ -144,13 +155,18 @@ pub fn lmi_settings() -> SdpSettings {
 /// The result of `max-delay` or `synthesize`, in SI units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignReport {
+    /// N, the number of agents.
     #[serde(rename = "N")]
     pub n: usize,
+    /// The gain K (1/s): given (max-delay) or found (synthesize).
     #[serde(rename = "K")]
     pub k: f64,
+    /// The decay rate β (1/s).
     pub beta: f64,
+    /// H of Assumption 1 (m²).
     #[serde(rename = "H")]
     pub h: f64,
+    /// The theorem used.
     pub theorem: Theorem,
     /// Where the interval sits (`tau_mean` or `tau_lo`), when given.
     pub frame: Option<DelayFrame>,
@@ -163,15 +179,21 @@ pub struct DesignReport {
     /// What is known at `delta_upper`: proven infeasible (a rigorously checked dual bound,
     /// with its radius R) or not proven (why).
     pub upper_end: Option<UpperEnd>,
+    /// The number of LMI solves.
     pub lmi_solves: usize,
     /// Iterations of the outer loop (Algorithm 2 or the K search; Algorithm 1 for max-delay).
     pub iterations: usize,
+    /// The formulation solved.
     pub formulation: Formulation,
+    /// The search used.
     pub algorithm: Algorithm,
+    /// Why the search stopped.
     pub stop: Stop,
+    /// The certificate at `delta_max`, if one was proven.
     pub certificate: Option<Certificate>,
     /// The final check of the certificate, with its margin.
     pub check: Option<Check>,
+    /// Wall-clock time (s).
     pub time_s: f64,
     /// `(K, δ_max)` of every gain evaluated (synthesize only).
     pub curve: Vec<(f64, f64)>,
@@ -193,6 +215,24 @@ pub(crate) fn with_session<T>(
 }
 
 /// The largest δ for which Theorem 2 certifies the gain K (Algorithm 1 or the fast search).
+///
+/// `δ_max` in the report has a rigorously checked certificate (0 if none was proven); the
+/// bracket's upper end says what is known just above it. Errors: K not finite and > 0
+/// ([`AnalysisError::Gain`]), invalid search parameters, a solver failure, or an LMI above the
+/// memory limit.
+///
+/// ```
+/// use pfc_analysis::{max_delay, DesignProblem, SearchOptions, Theorem};
+/// use pfc_models::Formation;
+///
+/// // the paper's Theorem 2 on [0, δ]: no delay frame needed
+/// let problem = DesignProblem::new(Formation::circle(4, 6.0)?, 0.01, None)?;
+/// assert_eq!(problem.theorem, Theorem::Paper);
+/// let report = max_delay(&problem, 5e-3, &SearchOptions::default(), &mut |_| {})?;
+/// assert!(report.delta_max > 0.0);
+/// assert!(report.certificate.is_some());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn max_delay(
     problem: &DesignProblem,
     k: f64,
@@ -264,18 +304,28 @@ fn report(
 /// The report of `certify`: the certificate's data and the rigorous check with its margin.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CertifyReport {
+    /// N, the number of agents.
     #[serde(rename = "N")]
     pub n: usize,
+    /// The gain K (1/s).
     #[serde(rename = "K")]
     pub k: f64,
+    /// The decay rate β (1/s).
     pub beta: f64,
+    /// The delay-interval width δ (s).
     pub delta: f64,
+    /// H of Assumption 1 (m²).
     #[serde(rename = "H")]
     pub h: f64,
+    /// The theorem the certificate names.
     pub theorem: Theorem,
+    /// τ_lo (s).
     pub tau_lo: f64,
+    /// τ_hi (s).
     pub tau_hi: f64,
+    /// The rigorous check, with its margin.
     pub check: Check,
+    /// Wall-clock time (s).
     pub time_s: f64,
 }
 
@@ -302,14 +352,20 @@ pub fn certify_json(text: &str) -> Result<CertifyReport> {
 /// interval, in SI units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RateReport {
+    /// N, the number of agents.
     #[serde(rename = "N")]
     pub n: usize,
+    /// The gain K (1/s).
     #[serde(rename = "K")]
     pub k: f64,
+    /// H of Assumption 1 (m²).
     #[serde(rename = "H")]
     pub h: f64,
+    /// The theorem used.
     pub theorem: Theorem,
+    /// τ_lo (s).
     pub tau_lo: f64,
+    /// τ_hi (s).
     pub tau_hi: f64,
     /// The largest β (1/s) with a rigorously checked certificate; `None` if not even β = 0 is
     /// certified.
@@ -317,9 +373,13 @@ pub struct RateReport {
     /// The upper end of the bracket `[beta_max, beta_upper)`: the smallest β tried whose
     /// certificate was not proven, with what is known there.
     pub beta_upper: RateUpperEnd,
+    /// The number of LMI solves.
     pub lmi_solves: usize,
+    /// The certificate at `beta_max`, if one was proven.
     pub certificate: Option<Certificate>,
+    /// Its final check, with the margin.
     pub check: Option<Check>,
+    /// Wall-clock time (s).
     pub time_s: f64,
 }
 

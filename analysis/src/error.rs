@@ -4,34 +4,68 @@
 use pfc_models::ModelError;
 use thiserror::Error;
 
+/// Every error of the analysis crate; the message names the input and what to change.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum AnalysisError {
+    /// A control gain K (1/s) that is not finite and > 0.
     #[error("the control gain K must be a finite number > 0 (in 1/s), got {0}")]
     Gain(f64),
+    /// A decay rate β (1/s) that is not finite and ≥ 0.
     #[error("the decay rate beta must be a finite number >= 0 (in 1/s), got {0}")]
     DecayRate(f64),
+    /// A delay-interval width δ = τ_hi − τ_lo (s) that is not finite and ≥ 0.
     #[error("the delay interval delta = tau_hi - tau_lo must be a finite number >= 0 (in s), got {0}")]
     DelayInterval(f64),
+    /// An H larger than Assumption 1's sum at the formation, which then cannot hold near it
+    /// ([`check_h_attainable`]).
     #[error("H = {h:e} m^2 exceeds sum_j sum_i |c_ji|^2 = {at_target:e} m^2, the value of Assumption 1's sum at the formation: the assumption cannot hold near the formation; use --h <= {at_target:e}")]
-    HUnattainable { h: f64, at_target: f64 },
+    HUnattainable {
+        /// The H given (m²).
+        h: f64,
+        /// `Σ_j Σ_i ‖c_ji‖²` at the formation (m²), the largest attainable H.
+        at_target: f64,
+    },
+    /// A decision whose memory estimate exceeds the limit
+    /// ([`crate::theorem2::lmi_memory_estimate`]).
     #[error("the LMI is too large: {0}")]
     TooLarge(String),
+    /// Bad delay bounds: τ_lo, τ_hi, or a delay frame (τ̄ or τ_lo) that is missing or invalid.
     #[error("delay bounds: {0}")]
     DelayBounds(String),
+    /// An H of Assumption 1 (m²) that is not finite and > 0.
     #[error("H of Assumption 1 must be a finite number > 0 (in m^2), got {0}")]
     AssumptionH(f64),
+    /// A decomposed formulation with too few agents: for the paper's theorem every formulation but
+    /// [`crate::Formulation::Full`] needs N ≥ 3 (at N = 2 the split would lose feasibility).
     #[error("the {formulation} formulation needs N >= {min} agents, got N = {n}; use the printed formulation")]
-    TooFewAgentsFor { formulation: &'static str, min: usize, n: usize },
+    TooFewAgentsFor {
+        /// The formulation's name.
+        formulation: &'static str,
+        /// The smallest N it supports.
+        min: usize,
+        /// The N given.
+        n: usize,
+    },
+    /// An error of the formation model (e.g. fewer than two agents, coincident points).
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// A malformed certificate, or one that does not match its theorem.
     #[error("certificate: {0}")]
     Certificate(String),
+    /// A search parameter, or a name of a theorem, formulation or algorithm, out of range.
     #[error("search parameter {what}: {why}")]
-    SearchParameter { what: &'static str, why: String },
+    SearchParameter {
+        /// The parameter's name.
+        what: &'static str,
+        /// What is wrong with the value given.
+        why: String,
+    },
+    /// The SDP solver returned no usable result ([`crate::sdp::SdpOutcome::Failed`]).
     #[error("the SDP solver failed: {0}")]
     Solver(String),
 }
 
+/// The result type of the analysis crate.
 pub type Result<T> = std::result::Result<T, AnalysisError>;
 
 /// K > 0, finite.

@@ -14,25 +14,32 @@ use serde::Serialize;
 /// δ_max(K) curve (Fig. 3).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FigurePoint {
+    /// N, the number of agents.
     #[serde(rename = "N")]
     pub n: usize,
+    /// The decay rate β (1/s).
     pub beta: f64,
     /// H as a fraction of Σ_j Σ_i ‖c_ji‖².
     pub h_fraction: f64,
+    /// H of Assumption 1 (m²).
     #[serde(rename = "H")]
     pub h: f64,
+    /// The gain K (1/s): designed (Fig. 2) or given (Fig. 3).
     #[serde(rename = "K")]
     pub k: f64,
     /// The certified δ_max (s).
     pub delta_max: f64,
     /// The smallest δ found infeasible.
     pub delta_upper: Option<f64>,
+    /// The LMI solves this point took.
     pub lmi_solves: usize,
 }
 
 impl FigurePoint {
+    /// The CSV header, in the order of [`FigurePoint::csv_row`].
     pub const CSV_HEADER: &'static str = "N,beta,h_fraction,H,K,delta_max,delta_upper,lmi_solves";
 
+    /// The point as one CSV row (an empty field when `delta_upper` is `None`).
     pub fn csv_row(&self) -> String {
         let upper = self.delta_upper.map_or(String::new(), |v| v.to_string());
         format!(

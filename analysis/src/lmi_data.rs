@@ -9,13 +9,19 @@ use pfc_models::Formation;
 /// δ = τ_hi − τ_lo (s), H of Assumption 1 (m²), the lower delay bound τ_lo (s) and the theorem.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LmiData {
+    /// The target formation.
     pub formation: Formation,
+    /// The gain K (1/s).
     pub k: f64,
+    /// The decay rate β (1/s).
     pub beta: f64,
+    /// The delay-interval width δ = τ_hi − τ_lo (s).
     pub delta: f64,
+    /// H of Assumption 1 (m²).
     pub h: f64,
     /// τ_lo: the paper's Ω depends on δ only, Ω′ on τ_lo and τ_hi = τ_lo + δ.
     pub tau_lo: f64,
+    /// The theorem whose LMI the data are for.
     pub theorem: Theorem,
 }
 

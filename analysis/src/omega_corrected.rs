@@ -31,9 +31,13 @@ pub fn omega_corrected_size(n: usize) -> usize {
 /// The data of Ω′ besides the multipliers.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CorrectedData {
+    /// The gain K (1/s).
     pub k: f64,
+    /// The decay rate β (1/s).
     pub beta: f64,
+    /// The lower delay bound τ_lo (s).
     pub tau_lo: f64,
+    /// The upper delay bound τ_hi (s).
     pub tau_hi: f64,
 }
 

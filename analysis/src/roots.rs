@@ -21,8 +21,11 @@ use serde::Serialize;
 /// A disc of the complex plane proven to hold exactly one root of f.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RootEnclosure {
+    /// The real part of the disc's centre (1/s).
     pub re: f64,
+    /// The imaginary part of the disc's centre (1/s).
     pub im: f64,
+    /// The disc's radius (1/s).
     pub radius: f64,
 }
 
@@ -41,9 +44,13 @@ impl RootEnclosure {
 /// The constant-delay quasi-polynomial of the loop with every delay equal to `tau`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConstantDelayLoop {
+    /// `a = NK` (1/s).
     pub a: f64,
+    /// The common constant delay τ (s).
     pub tau: f64,
+    /// The lower delay bound τ_lo (s), as the controller's predictor terms use it.
     pub lo: f64,
+    /// The upper delay bound τ_hi (s), as the controller's predictor terms use it.
     pub hi: f64,
 }
 

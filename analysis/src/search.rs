@@ -24,6 +24,7 @@ pub struct Decision {
     pub solver_margin: f64,
     /// The solver's status.
     pub status: String,
+    /// The solver's iterations (0 when nothing was solved).
     pub iterations: u32,
 }
 
@@ -33,13 +34,24 @@ pub struct Decision {
 #[serde(tag = "outcome", rename_all = "snake_case")]
 pub enum Feasibility {
     /// The solver's multipliers, mapped to SI, passed the rigorous check.
-    ProvenFeasible { certificate: Certificate, check: Check },
+    ProvenFeasible {
+        /// The certificate, in SI units.
+        certificate: Certificate,
+        /// Its rigorous check.
+        check: Check,
+    },
     /// A dual bound (`docs/lmi-infeasibility.md`) proves that no multipliers of the solved
     /// system with every entry below `bound.radius` in magnitude (nondimensional, X1's weight
     /// normalised to 1) make every block negative definite.
-    ProvenInfeasible { bound: DualBound },
+    ProvenInfeasible {
+        /// The proven dual bound.
+        bound: DualBound,
+    },
     /// Neither: see the reason.
-    NotProven { why: NotProvenReason },
+    NotProven {
+        /// Why nothing was proven.
+        why: NotProvenReason,
+    },
 }
 
 /// Why a solve proved neither feasibility nor infeasibility.
@@ -49,9 +61,15 @@ pub enum NotProvenReason {
     /// δ > 2τ̄: the interval does not fit the delay frame; nothing was solved.
     OutsideFrame,
     /// The solver's margin t* > 0, but its certificate failed the rigorous check.
-    CheckFailed { check: Check },
+    CheckFailed {
+        /// The failed check.
+        check: Check,
+    },
     /// t* ≤ 0 (or no primal point), and the dual bound was not proven.
-    DualBoundNotProven { failure: DualBoundFailure },
+    DualBoundNotProven {
+        /// Why the bound failed.
+        failure: DualBoundFailure,
+    },
     /// The solver returned neither a primal point nor usable multipliers.
     NoSolution,
 }
@@ -85,11 +103,20 @@ impl Feasibility {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "outcome", rename_all = "snake_case")]
 pub enum UpperEvidence {
-    ProvenInfeasible { bound: DualBound },
-    NotProven { why: NotProvenReason },
+    /// Proven infeasible by a rigorously checked dual bound.
+    ProvenInfeasible {
+        /// The proven dual bound.
+        bound: DualBound,
+    },
+    /// Not proven either way.
+    NotProven {
+        /// Why nothing was proven.
+        why: NotProvenReason,
+    },
 }
 
 impl UpperEvidence {
+    /// Whether the upper end is proven infeasible.
     pub fn is_proven_infeasible(&self) -> bool {
         matches!(self, UpperEvidence::ProvenInfeasible { .. })
     }
@@ -98,7 +125,9 @@ impl UpperEvidence {
 /// The upper end of a δ bracket, with its evidence.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct UpperEnd {
+    /// δ (s).
     pub delta: f64,
+    /// What is known at δ.
     pub evidence: UpperEvidence,
 }
 
@@ -119,6 +148,7 @@ impl Decision {
         matches!(self.outcome, Feasibility::ProvenFeasible { .. })
     }
 
+    /// True only when a dual bound proved the LMI infeasible.
     pub fn is_proven_infeasible(&self) -> bool {
         matches!(self.outcome, Feasibility::ProvenInfeasible { .. })
     }
@@ -144,8 +174,11 @@ impl Decision {
 /// One report per LMI solve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Progress {
+    /// The solves so far, this one included.
     pub solves: usize,
+    /// The gain K (1/s) of this solve.
     pub k: f64,
+    /// The δ (s) of this solve (β (1/s) in `max_rate`).
     pub delta: f64,
     /// Proven feasible (a rigorously checked certificate).
     pub feasible: bool,
@@ -155,7 +188,9 @@ pub struct Progress {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Algorithm {
+    /// Algorithms 1–2 as printed in Section 5.
     Printed,
+    /// The fast search (bracket and margin interpolation; Brent's method on K).
     #[default]
     Fast,
 }
@@ -237,6 +272,8 @@ impl Default for PrintedParameters {
 }
 
 impl PrintedParameters {
+    /// Steps and tolerances finite and > 0, γK and γδ in (0, 1), iteration limits ≥ 1;
+    /// otherwise [`AnalysisError::SearchParameter`].
     pub fn validate(&self) -> Result<()> {
         let positive = [
             ("delta_k", self.delta_k),
@@ -289,6 +326,8 @@ impl Default for FastParameters {
 }
 
 impl FastParameters {
+    /// Tolerances in (0, 1), `delta_floor` finite and > 0, `max_solves ≥ 2`; otherwise
+    /// [`AnalysisError::SearchParameter`].
     pub fn validate(&self) -> Result<()> {
         for (what, v) in [("delta_tolerance", self.delta_tolerance), ("k_tolerance", self.k_tolerance)] {
             if !(v > 0.0 && v < 1.0) {
@@ -315,10 +354,12 @@ pub type Oracle<'a> = dyn FnMut(f64, f64) -> Result<Decision> + 'a;
 pub struct Session<'a, 'b> {
     oracle: &'a mut Oracle<'b>,
     progress: &'a mut dyn FnMut(Progress),
+    /// The solves made so far.
     pub solves: usize,
 }
 
 impl<'a, 'b> Session<'a, 'b> {
+    /// A session with no solves yet; `progress` is called after every solve.
     pub fn new(oracle: &'a mut Oracle<'b>, progress: &'a mut dyn FnMut(Progress)) -> Self {
         Self { oracle, progress, solves: 0 }
     }
@@ -334,6 +375,7 @@ impl<'a, 'b> Session<'a, 'b> {
 /// The largest δ proven feasible for one K, and what is known just above it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DelaySearch {
+    /// The gain K (1/s).
     pub k: f64,
     /// The certified δ_max (0 if none was proven feasible).
     pub delta_max: f64,
@@ -347,9 +389,13 @@ pub struct DelaySearch {
     pub delta_estimate: Option<f64>,
     /// The solver margin near the crossing, from the probes (fast search only).
     pub margin_model: Option<MarginModel>,
+    /// The certificate at `delta_max`, if one was proven.
     pub certificate: Option<Certificate>,
+    /// The LMI solves of this search.
     pub solves: usize,
+    /// Iterations of the search loop (Algorithm 1's p; the solves for the fast search).
     pub iterations: usize,
+    /// Why the search stopped.
     pub stop: Stop,
 }
 
@@ -408,13 +454,17 @@ pub fn algorithm1_printed(session: &mut Session, k: f64, par: &PrintedParameters
 /// The gain that maximises δ_max, with the evaluated curve.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct GainSearch {
+    /// The best gain K (1/s).
     pub k: f64,
+    /// The δ search at that gain.
     pub delta: DelaySearch,
     /// Every (K, δ_max) evaluated, in order.
     pub curve: Vec<(f64, f64)>,
+    /// The LMI solves of the whole search.
     pub solves: usize,
     /// Iterations of the K loop.
     pub iterations: usize,
+    /// Why the K search stopped.
     pub stop: Stop,
 }
 
@@ -513,7 +563,9 @@ impl MarginModel {
 /// which predicts the crossing from a single probe.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DelayGuess {
+    /// The first δ (s) to probe (finite and > 0).
     pub delta: f64,
+    /// The margin model of a neighbouring gain, if any.
     pub model: Option<MarginModel>,
 }
 

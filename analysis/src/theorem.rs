@@ -18,8 +18,10 @@ pub enum Theorem {
 }
 
 impl Theorem {
+    /// Both theorems.
     pub const ALL: [Theorem; 2] = [Theorem::Paper, Theorem::Corrected];
 
+    /// The command-line and JSON name (`paper`, `corrected`).
     pub fn name(self) -> &'static str {
         match self {
             Theorem::Paper => "paper",

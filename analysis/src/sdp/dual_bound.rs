@@ -60,18 +60,39 @@ impl DualBound {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum DualBoundFailure {
+    /// The multipliers' counts or sizes do not match the problem (or the margin variable is
+    /// not one of its variables).
     #[error("the dual solution does not match the problem's constraints")]
     Shape,
+    /// A multiplier is NaN or infinite.
     #[error("a dual multiplier is not finite")]
     NonFinite,
+    /// A dual matrix too far from the PSD cone to be shifted ([`SHIFT_TOLERANCE`]).
     #[error("dual matrix {block} is not near positive semidefinite (smallest eigenvalue {relative_eigenvalue:.3e} of its largest)")]
-    NotPsd { block: usize, relative_eigenvalue: f64 },
+    NotPsd {
+        /// The LMI's index.
+        block: usize,
+        /// Its smallest eigenvalue over its largest absolute one.
+        relative_eigenvalue: f64,
+    },
+    /// The shifted dual matrix was not proven positive definite.
     #[error("dual matrix {block}, shifted, could not be proven positive definite")]
-    ShiftNotProven { block: usize },
+    ShiftNotProven {
+        /// The LMI's index.
+        block: usize,
+    },
+    /// `Σ tr Z_i`, the margin's coefficient, not proven ≥ 0.
     #[error("the margin's coefficient Σ tr Z is not proven positive (lower bound {trace_lower:.3e})")]
-    NoMarginCoefficient { trace_lower: f64 },
+    NoMarginCoefficient {
+        /// Its lower bound.
+        trace_lower: f64,
+    },
+    /// `D < 0` not proven.
     #[error("the dual value D is not proven negative (upper bound {constant_upper:.3e})")]
-    ConstantNotNegative { constant_upper: f64 },
+    ConstantNotNegative {
+        /// The upper bound of D.
+        constant_upper: f64,
+    },
 }
 
 /// The largest `x` in a ball, rounded up.

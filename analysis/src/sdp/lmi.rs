@@ -16,6 +16,7 @@ pub struct Lmi {
 }
 
 impl Lmi {
+    /// The zero `dim × dim` LMI; `dim = 0` (or beyond `u32`) is recorded as its error.
     pub fn new(dim: usize) -> Self {
         let error = if dim == 0 {
             Some(SdpError::EmptyLmi)
@@ -27,6 +28,7 @@ impl Lmi {
         Lmi { dim, constants: Vec::new(), terms: Vec::new(), error }
     }
 
+    /// The matrix size.
     pub fn dim(&self) -> usize {
         self.dim
     }

@@ -67,6 +67,7 @@ impl SymVar {
         SymVar { dim, vars: (first..first + len).map(Var).collect() }
     }
 
+    /// The matrix size `dim`.
     pub fn dim(&self) -> usize {
         self.dim
     }
@@ -112,22 +113,67 @@ pub struct LmiId(pub usize);
 /// Why a problem cannot be solved as given.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SdpError {
+    /// A NaN or infinite coefficient, constant or right-hand side.
     #[error("non-finite value {value} in {context}")]
-    NonFinite { context: String, value: f64 },
+    NonFinite {
+        /// Where it was given.
+        context: String,
+        /// The value.
+        value: f64,
+    },
+    /// A variable that the problem does not have (or [`Var::INVALID`]).
     #[error("variable {var} out of range ({num_vars} variables) in {context}")]
-    VarOutOfRange { context: String, var: usize, num_vars: usize },
+    VarOutOfRange {
+        /// Where it was used.
+        context: String,
+        /// Its index.
+        var: usize,
+        /// The problem's number of variables (0 when reported by an LMI, which does not know it).
+        num_vars: usize,
+    },
+    /// An LMI entry outside the matrix.
     #[error("entry ({i}, {j}) out of range for a {dim}x{dim} LMI")]
-    IndexOutOfRange { i: usize, j: usize, dim: usize },
+    IndexOutOfRange {
+        /// The row.
+        i: usize,
+        /// The column.
+        j: usize,
+        /// The LMI's size.
+        dim: usize,
+    },
+    /// A [`Lmi::sym_block`] that does not fit the LMI.
     #[error("block of size {size} at ({row0}, {col0}) does not fit a {dim}x{dim} LMI")]
-    BlockOutOfRange { row0: usize, col0: usize, size: usize, dim: usize },
+    BlockOutOfRange {
+        /// The block's first row.
+        row0: usize,
+        /// The block's first column.
+        col0: usize,
+        /// The block's size.
+        size: usize,
+        /// The LMI's size.
+        dim: usize,
+    },
+    /// An off-diagonal [`Lmi::sym_block`] that overlaps the diagonal.
     #[error("off-diagonal block of size {size} at ({row0}, {col0}) overlaps the diagonal")]
-    BlockOverlapsDiagonal { row0: usize, col0: usize, size: usize },
+    BlockOverlapsDiagonal {
+        /// The block's first row.
+        row0: usize,
+        /// The block's first column.
+        col0: usize,
+        /// The block's size.
+        size: usize,
+    },
+    /// An LMI of size 0.
     #[error("LMI of dimension 0")]
     EmptyLmi,
+    /// No variables, no constraints, or no variable in any constraint (or an unbounded
+    /// objective: a variable with a cost in no constraint).
     #[error("empty problem: {0}")]
     Empty(&'static str),
+    /// A size beyond Clarabel's index types (what overflowed).
     #[error("too large for Clarabel's index types: {0}")]
     TooLarge(&'static str),
+    /// Invalid settings, or a certificate that does not match the problem.
     #[error("invalid settings: {0}")]
     Settings(String),
 }

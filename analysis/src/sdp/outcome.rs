@@ -9,12 +9,16 @@ use super::{LmiId, SdpError, SdpProblem};
 /// See the module docs for the Lagrangian they belong to.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DualSolution {
+    /// `Z_i ⪰ 0`, one per LMI.
     pub lmi: Vec<DMatrix<f64>>,
+    /// `λ_j ≥ 0`, one per `≤` row.
     pub le: Vec<f64>,
+    /// `y_e` (free), one per equality.
     pub eq: Vec<f64>,
 }
 
 impl DualSolution {
+    /// The dual matrix `Z` of LMI `id`; `None` if there is no such LMI.
     pub fn dual_matrix(&self, id: LmiId) -> Option<&DMatrix<f64>> {
         self.lmi.get(id.0)
     }
@@ -26,23 +30,60 @@ impl DualSolution {
 pub enum SdpOutcome {
     /// Clarabel's `Solved`: primal and dual feasible to tolerance, gap closed.
     /// `x` has one entry per problem variable; `duals` are the optimal multipliers.
-    Solved { x: Vec<f64>, primal: f64, dual: f64, iterations: u32, solve_time: f64, duals: DualSolution },
+    Solved {
+        /// The primal point.
+        x: Vec<f64>,
+        /// The primal objective `cᵀx`.
+        primal: f64,
+        /// The dual objective.
+        dual: f64,
+        /// Clarabel's iterations.
+        iterations: u32,
+        /// Clarabel's solve time (s).
+        solve_time: f64,
+        /// The optimal multipliers.
+        duals: DualSolution,
+    },
     /// Clarabel's `PrimalInfeasible`, with the dual ray it found.
-    Infeasible { certificate: InfeasibilityCertificate, iterations: u32 },
+    Infeasible {
+        /// The dual ray.
+        certificate: InfeasibilityCertificate,
+        /// Clarabel's iterations.
+        iterations: u32,
+    },
     /// Anything short of a definite answer with a usable last iterate: `AlmostSolved`,
     /// `AlmostPrimalInfeasible`, `MaxIterations`, `MaxTime`, `InsufficientProgress`,
     /// `NumericalError` (the status names are Clarabel's).
-    Inaccurate { status: String, x: Vec<f64>, primal: f64, dual: f64, iterations: u32, duals: DualSolution },
+    Inaccurate {
+        /// Clarabel's status name.
+        status: String,
+        /// The last primal iterate.
+        x: Vec<f64>,
+        /// Its primal objective.
+        primal: f64,
+        /// The last dual objective.
+        dual: f64,
+        /// Clarabel's iterations.
+        iterations: u32,
+        /// The last dual iterate.
+        duals: DualSolution,
+    },
     /// No usable result: invalid input or settings, an unbounded objective
     /// (`DualInfeasible`/`AlmostDualInfeasible`), non-finite iterates, or a solver panic.
-    Failed { reason: String },
+    Failed {
+        /// What went wrong.
+        reason: String,
+    },
 }
 
 impl SdpOutcome {
+    /// Whether Clarabel reported `Solved`.
     pub fn is_solved(&self) -> bool {
         matches!(self, SdpOutcome::Solved { .. })
     }
 
+    /// Whether Clarabel reported `PrimalInfeasible` (with a certificate; see
+    /// [`InfeasibilityCertificate::check`]).
     pub fn is_infeasible(&self) -> bool {
         matches!(self, SdpOutcome::Infeasible { .. })
     }
@@ -61,6 +102,8 @@ impl SdpOutcome {
         self.duals().and_then(|d| d.dual_matrix(id))
     }
 
+    /// The dual multipliers: optimal (`Solved`), the last iterate (`Inaccurate`), or the
+    /// Farkas ray (`Infeasible`); `None` for `Failed`.
     pub fn duals(&self) -> Option<&DualSolution> {
         match self {
             SdpOutcome::Solved { duals, .. } | SdpOutcome::Inaccurate { duals, .. } => Some(duals),
@@ -69,6 +112,7 @@ impl SdpOutcome {
         }
     }
 
+    /// Clarabel's iterations; `None` for `Failed`.
     pub fn iterations(&self) -> Option<u32> {
         match self {
             SdpOutcome::Solved { iterations, .. }
@@ -99,6 +143,7 @@ impl SdpOutcome {
 /// `≥ 0` (each term is) and equal to the (negative) second line.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InfeasibilityCertificate {
+    /// The multipliers `(Z, λ, y)` of the ray.
     pub duals: DualSolution,
 }
 

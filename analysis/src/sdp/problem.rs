@@ -21,10 +21,12 @@ pub struct SdpProblem {
 }
 
 impl SdpProblem {
+    /// An empty problem.
     pub fn new() -> Self {
         Self::default()
     }
 
+    /// A new scalar variable.
     pub fn add_var(&mut self) -> Var {
         self.num_vars += 1;
         Var(self.num_vars - 1)
@@ -78,18 +80,22 @@ impl SdpProblem {
         self.objective = terms.iter().map(|&(v, c)| (v.0, c)).collect();
     }
 
+    /// The number of scalar variables.
     pub fn num_vars(&self) -> usize {
         self.num_vars
     }
 
+    /// The number of LMI constraints.
     pub fn num_lmis(&self) -> usize {
         self.lmis.len()
     }
 
+    /// The number of equalities.
     pub fn num_eqs(&self) -> usize {
         self.eqs.len()
     }
 
+    /// The number of `≤` rows.
     pub fn num_les(&self) -> usize {
         self.les.len()
     }
@@ -197,8 +203,12 @@ pub struct AssemblyStats {
     pub rows: usize,
     /// Variables that appear in some constraint (the others are fixed at 0).
     pub columns: usize,
+    /// Stored non-zeros of the constraint matrix A.
     pub nonzeros: usize,
+    /// The number of PSD cones (one per LMI).
     pub psd_cones: usize,
+    /// The size of the largest LMI.
     pub largest_psd_cone: usize,
+    /// `Σ d²` over the PSD cones, `d = n(n+1)/2` for an n × n LMI.
     pub kkt_block_entries: usize,
 }

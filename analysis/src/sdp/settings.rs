@@ -30,23 +30,36 @@ impl KktSolver {
 ///   (~5 % overhead) but matters for the printed, sparse Ω used as a reference.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SdpSettings {
+    /// Clarabel's iteration limit (> 0).
     pub max_iter: u32,
     /// Seconds; `f64::INFINITY` for none.
     pub time_limit: f64,
+    /// Whether Clarabel prints its progress.
     pub verbose: bool,
+    /// Absolute duality-gap tolerance.
     pub tol_gap_abs: f64,
+    /// Relative duality-gap tolerance.
     pub tol_gap_rel: f64,
+    /// Primal and dual feasibility tolerance.
     pub tol_feas: f64,
+    /// Absolute tolerance of the infeasibility test.
     pub tol_infeas_abs: f64,
+    /// Relative tolerance of the infeasibility test.
     pub tol_infeas_rel: f64,
+    /// Clarabel's tolerance on the κ/τ ratio of its homogeneous embedding.
     pub tol_ktratio: f64,
+    /// The sparse LDLᵀ solver of the KKT system.
     pub kkt_solver: KktSolver,
     /// Threads for the faer KKT solver (0 = Clarabel's choice). 1 keeps runs
     /// deterministic and was as fast on this 2-core machine.
     pub max_threads: u32,
+    /// Iterative refinement of the KKT solves.
     pub iterative_refinement: bool,
+    /// Clarabel's presolve.
     pub presolve: bool,
+    /// Chordal decomposition of the PSD cones.
     pub chordal_decomposition: bool,
+    /// Equilibration (scaling) of the problem data.
     pub equilibrate: bool,
 }
 

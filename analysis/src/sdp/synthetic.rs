@@ -52,18 +52,28 @@ impl Rng {
 /// Block counts of a generated problem.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Theorem2Shape {
+    /// N.
     pub agents: usize,
+    /// Pair blocks, N(N − 1).
     pub pair_blocks: usize,
+    /// Arrow blocks, N(N − 1).
     pub arrow_blocks: usize,
+    /// Agent blocks, N.
     pub agent_blocks: usize,
+    /// The Laplacian block's size, 2N.
     pub laplacian_dim: usize,
+    /// Equalities, 6N.
     pub equalities: usize,
 }
 
 /// A generated problem with its strictly feasible primal point.
 pub struct Theorem2Like {
+    /// The SDP.
     pub problem: SdpProblem,
+    /// The strictly feasible point x*: every block `M_i(x*)` is a random positive definite
+    /// matrix (up to rounding), and the equalities' right-hand sides are their values at x*.
     pub x_star: Vec<f64>,
+    /// Its block counts.
     pub shape: Theorem2Shape,
 }
 
