@@ -89,7 +89,7 @@ pub struct Variables {
     /// S^λ_a of the lag channel, in the pair order of (9) (Theorem 2′ only).
     pub s_lambda: Vec<SymVar>,
     /// P_(j,i) (2×2) for the pairs with j > i (not in [`Formulation::Full`]). The reversed
-    /// pair's matrix is `P_(i,j) = W_{ij} − P_(j,i)`: see [`Variables::pair_weight`].
+    /// pair's matrix is `P_(i,j) = W_{ij} − P_(j,i)`: see `Variables::pair_weight`.
     pub p: Vec<SymVar>,
     /// W_{ij} = P_(j,i) + P_(i,j) (2×2), one per unordered pair i < j: the edge weights of the
     /// Laplacian `Σ_a v_a'P_a v_a = Σ_{i<j} (φ_j − φ_i)'W_{ij}(φ_j − φ_i)`. Only these enter the
