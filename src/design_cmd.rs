@@ -100,7 +100,7 @@ impl DesignArgs {
     }
 
     fn problem(&self) -> Result<DesignProblem, CliError> {
-        Ok(DesignProblem::new(self.formation.formation()?, self.beta, self.h)?
+        Ok(DesignProblem::paper(self.formation.formation()?, self.beta, self.h)?
             .with_theorem(self.lmi.theorem, self.frame())?)
     }
 

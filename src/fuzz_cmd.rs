@@ -124,7 +124,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     if a.delta.is_none() {
         let frame = corrected.then_some(DelayFrame::TauLo(a.tau_lo));
         let theorem = if corrected { Theorem::Corrected } else { Theorem::Paper };
-        let problem = DesignProblem::new(cert.formation.clone(), a.beta, None)?.with_theorem(theorem, frame)?;
+        let problem = DesignProblem::paper(cert.formation.clone(), a.beta, None)?.with_theorem(theorem, frame)?;
         let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
         let report = max_delay(&problem, gain, &options, &mut |_| {})?;
         if report.certificate.is_none() {

@@ -114,17 +114,14 @@ fn once() {
         r.iterations,
         seconds(start)
     );
-    let twelve = DesignProblem::new(Formation::twelve(), BETA, None).unwrap();
+    let twelve = DesignProblem::paper(Formation::twelve(), BETA, None).unwrap();
     let r = synthesize(&twelve, &SearchOptions::default(), &mut |_| {}).unwrap();
     println!(
         "once: synthesize fast, N=12 twelve, β = {BETA}: K = {:.4e}, δ_max = {:.3} s, {} solves, {:.1} s",
         r.k, r.delta_max, r.lmi_solves, r.time_s
     );
     for (beta, frame) in [(BETA, DelayFrame::TauLo(0.0)), (1e-3, DelayFrame::TauMean(150.0))] {
-        let p = DesignProblem::new(Formation::twelve(), beta, None)
-            .unwrap()
-            .with_theorem(Theorem::Corrected, Some(frame))
-            .unwrap();
+        let p = DesignProblem::corrected(Formation::twelve(), beta, None, frame).unwrap();
         let r = synthesize(&p, &SearchOptions::default(), &mut |_| {}).unwrap();
         println!(
             "once: synthesize --theorem corrected, N=12 twelve, β = {beta}, {frame:?}: K = {:.4e}, δ′_max = {:.3} s, {} solves, {:.1} s",
@@ -132,7 +129,7 @@ fn once() {
         );
     }
     for n in [4, 6] {
-        let p = DesignProblem::new(Formation::circle(n, 6.0).unwrap(), BETA, None).unwrap();
+        let p = DesignProblem::paper(Formation::circle(n, 6.0).unwrap(), BETA, None).unwrap();
         for algorithm in [Algorithm::Printed, Algorithm::Fast] {
             let r = synthesize(&p, &SearchOptions { algorithm, ..Default::default() }, &mut |_| {}).unwrap();
             println!(

@@ -70,13 +70,26 @@ pub struct DesignProblem {
 }
 
 impl DesignProblem {
-    /// The paper's Theorem 2 (δ only); β ≥ 0; H defaults to Assumption 1's sum at the target
-    /// shape, Σ_j Σ_i ‖c_ji‖². Use [`DesignProblem::with_theorem`] for Theorem 2′.
-    pub fn new(formation: Formation, beta: f64, h: Option<f64>) -> Result<Self> {
+    /// The paper's Theorem 2 (δ only), which this toolkit's report refutes: for comparison
+    /// with the paper, never to certify a design ([`DesignProblem::corrected`] is the sound
+    /// one). β ≥ 0; H defaults to Assumption 1's sum at the target shape, Σ_j Σ_i ‖c_ji‖².
+    ///
+    /// # Errors
+    /// β negative or not finite; H not finite and > 0, or not attainable by the formation.
+    pub fn paper(formation: Formation, beta: f64, h: Option<f64>) -> Result<Self> {
         check_decay_rate(beta)?;
         let h = check_h(h.unwrap_or_else(|| formation.assumption1_sum_at_target()))?;
         check_h_attainable(&formation, h)?;
         Ok(Self { formation, beta, h, theorem: Theorem::Paper, frame: None })
+    }
+
+    /// Theorem 2′ (docs/theorem2-corrected.md), sound, on delays placed by `frame`; otherwise as
+    /// [`DesignProblem::paper`].
+    ///
+    /// # Errors
+    /// As [`DesignProblem::paper`], and a frame with a negative or non-finite τ̄ or τ_lo.
+    pub fn corrected(formation: Formation, beta: f64, h: Option<f64>, frame: DelayFrame) -> Result<Self> {
+        Self::paper(formation, beta, h)?.with_theorem(Theorem::Corrected, Some(frame))
     }
 
     /// The same problem for `theorem`; Theorem 2′ needs a frame (the paper's theorem takes
@@ -222,12 +235,12 @@ pub(crate) fn with_session<T>(
 /// memory limit.
 ///
 /// ```
-/// use pfc_analysis::{max_delay, DesignProblem, SearchOptions, Theorem};
+/// use pfc_analysis::{max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem};
 /// use pfc_models::Formation;
 ///
-/// // the paper's Theorem 2 on [0, δ]: no delay frame needed
-/// let problem = DesignProblem::new(Formation::circle(4, 6.0)?, 0.01, None)?;
-/// assert_eq!(problem.theorem, Theorem::Paper);
+/// // Theorem 2′ (sound) on delays [0, δ]
+/// let problem = DesignProblem::corrected(Formation::circle(4, 6.0)?, 0.01, None, DelayFrame::TauLo(0.0))?;
+/// assert_eq!(problem.theorem, Theorem::Corrected);
 /// let report = max_delay(&problem, 5e-3, &SearchOptions::default(), &mut |_| {})?;
 /// assert!(report.delta_max > 0.0);
 /// assert!(report.certificate.is_some());
@@ -453,7 +466,7 @@ pub fn max_rate(
         });
     }
     let problem =
-        DesignProblem::new(formation.clone(), 0.0, h)?.with_theorem(theorem, Some(DelayFrame::TauLo(tau_lo)))?;
+        DesignProblem::paper(formation.clone(), 0.0, h)?.with_theorem(theorem, Some(DelayFrame::TauLo(tau_lo)))?;
     let ceiling = nk_ceiling(formation.n(), k);
     let mut solves = 0;
     let mut decide_at = |beta: f64| -> Result<Decision> {

@@ -61,7 +61,7 @@ pub fn csv(points: &[FigurePoint]) -> String {
 /// The problem with H = `h_fraction` × Σ_j Σ_i ‖c_ji‖².
 fn problem(formation: &Formation, beta: f64, h_fraction: f64) -> Result<DesignProblem> {
     let h = formation.assumption1_sum_at_target() * h_fraction;
-    DesignProblem::new(formation.clone(), beta, Some(h))
+    DesignProblem::paper(formation.clone(), beta, Some(h))
 }
 
 /// Designs for every (formation, β, H fraction) given.

@@ -75,7 +75,7 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let sc = pfc_models::scenario::load(&path).unwrap();
-            let problem = pfc_analysis::DesignProblem::new(sc.system.formation.clone(), 0.01, None).unwrap();
+            let problem = pfc_analysis::DesignProblem::paper(sc.system.formation.clone(), 0.01, None).unwrap();
             let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
             let design = pfc_analysis::max_delay(&problem, sc.system.controller.gain(), &options, &mut |_| {}).unwrap();
             // The certificate, moved to the scenario's own width hi − lo (which may differ from δ_max by rounding).

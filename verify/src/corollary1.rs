@@ -227,7 +227,7 @@ pub fn check(profile: Profile) -> ClaimReport {
     for (name, f) in &shapes {
         let n = f.n() as f64;
         let h = f.assumption1_sum_at_target();
-        let problem = DesignProblem::new(f.clone(), beta, Some(h)).expect("valid problem");
+        let problem = DesignProblem::paper(f.clone(), beta, Some(h)).expect("valid problem");
         let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
         for &factor in &factors {
             let k = factor * beta / n;

@@ -68,7 +68,7 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
     // Largest |K / (2β/N) − 1| and the range of δ_max·2β over the designs: the pattern every design follows.
     let (mut off_two_beta_over_n, mut delta_times_2beta) = (0.0_f64, (f64::INFINITY, 0.0_f64));
     for (name, f, beta, paper_k) in paper_gains().into_iter().take(profile.pick(1, 5)) {
-        let problem = DesignProblem::new(f.clone(), beta, None).expect("valid");
+        let problem = DesignProblem::paper(f.clone(), beta, None).expect("valid");
         let rep = match synthesize(&problem, &options(Algorithm::Fast), &mut |_| {}) {
             Ok(rep) => rep,
             Err(e) => {
@@ -137,7 +137,7 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
          iterations.",
     );
     let f = Formation::circle(4, 6.0).expect("valid");
-    let problem = DesignProblem::new(f.clone(), 0.01, None).expect("valid");
+    let problem = DesignProblem::paper(f.clone(), 0.01, None).expect("valid");
     let mut t = Table {
         caption: "Algorithm 2, N = 4 circle, β = 0.01: printed vs fast".into(),
         header: vec![
@@ -187,7 +187,7 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
     r.tables.push(t);
     // Algorithm 1's stopping test |δ − δ_prev|/δ < 1 % passes after one feasible 1-s step once δ ≥ 100 s.
     let beta = 0.004;
-    let small_beta = DesignProblem::new(f.clone(), beta, None).expect("valid");
+    let small_beta = DesignProblem::paper(f.clone(), beta, None).expect("valid");
     let k = 2.0 * beta / 4.0;
     let printed = max_delay(&small_beta, k, &options(Algorithm::Printed), &mut |_| {});
     let fast = max_delay(&small_beta, k, &options(Algorithm::Fast), &mut |_| {});

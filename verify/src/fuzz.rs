@@ -883,7 +883,7 @@ impl FuzzRun {
 fn fuzzed_interval() -> Result<Certified, String> {
     let formation = Formation::circle(4, 6.0).expect("valid");
     let (beta, gain) = (0.01, 5e-3);
-    let problem = pfc_analysis::DesignProblem::new(formation.clone(), beta, None).expect("valid");
+    let problem = pfc_analysis::DesignProblem::paper(formation.clone(), beta, None).expect("valid");
     let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
     match pfc_analysis::max_delay(&problem, gain, &options, &mut |_| {}) {
         Ok(d) if d.delta_max > 0.0 => {

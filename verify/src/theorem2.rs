@@ -49,7 +49,7 @@ fn cases(profile: Profile) -> Vec<Case> {
 
 /// The certified δ_max of a gain (β = 0.01, default H), or why the search failed.
 pub fn certified(f: &Formation, k: f64, beta: f64) -> Result<DesignReport, String> {
-    let problem = DesignProblem::new(f.clone(), beta, None).map_err(|e| e.to_string())?;
+    let problem = DesignProblem::paper(f.clone(), beta, None).map_err(|e| e.to_string())?;
     let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
     max_delay(&problem, k, &options, &mut |_| {}).map_err(|e| e.to_string())
 }

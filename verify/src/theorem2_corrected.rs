@@ -119,7 +119,7 @@ pub fn certified(
     placement: Placement,
     theorem: Theorem,
 ) -> Result<Option<(f64, f64, f64)>, String> {
-    let problem = DesignProblem::new(f.clone(), BETA, None)
+    let problem = DesignProblem::paper(f.clone(), BETA, None)
         .and_then(|p| p.with_theorem(theorem, Some(placement.frame())))
         .map_err(|e| e.to_string())?;
     let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
@@ -611,13 +611,17 @@ pub fn corrected_designs(profile: Profile) -> Vec<CorrectedDesign> {
     let formations: Vec<Formation> = cases(profile).into_iter().map(|c| c.formation).collect();
     for beta in [BETA, 1e-3] {
         for f in &formations {
-            let design = DesignProblem::new(f.clone(), beta, None)
-                .and_then(|p| p.with_theorem(Theorem::Corrected, Some(DelayFrame::TauMean(paper::EXAMPLE1_MEAN_DELAY))))
-                .and_then(|p| {
-                    synthesize(&p, &SearchOptions { settings: lmi_settings(), ..SearchOptions::default() }, &mut |_| {})
-                })
-                .map(|r| r.certificate.map(|_| (r.k, r.delta_max)))
-                .map_err(|e| e.to_string());
+            let design =
+                DesignProblem::corrected(f.clone(), beta, None, DelayFrame::TauMean(paper::EXAMPLE1_MEAN_DELAY))
+                    .and_then(|p| {
+                        synthesize(
+                            &p,
+                            &SearchOptions { settings: lmi_settings(), ..SearchOptions::default() },
+                            &mut |_| {},
+                        )
+                    })
+                    .map(|r| r.certificate.map(|_| (r.k, r.delta_max)))
+                    .map_err(|e| e.to_string());
             out.push(CorrectedDesign { n: f.n(), beta, design });
         }
     }

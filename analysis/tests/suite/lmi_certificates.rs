@@ -10,7 +10,7 @@ const BETA: f64 = 0.01;
 /// A certificate from the decomposed system at K = 2β/N, δ = 40 s (δ_max ≈ 50 s there).
 fn certificate(formation: Formation) -> Certificate {
     let k = 2.0 * BETA / formation.n() as f64;
-    let p = DesignProblem::new(formation, BETA, None).unwrap();
+    let p = DesignProblem::paper(formation, BETA, None).unwrap();
     let d = decide(&p.at(k, 40.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings()).unwrap();
     assert!(d.is_proven_feasible(), "N = {}: {d:?}", p.formation.n());
     d.certificate().cloned().unwrap()

@@ -9,7 +9,7 @@ use pfc_models::Formation;
 const BETA: f64 = 0.01;
 
 fn circle(n: usize) -> DesignProblem {
-    DesignProblem::new(Formation::circle(n, 6.0).unwrap(), BETA, None).unwrap()
+    DesignProblem::paper(Formation::circle(n, 6.0).unwrap(), BETA, None).unwrap()
 }
 
 /// Example 1 (circles of radius 6 m, β = 0.01): the paper designs K = 5.0e-3, 3.3e-3 and
@@ -61,7 +61,7 @@ fn printed_and_fast_algorithm_2_agree() {
 
 #[test]
 fn synthesis_needs_a_positive_decay_rate() {
-    let p = DesignProblem::new(Formation::circle(4, 6.0).unwrap(), 0.0, None).unwrap();
+    let p = DesignProblem::paper(Formation::circle(4, 6.0).unwrap(), 0.0, None).unwrap();
     let e = synthesize(&p, &SearchOptions::default(), &mut |_| {}).unwrap_err();
     assert!(matches!(e, AnalysisError::SearchParameter { what: "beta", .. }), "{e}");
 }

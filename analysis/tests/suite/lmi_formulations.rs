@@ -10,7 +10,7 @@ use pfc_models::Formation;
 const BETA: f64 = 0.01;
 
 fn circle(n: usize) -> DesignProblem {
-    DesignProblem::new(Formation::circle(n, 6.0).unwrap(), BETA, None).unwrap()
+    DesignProblem::paper(Formation::circle(n, 6.0).unwrap(), BETA, None).unwrap()
 }
 
 fn search(p: &DesignProblem, k: f64, formulation: Formulation, tolerance: f64) -> DesignReport {

@@ -98,7 +98,7 @@ fn delta_bracket_upper_end_is_proven_or_labelled_not_proven() {
     let options = SearchOptions::default();
     for theorem in [Theorem::Paper, Theorem::Corrected] {
         let frame = (theorem == Theorem::Corrected).then_some(DelayFrame::TauLo(0.0));
-        let p = DesignProblem::new(circle(4), BETA, None).unwrap().with_theorem(theorem, frame).unwrap();
+        let p = DesignProblem::paper(circle(4), BETA, None).unwrap().with_theorem(theorem, frame).unwrap();
         let r = max_delay(&p, 2.0 * BETA / 4.0, &options, &mut |_| {}).unwrap();
         assert!(r.delta_max > 0.0 && r.certificate.is_some());
         let up = r.upper_end.as_ref().expect("the fast search brackets δ_max");
@@ -132,10 +132,7 @@ fn delta_bracket_upper_end_is_proven_or_labelled_not_proven() {
 
 #[test]
 fn a_point_outside_the_frame_is_not_proven_with_that_reason() {
-    let p = DesignProblem::new(circle(4), BETA, None)
-        .unwrap()
-        .with_theorem(Theorem::Corrected, Some(DelayFrame::TauMean(1.0)))
-        .unwrap();
+    let p = DesignProblem::corrected(circle(4), BETA, None, DelayFrame::TauMean(1.0)).unwrap();
     assert!(p.at(2.0 * BETA / 4.0, 3.0).unwrap().is_none());
     let d = pfc_analysis::Decision::outside_frame();
     assert_eq!(d.outcome, Feasibility::NotProven { why: NotProvenReason::OutsideFrame });

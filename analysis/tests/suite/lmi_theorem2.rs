@@ -8,7 +8,7 @@ use pfc_models::Formation;
 const BETA: f64 = 0.01;
 
 fn circle(n: usize, beta: f64) -> DesignProblem {
-    DesignProblem::new(Formation::circle(n, 6.0).unwrap(), beta, None).unwrap()
+    DesignProblem::paper(Formation::circle(n, 6.0).unwrap(), beta, None).unwrap()
 }
 
 fn feasible(p: &DesignProblem, k: f64, delta: f64, formulation: Formulation) -> bool {
@@ -77,15 +77,15 @@ fn bad_input_is_a_typed_error() {
     assert_eq!(p.at(-1e-3, 1.0).unwrap_err(), AnalysisError::Gain(-1e-3));
     assert_eq!(p.at(1e-3, -1.0).unwrap_err(), AnalysisError::DelayInterval(-1.0));
     assert_eq!(
-        DesignProblem::new(Formation::circle(4, 6.0).unwrap(), -0.1, None).unwrap_err(),
+        DesignProblem::paper(Formation::circle(4, 6.0).unwrap(), -0.1, None).unwrap_err(),
         AnalysisError::DecayRate(-0.1)
     );
     assert_eq!(
-        DesignProblem::new(Formation::circle(4, 6.0).unwrap(), 0.1, Some(0.0)).unwrap_err(),
+        DesignProblem::paper(Formation::circle(4, 6.0).unwrap(), 0.1, Some(0.0)).unwrap_err(),
         AnalysisError::AssumptionH(0.0)
     );
     assert!(matches!(max_delay(&p, f64::NAN, &SearchOptions::default(), &mut |_| {}), Err(AnalysisError::Gain(_))));
-    let two = DesignProblem::new(Formation::circle(2, 6.0).unwrap(), BETA, None).unwrap();
+    let two = DesignProblem::paper(Formation::circle(2, 6.0).unwrap(), BETA, None).unwrap();
     let e = decide(&two.at(1e-2, 1.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings()).unwrap_err();
     assert!(e.to_string().contains("printed formulation"), "{e}");
     assert!(pfc_models::Formation::circle(1, 6.0).is_err());

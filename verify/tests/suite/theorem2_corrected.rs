@@ -46,7 +46,7 @@ fn corrected_delta_max_never_exceeds_the_constant_delay_ceiling() {
 #[test]
 fn the_paper_theorem_exceeds_the_constant_delay_ceiling_where_theorem_2_prime_certifies_nothing() {
     let f = Formation::circle(4, 6.0).unwrap();
-    let problem = pfc_analysis::DesignProblem::new(f.clone(), 0.01, None)
+    let problem = pfc_analysis::DesignProblem::paper(f.clone(), 0.01, None)
         .unwrap()
         .with_theorem(pfc_analysis::Theorem::Paper, Some(pfc_analysis::DelayFrame::TauMean(150.0)))
         .unwrap();
