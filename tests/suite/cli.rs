@@ -72,20 +72,6 @@ fn bad_scenarios_fail_with_a_message_and_write_nothing() {
 }
 
 #[test]
-fn every_shipped_scenario_parses() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-    let mut count = 0;
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "toml") {
-            pfc_models::scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            count += 1;
-        }
-    }
-    assert!(count >= 12, "Section 6 needs 12 scenario files, found {count}");
-}
-
-#[test]
 fn max_delay_certificate_is_proven_by_certify_and_a_tampered_one_is_not() {
     let dir = scratch("cert");
     let cert = dir.join("cert.json");

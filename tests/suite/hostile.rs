@@ -254,6 +254,9 @@ fn every_committed_scenario_still_loads() {
                 count += 1;
             }
         }
+        if sub == "scenarios" {
+            assert!(count >= 12, "Section 6 needs 12 scenario files, found {count}");
+        }
     }
     assert!(count >= 19, "found {count}");
 }
