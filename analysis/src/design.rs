@@ -113,6 +113,15 @@ impl DesignProblem {
         FastParameters { delta_cap: cap.or(fast.delta_cap), ..*fast }
     }
 
+    /// One solve of the theorem's LMI at (K, δ) in `formulation`, its outcome checked
+    /// rigorously; not proven (outside the frame) when δ does not fit the frame (δ > 2τ̄).
+    pub fn decide(&self, k: f64, delta: f64, formulation: Formulation, settings: &SdpSettings) -> Result<Decision> {
+        match self.at(k, delta)? {
+            Some(data) => decide(&data, formulation, settings),
+            None => Ok(Decision::outside_frame()),
+        }
+    }
+
     /// The theorem's data at (K, δ); `None` when δ does not fit the frame (δ > 2τ̄).
     pub fn at(&self, k: f64, delta: f64) -> Result<Option<LmiData>> {
         let Some(tau_lo) = self.frame.map_or(Some(0.0), |f| f.tau_lo(delta)) else {
@@ -219,10 +228,7 @@ pub(crate) fn with_session<T>(
     progress: &mut dyn FnMut(Progress),
     search: impl FnOnce(&mut Session) -> Result<T>,
 ) -> Result<T> {
-    let mut oracle = |k: f64, delta: f64| match problem.at(k, delta)? {
-        Some(data) => decide(&data, options.formulation, &options.settings),
-        None => Ok(Decision::outside_frame()),
-    };
+    let mut oracle = |k: f64, delta: f64| problem.decide(k, delta, options.formulation, &options.settings);
     let mut session = Session::new(&mut oracle, progress);
     search(&mut session)
 }
@@ -470,10 +476,8 @@ pub fn max_rate(
     let ceiling = nk_ceiling(formation.n(), k);
     let mut solves = 0;
     let mut decide_at = |beta: f64| -> Result<Decision> {
-        let data = DesignProblem { beta, ..problem.clone() }
-            .at(k, tau_hi - tau_lo)?
-            .ok_or_else(|| AnalysisError::DelayBounds("a fixed tau_lo fits every delta".into()))?;
-        let d = decide(&data, options.formulation, &options.settings)?;
+        let at_beta = DesignProblem { beta, ..problem.clone() };
+        let d = at_beta.decide(k, tau_hi - tau_lo, options.formulation, &options.settings)?;
         solves += 1;
         progress(Progress { solves, k, delta: beta, feasible: d.is_proven_feasible() });
         Ok(d)

@@ -22,9 +22,10 @@
 
 use crate::verdict::{sig, ClaimReport, Profile, Table, Verdict};
 use pfc_analysis::sdp::SdpSettings;
-use pfc_analysis::theorem2::{certify, decide};
+use pfc_analysis::theorem2::certify;
 use pfc_analysis::{
-    lmi_settings, max_delay, Certificate, DesignProblem, Feasibility, Formulation, Multipliers, SearchOptions,
+    lmi_settings, max_delay, Certificate, DesignProblem, FastParameters, Feasibility, Formulation, Multipliers,
+    SearchOptions,
 };
 use pfc_models::Formation;
 
@@ -96,37 +97,26 @@ pub fn gain_at_most_beta_over_n(n: usize, k: f64, beta: f64) -> bool {
 
 /// The δ (s) of the solver's look for a certificate at K ≤ β/N: the δ search's floor, where
 /// Ω is closest to its δ = 0 form and a certificate, if any existed, would be easiest to find.
-pub const PROBE_DELTA: f64 = 1e-6;
+pub fn probe_delta() -> f64 {
+    FastParameters::default().delta_floor
+}
 
 /// The δ (s) of the dual bound at K ≤ β/N. At the floor δ = 1e-6 s the margin's supremum is 0
 /// to within 1e-9 and D cannot be proven negative; at δ = 1 s it is about −1e-5 and the bound
 /// proves it at tolerance 1e-8.
 pub const DUAL_DELTA: f64 = 1.0;
 
-/// One solve of the decomposed LMI at (K, δ) with `settings`.
-fn solve_once(
-    problem: &DesignProblem,
-    k: f64,
-    delta: f64,
-    settings: &SdpSettings,
-) -> pfc_analysis::Result<pfc_analysis::Decision> {
-    let d =
-        problem.at(k, delta)?.ok_or_else(|| pfc_analysis::AnalysisError::DelayBounds("outside the frame".into()))?;
-    decide(&d, Formulation::Decomposed, settings)
-}
-
-/// What the solver shows at K ≤ β/N: a probe at [`PROBE_DELTA`] with the search's settings
+/// What the solver shows at K ≤ β/N: a probe at [`probe_delta`] with the search's settings
 /// (a certificate there would contradict the corollary), then a dual bound at [`DUAL_DELTA`]
 /// with the solver's default tolerances (1e-8, tighter than the search's 1e-6: the margin's
 /// supremum is only just below 0). The label says what each solve proved.
 pub fn below_evidence(problem: &DesignProblem, k: f64) -> BelowEvidence {
-    let probe = solve_once(problem, k, PROBE_DELTA, &lmi_settings());
-    let contradicted = probe.as_ref().is_ok_and(|d| matches!(d.outcome, Feasibility::ProvenFeasible { .. }));
-    let probe_label = outcome_label(PROBE_DELTA, &probe, "");
-    let tight = solve_once(problem, k, DUAL_DELTA, &SdpSettings::default());
-    let contradicted =
-        contradicted || tight.as_ref().is_ok_and(|d| matches!(d.outcome, Feasibility::ProvenFeasible { .. }));
-    let dual_proven = tight.as_ref().is_ok_and(|d| matches!(d.outcome, Feasibility::ProvenInfeasible { .. }));
+    let probe = problem.decide(k, probe_delta(), Formulation::Decomposed, &lmi_settings());
+    let tight = problem.decide(k, DUAL_DELTA, Formulation::Decomposed, &SdpSettings::default());
+    let passed = |d: &pfc_analysis::Result<pfc_analysis::Decision>| d.as_ref().is_ok_and(|d| d.is_proven_feasible());
+    let contradicted = passed(&probe) || passed(&tight);
+    let dual_proven = tight.as_ref().is_ok_and(|d| d.is_proven_infeasible());
+    let probe_label = outcome_label(probe_delta(), &probe, "");
     let label = format!("{probe_label}; {}", outcome_label(DUAL_DELTA, &tight, " at tolerance 1e-8"));
     BelowEvidence { contradicted, dual_proven, label, solve_failed: probe.is_err() || tight.is_err() }
 }
@@ -212,7 +202,7 @@ pub fn check(profile: Profile) -> ClaimReport {
             "K / (β/N)".into(),
             "K [1/s]".into(),
             "NK ≤ β (exact)".into(),
-            format!("solver at δ = {} s and δ = {} s", sig(PROBE_DELTA, 1), sig(DUAL_DELTA, 1)),
+            format!("solver at δ = {} s and δ = {} s", sig(probe_delta(), 1), sig(DUAL_DELTA, 1)),
         ],
         rows: vec![],
     };

@@ -174,6 +174,23 @@ impl<T> Computed<T> {
             Err(_) => Self::Failed,
         }
     }
+
+    /// The certified value, if there is one.
+    pub fn value(self) -> Option<T> {
+        match self {
+            Self::Certified(v) => Some(v),
+            Self::NoneCertified | Self::Failed => None,
+        }
+    }
+
+    /// The same outcome with the certified value mapped by `f`.
+    pub fn map<U>(self, f: impl FnOnce(T) -> U) -> Computed<U> {
+        match self {
+            Self::Certified(v) => Computed::Certified(f(v)),
+            Self::NoneCertified => Computed::NoneCertified,
+            Self::Failed => Computed::Failed,
+        }
+    }
 }
 
 /// δ′_max of one case and placement.

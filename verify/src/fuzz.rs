@@ -719,6 +719,11 @@ impl FuzzRun {
         FuzzRun { cert, settings, random, fixed, adversary, invariance, planted }
     }
 
+    /// Whether a decay rate is below β by more than the property's 2 % tolerance.
+    fn below_beta(&self, rate: f64) -> bool {
+        rate < self.cert.beta * 0.98
+    }
+
     /// The adversary's worst schedule (a placeholder when it ran nothing).
     fn adversary_worst(&self) -> (DelayKind, u64) {
         self.adversary.worst.clone().unwrap_or((DelayKind::Adversary { every: 1 }, 0))
@@ -729,7 +734,7 @@ impl FuzzRun {
         use crate::verdict::sig;
         let (beta, budget) = (self.cert.beta, self.settings.budget);
         let (adv_kind, adv_seed) = self.adversary_worst();
-        let below = |rate: f64| (rate < beta * 0.98).to_string();
+        let below = |rate: f64| self.below_beta(rate).to_string();
         crate::verdict::Table {
             caption: format!(
                 "N = 4 circle, K = {}, β = {beta}, certified δ = {} s; budget {budget} cases per method (the first row \
@@ -825,7 +830,7 @@ impl FuzzRun {
     /// τ̄ = 150 s, the adversary's worst run.
     fn evidence(&self) -> FuzzEvidence {
         use crate::verdict::sig;
-        let (beta, delta) = (self.cert.beta, self.cert.delta);
+        let delta = self.cert.delta;
         let (random, fixed, adversary) = (&self.random, &self.fixed, &self.adversary);
         let mut evidence = FuzzEvidence {
             planted_caught: self.planted.counterexample.is_some(),
@@ -848,7 +853,7 @@ impl FuzzRun {
             evidence.counterexamples.push(case_counterexample(&self.cert, case, &self.settings, description));
         }
         if let (true, Some(case)) =
-            (evidence.counterexamples.is_empty() && fixed.worst_rate < beta * 0.98, &fixed.worst)
+            (evidence.counterexamples.is_empty() && self.below_beta(fixed.worst_rate), &fixed.worst)
         {
             let description = format!(
                 "worst random case at τ̄ = 150 s (τ_lo = {} s, interval width δ = {} s, seed {}): decay rate {} 1/s < β",
@@ -860,7 +865,7 @@ impl FuzzRun {
             evidence.counterexamples.push(case_counterexample(&self.cert, case, &self.settings, description));
         }
         if let (true, Some((kind, seed))) =
-            (evidence.counterexamples.is_empty() && adversary.worst_rate < beta * 0.98, &adversary.worst)
+            (evidence.counterexamples.is_empty() && self.below_beta(adversary.worst_rate), &adversary.worst)
         {
             evidence.counterexamples.push(adversary_counterexample(
                 &self.cert,

@@ -247,11 +247,9 @@ pub struct CaseResult {
     pub case: Case,
     /// Where the delay interval sits.
     pub placement: Placement,
-    /// `(δ′_max, τ_lo, τ_hi)`, `None` when Theorem 2′ certifies no interval or the search failed.
-    pub certified: Option<(f64, f64, f64)>,
-    /// The δ′ search failed (its message is in `failures`): `certified` is `None` for that
-    /// reason, not because nothing is certified.
-    pub search_failed: bool,
+    /// `(δ′_max, τ_lo, τ_hi)` of Theorem 2′, none certified, or the search failed (its message
+    /// is in `failures`).
+    pub certified: Computed<(f64, f64, f64)>,
     /// The paper's Theorem 2 on the same placement, for comparison (`None`: nothing certified).
     pub paper: Option<f64>,
     /// The constant-delay ceiling on δ ([`constant_delay_ceiling`]) (s), `None` if even δ → 0 fails.
@@ -455,26 +453,23 @@ fn check_case_with(
     let mut result = CaseResult {
         case: case.clone(),
         placement,
-        certified: None,
-        search_failed: false,
+        certified: Computed::NoneCertified,
         paper: None,
         ceiling: constant_delay_ceiling(a, placement),
         constant: None,
         trials: Vec::new(),
         failures: Vec::new(),
     };
-    match certified(&case.formation, case.gain, placement, Theorem::Corrected) {
-        Ok(c) => result.certified = c,
-        Err(e) => {
-            result.search_failed = true;
-            result.failures.push(format!("δ′ search failed: {e}"));
-        }
+    let search = certified(&case.formation, case.gain, placement, Theorem::Corrected);
+    if let Err(e) = &search {
+        result.failures.push(format!("δ′ search failed: {e}"));
     }
+    result.certified = Computed::from_search(search);
     match paper {
         Ok(d) => result.paper = d.map(|d| d.min(placement.cap())),
         Err(e) => result.failures.push(format!("the paper's δ search failed: {e}")),
     }
-    let Some((delta, lo, hi)) = result.certified else { return result };
+    let Some((delta, lo, hi)) = result.certified.value() else { return result };
     result.constant = Some(slowest_constant_rate(a, lo, hi));
     let bounds = match DelayBounds::with_width(lo, delta) {
         Ok(b) => b,
@@ -500,7 +495,7 @@ fn check_case_with(
 /// Assumption 1′; else verified.
 pub fn verdict(results: &[CaseResult]) -> Verdict {
     for r in results {
-        if let (Some((delta, lo, hi)), Some((rate, tau))) = (r.certified, r.constant) {
+        if let (Some((delta, lo, hi)), Some((rate, tau))) = (r.certified.value(), r.constant) {
             if rate < BETA * (1.0 - ROOT_SLACK) {
                 return Verdict::Refuted {
                     counterexample: Counterexample {
@@ -542,7 +537,7 @@ pub fn verdict(results: &[CaseResult]) -> Verdict {
         };
     }
     if let Some(r) =
-        results.iter().find(|r| matches!((r.certified, r.ceiling), (Some((d, _, _)), Some(c)) if d > c * 1.005))
+        results.iter().find(|r| matches!((r.certified.value(), r.ceiling), (Some((d, _, _)), Some(c)) if d > c * 1.005))
     {
         return Verdict::Inconclusive {
             why: format!(
@@ -657,7 +652,7 @@ pub type Fuzzed = (String, crate::fuzz::FuzzOutcome, Vec<(String, String)>);
 /// delay patterns, near-formation starts, Theorem 2′'s conclusion judged where Assumption 1′ held.
 pub fn fuzz_cases(results: &[CaseResult], budget: u32) -> Vec<Fuzzed> {
     let mut out = Vec::new();
-    for (r, (delta, tau_lo, _)) in results.iter().filter_map(|r| r.certified.map(|c| (r, c))) {
+    for (r, (delta, tau_lo, _)) in results.iter().filter_map(|r| r.certified.value().map(|c| (r, c))) {
         let cert = crate::fuzz::Certified {
             formation: r.case.formation.clone(),
             gain: r.case.gain,
@@ -802,7 +797,7 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     let trials: Vec<&Trial> = results.iter().flat_map(|r| &r.trials).collect();
     let holding: Vec<&&Trial> = trials.iter().filter(|t| t.assumption_holds()).collect();
     let worst_envelope = holding.iter().map(|t| t.envelope).fold(0.0f64, f64::max);
-    let certified_cases = results.iter().filter(|r| r.certified.is_some()).count();
+    let certified_cases = results.iter().filter(|r| r.certified.value().is_some()).count();
     c.key_number = format!(
         "{certified_cases} of {} cases certified at β = {BETA}; max J(t)e^(2βt)/J(0) = {} over {} trials with Assumption 1′ ({} of {} trials)",
         results.len(),
@@ -827,7 +822,7 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     c.numbers.insert("trials_assumption_holds".into(), holding.len() as f64);
     for r in results {
         let key = format!("{} {} delta_prime_max [s]", r.case.name, r.placement.label());
-        c.numbers.insert(key, r.certified.map_or(0.0, |x| x.0));
+        c.numbers.insert(key, r.certified.value().map_or(0.0, |x| x.0));
     }
     let intervals = results
         .iter()
@@ -838,11 +833,7 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
                 Placement::FromZero => None,
                 Placement::Mean(t) => Some(t),
             },
-            delta_prime_max: if r.search_failed {
-                Computed::Failed
-            } else {
-                Computed::from_search(Ok::<_, ()>(r.certified.map(|x| x.0)))
-            },
+            delta_prime_max: r.certified.map(|x| x.0),
         })
         .collect();
     c.findings = Findings::Theorem2Corrected(CorrectedFindings {
@@ -906,12 +897,12 @@ fn case_table(results: &[CaseResult]) -> Table {
         rows: results
             .iter()
             .map(|r| {
-                let (d, interval) = match r.certified {
+                let (d, interval) = match r.certified.value() {
                     Some((d, lo, hi)) => (sig(d, 4), format!("[{}, {}]", sig(lo, 4), sig(hi, 4))),
                     None => ("none".into(), "-".into()),
                 };
                 let ceiling = r.ceiling.map_or("none (even δ → 0 fails)".into(), |c| sig(c, 4));
-                let ratio = match (r.certified, r.ceiling) {
+                let ratio = match (r.certified.value(), r.ceiling) {
                     (Some((d, _, _)), Some(c)) => sig(d / c, 3),
                     _ => "-".into(),
                 };
@@ -939,7 +930,7 @@ fn case_table(results: &[CaseResult]) -> Table {
 
 fn trial_table(results: &[CaseResult]) -> Table {
     let mut rows = Vec::new();
-    for r in results.iter().filter(|r| r.certified.is_some()) {
+    for r in results.iter().filter(|r| r.certified.value().is_some()) {
         for start in [Start::NearFormation, Start::Paper] {
             let ts: Vec<&Trial> = r.trials.iter().filter(|t| t.start == start).collect();
             let holding: Vec<&&Trial> = ts.iter().filter(|t| t.assumption_holds()).collect();
@@ -974,7 +965,7 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
                 .iter()
                 .filter(|r| r.case.name == name)
                 .filter_map(|r| {
-                    let mean = match (r.placement, r.certified) {
+                    let mean = match (r.placement, r.certified.value()) {
                         (Placement::Mean(t), _) => t,
                         (Placement::FromZero, Some((d, _, _))) => d / 2.0,
                         (Placement::FromZero, None) => return None,
@@ -983,7 +974,7 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
                 })
                 .collect()
         };
-        series.push((format!("{name}: Theorem 2′ δ′_max"), pts(&|r| Some(r.certified.map_or(0.0, |c| c.0)))));
+        series.push((format!("{name}: Theorem 2′ δ′_max"), pts(&|r| Some(r.certified.value().map_or(0.0, |c| c.0)))));
         series.push((format!("{name}: constant-delay ceiling"), pts(&|r| r.ceiling)));
         series.push((format!("{name}: paper's Theorem 2"), pts(&|r| r.paper)));
     }

@@ -30,7 +30,7 @@ fn corrected_delta_max_never_exceeds_the_constant_delay_ceiling() {
         let case = Case { name: "test", formation: f, gain: k, dt: 0.05 };
         let r = check_case(&case, placement, 0, 1);
         assert!(r.failures.is_empty(), "{:?}", r.failures);
-        if let Some((delta, _, _)) = r.certified {
+        if let Some((delta, _, _)) = r.certified.value() {
             certified += 1;
             let ceiling = r.ceiling.expect("a certified case has a ceiling");
             assert!(delta <= ceiling * 1.005, "δ′ = {delta} > ceiling {ceiling} ({placement:?}, K = {k})");
@@ -54,7 +54,7 @@ fn the_paper_theorem_exceeds_the_constant_delay_ceiling_where_theorem_2_prime_ce
     let ceiling = constant_delay_ceiling(4.0 * 5e-3, Placement::Mean(150.0)).unwrap();
     assert!(paper.delta_max > ceiling, "paper {} vs ceiling {ceiling}", paper.delta_max);
     let corrected = check_case(&Case { name: "N=4", formation: f, gain: 5e-3, dt: 0.05 }, Placement::Mean(150.0), 0, 1);
-    assert!(corrected.certified.is_none_or(|(d, _, _)| d <= ceiling));
+    assert!(corrected.certified.value().is_none_or(|(d, _, _)| d <= ceiling));
 }
 
 /// Lemma 2′'s bound holds on the committed counterexample of the paper's (20), wherever
