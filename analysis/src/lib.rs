@@ -30,6 +30,7 @@ pub mod error;
 pub mod figures;
 pub mod gains;
 pub mod lemma2;
+pub mod linear;
 pub mod lmi_data;
 pub mod omega;
 pub mod omega_corrected;
