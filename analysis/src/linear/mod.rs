@@ -11,6 +11,9 @@ pub mod cball;
 pub mod eigen;
 pub mod error;
 pub mod model;
+pub mod obstruction;
+pub mod scalar;
+pub mod upper;
 
 pub use cball::{CBall, CBallMatrix};
 pub use eigen::{prove_leak, verify_root_disc, EigenEnclosure, LeakEvidence, RootDisc};
