@@ -7,6 +7,7 @@ mod lmi_design;
 mod lmi_figures;
 mod lmi_formulations;
 mod lmi_infeasibility;
+mod linear_loop;
 mod lmi_theorem2;
 mod module_graph;
 mod sdp_known;
