@@ -129,7 +129,7 @@ pub fn refine(loop_: &LinearisedLoop, guess: Complex<f64>) -> Option<(Complex<f6
 }
 
 /// The right singular vector of the smallest singular value.
-fn null_vector(d: &DMatrix<Complex<f64>>) -> Option<DVector<Complex<f64>>> {
+pub(crate) fn null_vector(d: &DMatrix<Complex<f64>>) -> Option<DVector<Complex<f64>>> {
     let svd = d.clone().svd(false, true);
     let v_t = svd.v_t?;
     let (idx, _) = svd.singular_values.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1))?;

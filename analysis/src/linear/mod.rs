@@ -12,6 +12,7 @@ pub mod eigen;
 pub mod error;
 pub mod model;
 pub mod obstruction;
+pub mod replay;
 pub mod scalar;
 pub mod upper;
 

@@ -116,3 +116,33 @@ fn the_leak_of_a_turning_formation_scales_with_the_square_of_the_spread() {
     let (fitted, _) = peak_decay(&peaks, 1200.0);
     assert!((fitted + leak.root.re).abs() < 0.05 * leak.root.re.abs(), "fitted {fitted} vs root {:?}", leak.root);
 }
+
+/// Theorem U in simulation: the obstructions' replays (the rigid leak at τ̄ = 150 s, the
+/// equal-delay shape root on [0, 70] s; N = 4, K = 5e-3, β = 0.01), run by the nonlinear
+/// simulator from their exciting starts at rest, leave the envelope e^{−2βt}J(0) within the
+/// predicted horizon.
+#[test]
+fn the_refuting_runs_replayed_by_the_simulator_leave_the_envelope() {
+    use pfc_analysis::linear::obstruction::{obstructions, SearchBudget};
+    use pfc_analysis::linear::replay::refuting_run;
+    let f = Formation::circle(4, 6.0).unwrap();
+    for (lo, hi) in [(140.0, 160.0), (0.0, 70.0)] {
+        let bounds = DelayBounds::new(lo, hi).unwrap();
+        let best = obstructions(&f, 5e-3, bounds, 0.05, SearchBudget::DEFAULT).unwrap().remove(0);
+        assert!(best.refutes(0.01), "{best:?}");
+        let run = refuting_run(&f, &best, 0.01, "refutation", 0.3, 20000.0).unwrap();
+        let dir = std::env::temp_dir().join(format!("pfc-linear-loop-{}-{lo}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join(&run.replay_file), &run.replay_csv).unwrap();
+        let path = dir.join("refutation.toml");
+        std::fs::write(&path, run.scenario.to_toml()).unwrap();
+        let scenario = pfc_models::scenario::load(&path).unwrap();
+        let tr = simulate_pattern(&scenario.system, &scenario.pattern, scenario.bounds, SimOptions::default()).unwrap();
+        let j0 = error_norm_sq(&tr.positions(0), &f);
+        let first = (0..=tr.steps()).find(|&k| error_norm_sq(&tr.positions(k), &f) * (0.02 * tr.time(k)).exp() > 1.01 * j0);
+        let t = first.map(|k| tr.time(k)).unwrap_or(f64::INFINITY);
+        eprintln!("[{lo}, {hi}]: predicted {:.0} s, seen {t:.0} s, ratio {:e}", run.start.violation_time, run.start.ratio);
+        assert!(t <= 1.25 * run.start.violation_time + 2.0 * hi + 200.0, "[{lo}, {hi}]: left the envelope at {t} s, predicted {:.0} s", run.start.violation_time);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
