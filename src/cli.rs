@@ -55,6 +55,12 @@ enum Command {
         #[command(flatten)]
         args: crate::design_cmd::RateArgs,
     },
+    /// The bracket of what controller (6) can reach: Theorem 2′'s certified δ or β beside the δ or β proven
+    /// unreachable by an enclosed root of the linearised loop (docs/limits.md), with a replayable refuting run.
+    Limits {
+        #[command(flatten)]
+        args: crate::limits_cmd::LimitsArgs,
+    },
     /// Check a certificate file rigorously against the LMI of the theorem it names (Ω′ of Theorem 2′ or Ω of (27)).
     Certify {
         /// Certificate JSON (as written by --certificate-out).
@@ -232,6 +238,7 @@ pub fn run() -> i32 {
         Command::MaxDelay { gain, design } => crate::design_cmd::max_delay_cmd(&design, gain),
         Command::Synthesize { design } => crate::design_cmd::synthesize_cmd(&design),
         Command::MaxRate { args } => crate::design_cmd::max_rate_cmd(&args),
+        Command::Limits { args } => crate::limits_cmd::limits_cmd(&args),
         Command::Certify { certificate, json } => crate::design_cmd::certify_cmd(&certificate, json),
         Command::Fuzz { args } => crate::fuzz_cmd::fuzz_cmd(&args),
         Command::Report { out, quick, json, only } => report(out, quick, json, only),

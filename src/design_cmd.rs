@@ -126,7 +126,7 @@ fn theorem_text(theorem: Theorem) -> &'static str {
 }
 
 /// A spinner on stderr showing solves, K and δ (hidden with --json).
-fn progress_bar(json: bool) -> ProgressBar {
+pub(crate) fn progress_bar(json: bool) -> ProgressBar {
     let bar = if json { ProgressBar::hidden() } else { ProgressBar::new_spinner() };
     bar.set_style(ProgressStyle::with_template("{spinner} {msg}").expect("valid template"));
     bar
@@ -145,7 +145,7 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
 
 /// A number as a reader writes it: plain for 0.01 ≤ |x| < 10⁴, scientific otherwise
 /// (`1e-12`, not `0.000000000001`; `1.35385e8`, not `135385469.1341`).
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     crate::figures::tick_label(x)
 }
 

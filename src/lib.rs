@@ -4,6 +4,7 @@ pub mod cli;
 pub mod design_cmd;
 pub mod figures;
 pub mod fuzz_cmd;
+pub mod limits_cmd;
 pub mod output;
 pub mod report;
 pub mod simulate;

@@ -60,6 +60,9 @@ pub enum AnalysisError {
         /// What is wrong with the value given.
         why: String,
     },
+    /// An error of the linearised loop ([`crate::linear`]).
+    #[error(transparent)]
+    Linear(#[from] crate::linear::LinearError),
     /// The SDP solver returned no usable result ([`crate::sdp::SdpOutcome::Failed`]).
     #[error("the SDP solver failed: {0}")]
     Solver(String),

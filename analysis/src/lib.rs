@@ -22,6 +22,7 @@
 use lapack_faer as _;
 
 pub mod ball;
+pub mod bracket;
 pub mod certificate;
 pub mod check;
 pub mod decomposition;

@@ -28,6 +28,14 @@ pub struct ExcitingStart {
     pub violation_time: f64,
 }
 
+impl ExcitingStart {
+    /// Whether a run shows the violation within `max_duration` with J still far above
+    /// rounding: `t ≤ max_duration` and `e^{−2βt} ≥ 1e-12` (J then is at least 1e-12 J(0)).
+    pub fn visible(&self, beta: f64, max_duration: f64) -> bool {
+        self.violation_time <= max_duration && 2.0 * beta * self.violation_time <= 12.0 * std::f64::consts::LN_10
+    }
+}
+
 /// The start at rest that excites the obstruction's root, of size `size` (m), for rate β.
 pub fn exciting_start(formation: &Formation, obstruction: &Obstruction, beta: f64, size: f64) -> Result<ExcitingStart> {
     let root = obstruction.root();

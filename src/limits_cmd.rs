@@ -1,0 +1,335 @@
+//! `limits`: the bracket of what controller (6) can reach — Theorem 2′'s certified end beside
+//! the end proven unreachable by an enclosed root of the linearised loop (docs/limits.md) —
+//! with a replayable run of the refuting delay pattern.
+
+use crate::cli::{emit, emit_json, CliError};
+use crate::design_cmd::{num, FormationArgs};
+use clap::Args;
+use pfc_analysis::bracket::{delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket};
+use pfc_analysis::linear::obstruction::{Obstruction, ObstructionPattern, RootProof};
+use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
+use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
+use pfc_analysis::{DelayFrame, DesignProblem, Progress, SearchOptions};
+use pfc_models::{DelayBounds, Formation};
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::PathBuf;
+
+/// The arguments of `limits`.
+#[derive(Args, Debug, Clone)]
+pub struct LimitsArgs {
+    #[command(flatten)]
+    pub formation: FormationArgs,
+    /// The control gain K [1/s]; without it (and with --tau-lo, --tau-hi) the bracket over all gains.
+    #[arg(long, allow_hyphen_values = true)]
+    pub gain: Option<f64>,
+    /// The decay rate β [1/s] of a δ bracket (with --tau-mean or --tau-lo, without --tau-hi).
+    #[arg(long, allow_hyphen_values = true)]
+    pub beta: Option<f64>,
+    /// A δ bracket on [T − δ/2, T + δ/2]: the mean delay T [s].
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "tau_lo")]
+    pub tau_mean: Option<f64>,
+    /// A δ bracket on [A, A + δ] (without --tau-hi), or with --tau-hi a β bracket on [A, B]: τ_lo [s].
+    #[arg(long, allow_hyphen_values = true)]
+    pub tau_lo: Option<f64>,
+    /// The upper delay bound B [s] of a β bracket.
+    #[arg(long, allow_hyphen_values = true, requires = "tau_lo")]
+    pub tau_hi: Option<f64>,
+    /// H of Assumption 1′ for Theorem 2′'s side [m²]; default Σ_j Σ_i ‖c_ji‖².
+    #[arg(long, allow_hyphen_values = true)]
+    pub h: Option<f64>,
+    /// Folder for the refuting run (a scenario and its delay CSV that `simulate` replays); default out/limits.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print one JSON object instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What the command decided to bracket.
+enum Mode {
+    Delay { gain: f64, beta: f64, frame: DelayFrame },
+    Rate { gain: f64, bounds: DelayBounds },
+    Gains { bounds: DelayBounds },
+}
+
+impl LimitsArgs {
+    fn mode(&self) -> Result<Mode, CliError> {
+        let frame = self.tau_mean.map(DelayFrame::TauMean).or(self.tau_lo.map(DelayFrame::TauLo));
+        match (self.gain, self.beta, self.tau_hi, frame) {
+            (Some(gain), Some(beta), None, Some(frame)) => Ok(Mode::Delay { gain, beta, frame }),
+            (Some(gain), None, Some(hi), Some(DelayFrame::TauLo(lo))) => Ok(Mode::Rate { gain, bounds: DelayBounds::new(lo, hi)? }),
+            (None, None, Some(hi), Some(DelayFrame::TauLo(lo))) => Ok(Mode::Gains { bounds: DelayBounds::new(lo, hi)? }),
+            (_, Some(_), Some(_), _) => Err(CliError::Usage(
+                "--beta brackets δ, --tau-hi brackets β: give --gain K --beta B with --tau-mean T or --tau-lo A, or --tau-lo A --tau-hi B".into(),
+            )),
+            _ => Err(CliError::Usage(
+                "choose a bracket: --gain K --beta B with --tau-mean T or --tau-lo A (δ); --gain K --tau-lo A --tau-hi B (β); or --tau-lo A --tau-hi B (β over all gains)".into(),
+            )),
+        }
+    }
+}
+
+/// The replay written for the refuting end, if any.
+#[derive(Debug, Serialize)]
+struct Replay {
+    files: Vec<PathBuf>,
+    /// The δ of the replayed pattern (s).
+    delta: f64,
+    /// The β whose envelope the replay leaves (1/s).
+    beta: f64,
+    /// When the linear prediction says J leaves e^(−2βt)J(0) (s).
+    predicted_violation_s: f64,
+}
+
+#[derive(Serialize)]
+#[serde(tag = "bracket", rename_all = "snake_case")]
+enum Output<'a> {
+    Delay { n: usize, result: &'a DelayBracket, ratio: Option<f64>, replay: Option<Replay> },
+    Rate { n: usize, result: &'a RateBracket, ratio: Option<f64>, replay: Option<Replay> },
+    Gains { n: usize, result: &'a GainsBracket },
+}
+
+/// The longest refuting run written (s).
+const MAX_REPLAY_S: f64 = 20_000.0;
+
+/// The offset of the exciting start (m).
+const START_SIZE_M: f64 = 0.3;
+
+pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
+    let formation = args.formation.formation()?;
+    let options = SearchOptions::default();
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out/limits"));
+    let bar = crate::design_cmd::progress_bar(args.json);
+    let mut show = |p: Progress| {
+        bar.set_message(format!("Theorem 2′: solve {}", p.solves));
+        bar.tick();
+    };
+    match args.mode()? {
+        Mode::Delay { gain, beta, frame } => {
+            let problem = DesignProblem::corrected(formation.clone(), beta, args.h, frame)?;
+            bar.set_message("Theorem 2′ and the obstruction search");
+            let result = delay_bracket(&problem, gain, &options, DeltaSearch::DEFAULT, &mut show)?;
+            let replay = match &result.refuted {
+                DeltaUpper::Refuted { delta, obstruction, .. } => {
+                    write_replay(&formation, obstruction, beta, *delta, Some((gain, frame)), &out)?
+                }
+                DeltaUpper::NotFound { .. } => None,
+            };
+            bar.finish_and_clear();
+            let ratio = result.ratio();
+            if args.json {
+                return emit_json(&Output::Delay { n: formation.n(), result: &result, ratio, replay });
+            }
+            emit(&human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref()))
+        }
+        Mode::Rate { gain, bounds } => {
+            bar.set_message("Theorem 2′ and the obstruction search");
+            let result = rate_bracket(&formation, gain, args.h, bounds, &options, &mut show)?;
+            let replay = match &result.refuted {
+                Some(o) => write_replay(&formation, o, shown_rate(o), bounds.delta(), None, &out)?,
+                None => None,
+            };
+            bar.finish_and_clear();
+            let ratio = result.ratio();
+            if args.json {
+                return emit_json(&Output::Rate { n: formation.n(), result: &result, ratio, replay });
+            }
+            emit(&human_rate(formation.n(), gain, bounds, &result, replay.as_ref()))
+        }
+        Mode::Gains { bounds } => {
+            bar.set_message("Theorem 2′ on a grid of gains, and the cover of every gain");
+            let gains = gain_grid(formation.n(), 10);
+            let result = gains_bracket(&formation, args.h, bounds, &gains, 0.01, &options, &mut show)?;
+            bar.finish_and_clear();
+            if args.json {
+                return emit_json(&Output::Gains { n: formation.n(), result: &result });
+            }
+            emit(&human_gains(formation.n(), bounds, &result))
+        }
+    }
+}
+
+/// The β whose envelope a β bracket's replay leaves: twice the refuted end (plus 1e-4 1/s), so
+/// that the violation shows within a run of modest length.
+fn shown_rate(o: &Obstruction) -> f64 {
+    2.0 * o.refutes_above().max(0.0) + 1e-4
+}
+
+/// Writes the scenario and delay CSV of the obstruction, or of a wider one at the same gain when
+/// the violation at `delta` would come too late to see (after [`MAX_REPLAY_S`], or with J below
+/// 1e-12 J(0) by then; δ doubled up to 12 times).
+fn write_replay(
+    formation: &Formation,
+    obstruction: &Obstruction,
+    beta: f64,
+    delta: f64,
+    widen: Option<(f64, DelayFrame)>,
+    out: &std::path::Path,
+) -> Result<Option<Replay>, CliError> {
+    let mut shown_delta = delta;
+    let mut run = refuting_run(formation, obstruction, beta, "refutation", START_SIZE_M, MAX_REPLAY_S).map_err(pfc_analysis::AnalysisError::from)?;
+    if let Some((gain, frame)) = widen {
+        let mut d = delta;
+        for _ in 0..12 {
+            if run.start.visible(beta, MAX_REPLAY_S) {
+                break;
+            }
+            d *= 2.0;
+            let search = DeltaSearch { floor: d, cap: d, ..DeltaSearch::DEFAULT };
+            if let Ok(DeltaUpper::Refuted { obstruction, .. }) = delay_upper_end(formation, gain, beta, frame, search) {
+                run = refuting_run(formation, &obstruction, beta, "refutation", START_SIZE_M, MAX_REPLAY_S).map_err(pfc_analysis::AnalysisError::from)?;
+                shown_delta = d;
+            }
+        }
+    }
+    let files = write_run(&run, out)?;
+    Ok(Some(Replay { files, delta: shown_delta, beta, predicted_violation_s: run.start.violation_time }))
+}
+
+fn write_run(run: &RefutingRun, out: &std::path::Path) -> Result<Vec<PathBuf>, CliError> {
+    let mut files = crate::output::FileSet::new();
+    files.add("refutation.toml", run.scenario.to_toml());
+    files.add(run.replay_file.clone(), run.replay_csv.clone());
+    let owned = |name: &str| name == "refutation.toml" || name == "refutation.delays.csv";
+    files.replace_dir(out, &owned).map_err(|source| CliError::Write { path: out.display().to_string(), source })
+}
+
+/// The pattern and root of an obstruction, in words.
+fn obstruction_text(o: &Obstruction) -> String {
+    let root = o.root();
+    let pattern = match &o.pattern {
+        ObstructionPattern::Equal { tau } => format!("every pair at τ = {} s", num(*tau)),
+        ObstructionPattern::PerPair { taus } => {
+            let (lo, hi) = taus.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| (a.min(*t), b.max(*t)));
+            format!("one constant delay per pair, from {} to {} s", num(lo), num(hi))
+        }
+    };
+    let kind = match &o.proof {
+        RootProof::Shape { .. } => "shape root of (L1)".to_string(),
+        RootProof::Leak(l) => format!("root of Δ̂ (L7), shape fraction {:.2e}", l.shape_fraction),
+    };
+    format!(
+        "{pattern}: {kind} s* = {} (disc radius {:.1e}), predictor bounds [{}, {}] s",
+        complex_text(root.re, root.im),
+        root.radius,
+        num(o.tau_lo),
+        num(o.tau_hi)
+    )
+}
+
+/// `−4.2333e-3 ± 3.4289e-2i`, or `−9.9895e-3` for a real root (a conjugate pair is one mode).
+fn complex_text(re: f64, im: f64) -> String {
+    let real = format!("{re:.4e}");
+    let real = real.strip_prefix('-').map_or(real.clone(), |r| format!("−{r}"));
+    if im == 0.0 {
+        real
+    } else {
+        format!("{real} ± {:.4e}i", im.abs())
+    }
+}
+
+fn replay_text(replay: Option<&Replay>) -> String {
+    match replay {
+        Some(r) => format!(
+            "  replay     {} (pattern at δ = {} s): J leaves e^(−2βt)J(0) for β = {} 1/s after about {} s (linear prediction)\n",
+            r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "),
+            num(r.delta),
+            num(r.beta),
+            num(r.predicted_violation_s.round())
+        ),
+        None => String::new(),
+    }
+}
+
+fn frame_text(frame: DelayFrame) -> String {
+    match frame {
+        DelayFrame::TauMean(t) => format!("delays centred on τ̄ = {} s", num(t)),
+        DelayFrame::TauLo(a) => format!("delays from τ_lo = {} s", num(a)),
+    }
+}
+
+fn human_delay(n: usize, gain: f64, beta: f64, frame: DelayFrame, b: &DelayBracket, replay: Option<&Replay>) -> String {
+    let mut o = String::new();
+    writeln!(o, "N = {n}, K = {} 1/s, β = {} 1/s, {}", num(gain), num(beta), frame_text(frame)).ok();
+    match &b.certified.certificate {
+        Some(c) => writeln!(o, "  certified  δ′ = {} s on [{}, {}] s (Theorem 2′, certificate checked rigorously)", num(c.delta), num(c.tau_lo), num(c.tau_hi)),
+        None => writeln!(o, "  certified  none: Theorem 2′ certifies no δ at this gain and rate"),
+    }
+    .ok();
+    match &b.refuted {
+        DeltaUpper::Refuted { delta, clear_below, rigid_slower_than_beta, obstruction } => {
+            writeln!(o, "  refuted    δ = {} s: {}", num(*delta), obstruction_text(obstruction)).ok();
+            writeln!(o, "             the root lies right of −β: no bound J(t) ≤ c e^(−2βt) J(0) holds near the formation there (Theorem U)").ok();
+            match clear_below {
+                Some(c) => writeln!(o, "             no obstruction found at δ = {} s", num(*c)),
+                None => writeln!(o, "             already at the search floor {} s", num(DeltaSearch::DEFAULT.floor)),
+            }
+            .ok();
+            if *rigid_slower_than_beta {
+                writeln!(o, "             the rigid rotation decays slower than β: unequal delays make it visible at every δ > 0 — the truth is no interval").ok();
+            }
+            let gap = match b.certified_delta() {
+                Some(c) => format!("[{}, {}) s, certified / refuted = {:.3}", num(c), num(*delta), c / delta),
+                None if *rigid_slower_than_beta => "nothing certified, and nothing can be: this is not conservatism".into(),
+                None => format!("nothing certified below the refuted {} s", num(*delta)),
+            };
+            writeln!(o, "  gap        {gap}").ok();
+        }
+        DeltaUpper::NotFound { searched_up_to } => {
+            writeln!(o, "  refuted    nothing: no obstruction found up to δ = {} s (the upper end is not proven)", num(*searched_up_to)).ok();
+        }
+    }
+    o + &replay_text(replay)
+}
+
+fn human_rate(n: usize, gain: f64, bounds: DelayBounds, b: &RateBracket, replay: Option<&Replay>) -> String {
+    let mut o = String::new();
+    writeln!(o, "N = {n}, K = {} 1/s, delays in [{}, {}] s", num(gain), num(bounds.lo()), num(bounds.hi())).ok();
+    match b.certified.beta_max {
+        Some(beta) => writeln!(o, "  certified  β′ = {} 1/s (Theorem 2′, certificate checked rigorously)", num(beta)),
+        None => writeln!(o, "  certified  none: Theorem 2′ certifies not even β = 0 here"),
+    }
+    .ok();
+    match &b.refuted {
+        Some(obstruction) => {
+            let up = obstruction.refutes_above();
+            writeln!(o, "  refuted    every β > {} 1/s: {}", num(up), obstruction_text(obstruction)).ok();
+            let gap = match b.certified.beta_max {
+                Some(c) => format!("[{}, {}] 1/s, certified / refuted = {:.3}", num(c), num(up), c / up),
+                None => format!("nothing certified below the refuted {} 1/s", num(up)),
+            };
+            writeln!(o, "  gap        {gap}").ok();
+        }
+        None => {
+            writeln!(o, "  refuted    nothing: no obstruction found (the upper end is not proven)").ok();
+        }
+    }
+    o + &replay_text(replay)
+}
+
+fn human_gains(n: usize, bounds: DelayBounds, b: &GainsBracket) -> String {
+    let mut o = String::new();
+    writeln!(o, "N = {n}, delays in [{}, {}] s, every gain K > 0", num(bounds.lo()), num(bounds.hi())).ok();
+    match b.best_certified() {
+        Some((k, beta)) => writeln!(o, "  certified  β′ = {} 1/s at K = {} 1/s (Theorem 2′, best on a grid of {} gains)", num(beta), num(k), b.certified.len()),
+        None => writeln!(o, "  certified  none on a grid of {} gains", b.certified.len()),
+    }
+    .ok();
+    match &b.refuted {
+        Some(cover) => writeln!(
+            o,
+            "  refuted    no gain reaches β ≥ {} 1/s: for every a = NK > 0 an equal delay in the interval leaves a shape root right of −{} ({} pieces, re-checked; estimate of the supremum {})",
+            num(cover.bound),
+            num(cover.bound),
+            cover.pieces.len(),
+            num(b.estimate)
+        ),
+        None => writeln!(o, "  refuted    not proven: the cover over gains did not close (estimate of the supremum {} 1/s)", num(b.estimate)),
+    }
+    .ok();
+    if let (Some((_, c)), Some(up)) = (b.best_certified(), b.refuted_beta()) {
+        writeln!(o, "  gap        [{}, {}) 1/s, certified / refuted = {:.3}", num(c), num(up), c / up).ok();
+    }
+    o
+}
