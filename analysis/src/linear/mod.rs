@@ -11,9 +11,12 @@ pub mod cball;
 pub mod eigen;
 pub mod error;
 pub mod model;
+pub mod nominal;
 pub mod obstruction;
 pub mod replay;
 pub mod scalar;
+pub mod scaling;
+pub mod theorem_l;
 pub mod upper;
 
 pub use cball::{CBall, CBallMatrix};

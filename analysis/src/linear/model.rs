@@ -111,7 +111,7 @@ impl LinearisedLoop {
         {
             return Err(LinearError::OutsideBounds { pair, tau, lo: bounds.lo(), hi: bounds.hi() });
         }
-        let centred_balls = centre(formation);
+        let centred_balls = centred_target(formation);
         let norm2: CBall = centred_balls.iter().map(|[x, y]| *x * *x + *y * *y).sum();
         let n_over_c = reciprocal_times(n as f64, norm2);
         let r = |k: usize| [-centred_balls[k][1], centred_balls[k][0]];
@@ -290,7 +290,7 @@ impl LinearisedLoop {
 }
 
 /// The centred target `c̃_k = c_k − (1/N) Σ_j c_j`, enclosed.
-fn centre(formation: &Formation) -> Vec<[CBall; 2]> {
+pub(crate) fn centred_target(formation: &Formation) -> Vec<[CBall; 2]> {
     let n = formation.n() as f64;
     let points = formation.points();
     let sum_x: CBall = points.iter().map(|p| CBall::real(p.x)).sum();

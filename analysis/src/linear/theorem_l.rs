@@ -1,0 +1,473 @@
+//! Theorem L (docs/theorem-l.md): a certificate of β-decay of the **linearised** loop for
+//! every delay pattern in [τ_lo, τ_hi], with the known dynamics (the delay-free shape loop and
+//! the rigid-mode loop) in the nominal map M of (TL4) and only the Lemma-1 mismatch uncertain.
+//!
+//! The certificate holds (K, β, τ_lo, τ_hi, the formation), a level θ < 1, the scalings D
+//! (one 2 × 2 block per pair) and the frequency intervals on which the condition was proven.
+//! [`check`] proves, independently of how the certificate was made:
+//!
+//! 1. `a = NK > β`;
+//! 2. no zero of `g(s)/s` with `Re s ≥ −β` (argument principle on a rectangle that holds every
+//!    such zero, in ball arithmetic): the rigid modes decay faster than β;
+//! 3. every block of D positive definite;
+//! 4. `θ² D − g_ω(β)² M(s)* D M(s) ≻ 0` for every s on `Re s = −β` — on each interval of the
+//!    certificate through a disc covering it, and beyond the last frequency Ω through discs
+//!    that hold every value of σ₁, σ₂ there (`|σ₁ − 1| ≤ a/Ω`,
+//!    `|σ₂| ≤ a m_β/(C(Ω − a(1 + m_β)))`, `m_β = ½(e^{βτ_lo} + e^{βτ_hi})`);
+//!
+//! and computes the constant c of `‖Px(t)‖ ≤ c e^{−βt} ‖Px(0)‖` (TL9).
+
+use super::cball::CBall;
+use super::nominal::{reciprocal, NominalLoop};
+use super::scaling::{blocks, optimise, pair_frames, scaled_gain};
+use crate::ball::{upper_bound, Ball, BallMatrix};
+use crate::check::check_negative_definite;
+use crate::gains::{omega_gain, omega_gain_ball};
+use nalgebra::{Complex, DMatrix};
+use pfc_models::{DelayBounds, Formation, Vec2};
+use serde::{Deserialize, Serialize};
+
+/// A certificate of Theorem L.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinearisedCertificate {
+    /// N.
+    #[serde(rename = "N")]
+    pub n: usize,
+    /// K (1/s).
+    #[serde(rename = "K")]
+    pub gain: f64,
+    /// β (1/s), > 0.
+    pub beta: f64,
+    /// τ_lo (s), as the predictor uses it.
+    pub tau_lo: f64,
+    /// τ_hi (s), as the predictor uses it.
+    pub tau_hi: f64,
+    /// The formation's target points.
+    pub points: Vec<[f64; 2]>,
+    /// The level θ < 1 of the scaled loop gain.
+    pub theta: f64,
+    /// The blocks `[s11, s12, s22]` of D, one per ordered pair in the order of (9).
+    pub scalings: Vec<[f64; 3]>,
+    /// The frequencies `0 = ω_0 < ω_1 < … < ω_m = Ω` (1/s) bounding the proven intervals.
+    pub frequencies: Vec<f64>,
+}
+
+/// What [`check`] proved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearisedCheck {
+    /// Every step proven.
+    pub rigorous: bool,
+    /// The first step that failed, in words.
+    pub failure: Option<String>,
+    /// The constant c of (TL9), when proven.
+    pub constant: Option<f64>,
+    /// The number of frequency intervals checked (the tail included).
+    pub intervals: usize,
+}
+
+impl LinearisedCheck {
+    fn fail(why: impl Into<String>, intervals: usize) -> Self {
+        Self { rigorous: false, failure: Some(why.into()), constant: None, intervals }
+    }
+}
+
+/// Checks a certificate (module doc, steps 1–4) and computes c.
+pub fn check(cert: &LinearisedCertificate) -> LinearisedCheck {
+    let fail = |why: String, intervals: usize| LinearisedCheck::fail(why, intervals);
+    let points: Vec<Vec2> = cert.points.iter().map(|p| Vec2::new(p[0], p[1])).collect();
+    let Ok(formation) = Formation::from_points(points) else { return fail("the points are not a formation".into(), 0) };
+    let n = formation.n();
+    let finite = [cert.gain, cert.beta, cert.tau_lo, cert.tau_hi, cert.theta].iter().all(|v| v.is_finite());
+    if !finite || n != cert.n || cert.gain <= 0.0 || cert.beta <= 0.0 || !(cert.theta > 0.0 && cert.theta < 1.0) {
+        return fail("K, β, θ or N out of range (K > 0, β > 0, 0 < θ < 1, N = number of points)".into(), 0);
+    }
+    let Ok(bounds) = DelayBounds::new(cert.tau_lo, cert.tau_hi) else { return fail("bad delay bounds".into(), 0) };
+    if bounds.delta() <= 0.0 {
+        return fail("τ_hi must exceed τ_lo".into(), 0);
+    }
+    if cert.scalings.len() != n * (n - 1) {
+        return fail("one scaling block per ordered pair is needed".into(), 0);
+    }
+    let nominal = NominalLoop::new(&formation, cert.gain, bounds);
+    if nominal.a().re_lower() <= cert.beta {
+        return fail("a = NK must exceed β".into(), 0);
+    }
+    match rigid_roots_right_of(&nominal, cert.beta) {
+        Some(0) => {}
+        Some(k) => return fail(format!("{k} zeros of g(s)/s lie right of −β: the rigid modes are slower than β"), 0),
+        None => return fail("the rigid-mode count did not close".into(), 0),
+    }
+    let Some(d) = scaling_matrix(&cert.scalings) else { return fail("a scaling block is not positive definite".into(), 0) };
+    let form = QuadraticForm::new(&nominal, &d, cert.beta, bounds, cert.theta);
+    let f = &cert.frequencies;
+    let ordered = f.len() >= 2 && f[0] == 0.0 && f.windows(2).all(|w| w[1] > w[0]) && f.iter().all(|v| v.is_finite());
+    if !ordered {
+        return fail("the frequencies must start at 0 and increase".into(), 0);
+    }
+    for (k, w) in f.windows(2).enumerate() {
+        let Some((s1, s2)) = nominal.sigmas(segment_disc(cert.beta, w[0], w[1])) else {
+            return fail(format!("s + a or g vanishes near ω ∈ [{}, {}]", w[0], w[1]), k + 1);
+        };
+        if !form.definite(s1, s2) {
+            return fail(format!("the condition is not proven on ω ∈ [{}, {}]", w[0], w[1]), k + 1);
+        }
+    }
+    let intervals = f.len();
+    let omega = *f.last().expect("two frequencies at least");
+    match tail_sigmas(&nominal, cert.beta, bounds, omega) {
+        Some((s1, s2)) if form.definite(s1, s2) => {}
+        _ => return fail(format!("the condition is not proven beyond ω = {omega}"), intervals),
+    }
+    let constant = decay_constant(&nominal, &cert.scalings, cert.beta, bounds, cert.theta);
+    LinearisedCheck { rigorous: constant.is_finite(), failure: None, constant: Some(constant), intervals }
+}
+
+/// The disc that covers the segment `−β + iω`, `ω ∈ [w0, w1]`.
+fn segment_disc(beta: f64, w0: f64, w1: f64) -> CBall {
+    let mid = 0.5 * (w0 + w1);
+    CBall::disc(Complex::new(-beta, mid), upper_bound((mid - w0).max(w1 - mid), 2))
+}
+
+/// Discs holding σ₁ and σ₂ of (TL4) for every s with `Re s = −β`, `|Im s| ≥ Ω`.
+fn tail_sigmas(nominal: &NominalLoop, beta: f64, bounds: DelayBounds, omega: f64) -> Option<(CBall, CBall)> {
+    let a = nominal.a().abs_upper();
+    let m_beta = upper_bound(0.5 * ((beta * bounds.lo()).exp() + (beta * bounds.hi()).exp()) * (1.0 + 8.0 * f64::EPSILON), 4);
+    let g_lower = omega - upper_bound(a * (1.0 + m_beta), 3);
+    if g_lower <= 0.0 {
+        return None;
+    }
+    let c_lower = nominal_norm2_lower(nominal);
+    let s1 = CBall::disc(Complex::new(1.0, 0.0), upper_bound(a / omega, 2));
+    let s2 = CBall::disc(Complex::new(0.0, 0.0), upper_bound(a * m_beta / (c_lower * g_lower), 4));
+    Some((s1, s2))
+}
+
+fn nominal_norm2_lower(nominal: &NominalLoop) -> f64 {
+    // C from u = E r: Σ_pairs |r_k − r_i|² = 2N C
+    let (u, _) = nominal.rank_one();
+    let sum: f64 = u.iter().map(|b| b.abs_lower().powi(2)).sum();
+    sum * (1.0 - 1e-12) / (2.0 * nominal.n() as f64)
+}
+
+/// D as a ball matrix (exact entries), if every block is positive definite.
+fn scaling_matrix(blocks: &[[f64; 3]]) -> Option<BallMatrix> {
+    let dim = 2 * blocks.len();
+    let mut d = DMatrix::zeros(dim, dim);
+    for (p, [s11, s12, s22]) in blocks.iter().enumerate() {
+        let det = Ball::exact(*s11) * Ball::exact(*s22) - Ball::exact(*s12) * Ball::exact(*s12);
+        if !(s11.is_finite() && s12.is_finite() && s22.is_finite() && *s11 > 0.0 && det.mid - det.rad > 0.0) {
+            return None;
+        }
+        d[(2 * p, 2 * p)] = *s11;
+        d[(2 * p, 2 * p + 1)] = *s12;
+        d[(2 * p + 1, 2 * p)] = *s12;
+        d[(2 * p + 1, 2 * p + 1)] = *s22;
+    }
+    Some(BallMatrix::exact(d))
+}
+
+/// `H = θ²D − g²|σ₁|²(G₀ + σ₂ h fᵀ + conj(σ₂) f hᵀ + |σ₂|² κ f fᵀ)` with `G₀ = L₀ᵀDL₀`,
+/// `h = L₀ᵀDu`, `κ = uᵀDu` (all real), the Hermitian form of condition 4.
+struct QuadraticForm {
+    theta2_d: Vec<Vec<CBall>>,
+    g0: Vec<Vec<CBall>>,
+    h: Vec<CBall>,
+    f: Vec<CBall>,
+    kappa: CBall,
+    g2: CBall,
+}
+
+impl QuadraticForm {
+    fn new(nominal: &NominalLoop, d: &BallMatrix, beta: f64, bounds: DelayBounds, theta: f64) -> Self {
+        let l0 = nominal.feedthrough();
+        let dim = l0.nrows();
+        let (u, f) = nominal.rank_one();
+        let d_ball = |i: usize, j: usize| CBall::real(d.mid[(i, j)]);
+        // D L₀ and D u: D is block diagonal
+        let dl0: Vec<Vec<CBall>> = (0..dim)
+            .map(|i| {
+                let p = 2 * (i / 2);
+                (0..dim).map(|j| d_ball(i, p) * l0.get(p, j) + d_ball(i, p + 1) * l0.get(p + 1, j)).collect()
+            })
+            .collect();
+        let du: Vec<CBall> = (0..dim).map(|i| { let p = 2 * (i / 2); d_ball(i, p) * u[p] + d_ball(i, p + 1) * u[p + 1] }).collect();
+        let g0 = (0..dim)
+            .map(|i| (0..dim).map(|j| (0..dim).map(|k| l0.get(k, i) * dl0[k][j]).sum()).collect())
+            .collect();
+        let h = (0..dim).map(|i| (0..dim).map(|k| l0.get(k, i) * du[k]).sum()).collect();
+        let kappa = (0..dim).map(|k| u[k] * du[k]).sum();
+        let theta2 = CBall::real(theta) * CBall::real(theta);
+        let theta2_d = (0..dim).map(|i| (0..dim).map(|j| theta2 * d_ball(i, j)).collect()).collect();
+        let g = omega_gain_ball(beta, bounds.lo(), bounds.hi());
+        let g = CBall::disc(Complex::new(g.mid, 0.0), g.rad);
+        Self { theta2_d, g0, h, f: f.to_vec(), kappa, g2: g * g }
+    }
+
+    /// Whether H ≻ 0 is proven for every σ₁, σ₂ in the given discs.
+    fn definite(&self, s1: CBall, s2: CBall) -> bool {
+        let dim = self.h.len();
+        let t = self.g2 * s1 * s1.conj();
+        let (a1, a2, a3) = (t * s2, t * s2.conj(), t * s2 * s2.conj() * self.kappa);
+        let mut real = BallMatrix::zeros(2 * dim, 2 * dim);
+        for i in 0..dim {
+            for j in i..dim {
+                let e = self.theta2_d[i][j]
+                    - t * self.g0[i][j]
+                    - a1 * self.h[i] * self.f[j]
+                    - a2 * self.f[i] * self.h[j]
+                    - a3 * self.f[i] * self.f[j];
+                // −H realified: [[−Re, Im], [−Im, −Re]] (H Hermitian: Re symmetric, Im antisymmetric,
+                // so mirroring each entry fills the (j, i) blocks too)
+                let (re, im, r) = (-e.mid.re, -e.mid.im, e.rad);
+                for (row, col, value) in [(i, j, re), (dim + i, dim + j, re), (dim + i, j, im), (i, dim + j, -im)] {
+                    real.mid[(row, col)] = value;
+                    real.rad[(row, col)] = r;
+                    real.mid[(col, row)] = value;
+                    real.rad[(col, row)] = r;
+                }
+            }
+        }
+        check_negative_definite(&real, false).rigorous
+    }
+}
+
+/// (TL9): `c = 1 + ‖B‖_F g_ω √(λ_max(D)/λ_min(D)) a √N / (√2 (a − β)(1 − θ))`, rounded up.
+fn decay_constant(nominal: &NominalLoop, scalings: &[[f64; 3]], beta: f64, bounds: DelayBounds, theta: f64) -> f64 {
+    let (mut l_max, mut l_min) = (0.0_f64, f64::INFINITY);
+    for [s11, s12, s22] in scalings {
+        let half_trace = 0.5 * (s11 + s22);
+        let spread = (0.25 * (s11 - s22).powi(2) + s12 * s12).sqrt();
+        l_max = l_max.max(upper_bound(half_trace + spread, 6));
+        l_min = l_min.min((half_trace - spread) * (1.0 - 1e-12));
+    }
+    if l_min <= 0.0 {
+        return f64::INFINITY;
+    }
+    let g = omega_gain_ball(beta, bounds.lo(), bounds.hi());
+    let g_up = upper_bound(g.mid + g.rad, 1);
+    let a = nominal.a();
+    let gap = (a.re_lower() - beta) * (1.0 - 1e-12);
+    let numerator = nominal.forcing_frobenius_upper() * g_up * (l_max / l_min).sqrt() * a.abs_upper() * (nominal.n() as f64).sqrt();
+    upper_bound(1.0 + numerator / (std::f64::consts::SQRT_2 * gap * (1.0 - theta) * (1.0 - 1e-12)), 12)
+}
+
+/// The number of zeros of `g(s)/s` in `Re s ≥ −β` (β > 0), by the argument principle on the
+/// rectangle `[−β, R] × [−R, R]`, `R = a(1 + m_β)` (every zero of g with `Re s ≥ −β` has
+/// `|s| = a|1 − m(s)| ≤ R`); `None` if the boundary walk does not close.
+pub fn rigid_roots_right_of(nominal: &NominalLoop, beta: f64) -> Option<usize> {
+    let bounds = nominal.bounds();
+    let a = nominal.a();
+    let m_beta = 0.5 * ((beta * bounds.lo()).exp() + (beta * bounds.hi()).exp());
+    let r = upper_bound(a.abs_upper() * (1.0 + m_beta), 4) * 1.01 + beta;
+    let corners = [Complex::new(-beta, -r), Complex::new(r, -r), Complex::new(r, r), Complex::new(-beta, r), Complex::new(-beta, -r)];
+    let value = |s: CBall| -> Option<CBall> {
+        let m = (s.exp_delay(bounds.lo()) + s.exp_delay(bounds.hi())).scale(0.5);
+        let g = s + a * (CBall::real(1.0) - m);
+        s.excludes_zero().then(|| g * reciprocal(s))
+    };
+    let mut total = 0.0;
+    let mut budget = 200_000usize;
+    for edge in corners.windows(2) {
+        let mut stack = vec![(edge[0], edge[1])];
+        while let Some((z0, z1)) = stack.pop() {
+            budget = budget.checked_sub(1)?;
+            let mid = (z0 + z1) * 0.5;
+            let disc = CBall::disc(mid, upper_bound((z1 - z0).norm() * 0.5, 2));
+            match value(disc) {
+                Some(v) if v.rad < 0.7 * v.mid.norm() => {
+                    let (a0, a1) = (value(CBall::exact(z0))?.mid, value(CBall::exact(z1))?.mid);
+                    total += (a1 / a0).arg();
+                }
+                _ if (z1 - z0).norm() < 1e-12 * r => return None,
+                _ => {
+                    stack.push((mid, z1));
+                    stack.push((z0, mid));
+                }
+            }
+        }
+    }
+    let turns = total / (2.0 * std::f64::consts::PI);
+    ((turns - turns.round()).abs() < 0.25 && turns.round() >= 0.0).then_some(turns.round() as usize)
+}
+
+/// How hard [`certify`] tries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CertifyOptions {
+    /// Frequencies of the floating-point grid.
+    pub grid: usize,
+    /// Iterations of the scaling optimisation.
+    pub iterations: usize,
+    /// The largest number of proven intervals.
+    pub max_intervals: usize,
+}
+
+impl CertifyOptions {
+    /// 240 grid frequencies, 300 iterations, at most 4000 intervals.
+    pub const DEFAULT: Self = Self { grid: 240, iterations: 300, max_intervals: 4000 };
+}
+
+/// Finds scalings and a level θ and proves them: the certificate, or `None` when the
+/// floating-point test already fails or the proof does not close within the budget.
+pub fn certify(formation: &Formation, gain: f64, beta: f64, bounds: DelayBounds, options: CertifyOptions) -> Option<LinearisedCertificate> {
+    let n = formation.n();
+    let a = n as f64 * gain;
+    if !(beta > 0.0 && a > beta && bounds.delta() > 0.0) {
+        return None;
+    }
+    let nominal = NominalLoop::new(formation, gain, bounds);
+    if rigid_roots_right_of(&nominal, beta) != Some(0) {
+        return None;
+    }
+    let g_omega = omega_gain(beta, bounds.lo(), bounds.hi());
+    let frames = pair_frames(formation);
+    let top = 50.0 * a.max(10.0 / bounds.hi().max(1.0 / a));
+    let low = 1e-3 * (1.0 / bounds.hi()).min(a);
+    let grid: Vec<f64> = std::iter::once(0.0)
+        .chain((0..options.grid).map(|k| low * (top / low).powf(k as f64 / (options.grid - 1) as f64)))
+        .collect();
+    let unscaled = scaled_gain(&nominal, &frames, beta, &vec![0.0; 2 * n * (n - 1)], &grid);
+    let mut chosen: Vec<f64> = local_maxima(&grid, &unscaled, 12);
+    chosen.push(*grid.last().expect("a grid"));
+    let mut x = vec![0.0; 2 * n * (n - 1)];
+    for _ in 0..3 {
+        x = optimise(&nominal, &frames, beta, &chosen, options.iterations).0;
+        let gains = scaled_gain(&nominal, &frames, beta, &x, &grid);
+        let (worst, _) = gains.iter().enumerate().max_by(|p, q| p.1.total_cmp(q.1))?;
+        if chosen.contains(&grid[worst]) {
+            break;
+        }
+        chosen.push(grid[worst]);
+    }
+    let gains = scaled_gain(&nominal, &frames, beta, &x, &grid);
+    let worst = gains.iter().copied().fold(0.0, f64::max) * g_omega;
+    if !(worst < 0.995) {
+        return None;
+    }
+    let scalings = blocks(&frames, &x);
+    for theta in [worst + 0.1 * (1.0 - worst), worst + 0.4 * (1.0 - worst), worst + 0.8 * (1.0 - worst)] {
+        let theta = theta.min(1.0 - 1e-9);
+        if let Some(frequencies) = prove_intervals(&nominal, &scalings, beta, bounds, theta, &grid, options.max_intervals) {
+            let cert = LinearisedCertificate {
+                n,
+                gain,
+                beta,
+                tau_lo: bounds.lo(),
+                tau_hi: bounds.hi(),
+                points: formation.points().iter().map(|p| [p.x, p.y]).collect(),
+                theta,
+                scalings,
+                frequencies,
+            };
+            return check(&cert).rigorous.then_some(cert);
+        }
+    }
+    None
+}
+
+/// The indices of up to `count` largest local maxima of `values`, as their abscissae.
+fn local_maxima(grid: &[f64], values: &[f64], count: usize) -> Vec<f64> {
+    let mut peaks: Vec<(f64, f64)> = (0..values.len())
+        .filter(|&i| (i == 0 || values[i] >= values[i - 1]) && (i + 1 == values.len() || values[i] >= values[i + 1]))
+        .map(|i| (values[i], grid[i]))
+        .collect();
+    peaks.sort_by(|x, y| y.0.total_cmp(&x.0));
+    peaks.into_iter().take(count).map(|p| p.1).collect()
+}
+
+/// Proves the condition on intervals between the grid's frequencies, splitting those that fail,
+/// and extends the last frequency until the tail check passes; the boundaries, or `None`.
+fn prove_intervals(
+    nominal: &NominalLoop,
+    scalings: &[[f64; 3]],
+    beta: f64,
+    bounds: DelayBounds,
+    theta: f64,
+    grid: &[f64],
+    max_intervals: usize,
+) -> Option<Vec<f64>> {
+    let d = scaling_matrix(scalings)?;
+    let form = QuadraticForm::new(nominal, &d, beta, bounds, theta);
+    let passes = |w0: f64, w1: f64| nominal.sigmas(segment_disc(beta, w0, w1)).is_some_and(|(s1, s2)| form.definite(s1, s2));
+    let mut proven = vec![0.0];
+    let mut pending: Vec<(f64, f64)> = grid.windows(2).rev().map(|w| (w[0], w[1])).collect();
+    let mut omega = *grid.last()?;
+    loop {
+        while let Some((w0, w1)) = pending.pop() {
+            if passes(w0, w1) {
+                proven.push(w1);
+            } else if w1 - w0 > 1e-9 * w1.max(1e-9) && proven.len() + pending.len() < max_intervals {
+                let mid = 0.5 * (w0 + w1);
+                pending.push((mid, w1));
+                pending.push((w0, mid));
+            } else {
+                return None;
+            }
+        }
+        match tail_sigmas(nominal, beta, bounds, omega) {
+            Some((s1, s2)) if form.definite(s1, s2) => return Some(proven),
+            _ if proven.len() < max_intervals && omega < 1e8 => {
+                pending.push((omega, 2.0 * omega));
+                omega *= 2.0;
+            }
+            _ => return None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// τ_lo = 0, N = 4, K = 5e-3, β = 0.01: Theorem L certifies δ = 40 s (Theorem 2′: 24 s;
+    /// the equal-constant-delay bound is 69 s), and the certificate re-checks.
+    #[test]
+    fn theorem_l_certifies_forty_seconds_from_tau_lo_zero_and_the_check_agrees() {
+        let f = Formation::circle(4, 6.0).unwrap();
+        let cert = certify(&f, 5e-3, 0.01, DelayBounds::new(0.0, 40.0).unwrap(), CertifyOptions::DEFAULT).expect("a certificate");
+        let c = check(&cert);
+        assert!(c.rigorous, "{c:?}");
+        assert!(c.constant.unwrap() > 1.0);
+    }
+
+    /// Planted errors are caught: g_ω forced to 1 (θ scaled down by g_ω, as if the weighted
+    /// gain were Lemma 1's 1), a check of the grid points alone (intervals of zero width miss
+    /// the peaks between them), or a scaling block made indefinite.
+    #[test]
+    fn a_tampered_linearised_certificate_fails_its_check() {
+        let f = Formation::circle(4, 6.0).unwrap();
+        let cert = certify(&f, 5e-3, 0.01, DelayBounds::new(0.0, 40.0).unwrap(), CertifyOptions::DEFAULT).unwrap();
+        let mut low = cert.clone();
+        low.theta = cert.theta / omega_gain(0.01, 0.0, 40.0) * 0.9;
+        assert!(!check(&low).rigorous);
+        let mut indefinite = cert.clone();
+        indefinite.scalings[3] = [1.0, 2.0, 1.0];
+        assert!(!check(&indefinite).rigorous);
+        // a θ just above the largest gain at 24 grid points, below the true supremum
+        let nominal = NominalLoop::new(&f, 5e-3, DelayBounds::new(0.0, 40.0).unwrap());
+        let coarse: Vec<f64> = (0..24).map(|k| 1e-4 * 1e4f64.powf(k as f64 / 23.0)).collect();
+        let fine: Vec<f64> = (0..2000).map(|k| 1e-4 * 1e4f64.powf(k as f64 / 1999.0)).collect();
+        let frames = pair_frames(&f);
+        let identity = vec![0.0; 24];
+        let g = omega_gain(0.01, 0.0, 40.0);
+        let at_grid = scaled_gain(&nominal, &frames, 0.01, &identity, &coarse).into_iter().fold(0.0, f64::max) * g;
+        let true_sup = scaled_gain(&nominal, &frames, 0.01, &identity, &fine).into_iter().fold(0.0, f64::max) * g;
+        assert!(true_sup > at_grid * 1.002, "the coarse grid must miss the peak: {at_grid} vs {true_sup}");
+        let grid_only = LinearisedCertificate {
+            theta: at_grid * 1.001,
+            scalings: blocks(&frames, &identity),
+            frequencies: std::iter::once(0.0).chain(coarse.iter().copied()).collect(),
+            ..cert
+        };
+        assert!(!check(&grid_only).rigorous, "a grid check without the bound between points would have passed");
+    }
+
+    /// Where the rigid mode is slower than β (τ̄ = 150 s, K = 5e-3, N = 4) nothing is certified.
+    #[test]
+    fn theorem_l_certifies_nothing_where_the_rigid_mode_is_slower_than_beta() {
+        let f = Formation::circle(4, 6.0).unwrap();
+        let nominal = NominalLoop::new(&f, 5e-3, DelayBounds::new(145.0, 155.0).unwrap());
+        assert!(rigid_roots_right_of(&nominal, 0.01).unwrap() >= 1);
+        assert!(certify(&f, 5e-3, 0.01, DelayBounds::new(145.0, 155.0).unwrap(), CertifyOptions::DEFAULT).is_none());
+    }
+}
