@@ -99,10 +99,14 @@ pub enum CliError {
     Usage(String),
     #[error("the certificate does not prove Ω ≺ 0")]
     NotProven,
+    /// A design command ran and certified nothing (no gain, no δ, no β).
+    #[error("{0}")]
+    NothingCertified(String),
     #[error("cannot write {path}: {source}")]
     Write { path: String, source: std::io::Error },
-    #[error("cannot write to standard output: {0}")]
-    Stdout(std::io::Error),
+    /// Standard output failed; `written` says what the command had written before.
+    #[error("cannot write to standard output: {source}{}", if written.is_empty() { String::new() } else { format!("; {written}") })]
+    Stdout { source: std::io::Error, written: String },
     /// The command ran and found what it looks for (a fuzzed property that fails).
     #[error("{0}")]
     Failed(String),
@@ -113,7 +117,7 @@ impl CliError {
     /// a resource limit, or a write (a file or standard output) failed.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::NotProven | CliError::Failed(_) => 1,
+            CliError::NotProven | CliError::NothingCertified(_) | CliError::Failed(_) => 1,
             _ => 2,
         }
     }
@@ -121,13 +125,43 @@ impl CliError {
 
 /// Prints text on stdout; a failed write becomes [`CliError::Stdout`].
 pub fn emit(text: &str) -> Result<(), CliError> {
-    crate::output::emit(text).map_err(CliError::Stdout)
+    emit_noting(text, "")
+}
+
+/// Prints text on stdout; a failed write becomes [`CliError::Stdout`] saying what the
+/// command had `written` already (the output folder, the certificate), so that the user
+/// knows what exists although the summary was lost.
+pub fn emit_noting(text: &str, written: &str) -> Result<(), CliError> {
+    crate::output::emit(text).map_err(|source| CliError::Stdout { source, written: written.into() })
 }
 
 /// Prints one JSON object (and a newline) on stdout.
 pub fn emit_json(value: &impl serde::Serialize) -> Result<(), CliError> {
-    emit(&(serde_json::to_string_pretty(value).expect("outputs serialise") + "\n"))
+    emit_json_noting(value, "")
 }
+
+/// [`emit_json`] with what was written ([`emit_noting`]).
+pub fn emit_json_noting(value: &impl serde::Serialize, written: &str) -> Result<(), CliError> {
+    emit_noting(&(serde_json::to_string_pretty(value).expect("outputs serialise") + "\n"), written)
+}
+
+/// An error message as printed: every line longer than [`MESSAGE_LINE`] characters (a parser
+/// quoting a 200 KB line of the input) is cut, saying how much was left out.
+pub fn shorten(message: &str) -> String {
+    message
+        .lines()
+        .map(|line| match line.char_indices().nth(MESSAGE_LINE) {
+            Some((cut, _)) => {
+                format!("{}… ({} more characters)", &line[..cut], line[cut..].chars().count())
+            }
+            None => line.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The longest line of an error message that is printed whole.
+const MESSAGE_LINE: usize = 400;
 
 fn human_run(s: &RunSummary, files: &[PathBuf]) -> String {
     use std::fmt::Write;
@@ -138,13 +172,21 @@ fn human_run(s: &RunSummary, files: &[PathBuf]) -> String {
         s.name, s.n, s.gain, s.gamma, s.convention, s.tau_lo, s.tau_hi, s.duration, s.dt
     )
     .ok();
-    writeln!(o, "  J(T)/J(0)            {:.3e}", s.final_cost_ratio).ok();
-    writeln!(o, "  ‖ē(T)‖/‖ē(0)‖        {:.3e}", s.final_error_ratio).ok();
-    match s.error_decay_rate {
-        Some(r) => writeln!(o, "  decay rate of ‖ē‖    {r:.4e} 1/s (J decays at {:.4e})", 2.0 * r),
-        None => writeln!(o, "  decay rate of ‖ē‖    (not enough samples)"),
+    if s.at_formation {
+        writeln!(
+            o,
+            "  at the formation: nothing to decay (the run starts at rest in its shape; what moves is rounding noise)"
+        )
+        .ok();
+    } else {
+        writeln!(o, "  J(T)/J(0)            {:.3e}", s.final_cost_ratio).ok();
+        writeln!(o, "  ‖ē(T)‖/‖ē(0)‖        {:.3e}", s.final_error_ratio).ok();
+        match s.error_decay_rate {
+            Some(r) => writeln!(o, "  decay rate of ‖ē‖    {r:.4e} 1/s (J decays at {:.4e})", 2.0 * r),
+            None => writeln!(o, "  decay rate of ‖ē‖    (not enough samples)"),
+        }
+        .ok();
     }
-    .ok();
     writeln!(o, "  min Assumption-1 sum {:.4e} m²", s.min_assumption1_sum).ok();
     writeln!(o, "  max ‖u‖              {:.4e} m/s", s.max_input_norm).ok();
     writeln!(o, "  diverged             {}", s.diverged).ok();
@@ -156,59 +198,70 @@ fn human_run(s: &RunSummary, files: &[PathBuf]) -> String {
 
 fn simulate(scenario: PathBuf, out: Option<PathBuf>, json: bool) -> Result<(), CliError> {
     let sc = pfc_models::scenario::load(&scenario)?;
-    let (summary, files) = crate::simulate::run(&sc)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(&sc.name));
-    let written = files
-        .replace_dir(&dir, &crate::simulate::is_output)
-        .map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
+    let write_error = |source| CliError::Write { path: dir.display().to_string(), source };
+    // refuse a folder that may not be replaced before the run, not after it
+    crate::output::check_replaceable_dir(&dir, crate::simulate::COMMAND).map_err(write_error)?;
+    let (summary, files) = crate::simulate::run(&sc)?;
+    let written = files.replace_dir(&dir, crate::simulate::COMMAND).map_err(write_error)?;
+    let note = format!("the output folder {} was written in full", dir.display());
     if json {
-        emit_json(&serde_json::json!({ "summary": summary, "files": written }))
+        emit_json_noting(&serde_json::json!({ "summary": summary, "files": written }), &note)
     } else {
-        emit(&human_run(&summary, &written))
+        emit_noting(&human_run(&summary, &written), &note)
     }
 }
 
 /// Where `report --only` writes when no `--out` is given.
 pub const REPORT_ONLY_DIR: &str = "out/report-only";
 
+/// The command that the report's manifests name (`report` and `report --only` alike).
+pub const REPORT_COMMAND: &str = "pfc report";
+
 fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String>) -> Result<(), CliError> {
     let profile = if quick { pfc_verify::Profile::Quick } else { pfc_verify::Profile::Full };
     let out = out.unwrap_or_else(|| PathBuf::from(if only.is_some() { REPORT_ONLY_DIR } else { "." }));
     let write_error = |source| CliError::Write { path: out.display().to_string(), source };
-    let (claims, written) = match &only {
+    // what the full report prunes: the stale files of earlier reports (outside the repository
+    // only those its manifest lists); `--only` removes nothing
+    let prune: &[&str] = if only.is_some() { &[] } else { &["figures", "counterexamples"] };
+    let first = if only.is_some() { vec![] } else { vec!["REPORT.md".to_string()] };
+    // refuse a folder with files of its own before running the checkers, not after
+    crate::output::check_folder(&out, REPORT_COMMAND, prune, &first).map_err(write_error)?;
+    let (claims, files) = match &only {
         Some(id) => {
             let claim = crate::claims::run_one(id, profile, !json)
                 .ok_or_else(|| CliError::Usage(format!("no checker reports the claim {id:?}")))?;
             let command = format!("pfc report --only {id}{}", if quick { " --quick" } else { "" });
-            let written = crate::report::render_only(&claim, &command).write_all(&out).map_err(write_error)?;
-            (vec![claim], written)
+            let files = crate::report::render_only(&claim, &command).map_err(CliError::Usage)?;
+            (vec![claim], files)
         }
         None => {
             let claims = crate::claims::run_all(profile, !json);
             let paper = crate::claims::paper_vs_toolkit(&claims);
-            let files = crate::report::render(&claims, &crate::claims::preamble(), &paper);
-            let written = files.write_all(&out).map_err(write_error)?;
-            for sub in ["figures", "counterexamples"] {
-                for stale in files.remove_stale(&out, sub).map_err(write_error)? {
-                    crate::output::warn(&format!("removed stale {}", stale.display()));
-                }
-            }
-            (claims, written)
+            let files = crate::report::render(&claims, &crate::claims::preamble(), &paper).map_err(CliError::Usage)?;
+            (claims, files)
         }
     };
+    let done = files.write_into(&out, REPORT_COMMAND, prune).map_err(write_error)?;
+    for stale in &done.removed {
+        crate::output::warn(&format!("removed stale {}", stale.display()));
+    }
+    let written = done.files;
+    let note = format!("{} files were written under {}", written.len(), out.display());
     if json {
         let rows: Vec<_> = crate::report::summary_rows(&claims)
             .into_iter()
             .map(|(claim, verdict, key)| serde_json::json!({ "claim": claim, "verdict": verdict, "key_number": key }))
             .collect();
-        emit_json(&serde_json::json!({ "claims": rows, "files": written.len() }))
+        emit_json_noting(&serde_json::json!({ "claims": rows, "files": written.len() }), &note)
     } else {
         let mut text = String::new();
         for (claim, verdict, key) in crate::report::summary_rows(&claims) {
             text += &format!("{verdict:>12}  {claim}: {key}\n");
         }
         text += &format!("wrote {} files under {}\n", written.len(), out.display());
-        emit(&text)
+        emit_noting(&text, &note)
     }
 }
 
@@ -218,15 +271,22 @@ pub fn run() -> i32 {
         Ok(cli) => cli,
         // --help, --version and usage errors: clap's own text, but a failed write is reported
         Err(e) => {
-            return match e.print() {
+            let printed =
+                if e.use_stderr() { e.print() } else { crate::output::check_stdout_open().and_then(|()| e.print()) };
+            return match printed {
                 Ok(()) => e.exit_code(),
                 Err(io) => {
                     crate::output::warn(&format!("error: cannot write to standard output: {io}"));
                     2
                 }
-            }
+            };
         }
     };
+    // an invalid memory limit is refused at once, whatever the command
+    if let Err(e) = pfc_models::sim::memory_limit_mib() {
+        crate::output::warn(&format!("error: {e}"));
+        return 2;
+    }
     let result = match cli.command {
         Command::Simulate { scenario, out, json } => simulate(scenario, out, json),
         Command::MaxDelay { gain, design } => crate::design_cmd::max_delay_cmd(&design, gain),
@@ -239,7 +299,7 @@ pub fn run() -> i32 {
     match result {
         Ok(()) => 0,
         Err(e) => {
-            crate::output::warn(&format!("error: {e}"));
+            crate::output::warn(&shorten(&format!("error: {e}")));
             e.exit_code()
         }
     }

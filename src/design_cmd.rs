@@ -1,12 +1,13 @@
 //! `max-delay`, `synthesize`, `max-rate` and `certify`: the LMI of Theorem 2′ (default) or of the
 //! paper's Theorem 2 from the command line.
 
-use crate::cli::{emit, emit_json, CliError};
+use crate::cli::{emit, emit_json, emit_json_noting, emit_noting, CliError};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::{
-    certify_json, lmi_settings, max_delay, max_rate, synthesize, Algorithm, CertifyReport, DelayFrame, DesignProblem,
-    DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem, UpperEvidence,
+    certify_json, lmi_settings, max_delay, max_rate, synthesize, Algorithm, Certificate, CertifyReport, DelayFrame,
+    DesignProblem, DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem,
+    UpperEvidence,
 };
 use pfc_models::Formation;
 use std::fmt::Write;
@@ -30,13 +31,26 @@ pub struct FormationArgs {
 }
 
 impl FormationArgs {
-    pub fn formation(&self) -> Result<Formation, CliError> {
+    /// The formation, refused from its N alone (before anything of size N is built) when
+    /// `fits` refuses N: what the command builds for N agents must fit the memory limit.
+    pub fn formation(&self, fits: &dyn Fn(usize) -> Result<(), CliError>) -> Result<Formation, CliError> {
         if let Some(path) = &self.scenario {
-            return Ok(pfc_models::scenario::load(path)?.system.formation);
+            let formation = pfc_models::scenario::load(path)?.system.formation;
+            fits(formation.n())?;
+            return Ok(formation);
         }
         match (self.n, self.shape.as_deref()) {
-            (Some(n), None) => Ok(Formation::circle(n, self.radius.unwrap_or(6.0))?),
-            (None, Some("twelve")) => Ok(Formation::twelve()),
+            (Some(n), None) => {
+                if n < 2 {
+                    return Err(pfc_models::ModelError::TooFewAgents(n).into());
+                }
+                fits(n)?;
+                Ok(Formation::circle(n, self.radius.unwrap_or(6.0))?)
+            }
+            (None, Some("twelve")) => {
+                fits(12)?;
+                Ok(Formation::twelve())
+            }
             (None, Some(other)) => {
                 Err(CliError::Usage(format!("unknown shape `{other}` (the built-in shape is `twelve`)")))
             }
@@ -100,7 +114,7 @@ impl DesignArgs {
     }
 
     fn problem(&self) -> Result<DesignProblem, CliError> {
-        Ok(DesignProblem::paper(self.formation.formation()?, self.beta, self.h)?
+        Ok(DesignProblem::paper(self.formation.formation(&|n| self.lmi.fits(n))?, self.beta, self.h)?
             .with_theorem(self.lmi.theorem, self.frame())?)
     }
 
@@ -110,6 +124,11 @@ impl DesignArgs {
 }
 
 impl LmiArgs {
+    /// Refuses, from N alone, an LMI of N agents in this formulation above the memory limit.
+    pub fn fits(&self, n: usize) -> Result<(), CliError> {
+        Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation, self.theorem)?)
+    }
+
     fn options(&self) -> SearchOptions {
         SearchOptions { formulation: self.formulation, settings: lmi_settings(), ..SearchOptions::default() }
     }
@@ -132,15 +151,42 @@ fn progress_bar(json: bool) -> ProgressBar {
     bar
 }
 
+/// Writes the certificate to `path` atomically; an existing file there is replaced only if
+/// it is a certificate. Returns what was written, for a message about a failed stdout.
+fn write_certificate(path: Option<&PathBuf>, certificate: Option<&Certificate>) -> Result<String, CliError> {
+    let Some(path) = path else { return Ok(String::new()) };
+    let Some(cert) = certificate else {
+        return Ok(format!("no certificate was written to {} (nothing certified)", path.display()));
+    };
+    let is_certificate = |text: &str| Certificate::from_json(text).is_ok();
+    crate::output::write_file(path, cert.to_json().as_bytes(), "certificate", &is_certificate)
+        .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
+    Ok(format!("the certificate {} was written", path.display()))
+}
+
+/// Refuses, before the search, a `--certificate-out` that names a file that is not a
+/// certificate (it would not be overwritten after the search either).
+fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
+    let Some(path) = path else { return Ok(()) };
+    let is_certificate = |text: &str| Certificate::from_json(text).is_ok();
+    crate::output::check_file(path, "certificate", &is_certificate)
+        .map_err(|source| CliError::Write { path: path.display().to_string(), source })
+}
+
 fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
-    if let (Some(path), Some(cert)) = (&args.certificate_out, &report.certificate) {
-        std::fs::write(path, cert.to_json())
-            .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
-    }
+    let written = write_certificate(args.certificate_out.as_ref(), report.certificate.as_ref())?;
     if args.json {
-        return emit_json(report);
+        emit_json_noting(report, &written)?;
+    } else {
+        emit_noting(&human_design(report, args.certificate_out.as_ref()), &written)?;
     }
-    emit(&human_design(report, args.certificate_out.as_ref()))
+    match (report.certificate.is_some(), report.k) {
+        (true, _) => Ok(()),
+        (false, None) => {
+            Err(CliError::NothingCertified("no gain certified: no K tried has a proven certificate".into()))
+        }
+        (false, Some(_)) => Err(CliError::NothingCertified("no delay interval certified (no certificate)".into())),
+    }
 }
 
 /// A number as a reader writes it: plain for 0.01 ≤ |x| < 10⁴, scientific otherwise
@@ -155,9 +201,9 @@ fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> Str
     let mut o = String::new();
     writeln!(
         o,
-        "N = {}, K = {:.4e} 1/s, β = {} 1/s, H = {:.4e} m², theorem {}{}",
+        "N = {}, K = {}, β = {} 1/s, H = {:.4e} m², theorem {}{}",
         report.n,
-        report.k,
+        report.k.map_or("none: no gain certified".into(), |k| format!("{k:.4e} 1/s")),
         num(report.beta),
         report.h,
         report.theorem,
@@ -254,6 +300,7 @@ fn margin_text(m: Option<f64>) -> String {
 }
 
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
+    check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
     let report = max_delay(&args.problem()?, gain, &args.options(), &mut |p: Progress| show(&bar, &p))?;
     bar.finish_and_clear();
@@ -261,17 +308,24 @@ pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
 }
 
 pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
+    check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
     let report = synthesize(&args.problem()?, &args.options(), &mut |p: Progress| show(&bar, &p))?;
     bar.finish_and_clear();
     finish(args, &report)
 }
 
-/// Certificate files are read up to 64 MiB (N = 100 needs about 2 MiB).
-const CERTIFICATE_CAP: u64 = 64 << 20;
-
 pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
-    let text = pfc_models::scenario::read_capped(path, CERTIFICATE_CAP, "certificate")?;
+    // a certificate file is read only up to what a certificate that the check can hold takes
+    let (cap, largest) = pfc_analysis::theorem2::certificate_file_cap()?;
+    let text = pfc_models::scenario::read_capped(path, cap, "certificate").map_err(|e| match e {
+        pfc_models::ModelError::Limit(m) => pfc_models::ModelError::Limit(format!(
+            "{m}, what a certificate of N = {largest} agents takes, the most whose rigorous check fits the memory \
+             limit; raise it with the environment variable {} (in MiB) to check a larger one",
+            pfc_models::sim::MEMORY_LIMIT_ENV
+        )),
+        other => other,
+    })?;
     let report: CertifyReport = certify_json(&text)?;
     if json {
         emit_json(&report)?;
@@ -339,8 +393,9 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
         bar.set_message(format!("solve {}: β = {:.4e} 1/s, {verdict}", p.solves, p.delta));
         bar.tick();
     };
+    check_certificate_out(args.certificate_out.as_ref())?;
     let report = max_rate(
-        &args.formation.formation()?,
+        &args.formation.formation(&|n| args.lmi.fits(n))?,
         args.gain,
         args.h,
         args.lmi.theorem,
@@ -351,14 +406,16 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
         &mut show_rate,
     )?;
     bar.finish_and_clear();
-    if let (Some(path), Some(cert)) = (&args.certificate_out, &report.certificate) {
-        std::fs::write(path, cert.to_json())
-            .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
-    }
+    let written = write_certificate(args.certificate_out.as_ref(), report.certificate.as_ref())?;
     if args.json {
-        return emit_json(&report);
+        emit_json_noting(&report, &written)?;
+    } else {
+        emit_noting(&human_rate(&report, args.certificate_out.as_ref()), &written)?;
     }
-    emit(&human_rate(&report, args.certificate_out.as_ref()))
+    match report.certificate {
+        Some(_) => Ok(()),
+        None => Err(CliError::NothingCertified("no decay rate certified, not even beta = 0 (no certificate)".into())),
+    }
 }
 
 fn human_rate(report: &RateReport, certificate_out: Option<&PathBuf>) -> String {

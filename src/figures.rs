@@ -52,20 +52,34 @@ fn colour(k: usize) -> RGBColor {
     P[k % P.len()]
 }
 
-fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+/// The axis range of `values` (the finite ones; the positive ones on a log axis), padded.
+/// A range whose width or padding is not a finite float (data near ±1.8e308) is an error: no
+/// axis can be drawn for it.
+fn range(values: impl Iterator<Item = f64>, log: bool) -> Result<(f64, f64), String> {
     let (lo, hi) = values
         .filter(|v| v.is_finite() && (!log || *v > 0.0))
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !lo.is_finite() {
-        return if log { (1e-3, 1.0) } else { (0.0, 1.0) };
+        return Ok(if log { (1e-3, 1.0) } else { (0.0, 1.0) });
     }
-    if log {
+    let padded = if log {
         (lo / 1.5, hi * 1.5)
     } else if hi - lo < 1e-12 * (1.0 + hi.abs()) {
-        (lo - 1.0, hi + 1.0)
+        // a flat curve: ±1, or ±10⁻⁶ of its value where 1 would be lost to rounding
+        let pad = 1e-6 * hi.abs().max(lo.abs()).max(1e6);
+        (lo - pad, hi + pad)
     } else {
         let pad = 0.05 * (hi - lo);
         (lo - pad, hi + pad)
+    };
+    if padded.0.is_finite() && padded.1.is_finite() && (padded.1 - padded.0).is_finite() && padded.1 > padded.0 {
+        Ok(padded)
+    } else {
+        Err(format!(
+            "the data span [{}, {}], which no axis can show (its width is not a finite number)",
+            pfc_models::error::num(lo),
+            pfc_models::error::num(hi)
+        ))
     }
 }
 
@@ -221,8 +235,8 @@ fn draw_legend(area: &Area<'_>, entries: &[(Swatch, String)]) {
 }
 
 /// A line chart as an SVG document: the plot, the title above it and, for 2–12 curves, the
-/// legend in a margin on its right.
-pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> String {
+/// legend in a margin on its right. Errors: data whose range no axis can show ([`range`]).
+pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> Result<String, String> {
     let labels: Vec<String> = series.iter().map(|s| s.label.clone()).collect();
     let legend_w = if legend_needed(series) { legend_width(&labels) } else { 0 };
     let width = PLOT.0 + legend_w;
@@ -235,8 +249,9 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> String {
         let (top, body) = root.split_vertically(title_h);
         draw_title(&top, &title);
         let (plot, legend) = body.split_horizontally(PLOT.0);
-        let (x0, x1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), false);
-        let (y0, y1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), chart.log_y);
+        let figure = |e: String| format!("figure \"{}\": {e}", chart.title);
+        let (x0, x1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)), false).map_err(figure)?;
+        let (y0, y1) = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)), chart.log_y).map_err(figure)?;
         let mut builder = ChartBuilder::on(&plot);
         builder.margin(12).x_label_area_size(40).y_label_area_size(64);
         let x_fmt = |v: &f64| tick_label(*v);
@@ -272,7 +287,7 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> String {
         }
         root.present().ok();
     }
-    svg
+    Ok(svg)
 }
 
 /// The legend label of the achieved-formation polygon.
@@ -282,8 +297,9 @@ pub const FINAL_FORMATION_LABEL: &str = "final positions, agent order (closed)";
 /// Figs 4 and 7), and the achieved formation: the final positions joined in agent order as a
 /// closed polygon (the figure data carries no edge structure; for the circles of Example 1
 /// that polygon is the target shape). Optionally the target shape placed where the agents
-/// ended (grey rings). The legend, in a right-hand margin, says so.
-pub fn trajectories(title: &str, paths: &[Vec<(f64, f64)>], target: Option<&[(f64, f64)]>) -> String {
+/// ended (grey rings). The legend, in a right-hand margin, says so. Errors: positions whose
+/// range no axis can show ([`range`]).
+pub fn trajectories(title: &str, paths: &[Vec<(f64, f64)>], target: Option<&[(f64, f64)]>) -> Result<String, String> {
     let finals: Vec<(f64, f64)> = paths.iter().filter_map(|p| p.last().copied()).collect();
     let mut entries = vec![
         (Swatch::Start, "start".to_string()),
@@ -305,9 +321,13 @@ pub fn trajectories(title: &str, paths: &[Vec<(f64, f64)>], target: Option<&[(f6
         draw_title(&top, &layout);
         let (plot, legend) = body.split_horizontally(PATHS_PLOT.0);
         let all = paths.iter().flatten().chain(target.into_iter().flatten());
-        let (x0, x1) = range(all.clone().map(|p| p.0), false);
-        let (y0, y1) = range(all.map(|p| p.1), false);
+        let figure = |e: String| format!("figure \"{title}\": {e}");
+        let (x0, x1) = range(all.clone().map(|p| p.0), false).map_err(figure)?;
+        let (y0, y1) = range(all.map(|p| p.1), false).map_err(figure)?;
         let half = 0.5 * (x1 - x0).max(y1 - y0);
+        if !(0.5 * (x0 + x1) - half).is_finite() || !(0.5 * (y0 + y1) + half).is_finite() {
+            return Err(figure("a square axis around the paths is not finite".into()));
+        }
         let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
         let mut builder = ChartBuilder::on(&plot);
         builder.margin(12).x_label_area_size(40).y_label_area_size(52);
@@ -341,5 +361,5 @@ pub fn trajectories(title: &str, paths: &[Vec<(f64, f64)>], target: Option<&[(f6
         draw_legend(&legend, &entries);
         root.present().ok();
     }
-    svg
+    Ok(svg)
 }

@@ -67,25 +67,28 @@ fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
     b
 }
 
+/// The command that the output folder's manifest names.
+pub const COMMAND: &str = "pfc fuzz";
+
 /// The longest delay a fuzz case draws its lower bound from (verify's `TAU_LO_MAX`).
 const TAU_LO_MAX: f64 = 200.0;
 
-/// Refuses a fuzz run whose largest simulation (N agents, the longest case, its delays
-/// recorded for the replay files) and per-case bookkeeping (`--budget`) would not fit the
-/// memory limit, before anything is allocated.
-fn check_memory(cert: &Certified, s: &FuzzSettings) -> Result<(), CliError> {
-    let longest = s.duration.max(3.0 * (TAU_LO_MAX + cert.widen * cert.delta));
+/// Refuses a fuzz run whose largest simulation (N agents, the longest case for delays up to
+/// `widen · δ` above the longest lower bound, its delays recorded for the replay files) and
+/// per-case bookkeeping (`--budget`) would not fit the memory limit, before anything is
+/// allocated.
+fn check_memory(n: usize, delta: f64, widen: f64, s: &FuzzSettings) -> Result<(), CliError> {
+    let longest = s.duration.max(3.0 * (TAU_LO_MAX + widen * delta));
     let steps = (longest / s.dt).ceil();
-    let n = cert.formation.n();
     let estimate = pfc_models::sim::memory_estimate(n, steps, true, usize::MAX) + 256.0 * s.budget as f64;
     pfc_models::sim::check_memory(
         estimate,
-        pfc_models::sim::memory_limit_mib(),
-        &format!("a fuzz run of N = {n} agents, up to {steps:e} steps per case and --budget {}", s.budget),
         &format!(
-            "the environment variable {} (in MiB), or use a smaller --n, δ, --widen, --budget or a larger --dt",
-            pfc_models::sim::MEMORY_LIMIT_ENV
+            "a fuzz run of N = {n} agents, up to {} steps per case and --budget {}",
+            pfc_models::error::num(steps),
+            s.budget
         ),
+        "use a smaller --n, δ, --widen, --budget or a larger --dt",
     )
     .map_err(CliError::Model)
 }
@@ -94,21 +97,36 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let property = Property::parse(&a.property).ok_or_else(|| {
         CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", ")))
     })?;
-    let formation = if a.formation.n.is_none() && a.formation.shape.is_none() && a.formation.scenario.is_none() {
-        pfc_models::Formation::circle(4, a.formation.radius.unwrap_or(6.0))?
-    } else {
-        a.formation.formation()?
-    };
     if !(a.beta.is_finite() && a.beta > 0.0) {
-        return Err(CliError::Usage(format!("β (--beta) must be a positive, finite decay rate [1/s], got {}", a.beta)));
+        return Err(CliError::Usage(format!(
+            "β (--beta) must be a positive, finite decay rate [1/s], got {}",
+            pfc_models::error::num(a.beta)
+        )));
     }
-    let n = formation.n() as f64;
-    let gain = a.gain.unwrap_or(2.0 * a.beta / n);
     let settings =
         FuzzSettings { budget: a.budget, seed: a.seed, duration: 300.0, dt: a.dt, rate_tolerance: 0.02 * a.beta };
     let corrected = a.theorem == Theorem::Corrected && property == Property::Theorem2;
+    let theorem = if corrected { Theorem::Corrected } else { Theorem::Paper };
+    // refused from N alone: the simulations and, without --delta, the LMI that finds δ
+    let fits = |n: usize| -> Result<(), CliError> {
+        check_memory(n, a.delta.filter(|d| d.is_finite()).unwrap_or(0.0).max(0.0), a.widen.max(1.0), &settings)?;
+        if a.delta.is_none() {
+            pfc_analysis::theorem2::check_lmi_memory(n, pfc_analysis::Formulation::Decomposed, theorem)?;
+        }
+        Ok(())
+    };
+    let formation = if a.formation.n.is_none() && a.formation.shape.is_none() && a.formation.scenario.is_none() {
+        pfc_models::Formation::circle(4, a.formation.radius.unwrap_or(6.0))?
+    } else {
+        a.formation.formation(&fits)?
+    };
+    let n = formation.n() as f64;
+    let gain = a.gain.unwrap_or(2.0 * a.beta / n);
     if corrected && !(a.tau_lo.is_finite() && a.tau_lo >= 0.0) {
-        return Err(CliError::Usage(format!("--tau-lo must be a finite number >= 0 [s], got {}", a.tau_lo)));
+        return Err(CliError::Usage(format!(
+            "--tau-lo must be a finite number >= 0 [s], got {}",
+            pfc_models::error::num(a.tau_lo)
+        )));
     }
     let mut cert = Certified {
         formation,
@@ -120,22 +138,26 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         tau_lo: corrected.then_some(a.tau_lo),
     };
     cert.validate(&settings).map_err(CliError::Usage)?;
-    check_memory(&cert, &settings)?;
+    check_memory(cert.formation.n(), cert.delta, cert.widen, &settings)?;
+    let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("fuzz-{}-{}", a.property, a.seed)));
+    let write_error = |source| CliError::Write { path: dir.display().to_string(), source };
+    crate::output::check_replaceable_dir(&dir, COMMAND).map_err(write_error)?;
     if a.delta.is_none() {
         let frame = corrected.then_some(DelayFrame::TauLo(a.tau_lo));
-        let theorem = if corrected { Theorem::Corrected } else { Theorem::Paper };
         let problem = DesignProblem::paper(cert.formation.clone(), a.beta, None)?.with_theorem(theorem, frame)?;
         let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
         let report = max_delay(&problem, gain, &options, &mut |_| {})?;
         if report.certificate.is_none() {
             return Err(CliError::Usage(format!(
-                "the {theorem} theorem certifies no delay interval for K = {gain:e}, β = {} (from τ_lo = {} s): give --delta, or a smaller --beta, --gain or --tau-lo",
-                a.beta, a.tau_lo
+                "the {theorem} theorem certifies no delay interval for K = {}, β = {} (from τ_lo = {} s): give --delta, or a smaller --beta, --gain or --tau-lo",
+                pfc_models::error::num(gain),
+                pfc_models::error::num(a.beta),
+                pfc_models::error::num(a.tau_lo)
             )));
         }
         cert.delta = report.delta_max;
         cert.validate(&settings).map_err(CliError::Usage)?;
-        check_memory(&cert, &settings)?;
+        check_memory(cert.formation.n(), cert.delta, cert.widen, &settings)?;
     }
     let start = Instant::now();
     let b = bar(a.json, a.budget as u64, "random + shrink");
@@ -156,7 +178,6 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         b.finish_and_clear();
         serde_json::json!({ "budget": a.budget, "random_worst_rate": random, "adversarial_worst_rate": adv, "adversarial_kind": kind, "adversarial_seed": seed })
     });
-    let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("fuzz-{}-{}", a.property, a.seed)));
     let mut files = FileSet::new();
     for (name, text) in replay_files(&cert, &outcome.worst_case, &settings, "worst") {
         files.add(name, text);
@@ -166,15 +187,17 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             files.add(name, text);
         }
     }
-    let written = files
-        .replace_dir(&dir, &|name| name.starts_with("worst.") || name.starts_with("counterexample."))
-        .map_err(|source| CliError::Write { path: dir.display().to_string(), source })?;
+    let written = files.replace_dir(&dir, COMMAND).map_err(write_error)?;
+    let note = format!("the output folder {} was written in full", dir.display());
     let per_minute = outcome.simulations as f64 / elapsed * 60.0;
     if a.json {
-        crate::cli::emit_json(&serde_json::json!({
-            "outcome": outcome, "certified": cert, "time_s": elapsed, "simulations_per_minute": per_minute,
-            "compare": compare, "files": written,
-        }))?;
+        crate::cli::emit_json_noting(
+            &serde_json::json!({
+                "outcome": outcome, "certified": cert, "time_s": elapsed, "simulations_per_minute": per_minute,
+                "compare": compare, "files": written,
+            }),
+            &note,
+        )?;
     } else {
         use std::fmt::Write;
         let mut o = String::new();
@@ -233,7 +256,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         for f in &written {
             writeln!(o, "  wrote {} (replay: pfc simulate --scenario …)", f.display()).ok();
         }
-        crate::cli::emit(&o)?;
+        crate::cli::emit_noting(&o, &note)?;
     }
     if let Some(why) = &outcome.aborted {
         return Err(CliError::Failed(format!(

@@ -1,4 +1,14 @@
+/// Runs before the Rust runtime, which reopens a closed standard output on /dev/null: records
+/// whether `pfc … >&-` closed it, so that the summary is not lost without a word.
+#[cfg(target_os = "linux")]
+#[used]
+#[link_section = ".init_array"]
+static RECORD_STDOUT_STATE: extern "C" fn() = pfc::output::record_stdout_state;
+
 fn main() {
+    // SIGINT/SIGTERM/SIGHUP remove this run's staging folders before it dies (first, before
+    // any other thread starts, so that every thread blocks them)
+    pfc::output::install_signal_cleanup();
     // Die quietly on a closed pipe (`pfc … | head`) instead of panicking in println!.
     #[cfg(unix)]
     // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.

@@ -38,8 +38,9 @@ fn per_agent(s: &Samples, value: impl Fn(&pfc_models::summary::AgentSample) -> f
         .collect()
 }
 
-/// The four figures of one run: trajectories, J/J0 (log), ‖v_i‖, α_i.
-pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Vec<(String, String)> {
+/// The four figures of one run: trajectories, J/J0 (log), ‖v_i‖, α_i. Errors: data no axis
+/// can show ([`crate::figures::line_chart`]).
+pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Result<Vec<(String, String)>, String> {
     let title = |what: &str| format!("{what} — {}", sc.name);
     let paths: Vec<Vec<(f64, f64)>> =
         (0..tr.n()).map(|i| s.agents.iter().map(|a| (a[i].0[0], a[i].0[1])).collect()).collect();
@@ -51,21 +52,21 @@ pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Vec<(String, Stri
     let target: Vec<(f64, f64)> =
         f.points().iter().map(|c| r * (c - centre_c) + centre_q).map(|p| (p.x, p.y)).collect();
     let cost = Series { label: "J/J0".into(), points: s.t.iter().copied().zip(s.cost_ratio.iter().copied()).collect() };
-    vec![
+    Ok(vec![
         (
             "trajectories.svg".into(),
             trajectories(
                 &title("trajectories (o start, × end, grey: target)"),
                 &paths,
                 (!tr.diverged()).then_some(&target[..]),
-            ),
+            )?,
         ),
         (
             "cost.svg".into(),
             line_chart(
                 &Chart { title: &title("normalised cost J(t)/J(0)"), x_label: "t [s]", y_label: "J/J0", log_y: true },
                 &[cost],
-            ),
+            )?,
         ),
         (
             "speed.svg".into(),
@@ -77,7 +78,7 @@ pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Vec<(String, Stri
                     log_y: false,
                 },
                 &per_agent(s, |a| (a.1[0] * a.1[0] + a.1[1] * a.1[1]).sqrt()),
-            ),
+            )?,
         ),
         (
             "alpha.svg".into(),
@@ -89,27 +90,21 @@ pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Vec<(String, Stri
                     log_y: false,
                 },
                 &per_agent(s, |a| a.2),
-            ),
+            )?,
         ),
-    ]
+    ])
 }
 
-/// The files `simulate` writes into its output folder (an earlier run's may be replaced).
-pub const OUTPUTS: [&str; 6] =
-    ["timeseries.csv", "summary.json", "trajectories.svg", "cost.svg", "speed.svg", "alpha.svg"];
-
-/// True for a file name `simulate` writes.
-pub fn is_output(name: &str) -> bool {
-    OUTPUTS.contains(&name)
-}
+/// The command that the output folder's manifest names.
+pub const COMMAND: &str = "pfc simulate";
 
 /// Runs a scenario; returns its summary and the files it produces.
-pub fn run(sc: &Scenario) -> Result<(RunSummary, FileSet), pfc_models::ModelError> {
+pub fn run(sc: &Scenario) -> Result<(RunSummary, FileSet), crate::cli::CliError> {
     let (tr, s, summary) = run_scenario(sc)?;
     let mut files = FileSet::new();
     files.add("timeseries.csv", csv(&s));
     files.add("summary.json", serde_json::to_string_pretty(&summary).expect("summary serialises") + "\n");
-    for (name, svg) in figures(sc, &tr, &s) {
+    for (name, svg) in figures(sc, &tr, &s).map_err(crate::cli::CliError::Usage)? {
         files.add(name, svg);
     }
     Ok((summary, files))

@@ -2,9 +2,13 @@
 //! formation)` and the multipliers `(µ, µ_i, S_a[, S^λ_a])` for which Ω of (27), or Ω′ of (T′7),
 //! is claimed negative definite, as JSON.
 
-use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, check_tau_lo, AnalysisError, Result};
+use crate::error::{
+    check_decay_rate, check_delay_interval, check_gain, check_h, check_h_attainable, check_tau_lo, AnalysisError,
+    Result,
+};
 use crate::lmi_data::LmiData;
 use crate::theorem::Theorem;
+use pfc_models::error::num;
 use pfc_models::{Formation, Vec2};
 use serde::{Deserialize, Serialize};
 
@@ -67,7 +71,8 @@ fn check_symmetric_finite(name: &str, matrices: &[[[f64; 2]; 2]]) -> Result<()> 
         if s[0][1] != s[1][0] {
             return Err(AnalysisError::Certificate(format!(
                 "{name}[{a}] must be symmetric, got off-diagonal {} and {}",
-                s[0][1], s[1][0]
+                num(s[0][1]),
+                num(s[1][0])
             )));
         }
     }
@@ -124,8 +129,9 @@ impl Certificate {
 
     /// Reads and validates a certificate; every malformation is an error saying what to fix.
     pub fn from_json(text: &str) -> Result<Self> {
-        let value: serde_json::Value = serde_json::from_str(text)
-            .map_err(|e| AnalysisError::Certificate(format!("not a certificate (not JSON): {e}")))?;
+        let not_json = |e: serde_json::Error| AnalysisError::Certificate(format!("not a certificate (not JSON): {e}"));
+        pfc_models::json::check_unique_keys(text).map_err(not_json)?;
+        let value: serde_json::Value = serde_json::from_str(text).map_err(not_json)?;
         const FIELDS: [&str; 13] =
             ["theorem", "tau_lo", "tau_hi", "N", "K", "beta", "delta", "H", "points", "mu", "mus", "S", "S_lambda"];
         if let Some(object) = value.as_object() {
@@ -163,7 +169,11 @@ impl Certificate {
         Ok(Formation::from_points(self.points.iter().map(|p| Vec2::new(p[0], p[1])).collect())?)
     }
 
-    /// Checks every field: N ≥ 2 matching the points, K > 0, β ≥ 0, δ ≥ 0, H > 0, multipliers.
+    /// Checks every field and the hypotheses the design commands check before they produce a
+    /// certificate: N ≥ 2 matching the points (finite, distinct, within
+    /// [`pfc_models::formation::max_coordinate`]), K > 0, β ≥ 0, δ ≥ 0, 0 < H ≤ Σ_j Σ_i ‖c_ji‖²
+    /// (Assumption 1 can hold near the formation: else Ω ≺ 0 certifies nothing), the interval,
+    /// and multipliers of the theorem's lengths.
     pub fn validate(&self) -> Result<()> {
         if self.n < 2 {
             return Err(pfc_models::ModelError::TooFewAgents(self.n).into());
@@ -183,14 +193,15 @@ impl Certificate {
         let width = self.tau_hi - self.tau_lo;
         if !(self.tau_hi.is_finite() && (width - self.delta).abs() <= 4.0 * f64::EPSILON * self.tau_hi.abs()) {
             return Err(AnalysisError::Certificate(format!(
-                "\"tau_hi\" - \"tau_lo\" = {width} must equal \"delta\" = {}",
-                self.delta
+                "\"tau_hi\" - \"tau_lo\" = {} must equal \"delta\" = {}",
+                num(width),
+                num(self.delta)
             )));
         }
         if self.theorem == Theorem::Corrected && self.tau_hi <= 0.0 {
             return Err(AnalysisError::Certificate("Theorem 2' needs tau_hi > 0".into()));
         }
-        self.formation()?;
+        check_h_attainable(&self.formation()?, self.h)?;
         self.multipliers.validate_for(self.n, self.theorem)
     }
 

@@ -5,7 +5,7 @@
 use crate::certificate::Certificate;
 use crate::check::Check;
 use crate::decomposition::Formulation;
-use crate::error::{check_decay_rate, check_gain, check_h, check_h_attainable, AnalysisError, Result};
+use crate::error::{check_decay_rate, check_gain, check_h, check_h_attainable, check_tau_lo, AnalysisError, Result};
 use crate::sdp::SdpSettings;
 use crate::search::Decision;
 use crate::search::{
@@ -14,6 +14,7 @@ use crate::search::{
 };
 use crate::theorem::Theorem;
 use crate::theorem2::{certify, decide, LmiData};
+use pfc_models::error::num;
 use pfc_models::Formation;
 use serde::Serialize;
 use std::time::Instant;
@@ -46,7 +47,8 @@ impl DelayFrame {
             Ok(self)
         } else {
             Err(AnalysisError::DelayBounds(format!(
-                "{name} must be a finite number > 0 (>= 0 for --tau-lo), in s, got {v}"
+                "{name} must be a finite number > 0 (>= 0 for --tau-lo), in s, got {}",
+                num(v)
             )))
         }
     }
@@ -180,9 +182,10 @@ pub struct DesignReport {
     /// N, the number of agents.
     #[serde(rename = "N")]
     pub n: usize,
-    /// The gain K (1/s): given (max-delay) or found (synthesize).
+    /// The gain K (1/s): given (max-delay), or found (synthesize: `None`, null in JSON, when no
+    /// gain was certified).
     #[serde(rename = "K")]
-    pub k: f64,
+    pub k: Option<f64>,
     /// The decay rate β (1/s).
     pub beta: f64,
     /// H of Assumption 1 (m²).
@@ -266,7 +269,8 @@ pub fn max_delay(
         Algorithm::Printed => algorithm1_printed(s, k, &options.printed),
         Algorithm::Fast => max_delay_fast(s, k, guess, &fast),
     })?;
-    report(problem, options, search.solves, search.iterations, search.stop, search, Vec::new(), start)
+    let given = Some(search.k);
+    report(problem, options, given, search.solves, search.iterations, search.stop, search, Vec::new(), start)
 }
 
 /// The gain K maximising the certified δ (Algorithm 2 or the fast K search). Needs β > 0 for
@@ -283,13 +287,15 @@ pub fn synthesize(
         Algorithm::Printed => algorithm2_printed(s, n, problem.beta, &options.printed),
         Algorithm::Fast => algorithm2_fast(s, n, problem.beta, &fast),
     })?;
-    report(problem, options, gain.solves, gain.iterations, gain.stop, gain.delta, gain.curve, start)
+    let found = gain.delta.certificate.as_ref().map(|_| gain.delta.k);
+    report(problem, options, found, gain.solves, gain.iterations, gain.stop, gain.delta, gain.curve, start)
 }
 
 #[allow(clippy::too_many_arguments)]
 fn report(
     problem: &DesignProblem,
     options: &SearchOptions,
+    k: Option<f64>,
     lmi_solves: usize,
     iterations: usize,
     stop: Stop,
@@ -300,7 +306,7 @@ fn report(
     let check = search.certificate.as_ref().map(|c| certify(c, true)).transpose()?;
     Ok(DesignReport {
         n: problem.formation.n(),
-        k: search.k,
+        k,
         beta: problem.beta,
         h: problem.h,
         theorem: problem.theorem,
@@ -443,6 +449,10 @@ fn nk_ceiling(n: usize, k: f64) -> f64 {
     }
 }
 
+/// The smallest `rate_tolerance` of [`max_rate`]: 2⁻⁴⁰ ≈ 9e-13 of NK, some 2¹² float spacings
+/// (and 40 bisection steps).
+pub const MIN_RATE_TOLERANCE: f64 = 1.0 / (1u64 << 40) as f64;
+
 /// The largest β that `theorem` certifies for gain K on `[τ_lo, τ_hi]`: bisection on
 /// β ∈ [0, NK) (every certificate at β is one at any β′ < β, since β enters Ω and Ω′
 /// monotonically), to a relative width `rate_tolerance` of NK.
@@ -460,15 +470,22 @@ pub fn max_rate(
 ) -> Result<RateReport> {
     check_gain(k)?;
     let start = Instant::now();
+    check_tau_lo(tau_lo)?;
     if !(tau_hi.is_finite() && tau_hi >= tau_lo) {
         return Err(AnalysisError::DelayBounds(format!(
-            "--tau-hi must be finite and >= --tau-lo = {tau_lo}, got {tau_hi}"
+            "--tau-hi must be finite and >= --tau-lo = {}, got {}",
+            num(tau_lo),
+            num(tau_hi)
         )));
     }
-    if !(rate_tolerance > 0.0 && rate_tolerance < 1.0) {
+    if !(MIN_RATE_TOLERANCE..1.0).contains(&rate_tolerance) {
         return Err(AnalysisError::SearchParameter {
-            what: "rate_tolerance",
-            why: format!("must lie in (0, 1), got {rate_tolerance}"),
+            what: "--rate-tolerance",
+            why: format!(
+                "must lie in [{}, 1), got {}: a narrower bracket of beta is below the float spacing near N·K",
+                num(MIN_RATE_TOLERANCE),
+                num(rate_tolerance)
+            ),
         });
     }
     let problem =
@@ -492,6 +509,10 @@ pub fn max_rate(
             let mut lower = 0.0;
             while upper.beta - lower > rate_tolerance * ceiling {
                 let mid = 0.5 * (lower + upper.beta);
+                // the bracket is as narrow as floats can make it
+                if mid <= lower || mid >= upper.beta {
+                    break;
+                }
                 let d = decide_at(mid)?;
                 match d.outcome.upper_evidence() {
                     Some(evidence) => upper = RateUpperEnd { beta: mid, evidence: RateEvidence::Solved(evidence) },

@@ -1,6 +1,7 @@
 //! The one error type of the analysis crate: every bad input becomes one of these, never a
 //! panic, and each message says what to change.
 
+use pfc_models::error::num;
 use pfc_models::ModelError;
 use thiserror::Error;
 
@@ -8,32 +9,32 @@ use thiserror::Error;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum AnalysisError {
     /// A control gain K (1/s) that is not finite and > 0.
-    #[error("the control gain K must be a finite number > 0 (in 1/s), got {0}")]
+    #[error("the control gain K must be a finite number > 0 (in 1/s), got {}", num(*.0))]
     Gain(f64),
     /// A decay rate β (1/s) that is not finite and ≥ 0.
-    #[error("the decay rate beta must be a finite number >= 0 (in 1/s), got {0}")]
+    #[error("the decay rate beta must be a finite number >= 0 (in 1/s), got {}", num(*.0))]
     DecayRate(f64),
     /// A delay-interval width δ = τ_hi − τ_lo (s) that is not finite and ≥ 0.
-    #[error("the delay interval delta = tau_hi - tau_lo must be a finite number >= 0 (in s), got {0}")]
+    #[error("the delay interval delta = tau_hi - tau_lo must be a finite number >= 0 (in s), got {}", num(*.0))]
     DelayInterval(f64),
     /// An H larger than Assumption 1's sum at the formation, which then cannot hold near it
     /// ([`check_h_attainable`]).
-    #[error("H = {h:e} m^2 exceeds sum_j sum_i |c_ji|^2 = {at_target:e} m^2, the value of Assumption 1's sum at the formation: the assumption cannot hold near the formation; use --h <= {at_target:e}")]
+    #[error("H = {} m^2 exceeds sum_j sum_i |c_ji|^2 = {} m^2, the value of Assumption 1's sum at the formation: the assumption cannot hold near the formation, so a certificate would be vacuous; use H <= {} m^2 (--h)", num(*.h), num(*.at_target), num(*.at_target))]
     HUnattainable {
         /// The H given (m²).
         h: f64,
         /// `Σ_j Σ_i ‖c_ji‖²` at the formation (m²), the largest attainable H.
         at_target: f64,
     },
-    /// A decision whose memory estimate exceeds the limit
-    /// ([`crate::theorem2::lmi_memory_estimate`]).
-    #[error("the LMI is too large: {0}")]
-    TooLarge(String),
+    /// An LMI that cannot be formed in floating point: the message names its dimensionless
+    /// numbers and the inputs they come from.
+    #[error("{0}")]
+    OutOfRange(String),
     /// Bad delay bounds: τ_lo, τ_hi, or a delay frame (τ̄ or τ_lo) that is missing or invalid.
     #[error("delay bounds: {0}")]
     DelayBounds(String),
     /// An H of Assumption 1 (m²) that is not finite and > 0.
-    #[error("H of Assumption 1 must be a finite number > 0 (in m^2), got {0}")]
+    #[error("H of Assumption 1 must be a finite number > 0 (in m^2), got {}", num(*.0))]
     AssumptionH(f64),
     /// A decomposed formulation with too few agents: for the paper's theorem every formulation but
     /// [`crate::Formulation::Full`] needs N ≥ 3 (at N = 2 the split would lose feasibility).
@@ -121,7 +122,8 @@ pub fn check_tau_lo(tau_lo: f64) -> Result<f64> {
         Ok(tau_lo)
     } else {
         Err(AnalysisError::DelayBounds(format!(
-            "the lower delay bound tau_lo must be a finite number >= 0 (in s), got {tau_lo}"
+            "the lower delay bound tau_lo (--tau-lo) must be a finite number >= 0 (in s), got {}",
+            num(tau_lo)
         )))
     }
 }

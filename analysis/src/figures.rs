@@ -64,7 +64,7 @@ fn problem(formation: &Formation, beta: f64, h_fraction: f64) -> Result<DesignPr
     DesignProblem::paper(formation.clone(), beta, Some(h))
 }
 
-/// Designs for every (formation, β, H fraction) given.
+/// Designs for every (formation, β, H fraction) given for which a gain is certified.
 pub fn designs(
     cases: &[(Formation, f64)],
     h_fractions: &[f64],
@@ -76,12 +76,13 @@ pub fn designs(
         for &h_fraction in h_fractions {
             let p = problem(formation, *beta, h_fraction)?;
             let r = synthesize(&p, options, progress)?;
+            let Some(k) = r.k else { continue };
             rows.push(FigurePoint {
                 n: r.n,
                 beta: r.beta,
                 h_fraction,
                 h: r.h,
-                k: r.k,
+                k,
                 delta_max: r.delta_max,
                 delta_upper: r.delta_upper,
                 lmi_solves: r.lmi_solves,

@@ -1,7 +1,7 @@
 //! Delay patterns of Assumption 4: one `τ_ji(t)` per ordered pair (asymmetric), inside
 //! `[τ_lo, τ_hi]`, possibly switching arbitrarily fast.
 
-use crate::error::{finite, positive, ModelError, Result};
+use crate::error::{finite, num, positive, ModelError, Result};
 use crate::rng::unit_hash;
 use serde::{Deserialize, Serialize};
 
@@ -85,8 +85,27 @@ pub struct ReplayTable {
 }
 
 impl ReplayTable {
+    /// The bytes a table of `rows` rows of `pairs` delays holds: the times, and one vector of
+    /// delays per row (its values and its header).
+    pub fn estimate_bytes(rows: f64, pairs: usize) -> f64 {
+        rows * (8.0 * (pairs as f64 + 1.0) + 48.0)
+    }
+
+    /// The bytes this table holds ([`ReplayTable::estimate_bytes`]).
+    pub fn heap_bytes(&self) -> f64 {
+        Self::estimate_bytes(self.times.len() as f64, self.taus.first().map_or(0, Vec::len))
+    }
+
     /// Reads `t,tau_2_1,tau_3_1,…` rows (a header line first, pairs in the order of (9)).
+    /// Refuses, before parsing a row, a table whose size (counted from the text's lines)
+    /// would not fit the memory limit beside the text ([`crate::sim::check_memory`]).
     pub fn from_csv(text: &str, pairs: usize) -> Result<Self> {
+        let rows = line_count(text);
+        crate::sim::check_memory(
+            text.len() as f64 + Self::estimate_bytes(rows, pairs),
+            &format!("a replay table of {} rows of {pairs} delays (and its CSV text)", num(rows)),
+            "replay a shorter or coarser table",
+        )?;
         let mut reader = csv::ReaderBuilder::new().has_headers(true).trim(csv::Trim::All).from_reader(text.as_bytes());
         let header = reader.headers().map_err(|e| ModelError::Replay(e.to_string()))?.clone();
         if header.len() != pairs + 1 {
@@ -171,6 +190,11 @@ impl ReplayTable {
     }
 }
 
+/// The number of lines of `text`, an upper bound on its CSV rows.
+fn line_count(text: &str) -> f64 {
+    text.bytes().filter(|b| *b == b'\n').count() as f64 + 1.0
+}
+
 /// How the delays vary in time, one function per ordered pair.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "pattern", rename_all = "snake_case", deny_unknown_fields)]
@@ -243,7 +267,34 @@ pub(crate) fn random_segment(t: f64, phase: f64, dwell: f64) -> u64 {
     ((t + phase) / dwell + GRID_EPS).floor().max(0.0) as u64
 }
 
+/// The shortest dwell, half period or period a pattern may have (s): below it the phase
+/// `t / period` of a run of any length loses every digit (and at 1e-320 overflows to ∞).
+pub const MIN_TIME_SCALE: f64 = 1e-9;
+
+fn time_scale(what: &str, value: f64) -> Result<()> {
+    positive(what, value)?;
+    if value < MIN_TIME_SCALE {
+        return Err(ModelError::Scenario(format!(
+            "{what} = {} s is shorter than {} s, the shortest time scale a delay pattern may have; \
+             use a longer one (a pattern that switches every step has the step dt as its time scale)",
+            num(value),
+            num(MIN_TIME_SCALE)
+        )));
+    }
+    Ok(())
+}
+
 impl DelayPattern {
+    /// The bytes the pattern's tables hold (the replay table's samples; 0 for the others but
+    /// `per_pair`'s list).
+    pub fn heap_bytes(&self) -> f64 {
+        match self {
+            Self::PerPair { taus } => 8.0 * taus.len() as f64,
+            Self::Replay(table) => table.heap_bytes(),
+            _ => 0.0,
+        }
+    }
+
     /// Checks the pattern against the bounds and the number of ordered pairs.
     pub fn validate(&self, bounds: &DelayBounds, pairs: usize) -> Result<()> {
         match self {
@@ -258,9 +309,9 @@ impl DelayPattern {
                 }
                 taus.iter().enumerate().try_for_each(|(a, v)| bounds.check(a, *v).map(|_| ()))
             }
-            Self::Random { dwell, .. } => positive("dwell time", *dwell).map(|_| ()),
-            Self::Square { half_period, .. } => positive("square-wave half period", *half_period).map(|_| ()),
-            Self::Sinusoid { period, .. } => positive("sinusoid period", *period).map(|_| ()),
+            Self::Random { dwell, .. } => time_scale("[delay] dwell", *dwell),
+            Self::Square { half_period, .. } => time_scale("[delay] half_period", *half_period),
+            Self::Sinusoid { period, .. } => time_scale("[delay] period", *period),
             Self::Replay(table) => table.validate(bounds, pairs),
         }
     }

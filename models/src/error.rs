@@ -9,7 +9,7 @@ pub enum ModelError {
     #[error("a formation needs at least 2 agents, got N = {0}")]
     TooFewAgents(usize),
     /// NaN or an infinity.
-    #[error("{what} must be a finite number, got {value}")]
+    #[error("{what} must be a finite number, got {}", num(*.value))]
     NotFinite {
         /// The quantity, as the user named it.
         what: String,
@@ -17,7 +17,7 @@ pub enum ModelError {
         value: f64,
     },
     /// Zero or negative where a positive number is required.
-    #[error("{what} must be positive, got {value}")]
+    #[error("{what} must be positive, got {}", num(*.value))]
     NotPositive {
         /// The quantity, as the user named it.
         what: String,
@@ -25,7 +25,7 @@ pub enum ModelError {
         value: f64,
     },
     /// Negative where a non-negative number is required.
-    #[error("{what} must be non-negative, got {value}")]
+    #[error("{what} must be non-negative, got {}", num(*.value))]
     Negative {
         /// The quantity, as the user named it.
         what: String,
@@ -33,7 +33,7 @@ pub enum ModelError {
         value: f64,
     },
     /// Two target points at the same place (c_ij = 0 breaks (8)).
-    #[error("formation points {i} and {j} coincide at ({x}, {y}); every agent needs its own target point")]
+    #[error("formation points {i} and {j} coincide at ({}, {}); every agent needs its own target point", num(*.x), num(*.y))]
     CoincidentPoints {
         /// The first agent (0-based).
         i: usize,
@@ -45,7 +45,7 @@ pub enum ModelError {
         y: f64,
     },
     /// Delay bounds with τ_lo < 0 or τ_lo > τ_hi.
-    #[error("delay bounds must satisfy 0 <= tau_lo <= tau_hi, got tau_lo = {lo}, tau_hi = {hi}")]
+    #[error("delay bounds must satisfy 0 <= tau_lo <= tau_hi, got tau_lo = {}, tau_hi = {}", num(*.lo), num(*.hi))]
     DelayBounds {
         /// τ_lo given.
         lo: f64,
@@ -53,7 +53,7 @@ pub enum ModelError {
         hi: f64,
     },
     /// A delay value outside [τ_lo, τ_hi].
-    #[error("delay {value} of pair {pair} lies outside the bounds [{lo}, {hi}]")]
+    #[error("delay {} of pair {pair} lies outside the bounds [{}, {}]", num(*.value), num(*.lo), num(*.hi))]
     DelayOutOfBounds {
         /// The pair, in the order of (9).
         pair: usize,
@@ -75,7 +75,7 @@ pub enum ModelError {
         got: usize,
     },
     /// γ of (6) outside [0, 1].
-    #[error("gamma must lie in [0, 1] (the paper uses 0 and 1), got {0}")]
+    #[error("gamma must lie in [0, 1] (the paper uses 0 and 1), got {}", num(*.0))]
     Gamma(f64),
     /// A replay table that cannot be read or does not fit the scenario.
     #[error("replay table: {0}")]
@@ -87,6 +87,50 @@ pub enum ModelError {
     /// and what raises it.
     #[error("too large: {0}")]
     Limit(String),
+    /// Coordinates so large that the cost J of N agents would overflow
+    /// ([`crate::formation::max_coordinate`]).
+    #[error("{what} reach {} m, beyond {} m: the cost J of N = {n} agents sums N^3 squared distances and would overflow (J overflowing is not divergence); express the positions in a larger unit (km instead of m) or make them smaller", num(*.value), crate::error::approx(*.limit))]
+    OutOfScale {
+        /// What reaches that far (e.g. "the initial positions").
+        what: String,
+        /// The largest |coordinate| given (m).
+        value: f64,
+        /// The largest allowed (m).
+        limit: f64,
+        /// N.
+        n: usize,
+    },
+    /// A delay schedule that returned a delay that is not a finite number ≥ 0.
+    #[error("the delay schedule gave tau = {} for pair {pair} at t = {} s; every delay must be a finite number >= 0", num(*.value), num(*.t))]
+    InvalidDelay {
+        /// The pair, in the order of (9) (0-based).
+        pair: usize,
+        /// The time (s).
+        t: f64,
+        /// The delay returned.
+        value: f64,
+    },
+    /// An input that cannot be used as given: an unreadable file, a bad setting (the message
+    /// says which and what to do).
+    #[error("{0}")]
+    Input(String),
+}
+
+/// A number in a message, never hundreds of digits: the shortest decimal that reads back to
+/// the same float, plain for 10⁻³ ≤ |x| < 10⁷ (`30.01`, `0.05`) and in scientific notation
+/// otherwise (`1e300`, `2.5e-7`, `1e-320`); `NaN`, `inf` and `0` as such.
+pub fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-3..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// An estimate in a message (memory, sizes): three significant digits, through [`num`].
+pub fn approx(x: f64) -> String {
+    let rounded: f64 = format!("{x:.2e}").parse().unwrap_or(x);
+    num(rounded)
 }
 
 /// The models crate's result.

@@ -22,6 +22,7 @@ impl Formation {
         if n < 2 {
             return Err(ModelError::TooFewAgents(n));
         }
+        check_scale("the circle radius", n, radius)?;
         let points = (0..n)
             .map(|i| {
                 let a = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
@@ -31,7 +32,7 @@ impl Formation {
         Self::from_points(points)
     }
 
-    /// Any shape: N ≥ 2 finite points, no two coincident.
+    /// Any shape: N ≥ 2 finite points within [`max_coordinate`], no two coincident.
     pub fn from_points(points: Vec<Vec2>) -> Result<Self> {
         if points.len() < 2 {
             return Err(ModelError::TooFewAgents(points.len()));
@@ -40,12 +41,15 @@ impl Formation {
             finite(&format!("x of formation point {}", i + 1), p.x)?;
             finite(&format!("y of formation point {}", i + 1), p.y)?;
         }
-        for i in 0..points.len() {
-            for j in i + 1..points.len() {
-                if points[i] == points[j] {
-                    return Err(ModelError::CoincidentPoints { i: i + 1, j: j + 1, x: points[i].x, y: points[i].y });
-                }
-            }
+        check_scale("the formation points", points.len(), largest_coordinate(&points))?;
+        // coincident points are neighbours once sorted: O(N log N), not O(N²); `+ 0.0` makes
+        // −0 and +0 (equal points) one key
+        let key = |k: usize| (points[k].x + 0.0, points[k].y + 0.0);
+        let mut order: Vec<usize> = (0..points.len()).collect();
+        order.sort_by(|&a, &b| key(a).0.total_cmp(&key(b).0).then(key(a).1.total_cmp(&key(b).1)));
+        if let Some(w) = order.windows(2).find(|w| points[w[0]] == points[w[1]]) {
+            let (i, j) = (w[0].min(w[1]), w[0].max(w[1]));
+            return Err(ModelError::CoincidentPoints { i: i + 1, j: j + 1, x: points[i].x, y: points[i].y });
         }
         Ok(Self { points })
     }
@@ -95,6 +99,32 @@ impl Formation {
     pub fn pairs(&self) -> PairOrder {
         PairOrder::new(self.n())
     }
+}
+
+/// Room left above the cost of a start for the transients of a run (a factor on J).
+const COST_HEADROOM: f64 = 1e6;
+
+/// The largest coordinate magnitude (m) of N agents for which the cost J, a sum of N³ squared
+/// distances each at most (2·max|coordinate|)², stays a finite float with a factor
+/// [`COST_HEADROOM`] to spare: `√(f64::MAX / (10⁶ N³)) / 2` (8.4e149 m at N = 4).
+pub fn max_coordinate(n: usize) -> f64 {
+    let n = n.max(2) as f64;
+    (f64::MAX / (COST_HEADROOM * n * n * n)).sqrt() / 2.0
+}
+
+/// The largest |x| or |y| of `points`.
+pub fn largest_coordinate(points: &[Vec2]) -> f64 {
+    points.iter().map(|p| p.x.abs().max(p.y.abs())).fold(0.0, f64::max)
+}
+
+/// Refuses coordinates (`what`, of N agents) beyond [`max_coordinate`]: their cost J could not
+/// be represented, so a run would report overflow as divergence.
+pub fn check_scale(what: &str, n: usize, largest: f64) -> Result<()> {
+    let limit = max_coordinate(n);
+    if largest > limit {
+        return Err(ModelError::OutOfScale { what: what.into(), value: largest, limit, n });
+    }
+    Ok(())
 }
 
 /// The ordering of (9): grouped by the second index i, inside a group by j, skipping j = i:

@@ -44,6 +44,7 @@ pub mod error;
 pub mod formation;
 pub mod frames;
 pub mod initial;
+pub mod json;
 pub mod metrics;
 pub mod rng;
 pub mod scenario;

@@ -33,7 +33,7 @@
 
 use crate::controller::{Controller, PerpConvention};
 use crate::delay::{DelayBounds, DelayPattern, ReplayTable};
-use crate::error::{positive, ModelError, Result};
+use crate::error::{num, positive, ModelError, Result};
 use crate::formation::{Formation, Vec2};
 use crate::frames::Frames;
 use crate::initial::paper_random;
@@ -232,26 +232,31 @@ pub const MAX_SCENARIO_BYTES: u64 = 16 << 20;
 /// The largest replay CSV read, in bytes.
 pub const MAX_REPLAY_BYTES: u64 = 256 << 20;
 
-/// Reads a text file of at most `cap` bytes, without reading further than that: larger files,
-/// endless ones (`/dev/zero`) and files with NUL bytes (not text) are refused with `what` in
-/// the message.
+/// Reads a text file of at most `cap` bytes, without reading further than that. Only regular
+/// files are opened (a FIFO without a writer would block for ever, a device may never end);
+/// larger files, files with NUL bytes (not text) and files whose bytes would not fit the memory
+/// limit are refused with `what` in the message. A leading byte-order mark is dropped.
 pub fn read_capped(path: &Path, cap: u64, what: &str) -> Result<String> {
     use std::io::Read;
-    let fail = |why: String| err(format!("cannot read {what} {}: {why}", path.display()));
-    let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
-    if let Ok(meta) = file.metadata() {
-        if meta.is_dir() {
-            return Err(fail("it is a folder".into()));
-        }
-        if meta.is_file() && meta.len() > cap {
-            return Err(ModelError::Limit(format!(
-                "{what} {} has {} bytes, above the limit of {cap} bytes",
-                path.display(),
-                meta.len()
-            )));
-        }
+    let fail = |why: String| ModelError::Input(format!("cannot read {what} {}: {why}", path.display()));
+    let meta = std::fs::metadata(path).map_err(|e| fail(e.to_string()))?;
+    regular_file(&meta).map_err(|why| fail(why.into()))?;
+    if meta.len() > cap {
+        return Err(ModelError::Limit(format!(
+            "{what} {} has {} bytes, above the limit of {cap} bytes",
+            path.display(),
+            meta.len()
+        )));
     }
-    let mut bytes = Vec::new();
+    crate::sim::check_memory(
+        meta.len() as f64,
+        &format!("reading {what} {} ({} bytes)", path.display(), meta.len()),
+        "use a smaller file",
+    )?;
+    let file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    // the file opened is still a regular one (not a FIFO put there since the check)
+    regular_file(&file.metadata().map_err(|e| fail(e.to_string()))?).map_err(|why| fail(why.into()))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize + 1);
     let mut chunk = vec![0u8; 64 << 10];
     let mut reader = file.take(cap + 1);
     loop {
@@ -272,7 +277,36 @@ pub fn read_capped(path: &Path, cap: u64, what: &str) -> Result<String> {
             )));
         }
     }
-    String::from_utf8(bytes).map_err(|_| fail("it is not UTF-8 text".into()))
+    let text = String::from_utf8(bytes).map_err(|_| fail("it is not UTF-8 text".into()))?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    })
+}
+
+/// Regular files only: why another kind of file is refused.
+fn regular_file(meta: &std::fs::Metadata) -> std::result::Result<(), &'static str> {
+    if meta.is_dir() {
+        Err("it is a folder")
+    } else if !meta.is_file() {
+        Err("it is not a regular file but a FIFO, socket or device (such as /dev/zero), which may block or never \
+             end, so it is not a text file that can be read whole; save its content to a file and give that")
+    } else {
+        Ok(())
+    }
+}
+
+/// Characters a name may not contain although they are not control characters: format
+/// characters (bidirectional overrides and isolates, zero-width spaces and joiners, the BOM,
+/// soft hyphen, …) and line or paragraph separators, which make a name look like another.
+fn is_invisible(c: char) -> bool {
+    matches!(
+        c as u32,
+        0x00AD | 0x0600..=0x0605 | 0x061C | 0x06DD | 0x070F | 0x0890..=0x0891 | 0x08E2 | 0x180E
+            | 0x200B..=0x200F | 0x2028..=0x202E | 0x2060..=0x2064 | 0x2066..=0x206F | 0xFEFF
+            | 0xFFF9..=0xFFFB | 0x110BD | 0x110CD | 0x13430..=0x1343F | 0x1BCA0..=0x1BCA3
+            | 0x1D173..=0x1D17A | 0xE0001 | 0xE0020..=0xE007F
+    )
 }
 
 /// A scenario name becomes a folder under `out/`: it must be one plain path component.
@@ -288,6 +322,12 @@ pub fn check_name(name: &str) -> Result<()> {
     if name.chars().any(char::is_control) {
         return bad("contains a control character (newline, tab, …)");
     }
+    if let Some(c) = name.chars().find(|c| is_invisible(*c)) {
+        return bad(&format!(
+            "contains the invisible character U+{:04X} (a direction override, zero-width or format character)",
+            c as u32
+        ));
+    }
     if name.contains('/') || name.contains('\\') {
         return bad("contains a path separator");
     }
@@ -301,6 +341,96 @@ pub fn check_name(name: &str) -> Result<()> {
         return bad("is longer than 200 bytes");
     }
     Ok(())
+}
+
+/// A lower bound on N from a scenario's text (TOML or JSON), counted without parsing it:
+/// every list of lists in a scenario (`points`, `velocities`) has N entries, and every flat
+/// list (`angles`: N, `taus`: N(N − 1)) at most N(N − 1). Strings and comments are skipped,
+/// and a `[` that does not start a value (a TOML table header) is skipped to its line's end.
+pub fn agents_lower_bound(text: &str) -> usize {
+    struct List {
+        entries: usize,
+        of_lists: bool,
+        expecting: bool,
+    }
+    fn entry(list: Option<&mut List>) {
+        if let Some(l) = list.filter(|l| l.expecting) {
+            l.entries += 1;
+            l.expecting = false;
+        }
+    }
+    let b = text.as_bytes();
+    let (mut stack, mut bound, mut value_next, mut k) = (Vec::<List>::new(), 0, false, 0);
+    while k < b.len() {
+        match b[k] {
+            b'#' | b'[' if b[k] == b'#' || (!value_next && stack.is_empty()) => {
+                while k < b.len() && b[k] != b'\n' {
+                    k += 1;
+                }
+            }
+            b'[' => {
+                if let Some(parent) = stack.last_mut() {
+                    parent.of_lists = true;
+                }
+                entry(stack.last_mut());
+                stack.push(List { entries: 0, of_lists: false, expecting: true });
+                value_next = false;
+            }
+            b']' => {
+                if let Some(l) = stack.pop() {
+                    bound = bound.max(if l.of_lists { l.entries } else { agents_of_pairs(l.entries) });
+                }
+            }
+            b',' => {
+                if let Some(l) = stack.last_mut() {
+                    l.expecting = true;
+                }
+            }
+            b'=' | b':' => value_next = true,
+            b'"' | b'\'' => {
+                entry(stack.last_mut());
+                value_next = false;
+                k = string_end(b, k);
+                continue;
+            }
+            c if c.is_ascii_whitespace() => {}
+            _ => {
+                entry(stack.last_mut());
+                value_next = false;
+            }
+        }
+        k += 1;
+    }
+    bound
+}
+
+/// The smallest N with N(N − 1) ≥ `pairs` (0 for an empty list).
+fn agents_of_pairs(pairs: usize) -> usize {
+    if pairs == 0 {
+        return 0;
+    }
+    let n = ((1.0 + (1.0 + 4.0 * pairs as f64).sqrt()) / 2.0).ceil() as usize;
+    (n.saturating_sub(2)..=n + 1).find(|m| m * m.saturating_sub(1) >= pairs).unwrap_or(n)
+}
+
+/// The index just after the string that starts at `k` (`"…"` with escapes, `'…'`, or their
+/// TOML triple-quoted forms); an unterminated one-line string ends at its line's end.
+fn string_end(b: &[u8], k: usize) -> usize {
+    let quote = b[k];
+    let triple = b.get(k + 1) == Some(&quote) && b.get(k + 2) == Some(&quote);
+    let mut i = k + if triple { 3 } else { 1 };
+    while i < b.len() {
+        match b[i] {
+            b'\\' if quote == b'"' => i += 1,
+            c if c == quote && (!triple || (b.get(i + 1) == Some(&quote) && b.get(i + 2) == Some(&quote))) => {
+                return i + if triple { 3 } else { 1 };
+            }
+            b'\n' if !triple => return i,
+            _ => {}
+        }
+        i += 1;
+    }
+    b.len()
 }
 
 fn default_d_max() -> f64 {
@@ -397,9 +527,12 @@ impl DelaySpec {
 }
 
 impl ScenarioFile {
-    /// Parses TOML, or JSON when the text starts with `{`.
+    /// Parses TOML, or JSON when the text starts with `{` (after a byte-order mark, if any).
+    /// A key given twice is an error in both.
     pub fn parse(text: &str) -> Result<Self> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         if text.trim_start().starts_with('{') {
+            crate::json::check_unique_keys(text).map_err(|e| err(format!("invalid JSON: {e}")))?;
             serde_json::from_str(text).map_err(|e| err(format!("invalid JSON: {e}")))
         } else {
             toml::from_str(text).map_err(|e| err(format!("invalid TOML: {e}")))
@@ -424,9 +557,8 @@ impl ScenarioFile {
         let estimate = crate::sim::memory_estimate(n, steps, false, s.output_every);
         crate::sim::check_memory(
             estimate,
-            crate::sim::memory_limit_mib(),
-            &format!("a run of N = {n} agents over {steps:e} steps (duration / dt)"),
-            &format!("the environment variable {} (in MiB)", crate::sim::MEMORY_LIMIT_ENV),
+            &format!("a run of N = {n} agents over {} steps (duration / dt)", num(steps)),
+            "make the run smaller (fewer agents, a shorter duration, a larger dt or output_every)",
         )
     }
 
@@ -463,9 +595,17 @@ impl ScenarioFile {
     }
 }
 
-/// Reads and builds a scenario file.
+/// Reads and builds a scenario file. Before parsing, N is bounded from below by counting the
+/// file's longest list ([`agents_lower_bound`]), and a scenario too large for the memory
+/// limit at that N is refused at once.
 pub fn load(path: &Path) -> Result<Scenario> {
-    let text = read_capped(path, MAX_SCENARIO_BYTES, "file")?;
+    let text = read_capped(path, MAX_SCENARIO_BYTES, "scenario file")?;
+    let n = agents_lower_bound(&text);
+    crate::sim::check_memory(
+        crate::sim::memory_estimate(n, 1.0, false, 1),
+        &format!("the scenario {} lists at least N = {n} agents (counted from its longest list before parsing); a run of them", path.display()),
+        "give fewer agents",
+    )?;
     let file = ScenarioFile::parse(&text)?;
     file.build(path.parent().unwrap_or(Path::new(".")))
 }
@@ -604,8 +744,30 @@ dt = 0.01
     #[test]
     fn endless_or_binary_files_are_refused_at_once() {
         let e = load(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(e.contains("not a regular file"), "{e}");
+        let binary = std::env::temp_dir().join(format!("pfc-nul-{}", std::process::id()));
+        std::fs::write(&binary, b"name = \"x\"\0").unwrap();
+        let e = read_capped(&binary, 100, "x").unwrap_err().to_string();
         assert!(e.contains("NUL"), "{e}");
-        let e = read_capped(Path::new("/dev/zero"), 10, "x").unwrap_err().to_string();
-        assert!(e.contains("NUL"), "{e}");
+        std::fs::remove_file(&binary).unwrap();
+    }
+
+    #[test]
+    fn the_agents_of_a_scenario_are_bounded_from_its_longest_list_without_parsing_it() {
+        assert_eq!(agents_lower_bound(GOOD), 0, "a circle lists no points");
+        let points = GOOD.replace(
+            "kind = \"circle\"\nn = 4\nradius = 6.0",
+            "kind = \"points\" # [not, a, list]\npoints = [[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [\n  1.0, 1.0], # ]\n]",
+        );
+        assert_eq!(agents_lower_bound(&points), 4);
+        let file = ScenarioFile::parse(&points).unwrap();
+        let json = serde_json::to_string(&file).unwrap();
+        assert_eq!(agents_lower_bound(&json), 4, "{json}");
+        let taus = GOOD.replace(
+            "pattern = \"random\"\nseed = 2\ndwell = 2.0",
+            "pattern = \"per_pair\"\ntaus = [1, 2, 3, 4, 5, 6, 7]",
+        );
+        assert_eq!(agents_lower_bound(&taus), 4, "7 pairs need N(N - 1) >= 7");
+        assert_eq!(agents_lower_bound("description = \"[[1,2],[3,4],[5,6]]\"\n"), 0, "strings are skipped");
     }
 }

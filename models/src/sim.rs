@@ -8,7 +8,7 @@
 
 use crate::controller::{atan2_paper, row_sums, Controller};
 use crate::delay::{random_phase, random_segment, DelayBounds, DelayPattern};
-use crate::error::{finite, positive, ModelError, Result};
+use crate::error::{finite, num, positive, ModelError, Result};
 use crate::formation::{Formation, Vec2};
 use crate::frames::Frames;
 use crate::rng::unit_hash;
@@ -57,6 +57,7 @@ impl System {
             finite(&format!("initial x of agent {}", i + 1), q.x)?;
             finite(&format!("initial y of agent {}", i + 1), q.y)?;
         }
+        crate::formation::check_scale("the initial positions", n, crate::formation::largest_coordinate(&self.initial))?;
         if let InitialHistory::ConstantVelocity(v) = &self.history {
             if v.len() != n {
                 return Err(ModelError::WrongLength { what: "history velocities".into(), expected: n, got: v.len() });
@@ -64,13 +65,24 @@ impl System {
             for (i, vi) in v.iter().enumerate() {
                 finite(&format!("history velocity of agent {}", i + 1), vi.norm())?;
             }
+            // q(s) = q(0) + s v for s ∈ [−τ_hi, 0]: the past must be representable too
+            let reach = self
+                .initial
+                .iter()
+                .zip(v)
+                .map(|(q, vi)| q.abs().max() + vi.abs().max() * self.controller.bounds().hi());
+            crate::formation::check_scale(
+                "the initial history (q(0) + s v, s >= -tau_hi)",
+                n,
+                reach.fold(0.0, f64::max),
+            )?;
         }
         positive("dt", self.dt)?;
         positive("duration", self.duration)?;
         if self.duration / self.dt > 1e9 {
             return Err(ModelError::Scenario(format!(
-                "duration / dt = {:e} steps is too many",
-                self.duration / self.dt
+                "duration / dt = {} steps is too many",
+                num(self.duration / self.dt)
             )));
         }
         Ok(())
@@ -95,9 +107,12 @@ pub fn check_step_grid(duration: f64, dt: f64) -> Result<()> {
     let ratio = duration / dt;
     if (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) || ratio.round() < 1.0 {
         return Err(ModelError::Scenario(format!(
-            "[simulation] dt = {dt} does not divide duration = {duration} (duration / dt = {ratio}); \
+            "[simulation] dt = {} does not divide duration = {} (duration / dt = {}); \
              the run would end at {} s instead: choose a duration that is a whole number of steps",
-            ratio.round().max(1.0) * dt
+            num(dt),
+            num(duration),
+            num(ratio),
+            num(ratio.round().max(1.0) * dt)
         )));
     }
     Ok(())
@@ -112,16 +127,30 @@ pub fn round_up_to_step_grid(duration: f64, dt: f64) -> f64 {
     steps.max(1.0) * dt
 }
 
-/// The memory limit of one run, in MiB, unless raised (`[simulation] max_memory_mib` for
-/// `simulate`, the environment variable `PFC_MAX_MEMORY_MIB` for every command).
+/// The memory limit of one command, in MiB, unless the environment variable
+/// `PFC_MAX_MEMORY_MIB` sets another.
 pub const DEFAULT_MEMORY_LIMIT_MIB: u64 = 2048;
 
 /// The environment variable that raises (or lowers) [`DEFAULT_MEMORY_LIMIT_MIB`].
 pub const MEMORY_LIMIT_ENV: &str = "PFC_MAX_MEMORY_MIB";
 
-/// The memory limit in MiB: `PFC_MAX_MEMORY_MIB` when it is set to a number, else the default.
-pub fn memory_limit_mib() -> u64 {
-    std::env::var(MEMORY_LIMIT_ENV).ok().and_then(|v| v.trim().parse().ok()).unwrap_or(DEFAULT_MEMORY_LIMIT_MIB)
+/// The memory limit in MiB: `PFC_MAX_MEMORY_MIB` when set, else the default.
+///
+/// # Errors
+/// The variable is set but is not a whole number of MiB ≥ 1 (`abc`, `-1`, empty, `0`):
+/// an invalid limit is refused, never silently replaced by the default.
+pub fn memory_limit_mib() -> Result<u64> {
+    let Some(raw) = std::env::var_os(MEMORY_LIMIT_ENV) else {
+        return Ok(DEFAULT_MEMORY_LIMIT_MIB);
+    };
+    let text = raw.to_string_lossy();
+    match text.trim().parse::<u64>() {
+        Ok(mib) if mib >= 1 => Ok(mib),
+        _ => Err(ModelError::Input(format!(
+            "the environment variable {MEMORY_LIMIT_ENV} must be a whole number of MiB >= 1 (default \
+             {DEFAULT_MEMORY_LIMIT_MIB}), got {text:?}; set it to e.g. 4096, or unset it"
+        ))),
+    }
 }
 
 /// An upper estimate, in bytes, of what one run of `steps` steps with N agents holds: the
@@ -137,13 +166,17 @@ pub fn memory_estimate(n: usize, steps: f64, record_delays: bool, output_every: 
     trajectory + per_pair + recorded + samples
 }
 
-/// Refuses a run whose [`memory_estimate`] exceeds `limit_mib`; `raise` says how to raise it.
-pub fn check_memory(estimate: f64, limit_mib: u64, what: &str, raise: &str) -> Result<()> {
+/// Refuses, before it is allocated, work whose memory `estimate` (bytes) exceeds the limit
+/// ([`memory_limit_mib`]); `what` names the work, `remedy` says how to make it smaller. The
+/// message names the limit and the variable that raises it.
+pub fn check_memory(estimate: f64, what: &str, remedy: &str) -> Result<()> {
+    let limit = memory_limit_mib()?;
     let mib = estimate / (1024.0 * 1024.0);
-    if mib.is_nan() || mib > limit_mib as f64 {
+    if mib.is_nan() || mib > limit as f64 {
         return Err(ModelError::Limit(format!(
-            "{what} needs about {mib:.0} MiB of memory, above the limit of {limit_mib} MiB; \
-             make the run smaller or raise the limit with {raise}"
+            "{what} needs about {} MiB of memory, above the limit of {limit} MiB; {remedy}, or raise the \
+             limit with the environment variable {MEMORY_LIMIT_ENV} (in MiB)",
+            crate::error::approx(mib)
         )));
     }
     Ok(())
@@ -418,9 +451,8 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
     let steps = system.steps();
     check_memory(
         memory_estimate(n, steps as f64, options.record_delays, usize::MAX),
-        memory_limit_mib(),
         &format!("a run of N = {n} agents over {steps} steps"),
-        &format!("the environment variable {MEMORY_LIMIT_ENV} (in MiB)"),
+        "make the run smaller",
     )?;
     let dt = system.dt;
     let ctrl = &system.controller;
@@ -468,7 +500,7 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
         let t = step as f64 * dt;
         schedule.delays(step, t, &Past { traj: &traj }, &mut taus);
         if let Some((a, &v)) = taus.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= 0.0)) {
-            return Err(ModelError::DelayOutOfBounds { pair: a, value: v, lo: 0.0, hi: f64::INFINITY });
+            return Err(ModelError::InvalidDelay { pair: a, t, value: v });
         }
         if let Some(rec) = traj.taus.as_mut() {
             rec.extend_from_slice(&taus);
@@ -535,7 +567,13 @@ pub fn simulate_pattern(
     bounds: DelayBounds,
     options: SimOptions,
 ) -> Result<Trajectory> {
-    let mut schedule =
-        PatternSchedule::new(pattern.clone(), bounds, system.formation.n() * (system.formation.n() - 1))?;
+    let n = system.formation.n();
+    // the run holds the pattern's tables twice: the caller's and the schedule's copy
+    check_memory(
+        memory_estimate(n, system.steps() as f64, options.record_delays, usize::MAX) + 2.0 * pattern.heap_bytes(),
+        &format!("a run of N = {n} agents over {} steps with its delay table", system.steps()),
+        "make the run or its delay table smaller",
+    )?;
+    let mut schedule = PatternSchedule::new(pattern.clone(), bounds, n * (n - 1))?;
     simulate(system, &mut schedule, options)
 }

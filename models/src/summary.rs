@@ -29,11 +29,17 @@ pub struct RunSummary {
     pub dt: f64,
     /// Steps taken.
     pub steps: usize,
-    /// `J(T)/J(0)` with each agent's own α (the cost of the paper's Figs 5 and 10).
+    /// True when the run starts at rest in the formation ([`at_formation`]): there is nothing
+    /// to decay, so the ratios below are NaN (null in JSON) and no rate is fitted to rounding
+    /// noise.
+    pub at_formation: bool,
+    /// `J(T)/J(0)` with each agent's own α (the cost of the paper's Figs 5 and 10); NaN (null
+    /// in JSON) at the formation.
     pub final_cost_ratio: f64,
-    /// `‖ē(T)‖ / ‖ē(0)‖`, ē with the current best α.
+    /// `‖ē(T)‖ / ‖ē(0)‖`, ē with the current best α; NaN (null in JSON) at the formation.
     pub final_error_ratio: f64,
-    /// Least-squares rate r of `‖ē(t)‖ ≈ ‖ē(0)‖ e^{−r t}` over `t ≥ τ_hi` (J and V decay at 2r).
+    /// Least-squares rate r of `‖ē(t)‖ ≈ ‖ē(0)‖ e^{−r t}` over `t ≥ τ_hi` (J and V decay at 2r);
+    /// `None` without enough samples or at the formation.
     pub error_decay_rate: Option<f64>,
     /// Smallest `|Σ_j Σ_i q_ji' c_ji|` along the run (Assumption 1 needs it ≥ H).
     pub min_assumption1_sum: f64,
@@ -79,6 +85,21 @@ fn non_finite(sc: &Scenario, tr: &Trajectory, s: &Samples, max_u: f64) -> bool {
     positions || inputs || !max_u.is_finite() || j_ends || j_samples
 }
 
+/// The relative size of ‖ē(0)‖ below which a start counts as the formation itself: some
+/// 10⁴ times the rounding of positions built from the shape (a circle's cos and sin), far
+/// below any offset a run is meant to remove.
+pub const AT_FORMATION: f64 = 1e-12;
+
+/// Whether a run starts at rest in its formation: `‖ē(0)‖ ≤ 10⁻¹² (N Σ_j Σ_i ‖c_ji‖²)^½` (ē
+/// with the best α, the scale that of ē for a start of the formation's size) and the history
+/// at rest. Such a run has nothing to decay: what moves is rounding noise.
+pub fn at_formation(sc: &Scenario) -> bool {
+    let f = &sc.system.formation;
+    let scale = (f.n() as f64 * f.assumption1_sum_at_target()).sqrt();
+    matches!(sc.system.history, crate::sim::InitialHistory::AtRest)
+        && error_norm_sq(&sc.system.initial, f).sqrt() <= AT_FORMATION * scale
+}
+
 /// Samples every `every` steps and the last one.
 pub fn sample(sc: &Scenario, tr: &Trajectory, every: usize) -> Samples {
     let f = &sc.system.formation;
@@ -118,6 +139,8 @@ pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
         .flat_map(|k| (0..tr.n()).map(move |i| (k, i)))
         .map(|(k, i)| tr.u(k, i).norm())
         .fold(0.0, f64::max);
+    let at_formation = at_formation(sc);
+    let unless_at_formation = |v: f64| if at_formation { f64::NAN } else { v };
     RunSummary {
         name: sc.name.clone(),
         n: tr.n(),
@@ -129,9 +152,10 @@ pub fn summarise(sc: &Scenario, tr: &Trajectory, s: &Samples) -> RunSummary {
         duration: sc.system.duration,
         dt: sc.system.dt,
         steps: tr.steps(),
-        final_cost_ratio: *s.cost_ratio.last().unwrap_or(&f64::NAN),
-        final_error_ratio: *s.error_ratio.last().unwrap_or(&f64::NAN),
-        error_decay_rate: error_decay_rate(&samples, t_start),
+        at_formation,
+        final_cost_ratio: unless_at_formation(*s.cost_ratio.last().unwrap_or(&f64::NAN)),
+        final_error_ratio: unless_at_formation(*s.error_ratio.last().unwrap_or(&f64::NAN)),
+        error_decay_rate: error_decay_rate(&samples, t_start).filter(|_| !at_formation),
         min_assumption1_sum: s.assumption1.iter().map(|v| v.abs()).fold(f64::INFINITY, f64::min),
         max_input_norm: max_u,
         diverged: tr.diverged() || non_finite(sc, tr, s, max_u),

@@ -72,7 +72,7 @@ fn log_ticks_are_decades_or_round_multiples_inside_the_range() {
 #[test]
 fn log_axis_tick_labels_parse_as_numbers_of_at_most_six_characters() {
     let fig = cost_figure();
-    let rendered = render_figure(&fig);
+    let rendered = render_figure(&fig).expect("finite data");
     let ticks = tick_labels(&fig, &rendered);
     assert!(ticks.len() >= 6, "too few tick labels: {ticks:?}");
     for t in &ticks {
@@ -96,7 +96,7 @@ fn long_titles_fit_the_figure_width_on_at_most_three_lines() {
     }
     assert_eq!(title_layout("Example 1: J(t)/J(0) (Fig. 5)", 720).1.len(), 1, "a short title stays on one line");
     let fig = Figure { title: longest.into(), ..cost_figure() };
-    let rendered = render_figure(&fig);
+    let rendered = render_figure(&fig).expect("finite data");
     let (_, lines) = title_layout(longest, svg::size(&rendered).0 as u32);
     assert!(lines.len() >= 2);
     for line in lines {
@@ -107,7 +107,7 @@ fn long_titles_fit_the_figure_width_on_at_most_three_lines() {
 #[test]
 fn the_legend_frame_lies_beside_the_plot_and_covers_no_plotted_point() {
     let fig = cost_figure();
-    let rendered = render_figure(&fig);
+    let rendered = render_figure(&fig).expect("finite data");
     let frames = svg::frames(&rendered);
     assert_eq!(frames.len(), 1, "one legend frame: {frames:?}");
     let (x0, y0, x1, y1) = frames[0];
@@ -127,7 +127,8 @@ fn the_legend_frame_lies_beside_the_plot_and_covers_no_plotted_point() {
 #[test]
 fn a_single_curve_gets_no_legend() {
     let chart = Chart { title: "one", x_label: "t", y_label: "y", log_y: false };
-    let rendered = line_chart(&chart, &[Series { label: "only".into(), points: vec![(0.0, 1.0), (1.0, 2.0)] }]);
+    let rendered = line_chart(&chart, &[Series { label: "only".into(), points: vec![(0.0, 1.0), (1.0, 2.0)] }])
+        .expect("finite data");
     assert!(svg::frames(&rendered).is_empty());
     assert!(!svg::texts(&rendered).contains(&"only".to_string()));
 }
@@ -153,7 +154,7 @@ fn a_paths_figure_joins_the_final_positions_into_a_closed_polygon() {
         kind: FigureKind::Paths,
         series: paths.iter().enumerate().map(|(i, p)| (format!("agent {}", i + 1), p.clone())).collect(),
     };
-    let rendered = render_figure(&fig);
+    let rendered = render_figure(&fig).expect("finite data");
     let polygon = svg::polylines(&rendered)
         .into_iter()
         .find(|(stroke, p)| stroke == "#000000" && p.len() == 5)
@@ -174,6 +175,6 @@ fn a_paths_figure_joins_the_final_positions_into_a_closed_polygon() {
     assert!(texts.contains(&"start".to_string()) && texts.contains(&"end".to_string()));
     let (x0, ..) = svg::frames(&rendered)[0];
     assert!(ends.iter().all(|e| e.0 < x0), "the legend sits right of the plot");
-    let with_target = trajectories("t", &paths, Some(&[(6.0, 0.0), (0.0, 6.0), (-6.0, 0.0), (0.0, -6.0)]));
+    let with_target = trajectories("t", &paths, Some(&[(6.0, 0.0), (0.0, 6.0), (-6.0, 0.0), (0.0, -6.0)])).unwrap();
     assert!(svg::texts(&with_target).contains(&"target shape, fitted".to_string()));
 }

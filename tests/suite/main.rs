@@ -6,5 +6,7 @@ mod common;
 mod figures;
 mod fuzz;
 mod hostile;
+mod hostile_inputs;
+mod hostile_outputs;
 mod properties;
 mod report;

@@ -10,14 +10,14 @@ fn quick_report_summary_table_matches_its_snapshot_and_two_runs_render_the_same_
     let claims = run_all(Profile::Quick, false);
     let rows: Vec<String> = summary_rows(&claims).into_iter().map(|(c, v, _)| format!("{v:>12}  {c}")).collect();
     insta::assert_snapshot!(rows.join("\n"));
-    let a = render(&claims, &preamble(), &paper_vs_toolkit(&claims));
+    let a = render(&claims, &preamble(), &paper_vs_toolkit(&claims)).unwrap();
     let again = run_all(Profile::Quick, false);
-    let b = render(&again, &preamble(), &paper_vs_toolkit(&again));
+    let b = render(&again, &preamble(), &paper_vs_toolkit(&again)).unwrap();
     assert_eq!(a.names(), b.names());
     let dir = std::env::temp_dir().join(format!("pfc-report-{}", std::process::id()));
     let (da, db) = (dir.join("a"), dir.join("b"));
-    a.write_all(&da).unwrap();
-    b.write_all(&db).unwrap();
+    a.write_into(&da, "pfc report", &[]).unwrap();
+    b.write_into(&db, "pfc report", &[]).unwrap();
     for name in a.names() {
         assert_eq!(std::fs::read(da.join(&name)).unwrap(), std::fs::read(db.join(&name)).unwrap(), "{name}");
     }
@@ -59,12 +59,12 @@ fn sample_claim() -> ClaimReport {
 #[test]
 fn one_claims_section_renders_as_in_the_full_report_with_the_same_files() {
     let r = sample_claim();
-    let full = render(std::slice::from_ref(&r), "", &Table::default());
-    let only = render_only(&r, "pfc report --only sample");
+    let full = render(std::slice::from_ref(&r), "", &Table::default()).unwrap();
+    let only = render_only(&r, "pfc report --only sample").unwrap();
     let dir = std::env::temp_dir().join(format!("pfc-report-only-{}", std::process::id()));
     let (df, d1) = (dir.join("full"), dir.join("only"));
-    full.write_all(&df).unwrap();
-    only.write_all(&d1).unwrap();
+    full.write_into(&df, "pfc report", &[]).unwrap();
+    only.write_into(&d1, "pfc report", &[]).unwrap();
     let report = std::fs::read_to_string(df.join("REPORT.md")).unwrap();
     let section = std::fs::read_to_string(d1.join(section_file("sample"))).unwrap();
     let body = &section[section.find("## Sample claim").expect("the section heading")..];

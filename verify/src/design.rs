@@ -69,33 +69,39 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
     let (mut off_two_beta_over_n, mut delta_times_2beta) = (0.0_f64, (f64::INFINITY, 0.0_f64));
     for (name, f, beta, paper_k) in paper_gains().into_iter().take(profile.pick(1, 5)) {
         let problem = DesignProblem::paper(f.clone(), beta, None).expect("valid");
-        let rep = match synthesize(&problem, &options(Algorithm::Fast), &mut |_| {}) {
-            Ok(rep) => rep,
+        let (rep, k) = match synthesize(&problem, &options(Algorithm::Fast), &mut |_| {}) {
+            Ok(rep) => match rep.k {
+                Some(k) => (rep, k),
+                None => {
+                    failures.push(format!("{name}, β = {beta}: no gain certified"));
+                    continue;
+                }
+            },
             Err(e) => {
                 failures.push(format!("{name}, β = {beta}: {e}"));
                 continue;
             }
         };
-        let diff = (rep.k - paper_k) / paper_k;
+        let diff = (k - paper_k) / paper_k;
         if name != EXAMPLE2_LABEL {
             worst = worst.max(diff.abs());
         }
-        off_two_beta_over_n = off_two_beta_over_n.max((rep.k * f.n() as f64 / (2.0 * beta) - 1.0).abs());
+        off_two_beta_over_n = off_two_beta_over_n.max((k * f.n() as f64 / (2.0 * beta) - 1.0).abs());
         let scaled = rep.delta_max * 2.0 * beta;
         delta_times_2beta = (delta_times_2beta.0.min(scaled), delta_times_2beta.1.max(scaled));
         t.rows.push(vec![
             name.clone(),
             format!("{beta}"),
             sig(paper_k, 2),
-            sig(rep.k, 4),
+            sig(k, 4),
             format!("{:+.1} %", 100.0 * diff),
             sig(rep.delta_max, 4),
             sig(2.0 * beta / f.n() as f64, 4),
             rep.lmi_solves.to_string(),
         ]);
-        r.numbers.insert(format!("{name} β={beta} K"), rep.k);
+        r.numbers.insert(format!("{name} β={beta} K"), k);
         r.numbers.insert(format!("{name} β={beta} δ_max [s]"), rep.delta_max);
-        designs.push(DesignedGain { n: f.n(), beta, k: rep.k, delta_max: rep.delta_max });
+        designs.push(DesignedGain { n: f.n(), beta, k, delta_max: rep.delta_max });
     }
     r.findings = Findings::Designs(designs);
     r.tables.push(t);
@@ -169,7 +175,7 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
             Ok(rep) => {
                 t.rows.push(vec![
                     label.into(),
-                    sig(rep.k, 4),
+                    rep.k.map_or("none certified".into(), |k| sig(k, 4)),
                     sig(rep.delta_max, 4),
                     rep.lmi_solves.to_string(),
                     rep.iterations.to_string(),

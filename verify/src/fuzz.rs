@@ -6,6 +6,7 @@
 
 use crate::decay::{measure, DecayTrial, DelayKind, TrialSetup};
 use crate::verdict::{Counterexample, Verdict};
+use pfc_models::error::num;
 use pfc_models::{
     simulate, DelayBounds, DelayPattern, Formation, PatternSchedule, ReplayTable, SimOptions, Trajectory, Vec2,
 };
@@ -248,32 +249,37 @@ impl Certified {
     pub fn validate(&self, s: &FuzzSettings) -> Result<(), String> {
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if !(self.beta.is_finite() && self.beta >= 0.0) {
-            return Err(format!("β must be a finite number ≥ 0, got {}", self.beta));
+            return Err(format!("β must be a finite number ≥ 0, got {}", num(self.beta)));
         }
         if !positive(self.gain) {
-            return Err(format!("the gain K must be a finite number > 0, got {}", self.gain));
+            return Err(format!("the gain K must be a finite number > 0, got {}", num(self.gain)));
         }
         if !(self.delta.is_finite() && self.delta >= 0.0) {
-            return Err(format!("δ must be a finite number ≥ 0, got {}", self.delta));
+            return Err(format!("δ must be a finite number ≥ 0, got {}", num(self.delta)));
         }
         if !(self.widen.is_finite() && self.widen >= 1.0) {
-            return Err(format!("--widen must be a finite number ≥ 1, got {}", self.widen));
+            return Err(format!("--widen must be a finite number ≥ 1, got {}", num(self.widen)));
         }
         if !(0.0..=1.0).contains(&self.gamma) {
-            return Err(format!("γ must lie in [0, 1], got {}", self.gamma));
+            return Err(format!("γ must lie in [0, 1], got {}", num(self.gamma)));
         }
         if s.budget == 0 || !positive(s.dt) || !positive(s.duration) {
-            return Err(format!("need a budget ≥ 1 and dt, duration > 0, got {}, {}, {}", s.budget, s.dt, s.duration));
+            return Err(format!(
+                "need a budget ≥ 1 and dt, duration > 0, got {}, {}, {}",
+                s.budget,
+                num(s.dt),
+                num(s.duration)
+            ));
         }
         let longest = run_duration(s, TAU_LO_MAX + self.widen * self.delta);
         if longest / s.dt > MAX_STEPS {
             return Err(format!(
                 "a run of {longest:.3e} s at dt = {} s takes more than {MAX_STEPS:.0} steps: raise dt or lower δ / --widen",
-                s.dt
+                num(s.dt)
             ));
         }
         if s.duration / s.dt < 8.0 {
-            return Err(format!("dt = {} s leaves fewer than 8 steps in {} s: lower dt", s.dt, s.duration));
+            return Err(format!("dt = {} s leaves fewer than 8 steps in {} s: lower dt", num(s.dt), num(s.duration)));
         }
         Ok(())
     }

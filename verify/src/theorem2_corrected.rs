@@ -615,7 +615,7 @@ pub fn corrected_designs(profile: Profile) -> Vec<CorrectedDesign> {
                             &mut |_| {},
                         )
                     })
-                    .map(|r| r.certificate.map(|_| (r.k, r.delta_max)))
+                    .map(|r| r.k.map(|k| (k, r.delta_max)))
                     .map_err(|e| e.to_string());
             out.push(CorrectedDesign { n: f.n(), beta, design });
         }

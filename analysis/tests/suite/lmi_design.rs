@@ -24,8 +24,9 @@ fn designed_gains_match_example_1_within_15_percent() {
         let r = synthesize(&circle(n), &options, &mut |_| {}).unwrap();
         assert_eq!(r.stop, Stop::Converged);
         assert!(r.check.is_some_and(|c| c.rigorous), "N = {n}: the design's certificate must check");
-        let off = (r.k / paper_k - 1.0).abs();
-        assert!(off < 0.15, "N = {n}: K = {:.4e}, paper says {paper_k:.1e} ({:.0} % off)", r.k, 100.0 * off);
+        let k = r.k.expect("a gain is certified");
+        let off = (k / paper_k - 1.0).abs();
+        assert!(off < 0.15, "N = {n}: K = {k:.4e}, paper says {paper_k:.1e} ({:.0} % off)", 100.0 * off);
     }
 }
 
@@ -54,7 +55,8 @@ fn printed_and_fast_algorithm_2_agree() {
     let printed =
         synthesize(&p, &SearchOptions { algorithm: Algorithm::Printed, ..Default::default() }, &mut |_| {}).unwrap();
     let fast = synthesize(&p, &SearchOptions::default(), &mut |_| {}).unwrap();
-    assert!((printed.k / fast.k - 1.0).abs() < 0.02, "K: printed {:.4e}, fast {:.4e}", printed.k, fast.k);
+    let (kp, kf) = (printed.k.expect("printed certifies a gain"), fast.k.expect("fast certifies a gain"));
+    assert!((kp / kf - 1.0).abs() < 0.02, "K: printed {kp:.4e}, fast {kf:.4e}");
     assert!((printed.delta_max / fast.delta_max - 1.0).abs() < 0.02, "δ: {} vs {}", printed.delta_max, fast.delta_max);
     assert!(fast.lmi_solves * 10 < printed.lmi_solves, "fast {} vs printed {}", fast.lmi_solves, printed.lmi_solves);
 }
