@@ -3,7 +3,7 @@
 //! the simulated trajectories for the H the analysis uses.
 
 use crate::scenarios;
-use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use pfc_models::controller::{alpha_double_sum, rot, wrap_angle, PerpConvention};
 use pfc_models::initial::paper_random;
 use pfc_models::metrics::{alignment_sums, assumption1_sum, assumption1_sum_in_frame};
@@ -74,12 +74,26 @@ pub fn check_perp_sign(profile: Profile) -> ClaimReport {
 
     let name = "example1-n4-gamma1";
     let mut file = scenarios::file(name);
-    let corrected = run_scenario(&scenarios::build(&file)).expect("shipped scenario runs");
+    let corrected = run_scenario(&scenarios::build(&file)).map_err(|e| e.to_string());
     file.controller.convention = PerpConvention::Printed;
     file.name = Some(format!("{name}-printed-cperp"));
-    let printed = run_scenario(&scenarios::build(&file)).expect("shipped scenario runs");
-    r.numbers.insert("Example 1 N=4 final J/J0 corrected".into(), corrected.2.final_cost_ratio);
-    r.numbers.insert("Example 1 N=4 final J/J0 printed".into(), printed.2.final_cost_ratio);
+    let printed = run_scenario(&scenarios::build(&file)).map_err(|e| e.to_string());
+    let mut series = Vec::new();
+    let mut failed = Vec::new();
+    for (label, key, run) in
+        [("corrected c⊥ = [−c^y, c^x]", "corrected", &corrected), ("printed c⊥ = [c^y, −c^x]", "printed", &printed)]
+    {
+        match run {
+            Ok((_, samples, summary)) => {
+                r.numbers.insert(format!("Example 1 N=4 final J/J0 {key}"), summary.final_cost_ratio);
+                series.push((
+                    label.to_string(),
+                    samples.t.iter().copied().zip(samples.cost_ratio.iter().copied()).collect(),
+                ));
+            }
+            Err(e) => failed.push(format!("the closed-loop run with the {key} sign failed: {e}")),
+        }
+    }
     r.figures.push(Figure {
         file: "cperp-cost.svg".into(),
         title: "Example 1, N = 4: J(t)/J(0) with each sign of c⊥".into(),
@@ -87,41 +101,23 @@ pub fn check_perp_sign(profile: Profile) -> ClaimReport {
         y_label: "J/J0".into(),
         log_y: true,
         kind: FigureKind::Lines,
-        series: vec![
-            (
-                "corrected c⊥ = [−c^y, c^x]".into(),
-                corrected.1.t.iter().copied().zip(corrected.1.cost_ratio.iter().copied()).collect(),
-            ),
-            (
-                "printed c⊥ = [c^y, −c^x]".into(),
-                printed.1.t.iter().copied().zip(printed.1.cost_ratio.iter().copied()).collect(),
-            ),
-        ],
+        series,
     });
-    let tolerance = 1e-6;
-    r.verdict = if printed_err > tolerance {
-        let points: Vec<String> = printed_q.iter().map(|p| format!("[{:?}, {:?}]", p.x, p.y)).collect();
-        Verdict::Refuted {
-            counterexample: Counterexample {
-                description: format!(
-                    "with the printed c⊥, (8) misses argmin J_i by {} rad (it returns −argmin); positions below, \
-                     formation of {} agents",
-                    sig(printed_err, 4),
-                    printed_f.n()
-                ),
-                parameters: [
-                    ("positions".to_string(), points.join(", ")),
-                    ("agents".to_string(), printed_f.n().to_string()),
-                ]
-                .into_iter()
-                .collect(),
-                scenario: Some(file.to_toml()),
-                replay: None,
-            },
-        }
-    } else {
-        Verdict::Verified
+    let points: Vec<String> = printed_q.iter().map(|p| format!("[{:?}, {:?}]", p.x, p.y)).collect();
+    let refutation = Counterexample {
+        description: format!(
+            "with the printed c⊥, (8) misses argmin J_i by {} rad (it returns −argmin); positions below, \
+             formation of {} agents",
+            sig(printed_err, 4),
+            printed_f.n()
+        ),
+        parameters: [("positions".to_string(), points.join(", ")), ("agents".to_string(), printed_f.n().to_string())]
+            .into_iter()
+            .collect(),
+        scenario: Some(file.to_toml()),
+        replay: None,
     };
+    r.verdict = perp_verdict(printed_err, corrected_err, refutation, &failed);
     r.key_number = format!(
         "printed sign misses argmin by up to {} rad; corrected sign within {} rad",
         sig(printed_err, 3),
@@ -136,6 +132,37 @@ pub fn check_perp_sign(profile: Profile) -> ClaimReport {
     );
     r.commands.push(scenarios::command(name));
     r
+}
+
+/// (8) is the minimiser of J_i up to this angle (rad): the brute-force search resolves 1e-9.
+pub const ALPHA_TOLERANCE: f64 = 1e-6;
+
+/// The c⊥ sign's verdict, decided once ([`Tally`]): refuted when (8) with the printed sign
+/// misses the minimiser, whatever else failed; inconclusive when the corrected sign misses it
+/// too (the brute force would be wrong), an error is not finite, or a closed-loop run failed.
+pub fn perp_verdict(printed_err: f64, corrected_err: f64, refutation: Counterexample, failed: &[String]) -> Verdict {
+    let mut t = Tally::new();
+    if printed_err > ALPHA_TOLERANCE {
+        t.refute(refutation);
+    }
+    t.doubt_if(!(printed_err.is_finite() && corrected_err <= ALPHA_TOLERANCE), || {
+        format!("the angle errors could not be trusted (printed {printed_err}, corrected {corrected_err} rad)")
+    });
+    t.doubt_if(!failed.is_empty(), || failed.join("; "));
+    t.decide()
+}
+
+/// Assumption 1's verdict, decided once ([`Tally`]): refuted when the smallest own-frame sum
+/// over the runs measured falls below H, whatever else failed; inconclusive when a run failed
+/// or none was measured.
+pub fn assumption1_verdict(worst_ratio: f64, refutation: Counterexample, failed: &[String]) -> Verdict {
+    let mut t = Tally::new();
+    if worst_ratio < 1.0 {
+        t.refute(refutation);
+    }
+    t.doubt_if(!failed.is_empty(), || format!("runs failed: {}", failed.join("; ")));
+    t.doubt_if(!worst_ratio.is_finite(), || "no run was measured".into());
+    t.decide()
 }
 
 /// Assumption 1 along the Section 6 runs for `H = Σ_j Σ_i ‖c_ji‖²` (the analysis's default).
@@ -163,9 +190,18 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
         rows: vec![],
     };
     let (mut worst_ratio, mut worst_run) = (f64::INFINITY, names[0]);
+    let mut failed = Vec::new();
     for name in &names {
         let sc = scenarios::build(&scenarios::file(name));
-        let (tr, _, _) = run_scenario(&sc).expect("shipped scenario runs");
+        let tr = match run_scenario(&sc) {
+            Ok((tr, _, _)) => tr,
+            Err(e) => {
+                failed.push(format!("{name}: {e}"));
+                let dash = || "—".to_string();
+                table.rows.push(vec![name.to_string(), dash(), dash(), format!("run failed: {e}"), dash()]);
+                continue;
+            }
+        };
         let f = &sc.system.formation;
         let h = f.assumption1_sum_at_target();
         let (mut global, mut own, mut invariant) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
@@ -190,23 +226,18 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
                 agent's own frame (what agent i could evaluate), and its rotation-invariant magnitude \
                 |S| = |(Σ q'c, Σ q'R(π/2)c)| = max over frames."
         .into();
-    r.verdict = if worst_ratio >= 1.0 {
-        Verdict::Verified
-    } else {
-        Verdict::Refuted {
-            counterexample: Counterexample {
-                description: format!(
-                    "along {} the own-frame Assumption-1 sum drops to {} × H with H = Σ‖c_ji‖²: Assumption 1 does not \
-                     hold for the H the analysis uses by default; only H below the minimum of each run is justified",
-                    worst_run,
-                    sig(worst_ratio, 3)
-                ),
-                parameters: [("H".to_string(), "sum of ‖c_ji‖² over ordered pairs".to_string())].into_iter().collect(),
-                scenario: Some(scenarios::file(worst_run).to_toml()),
-                replay: None,
-            },
-        }
+    let refutation = Counterexample {
+        description: format!(
+            "along {} the own-frame Assumption-1 sum drops to {} × H with H = Σ‖c_ji‖²: Assumption 1 does not \
+             hold for the H the analysis uses by default; only H below the minimum of each run is justified",
+            worst_run,
+            sig(worst_ratio, 3)
+        ),
+        parameters: [("H".to_string(), "sum of ‖c_ji‖² over ordered pairs".to_string())].into_iter().collect(),
+        scenario: Some(scenarios::file(worst_run).to_toml()),
+        replay: None,
     };
+    r.verdict = assumption1_verdict(worst_ratio, refutation, &failed);
     r.key_number = format!("smallest own-frame sum {} × H", sig(worst_ratio, 3));
     r.notes.push(
         "In a frame turned by θ the sum at the target shape is cos(α − θ)·Σ‖c_ji‖²: it equals the default H only \

@@ -20,7 +20,7 @@
 //! definite. Each K is labelled proven infeasible only with such a
 //! proof, and inconclusive otherwise, with the reason.
 
-use crate::verdict::{sig, ClaimReport, Profile, Table, Verdict};
+use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
 use pfc_analysis::sdp::SdpSettings;
 use pfc_analysis::theorem2::certify;
 use pfc_analysis::{
@@ -95,6 +95,17 @@ pub fn gain_at_most_beta_over_n(n: usize, k: f64, beta: f64) -> bool {
     (n as f64).mul_add(k, -beta) <= 0.0
 }
 
+/// The gain `factor · β/N` for `factor ≤ 1`, rounded down where the rounded quotient lies
+/// above β/N (at factor 1, `fl(β/N)·N` can exceed β by an ulp): the largest float at most
+/// `factor · β/N` in exact arithmetic, so that NK ≤ β holds for the data the solver sees.
+pub fn gain_at_most(factor: f64, beta: f64, n: usize) -> f64 {
+    let mut k = factor * beta / n as f64;
+    while !gain_at_most_beta_over_n(n, k, beta) {
+        k = k.next_down();
+    }
+    k
+}
+
 /// The δ (s) of the solver's look for a certificate at K ≤ β/N: the δ search's floor, where
 /// Ω is closest to its δ = 0 form and a certificate, if any existed, would be easiest to find.
 pub fn probe_delta() -> f64 {
@@ -157,6 +168,137 @@ fn radius(r: f64) -> String {
     }
 }
 
+/// One row of route 1: the proof's multipliers for one formation and gain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProofRow {
+    /// The formation's name.
+    pub formation: String,
+    /// K / (β/N).
+    pub factor: f64,
+    /// The multipliers µ and w1 of the construction.
+    pub mu: f64,
+    /// The common scale w1 of the S_a.
+    pub w1: f64,
+    /// Whether they pass the rigorous check at δ = 0.
+    pub at_zero: bool,
+    /// The largest δ (s) at which the same multipliers still pass (0 if not at δ = 0).
+    pub star: f64,
+}
+
+/// One row of route 2: the solver's largest certified δ at one gain K > β/N.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridRow {
+    /// The formation's name.
+    pub formation: String,
+    /// K / (β/N).
+    pub factor: f64,
+    /// The gain K (1/s).
+    pub k: f64,
+    /// `(δ_max, LMI solves)`, `δ_max = None` when nothing was certified, or the search's error.
+    pub search: Result<(Option<f64>, usize), String>,
+}
+
+/// One row of the K ≤ β/N check.
+pub struct BelowRow {
+    /// The formation's name.
+    pub formation: String,
+    /// K / (β/N) as tabulated (the gain is [`gain_at_most`] of it).
+    pub factor: f64,
+    /// The gain K (1/s).
+    pub k: f64,
+    /// N, for the analytic test.
+    pub n: usize,
+    /// What the two solves showed.
+    pub solver: BelowEvidence,
+}
+
+impl BelowRow {
+    /// Whether the analytic argument applies: NK ≤ β for the exact data.
+    pub fn analytic(&self) -> bool {
+        gain_at_most_beta_over_n(self.n, self.k, BETA)
+    }
+
+    /// What this row proves, in words: infeasible for every δ (analytically), or only what the
+    /// solver shows at its two δ.
+    pub fn proven(&self) -> String {
+        match (self.analytic(), self.solver.dual_proven) {
+            (true, _) => "infeasible for every δ > 0 (NK ≤ β exactly: Ω's leading block)".into(),
+            (false, true) => format!(
+                "infeasible at δ = {} s only (dual bound): NK > β for the rounded K, so the analytic argument does not apply",
+                sig(DUAL_DELTA, 1)
+            ),
+            (false, false) => "nothing: NK > β for the rounded K and no dual bound was proven".into(),
+        }
+    }
+}
+
+/// Everything Corollary 1's verdict rests on.
+pub struct Corollary1Evidence {
+    /// Route 1.
+    pub proofs: Vec<ProofRow>,
+    /// Route 2.
+    pub grid: Vec<GridRow>,
+    /// K ≤ β/N.
+    pub below: Vec<BelowRow>,
+}
+
+/// β of the check (1/s).
+const BETA: f64 = 0.01;
+
+/// The verdict, decided once ([`Tally`]): refuted if a rigorously checked certificate exists
+/// at some K ≤ β/N (it would contradict the minimum gain and the analytic argument); else
+/// inconclusive if the proof's multipliers fail, a solver search fails or certifies nothing at a
+/// K > β/N, or a K ≤ β/N row is not proven infeasible for every δ; else verified. Corollary 1
+/// itself (feasible for *some* small δ) cannot be refuted by finitely many solves.
+pub fn verdict(e: &Corollary1Evidence) -> Verdict {
+    let mut t = Tally::new();
+    for row in e.below.iter().filter(|r| r.solver.contradicted) {
+        t.refute(Counterexample {
+            description: format!(
+                "{}, K = {} ≤ β/N: a rigorously checked certificate passed ({})",
+                row.formation,
+                sig(row.k, 6),
+                row.solver.label
+            ),
+            parameters: [("K", format!("{:?}", row.k)), ("beta", format!("{BETA}")), ("N", row.n.to_string())]
+                .into_iter()
+                .map(|(a, b)| (a.to_string(), b))
+                .collect(),
+            ..Counterexample::default()
+        });
+    }
+    let unproven: Vec<String> = e
+        .proofs
+        .iter()
+        .filter(|p| !(p.at_zero && p.star > 0.0))
+        .map(|p| format!("{}, K/(β/N) = {}", p.formation, p.factor))
+        .collect();
+    t.doubt_if(!unproven.is_empty(), || format!("the proof's multipliers are not proven for {}", unproven.join("; ")));
+    for row in &e.grid {
+        match &row.search {
+            Err(err) => t.doubt(format!("{}, K = {}: the δ_max search failed: {err}", row.formation, sig(row.k, 4))),
+            Ok((None, _)) => {
+                t.doubt(format!("{}, K = {} > β/N: the solver certified no δ", row.formation, sig(row.k, 4)))
+            }
+            Ok(_) => {}
+        }
+    }
+    for row in &e.below {
+        t.doubt_if(row.solver.solve_failed, || {
+            format!("{}, K = {}: {}", row.formation, sig(row.k, 4), row.solver.label)
+        });
+        t.doubt_if(!row.analytic(), || {
+            format!(
+                "K ≤ β/N not proven infeasible for every δ for {}, K/(β/N) = {}: {}",
+                row.formation,
+                row.factor,
+                row.proven()
+            )
+        });
+    }
+    t.decide()
+}
+
 /// Corollary 1, checked by both routes of the module doc (the proof's multipliers with their continuity δ*,
 /// and the solver on a grid of K > β/N), and K ≤ β/N proven infeasible (or labelled inconclusive, with the
 /// reason).
@@ -166,152 +308,197 @@ pub fn check(profile: Profile) -> ClaimReport {
         "Corollary 1",
         "Ω ≺ 0 of Theorem 2 holds for every δ < δ* with δ* > 0 small enough, provided K > β/N (γ = 1).",
     );
-    let beta = 0.01;
-    let shapes: Vec<(String, Formation)> = profile.pick(
-        vec![("circle N=4".to_string(), Formation::circle(4, 6.0).expect("valid"))],
-        vec![
-            ("circle N=4".to_string(), Formation::circle(4, 6.0).expect("valid")),
-            ("circle N=6".to_string(), Formation::circle(6, 6.0).expect("valid")),
-            ("circle N=8".to_string(), Formation::circle(8, 6.0).expect("valid")),
-            ("twelve".to_string(), Formation::twelve()),
-        ],
+    let evidence = investigate(profile);
+    r.tables.push(proof_table(&evidence.proofs));
+    r.tables.push(grid_table(&evidence.grid));
+    r.tables.push(below_table(&evidence.below));
+    let below_cases = evidence.below.len();
+    let below_dual_proven = evidence.below.iter().filter(|b| b.solver.dual_proven).count();
+    let below_analytic = evidence.below.iter().filter(|b| b.analytic()).count();
+    let smallest_star = evidence.proofs.iter().map(|p| p.star).fold(f64::INFINITY, f64::min);
+    let proofs_hold = evidence.proofs.iter().all(|p| p.at_zero && p.star > 0.0);
+    r.numbers.insert("K ≤ β/N cases with a checked dual bound".into(), below_dual_proven as f64);
+    r.numbers.insert("K ≤ β/N cases".into(), below_cases as f64);
+    r.numbers.insert("smallest continuity δ* of the explicit certificates [s]".into(), smallest_star);
+    r.verdict = verdict(&evidence);
+    let failures: Vec<String> = evidence
+        .grid
+        .iter()
+        .filter_map(|g| g.search.as_ref().err().map(|e| format!("{}, K = {}: {e}", g.formation, sig(g.k, 4))))
+        .chain(
+            evidence
+                .below
+                .iter()
+                .filter(|b| b.solver.solve_failed)
+                .map(|b| format!("{}, K = {}: {}", b.formation, sig(b.k, 4), b.solver.label)),
+        )
+        .collect();
+    if !failures.is_empty() {
+        r.notes.push(format!("Failed searches or solves: {}.", failures.join("; ")));
+    }
+    r.key_number = format!(
+        "explicit certificates {} at δ = 0 and up to δ* ≥ {} s; K ≤ β/N proven infeasible for every δ in {below_analytic} of {below_cases} (NK ≤ β exactly), and by a checked dual bound at δ = {} s in {below_dual_proven} of {below_cases}",
+        if proofs_hold { "proven" } else { "NOT all proven" },
+        sig(smallest_star, 3),
+        sig(DUAL_DELTA, 1),
     );
+    r.method = "Two independent routes: the proof's construction made explicit and checked rigorously (no solver), \
+                then the solver on a K grid above and below β/N. For K ≤ β/N (at K/(β/N) = 1 the largest float K with \
+                NK ≤ β exactly): Ω's leading block 2µK As + 2µβI = 2µ(β − NK)I, and the decomposed pair block's (e,e) \
+                entry (2µβ − 2µKN)I + K²N²S_a with the arrow block's −S_a, forbid every block negative definite \
+                whatever the multipliers (µ ≥ 0), for every δ; independently, the solver finds no certificate at the \
+                search's floor δ = 1e-6 s, and the dual multipliers of a solve at δ = 1 s (tolerance 1e-8) are checked \
+                in ball arithmetic as a dual bound, which proves infeasibility at that δ only \
+                (docs/lmi-infeasibility.md)."
+        .into();
+    r.commands.push("cargo run --release -- max-delay --n 4 --gain 2.5e-3 --beta 0.01 --theorem paper".into());
+    r
+}
+
+/// The formations of the check: the N = 4 circle; the full profile adds N = 6, 8 and the 12-agent shape.
+fn shapes(profile: Profile) -> Vec<(String, Formation)> {
+    let circle = |n| (format!("circle N={n}"), Formation::circle(n, 6.0).expect("valid"));
+    profile.pick(vec![circle(4)], vec![circle(4), circle(6), circle(8), ("twelve".to_string(), Formation::twelve())])
+}
+
+/// Runs both routes and the K ≤ β/N solves.
+fn investigate(profile: Profile) -> Corollary1Evidence {
     let factors: Vec<f64> = profile.pick(vec![1.01, 2.0, 10.0], vec![1.001, 1.01, 1.5, 2.0, 3.0, 5.0, 10.0]);
-    let below: Vec<f64> = vec![0.5, 0.9, 1.0];
-    let mut proof_table = Table {
+    let below = [0.5, 0.9, 1.0];
+    let mut e = Corollary1Evidence { proofs: Vec::new(), grid: Vec::new(), below: Vec::new() };
+    for (name, f) in shapes(profile) {
+        let n = f.n() as f64;
+        let h = f.assumption1_sum_at_target();
+        let problem = DesignProblem::paper(f.clone(), BETA, Some(h)).expect("valid problem");
+        let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
+        for &factor in &factors {
+            let k = factor * BETA / n;
+            if factor <= 2.0 {
+                let m = proof_multipliers(&f, k, BETA, h);
+                let at_zero = proven(&f, k, BETA, 0.0, h, &m);
+                let star = if at_zero { continuity_delta(&f, k, BETA, h, &m) } else { 0.0 };
+                e.proofs.push(ProofRow { formation: name.clone(), factor, mu: m.mu, w1: m.s[0][0][0], at_zero, star });
+            }
+            let search = max_delay(&problem, k, &options, &mut |_| {})
+                .map(|d| (d.certificate.as_ref().map(|_| d.delta_max), d.lmi_solves))
+                .map_err(|e| e.to_string());
+            e.grid.push(GridRow { formation: name.clone(), factor, k, search });
+        }
+        for factor in below {
+            let k = gain_at_most(factor, BETA, f.n());
+            let solver = below_evidence(&problem, k);
+            e.below.push(BelowRow { formation: name.clone(), factor, k, n: f.n(), solver });
+        }
+    }
+    e
+}
+
+fn proof_table(rows: &[ProofRow]) -> Table {
+    Table {
         caption: "Route 1: the proof's explicit multipliers (no solver), checked rigorously".into(),
-        header: vec![
-            "formation".into(),
-            "K / (β/N)".into(),
-            "µ".into(),
-            "w1".into(),
-            "proven at δ = 0".into(),
-            "same multipliers proven up to δ [s]".into(),
-        ],
-        rows: vec![],
-    };
-    let mut grid_table = Table {
+        header: ["formation", "K / (β/N)", "µ", "w1", "proven at δ = 0", "same multipliers proven up to δ [s]"]
+            .map(String::from)
+            .to_vec(),
+        rows: rows
+            .iter()
+            .map(|p| {
+                vec![
+                    p.formation.clone(),
+                    format!("{}", p.factor),
+                    sig(p.mu, 3),
+                    sig(p.w1, 3),
+                    p.at_zero.to_string(),
+                    sig(p.star, 3),
+                ]
+            })
+            .collect(),
+    }
+}
+
+fn grid_table(rows: &[GridRow]) -> Table {
+    Table {
         caption: "Route 2: largest δ with a rigorously checked solver certificate (fast search, decomposed LMI)".into(),
-        header: vec!["formation".into(), "K / (β/N)".into(), "K [1/s]".into(), "δ_max [s]".into(), "LMI solves".into()],
-        rows: vec![],
-    };
-    let mut below_table = Table {
-        caption: "K ≤ β/N: proven infeasible analytically (pair and arrow blocks, µ ≥ 0) and by a checked dual bound of the solver".into(),
+        header: ["formation", "K / (β/N)", "K [1/s]", "δ_max [s]", "LMI solves"].map(String::from).to_vec(),
+        rows: rows
+            .iter()
+            .map(|g| {
+                let (shown, solves) = match &g.search {
+                    Ok((Some(d), solves)) => (sig(*d, 4), *solves),
+                    Ok((None, solves)) => ("none certified".into(), *solves),
+                    Err(e) => (format!("search failed: {e}"), 0),
+                };
+                vec![g.formation.clone(), format!("{}", g.factor), sig(g.k, 4), shown, solves.to_string()]
+            })
+            .collect(),
+    }
+}
+
+fn below_table(rows: &[BelowRow]) -> Table {
+    Table {
+        caption: "K ≤ β/N: proven infeasible analytically (pair and arrow blocks, µ ≥ 0) for every δ, and by a checked dual bound of the solver at one δ".into(),
         header: vec![
             "formation".into(),
             "K / (β/N)".into(),
             "K [1/s]".into(),
             "NK ≤ β (exact)".into(),
+            "proven".into(),
             format!("solver at δ = {} s and δ = {} s", sig(probe_delta(), 1), sig(DUAL_DELTA, 1)),
         ],
-        rows: vec![],
-    };
-    let (mut ok, mut proofs_hold, mut below_infeasible) = (true, true, true);
-    // K ≤ β/N cases without a proof of infeasibility, with the reason.
-    let mut below_unproven: Vec<String> = Vec::new();
-    let mut below_dual_proven = 0usize;
-    let mut below_cases = 0usize;
-    // Failed δ_max searches: named in their row and in the verdict, never read as a number.
-    let mut search_failures: Vec<String> = Vec::new();
-    let mut smallest_star = f64::INFINITY;
-    for (name, f) in &shapes {
-        let n = f.n() as f64;
-        let h = f.assumption1_sum_at_target();
-        let problem = DesignProblem::paper(f.clone(), beta, Some(h)).expect("valid problem");
-        let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
-        for &factor in &factors {
-            let k = factor * beta / n;
-            if factor <= 2.0 {
-                let m = proof_multipliers(f, k, beta, h);
-                let at_zero = proven(f, k, beta, 0.0, h, &m);
-                let star = if at_zero { continuity_delta(f, k, beta, h, &m) } else { 0.0 };
-                proofs_hold &= at_zero && star > 0.0;
-                smallest_star = smallest_star.min(star);
-                proof_table.rows.push(vec![
-                    name.clone(),
-                    format!("{factor}"),
-                    sig(m.mu, 3),
-                    sig(m.s[0][0][0], 3),
-                    at_zero.to_string(),
-                    sig(star, 3),
-                ]);
-            }
-            let rep = max_delay(&problem, k, &options, &mut |_| {});
-            let (delta, solves) = rep.as_ref().map_or((f64::NAN, 0), |d| (d.delta_max, d.lmi_solves));
-            ok &= delta > 0.0;
-            let shown = match &rep {
-                Ok(_) => sig(delta, 4),
-                Err(e) => {
-                    search_failures.push(format!("{name}, K = {}: {e}", sig(k, 4)));
-                    format!("search failed: {e}")
-                }
-            };
-            grid_table.rows.push(vec![name.clone(), format!("{factor}"), sig(k, 4), shown, solves.to_string()]);
-        }
-        for &factor in &below {
-            let k = factor * beta / n;
-            below_cases += 1;
-            let analytic = gain_at_most_beta_over_n(f.n(), k, beta);
-            let evidence = below_evidence(&problem, k);
-            if evidence.solve_failed {
-                ok = false;
-                search_failures.push(format!("{name}, K = {}: {}", sig(k, 4), evidence.label));
-            }
-            below_dual_proven += usize::from(evidence.dual_proven);
-            if evidence.contradicted || !(analytic || evidence.dual_proven) {
-                below_infeasible = false;
-                below_unproven.push(format!("{name}, K/(β/N) = {factor}: {}", evidence.label));
-            }
-            below_table.rows.push(vec![
-                name.clone(),
-                format!("{factor}"),
-                sig(k, 4),
-                analytic.to_string(),
-                evidence.label,
-            ]);
-        }
+        rows: rows
+            .iter()
+            .map(|b| {
+                vec![
+                    b.formation.clone(),
+                    format!("{}", b.factor),
+                    sig(b.k, 4),
+                    b.analytic().to_string(),
+                    b.proven(),
+                    b.solver.label.clone(),
+                ]
+            })
+            .collect(),
     }
-    r.tables.push(proof_table);
-    r.tables.push(grid_table);
-    r.tables.push(below_table);
-    r.numbers.insert("K ≤ β/N cases with a checked dual bound".into(), below_dual_proven as f64);
-    r.numbers.insert("K ≤ β/N cases".into(), below_cases as f64);
-    r.numbers.insert("smallest continuity δ* of the explicit certificates [s]".into(), smallest_star);
-    let ok = ok && proofs_hold && below_infeasible;
-    r.verdict = if ok { Verdict::Verified } else { corollary1_shortfall(&search_failures, &below_unproven) };
-    if !search_failures.is_empty() {
-        r.notes.push(format!("Failed searches or solves: {}.", search_failures.join("; ")));
-    }
-    r.key_number = format!(
-        "explicit certificates {} at δ = 0 and up to δ* ≥ {} s; K ≤ β/N {} (dual bound checked in {below_dual_proven} of {below_cases})",
-        if proofs_hold { "proven" } else { "NOT all proven" },
-        sig(smallest_star, 3),
-        if below_infeasible { "proven infeasible" } else { "NOT proven infeasible everywhere" }
-    );
-    r.method = "Two independent routes: the proof's construction made explicit and checked rigorously (no solver), \
-                then the solver on a K grid above and below β/N. For K ≤ β/N: Ω's leading block 2µK As + 2µβI = \
-                2µ(β − NK)I, and the decomposed pair block's (e,e) entry (2µβ − 2µKN)I + K²N²S_a with the arrow \
-                block's −S_a, forbid every block negative definite whatever the multipliers (µ ≥ 0); independently, \
-                the solver finds no certificate at the search's floor δ = 1e-6 s, and the dual multipliers of a \
-                solve at δ = 1 s (tolerance 1e-8) are checked in ball arithmetic as a dual bound \
-                (docs/lmi-infeasibility.md)."
-        .into();
-    r.commands.push("cargo run --release -- max-delay --n 4 --gain 2.5e-3 --beta 0.01".into());
-    r
 }
 
-/// The verdict when some grid point or proof did not behave as the corollary says: inconclusive,
-/// naming the failed searches when there were any.
-fn corollary1_shortfall(search_failures: &[String], below_unproven: &[String]) -> Verdict {
-    if !below_unproven.is_empty() {
-        Verdict::Inconclusive {
-            why: format!("K ≤ β/N not proven infeasible for {}; see the tables", below_unproven.join("; ")),
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// At K = β/N the rounded quotient lies above β/N for some N (N = 6 and 12 among the
+    /// report's shapes): the row's gain is moved down so that NK ≤ β holds exactly, for every N.
+    #[test]
+    fn every_tabulated_gain_at_or_below_beta_over_n_satisfies_nk_at_most_beta_exactly() {
+        let rounded_above: Vec<usize> =
+            (2..=200).filter(|&n| !gain_at_most_beta_over_n(n, BETA / n as f64, BETA)).collect();
+        assert!(rounded_above.contains(&6) && rounded_above.contains(&12), "{rounded_above:?}");
+        for n in 2..=200 {
+            for factor in [0.5, 0.9, 1.0] {
+                let k = gain_at_most(factor, BETA, n);
+                assert!(gain_at_most_beta_over_n(n, k, BETA), "N = {n}, factor {factor}: K = {k:e}");
+                let exact = factor * BETA / n as f64;
+                assert!(k <= exact && k >= exact * (1.0 - 4.0 * f64::EPSILON), "N = {n}: K = {k:e} vs {exact:e}");
+            }
         }
-    } else if search_failures.is_empty() {
-        Verdict::Inconclusive { why: "a grid point did not behave as the corollary says; see the tables".into() }
-    } else {
-        Verdict::Inconclusive {
-            why: format!("a search or solve failed ({}); see the tables", search_failures.join("; ")),
-        }
+    }
+
+    /// A row says what it proves: every δ when NK ≤ β exactly, one δ when only the dual bound
+    /// holds, nothing otherwise.
+    #[test]
+    fn a_row_above_beta_over_n_by_rounding_claims_only_the_dual_bound_at_one_delta() {
+        let row = |k: f64, dual_proven| BelowRow {
+            formation: "circle N=6".into(),
+            factor: 1.0,
+            k,
+            n: 6,
+            solver: BelowEvidence { contradicted: false, dual_proven, solve_failed: false, label: String::new() },
+        };
+        let rounded = BETA / 6.0;
+        assert!(row(gain_at_most(1.0, BETA, 6), false).proven().starts_with("infeasible for every δ"));
+        assert!(row(rounded, true).proven().starts_with("infeasible at δ = 1e0 s only"));
+        assert!(row(rounded, false).proven().starts_with("nothing"));
+        let e = Corollary1Evidence { proofs: vec![], grid: vec![], below: vec![row(rounded, true)] };
+        assert!(
+            matches!(verdict(&e), Verdict::Inconclusive { why } if why.contains("not proven infeasible for every δ"))
+        );
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::findings::{DesignedGain, Findings, SearchCost};
 use crate::paper;
-use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use pfc_analysis::figures::{csv, delay_versus_gain, designs_versus_beta, designs_versus_n, FigurePoint};
 use pfc_analysis::{lmi_settings, max_delay, synthesize, Algorithm, DesignProblem, SearchOptions};
 use pfc_models::Formation;
@@ -97,17 +97,12 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
         r.numbers.insert(format!("{name} β={beta} δ_max [s]"), rep.delta_max);
         designs.push(DesignedGain { n: f.n(), beta, k: rep.k, delta_max: rep.delta_max });
     }
+    let designs_made = designs.len();
     r.findings = Findings::Designs(designs);
     r.tables.push(t);
     r.numbers.insert("largest relative gap to the paper's K (circles)".into(), worst);
     r.numbers.insert("largest |K / (2β/N) − 1|".into(), off_two_beta_over_n);
-    r.verdict = if !failures.is_empty() {
-        Verdict::Inconclusive { why: format!("synthesis failed: {}", failures.join("; ")) }
-    } else if worst <= 0.15 {
-        Verdict::Verified
-    } else {
-        Verdict::Inconclusive { why: format!("designed K differs from the paper's by {:.0} %", 100.0 * worst) }
-    };
+    r.verdict = gains_verdict(&failures, designs_made, worst);
     let pattern = if off_two_beta_over_n <= 0.01 { "; ours are K = 2β/N" } else { "" };
     r.key_number = format!("circles: within {:.1} % of the paper's gains{pattern}", 100.0 * worst);
     r.method = "The fast gain search (Brent on K over δ_max(K), each δ_max a bisection on rigorously checked \
@@ -240,55 +235,69 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
     r
 }
 
+/// The designed gains' verdict, decided once ([`Tally`]): inconclusive when a synthesis
+/// failed, nothing was designed, or a circle's K differs from the paper's by more than 15 %
+/// (the paper's H is unknown, so a difference cannot refute it); verified otherwise.
+pub fn gains_verdict(failures: &[String], designs: usize, worst_relative_gap: f64) -> Verdict {
+    let mut t = Tally::new();
+    t.doubt_if(!failures.is_empty(), || format!("synthesis failed: {}", failures.join("; ")));
+    t.doubt_if(designs == 0, || "no design was computed".into());
+    t.doubt_if(worst_relative_gap.is_nan() || worst_relative_gap > 0.15, || {
+        format!("designed K differs from the paper's by {:.0} %", 100.0 * worst_relative_gap)
+    });
+    t.decide()
+}
+
 /// Algorithms 1–2's verdict from Algorithm 1's δ (printed `dp`, fast `df`) and every failed
-/// search: refuted (by `refutation`) when the printed stop falls short of the certified δ,
-/// inconclusive when a δ is missing or any search failed, verified otherwise.
+/// search, decided once ([`Tally`]): refuted (by `refutation`) when the printed stop falls short
+/// of the certified δ, whatever else failed; inconclusive when a δ is missing or any search
+/// failed; verified otherwise.
 pub fn algorithms_verdict(dp: f64, df: f64, failures: &[String], refutation: impl FnOnce() -> Verdict) -> Verdict {
-    if !(dp.is_finite() && df.is_finite()) {
-        let detail = if failures.is_empty() { String::new() } else { format!(" ({})", failures.join("; ")) };
-        Verdict::Inconclusive { why: format!("a search failed: see the table{detail}") }
-    } else if dp < 0.95 * df {
-        refutation()
-    } else if !failures.is_empty() {
-        Verdict::Inconclusive { why: format!("a search failed: {}", failures.join("; ")) }
-    } else {
-        Verdict::Verified
+    let mut t = Tally::new();
+    let both = dp.is_finite() && df.is_finite();
+    if both && dp < 0.95 * df {
+        t.absorb(refutation());
     }
+    if !both {
+        let detail = if failures.is_empty() { String::new() } else { format!(" ({})", failures.join("; ")) };
+        t.doubt(format!("a search failed: see the table{detail}"));
+    } else if !failures.is_empty() {
+        t.doubt(format!("a search failed: {}", failures.join("; ")));
+    }
+    t.decide()
 }
 
 /// Figs 2, 3 and 6's verdict from the H-independent trends (`None`: untested), every failed
-/// search, and the N trend: a failed search makes the claim inconclusive with its error, never
-/// "too few points".
+/// search, and the N trend, decided once ([`Tally`]): a trend not reproduced refutes; a failed
+/// search makes the claim inconclusive with its error, never "too few points".
 pub fn figures_verdict(
     checks: &[(&str, Option<bool>)],
     search_failures: &[String],
     decreasing_in_n: Option<bool>,
     spread_n: f64,
 ) -> Verdict {
+    let mut t = Tally::new();
     let failed: Vec<&str> = checks.iter().filter(|(_, t)| *t == Some(false)).map(|(name, _)| *name).collect();
     let untested: Vec<&str> = checks.iter().filter(|(_, t)| t.is_none()).map(|(name, _)| *name).collect();
     if !failed.is_empty() {
-        Verdict::Refuted {
-            counterexample: Counterexample {
-                description: format!("trend not reproduced: {}", failed.join(", ")),
-                ..Default::default()
-            },
-        }
-    } else if !search_failures.is_empty() {
-        Verdict::Inconclusive { why: format!("a search failed: {}", search_failures.join("; ")) }
-    } else if !untested.is_empty() {
-        Verdict::Inconclusive { why: format!("too few points in this profile to test: {}", untested.join(", ")) }
-    } else if decreasing_in_n != Some(true) {
-        Verdict::Inconclusive {
-            why: format!(
-                "every H-independent trend holds, but 'δ_max diminishes as N grows' is not reproduced at H = Σ‖c_ji‖² of \
-                 each N (spread {:.2} %), and the paper's H is unknown",
-                100.0 * spread_n
-            ),
-        }
-    } else {
-        Verdict::Verified
+        t.refute(Counterexample {
+            description: format!("trend not reproduced: {}", failed.join(", ")),
+            ..Default::default()
+        });
     }
+    if !search_failures.is_empty() {
+        t.doubt(format!("a search failed: {}", search_failures.join("; ")));
+    } else if !untested.is_empty() {
+        t.doubt(format!("too few points in this profile to test: {}", untested.join(", ")));
+    }
+    t.doubt_if(decreasing_in_n != Some(true), || {
+        format!(
+            "every H-independent trend holds, but 'δ_max diminishes as N grows' is not reproduced at H = Σ‖c_ji‖² of \
+             each N (spread {:.2} %), and the paper's H is unknown",
+            100.0 * spread_n
+        )
+    });
+    t.decide()
 }
 
 fn lines(

@@ -5,7 +5,7 @@
 //! search to compare with random sampling at equal simulation budget.
 
 use crate::decay::{measure, DecayTrial, DelayKind, TrialSetup};
-use crate::verdict::{Counterexample, Verdict};
+use crate::verdict::{Counterexample, Tally, Verdict};
 use pfc_models::{
     simulate, DelayBounds, DelayPattern, Formation, PatternSchedule, ReplayTable, SimOptions, Trajectory, Vec2,
 };
@@ -588,39 +588,31 @@ pub fn failed_runs_note(e: &FuzzEvidence) -> Option<String> {
     crate::decay::failed_runs_note(&e.failed, e.runs as usize, "")
 }
 
-/// The verdict the evidence supports: a checker that misses the planted bug, or a simulator
-/// that is not frame-invariant, gives no verdict; a counterexample refutes only if it replays;
-/// any failed run leaves the claim inconclusive; verified only when all evidence is complete.
+/// The verdict, decided once ([`Tally`]): a replayable counterexample refutes whatever else
+/// happened; a checker that misses the planted bug, a simulator that is not frame-invariant, a
+/// counterexample that does not replay, a failed run or an empty search leave the claim
+/// inconclusive; verified only when all evidence is complete.
 pub fn verdict_from(e: &FuzzEvidence) -> Verdict {
-    if !e.planted_caught {
-        return Verdict::Inconclusive {
-            why: "the planted bug (γ = 0) was NOT caught: the property checker is broken, so its passes prove nothing"
-                .into(),
-        };
+    let mut t = Tally::new();
+    match e.counterexamples.iter().find(|c| !c.description.is_empty() && c.scenario.is_some()) {
+        Some(cx) => t.refute(cx.clone()),
+        None => {
+            if let Some(cx) = e.counterexamples.first() {
+                t.doubt(format!("a case decays slower than β but cannot be replayed: {}", cx.description));
+            }
+        }
     }
+    t.doubt_if(!e.planted_caught, || {
+        "the planted bug (γ = 0) was NOT caught: the property checker is broken, so its passes prove nothing".into()
+    });
     if let Some(why) = &e.invariance_broken {
-        return Verdict::Inconclusive {
-            why: format!("frame invariance failed ({why}): the simulated decay rates are not trustworthy evidence"),
-        };
+        t.doubt(format!("frame invariance failed ({why}): the simulated decay rates are not trustworthy evidence"));
     }
-    if let Some(cx) = e.counterexamples.iter().find(|c| !c.description.is_empty() && c.scenario.is_some()) {
-        return Verdict::Refuted { counterexample: cx.clone() };
-    }
-    let mut why = Vec::new();
-    if let Some(cx) = e.counterexamples.first() {
-        why.push(format!("a case decays slower than β but cannot be replayed: {}", cx.description));
-    }
-    if !e.failed.is_empty() {
-        why.push(format!("failed runs: {} of {} ({})", e.failed.len(), e.runs, e.failed.join("; ")));
-    }
-    if e.runs == 0 {
-        why.push("no simulation ran".into());
-    }
-    if why.is_empty() {
-        Verdict::Verified
-    } else {
-        Verdict::Inconclusive { why: why.join("; ") }
-    }
+    t.doubt_if(!e.failed.is_empty(), || {
+        format!("failed runs: {} of {} ({})", e.failed.len(), e.runs, e.failed.join("; "))
+    });
+    t.doubt_if(e.runs == 0, || "no simulation ran".into());
+    t.decide()
 }
 
 /// `", k runs unmeasured"` (and the abort) for a table cell, or nothing when every run was measured.

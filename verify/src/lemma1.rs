@@ -18,7 +18,7 @@
 //! given input the per-cell maximiser of `∫ω²` (the point of the window where `q` is extremal,
 //! i.e. where `y_d` changes sign, as κ suggests), alternated with the top singular vector.
 
-use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use nalgebra::{DMatrix, SymmetricEigen};
 use pfc_models::rng::{seeded, unit_hash};
 use rand::Rng;
@@ -771,28 +771,44 @@ fn setup_parameters(setup: &Lemma1Setup) -> BTreeMap<String, String> {
     .collect()
 }
 
-/// The verdict: refuted if (a) mismatches or any gain exceeds 1 beyond the tolerances.
+/// The verdict, decided once ([`Tally`]): refuted if (a) mismatches or any gain exceeds 1
+/// beyond the tolerances; inconclusive if a mismatch or a gain could not be computed (not
+/// finite); verified otherwise.
 pub fn verdict(setup: &Lemma1Setup, findings: &Lemma1Findings) -> Verdict {
-    let mut parameters = setup_parameters(setup);
-    if findings.integral.worst_relative_error > INTEGRAL_TOLERANCE {
-        parameters.insert("case".into(), findings.integral.worst_case.clone());
+    let mut t = Tally::new();
+    let integral = &findings.integral;
+    if integral.worst_relative_error > INTEGRAL_TOLERANCE {
+        let mut parameters = setup_parameters(setup);
+        parameters.insert("case".into(), integral.worst_case.clone());
         let description = format!(
-            "the integral form and the definition of omega differ by {} max|y_d| at {}",
-            sig(findings.integral.worst_relative_error, 3),
-            findings.integral.worst_case
+            "the integral form and the definition of ω differ by {} max|y_d| at {}",
+            sig(integral.worst_relative_error, 3),
+            integral.worst_case
         );
-        return Verdict::Refuted { counterexample: Counterexample { description, parameters, ..Default::default() } };
+        t.refute(Counterexample { description, parameters, ..Default::default() });
     }
     let top = findings.largest_gain();
     if top.gain > 1.0 + GAIN_TOLERANCE {
+        let mut parameters = setup_parameters(setup);
         parameters.insert("input".into(), top.input.clone());
         parameters.insert("delay".into(), top.delay.clone());
         parameters.insert("gain".into(), sig(top.gain, 12));
-        let description =
-            format!("||omega|| / ||y_d|| = {} > 1 for {} under {}", sig(top.gain, 6), top.input, top.delay);
-        return Verdict::Refuted { counterexample: Counterexample { description, parameters, ..Default::default() } };
+        let description = format!("‖ω‖/‖y_d‖ = {} > 1 for {} under {}", sig(top.gain, 6), top.input, top.delay);
+        t.refute(Counterexample { description, parameters, ..Default::default() });
     }
-    Verdict::Verified
+    t.doubt_if(!integral.worst_relative_error.is_finite(), || {
+        format!("the integral form could not be compared with the definition (error {})", integral.worst_relative_error)
+    });
+    let unmeasured: Vec<String> = findings
+        .samples
+        .iter()
+        .chain(&findings.singular)
+        .filter(|s| !s.gain.is_finite())
+        .map(|s| format!("{} under {}", s.input, s.delay))
+        .chain(findings.search.iter().filter(|g| !g.is_finite()).map(|_| "a round of the alternating search".into()))
+        .collect();
+    t.doubt_if(!unmeasured.is_empty(), || format!("gains that are not finite: {}", unmeasured.join("; ")));
+    t.decide()
 }
 
 fn gains_table(findings: &Lemma1Findings) -> Table {

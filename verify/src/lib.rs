@@ -14,6 +14,7 @@ pub mod fuzz;
 pub mod lemma1;
 pub mod lemma2;
 pub mod paper;
+pub mod roots;
 pub mod scenarios;
 pub mod section6;
 pub mod theorem2;

@@ -3,12 +3,13 @@
 //!
 //! With γ = 0 and one constant delay τ for every pair, (6) gives `ė = −NK e(t − τ)` for every
 //! `e_ji` (α stays constant), whose characteristic equation `s + a e^{−sτ} = 0`, `a = NK`, is
-//! solved here by Newton's method: an independent route to stability (`aτ < π/2`) and decay.
+//! solved by Newton's method ([`crate::roots`]): an independent route to stability (`aτ < π/2`)
+//! and decay.
 
 use crate::paper;
+use crate::roots::{NoRootFound, Quasipolynomial};
 use crate::scenarios;
-use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
-use nalgebra::Complex;
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use pfc_models::metrics::error_norm_sq;
 use pfc_models::scenario::ScenarioFile;
 use pfc_models::sim::Trajectory;
@@ -17,30 +18,9 @@ use pfc_models::summary::{run_scenario, RunSummary, Samples};
 /// β of Section 6 (settling time ≈ 300 s).
 const BETA: f64 = paper::EXAMPLE1_BETA;
 
-/// The rightmost root of `s + a e^{−sτ} = 0`: its real part is the decay rate's negative.
-pub fn rightmost_root(a: f64, tau: f64) -> Complex<f64> {
-    // Below aτ = 1/e the rightmost root is real, in (−1/τ, 0); above, a complex pair whose
-    // imaginary part lies in (0, π/τ). Start Newton in the right region and polish.
-    let f = |s: Complex<f64>| s + (-s * tau).exp() * a;
-    let df = |s: Complex<f64>| Complex::new(1.0, 0.0) - (-s * tau).exp() * (a * tau);
-    let mut s = if a * tau <= (-1.0f64).exp() {
-        Complex::new(-a, 0.0)
-    } else {
-        Complex::new(0.0, a.min(0.99 * std::f64::consts::PI / tau))
-    };
-    for _ in 0..200 {
-        let step = f(s) / df(s);
-        s -= step;
-        if step.norm() < 1e-15 * (1.0 + s.norm()) {
-            break;
-        }
-    }
-    s
-}
-
-/// The decay rate of ‖e‖ for `ė = −a e(t − τ)`: `−Re` of the rightmost root.
-pub fn constant_delay_rate(a: f64, tau: f64) -> f64 {
-    -rightmost_root(a, tau).re
+/// The decay rate of ‖e‖ for `ė = −a e(t − τ)`: `−Re` of the rightmost root of `s + a e^{−sτ}`.
+pub fn constant_delay_rate(a: f64, tau: f64) -> Result<f64, NoRootFound> {
+    Quasipolynomial::uncompensated(a, tau).decay_rate()
 }
 
 /// Example 1's claim about \[9\]: "all three systems become unstable for delays larger than
@@ -74,23 +54,30 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
         rows: vec![],
     };
     let mut counter: Option<(usize, f64, f64, f64, f64)> = None;
+    let mut failed = Vec::new();
     for n in [4usize, 6, 8] {
         let k = 1.01 * beta / n as f64;
         for tau in [150.0, 152.0, 156.0, 158.0] {
             let a = n as f64 * k;
-            let root = constant_delay_rate(a, tau);
-            let sim = simulate_constant(n, k, tau, profile);
+            let root = constant_delay_rate(a, tau).map_err(|e| e.to_string());
+            let sim = simulate_constant(n, k, tau, profile).map_err(|e| e.to_string());
+            for e in [root.as_ref().err(), sim.as_ref().err()].into_iter().flatten() {
+                failed.push(format!("N = {n}, τ = {tau} s: {e}"));
+            }
+            let shown = |r: &Result<f64, String>| r.as_ref().map_or("failed".to_string(), |v| sig(*v, 3));
             table.rows.push(vec![
                 n.to_string(),
                 sig(beta / n as f64, 3),
                 sig(k, 4),
                 format!("{tau}"),
                 sig(a * tau, 4),
-                sig(root, 3),
-                sig(sim, 3),
+                shown(&root),
+                shown(&sim),
             ]);
-            if tau > 150.0 && root > 0.0 && sim > 0.0 && counter.is_none() {
-                counter = Some((n, k, tau, root, sim));
+            if let (true, Ok(root), Ok(sim), None) = (tau > 150.0, &root, &sim, &counter) {
+                if *root > 0.0 && *sim > 0.0 {
+                    counter = Some((n, k, tau, *root, *sim));
+                }
             }
         }
     }
@@ -105,35 +92,31 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
     unstable
         .numbers
         .insert("π/(2β) [s]: longest constant delay with a stable K > β/N".into(), longest_stable_constant_delay);
-    match counter {
-        Some((n, k, tau, root, sim)) => {
-            let file = constant_scenario(n, k, tau, profile);
-            unstable.verdict = Verdict::Refuted {
-                counterexample: Counterexample {
-                    description: format!(
-                        "N = {n}, K = {} (> β/N), one constant delay τ = {tau} s > 150 s for every pair, γ = 0: \
-                         stable (root decay rate {}, simulated {} 1/s); every K ∈ (β/N, π/(2Nτ)) is stable for \
-                         τ < π/(2β) = {} s",
-                        sig(k, 4),
-                        sig(root, 3),
-                        sig(sim, 3),
-                        sig(std::f64::consts::FRAC_PI_2 / beta, 5)
-                    ),
-                    parameters: [("N", n.to_string()), ("K", format!("{k:?}")), ("tau", format!("{tau}"))]
-                        .into_iter()
-                        .map(|(a, b)| (a.to_string(), b))
-                        .collect(),
-                    scenario: Some(file.to_toml()),
-                    replay: None,
-                },
-            };
-            unstable.key_number = format!("stable at τ = {tau} s with K = 1.01 β/N (rate {} 1/s)", sig(root, 2));
+    let refutation = counter.map(|(n, k, tau, root, sim)| {
+        unstable.key_number = format!("stable at τ = {tau} s with K = 1.01 β/N (rate {} 1/s)", sig(root, 2));
+        let file = constant_scenario(n, k, tau, profile);
+        Counterexample {
+            description: format!(
+                "N = {n}, K = {} (> β/N), one constant delay τ = {tau} s > 150 s for every pair, γ = 0: \
+                 stable (root decay rate {}, simulated {} 1/s); every K ∈ (β/N, π/(2Nτ)) is stable for \
+                 τ < π/(2β) = {} s",
+                sig(k, 4),
+                sig(root, 3),
+                sig(sim, 3),
+                sig(std::f64::consts::FRAC_PI_2 / beta, 5)
+            ),
+            parameters: [("N", n.to_string()), ("K", format!("{k:?}")), ("tau", format!("{tau}"))]
+                .into_iter()
+                .map(|(a, b)| (a.to_string(), b))
+                .collect(),
+            scenario: Some(file.to_toml()),
+            replay: None,
         }
-        None => {
-            unstable.verdict = Verdict::Verified;
-            unstable.key_number = "no stable constant-delay case above 150 s".into();
-        }
+    });
+    if refutation.is_none() {
+        unstable.key_number = "no stable constant-delay case above 150 s".into();
     }
+    unstable.verdict = unstable_verdict(refutation, &failed);
     unstable.notes.push(
         "The claim holds in the slightly weaker form 'unstable for delays above π/(2β) ≈ 157 s', or read as \
          'not β-stable', which the next claim checks."
@@ -141,29 +124,58 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
     );
 
     // β-stability: the best decay rate of ė = −a e(t − τ) over a is 1/τ (at aτ = 1/e).
-    let best_rate = |tau: f64| {
+    let best_rate = |tau: f64| -> Result<f64, NoRootFound> {
         let grid = profile.pick(200, 2000);
-        (1..=grid)
-            .map(|g| 3.0 * g as f64 / grid as f64 / tau)
-            .map(|a| constant_delay_rate(a, tau))
-            .fold(f64::NEG_INFINITY, f64::max)
+        let mut best = f64::NEG_INFINITY;
+        for g in 1..=grid {
+            best = best.max(constant_delay_rate(3.0 * g as f64 / grid as f64 / tau, tau)?);
+        }
+        Ok(best)
     };
-    let rates: Vec<(f64, f64)> = [120.0, 150.0, 180.0].iter().map(|t| (*t, best_rate(*t))).collect();
+    let rates: Vec<(f64, Result<f64, NoRootFound>)> =
+        [120.0, 150.0, 180.0].iter().map(|t| (*t, best_rate(*t))).collect();
     for (t, r) in &rates {
-        slow.numbers.insert(format!("best γ = 0 rate over K at constant τ = {t} s [1/s]"), *r);
+        if let Ok(r) = r {
+            slow.numbers.insert(format!("best γ = 0 rate over K at constant τ = {t} s [1/s]"), *r);
+        }
     }
-    let worst = rates.iter().map(|r| r.1).fold(f64::NEG_INFINITY, f64::max);
-    slow.verdict = if worst < beta {
-        Verdict::Verified
-    } else {
-        Verdict::Inconclusive { why: format!("a constant delay reaches rate {worst}") }
-    };
-    slow.key_number = format!("best rate over all K at τ = 120 s is {} < β = {beta}", sig(rates[0].1, 3));
+    slow.verdict = slow_verdict(&rates);
+    let at_120 = rates[0].1.as_ref().map_or_else(|e| e.to_string(), |r| sig(*r, 3));
+    slow.key_number = format!("best rate over all K at τ = 120 s is {at_120} < β = {beta}");
     slow.method = "For any constant delay τ in (120, 180) s (admissible patterns) the best decay rate of ė = −NK e(t − τ) \
                    over all gains is 1/τ, reached at NKτ = 1/e; scanned over NKτ ∈ (0, 3] with the characteristic roots."
         .into();
     slow.tables.push(table);
     vec![unstable, slow]
+}
+
+/// "γ = 0 unstable above 150 s", decided once ([`Tally`]): refuted by a constant delay above
+/// 150 s that both the root and the simulation show stable, whatever else failed; inconclusive
+/// when a root search or a simulation failed; verified otherwise.
+pub fn unstable_verdict(refutation: Option<Counterexample>, failed: &[String]) -> Verdict {
+    let mut t = Tally::new();
+    if let Some(cx) = refutation {
+        t.refute(cx);
+    }
+    t.doubt_if(!failed.is_empty(), || format!("root searches or simulations failed: {}", failed.join("; ")));
+    t.decide()
+}
+
+/// "β = 0.01 unreachable with γ = 0", decided once ([`Tally`]): verified when the best rate
+/// over all gains stays below β at every constant delay tried (an admissible pattern no gain
+/// makes β-stable proves the claim); inconclusive when some gain reaches β at a constant delay
+/// (other patterns might still be slower: no refutation), or a root search failed.
+pub fn slow_verdict(rates: &[(f64, Result<f64, NoRootFound>)]) -> Verdict {
+    let mut t = Tally::new();
+    for (tau, rate) in rates {
+        match rate {
+            Ok(r) if *r < BETA => {}
+            Ok(r) => t.doubt(format!("a constant delay τ = {tau} s reaches rate {r}")),
+            Err(e) => t.doubt(format!("τ = {tau} s: {e}")),
+        }
+    }
+    t.doubt_if(rates.is_empty(), || "no delay was checked".into());
+    t.decide()
 }
 
 fn constant_scenario(n: usize, k: f64, tau: f64, profile: Profile) -> ScenarioFile {
@@ -181,15 +193,20 @@ fn constant_scenario(n: usize, k: f64, tau: f64, profile: Profile) -> ScenarioFi
 }
 
 /// Simulated decay rate of ‖ē‖ for a constant delay (fit of the log of the peaks).
-fn simulate_constant(n: usize, k: f64, tau: f64, profile: Profile) -> f64 {
+fn simulate_constant(n: usize, k: f64, tau: f64, profile: Profile) -> Result<f64, String> {
     let sc = scenarios::build(&constant_scenario(n, k, tau, profile));
-    let (tr, _, _) = run_scenario(&sc).expect("scenario runs");
+    let (tr, _, _) = run_scenario(&sc).map_err(|e| format!("the simulation failed: {e}"))?;
     // oscillating decay: compare the peaks of ‖ē‖ over the second and last quarters
     let e = |k: usize| error_norm_sq(&tr.positions(k), &sc.system.formation).sqrt();
     let q = tr.steps() / 4;
     let peak = |a: usize, b: usize| (a..b).step_by(5).map(e).fold(0.0, f64::max);
     let (p1, p2) = (peak(q, 2 * q), peak(3 * q, 4 * q));
-    -(p2 / p1).ln() / (2.0 * q as f64 * tr.dt())
+    let rate = -(p2 / p1).ln() / (2.0 * q as f64 * tr.dt());
+    if rate.is_finite() {
+        Ok(rate)
+    } else {
+        Err(format!("no finite decay rate from the peaks {p1} and {p2}"))
+    }
 }
 
 /// The shipped Section 6 runs: trajectories, J/J0, ‖v_i‖, α_i, and what the paper says of each.
@@ -303,13 +320,7 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     r.findings = crate::Findings::Section6 { statements_checked: checked, statements_reproduced: met };
     r.numbers.insert("paper statements reproduced".into(), met as f64);
     r.numbers.insert("paper statements checked".into(), checked as f64);
-    r.verdict = if !failed.is_empty() {
-        Verdict::Inconclusive { why: format!("{} of {} runs failed: {}", failed.len(), runs.len(), failed.join("; ")) }
-    } else if met == checked {
-        Verdict::Verified
-    } else {
-        Verdict::Inconclusive { why: format!("{met} of {checked} statements on the runs reproduced; see the table") }
-    };
+    r.verdict = examples_verdict(&failed, runs.len(), met, checked);
     r.key_number = format!("{met} of {checked} statements on the {} runs reproduced", runs.len());
     r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \
                 against the paper's β = 0.01 (settling ≈ 300 s): 'converges' r ≥ β, 'too slow' 0 < r < β, 'unstable' \
@@ -319,6 +330,18 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
                 point."
         .into();
     r
+}
+
+/// Section 6's verdict, decided once ([`Tally`]): inconclusive when a run failed, or when a
+/// statement is not reproduced (the shape, starts and delay samples of the paper are not
+/// given, so a mismatch cannot refute it); verified when every statement is reproduced.
+pub fn examples_verdict(failed: &[String], runs: usize, met: usize, checked: usize) -> Verdict {
+    let mut t = Tally::new();
+    t.doubt_if(!failed.is_empty(), || format!("{} of {runs} runs failed: {}", failed.len(), failed.join("; ")));
+    t.doubt_if(met != checked || checked == 0, || {
+        format!("{met} of {checked} statements on the runs reproduced; see the table")
+    });
+    t.decide()
 }
 
 /// The table of runs and what the paper says of each; returns (statements reproduced, checked).
@@ -455,7 +478,7 @@ fn gamma0_note(runs: &[Run]) -> Option<String> {
              and shape are not given.",
             sig(rate, 3),
             sig(a_tau, 3),
-            sig(constant_delay_rate(12.0 * k, mean), 3)
+            constant_delay_rate(12.0 * k, mean).map_or_else(|e| e.to_string(), |r| sig(r, 3))
         )
     })
 }

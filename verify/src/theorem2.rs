@@ -5,9 +5,9 @@
 use crate::decay::{classify, trial_kinds, DecayTrial, DelayKind, FailedRun, TrialSetup};
 use crate::findings::{CertifiedInterval, Findings};
 use crate::paper;
+use crate::roots::{proven_root, Quasipolynomial};
 use crate::scenarios;
-use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Verdict};
-use pfc_analysis::roots::{ConstantDelayLoop, RootEnclosure};
+use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
 use pfc_analysis::{lmi_settings, max_delay, DesignProblem, DesignReport, SearchOptions};
 use pfc_models::{DelayBounds, Formation};
 
@@ -140,81 +140,27 @@ pub fn failed_runs_note(e: &Evidence) -> Option<String> {
     crate::decay::failed_runs_note(&e.failed, e.runs, " at certified intervals")
 }
 
-/// The verdict the evidence supports: refuted only by a counterexample that replays, verified
-/// only when every case was certified and every simulation gave a rate, inconclusive otherwise.
+/// The verdict, decided once ([`Tally`]): refuted by a counterexample that replays, whatever
+/// failed beside it; verified only when every case was certified and every simulation gave a
+/// rate; inconclusive otherwise.
 pub fn verdict_from(e: &Evidence) -> Verdict {
+    let mut t = Tally::new();
     if let Some(cx) = &e.counterexample {
         if !cx.description.is_empty() && cx.scenario.is_some() {
-            return Verdict::Refuted { counterexample: cx.clone() };
+            t.refute(cx.clone());
+        } else {
+            let error = cx.parameters.get("replay error").map_or("no scenario", String::as_str);
+            t.doubt(format!("a trial decays slower than β but cannot be replayed ({error}): {}", cx.description));
         }
     }
-    let mut why = Vec::new();
-    if let Some(cx) = &e.counterexample {
-        let error = cx.parameters.get("replay error").map_or("no scenario", String::as_str);
-        why.push(format!("a trial decays slower than β but cannot be replayed ({error}): {}", cx.description));
-    }
-    if !e.failed.is_empty() {
-        why.push(format!("failed runs: {} of {} ({})", e.failed.len(), e.runs, e.failed.join("; ")));
-    }
-    if !e.uncertified.is_empty() {
-        why.push(format!(
-            "{} case(s) had no rigorous certificate to test ({})",
-            e.uncertified.len(),
-            e.uncertified.join("; ")
-        ));
-    }
-    if e.runs == 0 && e.uncertified.is_empty() {
-        why.push("no simulation ran".into());
-    }
-    if why.is_empty() {
-        Verdict::Verified
-    } else {
-        Verdict::Inconclusive { why: why.join("; ") }
-    }
-}
-
-/// The slowest decay among characteristic roots of the loop when every delay equals `tau`:
-/// with `a = NK`, each error obeys `ė = −a e − a e(t−τ) + (a/2)(e(t−τ_lo) + e(t−τ_hi))`
-/// (derived from (6) with γ = 1), so `s + a + a e^{−sτ} − (a/2)(e^{−sτ_lo} + e^{−sτ_hi}) = 0`.
-/// Newton's method from a grid of starts; returns `−max Re s` over the roots found, an
-/// independent route to the decay rate of a constant-delay trial.
-pub fn constant_delay_rate(a: f64, tau: f64, lo: f64, hi: f64) -> f64 {
-    rightmost_constant_root(a, tau, lo, hi).map_or(f64::INFINITY, |s| -s.re)
-}
-
-/// The rightmost characteristic root that Newton's method finds from the grid of
-/// [`constant_delay_rate`] (a floating-point estimate: [`proven_root`] encloses it).
-pub fn rightmost_constant_root(a: f64, tau: f64, lo: f64, hi: f64) -> Option<nalgebra::Complex<f64>> {
-    use nalgebra::Complex;
-    let e = |s: Complex<f64>, t: f64| (-s * t).exp();
-    let f = |s: Complex<f64>| s + a + e(s, tau) * a - (e(s, lo) + e(s, hi)) * (a / 2.0);
-    let df =
-        |s: Complex<f64>| Complex::new(1.0, 0.0) - e(s, tau) * (a * tau) + (e(s, lo) * lo + e(s, hi) * hi) * (a / 2.0);
-    let mut best: Option<Complex<f64>> = None;
-    let top = 40.0 * std::f64::consts::PI / lo.max(1.0);
-    for wi in 0..=160 {
-        for si in 0..=4 {
-            let mut s = Complex::new(-0.005 * si as f64 - a * (si == 4) as u8 as f64, top * wi as f64 / 160.0);
-            for _ in 0..100 {
-                let step = f(s) / df(s);
-                s -= step;
-                if !s.re.is_finite() || step.norm() < 1e-14 {
-                    break;
-                }
-            }
-            if s.re.is_finite() && f(s).norm() < 1e-10 && s.re < 1.0 && best.is_none_or(|b| s.re > b.re) {
-                best = Some(Complex::new(s.re, s.im.abs()));
-            }
-        }
-    }
-    best
-}
-
-/// The rightmost root of the loop with every delay equal to `tau`, enclosed in a disc proven
-/// to hold exactly one root (`pfc_analysis::roots`).
-pub fn proven_root(a: f64, tau: f64, lo: f64, hi: f64) -> Option<RootEnclosure> {
-    let guess = rightmost_constant_root(a, tau, lo, hi)?;
-    ConstantDelayLoop { a, tau, lo, hi }.enclose(guess)
+    t.doubt_if(!e.failed.is_empty(), || {
+        format!("failed runs: {} of {} ({})", e.failed.len(), e.runs, e.failed.join("; "))
+    });
+    t.doubt_if(!e.uncertified.is_empty(), || {
+        format!("{} case(s) had no rigorous certificate to test ({})", e.uncertified.len(), e.uncertified.join("; "))
+    });
+    t.doubt_if(e.runs == 0 && e.uncertified.is_empty(), || "no simulation ran".into());
+    t.decide()
 }
 
 fn rate_of(t: &DecayTrial) -> f64 {
@@ -366,10 +312,11 @@ impl Theorem2Run {
         let at_lo = ts
             .iter()
             .find(|t| t.kind == DelayKind::Pattern(pfc_models::DelayPattern::Constant { tau: setup.bounds.lo() }));
-        let root = constant_delay_rate(case.formation.n() as f64 * case.gain, lo, lo, lo + delta);
-        if let Some(t) = at_lo {
+        let root = Quasipolynomial::predictor(case.formation.n() as f64 * case.gain, lo, lo, lo + delta).decay_rate();
+        if let (Some(t), Ok(root)) = (at_lo, &root) {
             self.largest_root_gap = self.largest_root_gap.max((rate_of(t) - root).abs() / root);
         }
+        let root = root.map_or_else(|e| e.to_string(), |r| sig(r, 3));
         self.table.rows.push(vec![
             case.name.into(),
             sig(delta, 4),
@@ -378,7 +325,7 @@ impl Theorem2Run {
             sig(rate_of(worst), 4),
             sig(envelope, 4),
             format!("{}{}", kind_label(&worst.kind), batch.failed_suffix()),
-            format!("{} / {}", at_lo.map_or("—".into(), |t| sig(rate_of(t), 3)), sig(root, 3)),
+            format!("{} / {root}", at_lo.map_or("—".into(), |t| sig(rate_of(t), 3))),
         ]);
         if rate_of(worst) < beta * (1.0 - RATE_SLACK) && self.evidence.counterexample.is_none() {
             self.evidence.counterexample = Some(counterexample(case, setup, worst, delta, mean));

@@ -18,8 +18,9 @@ use crate::findings::{
     CertifiedRate, Computed, CorrectedDesignFinding, CorrectedFindings, CorrectedInterval, Findings,
 };
 use crate::paper;
-use crate::theorem2::{constant_delay_rate, kind_label};
-use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use crate::roots::{NoRootFound, Quasipolynomial};
+use crate::theorem2::kind_label;
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use pfc_analysis::gains::omega_gain;
 use pfc_analysis::{lmi_settings, max_delay, max_rate, synthesize, DelayFrame, DesignProblem, SearchOptions, Theorem};
 use pfc_models::initial::paper_random;
@@ -127,36 +128,43 @@ pub fn certified(
     Ok(r.certificate.map(|c| (r.delta_max, c.tau_lo, c.tau_hi)))
 }
 
-/// `min over τ of the constant-delay decay rate`, τ on an 11-point grid of `[lo, hi]`.
-pub fn slowest_constant_rate(a: f64, lo: f64, hi: f64) -> (f64, f64) {
-    (0..=10)
-        .map(|g| {
-            let tau = lo + (hi - lo) * g as f64 / 10.0;
-            (constant_delay_rate(a, tau, lo, hi), tau)
-        })
-        .fold((f64::INFINITY, lo), |best, x| if x.0 < best.0 { x } else { best })
+/// `min over τ of the constant-delay decay rate` and its τ, τ on an 11-point grid of `[lo, hi]`;
+/// an error if the root search fails at any τ of the grid.
+pub fn slowest_constant_rate(a: f64, lo: f64, hi: f64) -> Result<(f64, f64), NoRootFound> {
+    let mut slowest = (f64::INFINITY, lo);
+    for g in 0..=10 {
+        let tau = lo + (hi - lo) * g as f64 / 10.0;
+        let rate = Quasipolynomial::predictor(a, tau, lo, hi).decay_rate()?;
+        if rate < slowest.0 {
+            slowest = (rate, tau);
+        }
+    }
+    Ok(slowest)
 }
 
 /// The constant-delay ceiling: the largest δ (to 0.5 %) at which every equal constant delay
 /// of the placement's interval keeps the rightmost root ≤ −β; no sound certificate exceeds it.
-/// `None` if already δ → 0 fails.
-pub fn constant_delay_ceiling(a: f64, placement: Placement) -> Option<f64> {
-    let ok = |delta: f64| placement.bounds(delta).is_some_and(|(lo, hi)| slowest_constant_rate(a, lo, hi).0 >= BETA);
+/// `Ok(None)` if already δ → 0 fails; an error if a root search failed on the way.
+pub fn constant_delay_ceiling(a: f64, placement: Placement) -> Result<Option<f64>, NoRootFound> {
+    let ok = |delta: f64| match placement.bounds(delta) {
+        Some((lo, hi)) => slowest_constant_rate(a, lo, hi).map(|(rate, _)| rate >= BETA),
+        None => Ok(false),
+    };
     let start = match placement {
         Placement::FromZero => 1e-3,
         Placement::Mean(t) => 1e-3 * t,
     };
-    if !ok(start) {
-        return None;
+    if !ok(start)? {
+        return Ok(None);
     }
     let cap = placement.cap();
     let (mut lo, mut hi) = (start, start * 2.0);
-    while ok(hi) {
+    while ok(hi)? {
         lo = hi;
         hi *= 2.0;
         if hi >= cap {
-            if ok(cap) {
-                return Some(cap);
+            if ok(cap)? {
+                return Ok(Some(cap));
             }
             hi = cap;
             break;
@@ -164,13 +172,13 @@ pub fn constant_delay_ceiling(a: f64, placement: Placement) -> Option<f64> {
     }
     while hi / lo > 1.005 {
         let mid = (lo * hi).sqrt();
-        if ok(mid) {
+        if ok(mid)? {
             lo = mid;
         } else {
             hi = mid;
         }
     }
-    Some(lo)
+    Ok(Some(lo))
 }
 
 /// How a trial starts.
@@ -252,8 +260,9 @@ pub struct CaseResult {
     pub certified: Computed<(f64, f64, f64)>,
     /// The paper's Theorem 2 on the same placement, for comparison (`None`: nothing certified).
     pub paper: Option<f64>,
-    /// The constant-delay ceiling on δ ([`constant_delay_ceiling`]) (s), `None` if even δ → 0 fails.
-    pub ceiling: Option<f64>,
+    /// The constant-delay ceiling on δ ([`constant_delay_ceiling`]) (s), `Ok(None)` if even
+    /// δ → 0 fails, an error if a root search failed (also in `failures`).
+    pub ceiling: Result<Option<f64>, NoRootFound>,
     /// The slowest constant-delay rate on the certified interval and its τ.
     pub constant: Option<(f64, f64)>,
     /// The trials simulated at δ′_max.
@@ -460,6 +469,9 @@ fn check_case_with(
         trials: Vec::new(),
         failures: Vec::new(),
     };
+    if let Err(e) = &result.ceiling {
+        result.failures.push(format!("the constant-delay ceiling is unknown: {e}"));
+    }
     let search = certified(&case.formation, case.gain, placement, Theorem::Corrected);
     if let Err(e) = &search {
         result.failures.push(format!("δ′ search failed: {e}"));
@@ -470,7 +482,10 @@ fn check_case_with(
         Err(e) => result.failures.push(format!("the paper's δ search failed: {e}")),
     }
     let Some((delta, lo, hi)) = result.certified.value() else { return result };
-    result.constant = Some(slowest_constant_rate(a, lo, hi));
+    match slowest_constant_rate(a, lo, hi) {
+        Ok(c) => result.constant = Some(c),
+        Err(e) => result.failures.push(format!("the slowest constant-delay rate is unknown: {e}")),
+    }
     let bounds = match DelayBounds::with_width(lo, delta) {
         Ok(b) => b,
         Err(e) => {
@@ -489,65 +504,85 @@ fn check_case_with(
     result
 }
 
-/// The verdict from the evidence: refuted by a trial where Assumption 1′ held and J left its
-/// envelope, or by a constant-delay root right of −β inside a certified interval; inconclusive
-/// on any failure, with no certified interval, or when fewer than half the trials satisfy
-/// Assumption 1′; else verified.
-pub fn verdict(results: &[CaseResult]) -> Verdict {
+/// Everything Theorem 2′'s verdict rests on.
+#[derive(Debug, Clone)]
+pub struct CorrectedEvidence {
+    /// Each (case, placement): the certified interval, its constant-delay roots and trials.
+    pub results: Vec<CaseResult>,
+    /// The fuzzer on every certified interval.
+    pub fuzzed: Vec<Fuzzed>,
+    /// Lemma 2′'s ρ bound on the committed Lemma-2 counterexample.
+    pub lemma2: Result<Lemma2Replay, String>,
+    /// The corrected designs.
+    pub designs: Vec<CorrectedDesign>,
+    /// The β certified for each of Section 6's runs.
+    pub coverage: Vec<RunCoverage>,
+}
+
+/// The verdict, decided once from all the evidence ([`Tally`]): refuted by a trial where
+/// Assumption 1′ held and J left its envelope, a constant-delay root right of −β inside a
+/// certified interval, a fuzzed counterexample, or Lemma 2′'s ρ bound failing on the Lemma-2
+/// counterexample, whatever failed beside it; else inconclusive on any failed search,
+/// simulation, fuzz run, design or replay, with no certified interval, or when fewer than half
+/// the trials satisfy Assumption 1′; else verified.
+pub fn verdict(e: &CorrectedEvidence) -> Verdict {
+    let mut t = Tally::new();
+    cases_evidence(&mut t, &e.results);
+    fuzz_evidence(&mut t, &e.fuzzed);
+    lemma2_evidence(&mut t, &e.lemma2);
+    t.doubt_if(e.designs.iter().any(|d| d.design.is_err()), || {
+        "a corrected synthesis failed (see the design table)".into()
+    });
+    t.doubt_if(e.coverage.iter().any(|r| r.beta_max.is_err()), || {
+        "a max-rate search failed (see the Section-6 table)".into()
+    });
+    t.decide()
+}
+
+/// The cases' part of the verdict: refutations by a root or a trial, doubts from failures,
+/// missing trials, Assumption 1′ and the ceiling.
+fn cases_evidence(t: &mut Tally, results: &[CaseResult]) {
     for r in results {
         if let (Some((delta, lo, hi)), Some((rate, tau))) = (r.certified.value(), r.constant) {
             if rate < BETA * (1.0 - ROOT_SLACK) {
-                return Verdict::Refuted {
-                    counterexample: Counterexample {
-                        description: format!(
-                            "{} at {}: δ′_max = {delta:.4} s certified on [{lo:.4}, {hi:.4}] s, yet with every delay constant at τ = {tau:.4} s the loop's rightmost root has real part {:.4e} > −β",
-                            r.case.name, r.placement.label(), -rate
-                        ),
-                        ..Counterexample::default()
-                    },
-                };
-            }
-        }
-        if let Some(t) = r.trials.iter().find(|t| t.refutes()) {
-            return Verdict::Refuted {
-                counterexample: Counterexample {
+                t.refute(Counterexample {
                     description: format!(
-                        "{} at {}: trial {} from the {} (seed {}) has max J(t)e^(2βt)/J(0) = {:.4} > 1 with Assumption 1′ holding (min ratio {:.4}); replay with `cargo test -p pfc-verify --test theorem2_corrected`",
-                        r.case.name, r.placement.label(), kind_label(&t.kind), t.start.label(), t.seed, t.envelope, t.assumption
+                        "{} at {}: δ′_max = {delta:.4} s certified on [{lo:.4}, {hi:.4}] s, yet with every delay constant at τ = {tau:.4} s the loop's rightmost root has real part {:.4e} > −β",
+                        r.case.name, r.placement.label(), -rate
                     ),
                     ..Counterexample::default()
-                },
-            };
+                });
+            }
+        }
+        if let Some(tr) = r.trials.iter().find(|t| t.refutes()) {
+            t.refute(Counterexample {
+                description: format!(
+                    "{} at {}: trial {} from the {} (seed {}) has max J(t)e^(2βt)/J(0) = {:.4} > 1 with Assumption 1′ holding (min ratio {:.4}); replay with `cargo test -p pfc-verify --test theorem2_corrected`",
+                    r.case.name, r.placement.label(), kind_label(&tr.kind), tr.start.label(), tr.seed, tr.envelope, tr.assumption
+                ),
+                ..Counterexample::default()
+            });
         }
     }
     let failures: usize = results.iter().map(|r| r.failures.len()).sum();
-    if failures > 0 {
-        return Verdict::Inconclusive {
-            why: format!("{failures} searches or simulations failed (listed in the section)"),
-        };
-    }
+    t.doubt_if(failures > 0, || format!("{failures} searches or simulations failed (listed in the section)"));
     let trials: Vec<&Trial> = results.iter().flat_map(|r| &r.trials).collect();
-    if trials.is_empty() {
-        return Verdict::Inconclusive { why: "Theorem 2′ certified no interval in any case: nothing to test".into() };
-    }
     let holding = trials.iter().filter(|t| t.assumption_holds()).count();
-    if 2 * holding < trials.len() {
-        return Verdict::Inconclusive {
-            why: format!("Assumption 1′ held along only {holding} of {} trials: too few to confirm", trials.len()),
-        };
+    if trials.is_empty() {
+        t.doubt("Theorem 2′ certified no interval in any case: nothing to test");
+    } else if 2 * holding < trials.len() {
+        t.doubt(format!("Assumption 1′ held along only {holding} of {} trials: too few to confirm", trials.len()));
     }
-    if let Some(r) =
-        results.iter().find(|r| matches!((r.certified.value(), r.ceiling), (Some((d, _, _)), Some(c)) if d > c * 1.005))
-    {
-        return Verdict::Inconclusive {
-            why: format!(
-                "{} at {}: δ′_max exceeds the constant-delay ceiling on the grid",
-                r.case.name,
-                r.placement.label()
-            ),
-        };
+    let above = results
+        .iter()
+        .find(|r| matches!((r.certified.value(), &r.ceiling), (Some((d, _, _)), Ok(Some(c))) if d > c * 1.005));
+    if let Some(r) = above {
+        t.doubt(format!(
+            "{} at {}: δ′_max exceeds the constant-delay ceiling on the grid",
+            r.case.name,
+            r.placement.label()
+        ));
     }
-    Verdict::Verified
 }
 
 /// The β that Theorem 2′ certifies for one of Section 6's runs (`max-rate`).
@@ -633,15 +668,19 @@ pub fn check(profile: Profile) -> ClaimReport {
             results.push(check_case_with(&case, placement, budget, 7, &paper));
         }
     }
-    let coverage = section6_coverage(profile);
-    let designs = corrected_designs(profile);
-    let fuzzed = fuzz_cases(&results, profile.pick(8, 32));
-    let lemma2 = lemma2_counterexample();
-    let mut c = report(profile, &results);
-    add_fuzz(&mut c, &fuzzed);
-    add_lemma2_counterexample(&mut c, &lemma2);
-    add_designs(&mut c, &designs);
-    add_coverage(&mut c, &coverage);
+    let evidence = CorrectedEvidence {
+        coverage: section6_coverage(profile),
+        designs: corrected_designs(profile),
+        fuzzed: fuzz_cases(&results, profile.pick(8, 32)),
+        lemma2: lemma2_counterexample(),
+        results,
+    };
+    let mut c = report(profile, &evidence.results);
+    add_fuzz(&mut c, &evidence.fuzzed);
+    add_lemma2_counterexample(&mut c, &evidence.lemma2);
+    add_designs(&mut c, &evidence.designs);
+    add_coverage(&mut c, &evidence.coverage);
+    c.verdict = verdict(&evidence);
     c
 }
 
@@ -693,23 +732,21 @@ fn add_fuzz(c: &mut ClaimReport, fuzzed: &[Fuzzed]) {
             .to_vec(),
         rows,
     });
-    if let Some((name, o, replay)) = fuzzed.iter().find(|(_, o, _)| o.failed) {
-        c.verdict = Verdict::Refuted {
-            counterexample: Counterexample {
-                description: format!(
-                    "the fuzzer found a case violating Theorem 2′'s conclusion on {name}: {}",
-                    o.message
-                ),
-                scenario: replay.first().map(|(_, toml)| toml.clone()),
-                replay: replay.get(1).cloned(),
-                ..Counterexample::default()
-            },
-        };
-    } else if fuzzed.iter().any(|(_, o, _)| !o.unmeasured.is_empty() || o.aborted.is_some())
-        && c.verdict == Verdict::Verified
-    {
-        c.verdict = Verdict::Inconclusive { why: "fuzz runs could not be measured (see the fuzz table)".into() };
+}
+
+/// The fuzzer's part of the verdict: a failed case refutes; unmeasured or aborted runs are doubts.
+fn fuzz_evidence(t: &mut Tally, fuzzed: &[Fuzzed]) {
+    for (name, o, replay) in fuzzed.iter().filter(|(_, o, _)| o.failed) {
+        t.refute(Counterexample {
+            description: format!("the fuzzer found a case violating Theorem 2′'s conclusion on {name}: {}", o.message),
+            scenario: replay.first().map(|(_, toml)| toml.clone()),
+            replay: replay.get(1).cloned(),
+            ..Counterexample::default()
+        });
     }
+    t.doubt_if(fuzzed.iter().any(|(_, o, _)| !o.unmeasured.is_empty() || o.aborted.is_some()), || {
+        "fuzz runs could not be measured (see the fuzz table)".into()
+    });
 }
 
 /// The Theorem 2′ findings of a report that [`report`] made.
@@ -741,9 +778,6 @@ fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
         header: ["run", "delays [s]", "Theorem 2′"].map(String::from).to_vec(),
         rows,
     });
-    if coverage.iter().any(|r| r.beta_max.is_err()) {
-        c.verdict = Verdict::Inconclusive { why: "a max-rate search failed (see the Section-6 table)".into() };
-    }
 }
 
 fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
@@ -773,9 +807,6 @@ fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
         header: ["N", "β [1/s]", "K′ [1/s]", "δ′_max [s]"].map(String::from).to_vec(),
         rows,
     });
-    if designs.iter().any(|d| d.design.is_err()) {
-        c.verdict = Verdict::Inconclusive { why: "a corrected synthesis failed (see the design table)".into() };
-    }
     c.figures.push(Figure {
         file: "theorem2-corrected-design.svg".into(),
         title: "Corrected design at τ̄ = 150 s, β = 1e-3: K′ [1e-3/s] and δ′_max [s] vs N".into(),
@@ -793,7 +824,6 @@ fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         "Theorem 2′ (corrected)",
         "If Ω′ ≺ 0 (docs/theorem2-corrected.md, (T′7)) for K, β and the delay interval [τ_lo, τ_hi], then every run of (1) + (6) with γ = 1, delays in [τ_lo, τ_hi] and the initial history q(s) = q(0), u(s) = 0 satisfies J(t) ≤ e^(-2βt) J(0) for as long as Assumption 1′ holds (the mean of |v^τ_i| and |v| is at least H, |v| > 0, for every agent).",
     );
-    c.verdict = verdict(results);
     let trials: Vec<&Trial> = results.iter().flat_map(|r| &r.trials).collect();
     let holding: Vec<&&Trial> = trials.iter().filter(|t| t.assumption_holds()).collect();
     let worst_envelope = holding.iter().map(|t| t.envelope).fold(0.0f64, f64::max);
@@ -901,15 +931,19 @@ fn case_table(results: &[CaseResult]) -> Table {
                     Some((d, lo, hi)) => (sig(d, 4), format!("[{}, {}]", sig(lo, 4), sig(hi, 4))),
                     None => ("none".into(), "-".into()),
                 };
-                let ceiling = r.ceiling.map_or("none (even δ → 0 fails)".into(), |c| sig(c, 4));
-                let ratio = match (r.certified.value(), r.ceiling) {
-                    (Some((d, _, _)), Some(c)) => sig(d / c, 3),
+                let ceiling = match &r.ceiling {
+                    Ok(Some(c)) => sig(*c, 4),
+                    Ok(None) => "none (even δ → 0 fails)".into(),
+                    Err(_) => "unknown (root search failed)".into(),
+                };
+                let ratio = match (r.certified.value(), &r.ceiling) {
+                    (Some((d, _, _)), Ok(Some(c))) => sig(d / c, 3),
                     _ => "-".into(),
                 };
                 let rate =
                     r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 4), sig(tau, 4)));
                 let paper = r.paper.map_or("none".into(), |p| {
-                    let above = r.ceiling.is_none_or(|c| p > c);
+                    let above = matches!(r.ceiling, Ok(None)) || matches!(r.ceiling, Ok(Some(c)) if p > c);
                     format!("{}{}", sig(p, 4), if above { " (above the ceiling)" } else { "" })
                 });
                 vec![
@@ -975,7 +1009,7 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
                 .collect()
         };
         series.push((format!("{name}: Theorem 2′ δ′_max"), pts(&|r| Some(r.certified.value().map_or(0.0, |c| c.0)))));
-        series.push((format!("{name}: constant-delay ceiling"), pts(&|r| r.ceiling)));
+        series.push((format!("{name}: constant-delay ceiling"), pts(&|r| r.ceiling.clone().ok().flatten())));
         series.push((format!("{name}: paper's Theorem 2"), pts(&|r| r.paper)));
     }
     Figure {
@@ -989,45 +1023,72 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
     }
 }
 
-/// The committed Lemma-2 counterexample (`counterexamples/lemma2.toml`, its replay CSV) and the
-/// H at which the paper's (20) fails there.
-const LEMMA2_SCENARIO: &str = include_str!("../../counterexamples/lemma2.toml");
-const LEMMA2_REPLAY: &str = include_str!("../../counterexamples/lemma2-adversary.csv");
-const LEMMA2_H: f64 = 73.1241;
+/// The Lemma-2 counterexample as committed under `tests/regressions/lemma2/` (a copy of what
+/// the report wrote when Lemma 2 was refuted; the checker never reads the report's output).
+const LEMMA2_SCENARIO: &str = include_str!("../../tests/regressions/lemma2/lemma2.toml");
+const LEMMA2_REPLAY: &str = include_str!("../../tests/regressions/lemma2/lemma2-adversary.csv");
 
-/// Lemma 2′'s ρ bound on the committed Lemma-2 counterexample: `(min A1′ ratio, max ρ ratio
-/// where A1′ holds at the step)` at the H of that counterexample.
-pub fn lemma2_counterexample() -> Result<(f64, f64), String> {
-    let scenario = pfc_models::scenario::ScenarioFile::parse(LEMMA2_SCENARIO).map_err(|e| e.to_string())?;
-    let run = crate::lemma2::run::rerun(&scenario, Some(LEMMA2_REPLAY)).map_err(|e| e.to_string())?;
-    Ok(assumption_and_rho(&run.trajectory, &run.system, LEMMA2_H))
+/// The H at which the Lemma 2 check tests (20), as it chooses it: this fraction of the smallest
+/// Assumption-1 sum along the run (capped at Σ‖c_ji‖²).
+const LEMMA2_ASSUMPTION1_SAFETY: f64 = 0.95;
+
+/// What Lemma 2′'s ρ bound does on the committed Lemma-2 counterexample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lemma2Replay {
+    /// The H of the replay: [`LEMMA2_ASSUMPTION1_SAFETY`] × the smallest |Σ q_ji' c_ji| along
+    /// the run, capped at Σ‖c_ji‖² (m²).
+    pub h: f64,
+    /// `min_t min_i ½(|v^τ_i| + |v|)/H` along the run.
+    pub min_assumption_ratio: f64,
+    /// The largest ‖ρ_i‖/‖v^τ_i − v‖ at the steps where Assumption 1′ holds.
+    pub rho_ratio: f64,
 }
 
-fn add_lemma2_counterexample(c: &mut ClaimReport, r: &Result<(f64, f64), String>) {
+/// Replays the committed Lemma-2 counterexample and measures Lemma 2′'s ρ bound on it at the
+/// H where (20) fails there.
+pub fn lemma2_counterexample() -> Result<Lemma2Replay, String> {
+    let scenario = pfc_models::scenario::ScenarioFile::parse(LEMMA2_SCENARIO).map_err(|e| e.to_string())?;
+    let run = crate::lemma2::run::rerun(&scenario, Some(LEMMA2_REPLAY)).map_err(|e| e.to_string())?;
+    let f = &run.system.formation;
+    let smallest = (0..run.trajectory.steps())
+        .map(|k| pfc_models::metrics::assumption1_sum(&run.trajectory.positions(k), f).abs())
+        .fold(f64::INFINITY, f64::min);
+    let h = f.assumption1_sum_at_target().min(LEMMA2_ASSUMPTION1_SAFETY * smallest);
+    let (min_assumption_ratio, rho_ratio) = assumption_and_rho(&run.trajectory, &run.system, h);
+    Ok(Lemma2Replay { h, min_assumption_ratio, rho_ratio })
+}
+
+fn add_lemma2_counterexample(c: &mut ClaimReport, r: &Result<Lemma2Replay, String>) {
     match r {
-        Ok((assumption, holding)) => {
-            c.numbers.insert("lemma2_counterexample_min_assumption_ratio".into(), *assumption);
-            c.numbers.insert("lemma2_counterexample_rho_ratio_where_assumption_holds".into(), *holding);
+        Ok(replay) => {
+            c.numbers.insert("lemma2_counterexample_min_assumption_ratio".into(), replay.min_assumption_ratio);
+            c.numbers.insert("lemma2_counterexample_rho_ratio_where_assumption_holds".into(), replay.rho_ratio);
             c.notes.push(format!(
-                "The committed Lemma-2 counterexample (where ‖ρ_i‖/‖ξ_i‖ of (20) reaches 3.0, H = {LEMMA2_H}): Lemma 2′'s ratio ‖ρ_i‖/‖v^τ_i − v‖ is at most {} at the steps where Assumption 1′ holds; the smallest ½(|v^τ_i| + |v|)/H along the run is {}{}.",
-                sig(*holding, 4),
-                sig(*assumption, 3),
-                if *assumption < 1.0 { ", so Assumption 1′ fails on part of that run and the theorem makes no claim there" } else { "" }
+                "The committed Lemma-2 counterexample (where ‖ρ_i‖/‖ξ_i‖ of (20) reaches 3.0, H = {}): Lemma 2′'s ratio ‖ρ_i‖/‖v^τ_i − v‖ is at most {} at the steps where Assumption 1′ holds; the smallest ½(|v^τ_i| + |v|)/H along the run is {}{}.",
+                sig(replay.h, 6),
+                sig(replay.rho_ratio, 4),
+                sig(replay.min_assumption_ratio, 3),
+                if replay.min_assumption_ratio < 1.0 { ", so Assumption 1′ fails on part of that run and the theorem makes no claim there" } else { "" }
             ));
-            if *holding > 1.0 {
-                c.verdict = Verdict::Refuted {
-                    counterexample: Counterexample {
-                        description: format!("Lemma 2′'s ρ bound fails on the committed Lemma-2 counterexample: ratio {holding} > 1 where Assumption 1′ holds"),
-                        scenario: Some(LEMMA2_SCENARIO.into()),
-                        replay: Some(("lemma2-adversary.csv".into(), LEMMA2_REPLAY.into())),
-                        ..Counterexample::default()
-                    },
-                };
-            }
         }
-        Err(e) => {
-            c.notes.push(format!("The committed Lemma-2 counterexample could not be replayed: {e}."));
-            c.verdict = Verdict::Inconclusive { why: format!("the Lemma-2 counterexample could not be replayed: {e}") };
-        }
+        Err(e) => c.notes.push(format!("The committed Lemma-2 counterexample could not be replayed: {e}.")),
+    }
+}
+
+/// Lemma 2′ on the committed Lemma-2 counterexample: refuted if its ρ bound fails where
+/// Assumption 1′ holds, a doubt if the replay failed.
+fn lemma2_evidence(t: &mut Tally, r: &Result<Lemma2Replay, String>) {
+    match r {
+        Ok(replay) if replay.rho_ratio > 1.0 => t.refute(Counterexample {
+            description: format!(
+                "Lemma 2′'s ρ bound fails on the committed Lemma-2 counterexample: ratio {} > 1 where Assumption 1′ holds",
+                replay.rho_ratio
+            ),
+            scenario: Some(LEMMA2_SCENARIO.into()),
+            replay: Some(("lemma2-adversary.csv".into(), LEMMA2_REPLAY.into())),
+            ..Counterexample::default()
+        }),
+        Ok(_) => {}
+        Err(e) => t.doubt(format!("the Lemma-2 counterexample could not be replayed: {e}")),
     }
 }

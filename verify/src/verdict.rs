@@ -54,6 +54,61 @@ impl Verdict {
     }
 }
 
+/// Everything a checker's verdict rests on, gathered before anything is decided: refutations
+/// (each with its counterexample) and doubts (failed solves or runs, missing evidence). The
+/// verdict is decided once, by [`Tally::decide`]: refuted if any refutation was recorded,
+/// whatever failed beside it; else inconclusive if any doubt was; else verified. The order in
+/// which evidence arrives does not matter, so a later failure cannot overwrite a refutation.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Tally {
+    refutations: Vec<Counterexample>,
+    doubts: Vec<String>,
+}
+
+impl Tally {
+    /// An empty tally: it decides *verified*, so a checker must record a doubt when it has
+    /// nothing to go on.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Records a refutation with the counterexample that shows it.
+    pub fn refute(&mut self, counterexample: Counterexample) {
+        self.refutations.push(counterexample);
+    }
+
+    /// Records why the evidence is incomplete (a failed solve or run, too few trials, …).
+    pub fn doubt(&mut self, why: impl Into<String>) {
+        self.doubts.push(why.into());
+    }
+
+    /// Records a doubt when `condition` holds.
+    pub fn doubt_if(&mut self, condition: bool, why: impl FnOnce() -> String) {
+        if condition {
+            self.doubt(why());
+        }
+    }
+
+    /// Records a partial verdict: a refutation, a doubt, or nothing for *verified*.
+    pub fn absorb(&mut self, v: Verdict) {
+        match v {
+            Verdict::Verified => {}
+            Verdict::Refuted { counterexample } => self.refute(counterexample),
+            Verdict::Inconclusive { why } => self.doubt(why),
+        }
+    }
+
+    /// Refuted > inconclusive > verified: the first refutation recorded, else every doubt
+    /// joined, else verified.
+    pub fn decide(self) -> Verdict {
+        match self.refutations.into_iter().next() {
+            Some(counterexample) => Verdict::Refuted { counterexample },
+            None if !self.doubts.is_empty() => Verdict::Inconclusive { why: self.doubts.join("; ") },
+            None => Verdict::Verified,
+        }
+    }
+}
+
 /// A reproducible failure: what was run, with every parameter, and where applicable a scenario
 /// file (TOML) that `pfc simulate --scenario` replays, with its delay table.
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
@@ -169,4 +224,39 @@ pub fn sig(x: f64, digits: usize) -> String {
         return format!("{x}");
     }
     format!("{:.*e}", digits.saturating_sub(1), x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cx(what: &str) -> Counterexample {
+        Counterexample { description: what.into(), ..Counterexample::default() }
+    }
+
+    #[test]
+    fn a_refutation_outranks_every_doubt_in_either_order() {
+        let mut early = Tally::new();
+        early.refute(cx("planted"));
+        early.doubt("a later solve failed");
+        let mut late = Tally::new();
+        late.doubt("an earlier run failed");
+        late.refute(cx("planted"));
+        for t in [early, late] {
+            assert!(
+                matches!(t.decide(), Verdict::Refuted { counterexample } if counterexample.description == "planted")
+            );
+        }
+    }
+
+    #[test]
+    fn doubts_join_and_an_empty_tally_verifies() {
+        let mut t = Tally::new();
+        t.absorb(Verdict::Verified);
+        t.absorb(Verdict::Inconclusive { why: "a".into() });
+        t.doubt_if(true, || "b".into());
+        t.doubt_if(false, || "c".into());
+        assert_eq!(t.decide(), Verdict::Inconclusive { why: "a; b".into() });
+        assert_eq!(Tally::new().decide(), Verdict::Verified);
+    }
 }

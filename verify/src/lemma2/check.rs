@@ -8,7 +8,7 @@ use super::run::{
 };
 use super::signals::{signals, Residuals, Signals};
 use super::{AlphaReading, Lemma2Error, Matrices, Result};
-use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use pfc_models::scenario::{FramesSpec, InitialSpec};
 use std::collections::BTreeMap;
 
@@ -392,6 +392,11 @@ pub fn gain_verdict(findings: &Lemma2Findings) -> Verdict {
     else {
         return Verdict::Inconclusive { why: "no run to measure the gain claim on".into() };
     };
+    if !(current.ratio.is_finite() && mid.ratio.is_finite()) {
+        return Verdict::Inconclusive {
+            why: format!("the gain ratio could not be computed ({} and {})", current.ratio, mid.ratio),
+        };
+    }
     if current.ratio <= 1.0 + GAIN_MARGIN || mid.ratio <= 1.0 + GAIN_MARGIN {
         return Verdict::Verified;
     }
@@ -427,14 +432,14 @@ pub fn gain_verdict(findings: &Lemma2Findings) -> Verdict {
     Verdict::Refuted { counterexample: cx }
 }
 
-/// The overall verdict: the identities, then the ODE, then the gain claim.
+/// The overall verdict, decided once from the three parts ([`Tally`]): a refutation of the
+/// identities, of the ODE or of the gain claim stands whatever failed in another part.
 pub fn verdict(findings: &Lemma2Findings) -> Verdict {
-    for v in [identity_verdict(findings), ode_verdict(findings)] {
-        if v != Verdict::Verified {
-            return v;
-        }
+    let mut t = Tally::new();
+    for part in [identity_verdict(findings), ode_verdict(findings), gain_verdict(findings)] {
+        t.absorb(part);
     }
-    gain_verdict(findings)
+    t.decide()
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -54,19 +54,22 @@ fn corollary1_quick_check_is_verified() {
 }
 
 /// Every K ≤ β/N case of the quick check is proven infeasible twice: by the exact analytic
-/// argument (NK ≤ β decided with one rounding) and by a checked dual bound of the solver.
+/// argument (NK ≤ β decided with one rounding), for every δ, and by a checked dual bound of the
+/// solver at δ = 1 s only; each row says which.
 #[test]
 fn gains_at_or_below_beta_over_n_are_proven_infeasible_in_every_case() {
     let r = check(Profile::Quick);
     let table = r.tables.iter().find(|t| t.caption.starts_with("K ≤ β/N")).expect("the K ≤ β/N table");
+    let column = |name: &str| table.header.iter().position(|h| h.starts_with(name)).expect(name);
+    let (exact, proven, solver) = (column("NK ≤ β"), column("proven"), column("solver"));
     assert_eq!(table.rows.len(), 3);
     for row in &table.rows {
-        println!("{row:?}");
-        assert_eq!(row[3], "true", "NK ≤ β must hold exactly: {row:?}");
+        assert_eq!(row[exact], "true", "NK ≤ β must hold exactly: {row:?}");
+        assert!(row[proven].starts_with("infeasible for every δ"), "{row:?}");
         // the probe at the search's floor δ = 1e-6 s finds no certificate and no proof (D ≈ +1e-9
-        // there) and says so; the solve at δ = 1 s with tolerance 1e-8 is a proof
-        assert!(row[4].starts_with("not proven at δ = 1.00e-6 s"), "{row:?}");
-        assert!(row[4].contains("proven infeasible at δ = 1.00e0 s"), "{row:?}");
+        // there) and says so; the solve at δ = 1 s with tolerance 1e-8 is a proof at that δ
+        assert!(row[solver].starts_with("not proven at δ = 1.00e-6 s"), "{row:?}");
+        assert!(row[solver].contains("proven infeasible at δ = 1.00e0 s"), "{row:?}");
     }
     assert!(pfc_verify::corollary1::gain_at_most_beta_over_n(4, 0.01 / 4.0, 0.01));
     assert!(!pfc_verify::corollary1::gain_at_most_beta_over_n(4, 1.001 * 0.01 / 4.0, 0.01));

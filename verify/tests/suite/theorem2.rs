@@ -1,13 +1,8 @@
 use pfc_models::{DelayBounds, DelayPattern, Formation};
 use pfc_verify::decay::{DelayKind, TrialSetup};
-use pfc_verify::theorem2::{check, constant_delay_rate};
+use pfc_verify::roots::Quasipolynomial;
+use pfc_verify::theorem2::check;
 use pfc_verify::{Profile, Verdict};
-
-#[test]
-fn equal_bounds_leave_only_the_delay_free_root() {
-    let rate = constant_delay_rate(0.02, 150.0, 150.0, 150.0);
-    assert!((rate - 0.02).abs() < 1e-9, "{rate}");
-}
 
 #[test]
 fn characteristic_roots_predict_the_simulated_decay_at_the_lower_bound() {
@@ -22,7 +17,7 @@ fn characteristic_roots_predict_the_simulated_decay_at_the_lower_bound() {
     };
     let (trial, _) = setup.run(&DelayKind::Pattern(DelayPattern::Constant { tau: lo }), 3, false).unwrap();
     let simulated = trial.rate.unwrap();
-    let root = constant_delay_rate(0.02, lo, lo, hi);
+    let root = Quasipolynomial::predictor(0.02, lo, lo, hi).decay_rate().unwrap();
     assert!((simulated - root).abs() < 0.1 * root, "simulated {simulated} vs root {root}");
     assert!(root < 0.01, "this constant pattern decays slower than β = 0.01: {root}");
 }

@@ -32,7 +32,7 @@ fn corrected_delta_max_never_exceeds_the_constant_delay_ceiling() {
         assert!(r.failures.is_empty(), "{:?}", r.failures);
         if let Some((delta, _, _)) = r.certified.value() {
             certified += 1;
-            let ceiling = r.ceiling.expect("a certified case has a ceiling");
+            let ceiling = r.ceiling.clone().unwrap().expect("a certified case has a ceiling");
             assert!(delta <= ceiling * 1.005, "δ′ = {delta} > ceiling {ceiling} ({placement:?}, K = {k})");
             let (rate, tau) = r.constant.unwrap();
             assert!(rate >= 0.01 * (1.0 - 1e-6), "constant delay {tau}: rate {rate} < β");
@@ -51,7 +51,7 @@ fn the_paper_theorem_exceeds_the_constant_delay_ceiling_where_theorem_2_prime_ce
         .with_theorem(pfc_analysis::Theorem::Paper, Some(pfc_analysis::DelayFrame::TauMean(150.0)))
         .unwrap();
     let paper = pfc_analysis::max_delay(&problem, 5e-3, &pfc_analysis::SearchOptions::default(), &mut |_| {}).unwrap();
-    let ceiling = constant_delay_ceiling(4.0 * 5e-3, Placement::Mean(150.0)).unwrap();
+    let ceiling = constant_delay_ceiling(4.0 * 5e-3, Placement::Mean(150.0)).unwrap().unwrap();
     assert!(paper.delta_max > ceiling, "paper {} vs ceiling {ceiling}", paper.delta_max);
     let corrected = check_case(&Case { name: "N=4", formation: f, gain: 5e-3, dt: 0.05 }, Placement::Mean(150.0), 0, 1);
     assert!(corrected.certified.value().is_none_or(|(d, _, _)| d <= ceiling));
@@ -61,8 +61,9 @@ fn the_paper_theorem_exceeds_the_constant_delay_ceiling_where_theorem_2_prime_ce
 /// Assumption 1′ holds on it.
 #[test]
 fn lemma2_prime_bound_holds_on_the_committed_lemma2_counterexample() {
-    let (assumption, ratio) = pfc_verify::theorem2_corrected::lemma2_counterexample().unwrap();
-    assert!(ratio <= 1.0, "ratio {ratio}");
-    assert!(assumption.is_finite());
-    eprintln!("lemma2 counterexample: min A1' ratio {assumption}, max rho ratio {ratio}");
+    let replay = pfc_verify::theorem2_corrected::lemma2_counterexample().unwrap();
+    assert!(replay.rho_ratio <= 1.0, "{replay:?}");
+    assert!(replay.min_assumption_ratio.is_finite(), "{replay:?}");
+    // the H of the Lemma 2 refutation (0.95 × its Assumption-1 minimum 76.9728 m²), computed
+    assert!((replay.h - 73.1241).abs() < 1e-3, "{replay:?}");
 }

@@ -140,9 +140,6 @@ fn fuzz_complete_evidence_without_a_counterexample_is_verified() {
 fn fuzz_verdict_is_inconclusive_when_the_planted_bug_is_not_caught() {
     let e = fuzz::FuzzEvidence { planted_caught: false, ..complete_fuzz() };
     assert_inconclusive(&fuzz::verdict_from(&e), "planted bug");
-    // Even a replayable counterexample is not trusted from a checker that misses planted bugs.
-    let e = fuzz::FuzzEvidence { planted_caught: false, counterexamples: vec![replayable("slow")], ..complete_fuzz() };
-    assert_inconclusive(&fuzz::verdict_from(&e), "NOT caught");
 }
 
 #[test]
@@ -279,4 +276,253 @@ fn lemma2_ode_verdict_is_inconclusive_when_an_integration_fails() {
         })
         .collect();
     assert_inconclusive(&ode_verdict(&Lemma2Findings { runs: vec![], ode }), "no observed order");
+}
+
+// ---------------------------------------------------------------------------------------------
+// One mutation test per checker: a planted refutation, then a planted failure, must stay
+// refuted (the verdict is decided once from all evidence: refuted > inconclusive > verified).
+// Checkers that cannot refute their claim show that a planted failure is never verified.
+
+fn planted() -> Counterexample {
+    replayable("planted refutation")
+}
+
+fn assert_planted_refutation_stands(v: &Verdict) {
+    match v {
+        Verdict::Refuted { .. } => {}
+        other => panic!("a later failure overwrote the planted refutation: {other:?}"),
+    }
+}
+
+#[test]
+fn theorem2_corrected_refutation_survives_a_later_failed_design_coverage_fuzz_and_replay() {
+    use pfc_verify::theorem2_corrected::{
+        verdict, CaseResult, CorrectedDesign, CorrectedEvidence, Placement, RunCoverage, Start, Trial,
+    };
+    let case =
+        theorem2::Case { name: "circle N=4", formation: Formation::circle(4, 6.0).unwrap(), gain: 5e-3, dt: 0.05 };
+    let trial = |envelope| Trial {
+        kind: kind(),
+        start: Start::NearFormation,
+        seed: 1,
+        envelope,
+        rate: Some(0.02),
+        assumption: 1.5,
+        rho_ratio: 0.5,
+        diverged: false,
+    };
+    let result = CaseResult {
+        case,
+        placement: Placement::FromZero,
+        certified: pfc_verify::findings::Computed::Certified((10.0, 0.0, 10.0)),
+        paper: None,
+        ceiling: Ok(Some(20.0)),
+        constant: Some((0.02, 0.0)),
+        trials: vec![trial(1.0), trial(1.5)],
+        failures: vec![],
+    };
+    let evidence = CorrectedEvidence {
+        results: vec![result],
+        fuzzed: vec![],
+        lemma2: Err("replay failed".into()),
+        designs: vec![CorrectedDesign { n: 4, beta: 0.01, design: Err("solver failed".into()) }],
+        coverage: vec![RunCoverage {
+            run: "Example 1".into(),
+            n: 4,
+            gain: 5e-3,
+            interval: (120.0, 180.0),
+            beta_max: Err("solver failed".into()),
+        }],
+    };
+    assert_planted_refutation_stands(&verdict(&evidence));
+    let mut clean = evidence.clone();
+    clean.results[0].trials.pop();
+    assert_inconclusive(&verdict(&clean), "corrected synthesis failed");
+}
+
+#[test]
+fn lemma1_refutation_survives_a_gain_that_could_not_be_computed() {
+    use pfc_verify::lemma1::{verdict, GainSample, IntegralFormCheck, Lemma1Findings, Lemma1Setup};
+    let sample = |gain| GainSample { input: "step".into(), delay: "square".into(), gain };
+    let findings = Lemma1Findings {
+        integral: IntegralFormCheck { worst_relative_error: 1e-12, worst_case: String::new(), samples: 1 },
+        samples: vec![sample(1.5), sample(f64::NAN)],
+        singular: vec![],
+        search: vec![0.9],
+        gaps: vec![],
+    };
+    let setup = Lemma1Setup::for_profile(Profile::Quick);
+    assert_planted_refutation_stands(&verdict(&setup, &findings));
+    let failed = Lemma1Findings { samples: vec![sample(0.5), sample(f64::NAN)], ..findings };
+    assert_inconclusive(&verdict(&setup, &failed), "not finite");
+}
+
+#[test]
+fn lemma2_gain_refutation_survives_a_failed_ode_comparison() {
+    use pfc_verify::lemma2::check::{verdict, Lemma2Findings, RunFindings};
+    use pfc_verify::lemma2::gain::{AgentSums, GainStudy};
+    use pfc_verify::lemma2::ode::OdeComparison;
+    use pfc_verify::lemma2::run::{run_scenario, RunSpec};
+    use pfc_verify::lemma2::signals::Residuals;
+    use pfc_verify::lemma2::AlphaReading;
+    let spec = RunSpec {
+        n: 3,
+        radius: 6.0,
+        gain: 5e-3,
+        tau_lo: 1.0,
+        tau_hi: 2.0,
+        seed: 1,
+        dwell: 1.0,
+        duration: 4.0,
+        dt: 0.5,
+    };
+    let run = run_scenario(&spec.scenario()).unwrap();
+    // ‖ρ‖² = 9 against ‖ξ‖² = 1 for every agent: ratio 3 at an admissible H.
+    let sums = AgentSums { rho: 9.0, xi_gram: [[1.0, 0.0], [0.0, 1.0]], pointwise_violations: 1 };
+    let study = |reading| GainStudy {
+        reading,
+        h: 10.0,
+        agents: vec![sums; 3],
+        frames: vec![0.0; 3],
+        steps: 1,
+        alignment: vec![(100.0, 0.0)],
+    };
+    let residuals = Residuals { artstein: 0.0, control: 0.0, model: 0.0, xi: 0.0, alpha_record: 0.0 };
+    let found = RunFindings {
+        label: "planted".into(),
+        run,
+        h: 10.0,
+        residuals: AlphaReading::BOTH.iter().map(|r| (*r, residuals)).collect(),
+        gains: AlphaReading::BOTH.iter().map(|r| study(*r)).collect(),
+    };
+    let ode = AlphaReading::BOTH
+        .iter()
+        .flat_map(|r| {
+            [(0.04, 1e-3), (0.02, f64::NAN)].map(|(dt, deviation)| OdeComparison { reading: *r, dt, deviation })
+        })
+        .collect();
+    assert_planted_refutation_stands(&verdict(&Lemma2Findings { runs: vec![found], ode }));
+}
+
+#[test]
+fn theorem2_refutation_survives_failed_runs_and_an_uncertified_case() {
+    let e = theorem2::Evidence {
+        uncertified: vec!["twelve: the δ_max search failed".into()],
+        runs: 6,
+        failed: vec!["a run diverged".into()],
+        counterexample: Some(planted()),
+    };
+    assert_planted_refutation_stands(&theorem2::verdict_from(&e));
+}
+
+#[test]
+fn corollary1_certificate_below_beta_over_n_survives_failed_searches() {
+    use pfc_verify::corollary1::{verdict, BelowEvidence, BelowRow, Corollary1Evidence, GridRow, ProofRow};
+    let below = |contradicted| BelowRow {
+        formation: "circle N=4".into(),
+        factor: 1.0,
+        k: 2.5e-3,
+        n: 4,
+        solver: BelowEvidence { contradicted, dual_proven: true, solve_failed: false, label: "planted".into() },
+    };
+    let e = Corollary1Evidence {
+        proofs: vec![ProofRow {
+            formation: "circle N=4".into(),
+            factor: 1.01,
+            mu: 1.0,
+            w1: 1.0,
+            at_zero: false,
+            star: 0.0,
+        }],
+        grid: vec![GridRow {
+            formation: "circle N=4".into(),
+            factor: 2.0,
+            k: 5e-3,
+            search: Err("solver failed".into()),
+        }],
+        below: vec![below(true)],
+    };
+    assert_planted_refutation_stands(&verdict(&e));
+    let failed = Corollary1Evidence { below: vec![below(false)], ..e };
+    assert_inconclusive(&verdict(&failed), "solver failed");
+}
+
+#[test]
+fn fuzz_replayable_counterexample_survives_a_missed_planted_bug_and_failed_runs() {
+    let e = fuzz::FuzzEvidence {
+        planted_caught: false,
+        invariance_broken: Some("gap 1e-2".into()),
+        counterexamples: vec![planted()],
+        failed: vec!["seed 3: no finite decay rate".into()],
+        runs: 60,
+    };
+    assert_planted_refutation_stands(&fuzz::verdict_from(&e));
+}
+
+#[test]
+fn designs_cannot_be_refuted_and_a_failed_synthesis_is_never_verified() {
+    assert_eq!(design::gains_verdict(&[], 5, 0.04), Verdict::Verified);
+    assert_inconclusive(&design::gains_verdict(&["N = 6: solver failed".into()], 5, 0.04), "synthesis failed");
+    assert_inconclusive(&design::gains_verdict(&[], 0, 0.0), "no design");
+    assert_inconclusive(&design::gains_verdict(&[], 5, f64::NAN), "differs");
+}
+
+#[test]
+fn algorithms_refutation_survives_a_failed_synthesis() {
+    let refute = || Verdict::Refuted { counterexample: planted() };
+    let failures = vec!["Algorithm 2 (printed): solver failed".to_string()];
+    assert_planted_refutation_stands(&design::algorithms_verdict(99.0, 124.7, &failures, refute));
+}
+
+#[test]
+fn figures_refutation_survives_a_failed_search_and_an_untested_trend() {
+    let checks = [("same K at H/2", Some(false)), ("δ_max decreasing in β", None)];
+    let failures = vec!["Fig. 3, N = 6: solver failed".to_string()];
+    assert_planted_refutation_stands(&design::figures_verdict(&checks, &failures, None, 0.0));
+}
+
+#[test]
+fn cperp_refutation_survives_a_failed_closed_loop_run() {
+    use pfc_verify::conventions::perp_verdict;
+    let failed = vec!["the closed-loop run with the printed sign failed".to_string()];
+    assert_planted_refutation_stands(&perp_verdict(3.1, 1e-9, planted(), &failed));
+    assert_inconclusive(&perp_verdict(1e-9, 1e-9, planted(), &failed), "printed sign failed");
+    assert_eq!(perp_verdict(1e-9, 1e-9, planted(), &[]), Verdict::Verified);
+}
+
+#[test]
+fn assumption1_refutation_survives_a_failed_run() {
+    use pfc_verify::conventions::assumption1_verdict;
+    let failed = vec!["example1-n6-gamma1: diverged".to_string()];
+    assert_planted_refutation_stands(&assumption1_verdict(0.04, planted(), &failed));
+    assert_inconclusive(&assumption1_verdict(f64::INFINITY, planted(), &failed), "no run was measured");
+}
+
+#[test]
+fn gamma0_unstable_refutation_survives_a_failed_root_search() {
+    use pfc_verify::section6::unstable_verdict;
+    let failed = vec!["N = 8, τ = 158 s: Newton's method found no root".to_string()];
+    assert_planted_refutation_stands(&unstable_verdict(Some(planted()), &failed));
+    assert_inconclusive(&unstable_verdict(None, &failed), "no root");
+}
+
+#[test]
+fn gamma0_slow_cannot_be_refuted_and_a_failed_root_search_is_never_verified() {
+    use pfc_verify::roots::NoRootFound;
+    use pfc_verify::section6::slow_verdict;
+    let missing = Err(NoRootFound { loop_: "s + a e^(−sτ)".into() });
+    assert_inconclusive(&slow_verdict(&[(120.0, Ok(8e-3)), (150.0, missing)]), "no characteristic root");
+    assert_inconclusive(&slow_verdict(&[(120.0, Ok(0.02))]), "reaches rate");
+    assert_eq!(slow_verdict(&[(120.0, Ok(8e-3))]), Verdict::Verified);
+}
+
+#[test]
+fn section6_cannot_be_refuted_and_a_failed_run_is_never_verified() {
+    use pfc_verify::section6::examples_verdict;
+    assert_inconclusive(
+        &examples_verdict(&["example2-k10e-3-gamma0: diverged".into()], 12, 14, 14),
+        "1 of 12 runs failed",
+    );
+    assert_inconclusive(&examples_verdict(&[], 12, 12, 14), "12 of 14");
+    assert_eq!(examples_verdict(&[], 12, 14, 14), Verdict::Verified);
 }
