@@ -68,11 +68,6 @@ pub fn emit(text: &str) -> io::Result<()> {
     out.flush()
 }
 
-/// [`emit`] with a newline.
-pub fn emit_line(text: &str) -> io::Result<()> {
-    emit(&format!("{text}\n"))
-}
-
 /// Best effort on standard error: a failure to write there cannot be reported anywhere.
 pub fn warn(text: &str) {
     let mut err = io::stderr().lock();
@@ -214,6 +209,22 @@ fn check_writable(dir: &Path) -> io::Result<()> {
         if unsafe { libc::access(path.as_ptr(), libc::W_OK | libc::X_OK) } != 0 {
             let e = io::Error::last_os_error();
             return Err(io::Error::new(e.kind(), format!("{} cannot be written by you: {e}", dir.display())));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses to replace a file made read-only (no write permission for anyone): the user said
+/// not to change it.
+fn check_not_read_only(path: &Path, meta: &fs::Metadata) -> io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        if meta.permissions().mode() & 0o222 == 0 {
+            return Err(io::Error::new(
+                io::ErrorKind::PermissionDenied,
+                format!("{} is read-only; make it writable (chmod u+w) or choose another path", path.display()),
+            ));
         }
     }
     Ok(())
@@ -388,6 +399,8 @@ impl Drop for Staging {
     fn drop(&mut self) {
         let mut folders = active();
         remove_leftover(&self.path);
+        // a staging folder that failed before its marker was written is still empty
+        let _ = fs::remove_dir(&self.path);
         folders.retain(|p| p != &self.path);
     }
 }
@@ -583,8 +596,11 @@ fn folder_manifest(dir: &Path, command: &str, prune: &[&str], names: &[String]) 
         ))
     };
     for name in names {
-        if fs::symlink_metadata(dir.join(name)).is_ok() && !owned(name) {
-            return Err(foreign(name, "would overwrite"));
+        if let Ok(meta) = fs::symlink_metadata(dir.join(name)) {
+            if !owned(name) {
+                return Err(foreign(name, "would overwrite"));
+            }
+            check_not_read_only(&dir.join(name), &meta)?;
         }
     }
     for sub in prune {
@@ -774,6 +790,7 @@ fn checked_file(
                 target.display()
             )));
         }
+        check_not_read_only(&target, meta)?;
     }
     Ok((target, existing))
 }

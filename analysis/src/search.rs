@@ -11,6 +11,7 @@ use crate::certificate::Certificate;
 use crate::check::Check;
 use crate::error::{AnalysisError, Result};
 use crate::sdp::{DualBound, DualBoundFailure};
+use pfc_models::error::num;
 use serde::{Deserialize, Serialize};
 
 /// The verdict of one LMI solve at (K, δ): what was proven, and the solver's numbers.
@@ -285,12 +286,18 @@ impl PrintedParameters {
         ];
         for (what, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(AnalysisError::SearchParameter { what, why: format!("must be finite and > 0, got {v}") });
+                return Err(AnalysisError::SearchParameter {
+                    what,
+                    why: format!("must be finite and > 0, got {}", num(v)),
+                });
             }
         }
         for (what, v) in [("gamma_k", self.gamma_k), ("gamma_delta", self.gamma_delta)] {
             if !(v > 0.0 && v < 1.0) {
-                return Err(AnalysisError::SearchParameter { what, why: format!("must lie in (0, 1), got {v}") });
+                return Err(AnalysisError::SearchParameter {
+                    what,
+                    why: format!("must lie in (0, 1), got {}", num(v)),
+                });
             }
         }
         for (what, v) in [("p_max_delay", self.p_max_delay), ("p_max_gain", self.p_max_gain)] {
@@ -331,13 +338,16 @@ impl FastParameters {
     pub fn validate(&self) -> Result<()> {
         for (what, v) in [("delta_tolerance", self.delta_tolerance), ("k_tolerance", self.k_tolerance)] {
             if !(v > 0.0 && v < 1.0) {
-                return Err(AnalysisError::SearchParameter { what, why: format!("must lie in (0, 1), got {v}") });
+                return Err(AnalysisError::SearchParameter {
+                    what,
+                    why: format!("must lie in (0, 1), got {}", num(v)),
+                });
             }
         }
         if !(self.delta_floor.is_finite() && self.delta_floor > 0.0) {
             return Err(AnalysisError::SearchParameter {
                 what: "delta_floor",
-                why: format!("must be finite and > 0, got {}", self.delta_floor),
+                why: format!("must be finite and > 0, got {}", num(self.delta_floor)),
             });
         }
         if self.max_solves < 2 {
@@ -733,7 +743,7 @@ pub fn max_delay_fast(session: &mut Session, k: f64, guess: DelayGuess, par: &Fa
     if !(guess.delta.is_finite() && guess.delta > 0.0) {
         return Err(AnalysisError::SearchParameter {
             what: "guess",
-            why: format!("must be finite and > 0, got {}", guess.delta),
+            why: format!("must be finite and > 0, got {}", num(guess.delta)),
         });
     }
     let start = session.solves;
@@ -788,7 +798,8 @@ pub fn algorithm2_fast(session: &mut Session, n: usize, beta: f64, par: &FastPar
         return Err(AnalysisError::SearchParameter {
             what: "beta",
             why: format!(
-                "the gain search needs beta > 0, got {beta}: at beta = 0, delta_max(K) is proportional to 1/K and has no maximum"
+                "the gain search needs beta > 0, got {}: at beta = 0, delta_max(K) is proportional to 1/K and has no maximum",
+                num(beta)
             ),
         });
     }

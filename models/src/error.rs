@@ -89,7 +89,7 @@ pub enum ModelError {
     Limit(String),
     /// Coordinates so large that the cost J of N agents would overflow
     /// ([`crate::formation::max_coordinate`]).
-    #[error("{what} reach {} m, beyond {} m: the cost J of N = {n} agents sums N^3 squared distances and would overflow (J overflowing is not divergence); express the positions in a larger unit (km instead of m) or make them smaller", num(*.value), crate::error::approx(*.limit))]
+    #[error("{what} = {} m exceeds {} m, the largest coordinate for which the cost J of N = {n} agents (a sum of N^3 squared distances) stays finite with a factor 1e6 to spare, so J would overflow (which is not divergence); express the positions in a larger unit (km instead of m) or make them smaller", num(*.value), crate::error::approx(*.limit))]
     OutOfScale {
         /// What reaches that far (e.g. "the initial positions").
         what: String,

@@ -41,7 +41,7 @@ impl Formation {
             finite(&format!("x of formation point {}", i + 1), p.x)?;
             finite(&format!("y of formation point {}", i + 1), p.y)?;
         }
-        check_scale("the formation points", points.len(), largest_coordinate(&points))?;
+        check_scale("the largest |x| or |y| of the formation points", points.len(), largest_coordinate(&points))?;
         // coincident points are neighbours once sorted: O(N log N), not O(N²); `+ 0.0` makes
         // −0 and +0 (equal points) one key
         let key = |k: usize| (points[k].x + 0.0, points[k].y + 0.0);

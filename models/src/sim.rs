@@ -57,7 +57,11 @@ impl System {
             finite(&format!("initial x of agent {}", i + 1), q.x)?;
             finite(&format!("initial y of agent {}", i + 1), q.y)?;
         }
-        crate::formation::check_scale("the initial positions", n, crate::formation::largest_coordinate(&self.initial))?;
+        crate::formation::check_scale(
+            "the largest |x| or |y| of the initial positions",
+            n,
+            crate::formation::largest_coordinate(&self.initial),
+        )?;
         if let InitialHistory::ConstantVelocity(v) = &self.history {
             if v.len() != n {
                 return Err(ModelError::WrongLength { what: "history velocities".into(), expected: n, got: v.len() });
@@ -72,7 +76,7 @@ impl System {
                 .zip(v)
                 .map(|(q, vi)| q.abs().max() + vi.abs().max() * self.controller.bounds().hi());
             crate::formation::check_scale(
-                "the initial history (q(0) + s v, s >= -tau_hi)",
+                "the largest |x| or |y| of the initial history q(0) + s v, s >= -tau_hi",
                 n,
                 reach.fold(0.0, f64::max),
             )?;

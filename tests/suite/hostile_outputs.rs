@@ -224,6 +224,11 @@ fn certificate_out_never_overwrites_a_file_that_is_not_a_certificate() {
     assert_ne!(std::fs::read_to_string(&cert).unwrap(), first);
     assert_eq!(std::fs::metadata(&cert).unwrap().mode() & 0o777, 0o640, "its mode is kept");
     assert!(hidden(&dir).is_empty(), "{:?}", hidden(&dir));
+    // a certificate made read-only is not replaced
+    std::fs::set_permissions(&cert, std::fs::Permissions::from_mode(0o444)).unwrap();
+    let kept = std::fs::read_to_string(&cert).unwrap();
+    refused(&design(&cert, "5e-3"), "read-only", "a read-only certificate");
+    assert_eq!(std::fs::read_to_string(&cert).unwrap(), kept);
 }
 
 #[test]
