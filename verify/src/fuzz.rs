@@ -5,7 +5,8 @@
 //! search to compare with random sampling at equal simulation budget.
 
 use crate::decay::{measure, DecayTrial, DelayKind, TrialSetup};
-use crate::verdict::{Counterexample, Verdict};
+use crate::verdict::{Counterexample, Tally, Verdict};
+use pfc_models::error::num;
 use pfc_models::{
     simulate, DelayBounds, DelayPattern, Formation, PatternSchedule, ReplayTable, SimOptions, Trajectory, Vec2,
 };
@@ -248,32 +249,37 @@ impl Certified {
     pub fn validate(&self, s: &FuzzSettings) -> Result<(), String> {
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if !(self.beta.is_finite() && self.beta >= 0.0) {
-            return Err(format!("β must be a finite number ≥ 0, got {}", self.beta));
+            return Err(format!("β must be a finite number ≥ 0, got {}", num(self.beta)));
         }
         if !positive(self.gain) {
-            return Err(format!("the gain K must be a finite number > 0, got {}", self.gain));
+            return Err(format!("the gain K must be a finite number > 0, got {}", num(self.gain)));
         }
         if !(self.delta.is_finite() && self.delta >= 0.0) {
-            return Err(format!("δ must be a finite number ≥ 0, got {}", self.delta));
+            return Err(format!("δ must be a finite number ≥ 0, got {}", num(self.delta)));
         }
         if !(self.widen.is_finite() && self.widen >= 1.0) {
-            return Err(format!("--widen must be a finite number ≥ 1, got {}", self.widen));
+            return Err(format!("--widen must be a finite number ≥ 1, got {}", num(self.widen)));
         }
         if !(0.0..=1.0).contains(&self.gamma) {
-            return Err(format!("γ must lie in [0, 1], got {}", self.gamma));
+            return Err(format!("γ must lie in [0, 1], got {}", num(self.gamma)));
         }
         if s.budget == 0 || !positive(s.dt) || !positive(s.duration) {
-            return Err(format!("need a budget ≥ 1 and dt, duration > 0, got {}, {}, {}", s.budget, s.dt, s.duration));
+            return Err(format!(
+                "need a budget ≥ 1 and dt, duration > 0, got {}, {}, {}",
+                s.budget,
+                num(s.dt),
+                num(s.duration)
+            ));
         }
         let longest = run_duration(s, TAU_LO_MAX + self.widen * self.delta);
         if longest / s.dt > MAX_STEPS {
             return Err(format!(
                 "a run of {longest:.3e} s at dt = {} s takes more than {MAX_STEPS:.0} steps: raise dt or lower δ / --widen",
-                s.dt
+                num(s.dt)
             ));
         }
         if s.duration / s.dt < 8.0 {
-            return Err(format!("dt = {} s leaves fewer than 8 steps in {} s: lower dt", s.dt, s.duration));
+            return Err(format!("dt = {} s leaves fewer than 8 steps in {} s: lower dt", num(s.dt), num(s.duration)));
         }
         Ok(())
     }
@@ -588,39 +594,31 @@ pub fn failed_runs_note(e: &FuzzEvidence) -> Option<String> {
     crate::decay::failed_runs_note(&e.failed, e.runs as usize, "")
 }
 
-/// The verdict the evidence supports: a checker that misses the planted bug, or a simulator
-/// that is not frame-invariant, gives no verdict; a counterexample refutes only if it replays;
-/// any failed run leaves the claim inconclusive; verified only when all evidence is complete.
+/// The verdict, decided once ([`Tally`]): a replayable counterexample refutes whatever else
+/// happened; a checker that misses the planted bug, a simulator that is not frame-invariant, a
+/// counterexample that does not replay, a failed run or an empty search leave the claim
+/// inconclusive; verified only when all evidence is complete.
 pub fn verdict_from(e: &FuzzEvidence) -> Verdict {
-    if !e.planted_caught {
-        return Verdict::Inconclusive {
-            why: "the planted bug (γ = 0) was NOT caught: the property checker is broken, so its passes prove nothing"
-                .into(),
-        };
+    let mut t = Tally::new();
+    match e.counterexamples.iter().find(|c| !c.description.is_empty() && c.scenario.is_some()) {
+        Some(cx) => t.refute(cx.clone()),
+        None => {
+            if let Some(cx) = e.counterexamples.first() {
+                t.doubt(format!("a case decays slower than β but cannot be replayed: {}", cx.description));
+            }
+        }
     }
+    t.doubt_if(!e.planted_caught, || {
+        "the planted bug (γ = 0) was NOT caught: the property checker is broken, so its passes prove nothing".into()
+    });
     if let Some(why) = &e.invariance_broken {
-        return Verdict::Inconclusive {
-            why: format!("frame invariance failed ({why}): the simulated decay rates are not trustworthy evidence"),
-        };
+        t.doubt(format!("frame invariance failed ({why}): the simulated decay rates are not trustworthy evidence"));
     }
-    if let Some(cx) = e.counterexamples.iter().find(|c| !c.description.is_empty() && c.scenario.is_some()) {
-        return Verdict::Refuted { counterexample: cx.clone() };
-    }
-    let mut why = Vec::new();
-    if let Some(cx) = e.counterexamples.first() {
-        why.push(format!("a case decays slower than β but cannot be replayed: {}", cx.description));
-    }
-    if !e.failed.is_empty() {
-        why.push(format!("failed runs: {} of {} ({})", e.failed.len(), e.runs, e.failed.join("; ")));
-    }
-    if e.runs == 0 {
-        why.push("no simulation ran".into());
-    }
-    if why.is_empty() {
-        Verdict::Verified
-    } else {
-        Verdict::Inconclusive { why: why.join("; ") }
-    }
+    t.doubt_if(!e.failed.is_empty(), || {
+        format!("failed runs: {} of {} ({})", e.failed.len(), e.runs, e.failed.join("; "))
+    });
+    t.doubt_if(e.runs == 0, || "no simulation ran".into());
+    t.decide()
 }
 
 /// `", k runs unmeasured"` (and the abort) for a table cell, or nothing when every run was measured.
