@@ -97,7 +97,10 @@ const MAX_REPLAY_S: f64 = 20_000.0;
 const START_SIZE_M: f64 = 0.3;
 
 pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
-    let formation = args.formation.formation()?;
+    let fits = |n: usize| -> Result<(), CliError> {
+        Ok(pfc_analysis::theorem2::check_lmi_memory(n, pfc_analysis::Formulation::default(), pfc_analysis::Theorem::Corrected)?)
+    };
+    let formation = args.formation.formation(&fits)?;
     let options = SearchOptions::default();
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out/limits"));
     let bar = crate::design_cmd::progress_bar(args.json);
@@ -191,8 +194,7 @@ fn write_run(run: &RefutingRun, out: &std::path::Path) -> Result<Vec<PathBuf>, C
     let mut files = crate::output::FileSet::new();
     files.add("refutation.toml", run.scenario.to_toml());
     files.add(run.replay_file.clone(), run.replay_csv.clone());
-    let owned = |name: &str| name == "refutation.toml" || name == "refutation.delays.csv";
-    files.replace_dir(out, &owned).map_err(|source| CliError::Write { path: out.display().to_string(), source })
+    files.replace_dir(out, "limits").map_err(|source| CliError::Write { path: out.display().to_string(), source })
 }
 
 /// The pattern and root of an obstruction, in words.
