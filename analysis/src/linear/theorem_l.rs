@@ -168,68 +168,156 @@ fn scaling_matrix(blocks: &[[f64; 3]]) -> Option<BallMatrix> {
 }
 
 /// `H = θ²D − g²|σ₁|²(G₀ + σ₂ h fᵀ + conj(σ₂) f hᵀ + |σ₂|² κ f fᵀ)` with `G₀ = L₀ᵀDL₀`,
-/// `h = L₀ᵀDu`, `κ = uᵀDu` (all real), the Hermitian form of condition 4.
+/// `h = L₀ᵀDu`, `κ = uᵀDu` (all real), the Hermitian form of condition 4, is proven positive
+/// definite through a rank-two reduction (docs/theorem-l.md §3): with `t ≤ t̄` (H decreases in
+/// t, since `G₀ + UCU* = (L₀ + σ₂ufᵀ)*D(L₀ + σ₂ufᵀ) ⪰ 0`), `A₀ = θ²D − t̄G₀ ≻ 0` proven
+/// once per level t̄, `U = [f, h]` and `Z = UᵀA₀⁻¹U`, the condition `A₀ − t̄UCU* ≻ 0` is the
+/// 2 × 2 condition `Z⁻¹/t̄ − C(σ₂) ≻ 0`, `C = [[|σ₂|²κ, conj σ₂], [σ₂, 0]]`.
 struct QuadraticForm {
-    theta2_d: Vec<Vec<CBall>>,
-    g0: Vec<Vec<CBall>>,
-    h: Vec<CBall>,
-    f: Vec<CBall>,
-    kappa: CBall,
-    g2: CBall,
+    theta2_d: BallMatrix,
+    g0: BallMatrix,
+    u: [Vec<Ball>; 2],
+    kappa: Ball,
+    g2_upper: f64,
+    levels: std::cell::RefCell<std::collections::BTreeMap<i64, Option<[[Ball; 2]; 2]>>>,
 }
 
 impl QuadraticForm {
     fn new(nominal: &NominalLoop, d: &BallMatrix, beta: f64, bounds: DelayBounds, theta: f64) -> Self {
-        let l0 = nominal.feedthrough();
-        let dim = l0.nrows();
+        let real = |m: &super::cball::CBallMatrix| BallMatrix {
+            mid: DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m.get(i, j).mid.re),
+            rad: DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| {
+                let e = m.get(i, j);
+                upper_bound(e.rad + e.mid.im.abs(), 1)
+            }),
+        };
+        let l0 = real(nominal.feedthrough());
         let (u, f) = nominal.rank_one();
-        let d_ball = |i: usize, j: usize| CBall::real(d.mid[(i, j)]);
-        // D L₀ and D u: D is block diagonal
-        let dl0: Vec<Vec<CBall>> = (0..dim)
-            .map(|i| {
-                let p = 2 * (i / 2);
-                (0..dim).map(|j| d_ball(i, p) * l0.get(p, j) + d_ball(i, p + 1) * l0.get(p + 1, j)).collect()
+        let column = |v: &[CBall]| BallMatrix {
+            mid: DMatrix::from_iterator(v.len(), 1, v.iter().map(|b| b.mid.re)),
+            rad: DMatrix::from_iterator(v.len(), 1, v.iter().map(|b| upper_bound(b.rad + b.mid.im.abs(), 1))),
+        };
+        let (u, f) = (column(u), column(f));
+        let dl0 = d.mul(&l0);
+        let du = d.mul(&u);
+        let g0 = l0.transpose().mul(&dl0).symmetrize();
+        let h = l0.transpose().mul(&du);
+        let kappa = u.transpose().mul(&du);
+        let kappa = Ball { mid: kappa.mid[(0, 0)], rad: kappa.rad[(0, 0)] };
+        let theta2 = Ball::exact(theta) * Ball::exact(theta);
+        let theta2_d = d.scale(theta2);
+        let g = omega_gain_ball(beta, bounds.lo(), bounds.hi());
+        let g2 = g * g;
+        let entries = |m: &BallMatrix| (0..m.nrows()).map(|i| Ball { mid: m.mid[(i, 0)], rad: m.rad[(i, 0)] }).collect();
+        Self {
+            theta2_d,
+            g0,
+            u: [entries(&f), entries(&h)],
+            kappa,
+            g2_upper: upper_bound(g2.mid + g2.rad, 1),
+            levels: Default::default(),
+        }
+    }
+
+    /// The level index of `|σ₁|²`'s upper bound: `t̄_k = g²·2^{−k/8} ≥ g²|σ₁|²`.
+    fn level(s1: CBall) -> i64 {
+        let s1_sq = upper_bound(s1.abs_upper().powi(2), 2);
+        (-8.0 * s1_sq.log2()).floor() as i64
+    }
+
+    /// `Z⁻¹` at level k, enclosed (computed once per level): `None` if `A₀ ≻ 0` is not proven
+    /// or Z is not invertible.
+    fn inverse_z(&self, k: i64) -> Option<[[Ball; 2]; 2]> {
+        if let Some(y) = self.levels.borrow().get(&k) {
+            return *y;
+        }
+        let y = self.compute_inverse_z(self.t_bar(k));
+        self.levels.borrow_mut().insert(k, y);
+        y
+    }
+
+    fn t_bar(&self, k: i64) -> f64 {
+        upper_bound(self.g2_upper * 2f64.powf(-(k as f64) / 8.0), 2)
+    }
+
+    fn compute_inverse_z(&self, t_bar: f64) -> Option<[[Ball; 2]; 2]> {
+        let a0 = self.theta2_d.sub(&self.g0.scale(Ball::exact(t_bar))).symmetrize();
+        let n = a0.nrows();
+        // λ_min(A₀) ≥ μ: half the floating-point smallest eigenvalue, proven by A₀ − μI ≻ 0
+        let mu = 0.5 * a0.mid.clone().symmetric_eigenvalues().min();
+        if !(mu > 0.0) {
+            return None;
+        }
+        let shifted = a0.sub(&BallMatrix::exact(DMatrix::identity(n, n) * mu));
+        if !check_negative_definite(&shifted.neg(), false).rigorous {
+            return None;
+        }
+        let chol = a0.mid.clone().cholesky()?;
+        let mut z = [[Ball::exact(0.0); 2]; 2];
+        let u_mat: Vec<BallMatrix> = self
+            .u
+            .iter()
+            .map(|c| BallMatrix {
+                mid: DMatrix::from_iterator(n, 1, c.iter().map(|b| b.mid)),
+                rad: DMatrix::from_iterator(n, 1, c.iter().map(|b| b.rad)),
             })
             .collect();
-        let du: Vec<CBall> = (0..dim).map(|i| { let p = 2 * (i / 2); d_ball(i, p) * u[p] + d_ball(i, p + 1) * u[p + 1] }).collect();
-        let g0 = (0..dim)
-            .map(|i| (0..dim).map(|j| (0..dim).map(|k| l0.get(k, i) * dl0[k][j]).sum()).collect())
-            .collect();
-        let h = (0..dim).map(|i| (0..dim).map(|k| l0.get(k, i) * du[k]).sum()).collect();
-        let kappa = (0..dim).map(|k| u[k] * du[k]).sum();
-        let theta2 = CBall::real(theta) * CBall::real(theta);
-        let theta2_d = (0..dim).map(|i| (0..dim).map(|j| theta2 * d_ball(i, j)).collect()).collect();
-        let g = omega_gain_ball(beta, bounds.lo(), bounds.hi());
-        let g = CBall::disc(Complex::new(g.mid, 0.0), g.rad);
-        Self { theta2_d, g0, h, f: f.to_vec(), kappa, g2: g * g }
+        let mut x = Vec::new();
+        let mut err = Vec::new();
+        for uc in &u_mat {
+            let xc = chol.solve(&uc.mid);
+            // ‖x − x̃‖ ≤ ‖U − A₀x̃‖/μ, the residual in ball arithmetic
+            let residual = uc.sub(&a0.mul(&BallMatrix::exact(xc.clone())));
+            let norm = upper_bound(
+                (0..n).map(|i| (residual.mid[(i, 0)].abs() + residual.rad[(i, 0)]).powi(2)).sum::<f64>().sqrt(),
+                n + 4,
+            );
+            err.push(upper_bound(norm / mu, 2));
+            x.push(xc);
+        }
+        for (i, ui) in u_mat.iter().enumerate() {
+            let u_norm = upper_bound((0..n).map(|r| (ui.mid[(r, 0)].abs() + ui.rad[(r, 0)]).powi(2)).sum::<f64>().sqrt(), n + 4);
+            for j in 0..2 {
+                let dot = ui.transpose().mul(&BallMatrix::exact(x[j].clone()));
+                z[i][j] = Ball { mid: dot.mid[(0, 0)], rad: upper_bound(dot.rad[(0, 0)] + u_norm * err[j], 2) };
+            }
+        }
+        // Z is symmetric: use the intersection-free symmetric enclosure (the larger radius)
+        let off = Ball { mid: 0.5 * (z[0][1].mid + z[1][0].mid), rad: upper_bound(z[0][1].rad.max(z[1][0].rad) + 0.5 * (z[0][1].mid - z[1][0].mid).abs(), 2) };
+        let det = z[0][0] * z[1][1] - off * off;
+        if det.mid - det.rad <= 0.0 {
+            return None;
+        }
+        let r = reciprocal_real(det)?;
+        Some([[z[1][1] * r, -(off * r)], [-(off * r), z[0][0] * r]])
     }
 
     /// Whether H ≻ 0 is proven for every σ₁, σ₂ in the given discs.
     fn definite(&self, s1: CBall, s2: CBall) -> bool {
-        let dim = self.h.len();
-        let t = self.g2 * s1 * s1.conj();
-        let (a1, a2, a3) = (t * s2, t * s2.conj(), t * s2 * s2.conj() * self.kappa);
-        let mut real = BallMatrix::zeros(2 * dim, 2 * dim);
-        for i in 0..dim {
-            for j in i..dim {
-                let e = self.theta2_d[i][j]
-                    - t * self.g0[i][j]
-                    - a1 * self.h[i] * self.f[j]
-                    - a2 * self.f[i] * self.h[j]
-                    - a3 * self.f[i] * self.f[j];
-                // −H realified: [[−Re, Im], [−Im, −Re]] (H Hermitian: Re symmetric, Im antisymmetric,
-                // so mirroring each entry fills the (j, i) blocks too)
-                let (re, im, r) = (-e.mid.re, -e.mid.im, e.rad);
-                for (row, col, value) in [(i, j, re), (dim + i, dim + j, re), (dim + i, j, im), (i, dim + j, -im)] {
-                    real.mid[(row, col)] = value;
-                    real.rad[(row, col)] = r;
-                    real.mid[(col, row)] = value;
-                    real.rad[(col, row)] = r;
-                }
-            }
-        }
-        check_negative_definite(&real, false).rigorous
+        let k = Self::level(s1);
+        let Some(y) = self.inverse_z(k) else { return false };
+        let t = self.t_bar(k);
+        let real = |b: Ball| CBall::disc(Complex::new(b.mid, 0.0), b.rad);
+        let y = [[real(y[0][0]), real(y[0][1])], [real(y[1][0]), real(y[1][1])]];
+        let inv_t = CBall::disc(Complex::new(1.0 / t, 0.0), upper_bound(2.0 * f64::EPSILON / t, 1));
+        let kappa = real(self.kappa);
+        // Y/t̄ − C(σ₂) ≻ 0
+        let p = y[0][0] * inv_t - s2 * s2.conj() * kappa;
+        let q = y[1][1] * inv_t;
+        let off = y[0][1] * inv_t - s2.conj();
+        let det = p * q - off * off.conj();
+        p.re_lower() > 0.0 && q.re_lower() > 0.0 && det.re_lower() > 0.0
     }
+}
+
+/// `1/b` for a real ball that excludes 0.
+fn reciprocal_real(b: Ball) -> Option<Ball> {
+    let lower = b.mid.abs() - b.rad;
+    if !(lower > 0.0) {
+        return None;
+    }
+    let mid = 1.0 / b.mid;
+    Some(Ball { mid, rad: upper_bound(b.rad / (b.mid.abs() * lower) + f64::EPSILON * mid.abs(), 6) })
 }
 
 /// (TL9): `c = 1 + ‖B‖_F g_ω √(λ_max(D)/λ_min(D)) a √N / (√2 (a − β)(1 − θ))`, rounded up.
@@ -469,5 +557,124 @@ mod tests {
         let nominal = NominalLoop::new(&f, 5e-3, DelayBounds::new(145.0, 155.0).unwrap());
         assert!(rigid_roots_right_of(&nominal, 0.01).unwrap() >= 1);
         assert!(certify(&f, 5e-3, 0.01, DelayBounds::new(145.0, 155.0).unwrap(), CertifyOptions::DEFAULT).is_none());
+    }
+}
+
+/// The largest δ Theorem L certifies at one gain, rate and placement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearisedDelay {
+    /// The certificate at the largest δ certified, if any.
+    pub certificate: Option<LinearisedCertificate>,
+    /// The smallest δ tried above it that was not certified (s), if any was tried.
+    pub not_certified: Option<f64>,
+    /// Certificates attempted.
+    pub attempts: usize,
+}
+
+impl LinearisedDelay {
+    /// The certified δ (s).
+    pub fn delta(&self) -> Option<f64> {
+        self.certificate.as_ref().map(|c| c.tau_hi - c.tau_lo)
+    }
+}
+
+/// δ by doubling from `floor` and bisection to `relative_tolerance` (a certificate at δ is
+/// not proven to give one below it: the result is the largest δ certified on the way).
+pub fn max_delay(
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    frame: crate::design::DelayFrame,
+    floor: f64,
+    relative_tolerance: f64,
+    options: CertifyOptions,
+) -> LinearisedDelay {
+    let mut attempts = 0;
+    let mut at = |delta: f64| -> Option<LinearisedCertificate> {
+        attempts += 1;
+        let lo = frame.tau_lo(delta)?;
+        certify(formation, gain, beta, DelayBounds::with_width(lo, delta).ok()?, options)
+    };
+    let cap = match frame {
+        crate::design::DelayFrame::TauMean(mean) => 2.0 * mean,
+        crate::design::DelayFrame::TauLo(_) => 1e4,
+    };
+    let mut best: Option<(f64, LinearisedCertificate)> = None;
+    let mut fail: Option<f64> = None;
+    let mut delta = floor.min(cap);
+    while fail.is_none() {
+        match at(delta) {
+            Some(c) => best = Some((delta, c)),
+            None => fail = Some(delta),
+        }
+        if delta >= cap {
+            break;
+        }
+        delta = (2.0 * delta).min(cap);
+    }
+    if let (Some((mut lo, _)), Some(mut hi)) = (best.as_ref().map(|b| (b.0, ())), fail) {
+        while hi - lo > relative_tolerance * hi {
+            let mid = 0.5 * (lo + hi);
+            match at(mid) {
+                Some(c) => {
+                    lo = mid;
+                    best = Some((mid, c));
+                }
+                None => hi = mid,
+            }
+        }
+        fail = Some(hi);
+    }
+    LinearisedDelay { certificate: best.map(|b| b.1), not_certified: fail, attempts }
+}
+
+/// The largest β Theorem L certifies at one gain on one interval, by bisection on (0, NK)
+/// (the condition is not proven monotone in β: the result is the largest β certified).
+pub fn max_rate(formation: &Formation, gain: f64, bounds: DelayBounds, relative_tolerance: f64, options: CertifyOptions) -> LinearisedRate {
+    let a = formation.n() as f64 * gain;
+    let mut attempts = 0;
+    let mut at = |beta: f64| {
+        attempts += 1;
+        certify(formation, gain, beta, bounds, options)
+    };
+    let (mut lo, mut hi) = (0.0, a);
+    let mut best = None;
+    // a first certificate at a small β, then bisection
+    let start = 1e-3 * a;
+    match at(start) {
+        Some(c) => {
+            lo = start;
+            best = Some(c);
+        }
+        None => hi = start,
+    }
+    while best.is_some() && hi - lo > relative_tolerance * a {
+        let mid = 0.5 * (lo + hi);
+        match at(mid) {
+            Some(c) => {
+                lo = mid;
+                best = Some(c);
+            }
+            None => hi = mid,
+        }
+    }
+    LinearisedRate { certificate: best, not_certified: hi, attempts }
+}
+
+/// The largest β Theorem L certifies at one gain on one interval.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearisedRate {
+    /// The certificate at the largest β certified, if any.
+    pub certificate: Option<LinearisedCertificate>,
+    /// The smallest β tried above it that was not certified (1/s).
+    pub not_certified: f64,
+    /// Certificates attempted.
+    pub attempts: usize,
+}
+
+impl LinearisedRate {
+    /// The certified β (1/s).
+    pub fn beta(&self) -> Option<f64> {
+        self.certificate.as_ref().map(|c| c.beta)
     }
 }
