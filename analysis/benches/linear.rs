@@ -1,0 +1,51 @@
+//! The linearised loop (docs/limits.md, docs/theorem-l.md): the proven upper ends of the
+//! brackets — one δ upper end and one β upper end per case, the cover over all gains — and one
+//! Theorem L certificate (found and checked), at N = 4 and N = 12.
+//!
+//! `cargo bench -p pfc-analysis --bench linear`.
+
+use criterion::{BenchmarkId, Criterion};
+use pfc_analysis::linear::obstruction::SearchBudget;
+use pfc_analysis::linear::theorem_l::{certify, check, CertifyOptions};
+use pfc_analysis::linear::upper::{cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch};
+use pfc_analysis::DelayFrame;
+use pfc_models::{DelayBounds, Formation};
+
+fn cases() -> Vec<(&'static str, Formation, f64)> {
+    vec![("N=4 circle", Formation::circle(4, 6.0).unwrap(), 5e-3), ("N=12 twelve", Formation::twelve(), 1.7e-3)]
+}
+
+fn upper_ends(c: &mut Criterion) {
+    let mut group = c.benchmark_group("upper end");
+    group.sample_size(10);
+    for (name, f, k) in cases() {
+        group.bench_function(BenchmarkId::new("delta at tau_mean = 75 s", name), |b| {
+            b.iter(|| delay_upper_end(&f, k, 0.01, DelayFrame::TauMean(75.0), DeltaSearch::DEFAULT).unwrap())
+        });
+        let bounds = DelayBounds::new(120.0, 180.0).unwrap();
+        group.bench_function(BenchmarkId::new("beta on 120-180 s", name), |b| {
+            b.iter(|| rate_upper_end(&f, k, bounds, SearchBudget::DEFAULT).unwrap())
+        });
+    }
+    group.bench_function("cover of every gain on 120-180 s", |b| {
+        b.iter(|| cover_all_gains(DelayBounds::new(120.0, 180.0).unwrap(), 0.0064).unwrap())
+    });
+    group.finish();
+}
+
+fn theorem_l(c: &mut Criterion) {
+    let mut group = c.benchmark_group("Theorem L certificate");
+    group.sample_size(10);
+    for (name, f, k) in cases() {
+        let bounds = DelayBounds::new(0.0, 30.0).unwrap();
+        group.bench_function(BenchmarkId::new("find and check on [0, 30] s", name), |b| {
+            b.iter(|| certify(&f, k, 0.01, bounds, CertifyOptions::DEFAULT).unwrap())
+        });
+        let cert = certify(&f, k, 0.01, bounds, CertifyOptions::DEFAULT).unwrap();
+        group.bench_function(BenchmarkId::new("check only", name), |b| b.iter(|| check(&cert)));
+    }
+    group.finish();
+}
+
+criterion::criterion_group!(benches, upper_ends, theorem_l);
+criterion::criterion_main!(benches);
