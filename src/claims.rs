@@ -1,13 +1,14 @@
 //! The list of claim checkers the report runs, in the order the report shows them.
 
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_verify::design::EXAMPLE2_LABEL;
+use pfc_verify::claims::designs::EXAMPLE2_LABEL;
+use pfc_verify::claims::{
+    algorithms, assumption1, corollary1, cperp, designs, figures, fuzz, gamma0, lemma1, lemma2, section6, theorem2,
+    theorem2_corrected,
+};
 use pfc_verify::findings::{Computed, CorrectedFindings, Findings, SearchCost};
 use pfc_verify::verdict::sig;
-use pfc_verify::{
-    conventions, corollary1, design, fuzz, lemma1, lemma2, paper, section6, theorem2, theorem2_corrected, ClaimReport,
-    Profile,
-};
+use pfc_verify::{paper, ClaimReport, Profile};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
@@ -24,12 +25,12 @@ const CHECKERS: [Entry; 13] = [
     ("Theorem 2", &["theorem2"], |p| vec![theorem2::check(p)], 66),
     ("Corollary 1", &["corollary1"], |p| vec![corollary1::check(p)], 106),
     ("fuzzing", &["fuzz"], |p| vec![fuzz::check(p)], 44),
-    ("designed gains", &["designs"], |p| vec![design::check_gains(p)], 87),
-    ("Algorithms 1-2 as printed", &["algorithms"], |p| vec![design::check_algorithms(p)], 41),
-    ("Figs 2, 3, 6", &["figures"], |p| vec![design::check_figures(p)], FIGURES_COST),
-    ("c⊥ sign of (8)", &["cperp"], |p| vec![conventions::check_perp_sign(p)], 3),
-    ("Assumption 1", &["assumption1"], |p| vec![conventions::check_assumption1(p)], 1),
-    ("γ = 0 claims of Example 1", &["gamma0-unstable", "gamma0-slow"], section6::check_uncompensated, 8),
+    ("designed gains", &["designs"], |p| vec![designs::check_gains(p)], 87),
+    ("Algorithms 1-2 as printed", &["algorithms"], |p| vec![algorithms::check_algorithms(p)], 41),
+    ("Figs 2, 3, 6", &["figures"], |p| vec![figures::check_figures(p)], FIGURES_COST),
+    ("c⊥ sign of (8)", &["cperp"], |p| vec![cperp::check_perp_sign(p)], 3),
+    ("Assumption 1", &["assumption1"], |p| vec![assumption1::check_assumption1(p)], 1),
+    ("γ = 0 claims of Example 1", &["gamma0-unstable", "gamma0-slow"], gamma0::check_uncompensated, 8),
     ("Section 6 runs", &["section6"], |p| vec![section6::check_examples(p)], 2),
 ];
 

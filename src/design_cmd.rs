@@ -6,7 +6,8 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::{
     certify_json, lmi_settings, max_delay, max_rate, synthesize, Algorithm, CertifyReport, DelayFrame, DesignProblem,
-    DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem, UpperEvidence,
+    DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem, TheoremChoice,
+    UpperEvidence,
 };
 use pfc_models::Formation;
 use std::fmt::Write;
@@ -99,9 +100,22 @@ impl DesignArgs {
         self.tau_mean.map(DelayFrame::TauMean).or(self.tau_lo.map(DelayFrame::TauLo))
     }
 
+    /// `--theorem` with its frame: Theorem 2′ needs `--tau-mean` or `--tau-lo`.
+    fn choice(&self) -> Result<TheoremChoice, CliError> {
+        match (self.lmi.theorem, self.frame()) {
+            (Theorem::Paper, frame) => Ok(TheoremChoice::Paper(frame)),
+            (Theorem::Corrected, Some(frame)) => Ok(TheoremChoice::Corrected(frame)),
+            (Theorem::Corrected, None) => Err(CliError::Usage(
+                "Theorem 2′ depends on where the delays lie, not only on δ: give --tau-mean T (the interval \
+                 [T − δ/2, T + δ/2]) or --tau-lo A (the interval [A, A + δ]); --theorem paper is the paper's \
+                 Theorem 2, for comparison only"
+                    .into(),
+            )),
+        }
+    }
+
     fn problem(&self) -> Result<DesignProblem, CliError> {
-        Ok(DesignProblem::paper(self.formation.formation()?, self.beta, self.h)?
-            .with_theorem(self.lmi.theorem, self.frame())?)
+        Ok(DesignProblem::new(self.formation.formation()?, self.beta, self.h, self.choice()?)?)
     }
 
     fn options(&self) -> SearchOptions {
@@ -133,7 +147,7 @@ fn progress_bar(json: bool) -> ProgressBar {
 }
 
 fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
-    if let (Some(path), Some(cert)) = (&args.certificate_out, &report.certificate) {
+    if let (Some(path), Some(cert)) = (&args.certificate_out, report.certificate()) {
         std::fs::write(path, cert.to_json())
             .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
     }
@@ -160,18 +174,18 @@ fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> Str
         report.k,
         num(report.beta),
         report.h,
-        report.theorem,
-        frame_text(report.frame)
+        report.choice.theorem(),
+        frame_text(report.choice.frame())
     )
     .ok();
-    match &report.certificate {
+    match &report.certified {
         Some(c) => writeln!(
             o,
             "  δ_max      {} s on [{}, {}] s  ({})",
-            num(report.delta_max),
-            num(c.tau_lo),
-            num(c.tau_hi),
-            theorem_text(report.theorem)
+            num(c.delta_max),
+            num(c.certificate.tau_lo),
+            num(c.certificate.tau_hi),
+            theorem_text(report.choice.theorem())
         ),
         None => writeln!(o, "  δ_max      none: no δ tried was certified (no certificate)"),
     }
@@ -180,19 +194,19 @@ fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> Str
         writeln!(
             o,
             "  bracket    [{}, {}) s; at {} s {}",
-            num(report.delta_max),
+            report.delta_max().map_or("0".into(), num),
             num(up.delta),
             num(up.delta),
             evidence_text(&up.evidence)
         )
         .ok();
     }
-    if let Some(c) = &report.check {
-        writeln!(o, "  check      rigorous = {}, margin = {}", c.rigorous, margin_text(c.margin)).ok();
+    if let Some(c) = &report.certified {
+        writeln!(o, "  check      rigorous = {}, margin = {}", c.check.rigorous, margin_text(c.check.margin)).ok();
     }
     writeln!(
         o,
-        "  LMI solves {}, iterations {}, stop {:?}, {} / {}",
+        "  LMI solves {}, iterations {}, stop: {}, {} / {}",
         report.lmi_solves,
         report.iterations,
         report.stop,
@@ -205,7 +219,7 @@ fn human_design(report: &DesignReport, certificate_out: Option<&PathBuf>) -> Str
     .ok();
     writeln!(o, "  time       {:.2} s", report.time_s).ok();
     if let Some(path) = certificate_out {
-        match report.certificate {
+        match report.certified {
             Some(_) => writeln!(o, "  wrote      {}", path.display()),
             None => writeln!(o, "  not written {} (nothing to certify)", path.display()),
         }
@@ -276,20 +290,21 @@ pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
     if json {
         emit_json(&report)?;
     } else {
-        let lmi = match report.theorem {
+        let c = &report.certificate;
+        let lmi = match c.theorem {
             Theorem::Corrected => "Ω′ ≺ 0 (Theorem 2′)",
             Theorem::Paper => "Ω ≺ 0 (the paper's Theorem 2, refuted: certifies nothing)",
         };
         emit(&format!(
             "N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}\n  {lmi} {} (margin {}, needed {})\n",
-            report.n,
-            report.k,
-            num(report.beta),
-            num(report.delta),
-            num(report.tau_lo),
-            num(report.tau_hi),
-            report.h,
-            report.theorem,
+            c.n,
+            c.k,
+            num(c.beta),
+            num(c.delta),
+            num(c.tau_lo),
+            num(c.tau_hi),
+            c.h,
+            c.theorem,
             if report.check.rigorous { "PROVEN" } else { "NOT proven" },
             margin_text(report.check.margin),
             margin_text(report.check.needed)

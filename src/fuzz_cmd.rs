@@ -6,8 +6,10 @@ use crate::design_cmd::FormationArgs;
 use crate::output::FileSet;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_analysis::{lmi_settings, max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem};
-use pfc_verify::fuzz::{adversarial, random_worst, replay_files, run, Certified, FuzzSettings, Property};
+use pfc_analysis::{max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem, TheoremChoice};
+use pfc_verify::evidence::fuzz::{
+    adversarial, random_worst, replay_files, run, Certified, FuzzSettings, Property, TAU_LO_MAX,
+};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -67,9 +69,6 @@ fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
     b
 }
 
-/// The longest delay a fuzz case draws its lower bound from (verify's `TAU_LO_MAX`).
-const TAU_LO_MAX: f64 = 200.0;
-
 /// Refuses a fuzz run whose largest simulation (N agents, the longest case, its delays
 /// recorded for the replay files) and per-case bookkeeping (`--budget`) would not fit the
 /// memory limit, before anything is allocated.
@@ -119,22 +118,23 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         widen: a.widen,
         tau_lo: corrected.then_some(a.tau_lo),
     };
-    cert.validate(&settings).map_err(CliError::Usage)?;
+    cert.validate(&settings).map_err(|e| CliError::Usage(e.to_string()))?;
     check_memory(&cert, &settings)?;
     if a.delta.is_none() {
-        let frame = corrected.then_some(DelayFrame::TauLo(a.tau_lo));
-        let theorem = if corrected { Theorem::Corrected } else { Theorem::Paper };
-        let problem = DesignProblem::paper(cert.formation.clone(), a.beta, None)?.with_theorem(theorem, frame)?;
-        let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
-        let report = max_delay(&problem, gain, &options, &mut |_| {})?;
-        if report.certificate.is_none() {
+        let choice =
+            if corrected { TheoremChoice::Corrected(DelayFrame::TauLo(a.tau_lo)) } else { TheoremChoice::Paper(None) };
+        let problem = DesignProblem::new(cert.formation.clone(), a.beta, None, choice)?;
+        let report = max_delay(&problem, gain, &SearchOptions::default(), &mut |_| {})?;
+        let Some(delta) = report.delta_max() else {
             return Err(CliError::Usage(format!(
-                "the {theorem} theorem certifies no delay interval for K = {gain:e}, β = {} (from τ_lo = {} s): give --delta, or a smaller --beta, --gain or --tau-lo",
-                a.beta, a.tau_lo
+                "the {} theorem certifies no delay interval for K = {gain:e}, β = {} (from τ_lo = {} s): give --delta, or a smaller --beta, --gain or --tau-lo",
+                choice.theorem(),
+                a.beta,
+                a.tau_lo
             )));
-        }
-        cert.delta = report.delta_max;
-        cert.validate(&settings).map_err(CliError::Usage)?;
+        };
+        cert.delta = delta;
+        cert.validate(&settings).map_err(|e| CliError::Usage(e.to_string()))?;
         check_memory(&cert, &settings)?;
     }
     let start = Instant::now();
@@ -161,7 +161,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     for (name, text) in replay_files(&cert, &outcome.worst_case, &settings, "worst") {
         files.add(name, text);
     }
-    if let Some((case, _)) = &outcome.counterexample {
+    if let Some((case, _)) = outcome.counterexample() {
         for (name, text) in replay_files(&cert, case, &settings, "counterexample") {
             files.add(name, text);
         }
@@ -193,7 +193,10 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         writeln!(
             o,
             "  {} ({} simulations in {:.1} s, {:.0} per minute)",
-            outcome.message, outcome.simulations, elapsed, per_minute
+            outcome.message(),
+            outcome.simulations,
+            elapsed,
+            per_minute
         )
         .ok();
         let meaning = match (property, cert.tau_lo) {
@@ -213,7 +216,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             )
             .ok();
         }
-        if let Some((case, m)) = &outcome.counterexample {
+        if let Some((case, m)) = outcome.counterexample() {
             writeln!(
                 o,
                 "  shrunk counterexample: metric {m:.5e}, {} switching segments, τ_lo = {:.3} s",
@@ -235,17 +238,17 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         }
         crate::cli::emit(&o)?;
     }
-    if let Some(why) = &outcome.aborted {
+    if let Some(why) = outcome.aborted() {
         return Err(CliError::Failed(format!(
             "property `{}` not checked to its budget: the run aborted ({why}); nothing is verified",
             a.property
         )));
     }
-    if outcome.failed {
+    if outcome.failed() {
         return Err(CliError::Failed(format!(
             "property `{}` failed: {} (counterexample written under {})",
             a.property,
-            outcome.message,
+            outcome.message(),
             dir.display()
         )));
     }

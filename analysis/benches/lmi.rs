@@ -118,14 +118,17 @@ fn once() {
     let r = synthesize(&twelve, &SearchOptions::default(), &mut |_| {}).unwrap();
     println!(
         "once: synthesize fast, N=12 twelve, β = {BETA}: K = {:.4e}, δ_max = {:.3} s, {} solves, {:.1} s",
-        r.k, r.delta_max, r.lmi_solves, r.time_s
+        r.k,
+        r.delta_max().unwrap_or(0.0),
+        r.lmi_solves,
+        r.time_s
     );
     for (beta, frame) in [(BETA, DelayFrame::TauLo(0.0)), (1e-3, DelayFrame::TauMean(150.0))] {
         let p = DesignProblem::corrected(Formation::twelve(), beta, None, frame).unwrap();
         let r = synthesize(&p, &SearchOptions::default(), &mut |_| {}).unwrap();
         println!(
             "once: synthesize --theorem corrected, N=12 twelve, β = {beta}, {frame:?}: K = {:.4e}, δ′_max = {:.3} s, {} solves, {:.1} s",
-            r.k, r.delta_max, r.lmi_solves, r.time_s
+            r.k, r.delta_max().unwrap_or(0.0), r.lmi_solves, r.time_s
         );
     }
     for n in [4, 6] {
@@ -134,7 +137,7 @@ fn once() {
             let r = synthesize(&p, &SearchOptions { algorithm, ..Default::default() }, &mut |_| {}).unwrap();
             println!(
                 "once: Algorithm 2 {algorithm:?}, N={n} circle: K = {:.4e}, δ_max = {:.3} s, {} solves, {} iterations, {:?}, {:.1} s (paper says 200-300 solves, 15-25 iterations)",
-                r.k, r.delta_max, r.lmi_solves, r.iterations, r.stop, r.time_s
+                r.k, r.delta_max().unwrap_or(0.0), r.lmi_solves, r.iterations, r.stop, r.time_s
             );
         }
     }

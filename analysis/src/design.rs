@@ -4,13 +4,13 @@
 
 use crate::certificate::Certificate;
 use crate::check::Check;
+use crate::decision::{Decision, UpperEnd, UpperEvidence};
 use crate::decomposition::Formulation;
 use crate::error::{check_decay_rate, check_gain, check_h, check_h_attainable, AnalysisError, Result};
 use crate::sdp::SdpSettings;
-use crate::search::Decision;
 use crate::search::{
     algorithm1_printed, algorithm2_fast, algorithm2_printed, max_delay_fast, Algorithm, DelayGuess, DelaySearch,
-    FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop, UpperEnd, UpperEvidence,
+    FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop,
 };
 use crate::theorem::Theorem;
 use crate::theorem2::{certify, decide, LmiData};
@@ -37,23 +37,74 @@ impl DelayFrame {
         }
     }
 
+    /// The frame with a valid τ̄ (finite, > 0) or τ_lo (finite, ≥ 0).
     fn validate(self) -> Result<Self> {
-        let (name, v) = match self {
-            DelayFrame::TauMean(v) => ("--tau-mean", v),
-            DelayFrame::TauLo(v) => ("--tau-lo", v),
+        let ok = match self {
+            DelayFrame::TauMean(v) => v.is_finite() && v > 0.0,
+            DelayFrame::TauLo(v) => v.is_finite() && v >= 0.0,
         };
-        if v.is_finite() && v >= 0.0 && !(matches!(self, DelayFrame::TauMean(_)) && v == 0.0) {
-            Ok(self)
-        } else {
-            Err(AnalysisError::DelayBounds(format!(
-                "{name} must be a finite number > 0 (>= 0 for --tau-lo), in s, got {v}"
-            )))
+        match (ok, self) {
+            (true, _) => Ok(self),
+            (false, DelayFrame::TauMean(v)) => Err(AnalysisError::DelayBounds(format!(
+                "the mean delay τ̄ of the delay frame must be a finite number > 0 (in s), got {v}"
+            ))),
+            (false, DelayFrame::TauLo(v)) => Err(AnalysisError::DelayBounds(format!(
+                "the lower delay bound τ_lo of the delay frame must be a finite number ≥ 0 (in s), got {v}"
+            ))),
         }
     }
 }
 
-/// What stays fixed during a design: the formation, the decay rate β (1/s), H (m²), the
-/// theorem and, for Theorem 2′, where the delay interval sits.
+/// Which theorem a design uses, with where its delay interval sits: Theorem 2′ depends on both
+/// bounds and so always has a frame; the paper's Theorem 2 depends on δ alone, and a frame only
+/// places the interval its certificates name (`[0, δ]` without one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TheoremChoice {
+    /// The paper's Theorem 2 (Ω of (27)), which this toolkit's report refutes: for comparison only.
+    Paper(Option<DelayFrame>),
+    /// Theorem 2′ (docs/theorem2-corrected.md, Ω′ of (T′7)) on delays placed by the frame.
+    Corrected(DelayFrame),
+}
+
+impl TheoremChoice {
+    /// The theorem.
+    pub fn theorem(self) -> Theorem {
+        match self {
+            TheoremChoice::Paper(_) => Theorem::Paper,
+            TheoremChoice::Corrected(_) => Theorem::Corrected,
+        }
+    }
+
+    /// Where the delay interval sits, if given.
+    pub fn frame(self) -> Option<DelayFrame> {
+        match self {
+            TheoremChoice::Paper(frame) => frame,
+            TheoremChoice::Corrected(frame) => Some(frame),
+        }
+    }
+
+    /// The choice with its frame validated.
+    fn validate(self) -> Result<Self> {
+        Ok(match self {
+            TheoremChoice::Paper(frame) => TheoremChoice::Paper(frame.map(DelayFrame::validate).transpose()?),
+            TheoremChoice::Corrected(frame) => TheoremChoice::Corrected(frame.validate()?),
+        })
+    }
+}
+
+/// As JSON: `"theorem": "paper" | "corrected"` and `"frame": null | {"tau_mean": T} | {"tau_lo": A}`.
+impl Serialize for TheoremChoice {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(Some(2))?;
+        map.serialize_entry("theorem", &self.theorem())?;
+        map.serialize_entry("frame", &self.frame())?;
+        map.end()
+    }
+}
+
+/// What stays fixed during a design: the formation, the decay rate β (1/s), H (m²), and the
+/// theorem with where its delay interval sits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignProblem {
     /// The target formation.
@@ -62,11 +113,8 @@ pub struct DesignProblem {
     pub beta: f64,
     /// H of Assumption 1 (m²).
     pub h: f64,
-    /// The theorem whose LMI is solved.
-    pub theorem: Theorem,
-    /// Where the delay interval sits; `None`: `[0, δ]` ([`DesignProblem::with_theorem`]
-    /// requires a frame for Theorem 2′).
-    pub frame: Option<DelayFrame>,
+    /// The theorem whose LMI is solved, and its delay frame.
+    pub choice: TheoremChoice,
 }
 
 impl DesignProblem {
@@ -77,10 +125,7 @@ impl DesignProblem {
     /// # Errors
     /// β negative or not finite; H not finite and > 0, or not attainable by the formation.
     pub fn paper(formation: Formation, beta: f64, h: Option<f64>) -> Result<Self> {
-        check_decay_rate(beta)?;
-        let h = check_h(h.unwrap_or_else(|| formation.assumption1_sum_at_target()))?;
-        check_h_attainable(&formation, h)?;
-        Ok(Self { formation, beta, h, theorem: Theorem::Paper, frame: None })
+        Self::new(formation, beta, h, TheoremChoice::Paper(None))
     }
 
     /// Theorem 2′ (docs/theorem2-corrected.md), sound, on delays placed by `frame`; otherwise as
@@ -89,24 +134,28 @@ impl DesignProblem {
     /// # Errors
     /// As [`DesignProblem::paper`], and a frame with a negative or non-finite τ̄ or τ_lo.
     pub fn corrected(formation: Formation, beta: f64, h: Option<f64>, frame: DelayFrame) -> Result<Self> {
-        Self::paper(formation, beta, h)?.with_theorem(Theorem::Corrected, Some(frame))
+        Self::new(formation, beta, h, TheoremChoice::Corrected(frame))
     }
 
-    /// The same problem for `theorem`; Theorem 2′ needs a frame (the paper's theorem takes
-    /// one too, for the interval its certificates name; without one that is `[0, δ]`).
-    pub fn with_theorem(self, theorem: Theorem, frame: Option<DelayFrame>) -> Result<Self> {
-        let frame = frame.map(DelayFrame::validate).transpose()?;
-        if theorem == Theorem::Corrected && frame.is_none() {
-            return Err(AnalysisError::DelayBounds(
-                "Theorem 2' depends on where the delays lie, not only on delta: give --tau-mean T (the interval [T - delta/2, T + delta/2]) or --tau-lo A (the interval [A, A + delta])".into(),
-            ));
-        }
-        Ok(Self { theorem, frame, ..self })
+    /// The problem for `choice`.
+    ///
+    /// # Errors
+    /// As [`DesignProblem::corrected`].
+    pub fn new(formation: Formation, beta: f64, h: Option<f64>, choice: TheoremChoice) -> Result<Self> {
+        check_decay_rate(beta)?;
+        let h = check_h(h.unwrap_or_else(|| formation.assumption1_sum_at_target()))?;
+        check_h_attainable(&formation, h)?;
+        Ok(Self { formation, beta, h, choice: choice.validate()? })
+    }
+
+    /// The theorem whose LMI is solved.
+    pub fn theorem(&self) -> Theorem {
+        self.choice.theorem()
     }
 
     /// The fast search's parameters with the frame's largest δ (2τ̄) as its cap.
     fn capped(&self, fast: &FastParameters) -> FastParameters {
-        let cap = match self.frame {
+        let cap = match self.choice.frame() {
             Some(DelayFrame::TauMean(mean)) => Some(2.0 * mean),
             _ => None,
         };
@@ -124,10 +173,12 @@ impl DesignProblem {
 
     /// The theorem's data at (K, δ); `None` when δ does not fit the frame (δ > 2τ̄).
     pub fn at(&self, k: f64, delta: f64) -> Result<Option<LmiData>> {
-        let Some(tau_lo) = self.frame.map_or(Some(0.0), |f| f.tau_lo(delta)) else {
+        let Some(tau_lo) = self.choice.frame().map_or(Some(0.0), |f| f.tau_lo(delta)) else {
             return Ok(None);
         };
-        Ok(Some(LmiData::new(self.formation.clone(), k, self.beta, delta, self.h)?.with_theorem(self.theorem, tau_lo)?))
+        Ok(Some(
+            LmiData::new(self.formation.clone(), k, self.beta, delta, self.h)?.with_theorem(self.theorem(), tau_lo)?,
+        ))
     }
 }
 
@@ -174,6 +225,18 @@ pub fn lmi_settings() -> SdpSettings {
     }
 }
 
+/// The certified end of a δ bracket: the largest δ with a rigorously checked certificate, the
+/// certificate and its final check.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CertifiedDelay {
+    /// δ_max (s): the largest δ the search proved feasible.
+    pub delta_max: f64,
+    /// The certificate at δ_max.
+    pub certificate: Certificate,
+    /// Its final rigorous check, with the margin.
+    pub check: Check,
+}
+
 /// The result of `max-delay` or `synthesize`, in SI units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DesignReport {
@@ -188,18 +251,15 @@ pub struct DesignReport {
     /// H of Assumption 1 (m²).
     #[serde(rename = "H")]
     pub h: f64,
-    /// The theorem used.
-    pub theorem: Theorem,
-    /// Where the interval sits (`tau_mean` or `tau_lo`), when given.
-    pub frame: Option<DelayFrame>,
-    /// The largest δ (s) with a rigorously checked certificate (0 if none): the bracket's
-    /// lower end.
-    pub delta_max: f64,
-    /// The first δ (s) tried above `delta_max` that was not proven feasible, when the search
-    /// tried one: the bracket `[delta_max, delta_upper)`. Not by itself a proof of anything.
-    pub delta_upper: Option<f64>,
-    /// What is known at `delta_upper`: proven infeasible (a rigorously checked dual bound,
-    /// with its radius R) or not proven (why).
+    /// The theorem used and where its interval sits (JSON `theorem`, `frame`).
+    #[serde(flatten)]
+    pub choice: TheoremChoice,
+    /// The bracket's lower end: δ_max with its certificate and check; `None` when no δ tried
+    /// was certified.
+    pub certified: Option<CertifiedDelay>,
+    /// The bracket's upper end `[δ_max, δ)`: the first δ tried above δ_max that was not proven
+    /// feasible, with what is known there (proven infeasible by a rigorously checked dual bound
+    /// with its radius R, or not proven, and why); `None` when the search tried none.
     pub upper_end: Option<UpperEnd>,
     /// The number of LMI solves.
     pub lmi_solves: usize,
@@ -211,14 +271,22 @@ pub struct DesignReport {
     pub algorithm: Algorithm,
     /// Why the search stopped.
     pub stop: Stop,
-    /// The certificate at `delta_max`, if one was proven.
-    pub certificate: Option<Certificate>,
-    /// The final check of the certificate, with its margin.
-    pub check: Option<Check>,
     /// Wall-clock time (s).
     pub time_s: f64,
-    /// `(K, δ_max)` of every gain evaluated (synthesize only).
+    /// `(K, δ_max)` of every gain evaluated (synthesize only; δ_max 0 where none was certified).
     pub curve: Vec<(f64, f64)>,
+}
+
+impl DesignReport {
+    /// δ_max (s), if any δ was certified.
+    pub fn delta_max(&self) -> Option<f64> {
+        self.certified.as_ref().map(|c| c.delta_max)
+    }
+
+    /// The certificate at δ_max, if any δ was certified.
+    pub fn certificate(&self) -> Option<&Certificate> {
+        self.certified.as_ref().map(|c| &c.certificate)
+    }
 }
 
 /// Runs a search with an oracle that solves `options.formulation` at (K, δ).
@@ -246,10 +314,10 @@ pub(crate) fn with_session<T>(
 ///
 /// // Theorem 2′ (sound) on delays [0, δ]
 /// let problem = DesignProblem::corrected(Formation::circle(4, 6.0)?, 0.01, None, DelayFrame::TauLo(0.0))?;
-/// assert_eq!(problem.theorem, Theorem::Corrected);
+/// assert_eq!(problem.theorem(), Theorem::Corrected);
 /// let report = max_delay(&problem, 5e-3, &SearchOptions::default(), &mut |_| {})?;
-/// assert!(report.delta_max > 0.0);
-/// assert!(report.certificate.is_some());
+/// let certified = report.certified.expect("K = 5e-3 has a certified δ on [0, δ]");
+/// assert!(certified.delta_max > 0.0 && certified.check.rigorous);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn max_delay(
@@ -297,74 +365,69 @@ fn report(
     curve: Vec<(f64, f64)>,
     start: Instant,
 ) -> Result<DesignReport> {
-    let check = search.certificate.as_ref().map(|c| certify(c, true)).transpose()?;
+    let certified = match search.certificate {
+        Some(certificate) => {
+            let check = certify(&certificate, true)?;
+            Some(CertifiedDelay { delta_max: search.delta_max, certificate, check })
+        }
+        None => None,
+    };
     Ok(DesignReport {
         n: problem.formation.n(),
         k: search.k,
         beta: problem.beta,
         h: problem.h,
-        theorem: problem.theorem,
-        frame: problem.frame,
-        delta_max: search.delta_max,
-        delta_upper: search.delta_upper,
+        choice: problem.choice,
+        certified,
         upper_end: search.upper_end,
         lmi_solves,
         iterations,
         formulation: options.formulation,
         algorithm: options.algorithm,
         stop,
-        certificate: search.certificate,
-        check,
         time_s: start.elapsed().as_secs_f64(),
         curve,
     })
 }
 
-/// The report of `certify`: the certificate's data and the rigorous check with its margin.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The report of `certify`: the certificate and the rigorous check with its margin.
+#[derive(Debug, Clone, PartialEq)]
 pub struct CertifyReport {
-    /// N, the number of agents.
-    #[serde(rename = "N")]
-    pub n: usize,
-    /// The gain K (1/s).
-    #[serde(rename = "K")]
-    pub k: f64,
-    /// The decay rate β (1/s).
-    pub beta: f64,
-    /// The delay-interval width δ (s).
-    pub delta: f64,
-    /// H of Assumption 1 (m²).
-    #[serde(rename = "H")]
-    pub h: f64,
-    /// The theorem the certificate names.
-    pub theorem: Theorem,
-    /// τ_lo (s).
-    pub tau_lo: f64,
-    /// τ_hi (s).
-    pub tau_hi: f64,
+    /// The certificate checked.
+    pub certificate: Certificate,
     /// The rigorous check, with its margin.
     pub check: Check,
     /// Wall-clock time (s).
     pub time_s: f64,
 }
 
-/// Reads a certificate (JSON) and checks it rigorously against the printed Ω of (27).
+/// As JSON: the certificate's data (`N`, `K`, `beta`, `delta`, `H`, `theorem`, `tau_lo`,
+/// `tau_hi`, without its points and multipliers), the check and the time.
+impl Serialize for CertifyReport {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let c = &self.certificate;
+        let mut map = serializer.serialize_map(Some(10))?;
+        map.serialize_entry("N", &c.n)?;
+        map.serialize_entry("K", &c.k)?;
+        map.serialize_entry("beta", &c.beta)?;
+        map.serialize_entry("delta", &c.delta)?;
+        map.serialize_entry("H", &c.h)?;
+        map.serialize_entry("theorem", &c.theorem)?;
+        map.serialize_entry("tau_lo", &c.tau_lo)?;
+        map.serialize_entry("tau_hi", &c.tau_hi)?;
+        map.serialize_entry("check", &self.check)?;
+        map.serialize_entry("time_s", &self.time_s)?;
+        map.end()
+    }
+}
+
+/// Reads a certificate (JSON) and checks it rigorously against the LMI of the theorem it names.
 pub fn certify_json(text: &str) -> Result<CertifyReport> {
     let start = Instant::now();
-    let cert = Certificate::from_json(text)?;
-    let check = certify(&cert, true)?;
-    Ok(CertifyReport {
-        n: cert.n,
-        k: cert.k,
-        beta: cert.beta,
-        delta: cert.delta,
-        h: cert.h,
-        theorem: cert.theorem,
-        tau_lo: cert.tau_lo,
-        tau_hi: cert.tau_hi,
-        check,
-        time_s: start.elapsed().as_secs_f64(),
-    })
+    let certificate = Certificate::from_json(text)?;
+    let check = certify(&certificate, true)?;
+    Ok(CertifyReport { certificate, check, time_s: start.elapsed().as_secs_f64() })
 }
 
 /// The result of `max-rate`: the largest β that the theorem certifies for a gain on a delay
@@ -462,7 +525,7 @@ pub fn max_rate(
     let start = Instant::now();
     if !(tau_hi.is_finite() && tau_hi >= tau_lo) {
         return Err(AnalysisError::DelayBounds(format!(
-            "--tau-hi must be finite and >= --tau-lo = {tau_lo}, got {tau_hi}"
+            "the upper delay bound τ_hi must be finite and ≥ τ_lo = {tau_lo} (in s), got {tau_hi}"
         )));
     }
     if !(rate_tolerance > 0.0 && rate_tolerance < 1.0) {
@@ -471,8 +534,12 @@ pub fn max_rate(
             why: format!("must lie in (0, 1), got {rate_tolerance}"),
         });
     }
-    let problem =
-        DesignProblem::paper(formation.clone(), 0.0, h)?.with_theorem(theorem, Some(DelayFrame::TauLo(tau_lo)))?;
+    let frame = DelayFrame::TauLo(tau_lo);
+    let choice = match theorem {
+        Theorem::Paper => TheoremChoice::Paper(Some(frame)),
+        Theorem::Corrected => TheoremChoice::Corrected(frame),
+    };
+    let problem = DesignProblem::new(formation.clone(), 0.0, h, choice)?;
     let ceiling = nk_ceiling(formation.n(), k);
     let mut solves = 0;
     let mut decide_at = |beta: f64| -> Result<Decision> {

@@ -18,7 +18,7 @@ pub enum AnalysisError {
     DelayInterval(f64),
     /// An H larger than Assumption 1's sum at the formation, which then cannot hold near it
     /// ([`check_h_attainable`]).
-    #[error("H = {h:e} m^2 exceeds sum_j sum_i |c_ji|^2 = {at_target:e} m^2, the value of Assumption 1's sum at the formation: the assumption cannot hold near the formation; use --h <= {at_target:e}")]
+    #[error("H = {h:e} m^2 exceeds sum_j sum_i |c_ji|^2 = {at_target:e} m^2, the value of Assumption 1's sum at the formation: the assumption cannot hold near the formation, so H must be at most {at_target:e} m^2")]
     HUnattainable {
         /// The H given (m²).
         h: f64,
@@ -36,8 +36,9 @@ pub enum AnalysisError {
     #[error("H of Assumption 1 must be a finite number > 0 (in m^2), got {0}")]
     AssumptionH(f64),
     /// A decomposed formulation with too few agents: for the paper's theorem every formulation but
-    /// [`crate::Formulation::Full`] needs N ≥ 3 (at N = 2 the split would lose feasibility).
-    #[error("the {formulation} formulation needs N >= {min} agents, got N = {n}; use the printed formulation")]
+    /// [`crate::Formulation::Full`] needs N ≥ 3 (at N = 2 the split would lose feasibility), so
+    /// the message points to the full one.
+    #[error("the {formulation} formulation needs N >= {min} agents, got N = {n}; use the full formulation")]
     TooFewAgentsFor {
         /// The formulation's name.
         formulation: &'static str,

@@ -27,9 +27,10 @@ pub struct FigurePoint {
     /// The gain K (1/s): designed (Fig. 2) or given (Fig. 3).
     #[serde(rename = "K")]
     pub k: f64,
-    /// The certified δ_max (s).
+    /// The certified δ_max (s); 0 where no δ was certified (the curve's value there).
     pub delta_max: f64,
-    /// The smallest δ found infeasible.
+    /// The bracket's upper end: the first δ above δ_max not proven feasible (not by itself a
+    /// proof of infeasibility).
     pub delta_upper: Option<f64>,
     /// The LMI solves this point took.
     pub lmi_solves: usize,
@@ -82,8 +83,8 @@ pub fn designs(
                 h_fraction,
                 h: r.h,
                 k: r.k,
-                delta_max: r.delta_max,
-                delta_upper: r.delta_upper,
+                delta_max: r.delta_max().unwrap_or(0.0),
+                delta_upper: r.upper_end.as_ref().map(|u| u.delta),
                 lmi_solves: r.lmi_solves,
             });
         }
@@ -150,7 +151,7 @@ pub fn delay_versus_gain(
             h: p.h,
             k: d.k,
             delta_max: d.delta_max,
-            delta_upper: d.delta_upper,
+            delta_upper: d.upper_end.as_ref().map(|u| u.delta),
             lmi_solves: d.solves,
         }));
     }

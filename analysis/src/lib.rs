@@ -24,6 +24,7 @@ use lapack_faer as _;
 pub mod ball;
 pub mod certificate;
 pub mod check;
+pub mod decision;
 pub mod decomposition;
 pub mod design;
 pub mod error;
@@ -45,17 +46,15 @@ mod testing;
 
 pub use certificate::{Certificate, Multipliers};
 pub use check::Check;
+pub use decision::{Decision, Feasibility, NotProvenReason, UpperEnd, UpperEvidence};
 pub use decomposition::Formulation;
 pub use design::{
-    certify_json, lmi_settings, max_delay, max_rate, synthesize, CertifyReport, DelayFrame, DesignProblem,
-    DesignReport, RateEvidence, RateReport, RateUpperEnd, SearchOptions,
+    certify_json, lmi_settings, max_delay, max_rate, synthesize, CertifiedDelay, CertifyReport, DelayFrame,
+    DesignProblem, DesignReport, RateEvidence, RateReport, RateUpperEnd, SearchOptions, TheoremChoice,
 };
 pub use error::{AnalysisError, Result};
 pub use lemma2::{Lemma2, PerpConvention};
 pub use sdp::{DualBound, DualBoundFailure};
-pub use search::{
-    Algorithm, Decision, FastParameters, Feasibility, NotProvenReason, PrintedParameters, Progress, Stop, UpperEnd,
-    UpperEvidence,
-};
+pub use search::{Algorithm, FastParameters, PrintedParameters, Progress, Stop};
 pub use theorem::Theorem;
 pub use theorem2::LmiData;

@@ -3,13 +3,13 @@
 
 use crate::certificate::Certificate;
 use crate::check::{check_negative_definite, Check};
+use crate::decision::{Decision, Feasibility, NotProvenReason};
 use crate::decomposition::{Formulation, LmiSystem};
 use crate::error::{AnalysisError, Result};
 use crate::lemma2::Lemma2;
 use crate::omega::{omega, omega_size};
 use crate::omega_corrected::{omega_corrected, omega_corrected_size, CorrectedData};
 use crate::sdp::{prove_dual_bound, DualBoundFailure, SdpOutcome, SdpProblem, SdpSettings, Var};
-use crate::search::{Decision, Feasibility, NotProvenReason};
 use crate::theorem::Theorem;
 use crate::units::Units;
 
@@ -111,7 +111,7 @@ fn check_lmi_memory(n: usize, formulation: Formulation, theorem: Theorem) -> Res
     let mib = lmi_memory_estimate(n, formulation, theorem) / (1024.0 * 1024.0);
     if mib > limit as f64 {
         return Err(AnalysisError::TooLarge(format!(
-            "N = {n} with the {} formulation needs about {mib:.0} MiB, above the limit of {limit} MiB; use --formulation decomposed, fewer agents, or raise the limit with the environment variable {}",
+            "N = {n} with the {} formulation needs about {mib:.0} MiB, above the limit of {limit} MiB; use the decomposed formulation, fewer agents, or raise the limit with the environment variable {}",
             formulation.name(),
             pfc_models::sim::MEMORY_LIMIT_ENV
         )));

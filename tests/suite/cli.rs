@@ -80,7 +80,7 @@ fn max_delay_certificate_is_proven_by_certify_and_a_tampered_one_is_not() {
     let o = pfc(&[&design[..], &["--tau-lo", "0", "--certificate-out", cert_s, "--json"]].concat());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
-    assert!(report["delta_max"].as_f64().unwrap() > 0.0);
+    assert!(report["certified"]["delta_max"].as_f64().unwrap() > 0.0);
     assert_eq!(report["theorem"], "corrected");
     let written: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
     assert_eq!(written["theorem"], "corrected");
@@ -166,7 +166,7 @@ fn design_commands_reject_bad_input_with_a_message_and_write_nothing() {
     let cert = dir.join("never.json");
     let base = ["--n", "4", "--radius", "6", "--gain", "5e-3", "--beta", "0.01", "--tau-lo", "0"];
     let cases: [(&str, &str, &str); 6] = [
-        ("--tau-lo", "-1", "tau"),
+        ("--tau-lo", "-1", "τ_lo"),
         ("--n", "1", "at least 2"),
         ("--gain", "-5e-3", "gain K"),
         ("--gain", "NaN", "gain K"),

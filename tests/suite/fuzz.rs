@@ -1,7 +1,7 @@
 //! The fuzzer can fail, shrinks, and its counterexamples replay bit for bit.
 
 use pfc_models::Formation;
-use pfc_verify::fuzz::{replay_files, run, Certified, FuzzSettings, Property};
+use pfc_verify::evidence::fuzz::{replay_files, run, Certified, FuzzSettings, Property};
 
 fn settings(budget: u32) -> FuzzSettings {
     FuzzSettings { budget, seed: 7, duration: 300.0, dt: 0.05, rate_tolerance: 1e-3 }
@@ -22,8 +22,8 @@ fn planted(gamma: f64) -> Certified {
 #[test]
 fn theorem2_property_catches_a_predictor_forced_off_and_shrinks_it() {
     let out = run(Property::Theorem2, &planted(0.0), &settings(64), &mut |_| {});
-    assert!(out.failed, "γ = 0 must fail within the quick budget: {}", out.message);
-    let (case, rate) = out.counterexample.expect("a shrunk case");
+    assert!(out.failed(), "γ = 0 must fail within the quick budget: {}", out.message());
+    let (case, rate) = out.counterexample().expect("a shrunk case");
     assert!(rate < 0.01 - 1e-3, "shrunk case must still fail, rate {rate}");
     assert!(
         case.genome.size() <= 4,
@@ -38,19 +38,19 @@ fn written_counterexample_replays_the_same_decay_rate_exactly() {
     let cert = planted(0.0);
     let s = settings(16);
     let out = run(Property::Theorem2, &cert, &s, &mut |_| {});
-    let (case, rate) = out.counterexample.expect("fails");
+    let (case, rate) = out.counterexample().expect("fails");
     let dir = std::env::temp_dir().join(format!("pfc-fuzz-replay-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (name, text) in replay_files(&cert, &case, &s, "cx") {
+    for (name, text) in replay_files(&cert, case, &s, "cx") {
         std::fs::write(dir.join(name), text).unwrap();
     }
     let sc = pfc_models::scenario::load(&dir.join("cx.toml")).unwrap();
     let tr =
         pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default()).unwrap();
-    let replayed = pfc_verify::decay::measure(
+    let replayed = pfc_verify::evidence::decay::measure(
         &tr,
         &sc.system.formation,
-        pfc_verify::decay::DelayKind::Adversary { every: 0 },
+        pfc_verify::evidence::trials::DelayKind::Adversary { every: 0 },
         0,
         sc.bounds.hi(),
     );
@@ -60,7 +60,7 @@ fn written_counterexample_replays_the_same_decay_rate_exactly() {
 #[test]
 fn frame_invariance_holds_on_generated_cases() {
     let out = run(Property::FrameInvariance, &planted(1.0), &settings(16), &mut |_| {});
-    assert!(!out.failed, "{}", out.message);
+    assert!(!out.failed(), "{}", out.message());
     assert!(out.worst_metric < 1e-8);
 }
 
@@ -79,7 +79,7 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
             let options = pfc_analysis::SearchOptions { settings: pfc_analysis::lmi_settings(), ..Default::default() };
             let design = pfc_analysis::max_delay(&problem, sc.system.controller.gain(), &options, &mut |_| {}).unwrap();
             // The certificate, moved to the scenario's own width hi − lo (which may differ from δ_max by rounding).
-            let mut at_scenario = design.certificate.expect("a certified δ for the counterexample's gain");
+            let mut at_scenario = design.certificate().cloned().expect("a certified δ for the counterexample's gain");
             at_scenario.delta = sc.bounds.delta();
             let check = pfc_analysis::theorem2::certify(&at_scenario, false).unwrap();
             assert!(
@@ -91,8 +91,9 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
             let tr =
                 pfc_models::simulate_pattern(&sc.system, &sc.pattern, sc.bounds, pfc_models::SimOptions::default())
                     .unwrap();
-            let kind = pfc_verify::decay::DelayKind::Adversary { every: 0 };
-            let a = pfc_verify::decay::measure(&tr, &sc.system.formation, kind, 0, sc.bounds.hi()).rate.unwrap();
+            let kind = pfc_verify::evidence::trials::DelayKind::Adversary { every: 0 };
+            let a =
+                pfc_verify::evidence::decay::measure(&tr, &sc.system.formation, kind, 0, sc.bounds.hi()).rate.unwrap();
             assert!(a < 0.01 * 0.98, "{}: rate {a} no longer below β = 0.01", path.display());
             found += 1;
         }
@@ -107,7 +108,11 @@ fn fuzz_run_lengths_are_whole_numbers_of_steps_at_least_three_delays_long() {
     let cert = planted(1.0);
     for (dt, tau_lo) in [(0.05, 111.4305073023089), (0.02, 125.06234413965088), (0.01, 0.3), (0.3, 97.0)] {
         let s = FuzzSettings { dt, ..settings(1) };
-        let case = pfc_verify::fuzz::Case { genome: pfc_verify::fuzz::DelayGenome::Constant(vec![]), seed: 0, tau_lo };
+        let case = pfc_verify::evidence::fuzz::Case {
+            genome: pfc_verify::evidence::fuzz::DelayGenome::Constant(vec![]),
+            seed: 0,
+            tau_lo,
+        };
         let setup = cert.setup(&case, &s);
         let wanted = s.duration.max(3.0 * setup.bounds.hi());
         pfc_models::sim::check_step_grid(setup.duration, dt).unwrap();

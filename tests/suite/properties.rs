@@ -7,7 +7,7 @@ use pfc_models::initial::paper_random;
 use pfc_models::{
     simulate, Controller, DelayBounds, Frames, InitialHistory, PatternSchedule, PerpConvention, SimOptions, System,
 };
-use pfc_verify::fuzz::{delay_genome, formation, DelayGenome};
+use pfc_verify::evidence::fuzz::{delay_genome, formation, DelayGenome};
 use proptest::prelude::*;
 
 const DT: f64 = 0.05;
@@ -107,11 +107,12 @@ proptest! {
 }
 
 mod claims {
-    use pfc_verify::fuzz::delay_genome;
-    use pfc_verify::lemma1::{omega_definition, Lemma1Setup};
-    use pfc_verify::lemma2::run::{run_with_schedule, RunSpec};
-    use pfc_verify::lemma2::signals::signals;
-    use pfc_verify::lemma2::{AlphaReading, Matrices};
+    use pfc_verify::claims::lemma1::{omega_definition, Lemma1Setup};
+    use pfc_verify::claims::lemma2::run::RunSpec;
+    use pfc_verify::claims::lemma2::signals::signals;
+    use pfc_verify::claims::lemma2::{AlphaReading, Matrices};
+    use pfc_verify::evidence::fuzz::delay_genome;
+    use pfc_verify::evidence::replay::run_with_schedule;
     use pfc_verify::Profile;
     use proptest::prelude::*;
 
@@ -139,7 +140,7 @@ mod claims {
             let bounds = pfc_models::DelayBounds::new(spec.tau_lo, spec.tau_hi).unwrap();
             let pattern = genome.pattern(bounds, spec.dt);
             let mut schedule = pfc_models::PatternSchedule::new(pattern, bounds, 12).unwrap();
-            let run = run_with_schedule(&file, &mut schedule).unwrap();
+            let run = run_with_schedule(&file, &mut schedule, "replay.csv").unwrap();
             let f = pfc_models::Formation::circle(4, 6.0).unwrap();
             let h = f.assumption1_sum_at_target();
             let s = signals(&run, &Matrices::printed(&f, h).unwrap(), h, AlphaReading::Current).unwrap();

@@ -1,25 +1,20 @@
 //! Independent checkers of the paper's claims. Each returns a [`ClaimReport`] with a typed
 //! [`Verdict`] and the evidence behind it; each takes a route independent of the code that
 //! produced the claim.
+//!
+//! The layers, each using only those below it: [`claims`] (one checker per claim) →
+//! [`evidence`] (trials, fits, roots, adversary, fuzz engine) → the vocabulary ([`verdict`],
+//! [`findings`], [`paper`], [`error`]) → `pfc_analysis` → `pfc_models`.
 
 #![warn(missing_docs)]
 
-pub mod adversary;
-pub mod conventions;
-pub mod corollary1;
-pub mod decay;
-pub mod design;
+pub mod claims;
+pub mod error;
+pub mod evidence;
 pub mod findings;
-pub mod fuzz;
-pub mod lemma1;
-pub mod lemma2;
 pub mod paper;
-pub mod roots;
-pub mod scenarios;
-pub mod section6;
-pub mod theorem2;
-pub mod theorem2_corrected;
 pub mod verdict;
 
+pub use error::VerifyError;
 pub use findings::Findings;
-pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
+pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};

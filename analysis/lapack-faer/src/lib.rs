@@ -46,7 +46,7 @@
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
-use core::ffi::{c_char, c_int};
+use core::ffi::c_int;
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::time::Instant;
@@ -55,6 +55,8 @@ mod ffi;
 mod kernels;
 mod raw;
 mod small;
+
+pub use ffi::{dgemm_, dgesdd_, dgesvd_, dpotrf_, dpotrs_, dsyevr_, dsyr2k_, dsyrk_};
 
 /// `info` returned by a LAPACK routine if an internal panic was caught (none is known;
 /// this only keeps a bug from unwinding across the FFI boundary).
@@ -131,7 +133,7 @@ fn timed(index: usize) -> Timed {
     Timed(index, TIMING.with(|t| t.get()).then(Instant::now))
 }
 
-fn blas_guard(routine: &'static str, index: usize, f: impl FnOnce() -> Result<(), i32>) {
+pub(crate) fn blas_guard(routine: &'static str, index: usize, f: impl FnOnce() -> Result<(), i32>) {
     let _t = timed(index);
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(())) => {}
@@ -142,7 +144,12 @@ fn blas_guard(routine: &'static str, index: usize, f: impl FnOnce() -> Result<()
 
 /// # Safety
 /// `info` must be null or valid for a write of `c_int`.
-unsafe fn lapack_guard(routine: &'static str, index: usize, info: *mut c_int, f: impl FnOnce() -> Result<c_int, i32>) {
+pub(crate) unsafe fn lapack_guard(
+    routine: &'static str,
+    index: usize,
+    info: *mut c_int,
+    f: impl FnOnce() -> Result<c_int, i32>,
+) {
     let _t = timed(index);
     let v = match catch_unwind(AssertUnwindSafe(f)) {
         Ok(Ok(v)) => v,
@@ -157,210 +164,4 @@ unsafe fn lapack_guard(routine: &'static str, index: usize, info: *mut c_int, f:
     };
     // SAFETY: caller's contract; a null or misaligned info is skipped by `raw::write`.
     unsafe { raw::write(info, v) };
-}
-
-/// BLAS `DGEMM`: `C := alpha·op(A)·op(B) + beta·C`.
-///
-/// # Safety
-/// The BLAS calling contract: every pointer valid for the array or scalar it denotes
-/// (`A`: `lda × ka`, `B`: `ldb × kb`, `C`: `ldc × n`), initialised, and the output not
-/// accessed by anyone else during the call.
-#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn dgemm_(
-    transa: *const c_char,
-    transb: *const c_char,
-    m: *const c_int,
-    n: *const c_int,
-    k: *const c_int,
-    alpha: *const f64,
-    a: *const f64,
-    lda: *const c_int,
-    b: *const f64,
-    ldb: *const c_int,
-    beta: *const f64,
-    c: *mut f64,
-    ldc: *const c_int,
-) {
-    // SAFETY: forwarded BLAS contract.
-    blas_guard("DGEMM", 0, || unsafe { ffi::dgemm(transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc) })
-}
-
-/// BLAS `DSYRK`: one triangle of `C := alpha·op(A)·op(A)ᵀ + beta·C`.
-///
-/// # Safety
-/// As for [`dgemm_`].
-#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn dsyrk_(
-    uplo: *const c_char,
-    trans: *const c_char,
-    n: *const c_int,
-    k: *const c_int,
-    alpha: *const f64,
-    a: *const f64,
-    lda: *const c_int,
-    beta: *const f64,
-    c: *mut f64,
-    ldc: *const c_int,
-) {
-    // SAFETY: forwarded BLAS contract.
-    blas_guard("DSYRK", 1, || unsafe { ffi::dsyrk(uplo, trans, n, k, alpha, a, lda, beta, c, ldc) })
-}
-
-/// BLAS `DSYR2K`: one triangle of `C := alpha·(op(A)·op(B)ᵀ + op(B)·op(A)ᵀ) + beta·C`.
-///
-/// # Safety
-/// As for [`dgemm_`].
-#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn dsyr2k_(
-    uplo: *const c_char,
-    trans: *const c_char,
-    n: *const c_int,
-    k: *const c_int,
-    alpha: *const f64,
-    a: *const f64,
-    lda: *const c_int,
-    b: *const f64,
-    ldb: *const c_int,
-    beta: *const f64,
-    c: *mut f64,
-    ldc: *const c_int,
-) {
-    // SAFETY: forwarded BLAS contract.
-    blas_guard("DSYR2K", 2, || unsafe { ffi::dsyr2k(uplo, trans, n, k, alpha, a, lda, b, ldb, beta, c, ldc) })
-}
-
-/// LAPACK `DPOTRF`: Cholesky factorisation of one triangle, in place.
-///
-/// # Safety
-/// The LAPACK calling contract (as for [`dgemm_`]).
-#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-pub unsafe extern "C" fn dpotrf_(
-    uplo: *const c_char,
-    n: *const c_int,
-    a: *mut f64,
-    lda: *const c_int,
-    info: *mut c_int,
-) {
-    // SAFETY: forwarded LAPACK contract.
-    unsafe { lapack_guard("DPOTRF", 3, info, || ffi::dpotrf(uplo, n, a, lda)) }
-}
-
-/// LAPACK `DPOTRS`: solves `A X = B` with the factor from [`dpotrf_`].
-///
-/// # Safety
-/// The LAPACK calling contract.
-#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn dpotrs_(
-    uplo: *const c_char,
-    n: *const c_int,
-    nrhs: *const c_int,
-    a: *const f64,
-    lda: *const c_int,
-    b: *mut f64,
-    ldb: *const c_int,
-    info: *mut c_int,
-) {
-    // SAFETY: forwarded LAPACK contract.
-    unsafe { lapack_guard("DPOTRS", 4, info, || ffi::dpotrs(uplo, n, nrhs, a, lda, b, ldb)) }
-}
-
-/// LAPACK `DSYEVR`: selected eigenvalues (and eigenvectors) of a symmetric matrix.
-///
-/// # Safety
-/// The LAPACK calling contract. With `jobz = 'N'`, `z` is not accessed (it may be a
-/// one-element dummy, as Clarabel passes); `vl`/`vu` are read only for `range = 'V'`,
-/// `il`/`iu` only for `range = 'I'`, `abstol` never.
-#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn dsyevr_(
-    jobz: *const c_char,
-    range: *const c_char,
-    uplo: *const c_char,
-    n: *const c_int,
-    a: *mut f64,
-    lda: *const c_int,
-    vl: *const f64,
-    vu: *const f64,
-    il: *const c_int,
-    iu: *const c_int,
-    abstol: *const f64,
-    m: *mut c_int,
-    w: *mut f64,
-    z: *mut f64,
-    ldz: *const c_int,
-    isuppz: *mut c_int,
-    work: *mut f64,
-    lwork: *const c_int,
-    iwork: *mut c_int,
-    liwork: *const c_int,
-    info: *mut c_int,
-) {
-    // SAFETY: forwarded LAPACK contract.
-    unsafe {
-        lapack_guard("DSYEVR", 5, info, || {
-            ffi::dsyevr(
-                jobz, range, uplo, n, a, lda, vl, vu, il, iu, abstol, m, w, z, ldz, isuppz, work, lwork, iwork, liwork,
-            )
-        })
-    }
-}
-
-/// LAPACK `DGESDD`: singular value decomposition (divide-and-conquer driver).
-///
-/// # Safety
-/// The LAPACK calling contract.
-#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn dgesdd_(
-    jobz: *const c_char,
-    m: *const c_int,
-    n: *const c_int,
-    a: *mut f64,
-    lda: *const c_int,
-    s: *mut f64,
-    u: *mut f64,
-    ldu: *const c_int,
-    vt: *mut f64,
-    ldvt: *const c_int,
-    work: *mut f64,
-    lwork: *const c_int,
-    iwork: *mut c_int,
-    info: *mut c_int,
-) {
-    // SAFETY: forwarded LAPACK contract.
-    unsafe {
-        lapack_guard("DGESDD", 6, info, || ffi::dgesdd(jobz, m, n, a, lda, s, u, ldu, vt, ldvt, work, lwork, iwork))
-    }
-}
-
-/// LAPACK `DGESVD`: singular value decomposition (QR driver).
-///
-/// # Safety
-/// The LAPACK calling contract.
-#[cfg_attr(not(feature = "system-lapack"), no_mangle)]
-#[allow(clippy::too_many_arguments)]
-pub unsafe extern "C" fn dgesvd_(
-    jobu: *const c_char,
-    jobvt: *const c_char,
-    m: *const c_int,
-    n: *const c_int,
-    a: *mut f64,
-    lda: *const c_int,
-    s: *mut f64,
-    u: *mut f64,
-    ldu: *const c_int,
-    vt: *mut f64,
-    ldvt: *const c_int,
-    work: *mut f64,
-    lwork: *const c_int,
-    info: *mut c_int,
-) {
-    // SAFETY: forwarded LAPACK contract.
-    unsafe {
-        lapack_guard("DGESVD", 7, info, || ffi::dgesvd(jobu, jobvt, m, n, a, lda, s, u, ldu, vt, ldvt, work, lwork))
-    }
 }

@@ -23,7 +23,7 @@ fn designed_gains_match_example_1_within_15_percent() {
     for (n, paper_k) in paper_says {
         let r = synthesize(&circle(n), &options, &mut |_| {}).unwrap();
         assert_eq!(r.stop, Stop::Converged);
-        assert!(r.check.is_some_and(|c| c.rigorous), "N = {n}: the design's certificate must check");
+        assert!(r.certified.as_ref().is_some_and(|c| c.check.rigorous), "N = {n}: the design's certificate must check");
         let off = (r.k / paper_k - 1.0).abs();
         assert!(off < 0.15, "N = {n}: K = {:.4e}, paper says {paper_k:.1e} ({:.0} % off)", r.k, 100.0 * off);
     }
@@ -40,8 +40,12 @@ fn printed_and_fast_algorithm_1_agree() {
             max_delay(&p, k, &SearchOptions { algorithm: Algorithm::Printed, ..Default::default() }, &mut |_| {})
                 .unwrap();
         let fast = max_delay(&p, k, &SearchOptions::default(), &mut |_| {}).unwrap();
-        let upper = fast.delta_upper.unwrap();
-        assert!(printed.delta_max < upper && printed.delta_max > fast.delta_max * (1.0 - 0.02), "{printed:?} {fast:?}");
+        let upper = fast.upper_end.as_ref().map(|u| u.delta).unwrap();
+        assert!(
+            printed.delta_max().unwrap_or(0.0) < upper
+                && printed.delta_max().unwrap_or(0.0) > fast.delta_max().unwrap_or(0.0) * (1.0 - 0.02),
+            "{printed:?} {fast:?}"
+        );
         assert!(fast.lmi_solves * 5 < printed.lmi_solves, "fast {} vs printed {}", fast.lmi_solves, printed.lmi_solves);
     }
 }
@@ -55,7 +59,12 @@ fn printed_and_fast_algorithm_2_agree() {
         synthesize(&p, &SearchOptions { algorithm: Algorithm::Printed, ..Default::default() }, &mut |_| {}).unwrap();
     let fast = synthesize(&p, &SearchOptions::default(), &mut |_| {}).unwrap();
     assert!((printed.k / fast.k - 1.0).abs() < 0.02, "K: printed {:.4e}, fast {:.4e}", printed.k, fast.k);
-    assert!((printed.delta_max / fast.delta_max - 1.0).abs() < 0.02, "δ: {} vs {}", printed.delta_max, fast.delta_max);
+    assert!(
+        (printed.delta_max().unwrap_or(0.0) / fast.delta_max().unwrap_or(0.0) - 1.0).abs() < 0.02,
+        "δ: {} vs {}",
+        printed.delta_max().unwrap_or(0.0),
+        fast.delta_max().unwrap_or(0.0)
+    );
     assert!(fast.lmi_solves * 10 < printed.lmi_solves, "fast {} vs printed {}", fast.lmi_solves, printed.lmi_solves);
 }
 

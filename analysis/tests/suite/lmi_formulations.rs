@@ -31,14 +31,16 @@ fn printed_omega_and_decomposed_system_agree_at_n4() {
     let p = circle(4);
     for k in [3.5e-3, 5e-3, 6e-3] {
         let r = search(&p, k, Formulation::Decomposed, 0.01);
-        let hi = r.delta_upper.expect("bracketed");
-        let below = decide(&p.at(k, r.delta_max * 0.99).unwrap().unwrap(), Formulation::Full, &lmi_settings()).unwrap();
+        let hi = r.upper_end.as_ref().map(|u| u.delta).expect("bracketed");
+        let below =
+            decide(&p.at(k, r.delta_max().unwrap_or(0.0) * 0.99).unwrap().unwrap(), Formulation::Full, &lmi_settings())
+                .unwrap();
         let above = decide(&p.at(k, hi * 1.01).unwrap().unwrap(), Formulation::Full, &lmi_settings()).unwrap();
         assert!(
             below.is_proven_feasible(),
             "K = {k}: printed Ω infeasible at {} (decomposed δ_max {})",
-            r.delta_max * 0.99,
-            r.delta_max
+            r.delta_max().unwrap_or(0.0) * 0.99,
+            r.delta_max().unwrap_or(0.0)
         );
         assert!(!above.is_proven_feasible(), "K = {k}: printed Ω feasible at {} (decomposed bound {hi})", hi * 1.01);
     }
@@ -56,7 +58,7 @@ fn every_split_is_lossless_at_n4_and_n6() {
                     .into_iter()
                     .map(|f| {
                         let r = search(&p, k, f, 0.002);
-                        (f, r.delta_max, r.delta_upper.expect("bracketed"))
+                        (f, r.delta_max().unwrap_or(0.0), r.upper_end.as_ref().map(|u| u.delta).expect("bracketed"))
                     })
                     .collect();
             let lo = brackets.iter().map(|b| b.1).fold(0.0, f64::max);

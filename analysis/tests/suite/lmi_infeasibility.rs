@@ -8,7 +8,7 @@ use pfc_analysis::theorem2::{decide, LmiData};
 use pfc_analysis::units::Units;
 use pfc_analysis::{
     lmi_settings, max_delay, DelayFrame, DesignProblem, Feasibility, Formulation, NotProvenReason, SearchOptions,
-    Theorem, UpperEvidence,
+    Theorem, TheoremChoice, UpperEvidence,
 };
 use pfc_models::Formation;
 
@@ -97,13 +97,15 @@ fn dual_bound_is_not_proven_for_a_feasible_problem() {
 fn delta_bracket_upper_end_is_proven_or_labelled_not_proven() {
     let options = SearchOptions::default();
     for theorem in [Theorem::Paper, Theorem::Corrected] {
-        let frame = (theorem == Theorem::Corrected).then_some(DelayFrame::TauLo(0.0));
-        let p = DesignProblem::paper(circle(4), BETA, None).unwrap().with_theorem(theorem, frame).unwrap();
+        let choice = match theorem {
+            Theorem::Paper => TheoremChoice::Paper(None),
+            Theorem::Corrected => TheoremChoice::Corrected(DelayFrame::TauLo(0.0)),
+        };
+        let p = DesignProblem::new(circle(4), BETA, None, choice).unwrap();
         let r = max_delay(&p, 2.0 * BETA / 4.0, &options, &mut |_| {}).unwrap();
-        assert!(r.delta_max > 0.0 && r.certificate.is_some());
+        assert!(r.delta_max().unwrap_or(0.0) > 0.0 && r.certificate().cloned().is_some());
         let up = r.upper_end.as_ref().expect("the fast search brackets δ_max");
-        assert_eq!(Some(up.delta), r.delta_upper);
-        assert!(up.delta > r.delta_max);
+        assert!(up.delta > r.delta_max().unwrap());
         let json = serde_json::to_value(&r).unwrap();
         let outcome = json["upper_end"]["evidence"]["outcome"].as_str().unwrap();
         match &up.evidence {
@@ -119,8 +121,8 @@ fn delta_bracket_upper_end_is_proven_or_labelled_not_proven() {
         // below β/N nothing is feasible; the upper end is proven, or not proven by the dual
         // bound (with its failure): never a certificate, never an unlabelled "infeasible"
         let below = max_delay(&p, 0.5 * BETA / 4.0, &options, &mut |_| {}).unwrap();
-        assert_eq!(below.delta_max, 0.0);
-        assert!(below.certificate.is_none());
+        assert_eq!(below.delta_max().unwrap_or(0.0), 0.0);
+        assert!(below.certificate().cloned().is_none());
         match below.upper_end.expect("probed").evidence {
             UpperEvidence::ProvenInfeasible { bound } => assert!(bound.constant_upper < 0.0),
             UpperEvidence::NotProven { why } => {

@@ -64,10 +64,16 @@ fn delta_max_follows_the_time_scaling_law() {
     let options = SearchOptions::default();
     let slow = max_delay(&circle(6, 0.01), 4e-3, &options, &mut |_| {}).unwrap();
     let fast = max_delay(&circle(6, 0.1), 4e-2, &options, &mut |_| {}).unwrap();
-    assert!(slow.delta_max < 10.0 * fast.delta_upper.unwrap() && 10.0 * fast.delta_max < slow.delta_upper.unwrap());
+    assert!(
+        slow.delta_max().unwrap_or(0.0) < 10.0 * fast.upper_end.as_ref().map(|u| u.delta).unwrap()
+            && 10.0 * fast.delta_max().unwrap_or(0.0) < slow.upper_end.as_ref().map(|u| u.delta).unwrap()
+    );
     let a = max_delay(&circle(4, 0.0), 2e-3, &options, &mut |_| {}).unwrap();
     let b = max_delay(&circle(4, 0.0), 6e-3, &options, &mut |_| {}).unwrap();
-    assert!(a.delta_max < 3.0 * b.delta_upper.unwrap() && 3.0 * b.delta_max < a.delta_upper.unwrap());
+    assert!(
+        a.delta_max().unwrap_or(0.0) < 3.0 * b.upper_end.as_ref().map(|u| u.delta).unwrap()
+            && 3.0 * b.delta_max().unwrap_or(0.0) < a.upper_end.as_ref().map(|u| u.delta).unwrap()
+    );
 }
 
 #[test]

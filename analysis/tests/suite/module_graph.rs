@@ -1,5 +1,6 @@
 //! The analysis modules form no import cycle: shared data (`lmi_data`, `certificate`) sits at
-//! the bottom, the decision (`theorem2`) and the searches (`design`) on top.
+//! the bottom, the decision vocabulary (`decision`) below the searches (`search`), the
+//! decision itself (`theorem2`) and the entry points (`design`) on top.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -9,10 +10,15 @@ fn imports() -> BTreeMap<String, BTreeSet<String>> {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut graph = BTreeMap::new();
     let mut files: Vec<_> = std::fs::read_dir(&src).unwrap().map(|e| e.unwrap().path()).collect();
-    files.extend(std::fs::read_dir(src.join("sdp")).unwrap().map(|e| e.unwrap().path()));
+    let folders: Vec<_> = files.iter().filter(|p| p.is_dir()).cloned().collect();
+    for folder in folders {
+        files.extend(std::fs::read_dir(folder).unwrap().map(|e| e.unwrap().path()));
+    }
     for path in files.into_iter().filter(|p| p.extension().is_some_and(|e| e == "rs")) {
-        let module = if path.parent().unwrap().ends_with("sdp") {
-            "sdp".to_string()
+        // a folder is one module: sdp/, search/
+        let parent = path.parent().unwrap();
+        let module = if parent != src {
+            parent.file_name().unwrap().to_string_lossy().into_owned()
         } else {
             path.file_stem().unwrap().to_string_lossy().into_owned()
         };
@@ -55,4 +61,5 @@ fn analysis_modules_import_each_other_without_a_cycle() {
     let cycle: Vec<String> = left.iter().map(|m| format!("{m} -> {:?}", graph[m])).collect();
     assert!(left.is_empty(), "modules on an import cycle:\n{}", cycle.join("\n"));
     assert!(graph["lmi_data"].iter().all(|d| d == "error" || d == "theorem"), "{:?}", graph["lmi_data"]);
+    assert!(!graph["decision"].contains("search"), "the decision vocabulary sits below the searches");
 }

@@ -1,5 +1,6 @@
 use pfc_models::controller::PerpConvention;
-use pfc_verify::conventions::{check_assumption1, check_perp_sign, worst_alpha_error};
+use pfc_verify::claims::assumption1::check_assumption1;
+use pfc_verify::claims::cperp::{check_perp_sign, worst_alpha_error};
 use pfc_verify::verdict::sig;
 use pfc_verify::Profile;
 

@@ -1,7 +1,7 @@
 use pfc_analysis::theorem2::certify;
 use pfc_analysis::Certificate;
 use pfc_models::Formation;
-use pfc_verify::corollary1::{b2_frobenius, check, proof_multipliers};
+use pfc_verify::claims::corollary1::{b2_frobenius, check, proof_multipliers};
 use pfc_verify::Profile;
 
 fn cert(f: &Formation, k: f64, delta: f64, m: pfc_analysis::Multipliers) -> Certificate {
@@ -71,6 +71,6 @@ fn gains_at_or_below_beta_over_n_are_proven_infeasible_in_every_case() {
         assert!(row[solver].starts_with("not proven at δ = 1.00e-6 s"), "{row:?}");
         assert!(row[solver].contains("proven infeasible at δ = 1.00e0 s"), "{row:?}");
     }
-    assert!(pfc_verify::corollary1::gain_at_most_beta_over_n(4, 0.01 / 4.0, 0.01));
-    assert!(!pfc_verify::corollary1::gain_at_most_beta_over_n(4, 1.001 * 0.01 / 4.0, 0.01));
+    assert!(pfc_verify::claims::corollary1::gain_at_most_beta_over_n(4, 0.01 / 4.0, 0.01));
+    assert!(!pfc_verify::claims::corollary1::gain_at_most_beta_over_n(4, 1.001 * 0.01 / 4.0, 0.01));
 }

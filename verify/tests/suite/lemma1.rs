@@ -1,7 +1,7 @@
 //! Lemma 1's checker: its quick verdict and numbers (snapshot), bugs it must catch, and the
 //! exactness of the grid computation it relies on.
 
-use pfc_verify::lemma1::*;
+use pfc_verify::claims::lemma1::*;
 use pfc_verify::verdict::{sig, ClaimReport};
 use pfc_verify::{Profile, Verdict};
 

@@ -3,11 +3,12 @@
 //! its notes rest on.
 
 use nalgebra::Complex;
-use pfc_verify::lemma2::check::{analyse, identity_verdict, investigate, printed_for, Lemma2Findings};
-use pfc_verify::lemma2::gain::GainStudy;
-use pfc_verify::lemma2::run::{rerun, run_scenario, turned_scenario, DelayedRun, RunSpec, REPLAY_FILE};
-use pfc_verify::lemma2::signals::{signals, wrap};
-use pfc_verify::lemma2::*;
+use pfc_verify::claims::lemma2::check::{analyse, identity_verdict, investigate, printed_for, Lemma2Findings};
+use pfc_verify::claims::lemma2::gain::GainStudy;
+use pfc_verify::claims::lemma2::run::{RunSpec, REPLAY_FILE};
+use pfc_verify::claims::lemma2::signals::{signals, wrap};
+use pfc_verify::claims::lemma2::*;
+use pfc_verify::evidence::replay::{rerun, run_scenario, turned_scenario, DelayedRun};
 use pfc_verify::verdict::{sig, ClaimReport};
 use pfc_verify::{Profile, Verdict};
 use std::sync::OnceLock;

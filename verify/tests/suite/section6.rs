@@ -1,4 +1,5 @@
-use pfc_verify::section6::{check_examples, check_uncompensated};
+use pfc_verify::claims::gamma0::check_uncompensated;
+use pfc_verify::claims::section6::check_examples;
 use pfc_verify::Profile;
 
 #[test]

@@ -1,7 +1,7 @@
 use pfc_models::{DelayBounds, DelayPattern, Formation};
-use pfc_verify::decay::{DelayKind, TrialSetup};
-use pfc_verify::roots::Quasipolynomial;
-use pfc_verify::theorem2::check;
+use pfc_verify::claims::theorem2::check;
+use pfc_verify::evidence::roots::Quasipolynomial;
+use pfc_verify::evidence::trials::{DelayKind, Start, TrialSetup};
 use pfc_verify::{Profile, Verdict};
 
 #[test]
@@ -14,8 +14,9 @@ fn characteristic_roots_predict_the_simulated_decay_at_the_lower_bound() {
         bounds: DelayBounds::new(lo, hi).unwrap(),
         duration: 1500.0,
         dt: 0.02,
+        start: Start::Paper,
     };
-    let (trial, _) = setup.run(&DelayKind::Pattern(DelayPattern::Constant { tau: lo }), 3, false).unwrap();
+    let (trial, _) = setup.decay_trial(&DelayKind::Pattern(DelayPattern::Constant { tau: lo }), 3, false).unwrap();
     let simulated = trial.rate.unwrap();
     let root = Quasipolynomial::predictor(0.02, lo, lo, hi).decay_rate().unwrap();
     assert!((simulated - root).abs() < 0.1 * root, "simulated {simulated} vs root {root}");

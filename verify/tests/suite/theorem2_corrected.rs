@@ -1,7 +1,8 @@
 //! Theorem 2′ survives the checks that refute the paper's Theorem 2.
 
 use pfc_models::Formation;
-use pfc_verify::theorem2_corrected::{check, check_case, constant_delay_ceiling, Case, Placement};
+use pfc_verify::claims::theorem2_corrected::{check, check_case, constant_delay_ceiling, Placement};
+use pfc_verify::evidence::trials::Case;
 use pfc_verify::{Profile, Verdict};
 
 #[test]
@@ -27,7 +28,7 @@ fn corrected_delta_max_never_exceeds_the_constant_delay_ceiling() {
     ];
     let mut certified = 0;
     for (f, k, placement) in cases {
-        let case = Case { name: "test", formation: f, gain: k, dt: 0.05 };
+        let case = Case { name: "test".into(), formation: f, gain: k, dt: 0.05 };
         let r = check_case(&case, placement, 0, 1);
         assert!(r.failures.is_empty(), "{:?}", r.failures);
         if let Some((delta, _, _)) = r.certified.value() {
@@ -46,14 +47,14 @@ fn corrected_delta_max_never_exceeds_the_constant_delay_ceiling() {
 #[test]
 fn the_paper_theorem_exceeds_the_constant_delay_ceiling_where_theorem_2_prime_certifies_nothing() {
     let f = Formation::circle(4, 6.0).unwrap();
-    let problem = pfc_analysis::DesignProblem::paper(f.clone(), 0.01, None)
-        .unwrap()
-        .with_theorem(pfc_analysis::Theorem::Paper, Some(pfc_analysis::DelayFrame::TauMean(150.0)))
-        .unwrap();
+    let choice = pfc_analysis::TheoremChoice::Paper(Some(pfc_analysis::DelayFrame::TauMean(150.0)));
+    let problem = pfc_analysis::DesignProblem::new(f.clone(), 0.01, None, choice).unwrap();
     let paper = pfc_analysis::max_delay(&problem, 5e-3, &pfc_analysis::SearchOptions::default(), &mut |_| {}).unwrap();
     let ceiling = constant_delay_ceiling(4.0 * 5e-3, Placement::Mean(150.0)).unwrap().unwrap();
-    assert!(paper.delta_max > ceiling, "paper {} vs ceiling {ceiling}", paper.delta_max);
-    let corrected = check_case(&Case { name: "N=4", formation: f, gain: 5e-3, dt: 0.05 }, Placement::Mean(150.0), 0, 1);
+    let paper = paper.delta_max().unwrap();
+    assert!(paper > ceiling, "paper {paper} vs ceiling {ceiling}");
+    let corrected =
+        check_case(&Case { name: "N=4".into(), formation: f, gain: 5e-3, dt: 0.05 }, Placement::Mean(150.0), 0, 1);
     assert!(corrected.certified.value().is_none_or(|(d, _, _)| d <= ceiling));
 }
 
@@ -61,7 +62,7 @@ fn the_paper_theorem_exceeds_the_constant_delay_ceiling_where_theorem_2_prime_ce
 /// Assumption 1′ holds on it.
 #[test]
 fn lemma2_prime_bound_holds_on_the_committed_lemma2_counterexample() {
-    let replay = pfc_verify::theorem2_corrected::lemma2_counterexample().unwrap();
+    let replay = pfc_verify::claims::theorem2_corrected::lemma2_counterexample().unwrap();
     assert!(replay.rho_ratio <= 1.0, "{replay:?}");
     assert!(replay.min_assumption_ratio.is_finite(), "{replay:?}");
     // the H of the Lemma 2 refutation (0.95 × its Assumption-1 minimum 76.9728 m²), computed

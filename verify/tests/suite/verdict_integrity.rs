@@ -4,8 +4,14 @@
 //! says what failed (and, for a simulation, a scenario that replays it).
 
 use pfc_models::{DelayBounds, DelayPattern, Formation};
-use pfc_verify::decay::{DecayTrial, DelayKind, TrialSetup};
-use pfc_verify::{design, fuzz, theorem2, Counterexample, Profile, Verdict};
+use pfc_verify::claims::{algorithms, designs, figures, fuzz, theorem2};
+use pfc_verify::evidence::decay::failed_runs_note;
+use pfc_verify::evidence::decay::DecayTrial;
+use pfc_verify::evidence::fuzz as engine;
+use pfc_verify::evidence::trials::Case;
+use pfc_verify::evidence::trials::{DelayKind, Start, TrialSetup};
+use pfc_verify::VerifyError;
+use pfc_verify::{Counterexample, Profile, Verdict};
 
 fn assert_inconclusive(v: &Verdict, reason: &str) {
     match v {
@@ -38,6 +44,7 @@ fn setup() -> TrialSetup {
         bounds: DelayBounds::centred(150.0, 50.0).unwrap(),
         duration: 300.0,
         dt: 0.02,
+        start: Start::Paper,
     }
 }
 
@@ -65,10 +72,10 @@ fn theorem2_verdict_is_inconclusive_when_every_simulation_fails() {
     e.record("case", &batch);
     assert_eq!(e.runs, 3);
     assert_inconclusive(&theorem2::verdict_from(&e), "failed runs: 3 of 3");
-    let note = theorem2::failed_runs_note(&e).expect("failed runs are shown in the section");
+    let note = failed_runs_note(&e.failed, e.runs, "").expect("failed runs are shown in the section");
     assert!(note.starts_with("Failed runs: 3 of 3"), "{note}");
     assert!(note.contains("step size too large"), "the note says why: {note}");
-    assert_eq!(theorem2::failed_runs_note(&theorem2::Evidence { runs: 3, ..Default::default() }), None);
+    assert_eq!(failed_runs_note(&[], 3, ""), None);
 }
 
 #[test]
@@ -79,7 +86,7 @@ fn theorem2_diverged_and_nan_runs_are_counted_not_dropped_and_block_a_pass() {
         (kind(), 3, Ok(trial(3, Some(f64::NAN), false))),
         (kind(), 4, Ok(trial(4, None, false))),
     ];
-    let batch = theorem2::Batch::from_results(setup(), results);
+    let batch = theorem2::Batch::from_results::<String>(setup(), results);
     assert_eq!(batch.trials.len(), 1, "only the finite, converged run is a usable trial");
     let whys: Vec<&str> = batch.failed.iter().map(|f| f.why.as_str()).collect();
     assert_eq!(whys, ["diverged", "fitted rate is NaN", "no decay rate could be fitted"]);
@@ -170,9 +177,9 @@ fn fuzz_counterexample_without_a_replay_is_inconclusive() {
 fn fuzz_verdict_is_inconclusive_when_runs_fail_or_nothing_ran() {
     let e = fuzz::FuzzEvidence { failed: vec!["adversary seed 3: no finite decay rate".into()], ..complete_fuzz() };
     assert_inconclusive(&fuzz::verdict_from(&e), "failed runs: 1 of 60");
-    let note = fuzz::failed_runs_note(&e).expect("failed runs are shown in the section");
+    let note = failed_runs_note(&e.failed, e.runs as usize, "").expect("failed runs are shown in the section");
     assert!(note.contains("1 of 60") && note.contains("adversary seed 3"), "{note}");
-    assert_eq!(fuzz::failed_runs_note(&complete_fuzz()), None);
+    assert_eq!(failed_runs_note(&complete_fuzz().failed, 60, ""), None);
     let e = fuzz::FuzzEvidence { runs: 0, ..complete_fuzz() };
     assert_inconclusive(&fuzz::verdict_from(&e), "no simulation ran");
 }
@@ -181,12 +188,12 @@ fn fuzz_verdict_is_inconclusive_when_runs_fail_or_nothing_ran() {
 fn figures_verdict_names_the_failed_search_instead_of_too_few_points() {
     let untested = [("δ_max decreasing in β", None), ("smaller δ_max at H/2", None)];
     let failures = vec!["designs versus β: LMI solver failed".to_string()];
-    let v = design::figures_verdict(&untested, &failures, None, 0.0);
+    let v = figures::figures_verdict(&untested, &failures, None, 0.0);
     assert_inconclusive(&v, "a search failed: designs versus β: LMI solver failed");
     let tested = [("δ_max decreasing in β", Some(true))];
-    assert_inconclusive(&design::figures_verdict(&tested, &failures, Some(true), 0.0), "LMI solver failed");
-    assert_eq!(design::figures_verdict(&tested, &[], Some(true), 0.0), Verdict::Verified);
-    assert_honest_refutation(&design::figures_verdict(&[("same K at H/2", Some(false))], &[], Some(true), 0.0), false);
+    assert_inconclusive(&figures::figures_verdict(&tested, &failures, Some(true), 0.0), "LMI solver failed");
+    assert_eq!(figures::figures_verdict(&tested, &[], Some(true), 0.0), Verdict::Verified);
+    assert_honest_refutation(&figures::figures_verdict(&[("same K at H/2", Some(false))], &[], Some(true), 0.0), false);
 }
 
 #[test]
@@ -196,13 +203,13 @@ fn algorithms_verdict_is_inconclusive_when_a_search_fails() {
     };
     let failures = vec!["Algorithm 1 (printed): infeasible".to_string()];
     assert_inconclusive(
-        &design::algorithms_verdict(f64::NAN, 124.7, &failures, refute),
+        &algorithms::algorithms_verdict(f64::NAN, 124.7, &failures, refute),
         "Algorithm 1 (printed): infeasible",
     );
     let synthesis = vec!["Algorithm 2 (fast): no gain found".to_string()];
-    assert_inconclusive(&design::algorithms_verdict(124.7, 124.7, &synthesis, refute), "no gain found");
-    assert_eq!(design::algorithms_verdict(124.7, 124.7, &[], refute), Verdict::Verified);
-    assert_honest_refutation(&design::algorithms_verdict(99.0, 124.7, &[], refute), false);
+    assert_inconclusive(&algorithms::algorithms_verdict(124.7, 124.7, &synthesis, refute), "no gain found");
+    assert_eq!(algorithms::algorithms_verdict(124.7, 124.7, &[], refute), Verdict::Verified);
+    assert_honest_refutation(&algorithms::algorithms_verdict(99.0, 124.7, &[], refute), false);
 }
 
 #[test]
@@ -211,8 +218,8 @@ fn fuzz_quick_refutation_carries_a_description_and_a_replay_scenario() {
     assert_honest_refutation(&r.verdict, true);
 }
 
-fn circle_case(gain: f64, dt: f64) -> theorem2::Case {
-    theorem2::Case { name: "circle N=4", formation: Formation::circle(4, 6.0).unwrap(), gain, dt }
+fn circle_case(gain: f64, dt: f64) -> Case {
+    Case { name: "circle N=4".into(), formation: Formation::circle(4, 6.0).unwrap(), gain, dt }
 }
 
 #[test]
@@ -238,7 +245,7 @@ fn theorem2_trials_keep_simulations_that_diverge() {
 
 #[test]
 fn fuzz_adversarial_search_keeps_simulations_that_error_out() {
-    let cert = fuzz::Certified {
+    let cert = engine::Certified {
         formation: Formation::circle(4, 6.0).unwrap(),
         gain: 5e-3,
         beta: 0.01,
@@ -247,8 +254,8 @@ fn fuzz_adversarial_search_keeps_simulations_that_error_out() {
         widen: 1.0,
         tau_lo: None,
     };
-    let settings = fuzz::FuzzSettings { budget: 3, seed: 1, duration: 300.0, dt: -1.0, rate_tolerance: 2e-4 };
-    let o = fuzz::adversarial_search(&cert, &settings, &mut |_| {});
+    let settings = engine::FuzzSettings { budget: 3, seed: 1, duration: 300.0, dt: -1.0, rate_tolerance: 2e-4 };
+    let o = engine::adversarial_search(&cert, &settings, &mut |_| {});
     assert_eq!((o.runs, o.failed.len()), (3, 3), "every failed run is kept: {:?}", o.failed);
     assert!(o.worst.is_none(), "no run gave a rate, so there is no worst run");
     let e = fuzz::FuzzEvidence { failed: o.failed, runs: o.runs, ..complete_fuzz() };
@@ -257,7 +264,7 @@ fn fuzz_adversarial_search_keeps_simulations_that_error_out() {
 
 #[test]
 fn lemma2_verdicts_are_inconclusive_when_nothing_was_run() {
-    use pfc_verify::lemma2::check::{identity_verdict, ode_verdict, Lemma2Findings};
+    use pfc_verify::claims::lemma2::check::{identity_verdict, ode_verdict, Lemma2Findings};
     let empty = Lemma2Findings { runs: vec![], ode: vec![] };
     assert_inconclusive(&identity_verdict(&empty), "no run gave residuals");
     // Before: an empty ODE comparison gave the observed order NaN and a refutation.
@@ -266,9 +273,9 @@ fn lemma2_verdicts_are_inconclusive_when_nothing_was_run() {
 
 #[test]
 fn lemma2_ode_verdict_is_inconclusive_when_an_integration_fails() {
-    use pfc_verify::lemma2::check::{ode_verdict, Lemma2Findings};
-    use pfc_verify::lemma2::ode::OdeComparison;
-    use pfc_verify::lemma2::AlphaReading;
+    use pfc_verify::claims::lemma2::check::{ode_verdict, Lemma2Findings};
+    use pfc_verify::claims::lemma2::ode::OdeComparison;
+    use pfc_verify::claims::lemma2::AlphaReading;
     let ode = AlphaReading::BOTH
         .iter()
         .flat_map(|r| {
@@ -296,12 +303,13 @@ fn assert_planted_refutation_stands(v: &Verdict) {
 
 #[test]
 fn theorem2_corrected_refutation_survives_a_later_failed_design_coverage_fuzz_and_replay() {
-    use pfc_verify::theorem2_corrected::{
-        verdict, CaseResult, CorrectedDesign, CorrectedEvidence, Placement, RunCoverage, Start, Trial,
+    use pfc_verify::claims::theorem2_corrected::{
+        verdict, CaseResult, CorrectedDesign, CorrectedEvidence, Placement, RunCoverage,
     };
-    let case =
-        theorem2::Case { name: "circle N=4", formation: Formation::circle(4, 6.0).unwrap(), gain: 5e-3, dt: 0.05 };
-    let trial = |envelope| Trial {
+    use pfc_verify::evidence::envelope::EnvelopeTrial;
+    use pfc_verify::evidence::trials::Start;
+    let case = circle_case(5e-3, 0.05);
+    let trial = |envelope| EnvelopeTrial {
         kind: kind(),
         start: Start::NearFormation,
         seed: 1,
@@ -324,14 +332,18 @@ fn theorem2_corrected_refutation_survives_a_later_failed_design_coverage_fuzz_an
     let evidence = CorrectedEvidence {
         results: vec![result],
         fuzzed: vec![],
-        lemma2: Err("replay failed".into()),
-        designs: vec![CorrectedDesign { n: 4, beta: 0.01, design: Err("solver failed".into()) }],
+        lemma2: Err(VerifyError::NothingCertified("replay failed".into())),
+        designs: vec![CorrectedDesign {
+            n: 4,
+            beta: 0.01,
+            design: Err(VerifyError::NothingCertified("solver failed".into())),
+        }],
         coverage: vec![RunCoverage {
             run: "Example 1".into(),
             n: 4,
             gain: 5e-3,
             interval: (120.0, 180.0),
-            beta_max: Err("solver failed".into()),
+            beta_max: Err(VerifyError::NothingCertified("solver failed".into())),
         }],
     };
     assert_planted_refutation_stands(&verdict(&evidence));
@@ -342,7 +354,7 @@ fn theorem2_corrected_refutation_survives_a_later_failed_design_coverage_fuzz_an
 
 #[test]
 fn lemma1_refutation_survives_a_gain_that_could_not_be_computed() {
-    use pfc_verify::lemma1::{verdict, GainSample, IntegralFormCheck, Lemma1Findings, Lemma1Setup};
+    use pfc_verify::claims::lemma1::{verdict, GainSample, IntegralFormCheck, Lemma1Findings, Lemma1Setup};
     let sample = |gain| GainSample { input: "step".into(), delay: "square".into(), gain };
     let findings = Lemma1Findings {
         integral: IntegralFormCheck { worst_relative_error: 1e-12, worst_case: String::new(), samples: 1 },
@@ -359,12 +371,13 @@ fn lemma1_refutation_survives_a_gain_that_could_not_be_computed() {
 
 #[test]
 fn lemma2_gain_refutation_survives_a_failed_ode_comparison() {
-    use pfc_verify::lemma2::check::{verdict, Lemma2Findings, RunFindings};
-    use pfc_verify::lemma2::gain::{AgentSums, GainStudy};
-    use pfc_verify::lemma2::ode::OdeComparison;
-    use pfc_verify::lemma2::run::{run_scenario, RunSpec};
-    use pfc_verify::lemma2::signals::Residuals;
-    use pfc_verify::lemma2::AlphaReading;
+    use pfc_verify::claims::lemma2::check::{verdict, Lemma2Findings, RunFindings};
+    use pfc_verify::claims::lemma2::gain::{AgentSums, GainStudy};
+    use pfc_verify::claims::lemma2::ode::OdeComparison;
+    use pfc_verify::claims::lemma2::run::RunSpec;
+    use pfc_verify::claims::lemma2::signals::Residuals;
+    use pfc_verify::claims::lemma2::AlphaReading;
+    use pfc_verify::evidence::replay::run_scenario;
     let spec = RunSpec {
         n: 3,
         radius: 6.0,
@@ -417,7 +430,7 @@ fn theorem2_refutation_survives_failed_runs_and_an_uncertified_case() {
 
 #[test]
 fn corollary1_certificate_below_beta_over_n_survives_failed_searches() {
-    use pfc_verify::corollary1::{verdict, BelowEvidence, BelowRow, Corollary1Evidence, GridRow, ProofRow};
+    use pfc_verify::claims::corollary1::{verdict, BelowEvidence, BelowRow, Corollary1Evidence, GridRow, ProofRow};
     let below = |contradicted| BelowRow {
         formation: "circle N=4".into(),
         factor: 1.0,
@@ -438,7 +451,7 @@ fn corollary1_certificate_below_beta_over_n_survives_failed_searches() {
             formation: "circle N=4".into(),
             factor: 2.0,
             k: 5e-3,
-            search: Err("solver failed".into()),
+            search: Err(pfc_analysis::AnalysisError::Solver("solver failed".into())),
         }],
         below: vec![below(true)],
     };
@@ -461,29 +474,29 @@ fn fuzz_replayable_counterexample_survives_a_missed_planted_bug_and_failed_runs(
 
 #[test]
 fn designs_cannot_be_refuted_and_a_failed_synthesis_is_never_verified() {
-    assert_eq!(design::gains_verdict(&[], 5, 0.04), Verdict::Verified);
-    assert_inconclusive(&design::gains_verdict(&["N = 6: solver failed".into()], 5, 0.04), "synthesis failed");
-    assert_inconclusive(&design::gains_verdict(&[], 0, 0.0), "no design");
-    assert_inconclusive(&design::gains_verdict(&[], 5, f64::NAN), "differs");
+    assert_eq!(designs::gains_verdict(&[], 5, 0.04), Verdict::Verified);
+    assert_inconclusive(&designs::gains_verdict(&["N = 6: solver failed".into()], 5, 0.04), "synthesis failed");
+    assert_inconclusive(&designs::gains_verdict(&[], 0, 0.0), "no design");
+    assert_inconclusive(&designs::gains_verdict(&[], 5, f64::NAN), "differs");
 }
 
 #[test]
 fn algorithms_refutation_survives_a_failed_synthesis() {
     let refute = || Verdict::Refuted { counterexample: planted() };
     let failures = vec!["Algorithm 2 (printed): solver failed".to_string()];
-    assert_planted_refutation_stands(&design::algorithms_verdict(99.0, 124.7, &failures, refute));
+    assert_planted_refutation_stands(&algorithms::algorithms_verdict(99.0, 124.7, &failures, refute));
 }
 
 #[test]
 fn figures_refutation_survives_a_failed_search_and_an_untested_trend() {
     let checks = [("same K at H/2", Some(false)), ("δ_max decreasing in β", None)];
     let failures = vec!["Fig. 3, N = 6: solver failed".to_string()];
-    assert_planted_refutation_stands(&design::figures_verdict(&checks, &failures, None, 0.0));
+    assert_planted_refutation_stands(&figures::figures_verdict(&checks, &failures, None, 0.0));
 }
 
 #[test]
 fn cperp_refutation_survives_a_failed_closed_loop_run() {
-    use pfc_verify::conventions::perp_verdict;
+    use pfc_verify::claims::cperp::perp_verdict;
     let failed = vec!["the closed-loop run with the printed sign failed".to_string()];
     assert_planted_refutation_stands(&perp_verdict(3.1, 1e-9, planted(), &failed));
     assert_inconclusive(&perp_verdict(1e-9, 1e-9, planted(), &failed), "printed sign failed");
@@ -492,7 +505,7 @@ fn cperp_refutation_survives_a_failed_closed_loop_run() {
 
 #[test]
 fn assumption1_refutation_survives_a_failed_run() {
-    use pfc_verify::conventions::assumption1_verdict;
+    use pfc_verify::claims::assumption1::assumption1_verdict;
     let failed = vec!["example1-n6-gamma1: diverged".to_string()];
     assert_planted_refutation_stands(&assumption1_verdict(0.04, planted(), &failed));
     assert_inconclusive(&assumption1_verdict(f64::INFINITY, planted(), &failed), "no run was measured");
@@ -500,7 +513,7 @@ fn assumption1_refutation_survives_a_failed_run() {
 
 #[test]
 fn gamma0_unstable_refutation_survives_a_failed_root_search() {
-    use pfc_verify::section6::unstable_verdict;
+    use pfc_verify::claims::gamma0::unstable_verdict;
     let failed = vec!["N = 8, τ = 158 s: Newton's method found no root".to_string()];
     assert_planted_refutation_stands(&unstable_verdict(Some(planted()), &failed));
     assert_inconclusive(&unstable_verdict(None, &failed), "no root");
@@ -508,8 +521,8 @@ fn gamma0_unstable_refutation_survives_a_failed_root_search() {
 
 #[test]
 fn gamma0_slow_cannot_be_refuted_and_a_failed_root_search_is_never_verified() {
-    use pfc_verify::roots::NoRootFound;
-    use pfc_verify::section6::slow_verdict;
+    use pfc_verify::claims::gamma0::slow_verdict;
+    use pfc_verify::evidence::roots::NoRootFound;
     let missing = Err(NoRootFound { loop_: "s + a e^(−sτ)".into() });
     assert_inconclusive(&slow_verdict(&[(120.0, Ok(8e-3)), (150.0, missing)]), "no characteristic root");
     assert_inconclusive(&slow_verdict(&[(120.0, Ok(0.02))]), "reaches rate");
@@ -518,7 +531,7 @@ fn gamma0_slow_cannot_be_refuted_and_a_failed_root_search_is_never_verified() {
 
 #[test]
 fn section6_cannot_be_refuted_and_a_failed_run_is_never_verified() {
-    use pfc_verify::section6::examples_verdict;
+    use pfc_verify::claims::section6::examples_verdict;
     assert_inconclusive(
         &examples_verdict(&["example2-k10e-3-gamma0: diverged".into()], 12, 14, 14),
         "1 of 12 runs failed",

@@ -2,11 +2,13 @@
 //! closed loop — simulated, not the delay-free model — must decay at rate ≥ β for every delay
 //! pattern in [τ̄ − δ/2, τ̄ + δ/2]: random, fast-switching, and adversarial.
 
-use crate::decay::{classify, trial_kinds, DecayTrial, DelayKind, FailedRun, TrialSetup};
+use crate::error::Result;
+use crate::evidence::decay::{classify, failed_runs_note, DecayTrial, FailedRun};
+use crate::evidence::roots::{proven_root, Quasipolynomial};
+use crate::evidence::scenarios;
+use crate::evidence::trials::{example_cases, trial_kinds, Case, DelayKind, Start, TrialSetup};
 use crate::findings::{CertifiedInterval, Findings};
 use crate::paper;
-use crate::roots::{proven_root, Quasipolynomial};
-use crate::scenarios;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
 use pfc_analysis::{lmi_settings, max_delay, DesignProblem, DesignReport, SearchOptions};
 use pfc_models::{DelayBounds, Formation};
@@ -17,41 +19,18 @@ const BETA: f64 = paper::EXAMPLE1_BETA;
 /// A fitted rate counts as below β only beyond this relative slack (fit noise, O(dt)).
 const RATE_SLACK: f64 = 0.02;
 
-/// One formation, gain and simulation step (of this check and of Theorem 2′'s).
-#[derive(Debug, Clone)]
-pub struct Case {
-    /// The case's name, as tables show it (e.g. "circle N=4, K=5.0e-3").
-    pub name: &'static str,
-    /// The target formation.
-    pub formation: Formation,
-    /// The gain K of (6) (1/s).
-    pub gain: f64,
-    /// The simulation's time step (s).
-    pub dt: f64,
-}
-
+/// Example 1's circles with the paper's gains and Example 2's shape at K = 1.7e-3; the quick
+/// profile keeps the first.
 fn cases(profile: Profile) -> Vec<Case> {
-    let circle = |n| Formation::circle(n, paper::EXAMPLE1_RADIUS).expect("valid");
     let [n4, n6, n8] = paper::EXAMPLE1.map(|c| c.designed_gain);
-    let all = vec![
-        Case { name: "circle N=4, K=5.0e-3", formation: circle(4), gain: n4, dt: 0.01 },
-        Case { name: "circle N=6, K=3.3e-3", formation: circle(6), gain: n6, dt: 0.01 },
-        Case { name: "circle N=8, K=2.6e-3", formation: circle(8), gain: n8, dt: 0.02 },
-        Case {
-            name: "twelve, K=1.7e-3",
-            formation: Formation::twelve(),
-            gain: paper::EXAMPLE2[0].designed_gain,
-            dt: 0.02,
-        },
-    ];
-    all.into_iter().take(profile.pick(1, 4)).collect()
+    example_cases(profile, [(n4, 0.01), (n6, 0.01), (n8, 0.02), (paper::EXAMPLE2[0].designed_gain, 0.02)])
 }
 
 /// The certified δ_max of a gain (β = 0.01, default H), or why the search failed.
-pub fn certified(f: &Formation, k: f64, beta: f64) -> Result<DesignReport, String> {
-    let problem = DesignProblem::paper(f.clone(), beta, None).map_err(|e| e.to_string())?;
+pub fn certified(f: &Formation, k: f64, beta: f64) -> Result<DesignReport> {
+    let problem = DesignProblem::paper(f.clone(), beta, None)?;
     let options = SearchOptions { settings: lmi_settings(), ..SearchOptions::default() };
-    max_delay(&problem, k, &options, &mut |_| {}).map_err(|e| e.to_string())
+    Ok(max_delay(&problem, k, &options, &mut |_| {})?)
 }
 
 /// The runs of one interval: the usable trials, worst first, and every run that failed.
@@ -66,7 +45,10 @@ pub struct Batch {
 
 impl Batch {
     /// Sorts raw run results (as [`TrialSetup::run`] gives them, errors as text) into a batch.
-    pub fn from_results(setup: TrialSetup, results: Vec<(DelayKind, u64, Result<DecayTrial, String>)>) -> Self {
+    pub fn from_results<E: std::fmt::Display>(
+        setup: TrialSetup,
+        results: Vec<(DelayKind, u64, std::result::Result<DecayTrial, E>)>,
+    ) -> Self {
         let (mut trials, failed) = classify(results);
         trials.sort_by(|a, b| rate_of(a).total_cmp(&rate_of(b)));
         Self { setup, trials, failed }
@@ -94,18 +76,11 @@ fn failed_suffix(failed: usize, runs: usize) -> String {
 /// Runs `budget` trials in `[τ̄ − δ/2, τ̄ + δ/2]`; returns them with the worst first, and the failed runs.
 pub fn trials(case: &Case, mean: f64, delta: f64, budget: usize, seed: u64) -> Batch {
     let bounds = DelayBounds::centred(mean, delta).expect("δ ≤ 2τ̄ by construction");
-    let setup = TrialSetup {
-        formation: case.formation.clone(),
-        gain: case.gain,
-        gamma: 1.0,
-        bounds,
-        duration: pfc_models::sim::round_up_to_step_grid((3.0 * bounds.hi()).max(300.0), case.dt),
-        dt: case.dt,
-    };
+    let setup = TrialSetup::for_case(case, bounds, Start::Paper);
     let results = trial_kinds(bounds, case.dt, budget, seed)
         .into_iter()
         .map(|(kind, s)| {
-            let result = setup.run(&kind, s, false).map(|(t, _)| t).map_err(|e| e.to_string());
+            let result = setup.decay_trial(&kind, s, false).map(|(t, _)| t);
             (kind, s, result)
         })
         .collect();
@@ -129,15 +104,9 @@ impl Evidence {
     /// Counts the runs of a batch of `case` and keeps every failure.
     pub fn record(&mut self, case: &str, batch: &Batch) {
         self.runs += batch.runs();
-        self.failed.extend(
-            batch.failed.iter().map(|f| format!("{case}, {}, seed {}: {}", kind_label(&f.kind), f.seed, f.why)),
-        );
+        self.failed
+            .extend(batch.failed.iter().map(|f| format!("{case}, {}, seed {}: {}", f.kind.label(), f.seed, f.why)));
     }
-}
-
-/// The section's line on failed runs, `None` when every simulation gave a rate.
-pub fn failed_runs_note(e: &Evidence) -> Option<String> {
-    crate::decay::failed_runs_note(&e.failed, e.runs, " at certified intervals")
 }
 
 /// The verdict, decided once ([`Tally`]): refuted by a counterexample that replays, whatever
@@ -167,13 +136,6 @@ fn rate_of(t: &DecayTrial) -> f64 {
     t.rate.unwrap_or(f64::NEG_INFINITY)
 }
 
-pub(crate) fn kind_label(k: &DelayKind) -> String {
-    match k {
-        DelayKind::Pattern(p) => format!("{p:?}").chars().take(60).collect(),
-        DelayKind::Adversary { every } => format!("greedy adversary, decides every {every} steps"),
-    }
-}
-
 /// The multiples of δ_max at which the conservatism search simulates (below 1: inside the
 /// certified interval, where a slow trial means the certificate is wrong, not conservative).
 const CONSERVATISM_GRID: [f64; 8] = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 4.0];
@@ -200,7 +162,7 @@ struct Theorem2Run {
     conservatism_runs: usize,
     conservatism_failed: Vec<String>,
     /// Each certified case's name and interval.
-    intervals: Vec<(&'static str, CertifiedInterval)>,
+    intervals: Vec<(String, CertifiedInterval)>,
 }
 
 impl Theorem2Run {
@@ -253,7 +215,7 @@ impl Theorem2Run {
             self.conservatism_row(case, delta);
         }
         self.intervals
-            .push((case.name, CertifiedInterval { n: case.formation.n(), gain: case.gain, delta_max: delta }));
+            .push((case.name.clone(), CertifiedInterval { n: case.formation.n(), gain: case.gain, delta_max: delta }));
     }
 
     /// The rigorously certified δ_max of a case, or a table row saying why there is none.
@@ -271,19 +233,25 @@ impl Theorem2Run {
                 return None;
             }
         };
-        let delta = rep.delta_max;
-        let rigorous = rep.check.as_ref().is_some_and(|c| c.rigorous);
-        if delta <= 0.0 || !rigorous {
-            self.evidence.uncertified.push(format!("{}: δ_max = {}, rigorous = {rigorous}", case.name, sig(delta, 4)));
-            self.no_certificate_row(case, sig(delta, 4), rigorous.to_string(), "no certificate".into());
-            return None;
+        match &rep.certified {
+            Some(c) if c.check.rigorous => Some(c.delta_max),
+            Some(c) => {
+                let delta = sig(c.delta_max, 4);
+                self.evidence.uncertified.push(format!("{}: δ_max = {delta}, its final check failed", case.name));
+                self.no_certificate_row(case, delta, "false".into(), "no certificate".into());
+                None
+            }
+            None => {
+                self.evidence.uncertified.push(format!("{}: no δ certified", case.name));
+                self.no_certificate_row(case, "none certified".into(), "—".into(), "no certificate".into());
+                None
+            }
         }
-        Some(delta)
     }
 
     fn no_certificate_row(&mut self, case: &Case, delta: String, rigorous: String, why: String) {
         let dash = || "—".to_string();
-        self.table.rows.push(vec![case.name.into(), delta, rigorous, dash(), dash(), dash(), why, dash()]);
+        self.table.rows.push(vec![case.name.clone(), delta, rigorous, dash(), dash(), dash(), why, dash()]);
     }
 
     /// Simulates the trials at mean delay `mean` inside the certified interval δ and records the
@@ -291,11 +259,11 @@ impl Theorem2Run {
     fn simulate_inside(&mut self, case: &Case, mean: f64, delta: f64) {
         let (beta, rigorous) = (BETA, true);
         let batch = trials(case, mean, delta, self.budget, 17);
-        self.evidence.record(case.name, &batch);
+        self.evidence.record(&case.name, &batch);
         let (setup, ts) = (&batch.setup, &batch.trials);
         let Some(worst) = ts.first() else {
             self.table.rows.push(vec![
-                case.name.into(),
+                case.name.clone(),
                 sig(delta, 4),
                 rigorous.to_string(),
                 sig(mean, 4),
@@ -318,13 +286,13 @@ impl Theorem2Run {
         }
         let root = root.map_or_else(|e| e.to_string(), |r| sig(r, 3));
         self.table.rows.push(vec![
-            case.name.into(),
+            case.name.clone(),
             sig(delta, 4),
             rigorous.to_string(),
             sig(mean, 4),
             sig(rate_of(worst), 4),
             sig(envelope, 4),
-            format!("{}{}", kind_label(&worst.kind), batch.failed_suffix()),
+            format!("{}{}", worst.kind.label(), batch.failed_suffix()),
             format!("{} / {root}", at_lo.map_or("—".into(), |t| sig(rate_of(t), 3))),
         ]);
         if rate_of(worst) < beta * (1.0 - RATE_SLACK) && self.evidence.counterexample.is_none() {
@@ -340,14 +308,14 @@ impl Theorem2Run {
             let batch = trials(case, paper::EXAMPLE1_MEAN_DELAY, *d, profile.pick(4, 12), 5);
             self.conservatism_runs += batch.runs();
             self.conservatism_failed.extend(batch.failed.iter().map(|f| {
-                format!("{}, δ = {} s, {}, seed {}: {}", case.name, sig(*d, 4), kind_label(&f.kind), f.seed, f.why)
+                format!("{}, δ = {} s, {}, seed {}: {}", case.name, sig(*d, 4), f.kind.label(), f.seed, f.why)
             }));
             batch.trials.first().is_some_and(|t| rate_of(t) < beta * (1.0 - RATE_SLACK))
         });
         let suffix =
             failed_suffix(self.conservatism_failed.len() - failed_before, self.conservatism_runs - runs_before);
         self.conservatism.rows.push(vec![
-            case.name.into(),
+            case.name.clone(),
             sig(delta, 4),
             first_bad.map_or("none up to 4 δ_max (or 300 s)".into(), |d| sig(d, 4)) + &suffix,
             first_bad.map_or("—".into(), |d| sig(d / delta, 3)),
@@ -371,7 +339,7 @@ impl Theorem2Run {
         r.tables.push(paper_scenarios_inside(profile));
         r.numbers.insert("worst fitted decay rate over all certified trials [1/s]".into(), self.worst_overall);
         r.verdict = verdict_from(&self.evidence);
-        r.notes.extend(failed_runs_note(&self.evidence));
+        r.notes.extend(failed_runs_note(&self.evidence.failed, self.evidence.runs, " at certified intervals"));
         if !self.conservatism_failed.is_empty() {
             r.notes.push(format!(
                 "Failed runs in the conservatism search: {} of {}: {}.",
@@ -429,7 +397,7 @@ fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f6
     let name = "theorem2-counterexample";
     let replay = setup
         .run(&worst.kind, worst.seed, true)
-        .map(|(_, tr)| setup.scenario(name, worst.seed, &tr, &format!("{name}.delays.csv")));
+        .map(|(tr, system)| setup.scenario(name, worst.seed, &tr, &system, &format!("{name}.delays.csv")));
     let mut parameters: std::collections::BTreeMap<String, String> =
         [("K", format!("{:?}", case.gain)), ("delta", format!("{delta:?}")), ("mean delay", format!("{mean:?}"))]
             .into_iter()
@@ -467,7 +435,7 @@ fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f6
             sig(delta, 4),
             sig(mean - delta / 2.0, 4),
             sig(mean + delta / 2.0, 4),
-            kind_label(&worst.kind),
+            worst.kind.label(),
             worst.seed,
             sig(rate_of(worst), 4)
         ),
@@ -491,10 +459,10 @@ fn paper_scenarios_inside(profile: Profile) -> Table {
         let k = sc.system.controller.gain();
         let delta = sc.bounds.delta();
         let row = match certified(&sc.system.formation, k, BETA) {
-            Ok(rep) => {
-                let dmax = rep.delta_max;
-                vec![sig(dmax, 4), if dmax >= delta { "yes".into() } else { "NO".into() }]
-            }
+            Ok(rep) => match rep.delta_max() {
+                Some(dmax) => vec![sig(dmax, 4), if dmax >= delta { "yes".into() } else { "NO".into() }],
+                None => vec!["none certified".into(), "NO".into()],
+            },
             Err(e) => vec!["—".into(), format!("unknown: the δ_max search failed ({e})")],
         };
         t.rows.push([vec![name.into(), sig(k, 2), sig(delta, 3)], row].concat());

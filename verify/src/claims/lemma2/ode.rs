@@ -7,7 +7,7 @@
 
 use super::signals::{no_delay_alpha_stacked, Signals};
 use super::{AlphaReading, Lemma2Error, Matrices, Result};
-use crate::lemma2::run::DelayedRun;
+use crate::evidence::replay::DelayedRun;
 use nalgebra::DVector;
 use ode_solvers::{Dopri5, System};
 use pfc_models::controller::rot;

@@ -3,11 +3,10 @@
 use super::adversary::{Adversary, Goal};
 use super::gain::GainStudy;
 use super::ode::{self, OdeComparison};
-use super::run::{
-    replays_exactly, rerun, run_scenario, run_with_schedule, turned_scenario, DelayedRun, RunSpec, REPLAY_FILE,
-};
+use super::run::{RunSpec, REPLAY_FILE};
 use super::signals::{signals, Residuals, Signals};
 use super::{AlphaReading, Lemma2Error, Matrices, Result};
+use crate::evidence::replay::{replays_exactly, rerun, run_scenario, run_with_schedule, turned_scenario, DelayedRun};
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use pfc_models::scenario::{FramesSpec, InitialSpec};
 use std::collections::BTreeMap;
@@ -189,7 +188,7 @@ pub fn investigate(setup: &Lemma2Setup, first_matrices: &Matrices) -> Result<Lem
                     *goal,
                     setup.candidates,
                 );
-                let run = run_with_schedule(&scenario, &mut adversary)?;
+                let run = run_with_schedule(&scenario, &mut adversary, REPLAY_FILE)?;
                 let label = format!("N={} adversary {} ({}), dt={}", first.n, goal.label(), reading.label(), dt);
                 runs.push(analyse(label, run, h, first_matrices)?);
             }
@@ -597,9 +596,10 @@ fn gain_table(findings: &Lemma2Findings) -> Table {
 }
 
 /// `|ρ_i(t)|` at the tested H and `|ξ_i(t)|` of the worst mid-delay case, at most 400 points.
-fn case_figure(findings: &Lemma2Findings, case: &GainCase, matrices: &Matrices) -> std::result::Result<Figure, String> {
+fn case_figure(findings: &Lemma2Findings, case: &GainCase) -> Result<Figure> {
     let found = &findings.runs[case.run];
-    let s = signals(&found.run, matrices, found.h, AlphaReading::MidDelay).map_err(|e| e.to_string())?;
+    let matrices = Matrices::printed(&found.run.system.formation, found.h)?;
+    let s = signals(&found.run, &matrices, found.h, AlphaReading::MidDelay)?;
     let every = (s.steps.len() / 400).max(1);
     let i = case.agent;
     let (c, sn) = (case.phi.cos(), case.phi.sin());
@@ -687,12 +687,7 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
     });
     let mut figure_error = None;
     if let Some((_, case)) = cases.iter().find(|c| c.0 == AlphaReading::MidDelay) {
-        let figure = findings
-            .runs
-            .get(case.run)
-            .ok_or_else(|| format!("run {} is missing", case.run))
-            .and_then(|r| Matrices::printed(&r.run.system.formation, r.h).map_err(|e| e.to_string()))
-            .and_then(|m| case_figure(findings, case, &m));
+        let figure = case_figure(findings, case);
         match figure {
             Ok(f) => report.figures.push(f),
             Err(e) => figure_error = Some(e),

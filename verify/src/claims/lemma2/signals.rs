@@ -8,7 +8,7 @@
 //! (held on `[t_k, t_{k+1})`, so `q̄̇ = u_j − u_i` exactly) is the left-hand side.
 
 use super::{AlphaReading, Lemma2Error, Matrices, Result};
-use crate::lemma2::run::DelayedRun;
+use crate::evidence::replay::DelayedRun;
 use nalgebra::{DVector, Rotation2};
 use pfc_models::controller::{atan2_paper, rot};
 use pfc_models::{Formation, Vec2};

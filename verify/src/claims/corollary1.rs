@@ -195,7 +195,7 @@ pub struct GridRow {
     /// The gain K (1/s).
     pub k: f64,
     /// `(δ_max, LMI solves)`, `δ_max = None` when nothing was certified, or the search's error.
-    pub search: Result<(Option<f64>, usize), String>,
+    pub search: Result<(Option<f64>, usize), pfc_analysis::AnalysisError>,
 }
 
 /// One row of the K ≤ β/N check.
@@ -379,9 +379,7 @@ fn investigate(profile: Profile) -> Corollary1Evidence {
                 let star = if at_zero { continuity_delta(&f, k, BETA, h, &m) } else { 0.0 };
                 e.proofs.push(ProofRow { formation: name.clone(), factor, mu: m.mu, w1: m.s[0][0][0], at_zero, star });
             }
-            let search = max_delay(&problem, k, &options, &mut |_| {})
-                .map(|d| (d.certificate.as_ref().map(|_| d.delta_max), d.lmi_solves))
-                .map_err(|e| e.to_string());
+            let search = max_delay(&problem, k, &options, &mut |_| {}).map(|d| (d.delta_max(), d.lmi_solves));
             e.grid.push(GridRow { formation: name.clone(), factor, k, search });
         }
         for factor in below {

@@ -1,0 +1,228 @@
+//! The cases of the Theorem 2′ check: formations, gains and placements of the delay interval,
+//! what Theorem 2′ and the paper's Theorem 2 certify for each, and the constant-delay roots
+//! and ceiling beside them.
+
+use super::trials::trials_at;
+use super::BETA;
+use crate::error::VerifyError;
+use crate::evidence::envelope::EnvelopeTrial;
+use crate::evidence::roots::{NoRootFound, Quasipolynomial};
+use crate::evidence::trials::{example_cases, Case};
+use crate::findings::Computed;
+use crate::paper;
+use crate::verdict::Profile;
+use pfc_analysis::{max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem, TheoremChoice};
+use pfc_models::{DelayBounds, Formation};
+
+/// Where the interval sits: from τ_lo = 0 (τ̄ = δ/2), or centred on a mean delay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Placement {
+    /// The interval `[0, δ]`: τ_lo = 0, τ̄ = δ/2.
+    FromZero,
+    /// The interval `[τ̄ − δ/2, τ̄ + δ/2]` centred on the given mean delay τ̄ (s).
+    Mean(f64),
+}
+
+impl Placement {
+    fn frame(self) -> DelayFrame {
+        match self {
+            Placement::FromZero => DelayFrame::TauLo(0.0),
+            Placement::Mean(t) => DelayFrame::TauMean(t),
+        }
+    }
+
+    /// The interval of width δ.
+    pub fn bounds(self, delta: f64) -> Option<(f64, f64)> {
+        self.frame().tau_lo(delta).map(|lo| (lo, lo + delta))
+    }
+
+    /// The placement as tables print it.
+    pub fn label(self) -> String {
+        match self {
+            Placement::FromZero => "τ̄ = δ/2 (τ_lo = 0)".into(),
+            Placement::Mean(t) => format!("τ̄ = {t} s"),
+        }
+    }
+
+    /// The largest δ the placement admits.
+    fn cap(self) -> f64 {
+        match self {
+            Placement::FromZero => f64::INFINITY,
+            Placement::Mean(t) => 2.0 * t,
+        }
+    }
+}
+
+/// The cases of the check: Example 1's circles (N = 8 at K = 2.5e-3) and Example 2's shape; the
+/// quick profile keeps the first.
+pub fn cases(profile: Profile) -> Vec<Case> {
+    let [n4, n6, _] = paper::EXAMPLE1.map(|c| c.designed_gain);
+    example_cases(profile, [(n4, 0.02), (n6, 0.02), (2.5e-3, 0.05), (paper::EXAMPLE2[0].designed_gain, 0.05)])
+}
+
+/// The placements checked: from zero and τ̄ = 150 s; the full profile adds τ̄ = 75 s and 300 s.
+pub fn placements(profile: Profile) -> Vec<Placement> {
+    profile.pick(
+        vec![Placement::FromZero, Placement::Mean(paper::EXAMPLE1_MEAN_DELAY)],
+        vec![
+            Placement::FromZero,
+            Placement::Mean(0.5 * paper::EXAMPLE1_MEAN_DELAY),
+            Placement::Mean(paper::EXAMPLE1_MEAN_DELAY),
+            Placement::Mean(2.0 * paper::EXAMPLE1_MEAN_DELAY),
+        ],
+    )
+}
+
+/// The δ_max that `theorem` certifies for a gain on a placement (β = 0.01, default H), with
+/// its interval.
+pub fn certified(
+    f: &Formation,
+    k: f64,
+    placement: Placement,
+    theorem: Theorem,
+) -> Result<Option<(f64, f64, f64)>, VerifyError> {
+    let frame = placement.frame();
+    let choice = match theorem {
+        Theorem::Paper => TheoremChoice::Paper(Some(frame)),
+        Theorem::Corrected => TheoremChoice::Corrected(frame),
+    };
+    let problem = DesignProblem::new(f.clone(), BETA, None, choice)?;
+    let r = max_delay(&problem, k, &SearchOptions::default(), &mut |_| {})?;
+    Ok(r.certified.map(|c| (c.delta_max, c.certificate.tau_lo, c.certificate.tau_hi)))
+}
+
+/// `min over τ of the constant-delay decay rate` and its τ, τ on an 11-point grid of `[lo, hi]`;
+/// an error if the root search fails at any τ of the grid.
+pub fn slowest_constant_rate(a: f64, lo: f64, hi: f64) -> Result<(f64, f64), NoRootFound> {
+    let mut slowest = (f64::INFINITY, lo);
+    for g in 0..=10 {
+        let tau = lo + (hi - lo) * g as f64 / 10.0;
+        let rate = Quasipolynomial::predictor(a, tau, lo, hi).decay_rate()?;
+        if rate < slowest.0 {
+            slowest = (rate, tau);
+        }
+    }
+    Ok(slowest)
+}
+
+/// The constant-delay ceiling: the largest δ (to 0.5 %) at which every equal constant delay
+/// of the placement's interval keeps the rightmost root ≤ −β; no sound certificate exceeds it.
+/// `Ok(None)` if already δ → 0 fails; an error if a root search failed on the way.
+pub fn constant_delay_ceiling(a: f64, placement: Placement) -> Result<Option<f64>, NoRootFound> {
+    let ok = |delta: f64| match placement.bounds(delta) {
+        Some((lo, hi)) => slowest_constant_rate(a, lo, hi).map(|(rate, _)| rate >= BETA),
+        None => Ok(false),
+    };
+    let start = match placement {
+        Placement::FromZero => 1e-3,
+        Placement::Mean(t) => 1e-3 * t,
+    };
+    if !ok(start)? {
+        return Ok(None);
+    }
+    let cap = placement.cap();
+    let (mut lo, mut hi) = (start, start * 2.0);
+    while ok(hi)? {
+        lo = hi;
+        hi *= 2.0;
+        if hi >= cap {
+            if ok(cap)? {
+                return Ok(Some(cap));
+            }
+            hi = cap;
+            break;
+        }
+    }
+    while hi / lo > 1.005 {
+        let mid = (lo * hi).sqrt();
+        if ok(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(Some(lo))
+}
+
+/// Everything measured for one (case, placement).
+#[derive(Debug, Clone)]
+pub struct CaseResult {
+    /// The formation, gain and time step.
+    pub case: Case,
+    /// Where the delay interval sits.
+    pub placement: Placement,
+    /// `(δ′_max, τ_lo, τ_hi)` of Theorem 2′, none certified, or the search failed (its message
+    /// is in `failures`).
+    pub certified: Computed<(f64, f64, f64)>,
+    /// The paper's Theorem 2 on the same placement, for comparison (`None`: nothing certified).
+    pub paper: Option<f64>,
+    /// The constant-delay ceiling on δ ([`constant_delay_ceiling`]) (s), `Ok(None)` if even
+    /// δ → 0 fails, an error if a root search failed (also in `failures`).
+    pub ceiling: Result<Option<f64>, NoRootFound>,
+    /// The slowest constant-delay rate on the certified interval and its τ.
+    pub constant: Option<(f64, f64)>,
+    /// The trials simulated at δ′_max.
+    pub trials: Vec<EnvelopeTrial>,
+    /// Failed searches or simulations, with their messages.
+    pub failures: Vec<String>,
+}
+
+/// Runs the check of one (case, placement).
+pub fn check_case(case: &Case, placement: Placement, budget: usize, seed: u64) -> CaseResult {
+    check_case_with(case, placement, budget, seed, &paper_delta(case))
+}
+
+/// The paper's δ_max for a case. Its LMI depends on δ alone, so one search serves every
+/// placement (each capped at the largest δ it admits).
+pub(super) fn paper_delta(case: &Case) -> Result<Option<f64>, VerifyError> {
+    certified(&case.formation, case.gain, Placement::FromZero, Theorem::Paper).map(|c| c.map(|c| c.0))
+}
+
+/// [`check_case`] with the paper's δ_max already searched.
+pub(super) fn check_case_with(
+    case: &Case,
+    placement: Placement,
+    budget: usize,
+    seed: u64,
+    paper: &Result<Option<f64>, VerifyError>,
+) -> CaseResult {
+    let a = case.formation.n() as f64 * case.gain;
+    let mut result = CaseResult {
+        case: case.clone(),
+        placement,
+        certified: Computed::NoneCertified,
+        paper: None,
+        ceiling: constant_delay_ceiling(a, placement),
+        constant: None,
+        trials: Vec::new(),
+        failures: Vec::new(),
+    };
+    if let Err(e) = &result.ceiling {
+        result.failures.push(format!("the constant-delay ceiling is unknown: {e}"));
+    }
+    let search = certified(&case.formation, case.gain, placement, Theorem::Corrected);
+    if let Err(e) = &search {
+        result.failures.push(format!("δ′ search failed: {e}"));
+    }
+    result.certified = Computed::from_search(search);
+    match paper {
+        Ok(d) => result.paper = d.map(|d| d.min(placement.cap())),
+        Err(e) => result.failures.push(format!("the paper's δ search failed: {e}")),
+    }
+    let Some((delta, lo, hi)) = result.certified.value() else { return result };
+    match slowest_constant_rate(a, lo, hi) {
+        Ok(c) => result.constant = Some(c),
+        Err(e) => result.failures.push(format!("the slowest constant-delay rate is unknown: {e}")),
+    }
+    let bounds = match DelayBounds::with_width(lo, delta) {
+        Ok(b) => b,
+        Err(e) => {
+            result.failures.push(format!("interval [{lo}, {hi}]: {e}"));
+            return result;
+        }
+    };
+    let (trials, failures) = trials_at(case, bounds, budget, seed);
+    result.trials = trials;
+    result.failures.extend(failures);
+    result
+}

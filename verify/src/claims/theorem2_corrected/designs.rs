@@ -1,0 +1,45 @@
+//! The corrected designs: the gain maximising δ′_max at τ̄ = 150 s (`synthesize --theorem
+//! corrected --tau-mean 150`).
+
+use super::cases::cases;
+use super::BETA;
+use crate::error::Result;
+use crate::paper;
+use crate::verdict::Profile;
+use pfc_analysis::{lmi_settings, synthesize, DelayFrame, DesignProblem, SearchOptions};
+use pfc_models::Formation;
+
+/// One corrected design (`synthesize --theorem corrected --tau-mean 150`): `(K′, δ′_max)`,
+/// `Ok(None)` when no gain is certified.
+#[derive(Debug, Clone)]
+pub struct CorrectedDesign {
+    /// The number of agents.
+    pub n: usize,
+    /// The decay rate β (1/s).
+    pub beta: f64,
+    /// `Ok(Some((K′ [1/s], δ′_max [s])))`, `Ok(None)` when no gain is certified, or the synthesis's error.
+    pub design: Result<Option<(f64, f64)>>,
+}
+
+/// The corrected designs at τ̄ = 150 s for β = 0.01 and 1e-3.
+pub fn corrected_designs(profile: Profile) -> Vec<CorrectedDesign> {
+    let mut out = Vec::new();
+    let formations: Vec<Formation> = cases(profile).into_iter().map(|c| c.formation).collect();
+    for beta in [BETA, 1e-3] {
+        for f in &formations {
+            let design =
+                DesignProblem::corrected(f.clone(), beta, None, DelayFrame::TauMean(paper::EXAMPLE1_MEAN_DELAY))
+                    .and_then(|p| {
+                        synthesize(
+                            &p,
+                            &SearchOptions { settings: lmi_settings(), ..SearchOptions::default() },
+                            &mut |_| {},
+                        )
+                    })
+                    .map(|r| r.delta_max().map(|delta| (r.k, delta)))
+                    .map_err(Into::into);
+            out.push(CorrectedDesign { n: f.n(), beta, design });
+        }
+    }
+    out
+}

@@ -1,0 +1,330 @@
+//! The Theorem 2′ section's text: its tables, figure, numbers, findings and notes.
+
+use super::cases::{CaseResult, Placement};
+use super::coverage::RunCoverage;
+use super::designs::CorrectedDesign;
+use super::lemmas::{weighted_lemma1, Lemma2Replay};
+use super::trials::Fuzzed;
+use super::BETA;
+use crate::error::Result;
+use crate::evidence::envelope::{EnvelopeTrial, ENVELOPE_SLACK};
+use crate::evidence::trials::Start;
+use crate::findings::{
+    CertifiedRate, Computed, CorrectedDesignFinding, CorrectedFindings, CorrectedInterval, Findings,
+};
+use crate::paper;
+use crate::verdict::{sig, ClaimReport, Figure, FigureKind, Profile, Table};
+use pfc_analysis::gains::omega_gain;
+
+pub(super) fn add_fuzz(c: &mut ClaimReport, fuzzed: &[Fuzzed]) {
+    let mut rows = Vec::new();
+    for (name, o, _) in fuzzed {
+        let failed_assumption = o.assumption_failed.unwrap_or(0);
+        rows.push(vec![
+            name.clone(),
+            o.simulations.to_string(),
+            format!("{} of {}", o.simulations.saturating_sub(failed_assumption), o.simulations),
+            sig(o.worst_metric, 4),
+            if o.failed() { "FAILED".into() } else { "passed".into() },
+            o.unmeasured.len().to_string(),
+        ]);
+    }
+    c.tables.push(Table {
+        caption: "The fuzzer on every certified interval (proptest delay patterns, near-formation starts): Theorem 2′'s conclusion where Assumption 1′ held".into(),
+        header: ["case", "simulations", "Assumption 1′ held", "max envelope", "property", "unmeasured"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    });
+}
+
+/// The Theorem 2′ findings of a report that [`report`] made.
+fn found(c: &mut ClaimReport) -> &mut CorrectedFindings {
+    if !matches!(c.findings, Findings::Theorem2Corrected(_)) {
+        c.findings = Findings::Theorem2Corrected(CorrectedFindings::default());
+    }
+    match &mut c.findings {
+        Findings::Theorem2Corrected(f) => f,
+        _ => unreachable!("set just above"),
+    }
+}
+
+pub(super) fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
+    let mut rows = Vec::new();
+    for r in coverage {
+        let (text, value) = match &r.beta_max {
+            Ok(Some(b)) => (format!("β_max = {}", sig(*b, 3)), *b),
+            Ok(None) => ("not covered: no β ≥ 0 certified".into(), 0.0),
+            Err(e) => (format!("search failed: {e}"), f64::NAN),
+        };
+        c.numbers.insert(format!("{} beta_max [1/s]", r.run), value);
+        let beta_max = Computed::from_search(r.beta_max.as_ref().map(|b| *b));
+        found(c).rates.push(CertifiedRate { n: r.n, gain: r.gain, delays: r.interval, beta_max });
+        rows.push(vec![r.run.clone(), format!("[{}, {}]", r.interval.0, r.interval.1), text]);
+    }
+    c.tables.push(Table {
+        caption: "Section 6's runs: the largest β Theorem 2′ certifies for each (`max-rate`, default H)".into(),
+        header: ["run", "delays [s]", "Theorem 2′"].map(String::from).to_vec(),
+        rows,
+    });
+}
+
+pub(super) fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
+    let mut rows = Vec::new();
+    let mut k_series = Vec::new();
+    let mut d_series = Vec::new();
+    for CorrectedDesign { n, beta, design: d } in designs {
+        let (k, delta) = match d {
+            Ok(Some((k, delta))) => {
+                if *beta != BETA {
+                    k_series.push((*n as f64, *k * 1e3));
+                    d_series.push((*n as f64, *delta));
+                }
+                (sig(*k, 3), sig(*delta, 4))
+            }
+            Ok(None) => ("none certified".into(), "-".into()),
+            Err(e) => (format!("failed: {e}"), "-".into()),
+        };
+        let gain = d.as_ref().map(|x| x.map(|x| x.0));
+        c.numbers.insert(format!("corrected design N={n} beta={beta} K"), gain.ok().flatten().unwrap_or(0.0));
+        found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, k: Computed::from_search(gain) });
+        rows.push(vec![n.to_string(), sig(*beta, 2), k, delta]);
+    }
+    c.tables.push(Table {
+        caption: "The corrected design (`synthesize --theorem corrected --tau-mean 150`): the gain maximising δ′_max"
+            .into(),
+        header: ["N", "β [1/s]", "K′ [1/s]", "δ′_max [s]"].map(String::from).to_vec(),
+        rows,
+    });
+    c.figures.push(Figure {
+        file: "theorem2-corrected-design.svg".into(),
+        title: "Corrected design at τ̄ = 150 s, β = 1e-3: K′ [1e-3/s] and δ′_max [s] vs N".into(),
+        x_label: "N".into(),
+        y_label: "K′ × 1e3 [1/s], δ′_max [s]".into(),
+        log_y: false,
+        kind: FigureKind::Lines,
+        series: vec![("K′ × 1e3".into(), k_series), ("δ′_max".into(), d_series)],
+    });
+}
+
+pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
+    let mut c = ClaimReport::new(
+        "theorem2-corrected",
+        "Theorem 2′ (corrected)",
+        "If Ω′ ≺ 0 (docs/theorem2-corrected.md, (T′7)) for K, β and the delay interval [τ_lo, τ_hi], then every run of (1) + (6) with γ = 1, delays in [τ_lo, τ_hi] and the initial history q(s) = q(0), u(s) = 0 satisfies J(t) ≤ e^(-2βt) J(0) for as long as Assumption 1′ holds (the mean of |v^τ_i| and |v| is at least H, |v| > 0, for every agent).",
+    );
+    let trials: Vec<&EnvelopeTrial> = results.iter().flat_map(|r| &r.trials).collect();
+    let holding: Vec<&&EnvelopeTrial> = trials.iter().filter(|t| t.assumption_holds()).collect();
+    let worst_envelope = holding.iter().map(|t| t.envelope).fold(0.0f64, f64::max);
+    let certified_cases = results.iter().filter(|r| r.certified.value().is_some()).count();
+    c.key_number = format!(
+        "{certified_cases} of {} cases certified at β = {BETA}; max J(t)e^(2βt)/J(0) = {} over {} trials with Assumption 1′ ({} of {} trials)",
+        results.len(),
+        sig(worst_envelope, 4),
+        holding.len(),
+        holding.len(),
+        trials.len()
+    );
+    c.method = format!(
+        "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps), from near the formation (1.2 × the shape, turned, ±0.3 m) and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step (slack {ENVELOPE_SLACK}), Assumption 1′ at every step (default H = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the ceiling by bisection to 0.5 %. Profile {profile:?}.",
+        profile.pick(8, 8)
+    );
+    c.tables.push(case_table(results));
+    c.tables.push(trial_table(results));
+    let (lemma1_worst, lemma1_lo) = weighted_lemma1(BETA, paper::EXAMPLE1_DELAYS.0, paper::EXAMPLE1_DELAYS.1, 3);
+    let rho_worst = holding.iter().map(|t| t.rho_ratio).fold(0.0f64, f64::max);
+    c.numbers.insert("weighted_lemma1_max_over_g".into(), lemma1_worst);
+    c.numbers.insert("weighted_lemma1_tau_lo_constant_over_g".into(), lemma1_lo);
+    c.numbers.insert("lemma2_rho_bound_max_ratio".into(), rho_worst);
+    c.numbers.insert("max_envelope".into(), worst_envelope);
+    c.numbers.insert("trials".into(), trials.len() as f64);
+    c.numbers.insert("trials_assumption_holds".into(), holding.len() as f64);
+    for r in results {
+        let key = format!("{} {} delta_prime_max [s]", r.case.name, r.placement.label());
+        c.numbers.insert(key, r.certified.value().map_or(0.0, |x| x.0));
+    }
+    let intervals = results
+        .iter()
+        .map(|r| CorrectedInterval {
+            n: r.case.formation.n(),
+            gain: r.case.gain,
+            tau_mean: match r.placement {
+                Placement::FromZero => None,
+                Placement::Mean(t) => Some(t),
+            },
+            delta_prime_max: r.certified.map(|x| x.0),
+        })
+        .collect();
+    c.findings = Findings::Theorem2Corrected(CorrectedFindings {
+        intervals,
+        weighted_lemma1_max_over_g: lemma1_worst,
+        weighted_lemma1_tau_lo_constant_over_g: lemma1_lo,
+        rho_bound_max_ratio: rho_worst,
+        max_envelope: worst_envelope,
+        ..CorrectedFindings::default()
+    });
+    c.notes.push(format!(
+        "Weighted Lemma 1 (T′3), [120, 180] s, β = {BETA}: the largest gain over the input and delay families is {} × g_ω(β) (never above 1), and the constant input with τ ≡ τ_lo reaches {} × g_ω(β) (g_ω = {}); the unweighted bound 1 of the paper is exceeded by the factor g_ω.",
+        sig(lemma1_worst, 5),
+        sig(lemma1_lo, 5),
+        sig(omega_gain(BETA, paper::EXAMPLE1_DELAYS.0, paper::EXAMPLE1_DELAYS.1), 5)
+    ));
+    c.notes.push(format!(
+        "Lemma 2′: the largest ‖ρ_i‖/‖v^τ_i − v‖ over every step of every trial where Assumption 1′ held at that step is {} (≤ 1, as the Dunkl–Williams inequality requires).",
+        sig(rho_worst, 5)
+    ));
+    let paper_starts: Vec<&&EnvelopeTrial> = trials.iter().filter(|t| t.start == Start::Paper).collect();
+    let needed = paper_starts.iter().map(|t| t.assumption).fold(f64::INFINITY, f64::min);
+    if needed.is_finite() {
+        c.numbers.insert("paper_start_min_assumption_ratio".into(), needed);
+        c.notes.push(format!(
+            "Assumption 1′ on the paper's own runs (random start, D_max = 15 m): it held along {} of {} of them at the default H; the smallest ½(|v^τ_i| + |v|)/H seen is {}, so those runs need H ≤ {} Σ‖c_ji‖², which weakens the ρ bound by the same factor.",
+            paper_starts.iter().filter(|t| t.assumption_holds()).count(),
+            paper_starts.len(),
+            sig(needed, 3),
+            sig(needed, 2)
+        ));
+    }
+    c.notes.push(
+        "No interval is certified at τ̄ = 75, 150 or 300 s with β = 0.01: the lag channel's loop gain, about NKτ_hi·g_λ(β) times the shape factor, exceeds 1 there. Theorem 2′ is sound but conservative; `pfc max-rate` gives the β it certifies for a known interval (see the Section-6 table).".into(),
+    );
+    c.figures.push(delta_figure(results));
+    c.commands = vec![
+        "cargo test -p pfc-verify --test suite theorem2_corrected".into(),
+        "cargo run --release -- max-delay --n 4 --gain 5e-3 --beta 0.01 --tau-lo 0".into(),
+        "cargo run --release -- max-rate --n 4 --gain 5e-4 --tau-lo 120 --tau-hi 180".into(),
+    ];
+    c
+}
+
+fn case_table(results: &[CaseResult]) -> Table {
+    Table {
+        caption: "Theorem 2′ at β = 0.01: certified interval, constant-delay ceiling, conservatism".into(),
+        header: [
+            "case",
+            "placement",
+            "δ′_max [s]",
+            "interval [s]",
+            "ceiling [s]",
+            "δ′/ceiling",
+            "paper's δ_max [s]",
+            "slowest constant-delay rate [1/s]",
+            "failures",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: results
+            .iter()
+            .map(|r| {
+                let (d, interval) = match r.certified.value() {
+                    Some((d, lo, hi)) => (sig(d, 4), format!("[{}, {}]", sig(lo, 4), sig(hi, 4))),
+                    None => ("none".into(), "-".into()),
+                };
+                let ceiling = match &r.ceiling {
+                    Ok(Some(c)) => sig(*c, 4),
+                    Ok(None) => "none (even δ → 0 fails)".into(),
+                    Err(_) => "unknown (root search failed)".into(),
+                };
+                let ratio = match (r.certified.value(), &r.ceiling) {
+                    (Some((d, _, _)), Ok(Some(c))) => sig(d / c, 3),
+                    _ => "-".into(),
+                };
+                let rate =
+                    r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 4), sig(tau, 4)));
+                let paper = r.paper.map_or("none".into(), |p| {
+                    let above = matches!(r.ceiling, Ok(None)) || matches!(r.ceiling, Ok(Some(c)) if p > c);
+                    format!("{}{}", sig(p, 4), if above { " (above the ceiling)" } else { "" })
+                });
+                vec![
+                    r.case.name.to_string(),
+                    r.placement.label(),
+                    d,
+                    interval,
+                    ceiling,
+                    ratio,
+                    paper,
+                    rate,
+                    r.failures.len().to_string(),
+                ]
+            })
+            .collect(),
+    }
+}
+
+fn trial_table(results: &[CaseResult]) -> Table {
+    let mut rows = Vec::new();
+    for r in results.iter().filter(|r| r.certified.value().is_some()) {
+        for start in [Start::NearFormation, Start::Paper] {
+            let ts: Vec<&EnvelopeTrial> = r.trials.iter().filter(|t| t.start == start).collect();
+            let holding: Vec<&&EnvelopeTrial> = ts.iter().filter(|t| t.assumption_holds()).collect();
+            let env = holding.iter().map(|t| t.envelope).fold(0.0f64, f64::max);
+            let min_rate = holding.iter().filter_map(|t| t.rate).fold(f64::INFINITY, f64::min);
+            let min_a1 = ts.iter().map(|t| t.assumption).fold(f64::INFINITY, f64::min);
+            rows.push(vec![
+                r.case.name.to_string(),
+                r.placement.label(),
+                start.label().into(),
+                format!("{} of {}", holding.len(), ts.len()),
+                if holding.is_empty() { "-".into() } else { sig(env, 4) },
+                if holding.is_empty() || !min_rate.is_finite() { "-".into() } else { sig(min_rate, 4) },
+                sig(min_a1, 3),
+            ]);
+        }
+    }
+    Table {
+        caption: "Trials at δ′_max: Assumption 1′ along the run, the envelope J(t)e^(2βt)/J(0) (must stay ≤ 1) and the slowest fitted rate of ‖ē‖ (β = 0.01) over the trials where it held".into(),
+        header: ["case", "placement", "start", "Assumption 1′ held", "max envelope", "slowest rate [1/s]", "min A1′ ratio"]
+            .map(String::from)
+            .to_vec(),
+        rows,
+    }
+}
+
+fn delta_figure(results: &[CaseResult]) -> Figure {
+    let mut series = Vec::new();
+    for name in results.iter().map(|r| r.case.name.as_str()).collect::<std::collections::BTreeSet<_>>() {
+        let pts = |f: &dyn Fn(&CaseResult) -> Option<f64>| -> Vec<(f64, f64)> {
+            results
+                .iter()
+                .filter(|r| r.case.name == name)
+                .filter_map(|r| {
+                    let mean = match (r.placement, r.certified.value()) {
+                        (Placement::Mean(t), _) => t,
+                        (Placement::FromZero, Some((d, _, _))) => d / 2.0,
+                        (Placement::FromZero, None) => return None,
+                    };
+                    f(r).map(|v| (mean, v))
+                })
+                .collect()
+        };
+        series.push((format!("{name}: Theorem 2′ δ′_max"), pts(&|r| Some(r.certified.value().map_or(0.0, |c| c.0)))));
+        series.push((format!("{name}: constant-delay ceiling"), pts(&|r| r.ceiling.clone().ok().flatten())));
+        series.push((format!("{name}: paper's Theorem 2"), pts(&|r| r.paper)));
+    }
+    Figure {
+        file: "theorem2-corrected-delta.svg".into(),
+        title: "δ vs mean delay (β = 0.01): Theorem 2′, the ceiling, the paper".into(),
+        x_label: "mean delay τ̄ [s]".into(),
+        y_label: "δ [s]".into(),
+        log_y: false,
+        kind: FigureKind::Lines,
+        series,
+    }
+}
+
+pub(super) fn add_lemma2_counterexample(c: &mut ClaimReport, r: &Result<Lemma2Replay>) {
+    match r {
+        Ok(replay) => {
+            c.numbers.insert("lemma2_counterexample_min_assumption_ratio".into(), replay.min_assumption_ratio);
+            c.numbers.insert("lemma2_counterexample_rho_ratio_where_assumption_holds".into(), replay.rho_ratio);
+            c.notes.push(format!(
+                "The committed Lemma-2 counterexample (where ‖ρ_i‖/‖ξ_i‖ of (20) reaches 3.0, H = {}): Lemma 2′'s ratio ‖ρ_i‖/‖v^τ_i − v‖ is at most {} at the steps where Assumption 1′ holds; the smallest ½(|v^τ_i| + |v|)/H along the run is {}{}.",
+                sig(replay.h, 6),
+                sig(replay.rho_ratio, 4),
+                sig(replay.min_assumption_ratio, 3),
+                if replay.min_assumption_ratio < 1.0 { ", so Assumption 1′ fails on part of that run and the theorem makes no claim there" } else { "" }
+            ));
+        }
+        Err(e) => c.notes.push(format!("The committed Lemma-2 counterexample could not be replayed: {e}.")),
+    }
+}

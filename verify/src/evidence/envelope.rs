@@ -1,0 +1,137 @@
+//! What Theorem 2′ promises of a trial, measured: the envelope `max_t J(t)e^{2βt}/J(0)`,
+//! Assumption 1′ along the run and Lemma 2′'s ρ bound at every step (the evidence of the
+//! Theorem 2′ checker and of the fuzzer's `theorem2` property with `--theorem corrected`).
+
+use crate::evidence::trials::{DelayKind, Start, TrialSetup};
+use pfc_models::metrics::{alignment_sums, error_decay_rate, error_norm_sq, error_samples};
+use pfc_models::{System, Trajectory, Vec2};
+
+/// `max_t J(t)e^{2βt}/J(0)` may exceed 1 by this much (zero-order hold, O(dt) per unit time).
+pub const ENVELOPE_SLACK: f64 = 0.01;
+
+/// One simulated trial, measured against Theorem 2′.
+#[derive(Debug, Clone)]
+pub struct EnvelopeTrial {
+    /// How the trial's delays were chosen.
+    pub kind: DelayKind,
+    /// Where the trial starts.
+    pub start: Start,
+    /// The seed of the trial's frames, start and random delays.
+    pub seed: u64,
+    /// `max_t J(t)e^{2βt}/J(0)`: Theorem 2′ claims ≤ 1 where Assumption 1′ holds.
+    pub envelope: f64,
+    /// Least-squares rate of ‖ē‖ (informative).
+    pub rate: Option<f64>,
+    /// `min_t min_i ½(|v^τ_i| + |v|) / H` and `min_t |v| / H`: Assumption 1′ holds iff both ≥ 1 and > 0.
+    pub assumption: f64,
+    /// Lemma 2′: `max ‖ρ_i‖/‖v^τ_i − v‖` over the steps where Assumption 1′ holds at that step.
+    pub rho_ratio: f64,
+    /// Whether the simulator stopped the run as diverged.
+    pub diverged: bool,
+}
+
+impl EnvelopeTrial {
+    /// Whether Assumption 1′ held along the whole run (`assumption ≥ 1`) and the run did not diverge.
+    pub fn assumption_holds(&self) -> bool {
+        self.assumption >= 1.0 && !self.diverged
+    }
+
+    /// Whether the trial contradicts Theorem 2′: Assumption 1′ held, yet `J(t)e^{2βt}/J(0)` exceeded `1 +
+    /// ENVELOPE_SLACK`.
+    pub fn refutes(&self) -> bool {
+        self.assumption_holds() && self.envelope > 1.0 + ENVELOPE_SLACK
+    }
+}
+
+impl TrialSetup {
+    /// Runs trial `seed` under `kind` with recorded delays and measures it against Theorem 2′ at
+    /// rate β and the default H = Σ‖c_ji‖².
+    pub fn envelope_trial(
+        &self,
+        kind: &DelayKind,
+        seed: u64,
+        beta: f64,
+    ) -> pfc_models::Result<(EnvelopeTrial, Trajectory, System)> {
+        let (tr, system) = self.run(kind, seed, true)?;
+        let h = self.formation.assumption1_sum_at_target();
+        let trial = measure(&tr, &system, kind.clone(), self.start, seed, beta, h);
+        Ok((trial, tr, system))
+    }
+}
+
+/// Envelope, rate, Assumption 1′ and Lemma 2′'s ρ ratio of a finished run.
+/// `beta` is the rate of the envelope, `h` the H of Assumption 1′.
+pub fn measure(
+    tr: &Trajectory,
+    system: &System,
+    kind: DelayKind,
+    start: Start,
+    seed: u64,
+    beta: f64,
+    h: f64,
+) -> EnvelopeTrial {
+    let f = &system.formation;
+    let j0 = error_norm_sq(&tr.positions(0), f);
+    let mut envelope = 1.0f64;
+    for k in 0..=tr.steps() {
+        let j = error_norm_sq(&tr.positions(k), f);
+        let t = tr.time(k);
+        if j > 1e-24 * j0 {
+            envelope = envelope.max(j * (2.0 * beta * t).exp() / j0);
+        }
+    }
+    let (assumption, rho_ratio) = assumption_and_rho(tr, system, h);
+    let diverged = tr.diverged() || !envelope.is_finite();
+    let rate = error_decay_rate(&error_samples(tr, f), 0.0);
+    EnvelopeTrial {
+        kind,
+        start,
+        seed,
+        envelope: if diverged { f64::INFINITY } else { envelope },
+        rate,
+        assumption,
+        rho_ratio,
+        diverged,
+    }
+}
+
+/// `(min_t A1′ ratio, max ρ ratio where A1′ holds and the gap is above rounding)`: `v` is the (X, Y) of (8) for the current
+/// positions, `v^τ_i` for agent i's delayed measurement set `q_ki(t − τ_ki(t))`;
+/// `‖ρ_i‖ = H‖e^{iα^τ_i} − e^{iα}‖` with `α^τ_i` the controller's own angle turned into the
+/// global frame.
+pub fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64) {
+    let f = &system.formation;
+    let n = f.n();
+    let pairs = f.pairs();
+    let theta = system.frames.angles();
+    let (mut assumption, mut rho_ratio) = (f64::INFINITY, 0.0f64);
+    let mut p = vec![Vec2::zeros(); n];
+    for k in 0..tr.steps() {
+        let t = tr.time(k);
+        let (x, y) = alignment_sums(&tr.positions(k), f);
+        let v = Vec2::new(x, y);
+        for (i, theta_i) in theta.iter().enumerate() {
+            for (m, slot) in p.iter_mut().enumerate() {
+                *slot = if m == i {
+                    Vec2::zeros()
+                } else {
+                    let tau = tr.tau(k, pairs.index(m, i)).unwrap_or(0.0);
+                    tr.position_at(m, t - tau) - tr.position_at(i, t - tau)
+                };
+            }
+            let (xt, yt) = alignment_sums(&p, f);
+            let vt = Vec2::new(xt, yt);
+            let a1 = if v.norm() > 0.0 { 0.5 * (vt.norm() + v.norm()) / h } else { 0.0 };
+            assumption = assumption.min(a1);
+            let alpha_tau = tr.alpha(k, i) + theta_i;
+            let alpha = y.atan2(x);
+            let rho = h * (Vec2::new(alpha_tau.cos(), alpha_tau.sin()) - Vec2::new(alpha.cos(), alpha.sin())).norm();
+            let gap = (vt - v).norm();
+            // Below 1e-8 H the gap is at the level of the rounding of α^τ_i (≈ 1e-16 rad × H).
+            if a1 >= 1.0 && gap > 1e-8 * h {
+                rho_ratio = rho_ratio.max(rho / gap);
+            }
+        }
+    }
+    (assumption, rho_ratio)
+}
