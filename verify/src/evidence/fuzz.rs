@@ -595,6 +595,31 @@ pub struct SearchOutcome<W> {
     pub failed: Vec<String>,
 }
 
+impl<W> SearchOutcome<W> {
+    fn new() -> Self {
+        Self { worst_rate: f64::INFINITY, worst: None, runs: 0, failed: Vec::new() }
+    }
+
+    /// Counts one run: its rate (−∞ if it diverged) becomes the worst if it is; a run with no
+    /// finite rate, or that failed, is kept under `label`.
+    fn record(&mut self, run: pfc_models::Result<(DecayTrial, Trajectory)>, what: W, label: String) {
+        self.runs += 1;
+        let rate = match run {
+            Ok((trial, _)) if trial.diverged => Ok(f64::NEG_INFINITY),
+            Ok((trial, _)) => trial.rate.filter(|r| r.is_finite()).ok_or("no finite decay rate".to_string()),
+            Err(e) => Err(format!("simulation error: {e}")),
+        };
+        match rate {
+            Ok(rate) if rate < self.worst_rate || self.worst.is_none() => {
+                self.worst_rate = rate;
+                self.worst = Some(what);
+            }
+            Ok(_) => {}
+            Err(why) => self.failed.push(format!("{label}: {why}")),
+        }
+    }
+}
+
 /// Adversarial search at a budget of simulations: the greedy bang-bang adversary of
 /// [`crate::adversary`] at several decision periods and initial conditions.
 pub fn adversarial(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> (f64, DelayKind, u64) {
@@ -610,7 +635,7 @@ pub fn adversarial_search(
     progress: &mut dyn FnMut(u32),
 ) -> SearchOutcome<(DelayKind, u64)> {
     let mut used = 0u32;
-    let mut out = SearchOutcome { worst_rate: f64::INFINITY, worst: None, runs: 0, failed: Vec::new() };
+    let mut out = SearchOutcome::new();
     let periods = [1usize, 10, 100, 1000];
     while used < s.budget {
         let every = periods[used as usize % periods.len()];
@@ -621,21 +646,9 @@ pub fn adversarial_search(
         };
         let setup = cert.setup(&case, s);
         let kind = DelayKind::Adversary { every };
-        let rate = match setup.decay_trial(&kind, case.seed, false) {
-            Ok((trial, _)) if trial.diverged => Ok(f64::NEG_INFINITY),
-            Ok((trial, _)) => trial.rate.filter(|r| r.is_finite()).ok_or("no finite decay rate".to_string()),
-            Err(e) => Err(format!("simulation error: {e}")),
-        };
-        match rate {
-            Ok(rate) if rate < out.worst_rate || out.worst.is_none() => {
-                out.worst_rate = rate;
-                out.worst = Some((kind, case.seed));
-            }
-            Ok(_) => {}
-            Err(why) => out.failed.push(format!("adversary every {every} steps, seed {}: {why}", case.seed)),
-        }
+        let label = format!("adversary every {every} steps, seed {}", case.seed);
+        out.record(setup.decay_trial(&kind, case.seed, false), (kind, case.seed), label);
         used += 1;
-        out.runs = used;
         progress(used);
     }
     out
@@ -653,24 +666,12 @@ pub fn random_search(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMu
     let mut runner =
         TestRunner::new_with_rng(Config::default(), TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes(s.seed)));
     let strategy = delay_genome(n * (n - 1), (s.duration / s.dt) as u32);
-    let mut out = SearchOutcome { worst_rate: f64::INFINITY, worst: None, runs: 0, failed: Vec::new() };
+    let mut out = SearchOutcome::new();
     for k in 0..s.budget {
         let genome = strategy.new_tree(&mut runner).expect("strategy has no filters").current();
         let case = Case { genome, seed: s.seed.wrapping_add(k as u64), tau_lo: comparison_tau_lo(cert.delta) };
-        let rate = match cert.trial(&case, s, false) {
-            Ok((trial, _)) if trial.diverged => Ok(f64::NEG_INFINITY),
-            Ok((trial, _)) => trial.rate.filter(|r| r.is_finite()).ok_or("no finite decay rate".to_string()),
-            Err(e) => Err(format!("simulation error: {e}")),
-        };
-        match rate {
-            Ok(rate) if rate < out.worst_rate || out.worst.is_none() => {
-                out.worst_rate = rate;
-                out.worst = Some(case);
-            }
-            Ok(_) => {}
-            Err(why) => out.failed.push(format!("random case {k}, seed {}: {why}", case.seed)),
-        }
-        out.runs = k + 1;
+        let label = format!("random case {k}, seed {}", case.seed);
+        out.record(cert.trial(&case, s, false), case, label);
         progress(k + 1);
     }
     out
