@@ -93,6 +93,6 @@ fn bad_input_is_a_typed_error() {
     assert!(matches!(max_delay(&p, f64::NAN, &SearchOptions::default(), &mut |_| {}), Err(AnalysisError::Gain(_))));
     let two = DesignProblem::paper(Formation::circle(2, 6.0).unwrap(), BETA, None).unwrap();
     let e = decide(&two.at(1e-2, 1.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings()).unwrap_err();
-    assert!(e.to_string().contains("printed formulation"), "{e}");
+    assert!(e.to_string().contains("use the full formulation"), "{e}");
     assert!(pfc_models::Formation::circle(1, 6.0).is_err());
 }
