@@ -161,7 +161,7 @@ pub fn shorten(message: &str) -> String {
 }
 
 /// The longest line of an error message that is printed whole.
-const MESSAGE_LINE: usize = 1000;
+pub const MESSAGE_LINE: usize = 1000;
 
 fn human_run(s: &RunSummary, files: &[PathBuf]) -> String {
     use std::fmt::Write;

@@ -235,7 +235,7 @@ fn draw_legend(area: &Area<'_>, entries: &[(Swatch, String)]) {
 }
 
 /// A line chart as an SVG document: the plot, the title above it and, for 2–12 curves, the
-/// legend in a margin on its right. Errors: data whose range no axis can show ([`range`]).
+/// legend in a margin on its right. Errors: data whose range no axis can show.
 pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> Result<String, String> {
     let labels: Vec<String> = series.iter().map(|s| s.label.clone()).collect();
     let legend_w = if legend_needed(series) { legend_width(&labels) } else { 0 };
@@ -298,7 +298,7 @@ pub const FINAL_FORMATION_LABEL: &str = "final positions, agent order (closed)";
 /// closed polygon (the figure data carries no edge structure; for the circles of Example 1
 /// that polygon is the target shape). Optionally the target shape placed where the agents
 /// ended (grey rings). The legend, in a right-hand margin, says so. Errors: positions whose
-/// range no axis can show ([`range`]).
+/// range no axis can show.
 pub fn trajectories(title: &str, paths: &[Vec<(f64, f64)>], target: Option<&[(f64, f64)]>) -> Result<String, String> {
     let finals: Vec<(f64, f64)> = paths.iter().filter_map(|p| p.last().copied()).collect();
     let mut entries = vec![

@@ -326,7 +326,7 @@ fn clean_stale(parent: &Path) {
 }
 
 /// Blocks SIGINT, SIGTERM and SIGHUP in every thread and waits for them in one of its own:
-/// on a signal it removes this process's staging folders ([`ACTIVE`], under the lock, so
+/// on a signal it removes this process's staging folders (under the lock that guards them, so
 /// never in the middle of a file or a swap), then dies of the signal as it would have.
 /// Call first in `main`, before any other thread starts.
 pub fn install_signal_cleanup() {

@@ -102,7 +102,7 @@ impl Formation {
 }
 
 /// Room left above the cost of a start for the transients of a run (a factor on J).
-const COST_HEADROOM: f64 = 1e6;
+pub const COST_HEADROOM: f64 = 1e6;
 
 /// The largest coordinate magnitude (m) of N agents for which the cost J, a sum of N³ squared
 /// distances each at most (2·max|coordinate|)², stays a finite float with a factor
