@@ -3,6 +3,7 @@
 use super::{zero_delay, DelaySearch, GainSearch, Session, Stop};
 use crate::decision::UpperEnd;
 use crate::error::{AnalysisError, Result};
+use pfc_models::error::num;
 use serde::{Deserialize, Serialize};
 
 /// The parameters of Algorithms 1–2; the defaults are the paper's (Section 6.1), except the
@@ -65,12 +66,18 @@ impl PrintedParameters {
         ];
         for (what, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(AnalysisError::SearchParameter { what, why: format!("must be finite and > 0, got {v}") });
+                return Err(AnalysisError::SearchParameter {
+                    what,
+                    why: format!("must be finite and > 0, got {}", num(v)),
+                });
             }
         }
         for (what, v) in [("gamma_k", self.gamma_k), ("gamma_delta", self.gamma_delta)] {
             if !(v > 0.0 && v < 1.0) {
-                return Err(AnalysisError::SearchParameter { what, why: format!("must lie in (0, 1), got {v}") });
+                return Err(AnalysisError::SearchParameter {
+                    what,
+                    why: format!("must lie in (0, 1), got {}", num(v)),
+                });
             }
         }
         for (what, v) in [("p_max_delay", self.p_max_delay), ("p_max_gain", self.p_max_gain)] {

@@ -55,7 +55,7 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
             Ok(rep) => {
                 t.rows.push(vec![
                     label.into(),
-                    sig(rep.k, 4),
+                    rep.k.map_or("none certified".into(), |k| sig(k, 4)),
                     rep.delta_max().map_or("none certified".into(), |d| sig(d, 4)),
                     rep.lmi_solves.to_string(),
                     rep.iterations.to_string(),

@@ -68,30 +68,30 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
                 continue;
             }
         };
-        let Some(delta_max) = rep.delta_max() else {
-            failures.push(format!("{name}, β = {beta}: the synthesis certified no gain"));
+        let (Some(k), Some(delta_max)) = (rep.k, rep.delta_max()) else {
+            failures.push(format!("{name}, β = {beta}: no gain certified"));
             continue;
         };
-        let diff = (rep.k - paper_k) / paper_k;
+        let diff = (k - paper_k) / paper_k;
         if name != EXAMPLE2_LABEL {
             worst = worst.max(diff.abs());
         }
-        off_two_beta_over_n = off_two_beta_over_n.max((rep.k * f.n() as f64 / (2.0 * beta) - 1.0).abs());
+        off_two_beta_over_n = off_two_beta_over_n.max((k * f.n() as f64 / (2.0 * beta) - 1.0).abs());
         let scaled = delta_max * 2.0 * beta;
         delta_times_2beta = (delta_times_2beta.0.min(scaled), delta_times_2beta.1.max(scaled));
         t.rows.push(vec![
             name.clone(),
             format!("{beta}"),
             sig(paper_k, 2),
-            sig(rep.k, 4),
+            sig(k, 4),
             format!("{:+.1} %", 100.0 * diff),
             sig(delta_max, 4),
             sig(2.0 * beta / f.n() as f64, 4),
             rep.lmi_solves.to_string(),
         ]);
-        r.numbers.insert(format!("{name} β={beta} K"), rep.k);
+        r.numbers.insert(format!("{name} β={beta} K"), k);
         r.numbers.insert(format!("{name} β={beta} δ_max [s]"), delta_max);
-        designs.push(DesignedGain { n: f.n(), beta, k: rep.k, delta_max });
+        designs.push(DesignedGain { n: f.n(), beta, k, delta_max });
     }
     let designs_made = designs.len();
     r.findings = Findings::Designs(designs);

@@ -8,6 +8,7 @@
 use crate::evidence::decay::DecayTrial;
 use crate::evidence::envelope::EnvelopeTrial;
 use crate::evidence::trials::{horizon, DelayKind, Start, TrialSetup};
+use pfc_models::error::num;
 use pfc_models::{DelayBounds, DelayPattern, Formation, ReplayTable, Trajectory, Vec2};
 use proptest::prelude::*;
 use proptest::strategy::ValueTree;
@@ -319,7 +320,7 @@ fn seed_bytes(seed: u64) -> [u8; 32] {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FuzzSetupError {
     /// A number outside its range.
-    #[error("{what} must be {must}, got {value}")]
+    #[error("{what} must be {must}, got {}", num(*.value))]
     OutOfRange {
         /// The number's name.
         what: &'static str,
@@ -332,7 +333,7 @@ pub enum FuzzSetupError {
     #[error("the budget must be at least one case")]
     NoBudget,
     /// The longest case would take more than [`MAX_STEPS`] steps.
-    #[error("a run of {longest:.3e} s at dt = {dt} s takes more than {MAX_STEPS:.0} steps: raise dt, or lower δ or its widening")]
+    #[error("a run of {} s at dt = {} s takes more than {MAX_STEPS:.0} steps: raise dt, or lower δ or its widening", num(*.longest), num(*.dt))]
     TooManySteps {
         /// The longest case's horizon (s).
         longest: f64,
@@ -340,7 +341,7 @@ pub enum FuzzSetupError {
         dt: f64,
     },
     /// Fewer than eight steps in the horizon.
-    #[error("dt = {dt} s leaves fewer than 8 steps in {duration} s: lower dt")]
+    #[error("dt = {} s leaves fewer than 8 steps in {} s: lower dt", num(*.dt), num(*.duration))]
     TooFewSteps {
         /// The time step (s).
         dt: f64,

@@ -36,7 +36,7 @@ pub fn corrected_designs(profile: Profile) -> Vec<CorrectedDesign> {
                             &mut |_| {},
                         )
                     })
-                    .map(|r| r.delta_max().map(|delta| (r.k, delta)))
+                    .map(|r| r.k.zip(r.delta_max()))
                     .map_err(Into::into);
             out.push(CorrectedDesign { n: f.n(), beta, design });
         }
