@@ -97,9 +97,9 @@ enum Command {
 
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
-    #[error(transparent)]
+    #[error("{}", command_line_words(&.0.to_string()))]
     Model(#[from] pfc_models::ModelError),
-    #[error(transparent)]
+    #[error("{}", command_line_words(&.0.to_string()))]
     Analysis(#[from] pfc_analysis::AnalysisError),
     #[error("{0}")]
     Usage(String),
@@ -116,6 +116,24 @@ pub enum CliError {
     /// The command ran and found what it looks for (a fuzzed property that fails).
     #[error("{0}")]
     Failed(String),
+}
+
+/// The libraries' messages name what to change in their own terms; on the command line each
+/// of these terms is set by a flag, which the message names instead.
+const FLAG_WORDS: [(&str, &str); 8] = [
+    ("search parameter rate_tolerance", "--rate-tolerance"),
+    ("the lower delay bound τ_lo", "the lower delay bound τ_lo (--tau-lo)"),
+    ("the upper delay bound τ_hi", "the upper delay bound τ_hi (--tau-hi)"),
+    ("the mean delay τ̄", "the mean delay τ̄ (--tau-mean)"),
+    ("; use H <= ", "; use --h <= "),
+    ("use the decomposed formulation", "use --formulation decomposed"),
+    ("with the decomposed formulation", "with --formulation decomposed"),
+    ("use the full formulation", "use --formulation full"),
+];
+
+/// A library message in the command line's words ([`FLAG_WORDS`]).
+fn command_line_words(message: &str) -> String {
+    FLAG_WORDS.iter().fold(message.to_string(), |m, (library, flag)| m.replace(library, flag))
 }
 
 impl CliError {
@@ -167,7 +185,7 @@ pub fn shorten(message: &str) -> String {
 }
 
 /// The longest line of an error message that is printed whole.
-const MESSAGE_LINE: usize = 1000;
+pub const MESSAGE_LINE: usize = 1000;
 
 fn human_run(s: &RunSummary, files: &[PathBuf]) -> String {
     use std::fmt::Write;
@@ -309,5 +327,24 @@ pub fn run() -> i32 {
             crate::output::warn(&shorten(&format!("error: {e}")));
             e.exit_code()
         }
+    }
+}
+
+#[cfg(test)]
+mod flag_words {
+    use super::*;
+
+    /// The libraries name quantities; the command line names the flags that set them.
+    #[test]
+    fn library_terms_become_flags_on_the_command_line() {
+        let e = CliError::from(pfc_analysis::AnalysisError::DelayBounds(
+            "the lower delay bound τ_lo must be a finite number ≥ 0 (in s), got NaN".into(),
+        ));
+        assert!(e.to_string().contains("τ_lo (--tau-lo)"), "{e}");
+        assert_eq!(
+            command_line_words("use the decomposed formulation (it fits)"),
+            "use --formulation decomposed (it fits)"
+        );
+        assert_eq!(command_line_words("in the decomposed formulation"), "in the decomposed formulation");
     }
 }

@@ -19,7 +19,7 @@ pub enum AnalysisError {
     DelayInterval(f64),
     /// An H larger than Assumption 1's sum at the formation, which then cannot hold near it
     /// ([`check_h_attainable`]).
-    #[error("H = {} m^2 exceeds sum_j sum_i |c_ji|^2 = {} m^2, the value of Assumption 1's sum at the formation: the assumption cannot hold near the formation, so a certificate would be vacuous; use H <= {} m^2 (--h)", num(*.h), num(*.at_target), num(*.at_target))]
+    #[error("H = {} m^2 exceeds sum_j sum_i |c_ji|^2 = {} m^2, the value of Assumption 1's sum at the formation: the assumption cannot hold near the formation, so a certificate would be vacuous; use H <= {} m^2", num(*.h), num(*.at_target), num(*.at_target))]
     HUnattainable {
         /// The H given (m²).
         h: f64,
@@ -37,8 +37,9 @@ pub enum AnalysisError {
     #[error("H of Assumption 1 must be a finite number > 0 (in m^2), got {}", num(*.0))]
     AssumptionH(f64),
     /// A decomposed formulation with too few agents: for the paper's theorem every formulation but
-    /// [`crate::Formulation::Full`] needs N ≥ 3 (at N = 2 the split would lose feasibility).
-    #[error("the {formulation} formulation needs N >= {min} agents, got N = {n}; use the printed formulation")]
+    /// [`crate::Formulation::Full`] needs N ≥ 3 (at N = 2 the split would lose feasibility), so
+    /// the message points to the full one.
+    #[error("the {formulation} formulation needs N >= {min} agents, got N = {n}; use the full formulation")]
     TooFewAgentsFor {
         /// The formulation's name.
         formulation: &'static str,
@@ -125,7 +126,7 @@ pub fn check_tau_lo(tau_lo: f64) -> Result<f64> {
         Ok(tau_lo)
     } else {
         Err(AnalysisError::DelayBounds(format!(
-            "the lower delay bound tau_lo (--tau-lo) must be a finite number >= 0 (in s), got {}",
+            "the lower delay bound τ_lo must be a finite number ≥ 0 (in s), got {}",
             num(tau_lo)
         )))
     }

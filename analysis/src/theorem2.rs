@@ -3,13 +3,13 @@
 
 use crate::certificate::Certificate;
 use crate::check::{check_negative_definite, Check};
+use crate::decision::{Decision, Feasibility, NotProvenReason};
 use crate::decomposition::{Formulation, LmiSystem};
 use crate::error::{AnalysisError, Result};
 use crate::lemma2::Lemma2;
 use crate::omega::omega;
 use crate::omega_corrected::{omega_corrected, CorrectedData};
 use crate::sdp::{prove_dual_bound, DualBoundFailure, SdpOutcome, SdpProblem, SdpSettings, Var};
-use crate::search::{Decision, Feasibility, NotProvenReason};
 use crate::theorem::Theorem;
 use crate::units::Units;
 use pfc_models::error::num;
@@ -181,10 +181,10 @@ pub fn check_lmi_memory(n: usize, formulation: Formulation, theorem: Theorem) ->
         Formulation::Decomposed => format!(
             "at this limit the {theorem} theorem's LMI can be solved and checked up to N = {largest} agents; use fewer agents"
         ),
-        _ if largest >= n => "use --formulation decomposed (it fits), or fewer agents".to_string(),
+        _ if largest >= n => "use the decomposed formulation (it fits), or fewer agents".to_string(),
         _ => format!(
             "at this limit the {theorem} theorem's LMI can be solved and checked up to N = {largest} agents, \
-             with --formulation decomposed; use fewer agents"
+             with the decomposed formulation; use fewer agents"
         ),
     };
     let what = format!(

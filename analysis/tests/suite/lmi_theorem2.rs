@@ -64,10 +64,16 @@ fn delta_max_follows_the_time_scaling_law() {
     let options = SearchOptions::default();
     let slow = max_delay(&circle(6, 0.01), 4e-3, &options, &mut |_| {}).unwrap();
     let fast = max_delay(&circle(6, 0.1), 4e-2, &options, &mut |_| {}).unwrap();
-    assert!(slow.delta_max < 10.0 * fast.delta_upper.unwrap() && 10.0 * fast.delta_max < slow.delta_upper.unwrap());
+    assert!(
+        slow.delta_max().unwrap_or(0.0) < 10.0 * fast.upper_end.as_ref().map(|u| u.delta).unwrap()
+            && 10.0 * fast.delta_max().unwrap_or(0.0) < slow.upper_end.as_ref().map(|u| u.delta).unwrap()
+    );
     let a = max_delay(&circle(4, 0.0), 2e-3, &options, &mut |_| {}).unwrap();
     let b = max_delay(&circle(4, 0.0), 6e-3, &options, &mut |_| {}).unwrap();
-    assert!(a.delta_max < 3.0 * b.delta_upper.unwrap() && 3.0 * b.delta_max < a.delta_upper.unwrap());
+    assert!(
+        a.delta_max().unwrap_or(0.0) < 3.0 * b.upper_end.as_ref().map(|u| u.delta).unwrap()
+            && 3.0 * b.delta_max().unwrap_or(0.0) < a.upper_end.as_ref().map(|u| u.delta).unwrap()
+    );
 }
 
 #[test]
@@ -87,6 +93,6 @@ fn bad_input_is_a_typed_error() {
     assert!(matches!(max_delay(&p, f64::NAN, &SearchOptions::default(), &mut |_| {}), Err(AnalysisError::Gain(_))));
     let two = DesignProblem::paper(Formation::circle(2, 6.0).unwrap(), BETA, None).unwrap();
     let e = decide(&two.at(1e-2, 1.0).unwrap().unwrap(), Formulation::Decomposed, &lmi_settings()).unwrap_err();
-    assert!(e.to_string().contains("printed formulation"), "{e}");
+    assert!(e.to_string().contains("use the full formulation"), "{e}");
     assert!(pfc_models::Formation::circle(1, 6.0).is_err());
 }
