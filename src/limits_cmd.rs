@@ -254,7 +254,7 @@ fn frame_text(frame: DelayFrame) -> String {
 fn human_delay(n: usize, gain: f64, beta: f64, frame: DelayFrame, b: &DelayBracket, replay: Option<&Replay>) -> String {
     let mut o = String::new();
     writeln!(o, "N = {n}, K = {} 1/s, β = {} 1/s, {}", num(gain), num(beta), frame_text(frame)).ok();
-    match &b.certified.certificate {
+    match b.certified.certificate() {
         Some(c) => writeln!(o, "  certified  δ′ = {} s on [{}, {}] s (Theorem 2′, certificate checked rigorously)", num(c.delta), num(c.tau_lo), num(c.tau_hi)),
         None => writeln!(o, "  certified  none: Theorem 2′ certifies no δ at this gain and rate"),
     }

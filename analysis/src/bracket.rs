@@ -26,7 +26,7 @@ pub struct DelayBracket {
 impl DelayBracket {
     /// δ′_max with a certificate, or `None`.
     pub fn certified_delta(&self) -> Option<f64> {
-        self.certified.certificate.as_ref().map(|c| c.delta)
+        self.certified.certificate().map(|c| c.delta)
     }
 
     /// The δ of the obstruction, or `None`.
@@ -149,9 +149,9 @@ pub fn gain_grid(n: usize, count: usize) -> Vec<f64> {
 }
 
 fn placement(problem: &DesignProblem) -> Result<DelayFrame> {
-    match (problem.theorem, problem.frame) {
-        (Theorem::Corrected, Some(frame)) => Ok(frame),
-        _ => Err(crate::error::AnalysisError::DelayBounds(
+    match problem.choice {
+        crate::design::TheoremChoice::Corrected(frame) => Ok(frame),
+        crate::design::TheoremChoice::Paper(_) => Err(crate::error::AnalysisError::DelayBounds(
             "a delay bracket needs Theorem 2' and where the delays lie (a mean delay or a lower bound)".into(),
         )),
     }
