@@ -5,7 +5,9 @@
 use crate::cli::{emit, emit_json, CliError};
 use crate::design_cmd::{num, FormationArgs};
 use clap::Args;
-use pfc_analysis::bracket::{delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket};
+use pfc_analysis::bracket::{
+    delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket,
+};
 use pfc_analysis::linear::obstruction::{Obstruction, ObstructionPattern, RootProof};
 use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
 use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
@@ -82,12 +84,28 @@ struct Replay {
     predicted_violation_s: f64,
 }
 
-#[derive(Serialize)]
-#[serde(tag = "bracket", rename_all = "snake_case")]
-enum Output<'a> {
-    Delay { n: usize, result: &'a DelayBracket, ratio: Option<f64>, replay: Option<Replay> },
-    Rate { n: usize, result: &'a RateBracket, ratio: Option<f64>, replay: Option<Replay> },
-    Gains { n: usize, result: &'a GainsBracket },
+/// The JSON of a bracket: `certified`, `refuted`, `gap` (and the replay written).
+fn bracket_json(
+    kind: &str,
+    header: serde_json::Value,
+    certified: serde_json::Value,
+    refuted: serde_json::Value,
+    ends: (Option<f64>, Option<f64>),
+    replay: Option<&Replay>,
+) -> serde_json::Value {
+    let gap = match ends {
+        (c, Some(r)) => serde_json::json!({ "certified": c, "refuted": r, "ratio": c.unwrap_or(0.0) / r }),
+        _ => serde_json::Value::Null,
+    };
+    let mut out = serde_json::json!({ "bracket": kind });
+    if let (Some(map), serde_json::Value::Object(h)) = (out.as_object_mut(), header) {
+        map.extend(h);
+        map.insert("certified".into(), certified);
+        map.insert("refuted".into(), refuted);
+        map.insert("gap".into(), gap);
+        map.insert("replay".into(), serde_json::to_value(replay).expect("replays serialise"));
+    }
+    out
 }
 
 /// The longest refuting run written (s).
@@ -98,7 +116,11 @@ const START_SIZE_M: f64 = 0.3;
 
 pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
     let fits = |n: usize| -> Result<(), CliError> {
-        Ok(pfc_analysis::theorem2::check_lmi_memory(n, pfc_analysis::Formulation::default(), pfc_analysis::Theorem::Corrected)?)
+        Ok(pfc_analysis::theorem2::check_lmi_memory(
+            n,
+            pfc_analysis::Formulation::default(),
+            pfc_analysis::Theorem::Corrected,
+        )?)
     };
     let formation = args.formation.formation(&fits)?;
     let options = SearchOptions::default();
@@ -120,9 +142,17 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
                 DeltaUpper::NotFound { .. } => None,
             };
             bar.finish_and_clear();
-            let ratio = result.ratio();
             if args.json {
-                return emit_json(&Output::Delay { n: formation.n(), result: &result, ratio, replay });
+                let header = serde_json::json!({ "N": formation.n(), "K": gain, "beta": beta, "frame": frame });
+                let certified = result.certified.certified.as_ref().map_or(serde_json::Value::Null, |c| {
+                    serde_json::json!({ "theorem": "corrected", "delta": c.delta_max, "tau_lo": c.certificate.tau_lo, "tau_hi": c.certificate.tau_hi, "certificate": c.certificate })
+                });
+                let refuted = match &result.refuted {
+                    DeltaUpper::Refuted { .. } => serde_json::to_value(&result.refuted).expect("serialises"),
+                    DeltaUpper::NotFound { .. } => serde_json::Value::Null,
+                };
+                let ends = (result.certified_delta(), result.refuted_delta());
+                return emit_json(&bracket_json("delay", header, certified, refuted, ends, replay.as_ref()));
             }
             emit(&human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref()))
         }
@@ -134,9 +164,19 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
                 None => None,
             };
             bar.finish_and_clear();
-            let ratio = result.ratio();
             if args.json {
-                return emit_json(&Output::Rate { n: formation.n(), result: &result, ratio, replay });
+                let header =
+                    serde_json::json!({ "N": formation.n(), "K": gain, "tau_lo": bounds.lo(), "tau_hi": bounds.hi() });
+                let certified = match (&result.certified.beta_max, &result.certified.certificate) {
+                    (Some(b), Some(c)) => serde_json::json!({ "theorem": "corrected", "beta": b, "certificate": c }),
+                    _ => serde_json::Value::Null,
+                };
+                let refuted = result.refuted.as_ref().map_or(
+                    serde_json::Value::Null,
+                    |o| serde_json::json!({ "beta_above": o.refutes_above(), "obstruction": o }),
+                );
+                let ends = (result.certified.beta_max, result.refuted_beta());
+                return emit_json(&bracket_json("rate", header, certified, refuted, ends, replay.as_ref()));
             }
             emit(&human_rate(formation.n(), gain, bounds, &result, replay.as_ref()))
         }
@@ -146,7 +186,16 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
             let result = gains_bracket(&formation, args.h, bounds, &gains, 0.01, &options, &mut show)?;
             bar.finish_and_clear();
             if args.json {
-                return emit_json(&Output::Gains { n: formation.n(), result: &result });
+                let header = serde_json::json!({ "N": formation.n(), "tau_lo": bounds.lo(), "tau_hi": bounds.hi(), "estimate": result.estimate });
+                let certified = result.best_certified().map_or(serde_json::Value::Null, |(k, b)| {
+                    serde_json::json!({ "theorem": "corrected", "beta": b, "K": k, "grid": result.certified.iter().map(|r| serde_json::json!({ "K": r.k, "beta": r.beta_max })).collect::<Vec<_>>() })
+                });
+                let refuted = result
+                    .refuted
+                    .as_ref()
+                    .map_or(serde_json::Value::Null, |c| serde_json::json!({ "beta_at_least": c.bound, "cover": c }));
+                let ends = (result.best_certified().map(|b| b.1), result.refuted_beta());
+                return emit_json(&bracket_json("all_gains", header, certified, refuted, ends, None));
             }
             emit(&human_gains(formation.n(), bounds, &result))
         }
@@ -171,7 +220,8 @@ fn write_replay(
     out: &std::path::Path,
 ) -> Result<Option<Replay>, CliError> {
     let mut shown_delta = delta;
-    let mut run = refuting_run(formation, obstruction, beta, "refutation", START_SIZE_M, MAX_REPLAY_S).map_err(pfc_analysis::AnalysisError::from)?;
+    let mut run = refuting_run(formation, obstruction, beta, "refutation", START_SIZE_M, MAX_REPLAY_S)
+        .map_err(pfc_analysis::AnalysisError::from)?;
     if let Some((gain, frame)) = widen {
         let mut d = delta;
         for _ in 0..12 {
@@ -181,7 +231,8 @@ fn write_replay(
             d *= 2.0;
             let search = DeltaSearch { floor: d, cap: d, ..DeltaSearch::DEFAULT };
             if let Ok(DeltaUpper::Refuted { obstruction, .. }) = delay_upper_end(formation, gain, beta, frame, search) {
-                run = refuting_run(formation, &obstruction, beta, "refutation", START_SIZE_M, MAX_REPLAY_S).map_err(pfc_analysis::AnalysisError::from)?;
+                run = refuting_run(formation, &obstruction, beta, "refutation", START_SIZE_M, MAX_REPLAY_S)
+                    .map_err(pfc_analysis::AnalysisError::from)?;
                 shown_delta = d;
             }
         }
@@ -255,7 +306,13 @@ fn human_delay(n: usize, gain: f64, beta: f64, frame: DelayFrame, b: &DelayBrack
     let mut o = String::new();
     writeln!(o, "N = {n}, K = {} 1/s, β = {} 1/s, {}", num(gain), num(beta), frame_text(frame)).ok();
     match b.certified.certificate() {
-        Some(c) => writeln!(o, "  certified  δ′ = {} s on [{}, {}] s (Theorem 2′, certificate checked rigorously)", num(c.delta), num(c.tau_lo), num(c.tau_hi)),
+        Some(c) => writeln!(
+            o,
+            "  certified  δ′ = {} s on [{}, {}] s (Theorem 2′, certificate checked rigorously)",
+            num(c.delta),
+            num(c.tau_lo),
+            num(c.tau_hi)
+        ),
         None => writeln!(o, "  certified  none: Theorem 2′ certifies no δ at this gain and rate"),
     }
     .ok();
@@ -273,13 +330,20 @@ fn human_delay(n: usize, gain: f64, beta: f64, frame: DelayFrame, b: &DelayBrack
             }
             let gap = match b.certified_delta() {
                 Some(c) => format!("[{}, {}) s, certified / refuted = {:.3}", num(c), num(*delta), c / delta),
-                None if *rigid_slower_than_beta => "nothing certified, and nothing can be: this is not conservatism".into(),
+                None if *rigid_slower_than_beta => {
+                    "nothing certified, and nothing can be: this is not conservatism".into()
+                }
                 None => format!("nothing certified below the refuted {} s", num(*delta)),
             };
             writeln!(o, "  gap        {gap}").ok();
         }
         DeltaUpper::NotFound { searched_up_to } => {
-            writeln!(o, "  refuted    nothing: no obstruction found up to δ = {} s (the upper end is not proven)", num(*searched_up_to)).ok();
+            writeln!(
+                o,
+                "  refuted    nothing: no obstruction found up to δ = {} s (the upper end is not proven)",
+                num(*searched_up_to)
+            )
+            .ok();
         }
     }
     o + &replay_text(replay)
@@ -314,7 +378,13 @@ fn human_gains(n: usize, bounds: DelayBounds, b: &GainsBracket) -> String {
     let mut o = String::new();
     writeln!(o, "N = {n}, delays in [{}, {}] s, every gain K > 0", num(bounds.lo()), num(bounds.hi())).ok();
     match b.best_certified() {
-        Some((k, beta)) => writeln!(o, "  certified  β′ = {} 1/s at K = {} 1/s (Theorem 2′, best on a grid of {} gains)", num(beta), num(k), b.certified.len()),
+        Some((k, beta)) => writeln!(
+            o,
+            "  certified  β′ = {} 1/s at K = {} 1/s (Theorem 2′, best on a grid of {} gains)",
+            num(beta),
+            num(k),
+            b.certified.len()
+        ),
         None => writeln!(o, "  certified  none on a grid of {} gains", b.certified.len()),
     }
     .ok();

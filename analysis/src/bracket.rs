@@ -79,10 +79,7 @@ pub struct GainsBracket {
 impl GainsBracket {
     /// The largest β′_max over the grid, with its gain.
     pub fn best_certified(&self) -> Option<(f64, f64)> {
-        self.certified
-            .iter()
-            .filter_map(|r| r.beta_max.map(|b| (r.k, b)))
-            .max_by(|x, y| x.1.total_cmp(&y.1))
+        self.certified.iter().filter_map(|r| r.beta_max.map(|b| (r.k, b))).max_by(|x, y| x.1.total_cmp(&y.1))
     }
 
     /// No gain reaches any β at or above this (1/s).

@@ -19,42 +19,24 @@ use pfc_models::Formation;
 use serde::Serialize;
 use std::time::Instant;
 
-/// Where a delay interval of width δ sits: Theorem 2′ depends on both bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum DelayFrame {
-    /// Centred on the mean delay τ̄: `τ_lo = τ̄ − δ/2`, so δ ≤ 2τ̄.
-    TauMean(f64),
-    /// A fixed lower bound: `τ_lo` given, `τ_hi = τ_lo + δ`.
-    TauLo(f64),
-}
+pub use crate::placement::DelayFrame;
 
-impl DelayFrame {
-    /// τ_lo for width δ, or `None` when δ does not fit (δ > 2τ̄).
-    pub fn tau_lo(self, delta: f64) -> Option<f64> {
-        match self {
-            DelayFrame::TauMean(mean) => Some(mean - delta / 2.0).filter(|&lo| lo >= 0.0),
-            DelayFrame::TauLo(lo) => Some(lo),
-        }
-    }
-
-    /// The frame with a valid τ̄ (finite, > 0) or τ_lo (finite, ≥ 0).
-    fn validate(self) -> Result<Self> {
-        let ok = match self {
-            DelayFrame::TauMean(v) => v.is_finite() && v > 0.0,
-            DelayFrame::TauLo(v) => v.is_finite() && v >= 0.0,
-        };
-        match (ok, self) {
-            (true, _) => Ok(self),
-            (false, DelayFrame::TauMean(v)) => Err(AnalysisError::DelayBounds(format!(
-                "the mean delay τ̄ of the delay frame must be a finite number > 0 (in s), got {}",
-                num(v)
-            ))),
-            (false, DelayFrame::TauLo(v)) => Err(AnalysisError::DelayBounds(format!(
-                "the lower delay bound τ_lo of the delay frame must be a finite number ≥ 0 (in s), got {}",
-                num(v)
-            ))),
-        }
+/// The frame with a valid τ̄ (finite, > 0) or τ_lo (finite, ≥ 0).
+fn validate_frame(frame: DelayFrame) -> Result<DelayFrame> {
+    let ok = match frame {
+        DelayFrame::TauMean(v) => v.is_finite() && v > 0.0,
+        DelayFrame::TauLo(v) => v.is_finite() && v >= 0.0,
+    };
+    match (ok, frame) {
+        (true, _) => Ok(frame),
+        (false, DelayFrame::TauMean(v)) => Err(AnalysisError::DelayBounds(format!(
+            "the mean delay τ̄ of the delay frame must be a finite number > 0 (in s), got {}",
+            num(v)
+        ))),
+        (false, DelayFrame::TauLo(v)) => Err(AnalysisError::DelayBounds(format!(
+            "the lower delay bound τ_lo of the delay frame must be a finite number ≥ 0 (in s), got {}",
+            num(v)
+        ))),
     }
 }
 
@@ -89,8 +71,8 @@ impl TheoremChoice {
     /// The choice with its frame validated.
     fn validate(self) -> Result<Self> {
         Ok(match self {
-            TheoremChoice::Paper(frame) => TheoremChoice::Paper(frame.map(DelayFrame::validate).transpose()?),
-            TheoremChoice::Corrected(frame) => TheoremChoice::Corrected(frame.validate()?),
+            TheoremChoice::Paper(frame) => TheoremChoice::Paper(frame.map(validate_frame).transpose()?),
+            TheoremChoice::Corrected(frame) => TheoremChoice::Corrected(validate_frame(frame)?),
         })
     }
 }

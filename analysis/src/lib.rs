@@ -36,6 +36,7 @@ pub mod linear;
 pub mod lmi_data;
 pub mod omega;
 pub mod omega_corrected;
+pub mod placement;
 pub mod roots;
 pub mod sdp;
 pub mod search;

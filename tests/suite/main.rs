@@ -8,5 +8,6 @@ mod fuzz;
 mod hostile;
 mod hostile_inputs;
 mod hostile_outputs;
+mod limits;
 mod properties;
 mod report;

@@ -240,7 +240,11 @@ impl CBallMatrix {
     /// `A − B`. Precondition: equal shapes.
     pub fn sub(&self, other: &Self) -> Self {
         assert_eq!((self.rows, self.cols), (other.rows, other.cols), "difference of unequal shapes");
-        Self { rows: self.rows, cols: self.cols, data: self.data.iter().zip(&other.data).map(|(a, b)| *a - *b).collect() }
+        Self {
+            rows: self.rows,
+            cols: self.cols,
+            data: self.data.iter().zip(&other.data).map(|(a, b)| *a - *b).collect(),
+        }
     }
 
     /// An upper bound of the ∞-norm `max_i Σ_j |a_ij|` over every matrix in the ball matrix.
@@ -271,7 +275,8 @@ mod tests {
     fn ball_operations_enclose_the_exact_results_on_points_of_the_discs() {
         let a = CBall::disc(c(0.3, -1.2), 1e-3);
         let b = CBall::disc(c(-2.0, 0.5), 2e-3);
-        for &(da, db) in &[(c(0.0, 0.0), c(0.0, 0.0)), (c(7e-4, 7e-4), c(-1.4e-3, 1.4e-3)), (c(-1e-3, 0.0), c(0.0, 2e-3))]
+        for &(da, db) in
+            &[(c(0.0, 0.0), c(0.0, 0.0)), (c(7e-4, 7e-4), c(-1.4e-3, 1.4e-3)), (c(-1e-3, 0.0), c(0.0, 2e-3))]
         {
             let (x, y) = (a.mid + da, b.mid + db);
             assert!(((x * y) - (a * b).mid).norm() <= (a * b).rad);

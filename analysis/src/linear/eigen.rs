@@ -164,7 +164,7 @@ pub fn check_enclosure(
         v.iter().enumerate().map(|(j, x)| if j == k { CBall::exact(*x) } else { CBall::disc(*x, r) }).collect();
     let identity = CBallMatrix::exact(&DMatrix::identity(n, n));
     let contraction = identity.sub(&y.mul(&jacobian(loop_, s_ball, &v_ball, k))).inf_norm_upper();
-    (contraction < 1.0 && crate::ball::upper_bound(offset + contraction * r, 4) < r).then(|| EigenEnclosure {
+    (contraction < 1.0 && crate::ball::upper_bound(offset + contraction * r, 4) < r).then_some(EigenEnclosure {
         root: RootDisc { re: s.re, im: s.im, radius: r },
         vector: v_ball,
         normalised: k,
@@ -278,8 +278,10 @@ fn determinant(m: &[Vec<CBall>]) -> CBall {
     }
     (0..size)
         .map(|j| {
-            let minor: Vec<Vec<CBall>> =
-                m[1..].iter().map(|row| row.iter().enumerate().filter(|(c, _)| *c != j).map(|(_, x)| *x).collect()).collect();
+            let minor: Vec<Vec<CBall>> = m[1..]
+                .iter()
+                .map(|row| row.iter().enumerate().filter(|(c, _)| *c != j).map(|(_, x)| *x).collect())
+                .collect();
             let term = m[0][j] * determinant(&minor);
             if j % 2 == 0 {
                 term
@@ -344,8 +346,8 @@ mod tests {
     #[test]
     fn the_slow_rigid_root_leaks_into_the_shape_when_the_pair_delays_differ() {
         let b = DelayBounds::new(140.0, 160.0).unwrap();
-        let l = LinearisedLoop::new(&Formation::circle(4, 6.0).unwrap(), 5e-3, b, spread_pattern(4, 150.0, 5.0))
-            .unwrap();
+        let l =
+            LinearisedLoop::new(&Formation::circle(4, 6.0).unwrap(), 5e-3, b, spread_pattern(4, 150.0, 5.0)).unwrap();
         let leak = prove_leak(&l, Complex::new(-0.00457, 0.0341)).expect("a proven, visible, excited root");
         assert!(leak.root.right_of(-0.01), "{leak:?}");
         assert!(leak.root.radius < 1e-8 && leak.contraction < 1.0, "{leak:?}");
@@ -367,8 +369,8 @@ mod tests {
     #[test]
     fn a_shrunk_or_moved_root_disc_fails_the_independent_check() {
         let b = DelayBounds::new(140.0, 160.0).unwrap();
-        let l = LinearisedLoop::new(&Formation::circle(4, 6.0).unwrap(), 5e-3, b, spread_pattern(4, 150.0, 5.0))
-            .unwrap();
+        let l =
+            LinearisedLoop::new(&Formation::circle(4, 6.0).unwrap(), 5e-3, b, spread_pattern(4, 150.0, 5.0)).unwrap();
         let leak = prove_leak(&l, Complex::new(-0.00457, 0.0341)).unwrap();
         assert!(verify_root_disc(&l, leak.root).is_some());
         let shrunk = RootDisc { radius: leak.root.radius * 1e-3, ..leak.root };

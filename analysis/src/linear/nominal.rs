@@ -60,8 +60,8 @@ impl NominalLoop {
                 for q in 0..2 {
                     // w_i picks up (δ/2C) r_k·ω_p; agent i's forcing a r_i w_i and (Kδ/2) ω_p
                     let w_coefficient = w_weight * r[k][q];
-                    for row in 0..2 {
-                        let mut entry = a * r[i][row] * w_coefficient;
+                    for (row, r_i) in r[i].iter().enumerate() {
+                        let mut entry = a * *r_i * w_coefficient;
                         if row == q {
                             entry = entry + half_k_delta;
                         }

@@ -145,13 +145,19 @@ pub fn equal_delay_obstruction(
     let values: Vec<f64> = grid.iter().map(|&t| re_at(t)).collect();
     let (best, _) = values.iter().enumerate().max_by(|x, y| x.1.total_cmp(y.1))?;
     let tau = if hi > lo {
-        golden_section_max(&re_at, grid[best.saturating_sub(1)], grid[(best + 1).min(points - 1)], values[best], grid[best])
+        golden_section_max(
+            &re_at,
+            grid[best.saturating_sub(1)],
+            grid[(best + 1).min(points - 1)],
+            values[best],
+            grid[best],
+        )
     } else {
         lo
     };
     let s = shape_root(a, tau, lo, hi, sigma)?;
     let root = enclose(&ExpSum::shape(tau, lo, hi), GainForm::Gain, CBall::real(a), s, 1e-3 * s.norm().max(1e-9))?;
-    root.excludes_zero().then(|| Obstruction {
+    root.excludes_zero().then_some(Obstruction {
         gain,
         tau_lo: lo,
         tau_hi: hi,
@@ -295,7 +301,8 @@ pub fn obstructions(
     if !(sigma.is_finite() && sigma > 0.0) {
         return Err(LinearError::Parameter { what: "search depth sigma", why: format!("must be > 0, got {sigma}") });
     }
-    let mut found: Vec<Obstruction> = equal_delay_obstruction(formation, gain, bounds, sigma, budget).into_iter().collect();
+    let mut found: Vec<Obstruction> =
+        equal_delay_obstruction(formation, gain, bounds, sigma, budget).into_iter().collect();
     if let Some(leak) = leak_obstruction(formation, gain, bounds, sigma) {
         found.push(improve(formation, leak, budget.sweeps));
     }

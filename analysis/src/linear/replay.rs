@@ -76,12 +76,7 @@ fn pair_factor(s: Complex<f64>) -> f64 {
 
 /// Proposition L: `y₀ = Re conj(Δ̂(0)ᵀw)` (or its imaginary part) excites the root, whose
 /// coefficient in (L8) is `−v (wᵀΔ̂(0)y₀)/(s* wᵀΔ̂′(s*)v)`.
-fn leak_start(
-    formation: &Formation,
-    o: &Obstruction,
-    taus: &[f64],
-    s: Complex<f64>,
-) -> Result<(Vec<[f64; 2]>, f64)> {
+fn leak_start(formation: &Formation, o: &Obstruction, taus: &[f64], s: Complex<f64>) -> Result<(Vec<[f64; 2]>, f64)> {
     let bounds = DelayBounds::new(o.tau_lo, o.tau_hi)?;
     let loop_ = LinearisedLoop::new(formation, o.gain, bounds, PairDelays::new(formation.n(), taus.to_vec())?)?;
     let not_found = || LinearError::Parameter { what: "obstruction", why: "its root no longer refines".into() };
@@ -97,7 +92,8 @@ fn leak_start(
     let slope = (w.transpose() * loop_.relative_derivative(s) * &v)[0];
     let coefficient = &v * (-drive / (s * slope));
     let ratio = pair_factor(s) * shape_norm(&loop_, &coefficient).powi(2) / shape_norm(&loop_, &y0c).powi(2);
-    let offsets = (0..formation.n()).map(|k| if k == 0 { [0.0, 0.0] } else { [y0[2 * k - 2], y0[2 * k - 1]] }).collect();
+    let offsets =
+        (0..formation.n()).map(|k| if k == 0 { [0.0, 0.0] } else { [y0[2 * k - 2], y0[2 * k - 1]] }).collect();
     Ok((offsets, ratio))
 }
 

@@ -190,7 +190,8 @@ mod tests {
     fn a_disc_holds_a_root_for_every_gain_of_an_interval() {
         let h = ExpSum::shape(125.06, 125.06, 174.94);
         let point = enclose(&h, GainForm::Gain, CBall::real(0.02), Complex::new(-5.8e-3, 0.0256), 1e-2).unwrap();
-        let wide = enclose(&h, GainForm::Gain, interval_ball(0.019, 0.021), Complex::new(-5.8e-3, 0.0256), 1e-2).unwrap();
+        let wide =
+            enclose(&h, GainForm::Gain, interval_ball(0.019, 0.021), Complex::new(-5.8e-3, 0.0256), 1e-2).unwrap();
         assert!(wide.radius > 1e3 * point.radius, "{wide:?} vs {point:?}");
         for a in [0.019, 0.0195, 0.02, 0.0205, 0.021] {
             let s = newton(&h, GainForm::Gain, a, Complex::new(-5.8e-3, 0.0256)).unwrap();

@@ -96,7 +96,13 @@ impl ScaledMap {
 
     /// The top singular value of A with its right vector (unit) and left vector, by Lanczos on
     /// `A*A` (full reorthogonalisation, `steps` steps) from `start`.
-    fn top(&self, s1: Complex<f64>, s2: Complex<f64>, start: &DVector<Complex<f64>>, steps: usize) -> (f64, DVector<Complex<f64>>, DVector<Complex<f64>>) {
+    fn top(
+        &self,
+        s1: Complex<f64>,
+        s2: Complex<f64>,
+        start: &DVector<Complex<f64>>,
+        steps: usize,
+    ) -> (f64, DVector<Complex<f64>>, DVector<Complex<f64>>) {
         let n = start.len();
         let steps = steps.min(n);
         let mut basis: Vec<DVector<Complex<f64>>> = Vec::with_capacity(steps);
@@ -161,9 +167,16 @@ fn sigmas_at(nominal: &NominalLoop, beta: f64, omega: f64) -> Option<(Complex<f6
 
 /// Log-scales x (zero mean) minimising the largest scaled gain of M over the frequencies
 /// `omegas` at `Re s = −β`; returns x and that gain.
-pub fn optimise(nominal: &NominalLoop, frames: &[[[f64; 2]; 2]], beta: f64, omegas: &[f64], iterations: usize) -> (Vec<f64>, f64) {
+pub fn optimise(
+    nominal: &NominalLoop,
+    frames: &[[[f64; 2]; 2]],
+    beta: f64,
+    omegas: &[f64],
+    iterations: usize,
+) -> (Vec<f64>, f64) {
     let rotated = RotatedMap::new(nominal, frames);
-    let points: Vec<(Complex<f64>, Complex<f64>)> = omegas.iter().filter_map(|&w| sigmas_at(nominal, beta, w)).collect();
+    let points: Vec<(Complex<f64>, Complex<f64>)> =
+        omegas.iter().filter_map(|&w| sigmas_at(nominal, beta, w)).collect();
     let dim = frames.len() * 2;
     let mut x = vec![0.0; dim];
     let mut starts: Vec<DVector<Complex<f64>>> = points.iter().map(|_| generic_start(dim)).collect();

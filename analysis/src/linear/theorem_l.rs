@@ -98,7 +98,9 @@ pub fn check(cert: &LinearisedCertificate) -> LinearisedCheck {
         Some(k) => return fail(format!("{k} zeros of g(s)/s lie right of −β: the rigid modes are slower than β"), 0),
         None => return fail("the rigid-mode count did not close".into(), 0),
     }
-    let Some(d) = scaling_matrix(&cert.scalings) else { return fail("a scaling block is not positive definite".into(), 0) };
+    let Some(d) = scaling_matrix(&cert.scalings) else {
+        return fail("a scaling block is not positive definite".into(), 0);
+    };
     let form = QuadraticForm::new(&nominal, &d, cert.beta, bounds, cert.theta);
     let f = &cert.frequencies;
     let ordered = f.len() >= 2 && f[0] == 0.0 && f.windows(2).all(|w| w[1] > w[0]) && f.iter().all(|v| v.is_finite());
@@ -132,7 +134,8 @@ fn segment_disc(beta: f64, w0: f64, w1: f64) -> CBall {
 /// Discs holding σ₁ and σ₂ of (TL4) for every s with `Re s = −β`, `|Im s| ≥ Ω`.
 fn tail_sigmas(nominal: &NominalLoop, beta: f64, bounds: DelayBounds, omega: f64) -> Option<(CBall, CBall)> {
     let a = nominal.a().abs_upper();
-    let m_beta = upper_bound(0.5 * ((beta * bounds.lo()).exp() + (beta * bounds.hi()).exp()) * (1.0 + 8.0 * f64::EPSILON), 4);
+    let m_beta =
+        upper_bound(0.5 * ((beta * bounds.lo()).exp() + (beta * bounds.hi()).exp()) * (1.0 + 8.0 * f64::EPSILON), 4);
     let g_lower = omega - upper_bound(a * (1.0 + m_beta), 3);
     if g_lower <= 0.0 {
         return None;
@@ -208,7 +211,8 @@ impl QuadraticForm {
         let theta2_d = d.scale(theta2);
         let g = omega_gain_ball(beta, bounds.lo(), bounds.hi());
         let g2 = g * g;
-        let entries = |m: &BallMatrix| (0..m.nrows()).map(|i| Ball { mid: m.mid[(i, 0)], rad: m.rad[(i, 0)] }).collect();
+        let entries =
+            |m: &BallMatrix| (0..m.nrows()).map(|i| Ball { mid: m.mid[(i, 0)], rad: m.rad[(i, 0)] }).collect();
         Self {
             theta2_d,
             g0,
@@ -245,7 +249,7 @@ impl QuadraticForm {
         let n = a0.nrows();
         // λ_min(A₀) ≥ μ: half the floating-point smallest eigenvalue, proven by A₀ − μI ≻ 0
         let mu = 0.5 * a0.mid.clone().symmetric_eigenvalues().min();
-        if !(mu > 0.0) {
+        if mu.is_nan() || mu <= 0.0 {
             return None;
         }
         let shifted = a0.sub(&BallMatrix::exact(DMatrix::identity(n, n) * mu));
@@ -276,14 +280,18 @@ impl QuadraticForm {
             x.push(xc);
         }
         for (i, ui) in u_mat.iter().enumerate() {
-            let u_norm = upper_bound((0..n).map(|r| (ui.mid[(r, 0)].abs() + ui.rad[(r, 0)]).powi(2)).sum::<f64>().sqrt(), n + 4);
+            let u_norm =
+                upper_bound((0..n).map(|r| (ui.mid[(r, 0)].abs() + ui.rad[(r, 0)]).powi(2)).sum::<f64>().sqrt(), n + 4);
             for j in 0..2 {
                 let dot = ui.transpose().mul(&BallMatrix::exact(x[j].clone()));
                 z[i][j] = Ball { mid: dot.mid[(0, 0)], rad: upper_bound(dot.rad[(0, 0)] + u_norm * err[j], 2) };
             }
         }
         // Z is symmetric: use the intersection-free symmetric enclosure (the larger radius)
-        let off = Ball { mid: 0.5 * (z[0][1].mid + z[1][0].mid), rad: upper_bound(z[0][1].rad.max(z[1][0].rad) + 0.5 * (z[0][1].mid - z[1][0].mid).abs(), 2) };
+        let off = Ball {
+            mid: 0.5 * (z[0][1].mid + z[1][0].mid),
+            rad: upper_bound(z[0][1].rad.max(z[1][0].rad) + 0.5 * (z[0][1].mid - z[1][0].mid).abs(), 2),
+        };
         let det = z[0][0] * z[1][1] - off * off;
         if det.mid - det.rad <= 0.0 {
             return None;
@@ -313,7 +321,7 @@ impl QuadraticForm {
 /// `1/b` for a real ball that excludes 0.
 fn reciprocal_real(b: Ball) -> Option<Ball> {
     let lower = b.mid.abs() - b.rad;
-    if !(lower > 0.0) {
+    if lower.is_nan() || lower <= 0.0 {
         return None;
     }
     let mid = 1.0 / b.mid;
@@ -336,7 +344,8 @@ fn decay_constant(nominal: &NominalLoop, scalings: &[[f64; 3]], beta: f64, bound
     let g_up = upper_bound(g.mid + g.rad, 1);
     let a = nominal.a();
     let gap = (a.re_lower() - beta) * (1.0 - 1e-12);
-    let numerator = nominal.forcing_frobenius_upper() * g_up * (l_max / l_min).sqrt() * a.abs_upper() * (nominal.n() as f64).sqrt();
+    let numerator =
+        nominal.forcing_frobenius_upper() * g_up * (l_max / l_min).sqrt() * a.abs_upper() * (nominal.n() as f64).sqrt();
     upper_bound(1.0 + numerator / (std::f64::consts::SQRT_2 * gap * (1.0 - theta) * (1.0 - 1e-12)), 12)
 }
 
@@ -348,7 +357,13 @@ pub fn rigid_roots_right_of(nominal: &NominalLoop, beta: f64) -> Option<usize> {
     let a = nominal.a();
     let m_beta = 0.5 * ((beta * bounds.lo()).exp() + (beta * bounds.hi()).exp());
     let r = upper_bound(a.abs_upper() * (1.0 + m_beta), 4) * 1.01 + beta;
-    let corners = [Complex::new(-beta, -r), Complex::new(r, -r), Complex::new(r, r), Complex::new(-beta, r), Complex::new(-beta, -r)];
+    let corners = [
+        Complex::new(-beta, -r),
+        Complex::new(r, -r),
+        Complex::new(r, r),
+        Complex::new(-beta, r),
+        Complex::new(-beta, -r),
+    ];
     let value = |s: CBall| -> Option<CBall> {
         let m = (s.exp_delay(bounds.lo()) + s.exp_delay(bounds.hi())).scale(0.5);
         let g = s + a * (CBall::real(1.0) - m);
@@ -397,7 +412,13 @@ impl CertifyOptions {
 
 /// Finds scalings and a level θ and proves them: the certificate, or `None` when the
 /// floating-point test already fails or the proof does not close within the budget.
-pub fn certify(formation: &Formation, gain: f64, beta: f64, bounds: DelayBounds, options: CertifyOptions) -> Option<LinearisedCertificate> {
+pub fn certify(
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    bounds: DelayBounds,
+    options: CertifyOptions,
+) -> Option<LinearisedCertificate> {
     let n = formation.n();
     let a = n as f64 * gain;
     if !(beta > 0.0 && a > beta && bounds.delta() > 0.0) {
@@ -429,13 +450,15 @@ pub fn certify(formation: &Formation, gain: f64, beta: f64, bounds: DelayBounds,
     }
     let gains = scaled_gain(&nominal, &frames, beta, &x, &grid);
     let worst = gains.iter().copied().fold(0.0, f64::max) * g_omega;
-    if !(worst < 0.995) {
+    if worst.is_nan() || worst >= 0.995 {
         return None;
     }
     let scalings = blocks(&frames, &x);
     for theta in [worst + 0.1 * (1.0 - worst), worst + 0.4 * (1.0 - worst), worst + 0.8 * (1.0 - worst)] {
         let theta = theta.min(1.0 - 1e-9);
-        if let Some(frequencies) = prove_intervals(&nominal, &scalings, beta, bounds, theta, &grid, options.max_intervals) {
+        if let Some(frequencies) =
+            prove_intervals(&nominal, &scalings, beta, bounds, theta, &grid, options.max_intervals)
+        {
             let cert = LinearisedCertificate {
                 n,
                 gain,
@@ -476,7 +499,8 @@ fn prove_intervals(
 ) -> Option<Vec<f64>> {
     let d = scaling_matrix(scalings)?;
     let form = QuadraticForm::new(nominal, &d, beta, bounds, theta);
-    let passes = |w0: f64, w1: f64| nominal.sigmas(segment_disc(beta, w0, w1)).is_some_and(|(s1, s2)| form.definite(s1, s2));
+    let passes =
+        |w0: f64, w1: f64| nominal.sigmas(segment_disc(beta, w0, w1)).is_some_and(|(s1, s2)| form.definite(s1, s2));
     let mut proven = vec![0.0];
     let mut pending: Vec<(f64, f64)> = grid.windows(2).rev().map(|w| (w[0], w[1])).collect();
     let mut omega = *grid.last()?;
@@ -512,7 +536,8 @@ mod tests {
     #[test]
     fn theorem_l_certifies_forty_seconds_from_tau_lo_zero_and_the_check_agrees() {
         let f = Formation::circle(4, 6.0).unwrap();
-        let cert = certify(&f, 5e-3, 0.01, DelayBounds::new(0.0, 40.0).unwrap(), CertifyOptions::DEFAULT).expect("a certificate");
+        let cert = certify(&f, 5e-3, 0.01, DelayBounds::new(0.0, 40.0).unwrap(), CertifyOptions::DEFAULT)
+            .expect("a certificate");
         let c = check(&cert);
         assert!(c.rigorous, "{c:?}");
         assert!(c.constant.unwrap() > 1.0);
@@ -584,7 +609,7 @@ pub fn max_delay(
     formation: &Formation,
     gain: f64,
     beta: f64,
-    frame: crate::design::DelayFrame,
+    frame: crate::placement::DelayFrame,
     floor: f64,
     relative_tolerance: f64,
     options: CertifyOptions,
@@ -596,8 +621,8 @@ pub fn max_delay(
         certify(formation, gain, beta, DelayBounds::with_width(lo, delta).ok()?, options)
     };
     let cap = match frame {
-        crate::design::DelayFrame::TauMean(mean) => 2.0 * mean,
-        crate::design::DelayFrame::TauLo(_) => 1e4,
+        crate::placement::DelayFrame::TauMean(mean) => 2.0 * mean,
+        crate::placement::DelayFrame::TauLo(_) => 1e4,
     };
     let mut best: Option<(f64, LinearisedCertificate)> = None;
     let mut fail: Option<f64> = None;
@@ -630,7 +655,13 @@ pub fn max_delay(
 
 /// The largest β Theorem L certifies at one gain on one interval, by bisection on (0, NK)
 /// (the condition is not proven monotone in β: the result is the largest β certified).
-pub fn max_rate(formation: &Formation, gain: f64, bounds: DelayBounds, relative_tolerance: f64, options: CertifyOptions) -> LinearisedRate {
+pub fn max_rate(
+    formation: &Formation,
+    gain: f64,
+    bounds: DelayBounds,
+    relative_tolerance: f64,
+    options: CertifyOptions,
+) -> LinearisedRate {
     let a = formation.n() as f64 * gain;
     let mut attempts = 0;
     let mut at = |beta: f64| {

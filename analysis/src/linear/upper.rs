@@ -6,7 +6,7 @@ use super::error::{LinearError, Result};
 use super::obstruction::{leak_obstruction, obstructions, rigid_root, Obstruction, SearchBudget};
 use super::scalar::{check_disc, enclose, interval_ball, newton, roots_right_of, ExpSum, GainForm};
 use super::{eigen::RootDisc, obstruction::equal_delay_obstruction, CBall};
-use crate::design::DelayFrame;
+use crate::placement::DelayFrame;
 use nalgebra::Complex;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -73,7 +73,13 @@ impl DeltaUpper {
 
 /// An obstruction refuting β at width δ, the cheap kinds first (equal delays, then the rigid
 /// leak); `None` if neither is proven.
-fn refuting_at(formation: &Formation, gain: f64, beta: f64, bounds: DelayBounds, budget: SearchBudget) -> Option<Obstruction> {
+fn refuting_at(
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    bounds: DelayBounds,
+    budget: SearchBudget,
+) -> Option<Obstruction> {
     let sigma = beta.max(1e-6);
     if let Some(o) = equal_delay_obstruction(formation, gain, bounds, sigma, budget).filter(|o| o.refutes(beta)) {
         return Some(o);
@@ -96,7 +102,10 @@ pub fn delay_upper_end(
         DelayFrame::TauLo(_) => search.cap,
     };
     if !(search.floor > 0.0 && search.floor <= cap) {
-        return Err(LinearError::Parameter { what: "delta search", why: format!("floor {} s above the cap {cap} s", search.floor) });
+        return Err(LinearError::Parameter {
+            what: "delta search",
+            why: format!("floor {} s above the cap {cap} s", search.floor),
+        });
     }
     let at = |delta: f64| bounds_at(frame, delta).and_then(|b| refuting_at(formation, gain, beta, b, search.budget));
     let (mut clear, mut refuted) = (None::<f64>, None::<(f64, Obstruction)>);
@@ -133,7 +142,12 @@ pub fn delay_upper_end(
 
 /// The proven upper end in β at one gain on one interval: every β above
 /// `obstruction.refutes_above()` is refuted.
-pub fn rate_upper_end(formation: &Formation, gain: f64, bounds: DelayBounds, budget: SearchBudget) -> Result<Option<Obstruction>> {
+pub fn rate_upper_end(
+    formation: &Formation,
+    gain: f64,
+    bounds: DelayBounds,
+    budget: SearchBudget,
+) -> Result<Option<Obstruction>> {
     check_inputs(gain, 0.0)?;
     let sigma = depth(formation.n() as f64 * gain, bounds.hi());
     Ok(obstructions(formation, gain, bounds, sigma, budget)?.into_iter().next())
@@ -326,7 +340,11 @@ pub fn check_cover(cover: &GainCover) -> std::result::Result<(), String> {
         let ok = match piece {
             CoverPiece::SmallGains { a_max, x0, tau } => {
                 let h = ExpSum::shape(*tau, lo, hi).real_ball(-x0);
-                let f_at = if a_max.is_infinite() { h.re_upper() <= 0.0 } else { (CBall::real(-x0) + CBall::real(*a_max) * h).re_upper() < 0.0 };
+                let f_at = if a_max.is_infinite() {
+                    h.re_upper() <= 0.0
+                } else {
+                    (CBall::real(-x0) + CBall::real(*a_max) * h).re_upper() < 0.0
+                };
                 let fine = f_at && *x0 > 0.0 && *x0 <= bound && (*tau >= lo && *tau <= hi) && covered_to == 0.0;
                 covered_to = *a_max;
                 fine
@@ -338,7 +356,14 @@ pub fn check_cover(cover: &GainCover) -> std::result::Result<(), String> {
                     && *tau <= hi
                     && root.right_of(-bound)
                     && root.excludes_zero()
-                    && check_disc(&h, GainForm::Gain, interval_ball(*a_lo, *a_hi), Complex::new(root.re, root.im), root.radius).is_some();
+                    && check_disc(
+                        &h,
+                        GainForm::Gain,
+                        interval_ball(*a_lo, *a_hi),
+                        Complex::new(root.re, root.im),
+                        root.radius,
+                    )
+                    .is_some();
                 covered_to = covered_to.max(*a_hi);
                 fine
             }
@@ -349,7 +374,14 @@ pub fn check_cover(cover: &GainCover) -> std::result::Result<(), String> {
                     && *tau <= hi
                     && root.right_of(-bound)
                     && root.excludes_zero()
-                    && check_disc(&h, GainForm::InverseGain, interval_ball(0.0, *eps_hi), Complex::new(root.re, root.im), root.radius).is_some();
+                    && check_disc(
+                        &h,
+                        GainForm::InverseGain,
+                        interval_ball(0.0, *eps_hi),
+                        Complex::new(root.re, root.im),
+                        root.radius,
+                    )
+                    .is_some();
                 covered_to = f64::INFINITY;
                 fine
             }
@@ -405,7 +437,10 @@ mod tests {
     fn the_delta_upper_end_is_tiny_at_a_long_mean_delay_and_the_ceiling_near_zero() {
         let f = Formation::circle(4, 6.0).unwrap();
         let long = delay_upper_end(&f, 5e-3, 0.01, DelayFrame::TauMean(150.0), DeltaSearch::DEFAULT).unwrap();
-        assert!(matches!(long, DeltaUpper::Refuted { clear_below: None, rigid_slower_than_beta: true, .. }), "{long:?}");
+        assert!(
+            matches!(long, DeltaUpper::Refuted { clear_below: None, rigid_slower_than_beta: true, .. }),
+            "{long:?}"
+        );
         let near = delay_upper_end(&f, 5e-3, 0.01, DelayFrame::TauLo(0.0), DeltaSearch::DEFAULT).unwrap();
         let delta = near.delta().unwrap();
         assert!((delta - 69.0).abs() < 1.0, "{near:?}");

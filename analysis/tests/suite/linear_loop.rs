@@ -53,7 +53,14 @@ fn the_rigid_mode_root_matches_the_centroid_and_angular_velocity_decay_in_simula
         let f = Formation::circle(4, 6.0).unwrap();
         let dt = 0.5;
         // translating: every agent at 1 mm/s before t = 0
-        let moving = run(lo, hi, DelayPattern::Constant { tau }, InitialHistory::ConstantVelocity(vec![Vec2::new(1e-3, 0.0); 4]), 3000.0, dt);
+        let moving = run(
+            lo,
+            hi,
+            DelayPattern::Constant { tau },
+            InitialHistory::ConstantVelocity(vec![Vec2::new(1e-3, 0.0); 4]),
+            3000.0,
+            dt,
+        );
         let centroid: Vec<(f64, f64)> = (0..moving.steps())
             .step_by(4)
             .map(|k| (moving.time(k), (0..4).map(|i| moving.u(k, i).x).sum::<f64>() / 4.0))
@@ -64,7 +71,8 @@ fn the_rigid_mode_root_matches_the_centroid_and_angular_velocity_decay_in_simula
         // turning: 1e-4 rad/s before t = 0
         let turn: Vec<Vec2> = f.points().iter().map(|c| Vec2::new(-c.y, c.x) * 1e-4).collect();
         let turning = run(lo, hi, DelayPattern::Constant { tau }, InitialHistory::ConstantVelocity(turn), 3000.0, dt);
-        let angle: Vec<(f64, f64)> = (0..turning.steps()).step_by(4).map(|k| (turning.time(k), best_alpha(&turning.positions(k), &f))).collect();
+        let angle: Vec<(f64, f64)> =
+            (0..turning.steps()).step_by(4).map(|k| (turning.time(k), best_alpha(&turning.positions(k), &f))).collect();
         let spin: Vec<(f64, f64)> = angle.windows(2).map(|w| (w[0].0, (w[1].1 - w[0].1) / (w[1].0 - w[0].0))).collect();
         let (fitted, _) = peak_decay(&spin, 2.0 * hi);
         assert!((fitted - rate).abs() < 0.03 * rate, "[{lo}, {hi}] angular: fitted {fitted} vs root {rate}");
@@ -98,8 +106,16 @@ fn the_leak_of_a_turning_formation_scales_with_the_square_of_the_spread() {
     let turn: Vec<Vec2> = f.points().iter().map(|c| Vec2::new(-c.y, c.x) * 1e-4).collect();
     let spread = |d: f64| -> Vec<f64> { (0..12).map(|a| 150.0 + d * (((a * 7) % 11) as f64 / 10.0 - 0.5)).collect() };
     let late = |d: f64| -> (f64, Vec<(f64, f64)>) {
-        let tr = run(140.0, 160.0, DelayPattern::PerPair { taus: spread(d) }, InitialHistory::ConstantVelocity(turn.clone()), 2400.0, 0.5);
-        let samples: Vec<(f64, f64)> = (0..=tr.steps()).step_by(20).map(|k| (tr.time(k), error_norm_sq(&tr.positions(k), &f))).collect();
+        let tr = run(
+            140.0,
+            160.0,
+            DelayPattern::PerPair { taus: spread(d) },
+            InitialHistory::ConstantVelocity(turn.clone()),
+            2400.0,
+            0.5,
+        );
+        let samples: Vec<(f64, f64)> =
+            (0..=tr.steps()).step_by(20).map(|k| (tr.time(k), error_norm_sq(&tr.positions(k), &f))).collect();
         let tail: Vec<f64> = samples.iter().filter(|(t, _)| *t >= 1200.0).map(|s| s.1).collect();
         (tail.iter().sum::<f64>() / tail.len() as f64, samples)
     };
@@ -139,10 +155,18 @@ fn the_refuting_runs_replayed_by_the_simulator_leave_the_envelope() {
         let scenario = pfc_models::scenario::load(&path).unwrap();
         let tr = simulate_pattern(&scenario.system, &scenario.pattern, scenario.bounds, SimOptions::default()).unwrap();
         let j0 = error_norm_sq(&tr.positions(0), &f);
-        let first = (0..=tr.steps()).find(|&k| error_norm_sq(&tr.positions(k), &f) * (0.02 * tr.time(k)).exp() > 1.01 * j0);
+        let first =
+            (0..=tr.steps()).find(|&k| error_norm_sq(&tr.positions(k), &f) * (0.02 * tr.time(k)).exp() > 1.01 * j0);
         let t = first.map(|k| tr.time(k)).unwrap_or(f64::INFINITY);
-        eprintln!("[{lo}, {hi}]: predicted {:.0} s, seen {t:.0} s, ratio {:e}", run.start.violation_time, run.start.ratio);
-        assert!(t <= 1.25 * run.start.violation_time + 2.0 * hi + 200.0, "[{lo}, {hi}]: left the envelope at {t} s, predicted {:.0} s", run.start.violation_time);
+        eprintln!(
+            "[{lo}, {hi}]: predicted {:.0} s, seen {t:.0} s, ratio {:e}",
+            run.start.violation_time, run.start.ratio
+        );
+        assert!(
+            t <= 1.25 * run.start.violation_time + 2.0 * hi + 200.0,
+            "[{lo}, {hi}]: left the envelope at {t} s, predicted {:.0} s",
+            run.start.violation_time
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 }

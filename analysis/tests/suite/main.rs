@@ -1,13 +1,13 @@
 //! The analysis crate's integration tests, in one test binary (one link and one
 //! instantiation of the generics instead of one per file).
 
+mod linear_loop;
 mod lmi_certificates;
 mod lmi_corrected;
 mod lmi_design;
 mod lmi_figures;
 mod lmi_formulations;
 mod lmi_infeasibility;
-mod linear_loop;
 mod lmi_theorem2;
 mod module_graph;
 mod sdp_known;
