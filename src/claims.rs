@@ -1,4 +1,5 @@
-//! The list of claim checkers the report runs, in the order the report shows them.
+//! The list of claim checkers the report runs, in the order the report shows them, each with
+//! the part of the report its claims go in.
 
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_verify::claims::designs::EXAMPLE2_LABEL;
@@ -12,26 +13,127 @@ use pfc_verify::{paper, ClaimReport, Profile};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-type Checker = fn(Profile) -> Vec<ClaimReport>;
+/// Where a claim's section goes: the paper's own claims, in the paper's order, or what this
+/// toolkit adds beside them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// A claim the paper makes.
+    Paper,
+    /// A result of this toolkit: a corrected theorem, limits, a new theorem.
+    Toolkit,
+}
 
-/// A checker: its name (for progress lines), the ids of the claims it reports, the check, and
-/// its measured cost in the full profile (seconds on one core), which only orders the work.
-type Entry = (&'static str, &'static [&'static str], Checker, u32);
+impl Part {
+    /// Both parts, in the report's order.
+    pub const ALL: [Part; 2] = [Part::Paper, Part::Toolkit];
 
-const CHECKERS: [Entry; 13] = [
-    ("Theorem 2′ (corrected)", &["theorem2-corrected"], |p| vec![theorem2_corrected::check(p)], 230),
-    ("Lemma 1", &["lemma1"], |p| vec![lemma1::check(p)], 8),
-    ("Lemma 2", &["lemma2"], |p| vec![lemma2::check(p)], 7),
-    ("Theorem 2", &["theorem2"], |p| vec![theorem2::check(p)], 66),
-    ("Corollary 1", &["corollary1"], |p| vec![corollary1::check(p)], 106),
-    ("fuzzing", &["fuzz"], |p| vec![fuzz::check(p)], 44),
-    ("designed gains", &["designs"], |p| vec![designs::check_gains(p)], 87),
-    ("Algorithms 1-2 as printed", &["algorithms"], |p| vec![algorithms::check_algorithms(p)], 41),
-    ("Figs 2, 3, 6", &["figures"], |p| vec![figures::check_figures(p)], FIGURES_COST),
-    ("c⊥ sign of (8)", &["cperp"], |p| vec![cperp::check_perp_sign(p)], 3),
-    ("Assumption 1", &["assumption1"], |p| vec![assumption1::check_assumption1(p)], 1),
-    ("γ = 0 claims of Example 1", &["gamma0-unstable", "gamma0-slow"], gamma0::check_uncompensated, 8),
-    ("Section 6 runs", &["section6"], |p| vec![section6::check_examples(p)], 2),
+    /// The part's heading in the report.
+    pub fn heading(self) -> &'static str {
+        match self {
+            Part::Paper => "The paper's claims",
+            Part::Toolkit => "What the toolkit adds",
+        }
+    }
+
+    /// What the part holds, in one sentence.
+    pub fn intro(self) -> &'static str {
+        match self {
+            Part::Paper => {
+                "In the paper's order: Assumption 1 and (8) (Section 3), Lemmas 1–2, Theorem 2 and Corollary 1 \
+                 (Section 4), Algorithms 1–2 (Section 5), the designs, figures and runs of Section 6."
+            }
+            Part::Toolkit => "Results of this toolkit that the paper does not state: each with its own proof in docs/.",
+        }
+    }
+}
+
+/// One checker: its name (for progress lines), the ids of the claims it reports, the part
+/// they go in, the check, and its measured cost in the full profile (seconds on one core),
+/// which only orders the work. A new claim is one more entry.
+struct Checker {
+    name: &'static str,
+    claims: &'static [&'static str],
+    part: Part,
+    check: fn(Profile) -> Vec<ClaimReport>,
+    cost: u32,
+}
+
+/// Every checker, in the report's order: the paper's claims in the paper's order, then the
+/// toolkit's.
+const CHECKERS: [Checker; 13] = [
+    Checker {
+        name: "Assumption 1",
+        claims: &["assumption1"],
+        part: Part::Paper,
+        check: |p| vec![assumption1::check_assumption1(p)],
+        cost: 1,
+    },
+    Checker { name: "Lemma 1", claims: &["lemma1"], part: Part::Paper, check: |p| vec![lemma1::check(p)], cost: 8 },
+    Checker {
+        name: "c⊥ sign of (8)",
+        claims: &["cperp"],
+        part: Part::Paper,
+        check: |p| vec![cperp::check_perp_sign(p)],
+        cost: 3,
+    },
+    Checker { name: "Lemma 2", claims: &["lemma2"], part: Part::Paper, check: |p| vec![lemma2::check(p)], cost: 7 },
+    Checker {
+        name: "Theorem 2",
+        claims: &["theorem2"],
+        part: Part::Paper,
+        check: |p| vec![theorem2::check(p)],
+        cost: 66,
+    },
+    Checker { name: "fuzzing", claims: &["fuzz"], part: Part::Paper, check: |p| vec![fuzz::check(p)], cost: 44 },
+    Checker {
+        name: "Corollary 1",
+        claims: &["corollary1"],
+        part: Part::Paper,
+        check: |p| vec![corollary1::check(p)],
+        cost: 106,
+    },
+    Checker {
+        name: "Algorithms 1-2 as printed",
+        claims: &["algorithms"],
+        part: Part::Paper,
+        check: |p| vec![algorithms::check_algorithms(p)],
+        cost: 41,
+    },
+    Checker {
+        name: "designed gains",
+        claims: &["designs"],
+        part: Part::Paper,
+        check: |p| vec![designs::check_gains(p)],
+        cost: 87,
+    },
+    Checker {
+        name: "Figs 2, 3, 6",
+        claims: &["figures"],
+        part: Part::Paper,
+        check: |p| vec![figures::check_figures(p)],
+        cost: FIGURES_COST,
+    },
+    Checker {
+        name: "γ = 0 claims of Example 1",
+        claims: &["gamma0-unstable", "gamma0-slow"],
+        part: Part::Paper,
+        check: gamma0::check_uncompensated,
+        cost: 8,
+    },
+    Checker {
+        name: "Section 6 runs",
+        claims: &["section6"],
+        part: Part::Paper,
+        check: |p| vec![section6::check_examples(p)],
+        cost: 2,
+    },
+    Checker {
+        name: "Theorem 2′ (corrected)",
+        claims: &["theorem2-corrected"],
+        part: Part::Toolkit,
+        check: |p| vec![theorem2_corrected::check(p)],
+        cost: 230,
+    },
 ];
 
 /// The figures checker's cost (s), the largest.
@@ -40,15 +142,32 @@ const FIGURES_COST: u32 = 400;
 /// The order in which the workers take the checkers: the costliest first (longest processing
 /// time first), so that no long checker starts last and runs alone. The results keep the
 /// list's order whatever the schedule.
-fn start_order(checkers: &[Entry]) -> Vec<usize> {
+fn start_order(checkers: &[Checker]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..checkers.len()).collect();
-    order.sort_by_key(|&i| std::cmp::Reverse(checkers[i].3));
+    order.sort_by_key(|&i| std::cmp::Reverse(checkers[i].cost));
     order
 }
 
 /// The id of every claim the report checks, in the report's order (`report --only` takes one).
 pub fn claim_ids() -> Vec<&'static str> {
-    CHECKERS.iter().flat_map(|(_, ids, _, _)| ids.iter().copied()).collect()
+    CHECKERS.iter().flat_map(|c| c.claims.iter().copied()).collect()
+}
+
+/// The part claim `id` goes in (the paper's, for an id no checker reports).
+pub fn part_of(id: &str) -> Part {
+    CHECKERS.iter().find(|c| c.claims.contains(&id)).map_or(Part::Paper, |c| c.part)
+}
+
+/// The report's parts with their claims, in the report's order.
+pub fn parts(claims: &[ClaimReport]) -> Vec<crate::report::Part<'_>> {
+    Part::ALL
+        .iter()
+        .map(|&part| crate::report::Part {
+            heading: part.heading(),
+            intro: part.intro(),
+            claims: claims.iter().filter(|c| part_of(&c.id) == part).collect(),
+        })
+        .collect()
 }
 
 /// Runs every checker, on as many threads as the machine has cores, costliest first (each
@@ -61,11 +180,11 @@ pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
 /// Runs only the checker that reports claim `id` and returns that claim's report; `None` for
 /// an id no checker reports (see [`claim_ids`]).
 pub fn run_one(id: &str, profile: Profile, progress: bool) -> Option<ClaimReport> {
-    let entry = CHECKERS.iter().find(|(_, ids, _, _)| ids.contains(&id))?;
+    let entry = CHECKERS.iter().find(|c| c.claims.contains(&id))?;
     run_checkers(std::slice::from_ref(entry), profile, progress).into_iter().find(|r| r.id == id)
 }
 
-fn run_checkers(checkers: &[Entry], profile: Profile, progress: bool) -> Vec<ClaimReport> {
+fn run_checkers(checkers: &[Checker], profile: Profile, progress: bool) -> Vec<ClaimReport> {
     use std::io::IsTerminal;
     // A bar on a terminal; one plain line per checker started and finished elsewhere (CI logs).
     let terminal = std::io::stderr().is_terminal();
@@ -82,7 +201,7 @@ fn run_checkers(checkers: &[Entry], profile: Profile, progress: bool) -> Vec<Cla
         for _ in 0..threads {
             scope.spawn(|| {
                 while let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) {
-                    let (name, _, check, _) = &checkers[i];
+                    let Checker { name, check, .. } = &checkers[i];
                     bar.set_message(*name);
                     let start = std::time::Instant::now();
                     if plain_lines {
@@ -156,6 +275,11 @@ impl<'a> Found<'a> {
     fn corrected(&self) -> Option<&'a CorrectedFindings> {
         self.first(|c| c.findings.corrected())
     }
+}
+
+/// A count, or "not computed" when absent.
+fn count(n: Option<usize>) -> String {
+    n.map_or("not computed (quick profile)".to_string(), |n| n.to_string())
 }
 
 fn shown(v: Option<f64>, digits: usize) -> String {
@@ -249,14 +373,14 @@ fn algorithm_rows(found: &Found) -> Vec<Vec<String>> {
         vec![
             "LMI solves of Algorithms 1 + 2".into(),
             range(paper::LMI_SOLVES),
-            shown(cost.map(|c| c.lmi_solves as f64), 4),
+            count(cost.map(|c| c.lmi_solves)),
             "—".into(),
             "printed algorithms, N = 4, β = 0.01; Algorithm 1 walks in 1-s steps".into(),
         ],
         vec![
             "iterations of Algorithm 2".into(),
             range(paper::ALGORITHM2_ITERATIONS),
-            shown(cost.map(|c| c.iterations as f64), 3),
+            count(cost.map(|c| c.iterations)),
             "—".into(),
             "printed Algorithm 2, N = 4".into(),
         ],
@@ -346,8 +470,8 @@ mod tests {
         let mut seen = order.clone();
         seen.sort_unstable();
         assert_eq!(seen, (0..CHECKERS.len()).collect::<Vec<_>>());
-        assert_eq!(CHECKERS[order[0]].0, "Figs 2, 3, 6");
-        assert!(order.windows(2).all(|w| CHECKERS[w[0]].3 >= CHECKERS[w[1]].3));
+        assert_eq!(CHECKERS[order[0]].name, "Figs 2, 3, 6");
+        assert!(order.windows(2).all(|w| CHECKERS[w[0]].cost >= CHECKERS[w[1]].cost));
     }
 
     #[test]

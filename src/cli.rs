@@ -257,7 +257,8 @@ fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String>) -
         None => {
             let claims = crate::claims::run_all(profile, !json);
             let paper = crate::claims::paper_vs_toolkit(&claims);
-            let files = crate::report::render(&claims, &crate::claims::preamble(), &paper).map_err(CliError::Usage)?;
+            let parts = crate::claims::parts(&claims);
+            let files = crate::report::render(&parts, &crate::claims::preamble(), &paper).map_err(CliError::Usage)?;
             (claims, files)
         }
     };
@@ -281,6 +282,15 @@ fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String>) -
         text += &format!("wrote {} files under {}\n", written.len(), out.display());
         emit_noting(&text, &note)
     }
+}
+
+/// Parses `pfc <args>` as the command line does, without running anything: `Ok` if `args`
+/// name a command with valid options, else clap's message. Tests check every quoted command
+/// with it.
+pub fn parse(args: &[String]) -> Result<(), String> {
+    Cli::try_parse_from(std::iter::once("pfc".to_string()).chain(args.iter().cloned()))
+        .map(|_| ())
+        .map_err(|e| e.to_string())
 }
 
 /// Runs the program; returns the process exit code.

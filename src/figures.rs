@@ -4,6 +4,7 @@
 //! to the figure's width, legends in a margin of their own (right of the plot area, so that
 //! they never cover data), and trajectory plots with the achieved formation drawn.
 
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -190,6 +191,8 @@ fn draw_title(area: &Area<'_>, layout: &(u32, Vec<String>)) {
 /// One legend entry: its sample (a line, or a marker) and its label.
 enum Swatch {
     Line(RGBColor),
+    /// A line of a colour and a dash pattern.
+    Styled(RGBColor, Dash),
     Start,
     End,
     Target,
@@ -220,6 +223,10 @@ fn draw_legend(area: &Area<'_>, entries: &[(Swatch, String)]) {
             Swatch::Line(c) => {
                 area.draw(&PathElement::new(vec![(10, y), (30, y)], c.stroke_width(2))).ok();
             }
+            Swatch::Styled(c, dash) => {
+                let (on, off) = dash.pattern();
+                area.draw(&DashedPathElement::new(vec![(10, y), (30, y)], on, off, c.stroke_width(2))).ok();
+            }
             Swatch::Start => {
                 area.draw(&Circle::new((20, y), 4, BLACK.stroke_width(2))).ok();
             }
@@ -234,11 +241,84 @@ fn draw_legend(area: &Area<'_>, entries: &[(Swatch, String)]) {
     }
 }
 
+/// A line's dash pattern: the kind of a curve in a grouped chart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dash {
+    /// Unbroken.
+    Solid,
+    /// Long dashes.
+    Dashed,
+    /// Short dashes.
+    Dotted,
+}
+
+impl Dash {
+    /// The line styles of the kinds, in order (a fourth kind repeats the first).
+    pub const KINDS: [Dash; 3] = [Dash::Solid, Dash::Dashed, Dash::Dotted];
+
+    /// `(dash, gap)` in px.
+    fn pattern(self) -> (u32, u32) {
+        match self {
+            Dash::Solid => (1, 0),
+            Dash::Dashed => (9, 5),
+            Dash::Dotted => (3, 4),
+        }
+    }
+}
+
 /// A line chart as an SVG document: the plot, the title above it and, for 2–12 curves, the
 /// legend in a margin on its right. Errors: data whose range no axis can show.
 pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> Result<String, String> {
-    let labels: Vec<String> = series.iter().map(|s| s.label.clone()).collect();
-    let legend_w = if legend_needed(series) { legend_width(&labels) } else { 0 };
+    let styles: Vec<(RGBColor, Dash)> = (0..series.len()).map(|k| (colour(k), Dash::Solid)).collect();
+    let legend = if legend_needed(series) {
+        series.iter().enumerate().map(|(k, s)| (Swatch::Line(colour(k)), s.label.clone())).collect()
+    } else {
+        Vec::new()
+    };
+    draw_lines(chart, series, &styles, legend)
+}
+
+/// A line chart whose curves come in groups of `kinds.len()` consecutive series: one colour
+/// per group (named `groups[g]`), one line style per kind (named `kinds[k]`), and a legend of
+/// the groups' colours and the kinds' styles. Errors: as [`line_chart`], and series that do
+/// not fill whole groups.
+pub fn grouped_line_chart(
+    chart: &Chart<'_>,
+    series: &[Series],
+    groups: &[String],
+    kinds: &[String],
+) -> Result<String, String> {
+    if kinds.is_empty() || series.len() != groups.len() * kinds.len() {
+        return Err(format!(
+            "figure \"{}\": {} curves are not {} groups of {} kinds",
+            chart.title,
+            series.len(),
+            groups.len(),
+            kinds.len()
+        ));
+    }
+    let dash = |k: usize| Dash::KINDS[k % Dash::KINDS.len()];
+    let styles: Vec<(RGBColor, Dash)> =
+        (0..series.len()).map(|i| (colour(i / kinds.len()), dash(i % kinds.len()))).collect();
+    let legend = groups
+        .iter()
+        .enumerate()
+        .map(|(g, name)| (Swatch::Line(colour(g)), name.clone()))
+        .chain(kinds.iter().enumerate().map(|(k, name)| (Swatch::Styled(BLACK, dash(k)), name.clone())))
+        .collect();
+    draw_lines(chart, series, &styles, legend)
+}
+
+/// The plot of a line chart with each series in its `(colour, dash)` and the legend entries
+/// given (none: no legend margin).
+fn draw_lines(
+    chart: &Chart<'_>,
+    series: &[Series],
+    styles: &[(RGBColor, Dash)],
+    legend_entries: Vec<(Swatch, String)>,
+) -> Result<String, String> {
+    let labels: Vec<String> = legend_entries.iter().map(|e| e.1.clone()).collect();
+    let legend_w = if labels.is_empty() { 0 } else { legend_width(&labels) };
     let width = PLOT.0 + legend_w;
     let title = title_layout(chart.title, width);
     let title_h = title_height(&title);
@@ -266,9 +346,16 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> Result<String, String
                     .y_label_formatter(&y_fmt)
                     .draw()
                     .ok();
-                for (k, s) in series.iter().enumerate() {
-                    let pts = s.points.iter().copied().filter(|p| p.1.is_finite() && (!chart.log_y || p.1 > 0.0));
-                    ctx.draw_series(LineSeries::new(pts, colour(k).stroke_width(2))).ok();
+                for (s, (c, dash)) in series.iter().zip(styles) {
+                    let pts: Vec<(f64, f64)> =
+                        s.points.iter().copied().filter(|p| p.1.is_finite() && (!chart.log_y || p.1 > 0.0)).collect();
+                    match dash {
+                        Dash::Solid => ctx.draw_series(LineSeries::new(pts, c.stroke_width(2))).ok(),
+                        _ => {
+                            let (on, off) = dash.pattern();
+                            ctx.draw_series(DashedLineSeries::new(pts, on, off, c.stroke_width(2))).ok()
+                        }
+                    };
                 }
             }};
         }
@@ -281,9 +368,7 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series]) -> Result<String, String
             draw!(ctx);
         }
         if legend_w > 0 {
-            let entries: Vec<(Swatch, String)> =
-                labels.into_iter().enumerate().map(|(k, l)| (Swatch::Line(colour(k)), l)).collect();
-            draw_legend(&legend, &entries);
+            draw_legend(&legend, &legend_entries);
         }
         root.present().ok();
     }
@@ -300,11 +385,27 @@ pub const FINAL_FORMATION_LABEL: &str = "final positions, agent order (closed)";
 /// ended (grey rings). The legend, in a right-hand margin, says so. Errors: positions whose
 /// range no axis can show.
 pub fn trajectories(title: &str, paths: &[Vec<(f64, f64)>], target: Option<&[(f64, f64)]>) -> Result<String, String> {
+    let agent_order: Vec<usize> = (0..paths.len()).collect();
+    trajectories_outlined(title, paths, target, &[agent_order], FINAL_FORMATION_LABEL)
+}
+
+/// The legend label of the achieved formation drawn along the target's own edges.
+pub const TARGET_EDGES_LABEL: &str = "final positions, joined along the target edges";
+
+/// [`trajectories`] with the final positions joined along `outline`: closed cycles of agent
+/// indices (the target shape's own edges, e.g. two hexagons), labelled `outline_label`.
+pub fn trajectories_outlined(
+    title: &str,
+    paths: &[Vec<(f64, f64)>],
+    target: Option<&[(f64, f64)]>,
+    outline: &[Vec<usize>],
+    outline_label: &str,
+) -> Result<String, String> {
     let finals: Vec<(f64, f64)> = paths.iter().filter_map(|p| p.last().copied()).collect();
     let mut entries = vec![
         (Swatch::Start, "start".to_string()),
         (Swatch::End, "end".to_string()),
-        (Swatch::Line(BLACK), FINAL_FORMATION_LABEL.to_string()),
+        (Swatch::Line(BLACK), outline_label.to_string()),
     ];
     if target.is_some() {
         entries.push((Swatch::Target, "target shape, fitted".to_string()));
@@ -346,9 +447,11 @@ pub fn trajectories(title: &str, paths: &[Vec<(f64, f64)>], target: Option<&[(f6
             for (k, path) in paths.iter().enumerate() {
                 ctx.draw_series(LineSeries::new(path.iter().copied(), colour(k).stroke_width(1))).ok();
             }
-            if finals.len() >= 2 {
-                let closed = finals.iter().chain(finals.first()).copied();
-                ctx.draw_series(LineSeries::new(closed, BLACK.stroke_width(2))).ok();
+            if finals.len() == paths.len() && finals.len() >= 2 {
+                for cycle in outline.iter().filter(|c| c.len() >= 2 && c.iter().all(|&i| i < finals.len())) {
+                    let closed = cycle.iter().chain(cycle.first()).map(|&i| finals[i]);
+                    ctx.draw_series(LineSeries::new(closed, BLACK.stroke_width(2))).ok();
+                }
             }
             for (k, path) in paths.iter().enumerate() {
                 let c = colour(k);

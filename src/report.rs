@@ -1,9 +1,9 @@
 //! REPORT.md and its figures: a rendering of the checkers' [`ClaimReport`]s, nothing typed
 //! by hand. The text is byte-deterministic (no times, no machine facts).
 
-use crate::figures::{line_chart, trajectories, Chart, Series};
+use crate::figures::{grouped_line_chart, line_chart, trajectories_outlined, Chart, Series, TARGET_EDGES_LABEL};
 use crate::output::FileSet;
-use pfc_verify::{ClaimReport, Figure, FigureKind, Table, Verdict};
+use pfc_verify::{ClaimReport, Command, Figure, FigureKind, Table, Verdict};
 use std::fmt::Write;
 
 /// At most this many points per curve reach an SVG (the report's figures stay small).
@@ -23,23 +23,60 @@ fn thin(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 
 /// Renders one figure to SVG. Errors: data no axis can show.
 pub fn render_figure(fig: &Figure) -> Result<String, String> {
-    match fig.kind {
-        FigureKind::Lines => {
-            let series: Vec<Series> = fig
+    let chart = Chart { title: &fig.title, x_label: &fig.x_label, y_label: &fig.y_label, log_y: fig.log_y };
+    let series = || -> Vec<Series> {
+        fig.series.iter().map(|(label, points)| Series { label: label.clone(), points: thin(points) }).collect()
+    };
+    match &fig.kind {
+        FigureKind::Lines => line_chart(&chart, &series()),
+        FigureKind::GroupedLines { kinds } => {
+            let groups: Vec<String> = fig
                 .series
                 .iter()
-                .map(|(label, points)| Series { label: label.clone(), points: thin(points) })
+                .step_by(kinds.len().max(1))
+                .map(|(label, _)| label.split(": ").next().unwrap_or(label).to_string())
                 .collect();
-            line_chart(
-                &Chart { title: &fig.title, x_label: &fig.x_label, y_label: &fig.y_label, log_y: fig.log_y },
-                &series,
-            )
+            grouped_line_chart(&chart, &series(), &groups, kinds)
         }
-        FigureKind::Paths => {
+        FigureKind::Paths { outline } => {
             let paths: Vec<Vec<(f64, f64)>> = fig.series.iter().map(|(_, p)| thin(p)).collect();
-            trajectories(&fig.title, &paths, None)
+            trajectories_outlined(&fig.title, &paths, None, outline, TARGET_EDGES_LABEL)
         }
     }
+}
+
+/// The anchor GitHub gives a heading: lower case, every character but letters, digits,
+/// spaces, `-` and `_` dropped, spaces turned into `-`.
+pub fn github_anchor(heading: &str) -> String {
+    heading
+        .to_lowercase()
+        .chars()
+        .filter(|c| c.is_alphanumeric() || matches!(c, ' ' | '-' | '_'))
+        .map(|c| if c == ' ' { '-' } else { c })
+        .collect()
+}
+
+/// A table as CSV text (RFC 4180: a cell with a comma, a quote or a line break is quoted).
+pub fn table_csv(t: &Table) -> String {
+    let cell = |c: &String| {
+        if c.contains([',', '"', '\n']) {
+            format!("\"{}\"", c.replace('"', "\"\""))
+        } else {
+            c.clone()
+        }
+    };
+    let line = |cells: &[String]| cells.iter().map(cell).collect::<Vec<_>>().join(",");
+    std::iter::once(line(&t.header)).chain(t.rows.iter().map(|r| line(r))).collect::<Vec<_>>().join("\n") + "\n"
+}
+
+/// A claim's bulk tables, with their indices: every table but the one shown.
+fn bulk_tables(r: &ClaimReport) -> impl Iterator<Item = (usize, &Table)> {
+    r.tables.iter().enumerate().filter(move |(k, _)| Some(*k) != r.shown_table)
+}
+
+/// The CSV file of claim `id`'s table number `k` (0-based), under `figures/`.
+fn table_file(id: &str, k: usize) -> String {
+    format!("{id}-table-{}.csv", k + 1)
 }
 
 fn escape(cell: &str) -> String {
@@ -66,22 +103,25 @@ fn verdict_badge(v: &Verdict) -> &'static str {
     }
 }
 
+/// One claim's section: the statement, the verdict and its counterexample or reason, the
+/// table and the figure that carry it, the notes, the method, the labelled quantities, links
+/// to the bulk data (tables as CSV, further figures) and the commands that reproduce it.
 fn claim_section(out: &mut String, r: &ClaimReport) {
-    writeln!(out, "## {} {{#{}}}\n", r.title, r.id).ok();
+    writeln!(out, "### {}\n", r.title).ok();
     writeln!(out, "**Claim.** {}\n", r.statement).ok();
     writeln!(out, "**Verdict:** {} — {}\n", verdict_badge(&r.verdict), r.key_number).ok();
     match &r.verdict {
         Verdict::Refuted { counterexample } => {
             writeln!(out, "**Counterexample.** {}\n", counterexample.description).ok();
             for (k, v) in &counterexample.parameters {
-                writeln!(out, "- `{k}` = {v}").ok();
+                writeln!(out, "- {k}: {v}").ok();
             }
             if !counterexample.parameters.is_empty() {
                 out.push('\n');
             }
             if counterexample.scenario.is_some() {
-                writeln!(out, "Replay: `cargo run --release -- simulate --scenario counterexamples/{}.toml`\n", r.id)
-                    .ok();
+                let replay = Command::simulate(&format!("counterexamples/{}.toml", r.id));
+                writeln!(out, "Replay: `{replay}`\n").ok();
             }
         }
         Verdict::Inconclusive { why } => {
@@ -89,60 +129,82 @@ fn claim_section(out: &mut String, r: &ClaimReport) {
         }
         Verdict::Verified => {}
     }
-    if !r.method.is_empty() {
-        writeln!(out, "**Method.** {}\n", r.method).ok();
-    }
-    if !r.numbers.is_empty() {
-        writeln!(out, "| quantity | value |\n|---|---|").ok();
-        for (k, v) in &r.numbers {
-            writeln!(out, "| {} | {} |", escape(k), pfc_verify::verdict::sig(*v, 4)).ok();
-        }
-        out.push('\n');
-    }
-    for t in &r.tables {
+    if let Some(t) = r.shown_table.and_then(|k| r.tables.get(k)) {
         table(out, t);
     }
-    for f in &r.figures {
+    if let Some(f) = r.figures.first() {
         writeln!(out, "![{}](figures/{})\n", f.title, f.file).ok();
-    }
-    if !r.data.is_empty() {
-        let links: Vec<String> = r.data.iter().map(|(name, _)| format!("[{name}](figures/{name})")).collect();
-        writeln!(out, "Data: {}\n", links.join(", ")).ok();
     }
     for n in &r.notes {
         writeln!(out, "> {n}\n").ok();
     }
+    if !r.method.is_empty() {
+        writeln!(out, "**Method.** {}\n", r.method).ok();
+    }
+    if !r.quantities.is_empty() {
+        writeln!(out, "| quantity | value |\n|---|---|").ok();
+        for q in &r.quantities {
+            writeln!(out, "| {} | {} |", escape(&q.label), q.value).ok();
+        }
+        out.push('\n');
+    }
+    let tables = bulk_tables(r).map(|(k, t)| format!("[{}](figures/{})", escape(&t.caption), table_file(&r.id, k)));
+    let figures = r.figures.iter().skip(1).map(|f| format!("[{}](figures/{})", f.title, f.file));
+    let data = r.data.iter().map(|(name, _)| format!("[{name}](figures/{name})"));
+    let links: Vec<String> = tables.chain(figures).chain(data).collect();
+    if !links.is_empty() {
+        writeln!(out, "More data:\n").ok();
+        for link in links {
+            writeln!(out, "- {link}").ok();
+        }
+        out.push('\n');
+    }
     if !r.commands.is_empty() {
-        writeln!(out, "Reproduce:\n\n```\n{}\n```\n", r.commands.join("\n")).ok();
+        let lines: Vec<String> = r.commands.iter().map(|c| c.to_string()).collect();
+        writeln!(out, "Reproduce:\n\n```\n{}\n```\n", lines.join("\n")).ok();
     }
 }
 
-/// The whole report: REPORT.md, figures/*.svg and counterexamples/*; `paper` is the
-/// side-by-side table of the paper's numbers. Errors: a figure no axis can show.
-pub fn render(claims: &[ClaimReport], preamble: &str, paper: &Table) -> Result<FileSet, String> {
+/// A part of the report: its heading, a sentence that says what it holds, and its claims.
+pub struct Part<'a> {
+    /// The part's heading.
+    pub heading: &'static str,
+    /// What the part holds, in one sentence.
+    pub intro: &'static str,
+    /// Its claims, in order.
+    pub claims: Vec<&'a ClaimReport>,
+}
+
+/// The whole report: REPORT.md, figures/ (SVG, and CSV for the figures' data and the bulk
+/// tables) and counterexamples/; `paper` is the side-by-side table of the paper's numbers.
+/// Errors: a figure no axis can show.
+pub fn render(parts: &[Part<'_>], preamble: &str, paper: &Table) -> Result<FileSet, String> {
     let mut md = String::new();
     writeln!(md, "# Verification report\n").ok();
     writeln!(md, "_Generated by `cargo run --release -- report`; every number below comes from the code. Do not edit by hand._\n").ok();
-    md.push_str(preamble);
-    writeln!(md, "## Summary\n\n| claim | verdict | key number | evidence |\n|---|---|---|---|").ok();
-    for r in claims {
+    writeln!(md, "## Summary\n\n| claim | verdict | key number |\n|---|---|---|").ok();
+    for r in parts.iter().flat_map(|p| &p.claims) {
         writeln!(
             md,
-            "| {} | {} | {} | [details](#{}) |",
+            "| [{}](#{}) | {} | {} |",
             escape(&r.title),
+            github_anchor(&r.title),
             r.verdict.label(),
-            escape(&r.key_number),
-            r.id
+            escape(&r.key_number)
         )
         .ok();
     }
     md.push('\n');
     writeln!(md, "## Paper vs this toolkit\n").ok();
     table(&mut md, paper);
+    md.push_str(preamble);
     let mut files = FileSet::new();
-    for r in claims {
-        claim_section(&mut md, r);
-        add_claim_files(&mut files, r)?;
+    for part in parts {
+        writeln!(md, "## {}\n\n{}\n", part.heading, part.intro).ok();
+        for r in &part.claims {
+            claim_section(&mut md, r);
+            add_claim_files(&mut files, r)?;
+        }
     }
     files.add("REPORT.md", md);
     Ok(files)
@@ -153,6 +215,9 @@ pub fn render(claims: &[ClaimReport], preamble: &str, paper: &Table) -> Result<F
 fn add_claim_files(files: &mut FileSet, r: &ClaimReport) -> Result<(), String> {
     for f in &r.figures {
         files.add(format!("figures/{}", f.file), render_figure(f)?);
+    }
+    for (k, t) in bulk_tables(r) {
+        files.add(format!("figures/{}", table_file(&r.id, k)), table_csv(t));
     }
     for (name, csv) in &r.data {
         files.add(format!("figures/{name}"), csv.clone());

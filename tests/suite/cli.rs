@@ -285,8 +285,8 @@ fn report_only_writes_one_section_into_a_scratch_folder_and_never_report_md() {
     assert!(["verified", "refuted", "inconclusive"].contains(&claims[0]["verdict"].as_str().unwrap()), "{v}");
     let out = dir.join("out/report-only");
     let section = std::fs::read_to_string(out.join("cperp.md")).expect("the section file in the default folder");
-    assert!(section.contains("{#cperp}") && section.contains("**Verdict:**"), "{section}");
-    assert!(!section.contains("{#lemma1}"), "only the one claim's section");
+    assert!(section.contains("### (8) returns argmin J_i") && section.contains("**Verdict:**"), "{section}");
+    assert!(!section.contains("### Lemma 1"), "only the one claim's section");
     assert!(out.join("figures/cperp-cost.svg").is_file(), "its figure");
     assert!(!dir.join("REPORT.md").exists() && !out.join("REPORT.md").exists(), "REPORT.md is never written");
     assert_eq!(

@@ -151,7 +151,7 @@ fn a_paths_figure_joins_the_final_positions_into_a_closed_polygon() {
         x_label: "x [m]".into(),
         y_label: "y [m]".into(),
         log_y: false,
-        kind: FigureKind::Paths,
+        kind: FigureKind::Paths { outline: vec![(0..4).collect()] },
         series: paths.iter().enumerate().map(|(i, p)| (format!("agent {}", i + 1), p.clone())).collect(),
     };
     let rendered = render_figure(&fig).expect("finite data");
@@ -171,10 +171,69 @@ fn a_paths_figure_joins_the_final_positions_into_a_closed_polygon() {
         assert!((corner.0 - end.0).abs() <= 1.0 && (corner.1 - end.1).abs() <= 1.0, "{corner:?} vs {end:?}");
     }
     let texts = svg::texts(&rendered);
-    assert!(texts.contains(&pfc::figures::FINAL_FORMATION_LABEL.to_string()), "the legend says what the polygon is");
+    assert!(texts.contains(&pfc::figures::TARGET_EDGES_LABEL.to_string()), "the legend says what the polygon is");
     assert!(texts.contains(&"start".to_string()) && texts.contains(&"end".to_string()));
     let (x0, ..) = svg::frames(&rendered)[0];
     assert!(ends.iter().all(|e| e.0 < x0), "the legend sits right of the plot");
     let with_target = trajectories("t", &paths, Some(&[(6.0, 0.0), (0.0, 6.0), (-6.0, 0.0), (0.0, -6.0)])).unwrap();
     assert!(svg::texts(&with_target).contains(&"target shape, fitted".to_string()));
+}
+
+/// The δ-vs-τ̄ figure's layout: one colour per case and one line style per kind (not one
+/// colour per curve), and a legend naming both.
+#[test]
+fn a_grouped_chart_colours_by_group_and_styles_by_kind() {
+    let kinds = ["bound", "ceiling", "paper"].map(String::from).to_vec();
+    let mut series = Vec::new();
+    for case in ["case A", "case B"] {
+        for (k, kind) in kinds.iter().enumerate() {
+            series
+                .push((format!("{case}: {kind}"), vec![(0.0, k as f64), (1.0, k as f64 + 1.0), (2.0, k as f64 + 0.5)]));
+        }
+    }
+    let fig = Figure {
+        file: "g.svg".into(),
+        title: "grouped".into(),
+        x_label: "x".into(),
+        y_label: "y".into(),
+        log_y: false,
+        kind: FigureKind::GroupedLines { kinds },
+        series,
+    };
+    let rendered = render_figure(&fig).expect("finite data");
+    let texts = svg::texts(&rendered);
+    for name in ["case A", "case B", "bound", "ceiling", "paper"] {
+        assert!(texts.contains(&name.to_string()), "legend lacks {name}: {texts:?}");
+    }
+    let colours: std::collections::BTreeSet<String> =
+        svg::polylines(&rendered).into_iter().map(|(stroke, _)| stroke).filter(|s| s != "#000000").collect();
+    assert_eq!(colours.len(), 2, "one colour per case: {colours:?}");
+    let wrong = Figure {
+        kind: FigureKind::GroupedLines { kinds: vec!["a".into(), "b".into(), "c".into(), "d".into()] },
+        ..fig
+    };
+    assert!(render_figure(&wrong).is_err(), "6 curves are not groups of 4");
+}
+
+/// A formation drawn along its own edges: the 12-agent shape's final positions form two
+/// hexagons, not one zigzag through the agents in their numbering.
+#[test]
+fn a_paths_figure_draws_the_targets_own_edges() {
+    let f = pfc_models::Formation::twelve();
+    let outline = pfc_verify::claims::section6::outline(&f);
+    let paths: Vec<Vec<(f64, f64)>> = f.points().iter().map(|p| vec![(p.x * 2.0, p.y * 2.0), (p.x, p.y)]).collect();
+    let fig = Figure {
+        file: "twelve.svg".into(),
+        title: "twelve".into(),
+        x_label: "x [m]".into(),
+        y_label: "y [m]".into(),
+        log_y: false,
+        kind: FigureKind::Paths { outline },
+        series: paths.iter().enumerate().map(|(i, p)| (format!("agent {}", i + 1), p.clone())).collect(),
+    };
+    let rendered = render_figure(&fig).expect("finite data");
+    let polygons: Vec<Vec<(f64, f64)>> =
+        svg::polylines(&rendered).into_iter().filter(|(s, p)| s == "#000000" && p.len() == 7).map(|(_, p)| p).collect();
+    assert_eq!(polygons.len(), 2, "{polygons:?}");
+    assert!(polygons.iter().all(|p| p.len() == 7 && p.first() == p.last()), "two closed hexagons: {polygons:?}");
 }

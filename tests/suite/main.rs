@@ -2,6 +2,7 @@
 //! test binary (one link and one instantiation of the libraries' generics instead of six).
 
 mod cli;
+mod commands;
 mod common;
 mod figures;
 mod fuzz;

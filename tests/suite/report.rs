@@ -1,8 +1,8 @@
 //! The report in the quick profile: every checker runs, the summary table is snapshot-tested,
 //! and two independent runs of every checker render byte for byte the same report.
 
-use pfc::claims::{claim_ids, paper_vs_toolkit, preamble, run_all};
-use pfc::report::{render, render_only, section_file, summary_rows};
+use pfc::claims::{claim_ids, paper_vs_toolkit, parts, preamble, run_all};
+use pfc::report::{github_anchor, render, render_only, section_file, summary_rows, Part};
 use pfc_verify::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 
 #[test]
@@ -10,9 +10,9 @@ fn quick_report_summary_table_matches_its_snapshot_and_two_runs_render_the_same_
     let claims = run_all(Profile::Quick, false);
     let rows: Vec<String> = summary_rows(&claims).into_iter().map(|(c, v, _)| format!("{v:>12}  {c}")).collect();
     insta::assert_snapshot!(rows.join("\n"));
-    let a = render(&claims, &preamble(), &paper_vs_toolkit(&claims)).unwrap();
+    let a = render(&parts(&claims), &preamble(), &paper_vs_toolkit(&claims)).unwrap();
     let again = run_all(Profile::Quick, false);
-    let b = render(&again, &preamble(), &paper_vs_toolkit(&again)).unwrap();
+    let b = render(&parts(&again), &preamble(), &paper_vs_toolkit(&again)).unwrap();
     assert_eq!(a.names(), b.names());
     let dir = std::env::temp_dir().join(format!("pfc-report-{}", std::process::id()));
     let (da, db) = (dir.join("a"), dir.join("b"));
@@ -23,8 +23,14 @@ fn quick_report_summary_table_matches_its_snapshot_and_two_runs_render_the_same_
     }
     let md = std::fs::read_to_string(da.join("REPORT.md")).unwrap();
     for r in &claims {
-        assert!(md.contains(&format!("{{#{}}}", r.id)), "section {} missing", r.id);
+        assert!(md.contains(&format!("\n### {}\n", r.title)), "section {} missing", r.id);
+        assert!(md.contains(&format!("](#{})", github_anchor(&r.title))), "no link to section {}", r.id);
     }
+    assert!(!md.contains("{#"), "GitHub ignores {{#id}} anchors");
+    let paper = md.find("## The paper's claims").expect("the paper's part");
+    let toolkit = md.find("## What the toolkit adds").expect("the toolkit's part");
+    assert!(paper < toolkit && md.find("### Lemma 1").unwrap() < md.find("### Theorem 2′ (corrected)").unwrap());
+    crate::commands::check_report_commands(&claims);
     // `report --only` offers exactly these ids, in this order.
     assert_eq!(claims.iter().map(|r| r.id.as_str()).collect::<Vec<_>>(), claim_ids());
 }
@@ -41,7 +47,7 @@ fn sample_claim() -> ClaimReport {
         },
     };
     r.key_number = "rate −1".into();
-    r.numbers.insert("rate".into(), -1.0);
+    r.show_real("rate", -1.0, "1/s");
     r.tables.push(Table { caption: "c".into(), header: vec!["a".into()], rows: vec![vec!["1".into()]] });
     r.figures.push(Figure {
         file: "sample.svg".into(),
@@ -59,7 +65,7 @@ fn sample_claim() -> ClaimReport {
 #[test]
 fn one_claims_section_renders_as_in_the_full_report_with_the_same_files() {
     let r = sample_claim();
-    let full = render(std::slice::from_ref(&r), "", &Table::default()).unwrap();
+    let full = render(&[Part { heading: "Part", intro: "", claims: vec![&r] }], "", &Table::default()).unwrap();
     let only = render_only(&r, "pfc report --only sample").unwrap();
     let dir = std::env::temp_dir().join(format!("pfc-report-only-{}", std::process::id()));
     let (df, d1) = (dir.join("full"), dir.join("only"));
@@ -67,7 +73,7 @@ fn one_claims_section_renders_as_in_the_full_report_with_the_same_files() {
     only.write_into(&d1, "pfc report", &[]).unwrap();
     let report = std::fs::read_to_string(df.join("REPORT.md")).unwrap();
     let section = std::fs::read_to_string(d1.join(section_file("sample"))).unwrap();
-    let body = &section[section.find("## Sample claim").expect("the section heading")..];
+    let body = &section[section.find("### Sample claim").expect("the section heading")..];
     assert!(report.ends_with(body), "the section is the full report's, byte for byte:\n{body}\n---\n{report}");
     let mut expected: Vec<String> = full.names().into_iter().filter(|n| n != "REPORT.md").collect();
     expected.push(section_file("sample"));
@@ -78,4 +84,32 @@ fn one_claims_section_renders_as_in_the_full_report_with_the_same_files() {
     for name in full.names().into_iter().filter(|n| n != "REPORT.md") {
         assert_eq!(std::fs::read(df.join(&name)).unwrap(), std::fs::read(d1.join(&name)).unwrap(), "{name}");
     }
+}
+
+/// GitHub's anchors: lower case, punctuation but `-` and `_` dropped, spaces as `-`.
+#[test]
+fn headings_link_as_github_links_them() {
+    assert_eq!(github_anchor("Theorem 2′ (corrected)"), "theorem-2-corrected");
+    assert_eq!(github_anchor("Figs 2, 3 and 6 (designs and δ_max)"), "figs-2-3-and-6-designs-and-δ_max");
+    assert_eq!(github_anchor("(8) returns argmin J_i"), "8-returns-argmin-j_i");
+    assert_eq!(github_anchor("Example 1: γ = 0 unstable above 150 s"), "example-1-γ--0-unstable-above-150-s");
+}
+
+/// Bulk tables go to CSV beside the figures, linked from the section; the first table stays.
+#[test]
+fn every_table_but_the_first_is_a_linked_csv_file() {
+    let mut r = sample_claim();
+    r.tables.push(Table {
+        caption: "bulk, with a comma".into(),
+        header: vec!["a".into(), "b".into()],
+        rows: vec![vec!["1,5".into(), "x".into()]],
+    });
+    let files = render(&[Part { heading: "Part", intro: "", claims: vec![&r] }], "", &Table::default()).unwrap();
+    let dir = std::env::temp_dir().join(format!("pfc-report-csv-{}", std::process::id()));
+    files.write_into(&dir, "pfc report", &[]).unwrap();
+    let md = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    assert!(md.contains("[bulk, with a comma](figures/sample-table-2.csv)"), "{md}");
+    assert!(!md.contains("| 1,5 |"), "the bulk table is not inlined");
+    assert_eq!(std::fs::read_to_string(dir.join("figures/sample-table-2.csv")).unwrap(), "a,b\n\"1,5\",x\n");
+    assert!(md.contains("| rate | -1.000e0 1/s |"), "quantities are typed: {md}");
 }

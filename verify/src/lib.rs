@@ -9,12 +9,16 @@
 #![warn(missing_docs)]
 
 pub mod claims;
+pub mod command;
 pub mod error;
 pub mod evidence;
 pub mod findings;
 pub mod paper;
+pub mod quantity;
 pub mod verdict;
 
+pub use command::Command;
 pub use error::VerifyError;
 pub use findings::Findings;
+pub use quantity::{Quantity, Value};
 pub use verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};

@@ -1,7 +1,9 @@
 //! What a checker returns: a typed verdict with the evidence behind it. The report renders
 //! these values and nothing else.
 
+use crate::command::Command;
 use crate::findings::Findings;
+use crate::quantity::{Quantity, Value};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -16,6 +18,11 @@ pub enum Profile {
 }
 
 impl Profile {
+    /// The profile as text: `quick` or `full`.
+    pub fn label(self) -> &'static str {
+        self.pick("quick", "full")
+    }
+
     /// `quick` in the quick profile, `full` otherwise.
     pub fn pick<T>(self, quick: T, full: T) -> T {
         match self {
@@ -154,13 +161,23 @@ pub struct Figure {
 }
 
 /// How a [`Figure`]'s series are drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FigureKind {
-    /// Curves y(x).
+    /// Curves y(x), one colour per series.
     Lines,
-    /// Planar paths (x, y), start and end marked.
-    Paths,
+    /// Curves y(x) in consecutive groups of `kinds.len()` series: one colour per group (named
+    /// by its first series' label up to `": "`), one line style per kind (named `kinds[k]`).
+    GroupedLines {
+        /// The kinds' names, in the order of the series within a group.
+        kinds: Vec<String>,
+    },
+    /// Planar paths (x, y), one per agent, start and end marked; the final positions are
+    /// joined along `outline`, cycles of agent indices (the target shape's own edges).
+    Paths {
+        /// The target's edges as closed cycles of agent indices (0-based).
+        outline: Vec<Vec<usize>>,
+    },
 }
 
 /// One claim of the paper, checked.
@@ -178,24 +195,43 @@ pub struct ClaimReport {
     pub key_number: String,
     /// How the check was made: the independent route, budgets, tolerances.
     pub method: String,
-    /// Named numbers behind the verdict (sorted by name for stable output), for display only:
+    /// Labelled numbers behind the verdict, in the order they were added, for display only:
     /// what other code reads is in [`ClaimReport::findings`].
-    pub numbers: BTreeMap<String, f64>,
+    pub quantities: Vec<Quantity>,
     /// The typed findings the paper-vs-toolkit table and the tests read.
     pub findings: Findings,
-    /// Tables of evidence, rendered in the report.
+    /// Tables of evidence: the one at [`ClaimReport::shown_table`], which carries the claim, is
+    /// shown in the section; the others (bulk data) are written as CSV beside the figures and
+    /// linked.
     pub tables: Vec<Table>,
-    /// Figures of evidence, rendered to SVG in the report.
+    /// The index of the table shown in the section (`None`: every table is bulk data).
+    pub shown_table: Option<usize>,
+    /// Figures of evidence, rendered to SVG: the first is shown in the section, the others linked.
     pub figures: Vec<Figure>,
     /// Data files written beside the figures: `(file name under figures/, CSV text)`.
     pub data: Vec<(String, String)>,
     /// Free-form remarks (ambiguities settled, modelling choices, differences from the paper).
     pub notes: Vec<String>,
     /// Commands that reproduce the numbers.
-    pub commands: Vec<String>,
+    pub commands: Vec<Command>,
 }
 
 impl ClaimReport {
+    /// Adds a labelled quantity to the section.
+    pub fn show(&mut self, label: impl Into<String>, value: Value) {
+        self.quantities.push(Quantity { label: label.into(), value });
+    }
+
+    /// Adds a real number with its unit (`""` for a ratio).
+    pub fn show_real(&mut self, label: impl Into<String>, v: f64, unit: &'static str) {
+        self.show(label, Value::real(v, unit));
+    }
+
+    /// Adds a count.
+    pub fn show_count(&mut self, label: impl Into<String>, n: usize) {
+        self.show(label, Value::Count(n));
+    }
+
     /// A report for claim `id` titled `title` stating `statement`, not yet checked: the verdict is
     /// inconclusive ("not checked") and the evidence empty.
     pub fn new(id: &str, title: &str, statement: &str) -> Self {
@@ -206,9 +242,10 @@ impl ClaimReport {
             verdict: Verdict::Inconclusive { why: "not checked".into() },
             key_number: String::new(),
             method: String::new(),
-            numbers: BTreeMap::new(),
+            quantities: Vec::new(),
             findings: Findings::None,
             tables: Vec::new(),
+            shown_table: Some(0),
             figures: Vec::new(),
             data: Vec::new(),
             notes: Vec::new(),

@@ -1,6 +1,7 @@
 //! Algorithms 1–2 exactly as printed: their cost against the paper's, and Algorithm 1's
 //! stopping rule where δ_max exceeds 100 s.
 
+use crate::command::Command;
 use crate::findings::{Findings, SearchCost};
 use crate::paper;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
@@ -65,8 +66,8 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
                     let cost = SearchCost { lmi_solves: rep.lmi_solves, iterations: rep.iterations };
                     r.findings = Findings::Algorithms { printed: Some(cost) };
                 }
-                r.numbers.insert(format!("{label}: LMI solves"), rep.lmi_solves as f64);
-                r.numbers.insert(format!("{label}: iterations"), rep.iterations as f64);
+                r.show_count(format!("Algorithm 2 ({label}): LMI solves"), rep.lmi_solves);
+                r.show_count(format!("Algorithm 2 ({label}): iterations"), rep.iterations);
             }
         }
     }
@@ -88,8 +89,8 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
         &mut |_| {},
     );
     let (dp, df) = (delta_or_nan(&printed), delta_or_nan(&fast));
-    r.numbers.insert("β = 0.004: Algorithm 1 printed δ [s]".into(), dp);
-    r.numbers.insert("β = 0.004: certified δ_max (fast) [s]".into(), df);
+    r.show_real("β = 0.004: δ where Algorithm 1 as printed stops", dp, "s");
+    r.show_real("β = 0.004: certified δ_max (fast search)", df, "s");
     r.tables.push(Table {
         caption: format!("Algorithm 1 where δ_max > 100 s: N = 4 circle, β = {beta}, K = {k}"),
         header: vec!["algorithm".into(), "δ returned [s]".into(), "LMI solves".into()],
@@ -98,6 +99,8 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
             vec!["fast".into(), sig(df, 5), fast.as_ref().map_or(0, |d| d.lmi_solves).to_string()],
         ],
     });
+    // the stopping rule carries the verdict; the cost table goes with the data
+    r.shown_table = Some(1);
     let search = |name: &str, d: &Result<pfc_analysis::DesignReport, pfc_analysis::AnalysisError>| {
         d.as_ref().err().map(|e| format!("Algorithm 1 ({name}): {e}"))
     };
@@ -113,7 +116,7 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
                     sig(dp, 5),
                     sig(df, 5)
                 ),
-                parameters: [("beta", format!("{beta}")), ("K", format!("{k}"))].into_iter().map(|(a, b)| (a.to_string(), b)).collect(),
+                parameters: [("β (1/s)", format!("{beta}")), ("K (1/s)", format!("{k}"))].into_iter().map(|(a, b)| (a.to_string(), b)).collect(),
                 scenario: None,
                 replay: None,
             },
@@ -130,8 +133,21 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
          loop: Algorithm 1 returns δ on a grid, neighbouring gains tie, and a tie counts as 'no increase'."
             .into(),
     );
-    r.commands.push("cargo run --release -- synthesize --n 4 --algorithm printed".into());
-    r.commands.push(format!("cargo run --release -- max-delay --n 4 --beta {beta} --gain {k} --algorithm printed"));
+    r.commands.push(Command::pfc(["synthesize", "--n", "4", "--algorithm", "printed", "--theorem", "paper"]));
+    let (beta, k) = (beta.to_string(), k.to_string());
+    r.commands.push(Command::pfc([
+        "max-delay",
+        "--n",
+        "4",
+        "--beta",
+        &beta,
+        "--gain",
+        &k,
+        "--algorithm",
+        "printed",
+        "--theorem",
+        "paper",
+    ]));
     r
 }
 

@@ -71,8 +71,8 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
             (worst_ratio, worst_run) = (own / h, name);
         }
         table.rows.push(vec![name.to_string(), sig(h, 4), sig(global / h, 3), sig(own / h, 3), sig(invariant / h, 3)]);
-        r.numbers.insert(format!("{name} min own-frame sum / H"), own / h);
-        r.numbers.insert(format!("{name} min invariant |S| / H"), invariant / h);
+        r.show_real(format!("{name}: smallest own-frame sum / H"), own / h, "");
+        r.show_real(format!("{name}: smallest rotation-invariant |S| / H"), invariant / h, "");
     }
     r.tables.push(table);
     r.method = "The shipped Section 6 predictor runs, sampled every 10 steps: the sum in the global frame, in each \

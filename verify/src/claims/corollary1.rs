@@ -20,6 +20,7 @@
 //! definite. Each K is labelled proven infeasible only with such a
 //! proof, and inconclusive otherwise, with the reason.
 
+use crate::command::Command;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
 use pfc_analysis::sdp::SdpSettings;
 use pfc_analysis::theorem2::certify;
@@ -260,7 +261,7 @@ pub fn verdict(e: &Corollary1Evidence) -> Verdict {
                 sig(row.k, 6),
                 row.solver.label
             ),
-            parameters: [("K", format!("{:?}", row.k)), ("beta", format!("{BETA}")), ("N", row.n.to_string())]
+            parameters: [("K (1/s)", format!("{:?}", row.k)), ("β (1/s)", format!("{BETA}")), ("N", row.n.to_string())]
                 .into_iter()
                 .map(|(a, b)| (a.to_string(), b))
                 .collect(),
@@ -317,9 +318,10 @@ pub fn check(profile: Profile) -> ClaimReport {
     let below_analytic = evidence.below.iter().filter(|b| b.analytic()).count();
     let smallest_star = evidence.proofs.iter().map(|p| p.star).fold(f64::INFINITY, f64::min);
     let proofs_hold = evidence.proofs.iter().all(|p| p.at_zero && p.star > 0.0);
-    r.numbers.insert("K ≤ β/N cases with a checked dual bound".into(), below_dual_proven as f64);
-    r.numbers.insert("K ≤ β/N cases".into(), below_cases as f64);
-    r.numbers.insert("smallest continuity δ* of the explicit certificates [s]".into(), smallest_star);
+    r.show_count("K ≤ β/N cases", below_cases);
+    r.show_count("K ≤ β/N cases proven infeasible for every δ (NK ≤ β exactly)", below_analytic);
+    r.show_count("K ≤ β/N cases with a checked dual bound at δ = 1 s", below_dual_proven);
+    r.show_real("smallest continuity δ* of the explicit certificates", smallest_star, "s");
     r.verdict = verdict(&evidence);
     let failures: Vec<String> = evidence
         .grid
@@ -351,7 +353,18 @@ pub fn check(profile: Profile) -> ClaimReport {
                 in ball arithmetic as a dual bound, which proves infeasibility at that δ only \
                 (docs/lmi-infeasibility.md)."
         .into();
-    r.commands.push("cargo run --release -- max-delay --n 4 --gain 2.5e-3 --beta 0.01 --theorem paper".into());
+    r.commands.push(Command::test("pfc-verify", "corollary1::"));
+    r.commands.push(Command::pfc([
+        "max-delay",
+        "--n",
+        "4",
+        "--gain",
+        "2.5e-3",
+        "--beta",
+        "0.01",
+        "--theorem",
+        "paper",
+    ]));
     r
 }
 

@@ -67,8 +67,8 @@ pub fn check_perp_sign(profile: Profile) -> ClaimReport {
          α of (8) by its double sum against a brute-force minimiser of J_i (3600-point grid on (−π, π], then golden \
          section on the definition of J_i). Then Example 1 (N = 4) in closed loop with each sign."
     );
-    r.numbers.insert("worst |α(8) − argmin| printed [rad]".into(), printed_err);
-    r.numbers.insert("worst |α(8) − argmin| corrected [rad]".into(), corrected_err);
+    r.show_real("worst |α of (8) − argmin J_i|, printed c⊥", printed_err, "rad");
+    r.show_real("worst |α of (8) − argmin J_i|, corrected c⊥", corrected_err, "rad");
 
     let name = "example1-n4-gamma1";
     let mut file = scenarios::file(name);
@@ -83,7 +83,7 @@ pub fn check_perp_sign(profile: Profile) -> ClaimReport {
     {
         match run {
             Ok((_, samples, summary)) => {
-                r.numbers.insert(format!("Example 1 N=4 final J/J0 {key}"), summary.final_cost_ratio);
+                r.show_real(format!("Example 1, N = 4: J(T)/J(0) with the {key} c⊥"), summary.final_cost_ratio, "");
                 series.push((
                     label.to_string(),
                     samples.t.iter().copied().zip(samples.cost_ratio.iter().copied()).collect(),

@@ -1,5 +1,6 @@
 //! Algorithm 2's designs for Section 6's formations, beside the gains the paper prints.
 
+use crate::command::Command;
 use crate::findings::{DesignedGain, Findings};
 use crate::paper;
 use crate::verdict::{sig, ClaimReport, Profile, Table, Tally, Verdict};
@@ -89,15 +90,15 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
             sig(2.0 * beta / f.n() as f64, 4),
             rep.lmi_solves.to_string(),
         ]);
-        r.numbers.insert(format!("{name} β={beta} K"), k);
-        r.numbers.insert(format!("{name} β={beta} δ_max [s]"), delta_max);
+        r.show_real(format!("{name}, β = {beta}: designed K"), k, "1/s");
+        r.show_real(format!("{name}, β = {beta}: its δ_max"), delta_max, "s");
         designs.push(DesignedGain { n: f.n(), beta, k, delta_max });
     }
     let designs_made = designs.len();
     r.findings = Findings::Designs(designs);
     r.tables.push(t);
-    r.numbers.insert("largest relative gap to the paper's K (circles)".into(), worst);
-    r.numbers.insert("largest |K / (2β/N) − 1|".into(), off_two_beta_over_n);
+    r.show_real("largest relative gap to the paper's K (circles)", worst, "");
+    r.show_real("largest |K / (2β/N) − 1|", off_two_beta_over_n, "");
     r.verdict = gains_verdict(&failures, designs_made, worst);
     let pattern = if off_two_beta_over_n <= 0.01 { "; ours are K = 2β/N" } else { "" };
     r.key_number = format!("circles: within {:.1} % of the paper's gains{pattern}", 100.0 * worst);
@@ -113,8 +114,8 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
         sig(delta_times_2beta.0, 3),
         sig(delta_times_2beta.1, 3)
     ));
-    r.commands.push("cargo run --release -- synthesize --n 4 --beta 0.01".into());
-    r.commands.push("cargo run --release -- synthesize --shape twelve --beta 0.1".into());
+    r.commands.push(Command::pfc(["synthesize", "--n", "4", "--beta", "0.01", "--theorem", "paper"]));
+    r.commands.push(Command::pfc(["synthesize", "--shape", "twelve", "--beta", "0.1", "--theorem", "paper"]));
     r
 }
 

@@ -1,7 +1,9 @@
 //! Figs 2, 3 and 6: δ_max and the designed K against β, N, K and H, and the trends the paper
 //! states about them.
 
-use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
+use crate::command::Command;
+use crate::quantity::Value;
+use crate::verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Tally, Verdict};
 use pfc_analysis::figures::{csv, delay_versus_gain, designs_versus_beta, designs_versus_n, FigurePoint};
 use pfc_analysis::{Algorithm, SearchOptions};
 use pfc_models::Formation;
@@ -269,7 +271,7 @@ fn h_label(p: &FigurePoint) -> String {
     format!("H × {}", p.h_fraction)
 }
 
-/// Fig. 2's four plots, its CSVs and its table.
+/// Fig. 2's four plots and the CSVs of their data.
 fn add_fig2(r: &mut ClaimReport, data: &FigureData) {
     let (versus_n, versus_beta) = (&data.versus_n, &data.versus_beta);
     r.figures.push(fig(
@@ -306,29 +308,6 @@ fn add_fig2(r: &mut ClaimReport, data: &FigureData) {
     ));
     r.data.push(("fig2-versus-n.csv".into(), csv(versus_n)));
     r.data.push(("fig2-versus-beta.csv".into(), csv(versus_beta)));
-    let mut t = Table {
-        caption: "Designs: Fig. 2's data".into(),
-        header: vec![
-            "N".into(),
-            "β".into(),
-            "H / Σ‖c_ji‖²".into(),
-            "K".into(),
-            "δ_max [s]".into(),
-            "LMI solves".into(),
-        ],
-        rows: vec![],
-    };
-    for p in versus_n.iter().chain(versus_beta) {
-        t.rows.push(vec![
-            p.n.to_string(),
-            format!("{}", p.beta),
-            format!("{}", p.h_fraction),
-            sig(p.k, 4),
-            sig(p.delta_max, 4),
-            p.lmi_solves.to_string(),
-        ]);
-    }
-    r.tables.push(t);
 }
 
 /// Fig. 3's plot and CSV for each N.
@@ -362,20 +341,20 @@ fn add_fig6(r: &mut ClaimReport, data: &FigureData) {
 /// The trends as numbers, the verdict, the key number and the notes.
 fn add_trends(r: &mut ClaimReport, data: &FigureData, t: &FigureTrends) {
     let flags = [
-        ("δ_max decreasing in β (1 = yes)", t.decreasing_in_beta),
-        ("smaller H gives smaller δ_max (1 = yes)", t.smaller_h_smaller_delta),
-        ("designed K within 5 % at H and H/2 (1 = yes)", t.same_k),
-        ("δ_max strictly decreasing in N at H = Σ‖c_ji‖² (1 = yes)", t.decreasing_in_n),
-        ("Fig. 6: largest δ_max smaller at β = 0.1 than at 0.01 (1 = yes)", t.fig6_smaller_at_larger_beta),
+        ("δ_max decreasing in β", t.decreasing_in_beta),
+        ("smaller H gives smaller δ_max", t.smaller_h_smaller_delta),
+        ("designed K within 5 % at H and H/2", t.same_k),
+        ("δ_max strictly decreasing in N at H = Σ‖c_ji‖²", t.decreasing_in_n),
+        ("Fig. 6: largest δ_max smaller at β = 0.1 than at 0.01", t.fig6_smaller_at_larger_beta),
     ];
     for (name, holds) in flags {
         if let Some(holds) = holds {
-            r.numbers.insert(name.into(), holds as u8 as f64);
+            r.show(name, Value::Flag(holds));
         }
     }
-    r.numbers.insert("relative spread of δ_max over N at H = Σ‖c_ji‖²".into(), t.spread_n);
+    r.show_real("relative spread of δ_max over N at H = Σ‖c_ji‖²", t.spread_n, "");
     for (beta, peak) in data.fig6_peaks() {
-        r.numbers.insert(format!("Fig. 6: largest δ_max over the gain grid at β = {beta} [s]"), peak);
+        r.show_real(format!("Fig. 6: largest δ_max over the gain grid at β = {beta}"), peak, "s");
     }
     r.verdict = figures_verdict(&t.h_independent(), &data.search_failures, t.decreasing_in_n, t.spread_n);
     if !data.search_failures.is_empty() {
@@ -420,6 +399,7 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
     add_fig3(&mut r, &data);
     add_fig6(&mut r, &data);
     add_trends(&mut r, &data, &FigureTrends::of(&data));
+    r.commands.push(Command::pfc(["report", "--only", "figures"]));
     r.method = "Fast synthesis for each N and β (Fig. 2; the H/2 curve up to N = 8) and fast δ_max along gain grids for \
                 several fractions of H = Σ‖c_ji‖² (Figs 3 and 6). Each H fraction here scales the default H of each N, so the dependence on \
                 N at one absolute H is not what these curves show."

@@ -2,6 +2,7 @@
 //! with shrinking, and the greedy adversary at the same budget), frame invariance, and a
 //! planted bug that the property must catch; the engine is [`crate::evidence::fuzz`].
 
+use crate::command::Command;
 use crate::error::VerifyError;
 use crate::evidence::decay::failed_runs_note;
 use crate::evidence::fuzz::{
@@ -350,10 +351,10 @@ pub fn check(profile: Profile) -> ClaimReport {
     let fuzz = FuzzRun::new(cert, profile);
     r.tables.push(fuzz.search_table());
     r.tables.push(fuzz.properties_table());
-    r.numbers.insert("certified delta [s]".into(), delta);
-    r.numbers.insert("random worst rate [1/s]".into(), fuzz.random_worst());
-    r.numbers.insert("adversarial worst rate [1/s]".into(), fuzz.adversary.worst_rate);
-    r.numbers.insert("simulations of the random search incl. shrinking".into(), fuzz.random.simulations as f64);
+    r.show_real("certified δ", delta, "s");
+    r.show_real("worst decay rate of ‖ē‖, random search", fuzz.random_worst(), "1/s");
+    r.show_real("worst decay rate of ‖ē‖, greedy adversary", fuzz.adversary.worst_rate, "1/s");
+    r.show_count("simulations of the random search, shrinking included", fuzz.random.simulations as usize);
     let evidence = fuzz.evidence();
     r.notes.extend(failed_runs_note(&evidence.failed, evidence.runs as usize, ""));
     r.verdict = verdict_from(&evidence);
@@ -370,6 +371,18 @@ pub fn check(profile: Profile) -> ClaimReport {
                 file (a run is a function of its seed), and the Theorem 2 counterexample is committed under \
                 tests/regressions/ and re-run by `cargo test`."
         .into();
-    r.commands.push("cargo run --release -- fuzz --property theorem2 --budget 300 --seed 1 --compare".into());
+    r.commands.push(Command::pfc([
+        "fuzz",
+        "--property",
+        "theorem2",
+        "--theorem",
+        "paper",
+        "--budget",
+        "300",
+        "--seed",
+        "1",
+        "--compare",
+    ]));
+    r.commands.push(Command::test("pfc", "fuzz::"));
     r
 }

@@ -6,6 +6,7 @@
 //! solved by Newton's method ([`crate::evidence::roots`]): an independent route to stability (`aτ < π/2`)
 //! and decay.
 
+use crate::command::Command;
 use crate::error::VerifyError;
 use crate::evidence::roots::{NoRootFound, Quasipolynomial};
 use crate::evidence::scenarios;
@@ -89,9 +90,7 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
         .into();
     let longest_stable_constant_delay = std::f64::consts::FRAC_PI_2 / beta;
     unstable.findings = crate::Findings::Gamma0 { longest_stable_constant_delay };
-    unstable
-        .numbers
-        .insert("π/(2β) [s]: longest constant delay with a stable K > β/N".into(), longest_stable_constant_delay);
+    unstable.show_real("π/(2β): the longest constant delay with a stable K > β/N", longest_stable_constant_delay, "s");
     let refutation = counter.map(|(n, k, tau, root, sim)| {
         unstable.key_number = format!("stable at τ = {tau} s with K = 1.01 β/N (rate {} 1/s)", sig(root, 2));
         let file = constant_scenario(n, k, tau, profile);
@@ -105,7 +104,7 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
                 sig(sim, 3),
                 sig(std::f64::consts::FRAC_PI_2 / beta, 5)
             ),
-            parameters: [("N", n.to_string()), ("K", format!("{k:?}")), ("tau", format!("{tau}"))]
+            parameters: [("N", n.to_string()), ("K (1/s)", format!("{k:?}")), ("τ (s)", format!("{tau}"))]
                 .into_iter()
                 .map(|(a, b)| (a.to_string(), b))
                 .collect(),
@@ -136,7 +135,7 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
         [120.0, 150.0, 180.0].iter().map(|t| (*t, best_rate(*t))).collect();
     for (t, r) in &rates {
         if let Ok(r) = r {
-            slow.numbers.insert(format!("best γ = 0 rate over K at constant τ = {t} s [1/s]"), *r);
+            slow.show_real(format!("best γ = 0 decay rate over K at constant τ = {t} s"), *r, "1/s");
         }
     }
     slow.verdict = slow_verdict(&rates);
@@ -146,6 +145,9 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
                    over all gains is 1/τ, reached at NKτ = 1/e; scanned over NKτ ∈ (0, 3] with the characteristic roots."
         .into();
     slow.tables.push(table);
+    for c in [&mut unstable, &mut slow] {
+        c.commands.push(Command::test("pfc-verify", "uncompensated"));
+    }
     vec![unstable, slow]
 }
 

@@ -18,6 +18,7 @@
 //! given input the per-cell maximiser of `∫ω²` (the point of the window where `q` is extremal,
 //! i.e. where `y_d` changes sign, as κ suggests), alternated with the top singular vector.
 
+use crate::command::Command;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use nalgebra::{DMatrix, SymmetricEigen};
 use pfc_models::rng::{seeded, unit_hash};
@@ -38,7 +39,7 @@ pub const INTEGRAL_TOLERANCE: f64 = 1e-9;
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum Lemma1Error {
     /// The delay bounds do not satisfy `0 ≤ τ_lo < τ_hi` (or are not finite).
-    #[error("Lemma 1 needs 0 <= tau_lo < tau_hi (it divides by delta), got tau_lo = {lo}, tau_hi = {hi}")]
+    #[error("Lemma 1 needs 0 ≤ τ_lo < τ_hi (it divides by δ), got τ_lo = {lo}, τ_hi = {hi}")]
     Bounds {
         /// The lower delay bound τ_lo given (s).
         lo: f64,
@@ -54,7 +55,7 @@ pub enum Lemma1Error {
         value: f64,
     },
     /// The cell width `h` does not divide `τ_lo`, `τ_hi` and the horizon (or the grid is empty).
-    #[error("the grid step h = {h} must divide tau_lo = {lo}, tau_hi = {hi} and the horizon {horizon}")]
+    #[error("the grid step h = {h} must divide τ_lo = {lo}, τ_hi = {hi} and the horizon {horizon}")]
     Misaligned {
         /// The cell width h (s).
         h: f64,
@@ -223,7 +224,7 @@ impl Input {
     pub fn label(&self) -> String {
         match self {
             Self::BandLimited { tones, .. } => format!("band-limited ({} tones)", tones.len()),
-            Self::Chirp { f0, f1, .. } => format!("chirp {} -> {} Hz", sig(*f0, 3), sig(*f1, 3)),
+            Self::Chirp { f0, f1, .. } => format!("chirp {} → {} Hz", sig(*f0, 3), sig(*f1, 3)),
             Self::Step { start, until } => format!("step on [{start}, {until}] s"),
         }
     }
@@ -304,7 +305,7 @@ impl DelayFunction {
         match self {
             Self::Random { seed } => format!("random (seed {seed})"),
             Self::Square { half_period } => format!("square wave, half period {half_period} s"),
-            Self::WorstCase => "worst case |omega(t)|".into(),
+            Self::WorstCase => "worst case |ω(t)|".into(),
         }
     }
 
@@ -405,7 +406,7 @@ pub fn check_integral_form(
                 if error > worst.worst_relative_error {
                     worst.worst_relative_error = error;
                     worst.worst_case =
-                        format!("{}, {}, t = {} s, tau = {} s", input.label(), delay.label(), sig(t, 6), sig(tau, 6));
+                        format!("{}, {}, t = {} s, τ = {} s", input.label(), delay.label(), sig(t, 6), sig(tau, 6));
                 }
             }
         }
@@ -757,8 +758,8 @@ pub fn investigate(setup: &Lemma1Setup, omega: &OmegaMap) -> Result<Lemma1Findin
 
 fn setup_parameters(setup: &Lemma1Setup) -> BTreeMap<String, String> {
     [
-        ("tau_lo", setup.tau_lo.to_string()),
-        ("tau_hi", setup.tau_hi.to_string()),
+        ("τ_lo", setup.tau_lo.to_string()),
+        ("τ_hi", setup.tau_hi.to_string()),
         ("h", setup.h.to_string()),
         ("horizon", setup.horizon.to_string()),
         ("seed", setup.seed.to_string()),
@@ -820,7 +821,7 @@ fn gains_table(findings: &Lemma1Findings) -> Table {
         *e = e.max(s.gain);
     }
     Table {
-        caption: "Largest L2 gain ||omega|| / ||y_d|| per input family and delay family".into(),
+        caption: "Largest L2 gain ‖ω‖/‖y_d‖ per input family and delay family".into(),
         header: vec!["input".into(), "delay".into(), "largest gain".into()],
         rows: rows
             .into_iter()
@@ -842,20 +843,20 @@ pub fn check_with(setup: &Lemma1Setup, omega: &OmegaMap) -> ClaimReport {
     let mut report = ClaimReport::new(
         "lemma1",
         "Lemma 1",
-        "For y_d = q' and any delay tau(t) in [tau_lo, tau_hi], omega = (2/delta)(q(t - tau(t)) - (q(t - tau_lo) + q(t - tau_hi))/2) \
-         equals (1/delta) int_{-tau_hi}^{-tau_lo} kappa(theta) y_d(t + theta) dtheta, and the operator y_d -> omega has L2 gain <= 1.",
+        "For y_d = q' and any delay τ(t) in [τ_lo, τ_hi], ω = (2/δ)(q(t − τ(t)) − (q(t − τ_lo) + q(t − τ_hi))/2) \
+         equals (1/δ) ∫_{−τ_hi}^{−τ_lo} κ(θ) y_d(t + θ) dθ, and the operator y_d ↦ ω has L2 gain ≤ 1.",
     );
     report.method = format!(
-        "(a) integral form by composite 5-point Gauss-Legendre (panels <= delta/64, split at kappa's jump and the input's jumps) \
+        "(a) integral form by composite 5-point Gauss-Legendre (panels ≤ δ/64, split at κ's jump and the input's jumps) \
          against the definition from the exact antiderivative, tolerance {INTEGRAL_TOLERANCE:e} max|y_d|. (b) exact L2 gains of \
-         Delta_d restricted to inputs constant on cells of width h and delays that are multiples of h held per cell: omega is then \
-         linear on each cell and int omega^2 = h(a^2 + ab + b^2)/3 is exact, so the discretisation error is zero and the \
-         restricted operator's norm must be <= 1; tolerance {GAIN_TOLERANCE:e} for rounding. Inputs: random band-limited (up to 4 \
-         cycles per delta), chirps, steps; delays: random (dwell 1-3 cells), square waves, and per cell the maximiser of int omega^2 \
+         Δ_d restricted to inputs constant on cells of width h and delays that are multiples of h held per cell: ω is then \
+         linear on each cell and ∫ω² = h(a² + ab + b²)/3 is exact, so the discretisation error is zero and the \
+         restricted operator's norm must be ≤ 1; tolerance {GAIN_TOLERANCE:e} for rounding. Inputs: random band-limited (up to 4 \
+         cycles per δ), chirps, steps; delays: random (dwell 1-3 cells), square waves, and per cell the maximiser of ∫ω² \
          (the extremum of q over the window, where y_d changes sign); largest singular values of the restricted operator; an \
          alternating search (worst delays for the input, top singular vector for the delays)."
     );
-    report.commands = vec!["cargo test -p pfc-verify --test lemma1".into(), "cargo run --release -- report".into()];
+    report.commands = vec![Command::test("pfc-verify", "lemma1::"), Command::pfc(["report", "--only", "lemma1"])];
     let findings = match investigate(setup, omega) {
         Ok(f) => f,
         Err(e) => {
@@ -871,53 +872,53 @@ pub fn check_with(setup: &Lemma1Setup, omega: &OmegaMap) -> ClaimReport {
 fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings) {
     let top = findings.largest_gain();
     let singular = findings.singular.iter().map(|s| s.gain).fold(0.0, f64::max);
-    report.key_number = format!("largest L2 gain found {} (1 - gain = {})", sig(top.gain, 6), sig(1.0 - top.gain, 3));
+    report.key_number = format!("largest L2 gain found {} (1 − gain = {})", sig(top.gain, 6), sig(1.0 - top.gain, 3));
     report.findings = crate::Findings::Lemma1 { largest_gain: top.gain };
-    let n = &mut report.numbers;
-    n.insert("largest_gain".into(), top.gain);
-    n.insert("one_minus_largest_gain".into(), 1.0 - top.gain);
-    n.insert("largest_singular_value".into(), singular);
-    n.insert("search_final_gain".into(), findings.search.last().copied().unwrap_or(0.0));
-    n.insert("integral_form_worst_relative_error".into(), findings.integral.worst_relative_error);
-    n.insert("integral_form_samples".into(), findings.integral.samples as f64);
-    n.insert("gain_samples".into(), (findings.samples.len() + findings.singular.len()) as f64);
-    n.insert("horizon_over_delta".into(), setup.horizon / setup.delta());
+    report.show_real("largest L2 gain ‖ω‖/‖y_d‖ found", top.gain, "");
+    report.show_real("1 − largest gain", 1.0 - top.gain, "");
+    report.show_real("largest singular value of the restricted operator", singular, "");
+    if let Some(last) = findings.search.last() {
+        report.show_real("gain after the last round of the alternating search", *last, "");
+    }
+    report.show_real("largest |integral form − definition| / max|y_d|", findings.integral.worst_relative_error, "");
+    report.show_count("(input, delay, t) samples of the integral form", findings.integral.samples);
+    report.show_count("gains computed", findings.samples.len() + findings.singular.len());
+    report.show_real("horizon T/δ", setup.horizon / setup.delta(), "");
     if let Some(p) = gap_exponent(&findings.gaps) {
-        n.insert("gap_exponent".into(), p);
+        report.show_real("exponent p of 1 − σ_max ≈ c (T/δ)^(−p)", p, "");
     }
     report.tables.push(gains_table(findings));
     report.figures.push(Figure {
         file: "lemma1-search.svg".into(),
         title: "Lemma 1: gain of the alternating worst-case search".into(),
         x_label: "round".into(),
-        y_label: "||omega|| / ||y_d||".into(),
+        y_label: "‖ω‖/‖y_d‖".into(),
         log_y: false,
         kind: FigureKind::Lines,
         series: vec![("gain".into(), findings.search.iter().enumerate().map(|(r, g)| ((r + 1) as f64, *g)).collect())],
     });
     report.figures.push(Figure {
         file: "lemma1-gap.svg".into(),
-        title: "Lemma 1: 1 - largest singular value vs horizon (tau = tau_lo, the worst delay of a constant input)"
-            .into(),
-        x_label: "horizon / delta".into(),
-        y_label: "1 - sigma_max".into(),
+        title: "Lemma 1: 1 − largest singular value vs horizon (τ = τ_lo, the worst delay of a constant input)".into(),
+        x_label: "horizon / δ".into(),
+        y_label: "1 − σ_max".into(),
         log_y: true,
         kind: FigureKind::Lines,
-        series: vec![("1 - sigma_max".into(), findings.gaps.clone())],
+        series: vec![("1 − σ_max".into(), findings.gaps.clone())],
     });
     report.notes.push(format!(
-        "The largest gain comes from {} under {}. A constant input with tau = tau_lo gives omega = y_d away from the ends, so \
-         the bound 1 is the supremum, approached as the horizon T grows but not attained: 1 - sigma_max falls like (T/delta)^-p \
-         with p = {} fitted over T/delta = {:?}. Here the search horizon is T/delta = {}.",
+        "The largest gain comes from {} under {}. A constant input with τ = τ_lo gives ω = y_d away from the ends, so \
+         the bound 1 is the supremum, approached as the horizon T grows but not attained: 1 − σ_max falls like (T/δ)^(−p) \
+         with p = {} fitted over T/δ = {}. Here the search horizon is T/δ = {}.",
         top.input,
         top.delay,
         gap_exponent(&findings.gaps).map_or("(no fit)".into(), |p| sig(p, 3)),
-        findings.gaps.iter().map(|g| g.0).collect::<Vec<_>>(),
+        findings.gaps.iter().map(|g| g.0.to_string()).collect::<Vec<_>>().join(", "),
         sig(setup.horizon / setup.delta(), 3)
     ));
     report.notes.push(
-        "Vector signals (the paper's 2-D omega_ji) need no separate check: for every fixed delay function the operator on R^2 \
-         is Delta_d (x) I_2, whose norm is that of Delta_d, so the supremum over delays is the same."
+        "Vector signals (the paper's 2-D ω_ji) need no separate check: for every fixed delay function the operator on ℝ² \
+         is Δ_d ⊗ I_2, whose norm is that of Δ_d, so the supremum over delays is the same."
             .into(),
     );
 }

@@ -7,6 +7,7 @@ use crate::paper;
 use crate::verdict::{sig, ClaimReport, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use pfc_models::sim::Trajectory;
 use pfc_models::summary::{run_scenario, RunSummary, Samples};
+use pfc_models::{Formation, Vec2};
 
 /// β of Section 6 (settling time ≈ 300 s).
 const BETA: f64 = paper::EXAMPLE1_BETA;
@@ -116,8 +117,8 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     let failed: Vec<String> =
         runs.iter().filter_map(|run| run.result.as_ref().err().map(|e| format!("{}: {e}", run.name))).collect();
     r.findings = crate::Findings::Section6 { statements_checked: checked, statements_reproduced: met };
-    r.numbers.insert("paper statements reproduced".into(), met as f64);
-    r.numbers.insert("paper statements checked".into(), checked as f64);
+    r.show_count("the paper's statements on the runs reproduced", met);
+    r.show_count("the paper's statements on the runs checked", checked);
     r.verdict = examples_verdict(&failed, runs.len(), met, checked);
     r.key_number = format!("{met} of {checked} statements on the {} runs reproduced", runs.len());
     r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \
@@ -206,13 +207,14 @@ fn add_run_figures(r: &mut ClaimReport, runs: &[Run]) {
         let paths = (0..tr.n())
             .map(|i| (format!("agent {}", i + 1), s.agents.iter().map(|a| (a[i].0[0], a[i].0[1])).collect()))
             .collect();
+        let formation = scenarios::build(&scenarios::file(name)).system.formation;
         r.figures.push(Figure {
             file: format!("{name}-trajectories.svg"),
             title: format!("{name}: trajectories (o start, × end)"),
             x_label: "x [m]".into(),
             y_label: "y [m]".into(),
             log_y: false,
-            kind: FigureKind::Paths,
+            kind: FigureKind::Paths { outline: outline(&formation) },
             series: paths,
         });
         if name.starts_with("example2-k1.7e-3") || name.starts_with("example2-k10e-3") {
@@ -262,6 +264,33 @@ fn add_run_figures(r: &mut ClaimReport, runs: &[Run]) {
     }
 }
 
+/// The target shape's own edges: its points grouped into concentric rings about the centroid
+/// (equal distance to 1e-9), each ring joined in the order of its points' angles and listed
+/// from its lowest agent. A circle is
+/// one ring; the 12-agent shape is two hexagons.
+pub fn outline(f: &Formation) -> Vec<Vec<usize>> {
+    let points = f.points();
+    let centre: Vec2 = points.iter().sum::<Vec2>() / points.len() as f64;
+    let mut rings: Vec<(f64, Vec<usize>)> = Vec::new();
+    for (i, p) in points.iter().enumerate() {
+        let r = (p - centre).norm();
+        match rings.iter_mut().find(|(ring, _)| (ring - r).abs() <= 1e-9 * r.max(1.0)) {
+            Some((_, members)) => members.push(i),
+            None => rings.push((r, vec![i])),
+        }
+    }
+    let angle = |i: usize| (points[i].y - centre.y).atan2(points[i].x - centre.x);
+    rings
+        .into_iter()
+        .map(|(_, mut members)| {
+            members.sort_by(|&a, &b| angle(a).total_cmp(&angle(b)));
+            let first = (0..members.len()).min_by_key(|&k| members[k]).unwrap_or(0);
+            members.rotate_left(first);
+            members
+        })
+        .collect()
+}
+
 /// Why Example 2's K = 1.7e-3, γ = 0 run decays here though the paper reports instability.
 fn gamma0_note(runs: &[Run]) -> Option<String> {
     let k = paper::EXAMPLE2[0].designed_gain;
@@ -279,4 +308,20 @@ fn gamma0_note(runs: &[Run]) -> Option<String> {
             Quasipolynomial::uncompensated(12.0 * k, mean).decay_rate().map_or_else(|e| e.to_string(), |r| sig(r, 3))
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_twelve_agent_shape_is_drawn_as_two_hexagons_and_a_circle_as_one_ring() {
+        let rings = outline(&Formation::twelve());
+        assert_eq!(rings.len(), 2, "{rings:?}");
+        assert!(rings.iter().all(|r| r.len() == 6), "{rings:?}");
+        let mut inner = rings[0].clone();
+        inner.sort_unstable();
+        assert_eq!(inner, (0..6).collect::<Vec<_>>(), "agents 1–6 form the inner hexagon");
+        assert_eq!(outline(&Formation::circle(8, 6.0).unwrap()), vec![(0..8).collect::<Vec<_>>()]);
+    }
 }

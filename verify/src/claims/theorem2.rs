@@ -2,6 +2,7 @@
 //! closed loop — simulated, not the delay-free model — must decay at rate ≥ β for every delay
 //! pattern in [τ̄ − δ/2, τ̄ + δ/2]: random, fast-switching, and adversarial.
 
+use crate::command::Command;
 use crate::error::Result;
 use crate::evidence::decay::{classify, failed_runs_note, DecayTrial, FailedRun};
 use crate::evidence::roots::{proven_root, Quasipolynomial};
@@ -331,13 +332,27 @@ impl Theorem2Run {
              τ_ji(t) ∈ [τ_lo, τ_hi] with τ_hi − τ_lo = δ (V of (28) decays at 2β, so ‖ē‖ at β).",
         );
         for (name, i) in &self.intervals {
-            r.numbers.insert(format!("{name} δ_max [s]"), i.delta_max);
+            r.show_real(format!("{name}: certified δ_max"), i.delta_max, "s");
         }
         r.findings = Findings::Theorem2(self.intervals.iter().map(|(_, i)| *i).collect());
         r.tables.push(std::mem::take(&mut self.table));
         r.tables.push(std::mem::take(&mut self.conservatism));
         r.tables.push(paper_scenarios_inside(profile));
-        r.numbers.insert("worst fitted decay rate over all certified trials [1/s]".into(), self.worst_overall);
+        r.commands.push(Command::test("pfc-verify", "theorem2::"));
+        r.commands.push(Command::pfc([
+            "max-delay",
+            "--n",
+            "4",
+            "--gain",
+            "5e-3",
+            "--beta",
+            "0.01",
+            "--theorem",
+            "paper",
+            "--tau-mean",
+            "150",
+        ]));
+        r.show_real("worst fitted decay rate of ‖ē‖ over every trial at a certified δ", self.worst_overall, "1/s");
         r.verdict = verdict_from(&self.evidence);
         r.notes.extend(failed_runs_note(&self.evidence.failed, self.evidence.runs, " at certified intervals"));
         if !self.conservatism_failed.is_empty() {
@@ -349,7 +364,7 @@ impl Theorem2Run {
             ));
         }
         let proven =
-            self.evidence.counterexample.as_ref().and_then(|c| c.parameters.get("proven root (every delay = tau_lo)"));
+            self.evidence.counterexample.as_ref().and_then(|c| c.parameters.get("proven root (every delay = τ_lo)"));
         r.key_number = match proven {
         Some(_) => format!(
             "proven root right of −β with every delay at τ_lo; worst simulated rate {} 1/s vs β = {beta} at the certified δ_max",
@@ -399,7 +414,7 @@ fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f6
         .run(&worst.kind, worst.seed, true)
         .map(|(tr, system)| setup.scenario(name, worst.seed, &tr, &system, &format!("{name}.delays.csv")));
     let mut parameters: std::collections::BTreeMap<String, String> =
-        [("K", format!("{:?}", case.gain)), ("delta", format!("{delta:?}")), ("mean delay", format!("{mean:?}"))]
+        [("K (1/s)", format!("{:?}", case.gain)), ("δ (s)", format!("{delta:?}")), ("τ̄ (s)", format!("{mean:?}"))]
             .into_iter()
             .map(|(a, b)| (a.to_string(), b))
             .collect();
@@ -414,7 +429,7 @@ fn counterexample(case: &Case, setup: &TrialSetup, worst: &DecayTrial, delta: f6
     let proof = proven_root(case.formation.n() as f64 * case.gain, lo, lo, hi);
     if let Some(root) = proof {
         parameters.insert(
-            "proven root (every delay = tau_lo)".into(),
+            "proven root (every delay = τ_lo)".into(),
             format!("disc centre {:?} + {:?}i, radius {:e}", root.re, root.im, root.radius),
         );
     }

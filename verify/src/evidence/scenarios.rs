@@ -1,6 +1,7 @@
 //! The paper's Section 6 runs, as shipped in `scenarios/`, so that every number a checker
 //! reports is reproduced by `pfc simulate --scenario scenarios/<name>.toml`.
 
+use crate::command::Command;
 use pfc_models::scenario::{Scenario, ScenarioFile};
 use std::path::Path;
 
@@ -32,6 +33,6 @@ pub fn build(file: &ScenarioFile) -> Scenario {
 }
 
 /// The command that reproduces a shipped scenario.
-pub fn command(name: &str) -> String {
-    format!("cargo run --release -- simulate --scenario scenarios/{name}.toml")
+pub fn command(name: &str) -> Command {
+    Command::simulate(&format!("scenarios/{name}.toml"))
 }

@@ -1,13 +1,12 @@
 use pfc_models::controller::PerpConvention;
 use pfc_verify::claims::assumption1::check_assumption1;
 use pfc_verify::claims::cperp::{check_perp_sign, worst_alpha_error};
-use pfc_verify::verdict::sig;
 use pfc_verify::Profile;
 
 fn rounded(r: &pfc_verify::ClaimReport) -> String {
     let mut out = format!("{}: {}\n", r.id, r.verdict.label());
-    for (k, v) in &r.numbers {
-        out.push_str(&format!("{k} = {}\n", sig(*v, 3)));
+    for q in &r.quantities {
+        out.push_str(&format!("{} = {}\n", q.label, q.value));
     }
     out
 }

@@ -2,16 +2,19 @@
 //! exactness of the grid computation it relies on.
 
 use pfc_verify::claims::lemma1::*;
-use pfc_verify::verdict::{sig, ClaimReport};
+use pfc_verify::verdict::ClaimReport;
 use pfc_verify::{Profile, Verdict};
 
 /// Verdict, key number, numbers (4 significant digits; rounding-level values as a bound) and
 /// tables: what the snapshot pins down.
 fn rounded(report: &ClaimReport) -> String {
     let mut out = format!("verdict: {}\nkey: {}\n", report.verdict.label(), report.key_number);
-    for (name, value) in &report.numbers {
-        let shown = if value.abs() < 1e-10 { "< 1e-10".to_string() } else { sig(*value, 4) };
-        out.push_str(&format!("{name} = {shown}\n"));
+    for q in &report.quantities {
+        let shown = match q.value {
+            pfc_verify::Value::Real { v, .. } if v.abs() < 1e-10 => "< 1e-10".to_string(),
+            value => value.to_string(),
+        };
+        out.push_str(&format!("{} = {shown}\n", q.label));
     }
     for table in &report.tables {
         out.push_str(&format!("table: {}\n", table.caption));
@@ -151,7 +154,6 @@ fn bad_setups_are_typed_errors_and_an_inconclusive_verdict() {
 fn the_same_setup_gives_the_same_bits() {
     let a = check(Profile::Quick);
     let b = check(Profile::Quick);
-    let bits = |r: &ClaimReport| r.numbers.values().map(|v| v.to_bits()).collect::<Vec<_>>();
-    assert_eq!(bits(&a), bits(&b));
-    assert_eq!(a, b);
+    assert_eq!(a, b, "two runs of the same setup give the same report");
+    assert_eq!(largest_gain(&a).to_bits(), largest_gain(&b).to_bits());
 }

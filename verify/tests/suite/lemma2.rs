@@ -9,7 +9,7 @@ use pfc_verify::claims::lemma2::run::{RunSpec, REPLAY_FILE};
 use pfc_verify::claims::lemma2::signals::{signals, wrap};
 use pfc_verify::claims::lemma2::*;
 use pfc_verify::evidence::replay::{rerun, run_scenario, turned_scenario, DelayedRun};
-use pfc_verify::verdict::{sig, ClaimReport};
+use pfc_verify::verdict::ClaimReport;
 use pfc_verify::{Profile, Verdict};
 use std::sync::OnceLock;
 
@@ -27,20 +27,16 @@ fn quick_run() -> (DelayedRun, f64, Matrices) {
     (run, h, m)
 }
 
-fn shown(value: f64) -> String {
-    if value.abs() < 1e-10 {
-        "< 1e-10".into()
-    } else {
-        sig(value, 4)
-    }
-}
-
 /// Verdict, key number, numbers and the gain and ODE tables, rounded; rounding-level values
 /// as a bound.
 fn rounded(report: &ClaimReport) -> String {
     let mut out = format!("verdict: {}\n", report.verdict.label());
-    for (name, value) in &report.numbers {
-        out.push_str(&format!("{name} = {}\n", shown(*value)));
+    for q in &report.quantities {
+        let shown = match q.value {
+            pfc_verify::Value::Real { v, .. } if v.abs() < 1e-10 => "< 1e-10".to_string(),
+            value => value.to_string(),
+        };
+        out.push_str(&format!("{} = {shown}\n", q.label));
     }
     for table in report.tables.iter().skip(1) {
         out.push_str(&format!("table: {}\n", table.header.join(" | ")));
@@ -59,20 +55,31 @@ fn rounded(report: &ClaimReport) -> String {
 
 #[test]
 fn quick_profile_refutes_the_gain_claim_of_20_with_these_numbers() {
+    let setup = Lemma2Setup::for_profile(Profile::Quick);
+    let findings = investigate(&setup, &printed_for(&setup).unwrap()).unwrap();
+    for run in &findings.runs {
+        for (reading, r) in &run.residuals {
+            for (eq, value) in [("(15)", r.artstein), ("(16)", r.control), ("(25)", r.model), ("(26)", r.xi)] {
+                assert!(value < check::RESIDUAL_TOLERANCE, "{eq} = {value} ({}, {reading:?})", run.label);
+            }
+        }
+    }
+    let nominal = &findings.runs[0];
+    for reading in AlphaReading::BOTH {
+        let comparisons: Vec<_> = findings.ode.iter().filter(|c| c.reading == reading).copied().collect();
+        let order = *ode::observed_orders(&comparisons).last().unwrap();
+        assert!((0.8..1.2).contains(&order), "ODE order {order} for {reading:?}");
+        let worst = check::worst_gain(&findings, reading).unwrap();
+        assert!(worst.ratio > 1.0 + check::GAIN_MARGIN, "{worst:?}");
+        let studies = findings.runs.iter().flat_map(|r| r.gains.iter().filter(|g| g.reading == reading));
+        let h_max = studies.map(|g| g.largest_h(g.in_simulation_frame().1)).fold(f64::INFINITY, f64::min);
+        let nominal_h = nominal.gains[0].assumption1_h(0.0);
+        assert!(h_max < nominal_h, "{reading:?}: largest H {h_max} vs Assumption 1's minimum {nominal_h}");
+    }
     let report = quick_report();
-    let n = &report.numbers;
-    for key in ["residual_15_artstein", "residual_16_control", "residual_25_model", "residual_26_xi"] {
-        assert!(n[key] < check::RESIDUAL_TOLERANCE, "{key} = {}", n[key]);
-    }
-    for reading in ["current", "mid_delay"] {
-        let order = n[&format!("ode_order_{reading}")];
-        assert!((0.8..1.2).contains(&order), "ODE order {order} for {reading}");
-        assert!(n[&format!("ratio_worst_admissible_h_{reading}")] > 1.0 + check::GAIN_MARGIN);
-        assert!(n[&format!("largest_h_{reading}")] < n["h_assumption1_nominal"]);
-    }
     let Verdict::Refuted { counterexample } = &report.verdict else { panic!("{:?}", report.verdict) };
-    assert!(counterexample.description.contains("rho"), "{}", counterexample.description);
-    assert_eq!(counterexample.parameters["replays_bit_for_bit"], "true");
+    assert!(counterexample.description.contains("ρ"), "{}", counterexample.description);
+    assert_eq!(counterexample.parameters["replays bit for bit"], "true");
     insta::assert_snapshot!("lemma2_quick", rounded(report));
 }
 
@@ -141,14 +148,14 @@ fn counterexample_replays_from_its_scenario_file_and_csv() {
         assert_eq!(trajectory.q(k, i), original.trajectory.q(k, i), "agent {i} at the end");
     }
     // and the replayed run shows the same violation
-    let h: f64 = counterexample.parameters["H"].parse().unwrap();
+    let h: f64 = counterexample.parameters["H tested (m²)"].parse().unwrap();
     let agent: usize = counterexample.parameters["agent"].parse::<usize>().unwrap() - 1;
     let replayed = DelayedRun { trajectory, ..original };
     let m = Matrices::printed(&replayed.system.formation, h).unwrap();
     let s = signals(&replayed, &m, h, AlphaReading::MidDelay).unwrap();
     let g =
         GainStudy::new(&s, &replayed.system.formation, h, replayed.system.frames.angles(), replayed.trajectory.dt());
-    let phi: f64 = counterexample.parameters["frame_turn_rad"].parse().unwrap();
+    let phi: f64 = counterexample.parameters["global frame turned by (rad)"].parse().unwrap();
     assert!(g.ratio(agent, phi) > 1.0 + check::GAIN_MARGIN, "replayed ratio {}", g.ratio(agent, phi));
 }
 
@@ -231,7 +238,5 @@ fn bad_inputs_are_typed_errors_and_an_inconclusive_verdict() {
 #[test]
 fn the_same_setup_gives_the_same_bits() {
     let again = check(Profile::Quick);
-    let bits = |r: &ClaimReport| r.numbers.values().map(|v| v.to_bits()).collect::<Vec<_>>();
-    assert_eq!(bits(quick_report()), bits(&again));
-    assert_eq!(quick_report(), &again);
+    assert_eq!(quick_report(), &again, "two runs of the same setup give the same report");
 }

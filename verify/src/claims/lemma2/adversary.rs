@@ -26,8 +26,8 @@ impl Goal {
     /// The goal as the report prints it.
     pub fn label(self) -> &'static str {
         match self {
-            Self::RhoOverXi => "max |rho_i| - |xi_i|",
-            Self::Rotation => "max |alpha_tau_i - alpha_i|",
+            Self::RhoOverXi => "max |ρ_i| − |ξ_i|",
+            Self::Rotation => "max |α^τ_i − α_i|",
         }
     }
 }

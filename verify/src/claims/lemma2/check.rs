@@ -6,6 +6,7 @@ use super::ode::{self, OdeComparison};
 use super::run::{RunSpec, REPLAY_FILE};
 use super::signals::{signals, Residuals, Signals};
 use super::{AlphaReading, Lemma2Error, Matrices, Result};
+use crate::command::Command;
 use crate::evidence::replay::{replays_exactly, rerun, run_scenario, run_with_schedule, turned_scenario, DelayedRun};
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally, Verdict};
 use pfc_models::scenario::{FramesSpec, InitialSpec};
@@ -220,15 +221,15 @@ fn scenario_counterexample(
 ) -> Counterexample {
     let spec = &run.run.scenario;
     parameters.insert("run".into(), run.label.clone());
-    parameters.insert("dt".into(), spec.simulation.dt.to_string());
-    parameters.insert("duration".into(), spec.simulation.duration.to_string());
+    parameters.insert("dt (s)".into(), spec.simulation.dt.to_string());
+    parameters.insert("duration (s)".into(), spec.simulation.duration.to_string());
     let seed = match (&spec.frames, &spec.initial) {
         (FramesSpec::Seeded { seed }, _) | (_, InitialSpec::Paper { seed, .. }) => seed.to_string(),
         _ => "given".into(),
     };
     parameters.insert("seed".into(), seed);
     parameters.insert(
-        "replays_bit_for_bit".into(),
+        "replays bit for bit".into(),
         replays_exactly(&run.run).map_or_else(|e| e.to_string(), |b| b.to_string()),
     );
     Counterexample {
@@ -249,7 +250,7 @@ pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
         if let Some((reading, _)) = run.residuals.iter().find(|(_, x)| !finite(x)) {
             return Verdict::Inconclusive {
                 why: format!(
-                    "a residual is not finite in run {} (alpha of the {}): the identities could not be evaluated",
+                    "a residual is not finite in run {} (α of the {}): the identities could not be evaluated",
                     run.label,
                     reading.label()
                 ),
@@ -260,7 +261,7 @@ pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
     if alpha > ALPHA_TOLERANCE {
         return Verdict::Inconclusive {
             why: format!(
-                "alpha of (8) recomputed differs from the simulator's by {} rad in run {}",
+                "α of (8) recomputed differs from the simulator's by {} rad in run {}",
                 sig(alpha, 3),
                 findings.runs[r].label
             ),
@@ -269,21 +270,21 @@ pub fn identity_verdict(findings: &Lemma2Findings) -> Verdict {
     type Pick = fn(&Residuals) -> f64;
     let parts: [(&str, Pick); 4] = [
         ("(15) z_j - z_i = -N q_ji", |x| x.artstein),
-        ("(16) u_i = K z_i + (delta K/2) sum omega_ki - K R(alpha) sum c_ki - K h_i rho_i", |x| x.control),
-        ("(25) q_bar' = -N K e_bar + (delta K/2) B1 omega_bar + K B2 rho_bar", |x| x.model),
-        ("(26) xi_bar = delta D omega_bar against (20)", |x| x.xi),
+        ("(16) u_i = K z_i + (δK/2) Σ ω_ki − K R(α) Σ c_ki − K h_i ρ_i", |x| x.control),
+        ("(25) q̄̇ = −NKē + (δK/2) B1 ω̄ + K B2 ρ̄", |x| x.model),
+        ("(26) ξ̄ = δ D ω̄ against (20)", |x| x.xi),
     ];
     for (name, pick) in parts {
         let (value, r, reading) = max_residual(findings, pick);
         if value > RESIDUAL_TOLERANCE {
             let description = format!(
-                "{name} fails: relative residual {} (tolerance {RESIDUAL_TOLERANCE:e}) with alpha of the {}",
+                "{name} fails: relative residual {} (tolerance {RESIDUAL_TOLERANCE:e}) with α of the {}",
                 sig(value, 3),
                 reading.label()
             );
             let parameters = BTreeMap::from([
                 ("residual".to_string(), sig(value, 6)),
-                ("reading".to_string(), reading.key().to_string()),
+                ("α reading".to_string(), reading.label().to_string()),
             ]);
             return Verdict::Refuted {
                 counterexample: scenario_counterexample(&findings.runs[r], description, parameters),
@@ -305,10 +306,10 @@ pub fn ode_verdict(findings: &Lemma2Findings) -> Verdict {
             // No observed order to judge (too few step sizes, or a failed integration): not a refutation.
             return Verdict::Inconclusive {
                 why: format!(
-                    "the ODE comparison ({} reading) has {} step size(s) with deviations {:?}: no observed order",
+                    "the ODE comparison ({} reading) has {} step size(s) with deviations {}: no observed order",
                     reading.label(),
                     comparisons.len(),
-                    comparisons.iter().map(|c| sig(c.deviation, 3)).collect::<Vec<_>>()
+                    comparisons.iter().map(|c| sig(c.deviation, 3)).collect::<Vec<_>>().join(", ")
                 ),
             };
         }
@@ -317,12 +318,12 @@ pub fn ode_verdict(findings: &Lemma2Findings) -> Verdict {
         if last.is_nan() || last < MIN_ORDER {
             let description = format!(
                 "(25) integrated from the recorded eta does not approach the delayed simulation as dt halves ({} reading): \
-                 deviations {:?}, last observed order {}",
+                 deviations {}, last observed order {}",
                 reading.label(),
-                comparisons.iter().map(|c| sig(c.deviation, 3)).collect::<Vec<_>>(),
+                comparisons.iter().map(|c| sig(c.deviation, 3)).collect::<Vec<_>>().join(", "),
                 sig(last, 3)
             );
-            let parameters = BTreeMap::from([("reading".to_string(), reading.key().to_string())]);
+            let parameters = BTreeMap::from([("α reading".to_string(), reading.label().to_string())]);
             return Verdict::Refuted {
                 counterexample: scenario_counterexample(&findings.runs[0], description, parameters),
             };
@@ -401,17 +402,17 @@ pub fn gain_verdict(findings: &Lemma2Findings) -> Verdict {
     }
     let found = &findings.runs[mid.run];
     let mut parameters = BTreeMap::from([
-        ("reading".to_string(), "mid_delay (the current-positions reading fails too)".to_string()),
+        ("α reading".to_string(), "mid-delay positions (the current-positions reading fails too)".to_string()),
         ("agent".to_string(), (mid.agent + 1).to_string()),
-        ("H".to_string(), sig(mid.h, 6)),
-        ("H_assumption1_grid_min".to_string(), sig(mid.h_assumption1, 6)),
-        ("l2_ratio".to_string(), sig(mid.ratio, 6)),
-        ("l2_ratio_current_reading".to_string(), sig(current.ratio, 6)),
-        ("frame_turn_rad".to_string(), sig(mid.phi, 6)),
+        ("H tested (m²)".to_string(), sig(mid.h, 6)),
+        ("Assumption 1's minimum on the grid (m²)".to_string(), sig(mid.h_assumption1, 6)),
+        ("‖ρ_i‖/‖ξ_i‖".to_string(), sig(mid.ratio, 6)),
+        ("‖ρ_i‖/‖ξ_i‖, α of the current positions".to_string(), sig(current.ratio, 6)),
+        ("global frame turned by (rad)".to_string(), sig(mid.phi, 6)),
     ]);
     let description = format!(
-        "||rho_{i}||_2 / ||xi_{i}||_2 = {} > 1 at H = {} (Assumption 1 holds along the run: its minimum on the grid is {}), \
-         alpha of the mid-delay positions{}, delays of run \"{}\"; with alpha of the current positions the worst ratio is {}",
+        "‖ρ_{i}‖_2 / ‖ξ_{i}‖_2 = {} > 1 at H = {} (Assumption 1 holds along the run: its minimum on the grid is {}), \
+         α of the mid-delay positions{}, delays of run \"{}\"; with α of the current positions the worst ratio is {}",
         sig(mid.ratio, 4),
         sig(mid.h, 4),
         sig(mid.h_assumption1, 4),
@@ -424,7 +425,7 @@ pub fn gain_verdict(findings: &Lemma2Findings) -> Verdict {
     if mid.phi != 0.0 {
         let turned = turned_scenario(&found.run, mid.phi);
         let replays = rerun(&turned, found.run.replay.as_deref()).map_or_else(|e| e.to_string(), |_| "yes".into());
-        parameters.insert("turned_scenario_runs".into(), replays);
+        parameters.insert("the turned scenario runs".into(), replays);
         cx.parameters.extend(parameters);
         cx.scenario = Some(turned.to_toml());
     }
@@ -466,21 +467,21 @@ fn blank() -> ClaimReport {
     let mut report = ClaimReport::new(
         "lemma2",
         "Lemma 2",
-        "The loop (1) + (6) with gamma = 1 equals the delay-free interconnection (11): q_bar' = -N K e_bar + (delta K/2) B1 \
-         omega_bar + K B2 rho_bar (25), eta = (omega_bar, rho_bar) = Delta y with ||Delta|| <= 1, where rho_i = Delta_rho,i xi_i \
-         has L2 gain <= 1 (20).",
+        "The loop (1) + (6) with γ = 1 equals the delay-free interconnection (11): q̄̇ = −NKē + (δK/2) B1 \
+         ω̄ + K B2 ρ̄ (25), η = (ω̄, ρ̄) = Δ y with ‖Δ‖ ≤ 1, where ρ_i = Δ_ρ,i ξ_i \
+         has L2 gain ≤ 1 (20).",
     );
     report.method = format!(
         "Delayed runs of Example 1 (models crate; random delays, and adversaries that pick every delay at every step to \
-         maximise |rho_i| - |xi_i| or the turn of alpha_tau_i). From each record, in the global frame: omega (17), alpha_tau of \
-         (8) from each agent's own-frame measurements, rho (18), xi (20), z (15), for alpha = argmin J of the current or of the \
+         maximise |ρ_i| − |ξ_i| or the turn of α^τ_i). From each record, in the global frame: ω (17), α^τ of \
+         (8) from each agent's own-frame measurements, ρ (18), ξ (20), z (15), for α = argmin J of the current or of the \
          mid-delay positions. Pointwise: (15), (16), (25) with B1, B2 of the analysis crate, (26) with its D, relative \
          tolerance {RESIDUAL_TOLERANCE:e}. (25) integrated by Dopri5 (rtol 1e-10) driven by the recorded eta held on each step, \
-         compared with the simulation at dt halving (expected O(dt), observed order >= {MIN_ORDER}). Gain claim: L2 norms on the \
-         grid; xi in every global frame (xi_i(phi) = cos phi xi_i + sin phi xi_perp_i, 0.5 degree grid); H capped by \
-         {ASSUMPTION1_SAFETY} x Assumption 1's minimum along the run; violation above 1 + {GAIN_MARGIN}."
+         compared with the simulation at dt halving (expected O(dt), observed order ≥ {MIN_ORDER}). Gain claim: L2 norms on the \
+         grid; ξ in every global frame (ξ_i(φ) = cos φ ξ_i + sin φ ξ⊥_i, 0.5 degree grid); H capped by \
+         {ASSUMPTION1_SAFETY} × Assumption 1's minimum along the run; violation above 1 + {GAIN_MARGIN}."
     );
-    report.commands = vec!["cargo test -p pfc-verify --test lemma2".into(), "cargo run --release -- report".into()];
+    report.commands = vec![Command::test("pfc-verify", "lemma2::"), Command::pfc(["report", "--only", "lemma2"])];
     report
 }
 
@@ -519,9 +520,7 @@ fn residual_table(findings: &Lemma2Findings) -> Table {
     }
     Table {
         caption: "Largest relative residuals over all grid times".into(),
-        header: ["run", "alpha of", "(15)", "(16)", "(25)", "(26)", "alpha (8) vs record [rad]"]
-            .map(String::from)
-            .to_vec(),
+        header: ["run", "α of", "(15)", "(16)", "(25)", "(26)", "α (8) vs record [rad]"].map(String::from).to_vec(),
         rows,
     }
 }
@@ -537,10 +536,9 @@ fn ode_table(findings: &Lemma2Findings) -> Table {
         }
     }
     Table {
-        caption:
-            "Delay-free model (25) by Dopri5 vs the delayed simulation: max |q_bar_model - q_bar_sim| / max |q_bar_sim|"
-                .into(),
-        header: ["alpha of", "dt [s]", "deviation", "observed order"].map(String::from).to_vec(),
+        caption: "Delay-free model (25) by Dopri5 vs the delayed simulation: max |q̄_model − q̄_sim| / max |q̄_sim|"
+            .into(),
+        header: ["α of", "dt [s]", "deviation", "observed order"].map(String::from).to_vec(),
         rows,
     }
 }
@@ -570,14 +568,14 @@ fn gain_table(findings: &Lemma2Findings) -> Table {
     }
     Table {
         caption:
-            "Gain claim of (20): L2 ratio max_i ||rho_i|| / ||xi_i|| at the formation's default H = sum ||c_ji||^2 (simulation \
-             frame, agents' own frames, worst and best global frame), the largest H with ratio <= 1 (simulation frame), \
+            "Gain claim of (20): L2 ratio max_i ‖ρ_i‖/‖ξ_i‖ at the formation's default H = Σ‖c_ji‖² (simulation \
+             frame, agents' own frames, worst and best global frame), the largest H with ratio ≤ 1 (simulation frame), \
              Assumption 1's minimum along the run, the ratio at the admissible H (simulation frame, worst frame), and the \
-             fraction of samples with |rho_i(t)| > |xi_i(t)|"
+             fraction of samples with |ρ_i(t)| > |ξ_i(t)|"
                 .into(),
         header: [
             "run",
-            "alpha of",
+            "α of",
             "default H",
             "ratio",
             "own frames",
@@ -608,31 +606,27 @@ fn case_figure(findings: &Lemma2Findings, case: &GainCase) -> Result<Figure> {
     let xi = s.steps.iter().step_by(every).map(|x| (x.t, (c * x.xi[i] + sn * x.xi_perp[i]).abs())).collect();
     Ok(Figure {
         file: "lemma2-rho-xi.svg".into(),
-        title: format!("Lemma 2: |rho_{}(t)| at H = {} and |xi_{}(t)|, {}", i + 1, sig(case.h, 3), i + 1, found.label),
+        title: format!("Lemma 2: |ρ_{}(t)| at H = {} and |ξ_{}(t)|, {}", i + 1, sig(case.h, 3), i + 1, found.label),
         x_label: "t [s]".into(),
         y_label: "magnitude".into(),
         log_y: false,
         kind: FigureKind::Lines,
-        series: vec![("|rho_i|".into(), rho), ("|xi_i|".into(), xi)],
+        series: vec![("|ρ_i|".into(), rho), ("|ξ_i|".into(), xi)],
     })
 }
 
 fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
     let worst_res = |pick: fn(&Residuals) -> f64| max_residual(findings, pick).0;
     report.findings = crate::Findings::Lemma2 { residual_25_model: worst_res(|r| r.model) };
-    let n = &mut report.numbers;
-    n.insert("residual_15_artstein".into(), worst_res(|r| r.artstein));
-    n.insert("residual_16_control".into(), worst_res(|r| r.control));
-    n.insert("residual_25_model".into(), worst_res(|r| r.model));
-    n.insert("residual_26_xi".into(), worst_res(|r| r.xi));
-    n.insert("alpha_record_difference".into(), worst_res(|r| r.alpha_record));
-    for c in &findings.ode {
-        n.insert(format!("ode_deviation_{}_dt_{}", c.reading.key(), c.dt), c.deviation);
-    }
+    report.show_real("largest relative residual of (15)", worst_res(|r| r.artstein), "");
+    report.show_real("largest relative residual of (16)", worst_res(|r| r.control), "");
+    report.show_real("largest relative residual of (25)", worst_res(|r| r.model), "");
+    report.show_real("largest relative residual of (26)", worst_res(|r| r.xi), "");
+    report.show_real("largest |α of (8) recomputed − recorded|", worst_res(|r| r.alpha_record), "rad");
     let mut cases = Vec::new();
     for reading in AlphaReading::BOTH {
         if let Some(o) = ode::observed_orders(&ode_of(findings, reading)).last() {
-            n.insert(format!("ode_order_{}", reading.key()), *o);
+            report.show_real(format!("observed order of the ODE comparison, α of the {}", reading.label()), *o, "");
         }
         // the largest H is compared within the first run's formation (other N have other H scales)
         let first_n = findings.runs.first().map_or(0, |r| r.run.system.formation.n());
@@ -645,32 +639,38 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
         let h_max = studies.iter().map(|(_, g)| g.largest_h(g.in_simulation_frame().1)).fold(f64::INFINITY, f64::min);
         let h_max_frames =
             studies.iter().map(|(_, g)| g.largest_h(g.extreme_frame(true).2)).fold(f64::INFINITY, f64::min);
-        n.insert(format!("largest_h_{}", reading.key()), h_max);
-        n.insert(format!("largest_h_every_frame_{}", reading.key()), h_max_frames);
+        let of = reading.label();
+        report.show_real(format!("largest H with ratio ≤ 1, simulation frame, α of the {of}"), h_max, "m²");
+        report.show_real(format!("largest H with ratio ≤ 1 in every frame, α of the {of}"), h_max_frames, "m²");
         if let Some((_, g)) = studies.first() {
-            n.insert(format!("ratio_nominal_default_h_{}", reading.key()), g.in_simulation_frame().1);
+            report.show_real(
+                format!("ratio ‖ρ_i‖/‖ξ_i‖ at the default H, α of the {of}"),
+                g.in_simulation_frame().1,
+                "",
+            );
         }
         if let Some(case) = worst_gain(findings, reading) {
-            n.insert(format!("ratio_worst_admissible_h_{}", reading.key()), case.ratio);
-            n.insert(format!("h_tested_{}", reading.key()), case.h);
+            report.show_real(format!("worst ratio at an admissible H, α of the {of}"), case.ratio, "");
+            report.show_real(format!("H tested, α of the {of}"), case.h, "m²");
             cases.push((reading, case));
         }
     }
     if let Some(run) = findings.runs.first() {
-        n.insert("h_default".into(), run.h);
+        report.show_real("default H = Σ‖c_ji‖²", run.h, "m²");
         if let Some(g) = run.gains.first() {
-            n.insert("h_assumption1_nominal".into(), g.assumption1_h(0.0));
+            report.show_real("Assumption 1's minimum along the first run", g.assumption1_h(0.0), "m²");
         }
     }
     let ratio = |r: AlphaReading| cases.iter().find(|c| c.0 == r).map_or(f64::NAN, |c| c.1.ratio);
     report.key_number = format!(
-        "L2 gain ||rho_i|| / ||xi_i|| up to {} (alpha of mid-delay positions), {} (current positions) at an H satisfying \
+        "L2 gain ‖ρ_i‖/‖ξ_i‖ up to {} (α of mid-delay positions), {} (current positions) at an H satisfying \
          Assumption 1; (25) residual {}",
         sig(ratio(AlphaReading::MidDelay), 3),
         sig(ratio(AlphaReading::Current), 3),
         sig(worst_res(|r| r.model), 2)
     );
-    report.tables = vec![residual_table(findings), ode_table(findings), gain_table(findings)];
+    report.tables = vec![gain_table(findings), residual_table(findings), ode_table(findings)];
+    report.shown_table = None;
     report.figures.push(Figure {
         file: "lemma2-ode.svg".into(),
         title: "Lemma 2: delay-free model (25) vs delayed simulation".into(),
@@ -681,7 +681,7 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
         series: AlphaReading::BOTH
             .iter()
             .map(|r| {
-                (format!("alpha of {}", r.label()), ode_of(findings, *r).iter().map(|c| (c.dt, c.deviation)).collect())
+                (format!("α of {}", r.label()), ode_of(findings, *r).iter().map(|c| (c.dt, c.deviation)).collect())
             })
             .collect(),
     });
@@ -689,7 +689,7 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
     if let Some((_, case)) = cases.iter().find(|c| c.0 == AlphaReading::MidDelay) {
         let figure = case_figure(findings, case);
         match figure {
-            Ok(f) => report.figures.push(f),
+            Ok(f) => report.figures.insert(0, f),
             Err(e) => figure_error = Some(e),
         }
     }
@@ -701,22 +701,22 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
 
 fn notes() -> Vec<String> {
     vec![
-        "(15), (16) and (25) hold at rounding level for either reading of alpha: (25) only needs one alpha common to all agents. \
-         With the mid-delay reading e_bar depends on delayed positions, so the 'delay-free' model still has delays (in alpha); \
+        "(15), (16) and (25) hold at rounding level for either reading of α: (25) only needs one α common to all agents. \
+         With the mid-delay reading ē depends on delayed positions, so the 'delay-free' model still has delays (in α); \
          the model integration takes them from its own past."
             .into(),
-        "Why the gain claim of (20) fails. With S = sum_k sum_j (q_ki - q_ji) conj(c_kj) (complex notation), alpha = arg S. \
-         For the mid-delay reading the delayed sum of agent i is S + dS_i with dS_i = delta sum_k omega_ki conj(S_k), \
-         S_k = sum_j c_kj, exactly, and xi_i = -Im dS_i. But rho_i turns by arg(1 + dS_i/S), about Im(dS_i e^{-i alpha}) / |S|: \
-         xi_i sees the right component only in a global frame turned to alpha (mod pi), and the bound |rho_i| <= |xi_i| needs \
-         |1 + dS_i/S| cos(turn/2) >= H/|S|, which fails when the delayed sum shrinks. An adversary achieves both."
+        "Why the gain claim of (20) fails. With S = Σ_k Σ_j (q_ki - q_ji) conj(c_kj) (complex notation), α = arg S. \
+         For the mid-delay reading the delayed sum of agent i is S + dS_i with dS_i = δ Σ_k ω_ki conj(S_k), \
+         S_k = sum_j c_kj, exactly, and ξ_i = -Im dS_i. But ρ_i turns by arg(1 + dS_i/S), about Im(dS_i e^{-i α}) / |S|: \
+         ξ_i sees the right component only in a global frame turned to α (mod π), and the bound |ρ_i| ≤ |ξ_i| needs \
+         |1 + dS_i/S| cos(turn/2) ≥ H/|S|, which fails when the delayed sum shrinks. An adversary achieves both."
             .into(),
-        "Assumption 1's sum sum q_ji' c_ji = Re S depends on the global frame too (it vanishes where alpha = pi/2), and for the \
-         paper's random initial positions it is far below the default H = sum ||c_ji||^2 at t = 0: the gain claim is therefore \
+        "Assumption 1's sum Σ q_ji' c_ji = Re S depends on the global frame too (it vanishes where α = π/2), and for the \
+         paper's random initial positions it is far below the default H = Σ‖c_ji‖² at t = 0: the gain claim is therefore \
          tested at the admissible H = min(default, 0.95 x its minimum along the run)."
             .into(),
-        "The simulator's alpha of (8) (factored sums) and this checker's (double sum of (8) on own-frame measurements) agree to \
-         rounding; both use the corrected c_perp (the printed one turns (8) into -argmin J, see the conventions check)."
+        "The simulator's α of (8) (factored sums) and this checker's (double sum of (8) on own-frame measurements) agree to \
+         rounding; both use the corrected c⊥ (the printed one turns (8) into -argmin J, see the conventions check)."
             .into(),
     ]
 }

@@ -33,16 +33,16 @@ pub enum Lemma2Error {
     AssumptionH(f64),
     /// An agent (index 0-based like every index of the API; the message numbers agents from 1
     /// as the paper does) sits at the formation's centroid, so h_i = 0 and ρ_i of (18) is undefined.
-    #[error("agent {} sits at the formation's centroid: h_i = 0 and rho_i of (18) is undefined", .0 + 1)]
+    #[error("agent {} sits at the formation's centroid: h_i = 0 and ρ_i of (18) is undefined", .0 + 1)]
     CentroidAgent(usize),
     /// The run did not record its delays, so the signals of the proof cannot be recomputed.
     #[error("the run did not record its delays (use SimOptions {{ record_delays: true }})")]
     DelaysNotRecorded,
     /// The run's γ is not 1: Lemma 2 is about the predictor.
-    #[error("the run has gamma = {0}; Lemma 2 is about the predictor, gamma = 1")]
+    #[error("the run has gamma = {0}; Lemma 2 is about the predictor, γ = 1")]
     NotPredictor(f64),
     /// δ = τ_hi − τ_lo is not > 0, so ω of (17) is undefined.
-    #[error("delta = tau_hi - tau_lo must be > 0 (omega of (17) divides by it), got {0}")]
+    #[error("δ = τ_hi - τ_lo must be > 0 (ω of (17) divides by it), got {0}")]
     NoDelayInterval(f64),
     /// A matrix of (13) has the wrong shape for the formation.
     #[error("matrix {name} is {rows}x{cols}, expected {expected_rows}x{expected_cols}")]

@@ -6,6 +6,7 @@ use super::designs::CorrectedDesign;
 use super::lemmas::{weighted_lemma1, Lemma2Replay};
 use super::trials::Fuzzed;
 use super::BETA;
+use crate::command::Command;
 use crate::error::Result;
 use crate::evidence::envelope::{EnvelopeTrial, ENVELOPE_SLACK};
 use crate::evidence::trials::Start;
@@ -13,6 +14,7 @@ use crate::findings::{
     CertifiedRate, Computed, CorrectedDesignFinding, CorrectedFindings, CorrectedInterval, Findings,
 };
 use crate::paper;
+use crate::quantity::Value;
 use crate::verdict::{sig, ClaimReport, Figure, FigureKind, Profile, Table};
 use pfc_analysis::gains::omega_gain;
 
@@ -38,6 +40,15 @@ pub(super) fn add_fuzz(c: &mut ClaimReport, fuzzed: &[Fuzzed]) {
     });
 }
 
+/// A search's outcome as a reader sees it.
+fn shown(c: Computed<f64>, unit: &'static str) -> Value {
+    match c {
+        Computed::Certified(v) => Value::real(v, unit),
+        Computed::NoneCertified => Value::NoneCertified,
+        Computed::Failed => Value::Failed,
+    }
+}
+
 /// The Theorem 2′ findings of a report that [`report`] made.
 fn found(c: &mut ClaimReport) -> &mut CorrectedFindings {
     if !matches!(c.findings, Findings::Theorem2Corrected(_)) {
@@ -53,11 +64,11 @@ pub(super) fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
     let mut rows = Vec::new();
     for r in coverage {
         let (text, value) = match &r.beta_max {
-            Ok(Some(b)) => (format!("β_max = {}", sig(*b, 3)), *b),
-            Ok(None) => ("not covered: no β ≥ 0 certified".into(), 0.0),
-            Err(e) => (format!("search failed: {e}"), f64::NAN),
+            Ok(Some(b)) => (format!("β_max = {}", sig(*b, 3)), Value::real(*b, "1/s")),
+            Ok(None) => ("not covered: no β ≥ 0 certified".into(), Value::NoneCertified),
+            Err(e) => (format!("search failed: {e}"), Value::Failed),
         };
-        c.numbers.insert(format!("{} beta_max [1/s]", r.run), value);
+        c.show(format!("{}: largest β certified", r.run), value);
         let beta_max = Computed::from_search(r.beta_max.as_ref().map(|b| *b));
         found(c).rates.push(CertifiedRate { n: r.n, gain: r.gain, delays: r.interval, beta_max });
         rows.push(vec![r.run.clone(), format!("[{}, {}]", r.interval.0, r.interval.1), text]);
@@ -85,9 +96,9 @@ pub(super) fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
             Ok(None) => ("none certified".into(), "-".into()),
             Err(e) => (format!("failed: {e}"), "-".into()),
         };
-        let gain = d.as_ref().map(|x| x.map(|x| x.0));
-        c.numbers.insert(format!("corrected design N={n} beta={beta} K"), gain.ok().flatten().unwrap_or(0.0));
-        found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, k: Computed::from_search(gain) });
+        let gain = Computed::from_search(d.as_ref().map(|x| x.map(|x| x.0)));
+        c.show(format!("corrected design, N = {n}, β = {beta}: K′"), shown(gain, "1/s"));
+        found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, k: gain });
         rows.push(vec![n.to_string(), sig(*beta, 2), k, delta]);
     }
     c.tables.push(Table {
@@ -126,22 +137,23 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         trials.len()
     );
     c.method = format!(
-        "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps), from near the formation (1.2 × the shape, turned, ±0.3 m) and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step (slack {ENVELOPE_SLACK}), Assumption 1′ at every step (default H = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the ceiling by bisection to 0.5 %. Profile {profile:?}.",
-        profile.pick(8, 8)
+        "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps), from near the formation (1.2 × the shape, turned, ±0.3 m) and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step (slack {ENVELOPE_SLACK}), Assumption 1′ at every step (default H = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the ceiling by bisection to 0.5 %. Budgets of the {} profile.",
+        profile.pick(8, 8),
+        profile.label()
     );
     c.tables.push(case_table(results));
     c.tables.push(trial_table(results));
     let (lemma1_worst, lemma1_lo) = weighted_lemma1(BETA, paper::EXAMPLE1_DELAYS.0, paper::EXAMPLE1_DELAYS.1, 3);
     let rho_worst = holding.iter().map(|t| t.rho_ratio).fold(0.0f64, f64::max);
-    c.numbers.insert("weighted_lemma1_max_over_g".into(), lemma1_worst);
-    c.numbers.insert("weighted_lemma1_tau_lo_constant_over_g".into(), lemma1_lo);
-    c.numbers.insert("lemma2_rho_bound_max_ratio".into(), rho_worst);
-    c.numbers.insert("max_envelope".into(), worst_envelope);
-    c.numbers.insert("trials".into(), trials.len() as f64);
-    c.numbers.insert("trials_assumption_holds".into(), holding.len() as f64);
+    c.show_real("largest weighted gain of Lemma 1's operator / g_ω(β)", lemma1_worst, "");
+    c.show_real("weighted gain at τ ≡ τ_lo, constant input / g_ω(β)", lemma1_lo, "");
+    c.show_real("largest ‖ρ_i‖/‖v^τ_i − v‖ where Assumption 1′ held (Lemma 2′)", rho_worst, "");
+    c.show_real("largest J(t)e^(2βt)/J(0) where Assumption 1′ held", worst_envelope, "");
+    c.show_count("trials", trials.len());
+    c.show_count("trials along which Assumption 1′ held", holding.len());
     for r in results {
-        let key = format!("{} {} delta_prime_max [s]", r.case.name, r.placement.label());
-        c.numbers.insert(key, r.certified.value().map_or(0.0, |x| x.0));
+        let label = format!("{}, {}: δ′_max", r.case.name, r.placement.label());
+        c.show(label, shown(r.certified.map(|x| x.0), "s"));
     }
     let intervals = results
         .iter()
@@ -176,7 +188,7 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     let paper_starts: Vec<&&EnvelopeTrial> = trials.iter().filter(|t| t.start == Start::Paper).collect();
     let needed = paper_starts.iter().map(|t| t.assumption).fold(f64::INFINITY, f64::min);
     if needed.is_finite() {
-        c.numbers.insert("paper_start_min_assumption_ratio".into(), needed);
+        c.show_real("smallest ½(|v^τ_i| + |v|)/H from the paper's random start", needed, "");
         c.notes.push(format!(
             "Assumption 1′ on the paper's own runs (random start, D_max = 15 m): it held along {} of {} of them at the default H; the smallest ½(|v^τ_i| + |v|)/H seen is {}, so those runs need H ≤ {} Σ‖c_ji‖², which weakens the ρ bound by the same factor.",
             paper_starts.iter().filter(|t| t.assumption_holds()).count(),
@@ -190,9 +202,9 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     );
     c.figures.push(delta_figure(results));
     c.commands = vec![
-        "cargo test -p pfc-verify --test suite theorem2_corrected".into(),
-        "cargo run --release -- max-delay --n 4 --gain 5e-3 --beta 0.01 --tau-lo 0".into(),
-        "cargo run --release -- max-rate --n 4 --gain 5e-4 --tau-lo 120 --tau-hi 180".into(),
+        Command::test("pfc-verify", "theorem2_corrected::"),
+        Command::pfc(["max-delay", "--n", "4", "--gain", "5e-3", "--beta", "0.01", "--tau-lo", "0"]),
+        Command::pfc(["max-rate", "--n", "4", "--gain", "5e-4", "--tau-lo", "120", "--tau-hi", "180"]),
     ];
     c
 }
@@ -281,6 +293,7 @@ fn trial_table(results: &[CaseResult]) -> Table {
 }
 
 fn delta_figure(results: &[CaseResult]) -> Figure {
+    let kinds = ["Theorem 2′ δ′_max", "constant-delay ceiling", "paper's Theorem 2"].map(String::from).to_vec();
     let mut series = Vec::new();
     for name in results.iter().map(|r| r.case.name.as_str()).collect::<std::collections::BTreeSet<_>>() {
         let pts = |f: &dyn Fn(&CaseResult) -> Option<f64>| -> Vec<(f64, f64)> {
@@ -297,9 +310,9 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
                 })
                 .collect()
         };
-        series.push((format!("{name}: Theorem 2′ δ′_max"), pts(&|r| Some(r.certified.value().map_or(0.0, |c| c.0)))));
-        series.push((format!("{name}: constant-delay ceiling"), pts(&|r| r.ceiling.clone().ok().flatten())));
-        series.push((format!("{name}: paper's Theorem 2"), pts(&|r| r.paper)));
+        series.push((format!("{name}: {}", kinds[0]), pts(&|r| Some(r.certified.value().map_or(0.0, |c| c.0)))));
+        series.push((format!("{name}: {}", kinds[1]), pts(&|r| r.ceiling.clone().ok().flatten())));
+        series.push((format!("{name}: {}", kinds[2]), pts(&|r| r.paper)));
     }
     Figure {
         file: "theorem2-corrected-delta.svg".into(),
@@ -307,7 +320,7 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
         x_label: "mean delay τ̄ [s]".into(),
         y_label: "δ [s]".into(),
         log_y: false,
-        kind: FigureKind::Lines,
+        kind: FigureKind::GroupedLines { kinds },
         series,
     }
 }
@@ -315,8 +328,12 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
 pub(super) fn add_lemma2_counterexample(c: &mut ClaimReport, r: &Result<Lemma2Replay>) {
     match r {
         Ok(replay) => {
-            c.numbers.insert("lemma2_counterexample_min_assumption_ratio".into(), replay.min_assumption_ratio);
-            c.numbers.insert("lemma2_counterexample_rho_ratio_where_assumption_holds".into(), replay.rho_ratio);
+            c.show_real("Lemma-2 counterexample: smallest ½(|v^τ_i| + |v|)/H", replay.min_assumption_ratio, "");
+            c.show_real(
+                "Lemma-2 counterexample: largest ‖ρ_i‖/‖v^τ_i − v‖ where Assumption 1′ held",
+                replay.rho_ratio,
+                "",
+            );
             c.notes.push(format!(
                 "The committed Lemma-2 counterexample (where ‖ρ_i‖/‖ξ_i‖ of (20) reaches 3.0, H = {}): Lemma 2′'s ratio ‖ρ_i‖/‖v^τ_i − v‖ is at most {} at the steps where Assumption 1′ holds; the smallest ½(|v^τ_i| + |v|)/H along the run is {}{}.",
                 sig(replay.h, 6),
