@@ -159,10 +159,10 @@ pub fn part_of(id: &str) -> Part {
 }
 
 /// The report's parts with their claims, in the report's order.
-pub fn parts(claims: &[ClaimReport]) -> Vec<crate::report::Part<'_>> {
+pub fn parts(claims: &[ClaimReport]) -> Vec<crate::render::report::Part<'_>> {
     Part::ALL
         .iter()
-        .map(|&part| crate::report::Part {
+        .map(|&part| crate::render::report::Part {
             heading: part.heading(),
             intro: part.intro(),
             claims: claims.iter().filter(|c| part_of(&c.id) == part).collect(),

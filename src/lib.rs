@@ -1,9 +1,9 @@
-//! The command-line program of the toolkit and what it renders: figures, output files, the report.
+//! The command-line program of the toolkit and what it renders: `cli` parses and dispatches,
+//! `commands` runs each command, `error` is what they return, `render` writes figures, runs and
+//! the report, `claims` lists the report's checkers, `output` writes files atomically.
 pub mod claims;
 pub mod cli;
-pub mod design_cmd;
-pub mod figures;
-pub mod fuzz_cmd;
+pub mod commands;
+pub mod error;
 pub mod output;
-pub mod report;
-pub mod simulate;
+pub mod render;

@@ -186,3 +186,24 @@ fn a_wrong_command_a_missing_target_and_an_empty_filter_are_caught() {
     assert!(std::panic::catch_unwind(|| check_test("pfc-verify", "suite", "no_such_test")).is_err());
     check_test("pfc-verify", "suite", "lemma1::");
 }
+
+/// The program's layers: `cli` parses and dispatches to `commands`, which use `error`,
+/// `render` and `output`; no command and no renderer uses the parser, no renderer a command.
+#[test]
+fn the_commands_and_the_renderers_never_import_the_argument_parser() {
+    let mut violations = Vec::new();
+    for (folder, banned) in [("commands", &["crate::cli"][..]), ("render", &["crate::cli", "crate::commands"][..])] {
+        for entry in std::fs::read_dir(root().join("src").join(folder)).unwrap() {
+            let path = entry.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let code = text.split("#[cfg(test)]").next().unwrap_or("");
+            for b in banned.iter().filter(|b| code.lines().any(|l| !l.trim_start().starts_with("//") && l.contains(*b)))
+            {
+                violations.push(format!("{} uses {b}", path.display()));
+            }
+        }
+    }
+    let error = std::fs::read_to_string(root().join("src/error.rs")).unwrap();
+    assert!(!error.contains("crate::cli"), "error.rs sits below the parser");
+    assert!(violations.is_empty(), "{violations:?}");
+}

@@ -2,8 +2,8 @@
 //! data (never over it), and trajectory plots that show the achieved formation.
 
 use crate::common::svg;
-use pfc::figures::{line_chart, log_ticks, text_width, tick_label, title_layout, trajectories, Chart, Series};
-use pfc::report::render_figure;
+use pfc::render::figures::{line_chart, log_ticks, text_width, tick_label, title_layout, trajectories, Chart, Series};
+use pfc::render::report::render_figure;
 use pfc_verify::{Figure, FigureKind};
 
 /// Example 1's cost plot: J/J0 falling from 1 to about 1e-5 over 600 s, two curves.
@@ -171,7 +171,10 @@ fn a_paths_figure_joins_the_final_positions_into_a_closed_polygon() {
         assert!((corner.0 - end.0).abs() <= 1.0 && (corner.1 - end.1).abs() <= 1.0, "{corner:?} vs {end:?}");
     }
     let texts = svg::texts(&rendered);
-    assert!(texts.contains(&pfc::figures::TARGET_EDGES_LABEL.to_string()), "the legend says what the polygon is");
+    assert!(
+        texts.contains(&pfc::render::figures::TARGET_EDGES_LABEL.to_string()),
+        "the legend says what the polygon is"
+    );
     assert!(texts.contains(&"start".to_string()) && texts.contains(&"end".to_string()));
     let (x0, ..) = svg::frames(&rendered)[0];
     assert!(ends.iter().all(|e| e.0 < x0), "the legend sits right of the plot");

@@ -126,9 +126,9 @@ fn a_start_whose_cost_would_overflow_is_refused_not_reported_as_diverged() {
     assert_eq!(v["summary"]["diverged"], false, "{}", v["summary"]);
     assert!(out.join("trajectories.svg").is_file());
     // a figure of data no axis can show is an error, not a panic or an endless tick loop
-    let chart = pfc::figures::Chart { title: "t", x_label: "x", y_label: "y", log_y: false };
-    let wide = pfc::figures::Series { label: "s".into(), points: vec![(0.0, -1.7e308), (1.0, 1.7e308)] };
-    assert!(pfc::figures::line_chart(&chart, &[wide]).is_err());
+    let chart = pfc::render::figures::Chart { title: "t", x_label: "x", y_label: "y", log_y: false };
+    let wide = pfc::render::figures::Series { label: "s".into(), points: vec![(0.0, -1.7e308), (1.0, 1.7e308)] };
+    assert!(pfc::render::figures::line_chart(&chart, &[wide]).is_err());
 }
 
 #[test]

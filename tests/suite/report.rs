@@ -2,7 +2,7 @@
 //! and two independent runs of every checker render byte for byte the same report.
 
 use pfc::claims::{claim_ids, paper_vs_toolkit, parts, preamble, run_all};
-use pfc::report::{github_anchor, render, render_only, section_file, summary_rows, Part};
+use pfc::render::report::{github_anchor, render, render_only, section_file, summary_rows, Part};
 use pfc_verify::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 
 #[test]

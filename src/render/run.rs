@@ -1,11 +1,10 @@
-//! `simulate`: one closed-loop run from a scenario file, with its time series, summary and
-//! figures (the paper's Figs 4–10 for one run).
+//! The files of one simulated run: its time series as CSV and its figures (the paper's
+//! Figs 4–10 for one run).
 
-use crate::figures::{line_chart, trajectories, Chart, Series};
-use crate::output::FileSet;
+use crate::render::figures::{line_chart, trajectories, Chart, Series};
 use pfc_models::metrics::best_alpha;
 use pfc_models::scenario::Scenario;
-use pfc_models::summary::{run_scenario, RunSummary, Samples};
+use pfc_models::summary::Samples;
 use pfc_models::Trajectory;
 use std::fmt::Write;
 
@@ -39,7 +38,7 @@ fn per_agent(s: &Samples, value: impl Fn(&pfc_models::summary::AgentSample) -> f
 }
 
 /// The four figures of one run: trajectories, J/J0 (log), ‖v_i‖, α_i. Errors: data no axis
-/// can show ([`crate::figures::line_chart`]).
+/// can show ([`crate::render::figures::line_chart`]).
 pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Result<Vec<(String, String)>, String> {
     let title = |what: &str| format!("{what} — {}", sc.name);
     let paths: Vec<Vec<(f64, f64)>> =
@@ -93,19 +92,4 @@ pub fn figures(sc: &Scenario, tr: &Trajectory, s: &Samples) -> Result<Vec<(Strin
             )?,
         ),
     ])
-}
-
-/// The command that the output folder's manifest names.
-pub const COMMAND: &str = "pfc simulate";
-
-/// Runs a scenario; returns its summary and the files it produces.
-pub fn run(sc: &Scenario) -> Result<(RunSummary, FileSet), crate::cli::CliError> {
-    let (tr, s, summary) = run_scenario(sc)?;
-    let mut files = FileSet::new();
-    files.add("timeseries.csv", csv(&s));
-    files.add("summary.json", serde_json::to_string_pretty(&summary).expect("summary serialises") + "\n");
-    for (name, svg) in figures(sc, &tr, &s).map_err(crate::cli::CliError::Usage)? {
-        files.add(name, svg);
-    }
-    Ok((summary, files))
 }

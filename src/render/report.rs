@@ -1,8 +1,10 @@
 //! REPORT.md and its figures: a rendering of the checkers' [`ClaimReport`]s, nothing typed
 //! by hand. The text is byte-deterministic (no times, no machine facts).
 
-use crate::figures::{grouped_line_chart, line_chart, trajectories_outlined, Chart, Series, TARGET_EDGES_LABEL};
 use crate::output::FileSet;
+use crate::render::figures::{
+    grouped_line_chart, line_chart, trajectories_outlined, Chart, Series, TARGET_EDGES_LABEL,
+};
 use pfc_verify::{ClaimReport, Command, Figure, FigureKind, Table, Verdict};
 use std::fmt::Write;
 

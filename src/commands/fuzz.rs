@@ -1,8 +1,8 @@
 //! `fuzz`: property-based search for delay patterns that break a claim, with a progress bar,
 //! shrinking, replayable counterexamples, and an adversarial search to compare with.
 
-use crate::cli::CliError;
-use crate::design_cmd::FormationArgs;
+use crate::commands::design::FormationArgs;
+use crate::error::CliError;
 use crate::output::FileSet;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -191,7 +191,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let note = format!("the output folder {} was written in full", dir.display());
     let per_minute = outcome.simulations as f64 / elapsed * 60.0;
     if a.json {
-        crate::cli::emit_json_noting(
+        crate::error::emit_json_noting(
             &serde_json::json!({
                 "outcome": outcome, "certified": cert, "time_s": elapsed, "simulations_per_minute": per_minute,
                 "compare": compare, "files": written,
@@ -207,8 +207,8 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             a.property,
             cert.formation.n(),
             gain,
-            crate::figures::tick_label(a.beta),
-            crate::figures::tick_label(cert.delta),
+            crate::render::figures::tick_label(a.beta),
+            crate::render::figures::tick_label(cert.delta),
             a.widen,
             a.gamma
         )
@@ -259,7 +259,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         for f in &written {
             writeln!(o, "  wrote {} (replay: pfc simulate --scenario …)", f.display()).ok();
         }
-        crate::cli::emit_noting(&o, &note)?;
+        crate::error::emit_noting(&o, &note)?;
     }
     if let Some(why) = outcome.aborted() {
         return Err(CliError::Failed(format!(

@@ -1,7 +1,7 @@
 //! `max-delay`, `synthesize`, `max-rate` and `certify`: the LMI of Theorem 2′ (default) or of the
 //! paper's Theorem 2 from the command line.
 
-use crate::cli::{emit, emit_json, emit_json_noting, emit_noting, CliError};
+use crate::error::{emit, emit_json, emit_json_noting, emit_noting, CliError};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::{
@@ -205,7 +205,7 @@ fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
 /// A number as a reader writes it: plain for 0.01 ≤ |x| < 10⁴, scientific otherwise
 /// (`1e-12`, not `0.000000000001`; `1.35385e8`, not `135385469.1341`).
 fn num(x: f64) -> String {
-    crate::figures::tick_label(x)
+    crate::render::figures::tick_label(x)
 }
 
 /// The human summary of `max-delay` / `synthesize`: the δ bracket, whose upper end is called

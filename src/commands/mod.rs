@@ -1,0 +1,7 @@
+//! One module per command: each parses nothing (the arguments arrive typed from
+//! [`crate::cli`]), runs, and prints through [`crate::error`].
+
+pub mod design;
+pub mod fuzz;
+pub mod report;
+pub mod simulate;
