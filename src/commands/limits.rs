@@ -2,8 +2,8 @@
 //! the end proven unreachable by an enclosed root of the linearised loop (docs/limits.md) —
 //! with a replayable run of the refuting delay pattern.
 
-use crate::cli::{emit, emit_json, CliError};
-use crate::design_cmd::{num, FormationArgs};
+use crate::commands::design::{num, FormationArgs};
+use crate::error::{emit, emit_json, CliError};
 use clap::Args;
 use pfc_analysis::bracket::{
     delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket,
@@ -125,7 +125,7 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
     let formation = args.formation.formation(&fits)?;
     let options = SearchOptions::default();
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out/limits"));
-    let bar = crate::design_cmd::progress_bar(args.json);
+    let bar = crate::commands::design::progress_bar(args.json);
     let mut show = |p: Progress| {
         bar.set_message(format!("Theorem 2′: solve {}", p.solves));
         bar.tick();
