@@ -11,6 +11,9 @@ pub enum VerifyError {
     /// The analysis crate refused the problem or the solver failed.
     #[error(transparent)]
     Analysis(#[from] pfc_analysis::AnalysisError),
+    /// The linearised loop refused its input ([`pfc_analysis::linear`]).
+    #[error(transparent)]
+    Linear(#[from] pfc_analysis::linear::LinearError),
     /// The models crate refused the system or the simulation failed.
     #[error(transparent)]
     Model(#[from] pfc_models::ModelError),

@@ -28,12 +28,23 @@ pub struct DeltaSearch {
     pub relative_tolerance: f64,
     /// The per-δ search.
     pub budget: SearchBudget,
+    /// Whether per-pair patterns (the rigid leak) are searched; without them the upper end is
+    /// the proven equal-constant-delay bound.
+    pub per_pair: bool,
 }
 
 impl DeltaSearch {
     /// δ from 0.01 s up to 1000 s, to 0.5 %.
-    pub const DEFAULT: Self =
-        Self { floor: 0.01, cap: 1000.0, relative_tolerance: 5e-3, budget: SearchBudget { tau_grid: 17, sweeps: 0 } };
+    pub const DEFAULT: Self = Self {
+        floor: 0.01,
+        cap: 1000.0,
+        relative_tolerance: 5e-3,
+        budget: SearchBudget { tau_grid: 17, sweeps: 0 },
+        per_pair: true,
+    };
+
+    /// Equal constant delays only: the proven equal-constant-delay bound on δ.
+    pub const EQUAL_DELAYS: Self = Self { per_pair: false, ..Self::DEFAULT };
 }
 
 /// The proven upper end in δ at one gain, rate and placement.
@@ -78,13 +89,13 @@ fn refuting_at(
     gain: f64,
     beta: f64,
     bounds: DelayBounds,
-    budget: SearchBudget,
+    search: DeltaSearch,
 ) -> Option<Obstruction> {
     let sigma = beta.max(1e-6);
-    if let Some(o) = equal_delay_obstruction(formation, gain, bounds, sigma, budget).filter(|o| o.refutes(beta)) {
+    if let Some(o) = equal_delay_obstruction(formation, gain, bounds, sigma, search.budget).filter(|o| o.refutes(beta)) {
         return Some(o);
     }
-    leak_obstruction(formation, gain, bounds, sigma).filter(|o| o.refutes(beta))
+    search.per_pair.then(|| leak_obstruction(formation, gain, bounds, sigma)).flatten().filter(|o| o.refutes(beta))
 }
 
 /// The smallest δ (on the bisection's grid) at which a constant pattern is an obstruction for
@@ -107,7 +118,7 @@ pub fn delay_upper_end(
             why: format!("floor {} s above the cap {cap} s", search.floor),
         });
     }
-    let at = |delta: f64| bounds_at(frame, delta).and_then(|b| refuting_at(formation, gain, beta, b, search.budget));
+    let at = |delta: f64| bounds_at(frame, delta).and_then(|b| refuting_at(formation, gain, beta, b, search));
     let (mut clear, mut refuted) = (None::<f64>, None::<(f64, Obstruction)>);
     let mut delta = search.floor;
     while refuted.is_none() {

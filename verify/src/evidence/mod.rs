@@ -6,6 +6,8 @@ pub mod adversary;
 pub mod decay;
 pub mod envelope;
 pub mod fuzz;
+pub mod obstruction;
+pub mod placement;
 pub mod replay;
 pub mod roots;
 pub mod scenarios;
