@@ -4,10 +4,10 @@
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_verify::claims::designs::EXAMPLE2_LABEL;
 use pfc_verify::claims::{
-    algorithms, assumption1, corollary1, cperp, designs, figures, fuzz, gamma0, lemma1, lemma2, section6, theorem2,
-    theorem2_corrected,
+    algorithms, assumption1, corollary1, cperp, designs, figures, fuzz, gamma0, lemma1, lemma2, limits, section6,
+    theorem2, theorem2_corrected,
 };
-use pfc_verify::findings::{Computed, CorrectedFindings, Findings, SearchCost};
+use pfc_verify::findings::{Computed, CorrectedFindings, Findings, LimitsFindings, SearchCost};
 use pfc_verify::verdict::sig;
 use pfc_verify::{paper, ClaimReport, Profile};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -60,7 +60,7 @@ struct Checker {
 
 /// Every checker, in the report's order: the paper's claims in the paper's order, then the
 /// toolkit's.
-const CHECKERS: [Checker; 13] = [
+const CHECKERS: [Checker; 14] = [
     Checker {
         name: "Assumption 1",
         claims: &["assumption1"],
@@ -133,6 +133,13 @@ const CHECKERS: [Checker; 13] = [
         part: Part::Toolkit,
         check: |p| vec![theorem2_corrected::check(p)],
         cost: 230,
+    },
+    Checker {
+        name: "limits and Theorem L",
+        claims: &["limits", "theorem-l"],
+        part: Part::Toolkit,
+        check: limits::check,
+        cost: 60,
     },
 ];
 
@@ -275,6 +282,39 @@ impl<'a> Found<'a> {
     fn corrected(&self) -> Option<&'a CorrectedFindings> {
         self.first(|c| c.findings.corrected())
     }
+
+    fn limits(&self) -> Option<&'a LimitsFindings> {
+        self.first(|c| c.findings.limits())
+    }
+}
+
+/// The "reachable at all" cell of a design row at β: the proof over all gains on Example 1's
+/// interval (it holds for every N).
+fn reachable_rate(limits: Option<&LimitsFindings>, beta: f64) -> String {
+    let (lo, hi) = paper::EXAMPLE1_DELAYS;
+    match limits.map(|l| l.over_gains) {
+        None => "not computed (quick profile)".into(),
+        Some(None) => "no proof over all gains closed".into(),
+        Some(Some(b)) if beta >= b => {
+            format!("no: no K reaches β ≥ {} on {lo}–{hi} s (proof over all gains)", sig(b, 4))
+        }
+        Some(Some(b)) => format!("not excluded: the proof over all gains bounds β by {} on {lo}–{hi} s", sig(b, 4)),
+    }
+}
+
+/// The "reachable at all" cell of an interval row: the proven upper end of δ at τ̄.
+fn reachable_delta(limits: Option<&LimitsFindings>, n: usize, gain: f64, tau_mean: f64) -> String {
+    match limits.and_then(|l| l.case(n, gain, Some(tau_mean))) {
+        None => "not computed (quick profile)".into(),
+        Some(c) if c.rigid_slower_than_beta => format!(
+            "no δ > 0 at τ̄ = {tau_mean} s, K = {}: the rigid rotation decays slower than β (proven)",
+            sig(gain, 2)
+        ),
+        Some(c) => match c.upper {
+            Some(u) => format!("δ < {} s at τ̄ = {tau_mean} s, K = {} (proven)", sig(u, 4), sig(gain, 2)),
+            None => "no upper end found".into(),
+        },
+    }
 }
 
 /// A count, or "not computed" when absent.
@@ -302,10 +342,11 @@ fn sound(v: Option<Computed<f64>>, unit: &str, search: &str) -> String {
 pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
     let found = Found(claims);
     let corrected = found.corrected();
+    let limits = found.limits();
     let mut rows = minimum_gain_rows(&found);
-    rows.extend(design_rows(&found, corrected));
+    rows.extend(design_rows(&found, corrected, limits));
     rows.extend(algorithm_rows(&found));
-    rows.extend(interval_rows(&found, corrected));
+    rows.extend(interval_rows(&found, corrected, limits));
     rows.push(gamma0_row(&found));
     pfc_verify::Table {
         caption: "Every number the paper states, beside this toolkit's".into(),
@@ -314,6 +355,7 @@ pub fn paper_vs_toolkit(claims: &[ClaimReport]) -> pfc_verify::Table {
             "paper".into(),
             "this toolkit".into(),
             "Theorem 2′ (sound)".into(),
+            "reachable at all (proven upper end)".into(),
             "how / why they differ".into(),
         ],
         rows,
@@ -330,6 +372,7 @@ fn minimum_gain_rows(found: &Found) -> Vec<Vec<String>> {
                 paper::printed(c.minimum_gain),
                 format!("β/N = {}", sig(paper::EXAMPLE1_BETA / c.n as f64, 4)),
                 "β/N (Ω′ has the same leading block)".into(),
+                "—".into(),
                 format!(
                     "Ω's leading block 2µ(β − NK) forbids K ≤ β/N; the Corollary 1 check of infeasibility below and \
                      feasibility above (circles N = 4, 6, 8 and the 12-agent shape): {corollary1}"
@@ -339,7 +382,7 @@ fn minimum_gain_rows(found: &Found) -> Vec<Vec<String>> {
         .collect()
 }
 
-fn design_rows(found: &Found, corrected: Option<&CorrectedFindings>) -> Vec<Vec<String>> {
+fn design_rows(found: &Found, corrected: Option<&CorrectedFindings>, limits: Option<&LimitsFindings>) -> Vec<Vec<String>> {
     let sound_at_mean = |n: usize| {
         let k = sound(corrected.and_then(|f| f.design(n, paper::EXAMPLE1_BETA)), " 1/s", "synthesis");
         format!("{k} at τ̄ = {} s", paper::EXAMPLE1_MEAN_DELAY)
@@ -360,6 +403,7 @@ fn design_rows(found: &Found, corrected: Option<&CorrectedFindings>) -> Vec<Vec<
                 paper::printed(paper_k),
                 shown(found.designed_gain(n, beta), 4),
                 sound_cell,
+                if beta == paper::EXAMPLE1_BETA { reachable_rate(limits, beta) } else { "—".into() },
                 "fast synthesis, H = Σ‖c_ji‖²".into(),
             ]
         })
@@ -375,12 +419,14 @@ fn algorithm_rows(found: &Found) -> Vec<Vec<String>> {
             range(paper::LMI_SOLVES),
             count(cost.map(|c| c.lmi_solves)),
             "—".into(),
+            "—".into(),
             "printed algorithms, N = 4, β = 0.01; Algorithm 1 walks in 1-s steps".into(),
         ],
         vec![
             "iterations of Algorithm 2".into(),
             range(paper::ALGORITHM2_ITERATIONS),
             count(cost.map(|c| c.iterations)),
+            "—".into(),
             "—".into(),
             "printed Algorithm 2, N = 4".into(),
         ],
@@ -395,7 +441,7 @@ fn corrected_case_gain(n: usize) -> f64 {
         .map_or(f64::NAN, |c| c.gain)
 }
 
-fn interval_rows(found: &Found, corrected: Option<&CorrectedFindings>) -> Vec<Vec<String>> {
+fn interval_rows(found: &Found, corrected: Option<&CorrectedFindings>, limits: Option<&LimitsFindings>) -> Vec<Vec<String>> {
     let (lo, hi) = paper::EXAMPLE1_DELAYS;
     let mean = paper::EXAMPLE1_MEAN_DELAY;
     paper::EXAMPLE1
@@ -417,6 +463,7 @@ fn interval_rows(found: &Found, corrected: Option<&CorrectedFindings>) -> Vec<Ve
                     sound(delta_prime, " s", "δ′ search"),
                     beta
                 ),
+                reachable_delta(limits, c.n, corrected_case_gain(c.n), mean),
                 match delta_max {
                     Some(d) if d < hi - lo => {
                         "the paper's own simulation lies outside the interval its theorem certifies".into()
@@ -436,6 +483,7 @@ fn gamma0_row(found: &Found) -> Vec<String> {
         format!("γ = 0 unstable for delays above {stated} s (any K > β/N)"),
         format!("{stated} s"),
         format!("π/(2β) = {} s", shown(gamma0.map(|g| g.0), 5)),
+        "—".into(),
         "—".into(),
         match gamma0.map(|g| g.1) {
             Some("refuted") => {
@@ -481,7 +529,7 @@ mod tests {
         let t = paper_vs_toolkit(&[claim("theorem2", theorem2), claim("designs", designs)]);
         let n4 = row(&t, "simulated δ of Example 1, N = 4");
         assert_eq!(n4[2], "δ_max = 4.300e1 s");
-        assert!(n4[4].contains("outside the interval"), "{}", n4[4]);
+        assert!(n4[5].contains("outside the interval"), "{}", n4[5]);
         assert!(row(&t, "simulated δ of Example 1, N = 6")[2].contains("not computed"));
         assert_eq!(row(&t, "designed K, circle N = 6")[2], "3.200e-3");
         assert!(row(&t, "designed K, circle N = 4")[2].contains("not computed"));

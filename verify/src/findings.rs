@@ -44,6 +44,8 @@ pub enum Findings {
     },
     /// Theorem 2′: what the sound theorem certifies.
     Theorem2Corrected(CorrectedFindings),
+    /// What (6) can reach at all: proven upper ends, and Theorem L beside them.
+    Limits(LimitsFindings),
 }
 
 impl Findings {
@@ -61,6 +63,14 @@ impl Findings {
     pub fn designed_gain(&self, n: usize, beta: f64) -> Option<f64> {
         match self {
             Findings::Designs(designs) => designs.iter().find(|d| d.n == n && same(d.beta, beta)).map(|d| d.k),
+            _ => None,
+        }
+    }
+
+    /// The limits findings, if this is that checker's.
+    pub fn limits(&self) -> Option<&LimitsFindings> {
+        match self {
+            Findings::Limits(l) => Some(l),
             _ => None,
         }
     }
@@ -228,4 +238,55 @@ pub struct CertifiedRate {
     pub delays: (f64, f64),
     /// The largest certified β (1/s).
     pub beta_max: Computed<f64>,
+}
+
+/// What (6) can reach at all (docs/limits.md), and what Theorem L certifies beside it.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct LimitsFindings {
+    /// The δ brackets' upper ends per case and placement (β = 0.01).
+    pub cases: Vec<CaseLimit>,
+    /// No gain K > 0 reaches any β at or above this on Example 1's 120–180 s (proven), if a
+    /// proof over all gains closed.
+    pub over_gains: Option<f64>,
+    /// β against K on 120–180 s.
+    pub rates: Vec<RateLimit>,
+}
+
+impl LimitsFindings {
+    /// The case of `n` agents at gain `k` and placement `tau_mean` (`None`: from τ_lo = 0).
+    pub fn case(&self, n: usize, k: f64, tau_mean: Option<f64>) -> Option<&CaseLimit> {
+        self.cases.iter().find(|c| c.n == n && same(c.gain, k) && c.tau_mean == tau_mean)
+    }
+}
+
+/// The proven upper ends in δ of one case and placement, and Theorem L's δ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CaseLimit {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The delays' centre τ̄ (s); `None` for intervals starting at τ_lo = 0.
+    pub tau_mean: Option<f64>,
+    /// δ proven unreachable (per-pair constant delays), if an obstruction was found (s).
+    pub upper: Option<f64>,
+    /// δ proven unreachable with equal constant delays only (s).
+    pub equal_delays: Option<f64>,
+    /// The rigid rotation decays slower than β: every δ > 0 is refuted.
+    pub rigid_slower_than_beta: bool,
+    /// Theorem L's certified δ (s); `None` when not computed.
+    pub linearised: Option<Computed<f64>>,
+}
+
+/// β against K on Example 1's interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RateLimit {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// Every β above this is proven unreachable at K (1/s).
+    pub upper: Option<f64>,
+    /// Theorem L's largest certified β (1/s).
+    pub linearised: Option<f64>,
 }

@@ -176,6 +176,12 @@ fn scaling_matrix(blocks: &[[f64; 3]]) -> Option<BallMatrix> {
 /// t, since `G₀ + UCU* = (L₀ + σ₂ufᵀ)*D(L₀ + σ₂ufᵀ) ⪰ 0`), `A₀ = θ²D − t̄G₀ ≻ 0` proven
 /// once per level t̄, `U = [f, h]` and `Z = UᵀA₀⁻¹U`, the condition `A₀ − t̄UCU* ≻ 0` is the
 /// 2 × 2 condition `Z⁻¹/t̄ − C(σ₂) ≻ 0`, `C = [[|σ₂|²κ, conj σ₂], [σ₂, 0]]`.
+/// Levels t̄ per halving of `|σ₁|²` (finer: less lost to rounding t up, more Z inversions).
+const LEVELS_PER_OCTAVE: i32 = 64;
+
+/// `t̄_k`'s headroom over `g²·2^{−k/64}`.
+const LEVEL_HEADROOM: f64 = 1.0 + 1e-9;
+
 struct QuadraticForm {
     theta2_d: BallMatrix,
     g0: BallMatrix,
@@ -223,10 +229,17 @@ impl QuadraticForm {
         }
     }
 
-    /// The level index of `|σ₁|²`'s upper bound: `t̄_k = g²·2^{−k/8} ≥ g²|σ₁|²`.
-    fn level(s1: CBall) -> i64 {
+    /// The level index of `|σ₁|²`'s upper bound `u`: the largest k with `t̄_k ≥ g²u`, where
+    /// `t̄_k = g²(1 + 10⁻⁹)·2^{−k/64}`. The factor `1 + 10⁻⁹` keeps `|σ₁| = 1` (which it is at
+    /// ω = 0 and ω → ∞ when a = 2β) on level 0 despite the disc's rounding.
+    fn level(&self, s1: CBall) -> i64 {
         let s1_sq = upper_bound(s1.abs_upper().powi(2), 2);
-        (-8.0 * s1_sq.log2()).floor() as i64
+        let mut k = (-(LEVELS_PER_OCTAVE as f64) * (s1_sq / LEVEL_HEADROOM).log2()).floor() as i64;
+        let needed = upper_bound(self.g2_upper * s1_sq, 1);
+        while self.t_bar(k) < needed {
+            k -= 1;
+        }
+        k
     }
 
     /// `Z⁻¹` at level k, enclosed (computed once per level): `None` if `A₀ ≻ 0` is not proven
@@ -241,7 +254,7 @@ impl QuadraticForm {
     }
 
     fn t_bar(&self, k: i64) -> f64 {
-        upper_bound(self.g2_upper * 2f64.powf(-(k as f64) / 8.0), 2)
+        upper_bound(self.g2_upper * LEVEL_HEADROOM * 2f64.powf(-(k as f64) / LEVELS_PER_OCTAVE as f64), 3)
     }
 
     fn compute_inverse_z(&self, t_bar: f64) -> Option<[[Ball; 2]; 2]> {
@@ -302,8 +315,11 @@ impl QuadraticForm {
 
     /// Whether H ≻ 0 is proven for every σ₁, σ₂ in the given discs.
     fn definite(&self, s1: CBall, s2: CBall) -> bool {
-        let k = Self::level(s1);
-        let Some(y) = self.inverse_z(k) else { return false };
+        let k = self.level(s1);
+        let Some(y) = self.inverse_z(k) else {
+            let t = upper_bound(self.g2_upper * upper_bound(s1.abs_upper().powi(2), 2), 1);
+            return self.definite_directly(t, s2);
+        };
         let t = self.t_bar(k);
         let real = |b: Ball| CBall::disc(Complex::new(b.mid, 0.0), b.rad);
         let y = [[real(y[0][0]), real(y[0][1])], [real(y[1][0]), real(y[1][1])]];
@@ -315,6 +331,30 @@ impl QuadraticForm {
         let off = y[0][1] * inv_t - s2.conj();
         let det = p * q - off * off.conj();
         p.re_lower() > 0.0 && q.re_lower() > 0.0 && det.re_lower() > 0.0
+    }
+}
+
+impl QuadraticForm {
+    /// Whether `H = θ²D − t(G₀ + σ₂hfᵀ + conj(σ₂)fhᵀ + |σ₂|²κffᵀ) ≻ 0` for every σ₂ in the disc,
+    /// proven on H's real form `[[Re H, −Im H], [Im H, Re H]]` by the rigorous Cholesky test:
+    /// the fallback where `A₀ = θ²D − tG₀` is not proven positive definite (the rank-one term
+    /// cancels much of L₀, as at ω = 0 when a = 2β), at the cost of one 2p × 2p test.
+    fn definite_directly(&self, t: f64, s2: CBall) -> bool {
+        let x = Ball { mid: s2.mid.re, rad: s2.rad };
+        let y = Ball { mid: s2.mid.im, rad: s2.rad };
+        let (lo, hi) = ((s2.mid.norm() - s2.rad).max(0.0), upper_bound(s2.mid.norm() + s2.rad, 1));
+        let modulus_sq = Ball { mid: 0.5 * (lo * lo + hi * hi), rad: upper_bound(0.5 * (hi * hi - lo * lo), 2) };
+        let f = BallMatrix::column(&self.u[0]);
+        let h = BallMatrix::column(&self.u[1]);
+        let hf = h.mul(&f.transpose());
+        let fh = hf.transpose();
+        let coupling = self.g0.add(&hf.add(&fh).scale(x)).add(&f.mul(&f.transpose()).scale(self.kappa * modulus_sq));
+        let t = Ball { mid: t, rad: 0.0 };
+        let re = self.theta2_d.sub(&coupling.scale(t));
+        let im = hf.sub(&fh).scale(y).scale(-t);
+        let real_form =
+            BallMatrix::vstack(&[BallMatrix::hstack(&[re.clone(), im.neg()]), BallMatrix::hstack(&[im, re])]);
+        check_negative_definite(&real_form.symmetrize().neg(), false).rigorous
     }
 }
 
@@ -603,8 +643,9 @@ impl LinearisedDelay {
     }
 }
 
-/// δ by doubling from `floor` and bisection to `relative_tolerance` (a certificate at δ is
-/// not proven to give one below it: the result is the largest δ certified on the way).
+/// δ by doubling from `floor` up to the cap (2τ̄, or 10⁴ s from τ_lo) and bisection to
+/// `relative_tolerance` above the largest δ certified (a certificate at δ is not proven to give
+/// one below it: the result is the largest δ certified on the way).
 pub fn max_delay(
     formation: &Formation,
     gain: f64,
@@ -624,13 +665,19 @@ pub fn max_delay(
         crate::placement::DelayFrame::TauMean(mean) => 2.0 * mean,
         crate::placement::DelayFrame::TauLo(_) => 1e4,
     };
+    // every doubling up to the cap (the condition is not monotone in δ), then bisection
+    // between the largest δ certified and the next δ tried above it
     let mut best: Option<(f64, LinearisedCertificate)> = None;
     let mut fail: Option<f64> = None;
     let mut delta = floor.min(cap);
-    while fail.is_none() {
+    loop {
         match at(delta) {
-            Some(c) => best = Some((delta, c)),
-            None => fail = Some(delta),
+            Some(c) => {
+                best = Some((delta, c));
+                fail = None;
+            }
+            None if fail.is_none() => fail = Some(delta),
+            None => {}
         }
         if delta >= cap {
             break;
@@ -653,8 +700,9 @@ pub fn max_delay(
     LinearisedDelay { certificate: best.map(|b| b.1), not_certified: fail, attempts }
 }
 
-/// The largest β Theorem L certifies at one gain on one interval, by bisection on (0, NK)
-/// (the condition is not proven monotone in β: the result is the largest β certified).
+/// The largest β Theorem L certifies at one gain on one interval: a scan of (0, NK) in
+/// sixteenths (and 10⁻³NK), then bisection above the largest β certified (the condition is not
+/// proven monotone in β: the result is the largest β certified).
 pub fn max_rate(
     formation: &Formation,
     gain: f64,
@@ -668,16 +716,17 @@ pub fn max_rate(
         attempts += 1;
         certify(formation, gain, beta, bounds, options)
     };
-    let (mut lo, mut hi) = (0.0, a);
+    // a scan of β = a·j/16 (the condition is not monotone in β), then bisection between the
+    // largest β certified and the next β of the scan
     let mut best = None;
-    // a first certificate at a small β, then bisection
-    let start = 1e-3 * a;
-    match at(start) {
-        Some(c) => {
-            lo = start;
+    let (mut lo, mut hi) = (0.0, 1e-3 * a);
+    for j in std::iter::once(0.016).chain((1..16).map(f64::from)) {
+        let beta = a * j / 16.0;
+        if let Some(c) = at(beta) {
+            lo = beta;
+            hi = a * (j.floor() + 1.0) / 16.0;
             best = Some(c);
         }
-        None => hi = start,
     }
     while best.is_some() && hi - lo > relative_tolerance * a {
         let mid = 0.5 * (lo + hi);

@@ -13,6 +13,7 @@ pub mod fuzz;
 pub mod gamma0;
 pub mod lemma1;
 pub mod lemma2;
+pub mod limits;
 pub mod section6;
 pub mod theorem2;
 pub mod theorem2_corrected;

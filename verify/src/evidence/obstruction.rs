@@ -6,11 +6,13 @@
 
 use crate::error::VerifyError;
 use crate::verdict::Counterexample;
-use pfc_analysis::linear::obstruction::{Obstruction, ObstructionPattern, RootProof};
+use pfc_analysis::linear::obstruction::{
+    equal_delay_obstruction, leak_obstruction, Obstruction, ObstructionPattern, RootProof, SearchBudget,
+};
 use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
 use pfc_models::metrics::error_norm_sq;
 use pfc_models::scenario::DelaySpec;
-use pfc_models::{simulate_pattern, DelayPattern, Formation, SimOptions};
+use pfc_models::{simulate_pattern, DelayBounds, DelayPattern, Formation, SimOptions};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -106,4 +108,13 @@ pub fn proof_text(p: &RootProof) -> String {
             l.contraction, l.shape_minor, l.excitation
         ),
     }
+}
+
+/// An obstruction that refutes β on `bounds` at gain K (equal constant delays on a grid, then
+/// the rigid leak of per-pair delays), if one is proven: a certificate for that interval would
+/// contradict it.
+pub fn obstruction_within(formation: &Formation, gain: f64, bounds: DelayBounds, beta: f64) -> Option<Obstruction> {
+    equal_delay_obstruction(formation, gain, bounds, beta, SearchBudget::DEFAULT)
+        .filter(|o| o.refutes(beta))
+        .or_else(|| leak_obstruction(formation, gain, bounds, beta).filter(|o| o.refutes(beta)))
 }

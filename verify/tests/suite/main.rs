@@ -5,6 +5,7 @@ mod conventions;
 mod corollary1;
 mod lemma1;
 mod lemma2;
+mod limits;
 mod module_graph;
 mod section6;
 mod theorem2;

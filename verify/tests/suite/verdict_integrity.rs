@@ -326,6 +326,8 @@ fn theorem2_corrected_refutation_survives_a_later_failed_design_coverage_fuzz_an
         paper: None,
         ceiling: Ok(Some(20.0)),
         constant: Some((0.02, 0.0)),
+        upper: Some(69.0),
+        obstruction: None,
         trials: vec![trial(1.0), trial(1.5)],
         failures: vec![],
     };

@@ -6,9 +6,12 @@ use super::trials::trials_at;
 use super::BETA;
 use crate::error::VerifyError;
 use crate::evidence::envelope::EnvelopeTrial;
+use crate::evidence::obstruction::obstruction_within;
 use crate::evidence::roots::{NoRootFound, Quasipolynomial};
 use crate::evidence::trials::Case;
 use crate::findings::Computed;
+use pfc_analysis::linear::obstruction::Obstruction;
+use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch};
 use pfc_analysis::{max_delay, DesignProblem, SearchOptions, Theorem, TheoremChoice};
 use pfc_models::{DelayBounds, Formation};
 
@@ -102,6 +105,12 @@ pub struct CaseResult {
     pub ceiling: Result<Option<f64>, NoRootFound>,
     /// The slowest constant-delay rate on the certified interval and its τ.
     pub constant: Option<(f64, f64)>,
+    /// The proven upper end of δ at the placement (docs/limits.md: per-pair constant delays),
+    /// if an obstruction was found (s).
+    pub upper: Option<f64>,
+    /// An obstruction of the linearised loop (docs/limits.md) inside the certified interval,
+    /// if one is proven: it would contradict the certificate.
+    pub obstruction: Option<Obstruction>,
     /// The trials simulated at δ′_max.
     pub trials: Vec<EnvelopeTrial>,
     /// Failed searches or simulations, with their messages.
@@ -135,6 +144,10 @@ pub(super) fn check_case_with(
         paper: None,
         ceiling: constant_delay_ceiling(a, placement),
         constant: None,
+        upper: delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT)
+            .ok()
+            .and_then(|u| u.delta()),
+        obstruction: None,
         trials: Vec::new(),
         failures: Vec::new(),
     };
@@ -162,6 +175,7 @@ pub(super) fn check_case_with(
             return result;
         }
     };
+    result.obstruction = obstruction_within(&case.formation, case.gain, bounds, BETA);
     let (trials, failures) = trials_at(case, bounds, budget, seed);
     result.trials = trials;
     result.failures.extend(failures);

@@ -29,6 +29,7 @@ pub use trials::{fuzz_cases, trials_at, Fuzzed};
 
 use crate::error::Result;
 use crate::evidence::envelope::EnvelopeTrial;
+use crate::evidence::obstruction::{pattern_text, proof_text};
 use crate::paper;
 use crate::verdict::{ClaimReport, Counterexample, Profile, Tally, Verdict};
 use cases::{check_case_with, paper_delta};
@@ -91,6 +92,15 @@ fn cases_evidence(t: &mut Tally, results: &[CaseResult]) {
                 });
             }
         }
+        if let (Some((delta, lo, hi)), Some(o)) = (r.certified.value(), &r.obstruction) {
+            t.refute(Counterexample {
+                description: format!(
+                    "{} at {}: δ′_max = {delta:.4} s certified on [{lo:.4}, {hi:.4}] s, yet the linearised loop with {} has an enclosed root at {:.4e} {:+.4e}i right of −β (docs/limits.md, Theorem U; {})",
+                    r.case.name, r.placement.label(), pattern_text(&o.pattern), o.root().re, o.root().im, proof_text(&o.proof)
+                ),
+                ..Counterexample::default()
+            });
+        }
         if let Some(tr) = r.trials.iter().find(|t| t.refutes()) {
             t.refute(Counterexample {
                 description: format!(
@@ -115,7 +125,15 @@ fn cases_evidence(t: &mut Tally, results: &[CaseResult]) {
         .find(|r| matches!((r.certified.value(), &r.ceiling), (Some((d, _, _)), Ok(Some(c))) if d > c * 1.005));
     if let Some(r) = above {
         t.doubt(format!(
-            "{} at {}: δ′_max exceeds the constant-delay ceiling on the grid",
+            "{} at {}: δ′_max exceeds the equal-constant-delay bound on the grid",
+            r.case.name,
+            r.placement.label()
+        ));
+    }
+    let unordered = results.iter().find(|r| matches!((r.certified.value(), r.upper), (Some((d, _, _)), Some(u)) if d > u));
+    if let Some(r) = unordered {
+        t.doubt(format!(
+            "{} at {}: δ′_max lies above the proven upper end: the bracket's sides are out of order",
             r.case.name,
             r.placement.label()
         ));

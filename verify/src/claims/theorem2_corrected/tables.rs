@@ -137,7 +137,7 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         trials.len()
     );
     c.method = format!(
-        "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps), from near the formation (1.2 × the shape, turned, ±0.3 m) and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step (slack {ENVELOPE_SLACK}), Assumption 1′ at every step (default H = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the ceiling by bisection to 0.5 %. Budgets of the {} profile.",
+        "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps), from near the formation (1.2 × the shape, turned, ±0.3 m) and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step (slack {ENVELOPE_SLACK}), Assumption 1′ at every step (default H = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the equal-constant-delay bound by bisection to 0.5 % (a ceiling only for equal constant delays); the proven upper end over per-pair constant delays and an obstruction search at every certified interval by docs/limits.md. Budgets of the {} profile.",
         profile.pick(8, 8),
         profile.label()
     );
@@ -211,14 +211,15 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
 
 fn case_table(results: &[CaseResult]) -> Table {
     Table {
-        caption: "Theorem 2′ at β = 0.01: certified interval, constant-delay ceiling, conservatism".into(),
+        caption: "Theorem 2′ at β = 0.01: certified interval, the bounds from above (equal constant delays; per-pair constant delays, proven), the gap".into(),
         header: [
             "case",
             "placement",
             "δ′_max [s]",
             "interval [s]",
-            "ceiling [s]",
-            "δ′/ceiling",
+            "equal-delay bound [s]",
+            "proven unreachable from δ [s]",
+            "δ′/upper",
             "paper's δ_max [s]",
             "slowest constant-delay rate [1/s]",
             "failures",
@@ -237,15 +238,17 @@ fn case_table(results: &[CaseResult]) -> Table {
                     Ok(None) => "none (even δ → 0 fails)".into(),
                     Err(_) => "unknown (root search failed)".into(),
                 };
-                let ratio = match (r.certified.value(), &r.ceiling) {
-                    (Some((d, _, _)), Ok(Some(c))) => sig(d / c, 3),
+                let upper = r.upper.map_or("none found".into(), |u| sig(u, 4));
+                let ratio = match (r.certified.value(), r.upper) {
+                    (Some((d, _, _)), Some(u)) => sig(d / u, 3),
+                    (None, Some(_)) => "0".into(),
                     _ => "-".into(),
                 };
                 let rate =
                     r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 4), sig(tau, 4)));
                 let paper = r.paper.map_or("none".into(), |p| {
                     let above = matches!(r.ceiling, Ok(None)) || matches!(r.ceiling, Ok(Some(c)) if p > c);
-                    format!("{}{}", sig(p, 4), if above { " (above the ceiling)" } else { "" })
+                    format!("{}{}", sig(p, 4), if above { " (above the equal-delay bound)" } else { "" })
                 });
                 vec![
                     r.case.name.to_string(),
@@ -253,6 +256,7 @@ fn case_table(results: &[CaseResult]) -> Table {
                     d,
                     interval,
                     ceiling,
+                    upper,
                     ratio,
                     paper,
                     rate,
@@ -293,7 +297,9 @@ fn trial_table(results: &[CaseResult]) -> Table {
 }
 
 fn delta_figure(results: &[CaseResult]) -> Figure {
-    let kinds = ["Theorem 2′ δ′_max", "constant-delay ceiling", "paper's Theorem 2"].map(String::from).to_vec();
+    let kinds = ["Theorem 2′ δ′_max", "equal-constant-delay bound", "proven unreachable above", "paper's Theorem 2"]
+        .map(String::from)
+        .to_vec();
     let mut series = Vec::new();
     for name in results.iter().map(|r| r.case.name.as_str()).collect::<std::collections::BTreeSet<_>>() {
         let pts = |f: &dyn Fn(&CaseResult) -> Option<f64>| -> Vec<(f64, f64)> {
@@ -312,11 +318,12 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
         };
         series.push((format!("{name}: {}", kinds[0]), pts(&|r| Some(r.certified.value().map_or(0.0, |c| c.0)))));
         series.push((format!("{name}: {}", kinds[1]), pts(&|r| r.ceiling.clone().ok().flatten())));
-        series.push((format!("{name}: {}", kinds[2]), pts(&|r| r.paper)));
+        series.push((format!("{name}: {}", kinds[2]), pts(&|r| r.upper)));
+        series.push((format!("{name}: {}", kinds[3]), pts(&|r| r.paper)));
     }
     Figure {
         file: "theorem2-corrected-delta.svg".into(),
-        title: "δ vs mean delay (β = 0.01): Theorem 2′, the ceiling, the paper".into(),
+        title: "δ vs mean delay (β = 0.01): Theorem 2′, the bounds from above, the paper".into(),
         x_label: "mean delay τ̄ [s]".into(),
         y_label: "δ [s]".into(),
         log_y: false,
