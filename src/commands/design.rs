@@ -9,7 +9,9 @@ use pfc_analysis::{
     DesignProblem, DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem,
     TheoremChoice, UpperEvidence,
 };
-use pfc_models::Formation;
+use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
+use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
+use pfc_models::{DelayBounds, Formation};
 use std::fmt::Write;
 use std::path::PathBuf;
 
@@ -186,12 +188,46 @@ fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
         .map_err(|source| CliError::Write { path: path.display().to_string(), source })
 }
 
-fn finish(args: &DesignArgs, report: &DesignReport) -> Result<(), CliError> {
+/// The proven-unreachable end of δ (docs/limits.md) at the report's gain and placement, when
+/// it has both; `None` otherwise (no gain, no placement, or the search refused its inputs).
+fn delay_refuted(problem: &DesignProblem, report: &DesignReport) -> Option<DeltaUpper> {
+    let (k, frame) = (report.k?, problem.choice.frame()?);
+    delay_upper_end(&problem.formation, k, problem.beta, frame, DeltaSearch::DEFAULT).ok()
+}
+
+/// The refuted end in words, under the bracket.
+fn delay_refuted_text(refuted: Option<&DeltaUpper>) -> String {
+    match refuted {
+        Some(DeltaUpper::Refuted { delta, rigid_slower_than_beta, obstruction, .. }) => format!(
+            "  unreachable from δ = {} s, proven (docs/limits.md): {}{}\n",
+            num(*delta),
+            super::limits::obstruction_text(obstruction),
+            if *rigid_slower_than_beta { "; the rigid rotation decays slower than β, so no δ > 0 reaches it" } else { "" }
+        ),
+        Some(DeltaUpper::NotFound { searched_up_to }) => {
+            format!("  unreachable none proven up to δ = {} s\n", num(*searched_up_to))
+        }
+        None => String::new(),
+    }
+}
+
+/// `report` as JSON with `refuted` (the proven-unreachable end, or null) beside its fields.
+fn with_refuted(report: &impl serde::Serialize, refuted: serde_json::Value) -> serde_json::Value {
+    let mut v = serde_json::to_value(report).expect("reports serialise");
+    if let Some(map) = v.as_object_mut() {
+        map.insert("refuted".into(), refuted);
+    }
+    v
+}
+
+fn finish(args: &DesignArgs, problem: &DesignProblem, report: &DesignReport) -> Result<(), CliError> {
     let written = write_certificate(args.certificate_out.as_ref(), report.certificate())?;
+    let refuted = delay_refuted(problem, report);
     if args.json {
-        emit_json_noting(report, &written)?;
+        emit_json_noting(&with_refuted(report, serde_json::to_value(&refuted).expect("serialises")), &written)?;
     } else {
-        emit_noting(&human_design(report, args.certificate_out.as_ref()), &written)?;
+        let text = human_design(report, args.certificate_out.as_ref()) + &delay_refuted_text(refuted.as_ref());
+        emit_noting(&text, &written)?;
     }
     match (report.certified.is_some(), report.k) {
         (true, _) => Ok(()),
@@ -315,17 +351,19 @@ fn margin_text(m: Option<f64>) -> String {
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
     check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
-    let report = max_delay(&args.problem()?, gain, &args.options(), &mut |p: Progress| show(&bar, &p))?;
+    let problem = args.problem()?;
+    let report = max_delay(&problem, gain, &args.options(), &mut |p: Progress| show(&bar, &p))?;
     bar.finish_and_clear();
-    finish(args, &report)
+    finish(args, &problem, &report)
 }
 
 pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
     check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
-    let report = synthesize(&args.problem()?, &args.options(), &mut |p: Progress| show(&bar, &p))?;
+    let problem = args.problem()?;
+    let report = synthesize(&problem, &args.options(), &mut |p: Progress| show(&bar, &p))?;
     bar.finish_and_clear();
-    finish(args, &report)
+    finish(args, &problem, &report)
 }
 
 pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
@@ -408,8 +446,9 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
         bar.tick();
     };
     check_certificate_out(args.certificate_out.as_ref())?;
+    let formation = args.formation.formation(&|n| args.lmi.fits(n))?;
     let report = max_rate(
-        &args.formation.formation(&|n| args.lmi.fits(n))?,
+        &formation,
         args.gain,
         args.h,
         args.lmi.theorem,
@@ -421,14 +460,30 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
     )?;
     bar.finish_and_clear();
     let written = write_certificate(args.certificate_out.as_ref(), report.certificate.as_ref())?;
+    let refuted = DelayBounds::new(args.tau_lo, args.tau_hi)
+        .ok()
+        .and_then(|b| rate_upper_end(&formation, args.gain, b, SearchBudget::DEFAULT).ok().flatten());
     if args.json {
-        emit_json_noting(&report, &written)?;
+        let refuted_json = refuted.as_ref().map(|o| serde_json::json!({ "beta": o.refutes_above(), "obstruction": o }));
+        emit_json_noting(&with_refuted(&report, refuted_json.unwrap_or(serde_json::Value::Null)), &written)?;
     } else {
-        emit_noting(&human_rate(&report, args.certificate_out.as_ref()), &written)?;
+        emit_noting(&(human_rate(&report, args.certificate_out.as_ref()) + &rate_refuted_text(refuted.as_ref())), &written)?;
     }
     match report.certificate {
         Some(_) => Ok(()),
         None => Err(CliError::NothingCertified("no decay rate certified, not even beta = 0 (no certificate)".into())),
+    }
+}
+
+/// The proven-unreachable end of β in words.
+fn rate_refuted_text(refuted: Option<&Obstruction>) -> String {
+    match refuted {
+        Some(o) => format!(
+            "  unreachable every β above {} 1/s, proven (docs/limits.md): {}\n",
+            num(o.refutes_above()),
+            super::limits::obstruction_text(o)
+        ),
+        None => "  unreachable none proven\n".into(),
     }
 }
 

@@ -249,7 +249,7 @@ fn write_run(run: &RefutingRun, out: &std::path::Path) -> Result<Vec<PathBuf>, C
 }
 
 /// The pattern and root of an obstruction, in words.
-fn obstruction_text(o: &Obstruction) -> String {
+pub(crate) fn obstruction_text(o: &Obstruction) -> String {
     let root = o.root();
     let pattern = match &o.pattern {
         ObstructionPattern::Equal { tau } => format!("every pair at τ = {} s", num(*tau)),
