@@ -114,7 +114,9 @@ impl DesignProblem {
     }
 
     /// Theorem 2′ (docs/theorem2-corrected.md), sound, on delays placed by `frame`; otherwise as
-    /// [`DesignProblem::paper`].
+    /// [`DesignProblem::paper`], except that H defaults to `H₀/4`
+    /// ([`crate::region::default_h`]), which gives every certificate the region of starts
+    /// `J(0) < H₀/4` ([`crate::region::Region`]).
     ///
     /// # Errors
     /// As [`DesignProblem::paper`], and a frame with a negative or non-finite τ̄ or τ_lo.
@@ -128,7 +130,7 @@ impl DesignProblem {
     /// As [`DesignProblem::corrected`].
     pub fn new(formation: Formation, beta: f64, h: Option<f64>, choice: TheoremChoice) -> Result<Self> {
         check_decay_rate(beta)?;
-        let h = check_h(h.unwrap_or_else(|| formation.assumption1_sum_at_target()))?;
+        let h = check_h(h.unwrap_or_else(|| crate::region::default_h(&formation, choice.theorem())))?;
         check_h_attainable(&formation, h)?;
         Ok(Self { formation, beta, h, choice: choice.validate()? })
     }

@@ -37,6 +37,7 @@ pub mod lmi_data;
 pub mod omega;
 pub mod omega_corrected;
 pub mod placement;
+pub mod region;
 pub mod roots;
 pub mod sdp;
 pub mod search;

@@ -10,6 +10,7 @@ use pfc_analysis::{
     TheoremChoice, UpperEvidence,
 };
 use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
+use pfc_analysis::region::{self, Region};
 use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
 use pfc_models::{DelayBounds, Formation};
 use std::fmt::Write;
@@ -71,7 +72,9 @@ pub struct DesignArgs {
     /// Decay rate β [1/s] to certify.
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub beta: f64,
-    /// H of Assumption 1 (1′ for Theorem 2′) [m²]; default Σ_j Σ_i ‖c_ji‖².
+    /// H of Assumption 1 (1′ for Theorem 2′) [m²]; default H₀ = Σ_j Σ_i ‖c_ji‖² for the paper's
+    /// theorem, H₀/4 for Theorem 2′ (its certificates then hold for every start with
+    /// J(0) < H₀(1 − 2H/H₀)², which is empty for H ≥ H₀/2: a smaller H trades δ for region).
     #[arg(long, allow_hyphen_values = true)]
     pub h: Option<f64>,
     #[command(flatten)]
@@ -220,13 +223,43 @@ fn with_refuted(report: &impl serde::Serialize, refuted: serde_json::Value) -> s
     v
 }
 
+/// What a certificate of `theorem` rests on: for Theorem 2′ its region of starts (Corollary 2′)
+/// and conditions; the paper's theorem is refuted and rests on nothing.
+fn holds_for(formation: &Formation, h: f64, theorem: Theorem) -> serde_json::Value {
+    match theorem {
+        Theorem::Corrected => serde_json::json!({
+            "region": Region::of(formation, h),
+            "region_text": Region::of(formation, h).text(),
+            "conditions": region::CONDITIONS,
+        }),
+        Theorem::Paper => serde_json::json!({
+            "region": null,
+            "region_text": "none: the paper's Theorem 2 is refuted (REPORT.md); this is for comparison only",
+            "conditions": null,
+        }),
+    }
+}
+
+fn holds_for_text(v: &serde_json::Value) -> String {
+    let mut o = format!("  holds for  {}\n", v["region_text"].as_str().unwrap_or(""));
+    if let Some(c) = v["conditions"].as_str() {
+        o += &format!("  given      {c}\n");
+    }
+    o
+}
+
 fn finish(args: &DesignArgs, problem: &DesignProblem, report: &DesignReport) -> Result<(), CliError> {
     let written = write_certificate(args.certificate_out.as_ref(), report.certificate())?;
     let refuted = delay_refuted(problem, report);
+    let holds = holds_for(&problem.formation, problem.h, problem.theorem());
     if args.json {
-        emit_json_noting(&with_refuted(report, serde_json::to_value(&refuted).expect("serialises")), &written)?;
+        let mut v = with_refuted(report, serde_json::to_value(&refuted).expect("serialises"));
+        v["holds_for"] = holds;
+        emit_json_noting(&v, &written)?;
     } else {
-        let text = human_design(report, args.certificate_out.as_ref()) + &delay_refuted_text(refuted.as_ref());
+        let text = human_design(report, args.certificate_out.as_ref())
+            + &holds_for_text(&holds)
+            + &delay_refuted_text(refuted.as_ref());
         emit_noting(&text, &written)?;
     }
     match (report.certified.is_some(), report.k) {
@@ -378,16 +411,21 @@ pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
         other => other,
     })?;
     let report: CertifyReport = certify_json(&text)?;
+    let c = &report.certificate;
+    let formation = Formation::from_points(c.points.iter().map(|p| pfc_models::Vec2::new(p[0], p[1])).collect())
+        .map_err(pfc_analysis::AnalysisError::from)?;
+    let holds = holds_for(&formation, c.h, c.theorem);
     if json {
-        emit_json(&report)?;
+        let mut v = serde_json::to_value(&report).expect("reports serialise");
+        v["holds_for"] = holds;
+        emit_json(&v)?;
     } else {
-        let c = &report.certificate;
         let lmi = match c.theorem {
             Theorem::Corrected => "Ω′ ≺ 0 (Theorem 2′)",
             Theorem::Paper => "Ω ≺ 0 (the paper's Theorem 2, refuted: certifies nothing)",
         };
         emit(&format!(
-            "N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}\n  {lmi} {} (margin {}, needed {})\n",
+            "N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}\n  {lmi} {} (margin {}, needed {})\n{}",
             c.n,
             c.k,
             num(c.beta),
@@ -398,7 +436,8 @@ pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
             c.theorem,
             if report.check.rigorous { "PROVEN" } else { "NOT proven" },
             margin_text(report.check.margin),
-            margin_text(report.check.needed)
+            margin_text(report.check.needed),
+            holds_for_text(&holds)
         ))?;
     }
     if report.check.rigorous {
@@ -422,7 +461,8 @@ pub struct RateArgs {
     /// Upper delay bound τ_hi [s].
     #[arg(long, allow_hyphen_values = true)]
     pub tau_hi: f64,
-    /// H of Assumption 1′ [m²]; default Σ_j Σ_i ‖c_ji‖².
+    /// H of Assumption 1′ [m²]; default H₀/4 for Theorem 2′ (H₀ = Σ_j Σ_i ‖c_ji‖², the paper's
+    /// theorem's default); the certificate's region of starts is J(0) < H₀(1 − 2H/H₀)².
     #[arg(long, allow_hyphen_values = true)]
     pub h: Option<f64>,
     #[command(flatten)]
@@ -463,11 +503,17 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
     let refuted = DelayBounds::new(args.tau_lo, args.tau_hi)
         .ok()
         .and_then(|b| rate_upper_end(&formation, args.gain, b, SearchBudget::DEFAULT).ok().flatten());
+    let holds = holds_for(&formation, report.h, report.theorem);
     if args.json {
         let refuted_json = refuted.as_ref().map(|o| serde_json::json!({ "beta": o.refutes_above(), "obstruction": o }));
-        emit_json_noting(&with_refuted(&report, refuted_json.unwrap_or(serde_json::Value::Null)), &written)?;
+        let mut v = with_refuted(&report, refuted_json.unwrap_or(serde_json::Value::Null));
+        v["holds_for"] = holds;
+        emit_json_noting(&v, &written)?;
     } else {
-        emit_noting(&(human_rate(&report, args.certificate_out.as_ref()) + &rate_refuted_text(refuted.as_ref())), &written)?;
+        let text = human_rate(&report, args.certificate_out.as_ref())
+            + &holds_for_text(&holds)
+            + &rate_refuted_text(refuted.as_ref());
+        emit_noting(&text, &written)?;
     }
     match report.certificate {
         Some(_) => Ok(()),
