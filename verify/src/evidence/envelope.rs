@@ -28,6 +28,13 @@ pub struct EnvelopeTrial {
     pub rho_ratio: f64,
     /// Whether the simulator stopped the run as diverged.
     pub diverged: bool,
+    /// `J(0)` (m²): whether the start lies in the certificate's region of starts.
+    pub j0: f64,
+    /// When Assumption 1′ first failed (s), if it did.
+    pub assumption_failed_at: Option<f64>,
+    /// `max J(t)e^{2βt}/J(0)` over the steps before Assumption 1′ first failed (the whole run
+    /// if it never did): Theorem 2′ claims ≤ 1 there.
+    pub envelope_while_assumed: f64,
 }
 
 impl EnvelopeTrial {
@@ -36,16 +43,17 @@ impl EnvelopeTrial {
         self.assumption >= 1.0 && !self.diverged
     }
 
-    /// Whether the trial contradicts Theorem 2′: Assumption 1′ held, yet `J(t)e^{2βt}/J(0)` exceeded `1 +
-    /// ENVELOPE_SLACK`.
+    /// Whether the trial contradicts Theorem 2′: before Assumption 1′ first failed (along the
+    /// whole run if it never did), `J(t)e^{2βt}/J(0)` exceeded `1 + ENVELOPE_SLACK`. A run that
+    /// leaves the assumption is tested up to that time, not discarded.
     pub fn refutes(&self) -> bool {
-        self.assumption_holds() && self.envelope > 1.0 + ENVELOPE_SLACK
+        !self.diverged && self.envelope_while_assumed > 1.0 + ENVELOPE_SLACK
     }
 }
 
 impl TrialSetup {
     /// Runs trial `seed` under `kind` with recorded delays and measures it against Theorem 2′ at
-    /// rate β and the default H = Σ‖c_ji‖².
+    /// rate β and its default H = H₀/4 ([`pfc_analysis::region::default_h`]).
     pub fn envelope_trial(
         &self,
         kind: &DelayKind,
@@ -53,7 +61,7 @@ impl TrialSetup {
         beta: f64,
     ) -> pfc_models::Result<(EnvelopeTrial, Trajectory, System)> {
         let (tr, system) = self.run(kind, seed, true)?;
-        let h = self.formation.assumption1_sum_at_target();
+        let h = pfc_analysis::region::default_h(&self.formation, pfc_analysis::Theorem::Corrected);
         let trial = measure(&tr, &system, kind.clone(), self.start, seed, beta, h);
         Ok((trial, tr, system))
     }
@@ -72,15 +80,19 @@ pub fn measure(
 ) -> EnvelopeTrial {
     let f = &system.formation;
     let j0 = error_norm_sq(&tr.positions(0), f);
-    let mut envelope = 1.0f64;
+    let (assumption, rho_ratio, failed_step) = assumption_rho_and_failure(tr, system, h);
+    let (mut envelope, mut envelope_while_assumed) = (1.0f64, 1.0f64);
     for k in 0..=tr.steps() {
         let j = error_norm_sq(&tr.positions(k), f);
         let t = tr.time(k);
         if j > 1e-24 * j0 {
-            envelope = envelope.max(j * (2.0 * beta * t).exp() / j0);
+            let e = j * (2.0 * beta * t).exp() / j0;
+            envelope = envelope.max(e);
+            if failed_step.is_none_or(|s| k < s) {
+                envelope_while_assumed = envelope_while_assumed.max(e);
+            }
         }
     }
-    let (assumption, rho_ratio) = assumption_and_rho(tr, system, h);
     let diverged = tr.diverged() || !envelope.is_finite();
     let rate = error_decay_rate(&error_samples(tr, f), 0.0);
     EnvelopeTrial {
@@ -92,6 +104,9 @@ pub fn measure(
         assumption,
         rho_ratio,
         diverged,
+        j0,
+        assumption_failed_at: failed_step.map(|k| tr.time(k)),
+        envelope_while_assumed: if diverged { f64::INFINITY } else { envelope_while_assumed },
     }
 }
 
@@ -100,11 +115,17 @@ pub fn measure(
 /// `‖ρ_i‖ = H‖e^{iα^τ_i} − e^{iα}‖` with `α^τ_i` the controller's own angle turned into the
 /// global frame.
 pub fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64) {
+    let (assumption, rho, _) = assumption_rho_and_failure(tr, system, h);
+    (assumption, rho)
+}
+
+/// [`assumption_and_rho`] and the first step at which Assumption 1′ fails, if any.
+fn assumption_rho_and_failure(tr: &Trajectory, system: &System, h: f64) -> (f64, f64, Option<usize>) {
     let f = &system.formation;
     let n = f.n();
     let pairs = f.pairs();
     let theta = system.frames.angles();
-    let (mut assumption, mut rho_ratio) = (f64::INFINITY, 0.0f64);
+    let (mut assumption, mut rho_ratio, mut failed) = (f64::INFINITY, 0.0f64, None);
     let mut p = vec![Vec2::zeros(); n];
     for k in 0..tr.steps() {
         let t = tr.time(k);
@@ -123,6 +144,9 @@ pub fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64
             let vt = Vec2::new(xt, yt);
             let a1 = if v.norm() > 0.0 { 0.5 * (vt.norm() + v.norm()) / h } else { 0.0 };
             assumption = assumption.min(a1);
+            if a1 < 1.0 && failed.is_none() {
+                failed = Some(k);
+            }
             let alpha_tau = tr.alpha(k, i) + theta_i;
             let alpha = y.atan2(x);
             let rho = h * (Vec2::new(alpha_tau.cos(), alpha_tau.sin()) - Vec2::new(alpha.cos(), alpha.sin())).norm();
@@ -133,5 +157,5 @@ pub fn assumption_and_rho(tr: &Trajectory, system: &System, h: f64) -> (f64, f64
             }
         }
     }
-    (assumption, rho_ratio)
+    (assumption, rho_ratio, failed)
 }

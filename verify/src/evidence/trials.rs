@@ -118,8 +118,11 @@ pub enum Start {
     /// The paper's `q_i(0) = D_max(Θ − ½)`, D_max = 15 m.
     Paper,
     /// The target shape scaled by 1.2, turned by a random angle, each agent moved ≤ 0.3 m:
-    /// close to the formation and larger, where Assumption 1′ holds at the default H.
+    /// close to the formation and larger, inside Theorem 2′'s default region of starts.
     NearFormation,
+    /// The target shape shrunk to 0.7, turned by a random angle, each agent moved ≤ 0.3 m:
+    /// smaller than the formation, inside Theorem 2′'s default region `J(0) < H₀/4`.
+    Shrunken,
 }
 
 impl Start {
@@ -127,6 +130,7 @@ impl Start {
     pub fn label(self) -> &'static str {
         match self {
             Start::NearFormation => "near formation",
+            Start::Shrunken => "shrunken shape",
             Start::Paper => "paper's random start",
         }
     }
@@ -135,16 +139,20 @@ impl Start {
     pub fn positions(self, f: &Formation, seed: u64) -> Vec<Vec2> {
         match self {
             Start::Paper => paper_random(f.n(), PAPER_D_MAX, seed).expect("D_max = 15 is valid"),
-            Start::NearFormation => {
-                let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
-                let r = rot(rng.gen_range(0.0..std::f64::consts::TAU));
-                f.points()
-                    .iter()
-                    .map(|c| r * c * 1.2 + Vec2::new(rng.gen_range(-0.3..0.3), rng.gen_range(-0.3..0.3)))
-                    .collect()
-            }
+            Start::NearFormation => turned_and_moved(f, 1.2, seed),
+            Start::Shrunken => turned_and_moved(f, 0.7, seed),
         }
     }
+}
+
+/// The target scaled by `scale`, turned by a random angle, each agent moved ≤ 0.3 m.
+fn turned_and_moved(f: &Formation, scale: f64, seed: u64) -> Vec<Vec2> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+    let r = rot(rng.gen_range(0.0..std::f64::consts::TAU));
+    f.points()
+        .iter()
+        .map(|c| r * c * scale + Vec2::new(rng.gen_range(-0.3..0.3), rng.gen_range(-0.3..0.3)))
+        .collect()
 }
 
 /// The paper's random start `D_max` (m).
@@ -239,7 +247,9 @@ impl TrialSetup {
         let points: Vec<[f64; 2]> = self.formation.points().iter().map(|p| [p.x, p.y]).collect();
         let initial = match self.start {
             Start::Paper => InitialSpec::Paper { seed, d_max: PAPER_D_MAX },
-            Start::NearFormation => InitialSpec::Points { points: system.initial.iter().map(|p| [p.x, p.y]).collect() },
+            Start::NearFormation | Start::Shrunken => {
+                InitialSpec::Points { points: system.initial.iter().map(|p| [p.x, p.y]).collect() }
+            }
         };
         let file = ScenarioFile {
             name: Some(name.into()),

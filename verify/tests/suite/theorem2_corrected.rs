@@ -22,8 +22,8 @@ fn corrected_delta_max_never_exceeds_the_constant_delay_ceiling() {
     let circle = |n| Formation::circle(n, 6.0).unwrap();
     let cases = [
         (circle(4), 5e-3, Placement::FromZero),
-        (circle(4), 5e-3, Placement::Mean(15.0)),
-        (circle(6), 3.3e-3, Placement::Mean(10.0)),
+        (circle(4), 5e-3, Placement::Mean(5.0)),
+        (circle(6), 3.3e-3, Placement::FromZero),
         (circle(4), 2e-3, Placement::FromZero),
     ];
     let mut certified = 0;
@@ -67,4 +67,37 @@ fn lemma2_prime_bound_holds_on_the_committed_lemma2_counterexample() {
     assert!(replay.min_assumption_ratio.is_finite(), "{replay:?}");
     // the H of the Lemma 2 refutation (0.95 × its Assumption-1 minimum 76.9728 m²), computed
     assert!((replay.h - 73.1241).abs() < 1e-3, "{replay:?}");
+}
+
+/// Lemma R of docs/theorem2-corrected.md §8: `|v| ≥ H₀ − √(H₀ J)` for any positions, v the
+/// (X, Y) of (8) and J = min_α J(α); with equality on the shape shrunk by s ∈ (0, 1], where
+/// |v| = sH₀ and J = (1 − s)²H₀ (so the bound cannot be improved).
+#[test]
+fn lemma_r_v_is_at_least_h0_minus_the_root_of_h0_j_for_random_positions() {
+    use pfc_models::metrics::{alignment_sums, error_norm_sq};
+    use pfc_models::Vec2;
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let slack = |q: &[Vec2], f: &Formation| {
+        let h0 = f.assumption1_sum_at_target();
+        let (x, y) = alignment_sums(q, f);
+        ((x * x + y * y).sqrt() - (h0 - (h0 * error_norm_sq(q, f)).sqrt())) / h0
+    };
+    for n in [3usize, 4, 6, 12] {
+        let f = if n == 12 { Formation::twelve() } else { Formation::circle(n, 6.0).unwrap() };
+        for trial in 0..2000 {
+            let spread = [0.1, 1.0, 5.0, 20.0][trial % 4];
+            let scale = rng.gen_range(0.0..2.0);
+            let q: Vec<Vec2> = f
+                .points()
+                .iter()
+                .map(|c| c * scale + Vec2::new(rng.gen_range(-spread..spread), rng.gen_range(-spread..spread)))
+                .collect();
+            assert!(slack(&q, &f) >= -1e-8, "N = {n}, trial {trial}: slack {}", slack(&q, &f));
+        }
+        for s in [0.1, 0.5, 0.9, 1.0] {
+            let q: Vec<Vec2> = f.points().iter().map(|c| c * s).collect();
+            assert!(slack(&q, &f).abs() < 1e-9, "N = {n}, s = {s}: equality expected, slack {}", slack(&q, &f));
+        }
+    }
 }

@@ -318,6 +318,9 @@ fn theorem2_corrected_refutation_survives_a_later_failed_design_coverage_fuzz_an
         assumption: 1.5,
         rho_ratio: 0.5,
         diverged: false,
+        j0: 1.0,
+        assumption_failed_at: None,
+        envelope_while_assumed: envelope,
     };
     let result = CaseResult {
         case,

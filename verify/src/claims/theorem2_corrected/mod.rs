@@ -30,6 +30,8 @@ pub use trials::{fuzz_cases, trials_at, Fuzzed};
 use crate::error::Result;
 use crate::evidence::envelope::EnvelopeTrial;
 use crate::evidence::obstruction::{pattern_text, proof_text};
+use pfc_analysis::region::{default_h, Region};
+use pfc_analysis::Theorem;
 use crate::paper;
 use crate::verdict::{ClaimReport, Counterexample, Profile, Tally, Verdict};
 use cases::{check_case_with, paper_delta};
@@ -101,11 +103,22 @@ fn cases_evidence(t: &mut Tally, results: &[CaseResult]) {
                 ..Counterexample::default()
             });
         }
+        let region = Region::of(&r.case.formation, default_h(&r.case.formation, Theorem::Corrected));
+        if let Some(tr) = r.trials.iter().find(|t| region.contains(t.j0) && t.assumption_failed_at.is_some()) {
+            t.refute(Counterexample {
+                description: format!(
+                    "{} at {}: trial {} from the {} (seed {}) starts inside the region (J(0) = {:.4} < {:.4}) yet leaves Assumption 1′ at t = {:.1} s, against Corollary 2′",
+                    r.case.name, r.placement.label(), tr.kind.label(), tr.start.label(), tr.seed, tr.j0,
+                    region.j0_below.unwrap_or(f64::NAN), tr.assumption_failed_at.unwrap_or(f64::NAN)
+                ),
+                ..Counterexample::default()
+            });
+        }
         if let Some(tr) = r.trials.iter().find(|t| t.refutes()) {
             t.refute(Counterexample {
                 description: format!(
-                    "{} at {}: trial {} from the {} (seed {}) has max J(t)e^(2βt)/J(0) = {:.4} > 1 with Assumption 1′ holding (min ratio {:.4}); replay with `cargo test -p pfc-verify --test suite theorem2_corrected`",
-                    r.case.name, r.placement.label(), tr.kind.label(), tr.start.label(), tr.seed, tr.envelope, tr.assumption
+                    "{} at {}: trial {} from the {} (seed {}) has max J(t)e^(2βt)/J(0) = {:.4} > 1 before Assumption 1′ first failed (min ratio {:.4}); replay with `cargo test -p pfc-verify --test suite theorem2_corrected`",
+                    r.case.name, r.placement.label(), tr.kind.label(), tr.start.label(), tr.seed, tr.envelope_while_assumed, tr.assumption
                 ),
                 ..Counterexample::default()
             });

@@ -122,7 +122,7 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     let mut c = ClaimReport::new(
         "theorem2-corrected",
         "Theorem 2′ (corrected)",
-        "If Ω′ ≺ 0 (docs/theorem2-corrected.md, (T′7)) for K, β and the delay interval [τ_lo, τ_hi], then every run of (1) + (6) with γ = 1, delays in [τ_lo, τ_hi] and the initial history q(s) = q(0), u(s) = 0 satisfies J(t) ≤ e^(-2βt) J(0) for as long as Assumption 1′ holds (the mean of |v^τ_i| and |v| is at least H, |v| > 0, for every agent).",
+        "If Ω′ ≺ 0 (docs/theorem2-corrected.md, (T′7)) for K, β and the delay interval [τ_lo, τ_hi], then every run of (1) + (6) with γ = 1, delays in [τ_lo, τ_hi] and the initial history q(s) = q(0), u(s) = 0 satisfies J(t) ≤ e^(-2βt) J(0) for as long as Assumption 1′ holds (the mean of |v^τ_i| and |v| is at least H, |v| > 0, for every agent); with H < H₀/2 (default H₀/4) that is every t ≥ 0 for every start with J(0) < H₀(1 − 2H/H₀)² (Corollary 2′).",
     );
     let trials: Vec<&EnvelopeTrial> = results.iter().flat_map(|r| &r.trials).collect();
     let holding: Vec<&&EnvelopeTrial> = trials.iter().filter(|t| t.assumption_holds()).collect();
@@ -137,7 +137,7 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         trials.len()
     );
     c.method = format!(
-        "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps), from near the formation (1.2 × the shape, turned, ±0.3 m) and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step (slack {ENVELOPE_SLACK}), Assumption 1′ at every step (default H = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the equal-constant-delay bound by bisection to 0.5 % (a ceiling only for equal constant delays); the proven upper end over per-pair constant delays and an obstruction search at every certified interval by docs/limits.md. Budgets of the {} profile.",
+        "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps), from near the formation (1.2 × the shape, turned, ±0.3 m), from the shrunken shape (0.7 ×, turned, ±0.3 m; half the kinds) — both inside the region J(0) < H₀/4, where Corollary 2′ says Assumption 1′ never fails — and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step before Assumption 1′ first fails (slack {ENVELOPE_SLACK}; a run that leaves the assumption is tested up to then, not discarded), Assumption 1′ at every step (default H = H₀/4, H₀ = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the equal-constant-delay bound by bisection to 0.5 % (a ceiling only for equal constant delays); the proven upper end over per-pair constant delays and an obstruction search at every certified interval by docs/limits.md. Budgets of the {} profile.",
         profile.pick(8, 8),
         profile.label()
     );
@@ -270,7 +270,7 @@ fn case_table(results: &[CaseResult]) -> Table {
 fn trial_table(results: &[CaseResult]) -> Table {
     let mut rows = Vec::new();
     for r in results.iter().filter(|r| r.certified.value().is_some()) {
-        for start in [Start::NearFormation, Start::Paper] {
+        for start in [Start::NearFormation, Start::Shrunken, Start::Paper] {
             let ts: Vec<&EnvelopeTrial> = r.trials.iter().filter(|t| t.start == start).collect();
             let holding: Vec<&&EnvelopeTrial> = ts.iter().filter(|t| t.assumption_holds()).collect();
             let env = holding.iter().map(|t| t.envelope).fold(0.0f64, f64::max);

@@ -9,12 +9,13 @@ use crate::verdict::{Counterexample, Tally};
 use pfc_models::DelayBounds;
 
 /// The trials at one certified interval: every delay kind of the budget from near the
-/// formation and from the paper's random start; failed runs are kept as messages.
+/// formation and from the paper's random start, and the first half of them from the shrunken
+/// shape; failed runs are kept as messages.
 pub fn trials_at(case: &Case, bounds: DelayBounds, budget: usize, seed: u64) -> (Vec<EnvelopeTrial>, Vec<String>) {
     let (mut trials, mut failures) = (Vec::new(), Vec::new());
-    for start in [Start::NearFormation, Start::Paper] {
+    for (start, count) in [(Start::NearFormation, budget), (Start::Shrunken, budget / 2), (Start::Paper, budget)] {
         let setup = TrialSetup::for_case(case, bounds, start);
-        for (kind, s) in trial_kinds(bounds, case.dt, budget, seed) {
+        for (kind, s) in trial_kinds(bounds, case.dt, budget, seed).into_iter().take(count) {
             match setup.envelope_trial(&kind, s, BETA) {
                 Ok((t, _, _)) => trials.push(t),
                 Err(e) => failures.push(format!("{} trial ({}): {e}", start.label(), kind.label())),
