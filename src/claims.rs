@@ -382,7 +382,11 @@ fn minimum_gain_rows(found: &Found) -> Vec<Vec<String>> {
         .collect()
 }
 
-fn design_rows(found: &Found, corrected: Option<&CorrectedFindings>, limits: Option<&LimitsFindings>) -> Vec<Vec<String>> {
+fn design_rows(
+    found: &Found,
+    corrected: Option<&CorrectedFindings>,
+    limits: Option<&LimitsFindings>,
+) -> Vec<Vec<String>> {
     let sound_at_mean = |n: usize| {
         let k = sound(corrected.and_then(|f| f.design(n, paper::EXAMPLE1_BETA)), " 1/s", "synthesis");
         format!("{k} at τ̄ = {} s", paper::EXAMPLE1_MEAN_DELAY)
@@ -441,7 +445,11 @@ fn corrected_case_gain(n: usize) -> f64 {
         .map_or(f64::NAN, |c| c.gain)
 }
 
-fn interval_rows(found: &Found, corrected: Option<&CorrectedFindings>, limits: Option<&LimitsFindings>) -> Vec<Vec<String>> {
+fn interval_rows(
+    found: &Found,
+    corrected: Option<&CorrectedFindings>,
+    limits: Option<&LimitsFindings>,
+) -> Vec<Vec<String>> {
     let (lo, hi) = paper::EXAMPLE1_DELAYS;
     let mean = paper::EXAMPLE1_MEAN_DELAY;
     paper::EXAMPLE1

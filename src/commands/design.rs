@@ -4,14 +4,14 @@
 use crate::error::{emit, emit_json, emit_json_noting, emit_noting, CliError};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
+use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
+use pfc_analysis::region::{self, Region};
 use pfc_analysis::{
     certify_json, lmi_settings, max_delay, max_rate, synthesize, Algorithm, Certificate, CertifyReport, DelayFrame,
     DesignProblem, DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem,
     TheoremChoice, UpperEvidence,
 };
-use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
-use pfc_analysis::region::{self, Region};
-use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
 use pfc_models::{DelayBounds, Formation};
 use std::fmt::Write;
 use std::path::PathBuf;
@@ -99,13 +99,31 @@ pub struct DesignArgs {
 /// The theorem and the solver's form of its LMI (shared by every design command).
 #[derive(Args, Debug, Clone)]
 pub struct LmiArgs {
-    /// `corrected`: Theorem 2′ (docs/theorem2-corrected.md), sound; `paper`: the paper's Theorem 2, which this
-    /// toolkit's report refutes (for comparison only).
-    #[arg(long, default_value = "corrected", value_parser = parse::<Theorem>)]
-    pub theorem: Theorem,
+    /// `corrected`: Theorem 2′ (docs/theorem2-corrected.md), sound, with a region of starts; `linearised`:
+    /// Theorem L (docs/theorem-l.md), proven for the linearised loop about the formation only (max-delay,
+    /// synthesize, max-rate; N ≤ 12); `paper`: the paper's Theorem 2, which this toolkit's report refutes (for
+    /// comparison only).
+    #[arg(long, default_value = "corrected", value_parser = parse_theorem)]
+    pub theorem: TheoremArg,
     /// The LMI form given to the solver: full (the literal Ω or Ω′ as one cone; practical at N = 4), unsplit, global-split, decomposed.
     #[arg(long, default_value = "decomposed", value_parser = parse::<Formulation>)]
     pub formulation: Formulation,
+}
+
+/// `--theorem`: one of the LMI theorems, or Theorem L.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TheoremArg {
+    /// The paper's Theorem 2 or Theorem 2′, decided by an LMI.
+    Lmi(Theorem),
+    /// Theorem L (linearised), decided by a frequency test ([`super::linearised`]).
+    Linearised,
+}
+
+fn parse_theorem(s: &str) -> Result<TheoremArg, String> {
+    match s {
+        "linearised" | "linearized" => Ok(TheoremArg::Linearised),
+        other => other.parse::<Theorem>().map(TheoremArg::Lmi).map_err(|e| format!("{e}, or `linearised`")),
+    }
 }
 
 /// Parses a value through its `FromStr` (whose error names the values that exist).
@@ -120,7 +138,7 @@ impl DesignArgs {
 
     /// `--theorem` with its frame: Theorem 2′ needs `--tau-mean` or `--tau-lo`.
     fn choice(&self) -> Result<TheoremChoice, CliError> {
-        match (self.lmi.theorem, self.frame()) {
+        match (self.lmi.lmi_theorem()?, self.frame()) {
             (Theorem::Paper, frame) => Ok(TheoremChoice::Paper(frame)),
             (Theorem::Corrected, Some(frame)) => Ok(TheoremChoice::Corrected(frame)),
             (Theorem::Corrected, None) => Err(CliError::Usage(
@@ -144,7 +162,20 @@ impl DesignArgs {
 impl LmiArgs {
     /// Refuses, from N alone, an LMI of N agents in this formulation above the memory limit.
     pub fn fits(&self, n: usize) -> Result<(), CliError> {
-        Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation, self.theorem)?)
+        match self.theorem {
+            TheoremArg::Lmi(t) => Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation, t)?),
+            TheoremArg::Linearised => super::linearised::fits(n),
+        }
+    }
+
+    /// The LMI theorem; `--theorem linearised` has none (its commands dispatch before asking).
+    fn lmi_theorem(&self) -> Result<Theorem, CliError> {
+        match self.theorem {
+            TheoremArg::Lmi(t) => Ok(t),
+            TheoremArg::Linearised => {
+                Err(CliError::Usage("--theorem linearised is taken by max-delay, synthesize and max-rate only".into()))
+            }
+        }
     }
 
     fn options(&self) -> SearchOptions {
@@ -176,8 +207,7 @@ fn write_certificate(path: Option<&PathBuf>, certificate: Option<&Certificate>) 
     let Some(cert) = certificate else {
         return Ok(format!("no certificate was written to {} (nothing certified)", path.display()));
     };
-    let is_certificate = |text: &str| Certificate::from_json(text).is_ok();
-    crate::output::write_file(path, cert.to_json().as_bytes(), "certificate", &is_certificate)
+    crate::output::write_file(path, cert.to_json().as_bytes(), "certificate", &super::linearised::is_any_certificate)
         .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
     Ok(format!("the certificate {} was written", path.display()))
 }
@@ -186,8 +216,7 @@ fn write_certificate(path: Option<&PathBuf>, certificate: Option<&Certificate>) 
 /// certificate (it would not be overwritten after the search either).
 fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
     let Some(path) = path else { return Ok(()) };
-    let is_certificate = |text: &str| Certificate::from_json(text).is_ok();
-    crate::output::check_file(path, "certificate", &is_certificate)
+    crate::output::check_file(path, "certificate", &super::linearised::is_any_certificate)
         .map_err(|source| CliError::Write { path: path.display().to_string(), source })
 }
 
@@ -205,7 +234,11 @@ fn delay_refuted_text(refuted: Option<&DeltaUpper>) -> String {
             "  unreachable from δ = {} s, proven (docs/limits.md): {}{}\n",
             num(*delta),
             super::limits::obstruction_text(obstruction),
-            if *rigid_slower_than_beta { "; the rigid rotation decays slower than β, so no δ > 0 reaches it" } else { "" }
+            if *rigid_slower_than_beta {
+                "; the rigid rotation decays slower than β, so no δ > 0 reaches it"
+            } else {
+                ""
+            }
         ),
         Some(DeltaUpper::NotFound { searched_up_to }) => {
             format!("  unreachable none proven up to δ = {} s\n", num(*searched_up_to))
@@ -382,6 +415,9 @@ fn margin_text(m: Option<f64>) -> String {
 }
 
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
+    if args.lmi.theorem == TheoremArg::Linearised {
+        return super::linearised::max_delay_cmd(args, gain);
+    }
     check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
     let problem = args.problem()?;
@@ -391,6 +427,9 @@ pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
 }
 
 pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
+    if args.lmi.theorem == TheoremArg::Linearised {
+        return super::linearised::synthesize_cmd(args);
+    }
     check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
     let problem = args.problem()?;
@@ -410,6 +449,9 @@ pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
         )),
         other => other,
     })?;
+    if let Some(result) = super::linearised::certify_text(&text, json) {
+        return result;
+    }
     let report: CertifyReport = certify_json(&text)?;
     let c = &report.certificate;
     let formation = Formation::from_points(c.points.iter().map(|p| pfc_models::Vec2::new(p[0], p[1])).collect())
@@ -479,6 +521,9 @@ pub struct RateArgs {
 }
 
 pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
+    if args.lmi.theorem == TheoremArg::Linearised {
+        return super::linearised::max_rate_cmd(args);
+    }
     let bar = progress_bar(args.json);
     let mut show_rate = |p: Progress| {
         let verdict = if p.feasible { "certified" } else { "not proven" };
@@ -491,7 +536,7 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
         &formation,
         args.gain,
         args.h,
-        args.lmi.theorem,
+        args.lmi.lmi_theorem()?,
         args.tau_lo,
         args.tau_hi,
         &args.lmi.options(),

@@ -4,5 +4,6 @@
 pub mod design;
 pub mod fuzz;
 pub mod limits;
+pub mod linearised;
 pub mod report;
 pub mod simulate;

@@ -142,18 +142,21 @@ fn a_paper_certificate_is_not_valid_for_theorem_2_prime() {
 
 #[test]
 fn max_rate_prints_beta_max_and_theorem_2_prime_needs_an_interval() {
-    let o = pfc(&["max-rate", "--n", "4", "--gain", "5e-4", "--tau-lo", "120", "--tau-hi", "180", "--json"]);
+    let o = pfc(&["max-rate", "--n", "4", "--gain", "2e-4", "--tau-lo", "120", "--tau-hi", "180", "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let beta = r["beta_max"].as_f64().expect("Theorem 2′ certifies a small β here");
-    assert!(beta > 0.0 && beta < 4.0 * 5e-4, "{beta}");
+    assert!(beta > 0.0 && beta < 4.0 * 2e-4, "{beta}");
+    assert!(r["holds_for"]["region"]["j0_below"].as_f64().is_some(), "the default H = H₀/4 gives a region");
+    let refuted = r["refuted"]["beta"].as_f64().expect("a proven-unreachable end");
+    assert!(refuted > beta, "the bracket is ordered: {beta} < {refuted}");
     let upper = &r["beta_upper"];
     let beta_upper = upper["beta"].as_f64().expect("the bracket's upper end");
-    assert!(beta < beta_upper && beta_upper <= 4.0 * 5e-4 * (1.0 + f64::EPSILON), "{upper}");
+    assert!(beta < beta_upper && beta_upper <= 4.0 * 2e-4 * (1.0 + f64::EPSILON), "{upper}");
     assert!(["at_least_nk", "solved"].contains(&upper["evidence"]["kind"].as_str().unwrap()), "{upper}");
-    let o = pfc(&["max-rate", "--n", "4", "--gain", "5e-4", "--tau-lo", "120", "--tau-hi", "180"]);
+    let o = pfc(&["max-rate", "--n", "4", "--gain", "2e-4", "--tau-lo", "120", "--tau-hi", "180"]);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("bracket"), "{text}");
+    assert!(text.contains("bracket") && text.contains("holds for") && text.contains("unreachable"), "{text}");
     assert!(text.matches("infeasible").count() == text.matches("proven infeasible").count(), "{text}");
     let o = pfc(&["max-delay", "--n", "4", "--gain", "5e-3"]);
     assert_eq!(o.status.code(), Some(2));
@@ -248,7 +251,7 @@ fn fuzz_tests_theorem_2_prime_by_default_on_its_certified_interval() {
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(r["certified"]["tau_lo"], 0.0, "Theorem 2′'s interval starts at --tau-lo (default 0)");
     let delta = r["certified"]["delta"].as_f64().unwrap();
-    assert!(delta > 10.0 && delta < 40.0, "δ′ of N = 4, K = 5e-3: {delta}");
+    assert!(delta > 5.0 && delta < 40.0, "δ′ of N = 4, K = 5e-3 at H = H₀/4: {delta}");
     assert!(r["outcome"]["assumption_failed"].is_u64());
     assert!(!r["outcome"]["failed"].as_bool().unwrap());
     let replay = pfc(&[
@@ -316,4 +319,44 @@ fn report_only_names_the_claim_ids_in_its_help_and_refuses_an_unknown_one() {
     for id in ["lemma1", "theorem2-corrected", "gamma0-slow", "section6"] {
         assert!(help.contains(id), "--help lists {id}: {help}");
     }
+}
+
+#[test]
+fn theorem_l_max_delay_certifies_above_theorem_2_prime_below_the_unreachable_end_and_certify_rechecks_it() {
+    let dir = scratch("linearised");
+    let cert = dir.join("l.json");
+    let o = pfc(&[
+        "max-delay",
+        "--n",
+        "4",
+        "--gain",
+        "5e-3",
+        "--beta",
+        "0.01",
+        "--tau-lo",
+        "0",
+        "--theorem",
+        "linearised",
+        "--certificate-out",
+        cert.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let delta = r["certified"]["delta"].as_f64().expect("Theorem L certifies");
+    let refuted = r["refuted"]["delta"].as_f64().expect("a proven-unreachable end");
+    assert!(delta > 30.0 && delta < refuted, "Theorem L {delta} vs unreachable {refuted}");
+    assert!(r["certified"]["c"].as_f64().unwrap() > 1.0);
+    assert!(r["holds_for"].as_str().unwrap().contains("linearised"));
+    let o = pfc(&["certify", "--certificate", cert.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("rigorous = true"));
+    let mut tampered: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&cert).unwrap()).unwrap();
+    tampered["theta"] = serde_json::json!(tampered["theta"].as_f64().unwrap() * 0.3);
+    std::fs::write(&cert, tampered.to_string()).unwrap();
+    let o = pfc(&["certify", "--certificate", cert.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "a lowered θ fails its own check");
+    let o = pfc(&["max-delay", "--n", "13", "--gain", "5e-3", "--tau-lo", "0", "--theorem", "linearised"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("N = 12"));
 }

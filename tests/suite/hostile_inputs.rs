@@ -44,7 +44,8 @@ fn certificate(n: usize) -> String {
 fn proven_certificate(dir: &Path) -> serde_json::Value {
     let path = dir.join("proven.json");
     let o =
-        run(&["max-delay", "--n", "4", "--gain", "5e-3", "--tau-lo", "0", "--certificate-out", path.to_str().unwrap()]);
+        // H = H₀ (not the default H₀/4): the tests scale H up from the largest the formation holds
+        run(&["max-delay", "--n", "4", "--gain", "5e-3", "--tau-lo", "0", "--h", "1152", "--certificate-out", path.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
 }
@@ -133,7 +134,7 @@ fn a_start_whose_cost_would_overflow_is_refused_not_reported_as_diverged() {
 
 #[test]
 fn max_rate_refuses_a_tolerance_below_the_float_spacing_and_its_bisection_ends() {
-    let base = ["max-rate", "--n", "4", "--gain", "5e-3", "--tau-lo", "0", "--tau-hi", "10"];
+    let base = ["max-rate", "--n", "4", "--gain", "5e-3", "--tau-lo", "0", "--tau-hi", "8"];
     for tolerance in ["1e-17", "0", "1", "NaN"] {
         let mut args = base.to_vec();
         args.extend(["--rate-tolerance", tolerance]);

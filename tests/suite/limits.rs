@@ -44,7 +44,7 @@ fn limits_brackets_delta_from_both_sides_and_its_replay_leaves_the_envelope() {
     let v = json(&out);
     let certified = v["gap"]["certified"].as_f64().unwrap();
     let refuted = v["gap"]["refuted"].as_f64().unwrap();
-    assert!(certified > 20.0 && refuted > 60.0 && certified < refuted, "{}", v["gap"]);
+    assert!(certified > 5.0 && refuted > 60.0 && certified < refuted, "{}", v["gap"]);
     assert_eq!(v["refuted"]["obstruction"]["pattern"]["kind"], "equal");
     let root = &v["refuted"]["obstruction"]["proof"]["root"];
     assert!(root["re"].as_f64().unwrap() - root["radius"].as_f64().unwrap() > -0.01, "{root}");

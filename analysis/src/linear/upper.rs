@@ -92,7 +92,8 @@ fn refuting_at(
     search: DeltaSearch,
 ) -> Option<Obstruction> {
     let sigma = beta.max(1e-6);
-    if let Some(o) = equal_delay_obstruction(formation, gain, bounds, sigma, search.budget).filter(|o| o.refutes(beta)) {
+    if let Some(o) = equal_delay_obstruction(formation, gain, bounds, sigma, search.budget).filter(|o| o.refutes(beta))
+    {
         return Some(o);
     }
     search.per_pair.then(|| leak_obstruction(formation, gain, bounds, sigma)).flatten().filter(|o| o.refutes(beta))

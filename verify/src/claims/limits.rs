@@ -165,12 +165,11 @@ pub fn over_gains() -> OverGains {
     let cover_check = cover.as_ref().map_or(Err("no cover closed".into()), check_cover);
     let f = circle(4);
     let k = paper::EXAMPLE1[0].designed_gain;
-    let replay = rate_upper_end(&f, k, bounds, SearchBudget::DEFAULT).ok().flatten().filter(|o| o.refutes(BETA)).map(
-        |o| {
+    let replay =
+        rate_upper_end(&f, k, bounds, SearchBudget::DEFAULT).ok().flatten().filter(|o| o.refutes(BETA)).map(|o| {
             let r = replay_check(&f, &o, BETA, "limits");
             (o, r)
-        },
-    );
+        });
     let newton_rate = (0..=10)
         .filter_map(|g| {
             let tau = bounds.lo() + bounds.delta() * g as f64 / 10.0;
@@ -226,18 +225,14 @@ pub fn linearised_trials(profile: Profile, brackets: &[CaseBounds]) -> Vec<Linea
         for (j, p) in kinds.into_iter().take(profile.pick(3, 4)).enumerate() {
             let kind = DelayKind::Pattern(p);
             let seed = 100 + j as u64;
-            let envelope = setup
-                .envelope_trial(&kind, seed, BETA)
-                .map_err(|e| e.to_string())
-                .and_then(|(t, _, _)| if t.diverged { Err("diverged".into()) } else { Ok(t.envelope) });
-            out.push(LinearisedTrial {
-                case: label(b),
-                kind,
-                seed,
-                envelope,
-                constant,
-                duration: setup.duration,
+            let envelope = setup.envelope_trial(&kind, seed, BETA).map_err(|e| e.to_string()).and_then(|(t, _, _)| {
+                if t.diverged {
+                    Err("diverged".into())
+                } else {
+                    Ok(t.envelope)
+                }
             });
+            out.push(LinearisedTrial { case: label(b), kind, seed, envelope, constant, duration: setup.duration });
         }
     }
     out
@@ -340,7 +335,8 @@ fn bracket_table(brackets: &[CaseBounds]) -> Table {
 /// δ against τ̄ for N = 4 at its gain: per-pair upper end, equal-delay bound, Theorem L.
 fn map_figure(profile: Profile) -> Figure {
     let case = cases(profile).into_iter().next().expect("at least one case");
-    let means: Vec<f64> = profile.pick(vec![50.0, 150.0], vec![10.0, 25.0, 50.0, 75.0, 100.0, 125.0, 150.0, 200.0, 300.0]);
+    let means: Vec<f64> =
+        profile.pick(vec![50.0, 150.0], vec![10.0, 25.0, 50.0, 75.0, 100.0, 125.0, 150.0, 200.0, 300.0]);
     let mut upper = Vec::new();
     let mut equal = Vec::new();
     let mut linearised = Vec::new();
@@ -353,12 +349,16 @@ fn map_figure(profile: Profile) -> Figure {
         if let Some(d) = at(DeltaSearch::EQUAL_DELAYS) {
             equal.push((m, d));
         }
-        let l = theorem_l::max_delay(&case.formation, case.gain, BETA, frame, 1.0, L_TOLERANCE, CertifyOptions::DEFAULT);
+        let l =
+            theorem_l::max_delay(&case.formation, case.gain, BETA, frame, 1.0, L_TOLERANCE, CertifyOptions::DEFAULT);
         linearised.push((m, l.delta().unwrap_or(0.0)));
     }
     Figure {
         file: "limits-delta-map.svg".into(),
-        title: format!("{}: δ against τ̄ at β = {BETA} (unknown band between the certified and the unreachable)", case.name),
+        title: format!(
+            "{}: δ against τ̄ at β = {BETA} (unknown band between the certified and the unreachable)",
+            case.name
+        ),
         x_label: "mean delay τ̄ [s]".into(),
         y_label: "δ [s]".into(),
         log_y: false,
@@ -426,10 +426,7 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
     c.figures.push(map_figure(profile));
     c.figures.push(rate_figure(rates, bound));
     c.show_real("best rate over all gains in floating point", over.estimate, "1/s");
-    c.show(
-        "proven: no gain reaches β at or above",
-        bound.map_or(Value::Failed, |b| Value::real(b, "1/s")),
-    );
+    c.show("proven: no gain reaches β at or above", bound.map_or(Value::Failed, |b| Value::real(b, "1/s")));
     if let Some(r) = over.newton_rate {
         c.show_real("slowest equal-delay decay at the paper's N = 4 gain (this crate's Newton)", r, "1/s");
     }
@@ -447,7 +444,10 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
     c.findings = Findings::Limits(LimitsFindings {
         cases: brackets.iter().map(case_limit).collect(),
         over_gains: bound,
-        rates: rates.iter().map(|r| RateLimit { n: 4, gain: r.gain, upper: r.upper, linearised: r.linearised }).collect(),
+        rates: rates
+            .iter()
+            .map(|r| RateLimit { n: 4, gain: r.gain, upper: r.upper, linearised: r.linearised })
+            .collect(),
     });
     c.notes = vec![
         "\"Ceiling\" means the equal-constant-delay bound only: unequal constant delays per pair make the rigid rotation visible in J (docs/limits.md, §2), so the true limit is lower. Where the rotation itself decays slower than β, every δ > 0 is refuted and the truth is no interval at all: certifying nothing there is not conservatism.".into(),

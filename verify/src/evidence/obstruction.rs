@@ -43,7 +43,12 @@ impl ReplayCheck {
 }
 
 /// Simulates the replay of `obstruction` for rate β (file names from `name`).
-pub fn replay_check(formation: &Formation, obstruction: &Obstruction, beta: f64, name: &str) -> Result<ReplayCheck, VerifyError> {
+pub fn replay_check(
+    formation: &Formation,
+    obstruction: &Obstruction,
+    beta: f64,
+    name: &str,
+) -> Result<ReplayCheck, VerifyError> {
     let run = refuting_run(formation, obstruction, beta, name, START_SIZE_M, MAX_REPLAY_S)?;
     let mut file = run.scenario.clone();
     // the same delays in memory: one constant delay per pair
@@ -70,13 +75,19 @@ pub fn counterexample(obstruction: &Obstruction, replay: &ReplayCheck, what: &st
     parameters.insert("gain K (1/s)".into(), format!("{:e}", obstruction.gain));
     parameters.insert("delay bounds (s)".into(), format!("[{}, {}]", obstruction.tau_lo, obstruction.tau_hi));
     parameters.insert("delays".into(), pattern_text(&obstruction.pattern));
-    parameters.insert("root (1/s)".into(), format!("{:.6e} ± {:.6e}i, disc radius {:.1e}", root.re, root.im.abs(), root.radius));
+    parameters.insert(
+        "root (1/s)".into(),
+        format!("{:.6e} ± {:.6e}i, disc radius {:.1e}", root.re, root.im.abs(), root.radius),
+    );
     parameters.insert("proof".into(), proof_text(&obstruction.proof));
     parameters.insert(
         "replay".into(),
         match replay.seen {
             Some(t) => format!("J leaves e^(−2βt)J(0) at t = {t:.0} s (predicted {:.0} s)", replay.predicted),
-            None => format!("J stays inside e^(−2βt)J(0) for the {:.0} s run (predicted {:.0} s)", replay.duration, replay.predicted),
+            None => format!(
+                "J stays inside e^(−2βt)J(0) for the {:.0} s run (predicted {:.0} s)",
+                replay.duration, replay.predicted
+            ),
         },
     );
     Counterexample {

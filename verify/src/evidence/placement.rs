@@ -66,4 +66,3 @@ pub fn placements(profile: Profile) -> Vec<Placement> {
         ],
     )
 }
-

@@ -149,10 +149,7 @@ impl Start {
 fn turned_and_moved(f: &Formation, scale: f64, seed: u64) -> Vec<Vec2> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
     let r = rot(rng.gen_range(0.0..std::f64::consts::TAU));
-    f.points()
-        .iter()
-        .map(|c| r * c * scale + Vec2::new(rng.gen_range(-0.3..0.3), rng.gen_range(-0.3..0.3)))
-        .collect()
+    f.points().iter().map(|c| r * c * scale + Vec2::new(rng.gen_range(-0.3..0.3), rng.gen_range(-0.3..0.3))).collect()
 }
 
 /// The paper's random start `D_max` (m).

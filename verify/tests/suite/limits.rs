@@ -2,10 +2,10 @@
 //! of the report's "limits" and "theorem-l" sections.
 
 use pfc_analysis::linear::upper::DeltaUpper;
+use pfc_analysis::Theorem;
 use pfc_verify::claims::limits::{case_bounds, linearised_trials, over_gains, rate_curve, theorem_l_report};
 use pfc_verify::claims::theorem2_corrected::{certified, Placement};
 use pfc_verify::verdict::Verdict;
-use pfc_analysis::Theorem;
 use pfc_verify::Profile;
 
 #[test]
@@ -62,7 +62,10 @@ fn theorem_l_claim_refutes_a_certificate_above_a_planted_upper_end() {
     let mut brackets = case_bounds(Profile::Quick);
     let b = brackets.iter_mut().find(|b| matches!(b.linearised, Some(Some(_)))).expect("a certificate");
     let Ok(DeltaUpper::Refuted { obstruction, .. }) = b.upper.clone() else { panic!("an upper end") };
-    b.upper = Ok(DeltaUpper::Refuted { delta: 1.0, clear_below: Some(0.5), rigid_slower_than_beta: false, obstruction });
+    b.upper =
+        Ok(DeltaUpper::Refuted { delta: 1.0, clear_below: Some(0.5), rigid_slower_than_beta: false, obstruction });
     let c = theorem_l_report(Profile::Quick, &brackets, &[], &[]);
-    assert!(matches!(&c.verdict, Verdict::Refuted { counterexample } if counterexample.description.contains("above the proven upper end")));
+    assert!(
+        matches!(&c.verdict, Verdict::Refuted { counterexample } if counterexample.description.contains("above the proven upper end"))
+    );
 }

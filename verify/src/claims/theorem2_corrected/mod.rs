@@ -30,12 +30,12 @@ pub use trials::{fuzz_cases, trials_at, Fuzzed};
 use crate::error::Result;
 use crate::evidence::envelope::EnvelopeTrial;
 use crate::evidence::obstruction::{pattern_text, proof_text};
-use pfc_analysis::region::{default_h, Region};
-use pfc_analysis::Theorem;
 use crate::paper;
 use crate::verdict::{ClaimReport, Counterexample, Profile, Tally, Verdict};
 use cases::{check_case_with, paper_delta};
 use lemmas::lemma2_evidence;
+use pfc_analysis::region::{default_h, Region};
+use pfc_analysis::Theorem;
 use tables::{add_coverage, add_designs, add_fuzz, add_lemma2_counterexample, report};
 use trials::fuzz_evidence;
 
@@ -143,7 +143,8 @@ fn cases_evidence(t: &mut Tally, results: &[CaseResult]) {
             r.placement.label()
         ));
     }
-    let unordered = results.iter().find(|r| matches!((r.certified.value(), r.upper), (Some((d, _, _)), Some(u)) if d > u));
+    let unordered =
+        results.iter().find(|r| matches!((r.certified.value(), r.upper), (Some((d, _, _)), Some(u)) if d > u));
     if let Some(r) = unordered {
         t.doubt(format!(
             "{} at {}: δ′_max lies above the proven upper end: the bracket's sides are out of order",

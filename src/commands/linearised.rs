@@ -1,0 +1,287 @@
+//! `--theorem linearised`: Theorem L (docs/theorem-l.md) in `max-delay`, `synthesize`,
+//! `max-rate` and `certify`. Its certificates carry the scalings D, the proven frequency
+//! intervals and the constant c; they speak of the linearised loop about the formation only
+//! (the nonlinear step is not proven), and every output says so beside the number.
+
+use super::design::{num, DesignArgs, RateArgs};
+use super::limits::obstruction_text;
+use crate::error::{emit_json_noting, emit_noting, CliError};
+use pfc_analysis::linear::obstruction::SearchBudget;
+use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate, LinearisedCheck};
+use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
+use pfc_analysis::{Certificate, DelayFrame};
+use pfc_models::{DelayBounds, Formation};
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// The most agents `--theorem linearised` takes: one certificate at N = 12 takes minutes, and
+/// its cost grows with (N(N − 1))³.
+pub const MAX_AGENTS: usize = 12;
+
+/// δ's search starts here and doubles (s).
+const DELTA_FLOOR: f64 = 1.0;
+
+/// Relative tolerance of δ's and β's bisections.
+const TOLERANCE: f64 = 0.02;
+
+/// What Theorem L's certificates rest on, in words.
+pub const CONDITIONS: &str = "the linearised error dynamics about the formation (the nonlinear step is not proven), \
+     history at rest, γ = 1, the corrected c⊥, predictor bounds equal to the certified τ_lo and τ_hi, every delay in \
+     [τ_lo, τ_hi], frames fixed in time";
+
+/// Refuses more than [`MAX_AGENTS`] agents, from N alone.
+pub fn fits(n: usize) -> Result<(), CliError> {
+    if n > MAX_AGENTS {
+        return Err(CliError::Usage(format!(
+            "--theorem linearised takes at most N = {MAX_AGENTS} agents (got {n}): its certificate at N = 12 takes minutes and the cost grows with (N(N − 1))³"
+        )));
+    }
+    Ok(())
+}
+
+/// Whether `text` is a certificate of either kind (a file that `--certificate-out` may replace).
+pub fn is_any_certificate(text: &str) -> bool {
+    Certificate::from_json(text).is_ok() || serde_json::from_str::<LinearisedCertificate>(text).is_ok()
+}
+
+/// A Theorem L certificate, checked, as the outputs show it.
+#[derive(Debug, Serialize)]
+struct Certified {
+    tau_lo: f64,
+    tau_hi: f64,
+    delta: f64,
+    beta: f64,
+    theta: f64,
+    /// The constant c of (TL9).
+    c: Option<f64>,
+    /// Proven frequency intervals (the tail included).
+    intervals: usize,
+    rigorous: bool,
+}
+
+impl Certified {
+    fn of(cert: &LinearisedCertificate, check: &LinearisedCheck) -> Self {
+        Self {
+            tau_lo: cert.tau_lo,
+            tau_hi: cert.tau_hi,
+            delta: cert.tau_hi - cert.tau_lo,
+            beta: cert.beta,
+            theta: cert.theta,
+            c: check.constant,
+            intervals: check.intervals,
+            rigorous: check.rigorous,
+        }
+    }
+}
+
+/// The JSON of every `--theorem linearised` command.
+#[derive(Debug, Serialize)]
+struct LinearisedOutput {
+    theorem: &'static str,
+    #[serde(rename = "N")]
+    n: usize,
+    #[serde(rename = "K")]
+    k: f64,
+    certified: Option<Certified>,
+    /// The proven-unreachable end (docs/limits.md), or null.
+    refuted: serde_json::Value,
+    holds_for: &'static str,
+    attempts: usize,
+    time_s: f64,
+}
+
+fn delta_refuted(formation: &Formation, k: f64, beta: f64, frame: DelayFrame) -> (serde_json::Value, String) {
+    match delay_upper_end(formation, k, beta, frame, DeltaSearch::DEFAULT) {
+        Ok(u @ DeltaUpper::Refuted { .. }) => {
+            let DeltaUpper::Refuted { delta, obstruction, .. } = &u else { unreachable!("matched") };
+            let text = format!("  unreachable from δ = {} s, proven: {}\n", num(*delta), obstruction_text(obstruction));
+            (serde_json::to_value(&u).expect("serialises"), text)
+        }
+        Ok(u) => (serde_json::to_value(&u).expect("serialises"), "  unreachable none proven\n".into()),
+        Err(e) => (serde_json::Value::Null, format!("  unreachable not searched: {e}\n")),
+    }
+}
+
+fn write_certificate(path: Option<&PathBuf>, cert: Option<&LinearisedCertificate>) -> Result<String, CliError> {
+    let (Some(path), Some(cert)) = (path, cert) else { return Ok(String::new()) };
+    let text = serde_json::to_string_pretty(cert).expect("certificates serialise") + "\n";
+    crate::output::write_file(path, text.as_bytes(), "certificate", &is_any_certificate)
+        .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
+    Ok(format!("the certificate {} was written", path.display()))
+}
+
+fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
+    let Some(path) = path else { return Ok(()) };
+    crate::output::check_file(path, "certificate", &is_any_certificate)
+        .map_err(|source| CliError::Write { path: path.display().to_string(), source })
+}
+
+fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
+    let mut o = String::new();
+    writeln!(o, "N = {}, K = {:.4e} 1/s, theorem linearised (Theorem L, docs/theorem-l.md)", out.n, out.k).ok();
+    match &out.certified {
+        Some(c) => {
+            writeln!(
+                o,
+                "  {what} on [{}, {}] s at β = {} 1/s (Theorem L: proven for the linearised loop)",
+                num(c.tau_lo),
+                num(c.tau_hi),
+                num(c.beta)
+            )
+            .ok();
+            writeln!(
+                o,
+                "  check      rigorous = {}, c = {}, θ = {:.4}, {} proven frequency intervals",
+                c.rigorous,
+                c.c.map_or("—".into(), |c| format!("{c:.4e}")),
+                c.theta,
+                c.intervals
+            )
+            .ok();
+            writeln!(o, "  holds for  J(t) ≤ c e^(−2βt) J(0) for every delay pattern in [τ_lo, τ_hi]").ok();
+            writeln!(o, "  given      {CONDITIONS}").ok();
+        }
+        None => {
+            writeln!(o, "  none certified (Theorem L; where the rigid rotation is slower than β nothing can be)").ok();
+        }
+    }
+    o += refuted_text;
+    writeln!(o, "  attempts   {}, time {:.2} s", out.attempts, out.time_s).ok();
+    o
+}
+
+fn emit(json: bool, out: &LinearisedOutput, what: &str, refuted_text: &str, written: &str) -> Result<(), CliError> {
+    if json {
+        emit_json_noting(out, written)?;
+    } else {
+        emit_noting(&human(out, what, refuted_text), written)?;
+    }
+    match out.certified {
+        Some(_) => Ok(()),
+        None => Err(CliError::NothingCertified("Theorem L certified nothing (no certificate)".into())),
+    }
+}
+
+fn frame(args: &DesignArgs) -> Result<DelayFrame, CliError> {
+    args.tau_mean.map(DelayFrame::TauMean).or(args.tau_lo.map(DelayFrame::TauLo)).ok_or_else(|| {
+        CliError::Usage("--theorem linearised needs where the delays lie: give --tau-mean T or --tau-lo A".into())
+    })
+}
+
+/// `max-delay --theorem linearised`: the largest δ Theorem L certifies at K.
+pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
+    let start = Instant::now();
+    check_certificate_out(args.certificate_out.as_ref())?;
+    let formation = args.formation.formation(&fits)?;
+    let frame = frame(args)?;
+    let r = theorem_l::max_delay(&formation, gain, args.beta, frame, DELTA_FLOOR, TOLERANCE, CertifyOptions::DEFAULT);
+    finish_delay(args, &formation, gain, frame, r.certificate, r.attempts, start)
+}
+
+/// `synthesize --theorem linearised`: the gain of a grid K = (β/N)·{1.25, …, 6} with the
+/// largest δ Theorem L certifies.
+pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
+    let start = Instant::now();
+    check_certificate_out(args.certificate_out.as_ref())?;
+    let formation = args.formation.formation(&fits)?;
+    let frame = frame(args)?;
+    let n = formation.n() as f64;
+    let mut best: Option<(f64, LinearisedCertificate)> = None;
+    let mut attempts = 0;
+    for m in [1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0] {
+        let k = m * args.beta / n;
+        let r = theorem_l::max_delay(&formation, k, args.beta, frame, DELTA_FLOOR, TOLERANCE, CertifyOptions::DEFAULT);
+        attempts += r.attempts;
+        if let (Some(d), Some(c)) = (r.delta(), r.certificate) {
+            if best.as_ref().is_none_or(|(_, b)| d > b.tau_hi - b.tau_lo) {
+                best = Some((k, c));
+            }
+        }
+    }
+    let k = best.as_ref().map_or(2.0 * args.beta / n, |b| b.0);
+    finish_delay(args, &formation, k, frame, best.map(|b| b.1), attempts, start)
+}
+
+fn finish_delay(
+    args: &DesignArgs,
+    formation: &Formation,
+    k: f64,
+    frame: DelayFrame,
+    cert: Option<LinearisedCertificate>,
+    attempts: usize,
+    start: Instant,
+) -> Result<(), CliError> {
+    let written = write_certificate(args.certificate_out.as_ref(), cert.as_ref())?;
+    let (refuted, refuted_text) = delta_refuted(formation, k, args.beta, frame);
+    let out = LinearisedOutput {
+        theorem: "linearised",
+        n: formation.n(),
+        k,
+        certified: cert.as_ref().map(|c| Certified::of(c, &theorem_l::check(c))),
+        refuted,
+        holds_for: CONDITIONS,
+        attempts,
+        time_s: start.elapsed().as_secs_f64(),
+    };
+    let what = out.certified.as_ref().map_or(String::new(), |c| format!("δ_L        {} s", num(c.delta)));
+    emit(args.json, &out, &what, &refuted_text, &written)
+}
+
+/// `max-rate --theorem linearised`: the largest β Theorem L certifies at K on the interval.
+pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
+    let start = Instant::now();
+    check_certificate_out(args.certificate_out.as_ref())?;
+    let formation = args.formation.formation(&fits)?;
+    let bounds = DelayBounds::new(args.tau_lo, args.tau_hi)?;
+    let r = theorem_l::max_rate(&formation, args.gain, bounds, TOLERANCE, CertifyOptions::DEFAULT);
+    let written = write_certificate(args.certificate_out.as_ref(), r.certificate.as_ref())?;
+    let upper = rate_upper_end(&formation, args.gain, bounds, SearchBudget::DEFAULT).ok().flatten();
+    let refuted_text = match &upper {
+        Some(o) => {
+            format!("  unreachable every β above {} 1/s, proven: {}\n", num(o.refutes_above()), obstruction_text(o))
+        }
+        None => "  unreachable none proven\n".into(),
+    };
+    let out = LinearisedOutput {
+        theorem: "linearised",
+        n: formation.n(),
+        k: args.gain,
+        certified: r.certificate.as_ref().map(|c| Certified::of(c, &theorem_l::check(c))),
+        refuted: upper
+            .map_or(serde_json::Value::Null, |o| serde_json::json!({ "beta": o.refutes_above(), "obstruction": o })),
+        holds_for: CONDITIONS,
+        attempts: r.attempts,
+        time_s: start.elapsed().as_secs_f64(),
+    };
+    let what = out.certified.as_ref().map_or(String::new(), |c| format!("β_L        {:.4e} 1/s", c.beta));
+    emit(args.json, &out, &what, &refuted_text, &written)
+}
+
+/// `certify` on a Theorem L certificate: its own proof checker, then the verdict.
+pub fn certify_text(text: &str, json: bool) -> Option<Result<(), CliError>> {
+    let cert: LinearisedCertificate = serde_json::from_str(text).ok()?;
+    let start = Instant::now();
+    let check = theorem_l::check(&cert);
+    let out = LinearisedOutput {
+        theorem: "linearised",
+        n: cert.n,
+        k: cert.gain,
+        certified: Some(Certified::of(&cert, &check)),
+        refuted: serde_json::Value::Null,
+        holds_for: CONDITIONS,
+        attempts: 1,
+        time_s: start.elapsed().as_secs_f64(),
+    };
+    let shown = if json {
+        emit_json_noting(&out, "")
+    } else {
+        let mut o = human(&out, &format!("δ_L        {} s", num(cert.tau_hi - cert.tau_lo)), "");
+        if let Some(f) = &check.failure {
+            writeln!(o, "  NOT proven: {f}").ok();
+        }
+        emit_noting(&o, "")
+    };
+    Some(shown.and(if check.rigorous { Ok(()) } else { Err(CliError::NotProven) }))
+}
