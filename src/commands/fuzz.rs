@@ -77,7 +77,8 @@ pub const COMMAND: &str = "pfc fuzz";
 /// per-case bookkeeping (`--budget`) would not fit the memory limit, before anything is
 /// allocated.
 fn check_memory(n: usize, delta: f64, widen: f64, s: &FuzzSettings) -> Result<(), CliError> {
-    let longest = s.duration.max(3.0 * (TAU_LO_MAX + widen * delta));
+    let longest =
+        s.duration.max(3.0 * (TAU_LO_MAX + widen * delta)).max(pfc_verify::evidence::trials::SLOW_HORIZON_CAP);
     let steps = (longest / s.dt).ceil();
     let estimate = pfc_models::sim::memory_estimate(n, steps, true, usize::MAX) + 256.0 * s.budget as f64;
     pfc_models::sim::check_memory(

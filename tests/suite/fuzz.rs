@@ -157,3 +157,28 @@ fn committed_replay_counterexamples_reproduce_the_rate_the_report_prints() {
     }
     assert!(checked >= 1, "no committed replay counterexample to check");
 }
+
+/// The planted case of docs/limits.md: with δ = 5 s no equal constant delay breaks β = 0.01
+/// (the equal-delay bound is above 5 s for every τ̄ the fuzzer draws), but where the rigid
+/// rotation decays slower than β, one constant delay per pair, run for the rigid mode's
+/// horizon, does: the fuzzer must find it.
+#[test]
+fn fuzz_with_the_paper_theorem_catches_the_rigid_mode_with_per_pair_constant_delays() {
+    let dir = std::env::temp_dir().join(format!("pfc-fuzz-rigid-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = dir.join("out");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_pfc"))
+        .args(["fuzz", "--property", "theorem2", "--theorem", "paper", "--delta", "5", "--budget", "30", "--seed", "1"])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    let toml = std::fs::read_to_string(out.join("counterexample.toml")).unwrap();
+    assert!(toml.contains("duration = 3000"), "run for the rigid mode's horizon:\n{toml}");
+    let csv = std::fs::read_to_string(out.join("counterexample.delays.csv")).unwrap();
+    let row: Vec<f64> = csv.lines().nth(1).unwrap().split(',').skip(1).map(|x| x.parse().unwrap()).collect();
+    let spread =
+        row.iter().copied().fold(f64::NEG_INFINITY, f64::max) - row.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(spread > 0.0, "unequal per-pair delays: {row:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -21,12 +21,12 @@ use crate::error::VerifyError;
 use crate::evidence::obstruction::{counterexample, obstruction_within, pattern_text, replay_check, ReplayCheck};
 use crate::evidence::placement::{cases, placements, Placement};
 use crate::evidence::roots::Quasipolynomial;
-use crate::evidence::trials::{horizon, Case, DelayKind, Start, TrialSetup};
+use crate::evidence::trials::{horizon, slow_mode_horizon, Case, DelayKind, Start, TrialSetup};
 use crate::findings::{CaseLimit, Computed, Findings, LimitsFindings, RateLimit};
 use crate::paper;
 use crate::quantity::Value;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally};
-use pfc_analysis::linear::obstruction::{rigid_root, Obstruction, SearchBudget};
+use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate};
 use pfc_analysis::linear::upper::{
     best_rate_over_gains, check_cover, cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper,
@@ -213,7 +213,8 @@ pub fn linearised_trials(profile: Profile, brackets: &[CaseBounds]) -> Vec<Linea
         let constant = check.constant.unwrap_or(f64::NAN);
         let Ok(bounds) = DelayBounds::new(cert.tau_lo, cert.tau_hi) else { continue };
         let mut setup = TrialSetup::for_case(&b.case, bounds, Start::NearFormation);
-        setup.duration = horizon(slow_horizon(&b.case, bounds), bounds.hi(), b.case.dt);
+        setup.duration =
+            horizon(slow_mode_horizon(&b.case.formation, b.case.gain, bounds, BETA), bounds.hi(), b.case.dt);
         let pairs = b.case.formation.pairs().len();
         let alternating = (0..pairs).map(|p| if p % 2 == 0 { bounds.lo() } else { bounds.hi() }).collect();
         let kinds = [
@@ -236,13 +237,6 @@ pub fn linearised_trials(profile: Profile, brackets: &[CaseBounds]) -> Vec<Linea
         }
     }
     out
-}
-
-/// Long enough to see the rigid mode's leak: three e-foldings of `e^{−2(ρ−β)t}`, 300–3000 s.
-fn slow_horizon(case: &Case, bounds: DelayBounds) -> f64 {
-    let a = case.formation.n() as f64 * case.gain;
-    let rho = rigid_root(a, bounds.lo(), bounds.hi(), 3.0 * BETA).map(|s| -s.re);
-    rho.map_or(300.0, |r| (3.0 / (r - BETA).max(1e-9)).clamp(300.0, 3000.0))
 }
 
 fn label(b: &CaseBounds) -> String {

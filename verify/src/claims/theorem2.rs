@@ -78,7 +78,7 @@ fn failed_suffix(failed: usize, runs: usize) -> String {
 pub fn trials(case: &Case, mean: f64, delta: f64, budget: usize, seed: u64) -> Batch {
     let bounds = DelayBounds::centred(mean, delta).expect("δ ≤ 2τ̄ by construction");
     let setup = TrialSetup::for_case(case, bounds, Start::Paper);
-    let results = trial_kinds(bounds, case.dt, budget, seed)
+    let results = trial_kinds(bounds, case.dt, case.formation.pairs().len(), budget, seed)
         .into_iter()
         .map(|(kind, s)| {
             let result = setup.decay_trial(&kind, s, false).map(|(t, _)| t);

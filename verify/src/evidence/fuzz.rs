@@ -7,7 +7,7 @@
 
 use crate::evidence::decay::DecayTrial;
 use crate::evidence::envelope::EnvelopeTrial;
-use crate::evidence::trials::{horizon, DelayKind, Start, TrialSetup};
+use crate::evidence::trials::{horizon, DelayKind, Start, TrialSetup, SLOW_HORIZON_CAP};
 use pfc_models::error::num;
 use pfc_models::{DelayBounds, DelayPattern, Formation, ReplayTable, Trajectory, Vec2};
 use proptest::prelude::*;
@@ -392,7 +392,7 @@ impl Certified {
         if s.budget == 0 {
             return Err(FuzzSetupError::NoBudget);
         }
-        let longest = run_duration(s, TAU_LO_MAX + self.widen * self.delta);
+        let longest = run_duration(s, TAU_LO_MAX + self.widen * self.delta).max(SLOW_HORIZON_CAP);
         if longest / s.dt > MAX_STEPS {
             return Err(FuzzSetupError::TooManySteps { longest, dt: s.dt });
         }

@@ -5,6 +5,7 @@
 use crate::evidence::adversary::GreedyAdversary;
 use crate::paper;
 use crate::verdict::{sig, Profile};
+use pfc_analysis::linear::obstruction::rigid_root;
 use pfc_models::controller::rot;
 use pfc_models::initial::paper_random;
 use pfc_models::scenario::{
@@ -89,14 +90,15 @@ pub fn pattern_label(p: &DelayPattern) -> String {
 }
 
 /// The delay kinds of a trial budget, cycling through constant delays at either bound, slow
-/// and fast random switching, one-step and slow square waves, and the adversary at two
-/// decision rates.
-pub fn trial_kinds(bounds: DelayBounds, dt: f64, budget: usize, seed: u64) -> Vec<(DelayKind, u64)> {
+/// and fast random switching, one-step and slow square waves, the adversary at two decision
+/// rates, and one constant delay per pair at alternating ends of `pairs` pairs (which makes the
+/// rigid rotation visible in J, run for its horizon: [`TrialSetup::for_kind`]).
+pub fn trial_kinds(bounds: DelayBounds, dt: f64, pairs: usize, budget: usize, seed: u64) -> Vec<(DelayKind, u64)> {
     let delta = bounds.delta().max(dt);
     (0..budget)
         .map(|t| {
             let s = seed.wrapping_mul(1_000_003).wrapping_add(t as u64);
-            let kind = match t % 8 {
+            let kind = match t % 9 {
                 0 => DelayKind::Pattern(DelayPattern::Constant { tau: bounds.lo() }),
                 1 => DelayKind::Pattern(DelayPattern::Random { seed: s, dwell: 0.1 * delta }),
                 2 => DelayKind::Pattern(DelayPattern::Random { seed: s, dwell: dt }),
@@ -104,7 +106,10 @@ pub fn trial_kinds(bounds: DelayBounds, dt: f64, budget: usize, seed: u64) -> Ve
                 4 => DelayKind::Adversary { every: 1 },
                 5 => DelayKind::Pattern(DelayPattern::Square { half_period: 0.5 * delta, seed: Some(s) }),
                 6 => DelayKind::Pattern(DelayPattern::Constant { tau: bounds.hi() }),
-                _ => DelayKind::Adversary { every: 100 },
+                7 => DelayKind::Adversary { every: 100 },
+                _ => DelayKind::Pattern(DelayPattern::PerPair {
+                    taus: (0..pairs).map(|p| if p % 2 == 0 { bounds.lo() } else { bounds.hi() }).collect(),
+                }),
             };
             (kind, s)
         })
@@ -163,6 +168,21 @@ pub fn horizon(at_least: f64, tau_hi: f64, dt: f64) -> f64 {
 
 /// The shortest horizon of the checkers' trials (s).
 pub const MIN_HORIZON: f64 = 300.0;
+
+/// The longest horizon of a trial that looks for the rigid mode (s).
+pub const SLOW_HORIZON_CAP: f64 = 3000.0;
+
+/// Long enough to see the rigid rotation leak into J (docs/limits.md §2) at rate β: three
+/// e-foldings of `e^{−2(ρ−β)t}` when the rigid mode decays at ρ > β (300 s at least), and
+/// [`SLOW_HORIZON_CAP`] when it decays slower than β (then J e^{2βt} grows from the leak).
+pub fn slow_mode_horizon(formation: &Formation, gain: f64, bounds: DelayBounds, beta: f64) -> f64 {
+    let a = formation.n() as f64 * gain;
+    match rigid_root(a, bounds.lo(), bounds.hi(), 3.0 * beta.max(1e-6)).map(|s| -s.re) {
+        Some(rho) if rho > beta => (3.0 / (rho - beta)).clamp(MIN_HORIZON, SLOW_HORIZON_CAP),
+        Some(_) => SLOW_HORIZON_CAP,
+        None => MIN_HORIZON,
+    }
+}
 
 /// The fixed part of every trial: formation, gain, γ, interval, horizon, step and start.
 #[derive(Debug, Clone)]
@@ -223,10 +243,24 @@ impl TrialSetup {
         })
     }
 
-    /// Runs trial `seed` under `kind`; `record` keeps the delays (for replay files).
+    /// This setup for `kind`: one constant delay per pair (the pattern that makes the rigid
+    /// rotation visible) runs for [`slow_mode_horizon`] at β = 0.01 if that is longer.
+    pub fn for_kind(&self, kind: &DelayKind) -> Self {
+        match kind {
+            DelayKind::Pattern(DelayPattern::PerPair { .. }) => {
+                let slow = slow_mode_horizon(&self.formation, self.gain, self.bounds, paper::EXAMPLE1_BETA);
+                Self { duration: self.duration.max(horizon(slow, self.bounds.hi(), self.dt)), ..self.clone() }
+            }
+            _ => self.clone(),
+        }
+    }
+
+    /// Runs trial `seed` under `kind` (for its horizon, [`TrialSetup::for_kind`]); `record`
+    /// keeps the delays (for replay files).
     pub fn run(&self, kind: &DelayKind, seed: u64, record: bool) -> pfc_models::Result<(Trajectory, System)> {
-        let system = self.system(seed)?;
-        let tr = simulate(&system, self.schedule(kind)?.as_mut(), SimOptions { record_delays: record })?;
+        let setup = self.for_kind(kind);
+        let system = setup.system(seed)?;
+        let tr = simulate(&system, setup.schedule(kind)?.as_mut(), SimOptions { record_delays: record })?;
         Ok((tr, system))
     }
 
@@ -263,7 +297,7 @@ impl TrialSetup {
             },
             delay: DelaySpec::replay(self.bounds, replay_file),
             simulation: SimulationSpec {
-                duration: self.duration,
+                duration: system.duration,
                 dt: self.dt,
                 history: HistoryKind::Rest,
                 velocities: None,

@@ -156,7 +156,7 @@ fn cases_evidence(t: &mut Tally, results: &[CaseResult]) {
 
 /// The claim, checked.
 pub fn check(profile: Profile) -> ClaimReport {
-    let budget = profile.pick(8, 8);
+    let budget = profile.pick(9, 9);
     let mut results = Vec::new();
     for case in cases(profile) {
         let paper = paper_delta(&case);

@@ -15,7 +15,9 @@ pub fn trials_at(case: &Case, bounds: DelayBounds, budget: usize, seed: u64) -> 
     let (mut trials, mut failures) = (Vec::new(), Vec::new());
     for (start, count) in [(Start::NearFormation, budget), (Start::Shrunken, budget / 2), (Start::Paper, budget)] {
         let setup = TrialSetup::for_case(case, bounds, start);
-        for (kind, s) in trial_kinds(bounds, case.dt, budget, seed).into_iter().take(count) {
+        for (kind, s) in
+            trial_kinds(bounds, case.dt, case.formation.pairs().len(), budget, seed).into_iter().take(count)
+        {
             match setup.envelope_trial(&kind, s, BETA) {
                 Ok((t, _, _)) => trials.push(t),
                 Err(e) => failures.push(format!("{} trial ({}): {e}", start.label(), kind.label())),
