@@ -388,7 +388,11 @@ fn design_rows(
     limits: Option<&LimitsFindings>,
 ) -> Vec<Vec<String>> {
     let sound_at_mean = |n: usize| {
-        let k = sound(corrected.and_then(|f| f.design(n, paper::EXAMPLE1_BETA)), " 1/s", "synthesis");
+        let k = sound(
+            corrected.and_then(|f| f.design(n, paper::EXAMPLE1_BETA, Some(paper::EXAMPLE1_MEAN_DELAY))),
+            " 1/s",
+            "synthesis",
+        );
         format!("{k} at τ̄ = {} s", paper::EXAMPLE1_MEAN_DELAY)
     };
     let circles = paper::EXAMPLE1

@@ -151,9 +151,10 @@ impl CorrectedFindings {
             .map(|i| i.delta_prime_max)
     }
 
-    /// The corrected design's gain for `n` agents at β; `None` if not computed.
-    pub fn design(&self, n: usize, beta: f64) -> Option<Computed<f64>> {
-        self.designs.iter().find(|d| d.n == n && same(d.beta, beta)).map(|d| d.k)
+    /// The corrected design's gain for `n` agents at β centred on `tau_mean` (`None`: from
+    /// τ_lo = 0); `None` if not computed.
+    pub fn design(&self, n: usize, beta: f64, tau_mean: Option<f64>) -> Option<Computed<f64>> {
+        self.designs.iter().find(|d| d.n == n && same(d.beta, beta) && d.tau_mean == tau_mean).map(|d| d.k)
     }
 
     /// The largest β certified for `n` agents at gain `k` on `delays`; `None` if not computed.
@@ -223,6 +224,8 @@ pub struct CorrectedDesignFinding {
     pub n: usize,
     /// The decay rate (1/s).
     pub beta: f64,
+    /// Where the interval sits: `Some(τ̄)` centred, `None` from τ_lo = 0.
+    pub tau_mean: Option<f64>,
     /// The gain maximising δ′_max.
     pub k: Computed<f64>,
 }

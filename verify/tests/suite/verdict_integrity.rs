@@ -330,6 +330,7 @@ fn theorem2_corrected_refutation_survives_a_later_failed_design_coverage_fuzz_an
         ceiling: Ok(Some(20.0)),
         constant: Some((0.02, 0.0)),
         upper: Some(69.0),
+        rigid_slower_than_beta: false,
         obstruction: None,
         trials: vec![trial(1.0), trial(1.5)],
         failures: vec![],
@@ -341,6 +342,7 @@ fn theorem2_corrected_refutation_survives_a_later_failed_design_coverage_fuzz_an
         designs: vec![CorrectedDesign {
             n: 4,
             beta: 0.01,
+            tau_mean: Some(150.0),
             design: Err(VerifyError::NothingCertified("solver failed".into())),
         }],
         coverage: vec![RunCoverage {

@@ -11,7 +11,7 @@ use crate::evidence::roots::{NoRootFound, Quasipolynomial};
 use crate::evidence::trials::Case;
 use crate::findings::Computed;
 use pfc_analysis::linear::obstruction::Obstruction;
-use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch};
+use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::{max_delay, DesignProblem, SearchOptions, Theorem, TheoremChoice};
 use pfc_models::{DelayBounds, Formation};
 
@@ -108,6 +108,8 @@ pub struct CaseResult {
     /// The proven upper end of δ at the placement (docs/limits.md: per-pair constant delays),
     /// if an obstruction was found (s).
     pub upper: Option<f64>,
+    /// The rigid rotation decays slower than β there: every δ > 0 is refuted.
+    pub rigid_slower_than_beta: bool,
     /// An obstruction of the linearised loop (docs/limits.md) inside the certified interval,
     /// if one is proven: it would contradict the certificate.
     pub obstruction: Option<Obstruction>,
@@ -137,6 +139,7 @@ pub(super) fn check_case_with(
     paper: &Result<Option<f64>, VerifyError>,
 ) -> CaseResult {
     let a = case.formation.n() as f64 * case.gain;
+    let upper = delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT).ok();
     let mut result = CaseResult {
         case: case.clone(),
         placement,
@@ -144,9 +147,8 @@ pub(super) fn check_case_with(
         paper: None,
         ceiling: constant_delay_ceiling(a, placement),
         constant: None,
-        upper: delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT)
-            .ok()
-            .and_then(|u| u.delta()),
+        upper: upper.as_ref().and_then(DeltaUpper::delta),
+        rigid_slower_than_beta: matches!(upper, Some(DeltaUpper::Refuted { rigid_slower_than_beta: true, .. })),
         obstruction: None,
         trials: Vec::new(),
         failures: Vec::new(),

@@ -84,10 +84,11 @@ pub(super) fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
     let mut rows = Vec::new();
     let mut k_series = Vec::new();
     let mut d_series = Vec::new();
-    for CorrectedDesign { n, beta, design: d } in designs {
+    for CorrectedDesign { n, beta, tau_mean, design: d } in designs {
+        let placement = tau_mean.map_or("τ_lo = 0".to_string(), |t| format!("τ̄ = {t} s"));
         let (k, delta) = match d {
             Ok(Some((k, delta))) => {
-                if *beta != BETA {
+                if tau_mean.is_none() {
                     k_series.push((*n as f64, *k * 1e3));
                     d_series.push((*n as f64, *delta));
                 }
@@ -97,19 +98,19 @@ pub(super) fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
             Err(e) => (format!("failed: {e}"), "-".into()),
         };
         let gain = Computed::from_search(d.as_ref().map(|x| x.map(|x| x.0)));
-        c.show(format!("corrected design, N = {n}, β = {beta}: K′"), shown(gain, "1/s"));
-        found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, k: gain });
-        rows.push(vec![n.to_string(), sig(*beta, 2), k, delta]);
+        c.show(format!("corrected design, N = {n}, β = {beta}, {placement}: K′"), shown(gain, "1/s"));
+        found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, tau_mean: *tau_mean, k: gain });
+        rows.push(vec![n.to_string(), sig(*beta, 2), placement, k, delta]);
     }
     c.tables.push(Table {
-        caption: "The corrected design (`synthesize --theorem corrected --tau-mean 150`): the gain maximising δ′_max"
+        caption: "The corrected design (`synthesize --theorem corrected --tau-mean 150`, `--tau-lo 0`): the gain maximising δ′_max"
             .into(),
-        header: ["N", "β [1/s]", "K′ [1/s]", "δ′_max [s]"].map(String::from).to_vec(),
+        header: ["N", "β [1/s]", "placement", "K′ [1/s]", "δ′_max [s]"].map(String::from).to_vec(),
         rows,
     });
     c.figures.push(Figure {
         file: "theorem2-corrected-design.svg".into(),
-        title: "Corrected design at τ̄ = 150 s, β = 1e-3: K′ [1e-3/s] and δ′_max [s] vs N".into(),
+        title: "Corrected design from τ_lo = 0, β = 0.01: K′ [1e-3/s] and δ′_max [s] vs N".into(),
         x_label: "N".into(),
         y_label: "K′ × 1e3 [1/s], δ′_max [s]".into(),
         log_y: false,
@@ -204,7 +205,7 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     c.commands = vec![
         Command::test("pfc-verify", "theorem2_corrected::"),
         Command::pfc(["max-delay", "--n", "4", "--gain", "5e-3", "--beta", "0.01", "--tau-lo", "0"]),
-        Command::pfc(["max-rate", "--n", "4", "--gain", "5e-4", "--tau-lo", "120", "--tau-hi", "180"]),
+        Command::pfc(["max-rate", "--n", "4", "--gain", "2e-4", "--tau-lo", "120", "--tau-hi", "180"]),
     ];
     c
 }
@@ -238,7 +239,11 @@ fn case_table(results: &[CaseResult]) -> Table {
                     Ok(None) => "none (even δ → 0 fails)".into(),
                     Err(_) => "unknown (root search failed)".into(),
                 };
-                let upper = r.upper.map_or("none found".into(), |u| sig(u, 4));
+                let upper = match r.upper {
+                    _ if r.rigid_slower_than_beta => "every δ > 0 (rigid rotation slower than β)".into(),
+                    Some(u) => sig(u, 4),
+                    None => "none found".into(),
+                };
                 let ratio = match (r.certified.value(), r.upper) {
                     (Some((d, _, _)), Some(u)) => sig(d / u, 3),
                     (None, Some(_)) => "0".into(),
