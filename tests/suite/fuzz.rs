@@ -124,10 +124,12 @@ fn fuzz_run_lengths_are_whole_numbers_of_steps_at_least_three_delays_long() {
     }
 }
 
-/// The decay rate a report section prints in its counterexample line (`… decay rate X 1/s …`).
+/// The decay rate a report section prints in its counterexample line (`… decay rate X 1/s …`):
+/// the counterexample line above the section's replay command for `counterexamples/<id>.toml`.
 fn printed_rate(report: &str, id: &str) -> f64 {
-    let section = &report[report.find(&format!("{{#{id}}}")).unwrap_or_else(|| panic!("section {id}"))..];
-    let line = section.lines().find(|l| l.starts_with("**Counterexample.**")).expect("a counterexample line");
+    let replay = format!("--scenario counterexamples/{id}.toml`");
+    let before = &report[..report.find(&replay).unwrap_or_else(|| panic!("no replay command for {id}"))];
+    let line = before.lines().rev().find(|l| l.starts_with("**Counterexample.**")).expect("a counterexample line");
     let after = &line[line.rfind("decay rate ").expect("a printed decay rate") + "decay rate ".len()..];
     after.split_whitespace().next().unwrap().parse().unwrap()
 }

@@ -545,7 +545,7 @@ pub fn theorem_l_report(
     for tr in trials {
         match &tr.envelope {
             Err(e) => t.doubt(format!("{}: a trial failed ({e})", tr.case)),
-            Ok(env) if !(*env <= tr.constant * (1.0 + TRIAL_SLACK)) => t.refute(plain_cx(format!(
+            Ok(env) if env.is_nan() || *env > tr.constant * (1.0 + TRIAL_SLACK) => t.refute(plain_cx(format!(
                 "{}: {} left c·e^(−2βt)J(0): max J e^(2βt)/J(0) = {} > c = {}",
                 tr.case,
                 tr.kind.label(),
