@@ -243,9 +243,16 @@ fn label(b: &CaseBounds) -> String {
     format!("{}, {}", b.case.name, b.placement.label())
 }
 
-fn upper_text(u: &Result<DeltaUpper, VerifyError>) -> String {
+/// An upper end in words; `per_pair`: the search included per-pair patterns, so a rigid
+/// rotation slower than β refutes every δ > 0 (equal delays never make it visible).
+fn upper_text(u: &Result<DeltaUpper, VerifyError>, per_pair: bool) -> String {
     match u {
-        Ok(DeltaUpper::Refuted { delta, clear_below: None, .. }) => format!("≤ {} s (at the floor)", sig(*delta, 4)),
+        Ok(DeltaUpper::Refuted { rigid_slower_than_beta: true, .. }) if per_pair => {
+            "every δ > 0 (rigid rotation slower than β)".into()
+        }
+        Ok(DeltaUpper::Refuted { delta, clear_below: None, .. }) => {
+            format!("≤ {} s (at the search floor)", sig(*delta, 4))
+        }
         Ok(DeltaUpper::Refuted { delta, .. }) => format!("{} s", sig(*delta, 4)),
         Ok(DeltaUpper::NotFound { searched_up_to }) => format!("none found up to {} s", sig(*searched_up_to, 3)),
         Err(e) => format!("failed: {e}"),
@@ -314,8 +321,8 @@ fn bracket_table(brackets: &[CaseBounds]) -> Table {
                 vec![
                     b.case.name.clone(),
                     b.placement.label(),
-                    upper_text(&b.equal),
-                    upper_text(&b.upper),
+                    upper_text(&b.equal, false),
+                    upper_text(&b.upper, true),
                     pattern_of(&b.upper),
                     if b.rigid_slower() { "yes".into() } else { "no".into() },
                     linearised_text(b),
@@ -430,10 +437,17 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
         c.show("seen in the replay at", r.seen.map_or(Value::Flag(false), |t| Value::real(t, "s")));
     }
     for b in brackets {
-        c.show(
-            format!("{}: proven unreachable from δ", label(b)),
-            b.upper_delta().map_or(Value::Failed, |d| Value::real(d, "s")),
-        );
+        if b.rigid_slower() {
+            c.show(
+                format!("{}: every δ > 0 proven unreachable (rigid rotation slower than β)", label(b)),
+                Value::Flag(true),
+            );
+        } else {
+            c.show(
+                format!("{}: proven unreachable from δ", label(b)),
+                b.upper_delta().map_or(Value::Failed, |d| Value::real(d, "s")),
+            );
+        }
     }
     c.findings = Findings::Limits(LimitsFindings {
         cases: brackets.iter().map(case_limit).collect(),
@@ -468,8 +482,9 @@ fn limits_verdict(over: &OverGains, bound: Option<f64>) -> crate::verdict::Verdi
                 o,
                 r,
                 &format!(
-                    "No gain reaches β = {BETA} on Example 1's interval: for every a = NK > 0 some equal constant delay has an enclosed shape root right of −{}; at the paper's N = 4 gain this pattern, replayed from the start that excites its root, leaves the envelope",
-                    sig(b, 4)
+                    "No gain reaches β = {BETA} on Example 1's interval: for every a = NK > 0 some equal constant delay has an enclosed shape root right of −{}. At the paper's N = 4 gain, the delays below ({}) have the enclosed root below, right of −β; replayed from the start at rest that excites it, the nonlinear loop leaves the envelope",
+                    sig(b, 4),
+                    pattern_text(&o.pattern)
                 ),
             );
             cx.parameters.insert("bound over all gains (1/s)".into(), sig(b, 6));
