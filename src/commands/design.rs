@@ -207,14 +207,20 @@ fn write_certificate(path: Option<&PathBuf>, certificate: Option<&Certificate>) 
     let Some(cert) = certificate else {
         return Ok(format!("no certificate was written to {} (nothing certified)", path.display()));
     };
-    crate::output::write_file(path, cert.to_json().as_bytes(), "certificate", &super::linearised::is_any_certificate)
+    write_certificate_text(path, &cert.to_json())
+}
+
+/// Writes a certificate's text to `path` (replacing only a certificate of either kind) and
+/// says so.
+pub(super) fn write_certificate_text(path: &std::path::Path, text: &str) -> Result<String, CliError> {
+    crate::output::write_file(path, text.as_bytes(), "certificate", &super::linearised::is_any_certificate)
         .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
     Ok(format!("the certificate {} was written", path.display()))
 }
 
 /// Refuses, before the search, a `--certificate-out` that names a file that is not a
 /// certificate (it would not be overwritten after the search either).
-fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
+pub(super) fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
     let Some(path) = path else { return Ok(()) };
     crate::output::check_file(path, "certificate", &super::linearised::is_any_certificate)
         .map_err(|source| CliError::Write { path: path.display().to_string(), source })
@@ -228,7 +234,7 @@ fn delay_refuted(problem: &DesignProblem, report: &DesignReport) -> Option<Delta
 }
 
 /// The refuted end in words, under the bracket.
-fn delay_refuted_text(refuted: Option<&DeltaUpper>) -> String {
+pub(super) fn delay_refuted_text(refuted: Option<&DeltaUpper>) -> String {
     match refuted {
         Some(DeltaUpper::Refuted { delta, rigid_slower_than_beta, obstruction, .. }) => format!(
             "  unreachable from δ = {} s, proven (docs/limits.md): {}{}\n",
@@ -567,7 +573,7 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
 }
 
 /// The proven-unreachable end of β in words.
-fn rate_refuted_text(refuted: Option<&Obstruction>) -> String {
+pub(super) fn rate_refuted_text(refuted: Option<&Obstruction>) -> String {
     match refuted {
         Some(o) => format!(
             "  unreachable every β above {} 1/s, proven (docs/limits.md): {}\n",

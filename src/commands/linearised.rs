@@ -3,12 +3,13 @@
 //! intervals and the constant c; they speak of the linearised loop about the formation only
 //! (the nonlinear step is not proven), and every output says so beside the number.
 
-use super::design::{num, DesignArgs, RateArgs};
-use super::limits::obstruction_text;
+use super::design::{
+    check_certificate_out, delay_refuted_text, num, rate_refuted_text, write_certificate_text, DesignArgs, RateArgs,
+};
 use crate::error::{emit_json_noting, emit_noting, CliError};
 use pfc_analysis::linear::obstruction::SearchBudget;
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate, LinearisedCheck};
-use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
+use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch};
 use pfc_analysis::{Certificate, DelayFrame};
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -92,30 +93,9 @@ struct LinearisedOutput {
     time_s: f64,
 }
 
-fn delta_refuted(formation: &Formation, k: f64, beta: f64, frame: DelayFrame) -> (serde_json::Value, String) {
-    match delay_upper_end(formation, k, beta, frame, DeltaSearch::DEFAULT) {
-        Ok(u @ DeltaUpper::Refuted { .. }) => {
-            let DeltaUpper::Refuted { delta, obstruction, .. } = &u else { unreachable!("matched") };
-            let text = format!("  unreachable from δ = {} s, proven: {}\n", num(*delta), obstruction_text(obstruction));
-            (serde_json::to_value(&u).expect("serialises"), text)
-        }
-        Ok(u) => (serde_json::to_value(&u).expect("serialises"), "  unreachable none proven\n".into()),
-        Err(e) => (serde_json::Value::Null, format!("  unreachable not searched: {e}\n")),
-    }
-}
-
 fn write_certificate(path: Option<&PathBuf>, cert: Option<&LinearisedCertificate>) -> Result<String, CliError> {
     let (Some(path), Some(cert)) = (path, cert) else { return Ok(String::new()) };
-    let text = serde_json::to_string_pretty(cert).expect("certificates serialise") + "\n";
-    crate::output::write_file(path, text.as_bytes(), "certificate", &is_any_certificate)
-        .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
-    Ok(format!("the certificate {} was written", path.display()))
-}
-
-fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
-    let Some(path) = path else { return Ok(()) };
-    crate::output::check_file(path, "certificate", &is_any_certificate)
-        .map_err(|source| CliError::Write { path: path.display().to_string(), source })
+    write_certificate_text(path, &(serde_json::to_string_pretty(cert).expect("certificates serialise") + "\n"))
 }
 
 fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
@@ -214,7 +194,9 @@ fn finish_delay(
     start: Instant,
 ) -> Result<(), CliError> {
     let written = write_certificate(args.certificate_out.as_ref(), cert.as_ref())?;
-    let (refuted, refuted_text) = delta_refuted(formation, k, args.beta, frame);
+    let upper = delay_upper_end(formation, k, args.beta, frame, DeltaSearch::DEFAULT).ok();
+    let refuted = serde_json::to_value(&upper).expect("serialises");
+    let refuted_text = delay_refuted_text(upper.as_ref());
     let out = LinearisedOutput {
         theorem: "linearised",
         n: formation.n(),
@@ -238,12 +220,7 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
     let r = theorem_l::max_rate(&formation, args.gain, bounds, TOLERANCE, CertifyOptions::DEFAULT);
     let written = write_certificate(args.certificate_out.as_ref(), r.certificate.as_ref())?;
     let upper = rate_upper_end(&formation, args.gain, bounds, SearchBudget::DEFAULT).ok().flatten();
-    let refuted_text = match &upper {
-        Some(o) => {
-            format!("  unreachable every β above {} 1/s, proven: {}\n", num(o.refutes_above()), obstruction_text(o))
-        }
-        None => "  unreachable none proven\n".into(),
-    };
+    let refuted_text = rate_refuted_text(upper.as_ref());
     let out = LinearisedOutput {
         theorem: "linearised",
         n: formation.n(),
