@@ -9,7 +9,8 @@ use super::design::{
 use crate::error::{emit_json_noting, emit_noting, CliError};
 use pfc_analysis::linear::obstruction::SearchBudget;
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate, LinearisedCheck};
-use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch};
+use pfc_analysis::linear::theorem_l_search::{best_gain, delta_ceiling, max_delay, max_rate, DelaySteps};
+use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::{Certificate, DelayFrame};
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -21,10 +22,7 @@ use std::time::Instant;
 /// its cost grows with (N(N − 1))³.
 pub const MAX_AGENTS: usize = 12;
 
-/// δ's search starts here and doubles (s).
-const DELTA_FLOOR: f64 = 1.0;
-
-/// Relative tolerance of δ's and β's bisections.
+/// Relative tolerance of β's bisection (δ's: [`DelaySteps::DEFAULT`]).
 const TOLERANCE: f64 = 0.02;
 
 /// What Theorem L's certificates rest on, in words.
@@ -90,7 +88,21 @@ struct LinearisedOutput {
     refuted: serde_json::Value,
     holds_for: &'static str,
     attempts: usize,
+    /// `synthesize`: every gain of the grid, its proven upper end on δ and whether it was searched.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gains: Option<Vec<Gain>>,
     time_s: f64,
+}
+
+/// One gain of `synthesize --theorem linearised`.
+#[derive(Debug, Serialize)]
+struct Gain {
+    #[serde(rename = "K")]
+    k: f64,
+    /// The proven upper end on δ (s; 0: no δ > 0), or null when none was found.
+    upper_end: Option<f64>,
+    /// `false`: skipped, its upper end being at most the δ already certified.
+    searched: bool,
 }
 
 fn write_certificate(path: Option<&PathBuf>, cert: Option<&LinearisedCertificate>) -> Result<String, CliError> {
@@ -128,6 +140,17 @@ fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
         }
     }
     o += refuted_text;
+    if let Some(gains) = &out.gains {
+        let searched: Vec<String> = gains.iter().filter(|g| g.searched).map(|g| format!("{:.3e}", g.k)).collect();
+        writeln!(
+            o,
+            "  gains      searched {} of {} (K = {}); the others' proven upper ends are at most the δ certified",
+            searched.len(),
+            gains.len(),
+            searched.join(", ")
+        )
+        .ok();
+    }
     writeln!(o, "  attempts   {}, time {:.2} s", out.attempts, out.time_s).ok();
     o
 }
@@ -150,61 +173,68 @@ fn frame(args: &DesignArgs) -> Result<DelayFrame, CliError> {
     })
 }
 
-/// `max-delay --theorem linearised`: the largest δ Theorem L certifies at K.
+/// `max-delay --theorem linearised`: the largest δ Theorem L certifies at K, searched below the
+/// proven upper end.
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
     let start = Instant::now();
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
     let frame = frame(args)?;
-    let r = theorem_l::max_delay(&formation, gain, args.beta, frame, DELTA_FLOOR, TOLERANCE, CertifyOptions::DEFAULT);
-    finish_delay(args, &formation, gain, frame, r.certificate, r.attempts, start)
+    let upper = delay_upper_end(&formation, gain, args.beta, frame, DeltaSearch::DEFAULT).ok();
+    let steps = DelaySteps { ceiling: delta_ceiling(upper.as_ref()), ..DelaySteps::DEFAULT };
+    let r = max_delay(&formation, gain, args.beta, frame, steps);
+    let found = Found { gain, certificate: r.certificate, attempts: r.attempts, gains: None };
+    finish_delay(args, &formation, found, upper, start)
 }
 
-/// `synthesize --theorem linearised`: the gain of a grid K = (β/N)·{1.25, …, 6} with the
-/// largest δ Theorem L certifies.
+/// The gains of `synthesize --theorem linearised`: K = (β/N)·{1.25, …, 6}.
+const GAIN_MULTIPLES: [f64; 7] = [1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0];
+
+/// `synthesize --theorem linearised`: the gain of the grid [`GAIN_MULTIPLES`] with the largest δ
+/// Theorem L certifies, by branch and bound on the gains' proven upper ends.
 pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
     let start = Instant::now();
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
     let frame = frame(args)?;
     let n = formation.n() as f64;
-    let mut best: Option<(f64, LinearisedCertificate)> = None;
-    let mut attempts = 0;
-    for m in [1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0] {
-        let k = m * args.beta / n;
-        let r = theorem_l::max_delay(&formation, k, args.beta, frame, DELTA_FLOOR, TOLERANCE, CertifyOptions::DEFAULT);
-        attempts += r.attempts;
-        if let (Some(d), Some(c)) = (r.delta(), r.certificate) {
-            if best.as_ref().is_none_or(|(_, b)| d > b.tau_hi - b.tau_lo) {
-                best = Some((k, c));
-            }
-        }
-    }
-    let k = best.as_ref().map_or(2.0 * args.beta / n, |b| b.0);
-    finish_delay(args, &formation, k, frame, best.map(|b| b.1), attempts, start)
+    let gains: Vec<f64> = GAIN_MULTIPLES.iter().map(|m| m * args.beta / n).collect();
+    let r = best_gain(&formation, &gains, args.beta, frame, DelaySteps::DEFAULT);
+    let gain = r.best.as_ref().map_or(2.0 * args.beta / n, |b| b.0);
+    let upper = delay_upper_end(&formation, gain, args.beta, frame, DeltaSearch::DEFAULT).ok();
+    let searched = r.gains.iter().map(|g| Gain { k: g.0, upper_end: g.1, searched: g.2 }).collect();
+    let certificate = r.best.and_then(|b| b.1.certificate);
+    let found = Found { gain, certificate, attempts: r.attempts, gains: Some(searched) };
+    finish_delay(args, &formation, found, upper, start)
+}
+
+/// What a δ search found: the gain, its certificate, the attempts, and (synthesize) the gains.
+struct Found {
+    gain: f64,
+    certificate: Option<LinearisedCertificate>,
+    attempts: usize,
+    gains: Option<Vec<Gain>>,
 }
 
 fn finish_delay(
     args: &DesignArgs,
     formation: &Formation,
-    k: f64,
-    frame: DelayFrame,
-    cert: Option<LinearisedCertificate>,
-    attempts: usize,
+    found: Found,
+    upper: Option<DeltaUpper>,
     start: Instant,
 ) -> Result<(), CliError> {
-    let written = write_certificate(args.certificate_out.as_ref(), cert.as_ref())?;
-    let upper = delay_upper_end(formation, k, args.beta, frame, DeltaSearch::DEFAULT).ok();
+    let written = write_certificate(args.certificate_out.as_ref(), found.certificate.as_ref())?;
     let refuted = serde_json::to_value(&upper).expect("serialises");
     let refuted_text = delay_refuted_text(upper.as_ref());
     let out = LinearisedOutput {
         theorem: "linearised",
         n: formation.n(),
-        k,
-        certified: cert.as_ref().map(|c| Certified::of(c, &theorem_l::check(c))),
+        k: found.gain,
+        certified: found.certificate.as_ref().map(|c| Certified::of(c, &theorem_l::check(c))),
         refuted,
         holds_for: CONDITIONS,
-        attempts,
+        attempts: found.attempts,
+        gains: found.gains,
         time_s: start.elapsed().as_secs_f64(),
     };
     let what = out.certified.as_ref().map_or(String::new(), |c| format!("δ_L        {} s", num(c.delta)));
@@ -217,7 +247,7 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
     let bounds = DelayBounds::new(args.tau_lo, args.tau_hi)?;
-    let r = theorem_l::max_rate(&formation, args.gain, bounds, TOLERANCE, CertifyOptions::DEFAULT);
+    let r = max_rate(&formation, args.gain, bounds, TOLERANCE, CertifyOptions::DEFAULT);
     let written = write_certificate(args.certificate_out.as_ref(), r.certificate.as_ref())?;
     let upper = rate_upper_end(&formation, args.gain, bounds, SearchBudget::DEFAULT).ok().flatten();
     let refuted_text = rate_refuted_text(upper.as_ref());
@@ -230,6 +260,7 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
             .map_or(serde_json::Value::Null, |o| serde_json::json!({ "beta": o.refutes_above(), "obstruction": o })),
         holds_for: CONDITIONS,
         attempts: r.attempts,
+        gains: None,
         time_s: start.elapsed().as_secs_f64(),
     };
     let what = out.certified.as_ref().map_or(String::new(), |c| format!("β_L        {:.4e} 1/s", c.beta));
@@ -249,6 +280,7 @@ pub fn certify_text(text: &str, json: bool) -> Option<Result<(), CliError>> {
         refuted: serde_json::Value::Null,
         holds_for: CONDITIONS,
         attempts: 1,
+        gains: None,
         time_s: start.elapsed().as_secs_f64(),
     };
     let shown = if json {

@@ -103,6 +103,11 @@ impl NominalLoop {
         &self.l0
     }
 
+    /// E of (TL4): pair (k, i)'s rows take `z_k − z_i` (exact).
+    pub fn difference(&self) -> CBallMatrix {
+        difference_matrix(self.n)
+    }
+
     /// `u` and `f` of the rank-one term.
     pub fn rank_one(&self) -> (&[CBall], &[CBall]) {
         (&self.u, &self.f)

@@ -39,59 +39,101 @@ pub fn blocks(frames: &[[[f64; 2]; 2]], x: &[f64]) -> Vec<[f64; 3]> {
 }
 
 /// The nominal map in the pair frames, `M′(s) = Qᵀ M(s) Q = σ₁(s)(L′ + σ₂(s) u′ f′ᵀ)` (real L′,
-/// u′, f′; Q = blkdiag(R_p)), and scaled by `Λ^{1/2}·Λ^{−1/2}` for log-scales x.
+/// u′, f′; Q = blkdiag(R_p)), and scaled by `Λ^{1/2}·Λ^{−1/2}` for log-scales x. L′ is kept as
+/// its factors `(QᵀE)(BQ)` of (TL4): both sparse (a pair touches two agents, an agent's forcing
+/// N − 1 pairs), so a product costs O(N̄), not the O(N̄²) of the dense L′.
 pub struct RotatedMap {
-    l: DMatrix<f64>,
+    left: Sparse,
+    right: Sparse,
     u: DVector<f64>,
     f: DVector<f64>,
 }
 
-/// [`RotatedMap`] scaled by x: `A(s) = σ₁(L̃ + σ₂ ũ f̃ᵀ)`.
+/// [`RotatedMap`] scaled by x: `A(s) = σ₁(L̃ + σ₂ ũ f̃ᵀ)` with `L̃ = (Λ^{1/2}QᵀE)(BQΛ^{−1/2})`.
 struct ScaledMap {
-    l: DMatrix<f64>,
-    lt: DMatrix<f64>,
+    left: Sparse,
+    right: Sparse,
+    left_t: Sparse,
+    right_t: Sparse,
     u: DVector<f64>,
     f: DVector<f64>,
+}
+
+/// A real sparse matrix as (row, column, value) triplets.
+#[derive(Clone)]
+struct Sparse {
+    rows: usize,
+    cols: usize,
+    entries: Vec<(usize, usize, f64)>,
+}
+
+impl Sparse {
+    fn from_dense(m: &DMatrix<f64>) -> Self {
+        let entries = (0..m.ncols())
+            .flat_map(|j| (0..m.nrows()).map(move |i| (i, j)))
+            .filter(|&(i, j)| m[(i, j)] != 0.0)
+            .map(|(i, j)| (i, j, m[(i, j)]))
+            .collect();
+        Self { rows: m.nrows(), cols: m.ncols(), entries }
+    }
+
+    fn transpose(&self) -> Self {
+        Self { rows: self.cols, cols: self.rows, entries: self.entries.iter().map(|&(i, j, v)| (j, i, v)).collect() }
+    }
+
+    /// `diag(row) · self · diag(col)`.
+    fn scaled(&self, row: &[f64], col: &[f64]) -> Self {
+        let entries = self.entries.iter().map(|&(i, j, v)| (i, j, row[i] * v * col[j])).collect();
+        Self { rows: self.rows, cols: self.cols, entries }
+    }
+
+    fn times(&self, v: &DVector<Complex<f64>>) -> DVector<Complex<f64>> {
+        let mut out = DVector::zeros(self.rows);
+        for &(i, j, m) in &self.entries {
+            out[i] += v[j] * m;
+        }
+        out
+    }
 }
 
 impl RotatedMap {
-    /// `QᵀL₀Q`, `Qᵀu`, `Qᵀf` of the nominal map.
+    /// `QᵀE`, `BQ`, `Qᵀu`, `Qᵀf` of the nominal map.
     pub fn new(nominal: &NominalLoop, frames: &[[[f64; 2]; 2]]) -> Self {
         let dim = 2 * frames.len();
         let q = DMatrix::from_fn(dim, dim, |i, j| if i / 2 == j / 2 { frames[i / 2][i % 2][j % 2] } else { 0.0 });
-        let l0 = nominal.feedthrough().mid().map(|z| z.re);
+        let real = |m: &super::cball::CBallMatrix| m.mid().map(|z| z.re);
+        let left = Sparse::from_dense(&(q.transpose() * real(&nominal.difference())));
+        let right = Sparse::from_dense(&(real(nominal.forcing()) * &q));
         let (u, f) = nominal.rank_one();
         let u = DVector::from_iterator(dim, u.iter().map(|b| b.mid.re));
         let f = DVector::from_iterator(dim, f.iter().map(|b| b.mid.re));
-        Self { l: q.transpose() * l0 * &q, u: q.transpose() * u, f: q.transpose() * f }
+        Self { left, right, u: q.transpose() * u, f: q.transpose() * f }
     }
 
     fn scaled(&self, x: &[f64]) -> ScaledMap {
         let d: Vec<f64> = x.iter().map(|v| (0.5 * v).exp()).collect();
-        let l = DMatrix::from_fn(self.l.nrows(), self.l.ncols(), |i, j| self.l[(i, j)] * d[i] / d[j]);
+        let inverse: Vec<f64> = d.iter().map(|v| 1.0 / v).collect();
+        let agents = vec![1.0; self.right.rows];
+        let left = self.left.scaled(&d, &agents);
+        let right = self.right.scaled(&agents, &inverse);
         let u = DVector::from_fn(self.u.len(), |i, _| self.u[i] * d[i]);
         let f = DVector::from_fn(self.f.len(), |i, _| self.f[i] / d[i]);
-        ScaledMap { lt: l.transpose(), l, u, f }
+        ScaledMap { left_t: left.transpose(), right_t: right.transpose(), left, right, u, f }
     }
 }
 
 impl ScaledMap {
-    fn real_times(m: &DMatrix<f64>, v: &DVector<Complex<f64>>) -> DVector<Complex<f64>> {
-        let re = m * v.map(|z| z.re);
-        let im = m * v.map(|z| z.im);
-        DVector::from_fn(re.len(), |i, _| Complex::new(re[i], im[i]))
-    }
-
     /// `A v`.
     fn apply(&self, s1: Complex<f64>, s2: Complex<f64>, v: &DVector<Complex<f64>>) -> DVector<Complex<f64>> {
         let ft: Complex<f64> = self.f.iter().zip(v.iter()).map(|(f, x)| x * *f).sum();
-        (Self::real_times(&self.l, v) + self.u.map(|u| Complex::new(u, 0.0)) * (s2 * ft)) * s1
+        (self.left.times(&self.right.times(v)) + self.u.map(|u| Complex::new(u, 0.0)) * (s2 * ft)) * s1
     }
 
     /// `A* w`.
     fn adjoint(&self, s1: Complex<f64>, s2: Complex<f64>, w: &DVector<Complex<f64>>) -> DVector<Complex<f64>> {
         let ut: Complex<f64> = self.u.iter().zip(w.iter()).map(|(u, x)| x * *u).sum();
-        (Self::real_times(&self.lt, w) + self.f.map(|f| Complex::new(f, 0.0)) * (s2.conj() * ut)) * s1.conj()
+        (self.right_t.times(&self.left_t.times(w)) + self.f.map(|f| Complex::new(f, 0.0)) * (s2.conj() * ut))
+            * s1.conj()
     }
 
     /// The top singular value of A with its right vector (unit) and left vector, by Lanczos on
@@ -241,4 +283,34 @@ pub fn scaled_gain(nominal: &NominalLoop, frames: &[[[f64; 2]; 2]], beta: f64, x
             None => f64::INFINITY,
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pfc_models::DelayBounds;
+
+    /// The factored, sparse products equal the dense `Λ^{1/2} Qᵀ M(s) Q Λ^{−1/2}` and its adjoint.
+    #[test]
+    fn the_sparse_scaled_map_is_the_dense_scaled_nominal_map() {
+        let f = Formation::circle(4, 6.0).unwrap();
+        let nominal = NominalLoop::new(&f, 5e-3, DelayBounds::new(20.0, 60.0).unwrap());
+        let frames = pair_frames(&f);
+        let dim = 2 * frames.len();
+        let x: Vec<f64> = (0..dim).map(|k| 0.3 * (k as f64 * 1.3).sin()).collect();
+        let s = Complex::new(-0.01, 0.02);
+        let (s1, s2) = sigmas_at(&nominal, 0.01, 0.02).unwrap();
+        let q = DMatrix::from_fn(dim, dim, |i, j| {
+            Complex::new(if i / 2 == j / 2 { frames[i / 2][i % 2][j % 2] } else { 0.0 }, 0.0)
+        });
+        let d = |i: usize| Complex::new((0.5 * x[i]).exp(), 0.0);
+        let rotated = q.adjoint() * nominal.matrix(s).unwrap() * &q;
+        let dense = DMatrix::from_fn(dim, dim, |i, j| rotated[(i, j)] * d(i) / d(j));
+        let map = RotatedMap::new(&nominal, &frames).scaled(&x);
+        let v = generic_start(dim);
+        let apply = map.apply(s1, s2, &v);
+        let adjoint = map.adjoint(s1, s2, &v);
+        assert!((&apply - &dense * &v).norm() < 1e-12 * apply.norm(), "A v");
+        assert!((&adjoint - dense.adjoint() * &v).norm() < 1e-12 * adjoint.norm(), "A* v");
+    }
 }

@@ -108,17 +108,17 @@ pub fn check(cert: &LinearisedCertificate) -> LinearisedCheck {
         return fail("the frequencies must start at 0 and increase".into(), 0);
     }
     for (k, w) in f.windows(2).enumerate() {
-        let Some((s1, s2)) = nominal.sigmas(segment_disc(cert.beta, w[0], w[1])) else {
+        let Some((_, s2)) = nominal.sigmas(segment_disc(cert.beta, w[0], w[1])) else {
             return fail(format!("s + a or g vanishes near ω ∈ [{}, {}]", w[0], w[1]), k + 1);
         };
-        if !form.definite(s1, s2) {
+        if !form.definite(sigma1_sq_on_segment(&nominal, cert.beta, w[0], w[1]), s2, true) {
             return fail(format!("the condition is not proven on ω ∈ [{}, {}]", w[0], w[1]), k + 1);
         }
     }
     let intervals = f.len();
     let omega = *f.last().expect("two frequencies at least");
     match tail_sigmas(&nominal, cert.beta, bounds, omega) {
-        Some((s1, s2)) if form.definite(s1, s2) => {}
+        Some((_, s2)) if form.definite(sigma1_sq_beyond(&nominal, cert.beta, omega), s2, true) => {}
         _ => return fail(format!("the condition is not proven beyond ω = {omega}"), intervals),
     }
     let constant = decay_constant(&nominal, &cert.scalings, cert.beta, bounds, cert.theta);
@@ -132,6 +132,35 @@ fn segment_disc(beta: f64, w0: f64, w1: f64) -> CBall {
 }
 
 /// Discs holding σ₁ and σ₂ of (TL4) for every s with `Re s = −β`, `|Im s| ≥ Ω`.
+/// An upper bound of `|σ₁(s)|² = (β² + ω²)/((a − β)² + ω²)` on `s = −β + iω`, `ω ∈ [w0, w1]`
+/// (a > β): monotone in ω², so the larger of its ends. Exact where a disc is not: at a = 2β
+/// it is 1 on the whole line, and a disc's `|σ₁|` bound would exceed 1 by the disc's radius
+/// (pushing the level ladder a rung up, and A₀ towards singular).
+fn sigma1_sq_on_segment(nominal: &NominalLoop, beta: f64, w0: f64, w1: f64) -> f64 {
+    let a = nominal.a();
+    let a = Ball { mid: a.mid.re, rad: upper_bound(a.rad + a.mid.im.abs(), 1) };
+    let beta = Ball::exact(beta);
+    let gap = a - beta;
+    let at = |w: f64| {
+        let w2 = Ball::exact(w) * Ball::exact(w);
+        let num = beta * beta + w2;
+        let den = gap * gap + w2;
+        match reciprocal_real(den) {
+            Some(r) => {
+                let q = num * r;
+                upper_bound(q.mid + q.rad, 1)
+            }
+            None => f64::INFINITY,
+        }
+    };
+    at(w0).max(at(w1))
+}
+
+/// [`sigma1_sq_on_segment`] over `ω ≥ omega`: the larger of its value at `omega` and its limit 1.
+fn sigma1_sq_beyond(nominal: &NominalLoop, beta: f64, omega: f64) -> f64 {
+    sigma1_sq_on_segment(nominal, beta, omega, omega).max(1.0)
+}
+
 fn tail_sigmas(nominal: &NominalLoop, beta: f64, bounds: DelayBounds, omega: f64) -> Option<(CBall, CBall)> {
     let a = nominal.a().abs_upper();
     let m_beta =
@@ -232,8 +261,7 @@ impl QuadraticForm {
     /// The level index of `|σ₁|²`'s upper bound `u`: the largest k with `t̄_k ≥ g²u`, where
     /// `t̄_k = g²(1 + 10⁻⁹)·2^{−k/64}`. The factor `1 + 10⁻⁹` keeps `|σ₁| = 1` (which it is at
     /// ω = 0 and ω → ∞ when a = 2β) on level 0 despite the disc's rounding.
-    fn level(&self, s1: CBall) -> i64 {
-        let s1_sq = upper_bound(s1.abs_upper().powi(2), 2);
+    fn level(&self, s1_sq: f64) -> i64 {
         let mut k = (-(LEVELS_PER_OCTAVE as f64) * (s1_sq / LEVEL_HEADROOM).log2()).floor() as i64;
         let needed = upper_bound(self.g2_upper * s1_sq, 1);
         while self.t_bar(k) < needed {
@@ -279,25 +307,38 @@ impl QuadraticForm {
                 rad: DMatrix::from_iterator(n, 1, c.iter().map(|b| b.rad)),
             })
             .collect();
+        // Z_ij = u_iᵀx_j with x_j = A₀⁻¹u_j = x̃_j + e_j, e_j = A₀⁻¹r_j, r_j = u_j − A₀x̃_j:
+        // u_iᵀe_j = x_iᵀr_j = x̃_iᵀr_j + e_iᵀr_j and |e_iᵀr_j| ≤ ‖r_i‖‖r_j‖/μ — the residual
+        // correction leaves an error second order in the residual (first order, ‖U‖‖r‖/μ,
+        // made the 2 × 2 test inconclusive where A₀ is ill-conditioned)
         let mut x = Vec::new();
-        let mut err = Vec::new();
+        let mut residuals = Vec::new();
+        let mut norms = Vec::new();
         for uc in &u_mat {
             let xc = chol.solve(&uc.mid);
-            // ‖x − x̃‖ ≤ ‖U − A₀x̃‖/μ, the residual in ball arithmetic
             let residual = uc.sub(&a0.mul(&BallMatrix::exact(xc.clone())));
-            let norm = upper_bound(
+            norms.push(upper_bound(
                 (0..n).map(|i| (residual.mid[(i, 0)].abs() + residual.rad[(i, 0)]).powi(2)).sum::<f64>().sqrt(),
                 n + 4,
-            );
-            err.push(upper_bound(norm / mu, 2));
-            x.push(xc);
+            ));
+            residuals.push(residual);
+            x.push(BallMatrix::exact(xc));
         }
         for (i, ui) in u_mat.iter().enumerate() {
-            let u_norm =
-                upper_bound((0..n).map(|r| (ui.mid[(r, 0)].abs() + ui.rad[(r, 0)]).powi(2)).sum::<f64>().sqrt(), n + 4);
             for j in 0..2 {
-                let dot = ui.transpose().mul(&BallMatrix::exact(x[j].clone()));
-                z[i][j] = Ball { mid: dot.mid[(0, 0)], rad: upper_bound(dot.rad[(0, 0)] + u_norm * err[j], 2) };
+                let dot = ui.transpose().mul(&x[j]);
+                let correction = x[i].transpose().mul(&residuals[j]);
+                let second = upper_bound(upper_bound(norms[i] * norms[j], 1) / mu, 1);
+                z[i][j] = Ball {
+                    mid: dot.mid[(0, 0)] + correction.mid[(0, 0)],
+                    rad: upper_bound(
+                        dot.rad[(0, 0)]
+                            + correction.rad[(0, 0)]
+                            + second
+                            + f64::EPSILON * (dot.mid[(0, 0)] + correction.mid[(0, 0)]).abs(),
+                        4,
+                    ),
+                };
             }
         }
         // Z is symmetric: use the intersection-free symmetric enclosure (the larger radius)
@@ -313,11 +354,12 @@ impl QuadraticForm {
         Some([[z[1][1] * r, -(off * r)], [-(off * r), z[0][0] * r]])
     }
 
-    /// Whether H ≻ 0 is proven for every σ₁, σ₂ in the given discs.
-    fn definite(&self, s1: CBall, s2: CBall) -> bool {
-        let k = self.level(s1);
+    /// Whether H ≻ 0 is proven for every σ₂ in the given disc and every `|σ₁|² ≤ s1_sq`;
+    /// `direct`: an inconclusive rank-two test may be settled by the costly direct test.
+    fn definite(&self, s1_sq: f64, s2: CBall, direct: bool) -> bool {
+        let k = self.level(s1_sq);
         let Some(y) = self.inverse_z(k) else {
-            let t = upper_bound(self.g2_upper * upper_bound(s1.abs_upper().powi(2), 2), 1);
+            let t = upper_bound(self.g2_upper * s1_sq, 1);
             return self.definite_directly(t, s2);
         };
         let t = self.t_bar(k);
@@ -330,7 +372,13 @@ impl QuadraticForm {
         let q = y[1][1] * inv_t;
         let off = y[0][1] * inv_t - s2.conj();
         let det = p * q - off * off.conj();
-        p.re_lower() > 0.0 && q.re_lower() > 0.0 && det.re_lower() > 0.0
+        if p.re_lower() > 0.0 && q.re_lower() > 0.0 && det.re_lower() > 0.0 {
+            return true;
+        }
+        // The reduction is exact but can be ill-conditioned (det a small difference of large
+        // terms, as near ω = 0 when a = 2β): where its midpoints still say "definite", the
+        // direct test decides.
+        direct && p.mid.re > 0.0 && q.mid.re > 0.0 && det.mid.re > 0.0 && self.definite_directly(t, s2)
     }
 }
 
@@ -338,7 +386,8 @@ impl QuadraticForm {
     /// Whether `H = θ²D − t(G₀ + σ₂hfᵀ + conj(σ₂)fhᵀ + |σ₂|²κffᵀ) ≻ 0` for every σ₂ in the disc,
     /// proven on H's real form `[[Re H, −Im H], [Im H, Re H]]` by the rigorous Cholesky test:
     /// the fallback where `A₀ = θ²D − tG₀` is not proven positive definite (the rank-one term
-    /// cancels much of L₀, as at ω = 0 when a = 2β), at the cost of one 2p × 2p test.
+    /// cancels much of L₀, as at ω = 0 when a = 2β) or the rank-two test is inconclusive, at
+    /// the cost of one 2p × 2p test.
     fn definite_directly(&self, t: f64, s2: CBall) -> bool {
         let x = Ball { mid: s2.mid.re, rad: s2.rad };
         let y = Ball { mid: s2.mid.im, rad: s2.rad };
@@ -539,27 +588,33 @@ fn prove_intervals(
 ) -> Option<Vec<f64>> {
     let d = scaling_matrix(scalings)?;
     let form = QuadraticForm::new(nominal, &d, beta, bounds, theta);
-    let passes =
-        |w0: f64, w1: f64| nominal.sigmas(segment_disc(beta, w0, w1)).is_some_and(|(s1, s2)| form.definite(s1, s2));
+    // the direct test (one 2p × 2p Cholesky) only where halving twice did not settle the
+    // rank-two test (its cancellation is then intrinsic, not the disc's width), or where an
+    // interval can no longer be split
+    let passes = |w0: f64, w1: f64, direct: bool| {
+        let s1_sq = sigma1_sq_on_segment(nominal, beta, w0, w1);
+        nominal.sigmas(segment_disc(beta, w0, w1)).is_some_and(|(_, s2)| form.definite(s1_sq, s2, direct))
+    };
     let mut proven = vec![0.0];
-    let mut pending: Vec<(f64, f64)> = grid.windows(2).rev().map(|w| (w[0], w[1])).collect();
+    let mut pending: Vec<(f64, f64, u32)> = grid.windows(2).rev().map(|w| (w[0], w[1], 0)).collect();
     let mut omega = *grid.last()?;
     loop {
-        while let Some((w0, w1)) = pending.pop() {
-            if passes(w0, w1) {
+        while let Some((w0, w1, halvings)) = pending.pop() {
+            let splittable = w1 - w0 > 1e-9 * w1.max(1e-9) && proven.len() + pending.len() < max_intervals;
+            if passes(w0, w1, halvings == 2 || !splittable) {
                 proven.push(w1);
-            } else if w1 - w0 > 1e-9 * w1.max(1e-9) && proven.len() + pending.len() < max_intervals {
+            } else if splittable {
                 let mid = 0.5 * (w0 + w1);
-                pending.push((mid, w1));
-                pending.push((w0, mid));
+                pending.push((mid, w1, halvings + 1));
+                pending.push((w0, mid, halvings + 1));
             } else {
                 return None;
             }
         }
         match tail_sigmas(nominal, beta, bounds, omega) {
-            Some((s1, s2)) if form.definite(s1, s2) => return Some(proven),
+            Some((_, s2)) if form.definite(sigma1_sq_beyond(nominal, beta, omega), s2, true) => return Some(proven),
             _ if proven.len() < max_intervals && omega < 1e8 => {
-                pending.push((omega, 2.0 * omega));
+                pending.push((omega, 2.0 * omega, 0));
                 omega *= 2.0;
             }
             _ => return None,
@@ -622,139 +677,5 @@ mod tests {
         let nominal = NominalLoop::new(&f, 5e-3, DelayBounds::new(145.0, 155.0).unwrap());
         assert!(rigid_roots_right_of(&nominal, 0.01).unwrap() >= 1);
         assert!(certify(&f, 5e-3, 0.01, DelayBounds::new(145.0, 155.0).unwrap(), CertifyOptions::DEFAULT).is_none());
-    }
-}
-
-/// The largest δ Theorem L certifies at one gain, rate and placement.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LinearisedDelay {
-    /// The certificate at the largest δ certified, if any.
-    pub certificate: Option<LinearisedCertificate>,
-    /// The smallest δ tried above it that was not certified (s), if any was tried.
-    pub not_certified: Option<f64>,
-    /// Certificates attempted.
-    pub attempts: usize,
-}
-
-impl LinearisedDelay {
-    /// The certified δ (s).
-    pub fn delta(&self) -> Option<f64> {
-        self.certificate.as_ref().map(|c| c.tau_hi - c.tau_lo)
-    }
-}
-
-/// δ by doubling from `floor` up to the cap (2τ̄, or 10⁴ s from τ_lo) and bisection to
-/// `relative_tolerance` above the largest δ certified (a certificate at δ is not proven to give
-/// one below it: the result is the largest δ certified on the way).
-pub fn max_delay(
-    formation: &Formation,
-    gain: f64,
-    beta: f64,
-    frame: crate::placement::DelayFrame,
-    floor: f64,
-    relative_tolerance: f64,
-    options: CertifyOptions,
-) -> LinearisedDelay {
-    let mut attempts = 0;
-    let mut at = |delta: f64| -> Option<LinearisedCertificate> {
-        attempts += 1;
-        let lo = frame.tau_lo(delta)?;
-        certify(formation, gain, beta, DelayBounds::with_width(lo, delta).ok()?, options)
-    };
-    let cap = match frame {
-        crate::placement::DelayFrame::TauMean(mean) => 2.0 * mean,
-        crate::placement::DelayFrame::TauLo(_) => 1e4,
-    };
-    // every doubling up to the cap (the condition is not monotone in δ), then bisection
-    // between the largest δ certified and the next δ tried above it
-    let mut best: Option<(f64, LinearisedCertificate)> = None;
-    let mut fail: Option<f64> = None;
-    let mut delta = floor.min(cap);
-    loop {
-        match at(delta) {
-            Some(c) => {
-                best = Some((delta, c));
-                fail = None;
-            }
-            None if fail.is_none() => fail = Some(delta),
-            None => {}
-        }
-        if delta >= cap {
-            break;
-        }
-        delta = (2.0 * delta).min(cap);
-    }
-    if let (Some((mut lo, _)), Some(mut hi)) = (best.as_ref().map(|b| (b.0, ())), fail) {
-        while hi - lo > relative_tolerance * hi {
-            let mid = 0.5 * (lo + hi);
-            match at(mid) {
-                Some(c) => {
-                    lo = mid;
-                    best = Some((mid, c));
-                }
-                None => hi = mid,
-            }
-        }
-        fail = Some(hi);
-    }
-    LinearisedDelay { certificate: best.map(|b| b.1), not_certified: fail, attempts }
-}
-
-/// The largest β Theorem L certifies at one gain on one interval: a scan of (0, NK) in
-/// sixteenths (and 10⁻³NK), then bisection above the largest β certified (the condition is not
-/// proven monotone in β: the result is the largest β certified).
-pub fn max_rate(
-    formation: &Formation,
-    gain: f64,
-    bounds: DelayBounds,
-    relative_tolerance: f64,
-    options: CertifyOptions,
-) -> LinearisedRate {
-    let a = formation.n() as f64 * gain;
-    let mut attempts = 0;
-    let mut at = |beta: f64| {
-        attempts += 1;
-        certify(formation, gain, beta, bounds, options)
-    };
-    // a scan of β = a·j/16 (the condition is not monotone in β), then bisection between the
-    // largest β certified and the next β of the scan
-    let mut best = None;
-    let (mut lo, mut hi) = (0.0, 1e-3 * a);
-    for j in std::iter::once(0.016).chain((1..16).map(f64::from)) {
-        let beta = a * j / 16.0;
-        if let Some(c) = at(beta) {
-            lo = beta;
-            hi = a * (j.floor() + 1.0) / 16.0;
-            best = Some(c);
-        }
-    }
-    while best.is_some() && hi - lo > relative_tolerance * a {
-        let mid = 0.5 * (lo + hi);
-        match at(mid) {
-            Some(c) => {
-                lo = mid;
-                best = Some(c);
-            }
-            None => hi = mid,
-        }
-    }
-    LinearisedRate { certificate: best, not_certified: hi, attempts }
-}
-
-/// The largest β Theorem L certifies at one gain on one interval.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LinearisedRate {
-    /// The certificate at the largest β certified, if any.
-    pub certificate: Option<LinearisedCertificate>,
-    /// The smallest β tried above it that was not certified (1/s).
-    pub not_certified: f64,
-    /// Certificates attempted.
-    pub attempts: usize,
-}
-
-impl LinearisedRate {
-    /// The certified β (1/s).
-    pub fn beta(&self) -> Option<f64> {
-        self.certificate.as_ref().map(|c| c.beta)
     }
 }

@@ -28,6 +28,7 @@ use crate::quantity::Value;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally};
 use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate};
+use pfc_analysis::linear::theorem_l_search::{delta_ceiling, max_delay, max_rate, DelaySteps};
 use pfc_analysis::linear::upper::{
     best_rate_over_gains, check_cover, cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper,
     GainCover,
@@ -43,6 +44,11 @@ const TRIAL_SLACK: f64 = 0.02;
 
 /// Relative δ tolerance of Theorem L's bisection.
 const L_TOLERANCE: f64 = 0.02;
+
+/// Theorem L's δ search: from 1 s to [`L_TOLERANCE`], below `ceiling` if one is given.
+fn l_steps(ceiling: Option<f64>) -> DelaySteps {
+    DelaySteps { tolerance: L_TOLERANCE, ceiling, ..DelaySteps::DEFAULT }
+}
 
 /// One case and placement: the proven upper ends and what Theorem L certifies.
 #[derive(Debug, Clone)]
@@ -134,16 +140,8 @@ pub fn case_bounds(profile: Profile) -> Vec<CaseBounds> {
                 delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), s).map_err(VerifyError::from)
             };
             let linearised = (case.formation.n() == 4).then(|| {
-                theorem_l::max_delay(
-                    &case.formation,
-                    case.gain,
-                    BETA,
-                    placement.frame(),
-                    1.0,
-                    L_TOLERANCE,
-                    CertifyOptions::DEFAULT,
-                )
-                .certificate
+                // no ceiling here: the table checks Theorem L against the upper end independently
+                max_delay(&case.formation, case.gain, BETA, placement.frame(), l_steps(None)).certificate
             });
             out.push(CaseBounds {
                 upper: upper(DeltaSearch::DEFAULT),
@@ -189,7 +187,7 @@ pub fn rate_curve(profile: Profile) -> Vec<RatePoint> {
         .map(|gain| RatePoint {
             gain,
             upper: rate_upper_end(&f, gain, bounds, SearchBudget::DEFAULT).ok().flatten().map(|o| o.refutes_above()),
-            linearised: theorem_l::max_rate(&f, gain, bounds, 0.02, CertifyOptions::DEFAULT).beta(),
+            linearised: max_rate(&f, gain, bounds, 0.02, CertifyOptions::DEFAULT).beta(),
         })
         .collect()
 }
@@ -343,15 +341,16 @@ fn map_figure(profile: Profile) -> Figure {
     let mut linearised = Vec::new();
     for &m in &means {
         let frame = Placement::Mean(m).frame();
-        let at = |s| delay_upper_end(&case.formation, case.gain, BETA, frame, s).ok().and_then(|u| u.delta());
-        if let Some(d) = at(DeltaSearch::DEFAULT) {
+        let at = |s| delay_upper_end(&case.formation, case.gain, BETA, frame, s).ok();
+        let per_pair = at(DeltaSearch::DEFAULT);
+        if let Some(d) = per_pair.as_ref().and_then(DeltaUpper::delta) {
             upper.push((m, d));
         }
-        if let Some(d) = at(DeltaSearch::EQUAL_DELAYS) {
+        if let Some(d) = at(DeltaSearch::EQUAL_DELAYS).as_ref().and_then(DeltaUpper::delta) {
             equal.push((m, d));
         }
-        let l =
-            theorem_l::max_delay(&case.formation, case.gain, BETA, frame, 1.0, L_TOLERANCE, CertifyOptions::DEFAULT);
+        // the figure's Theorem L is searched below the proven upper end (the table checks it)
+        let l = max_delay(&case.formation, case.gain, BETA, frame, l_steps(delta_ceiling(per_pair.as_ref())));
         linearised.push((m, l.delta().unwrap_or(0.0)));
     }
     Figure {
