@@ -119,7 +119,7 @@ pub enum TheoremArg {
     Linearised,
 }
 
-fn parse_theorem(s: &str) -> Result<TheoremArg, String> {
+pub(crate) fn parse_theorem(s: &str) -> Result<TheoremArg, String> {
     match s {
         "linearised" | "linearized" => Ok(TheoremArg::Linearised),
         other => other.parse::<Theorem>().map(TheoremArg::Lmi).map_err(|e| format!("{e}, or `linearised`")),

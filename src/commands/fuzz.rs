@@ -1,14 +1,18 @@
 //! `fuzz`: property-based search for delay patterns that break a claim, with a progress bar,
-//! shrinking, replayable counterexamples, and an adversarial search to compare with.
+//! shrinking, replayable counterexamples, and an adversarial search to compare with (with
+//! `--theorem linearised`, the adversary's runs are part of the property).
 
-use crate::commands::design::FormationArgs;
+use crate::commands::design::{num, parse_theorem, FormationArgs, TheoremArg};
+use crate::commands::linearised;
 use crate::error::CliError;
 use crate::output::FileSet;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::{max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem, TheoremChoice};
+use pfc_verify::evidence::envelope::LINEARISED_SLACK;
 use pfc_verify::evidence::fuzz::{
-    adversarial, random_worst, replay_files, run, Certified, FuzzSettings, Property, TAU_LO_MAX,
+    adversarial, adversary_replay_files, random_worst, replay_files, run, Certified, FuzzSettings, Judged, Property,
+    ADVERSARY_PERIODS, TAU_LO_MAX,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -31,14 +35,21 @@ pub struct FuzzArgs {
     /// Decay rate β [1/s] the property demands.
     #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub beta: f64,
-    /// Delay interval δ [s]; default: the δ_max that the theorem certifies for (K, β).
+    /// Delay interval δ [s]; default: the δ_max that the theorem certifies for (K, β) (with `--theorem
+    /// linearised`, an interval Theorem L does not certify is refused).
     #[arg(long, allow_hyphen_values = true)]
     pub delta: Option<f64>,
     /// `corrected` (Theorem 2′: delays in [--tau-lo, --tau-lo + δ], starts near the formation, judged by
-    /// J(t) ≤ e^(−2βt)J(0) where Assumption 1′ holds) or `paper` (Theorem 2: τ_lo drawn, decay rate judged).
-    #[arg(long, default_value = "corrected", value_parser = |s: &str| s.parse::<Theorem>().map_err(|e| e.to_string()))]
-    pub theorem: Theorem,
-    /// Lower delay bound τ_lo [s] of Theorem 2′'s interval.
+    /// J(t) ≤ e^(−2βt)J(0) where Assumption 1′ holds), `linearised` (Theorem L, N ≤ 12: δ and the
+    /// constant c from its checked certificate on [--tau-lo, --tau-lo + δ]; every case starts near the
+    /// formation, runs for the slow rigid mode's horizon (300–3000 s) and fails when max J(t)e^(2βt)/J(0)
+    /// exceeds c·(1 + 0.02) or the run diverges; after the cases, the greedy adversary runs 4 times on the
+    /// same interval, deciding every 1, 10, 100 and 1000 steps, judged alike and part of the property;
+    /// proven for the linearised loop only, so a pass is evidence near the formation, not a proof) or
+    /// `paper` (Theorem 2: τ_lo drawn, decay rate judged).
+    #[arg(long, default_value = "corrected", value_parser = parse_theorem)]
+    pub theorem: TheoremArg,
+    /// Lower delay bound τ_lo [s] of Theorem 2′'s or Theorem L's interval.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub tau_lo: f64,
     /// γ of the simulated controller (0 plants a bug: the predictor off).
@@ -69,6 +80,9 @@ fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
     b
 }
 
+/// What a pass of `fuzz --theorem linearised` is evidence of.
+const LINEARISED_EVIDENCE: &str = "Theorem L is proven for the linearised loop only (the nonlinear step is not proven): a pass is evidence for the nonlinear loop near the formation, not a proof";
+
 /// The command that the output folder's manifest names.
 pub const COMMAND: &str = "pfc fuzz";
 
@@ -76,9 +90,14 @@ pub const COMMAND: &str = "pfc fuzz";
 /// `widen · δ` above the longest lower bound, its delays recorded for the replay files) and
 /// per-case bookkeeping (`--budget`) would not fit the memory limit, before anything is
 /// allocated.
-fn check_memory(n: usize, delta: f64, widen: f64, s: &FuzzSettings) -> Result<(), CliError> {
-    let longest =
-        s.duration.max(3.0 * (TAU_LO_MAX + widen * delta)).max(pfc_verify::evidence::trials::SLOW_HORIZON_CAP);
+/// `tau_lo`: the fixed lower bound of Theorem 2′ or Theorem L (0 for the paper's theorem); the
+/// longest case starts from it or from [`TAU_LO_MAX`], whichever is larger, and runs for at most
+/// the rigid mode's horizon cap (Theorem L's cases, and one constant delay per pair).
+fn check_memory(n: usize, delta: f64, widen: f64, tau_lo: f64, s: &FuzzSettings) -> Result<(), CliError> {
+    let longest = s
+        .duration
+        .max(3.0 * (TAU_LO_MAX.max(tau_lo) + widen * delta))
+        .max(pfc_verify::evidence::trials::SLOW_HORIZON_CAP);
     let steps = (longest / s.dt).ceil();
     let estimate = pfc_models::sim::memory_estimate(n, steps, true, usize::MAX) + 256.0 * s.budget as f64;
     pfc_models::sim::check_memory(
@@ -105,12 +124,24 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     }
     let settings =
         FuzzSettings { budget: a.budget, seed: a.seed, duration: 300.0, dt: a.dt, rate_tolerance: 0.02 * a.beta };
-    let corrected = a.theorem == Theorem::Corrected && property == Property::Theorem2;
+    let corrected = a.theorem == TheoremArg::Lmi(Theorem::Corrected) && property == Property::Theorem2;
+    let linearised = a.theorem == TheoremArg::Linearised && property == Property::Theorem2;
     let theorem = if corrected { Theorem::Corrected } else { Theorem::Paper };
-    // refused from N alone: the simulations and, without --delta, the LMI that finds δ
+    let fixed_tau_lo = if corrected || linearised { a.tau_lo.max(0.0) } else { 0.0 };
+    let fixed_tau_lo = if fixed_tau_lo.is_finite() { fixed_tau_lo } else { 0.0 };
+    // refused from N alone: Theorem L's size, the simulations and, without --delta, the LMI that finds δ
     let fits = |n: usize| -> Result<(), CliError> {
-        check_memory(n, a.delta.filter(|d| d.is_finite()).unwrap_or(0.0).max(0.0), a.widen.max(1.0), &settings)?;
-        if a.delta.is_none() {
+        if linearised {
+            linearised::fits(n)?;
+        }
+        check_memory(
+            n,
+            a.delta.filter(|d| d.is_finite()).unwrap_or(0.0).max(0.0),
+            a.widen.max(1.0),
+            fixed_tau_lo,
+            &settings,
+        )?;
+        if a.delta.is_none() && !linearised {
             pfc_analysis::theorem2::check_lmi_memory(n, pfc_analysis::Formulation::Decomposed, theorem)?;
         }
         Ok(())
@@ -122,7 +153,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     };
     let n = formation.n() as f64;
     let gain = a.gain.unwrap_or(2.0 * a.beta / n);
-    if corrected && !(a.tau_lo.is_finite() && a.tau_lo >= 0.0) {
+    if (corrected || linearised) && !(a.tau_lo.is_finite() && a.tau_lo >= 0.0) {
         return Err(CliError::Usage(format!(
             "--tau-lo must be a finite number >= 0 [s], got {}",
             pfc_models::error::num(a.tau_lo)
@@ -135,14 +166,34 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         delta: a.delta.unwrap_or(0.0),
         gamma: a.gamma,
         widen: a.widen,
-        tau_lo: corrected.then_some(a.tau_lo),
+        // Theorem L's constant is the checked certificate's, set below before any simulation
+        judged: if linearised {
+            Judged::Linearised { tau_lo: a.tau_lo, constant: 1.0 }
+        } else if corrected {
+            Judged::Corrected { tau_lo: a.tau_lo }
+        } else {
+            Judged::Paper
+        },
     };
     cert.validate(&settings).map_err(|e| CliError::Usage(e.to_string()))?;
-    check_memory(cert.formation.n(), cert.delta, cert.widen, &settings)?;
+    check_memory(cert.formation.n(), cert.delta, cert.widen, fixed_tau_lo, &settings)?;
     let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("fuzz-{}-{}", a.property, a.seed)));
     let write_error = |source| CliError::Write { path: dir.display().to_string(), source };
     crate::output::check_replaceable_dir(&dir, COMMAND).map_err(write_error)?;
-    if a.delta.is_none() {
+    let mut certificate = None;
+    if linearised {
+        let (l, constant) = linearised::fuzz_certificate(&cert.formation, gain, a.beta, a.tau_lo, a.delta)?;
+        // δ with τ_lo + δ inside the certificate's τ_hi (no wider by rounding)
+        let mut delta = l.tau_hi - l.tau_lo;
+        while l.tau_lo + delta > l.tau_hi {
+            delta = f64::from_bits(delta.to_bits() - 1);
+        }
+        cert.delta = delta;
+        cert.judged = Judged::Linearised { tau_lo: l.tau_lo, constant };
+        cert.validate(&settings).map_err(|e| CliError::Usage(e.to_string()))?;
+        check_memory(cert.formation.n(), cert.delta, cert.widen, fixed_tau_lo, &settings)?;
+        certificate = Some(l);
+    } else if a.delta.is_none() {
         let choice =
             if corrected { TheoremChoice::Corrected(DelayFrame::TauLo(a.tau_lo)) } else { TheoremChoice::Paper(None) };
         let problem = DesignProblem::new(cert.formation.clone(), a.beta, None, choice)?;
@@ -158,13 +209,14 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         };
         cert.delta = delta;
         cert.validate(&settings).map_err(|e| CliError::Usage(e.to_string()))?;
-        check_memory(cert.formation.n(), cert.delta, cert.widen, &settings)?;
+        check_memory(cert.formation.n(), cert.delta, cert.widen, fixed_tau_lo, &settings)?;
     }
     let start = Instant::now();
-    let b = bar(a.json, a.budget as u64, "random + shrink");
+    let adversary_runs = if linearised { ADVERSARY_PERIODS.len() as u64 } else { 0 };
+    let b = bar(a.json, a.budget as u64 + adversary_runs, "random + shrink");
     let outcome = run(property, &cert, &settings, &mut |k| {
-        if k as u64 > b.length().unwrap_or(0) {
-            b.set_length(k as u64);
+        if k as u64 + adversary_runs > b.length().unwrap_or(0) {
+            b.set_length(k as u64 + adversary_runs);
         }
         b.set_position(k as u64);
     });
@@ -188,17 +240,38 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             files.add(name, text);
         }
     }
+    if let Some(r) = outcome.adversary_counterexample() {
+        for (name, text) in adversary_replay_files(&cert, r, &settings, "adversary-counterexample") {
+            files.add(name, text);
+        }
+    }
     let written = files.replace_dir(&dir, COMMAND).map_err(write_error)?;
     let note = format!("the output folder {} was written in full", dir.display());
-    let per_minute = outcome.simulations as f64 / elapsed * 60.0;
+    let simulations = outcome.simulations + outcome.adversary.len() as u32;
+    let per_minute = simulations as f64 / elapsed * 60.0;
+    let theorem_l = match (cert.judged, &certificate) {
+        (Judged::Linearised { tau_lo, constant }, Some(l)) => Some((tau_lo, tau_lo + cert.delta, constant, l)),
+        _ => None,
+    };
     if a.json {
-        crate::error::emit_json_noting(
-            &serde_json::json!({
-                "outcome": outcome, "certified": cert, "time_s": elapsed, "simulations_per_minute": per_minute,
-                "compare": compare, "files": written,
-            }),
-            &note,
-        )?;
+        let mut json = serde_json::json!({
+            "outcome": outcome, "certified": cert, "time_s": elapsed, "simulations_per_minute": per_minute,
+            "compare": compare, "files": written,
+        });
+        if let Some((lo, hi, c, l)) = theorem_l {
+            let extra = serde_json::json!({
+                "theorem": "linearised",
+                "interval": [lo, hi],
+                "drawn": [lo, lo + cert.widen * cert.delta],
+                "c": c,
+                "bound": c * (1.0 + LINEARISED_SLACK),
+                "theta": l.theta,
+                "linearised": linearised::CONDITIONS,
+                "evidence": LINEARISED_EVIDENCE,
+            });
+            json.as_object_mut().expect("an object").extend(extra.as_object().expect("an object").clone());
+        }
+        crate::error::emit_json_noting(&json, &note)?;
     } else {
         use std::fmt::Write;
         let mut o = String::new();
@@ -214,21 +287,58 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             a.gamma
         )
         .ok();
+        if let Some((lo, hi, c, l)) = theorem_l {
+            writeln!(
+                o,
+                "  theorem linearised (Theorem L, docs/theorem-l.md): certified on [{}, {}] s at β = {} 1/s, c = {c:.4e}, θ = {:.4} (checked certificate)",
+                num(lo),
+                num(hi),
+                num(a.beta),
+                l.theta
+            )
+            .ok();
+            writeln!(
+                o,
+                "  judged     {} cases and {} greedy adversary runs (decisions every {} steps) on {} from near the formation, {} s each; a run fails if max J(t)e^(2βt)/J(0) > c·(1 + {LINEARISED_SLACK}) = {:.4e} or it diverges",
+                a.budget,
+                outcome.adversary.len(),
+                ADVERSARY_PERIODS.map(|p| p.to_string()).join(", "),
+                if cert.widen > 1.0 {
+                    format!(
+                        "[{}, {}] s (--widen {}: delays outside the certificate, a planted error)",
+                        num(lo),
+                        num(lo + cert.widen * cert.delta),
+                        cert.widen
+                    )
+                } else {
+                    "that interval".to_string()
+                },
+                num(cert.setup(&outcome.worst_case, &settings).duration),
+                c * (1.0 + LINEARISED_SLACK)
+            )
+            .ok();
+            writeln!(o, "  linearised {LINEARISED_EVIDENCE}").ok();
+        }
         writeln!(
             o,
             "  {} ({} simulations in {:.1} s, {:.0} per minute)",
             outcome.message(),
-            outcome.simulations,
+            simulations,
             elapsed,
             per_minute
         )
         .ok();
-        let meaning = match (property, cert.tau_lo) {
-            (Property::Theorem2, Some(lo)) => format!(
+        let meaning = match (property, cert.judged) {
+            (Property::Theorem2, Judged::Corrected { tau_lo: lo }) => format!(
                 "max J(t)e^(2βt)/J(0) over the runs where Assumption 1′ held, Theorem 2′ on [{lo}, {}] s",
                 lo + cert.delta
             ),
-            (Property::Theorem2, None) => "decay rate of ‖ē‖, the paper's Theorem 2".into(),
+            (Property::Theorem2, Judged::Linearised { tau_lo: lo, constant }) => format!(
+                "max J(t)e^(2βt)/J(0) over the cases, Theorem L on [{}, {}] s with c = {constant:.4e}",
+                num(lo),
+                num(lo + cert.delta)
+            ),
+            (Property::Theorem2, Judged::Paper) => "decay rate of ‖ē‖, the paper's Theorem 2".into(),
             (Property::FrameInvariance, _) => "position gap".into(),
         };
         writeln!(o, "  worst metric {:.5e} ({meaning})", outcome.worst_metric).ok();
@@ -249,6 +359,20 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             )
             .ok();
         }
+        for r in &outcome.adversary {
+            writeln!(
+                o,
+                "  greedy adversary every {} steps (seed {}): max J(t)e^(2βt)/J(0) = {}{}",
+                r.every,
+                r.seed,
+                match &r.error {
+                    Some(e) => format!("not simulated ({e})"),
+                    None => format!("{:.5e}", r.envelope),
+                },
+                if r.leaves { " — LEFT c·e^(−2βt)J(0)" } else { "" }
+            )
+            .ok();
+        }
         if let Some(c) = &compare {
             writeln!(
                 o,
@@ -261,6 +385,14 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             writeln!(o, "  wrote {} (replay: pfc simulate --scenario …)", f.display()).ok();
         }
         crate::error::emit_noting(&o, &note)?;
+    }
+    if linearised && !outcome.unmeasured.is_empty() {
+        return Err(CliError::Failed(format!(
+            "property `{}` not checked to its budget under Theorem L: {} runs could not be simulated ({}); a failed run is not a pass",
+            a.property,
+            outcome.unmeasured.len(),
+            outcome.unmeasured.join("; ")
+        )));
     }
     if let Some(why) = outcome.aborted() {
         return Err(CliError::Failed(format!(

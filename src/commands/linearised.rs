@@ -42,6 +42,58 @@ pub fn fits(n: usize) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Theorem L's certificate for `fuzz --theorem linearised` and its constant c, from a checked
+/// certificate only: without `delta`, the largest δ certified from `tau_lo` (as `max-delay`);
+/// with it, `[tau_lo, tau_lo + delta]`, refused (a usage error) when Theorem L does not certify it.
+pub(crate) fn fuzz_certificate(
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    tau_lo: f64,
+    delta: Option<f64>,
+) -> Result<(LinearisedCertificate, f64), CliError> {
+    let interval = |d: f64| format!("[{}, {}] s", num(tau_lo), num(tau_lo + d));
+    let case = format!("N = {}, K = {}, β = {} 1/s", formation.n(), num(gain), num(beta));
+    let cert = match delta {
+        None => {
+            let r = theorem_l::max_delay(
+                formation,
+                gain,
+                beta,
+                DelayFrame::TauLo(tau_lo),
+                DELTA_FLOOR,
+                TOLERANCE,
+                CertifyOptions::DEFAULT,
+            );
+            r.certificate.ok_or_else(|| {
+                CliError::Usage(format!(
+                    "Theorem L certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
+                    num(tau_lo)
+                ))
+            })?
+        }
+        Some(d) => {
+            let bounds = DelayBounds::with_width(tau_lo, d).map_err(|e| CliError::Usage(e.to_string()))?;
+            theorem_l::certify(formation, gain, beta, bounds, CertifyOptions::DEFAULT).ok_or_else(|| {
+                CliError::Usage(format!(
+                    "Theorem L does not certify {} for {case} (--delta {}): give a smaller --delta, or leave it out for the largest δ Theorem L certifies from --tau-lo (`pfc max-delay --theorem linearised`)",
+                    interval(d),
+                    num(d)
+                ))
+            })?
+        }
+    };
+    let check = theorem_l::check(&cert);
+    match check.constant.filter(|c| check.rigorous && c.is_finite() && *c > 0.0) {
+        Some(c) => Ok((cert, c)),
+        None => Err(CliError::NothingCertified(format!(
+            "Theorem L's certificate for {} did not pass its check ({}): no constant c to judge by",
+            interval(cert.tau_hi - cert.tau_lo),
+            check.failure.unwrap_or_else(|| "no finite c".into())
+        ))),
+    }
+}
+
 /// Whether `text` is a certificate of either kind (a file that `--certificate-out` may replace).
 pub fn is_any_certificate(text: &str) -> bool {
     Certificate::from_json(text).is_ok() || serde_json::from_str::<LinearisedCertificate>(text).is_ok()

@@ -7,7 +7,7 @@ use crate::error::VerifyError;
 use crate::evidence::decay::failed_runs_note;
 use crate::evidence::fuzz::{
     adversarial_search, comparison_tau_lo, random_search, replay_files, run, Case, Certified, DelayGenome, FuzzOutcome,
-    FuzzSettings, Property, SearchOutcome,
+    FuzzSettings, Judged, Property, SearchOutcome,
 };
 use crate::evidence::trials::DelayKind;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
@@ -322,7 +322,7 @@ fn fuzzed_interval() -> Result<Certified, VerifyError> {
     let problem = pfc_analysis::DesignProblem::paper(formation.clone(), beta, None).expect("valid");
     let d = pfc_analysis::max_delay(&problem, gain, &pfc_analysis::SearchOptions::default(), &mut |_| {})?;
     match d.delta_max() {
-        Some(delta) => Ok(Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0, tau_lo: None }),
+        Some(delta) => Ok(Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0, judged: Judged::Paper }),
         None => Err(VerifyError::NothingCertified(format!(
             "no δ is certified for N = 4, K = {gain}, β = {beta} (the search stopped: {})",
             d.stop

@@ -18,6 +18,7 @@
 
 use crate::command::Command;
 use crate::error::VerifyError;
+use crate::evidence::envelope::{leaves_linearised_bound, LINEARISED_SLACK};
 use crate::evidence::obstruction::{counterexample, obstruction_within, pattern_text, replay_check, ReplayCheck};
 use crate::evidence::placement::{cases, placements, Placement};
 use crate::evidence::roots::Quasipolynomial;
@@ -36,10 +37,6 @@ use pfc_models::{DelayBounds, DelayPattern, Formation};
 
 /// The decay rate of every δ bracket, and the paper's design target.
 pub const BETA: f64 = paper::EXAMPLE1_BETA;
-
-/// Theorem L's floating-point grid may leave `c·e^{−2βt}J(0)` exceeded by this much in a
-/// simulated trial (zero-order hold, second-order terms of the start's size).
-const TRIAL_SLACK: f64 = 0.02;
 
 /// Relative δ tolerance of Theorem L's bisection.
 const L_TOLERANCE: f64 = 0.02;
@@ -560,7 +557,7 @@ pub fn theorem_l_report(
     for tr in trials {
         match &tr.envelope {
             Err(e) => t.doubt(format!("{}: a trial failed ({e})", tr.case)),
-            Ok(env) if env.is_nan() || *env > tr.constant * (1.0 + TRIAL_SLACK) => t.refute(plain_cx(format!(
+            Ok(env) if leaves_linearised_bound(*env, tr.constant) => t.refute(plain_cx(format!(
                 "{}: {} left c·e^(−2βt)J(0): max J e^(2βt)/J(0) = {} > c = {}",
                 tr.case,
                 tr.kind.label(),
@@ -582,7 +579,7 @@ pub fn theorem_l_report(
         trials.len()
     );
     c.method = format!(
-        "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4 only: a certificate at N = 12 takes minutes). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c·e^(−2βt)J(0) (slack {TRIAL_SLACK}). Budgets of the {} profile.",
+        "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4 only: a certificate at N = 12 takes minutes). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c·e^(−2βt)J(0) (slack {LINEARISED_SLACK}). Budgets of the {} profile.",
         L_TOLERANCE * 100.0,
         profile.pick(3, 4),
         profile.label()

@@ -1,6 +1,8 @@
 //! What Theorem 2′ promises of a trial, measured: the envelope `max_t J(t)e^{2βt}/J(0)`,
 //! Assumption 1′ along the run and Lemma 2′'s ρ bound at every step (the evidence of the
-//! Theorem 2′ checker and of the fuzzer's `theorem2` property with `--theorem corrected`).
+//! Theorem 2′ checker and of the fuzzer's `theorem2` property with `--theorem corrected`); and
+//! the one rule by which a trial is judged against Theorem L's `c·e^{−2βt}J(0)`
+//! ([`leaves_linearised_bound`], the report's Theorem L trials and `fuzz --theorem linearised`).
 
 use crate::evidence::trials::{DelayKind, Start, TrialSetup};
 use pfc_models::metrics::{alignment_sums, error_decay_rate, error_norm_sq, error_samples};
@@ -8,6 +10,50 @@ use pfc_models::{System, Trajectory, Vec2};
 
 /// `max_t J(t)e^{2βt}/J(0)` may exceed 1 by this much (zero-order hold, O(dt) per unit time).
 pub const ENVELOPE_SLACK: f64 = 0.01;
+
+/// Theorem L's floating-point grid may leave `c·e^{−2βt}J(0)` exceeded by this much in a
+/// simulated trial (zero-order hold, second-order terms of the start's size).
+pub const LINEARISED_SLACK: f64 = 0.02;
+
+/// Whether a trial whose `max_t J(t)e^{2βt}/J(0)` is `envelope` (∞ for a diverged run, NaN for
+/// one that could not be measured) leaves Theorem L's bound: `envelope > c·(1 + LINEARISED_SLACK)`
+/// with `c` the constant of a checked certificate ([`pfc_analysis::linear::theorem_l::check`]).
+/// The one judging rule of the report's Theorem L trials and of `fuzz --theorem linearised`.
+///
+/// (TL8) bounds `‖Px‖` by `c·e^{−βt}‖Px(0)‖`, i.e. `J` by `c²·e^{−2βt}J(0)` to first order; the
+/// rule holds the trials to `c` (`c > 1`), which is stricter.
+pub fn leaves_linearised_bound(envelope: f64, constant: f64) -> bool {
+    envelope.is_nan() || envelope > constant * (1.0 + LINEARISED_SLACK)
+}
+
+/// `max_t J(t)e^{2βt}/J(0)` of a finished run over its whole length (∞ if it diverged): what
+/// Theorem L's trials measure (Assumption 1′ plays no role there).
+pub fn linearised_envelope(tr: &Trajectory, formation: &pfc_models::Formation, beta: f64) -> f64 {
+    let (envelope, _) = envelopes(tr, formation, beta, None);
+    if tr.diverged() || !envelope.is_finite() {
+        f64::INFINITY
+    } else {
+        envelope
+    }
+}
+
+/// `(max_t J(t)e^{2βt}/J(0), the same over the steps before failed_step)`, both starting at 1.
+fn envelopes(tr: &Trajectory, f: &pfc_models::Formation, beta: f64, failed_step: Option<usize>) -> (f64, f64) {
+    let j0 = error_norm_sq(&tr.positions(0), f);
+    let (mut envelope, mut envelope_while_assumed) = (1.0f64, 1.0f64);
+    for k in 0..=tr.steps() {
+        let j = error_norm_sq(&tr.positions(k), f);
+        let t = tr.time(k);
+        if j > 1e-24 * j0 {
+            let e = j * (2.0 * beta * t).exp() / j0;
+            envelope = envelope.max(e);
+            if failed_step.is_none_or(|s| k < s) {
+                envelope_while_assumed = envelope_while_assumed.max(e);
+            }
+        }
+    }
+    (envelope, envelope_while_assumed)
+}
 
 /// One simulated trial, measured against Theorem 2′.
 #[derive(Debug, Clone)]
@@ -52,6 +98,20 @@ impl EnvelopeTrial {
 }
 
 impl TrialSetup {
+    /// Runs trial `seed` under `kind` and measures `max_t J(t)e^{2βt}/J(0)` over the whole run
+    /// ([`linearised_envelope`], ∞ if it diverged): the measure of Theorem L's trials, to be judged
+    /// by [`leaves_linearised_bound`]. `record` keeps the delays (for replay files).
+    pub fn linearised_trial(
+        &self,
+        kind: &DelayKind,
+        seed: u64,
+        beta: f64,
+        record: bool,
+    ) -> pfc_models::Result<(f64, Trajectory, System)> {
+        let (tr, system) = self.run(kind, seed, record)?;
+        Ok((linearised_envelope(&tr, &system.formation, beta), tr, system))
+    }
+
     /// Runs trial `seed` under `kind` with recorded delays and measures it against Theorem 2′ at
     /// rate β and its default H = H₀/4 ([`pfc_analysis::region::default_h`]).
     pub fn envelope_trial(
@@ -81,18 +141,7 @@ pub fn measure(
     let f = &system.formation;
     let j0 = error_norm_sq(&tr.positions(0), f);
     let (assumption, rho_ratio, failed_step) = assumption_rho_and_failure(tr, system, h);
-    let (mut envelope, mut envelope_while_assumed) = (1.0f64, 1.0f64);
-    for k in 0..=tr.steps() {
-        let j = error_norm_sq(&tr.positions(k), f);
-        let t = tr.time(k);
-        if j > 1e-24 * j0 {
-            let e = j * (2.0 * beta * t).exp() / j0;
-            envelope = envelope.max(e);
-            if failed_step.is_none_or(|s| k < s) {
-                envelope_while_assumed = envelope_while_assumed.max(e);
-            }
-        }
-    }
+    let (envelope, envelope_while_assumed) = envelopes(tr, f, beta, failed_step);
     let diverged = tr.diverged() || !envelope.is_finite();
     let rate = error_decay_rate(&error_samples(tr, f), 0.0);
     EnvelopeTrial {

@@ -6,8 +6,8 @@
 //! use it.
 
 use crate::evidence::decay::DecayTrial;
-use crate::evidence::envelope::EnvelopeTrial;
-use crate::evidence::trials::{horizon, DelayKind, Start, TrialSetup, SLOW_HORIZON_CAP};
+use crate::evidence::envelope::{leaves_linearised_bound, EnvelopeTrial, LINEARISED_SLACK};
+use crate::evidence::trials::{horizon, slow_mode_horizon, DelayKind, Start, TrialSetup, SLOW_HORIZON_CAP};
 use pfc_models::error::num;
 use pfc_models::{DelayBounds, DelayPattern, Formation, ReplayTable, Trajectory, Vec2};
 use proptest::prelude::*;
@@ -139,8 +139,72 @@ pub struct Case {
     pub tau_lo: f64,
 }
 
-/// A certified point `(K, β, δ)` for a formation (from Theorem 2's LMI), which the
-/// `theorem2` property tests in simulation.
+/// What the `theorem2` property judges, and on which interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Judged {
+    /// The paper's Theorem 2 (δ only): τ_lo drawn from [0, 200) s, the paper's random start, the
+    /// decay rate of ‖ē‖ judged against β.
+    Paper,
+    /// Theorem 2′ on `[τ_lo, τ_lo + δ]`: every case uses that interval, starts near the formation,
+    /// and is judged by Theorem 2′'s conclusion `J(t) ≤ e^{−2βt}J(0)` where Assumption 1′ held
+    /// along the run (runs where it failed can neither refute nor confirm, and are counted).
+    Corrected {
+        /// The lower delay bound (s).
+        tau_lo: f64,
+    },
+    /// Theorem L (linearised) on `[τ_lo, τ_lo + δ]`: every case uses that interval, starts near
+    /// the formation, runs for the slow rigid mode's horizon ([`slow_mode_horizon`]) and fails when
+    /// `max_t J(t)e^{2βt}/J(0)` leaves `constant·(1 + LINEARISED_SLACK)` or the run diverges
+    /// ([`leaves_linearised_bound`]; Assumption 1′ plays no role, every run counts). The greedy
+    /// adversary's runs on the same interval are part of the property ([`linearised_adversary`]).
+    Linearised {
+        /// The lower delay bound (s).
+        tau_lo: f64,
+        /// The constant c of the checked certificate ([`pfc_analysis::linear::theorem_l::check`]).
+        constant: f64,
+    },
+}
+
+impl Judged {
+    /// The fixed lower delay bound of Theorem 2′ or Theorem L, `None` for the paper's theorem.
+    pub fn tau_lo(&self) -> Option<f64> {
+        match *self {
+            Judged::Paper => None,
+            Judged::Corrected { tau_lo } | Judged::Linearised { tau_lo, .. } => Some(tau_lo),
+        }
+    }
+
+    /// The theorem as the command line names it: `paper`, `corrected` or `linearised`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Judged::Paper => "paper",
+            Judged::Corrected { .. } => "corrected",
+            Judged::Linearised { .. } => "linearised",
+        }
+    }
+}
+
+/// As fields of [`Certified`]'s JSON: nothing for the paper's theorem, `tau_lo` for Theorem 2′,
+/// `theorem`, `tau_lo` and `constant` for Theorem L.
+impl Serialize for Judged {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = serializer.serialize_map(None)?;
+        match *self {
+            Judged::Paper => {}
+            Judged::Corrected { tau_lo } => map.serialize_entry("tau_lo", &tau_lo)?,
+            Judged::Linearised { tau_lo, constant } => {
+                map.serialize_entry("theorem", "linearised")?;
+                map.serialize_entry("tau_lo", &tau_lo)?;
+                map.serialize_entry("constant", &constant)?;
+            }
+        }
+        map.end()
+    }
+}
+
+/// A certified point `(K, β, δ)` for a formation (from Theorem 2's or 2′'s LMI, or Theorem L's
+/// frequency test), which the `theorem2` property tests in simulation.
 #[derive(Debug, Clone, Serialize)]
 pub struct Certified {
     /// The formation the certificate is for.
@@ -156,14 +220,29 @@ pub struct Certified {
     pub gamma: f64,
     /// Delays are drawn from an interval this many times wider than δ (1 = as certified).
     pub widen: f64,
-    /// `Some(τ_lo)`: the certificate is Theorem 2′'s, on `[τ_lo, τ_lo + δ]`. Every case then uses
-    /// that interval, starts near the formation, and is judged by Theorem 2′'s conclusion
-    /// `J(t) ≤ e^{−2βt}J(0)` where Assumption 1′ held along the run (runs where it failed can
-    /// neither refute nor confirm, and are counted). `None`: the paper's Theorem 2 (δ only), with
-    /// τ_lo drawn from [0, 200) s and the decay rate judged.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub tau_lo: Option<f64>,
+    /// What is judged: the paper's Theorem 2, Theorem 2′ or Theorem L, with their intervals.
+    #[serde(flatten)]
+    pub judged: Judged,
 }
+
+/// One run of the greedy adversary under `fuzz --theorem linearised`, judged by Theorem L's rule.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AdversaryRun {
+    /// Steps between the adversary's decisions.
+    pub every: usize,
+    /// The seed of the run's frames and start.
+    pub seed: u64,
+    /// `max_t J(t)e^{2βt}/J(0)` (∞ if the run diverged, NaN if it could not be simulated).
+    pub envelope: f64,
+    /// Whether the run left `c·e^{−2βt}J(0)` ([`leaves_linearised_bound`]).
+    pub leaves: bool,
+    /// Why the run could not be simulated, if it could not (not a pass: counted as unmeasured).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// The decision periods (steps) of the greedy adversary's runs under `fuzz --theorem linearised`.
+pub const ADVERSARY_PERIODS: [usize; 4] = [1, 10, 100, 1000];
 
 /// What the fuzzer tests.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -247,12 +326,21 @@ pub struct FuzzOutcome {
     pub unmeasured: Vec<String>,
     /// Theorem 2′ cases where Assumption 1′ failed along the run (they neither refute nor confirm).
     pub assumption_failed: Option<u32>,
+    /// Theorem L: the greedy adversary's runs on the certified interval, part of the property
+    /// (empty for the other theorems and properties).
+    pub adversary: Vec<AdversaryRun>,
 }
 
 impl FuzzOutcome {
-    /// Whether a case failed the property (an abort is not a failure).
+    /// Whether a case, or a run of the greedy adversary, failed the property (an abort is not a
+    /// failure).
     pub fn failed(&self) -> bool {
-        matches!(self.result, FuzzResult::Failed { .. })
+        matches!(self.result, FuzzResult::Failed { .. }) || self.adversary_counterexample().is_some()
+    }
+
+    /// The adversary run that left Theorem L's bound furthest, if one did.
+    pub fn adversary_counterexample(&self) -> Option<&AdversaryRun> {
+        self.adversary.iter().filter(|r| r.leaves).max_by(|a, b| a.envelope.total_cmp(&b.envelope))
     }
 
     /// The shrunk failing case and its metric, if a case failed.
@@ -271,13 +359,35 @@ impl FuzzOutcome {
         }
     }
 
-    /// The run's outcome in words: the cases passed, the failure, or why it aborted.
+    /// The run's outcome in words: the cases passed, the failure, or why it aborted (and, for
+    /// Theorem L, the adversary's runs).
     pub fn message(&self) -> String {
-        match &self.result {
+        let cases = match &self.result {
             FuzzResult::Passed => format!("{} cases passed", self.trials),
             FuzzResult::Failed { why, .. } => format!("failed: {why}"),
             FuzzResult::Aborted { why } => format!("aborted: {why}"),
+        };
+        if self.adversary.is_empty() {
+            return cases;
         }
+        let adversary = match self.adversary_counterexample() {
+            Some(r) => format!(
+                "the greedy adversary deciding every {} steps (seed {}) left c·e^(−2βt)J(0): max J e^(2βt)/J(0) = {}",
+                r.every,
+                r.seed,
+                num(r.envelope)
+            ),
+            None => {
+                let unmeasured = self.adversary.iter().filter(|r| r.error.is_some()).count();
+                format!(
+                    "{} of {} greedy adversary runs inside c·e^(−2βt)J(0){}",
+                    self.adversary.len() - unmeasured,
+                    self.adversary.len(),
+                    if unmeasured > 0 { format!(", {unmeasured} not simulated") } else { String::new() }
+                )
+            }
+        };
+        format!("{cases}; {adversary}")
     }
 }
 
@@ -303,6 +413,10 @@ impl Serialize for FuzzOutcome {
         }
         if let Some(n) = self.assumption_failed {
             map.serialize_entry("assumption_failed", &n)?;
+        }
+        if !self.adversary.is_empty() {
+            map.serialize_entry("adversary", &self.adversary)?;
+            map.serialize_entry("adversary_counterexample", &self.adversary_counterexample())?;
         }
         map.end()
     }
@@ -389,10 +503,31 @@ impl Certified {
         if let Some((what, value, _, must)) = checks.into_iter().find(|c| !c.2) {
             return Err(FuzzSetupError::OutOfRange { what, value, must });
         }
+        let judged = match self.judged {
+            Judged::Paper => None,
+            Judged::Corrected { tau_lo } => Some((tau_lo, 1.0)),
+            Judged::Linearised { tau_lo, constant } => Some((tau_lo, constant)),
+        };
+        if let Some((tau_lo, constant)) = judged {
+            if !non_negative(tau_lo) {
+                return Err(FuzzSetupError::OutOfRange {
+                    what: "the lower delay bound τ_lo (s)",
+                    value: tau_lo,
+                    must: "a finite number ≥ 0",
+                });
+            }
+            if !positive(constant) {
+                return Err(FuzzSetupError::OutOfRange {
+                    what: "Theorem L's constant c",
+                    value: constant,
+                    must: "a finite number > 0",
+                });
+            }
+        }
         if s.budget == 0 {
             return Err(FuzzSetupError::NoBudget);
         }
-        let longest = run_duration(s, TAU_LO_MAX + self.widen * self.delta).max(SLOW_HORIZON_CAP);
+        let longest = run_duration(s, self.longest_tau_lo() + self.widen * self.delta).max(SLOW_HORIZON_CAP);
         if longest / s.dt > MAX_STEPS {
             return Err(FuzzSetupError::TooManySteps { longest, dt: s.dt });
         }
@@ -402,24 +537,39 @@ impl Certified {
         Ok(())
     }
 
+    /// The largest lower delay bound a case uses: [`TAU_LO_MAX`], or the fixed τ_lo if larger.
+    pub fn longest_tau_lo(&self) -> f64 {
+        self.judged.tau_lo().map_or(TAU_LO_MAX, |lo| lo.max(TAU_LO_MAX))
+    }
+
     /// The simulated interval of a case: `[τ_lo, τ_lo + widen·δ]`.
     pub fn bounds(&self, case: &Case) -> DelayBounds {
         DelayBounds::with_width(case.tau_lo, self.widen * self.delta).expect("generated bounds are valid")
     }
 
     /// The trial setup of `case`: the certified formation and gain, the case's interval
-    /// ([`Certified::bounds`]), the settings' step, a horizon of at least 3 τ_hi, and the start:
-    /// near the formation for Theorem 2′, the paper's random start otherwise.
+    /// ([`Certified::bounds`]), the settings' step, a horizon of at least 3 τ_hi (for Theorem L,
+    /// at least the slow rigid mode's [`slow_mode_horizon`] on that interval at β, as the report's
+    /// Theorem L trials), and the start: near the formation for Theorem 2′ and Theorem L, the
+    /// paper's random start otherwise.
     pub fn setup(&self, case: &Case, s: &FuzzSettings) -> TrialSetup {
         let bounds = self.bounds(case);
+        let duration = match self.judged {
+            Judged::Linearised { .. } => horizon(
+                s.duration.max(slow_mode_horizon(&self.formation, self.gain, bounds, self.beta)),
+                bounds.hi(),
+                s.dt,
+            ),
+            _ => run_duration(s, bounds.hi()),
+        };
         TrialSetup {
             formation: self.formation.clone(),
             gain: self.gain,
             gamma: self.gamma,
             bounds,
-            duration: run_duration(s, bounds.hi()),
+            duration,
             dt: s.dt,
-            start: if self.tau_lo.is_some() { Start::NearFormation } else { Start::Paper },
+            start: if self.judged.tau_lo().is_some() { Start::NearFormation } else { Start::Paper },
         }
     }
 
@@ -438,6 +588,37 @@ impl Certified {
         self.setup(case, s).envelope_trial(&self.kind(case, s), case.seed, self.beta)
     }
 
+    /// Simulates a Theorem L case (near-formation start, the slow mode's horizon): its
+    /// `max_t J(t)e^{2βt}/J(0)` at the certified β (∞ if it diverged), and the run.
+    pub fn linearised_trial(
+        &self,
+        case: &Case,
+        s: &FuzzSettings,
+    ) -> pfc_models::Result<(f64, Trajectory, pfc_models::System)> {
+        self.setup(case, s).linearised_trial(&self.kind(case, s), case.seed, self.beta, false)
+    }
+
+    /// τ_lo of the random-vs-adversary comparison: Theorem L's own interval, else
+    /// [`comparison_tau_lo`] (τ̄ = 150 s).
+    pub fn comparison_tau_lo(&self) -> f64 {
+        match self.judged {
+            Judged::Linearised { tau_lo, .. } => tau_lo,
+            _ => comparison_tau_lo(self.delta),
+        }
+    }
+
+    /// Steps of the horizon that generated delay genomes span: the settings' duration, or for
+    /// Theorem L the horizon of its cases.
+    fn genome_steps(&self, s: &FuzzSettings) -> u32 {
+        let duration = match self.judged {
+            Judged::Linearised { tau_lo, .. } => {
+                self.setup(&Case { genome: DelayGenome::Constant(vec![]), seed: 0, tau_lo }, s).duration
+            }
+            _ => s.duration,
+        };
+        (duration / s.dt) as u32
+    }
+
     /// Simulates a case; returns its measured decay (`rate` is `None` when none could be
     /// fitted) and the run.
     pub fn trial(&self, case: &Case, s: &FuzzSettings, record: bool) -> pfc_models::Result<(DecayTrial, Trajectory)> {
@@ -445,12 +626,13 @@ impl Certified {
     }
 }
 
-/// Runs a property for `budget` generated cases; `progress` is called after every simulation.
+/// Runs a property for `budget` generated cases (for Theorem L, then the greedy adversary's
+/// runs, [`linearised_adversary`]); `progress` is called after every simulation.
 pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> FuzzOutcome {
     let n = cert.formation.n();
     let pairs = n * (n - 1);
-    let steps = (s.duration / s.dt) as u32;
-    let fixed = cert.tau_lo;
+    let steps = cert.genome_steps(s);
+    let fixed = cert.judged.tau_lo();
     let strategy =
         (delay_genome(pairs, steps), any::<u64>(), 0.0..TAU_LO_MAX).prop_map(move |(genome, seed, tau_lo)| Case {
             genome,
@@ -471,8 +653,13 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
     let progress = RefCell::new(progress);
     // The metric, whether the property holds, and whether it could be measured at all.
     let metric = |case: &Case| -> (f64, bool, bool) {
-        match property {
-            Property::Theorem2 if cert.tau_lo.is_some() => match cert.corrected_trial(case, s) {
+        match (property, cert.judged) {
+            (Property::Theorem2, Judged::Linearised { constant, .. }) => match cert.linearised_trial(case, s) {
+                // a diverged run has envelope ∞ and fails
+                Ok((envelope, _, _)) => (-envelope, !leaves_linearised_bound(envelope, constant), !envelope.is_nan()),
+                Err(_) => (f64::NAN, true, false),
+            },
+            (Property::Theorem2, Judged::Corrected { .. }) => match cert.corrected_trial(case, s) {
                 Ok((t, _, _)) => {
                     if !t.assumption_holds() {
                         // neither refutes nor confirms: the neutral envelope 1 (its value at t = 0)
@@ -483,14 +670,14 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
                 }
                 Err(_) => (f64::NAN, true, false),
             },
-            Property::Theorem2 => match cert.trial(case, s, false) {
+            (Property::Theorem2, Judged::Paper) => match cert.trial(case, s, false) {
                 Ok((trial, _)) => {
                     let rate = if trial.diverged { f64::NEG_INFINITY } else { trial.rate.unwrap_or(f64::NAN) };
                     (rate, rate >= cert.beta - s.rate_tolerance, !rate.is_nan())
                 }
                 Err(_) => (f64::NAN, true, false),
             },
-            Property::FrameInvariance => {
+            (Property::FrameInvariance, _) => {
                 let gap = frame_gap(cert, case, s);
                 (-gap, gap < 1e-8, !gap.is_nan())
             }
@@ -511,13 +698,24 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
         if ok {
             Ok(())
         } else {
-            Err(TestCaseError::fail(format!("metric {m}")))
+            Err(TestCaseError::fail(match (property, cert.judged) {
+                (Property::Theorem2, Judged::Linearised { constant, .. }) if m == f64::NEG_INFINITY => {
+                    format!("the run diverged (Theorem L's bound is c = {})", num(constant))
+                }
+                (Property::Theorem2, Judged::Linearised { constant, .. }) => format!(
+                    "max J e^(2βt)/J(0) = {} above c·(1 + {LINEARISED_SLACK}) = {}",
+                    num(-m),
+                    num(constant * (1.0 + LINEARISED_SLACK))
+                ),
+                _ => format!("metric {m}"),
+            }))
         }
     });
     let (simulations, worst) = state.into_inner();
     let (worst_metric, worst_case) = worst.expect("at least one case ran");
-    let corrected = property == Property::Theorem2 && cert.tau_lo.is_some();
-    let sign = if property == Property::FrameInvariance || corrected { -1.0 } else { 1.0 };
+    let corrected = property == Property::Theorem2 && matches!(cert.judged, Judged::Corrected { .. });
+    let linearised = property == Property::Theorem2 && matches!(cert.judged, Judged::Linearised { .. });
+    let sign = if property == Property::FrameInvariance || corrected || linearised { -1.0 } else { 1.0 };
     let result = match result {
         Ok(()) => FuzzResult::Passed,
         Err(TestError::Fail(why, case)) => {
@@ -526,6 +724,17 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
         }
         Err(TestError::Abort(why)) => FuzzResult::Aborted { why: why.to_string() },
     };
+    let mut unmeasured = unmeasured.into_inner();
+    let adversary = if linearised {
+        let progress = progress.into_inner();
+        let runs = linearised_adversary(cert, s, &mut |k| progress(simulations + k));
+        unmeasured.extend(runs.iter().filter_map(|r| {
+            r.error.as_ref().map(|e| format!("greedy adversary every {} steps, seed {}: {e}", r.every, r.seed))
+        }));
+        runs
+    } else {
+        Vec::new()
+    };
     FuzzOutcome {
         property,
         trials: s.budget,
@@ -533,8 +742,56 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
         worst_metric: sign * worst_metric,
         worst_case,
         result,
-        unmeasured: unmeasured.into_inner(),
+        unmeasured,
         assumption_failed: corrected.then(|| assumption_failed.into_inner()),
+        adversary,
+    }
+}
+
+/// The case of the greedy adversary's run `seed` on the certificate's interval (its genome unused).
+fn adversary_case(cert: &Certified, seed: u64) -> Case {
+    Case { genome: DelayGenome::Constant(vec![]), seed, tau_lo: cert.judged.tau_lo().unwrap_or(0.0) }
+}
+
+/// Theorem L's adversary: the greedy bang-bang schedule deciding every 1, 10, 100 and 1000 steps
+/// ([`ADVERSARY_PERIODS`], seeds `seed`, `seed + 1`, …), on the certified interval (widened as the
+/// fuzz cases), from near the formation, for the slow mode's horizon, each run judged by
+/// [`leaves_linearised_bound`]. Empty unless `cert` is Theorem L's.
+pub fn linearised_adversary(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMut(u32)) -> Vec<AdversaryRun> {
+    let Judged::Linearised { constant, .. } = cert.judged else { return Vec::new() };
+    let mut out = Vec::new();
+    for (k, every) in ADVERSARY_PERIODS.into_iter().enumerate() {
+        let seed = s.seed.wrapping_add(k as u64);
+        let case = adversary_case(cert, seed);
+        let run = cert.setup(&case, s).linearised_trial(&DelayKind::Adversary { every }, seed, cert.beta, false);
+        out.push(match run {
+            Ok((envelope, _, _)) => {
+                AdversaryRun { every, seed, envelope, leaves: leaves_linearised_bound(envelope, constant), error: None }
+            }
+            Err(e) => AdversaryRun { every, seed, envelope: f64::NAN, leaves: false, error: Some(e.to_string()) },
+        });
+        progress(k as u32 + 1);
+    }
+    out
+}
+
+/// Files that replay a run of Theorem L's adversary: a scenario TOML and its delay CSV (named
+/// `<name>.delays.csv`); none when the replay run fails.
+pub fn adversary_replay_files(
+    cert: &Certified,
+    r: &AdversaryRun,
+    s: &FuzzSettings,
+    name: &str,
+) -> Vec<(String, String)> {
+    let case = adversary_case(cert, r.seed);
+    let setup = cert.setup(&case, s);
+    let csv_name = format!("{name}.delays.csv");
+    match setup.run(&DelayKind::Adversary { every: r.every }, r.seed, true) {
+        Ok((tr, system)) => {
+            let (file, csv) = setup.scenario(name, r.seed, &tr, &system, &csv_name);
+            vec![(format!("{name}.toml"), file.to_toml()), (csv_name, csv)]
+        }
+        Err(_) => Vec::new(),
     }
 }
 
@@ -643,7 +900,7 @@ pub fn adversarial_search(
         let case = Case {
             genome: DelayGenome::Constant(vec![]),
             seed: s.seed.wrapping_add(used as u64),
-            tau_lo: comparison_tau_lo(cert.delta),
+            tau_lo: cert.comparison_tau_lo(),
         };
         let setup = cert.setup(&case, s);
         let kind = DelayKind::Adversary { every };
@@ -670,7 +927,7 @@ pub fn random_search(cert: &Certified, s: &FuzzSettings, progress: &mut dyn FnMu
     let mut out = SearchOutcome::new();
     for k in 0..s.budget {
         let genome = strategy.new_tree(&mut runner).expect("strategy has no filters").current();
-        let case = Case { genome, seed: s.seed.wrapping_add(k as u64), tau_lo: comparison_tau_lo(cert.delta) };
+        let case = Case { genome, seed: s.seed.wrapping_add(k as u64), tau_lo: cert.comparison_tau_lo() };
         let label = format!("random case {k}, seed {}", case.seed);
         out.record(cert.trial(&case, s, false), case, label);
         progress(k + 1);

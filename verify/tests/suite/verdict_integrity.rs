@@ -252,7 +252,7 @@ fn fuzz_adversarial_search_keeps_simulations_that_error_out() {
         delta: 50.0,
         gamma: 1.0,
         widen: 1.0,
-        tau_lo: None,
+        judged: engine::Judged::Paper,
     };
     let settings = engine::FuzzSettings { budget: 3, seed: 1, duration: 300.0, dt: -1.0, rate_tolerance: 2e-4 };
     let o = engine::adversarial_search(&cert, &settings, &mut |_| {});

@@ -3,7 +3,7 @@
 use super::cases::CaseResult;
 use super::BETA;
 use crate::evidence::envelope::EnvelopeTrial;
-use crate::evidence::fuzz::{self, Certified, FuzzOutcome, FuzzSettings, Property};
+use crate::evidence::fuzz::{self, Certified, FuzzOutcome, FuzzSettings, Judged, Property};
 use crate::evidence::trials::{trial_kinds, Case, Start, TrialSetup};
 use crate::verdict::{Counterexample, Tally};
 use pfc_models::DelayBounds;
@@ -42,7 +42,7 @@ pub fn fuzz_cases(results: &[CaseResult], budget: u32) -> Vec<Fuzzed> {
             delta,
             gamma: 1.0,
             widen: 1.0,
-            tau_lo: Some(tau_lo),
+            judged: Judged::Corrected { tau_lo },
         };
         let settings = FuzzSettings { budget, seed: 11, duration: 300.0, dt: r.case.dt, rate_tolerance: 0.0 };
         let outcome = fuzz::run(Property::Theorem2, &cert, &settings, &mut |_| {});
