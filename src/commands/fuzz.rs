@@ -61,7 +61,8 @@ pub struct FuzzArgs {
     /// Simulation step [s].
     #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
     pub dt: f64,
-    /// Also compare random sampling with the greedy adversary at the same budget.
+    /// Also compare random sampling with the greedy adversary at the same budget, by decay rate (on
+    /// τ̄ = 150 s; with `--theorem linearised` on its certified interval).
     #[arg(long)]
     pub compare: bool,
     /// Output folder for the worst case and any counterexample; default out/fuzz-<property>-<seed>.

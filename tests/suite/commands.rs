@@ -90,7 +90,8 @@ fn check_line(line: &str) -> Option<Vec<String>> {
 }
 
 /// Whether a `pfc` command is cheap enough to run in a test: N = 4 designs and checks with
-/// the fast search, Example 1's N = 4 simulations, `certify`.
+/// the fast search, Example 1's N = 4 simulations, `certify`, `fuzz --theorem linearised` on the
+/// default N = 4 circle with a budget of at most 200.
 fn cheap(args: &[String]) -> bool {
     let has = |s: &str| args.iter().any(|a| a == s);
     match args.first().map(String::as_str) {
@@ -100,6 +101,14 @@ fn cheap(args: &[String]) -> bool {
         }
         Some("simulate") => args.iter().any(|a| a.contains("example1-n4")),
         Some("certify") => true,
+        // Theorem L's fuzzing of the N = 4 default at a small budget: seconds
+        Some("fuzz") => {
+            let budget = args.windows(2).find(|w| w[0] == "--budget").and_then(|w| w[1].parse::<u32>().ok());
+            args.windows(2).any(|w| w[0] == "--theorem" && w[1] == "linearised")
+                && budget.is_some_and(|b| b <= 200)
+                && !has("--n")
+                && !has("--shape")
+        }
         _ => false,
     }
 }

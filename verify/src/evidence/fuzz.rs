@@ -372,10 +372,10 @@ impl FuzzOutcome {
         }
         let adversary = match self.adversary_counterexample() {
             Some(r) => format!(
-                "the greedy adversary deciding every {} steps (seed {}) left c·e^(−2βt)J(0): max J e^(2βt)/J(0) = {}",
+                "the greedy adversary deciding every {} steps (seed {}) left c·e^(−2βt)J(0): max J e^(2βt)/J(0) = {:.4e}",
                 r.every,
                 r.seed,
-                num(r.envelope)
+                r.envelope
             ),
             None => {
                 let unmeasured = self.adversary.iter().filter(|r| r.error.is_some()).count();
@@ -700,12 +700,12 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
         } else {
             Err(TestCaseError::fail(match (property, cert.judged) {
                 (Property::Theorem2, Judged::Linearised { constant, .. }) if m == f64::NEG_INFINITY => {
-                    format!("the run diverged (Theorem L's bound is c = {})", num(constant))
+                    format!("the run diverged (Theorem L's bound is c = {constant:.4e})")
                 }
                 (Property::Theorem2, Judged::Linearised { constant, .. }) => format!(
-                    "max J e^(2βt)/J(0) = {} above c·(1 + {LINEARISED_SLACK}) = {}",
-                    num(-m),
-                    num(constant * (1.0 + LINEARISED_SLACK))
+                    "max J e^(2βt)/J(0) = {:.4e} above c·(1 + {LINEARISED_SLACK}) = {:.4e}",
+                    -m,
+                    constant * (1.0 + LINEARISED_SLACK)
                 ),
                 _ => format!("metric {m}"),
             }))
