@@ -387,14 +387,6 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         }
         crate::error::emit_noting(&o, &note)?;
     }
-    if linearised && !outcome.unmeasured.is_empty() {
-        return Err(CliError::Failed(format!(
-            "property `{}` not checked to its budget under Theorem L: {} runs could not be simulated ({}); a failed run is not a pass",
-            a.property,
-            outcome.unmeasured.len(),
-            outcome.unmeasured.join("; ")
-        )));
-    }
     if let Some(why) = outcome.aborted() {
         return Err(CliError::Failed(format!(
             "property `{}` not checked to its budget: the run aborted ({why}); nothing is verified",
@@ -407,6 +399,14 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             a.property,
             outcome.message(),
             dir.display()
+        )));
+    }
+    if linearised && !outcome.unmeasured.is_empty() {
+        return Err(CliError::Failed(format!(
+            "property `{}` not checked to its budget under Theorem L: {} runs could not be simulated ({}); a failed run is not a pass",
+            a.property,
+            outcome.unmeasured.len(),
+            outcome.unmeasured.join("; ")
         )));
     }
     Ok(())

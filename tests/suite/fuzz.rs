@@ -363,3 +363,17 @@ fn fuzz_theorem_linearised_refuses_uncertified_intervals_and_more_than_twelve_ag
         assert!(!out.exists(), "{extra:?}: nothing is written");
     }
 }
+
+/// A run of Theorem L's adversary that cannot be simulated is kept with its error and never
+/// counted as inside the bound (the command then fails: a failed run is not a pass).
+#[test]
+fn theorem_l_adversary_keeps_runs_that_error_out_and_does_not_pass_them() {
+    let cert = Certified { judged: Judged::Linearised { tau_lo: 0.0, constant: 26.0 }, delta: 40.0, ..planted(1.0) };
+    let s = FuzzSettings { dt: -1.0, ..settings(1) };
+    let runs = pfc_verify::evidence::fuzz::linearised_adversary(&cert, &s, &mut |_| {});
+    assert_eq!(runs.len(), 4);
+    for r in &runs {
+        assert!(r.error.is_some() && r.envelope.is_nan() && !r.leaves, "{r:?}");
+    }
+    assert!(pfc_verify::evidence::fuzz::linearised_adversary(&planted(1.0), &s, &mut |_| {}).is_empty());
+}

@@ -194,7 +194,7 @@ impl Serialize for Judged {
             Judged::Paper => {}
             Judged::Corrected { tau_lo } => map.serialize_entry("tau_lo", &tau_lo)?,
             Judged::Linearised { tau_lo, constant } => {
-                map.serialize_entry("theorem", "linearised")?;
+                map.serialize_entry("theorem", self.name())?;
                 map.serialize_entry("tau_lo", &tau_lo)?;
                 map.serialize_entry("constant", &constant)?;
             }
