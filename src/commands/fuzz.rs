@@ -264,7 +264,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
                 "theorem": "linearised",
                 "interval": [lo, hi],
                 "drawn": [lo, lo + cert.widen * cert.delta],
-                "c": c,
+                "c_squared": c,
                 "bound": c * (1.0 + LINEARISED_SLACK),
                 "theta": l.theta,
                 "linearised": linearised::CONDITIONS,
@@ -291,7 +291,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         if let Some((lo, hi, c, l)) = theorem_l {
             writeln!(
                 o,
-                "  theorem linearised (Theorem L, docs/theorem-l.md): certified on [{}, {}] s at β = {} 1/s, c = {c:.4e}, θ = {:.4} (checked certificate)",
+                "  theorem linearised (Theorem L, docs/theorem-l.md): certified on [{}, {}] s at β = {} 1/s, J(t) ≤ c² e^(−2βt) J(0) to first order with c² = {c:.4e}, θ = {:.4} (checked certificate)",
                 num(lo),
                 num(hi),
                 num(a.beta),
@@ -300,7 +300,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             .ok();
             writeln!(
                 o,
-                "  judged     {} cases and {} greedy adversary runs (decisions every {} steps) on {} from near the formation, {} s each; a run fails if max J(t)e^(2βt)/J(0) > c·(1 + {LINEARISED_SLACK}) = {:.4e} or it diverges",
+                "  judged     {} cases and {} greedy adversary runs (decisions every {} steps) on {} from near the formation, {} s each; a run fails if max J(t)e^(2βt)/J(0) > c²·(1 + {LINEARISED_SLACK}) = {:.4e} or it diverges",
                 a.budget,
                 outcome.adversary.len(),
                 ADVERSARY_PERIODS.map(|p| p.to_string()).join(", "),
@@ -335,7 +335,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
                 lo + cert.delta
             ),
             (Property::Theorem2, Judged::Linearised { tau_lo: lo, constant }) => format!(
-                "max J(t)e^(2βt)/J(0) over the cases, Theorem L on [{}, {}] s with c = {constant:.4e}",
+                "max J(t)e^(2βt)/J(0) over the cases, Theorem L on [{}, {}] s with c² = {constant:.4e}",
                 num(lo),
                 num(lo + cert.delta)
             ),
@@ -370,7 +370,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
                     Some(e) => format!("not simulated ({e})"),
                     None => format!("{:.5e}", r.envelope),
                 },
-                if r.leaves { " — LEFT c·e^(−2βt)J(0)" } else { "" }
+                if r.leaves { " — LEFT c²·e^(−2βt)J(0)" } else { "" }
             )
             .ok();
         }

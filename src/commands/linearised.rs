@@ -18,7 +18,7 @@ use std::fmt::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// The most agents `--theorem linearised` takes: one certificate at N = 12 takes minutes, and
+/// The most agents `--theorem linearised` takes: one certificate at N = 12 takes seconds, and
 /// its cost grows with (N(N − 1))³.
 pub const MAX_AGENTS: usize = 12;
 
@@ -34,13 +34,13 @@ pub const CONDITIONS: &str = "the linearised error dynamics about the formation 
 pub fn fits(n: usize) -> Result<(), CliError> {
     if n > MAX_AGENTS {
         return Err(CliError::Usage(format!(
-            "--theorem linearised takes at most N = {MAX_AGENTS} agents (got {n}): its certificate at N = 12 takes minutes and the cost grows with (N(N − 1))³"
+            "--theorem linearised takes at most N = {MAX_AGENTS} agents (got {n}): a certificate at N = 12 takes seconds and the cost of its matrix tests grows with (N(N − 1))³"
         )));
     }
     Ok(())
 }
 
-/// Theorem L's certificate for `fuzz --theorem linearised` and its constant c, from a checked
+/// Theorem L's certificate for `fuzz --theorem linearised` and its constant c² for J, from a checked
 /// certificate only: without `delta`, the largest δ certified from `tau_lo` (as `max-delay`);
 /// with it, `[tau_lo, tau_lo + delta]`, refused (a usage error) when Theorem L does not certify it.
 pub(crate) fn fuzz_certificate(
@@ -54,15 +54,10 @@ pub(crate) fn fuzz_certificate(
     let case = format!("N = {}, K = {}, β = {} 1/s", formation.n(), num(gain), num(beta));
     let cert = match delta {
         None => {
-            let r = theorem_l::max_delay(
-                formation,
-                gain,
-                beta,
-                DelayFrame::TauLo(tau_lo),
-                DELTA_FLOOR,
-                TOLERANCE,
-                CertifyOptions::DEFAULT,
-            );
+            let frame = DelayFrame::TauLo(tau_lo);
+            let upper = delay_upper_end(formation, gain, beta, frame, DeltaSearch::DEFAULT).ok();
+            let steps = DelaySteps { ceiling: delta_ceiling(upper.as_ref()), ..DelaySteps::DEFAULT };
+            let r = max_delay(formation, gain, beta, frame, steps);
             r.certificate.ok_or_else(|| {
                 CliError::Usage(format!(
                     "Theorem L certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
@@ -82,7 +77,7 @@ pub(crate) fn fuzz_certificate(
         }
     };
     let check = theorem_l::check(&cert);
-    match check.constant.filter(|c| check.rigorous && c.is_finite() && *c > 0.0) {
+    match check.j_constant().filter(|c| check.rigorous && c.is_finite() && *c > 0.0) {
         Some(c) => Ok((cert, c)),
         None => Err(CliError::NothingCertified(format!(
             "Theorem L's certificate for {} did not pass its check ({}): no constant c to judge by",
@@ -105,8 +100,10 @@ struct Certified {
     delta: f64,
     beta: f64,
     theta: f64,
-    /// The constant c of (TL9).
+    /// The constant c of (TL9): `‖Px(t)‖ ≤ c e^{−βt}‖Px(0)‖`.
     c: Option<f64>,
+    /// c², rounded up: `J(t) ≤ c² e^{−2βt} J(0)` to first order (TL8).
+    c_squared: Option<f64>,
     /// Proven frequency intervals (the tail included).
     intervals: usize,
     rigorous: bool,
@@ -121,6 +118,7 @@ impl Certified {
             beta: cert.beta,
             theta: cert.theta,
             c: check.constant,
+            c_squared: check.j_constant(),
             intervals: check.intervals,
             rigorous: check.rigorous,
         }
@@ -184,7 +182,12 @@ fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
                 c.intervals
             )
             .ok();
-            writeln!(o, "  holds for  J(t) ≤ c e^(−2βt) J(0) for every delay pattern in [τ_lo, τ_hi]").ok();
+            writeln!(
+                o,
+                "  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi]",
+                c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
+            )
+            .ok();
             writeln!(o, "  given      {CONDITIONS}").ok();
         }
         None => {

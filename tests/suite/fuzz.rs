@@ -186,15 +186,20 @@ fn fuzz_with_the_paper_theorem_catches_the_rigid_mode_with_per_pair_constant_del
 }
 
 /// Theorem L's certificate for the quick case (N = 4 circle of radius 6, K = 5e-3, β = 0.01,
-/// τ_lo = 0): the largest δ it certifies, and the constant c of its checked certificate.
+/// τ_lo = 0): the largest δ it certifies, and the bound c² of its checked certificate.
 fn theorem_l_certified(widen: f64) -> Certified {
-    use pfc_analysis::linear::theorem_l::{check, max_delay, CertifyOptions};
+    use pfc_analysis::linear::theorem_l::check;
+    use pfc_analysis::linear::theorem_l_search::{delta_ceiling, max_delay, DelaySteps};
+    use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch};
     let formation = Formation::circle(4, 6.0).unwrap();
-    let r = max_delay(&formation, 5e-3, 0.01, pfc_analysis::DelayFrame::TauLo(0.0), 1.0, 0.02, CertifyOptions::DEFAULT);
+    let frame = pfc_analysis::DelayFrame::TauLo(0.0);
+    let upper = delay_upper_end(&formation, 5e-3, 0.01, frame, DeltaSearch::DEFAULT).ok();
+    let steps = DelaySteps { ceiling: delta_ceiling(upper.as_ref()), ..DelaySteps::DEFAULT };
+    let r = max_delay(&formation, 5e-3, 0.01, frame, steps);
     let cert = r.certificate.expect("Theorem L certifies an interval from τ_lo = 0");
     let checked = check(&cert);
     assert!(checked.rigorous, "{checked:?}");
-    let constant = checked.constant.unwrap();
+    let constant = checked.j_constant().unwrap();
     Certified {
         formation,
         gain: 5e-3,
@@ -214,7 +219,7 @@ fn constant(cert: &Certified) -> f64 {
 }
 
 /// At Theorem L's certified interval every generated case and every run of the greedy adversary
-/// (decisions every 1, 10, 100, 1000 steps) stays inside `c·e^(−2βt)J(0)`, started near the
+/// (decisions every 1, 10, 100, 1000 steps) stays inside `c²·e^(−2βt)J(0)`, started near the
 /// formation and run for the slow rigid mode's horizon.
 #[test]
 fn theorem_l_fuzz_passes_at_its_certified_interval_cases_and_adversary() {
@@ -244,7 +249,7 @@ fn theorem_l_fuzz_passes_at_its_certified_interval_cases_and_adversary() {
 
 /// A planted error: the same certificate's c, but delays (and the predictor's bounds) on an
 /// interval four times as wide. The rigid mode there decays slower than β, so J leaves
-/// `c·e^(−2βt)J(0)` over the 3000-s horizon: both the generated cases (shrunk) and the adversary
+/// `c²·e^(−2βt)J(0)` over the 3000-s horizon: both the generated cases (shrunk) and the adversary
 /// must fail, and the shrunk case must replay to the same envelope.
 #[test]
 fn theorem_l_fuzz_catches_delays_outside_the_certified_interval() {
@@ -294,7 +299,7 @@ fn fuzz_theorem_linearised_passes_from_the_command_line_and_says_it_is_linearise
     assert_eq!(r["theorem"], "linearised");
     assert_eq!(r["certified"]["theorem"], "linearised");
     let (lo, hi, c) =
-        (r["interval"][0].as_f64().unwrap(), r["interval"][1].as_f64().unwrap(), r["c"].as_f64().unwrap());
+        (r["interval"][0].as_f64().unwrap(), r["interval"][1].as_f64().unwrap(), r["c_squared"].as_f64().unwrap());
     assert_eq!(lo, 0.0);
     assert!(hi > 20.0 && hi < 69.4, "Theorem L's δ from τ_lo = 0, below the proven-unreachable 69.4 s: {hi}");
     assert!(c > 1.0 && c.is_finite() && r["certified"]["constant"].as_f64() == Some(c), "{r}");
@@ -308,7 +313,7 @@ fn fuzz_theorem_linearised_passes_from_the_command_line_and_says_it_is_linearise
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
-    for says in ["theorem linearised", "certified on [0, 40] s", "c = ", "greedy adversary", "not a proof"] {
+    for says in ["theorem linearised", "certified on [0, 40] s", "c² = ", "greedy adversary", "not a proof"] {
         assert!(text.contains(says), "`{says}` missing from:\n{text}");
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -327,7 +332,7 @@ fn fuzz_theorem_linearised_fails_with_widened_delays_and_writes_replayable_scena
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("left c·e^(−2βt)J(0)"));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("left c²·e^(−2βt)J(0)"));
     for name in ["counterexample", "adversary-counterexample"] {
         let replay = std::process::Command::new(env!("CARGO_BIN_EXE_pfc"))
             .args(["simulate", "--scenario", out.join(format!("{name}.toml")).to_str().unwrap()])

@@ -67,6 +67,12 @@ pub struct LinearisedCheck {
 }
 
 impl LinearisedCheck {
+    /// The constant of (TL8) for J: `J(t) ≤ c² e^{−2βt} J(0)` to first order (c bounds `‖Px‖`),
+    /// rounded up.
+    pub fn j_constant(&self) -> Option<f64> {
+        self.constant.map(|c| upper_bound(c * c, 1))
+    }
+
     fn fail(why: impl Into<String>, intervals: usize) -> Self {
         Self { rigorous: false, failure: Some(why.into()), constant: None, intervals }
     }
@@ -668,6 +674,28 @@ mod tests {
             ..cert
         };
         assert!(!check(&grid_only).rigorous, "a grid check without the bound between points would have passed");
+    }
+
+    /// The segment bound of |σ₁|² holds at sampled points of the segment and is 1 (to
+    /// rounding) on the whole line when a = 2β.
+    #[test]
+    fn the_segment_bound_of_sigma1_encloses_it_and_is_one_at_a_equal_two_beta() {
+        let f = Formation::circle(4, 6.0).unwrap();
+        for (gain, beta) in [(5e-3, 0.01), (2e-3, 0.001), (1e-2, 0.015)] {
+            let nominal = NominalLoop::new(&f, gain, DelayBounds::new(0.0, 40.0).unwrap());
+            let a = 4.0 * gain;
+            for (w0, w1) in [(0.0, 1e-3), (0.01, 0.03), (0.5, 2.0)] {
+                let bound = sigma1_sq_on_segment(&nominal, beta, w0, w1);
+                for j in 0..=20 {
+                    let s = Complex::new(-beta, w0 + (w1 - w0) * j as f64 / 20.0);
+                    let exact = (s / (s + a)).norm_sqr();
+                    assert!(exact <= bound * (1.0 + 1e-15), "|σ₁|² = {exact} above {bound}");
+                }
+                if (a - 2.0 * beta).abs() < 1e-15 {
+                    assert!((bound - 1.0).abs() < 1e-12, "a = 2β: {bound}");
+                }
+            }
+        }
     }
 
     /// Where the rigid mode is slower than β (τ̄ = 150 s, K = 5e-3, N = 4) nothing is certified.

@@ -221,3 +221,31 @@ impl LinearisedRate {
         self.certificate.as_ref().map(|c| c.beta)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Branch and bound: every skipped gain's proven upper end is at most the δ certified (so it
+    /// could not have won), the winner's δ lies below its own upper end, and its certificate
+    /// re-checks.
+    #[test]
+    fn best_gain_skips_only_gains_whose_upper_end_cannot_beat_the_best_delta() {
+        let f = Formation::circle(4, 6.0).unwrap();
+        let steps = DelaySteps { tolerance: 0.1, ..DelaySteps::DEFAULT };
+        // K = 5e-3 reaches about 69 s; K = 1.25e-2 far less (the shape roots move right)
+        let r = best_gain(&f, &[5e-3, 1.25e-2], 0.01, DelayFrame::TauLo(0.0), steps);
+        let (gain, search) = r.best.as_ref().expect("a certificate");
+        let delta = search.delta().unwrap();
+        let cert = search.certificate.as_ref().unwrap();
+        assert!(crate::linear::theorem_l::check(cert).rigorous);
+        let own = r.gains.iter().find(|g| g.0 == *gain).unwrap();
+        assert!(own.2 && own.1.is_some_and(|u| delta < u), "{r:?}");
+        for (k, upper, searched) in &r.gains {
+            if !searched {
+                assert!(upper.is_some_and(|u| u <= delta), "gain {k} skipped with upper end {upper:?} > δ = {delta}");
+            }
+        }
+        assert!(r.gains.iter().any(|g| !g.2), "the second gain's upper end is below the first's δ: {r:?}");
+    }
+}

@@ -11,7 +11,7 @@
 //! * `theorem-l` — Theorem L's certificates: each re-checked rigorously ([`theorem_l::check`]),
 //!   never above the proven upper end of the same case, with no obstruction at the certified
 //!   interval, nothing certified where the rigid rotation is slower than β, and simulated
-//!   trials near the formation inside `c·e^{−2βt}J(0)`.
+//!   trials near the formation inside `c²·e^{−2βt}J(0)`.
 //!
 //! The obstructions come from `pfc_analysis::linear`; the independent routes here are the
 //! simulator (replays and trials) and this crate's own Newton root finder for equal delays.
@@ -87,7 +87,7 @@ pub struct LinearisedTrial {
     pub seed: u64,
     /// `max_t J(t)e^{2βt}/J(0)`, or the run's error.
     pub envelope: Result<f64, String>,
-    /// The constant c of the certificate.
+    /// The bound c² on `J(t)e^{2βt}/J(0)` of the certificate (TL8).
     pub constant: f64,
     /// The horizon (s).
     pub duration: f64,
@@ -205,7 +205,7 @@ pub fn linearised_trials(profile: Profile, brackets: &[CaseBounds]) -> Vec<Linea
     for b in brackets {
         let Some(Some(cert)) = &b.linearised else { continue };
         let check = theorem_l::check(cert);
-        let constant = check.constant.unwrap_or(f64::NAN);
+        let constant = check.j_constant().unwrap_or(f64::NAN);
         let Ok(bounds) = DelayBounds::new(cert.tau_lo, cert.tau_hi) else { continue };
         let mut setup = TrialSetup::for_case(&b.case, bounds, Start::NearFormation);
         setup.duration =
@@ -507,7 +507,7 @@ pub fn theorem_l_report(
     let mut c = ClaimReport::new(
         "theorem-l",
         "Theorem L (linearised)",
-        "If a > β, the rigid roots lie left of −β and the scaled frequency test (TL10) passes on [0, ∞] (docs/theorem-l.md), then the linearised error dynamics about the formation satisfy J(t) ≤ c e^(−2βt) J(0) for every delay pattern in [τ_lo, τ_hi] (γ = 1, rest history). The nonlinear step is not proven: this is a statement about the linearised loop only.",
+        "If a > β, the rigid roots lie left of −β and the scaled frequency test (TL10) passes on [0, ∞] (docs/theorem-l.md), then the linearised error dynamics about the formation satisfy ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order, for every delay pattern in [τ_lo, τ_hi] (γ = 1, rest history). The nonlinear step is not proven: this is a statement about the linearised loop only.",
     );
     let mut t = Tally::new();
     let mut rows = Vec::new();
@@ -557,7 +557,7 @@ pub fn theorem_l_report(
         match &tr.envelope {
             Err(e) => t.doubt(format!("{}: a trial failed ({e})", tr.case)),
             Ok(env) if leaves_linearised_bound(*env, tr.constant) => t.refute(plain_cx(format!(
-                "{}: {} left c·e^(−2βt)J(0): max J e^(2βt)/J(0) = {} > c = {}",
+                "{}: {} left c²·e^(−2βt)J(0): max J e^(2βt)/J(0) = {} > c² = {}",
                 tr.case,
                 tr.kind.label(),
                 sig(*env, 4),
@@ -572,25 +572,25 @@ pub fn theorem_l_report(
     c.verdict = t.decide();
     let worst = trials.iter().filter_map(|t| t.envelope.as_ref().ok().map(|e| e / t.constant)).fold(0.0f64, f64::max);
     c.key_number = format!(
-        "{certified} of {} N = 4 cases certified at β = {BETA}; max J e^(2βt)/(c J(0)) = {} over {} trials",
+        "{certified} of {} N = 4 cases certified at β = {BETA}; max J e^(2βt)/(c² J(0)) = {} over {} trials",
         brackets.iter().filter(|b| b.linearised.is_some()).count(),
         sig(worst, 4),
         trials.len()
     );
     c.method = format!(
-        "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4 only: a certificate at N = 12 takes minutes). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c·e^(−2βt)J(0) (slack {LINEARISED_SLACK}). Budgets of the {} profile.",
+        "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4 only; the N = 12 searches are the design commands'). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c²·e^(−2βt)J(0) (slack {LINEARISED_SLACK}). Budgets of the {} profile.",
         L_TOLERANCE * 100.0,
         profile.pick(3, 4),
         profile.label()
     );
     c.tables.push(Table {
-        caption: "Theorem L's certificates: δ, the constant c, the proven frequency intervals, an obstruction at the certified interval".into(),
+        caption: "Theorem L's certificates: δ, the constant c (‖Px(t)‖ ≤ c e^(−βt)‖Px(0)‖), the proven frequency intervals, an obstruction at the certified interval".into(),
         header: ["case", "δ certified", "c", "proven intervals", "obstruction at the interval"].map(String::from).to_vec(),
         rows,
     });
     c.tables.push(Table {
         caption: "Theorem L's trials".into(),
-        header: ["case", "delays", "horizon [s]", "max J e^(2βt)/J(0)", "c"].map(String::from).to_vec(),
+        header: ["case", "delays", "horizon [s]", "max J e^(2βt)/J(0)", "c²"].map(String::from).to_vec(),
         rows: trials
             .iter()
             .map(|t| {
@@ -607,7 +607,7 @@ pub fn theorem_l_report(
     c.shown_table = Some(0);
     c.show_count("certificates", certified);
     c.show_count("trials", trials.len());
-    c.show_real("largest J e^(2βt)/(c J(0)) in a trial", worst, "");
+    c.show_real("largest J e^(2βt)/(c² J(0)) in a trial", worst, "");
     for r in rates {
         c.show(
             format!("N = 4, K = {}, 120–180 s: Theorem L's β", sig(r.gain, 3)),

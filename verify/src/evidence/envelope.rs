@@ -1,7 +1,7 @@
 //! What Theorem 2′ promises of a trial, measured: the envelope `max_t J(t)e^{2βt}/J(0)`,
 //! Assumption 1′ along the run and Lemma 2′'s ρ bound at every step (the evidence of the
 //! Theorem 2′ checker and of the fuzzer's `theorem2` property with `--theorem corrected`); and
-//! the one rule by which a trial is judged against Theorem L's `c·e^{−2βt}J(0)`
+//! the one rule by which a trial is judged against Theorem L's `c²·e^{−2βt}J(0)`
 //! ([`leaves_linearised_bound`], the report's Theorem L trials and `fuzz --theorem linearised`).
 
 use crate::evidence::trials::{DelayKind, Start, TrialSetup};
@@ -11,19 +11,18 @@ use pfc_models::{System, Trajectory, Vec2};
 /// `max_t J(t)e^{2βt}/J(0)` may exceed 1 by this much (zero-order hold, O(dt) per unit time).
 pub const ENVELOPE_SLACK: f64 = 0.01;
 
-/// Theorem L's floating-point grid may leave `c·e^{−2βt}J(0)` exceeded by this much in a
+/// Theorem L's `c²·e^{−2βt}J(0)` (first order) may be exceeded by this much in a
 /// simulated trial (zero-order hold, second-order terms of the start's size).
 pub const LINEARISED_SLACK: f64 = 0.02;
 
 /// Whether a trial whose `max_t J(t)e^{2βt}/J(0)` is `envelope` (∞ for a diverged run, NaN for
-/// one that could not be measured) leaves Theorem L's bound: `envelope > c·(1 + LINEARISED_SLACK)`
-/// with `c` the constant of a checked certificate ([`pfc_analysis::linear::theorem_l::check`]).
-/// The one judging rule of the report's Theorem L trials and of `fuzz --theorem linearised`.
-///
-/// (TL8) bounds `‖Px‖` by `c·e^{−βt}‖Px(0)‖`, i.e. `J` by `c²·e^{−2βt}J(0)` to first order; the
-/// rule holds the trials to `c` (`c > 1`), which is stricter.
-pub fn leaves_linearised_bound(envelope: f64, constant: f64) -> bool {
-    envelope.is_nan() || envelope > constant * (1.0 + LINEARISED_SLACK)
+/// one that could not be measured) leaves Theorem L's bound: `envelope > bound·(1 + LINEARISED_SLACK)`
+/// with `bound = c²` of a checked certificate
+/// ([`pfc_analysis::linear::theorem_l::LinearisedCheck::j_constant`]): (TL8) bounds `‖Px‖` by
+/// `c·e^{−βt}‖Px(0)‖`, i.e. `J` by `c²·e^{−2βt}J(0)` to first order. The one judging rule of the
+/// report's Theorem L trials and of `fuzz --theorem linearised`.
+pub fn leaves_linearised_bound(envelope: f64, bound: f64) -> bool {
+    envelope.is_nan() || envelope > bound * (1.0 + LINEARISED_SLACK)
 }
 
 /// `max_t J(t)e^{2βt}/J(0)` of a finished run over its whole length (∞ if it diverged): what

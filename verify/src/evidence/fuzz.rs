@@ -154,13 +154,14 @@ pub enum Judged {
     },
     /// Theorem L (linearised) on `[τ_lo, τ_lo + δ]`: every case uses that interval, starts near
     /// the formation, runs for the slow rigid mode's horizon ([`slow_mode_horizon`]) and fails when
-    /// `max_t J(t)e^{2βt}/J(0)` leaves `constant·(1 + LINEARISED_SLACK)` or the run diverges
+    /// `max_t J(t)e^{2βt}/J(0)` leaves `constant·(1 + LINEARISED_SLACK)` (constant = c²) or the run diverges
     /// ([`leaves_linearised_bound`]; Assumption 1′ plays no role, every run counts). The greedy
     /// adversary's runs on the same interval are part of the property ([`linearised_adversary`]).
     Linearised {
         /// The lower delay bound (s).
         tau_lo: f64,
-        /// The constant c of the checked certificate ([`pfc_analysis::linear::theorem_l::check`]).
+        /// The bound c² on `J(t)e^{2βt}/J(0)` of the checked certificate (TL8; c bounds ‖Px‖,
+        /// [`pfc_analysis::linear::theorem_l::LinearisedCheck::j_constant`]).
         constant: f64,
     },
 }
@@ -234,7 +235,7 @@ pub struct AdversaryRun {
     pub seed: u64,
     /// `max_t J(t)e^{2βt}/J(0)` (∞ if the run diverged, NaN if it could not be simulated).
     pub envelope: f64,
-    /// Whether the run left `c·e^{−2βt}J(0)` ([`leaves_linearised_bound`]).
+    /// Whether the run left `c²·e^{−2βt}J(0)` ([`leaves_linearised_bound`]).
     pub leaves: bool,
     /// Why the run could not be simulated, if it could not (not a pass: counted as unmeasured).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -372,7 +373,7 @@ impl FuzzOutcome {
         }
         let adversary = match self.adversary_counterexample() {
             Some(r) => format!(
-                "the greedy adversary deciding every {} steps (seed {}) left c·e^(−2βt)J(0): max J e^(2βt)/J(0) = {:.4e}",
+                "the greedy adversary deciding every {} steps (seed {}) left c²·e^(−2βt)J(0): max J e^(2βt)/J(0) = {:.4e}",
                 r.every,
                 r.seed,
                 r.envelope
@@ -380,7 +381,7 @@ impl FuzzOutcome {
             None => {
                 let unmeasured = self.adversary.iter().filter(|r| r.error.is_some()).count();
                 format!(
-                    "{} of {} greedy adversary runs inside c·e^(−2βt)J(0){}",
+                    "{} of {} greedy adversary runs inside c²·e^(−2βt)J(0){}",
                     self.adversary.len() - unmeasured,
                     self.adversary.len(),
                     if unmeasured > 0 { format!(", {unmeasured} not simulated") } else { String::new() }
@@ -700,10 +701,10 @@ pub fn run(property: Property, cert: &Certified, s: &FuzzSettings, progress: &mu
         } else {
             Err(TestCaseError::fail(match (property, cert.judged) {
                 (Property::Theorem2, Judged::Linearised { constant, .. }) if m == f64::NEG_INFINITY => {
-                    format!("the run diverged (Theorem L's bound is c = {constant:.4e})")
+                    format!("the run diverged (Theorem L's bound is c² = {constant:.4e})")
                 }
                 (Property::Theorem2, Judged::Linearised { constant, .. }) => format!(
-                    "max J e^(2βt)/J(0) = {:.4e} above c·(1 + {LINEARISED_SLACK}) = {:.4e}",
+                    "max J e^(2βt)/J(0) = {:.4e} above c²·(1 + {LINEARISED_SLACK}) = {:.4e}",
                     -m,
                     constant * (1.0 + LINEARISED_SLACK)
                 ),
