@@ -128,7 +128,9 @@ pub fn check(profile: Profile) -> Vec<ClaimReport> {
     vec![limits_report(profile, &brackets, &over, &rates), theorem_l_report(profile, &brackets, &trials, &rates)]
 }
 
-/// The δ brackets of every report case and placement; Theorem L for N = 4.
+/// The δ brackets of every report case and placement; Theorem L for N = 4, and for N = 12 in
+/// the full profile (its searches take seconds per certificate in release, minutes in the
+/// unoptimised tests).
 pub fn case_bounds(profile: Profile) -> Vec<CaseBounds> {
     let mut out = Vec::new();
     for case in cases(profile) {
@@ -136,7 +138,8 @@ pub fn case_bounds(profile: Profile) -> Vec<CaseBounds> {
             let upper = |s: DeltaSearch| {
                 delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), s).map_err(VerifyError::from)
             };
-            let linearised = (case.formation.n() == 4).then(|| {
+            let n = case.formation.n();
+            let linearised = (n == 4 || (n == 12 && profile.pick(false, true))).then(|| {
                 // no ceiling here: the table checks Theorem L against the upper end independently
                 max_delay(&case.formation, case.gain, BETA, placement.frame(), l_steps(None)).certificate
             });
@@ -571,15 +574,18 @@ pub fn theorem_l_report(
     t.doubt_if(trials.is_empty(), || "no trial was run".into());
     c.verdict = t.decide();
     let worst = trials.iter().filter_map(|t| t.envelope.as_ref().ok().map(|e| e / t.constant)).fold(0.0f64, f64::max);
+    let sizes = profile.pick("", " and N = 12");
     c.key_number = format!(
-        "{certified} of {} N = 4 cases certified at β = {BETA}; max J e^(2βt)/(c² J(0)) = {} over {} trials",
+        "{certified} of {} cases (N = 4{}) certified at β = {BETA}; max J e^(2βt)/(c² J(0)) = {} over {} trials",
         brackets.iter().filter(|b| b.linearised.is_some()).count(),
+        sizes,
         sig(worst, 4),
         trials.len()
     );
     c.method = format!(
-        "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4 only; the N = 12 searches are the design commands'). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c²·e^(−2βt)J(0) (slack {LINEARISED_SLACK}). Budgets of the {} profile.",
+        "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4{}; no ceiling from the upper end, so that the comparison with it can fail). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c²·e^(−2βt)J(0) (slack {LINEARISED_SLACK}). Budgets of the {} profile.",
         L_TOLERANCE * 100.0,
+        sizes,
         profile.pick(3, 4),
         profile.label()
     );
