@@ -41,9 +41,9 @@ pub struct FuzzArgs {
     pub delta: Option<f64>,
     /// `corrected` (Theorem 2′: delays in [--tau-lo, --tau-lo + δ], starts near the formation, judged by
     /// J(t) ≤ e^(−2βt)J(0) where Assumption 1′ holds), `linearised` (Theorem L, N ≤ 12: δ and the
-    /// constant c from its checked certificate on [--tau-lo, --tau-lo + δ]; every case starts near the
+    /// bound c² from its checked certificate on [--tau-lo, --tau-lo + δ]; every case starts near the
     /// formation, runs for the slow rigid mode's horizon (300–3000 s) and fails when max J(t)e^(2βt)/J(0)
-    /// exceeds c·(1 + 0.02) or the run diverges; after the cases, the greedy adversary runs 4 times on the
+    /// exceeds c²·(1 + 0.02) or the run diverges; after the cases, the greedy adversary runs 4 times on the
     /// same interval, deciding every 1, 10, 100 and 1000 steps, judged alike and part of the property;
     /// proven for the linearised loop only, so a pass is evidence near the formation, not a proof) or
     /// `paper` (Theorem 2: τ_lo drawn, decay rate judged).

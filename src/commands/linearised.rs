@@ -9,8 +9,8 @@ use super::design::{
 use crate::error::{emit_json_noting, emit_noting, CliError};
 use pfc_analysis::linear::obstruction::SearchBudget;
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate, LinearisedCheck};
-use pfc_analysis::linear::theorem_l_search::{best_gain, delta_ceiling, max_delay, max_rate, DelaySteps};
-use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
+use pfc_analysis::linear::theorem_l_search::{best_gain, max_delay_below_upper_end, max_rate, DelaySteps};
+use pfc_analysis::linear::upper::{rate_upper_end, DeltaUpper};
 use pfc_analysis::{Certificate, DelayFrame};
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -55,9 +55,7 @@ pub(crate) fn fuzz_certificate(
     let cert = match delta {
         None => {
             let frame = DelayFrame::TauLo(tau_lo);
-            let upper = delay_upper_end(formation, gain, beta, frame, DeltaSearch::DEFAULT).ok();
-            let steps = DelaySteps { ceiling: delta_ceiling(upper.as_ref()), ..DelaySteps::DEFAULT };
-            let r = max_delay(formation, gain, beta, frame, steps);
+            let (_, r) = max_delay_below_upper_end(formation, gain, beta, frame, DelaySteps::DEFAULT);
             r.certificate.ok_or_else(|| {
                 CliError::Usage(format!(
                     "Theorem L certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
@@ -235,9 +233,7 @@ pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
     let frame = frame(args)?;
-    let upper = delay_upper_end(&formation, gain, args.beta, frame, DeltaSearch::DEFAULT).ok();
-    let steps = DelaySteps { ceiling: delta_ceiling(upper.as_ref()), ..DelaySteps::DEFAULT };
-    let r = max_delay(&formation, gain, args.beta, frame, steps);
+    let (upper, r) = max_delay_below_upper_end(&formation, gain, args.beta, frame, DelaySteps::DEFAULT);
     let found = Found { gain, certificate: r.certificate, attempts: r.attempts, gains: None };
     finish_delay(args, &formation, found, upper, start)
 }
@@ -256,8 +252,9 @@ pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
     let gains: Vec<f64> = GAIN_MULTIPLES.iter().map(|m| m * args.beta / n).collect();
     let r = best_gain(&formation, &gains, args.beta, frame, DelaySteps::DEFAULT);
     let gain = r.best.as_ref().map_or(2.0 * args.beta / n, |b| b.0);
-    let upper = delay_upper_end(&formation, gain, args.beta, frame, DeltaSearch::DEFAULT).ok();
-    let searched = r.gains.iter().map(|g| Gain { k: g.0, upper_end: g.1, searched: g.2 }).collect();
+    // the shown gain's upper end as the search found it (2β/N, shown when none is certified, is on the grid)
+    let upper = r.gains.iter().find(|g| g.gain == gain).and_then(|g| g.upper.clone());
+    let searched = r.gains.iter().map(|g| Gain { k: g.gain, upper_end: g.ceiling(), searched: g.searched }).collect();
     let certificate = r.best.and_then(|b| b.1.certificate);
     let found = Found { gain, certificate, attempts: r.attempts, gains: Some(searched) };
     finish_delay(args, &formation, found, upper, start)

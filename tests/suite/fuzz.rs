@@ -189,13 +189,10 @@ fn fuzz_with_the_paper_theorem_catches_the_rigid_mode_with_per_pair_constant_del
 /// τ_lo = 0): the largest δ it certifies, and the bound c² of its checked certificate.
 fn theorem_l_certified(widen: f64) -> Certified {
     use pfc_analysis::linear::theorem_l::check;
-    use pfc_analysis::linear::theorem_l_search::{delta_ceiling, max_delay, DelaySteps};
-    use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch};
+    use pfc_analysis::linear::theorem_l_search::{max_delay_below_upper_end, DelaySteps};
     let formation = Formation::circle(4, 6.0).unwrap();
     let frame = pfc_analysis::DelayFrame::TauLo(0.0);
-    let upper = delay_upper_end(&formation, 5e-3, 0.01, frame, DeltaSearch::DEFAULT).ok();
-    let steps = DelaySteps { ceiling: delta_ceiling(upper.as_ref()), ..DelaySteps::DEFAULT };
-    let r = max_delay(&formation, 5e-3, 0.01, frame, steps);
+    let (_, r) = max_delay_below_upper_end(&formation, 5e-3, 0.01, frame, DelaySteps::DEFAULT);
     let cert = r.certificate.expect("Theorem L certifies an interval from τ_lo = 0");
     let checked = check(&cert);
     assert!(checked.rigorous, "{checked:?}");

@@ -102,24 +102,47 @@ pub fn max_delay(formation: &Formation, gain: f64, beta: f64, frame: DelayFrame,
     LinearisedDelay { certificate: best.map(|b| b.1), not_certified: fail, attempts }
 }
 
+/// [`max_delay`] below the case's proven upper end (docs/limits.md, [`delta_ceiling`]): the
+/// upper end (`None` where its search failed: then no ceiling) and δ's search.
+pub fn max_delay_below_upper_end(
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    frame: DelayFrame,
+    steps: DelaySteps,
+) -> (Option<DeltaUpper>, LinearisedDelay) {
+    let upper = delay_upper_end(formation, gain, beta, frame, DeltaSearch::DEFAULT).ok();
+    let steps = DelaySteps { ceiling: delta_ceiling(upper.as_ref()), ..steps };
+    (upper, max_delay(formation, gain, beta, frame, steps))
+}
+
+/// One gain of [`best_gain`]: its proven upper end and whether Theorem L was searched at it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GainSearch {
+    /// K (1/s).
+    pub gain: f64,
+    /// The proven upper end on δ at K (`None` where its search failed).
+    pub upper: Option<DeltaUpper>,
+    /// `false`: its upper end is at most the best δ already certified, or no δ > 0 is reachable.
+    pub searched: bool,
+}
+
+impl GainSearch {
+    /// The ceiling its upper end puts on δ ([`delta_ceiling`]).
+    pub fn ceiling(&self) -> Option<f64> {
+        delta_ceiling(self.upper.as_ref())
+    }
+}
+
 /// What [`best_gain`] found: the gain with the largest δ certified, and how the gains fared.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BestGain {
     /// The gain of the largest δ certified (1/s), with its search; `None`: none certified.
     pub best: Option<(f64, LinearisedDelay)>,
-    /// Every gain with its proven upper end on δ (s; `None`: none found below the search cap)
-    /// and whether Theorem L was searched at it (`false`: its upper end is at most the best δ
-    /// already certified, or no δ > 0 is reachable at it).
-    pub gains: Vec<(f64, Option<f64>, bool)>,
+    /// Every gain, in increasing order.
+    pub gains: Vec<GainSearch>,
     /// Certificates attempted, over every gain.
     pub attempts: usize,
-}
-
-impl BestGain {
-    /// The certified δ (s).
-    pub fn delta(&self) -> Option<f64> {
-        self.best.as_ref().and_then(|b| b.1.delta())
-    }
 }
 
 /// The ceiling a proven upper end puts on δ (docs/limits.md): every interval at least this wide
@@ -137,30 +160,34 @@ pub fn delta_ceiling(upper: Option<&DeltaUpper>) -> Option<f64> {
 /// the best δ so far and below its own upper end, and skipped when its upper end is at most the
 /// best δ (no sound theorem certifies an interval its upper end refutes).
 pub fn best_gain(formation: &Formation, gains: &[f64], beta: f64, frame: DelayFrame, steps: DelaySteps) -> BestGain {
-    let mut ranked: Vec<(f64, Option<f64>)> = gains
+    let mut ranked: Vec<GainSearch> = gains
         .iter()
-        .map(|&k| (k, delta_ceiling(delay_upper_end(formation, k, beta, frame, DeltaSearch::DEFAULT).ok().as_ref())))
+        .map(|&gain| GainSearch {
+            gain,
+            upper: delay_upper_end(formation, gain, beta, frame, DeltaSearch::DEFAULT).ok(),
+            searched: false,
+        })
         .collect();
-    ranked.sort_by(|x, y| y.1.unwrap_or(f64::INFINITY).total_cmp(&x.1.unwrap_or(f64::INFINITY)));
+    let unbounded = |g: &GainSearch| g.ceiling().unwrap_or(f64::INFINITY);
+    ranked.sort_by(|x, y| unbounded(y).total_cmp(&unbounded(x)));
     let mut best: Option<(f64, LinearisedDelay)> = None;
     let mut attempts = 0;
-    let mut searched = Vec::with_capacity(ranked.len());
-    for (k, upper) in ranked {
+    for g in &mut ranked {
         let to_beat = best.as_ref().and_then(|b| b.1.delta()).unwrap_or(0.0);
-        let worth = upper.is_none_or(|u| u > to_beat && u > 0.0);
-        searched.push((k, upper, worth));
-        if !worth {
+        let ceiling = g.ceiling();
+        g.searched = ceiling.is_none_or(|u| u > to_beat && u > 0.0);
+        if !g.searched {
             continue;
         }
         let floor = if to_beat > 0.0 { to_beat * (1.0 + steps.tolerance) } else { steps.floor };
-        let r = max_delay(formation, k, beta, frame, DelaySteps { floor, ceiling: upper, ..steps });
+        let r = max_delay(formation, g.gain, beta, frame, DelaySteps { floor, ceiling, ..steps });
         attempts += r.attempts;
         if r.delta().is_some_and(|d| d > to_beat) {
-            best = Some((k, r));
+            best = Some((g.gain, r));
         }
     }
-    searched.sort_by(|x, y| x.0.total_cmp(&y.0));
-    BestGain { best, gains: searched, attempts }
+    ranked.sort_by(|x, y| x.gain.total_cmp(&y.gain));
+    BestGain { best, gains: ranked, attempts }
 }
 
 /// The largest β Theorem L certifies at one gain on one interval: a scan of (0, NK) in
@@ -239,13 +266,18 @@ mod tests {
         let delta = search.delta().unwrap();
         let cert = search.certificate.as_ref().unwrap();
         assert!(crate::linear::theorem_l::check(cert).rigorous);
-        let own = r.gains.iter().find(|g| g.0 == *gain).unwrap();
-        assert!(own.2 && own.1.is_some_and(|u| delta < u), "{r:?}");
-        for (k, upper, searched) in &r.gains {
-            if !searched {
-                assert!(upper.is_some_and(|u| u <= delta), "gain {k} skipped with upper end {upper:?} > δ = {delta}");
+        let own = r.gains.iter().find(|g| g.gain == *gain).unwrap();
+        assert!(own.searched && own.ceiling().is_some_and(|u| delta < u), "{r:?}");
+        for g in &r.gains {
+            if !g.searched {
+                let upper = g.ceiling();
+                assert!(
+                    upper.is_some_and(|u| u <= delta),
+                    "gain {} skipped with upper end {upper:?} > δ = {delta}",
+                    g.gain
+                );
             }
         }
-        assert!(r.gains.iter().any(|g| !g.2), "the second gain's upper end is below the first's δ: {r:?}");
+        assert!(r.gains.iter().any(|g| !g.searched), "the second gain's upper end is below the first's δ: {r:?}");
     }
 }

@@ -29,7 +29,7 @@ use crate::quantity::Value;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally};
 use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate};
-use pfc_analysis::linear::theorem_l_search::{delta_ceiling, max_delay, max_rate, DelaySteps};
+use pfc_analysis::linear::theorem_l_search::{max_delay, max_delay_below_upper_end, max_rate, DelaySteps};
 use pfc_analysis::linear::upper::{
     best_rate_over_gains, check_cover, cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper,
     GainCover,
@@ -42,10 +42,8 @@ pub const BETA: f64 = paper::EXAMPLE1_BETA;
 /// Relative δ tolerance of Theorem L's bisection.
 const L_TOLERANCE: f64 = 0.02;
 
-/// Theorem L's δ search: from 1 s to [`L_TOLERANCE`], below `ceiling` if one is given.
-fn l_steps(ceiling: Option<f64>) -> DelaySteps {
-    DelaySteps { tolerance: L_TOLERANCE, ceiling, ..DelaySteps::DEFAULT }
-}
+/// Theorem L's δ search: from 1 s to [`L_TOLERANCE`].
+const L_STEPS: DelaySteps = DelaySteps { tolerance: L_TOLERANCE, ..DelaySteps::DEFAULT };
 
 /// One case and placement: the proven upper ends and what Theorem L certifies.
 #[derive(Debug, Clone)]
@@ -141,7 +139,7 @@ pub fn case_bounds(profile: Profile) -> Vec<CaseBounds> {
             let n = case.formation.n();
             let linearised = (n == 4 || (n == 12 && profile.pick(false, true))).then(|| {
                 // no ceiling here: the table checks Theorem L against the upper end independently
-                max_delay(&case.formation, case.gain, BETA, placement.frame(), l_steps(None)).certificate
+                max_delay(&case.formation, case.gain, BETA, placement.frame(), L_STEPS).certificate
             });
             out.push(CaseBounds {
                 upper: upper(DeltaSearch::DEFAULT),
@@ -341,16 +339,15 @@ fn map_figure(profile: Profile) -> Figure {
     let mut linearised = Vec::new();
     for &m in &means {
         let frame = Placement::Mean(m).frame();
-        let at = |s| delay_upper_end(&case.formation, case.gain, BETA, frame, s).ok();
-        let per_pair = at(DeltaSearch::DEFAULT);
+        // the figure's Theorem L is searched below the proven upper end (the table checks it)
+        let (per_pair, l) = max_delay_below_upper_end(&case.formation, case.gain, BETA, frame, L_STEPS);
         if let Some(d) = per_pair.as_ref().and_then(DeltaUpper::delta) {
             upper.push((m, d));
         }
-        if let Some(d) = at(DeltaSearch::EQUAL_DELAYS).as_ref().and_then(DeltaUpper::delta) {
+        let equal_only = delay_upper_end(&case.formation, case.gain, BETA, frame, DeltaSearch::EQUAL_DELAYS).ok();
+        if let Some(d) = equal_only.as_ref().and_then(DeltaUpper::delta) {
             equal.push((m, d));
         }
-        // the figure's Theorem L is searched below the proven upper end (the table checks it)
-        let l = max_delay(&case.formation, case.gain, BETA, frame, l_steps(delta_ceiling(per_pair.as_ref())));
         linearised.push((m, l.delta().unwrap_or(0.0)));
     }
     Figure {

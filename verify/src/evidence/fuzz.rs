@@ -519,7 +519,7 @@ impl Certified {
             }
             if !positive(constant) {
                 return Err(FuzzSetupError::OutOfRange {
-                    what: "Theorem L's constant c",
+                    what: "Theorem L's bound c² on J(t)e^(2βt)/J(0)",
                     value: constant,
                     must: "a finite number > 0",
                 });
