@@ -10,6 +10,7 @@
 pub mod cball;
 pub mod eigen;
 pub mod error;
+pub mod local;
 pub mod model;
 pub mod nominal;
 pub mod obstruction;

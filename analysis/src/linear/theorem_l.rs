@@ -60,7 +60,7 @@ pub struct LinearisedCheck {
     pub rigorous: bool,
     /// The first step that failed, in words.
     pub failure: Option<String>,
-    /// The constant c of (TL9), when proven.
+    /// The constant c, when proven: the smaller of (TL9) and (TL9′) (docs/theorem-local.md §3).
     pub constant: Option<f64>,
     /// The number of frequency intervals checked (the tail included).
     pub intervals: usize,
@@ -127,12 +127,14 @@ pub fn check(cert: &LinearisedCertificate) -> LinearisedCheck {
         Some((_, s2)) if form.definite(sigma1_sq_beyond(&nominal, cert.beta, omega), s2, true) => {}
         _ => return fail(format!("the condition is not proven beyond ω = {omega}"), intervals),
     }
-    let constant = decay_constant(&nominal, &cert.scalings, cert.beta, bounds, cert.theta);
+    let frobenius = decay_constant(&nominal, &cert.scalings, cert.beta, bounds, cert.theta);
+    let sharp = super::local::sharp_constant(&formation, &nominal, &cert.scalings, cert.beta, cert.theta);
+    let constant = sharp.map_or(frobenius, |c| c.min(frobenius));
     LinearisedCheck { rigorous: constant.is_finite(), failure: None, constant: Some(constant), intervals }
 }
 
 /// The disc that covers the segment `−β + iω`, `ω ∈ [w0, w1]`.
-fn segment_disc(beta: f64, w0: f64, w1: f64) -> CBall {
+pub(crate) fn segment_disc(beta: f64, w0: f64, w1: f64) -> CBall {
     let mid = 0.5 * (w0 + w1);
     CBall::disc(Complex::new(-beta, mid), upper_bound((mid - w0).max(w1 - mid), 2))
 }
@@ -142,7 +144,7 @@ fn segment_disc(beta: f64, w0: f64, w1: f64) -> CBall {
 /// (a > β): monotone in ω², so the larger of its ends. Exact where a disc is not: at a = 2β
 /// it is 1 on the whole line, and a disc's `|σ₁|` bound would exceed 1 by the disc's radius
 /// (pushing the level ladder a rung up, and A₀ towards singular).
-fn sigma1_sq_on_segment(nominal: &NominalLoop, beta: f64, w0: f64, w1: f64) -> f64 {
+pub(crate) fn sigma1_sq_on_segment(nominal: &NominalLoop, beta: f64, w0: f64, w1: f64) -> f64 {
     let a = nominal.a();
     let a = Ball { mid: a.mid.re, rad: upper_bound(a.rad + a.mid.im.abs(), 1) };
     let beta = Ball::exact(beta);
@@ -163,11 +165,11 @@ fn sigma1_sq_on_segment(nominal: &NominalLoop, beta: f64, w0: f64, w1: f64) -> f
 }
 
 /// [`sigma1_sq_on_segment`] over `ω ≥ omega`: the larger of its value at `omega` and its limit 1.
-fn sigma1_sq_beyond(nominal: &NominalLoop, beta: f64, omega: f64) -> f64 {
+pub(crate) fn sigma1_sq_beyond(nominal: &NominalLoop, beta: f64, omega: f64) -> f64 {
     sigma1_sq_on_segment(nominal, beta, omega, omega).max(1.0)
 }
 
-fn tail_sigmas(nominal: &NominalLoop, beta: f64, bounds: DelayBounds, omega: f64) -> Option<(CBall, CBall)> {
+pub(crate) fn tail_sigmas(nominal: &NominalLoop, beta: f64, bounds: DelayBounds, omega: f64) -> Option<(CBall, CBall)> {
     let a = nominal.a().abs_upper();
     let m_beta =
         upper_bound(0.5 * ((beta * bounds.lo()).exp() + (beta * bounds.hi()).exp()) * (1.0 + 8.0 * f64::EPSILON), 4);
@@ -189,7 +191,7 @@ fn nominal_norm2_lower(nominal: &NominalLoop) -> f64 {
 }
 
 /// D as a ball matrix (exact entries), if every block is positive definite.
-fn scaling_matrix(blocks: &[[f64; 3]]) -> Option<BallMatrix> {
+pub(crate) fn scaling_matrix(blocks: &[[f64; 3]]) -> Option<BallMatrix> {
     let dim = 2 * blocks.len();
     let mut d = DMatrix::zeros(dim, dim);
     for (p, [s11, s12, s22]) in blocks.iter().enumerate() {
@@ -414,7 +416,7 @@ impl QuadraticForm {
 }
 
 /// `1/b` for a real ball that excludes 0.
-fn reciprocal_real(b: Ball) -> Option<Ball> {
+pub(crate) fn reciprocal_real(b: Ball) -> Option<Ball> {
     let lower = b.mid.abs() - b.rad;
     if lower.is_nan() || lower <= 0.0 {
         return None;

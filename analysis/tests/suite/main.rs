@@ -11,3 +11,4 @@ mod lmi_infeasibility;
 mod lmi_theorem2;
 mod module_graph;
 mod sdp_known;
+mod theorem_local;
