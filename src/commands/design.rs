@@ -1,6 +1,7 @@
 //! `max-delay`, `synthesize`, `max-rate` and `certify`: the LMI of Theorem 2′ (default) or of the
 //! paper's Theorem 2 from the command line.
 
+use super::linearised::FrequencyTheorem;
 use crate::error::{emit, emit_json, emit_json_noting, emit_noting, CliError};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -99,9 +100,10 @@ pub struct DesignArgs {
 /// The theorem and the solver's form of its LMI (shared by every design command).
 #[derive(Args, Debug, Clone)]
 pub struct LmiArgs {
-    /// `corrected`: Theorem 2′ (docs/theorem2-corrected.md), sound, with a region of starts; `linearised`:
-    /// Theorem L (docs/theorem-l.md), proven for the linearised loop about the formation only (max-delay,
-    /// synthesize, max-rate; N ≤ 12); `paper`: the paper's Theorem 2, which this toolkit's report refutes (for
+    /// `corrected`: Theorem 2′ (docs/theorem2-corrected.md), sound, with a region of starts; `local`: Theorem N
+    /// (docs/theorem-local.md), sound for the real loop from starts at rest with J(0) ≤ J* (a small region, a large
+    /// δ; max-delay, synthesize, max-rate; N ≤ 12); `linearised`: Theorem L (docs/theorem-l.md), proven for the
+    /// linearised loop about the formation only (same commands and limit); `paper`: the paper's Theorem 2, which this toolkit's report refutes (for
     /// comparison only).
     #[arg(long, default_value = "corrected", value_parser = parse_theorem)]
     pub theorem: TheoremArg,
@@ -115,14 +117,15 @@ pub struct LmiArgs {
 pub enum TheoremArg {
     /// The paper's Theorem 2 or Theorem 2′, decided by an LMI.
     Lmi(Theorem),
-    /// Theorem L (linearised), decided by a frequency test ([`super::linearised`]).
-    Linearised,
+    /// Theorem L (linearised) or Theorem N (local), decided by a frequency test ([`super::linearised`]).
+    Frequency(super::linearised::FrequencyTheorem),
 }
 
 pub(crate) fn parse_theorem(s: &str) -> Result<TheoremArg, String> {
     match s {
-        "linearised" | "linearized" => Ok(TheoremArg::Linearised),
-        other => other.parse::<Theorem>().map(TheoremArg::Lmi).map_err(|e| format!("{e}, or `linearised`")),
+        "linearised" | "linearized" => Ok(TheoremArg::Frequency(FrequencyTheorem::Linearised)),
+        "local" => Ok(TheoremArg::Frequency(FrequencyTheorem::Local)),
+        other => other.parse::<Theorem>().map(TheoremArg::Lmi).map_err(|e| format!("{e}, `linearised` or `local`")),
     }
 }
 
@@ -164,7 +167,7 @@ impl LmiArgs {
     pub fn fits(&self, n: usize) -> Result<(), CliError> {
         match self.theorem {
             TheoremArg::Lmi(t) => Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation, t)?),
-            TheoremArg::Linearised => super::linearised::fits(n),
+            TheoremArg::Frequency(_) => super::linearised::fits(n),
         }
     }
 
@@ -172,9 +175,10 @@ impl LmiArgs {
     fn lmi_theorem(&self) -> Result<Theorem, CliError> {
         match self.theorem {
             TheoremArg::Lmi(t) => Ok(t),
-            TheoremArg::Linearised => {
-                Err(CliError::Usage("--theorem linearised is taken by max-delay, synthesize and max-rate only".into()))
-            }
+            TheoremArg::Frequency(t) => Err(CliError::Usage(format!(
+                "--theorem {} is taken by max-delay, synthesize and max-rate only",
+                t.name()
+            ))),
         }
     }
 
@@ -421,8 +425,8 @@ fn margin_text(m: Option<f64>) -> String {
 }
 
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
-    if args.lmi.theorem == TheoremArg::Linearised {
-        return super::linearised::max_delay_cmd(args, gain);
+    if let TheoremArg::Frequency(t) = args.lmi.theorem {
+        return super::linearised::max_delay_cmd(args, gain, t);
     }
     check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
@@ -433,8 +437,8 @@ pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
 }
 
 pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
-    if args.lmi.theorem == TheoremArg::Linearised {
-        return super::linearised::synthesize_cmd(args);
+    if let TheoremArg::Frequency(t) = args.lmi.theorem {
+        return super::linearised::synthesize_cmd(args, t);
     }
     check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
@@ -527,8 +531,8 @@ pub struct RateArgs {
 }
 
 pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
-    if args.lmi.theorem == TheoremArg::Linearised {
-        return super::linearised::max_rate_cmd(args);
+    if let TheoremArg::Frequency(t) = args.lmi.theorem {
+        return super::linearised::max_rate_cmd(args, t);
     }
     let bar = progress_bar(args.json);
     let mut show_rate = |p: Progress| {

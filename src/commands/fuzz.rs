@@ -4,6 +4,7 @@
 
 use crate::commands::design::{num, parse_theorem, FormationArgs, TheoremArg};
 use crate::commands::linearised;
+use crate::commands::linearised::FrequencyTheorem;
 use crate::error::CliError;
 use crate::output::FileSet;
 use clap::Args;
@@ -126,7 +127,15 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let settings =
         FuzzSettings { budget: a.budget, seed: a.seed, duration: 300.0, dt: a.dt, rate_tolerance: 0.02 * a.beta };
     let corrected = a.theorem == TheoremArg::Lmi(Theorem::Corrected) && property == Property::Theorem2;
-    let linearised = a.theorem == TheoremArg::Linearised && property == Property::Theorem2;
+    if a.theorem == TheoremArg::Frequency(FrequencyTheorem::Local) {
+        return Err(CliError::Usage(
+            "fuzz --theorem local is not built yet: Theorem N's region J(0) ≤ J* is far smaller than the fuzzer's starts; \
+             use --theorem linearised (the same certificate and intervals, judged by c²) or the report's Theorem N trials, \
+             which start on the region's edge"
+                .into(),
+        ));
+    }
+    let linearised = a.theorem == TheoremArg::Frequency(FrequencyTheorem::Linearised) && property == Property::Theorem2;
     let theorem = if corrected { Theorem::Corrected } else { Theorem::Paper };
     let fixed_tau_lo = if corrected || linearised { a.tau_lo.max(0.0) } else { 0.0 };
     let fixed_tau_lo = if fixed_tau_lo.is_finite() { fixed_tau_lo } else { 0.0 };

@@ -1,12 +1,15 @@
-//! `--theorem linearised`: Theorem L (docs/theorem-l.md) in `max-delay`, `synthesize`,
-//! `max-rate` and `certify`. Its certificates carry the scalings D, the proven frequency
-//! intervals and the constant c; they speak of the linearised loop about the formation only
-//! (the nonlinear step is not proven), and every output says so beside the number.
+//! `--theorem linearised` and `--theorem local`: Theorem L (docs/theorem-l.md) and Theorem N
+//! (docs/theorem-local.md) in `max-delay`, `synthesize`, `max-rate` and `certify`. Both rest on
+//! one certificate (the scalings D, the proven frequency intervals, θ). Theorem L speaks of the
+//! linearised loop about the formation only; Theorem N of the real closed loop, for starts at
+//! rest in a region `J(0) ≤ J*` that it proves, with its own constant c′. Every output says which,
+//! beside the number.
 
 use super::design::{
     check_certificate_out, delay_refuted_text, num, rate_refuted_text, write_certificate_text, DesignArgs, RateArgs,
 };
 use crate::error::{emit_json_noting, emit_noting, CliError};
+use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
 use pfc_analysis::linear::obstruction::SearchBudget;
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate, LinearisedCheck};
 use pfc_analysis::linear::theorem_l_search::{best_gain, max_delay_below_upper_end, max_rate, DelaySteps};
@@ -29,6 +32,51 @@ const TOLERANCE: f64 = 0.02;
 pub const CONDITIONS: &str = "the linearised error dynamics about the formation (the nonlinear step is not proven), \
      history at rest, γ = 1, the corrected c⊥, predictor bounds equal to the certified τ_lo and τ_hi, every delay in \
      [τ_lo, τ_hi], frames fixed in time";
+
+/// What Theorem N's certificates rest on, in words.
+pub const LOCAL_CONDITIONS: &str = "a start at rest (history q(s) = q(0), u(s) = 0) with J(0) ≤ J*, γ = 1, the corrected c⊥, \
+     predictor bounds equal to the certified τ_lo and τ_hi, every delay in [τ_lo, τ_hi] (measurable, arbitrarily fast), \
+     frames fixed in time; for the closed loop (1) + (6)–(8) itself";
+
+/// The two theorems of this module, which share one certificate and one search.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrequencyTheorem {
+    /// Theorem L: the linearised loop.
+    Linearised,
+    /// Theorem N: the real loop, in a proven region of starts.
+    Local,
+}
+
+impl FrequencyTheorem {
+    /// The `--theorem` value.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Linearised => "linearised",
+            Self::Local => "local",
+        }
+    }
+
+    fn title(self) -> &'static str {
+        match self {
+            Self::Linearised => "Theorem L, docs/theorem-l.md",
+            Self::Local => "Theorem N, docs/theorem-local.md",
+        }
+    }
+
+    fn symbol(self) -> &'static str {
+        match self {
+            Self::Linearised => "L",
+            Self::Local => "N",
+        }
+    }
+
+    fn conditions(self) -> &'static str {
+        match self {
+            Self::Linearised => CONDITIONS,
+            Self::Local => LOCAL_CONDITIONS,
+        }
+    }
+}
 
 /// Refuses more than [`MAX_AGENTS`] agents, from N alone.
 pub fn fits(n: usize) -> Result<(), CliError> {
@@ -105,11 +153,27 @@ struct Certified {
     /// Proven frequency intervals (the tail included).
     intervals: usize,
     rigorous: bool,
+    /// Theorem N: the region of starts and the constant c′ for the real loop.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    region: Option<LocalRegion>,
+    /// Theorem N: why no region was proven.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    region_failure: Option<String>,
 }
 
 impl Certified {
-    fn of(cert: &LinearisedCertificate, check: &LinearisedCheck) -> Self {
+    fn of(cert: &LinearisedCertificate, check: &LinearisedCheck, theorem: FrequencyTheorem) -> Self {
+        let local = (theorem == FrequencyTheorem::Local).then(|| local_region(cert, LocalOptions::DEFAULT));
+        let (region, region_failure) = match local {
+            Some(Ok(r)) => (Some(r), None),
+            Some(Err(e)) => (None, Some(e.to_string())),
+            None => (None, None),
+        };
+        let rigorous = check.rigorous && (theorem == FrequencyTheorem::Linearised || region.is_some());
         Self {
+            region,
+            region_failure,
+            rigorous,
             tau_lo: cert.tau_lo,
             tau_hi: cert.tau_hi,
             delta: cert.tau_hi - cert.tau_lo,
@@ -118,7 +182,6 @@ impl Certified {
             c: check.constant,
             c_squared: check.j_constant(),
             intervals: check.intervals,
-            rigorous: check.rigorous,
         }
     }
 }
@@ -126,6 +189,8 @@ impl Certified {
 /// The JSON of every `--theorem linearised` command.
 #[derive(Debug, Serialize)]
 struct LinearisedOutput {
+    #[serde(skip)]
+    kind: FrequencyTheorem,
     theorem: &'static str,
     #[serde(rename = "N")]
     n: usize,
@@ -159,16 +224,30 @@ fn write_certificate(path: Option<&PathBuf>, cert: Option<&LinearisedCertificate
 }
 
 fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
+    let kind = out.kind;
     let mut o = String::new();
-    writeln!(o, "N = {}, K = {:.4e} 1/s, theorem linearised (Theorem L, docs/theorem-l.md)", out.n, out.k).ok();
+    writeln!(o, "N = {}, K = {:.4e} 1/s, theorem {} ({})", out.n, out.k, kind.name(), kind.title()).ok();
     match &out.certified {
-        Some(c) => {
+        Some(c) if kind == FrequencyTheorem::Local && c.region.is_none() => {
             writeln!(
                 o,
-                "  {what} on [{}, {}] s at β = {} 1/s (Theorem L: proven for the linearised loop)",
+                "  none certified (Theorem N: {})",
+                c.region_failure.as_deref().unwrap_or("no region of starts proven")
+            )
+            .ok();
+        }
+        Some(c) => {
+            let scope = match kind {
+                FrequencyTheorem::Linearised => "proven for the linearised loop",
+                FrequencyTheorem::Local => "proven for the real closed loop (6)–(8), from the region below",
+            };
+            writeln!(
+                o,
+                "  {what} on [{}, {}] s at β = {} 1/s (Theorem {}: {scope})",
                 num(c.tau_lo),
                 num(c.tau_hi),
-                num(c.beta)
+                num(c.beta),
+                kind.symbol()
             )
             .ok();
             writeln!(
@@ -180,16 +259,26 @@ fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
                 c.intervals
             )
             .ok();
-            writeln!(
-                o,
-                "  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi]",
-                c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
-            )
-            .ok();
-            writeln!(o, "  given      {CONDITIONS}").ok();
+            match &c.region {
+                Some(r) => o += &region_text(r),
+                None => {
+                    writeln!(
+                        o,
+                        "  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi]",
+                        c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
+                    )
+                    .ok();
+                }
+            }
+            writeln!(o, "  given      {}", kind.conditions()).ok();
         }
         None => {
-            writeln!(o, "  none certified (Theorem L; where the rigid rotation is slower than β nothing can be)").ok();
+            writeln!(
+                o,
+                "  none certified (Theorem {}; where the rigid rotation is slower than β nothing can be)",
+                kind.symbol()
+            )
+            .ok();
         }
     }
     o += refuted_text;
@@ -208,15 +297,36 @@ fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
     o
 }
 
+/// Theorem N's region and constant, in words (docs/theorem-local.md (N7)).
+fn region_text(r: &LocalRegion) -> String {
+    format!(
+        "  region     ‖y(0)‖ ≤ r* = {:.3e} m, i.e. J(0) ≤ J* = {:.3e} m² (r* is {:.2e} of the formation's size √C; ε = {})\n\
+         \x20 holds for  J(t) ≤ c′² e^(−2βt) J(0) with c′ = {:.4} (c′² = {:.4}; the bound is below J(0) after ln c′/β = {:.0} s; \
+         the linear constant c_L = {:.4}), for every delay pattern in [τ_lo, τ_hi]; the formation turns by at most \
+         {:.3e} rad per metre of ‖y(0)‖\n",
+        r.radius,
+        r.cost_radius,
+        r.relative_radius,
+        r.inflation,
+        r.constant,
+        r.j_constant,
+        r.settling_time,
+        r.linear_constant,
+        r.drift_per_metre
+    )
+}
+
 fn emit(json: bool, out: &LinearisedOutput, what: &str, refuted_text: &str, written: &str) -> Result<(), CliError> {
     if json {
         emit_json_noting(out, written)?;
     } else {
         emit_noting(&human(out, what, refuted_text), written)?;
     }
-    match out.certified {
-        Some(_) => Ok(()),
-        None => Err(CliError::NothingCertified("Theorem L certified nothing (no certificate)".into())),
+    match &out.certified {
+        Some(c) if c.rigorous => Ok(()),
+        _ => {
+            Err(CliError::NothingCertified(format!("Theorem {} certified nothing (no certificate)", out.kind.symbol())))
+        }
     }
 }
 
@@ -228,14 +338,14 @@ fn frame(args: &DesignArgs) -> Result<DelayFrame, CliError> {
 
 /// `max-delay --theorem linearised`: the largest δ Theorem L certifies at K, searched below the
 /// proven upper end.
-pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
+pub fn max_delay_cmd(args: &DesignArgs, gain: f64, theorem: FrequencyTheorem) -> Result<(), CliError> {
     let start = Instant::now();
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
     let frame = frame(args)?;
     let (upper, r) = max_delay_below_upper_end(&formation, gain, args.beta, frame, DelaySteps::DEFAULT);
     let found = Found { gain, certificate: r.certificate, attempts: r.attempts, gains: None };
-    finish_delay(args, &formation, found, upper, start)
+    finish_delay(args, &formation, found, upper, start, theorem)
 }
 
 /// The gains of `synthesize --theorem linearised`: K = (β/N)·{1.25, …, 6}.
@@ -243,7 +353,7 @@ const GAIN_MULTIPLES: [f64; 7] = [1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0];
 
 /// `synthesize --theorem linearised`: the gain of the grid [`GAIN_MULTIPLES`] with the largest δ
 /// Theorem L certifies, by branch and bound on the gains' proven upper ends.
-pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
+pub fn synthesize_cmd(args: &DesignArgs, theorem: FrequencyTheorem) -> Result<(), CliError> {
     let start = Instant::now();
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
@@ -257,7 +367,7 @@ pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
     let searched = r.gains.iter().map(|g| Gain { k: g.gain, upper_end: g.ceiling(), searched: g.searched }).collect();
     let certificate = r.best.and_then(|b| b.1.certificate);
     let found = Found { gain, certificate, attempts: r.attempts, gains: Some(searched) };
-    finish_delay(args, &formation, found, upper, start)
+    finish_delay(args, &formation, found, upper, start, theorem)
 }
 
 /// What a δ search found: the gain, its certificate, the attempts, and (synthesize) the gains.
@@ -274,27 +384,30 @@ fn finish_delay(
     found: Found,
     upper: Option<DeltaUpper>,
     start: Instant,
+    theorem: FrequencyTheorem,
 ) -> Result<(), CliError> {
     let written = write_certificate(args.certificate_out.as_ref(), found.certificate.as_ref())?;
     let refuted = serde_json::to_value(&upper).expect("serialises");
     let refuted_text = delay_refuted_text(upper.as_ref());
     let out = LinearisedOutput {
-        theorem: "linearised",
+        kind: theorem,
+        theorem: theorem.name(),
         n: formation.n(),
         k: found.gain,
-        certified: found.certificate.as_ref().map(|c| Certified::of(c, &theorem_l::check(c))),
+        certified: found.certificate.as_ref().map(|c| Certified::of(c, &theorem_l::check(c), theorem)),
         refuted,
-        holds_for: CONDITIONS,
+        holds_for: theorem.conditions(),
         attempts: found.attempts,
         gains: found.gains,
         time_s: start.elapsed().as_secs_f64(),
     };
-    let what = out.certified.as_ref().map_or(String::new(), |c| format!("δ_L        {} s", num(c.delta)));
+    let what =
+        out.certified.as_ref().map_or(String::new(), |c| format!("δ_{}        {} s", theorem.symbol(), num(c.delta)));
     emit(args.json, &out, &what, &refuted_text, &written)
 }
 
 /// `max-rate --theorem linearised`: the largest β Theorem L certifies at K on the interval.
-pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
+pub fn max_rate_cmd(args: &RateArgs, theorem: FrequencyTheorem) -> Result<(), CliError> {
     let start = Instant::now();
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
@@ -304,18 +417,20 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
     let upper = rate_upper_end(&formation, args.gain, bounds, SearchBudget::DEFAULT).ok().flatten();
     let refuted_text = rate_refuted_text(upper.as_ref());
     let out = LinearisedOutput {
-        theorem: "linearised",
+        kind: theorem,
+        theorem: theorem.name(),
         n: formation.n(),
         k: args.gain,
-        certified: r.certificate.as_ref().map(|c| Certified::of(c, &theorem_l::check(c))),
+        certified: r.certificate.as_ref().map(|c| Certified::of(c, &theorem_l::check(c), theorem)),
         refuted: upper
             .map_or(serde_json::Value::Null, |o| serde_json::json!({ "beta": o.refutes_above(), "obstruction": o })),
-        holds_for: CONDITIONS,
+        holds_for: theorem.conditions(),
         attempts: r.attempts,
         gains: None,
         time_s: start.elapsed().as_secs_f64(),
     };
-    let what = out.certified.as_ref().map_or(String::new(), |c| format!("β_L        {:.4e} 1/s", c.beta));
+    let what =
+        out.certified.as_ref().map_or(String::new(), |c| format!("β_{}        {:.4e} 1/s", theorem.symbol(), c.beta));
     emit(args.json, &out, &what, &refuted_text, &written)
 }
 
@@ -325,10 +440,11 @@ pub fn certify_text(text: &str, json: bool) -> Option<Result<(), CliError>> {
     let start = Instant::now();
     let check = theorem_l::check(&cert);
     let out = LinearisedOutput {
+        kind: FrequencyTheorem::Linearised,
         theorem: "linearised",
         n: cert.n,
         k: cert.gain,
-        certified: Some(Certified::of(&cert, &check)),
+        certified: Some(Certified::of(&cert, &check, FrequencyTheorem::Linearised)),
         refuted: serde_json::Value::Null,
         holds_for: CONDITIONS,
         attempts: 1,
