@@ -5,7 +5,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use pfc_verify::claims::designs::EXAMPLE2_LABEL;
 use pfc_verify::claims::{
     algorithms, assumption1, corollary1, cperp, designs, figures, fuzz, gamma0, lemma1, lemma2, limits, section6,
-    theorem2, theorem2_corrected,
+    theorem2, theorem2_corrected, theorem_local,
 };
 use pfc_verify::findings::{Computed, CorrectedFindings, Findings, LimitsFindings, SearchCost};
 use pfc_verify::verdict::sig;
@@ -60,7 +60,7 @@ struct Checker {
 
 /// Every checker, in the report's order: the paper's claims in the paper's order, then the
 /// toolkit's.
-const CHECKERS: [Checker; 14] = [
+const CHECKERS: [Checker; 15] = [
     Checker {
         name: "Assumption 1",
         claims: &["assumption1"],
@@ -139,6 +139,13 @@ const CHECKERS: [Checker; 14] = [
         claims: &["limits", "theorem-l"],
         part: Part::Toolkit,
         check: limits::check,
+        cost: 60,
+    },
+    Checker {
+        name: "Theorem N (local)",
+        claims: &["theorem-n"],
+        part: Part::Toolkit,
+        check: |p| vec![theorem_local::check(p)],
         cost: 60,
     },
 ];

@@ -1,10 +1,11 @@
 //! The linearised loop (docs/limits.md, docs/theorem-l.md): the proven upper ends of the
 //! brackets — one δ upper end and one β upper end per case, the cover over all gains — and one
-//! Theorem L certificate (found and checked), at N = 4 and N = 12.
+//! Theorem L certificate (found and checked), and Theorem N's (with its region), at N = 4 and N = 12.
 //!
 //! `cargo bench -p pfc-analysis --bench linear`.
 
 use criterion::{BenchmarkId, Criterion};
+use pfc_analysis::linear::local::{local_region, LocalOptions};
 use pfc_analysis::linear::obstruction::SearchBudget;
 use pfc_analysis::linear::theorem_l::{certify, check, CertifyOptions};
 use pfc_analysis::linear::upper::{cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch};
@@ -47,5 +48,26 @@ fn theorem_l(c: &mut Criterion) {
     group.finish();
 }
 
-criterion::criterion_group!(benches, upper_ends, theorem_l);
+/// Theorem N: one local certificate with its radius (find, Theorem L's check, the bootstrap),
+/// and the region of a given certificate alone.
+fn theorem_n(c: &mut Criterion) {
+    let mut group = c.benchmark_group("Theorem N certificate");
+    group.sample_size(10);
+    for (name, f, k) in cases() {
+        let bounds = DelayBounds::new(0.0, 30.0).unwrap();
+        group.bench_function(BenchmarkId::new("find, check and region on [0, 30] s", name), |b| {
+            b.iter(|| {
+                let cert = certify(&f, k, 0.01, bounds, CertifyOptions::DEFAULT).unwrap();
+                local_region(&cert, LocalOptions::DEFAULT).unwrap()
+            })
+        });
+        let cert = certify(&f, k, 0.01, bounds, CertifyOptions::DEFAULT).unwrap();
+        group.bench_function(BenchmarkId::new("check and region only", name), |b| {
+            b.iter(|| local_region(&cert, LocalOptions::DEFAULT).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion::criterion_group!(benches, upper_ends, theorem_l, theorem_n);
 criterion::criterion_main!(benches);

@@ -46,6 +46,27 @@ pub enum Findings {
     Theorem2Corrected(CorrectedFindings),
     /// What (6) can reach at all: proven upper ends, and Theorem L beside them.
     Limits(LimitsFindings),
+    /// Theorem N: δ certified for the real loop per case, with its region.
+    Local(Vec<LocalCase>),
+}
+
+/// Theorem N at one case and placement (β = 0.01): the δ certified for the real loop and its region.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LocalCase {
+    /// The number of agents.
+    pub n: usize,
+    /// K (1/s).
+    pub gain: f64,
+    /// τ̄ of the placement (`None`: from τ_lo = 0).
+    pub tau_mean: Option<f64>,
+    /// The δ certified with a region (s).
+    pub delta: Computed<f64>,
+    /// r* (m): starts at rest with ‖y(0)‖ ≤ r*.
+    pub radius: Option<f64>,
+    /// J* = 2N r*² (m²).
+    pub cost_radius: Option<f64>,
+    /// c′ of J(t) ≤ c′² e^(−2βt) J(0).
+    pub constant: Option<f64>,
 }
 
 impl Findings {

@@ -85,6 +85,8 @@ pub struct LinearisedTrial {
     pub seed: u64,
     /// `max_t J(t)e^{2βt}/J(0)`, or the run's error.
     pub envelope: Result<f64, String>,
+    /// The decay rate of √J fitted over the run's second half (1/s), if one could be fitted.
+    pub late_rate: Option<f64>,
     /// The bound c² on `J(t)e^{2βt}/J(0)` of the certificate (TL8).
     pub constant: f64,
     /// The horizon (s).
@@ -222,18 +224,37 @@ pub fn linearised_trials(profile: Profile, brackets: &[CaseBounds]) -> Vec<Linea
         for (j, p) in kinds.into_iter().take(profile.pick(3, 4)).enumerate() {
             let kind = DelayKind::Pattern(p);
             let seed = 100 + j as u64;
-            let envelope = setup.envelope_trial(&kind, seed, BETA).map_err(|e| e.to_string()).and_then(|(t, _, _)| {
-                if t.diverged {
-                    Err("diverged".into())
-                } else {
-                    Ok(t.envelope)
-                }
+            let run = setup.envelope_trial(&kind, seed, BETA).map_err(|e| e.to_string());
+            let late_rate = run.as_ref().ok().and_then(|(_, tr, system)| late_rate(tr, &system.formation));
+            let envelope = run.and_then(|(t, _, _)| if t.diverged { Err("diverged".into()) } else { Ok(t.envelope) });
+            out.push(LinearisedTrial {
+                case: label(b),
+                kind,
+                seed,
+                envelope,
+                late_rate,
+                constant,
+                duration: setup.duration,
             });
-            out.push(LinearisedTrial { case: label(b), kind, seed, envelope, constant, duration: setup.duration });
         }
     }
     out
 }
+
+/// The decay rate of √J fitted over a run's second half, above 1e-9 of √J(0) (rounding).
+fn late_rate(tr: &pfc_models::Trajectory, f: &Formation) -> Option<f64> {
+    let j0 = pfc_models::metrics::error_norm_sq(&tr.positions(0), f);
+    let last = tr.time(tr.steps().saturating_sub(1));
+    let step = (tr.steps() / 2000).max(1);
+    let samples: Vec<(f64, f64)> = (0..tr.steps())
+        .step_by(step)
+        .map(|k| (tr.time(k), pfc_models::metrics::error_norm_sq(&tr.positions(k), f).sqrt()))
+        .collect();
+    pfc_models::metrics::fitted_decay_rate(&samples, 0.5 * last, 1e-9 * j0.sqrt())
+}
+
+/// A trial's fitted rate may fall this fraction below β (a sampled, oscillating envelope).
+pub const RATE_TOLERANCE: f64 = 0.05;
 
 fn label(b: &CaseBounds) -> String {
     format!("{}, {}", b.case.name, b.placement.label())
@@ -565,6 +586,14 @@ pub fn theorem_l_report(
             ))),
             Ok(_) => {}
         }
+        if let Some(rate) = tr.late_rate.filter(|r| *r < BETA * (1.0 - RATE_TOLERANCE)) {
+            t.refute(plain_cx(format!(
+                "{}: {} decays at {} 1/s over its second half, below β = {BETA} (tolerance {RATE_TOLERANCE})",
+                tr.case,
+                tr.kind.label(),
+                sig(rate, 4)
+            )));
+        }
     }
     let certified = brackets.iter().filter(|b| b.linearised_delta().is_some()).count();
     t.doubt_if(certified == 0, || "Theorem L certified no case".into());
@@ -580,7 +609,7 @@ pub fn theorem_l_report(
         trials.len()
     );
     c.method = format!(
-        "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4{}; no ceiling from the upper end, so that the comparison with it can fail). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c²·e^(−2βt)J(0) (slack {LINEARISED_SLACK}). Budgets of the {} profile.",
+        "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4{}; no ceiling from the upper end, so that the comparison with it can fail). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c²·e^(−2βt)J(0) (slack {LINEARISED_SLACK}) and for its rate: √J's decay fitted over the second half of the run must not fall below β(1 − {RATE_TOLERANCE}). Budgets of the {} profile.",
         L_TOLERANCE * 100.0,
         sizes,
         profile.pick(3, 4),
@@ -593,7 +622,9 @@ pub fn theorem_l_report(
     });
     c.tables.push(Table {
         caption: "Theorem L's trials".into(),
-        header: ["case", "delays", "horizon [s]", "max J e^(2βt)/J(0)", "c²"].map(String::from).to_vec(),
+        header: ["case", "delays", "horizon [s]", "max J e^(2βt)/J(0)", "c²", "late rate [1/s]"]
+            .map(String::from)
+            .to_vec(),
         rows: trials
             .iter()
             .map(|t| {
@@ -603,6 +634,7 @@ pub fn theorem_l_report(
                     sig(t.duration, 4),
                     t.envelope.as_ref().map_or_else(|e| format!("failed: {e}"), |e| sig(*e, 4)),
                     sig(t.constant, 4),
+                    t.late_rate.map_or("—".into(), |r| sig(r, 4)),
                 ]
             })
             .collect(),

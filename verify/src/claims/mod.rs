@@ -17,3 +17,4 @@ pub mod limits;
 pub mod section6;
 pub mod theorem2;
 pub mod theorem2_corrected;
+pub mod theorem_local;

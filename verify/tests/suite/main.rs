@@ -10,4 +10,5 @@ mod module_graph;
 mod section6;
 mod theorem2;
 mod theorem2_corrected;
+mod theorem_local;
 mod verdict_integrity;
