@@ -194,15 +194,14 @@ struct Constants {
     norms: Norms,
     /// `G_d`, (N5).
     channel: f64,
-    gain: Ball,
     beta: Ball,
     tau_hi: Ball,
     /// `L_τ = (e^{βτ_hi} − 1)/β`.
     window: Ball,
     /// `√C`.
     sqrt_c: Ball,
-    /// `|c̃_i|`, `A_i`, `B_i` and `Σ_{k≠i} |c̃_k − c̃_i|` per agent (N3), upper bounds.
-    agents: Vec<AgentConstants>,
+    /// The remainder's coefficients (N3).
+    remainder: Remainder,
 }
 
 #[derive(Clone, Copy)]
@@ -211,6 +210,56 @@ struct AgentConstants {
     a: Ball,
     b: Ball,
     spread: Ball,
+}
+
+/// The second-order remainder of (N3): `‖d(t)‖ ≤ p Θ(t) + q Y(t) + Y* |θ̇(t)|` while `‖y‖ ≤ Y*`
+/// and `Θ ≤ Θ*` on the window.
+pub struct Remainder {
+    n: usize,
+    a: Ball,
+    gain: Ball,
+    agents: Vec<AgentConstants>,
+}
+
+impl Remainder {
+    /// The remainder of the loop of `formation` with gain K; `None` if C is not enclosed away from 0.
+    pub fn new(formation: &Formation, gain: f64) -> Option<Self> {
+        let centred = centred_balls(formation);
+        let c: Ball = centred.iter().fold(Ball::exact(0.0), |s, [x, y]| s + *x * *x + *y * *y);
+        let gain = Ball::exact(gain);
+        Some(Self {
+            n: formation.n(),
+            a: Ball::exact(formation.n() as f64) * gain,
+            gain,
+            agents: agent_constants(&centred, c)?,
+        })
+    }
+
+    /// `(p, q)` of (N3) at the assumed `(Y*, Θ*)`, rounded up; `None` when `W̄ > ½` (outside
+    /// the region where the expansion of atan2 is bounded).
+    pub fn coefficients(&self, y_star: f64, sweep_star: f64) -> Option<(f64, f64)> {
+        let (ys, ts) = (Ball::exact(y_star), Ball::exact(sweep_star));
+        let w_bar = self.agents.iter().map(|g| upper(g.a * ts + g.b * ys)).fold(0.0, f64::max);
+        if w_bar > 0.5 {
+            return None;
+        }
+        let w = Ball::exact(w_bar);
+        let one = Ball::exact(1.0);
+        let half = Ball::exact(0.5);
+        // κ_W = (λ_W²/2 + 1/(2(1 − W̄))) W̄, λ_W = 1/√(1 − W̄²) ≥ arcsin(W̄)/W̄
+        let kappa_w = (half * recip(one - w * w)? + half * recip(one - w)?) * w;
+        let sqrt2 = Ball::exact(2.0).sqrt();
+        let others = Ball::exact((self.n - 1) as f64);
+        let (mut p2, mut q2) = (Ball::exact(0.0), Ball::exact(0.0));
+        for g in &self.agents {
+            let rotation = self.a * g.size;
+            let p = rotation * (kappa_w + half * ts) * g.a + self.gain * ts * (g.spread + others * sqrt2 * ys);
+            let q = rotation * (kappa_w + ts) * g.b + Ball::exact(2.0) * sqrt2 * self.gain * others * ts;
+            p2 = p2 + p * p;
+            q2 = q2 + q * q;
+        }
+        Some((upper(p2.sqrt()), upper(q2.sqrt())))
+    }
 }
 
 /// The bounds the bootstrap derives per metre of `‖y(0)‖` from assumed `(Y*, Θ*)`.
@@ -240,11 +289,10 @@ impl Constants {
         let tau_hi = Ball::exact(cert.tau_hi);
         Some(Self {
             n: formation.n(),
-            agents: agent_constants(&centred, c)?,
+            remainder: Remainder::new(&formation, cert.gain)?,
             k,
             norms,
             channel,
-            gain: Ball::exact(cert.gain),
             beta,
             tau_hi,
             window: (beta * tau_hi).exp_m1_ratio() * tau_hi,
@@ -313,32 +361,13 @@ impl Constants {
     /// when the assumed bounds leave the region where (N3) holds (`W̄ ≤ ½`, `Y* ≤ √C/2`) or
     /// the loop gain reaches 1.
     fn derive(&self, y_star: f64, sweep_star: f64) -> Option<Derived> {
-        let (ys, ts) = (Ball::exact(y_star), Ball::exact(sweep_star));
+        let ys = Ball::exact(y_star);
         if y_star > 0.5 * lower(self.sqrt_c) {
             return None;
         }
-        let w_bar = self.agents.iter().map(|g| upper(g.a * ts + g.b * ys)).fold(0.0, f64::max);
-        if w_bar > 0.5 {
-            return None;
-        }
-        let w = Ball::exact(w_bar);
+        let (p, q) = self.remainder.coefficients(y_star, sweep_star)?;
+        let (p, q) = (Ball::exact(p), Ball::exact(q));
         let one = Ball::exact(1.0);
-        let half = Ball::exact(0.5);
-        // κ_W = (λ_W²/2 + 1/(2(1 − W̄))) W̄, λ_W = 1/√(1 − W̄²) ≥ arcsin(W̄)/W̄
-        let kappa_w = (half * recip(one - w * w)? + half * recip(one - w)?) * w;
-        let sqrt2 = Ball::exact(2.0).sqrt();
-        let k_n1 = self.gain * Ball::exact((self.n - 1) as f64);
-        let mut p2 = Ball::exact(0.0);
-        let mut q2 = Ball::exact(0.0);
-        for g in &self.agents {
-            let rotation = self.k.a * g.size;
-            let p = rotation * (kappa_w + half * ts) * g.a
-                + self.gain * ts * (g.spread + Ball::exact((self.n - 1) as f64) * sqrt2 * ys);
-            let q = rotation * (kappa_w + ts) * g.b + Ball::exact(2.0) * sqrt2 * k_n1 * ts;
-            p2 = p2 + p * p;
-            q2 = q2 + q * q;
-        }
-        let (p, q) = (Ball::exact(upper(p2.sqrt())), Ball::exact(upper(q2.sqrt())));
         let k = &self.k;
         let nu = Ball::exact(self.norms.nu);
         let sqrt_2n = Ball::exact(2.0 * self.n as f64).sqrt();
@@ -511,4 +540,41 @@ fn upper(b: Ball) -> f64 {
 fn lower(b: Ball) -> f64 {
     let v = b.mid - b.rad;
     v - v.abs() * f64::EPSILON - f64::MIN_POSITIVE
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linear::theorem_l::{certify, CertifyOptions};
+    use nalgebra::Complex;
+
+    /// (N5): `‖D^{1/2} M_d(iω − β)‖`, sampled in floating point on a fine grid (and at large ω),
+    /// stays below G_d; and G_d is not vacuous (the sampled supremum is at least a tenth of it).
+    #[test]
+    fn remainder_channel_gain_bounds_the_sampled_gain() {
+        let f = Formation::circle(4, 6.0).unwrap();
+        let bounds = DelayBounds::new(0.0, 28.0).unwrap();
+        let cert = certify(&f, 5e-3, 0.01, bounds, CertifyOptions::DEFAULT).unwrap();
+        let g_d = local_region(&cert, LocalOptions::DEFAULT).unwrap().channel_gain;
+        let nominal = NominalLoop::new(&f, 5e-3, bounds);
+        let d = scaling_matrix(&cert.scalings).unwrap().mid;
+        let eig = d.clone().symmetric_eigen();
+        let half =
+            &eig.eigenvectors * DMatrix::from_diagonal(&eig.eigenvalues.map(f64::sqrt)) * eig.eigenvectors.transpose();
+        let e = nominal.difference().mid().map(|z| z.re);
+        let (u, _) = nominal.rank_one();
+        let u: Vec<f64> = u.iter().map(|z| z.mid.re).collect();
+        let r: Vec<f64> = centred_balls(&f).iter().flat_map(|[x, y]| [-y.mid, x.mid]).collect();
+        let mut sampled: f64 = 0.0;
+        for k in 0..4000 {
+            let w = 1e-5 * 1e7f64.powf(k as f64 / 3999.0);
+            let (s1, s2) = nominal.sigmas(CBall::exact(Complex::new(-0.01, w))).unwrap();
+            let (s1, s2) = (s1.mid, s2.mid);
+            let md = DMatrix::from_fn(e.nrows(), e.ncols(), |i, j| s1 * (e[(i, j)] + s2 * u[i] * r[j]));
+            let scaled = half.map(|x| Complex::new(x, 0.0)) * md;
+            sampled = sampled.max(scaled.singular_values().max());
+        }
+        assert!(sampled <= g_d, "sampled {sampled} above G_d = {g_d}");
+        assert!(sampled >= 0.1 * g_d, "G_d = {g_d} is vacuous against the sampled {sampled}");
+    }
 }
