@@ -8,8 +8,11 @@ use clap::Args;
 use pfc_analysis::bracket::{
     delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket,
 };
+use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
 use pfc_analysis::linear::obstruction::{Obstruction, ObstructionPattern, RootProof};
 use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
+use pfc_analysis::linear::theorem_l::{CertifyOptions, LinearisedCertificate};
+use pfc_analysis::linear::theorem_l_search::{max_delay_below_upper_end, max_rate, DelaySteps};
 use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::{DelayFrame, DesignProblem, Progress, SearchOptions};
 use pfc_models::{DelayBounds, Formation};
@@ -92,6 +95,7 @@ fn bracket_json(
     refuted: serde_json::Value,
     ends: (Option<f64>, Option<f64>),
     replay: Option<&Replay>,
+    local: serde_json::Value,
 ) -> serde_json::Value {
     let gap = match ends {
         (c, Some(r)) => serde_json::json!({ "certified": c, "refuted": r, "ratio": c.unwrap_or(0.0) / r }),
@@ -101,11 +105,60 @@ fn bracket_json(
     if let (Some(map), serde_json::Value::Object(h)) = (out.as_object_mut(), header) {
         map.extend(h);
         map.insert("certified".into(), certified);
+        map.insert("local".into(), local);
         map.insert("refuted".into(), refuted);
         map.insert("gap".into(), gap);
         map.insert("replay".into(), serde_json::to_value(replay).expect("replays serialise"));
     }
     out
+}
+
+/// Theorem N's side: a checked certificate and its proven region (N ≤ 12; `None` above, or
+/// when none is certified).
+type LocalSide = (LinearisedCertificate, LocalRegion);
+
+/// Theorem N's largest δ below the case's proven upper end, with its region.
+fn local_delay(formation: &Formation, gain: f64, beta: f64, frame: DelayFrame) -> Option<LocalSide> {
+    if formation.n() > crate::commands::linearised::MAX_AGENTS {
+        return None;
+    }
+    let (_, r) = max_delay_below_upper_end(formation, gain, beta, frame, DelaySteps::DEFAULT);
+    with_region(r.certificate?)
+}
+
+/// Theorem N's largest β on the interval, with its region.
+fn local_rate(formation: &Formation, gain: f64, bounds: DelayBounds) -> Option<LocalSide> {
+    if formation.n() > crate::commands::linearised::MAX_AGENTS {
+        return None;
+    }
+    with_region(max_rate(formation, gain, bounds, 0.02, CertifyOptions::DEFAULT).certificate?)
+}
+
+fn with_region(cert: LinearisedCertificate) -> Option<LocalSide> {
+    let region = local_region(&cert, LocalOptions::DEFAULT).ok()?;
+    Some((cert, region))
+}
+
+fn local_json(side: Option<&LocalSide>) -> serde_json::Value {
+    side.map_or(serde_json::Value::Null, |(c, r)| {
+        serde_json::json!({ "theorem": "local", "tau_lo": c.tau_lo, "tau_hi": c.tau_hi, "delta": c.tau_hi - c.tau_lo, "beta": c.beta, "region": r })
+    })
+}
+
+fn local_text(side: Option<&LocalSide>) -> String {
+    match side {
+        Some((c, r)) => format!(
+            "  local      δ_N = {} s on [{}, {}] s at β = {} 1/s (Theorem N, the real loop, docs/theorem-local.md): starts at rest with J(0) ≤ J* = {:.3e} m² (‖y(0)‖ ≤ r* = {:.3e} m), J(t) ≤ c′² e^(−2βt) J(0), c′ = {:.3}\n",
+            num(c.tau_hi - c.tau_lo),
+            num(c.tau_lo),
+            num(c.tau_hi),
+            num(c.beta),
+            r.cost_radius,
+            r.radius,
+            r.constant
+        ),
+        None => "  local      none certified by Theorem N (or N > 12)\n".into(),
+    }
 }
 
 /// The longest refuting run written (s).
@@ -135,6 +188,8 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
             let problem = DesignProblem::corrected(formation.clone(), beta, args.h, frame)?;
             bar.set_message("Theorem 2′ and the obstruction search");
             let result = delay_bracket(&problem, gain, &options, DeltaSearch::DEFAULT, &mut show)?;
+            bar.set_message("Theorem N (the real loop, local)");
+            let local = local_delay(&formation, gain, beta, frame);
             let replay = match &result.refuted {
                 DeltaUpper::Refuted { delta, obstruction, .. } => {
                     write_replay(&formation, obstruction, beta, *delta, Some((gain, frame)), &out)?
@@ -152,13 +207,19 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
                     DeltaUpper::NotFound { .. } => serde_json::Value::Null,
                 };
                 let ends = (result.certified_delta(), result.refuted_delta());
-                return emit_json(&bracket_json("delay", header, certified, refuted, ends, replay.as_ref()));
+                let local = local_json(local.as_ref());
+                return emit_json(&bracket_json("delay", header, certified, refuted, ends, replay.as_ref(), local));
             }
-            emit(&human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref()))
+            emit(
+                &(human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref())
+                    + &local_text(local.as_ref())),
+            )
         }
         Mode::Rate { gain, bounds } => {
             bar.set_message("Theorem 2′ and the obstruction search");
             let result = rate_bracket(&formation, gain, args.h, bounds, &options, &mut show)?;
+            bar.set_message("Theorem N (the real loop, local)");
+            let local = local_rate(&formation, gain, bounds);
             let replay = match &result.refuted {
                 Some(o) => write_replay(&formation, o, shown_rate(o), bounds.delta(), None, &out)?,
                 None => None,
@@ -176,9 +237,10 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
                     |o| serde_json::json!({ "beta_above": o.refutes_above(), "obstruction": o }),
                 );
                 let ends = (result.certified.beta_max, result.refuted_beta());
-                return emit_json(&bracket_json("rate", header, certified, refuted, ends, replay.as_ref()));
+                let local = local_json(local.as_ref());
+                return emit_json(&bracket_json("rate", header, certified, refuted, ends, replay.as_ref(), local));
             }
-            emit(&human_rate(formation.n(), gain, bounds, &result, replay.as_ref()))
+            emit(&(human_rate(formation.n(), gain, bounds, &result, replay.as_ref()) + &local_text(local.as_ref())))
         }
         Mode::Gains { bounds } => {
             bar.set_message("Theorem 2′ on a grid of gains, and the cover of every gain");
@@ -195,7 +257,15 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
                     .as_ref()
                     .map_or(serde_json::Value::Null, |c| serde_json::json!({ "beta_at_least": c.bound, "cover": c }));
                 let ends = (result.best_certified().map(|b| b.1), result.refuted_beta());
-                return emit_json(&bracket_json("all_gains", header, certified, refuted, ends, None));
+                return emit_json(&bracket_json(
+                    "all_gains",
+                    header,
+                    certified,
+                    refuted,
+                    ends,
+                    None,
+                    serde_json::Value::Null,
+                ));
             }
             emit(&human_gains(formation.n(), bounds, &result))
         }
