@@ -11,8 +11,9 @@ pub enum CliError {
     Analysis(#[from] pfc_analysis::AnalysisError),
     #[error("{0}")]
     Usage(String),
-    #[error("the certificate does not prove Ω ≺ 0")]
-    NotProven,
+    /// `certify`: the certificate was checked and its condition (said here) is not proven.
+    #[error("{0}")]
+    NotProven(String),
     /// A design command ran and certified nothing (no gain, no δ, no β).
     #[error("{0}")]
     NothingCertified(String),
@@ -49,7 +50,7 @@ impl CliError {
     /// a resource limit, or a write (a file or standard output) failed.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CliError::NotProven | CliError::NothingCertified(_) | CliError::Failed(_) => 1,
+            CliError::NotProven(_) | CliError::NothingCertified(_) | CliError::Failed(_) => 1,
             _ => 2,
         }
     }

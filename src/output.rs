@@ -91,6 +91,53 @@ fn parent_of(dir: &Path) -> PathBuf {
     }
 }
 
+/// Refuses a path below something that is not a folder (`--out results.csv/run`): names the
+/// file in the way instead of the operating system's "File exists" or "Not a directory".
+fn check_below_folders(path: &Path) -> io::Result<()> {
+    for ancestor in path.ancestors().skip(1).filter(|a| !a.as_os_str().is_empty()) {
+        if let Ok(meta) = fs::metadata(ancestor) {
+            if !meta.is_dir() {
+                return Err(io::Error::new(
+                    io::ErrorKind::InvalidInput,
+                    format!(
+                        "{} is below {}, which is a file, not a folder; choose a path whose folders are folders",
+                        path.display(),
+                        ancestor.display()
+                    ),
+                ));
+            }
+            return Ok(());
+        }
+    }
+    Ok(())
+}
+
+/// Refuses an existing `dir` that is not a folder (a regular file, a device such as /dev/full).
+fn check_is_folder(dir: &Path) -> io::Result<()> {
+    match fs::metadata(dir) {
+        Ok(meta) if !meta.is_dir() => Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            format!(
+                "{} exists and is not a folder (a file or a device); the output goes into a folder: choose a new or empty folder",
+                dir.display()
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// Refuses the file system's root as an output folder at once: it holds files this program
+/// did not write (checking them one by one would walk the whole file system).
+fn check_not_root(dir: &Path) -> io::Result<()> {
+    if dir.file_name().is_none() && dir.has_root() {
+        return Err(refused(format!(
+            "{} is the root of the file system, which holds files this program did not write; choose a new or empty folder",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
 fn refused(why: String) -> io::Error {
     io::Error::new(io::ErrorKind::AlreadyExists, why)
 }
@@ -491,7 +538,9 @@ impl FileSet {
     /// wrote there (its manifest, byte for byte), and only when the user can write it (not
     /// read-only); the new folder keeps its mode and group. Returns the written files' paths.
     pub fn replace_dir(&self, dir: &Path, command: &str) -> io::Result<Vec<PathBuf>> {
+        check_below_folders(dir)?;
         let dir = resolve(dir)?;
+        check_not_root(&dir)?;
         if dir.file_name().is_none() {
             return Err(io::Error::new(io::ErrorKind::InvalidInput, "the output folder needs a name"));
         }
@@ -516,6 +565,8 @@ impl FileSet {
     /// a folder where that would touch another file is refused before anything is written, and
     /// the manifest is updated. Returns what was written and removed.
     pub fn write_into(&self, dir: &Path, command: &str, prune: &[&str]) -> io::Result<Written> {
+        check_below_folders(dir)?;
+        check_is_folder(dir)?;
         fs::create_dir_all(dir)?;
         clean_stale(dir);
         let repository = is_repository(dir);
@@ -575,6 +626,8 @@ pub fn check_folder(dir: &Path, command: &str, prune: &[&str], names: &[String])
 
 /// [`check_folder`], returning the folder's manifest.
 fn folder_manifest(dir: &Path, command: &str, prune: &[&str], names: &[String]) -> io::Result<Option<Manifest>> {
+    check_below_folders(dir)?;
+    check_is_folder(dir)?;
     if is_repository(dir) || !dir.exists() {
         return Ok(None);
     }
@@ -620,7 +673,9 @@ fn folder_manifest(dir: &Path, command: &str, prune: &[&str], names: &[String]) 
 /// Checks, before a long run, that [`FileSet::replace_dir`] may replace `dir` for `command`
 /// (a folder that does not exist yet may be created).
 pub fn check_replaceable_dir(dir: &Path, command: &str) -> io::Result<()> {
+    check_below_folders(dir)?;
     let dir = resolve(dir)?;
+    check_not_root(&dir)?;
     if fs::symlink_metadata(&dir).is_ok() {
         check_replaceable(&dir, command)?;
     }
@@ -649,6 +704,16 @@ fn check_replaceable_once(dir: &Path, command: &str) -> io::Result<fs::Metadata>
     check_writable(dir)?;
     check_writable(&parent_of(dir))?;
     let manifest = Manifest::read(dir)?;
+    if manifest.is_none() {
+        // no manifest: any entry is foreign, found without walking the tree below
+        if let Some(entry) = fs::read_dir(dir)?.next().transpose()? {
+            return Err(refused(format!(
+                "it holds `{}` and no manifest says that `{command}` wrote it, and it is replaced as a whole; \
+                 choose a new or empty folder",
+                entry.file_name().to_string_lossy()
+            )));
+        }
+    }
     let entries: Vec<String> = walk(dir)?.into_iter().filter(|e| e != MANIFEST).collect();
     if entries.is_empty() {
         return Ok(meta);
@@ -776,7 +841,15 @@ fn checked_file(
     what: &str,
     replaceable: &dyn Fn(&str) -> bool,
 ) -> io::Result<(PathBuf, Option<fs::Metadata>)> {
+    check_below_folders(path)?;
     let target = resolve(path)?;
+    let folder = parent_of(&target);
+    if !folder.is_dir() {
+        return Err(io::Error::new(
+            io::ErrorKind::NotFound,
+            format!("the folder {} of {} does not exist; create it first", folder.display(), target.display()),
+        ));
+    }
     let existing = fs::symlink_metadata(&target).ok();
     if let Some(meta) = &existing {
         let text = if meta.is_file() {

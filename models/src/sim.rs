@@ -67,7 +67,9 @@ impl System {
                 return Err(ModelError::WrongLength { what: "history velocities".into(), expected: n, got: v.len() });
             }
             for (i, vi) in v.iter().enumerate() {
-                finite(&format!("history velocity of agent {}", i + 1), vi.norm())?;
+                // each component: the norm of a finite (1e300, 1e300) overflows to inf
+                finite(&format!("history velocity x of agent {}", i + 1), vi.x)?;
+                finite(&format!("history velocity y of agent {}", i + 1), vi.y)?;
             }
             // q(s) = q(0) + s v for s ∈ [−τ_hi, 0]: the past must be representable too
             let reach = self
@@ -83,10 +85,29 @@ impl System {
         }
         positive("dt", self.dt)?;
         positive("duration", self.duration)?;
+        self.check_gain_scale(n)?;
         if self.duration / self.dt > 1e9 {
             return Err(ModelError::Scenario(format!(
                 "duration / dt = {} steps is too many",
                 num(self.duration / self.dt)
+            )));
+        }
+        Ok(())
+    }
+
+    /// Refuses a gain whose one step of (6) moves a unit offset beyond the largest coordinate a
+    /// run of N agents represents ([`crate::formation::max_coordinate`]): `N·K·dt` would make
+    /// the first step overflow (K = 1e308 gave NaN and inf after one step), which is
+    /// arithmetic, not the loop's divergence.
+    fn check_gain_scale(&self, n: usize) -> Result<()> {
+        let step = n as f64 * self.controller.gain() * self.dt;
+        let limit = crate::formation::max_coordinate(n);
+        if step.is_nan() || step > limit {
+            return Err(ModelError::Scenario(format!(
+                "the gain K = {} 1/s (controller.gain) is out of scale: one step moves a unit offset by N·K·dt = {} m, beyond {} m, the largest coordinate a run of N = {n} agents represents, so the run would overflow after one step (arithmetic, not the loop's divergence); give a smaller gain or dt",
+                num(self.controller.gain()),
+                num(step),
+                crate::error::approx(limit)
             )));
         }
         Ok(())
@@ -183,7 +204,37 @@ pub fn check_memory(estimate: f64, what: &str, remedy: &str) -> Result<()> {
             crate::error::approx(mib)
         )));
     }
-    Ok(())
+    probe_allocation(estimate, what, remedy)
+}
+
+/// Asks the system, fallibly (`try_reserve`), for the `estimate` bytes that the limit allows,
+/// and gives them back at once (untouched, so nothing is committed): a run the machine cannot
+/// hold is refused with a message instead of aborting at its first failed allocation.
+fn probe_allocation(estimate: f64, what: &str, remedy: &str) -> Result<()> {
+    let bytes = estimate.max(0.0).min(usize::MAX as f64 / 2.0) as usize;
+    if bytes < 256 << 20 {
+        return Ok(());
+    }
+    Vec::<u8>::new().try_reserve_exact(bytes).map_err(|_| {
+        ModelError::Limit(format!(
+            "{what} needs about {} MiB of memory, which this machine cannot provide (the allocation failed although \
+             the limit {MEMORY_LIMIT_ENV} allows it); {remedy}",
+            crate::error::approx(estimate / (1024.0 * 1024.0))
+        ))
+    })
+}
+
+/// An empty vector with room for `len` values, or an error (not an abort) when the system
+/// cannot provide it.
+fn reserved<T>(len: usize) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| {
+        ModelError::Limit(format!(
+            "a run's table of {len} values could not be allocated (the machine cannot provide it); make the run smaller \
+             or lower {MEMORY_LIMIT_ENV}"
+        ))
+    })?;
+    Ok(v)
 }
 
 /// The trajectory so far, as a delay schedule may look at it (adversarial schedules do).
@@ -486,11 +537,11 @@ pub fn simulate(system: &System, schedule: &mut dyn DelaySchedule, options: SimO
         n,
         dt,
         history: system.history.clone(),
-        q: Vec::with_capacity((steps + 1) * w),
-        u: Vec::with_capacity(steps * w),
-        u_integral: Vec::with_capacity((steps + 1) * w),
-        alpha: Vec::with_capacity(steps * n),
-        taus: options.record_delays.then(|| Vec::with_capacity(steps * pairs)),
+        q: reserved((steps + 1) * w)?,
+        u: reserved(steps * w)?,
+        u_integral: reserved((steps + 1) * w)?,
+        alpha: reserved(steps * n)?,
+        taus: if options.record_delays { Some(reserved(steps * pairs)?) } else { None },
         diverged: false,
     };
     for p in &system.initial {

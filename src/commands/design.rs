@@ -8,9 +8,9 @@ use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
 use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::region::{self, Region};
 use pfc_analysis::{
-    certify_json, lmi_settings, max_delay, max_rate, synthesize, Algorithm, Certificate, CertifyReport, DelayFrame,
-    DesignProblem, DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem,
-    TheoremChoice, UpperEvidence,
+    lmi_settings, max_delay, max_rate, synthesize, Algorithm, Certificate, CertifyReport, DelayFrame, DesignProblem,
+    DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem, TheoremChoice,
+    UpperEvidence,
 };
 use pfc_models::{DelayBounds, Formation};
 use std::fmt::Write;
@@ -85,9 +85,10 @@ pub struct DesignArgs {
     /// ... or the lower delay bound A [s]; δ is searched on [A, A + δ].
     #[arg(long, allow_hyphen_values = true)]
     pub tau_lo: Option<f64>,
-    /// `printed`: Algorithms 1–2 exactly as in the paper; `fast`: bisection/bracketing with far fewer solves.
-    #[arg(long, default_value = "fast", value_parser = parse::<Algorithm>)]
-    pub algorithm: Algorithm,
+    /// `printed`: Algorithms 1–2 exactly as in the paper; `fast` (the default): bisection/bracketing with far
+    /// fewer solves. LMI theorems only.
+    #[arg(long, value_parser = parse::<Algorithm>)]
+    pub algorithm: Option<Algorithm>,
     /// Write the certificate of the result to this JSON file (for `certify`).
     #[arg(long)]
     pub certificate_out: Option<PathBuf>,
@@ -105,9 +106,10 @@ pub struct LmiArgs {
     /// comparison only).
     #[arg(long, default_value = "corrected", value_parser = parse_theorem)]
     pub theorem: TheoremArg,
-    /// The LMI form given to the solver: full (the literal Ω or Ω′ as one cone; practical at N = 4), unsplit, global-split, decomposed.
-    #[arg(long, default_value = "decomposed", value_parser = parse::<Formulation>)]
-    pub formulation: Formulation,
+    /// The LMI form given to the solver: full (the literal Ω or Ω′ as one cone; practical at N = 4), unsplit,
+    /// global-split, decomposed (the default). LMI theorems only.
+    #[arg(long, value_parser = parse::<Formulation>)]
+    pub formulation: Option<Formulation>,
 }
 
 /// `--theorem`: one of the LMI theorems, or Theorem L.
@@ -155,7 +157,7 @@ impl DesignArgs {
     }
 
     fn options(&self) -> SearchOptions {
-        SearchOptions { algorithm: self.algorithm, ..self.lmi.options() }
+        SearchOptions { algorithm: self.algorithm.unwrap_or(Algorithm::Fast), ..self.lmi.options() }
     }
 }
 
@@ -163,7 +165,7 @@ impl LmiArgs {
     /// Refuses, from N alone, an LMI of N agents in this formulation above the memory limit.
     pub fn fits(&self, n: usize) -> Result<(), CliError> {
         match self.theorem {
-            TheoremArg::Lmi(t) => Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation, t)?),
+            TheoremArg::Lmi(t) => Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation(), t)?),
             TheoremArg::Linearised => super::linearised::fits(n),
         }
     }
@@ -178,8 +180,13 @@ impl LmiArgs {
         }
     }
 
+    /// `--formulation`, default decomposed.
+    fn formulation(&self) -> Formulation {
+        self.formulation.unwrap_or(Formulation::Decomposed)
+    }
+
     fn options(&self) -> SearchOptions {
-        SearchOptions { formulation: self.formulation, settings: lmi_settings(), ..SearchOptions::default() }
+        SearchOptions { formulation: self.formulation(), settings: lmi_settings(), ..SearchOptions::default() }
     }
 }
 
@@ -213,7 +220,7 @@ fn write_certificate(path: Option<&PathBuf>, certificate: Option<&Certificate>) 
 /// Writes a certificate's text to `path` (replacing only a certificate of either kind) and
 /// says so.
 pub(super) fn write_certificate_text(path: &std::path::Path, text: &str) -> Result<String, CliError> {
-    crate::output::write_file(path, text.as_bytes(), "certificate", &super::linearised::is_any_certificate)
+    crate::output::write_file(path, text.as_bytes(), "certificate", &super::certificates::is_any)
         .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
     Ok(format!("the certificate {} was written", path.display()))
 }
@@ -222,7 +229,7 @@ pub(super) fn write_certificate_text(path: &std::path::Path, text: &str) -> Resu
 /// certificate (it would not be overwritten after the search either).
 pub(super) fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
     let Some(path) = path else { return Ok(()) };
-    crate::output::check_file(path, "certificate", &super::linearised::is_any_certificate)
+    crate::output::check_file(path, "certificate", &super::certificates::is_any)
         .map_err(|source| CliError::Write { path: path.display().to_string(), source })
 }
 
@@ -444,36 +451,41 @@ pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
     finish(args, &problem, &report)
 }
 
+/// `certify`: reads the file (capped at the largest certificate of any kind that can be
+/// checked), parses it by the format its `theorem` tag names, and runs that kind's checker.
 pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
-    // a certificate file is read only up to what a certificate that the check can hold takes
-    let (cap, largest) = pfc_analysis::theorem2::certificate_file_cap()?;
+    let (cap, largest) = super::certificates::Kind::largest_file()?;
     let text = pfc_models::scenario::read_capped(path, cap, "certificate").map_err(|e| match e {
         pfc_models::ModelError::Limit(m) => pfc_models::ModelError::Limit(format!(
-            "{m}, what a certificate of N = {largest} agents takes, the most whose rigorous check fits the memory \
-             limit; raise it with the environment variable {} (in MiB) to check a larger one",
-            pfc_models::sim::MEMORY_LIMIT_ENV
+            "{m}, what the largest certificate that can be checked takes: {largest}"
         )),
         other => other,
     })?;
-    if let Some(result) = super::linearised::certify_text(&text, json) {
-        return result;
-    }
-    let report: CertifyReport = certify_json(&text)?;
+    super::certificates::parse(&text)?.certify(json)
+}
+
+/// `certify` on an LMI certificate (parsed and validated): the rigorous check of Ω′ ≺ 0 or
+/// Ω ≺ 0, its memory refused from N before the matrix is built.
+pub(super) fn certify_lmi(certificate: &Certificate, json: bool) -> Result<(), CliError> {
+    let start = std::time::Instant::now();
+    let check = pfc_analysis::theorem2::certify(certificate, true)?;
+    let report = CertifyReport { certificate: certificate.clone(), check, time_s: start.elapsed().as_secs_f64() };
     let c = &report.certificate;
     let formation = Formation::from_points(c.points.iter().map(|p| pfc_models::Vec2::new(p[0], p[1])).collect())
         .map_err(pfc_analysis::AnalysisError::from)?;
     let holds = holds_for(&formation, c.h, c.theorem);
+    let lmi = match c.theorem {
+        Theorem::Corrected => "Ω′ ≺ 0 (Theorem 2′)",
+        Theorem::Paper => "Ω ≺ 0 (the paper's Theorem 2, refuted: certifies nothing)",
+    };
     if json {
         let mut v = serde_json::to_value(&report).expect("reports serialise");
-        v["holds_for"] = holds;
+        v["holds_for"] = if report.check.rigorous { holds } else { serde_json::Value::Null };
         emit_json(&v)?;
     } else {
-        let lmi = match c.theorem {
-            Theorem::Corrected => "Ω′ ≺ 0 (Theorem 2′)",
-            Theorem::Paper => "Ω ≺ 0 (the paper's Theorem 2, refuted: certifies nothing)",
-        };
+        let verdict = if report.check.rigorous { "PROVEN" } else { "NOT proven" };
         emit(&format!(
-            "N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}\n  {lmi} {} (margin {}, needed {})\n{}",
+            "{verdict}: N = {}, K = {:.4e}, β = {}, δ = {} s on [{}, {}] s, H = {:.4e}, theorem {}\n  {lmi} {verdict} (margin {}, needed {})\n{}",
             c.n,
             c.k,
             num(c.beta),
@@ -482,16 +494,15 @@ pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
             num(c.tau_hi),
             c.h,
             c.theorem,
-            if report.check.rigorous { "PROVEN" } else { "NOT proven" },
             margin_text(report.check.margin),
             margin_text(report.check.needed),
-            holds_for_text(&holds)
+            if report.check.rigorous { holds_for_text(&holds) } else { String::new() }
         ))?;
     }
     if report.check.rigorous {
         Ok(())
     } else {
-        Err(CliError::NotProven)
+        Err(CliError::NotProven(format!("the certificate does not prove {lmi}")))
     }
 }
 
@@ -515,9 +526,9 @@ pub struct RateArgs {
     pub h: Option<f64>,
     #[command(flatten)]
     pub lmi: LmiArgs,
-    /// Stop when the bracket of β is narrower than this fraction of NK.
-    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
-    pub rate_tolerance: f64,
+    /// Stop when the bracket of β is narrower than this fraction of NK (default 1e-3; LMI theorems only).
+    #[arg(long, allow_hyphen_values = true)]
+    pub rate_tolerance: Option<f64>,
     /// Write the certificate at β_max to this JSON file (for `certify`).
     #[arg(long)]
     pub certificate_out: Option<PathBuf>,
@@ -546,7 +557,7 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
         args.tau_lo,
         args.tau_hi,
         &args.lmi.options(),
-        args.rate_tolerance,
+        args.rate_tolerance.unwrap_or(1e-3),
         &mut show_rate,
     )?;
     bar.finish_and_clear();

@@ -117,6 +117,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     let property = Property::parse(&a.property).ok_or_else(|| {
         CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", ")))
     })?;
+    super::requests::fuzz(a, property)?;
     if !(a.beta.is_finite() && a.beta > 0.0) {
         return Err(CliError::Usage(format!(
             "β (--beta) must be a positive, finite decay rate [1/s], got {}",
@@ -257,7 +258,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     if a.json {
         let mut json = serde_json::json!({
             "outcome": outcome, "certified": cert, "time_s": elapsed, "simulations_per_minute": per_minute,
-            "compare": compare, "files": written,
+            "compare": compare, "files": written, "coverage": super::requests::coverage_text(a.budget),
         });
         if let Some((lo, hi, c, l)) = theorem_l {
             let extra = serde_json::json!({
@@ -343,6 +344,9 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
             (Property::FrameInvariance, _) => "position gap".into(),
         };
         writeln!(o, "  worst metric {:.5e} ({meaning})", outcome.worst_metric).ok();
+        if !outcome.failed() {
+            writeln!(o, "  coverage   {}", super::requests::coverage_text(a.budget)).ok();
+        }
         if let Some(k) = outcome.assumption_failed {
             writeln!(
                 o,

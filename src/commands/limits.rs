@@ -3,7 +3,7 @@
 //! with a replayable run of the refuting delay pattern.
 
 use crate::commands::design::{num, FormationArgs};
-use crate::error::{emit, emit_json, CliError};
+use crate::error::{emit_json_noting, emit_noting, CliError};
 use clap::Args;
 use pfc_analysis::bracket::{
     delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket,
@@ -82,6 +82,8 @@ struct Replay {
     beta: f64,
     /// When the linear prediction says J leaves e^(−2βt)J(0) (s).
     predicted_violation_s: f64,
+    /// Why the replay is at another δ or β than the refuted end (null when it is at it).
+    why: Option<String>,
 }
 
 /// The JSON of a bracket: `certified`, `refuted`, `gap` (and the replay written).
@@ -114,92 +116,219 @@ const MAX_REPLAY_S: f64 = 20_000.0;
 /// The offset of the exciting start (m).
 const START_SIZE_M: f64 = 0.3;
 
-pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
-    let fits = |n: usize| -> Result<(), CliError> {
-        Ok(pfc_analysis::theorem2::check_lmi_memory(
-            n,
-            pfc_analysis::Formulation::default(),
-            pfc_analysis::Theorem::Corrected,
-        )?)
-    };
-    let formation = args.formation.formation(&fits)?;
-    let options = SearchOptions::default();
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out/limits"));
-    let bar = crate::commands::design::progress_bar(args.json);
-    let mut show = |p: Progress| {
-        bar.set_message(format!("Theorem 2′: solve {}", p.solves));
-        bar.tick();
-    };
-    match args.mode()? {
+/// The most agents `limits` brackets: its obstruction search over one delay per ordered pair
+/// costs about (N(N − 1))³ (N = 13 took 14 s, N = 20 over a minute).
+pub const MAX_AGENTS: usize = 12;
+
+/// The largest a = NK (1/s) the estimate of the best rate over all gains scans
+/// ([`pfc_analysis::linear::upper::best_rate_over_gains`]): an estimate at it is the scan's cap,
+/// not a result.
+const ESTIMATE_CAP: f64 = 10.0;
+
+/// The all-gains bracket's cover costs more the wider the delay interval is relative to its
+/// lower end (N = 4 on [0, 20] s took 51 s): the largest τ_hi/τ_lo it runs, and with τ_lo = 0
+/// the largest τ_hi (s).
+const GAINS_MAX_RATIO: f64 = 4.0;
+
+/// Refuses, from N alone and before anything is built, a bracket above [`MAX_AGENTS`] or one
+/// whose Theorem 2′ side would not fit the memory limit.
+fn fits(n: usize) -> Result<(), CliError> {
+    if n > MAX_AGENTS {
+        return Err(CliError::Usage(format!(
+            "limits brackets at most N = {MAX_AGENTS} agents (got {n}): its search for a refuting pattern tries one delay per ordered pair and costs about (N(N − 1))³, about {} times the cost at N = 12 (N = 13 took 14 s, N = 20 over a minute)",
+            pfc_models::error::num(((n * (n - 1)) as f64 / 132.0).powi(3))
+        )));
+    }
+    Ok(pfc_analysis::theorem2::check_lmi_memory(
+        n,
+        pfc_analysis::Formulation::default(),
+        pfc_analysis::Theorem::Corrected,
+    )?)
+}
+
+/// Refuses, before any work, what `limits` would not compute: non-finite or non-positive
+/// gains and rates, bad delay placements, degenerate intervals, a formation whose H₀
+/// underflows, and an output folder it may not replace.
+fn validate(args: &LimitsArgs, mode: &Mode, formation: &Formation, out: &std::path::Path) -> Result<(), CliError> {
+    use super::requests::{delay_interval, positive};
+    match *mode {
         Mode::Delay { gain, beta, frame } => {
-            let problem = DesignProblem::corrected(formation.clone(), beta, args.h, frame)?;
-            bar.set_message("Theorem 2′ and the obstruction search");
-            let result = delay_bracket(&problem, gain, &options, DeltaSearch::DEFAULT, &mut show)?;
-            let replay = match &result.refuted {
-                DeltaUpper::Refuted { delta, obstruction, .. } => {
-                    write_replay(&formation, obstruction, beta, *delta, Some((gain, frame)), &out)?
-                }
-                DeltaUpper::NotFound { .. } => None,
-            };
-            bar.finish_and_clear();
-            if args.json {
-                let header = serde_json::json!({ "N": formation.n(), "K": gain, "beta": beta, "frame": frame });
-                let certified = result.certified.certified.as_ref().map_or(serde_json::Value::Null, |c| {
-                    serde_json::json!({ "theorem": "corrected", "delta": c.delta_max, "tau_lo": c.certificate.tau_lo, "tau_hi": c.certificate.tau_hi, "certificate": c.certificate })
-                });
-                let refuted = match &result.refuted {
-                    DeltaUpper::Refuted { .. } => serde_json::to_value(&result.refuted).expect("serialises"),
-                    DeltaUpper::NotFound { .. } => serde_json::Value::Null,
-                };
-                let ends = (result.certified_delta(), result.refuted_delta());
-                return emit_json(&bracket_json("delay", header, certified, refuted, ends, replay.as_ref()));
+            positive("--gain", "the gain K", gain, "1/s")?;
+            positive("--beta", "the decay rate β", beta, "1/s")?;
+            match frame {
+                DelayFrame::TauMean(t) => positive("--tau-mean", "the mean delay τ̄", t, "s")?,
+                DelayFrame::TauLo(a) => delay_interval(a, a + 1.0)?,
             }
-            emit(&human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref()))
         }
         Mode::Rate { gain, bounds } => {
-            bar.set_message("Theorem 2′ and the obstruction search");
-            let result = rate_bracket(&formation, gain, args.h, bounds, &options, &mut show)?;
-            let replay = match &result.refuted {
-                Some(o) => write_replay(&formation, o, shown_rate(o), bounds.delta(), None, &out)?,
-                None => None,
-            };
-            bar.finish_and_clear();
-            if args.json {
-                let header =
-                    serde_json::json!({ "N": formation.n(), "K": gain, "tau_lo": bounds.lo(), "tau_hi": bounds.hi() });
-                let certified = match (&result.certified.beta_max, &result.certified.certificate) {
-                    (Some(b), Some(c)) => serde_json::json!({ "theorem": "corrected", "beta": b, "certificate": c }),
-                    _ => serde_json::Value::Null,
-                };
-                let refuted = result.refuted.as_ref().map_or(
-                    serde_json::Value::Null,
-                    |o| serde_json::json!({ "beta_above": o.refutes_above(), "obstruction": o }),
-                );
-                let ends = (result.certified.beta_max, result.refuted_beta());
-                return emit_json(&bracket_json("rate", header, certified, refuted, ends, replay.as_ref()));
-            }
-            emit(&human_rate(formation.n(), gain, bounds, &result, replay.as_ref()))
+            positive("--gain", "the gain K", gain, "1/s")?;
+            delay_interval(bounds.lo(), bounds.hi())?;
         }
         Mode::Gains { bounds } => {
-            bar.set_message("Theorem 2′ on a grid of gains, and the cover of every gain");
-            let gains = gain_grid(formation.n(), 10);
-            let result = gains_bracket(&formation, args.h, bounds, &gains, 0.01, &options, &mut show)?;
-            bar.finish_and_clear();
-            if args.json {
-                let header = serde_json::json!({ "N": formation.n(), "tau_lo": bounds.lo(), "tau_hi": bounds.hi(), "estimate": result.estimate });
-                let certified = result.best_certified().map_or(serde_json::Value::Null, |(k, b)| {
-                    serde_json::json!({ "theorem": "corrected", "beta": b, "K": k, "grid": result.certified.iter().map(|r| serde_json::json!({ "K": r.k, "beta": r.beta_max })).collect::<Vec<_>>() })
-                });
-                let refuted = result
-                    .refuted
-                    .as_ref()
-                    .map_or(serde_json::Value::Null, |c| serde_json::json!({ "beta_at_least": c.bound, "cover": c }));
-                let ends = (result.best_certified().map(|b| b.1), result.refuted_beta());
-                return emit_json(&bracket_json("all_gains", header, certified, refuted, ends, None));
+            delay_interval(bounds.lo(), bounds.hi())?;
+            let wide = if bounds.lo() > 0.0 { bounds.hi() / bounds.lo() > GAINS_MAX_RATIO } else { true };
+            if wide {
+                return Err(CliError::Usage(format!(
+                    "the bracket over all gains covers every a = NK by root enclosures whose number grows with τ_hi/τ_lo; it runs for τ_hi ≤ {GAINS_MAX_RATIO} τ_lo (got [{}, {}] s; N = 4 on [0, 20] s took 51 s): give a narrower interval, or a --gain for the β bracket at one gain",
+                    num(bounds.lo()),
+                    num(bounds.hi())
+                )));
             }
-            emit(&human_gains(formation.n(), bounds, &result))
         }
     }
+    if let Some(h) = args.h {
+        positive("--h", "H of Assumption 1′", h, "m²")?;
+    }
+    let h0 = pfc_analysis::region::default_h(formation, pfc_analysis::Theorem::Paper);
+    if !(h0.is_normal() && h0 > 0.0) {
+        return Err(CliError::Usage(format!(
+            "the formation's H₀ = Σ_j Σ_i ‖c_ji‖² (the default H) is {} m²: its points are too close together (largest |coordinate| {} m) for the squared distances to be represented; express them in a smaller unit",
+            num(h0),
+            num(pfc_models::formation::largest_coordinate(formation.points()))
+        )));
+    }
+    crate::output::check_replaceable_dir(out, "limits")
+        .map_err(|source| CliError::Write { path: out.display().to_string(), source })
+}
+
+pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
+    let mode = args.mode()?;
+    let formation = args.formation.formation(&fits)?;
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out/limits"));
+    validate(args, &mode, &formation, &out)?;
+    let bar = crate::commands::design::progress_bar(args.json);
+    bar.enable_steady_tick(std::time::Duration::from_millis(250));
+    let result = match mode {
+        Mode::Delay { gain, beta, frame } => delay_cmd(args, &formation, (gain, beta, frame), &out, &bar),
+        Mode::Rate { gain, bounds } => rate_cmd(args, &formation, gain, bounds, &out, &bar),
+        Mode::Gains { bounds } => gains_cmd(args, &formation, bounds, &bar),
+    };
+    bar.finish_and_clear();
+    result
+}
+
+/// A progress callback showing Theorem 2′'s solves on `bar`.
+fn solves<'a>(bar: &'a indicatif::ProgressBar, phase: &'static str) -> impl FnMut(Progress) + 'a {
+    move |p: Progress| bar.set_message(format!("{phase}: Theorem 2′ solve {}", p.solves))
+}
+
+/// Prints the bracket (a note of the files written if stdout fails); exit 1 when neither end
+/// is proven.
+fn finish(text_or_json: Result<String, serde_json::Value>, written: &str, proven: bool) -> Result<(), CliError> {
+    match text_or_json {
+        Ok(text) => emit_noting(&text, written)?,
+        Err(json) => emit_json_noting(&json, written)?,
+    }
+    if proven {
+        Ok(())
+    } else {
+        Err(CliError::NothingCertified(
+            "neither end of the bracket is proven: nothing certified and nothing refuted".into(),
+        ))
+    }
+}
+
+fn written_note(replay: Option<&Replay>, out: &std::path::Path) -> String {
+    replay.map_or(String::new(), |_| format!("the refuting run was written to {}", out.display()))
+}
+
+fn delay_cmd(
+    args: &LimitsArgs,
+    formation: &Formation,
+    (gain, beta, frame): (f64, f64, DelayFrame),
+    out: &std::path::Path,
+    bar: &indicatif::ProgressBar,
+) -> Result<(), CliError> {
+    let problem = DesignProblem::corrected(formation.clone(), beta, args.h, frame)?;
+    bar.set_message("Theorem 2′ and the obstruction search");
+    let result =
+        delay_bracket(&problem, gain, &SearchOptions::default(), DeltaSearch::DEFAULT, &mut solves(bar, "δ bracket"))?;
+    bar.set_message("writing the refuting run");
+    let replay = match &result.refuted {
+        DeltaUpper::Refuted { delta, obstruction, .. } => {
+            write_replay(formation, obstruction, beta, *delta, Some((gain, frame)), out)?
+        }
+        DeltaUpper::NotFound { .. } => None,
+    };
+    let proven = result.certified_delta().is_some() || result.refuted_delta().is_some();
+    let note = written_note(replay.as_ref(), out);
+    if !args.json {
+        return finish(Ok(human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref())), &note, proven);
+    }
+    let header = serde_json::json!({ "N": formation.n(), "K": gain, "beta": beta, "frame": frame });
+    let certified = result.certified.certified.as_ref().map_or(serde_json::Value::Null, |c| {
+        serde_json::json!({ "theorem": "corrected", "delta": c.delta_max, "tau_lo": c.certificate.tau_lo, "tau_hi": c.certificate.tau_hi, "certificate": c.certificate })
+    });
+    let refuted = match &result.refuted {
+        DeltaUpper::Refuted { .. } => serde_json::to_value(&result.refuted).expect("serialises"),
+        DeltaUpper::NotFound { .. } => serde_json::Value::Null,
+    };
+    let ends = (result.certified_delta(), result.refuted_delta());
+    finish(Err(bracket_json("delay", header, certified, refuted, ends, replay.as_ref())), &note, proven)
+}
+
+fn rate_cmd(
+    args: &LimitsArgs,
+    formation: &Formation,
+    gain: f64,
+    bounds: DelayBounds,
+    out: &std::path::Path,
+    bar: &indicatif::ProgressBar,
+) -> Result<(), CliError> {
+    bar.set_message("Theorem 2′ and the obstruction search");
+    let result =
+        rate_bracket(formation, gain, args.h, bounds, &SearchOptions::default(), &mut solves(bar, "β bracket"))?;
+    let replay = match &result.refuted {
+        Some(o) => write_replay(formation, o, shown_rate(o), bounds.delta(), None, out)?,
+        None => None,
+    };
+    let proven = result.certified.beta_max.is_some() || result.refuted.is_some();
+    let note = written_note(replay.as_ref(), out);
+    if !args.json {
+        return finish(Ok(human_rate(formation.n(), gain, bounds, &result, replay.as_ref())), &note, proven);
+    }
+    let header = serde_json::json!({ "N": formation.n(), "K": gain, "tau_lo": bounds.lo(), "tau_hi": bounds.hi() });
+    let certified = match (&result.certified.beta_max, &result.certified.certificate) {
+        (Some(b), Some(c)) => serde_json::json!({ "theorem": "corrected", "beta": b, "certificate": c }),
+        _ => serde_json::Value::Null,
+    };
+    let refuted = result
+        .refuted
+        .as_ref()
+        .map_or(serde_json::Value::Null, |o| serde_json::json!({ "beta_above": o.refutes_above(), "obstruction": o }));
+    let ends = (result.certified.beta_max, result.refuted_beta());
+    finish(Err(bracket_json("rate", header, certified, refuted, ends, replay.as_ref())), &note, proven)
+}
+
+/// The estimate of the best rate over all gains, or `None` when it is the scan's cap.
+fn estimate(b: &GainsBracket) -> Option<f64> {
+    (b.estimate < ESTIMATE_CAP * (1.0 - 1e-9)).then_some(b.estimate)
+}
+
+fn gains_cmd(
+    args: &LimitsArgs,
+    formation: &Formation,
+    bounds: DelayBounds,
+    bar: &indicatif::ProgressBar,
+) -> Result<(), CliError> {
+    bar.set_message("Theorem 2′ on a grid of gains, then the cover of every gain");
+    let gains = gain_grid(formation.n(), 10);
+    let options = SearchOptions::default();
+    let result = gains_bracket(formation, args.h, bounds, &gains, 0.01, &options, &mut solves(bar, "all gains"))?;
+    let proven = result.best_certified().is_some() || result.refuted.is_some();
+    if !args.json {
+        return finish(Ok(human_gains(formation.n(), bounds, &result)), "", proven);
+    }
+    let header = serde_json::json!({ "N": formation.n(), "tau_lo": bounds.lo(), "tau_hi": bounds.hi(), "estimate": estimate(&result) });
+    let certified = result.best_certified().map_or(serde_json::Value::Null, |(k, b)| {
+        serde_json::json!({ "theorem": "corrected", "beta": b, "K": k, "grid": result.certified.iter().map(|r| serde_json::json!({ "K": r.k, "beta": r.beta_max })).collect::<Vec<_>>() })
+    });
+    let refuted = result
+        .refuted
+        .as_ref()
+        .map_or(serde_json::Value::Null, |c| serde_json::json!({ "beta_at_least": c.bound, "cover": c }));
+    let ends = (result.best_certified().map(|b| b.1), result.refuted_beta());
+    finish(Err(bracket_json("all_gains", header, certified, refuted, ends, None)), "", proven)
 }
 
 /// The β whose envelope a β bracket's replay leaves: twice the refuted end (plus 1e-4 1/s), so
@@ -210,7 +339,8 @@ fn shown_rate(o: &Obstruction) -> f64 {
 
 /// Writes the scenario and delay CSV of the obstruction, or of a wider one at the same gain when
 /// the violation at `delta` would come too late to see (after [`MAX_REPLAY_S`], or with J below
-/// 1e-12 J(0) by then; δ doubled up to 12 times).
+/// 1e-12 J(0) by then; δ doubled up to 12 times). `widen`: the δ bracket's gain and placement;
+/// `None`: a β bracket, whose replay is at [`shown_rate`] instead of the refuted β.
 fn write_replay(
     formation: &Formation,
     obstruction: &Obstruction,
@@ -237,8 +367,22 @@ fn write_replay(
             }
         }
     }
+    let why = match widen {
+        Some(_) if shown_delta != delta => Some(format!(
+            "at the refuted δ = {} s the violation would show only after {} s or with J below 1e-12 J(0); the pattern at the wider δ = {} s, refuted too, shows it sooner",
+            num(delta),
+            num(MAX_REPLAY_S),
+            num(shown_delta)
+        )),
+        Some(_) => None,
+        None => Some(format!(
+            "β = {} 1/s is twice the refuted end {} 1/s plus 1e-4 1/s, so that J leaves its envelope within a run of modest length",
+            num(beta),
+            num(obstruction.refutes_above().max(0.0))
+        )),
+    };
     let files = write_run(&run, out)?;
-    Ok(Some(Replay { files, delta: shown_delta, beta, predicted_violation_s: run.start.violation_time }))
+    Ok(Some(Replay { files, delta: shown_delta, beta, predicted_violation_s: run.start.violation_time, why }))
 }
 
 fn write_run(run: &RefutingRun, out: &std::path::Path) -> Result<Vec<PathBuf>, CliError> {
@@ -285,11 +429,12 @@ fn complex_text(re: f64, im: f64) -> String {
 fn replay_text(replay: Option<&Replay>) -> String {
     match replay {
         Some(r) => format!(
-            "  replay     {} (pattern at δ = {} s): J leaves e^(−2βt)J(0) for β = {} 1/s after about {} s (linear prediction)\n",
+            "  replay     {} (pattern at δ = {} s): J leaves e^(−2βt)J(0) for β = {} 1/s after about {} s (linear prediction){}\n",
             r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "),
             num(r.delta),
             num(r.beta),
-            num(r.predicted_violation_s.round())
+            if r.predicted_violation_s >= 10.0 { num(r.predicted_violation_s.round()) } else { num(r.predicted_violation_s) },
+            r.why.as_ref().map_or(String::new(), |w| format!("\n             why: {w}"))
         ),
         None => String::new(),
     }
@@ -374,6 +519,16 @@ fn human_rate(n: usize, gain: f64, bounds: DelayBounds, b: &RateBracket, replay:
     o + &replay_text(replay)
 }
 
+fn estimate_text(b: &GainsBracket) -> String {
+    match estimate(b) {
+        Some(e) => format!("estimate of the supremum {} 1/s", num(e)),
+        None => format!(
+            "no estimate of the supremum: the scan of a = NK up to {} 1/s found every gain's rate rising to its cap",
+            num(ESTIMATE_CAP)
+        ),
+    }
+}
+
 fn human_gains(n: usize, bounds: DelayBounds, b: &GainsBracket) -> String {
     let mut o = String::new();
     writeln!(o, "N = {n}, delays in [{}, {}] s, every gain K > 0", num(bounds.lo()), num(bounds.hi())).ok();
@@ -391,13 +546,13 @@ fn human_gains(n: usize, bounds: DelayBounds, b: &GainsBracket) -> String {
     match &b.refuted {
         Some(cover) => writeln!(
             o,
-            "  refuted    no gain reaches β ≥ {} 1/s: for every a = NK > 0 an equal delay in the interval leaves a shape root right of −{} ({} pieces, re-checked; estimate of the supremum {})",
+            "  refuted    no gain reaches β ≥ {} 1/s: for every a = NK > 0 an equal delay in the interval leaves a shape root right of −{} ({} pieces, re-checked; {})",
             num(cover.bound),
             num(cover.bound),
             cover.pieces.len(),
-            num(b.estimate)
+            estimate_text(b)
         ),
-        None => writeln!(o, "  refuted    not proven: the cover over gains did not close (estimate of the supremum {} 1/s)", num(b.estimate)),
+        None => writeln!(o, "  refuted    not proven: the cover over gains did not close ({})", estimate_text(b)),
     }
     .ok();
     if let (Some((_, c)), Some(up)) = (b.best_certified(), b.refuted_beta()) {

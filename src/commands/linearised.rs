@@ -11,7 +11,7 @@ use pfc_analysis::linear::obstruction::SearchBudget;
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate, LinearisedCheck};
 use pfc_analysis::linear::theorem_l_search::{best_gain, max_delay_below_upper_end, max_rate, DelaySteps};
 use pfc_analysis::linear::upper::{rate_upper_end, DeltaUpper};
-use pfc_analysis::{Certificate, DelayFrame};
+use pfc_analysis::DelayFrame;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
 use std::fmt::Write;
@@ -85,11 +85,6 @@ pub(crate) fn fuzz_certificate(
     }
 }
 
-/// Whether `text` is a certificate of either kind (a file that `--certificate-out` may replace).
-pub fn is_any_certificate(text: &str) -> bool {
-    Certificate::from_json(text).is_ok() || serde_json::from_str::<LinearisedCertificate>(text).is_ok()
-}
-
 /// A Theorem L certificate, checked, as the outputs show it.
 #[derive(Debug, Serialize)]
 struct Certified {
@@ -155,7 +150,7 @@ struct Gain {
 
 fn write_certificate(path: Option<&PathBuf>, cert: Option<&LinearisedCertificate>) -> Result<String, CliError> {
     let (Some(path), Some(cert)) = (path, cert) else { return Ok(String::new()) };
-    write_certificate_text(path, &(serde_json::to_string_pretty(cert).expect("certificates serialise") + "\n"))
+    write_certificate_text(path, &super::certificates::linearised_json(cert))
 }
 
 fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
@@ -230,6 +225,7 @@ fn frame(args: &DesignArgs) -> Result<DelayFrame, CliError> {
 /// proven upper end.
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
     let start = Instant::now();
+    super::requests::linearised_design(args, Some(gain))?;
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
     let frame = frame(args)?;
@@ -245,6 +241,7 @@ const GAIN_MULTIPLES: [f64; 7] = [1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0];
 /// Theorem L certifies, by branch and bound on the gains' proven upper ends.
 pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
     let start = Instant::now();
+    super::requests::linearised_design(args, None)?;
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
     let frame = frame(args)?;
@@ -296,6 +293,7 @@ fn finish_delay(
 /// `max-rate --theorem linearised`: the largest β Theorem L certifies at K on the interval.
 pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
     let start = Instant::now();
+    super::requests::linearised_rate(args)?;
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&fits)?;
     let bounds = DelayBounds::new(args.tau_lo, args.tau_hi)?;
@@ -319,30 +317,86 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
     emit(args.json, &out, &what, &refuted_text, &written)
 }
 
-/// `certify` on a Theorem L certificate: its own proof checker, then the verdict.
-pub fn certify_text(text: &str, json: bool) -> Option<Result<(), CliError>> {
-    let cert: LinearisedCertificate = serde_json::from_str(text).ok()?;
+/// What `certify --json` prints for a Theorem L certificate: whether it is proven, and if not
+/// the condition that failed; `holds_for` only when proven.
+#[derive(Debug, Serialize)]
+struct CertifyOutput {
+    theorem: &'static str,
+    #[serde(rename = "N")]
+    n: usize,
+    #[serde(rename = "K")]
+    k: f64,
+    proven: bool,
+    /// The first condition of the check that failed (null when proven).
+    failure: Option<String>,
+    certificate: Certified,
+    holds_for: Option<&'static str>,
+    time_s: f64,
+}
+
+/// The human summary of a checked Theorem L certificate: the verdict first, the failed
+/// condition when it fails, and what it holds for only when it is proven.
+fn certify_human(out: &CertifyOutput) -> String {
+    let c = &out.certificate;
+    let mut o = String::new();
+    let verdict = if out.proven { "PROVEN" } else { "NOT proven" };
+    writeln!(
+        o,
+        "{verdict}: Theorem L certificate (docs/theorem-l.md), N = {}, K = {:.4e} 1/s, δ = {} s on [{}, {}] s at β = {} 1/s",
+        out.n,
+        out.k,
+        num(c.delta),
+        num(c.tau_lo),
+        num(c.tau_hi),
+        num(c.beta)
+    )
+    .ok();
+    match &out.failure {
+        Some(f) => writeln!(o, "  failed     {f}").ok(),
+        None => writeln!(
+            o,
+            "  check      rigorous = {}, c = {}, θ = {:.4}, {} proven frequency intervals
+  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi], proven for the linearised loop
+  given      {CONDITIONS}",
+            c.rigorous,
+            c.c.map_or("—".into(), |c| format!("{c:.4e}")),
+            c.theta,
+            c.intervals,
+            c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
+        )
+        .ok(),
+    };
+    o
+}
+
+/// `certify` on a Theorem L certificate (already parsed and within its limits,
+/// [`super::certificates::validate_linearised`]): its own proof checker, then the verdict.
+pub fn certify(cert: &LinearisedCertificate, json: bool) -> Result<(), CliError> {
     let start = Instant::now();
-    let check = theorem_l::check(&cert);
-    let out = LinearisedOutput {
+    let check = theorem_l::check(cert);
+    let proven = check.rigorous && check.failure.is_none();
+    let failure = match (&check.failure, proven) {
+        (Some(f), _) => Some(f.clone()),
+        (None, false) => Some("the constant c is not finite".into()),
+        (None, true) => None,
+    };
+    let out = CertifyOutput {
         theorem: "linearised",
         n: cert.n,
         k: cert.gain,
-        certified: Some(Certified::of(&cert, &check)),
-        refuted: serde_json::Value::Null,
-        holds_for: CONDITIONS,
-        attempts: 1,
-        gains: None,
+        proven,
+        failure: failure.clone(),
+        certificate: Certified::of(cert, &check),
+        holds_for: proven.then_some(CONDITIONS),
         time_s: start.elapsed().as_secs_f64(),
     };
-    let shown = if json {
-        emit_json_noting(&out, "")
+    if json {
+        emit_json_noting(&out, "")?;
     } else {
-        let mut o = human(&out, &format!("δ_L        {} s", num(cert.tau_hi - cert.tau_lo)), "");
-        if let Some(f) = &check.failure {
-            writeln!(o, "  NOT proven: {f}").ok();
-        }
-        emit_noting(&o, "")
-    };
-    Some(shown.and(if check.rigorous { Ok(()) } else { Err(CliError::NotProven) }))
+        emit_noting(&certify_human(&out), "")?;
+    }
+    match failure {
+        None => Ok(()),
+        Some(f) => Err(CliError::NotProven(format!("the Theorem L certificate is not proven: {f}"))),
+    }
 }

@@ -18,7 +18,10 @@ pub fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String
     // what the full report prunes: the stale files of earlier reports (outside the repository
     // only those its manifest lists); `--only` removes nothing
     let prune: &[&str] = if only.is_some() { &[] } else { &["figures", "counterexamples"] };
-    let first = if only.is_some() { vec![] } else { vec!["REPORT.md".to_string()] };
+    let first = match &only {
+        Some(id) => vec![format!("{id}.md")],
+        None => vec!["REPORT.md".to_string()],
+    };
     // refuse a folder with files of its own before running the checkers, not after
     crate::output::check_folder(&out, REPORT_COMMAND, prune, &first).map_err(write_error)?;
     let (claims, files) = match &only {

@@ -206,7 +206,7 @@ fn fuzz_rejects_bad_numbers_with_a_message_instead_of_panicking() {
         (&["--beta", "NaN", "--delta", "10"], "β"),
         (&["--delta", "-1"], "δ"),
         (&["--delta", "1e300"], "steps"),
-        (&["--widen", "1e300", "--delta", "10"], "steps"),
+        (&["--widen", "1e300", "--delta", "10"], "--widen"),
         (&["--dt", "1e-9", "--delta", "10"], "steps"),
         (&["--dt", "100", "--delta", "10"], "fewer than 8 steps"),
     ];

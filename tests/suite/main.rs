@@ -9,6 +9,7 @@ mod fuzz;
 mod hostile;
 mod hostile_inputs;
 mod hostile_outputs;
+mod hostile_round3;
 mod limits;
 mod properties;
 mod report;

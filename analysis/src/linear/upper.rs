@@ -116,7 +116,11 @@ pub fn delay_upper_end(
     if !(search.floor > 0.0 && search.floor <= cap) {
         return Err(LinearError::Parameter {
             what: "delta search",
-            why: format!("floor {} s above the cap {cap} s", search.floor),
+            why: format!(
+                "the smallest δ searched, {} s, is above the widest interval searched, {} s (at most 2τ̄ for delays centred on τ̄)",
+                pfc_models::error::num(search.floor),
+                pfc_models::error::num(cap)
+            ),
         });
     }
     let at = |delta: f64| bounds_at(frame, delta).and_then(|b| refuting_at(formation, gain, beta, b, search));
