@@ -34,7 +34,7 @@ pub const MAX_FREQUENCIES: usize = 200_000;
 
 /// The largest [`linearised_cost`] that `certify` runs (about a minute on one core; a
 /// certificate `max-delay --theorem linearised` writes at N = 12 costs a small part of it).
-pub const MAX_LINEARISED_COST: f64 = 2e12;
+pub const MAX_LINEARISED_COST: f64 = 6e11;
 
 /// The largest Theorem L certificate file `certify` reads (bytes): 64 bytes per number of a
 /// certificate of [`super::linearised::MAX_AGENTS`] agents and [`MAX_FREQUENCIES`] frequencies.
@@ -117,8 +117,8 @@ fn bad(message: String) -> CliError {
     AnalysisError::Certificate(message).into()
 }
 
-/// Parses a certificate file by the format of its kind. Malformed files are errors (exit 2)
-/// naming the fields of the kind the file's tag names.
+/// Parses a certificate file by the format of its kind, within that kind's file cap.
+/// Malformed files are errors (exit 2) naming the fields of the kind the file's tag names.
 pub fn parse(text: &str) -> Result<Parsed, CliError> {
     let not_json = |e: serde_json::Error| bad(format!("not a certificate (not JSON): {e}"));
     pfc_models::json::check_unique_keys(text).map_err(not_json)?;
@@ -126,7 +126,16 @@ pub fn parse(text: &str) -> Result<Parsed, CliError> {
     if !value.is_object() {
         return Err(bad("not a certificate: the file is JSON but not an object".into()));
     }
-    match kind_of(&value)? {
+    let kind = kind_of(&value)?;
+    let (cap, largest) = kind.file_cap()?;
+    if text.len() as u64 > cap {
+        return Err(pfc_models::ModelError::Limit(format!(
+            "the certificate has {} bytes, more than {cap} bytes, what the largest certificate of its kind that can be checked takes: {largest}",
+            text.len()
+        ))
+        .into());
+    }
+    match kind {
         Kind::Lmi => Ok(Parsed::Lmi(Box::new(Certificate::from_json(text)?))),
         Kind::Linearised => {
             if let Some(map) = value.as_object_mut() {

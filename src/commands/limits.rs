@@ -125,10 +125,13 @@ pub const MAX_AGENTS: usize = 12;
 /// not a result.
 const ESTIMATE_CAP: f64 = 10.0;
 
-/// The all-gains bracket's cover costs more the wider the delay interval is relative to its
-/// lower end (N = 4 on [0, 20] s took 51 s): the largest τ_hi/τ_lo it runs, and with τ_lo = 0
-/// the largest τ_hi (s).
-const GAINS_MAX_RATIO: f64 = 4.0;
+/// The widest delay interval, τ_hi/τ_lo, of the all-gains bracket, whose cover of every gain
+/// slows down as τ_lo → 0 (N = 2 on [0, 20] s ran past 60 s, N = 4 took 51 s).
+const GAINS_MAX_RATIO: f64 = 100.0;
+
+/// The most agents of the all-gains bracket: Theorem 2′'s bisection of β at each of its 10 gains
+/// (N = 4 on [120, 180] s: 17 s, N = 8: 49 s, N = 12: over 200 s).
+pub const GAINS_MAX_AGENTS: usize = 8;
 
 /// Refuses, from N alone and before anything is built, a bracket above [`MAX_AGENTS`] or one
 /// whose Theorem 2′ side would not fit the memory limit.
@@ -166,14 +169,7 @@ fn validate(args: &LimitsArgs, mode: &Mode, formation: &Formation, out: &std::pa
         }
         Mode::Gains { bounds } => {
             delay_interval(bounds.lo(), bounds.hi())?;
-            let wide = if bounds.lo() > 0.0 { bounds.hi() / bounds.lo() > GAINS_MAX_RATIO } else { true };
-            if wide {
-                return Err(CliError::Usage(format!(
-                    "the bracket over all gains covers every a = NK by root enclosures whose number grows with τ_hi/τ_lo; it runs for τ_hi ≤ {GAINS_MAX_RATIO} τ_lo (got [{}, {}] s; N = 4 on [0, 20] s took 51 s): give a narrower interval, or a --gain for the β bracket at one gain",
-                    num(bounds.lo()),
-                    num(bounds.hi())
-                )));
-            }
+            gains_limits(formation.n(), bounds)?;
         }
     }
     if let Some(h) = args.h {
@@ -189,6 +185,26 @@ fn validate(args: &LimitsArgs, mode: &Mode, formation: &Formation, out: &std::pa
     }
     crate::output::check_replaceable_dir(out, "limits")
         .map_err(|source| CliError::Write { path: out.display().to_string(), source })
+}
+
+/// The all-gains bracket's limits, before any work: N ≤ [`GAINS_MAX_AGENTS`] and τ_lo > 0 with
+/// τ_hi ≤ [`GAINS_MAX_RATIO`] τ_lo.
+fn gains_limits(n: usize, bounds: DelayBounds) -> Result<(), CliError> {
+    if n > GAINS_MAX_AGENTS {
+        return Err(CliError::Usage(format!(
+            "the bracket over all gains takes at most N = {GAINS_MAX_AGENTS} agents (got {n}): it bisects β with Theorem 2′ at each of 10 gains, whose cost grows with N (N = 4 on [120, 180] s: 17 s, N = 8: 49 s, N = 12: over 200 s); give a --gain for the β bracket at one gain"
+        )));
+    }
+    if !(bounds.lo() > 0.0 && bounds.hi() <= GAINS_MAX_RATIO * bounds.lo()) {
+        return Err(CliError::Usage(format!(
+            "the bracket over all gains covers every a = NK by root enclosures, a search that slows down as τ_lo → 0 (N = 2 on [0, 20] s ran past 60 s); it runs for 0 < τ_lo and τ_hi ≤ {} τ_lo (τ_hi/τ_lo ≤ {}), got [{}, {}] s: give a larger --tau-lo, or a --gain for the β bracket at one gain",
+            num(GAINS_MAX_RATIO),
+            num(GAINS_MAX_RATIO),
+            num(bounds.lo()),
+            num(bounds.hi())
+        )));
+    }
+    Ok(())
 }
 
 pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
@@ -300,9 +316,10 @@ fn rate_cmd(
     finish(Err(bracket_json("rate", header, certified, refuted, ends, replay.as_ref())), &note, proven)
 }
 
-/// The estimate of the best rate over all gains, or `None` when it is the scan's cap.
+/// The estimate of the best rate over all gains, or `None` when it is at the scan's cap (within
+/// 1 %: with tiny delays the best root sits just left of −a at the largest a scanned).
 fn estimate(b: &GainsBracket) -> Option<f64> {
-    (b.estimate < ESTIMATE_CAP * (1.0 - 1e-9)).then_some(b.estimate)
+    (b.estimate < 0.99 * ESTIMATE_CAP).then_some(b.estimate)
 }
 
 fn gains_cmd(

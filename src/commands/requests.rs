@@ -7,9 +7,9 @@ use super::design::{DesignArgs, RateArgs};
 use crate::error::CliError;
 use pfc_models::error::num;
 
-/// The smallest β Theorem L's search takes (1/s): below it the frequency grid and the
-/// decay constant, both scaled by β, leave the range of f64 arithmetic (β = 1e-308 certified
-/// nothing, a numerical failure, not a result).
+/// The smallest β Theorem L's search is run at (1/s). It certifies 76–77 s at β = 1e-9 … 1e-5
+/// (N = 4, K = 5e-3, τ_lo = 0) but nothing at β = 1e-308, a numerical failure that would read as
+/// a result; a certificate at a larger β bounds the decay at every smaller rate too.
 pub const LINEARISED_MIN_BETA: f64 = 1e-9;
 
 /// A positive, finite value of `flag`, in `unit`.
@@ -45,7 +45,7 @@ fn linearised_beta(beta: f64) -> Result<(), CliError> {
     positive("--beta", "the decay rate β", beta, "1/s")?;
     if beta < LINEARISED_MIN_BETA {
         return Err(CliError::Usage(format!(
-            "the decay rate β (--beta) = {} 1/s is below {} 1/s, the smallest that {THEOREM_L} computes with (its frequency grid and decay constant scale with β and would leave the range of floating point): a certificate at a larger β holds at every smaller one",
+            "the decay rate β (--beta) = {} 1/s is below {} 1/s, the smallest at which {THEOREM_L} is run (far below it the search fails numerically: at β = 1e-308 it certified nothing, which is not a result); a certificate at β = 1e-9 bounds the decay at every smaller rate too",
             num(beta),
             num(LINEARISED_MIN_BETA)
         )));
@@ -111,6 +111,9 @@ pub fn fuzz(a: &super::fuzz::FuzzArgs, property: pfc_verify::evidence::fuzz::Pro
         )));
     }
     let judges_a_theorem = property == pfc_verify::evidence::fuzz::Property::Theorem2;
+    if judges_a_theorem && a.theorem == super::design::TheoremArg::Linearised {
+        linearised_beta(a.beta)?;
+    }
     if !judges_a_theorem && a.theorem == super::design::TheoremArg::Linearised {
         return Err(CliError::Usage(format!(
             "--theorem linearised (Theorem L) is not used by the property `{}`: it compares trajectories under different frames and judges no theorem; leave --theorem out",

@@ -190,6 +190,22 @@ fn flags_theorem_l_does_not_use_are_refused_naming_it() {
         &["fuzz", "--property", "frame-invariance", "--theorem", "linearised", "--budget", "2", "--out", "never"],
         "Theorem L",
     );
+    refused_at_once(
+        &[
+            "fuzz",
+            "--property",
+            "theorem2",
+            "--theorem",
+            "linearised",
+            "--beta",
+            "1e-308",
+            "--budget",
+            "2",
+            "--out",
+            "never",
+        ],
+        "not a result",
+    );
     assert!(!Path::new("never").exists());
 }
 
@@ -215,7 +231,7 @@ fn theorem_l_validates_beta_gain_and_delays_before_searching_and_blames_no_rigid
         (delay("-0.01", "5e-3", "--tau-lo", "0"), "--beta"),
         (delay("NaN", "5e-3", "--tau-lo", "0"), "--beta"),
         (delay("inf", "5e-3", "--tau-lo", "0"), "--beta"),
-        (delay("1e-308", "5e-3", "--tau-lo", "0"), "floating point"),
+        (delay("1e-308", "5e-3", "--tau-lo", "0"), "not a result"),
         (delay("0.01", "0", "--tau-lo", "0"), "--gain"),
         (delay("0.01", "NaN", "--tau-lo", "0"), "--gain"),
         (delay("0.01", "-inf", "--tau-lo", "0"), "--gain"),
@@ -241,7 +257,10 @@ fn limits_refuses_more_than_twelve_agents_and_wide_all_gain_intervals_at_once() 
         refused_at_once(&["limits", "--n", n, "--tau-lo", "120", "--tau-hi", "180"], "N = 12");
     }
     refused_at_once(&["limits", "--n", "4", "--tau-lo", "0", "--tau-hi", "20"], "τ_hi/τ_lo");
+    refused_at_once(&["limits", "--n", "2", "--tau-lo", "0", "--tau-hi", "20"], "τ_hi/τ_lo");
     refused_at_once(&["limits", "--n", "2", "--tau-lo", "0", "--tau-hi", "1e-9"], "τ_hi/τ_lo");
+    refused_at_once(&["limits", "--n", "4", "--tau-lo", "1", "--tau-hi", "1000"], "τ_hi/τ_lo");
+    refused_at_once(&["limits", "--n", "12", "--tau-lo", "120", "--tau-hi", "180"], "N = 8");
 }
 
 #[test]
@@ -263,6 +282,15 @@ fn limits_validates_its_numbers_and_says_when_h0_underflows() {
         "H₀",
     );
     assert!(!stderr(&o).contains("must be > 0, got 0"), "{}", stderr(&o));
+}
+
+#[test]
+fn limits_over_all_gains_prints_no_capped_estimate_as_a_result_and_exits_1_when_nothing_is_proven() {
+    let o = pfc(&["limits", "--n", "2", "--tau-lo", "1e-9", "--tau-hi", "2e-9"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stdout(&o).contains("no estimate of the supremum"), "{}", stdout(&o));
+    assert!(!stdout(&o).contains("estimate of the supremum 10"), "{}", stdout(&o));
+    assert!(stderr(&o).contains("neither end of the bracket is proven"), "{}", stderr(&o));
 }
 
 #[test]
@@ -294,6 +322,21 @@ fn limits_says_what_it_wrote_when_stdout_fails_and_why_a_replay_is_at_another_be
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("why: β = "), "{}", stdout(&o));
     assert!(!stdout(&o).contains("after about 0 s"), "{}", stdout(&o));
+    let o = pfc(&[
+        "limits",
+        "--n",
+        "4",
+        "--gain",
+        "5e-3",
+        "--beta",
+        "0.01",
+        "--tau-lo",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("why: at the refuted δ = 69.44 s"), "{}", stdout(&o));
 }
 
 #[test]
