@@ -75,11 +75,14 @@ fn theorem_l_certificates_carry_their_tag_and_old_untagged_files_are_still_check
     assert!(o.status.success(), "{}", stderr(&o));
 }
 
+/// A hand edit of a certificate.
+type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+
 #[test]
 fn malformed_theorem_l_certificates_are_refused_naming_their_own_fields_with_exit_2() {
     let dir = scratch("round3-malformed");
     let cert = theorem_l_certificate();
-    let edits: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>)> = vec![
+    let edits: Vec<(&str, Edit)> = vec![
         ("theta missing", Box::new(|c| drop(c.as_object_mut().unwrap().remove("theta")))),
         ("theta a string", Box::new(|c| c["theta"] = "0.5".into())),
         ("N negative", Box::new(|c| c["N"] = (-4).into())),
