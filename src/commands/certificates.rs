@@ -3,6 +3,7 @@
 //! kind's fields), bounded by its own file size and cost estimate, and checked by its own
 //! checker. A new theorem is one more variant of [`Kind`].
 
+use super::linearised::FrequencyTheorem;
 use crate::error::CliError;
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
 use pfc_analysis::{AnalysisError, Certificate, Theorem};
@@ -19,7 +20,13 @@ pub enum Kind {
     /// `"linearised"`: a Theorem L certificate (docs/theorem-l.md); its limits are N ≤ 12 and
     /// [`linearised_cost`] of N and its frequency grid.
     Linearised,
+    /// `"local"`: a Theorem N certificate (docs/theorem-local.md): a Theorem L certificate whose
+    /// region of starts `certify` proves too; the same format and limits.
+    Local,
 }
+
+/// The tag of Theorem N certificates.
+pub const LOCAL_TAG: &str = "local";
 
 /// The tag of Theorem L certificates.
 pub const LINEARISED_TAG: &str = "linearised";
@@ -45,15 +52,17 @@ pub const LINEARISED_FILE_CAP: u64 = {
 
 impl Kind {
     /// Every kind.
-    pub const ALL: [Kind; 2] = [Kind::Lmi, Kind::Linearised];
+    pub const ALL: [Kind; 3] = [Kind::Lmi, Kind::Linearised, Kind::Local];
 
     /// The tags of every kind, for messages.
-    pub const TAGS: &'static str = "\"corrected\", \"paper\" (LMI certificates) or \"linearised\" (Theorem L)";
+    pub const TAGS: &'static str =
+        "\"corrected\", \"paper\" (LMI certificates), \"linearised\" (Theorem L) or \"local\" (Theorem N)";
 
     /// The kind a tag names; `None` for an unknown tag.
     pub fn of_tag(tag: &str) -> Option<Self> {
         match tag {
             LINEARISED_TAG | "linearized" => Some(Kind::Linearised),
+            LOCAL_TAG => Some(Kind::Local),
             other => other.parse::<Theorem>().ok().map(|_| Kind::Lmi),
         }
     }
@@ -65,7 +74,7 @@ impl Kind {
                 let (cap, largest) = pfc_analysis::theorem2::certificate_file_cap()?;
                 Ok((cap, format!("an LMI certificate of N = {largest} agents, the most whose rigorous check fits the memory limit (raise it with the environment variable {})", pfc_models::sim::MEMORY_LIMIT_ENV)))
             }
-            Kind::Linearised => Ok((
+            Kind::Linearised | Kind::Local => Ok((
                 LINEARISED_FILE_CAP,
                 format!(
                     "a Theorem L certificate of N = {} agents and {MAX_FREQUENCIES} frequencies",
@@ -88,6 +97,7 @@ impl Kind {
 pub enum Parsed {
     Lmi(Box<Certificate>),
     Linearised(Box<LinearisedCertificate>),
+    Local(Box<LinearisedCertificate>),
 }
 
 impl Parsed {
@@ -95,7 +105,8 @@ impl Parsed {
     pub fn certify(&self, json: bool) -> Result<(), CliError> {
         match self {
             Parsed::Lmi(cert) => super::design::certify_lmi(cert, json),
-            Parsed::Linearised(cert) => super::linearised::certify(cert, json),
+            Parsed::Linearised(cert) => super::linearised::certify(cert, json, FrequencyTheorem::Linearised),
+            Parsed::Local(cert) => super::linearised::certify(cert, json, FrequencyTheorem::Local),
         }
     }
 }
@@ -137,7 +148,7 @@ pub fn parse(text: &str) -> Result<Parsed, CliError> {
     }
     match kind {
         Kind::Lmi => Ok(Parsed::Lmi(Box::new(Certificate::from_json(text)?))),
-        Kind::Linearised => {
+        Kind::Linearised | Kind::Local => {
             if let Some(map) = value.as_object_mut() {
                 map.remove("theorem");
             }
@@ -148,7 +159,7 @@ pub fn parse(text: &str) -> Result<Parsed, CliError> {
                 ))
             })?;
             validate_linearised(&cert)?;
-            Ok(Parsed::Linearised(Box::new(cert)))
+            Ok(if kind == Kind::Local { Parsed::Local(Box::new(cert)) } else { Parsed::Linearised(Box::new(cert)) })
         }
     }
 }
@@ -168,7 +179,12 @@ struct Tagged<'a> {
 
 /// The text of a Theorem L certificate file (tagged `"theorem": "linearised"`).
 pub fn linearised_json(cert: &LinearisedCertificate) -> String {
-    serde_json::to_string_pretty(&Tagged { theorem: LINEARISED_TAG, cert }).expect("certificates serialise") + "\n"
+    tagged_json(cert, LINEARISED_TAG)
+}
+
+/// The text of a Theorem L or N certificate file, tagged `"theorem": tag`.
+pub fn tagged_json(cert: &LinearisedCertificate, tag: &'static str) -> String {
+    serde_json::to_string_pretty(&Tagged { theorem: tag, cert }).expect("certificates serialise") + "\n"
 }
 
 /// The cost of checking a Theorem L certificate of `n` agents on `frequencies` grid points:

@@ -63,6 +63,13 @@ impl FrequencyTheorem {
         }
     }
 
+    fn symbol_name(self) -> &'static str {
+        match self {
+            Self::Linearised => "Theorem L",
+            Self::Local => "Theorem N",
+        }
+    }
+
     fn symbol(self) -> &'static str {
         match self {
             Self::Linearised => "L",
@@ -213,9 +220,13 @@ struct Gain {
     searched: bool,
 }
 
-fn write_certificate(path: Option<&PathBuf>, cert: Option<&LinearisedCertificate>) -> Result<String, CliError> {
+fn write_certificate(
+    path: Option<&PathBuf>,
+    cert: Option<&LinearisedCertificate>,
+    theorem: FrequencyTheorem,
+) -> Result<String, CliError> {
     let (Some(path), Some(cert)) = (path, cert) else { return Ok(String::new()) };
-    write_certificate_text(path, &super::certificates::linearised_json(cert))
+    write_certificate_text(path, &super::certificates::tagged_json(cert, theorem.name()))
 }
 
 fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
@@ -383,7 +394,7 @@ fn finish_delay(
     start: Instant,
     theorem: FrequencyTheorem,
 ) -> Result<(), CliError> {
-    let written = write_certificate(args.certificate_out.as_ref(), found.certificate.as_ref())?;
+    let written = write_certificate(args.certificate_out.as_ref(), found.certificate.as_ref(), theorem)?;
     let refuted = serde_json::to_value(&upper).expect("serialises");
     let refuted_text = delay_refuted_text(upper.as_ref());
     let out = LinearisedOutput {
@@ -411,7 +422,7 @@ pub fn max_rate_cmd(args: &RateArgs, theorem: FrequencyTheorem) -> Result<(), Cl
     let formation = args.formation.formation(&fits)?;
     let bounds = DelayBounds::new(args.tau_lo, args.tau_hi)?;
     let r = max_rate(&formation, args.gain, bounds, TOLERANCE, CertifyOptions::DEFAULT);
-    let written = write_certificate(args.certificate_out.as_ref(), r.certificate.as_ref())?;
+    let written = write_certificate(args.certificate_out.as_ref(), r.certificate.as_ref(), theorem)?;
     let upper = rate_upper_end(&formation, args.gain, bounds, SearchBudget::DEFAULT).ok().flatten();
     let refuted_text = rate_refuted_text(upper.as_ref());
     let out = LinearisedOutput {
@@ -436,6 +447,8 @@ pub fn max_rate_cmd(args: &RateArgs, theorem: FrequencyTheorem) -> Result<(), Cl
 /// the condition that failed; `holds_for` only when proven.
 #[derive(Debug, Serialize)]
 struct CertifyOutput {
+    #[serde(skip)]
+    kind: FrequencyTheorem,
     theorem: &'static str,
     #[serde(rename = "N")]
     n: usize,
@@ -449,15 +462,16 @@ struct CertifyOutput {
     time_s: f64,
 }
 
-/// The human summary of a checked Theorem L certificate: the verdict first, the failed
-/// condition when it fails, and what it holds for only when it is proven.
+/// The human summary of a checked certificate: the verdict first, the failed condition when it
+/// fails, and what it holds for only when it is proven.
 fn certify_human(out: &CertifyOutput) -> String {
     let c = &out.certificate;
     let mut o = String::new();
     let verdict = if out.proven { "PROVEN" } else { "NOT proven" };
     writeln!(
         o,
-        "{verdict}: Theorem L certificate (docs/theorem-l.md), N = {}, K = {:.4e} 1/s, δ = {} s on [{}, {}] s at β = {} 1/s",
+        "{verdict}: certificate of {}, N = {}, K = {:.4e} 1/s, δ = {} s on [{}, {}] s at β = {} 1/s",
+        out.kind.title(),
         out.n,
         out.k,
         num(c.delta),
@@ -466,43 +480,57 @@ fn certify_human(out: &CertifyOutput) -> String {
         num(c.beta)
     )
     .ok();
-    match &out.failure {
-        Some(f) => writeln!(o, "  failed     {f}").ok(),
-        None => writeln!(
-            o,
-            "  check      rigorous = {}, c = {}, θ = {:.4}, {} proven frequency intervals
-  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi], proven for the linearised loop
-  given      {CONDITIONS}",
-            c.rigorous,
-            c.c.map_or("—".into(), |c| format!("{c:.4e}")),
-            c.theta,
-            c.intervals,
-            c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
-        )
-        .ok(),
-    };
+    if let Some(f) = &out.failure {
+        writeln!(o, "  failed     {f}").ok();
+        return o;
+    }
+    writeln!(
+        o,
+        "  check      rigorous = {}, c = {}, θ = {:.4}, {} proven frequency intervals",
+        c.rigorous,
+        c.c.map_or("—".into(), |c| format!("{c:.4e}")),
+        c.theta,
+        c.intervals
+    )
+    .ok();
+    match &c.region {
+        Some(r) => o += &region_text(r),
+        None => {
+            writeln!(
+                o,
+                "  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi], proven for the linearised loop",
+                c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
+            )
+            .ok();
+        }
+    }
+    writeln!(o, "  given      {}", out.kind.conditions()).ok();
     o
 }
 
-/// `certify` on a Theorem L certificate (already parsed and within its limits,
-/// [`super::certificates::validate_linearised`]): its own proof checker, then the verdict.
-pub fn certify(cert: &LinearisedCertificate, json: bool) -> Result<(), CliError> {
+/// `certify` on a Theorem L or Theorem N certificate (already parsed and within its limits,
+/// [`super::certificates::validate_linearised`]): Theorem L's proof checker, Theorem N's region
+/// for a `local` one, then the verdict.
+pub fn certify(cert: &LinearisedCertificate, json: bool, theorem: FrequencyTheorem) -> Result<(), CliError> {
     let start = Instant::now();
     let check = theorem_l::check(cert);
-    let proven = check.rigorous && check.failure.is_none();
-    let failure = match (&check.failure, proven) {
+    let certificate = Certified::of(cert, &check, theorem);
+    let failure = match (&check.failure, &certificate.region_failure) {
         (Some(f), _) => Some(f.clone()),
-        (None, false) => Some("the constant c is not finite".into()),
-        (None, true) => None,
+        (None, _) if !check.rigorous => Some("the constant c is not finite".into()),
+        (None, Some(f)) => Some(format!("Theorem N's region: {f}")),
+        (None, None) => None,
     };
+    let proven = failure.is_none();
     let out = CertifyOutput {
-        theorem: "linearised",
+        kind: theorem,
+        theorem: theorem.name(),
         n: cert.n,
         k: cert.gain,
         proven,
         failure: failure.clone(),
-        certificate: Certified::of(cert, &check, FrequencyTheorem::Linearised),
-        holds_for: proven.then_some(CONDITIONS),
+        certificate,
+        holds_for: proven.then_some(theorem.conditions()),
         time_s: start.elapsed().as_secs_f64(),
     };
     if json {
@@ -512,6 +540,6 @@ pub fn certify(cert: &LinearisedCertificate, json: bool) -> Result<(), CliError>
     }
     match failure {
         None => Ok(()),
-        Some(f) => Err(CliError::NotProven(format!("the Theorem L certificate is not proven: {f}"))),
+        Some(f) => Err(CliError::NotProven(format!("the {} certificate is not proven: {f}", theorem.symbol_name()))),
     }
 }

@@ -13,3 +13,4 @@ mod hostile_round3;
 mod limits;
 mod properties;
 mod report;
+mod theorem_local;
