@@ -9,7 +9,8 @@ use pfc_verify::claims::{
 };
 use pfc_verify::findings::{Computed, CorrectedFindings, Findings, LimitsFindings, SearchCost};
 use pfc_verify::verdict::sig;
-use pfc_verify::{paper, ClaimReport, Profile};
+use pfc_verify::verdict::plain;
+use pfc_verify::{paper, ClaimReport, Profile, Verdict};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
@@ -181,7 +182,9 @@ pub fn parts(claims: &[ClaimReport]) -> Vec<crate::render::report::Part<'_>> {
 /// checker is deterministic and single-threaded, and the results keep the list's order); shows progress
 /// on stderr when `progress`: a bar on a terminal, a line per checker otherwise.
 pub fn run_all(profile: Profile, progress: bool) -> Vec<ClaimReport> {
-    run_checkers(&CHECKERS, profile, progress)
+    let mut claims = run_checkers(&CHECKERS, profile, progress);
+    pfc_verify::verdict::settle(&mut claims);
+    claims
 }
 
 /// Runs only the checker that reports claim `id` and returns that claim's report; `None` for
@@ -228,6 +231,11 @@ fn run_checkers(checkers: &[Checker], profile: Profile, progress: bool) -> Vec<C
     results.into_iter().flat_map(|m| m.into_inner().expect("not poisoned")).collect()
 }
 
+/// The summary's bracket (certified, linearised, unreachable, the paper) from the findings.
+pub fn bracket_summary(claims: &[ClaimReport]) -> String {
+    crate::bracket::summary(claims)
+}
+
 /// What the reader needs before the claims: the modelling choices.
 pub fn preamble() -> String {
     "## Modelling choices\n\n\
@@ -270,11 +278,9 @@ impl<'a> Found<'a> {
         })
     }
 
-    fn gamma0(&self) -> Option<(f64, &'static str)> {
+    fn gamma0(&self) -> Option<(f64, &'a Verdict)> {
         self.first(|c| match c.findings {
-            Findings::Gamma0 { longest_stable_constant_delay } => {
-                Some((longest_stable_constant_delay, c.verdict.label()))
-            }
+            Findings::Gamma0 { longest_stable_constant_delay } => Some((longest_stable_constant_delay, &c.verdict)),
             _ => None,
         })
     }
@@ -296,9 +302,9 @@ fn reachable_rate(limits: Option<&LimitsFindings>, beta: f64) -> String {
         None => "not computed (quick profile)".into(),
         Some(None) => "no proof over all gains closed".into(),
         Some(Some(b)) if beta >= b => {
-            format!("no: no K reaches β ≥ {} on {lo}–{hi} s (proof over all gains)", sig(b, 4))
+            format!("no: no K reaches β ≥ {} on {lo}–{hi} s (proof over all gains)", plain(b, 3))
         }
-        Some(Some(b)) => format!("not excluded: the proof over all gains bounds β by {} on {lo}–{hi} s", sig(b, 4)),
+        Some(Some(b)) => format!("not excluded: the proof over all gains bounds β by {} on {lo}–{hi} s", plain(b, 3)),
     }
 }
 
@@ -311,7 +317,7 @@ fn reachable_delta(limits: Option<&LimitsFindings>, n: usize, gain: f64, tau_mea
             sig(gain, 2)
         ),
         Some(c) => match c.upper {
-            Some(u) => format!("δ < {} s at τ̄ = {tau_mean} s, K = {} (proven)", sig(u, 4), sig(gain, 2)),
+            Some(u) => format!("δ < {} s at τ̄ = {tau_mean} s, K = {} (proven)", plain(u, 3), sig(gain, 2)),
             None => "no upper end found".into(),
         },
     }
@@ -333,7 +339,7 @@ fn sound(v: Option<Computed<f64>>, unit: &str, search: &str) -> String {
         None => "not computed (quick profile)".to_string(),
         Some(Computed::NoneCertified) => "none certified".to_string(),
         Some(Computed::Failed) => format!("the {search} failed"),
-        Some(Computed::Certified(x)) => format!("{}{unit}", sig(x, 4)),
+        Some(Computed::Certified(x)) => format!("{}{unit}", plain(x, 3)),
     }
 }
 
@@ -466,16 +472,19 @@ fn interval_rows(
                 " 1/s",
                 "max-rate search",
             );
+            let k_sound = corrected_case_gain(c.n);
             vec![
                 format!("simulated δ of Example 1, N = {} ({lo}–{hi} s), inside Theorem 2's certified interval", c.n),
                 format!("{} s, implied certified", hi - lo),
-                format!("δ_max = {} s", shown(delta_max, 4)),
+                format!("δ_max = {} s at K = {}", delta_max.map_or("not computed (quick profile)".into(), |d| plain(d, 3)), sig(c.designed_gain, 2)),
                 format!(
-                    "δ′_max at τ̄ = {mean} s: {}; β certified on {lo}–{hi} s: {}",
+                    "δ′_max at τ̄ = {mean} s, K = {}: {}; β certified on {lo}–{hi} s at K = {}: {}",
+                    sig(k_sound, 2),
                     sound(delta_prime, " s", "δ′ search"),
+                    sig(c.designed_gain, 2),
                     beta
                 ),
-                reachable_delta(limits, c.n, corrected_case_gain(c.n), mean),
+                reachable_delta(limits, c.n, k_sound, mean),
                 match delta_max {
                     Some(d) if d < hi - lo => {
                         "the paper's own simulation lies outside the interval its theorem certifies".into()
@@ -494,16 +503,17 @@ fn gamma0_row(found: &Found) -> Vec<String> {
     vec![
         format!("γ = 0 unstable for delays above {stated} s (any K > β/N)"),
         format!("{stated} s"),
-        format!("π/(2β) = {} s", shown(gamma0.map(|g| g.0), 5)),
+        format!("π/(2β) = {} s", gamma0.map_or("not computed (quick profile)".into(), |g| plain(g.0, 4))),
         "—".into(),
         "—".into(),
         match gamma0.map(|g| g.1) {
-            Some("refuted") => {
+            Some(v) if v.counterexample().is_some() => {
                 format!(
-                    "constant delays between {stated} s and π/(2β) are stable for K just above β/N (see that section)"
+                    "{}: constant delays between {stated} s and π/(2β) are stable for K just above β/N (see that section)",
+                    v.label()
                 )
             }
-            Some(label) => format!("the γ = 0 check says: {label}"),
+            Some(v) => format!("the γ = 0 check says: {}", v.label()),
             None => "not run".into(),
         },
     ]
@@ -540,7 +550,7 @@ mod tests {
         let designs = Findings::Designs(vec![DesignedGain { n: 6, beta: 0.01, k: 3.2e-3, delta_max: 50.0 }]);
         let t = paper_vs_toolkit(&[claim("theorem2", theorem2), claim("designs", designs)]);
         let n4 = row(&t, "simulated δ of Example 1, N = 4");
-        assert_eq!(n4[2], "δ_max = 4.300e1 s");
+        assert_eq!(n4[2], "δ_max = 43.0 s at K = 5.0e-3");
         assert!(n4[5].contains("outside the interval"), "{}", n4[5]);
         assert!(row(&t, "simulated δ of Example 1, N = 6")[2].contains("not computed"));
         assert_eq!(row(&t, "designed K, circle N = 6")[2], "3.200e-3");

@@ -78,6 +78,9 @@ struct Replay {
     files: Vec<PathBuf>,
     /// The δ of the replayed pattern (s).
     delta: f64,
+    /// The δ the proof refutes (s); the replay is widened beyond it when the violation there
+    /// would come too late to see.
+    refuted_delta: f64,
     /// The β whose envelope the replay leaves (1/s).
     beta: f64,
     /// When the linear prediction says J leaves e^(−2βt)J(0) (s).
@@ -238,7 +241,7 @@ fn write_replay(
         }
     }
     let files = write_run(&run, out)?;
-    Ok(Some(Replay { files, delta: shown_delta, beta, predicted_violation_s: run.start.violation_time }))
+    Ok(Some(Replay { files, delta: shown_delta, refuted_delta: delta, beta, predicted_violation_s: run.start.violation_time }))
 }
 
 fn write_run(run: &RefutingRun, out: &std::path::Path) -> Result<Vec<PathBuf>, CliError> {
@@ -284,13 +287,25 @@ fn complex_text(re: f64, im: f64) -> String {
 
 fn replay_text(replay: Option<&Replay>) -> String {
     match replay {
-        Some(r) => format!(
-            "  replay     {} (pattern at δ = {} s): J leaves e^(−2βt)J(0) for β = {} 1/s after about {} s (linear prediction)\n",
-            r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "),
-            num(r.delta),
-            num(r.beta),
-            num(r.predicted_violation_s.round())
-        ),
+        Some(r) => {
+            let widened = if r.delta > r.refuted_delta {
+                format!(
+                    "\n             widened from the refuted δ = {} s: there the violation would show only after {} s or below 1e-12 J(0); the replay shows the mechanism on the wider interval, the proof at {} s is the enclosed root",
+                    num(r.refuted_delta),
+                    num(MAX_REPLAY_S),
+                    num(r.refuted_delta)
+                )
+            } else {
+                String::new()
+            };
+            format!(
+                "  replay     {} (pattern at δ = {} s): J leaves e^(−2βt)J(0) for β = {} 1/s after about {} s (linear prediction){widened}\n",
+                r.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>().join(", "),
+                num(r.delta),
+                num(r.beta),
+                num(r.predicted_violation_s.round())
+            )
+        }
         None => String::new(),
     }
 }

@@ -33,8 +33,9 @@ pub fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String
             let claims = crate::claims::run_all(profile, !json);
             let paper = crate::claims::paper_vs_toolkit(&claims);
             let parts = crate::claims::parts(&claims);
-            let files =
-                crate::render::report::render(&parts, &crate::claims::preamble(), &paper).map_err(CliError::Usage)?;
+            let bracket = crate::claims::bracket_summary(&claims);
+            let files = crate::render::report::render(&parts, &crate::claims::preamble(), &bracket, &paper)
+                .map_err(CliError::Usage)?;
             (claims, files)
         }
     };

@@ -1,7 +1,7 @@
 //! The report in the quick profile: every checker runs, the summary table is snapshot-tested,
 //! and two independent runs of every checker render byte for byte the same report.
 
-use pfc::claims::{claim_ids, paper_vs_toolkit, parts, preamble, run_all};
+use pfc::claims::{bracket_summary, claim_ids, paper_vs_toolkit, parts, preamble, run_all};
 use pfc::render::report::{github_anchor, render, render_only, section_file, summary_rows, Part};
 use pfc_verify::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 
@@ -10,9 +10,9 @@ fn quick_report_summary_table_matches_its_snapshot_and_two_runs_render_the_same_
     let claims = run_all(Profile::Quick, false);
     let rows: Vec<String> = summary_rows(&claims).into_iter().map(|(c, v, _)| format!("{v:>12}  {c}")).collect();
     insta::assert_snapshot!(rows.join("\n"));
-    let a = render(&parts(&claims), &preamble(), &paper_vs_toolkit(&claims)).unwrap();
+    let a = render(&parts(&claims), &preamble(), &bracket_summary(&claims), &paper_vs_toolkit(&claims)).unwrap();
     let again = run_all(Profile::Quick, false);
-    let b = render(&parts(&again), &preamble(), &paper_vs_toolkit(&again)).unwrap();
+    let b = render(&parts(&again), &preamble(), &bracket_summary(&again), &paper_vs_toolkit(&again)).unwrap();
     assert_eq!(a.names(), b.names());
     let dir = std::env::temp_dir().join(format!("pfc-report-{}", std::process::id()));
     let (da, db) = (dir.join("a"), dir.join("b"));
@@ -65,7 +65,7 @@ fn sample_claim() -> ClaimReport {
 #[test]
 fn one_claims_section_renders_as_in_the_full_report_with_the_same_files() {
     let r = sample_claim();
-    let full = render(&[Part { heading: "Part", intro: "", claims: vec![&r] }], "", &Table::default()).unwrap();
+    let full = render(&[Part { heading: "Part", intro: "", claims: vec![&r] }], "", "", &Table::default()).unwrap();
     let only = render_only(&r, "pfc report --only sample").unwrap();
     let dir = std::env::temp_dir().join(format!("pfc-report-only-{}", std::process::id()));
     let (df, d1) = (dir.join("full"), dir.join("only"));
@@ -104,7 +104,7 @@ fn every_table_but_the_first_is_a_linked_csv_file() {
         header: vec!["a".into(), "b".into()],
         rows: vec![vec!["1,5".into(), "x".into()]],
     });
-    let files = render(&[Part { heading: "Part", intro: "", claims: vec![&r] }], "", &Table::default()).unwrap();
+    let files = render(&[Part { heading: "Part", intro: "", claims: vec![&r] }], "", "", &Table::default()).unwrap();
     let dir = std::env::temp_dir().join(format!("pfc-report-csv-{}", std::process::id()));
     files.write_into(&dir, "pfc report", &[]).unwrap();
     let md = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();

@@ -41,6 +41,8 @@ pub enum Findings {
         statements_checked: usize,
         /// Statements the simulations reproduce.
         statements_reproduced: usize,
+        /// Each run's fitted decay rate of ‖ē‖ (−∞ for a diverged run; `None` if it failed).
+        runs: Vec<RunRate>,
     },
     /// Theorem 2′: what the sound theorem certifies.
     Theorem2Corrected(CorrectedFindings),
@@ -75,6 +77,14 @@ impl Findings {
         }
     }
 
+    /// The fitted decay rate of the Section 6 run `scenario`, if this is that checker's.
+    pub fn section6_rate(&self, scenario: &str) -> Option<f64> {
+        match self {
+            Findings::Section6 { runs, .. } => runs.iter().find(|r| r.scenario == scenario).and_then(|r| r.rate),
+            _ => None,
+        }
+    }
+
     /// The Theorem 2′ findings, if this is that checker's.
     pub fn corrected(&self) -> Option<&CorrectedFindings> {
         match self {
@@ -87,6 +97,15 @@ impl Findings {
 /// Equal up to the last bits (the gains and rates here are typed as decimal constants).
 fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+}
+
+/// One Section 6 run's decay.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunRate {
+    /// The shipped scenario's name, e.g. `example1-n4-gamma1`.
+    pub scenario: String,
+    /// The fitted decay rate of ‖ē‖ (1/s); `None` if the run failed.
+    pub rate: Option<f64>,
 }
 
 /// δ_max of Theorem 2 for one formation and gain (β = 0.01, delays centred at τ̄ = 150 s).
@@ -139,16 +158,28 @@ pub struct CorrectedFindings {
     pub rho_bound_max_ratio: f64,
     /// The largest J(t)e^{2βt}/J(0) over the trials where Assumption 1′ held.
     pub max_envelope: f64,
+    /// The slowest fitted decay rate of ‖ē‖ over the trials where Assumption 1′ held (1/s);
+    /// `None` when no such trial has a fitted rate.
+    pub slowest_rate: Option<f64>,
+    /// The region of starts at the default H (Corollary 2′): J(0) below this fraction of H₀.
+    pub region_j0_over_h0: Option<f64>,
 }
 
 impl CorrectedFindings {
     /// δ′_max for `n` agents at gain `k` with delays centred at `tau_mean`; `None` if not
     /// computed (quick profile).
     pub fn interval(&self, n: usize, k: f64, tau_mean: f64) -> Option<Computed<f64>> {
-        self.intervals
-            .iter()
-            .find(|i| i.n == n && same(i.gain, k) && i.tau_mean.is_some_and(|t| same(t, tau_mean)))
-            .map(|i| i.delta_prime_max)
+        self.interval_at(n, k, Some(tau_mean))
+    }
+
+    /// δ′_max for `n` agents at gain `k` at placement `tau_mean` (`None`: from τ_lo = 0).
+    pub fn interval_at(&self, n: usize, k: f64, tau_mean: Option<f64>) -> Option<Computed<f64>> {
+        let placed = |t: Option<f64>| match (t, tau_mean) {
+            (Some(a), Some(b)) => same(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        self.intervals.iter().find(|i| i.n == n && same(i.gain, k) && placed(i.tau_mean)).map(|i| i.delta_prime_max)
     }
 
     /// The corrected design's gain for `n` agents at β centred on `tau_mean` (`None`: from
@@ -253,6 +284,53 @@ pub struct LimitsFindings {
     pub over_gains: Option<f64>,
     /// β against K on 120–180 s.
     pub rates: Vec<RateLimit>,
+    /// Theorem 2′'s largest certified β at each gain of a log grid on 120–180 s, N = 4 (the
+    /// grid of `limits --n 4 --tau-lo 120 --tau-hi 180`).
+    pub sound_rates: Vec<SoundRate>,
+    /// Theorem L's constants c² (TL8) and what the trials of each certificate needed.
+    pub constants: Vec<LinearisedConstant>,
+}
+
+/// Theorem 2′'s largest β at one gain.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SoundRate {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The largest certified β (1/s).
+    pub beta_max: Computed<f64>,
+}
+
+/// One Theorem L certificate's constant against its trials.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinearisedConstant {
+    /// The bound c² on J(t)e^{2βt}/J(0).
+    pub c_squared: f64,
+    /// The largest J(t)e^{2βt}/J(0) seen in the certificate's trials.
+    pub observed: f64,
+}
+
+impl LinearisedConstant {
+    /// How long the bound c²e^{−2βt}J(0) stays above J(0): ln(c²)/(2β) (s).
+    pub fn time_above_start(&self, beta: f64) -> f64 {
+        self.c_squared.ln().max(0.0) / (2.0 * beta)
+    }
+}
+
+impl LimitsFindings {
+    /// Theorem 2′'s best β over the gain grid, with its gain.
+    pub fn best_sound_rate(&self) -> Option<(f64, f64)> {
+        self.sound_rates
+            .iter()
+            .filter_map(|r| r.beta_max.value().map(|b| (r.gain, b)))
+            .max_by(|x, y| x.1.total_cmp(&y.1))
+    }
+
+    /// Theorem L's best β on 120–180 s over the gains computed, with its gain.
+    pub fn best_linearised_rate(&self) -> Option<(f64, f64)> {
+        self.rates.iter().filter_map(|r| r.linearised.map(|b| (r.gain, b))).max_by(|x, y| x.1.total_cmp(&y.1))
+    }
 }
 
 impl LimitsFindings {

@@ -5,9 +5,11 @@ use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Ve
 use pfc_models::metrics::{alignment_sums, assumption1_sum, assumption1_sum_in_frame};
 use pfc_models::summary::run_scenario;
 
-/// Assumption 1's verdict, decided once ([`Tally`]): refuted when the smallest own-frame sum
-/// over the runs measured falls below H, whatever else failed; inconclusive when a run failed
-/// or none was measured.
+/// Assumption 1's verdict, decided once ([`Tally`]): the toolkit's reading (H = Σ‖c_ji‖²)
+/// fails when the smallest own-frame sum over the runs measured falls below H, whatever else
+/// failed; the claim as stated ("for some H > 0") still holds on these runs when that smallest
+/// sum stays positive, with H up to it (*holds; stricter reading fails*); a sum reaching zero
+/// refutes it as stated. Inconclusive when a run failed or none was measured.
 pub fn assumption1_verdict(worst_ratio: f64, refutation: Counterexample, failed: &[String]) -> Verdict {
     let mut t = Tally::new();
     if worst_ratio < 1.0 {
@@ -15,7 +17,14 @@ pub fn assumption1_verdict(worst_ratio: f64, refutation: Counterexample, failed:
     }
     t.doubt_if(!failed.is_empty(), || format!("runs failed: {}", failed.join("; ")));
     t.doubt_if(!worst_ratio.is_finite(), || "no run was measured".into());
-    t.decide()
+    let holds = (worst_ratio > 0.0 && worst_ratio.is_finite()).then(|| {
+        format!(
+            "on every shipped run the own-frame sum stays ≥ {} × Σ‖c_ji‖² > 0, so \"|Σ q_ji' c_ji| ≥ H > 0\" holds along them with any H ≤ {} H₀ (H₀ = Σ‖c_ji‖²); it fails at the default H = H₀ that the toolkit's LMI reads.",
+            sig(worst_ratio, 2),
+            sig(worst_ratio, 2)
+        )
+    });
+    t.decide().holding_as_stated(holds)
 }
 
 /// Assumption 1 along the Section 6 runs for `H = Σ_j Σ_i ‖c_ji‖²` (the analysis's default).
@@ -71,8 +80,6 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
             (worst_ratio, worst_run) = (own / h, name);
         }
         table.rows.push(vec![name.to_string(), sig(h, 4), sig(global / h, 3), sig(own / h, 3), sig(invariant / h, 3)]);
-        r.show_real(format!("{name}: smallest own-frame sum / H"), own / h, "");
-        r.show_real(format!("{name}: smallest rotation-invariant |S| / H"), invariant / h, "");
     }
     r.tables.push(table);
     r.method = "The shipped Section 6 predictor runs, sampled every 10 steps: the sum in the global frame, in each \
@@ -91,7 +98,10 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
         replay: None,
     };
     r.verdict = assumption1_verdict(worst_ratio, refutation, &failed);
-    r.key_number = format!("smallest own-frame sum {} × H", sig(worst_ratio, 3));
+    r.key_number = format!(
+        "holds for H ≤ {} H₀ on every shipped run (smallest own-frame sum); fails at the default H = H₀ = Σ‖c_ji‖²",
+        sig(worst_ratio, 2)
+    );
     r.notes.push(
         "In a frame turned by θ the sum at the target shape is cos(α − θ)·Σ‖c_ji‖²: it equals the default H only \
          when the formation ends exactly aligned with that frame, so Assumption 1 with that H fails in general; \

@@ -323,6 +323,8 @@ pub fn check(profile: Profile) -> ClaimReport {
     r.show_count("K ≤ β/N cases with a checked dual bound at δ = 1 s", below_dual_proven);
     r.show_real("smallest continuity δ* of the explicit certificates", smallest_star, "s");
     r.verdict = verdict(&evidence);
+    // its numbers are Theorem 2's LMI: settled against that claim's verdict (verdict::settle)
+    r.rests_on = Some("theorem2".into());
     let failures: Vec<String> = evidence
         .grid
         .iter()
@@ -359,12 +361,18 @@ pub fn check(profile: Profile) -> ClaimReport {
         "--n",
         "4",
         "--gain",
-        "2.5e-3",
+        "2.75e-3",
         "--beta",
         "0.01",
         "--theorem",
         "paper",
     ]));
+    r.notes.push(
+        "The quoted `max-delay` certifies a δ > 0 at K = 1.1 β/N (feasibility just above β/N). At K ≤ β/N a solver \
+         can only answer 'not proven either way' at its search floor: the infeasibility for every δ is the analytic \
+         argument of the method, run by the quoted test."
+            .into(),
+    );
     r
 }
 

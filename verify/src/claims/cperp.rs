@@ -135,8 +135,9 @@ pub fn check_perp_sign(profile: Profile) -> ClaimReport {
 /// (8) is the minimiser of J_i up to this angle (rad): the brute-force search resolves 1e-9.
 pub const ALPHA_TOLERANCE: f64 = 1e-6;
 
-/// The c⊥ sign's verdict, decided once ([`Tally`]): refuted when (8) with the printed sign
-/// misses the minimiser, whatever else failed; inconclusive when the corrected sign misses it
+/// The c⊥ sign's verdict, decided once ([`Tally`]): false as printed when (8) with the printed
+/// sign misses the minimiser, whatever else failed, and true corrected when the corrected sign
+/// meets it (a refutation stays false as stated otherwise); inconclusive when the corrected sign misses it
 /// too (the brute force would be wrong), an error is not finite, or a closed-loop run failed.
 pub fn perp_verdict(printed_err: f64, corrected_err: f64, refutation: Counterexample, failed: &[String]) -> Verdict {
     let mut t = Tally::new();
@@ -147,5 +148,12 @@ pub fn perp_verdict(printed_err: f64, corrected_err: f64, refutation: Counterexa
         format!("the angle errors could not be trusted (printed {printed_err}, corrected {corrected_err} rad)")
     });
     t.doubt_if(!failed.is_empty(), || failed.join("; "));
-    t.decide()
+    // a sign typo: the corrected c⊥ passes the same check
+    let correction = (corrected_err <= ALPHA_TOLERANCE).then(|| {
+        format!(
+            "c⊥ = [−c^y, c^x] (the printed [c^y, −c^x] has the wrong sign): with it (8) returns argmin J_i within {} rad on every configuration (tolerance {ALPHA_TOLERANCE:e} rad).",
+            sig(corrected_err, 2)
+        )
+    });
+    t.decide().corrected_by(correction)
 }

@@ -45,7 +45,7 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
             "paper: K".into(),
             "ours: K".into(),
             "difference".into(),
-            "ours: δ_max [s]".into(),
+            "ours: δ_max at our K [s]".into(),
             "ours: 2β/N".into(),
             "LMI solves".into(),
         ],
@@ -86,12 +86,10 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
             sig(paper_k, 2),
             sig(k, 4),
             format!("{:+.1} %", 100.0 * diff),
-            sig(delta_max, 4),
+            crate::verdict::plain(delta_max, 3),
             sig(2.0 * beta / f.n() as f64, 4),
             rep.lmi_solves.to_string(),
         ]);
-        r.show_real(format!("{name}, β = {beta}: designed K"), k, "1/s");
-        r.show_real(format!("{name}, β = {beta}: its δ_max"), delta_max, "s");
         designs.push(DesignedGain { n: f.n(), beta, k, delta_max });
     }
     let designs_made = designs.len();
@@ -100,17 +98,22 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
     r.show_real("largest relative gap to the paper's K (circles)", worst, "");
     r.show_real("largest |K / (2β/N) − 1|", off_two_beta_over_n, "");
     r.verdict = gains_verdict(&failures, designs_made, worst);
+    // its numbers are Theorem 2's LMI: settled against that claim's verdict (verdict::settle)
+    r.rests_on = Some("theorem2".into());
     let pattern = if off_two_beta_over_n <= 0.01 { "; ours are K = 2β/N" } else { "" };
     r.key_number = format!("circles: within {:.1} % of the paper's gains{pattern}", 100.0 * worst);
     r.method = "The fast gain search (Brent on K over δ_max(K), each δ_max a bisection on rigorously checked \
                 certificates) at β = 0.01 (and 0.1 for the 12-agent shape). The 12-agent rows are recorded, not \
                 compared: the paper's shape is only drawn."
         .into();
+    let k_tolerance = SearchOptions { algorithm: Algorithm::Fast, ..SearchOptions::default() }.fast.k_tolerance;
+    let within = if off_two_beta_over_n < k_tolerance {
+        format!("equals K = 2β/N to the gain search's resolution ({} %)", 100.0 * k_tolerance)
+    } else {
+        format!("lies within {:.1} % of K = 2β/N (the gain search resolves K to {} %)", 100.0 * off_two_beta_over_n, 100.0 * k_tolerance)
+    };
     r.notes.push(format!(
-        "Every design found here lies within {:.2} % of K = 2β/N (the gain search resolves K to {} %), and δ_max · 2β \
-         lies in [{}, {}] (δ_max ≈ 1/(2β) when both ends are near 1).",
-        100.0 * off_two_beta_over_n,
-        100.0 * SearchOptions { algorithm: Algorithm::Fast, ..SearchOptions::default() }.fast.k_tolerance,
+        "Every design found here {within}, and δ_max · 2β lies in [{}, {}] (δ_max ≈ 1/(2β) when both ends are near 1). The δ_max here is at our designed K; the Theorem 2 section's is at the paper's K.",
         sig(delta_times_2beta.0, 3),
         sig(delta_times_2beta.1, 3)
     ));

@@ -34,8 +34,8 @@ pub fn figures_verdict(
     t.doubt_if(decreasing_in_n != Some(true), || {
         format!(
             "every H-independent trend holds, but 'δ_max diminishes as N grows' is not reproduced at H = Σ‖c_ji‖² of \
-             each N (spread {:.2} %), and the paper's H is unknown",
-            100.0 * spread_n
+             each N (flat to {:.1} %), and the paper's H is unknown",
+            100.0 * spread_n.max(pfc_analysis::SearchOptions::default().fast.delta_tolerance)
         )
     });
     t.decide()
@@ -357,6 +357,8 @@ fn add_trends(r: &mut ClaimReport, data: &FigureData, t: &FigureTrends) {
         r.show_real(format!("Fig. 6: largest δ_max over the gain grid at β = {beta}"), peak, "s");
     }
     r.verdict = figures_verdict(&t.h_independent(), &data.search_failures, t.decreasing_in_n, t.spread_n);
+    // its numbers are Theorem 2's LMI: settled against that claim's verdict (verdict::settle)
+    r.rests_on = Some("theorem2".into());
     if !data.search_failures.is_empty() {
         r.notes.push(format!("Failed searches (their points are missing): {}.", data.search_failures.join("; ")));
     }
@@ -365,22 +367,27 @@ fn add_trends(r: &mut ClaimReport, data: &FigureData, t: &FigureTrends) {
         Some(false) => "NO",
         None => "untested",
     };
+    // a spread below the δ search's resolution is "flat", not a number
+    let resolution = pfc_analysis::SearchOptions::default().fast.delta_tolerance;
+    let in_n = if t.decreasing_in_n == Some(false) && t.spread_n < resolution {
+        format!("flat within the δ search's resolution ({} %) at each N's default H", 100.0 * resolution)
+    } else {
+        format!("decreasing {} (spread {:.1} % at each N's default H)", word(t.decreasing_in_n), 100.0 * t.spread_n)
+    };
     r.key_number = format!(
-        "β: δ_max decreases {}; H/2: smaller δ_max {}, same K {}; Fig. 6 {}; N: δ_max decreasing {} (spread {:.2} % at each N's default H)",
+        "β: δ_max decreases {}; H/2: smaller δ_max {}, same K {}; Fig. 6 {}; N: δ_max {in_n}",
         word(t.decreasing_in_beta),
         word(t.smaller_h_smaller_delta),
         word(t.same_k),
         word(t.fig6_smaller_at_larger_beta),
-        word(t.decreasing_in_n),
-        100.0 * t.spread_n
     );
     if t.decreasing_in_n == Some(false) {
         r.notes.push(format!(
             "The paper's 'δ_max diminishes when N grows' is not reproduced with H = Σ‖c_ji‖² of each N (which grows with \
-             N): δ_max varies by {:.2} % over N = {}…{}. The paper never states its H, so this trend cannot be checked as printed.",
-            100.0 * t.spread_n,
+             N): δ_max is flat over N = {}…{} to the δ search's resolution ({} %). The paper never states its H, so this trend cannot be checked as printed.",
             data.ns.first().copied().unwrap_or(0),
-            data.ns.last().copied().unwrap_or(0)
+            data.ns.last().copied().unwrap_or(0),
+            100.0 * pfc_analysis::SearchOptions::default().fast.delta_tolerance
         ));
     }
 }

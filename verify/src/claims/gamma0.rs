@@ -55,6 +55,8 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
         rows: vec![],
     };
     let mut counter: Option<(usize, f64, f64, f64, f64)> = None;
+    // (τ, unstable by both the root and the simulation) of every delay tried
+    let mut tried: Vec<(f64, bool)> = Vec::new();
     let mut failed = Vec::new();
     for n in [4usize, 6, 8] {
         let k = 1.01 * beta / n as f64;
@@ -65,6 +67,8 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
             for e in [root.as_ref().err(), sim.as_ref().err()].into_iter().flatten() {
                 failed.push(format!("N = {n}, τ = {tau} s: {e}"));
             }
+            let decays = |r: &Result<f64, VerifyError>| r.as_ref().is_ok_and(|v| *v < 0.0);
+            tried.push((tau, decays(&root) && decays(&sim)));
             let shown = |r: &Result<f64, VerifyError>| r.as_ref().map_or("failed".to_string(), |v| sig(*v, 3));
             table.rows.push(vec![
                 n.to_string(),
@@ -115,12 +119,11 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
     if refutation.is_none() {
         unstable.key_number = "no stable constant-delay case above 150 s".into();
     }
-    unstable.verdict = unstable_verdict(refutation, &failed);
-    unstable.notes.push(
-        "The claim holds in the slightly weaker form 'unstable for delays above π/(2β) ≈ 157 s', or read as \
-         'not β-stable', which the next claim checks."
-            .into(),
-    );
+    // the rounding: above π/(2β) every K > β/N has NKτ > π/2; every row above it must be unstable
+    let threshold = std::f64::consts::FRAC_PI_2 / beta;
+    let above: Vec<bool> = tried.iter().filter(|(tau, _)| *tau > threshold).map(|(_, unstable)| *unstable).collect();
+    let corrected_holds = !above.is_empty() && above.iter().all(|&u| u);
+    unstable.verdict = unstable_verdict(refutation, &failed, corrected_holds.then_some(threshold));
 
     // β-stability: the best decay rate of ė = −a e(t − τ) over a is 1/τ (at aτ = 1/e).
     let best_rate = |tau: f64| -> Result<f64, NoRootFound> {
@@ -144,23 +147,31 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
     slow.method = "For any constant delay τ in (120, 180) s (admissible patterns) the best decay rate of ė = −NK e(t − τ) \
                    over all gains is 1/τ, reached at NKτ = 1/e; scanned over NKτ ∈ (0, 3] with the characteristic roots."
         .into();
-    slow.tables.push(table);
+    // the same table as the claim above: shown there only
+    slow.shown_table = None;
     for c in [&mut unstable, &mut slow] {
         c.commands.push(Command::test("pfc-verify", "uncompensated"));
     }
     vec![unstable, slow]
 }
 
-/// "γ = 0 unstable above 150 s", decided once ([`Tally`]): refuted by a constant delay above
-/// 150 s that both the root and the simulation show stable, whatever else failed; inconclusive
-/// when a root search or a simulation failed; verified otherwise.
-pub fn unstable_verdict(refutation: Option<Counterexample>, failed: &[String]) -> Verdict {
+/// "γ = 0 unstable above 150 s", decided once ([`Tally`]): false by a constant delay above
+/// 150 s that both the root and the simulation show stable, whatever else failed — a rounding
+/// (*false as printed, true corrected*) when `corrected` carries π/(2β) and every delay tried
+/// above it was unstable by root and simulation; inconclusive when a root search or a
+/// simulation failed; verified otherwise.
+pub fn unstable_verdict(refutation: Option<Counterexample>, failed: &[String], corrected: Option<f64>) -> Verdict {
     let mut t = Tally::new();
     if let Some(cx) = refutation {
         t.refute(cx);
     }
     t.doubt_if(!failed.is_empty(), || format!("root searches or simulations failed: {}", failed.join("; ")));
-    t.decide()
+    t.decide().corrected_by(corrected.map(|threshold| {
+        format!(
+            "150 s is π/(2β) = {} s rounded down: above π/(2β) every K > β/N gives NKτ > π/2, unstable (every delay tried above it is unstable by root and simulation).",
+            crate::verdict::plain(threshold, 4)
+        )
+    }))
 }
 
 /// "β = 0.01 unreachable with γ = 0", decided once ([`Tally`]): verified when the best rate

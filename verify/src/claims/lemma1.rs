@@ -888,6 +888,8 @@ fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings
         report.show_real("exponent p of 1 − σ_max ≈ c (T/δ)^(−p)", p, "");
     }
     report.tables.push(gains_table(findings));
+    // the quantities below carry the claim; the families' table is bulk data (CSV)
+    report.shown_table = None;
     report.figures.push(Figure {
         file: "lemma1-search.svg".into(),
         title: "Lemma 1: gain of the alternating worst-case search".into(),

@@ -23,7 +23,7 @@ use crate::evidence::obstruction::{counterexample, obstruction_within, pattern_t
 use crate::evidence::placement::{cases, placements, Placement};
 use crate::evidence::roots::Quasipolynomial;
 use crate::evidence::trials::{horizon, slow_mode_horizon, Case, DelayKind, Start, TrialSetup};
-use crate::findings::{CaseLimit, Computed, Findings, LimitsFindings, RateLimit};
+use crate::findings::{CaseLimit, Computed, Findings, LimitsFindings, LinearisedConstant, RateLimit, SoundRate};
 use crate::paper;
 use crate::quantity::Value;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally};
@@ -34,6 +34,10 @@ use pfc_analysis::linear::upper::{
     best_rate_over_gains, check_cover, cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper,
     GainCover,
 };
+use crate::verdict::plain;
+use pfc_analysis::bracket::gain_grid;
+use pfc_analysis::design::max_rate as design_max_rate;
+use pfc_analysis::{SearchOptions, Theorem};
 use pfc_models::{DelayBounds, DelayPattern, Formation};
 
 /// The decay rate of every δ bracket, and the paper's design target.
@@ -123,7 +127,51 @@ pub fn check(profile: Profile) -> Vec<ClaimReport> {
     let trials = linearised_trials(profile, &brackets);
     let over = over_gains();
     let rates = rate_curve(profile);
-    vec![limits_report(profile, &brackets, &over, &rates), theorem_l_report(profile, &brackets, &trials, &rates)]
+    let mut limits = limits_report(profile, &brackets, &over, &rates);
+    if let Findings::Limits(l) = &mut limits.findings {
+        l.sound_rates = sound_rates(profile);
+        l.constants = linearised_constants(&trials);
+    }
+    vec![limits, theorem_l_report(profile, &brackets, &trials, &rates)]
+}
+
+/// Theorem 2′'s largest β on Example 1's interval for N = 4 at each gain of the grid that
+/// `limits --n 4 --tau-lo 120 --tau-hi 180` uses (10 gains, NK log-spaced over [1e-4, 1e-1]),
+/// at the default H; a failed search is recorded as failed, never as none.
+pub fn sound_rates(profile: Profile) -> Vec<SoundRate> {
+    let f = circle(4);
+    let (lo, hi) = paper::EXAMPLE1_DELAYS;
+    let gains = gain_grid(4, profile.pick(3, 10));
+    gains
+        .into_iter()
+        .map(|gain| {
+            let r = design_max_rate(
+                &f,
+                gain,
+                None,
+                Theorem::Corrected,
+                lo,
+                hi,
+                &SearchOptions::default(),
+                1e-3,
+                &mut |_| {},
+            );
+            SoundRate { n: 4, gain, beta_max: Computed::from_search(r.map(|r| r.beta_max)) }
+        })
+        .collect()
+}
+
+/// Each certificate's c² against the largest J(t)e^{2βt}/J(0) its trials reached.
+fn linearised_constants(trials: &[LinearisedTrial]) -> Vec<LinearisedConstant> {
+    let mut out: Vec<(String, LinearisedConstant)> = Vec::new();
+    for t in trials {
+        let observed = t.envelope.as_ref().ok().copied().unwrap_or(f64::NAN);
+        match out.iter_mut().find(|(case, _)| *case == t.case) {
+            Some((_, c)) => c.observed = c.observed.max(observed),
+            None => out.push((t.case.clone(), LinearisedConstant { c_squared: t.constant, observed })),
+        }
+    }
+    out.into_iter().map(|(_, c)| c).collect()
 }
 
 /// The δ brackets of every report case and placement; Theorem L for N = 4, and for N = 12 in
@@ -243,8 +291,8 @@ fn label(b: &CaseBounds) -> String {
 /// rotation slower than β refutes every δ > 0 (equal delays never make it visible).
 fn upper_text(u: &Result<DeltaUpper, VerifyError>, per_pair: bool) -> String {
     match u {
-        Ok(DeltaUpper::Refuted { rigid_slower_than_beta: true, .. }) if per_pair => {
-            "every δ > 0 (rigid rotation slower than β)".into()
+        Ok(DeltaUpper::Refuted { rigid_slower_than_beta: true, delta, .. }) if per_pair => {
+            format!("every δ > 0: root enclosed at δ = {} s, below by the rigid rotation (slower than β)", plain(*delta, 2))
         }
         Ok(DeltaUpper::Refuted { delta, clear_below: None, .. }) => {
             format!("≤ {} s (at the search floor)", sig(*delta, 4))
@@ -429,21 +477,8 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
     }
     if let Some((o, Ok(r))) = &over.replay {
         c.show_real("N = 4 counterexample: root's real part", o.root().re, "1/s");
-        c.show_real("predicted time J leaves e^(−2βt)J(0)", r.predicted, "s");
-        c.show("seen in the replay at", r.seen.map_or(Value::Flag(false), |t| Value::real(t, "s")));
-    }
-    for b in brackets {
-        if b.rigid_slower() {
-            c.show(
-                format!("{}: every δ > 0 proven unreachable (rigid rotation slower than β)", label(b)),
-                Value::Flag(true),
-            );
-        } else {
-            c.show(
-                format!("{}: proven unreachable from δ", label(b)),
-                b.upper_delta().map_or(Value::Failed, |d| Value::real(d, "s")),
-            );
-        }
+        c.show("replay: J e^(2βt)/J(0) first above 1.01 at", r.seen.map_or(Value::Flag(false), |t| Value::real(t, "s")));
+        c.show_real("the root's mode alone would cross e^(−2βt)J(0) at (linear prediction)", r.predicted, "s");
     }
     c.findings = Findings::Limits(LimitsFindings {
         cases: brackets.iter().map(case_limit).collect(),
@@ -452,9 +487,10 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
             .iter()
             .map(|r| RateLimit { n: 4, gain: r.gain, upper: r.upper, linearised: r.linearised })
             .collect(),
+        ..LimitsFindings::default()
     });
     c.notes = vec![
-        "\"Ceiling\" means the equal-constant-delay bound only: unequal constant delays per pair make the rigid rotation visible in J (docs/limits.md, §2), so the true limit is lower. Where the rotation itself decays slower than β, every δ > 0 is refuted and the truth is no interval at all: certifying nothing there is not conservatism.".into(),
+        "\"Ceiling\" means the equal-constant-delay bound only: unequal constant delays per pair make the rigid rotation visible in J (docs/limits.md, §2), so the true limit is lower. Where the rotation itself decays slower than β, the proof is an enclosed root at the first δ of the search's grid and, below it, the argument of docs/limits.md §2: unequal delays leak the slow rigid rotation into J at every δ > 0, by an amount that shrinks with δ, so the violation comes later the smaller δ is (no size or time is claimed below the grid point). The truth there is no interval at all: certifying nothing is not conservatism.".into(),
         "The bound over all gains depends only on a = NK and the interval: it holds for every N and every shape.".into(),
     ];
     c.commands = vec![
@@ -573,11 +609,9 @@ pub fn theorem_l_report(
     let worst = trials.iter().filter_map(|t| t.envelope.as_ref().ok().map(|e| e / t.constant)).fold(0.0f64, f64::max);
     let sizes = profile.pick("", " and N = 12");
     c.key_number = format!(
-        "{certified} of {} cases (N = 4{}) certified at β = {BETA}; max J e^(2βt)/(c² J(0)) = {} over {} trials",
+        "{certified} of {} cases (N = 4{sizes}) certified at β = {BETA}; {}",
         brackets.iter().filter(|b| b.linearised.is_some()).count(),
-        sizes,
-        sig(worst, 4),
-        trials.len()
+        constants_text(&linearised_constants(trials))
     );
     c.method = format!(
         "Theorem L's δ by doubling from 1 s and bisection to {}% (N = 4{}; no ceiling from the upper end, so that the comparison with it can fail). Each certificate re-checked by its own proof checker (rigid roots counted by the argument principle, the frequency test on proven intervals, the tail). Against it: the proven upper end of the same case, an obstruction search (equal delays and the rigid leak) at the certified interval, and simulated trials from near the formation ({} per certificate: constant delays at either end, alternating ends per pair, random switching) with horizon three e-foldings of the rigid mode's excess over β (300–3000 s), each checked for J(t) ≤ c²·e^(−2βt)J(0) (slack {LINEARISED_SLACK}). Budgets of the {} profile.",
@@ -622,6 +656,34 @@ pub fn theorem_l_report(
     ];
     c.commands = vec![Command::test("pfc-verify", "limits::theorem_l")];
     c
+}
+
+/// The constants c² in words: their range, how long the bound stays above J(0)
+/// (ln(c²)/(2β)), and the largest J(t)e^{2βt}/J(0) the trials reached (the bound's lower side).
+fn constants_text(constants: &[LinearisedConstant]) -> String {
+    let range = |f: &dyn Fn(&LinearisedConstant) -> f64| {
+        let v: Vec<f64> = constants.iter().map(f).filter(|x| x.is_finite()).collect();
+        (v.iter().copied().fold(f64::INFINITY, f64::min), v.iter().copied().fold(0.0f64, f64::max))
+    };
+    if constants.is_empty() {
+        return "no certificate, no constant".into();
+    }
+    let (c_lo, c_hi) = range(&|c| c.c_squared);
+    let (t_lo, t_hi) = range(&|c| c.time_above_start(BETA));
+    let (_, seen) = range(&|c| c.observed);
+    let span = |lo: f64, hi: f64, digits: usize| {
+        if plain(lo, digits) == plain(hi, digits) {
+            plain(lo, digits)
+        } else {
+            format!("{}–{}", plain(lo, digits), plain(hi, digits))
+        }
+    };
+    format!(
+        "c² = {}: the bound c²e^(−2βt)J(0) stays above J(0) until ln(c²)/(2β) = {} s; the trials reached at most J e^(2βt)/J(0) = {}",
+        span(c_lo, c_hi, 2),
+        span(t_lo, t_hi, 3),
+        plain(seen, 2)
+    )
 }
 
 fn plain_cx(what: String) -> Counterexample {

@@ -116,7 +116,11 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     r.notes.extend(gamma0_note(&runs));
     let failed: Vec<String> =
         runs.iter().filter_map(|run| run.result.as_ref().err().map(|e| format!("{}: {e}", run.name))).collect();
-    r.findings = crate::Findings::Section6 { statements_checked: checked, statements_reproduced: met };
+    let rates = runs
+        .iter()
+        .map(|run| crate::findings::RunRate { scenario: run.name.to_string(), rate: run.rate() })
+        .collect();
+    r.findings = crate::Findings::Section6 { statements_checked: checked, statements_reproduced: met, runs: rates };
     r.show_count("the paper's statements on the runs reproduced", met);
     r.show_count("the paper's statements on the runs checked", checked);
     r.verdict = examples_verdict(&failed, runs.len(), met, checked);

@@ -331,9 +331,6 @@ impl Theorem2Run {
             "If Ω ≺ 0 of (27) is feasible for (K, δ, β), the loop (1) + (6) with γ = 1 is robustly β-stable for all delays \
              τ_ji(t) ∈ [τ_lo, τ_hi] with τ_hi − τ_lo = δ (V of (28) decays at 2β, so ‖ē‖ at β).",
         );
-        for (name, i) in &self.intervals {
-            r.show_real(format!("{name}: certified δ_max"), i.delta_max, "s");
-        }
         r.findings = Findings::Theorem2(self.intervals.iter().map(|(_, i)| *i).collect());
         r.tables.push(std::mem::take(&mut self.table));
         r.tables.push(std::mem::take(&mut self.conservatism));

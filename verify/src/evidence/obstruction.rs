@@ -83,7 +83,10 @@ pub fn counterexample(obstruction: &Obstruction, replay: &ReplayCheck, what: &st
     parameters.insert(
         "replay".into(),
         match replay.seen {
-            Some(t) => format!("J leaves e^(−2βt)J(0) at t = {t:.0} s (predicted {:.0} s)", replay.predicted),
+            Some(t) => format!(
+                "J e^(2βt)/J(0) first exceeds 1.01 at t = {t:.0} s (the excited mode alone would cross at {:.0} s)",
+                replay.predicted
+            ),
             None => format!(
                 "J stays inside e^(−2βt)J(0) for the {:.0} s run (predicted {:.0} s)",
                 replay.duration, replay.predicted

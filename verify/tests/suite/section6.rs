@@ -15,7 +15,7 @@ fn section6_runs_are_classified_as_snapshotted() {
     let r = check_examples(Profile::Quick);
     let rows: Vec<String> = r.tables[0].rows.iter().map(|row| format!("{} {} {}", row[0], row[3], row[6])).collect();
     insta::assert_snapshot!(format!("{}\n{}", r.verdict.label(), rows.join("\n")));
-    let pfc_verify::Findings::Section6 { statements_checked, statements_reproduced } = r.findings else {
+    let pfc_verify::Findings::Section6 { statements_checked, statements_reproduced, .. } = r.findings else {
         panic!("no Section 6 findings")
     };
     assert_eq!(statements_checked, 14);

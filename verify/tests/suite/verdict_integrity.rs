@@ -295,9 +295,9 @@ fn planted() -> Counterexample {
 }
 
 fn assert_planted_refutation_stands(v: &Verdict) {
-    match v {
-        Verdict::Refuted { .. } => {}
-        other => panic!("a later failure overwrote the planted refutation: {other:?}"),
+    match v.counterexample() {
+        Some(_) => {}
+        None => panic!("a later failure overwrote the planted refutation: {v:?}"),
     }
 }
 
@@ -510,6 +510,36 @@ fn cperp_refutation_survives_a_failed_closed_loop_run() {
     assert_eq!(perp_verdict(1e-9, 1e-9, planted(), &[]), Verdict::Verified);
 }
 
+/// The kinds come from the evidence: a printed sign that fails while the corrected one passes is
+/// a typo (false as printed, true corrected); if the corrected sign fails too it stays false.
+#[test]
+fn cperp_is_a_typo_only_when_the_corrected_sign_passes_the_same_check() {
+    use pfc_verify::claims::cperp::perp_verdict;
+    let typo = perp_verdict(3.1, 1e-9, planted(), &[]);
+    assert!(matches!(&typo, Verdict::Corrected { correction, .. } if correction.contains("[−c^y, c^x]")), "{typo:?}");
+    assert!(matches!(perp_verdict(3.1, 0.5, planted(), &[]), Verdict::Refuted { .. }));
+}
+
+/// Assumption 1 holds as stated (for some H > 0) while its minimum stays positive, and only
+/// the default H fails; a sum that reaches zero refutes the claim itself.
+#[test]
+fn assumption1_holds_as_stated_with_a_positive_minimum_and_is_false_at_zero() {
+    use pfc_verify::claims::assumption1::assumption1_verdict;
+    let v = assumption1_verdict(0.0361, planted(), &[]);
+    assert!(matches!(&v, Verdict::Stricter { holds, .. } if holds.contains("3.6e-2 H₀")), "{v:?}");
+    assert!(matches!(assumption1_verdict(0.0, planted(), &[]), Verdict::Refuted { .. }));
+    assert_eq!(assumption1_verdict(1.2, planted(), &[]), Verdict::Verified);
+}
+
+/// γ = 0's 150 s is a rounding only when every delay tried above π/(2β) was unstable.
+#[test]
+fn gamma0_threshold_is_a_rounding_only_with_every_delay_above_pi_over_2beta_unstable() {
+    use pfc_verify::claims::gamma0::unstable_verdict;
+    let v = unstable_verdict(Some(planted()), &[], Some(157.08));
+    assert!(matches!(&v, Verdict::Corrected { correction, .. } if correction.contains("157.1")), "{v:?}");
+    assert!(matches!(unstable_verdict(Some(planted()), &[], None), Verdict::Refuted { .. }));
+}
+
 #[test]
 fn assumption1_refutation_survives_a_failed_run() {
     use pfc_verify::claims::assumption1::assumption1_verdict;
@@ -522,8 +552,8 @@ fn assumption1_refutation_survives_a_failed_run() {
 fn gamma0_unstable_refutation_survives_a_failed_root_search() {
     use pfc_verify::claims::gamma0::unstable_verdict;
     let failed = vec!["N = 8, τ = 158 s: Newton's method found no root".to_string()];
-    assert_planted_refutation_stands(&unstable_verdict(Some(planted()), &failed));
-    assert_inconclusive(&unstable_verdict(None, &failed), "no root");
+    assert_planted_refutation_stands(&unstable_verdict(Some(planted()), &failed, None));
+    assert_inconclusive(&unstable_verdict(None, &failed, None), "no root");
 }
 
 #[test]

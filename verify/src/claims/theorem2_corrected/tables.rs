@@ -14,9 +14,11 @@ use crate::findings::{
     CertifiedRate, Computed, CorrectedDesignFinding, CorrectedFindings, CorrectedInterval, Findings,
 };
 use crate::paper;
-use crate::quantity::Value;
 use crate::verdict::{sig, ClaimReport, Figure, FigureKind, Profile, Table};
+use crate::verdict::plain;
 use pfc_analysis::gains::omega_gain;
+use pfc_analysis::region::{default_h, Region};
+use pfc_analysis::Theorem;
 
 pub(super) fn add_fuzz(c: &mut ClaimReport, fuzzed: &[Fuzzed]) {
     let mut rows = Vec::new();
@@ -40,15 +42,6 @@ pub(super) fn add_fuzz(c: &mut ClaimReport, fuzzed: &[Fuzzed]) {
     });
 }
 
-/// A search's outcome as a reader sees it.
-fn shown(c: Computed<f64>, unit: &'static str) -> Value {
-    match c {
-        Computed::Certified(v) => Value::real(v, unit),
-        Computed::NoneCertified => Value::NoneCertified,
-        Computed::Failed => Value::Failed,
-    }
-}
-
 /// The Theorem 2′ findings of a report that [`report`] made.
 fn found(c: &mut ClaimReport) -> &mut CorrectedFindings {
     if !matches!(c.findings, Findings::Theorem2Corrected(_)) {
@@ -63,12 +56,11 @@ fn found(c: &mut ClaimReport) -> &mut CorrectedFindings {
 pub(super) fn add_coverage(c: &mut ClaimReport, coverage: &[RunCoverage]) {
     let mut rows = Vec::new();
     for r in coverage {
-        let (text, value) = match &r.beta_max {
-            Ok(Some(b)) => (format!("β_max = {}", sig(*b, 3)), Value::real(*b, "1/s")),
-            Ok(None) => ("not covered: no β ≥ 0 certified".into(), Value::NoneCertified),
-            Err(e) => (format!("search failed: {e}"), Value::Failed),
+        let text = match &r.beta_max {
+            Ok(Some(b)) => format!("β_max = {}", sig(*b, 3)),
+            Ok(None) => "not covered: no β ≥ 0 certified".into(),
+            Err(e) => format!("search failed: {e}"),
         };
-        c.show(format!("{}: largest β certified", r.run), value);
         let beta_max = Computed::from_search(r.beta_max.as_ref().map(|b| *b));
         found(c).rates.push(CertifiedRate { n: r.n, gain: r.gain, delays: r.interval, beta_max });
         rows.push(vec![r.run.clone(), format!("[{}, {}]", r.interval.0, r.interval.1), text]);
@@ -98,7 +90,6 @@ pub(super) fn add_designs(c: &mut ClaimReport, designs: &[CorrectedDesign]) {
             Err(e) => (format!("failed: {e}"), "-".into()),
         };
         let gain = Computed::from_search(d.as_ref().map(|x| x.map(|x| x.0)));
-        c.show(format!("corrected design, N = {n}, β = {beta}, {placement}: K′"), shown(gain, "1/s"));
         found(c).designs.push(CorrectedDesignFinding { n: *n, beta: *beta, tau_mean: *tau_mean, k: gain });
         rows.push(vec![n.to_string(), sig(*beta, 2), placement, k, delta]);
     }
@@ -129,13 +120,14 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     let holding: Vec<&&EnvelopeTrial> = trials.iter().filter(|t| t.assumption_holds()).collect();
     let worst_envelope = holding.iter().map(|t| t.envelope).fold(0.0f64, f64::max);
     let certified_cases = results.iter().filter(|r| r.certified.value().is_some()).count();
+    let slowest = holding.iter().filter_map(|t| t.rate).fold(f64::INFINITY, f64::min);
+    let slowest = slowest.is_finite().then_some(slowest);
     c.key_number = format!(
-        "{certified_cases} of {} cases certified at β = {BETA}; max J(t)e^(2βt)/J(0) = {} over {} trials with Assumption 1′ ({} of {} trials)",
+        "{certified_cases} of {} cases certified at β = {BETA}; slowest rate of ‖ē‖ in the {} trials where Assumption 1′ held (of {}): {}",
         results.len(),
-        sig(worst_envelope, 4),
         holding.len(),
-        holding.len(),
-        trials.len()
+        trials.len(),
+        slowest.map_or("none fitted".into(), |r| format!("{} 1/s = {:.2} β", plain(r, 3), r / BETA)),
     );
     c.method = format!(
         "For each case and placement, δ′_max from the fast search on the decomposed Ω′ (every certificate checked rigorously against the literal Ω′). At δ′_max: {} trials per start (constant delays at either bound, random switching at 0.1δ and one step, one-step and slow square waves, the greedy adversary every 1 and 100 steps, one constant delay per pair at alternating ends run for the rigid mode's horizon, up to 3000 s), from near the formation (1.2 × the shape, turned, ±0.3 m), from the shrunken shape (0.7 ×, turned, ±0.3 m; half the kinds) — both inside the region J(0) < H₀/4, where Corollary 2′ says Assumption 1′ never fails — and from the paper's random start; each checked for J(t) ≤ e^(-2βt)J(0) at every step before Assumption 1′ first fails (slack {ENVELOPE_SLACK}; a run that leaves the assumption is tested up to then, not discarded), Assumption 1′ at every step (default H = H₀/4, H₀ = Σ‖c_ji‖²), and Lemma 2′'s bound ‖ρ_i‖ ≤ ‖v^τ_i − v‖ with ρ from the controller's own α^τ_i. Constant-delay roots by Newton's method from a grid (11 delays across the interval); the equal-constant-delay bound by bisection to 0.5 % (a ceiling only for equal constant delays); the proven upper end over per-pair constant delays and an obstruction search at every certified interval by docs/limits.md. Budgets of the {} profile.",
@@ -152,10 +144,6 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     c.show_real("largest J(t)e^(2βt)/J(0) where Assumption 1′ held", worst_envelope, "");
     c.show_count("trials", trials.len());
     c.show_count("trials along which Assumption 1′ held", holding.len());
-    for r in results {
-        let label = format!("{}, {}: δ′_max", r.case.name, r.placement.label());
-        c.show(label, shown(r.certified.map(|x| x.0), "s"));
-    }
     let intervals = results
         .iter()
         .map(|r| CorrectedInterval {
@@ -174,6 +162,11 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         weighted_lemma1_tau_lo_constant_over_g: lemma1_lo,
         rho_bound_max_ratio: rho_worst,
         max_envelope: worst_envelope,
+        slowest_rate: slowest,
+        region_j0_over_h0: results.first().and_then(|r| {
+            let f = &r.case.formation;
+            Region::of(f, default_h(f, Theorem::Corrected)).j0_below.map(|b| b / f.assumption1_sum_at_target())
+        }),
         ..CorrectedFindings::default()
     });
     c.notes.push(format!(
@@ -191,11 +184,12 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     if needed.is_finite() {
         c.show_real("smallest ½(|v^τ_i| + |v|)/H from the paper's random start", needed, "");
         c.notes.push(format!(
-            "Assumption 1′ on the paper's own runs (random start, D_max = 15 m): it held along {} of {} of them at the default H; the smallest ½(|v^τ_i| + |v|)/H seen is {}, so those runs need H ≤ {} Σ‖c_ji‖², which weakens the ρ bound by the same factor.",
+            "Assumption 1′ on the paper's own runs (random start, D_max = 15 m): it held along {} of {} of them at the default H = H₀/4; the smallest ½(|v^τ_i| + |v|)/H seen is {}, so those runs need H ≲ {} × H₀/4 = {} Σ‖c_ji‖², which weakens the ρ bound by the same factor.",
             paper_starts.iter().filter(|t| t.assumption_holds()).count(),
             paper_starts.len(),
-            sig(needed, 3),
-            sig(needed, 2)
+            plain(needed, 2),
+            plain(needed, 2),
+            plain(needed * 0.25, 2)
         ));
     }
     c.notes.push(
@@ -205,20 +199,19 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     c.commands = vec![
         Command::test("pfc-verify", "theorem2_corrected::"),
         Command::pfc(["max-delay", "--n", "4", "--gain", "5e-3", "--beta", "0.01", "--tau-lo", "0"]),
-        Command::pfc(["max-rate", "--n", "4", "--gain", "2e-4", "--tau-lo", "120", "--tau-hi", "180"]),
+        Command::pfc(["max-rate", "--n", "4", "--gain", "2.5e-4", "--tau-lo", "120", "--tau-hi", "180"]),
     ];
     c
 }
 
 fn case_table(results: &[CaseResult]) -> Table {
     Table {
-        caption: "Theorem 2′ at β = 0.01: certified interval, the bounds from above (equal constant delays; per-pair constant delays, proven), the gap".into(),
+        caption: "Theorem 2′ at β = 0.01: certified interval, the end proven unreachable (per-pair constant delays), the gap; the equal-delay bound is in the limits section".into(),
         header: [
             "case",
             "placement",
             "δ′_max [s]",
             "interval [s]",
-            "equal-delay bound [s]",
             "proven unreachable from δ [s]",
             "δ′/upper",
             "paper's δ_max [s]",
@@ -231,36 +224,30 @@ fn case_table(results: &[CaseResult]) -> Table {
             .iter()
             .map(|r| {
                 let (d, interval) = match r.certified.value() {
-                    Some((d, lo, hi)) => (sig(d, 4), format!("[{}, {}]", sig(lo, 4), sig(hi, 4))),
+                    Some((d, lo, hi)) => (plain(d, 3), format!("[{}, {}]", plain(lo, 3), plain(hi, 3))),
                     None => ("none".into(), "-".into()),
-                };
-                let ceiling = match &r.ceiling {
-                    Ok(Some(c)) => sig(*c, 4),
-                    Ok(None) => "none (even δ → 0 fails)".into(),
-                    Err(_) => "unknown (root search failed)".into(),
                 };
                 let upper = match r.upper {
                     _ if r.rigid_slower_than_beta => "every δ > 0 (rigid rotation slower than β)".into(),
-                    Some(u) => sig(u, 4),
+                    Some(u) => plain(u, 3),
                     None => "none found".into(),
                 };
                 let ratio = match (r.certified.value(), r.upper) {
-                    (Some((d, _, _)), Some(u)) => sig(d / u, 3),
+                    (Some((d, _, _)), Some(u)) => plain(d / u, 2),
                     (None, Some(_)) => "0".into(),
                     _ => "-".into(),
                 };
                 let rate =
-                    r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 4), sig(tau, 4)));
+                    r.constant.map_or("-".into(), |(rate, tau)| format!("{} at τ = {} s", sig(rate, 3), plain(tau, 3)));
                 let paper = r.paper.map_or("none".into(), |p| {
-                    let above = matches!(r.ceiling, Ok(None)) || matches!(r.ceiling, Ok(Some(c)) if p > c);
-                    format!("{}{}", sig(p, 4), if above { " (above the equal-delay bound)" } else { "" })
+                    let above = r.rigid_slower_than_beta || r.upper.is_some_and(|u| p > u);
+                    format!("{}{}", plain(p, 3), if above { " (in the unreachable range)" } else { "" })
                 });
                 vec![
                     r.case.name.to_string(),
                     r.placement.label(),
                     d,
                     interval,
-                    ceiling,
                     upper,
                     ratio,
                     paper,
