@@ -155,8 +155,14 @@ fn row(
     match family {
         Family::OverGains => BracketRow {
             family,
-            sound: End::at(limits.and_then(LimitsFindings::best_sound_rate), limits.is_some_and(|l| !l.sound_rates.is_empty())),
-            linearised: End::at(limits.and_then(LimitsFindings::best_linearised_rate), limits.is_some_and(|l| !l.rates.is_empty())),
+            sound: End::at(
+                limits.and_then(LimitsFindings::best_sound_rate),
+                limits.is_some_and(|l| !l.sound_rates.is_empty()),
+            ),
+            linearised: End::at(
+                limits.and_then(LimitsFindings::best_linearised_rate),
+                limits.is_some_and(|l| !l.rates.is_empty()),
+            ),
             local: None,
             unreachable: match limits {
                 None => End::NotComputed,
@@ -191,6 +197,7 @@ fn row(
 /// certified / unreachable, "0" where nothing is certified below a proven end, "—" otherwise.
 fn ratio(certified: End, unreachable: End) -> String {
     match (certified, unreachable) {
+        (End::Value { value: c, .. }, End::Value { value: u, .. }) if c / u >= 0.01 => format!("{:.2}", c / u),
         (End::Value { value: c, .. }, End::Value { value: u, .. }) => plain(c / u, 2),
         (End::NoneCertified, End::Value { .. } | End::Everything) => "0".into(),
         _ => "—".into(),
@@ -201,16 +208,14 @@ fn ratio(certified: End, unreachable: End) -> String {
 pub fn table(rows: &[BracketRow], region: Option<f64>) -> Table {
     let with_local = rows.iter().any(|r| r.local.is_some());
     let region = region.map_or(String::new(), |r| format!(", every start at rest with J(0) < {} H₀", plain(r, 2)));
-    let mut header = vec![
-        "case family".to_string(),
-        format!("Theorem 2′: real loop{region}"),
-        "Theorem L: linearised loop".into(),
-    ];
+    let mut header =
+        vec!["case family".to_string(), format!("Theorem 2′: real loop{region}"), "Theorem L: linearised loop".into()];
     if with_local {
         header.push("local theorem: real loop near the formation".into());
     }
     header.extend(
-        ["proven unreachable from", "certified / unreachable (2′; L)", "paper claims", "paper simulates"].map(String::from),
+        ["proven unreachable from", "certified / unreachable (2′; L)", "paper claims", "paper simulates"]
+            .map(String::from),
     );
     let rows = rows
         .iter()
@@ -311,7 +316,12 @@ mod tests {
             ..LimitsFindings::default()
         };
         let corrected = CorrectedFindings {
-            intervals: vec![CorrectedInterval { n: 4, gain: k, tau_mean: None, delta_prime_max: Computed::Certified(8.656) }],
+            intervals: vec![CorrectedInterval {
+                n: 4,
+                gain: k,
+                tau_mean: None,
+                delta_prime_max: Computed::Certified(8.656),
+            }],
             region_j0_over_h0: Some(0.25),
             ..CorrectedFindings::default()
         };

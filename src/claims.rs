@@ -8,8 +8,8 @@ use pfc_verify::claims::{
     theorem2, theorem2_corrected,
 };
 use pfc_verify::findings::{Computed, CorrectedFindings, Findings, LimitsFindings, SearchCost};
-use pfc_verify::verdict::sig;
 use pfc_verify::verdict::plain;
+use pfc_verify::verdict::sig;
 use pfc_verify::{paper, ClaimReport, Profile, Verdict};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -476,7 +476,11 @@ fn interval_rows(
             vec![
                 format!("simulated δ of Example 1, N = {} ({lo}–{hi} s), inside Theorem 2's certified interval", c.n),
                 format!("{} s, implied certified", hi - lo),
-                format!("δ_max = {} s at K = {}", delta_max.map_or("not computed (quick profile)".into(), |d| plain(d, 3)), sig(c.designed_gain, 2)),
+                format!(
+                    "δ_max = {} s at K = {}",
+                    delta_max.map_or("not computed (quick profile)".into(), |d| plain(d, 3)),
+                    sig(c.designed_gain, 2)
+                ),
                 format!(
                     "δ′_max at τ̄ = {mean} s, K = {}: {}; β certified on {lo}–{hi} s at K = {}: {}",
                     sig(k_sound, 2),

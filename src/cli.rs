@@ -12,8 +12,11 @@ use std::path::PathBuf;
     version,
     about = "Proof-check toolkit for predictor-feedback formation control under time-varying delays",
     long_about = "Implements the closed loop of the paper (N single-integrator agents, local frames, unknown \
-                  time-varying delays, predictor feedback (6)-(8)) and checks its claims: Lemmas 1-2, \
-                  Theorem 2's LMI, Corollary 1, Algorithms 1-2 and the examples of Section 6.",
+                  time-varying delays, predictor feedback (6)-(8)) and checks its claims: Assumption 1, (8), \
+                  Lemmas 1-2, Theorem 2's LMI, Corollary 1, Algorithms 1-2 and the examples of Section 6. Beside \
+                  them, the toolkit's own results: Theorem 2′ (a sound corrected theorem for the real loop, with \
+                  its region of starts), Theorem L (the linearised loop), and the end proven unreachable by any \
+                  gain (limits): max-delay, max-rate, synthesize and limits print both sides of the bracket.",
     after_help = "Exit codes: 0 success; 1 the check ran and the claim did not hold (certify: Ω ≺ 0 not proven; \
                   fuzz: the property failed, its counterexample is written); 2 bad input, a resource limit \
                   exceeded (memory: raise it with PFC_MAX_MEMORY_MIB, in MiB, default 2048), or an output file \

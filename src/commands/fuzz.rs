@@ -19,7 +19,9 @@ use std::time::Instant;
 
 #[derive(Args, Debug, Clone)]
 pub struct FuzzArgs {
-    /// The property: `theorem2` (certified (K, β, δ) ⇒ simulated decay rate ≥ β) or `frame-invariance`.
+    /// The property: `theorem2` (a certified (K, β, δ) ⇒ the theorem's conclusion on every generated run:
+    /// the envelope J(t) ≤ e^(−2βt)J(0) with the default `--theorem corrected`, ≤ c²e^(−2βt)J(0) with
+    /// `linearised`, the decay rate of ‖ē‖ ≥ β only with `paper`) or `frame-invariance`.
     #[arg(long)]
     pub property: String,
     /// Number of generated cases (shrinking runs come on top).

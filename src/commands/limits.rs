@@ -37,7 +37,7 @@ pub struct LimitsArgs {
     /// The upper delay bound B [s] of a β bracket.
     #[arg(long, allow_hyphen_values = true, requires = "tau_lo")]
     pub tau_hi: Option<f64>,
-    /// H of Assumption 1′ for Theorem 2′'s side [m²]; default Σ_j Σ_i ‖c_ji‖².
+    /// H of Assumption 1′ for Theorem 2′'s side [m²]; default H₀/4 with H₀ = Σ_j Σ_i ‖c_ji‖² (its region of starts is J(0) < H₀/4, Corollary 2′).
     #[arg(long, allow_hyphen_values = true)]
     pub h: Option<f64>,
     /// Folder for the refuting run (a scenario and its delay CSV that `simulate` replays); default out/limits.
@@ -241,7 +241,13 @@ fn write_replay(
         }
     }
     let files = write_run(&run, out)?;
-    Ok(Some(Replay { files, delta: shown_delta, refuted_delta: delta, beta, predicted_violation_s: run.start.violation_time }))
+    Ok(Some(Replay {
+        files,
+        delta: shown_delta,
+        refuted_delta: delta,
+        beta,
+        predicted_violation_s: run.start.violation_time,
+    }))
 }
 
 fn write_run(run: &RefutingRun, out: &std::path::Path) -> Result<Vec<PathBuf>, CliError> {

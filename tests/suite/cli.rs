@@ -285,7 +285,8 @@ fn report_only_writes_one_section_into_a_scratch_folder_and_never_report_md() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("--json prints one JSON object");
     let claims = v["claims"].as_array().expect("a claims list");
     assert_eq!(claims.len(), 1, "{v}");
-    assert!(["verified", "refuted", "inconclusive"].contains(&claims[0]["verdict"].as_str().unwrap()), "{v}");
+    let kinds: Vec<&str> = pfc_verify::Verdict::KINDS.iter().map(|k| k.0).collect();
+    assert!(kinds.contains(&claims[0]["verdict"].as_str().unwrap()), "{v}");
     let out = dir.join("out/report-only");
     let section = std::fs::read_to_string(out.join("cperp.md")).expect("the section file in the default folder");
     assert!(section.contains("### (8) returns argmin J_i") && section.contains("**Verdict:**"), "{section}");

@@ -216,3 +216,73 @@ fn the_commands_and_the_renderers_never_import_the_argument_parser() {
     assert!(!error.contains("crate::cli"), "error.rs sits below the parser");
     assert!(violations.is_empty(), "{violations:?}");
 }
+
+/// REPORT.md as committed, or the report at `PFC_REPORT` (to check a report written elsewhere,
+/// e.g. `report --out /tmp/r`, before it is committed).
+fn report_text() -> String {
+    let path = std::env::var_os("PFC_REPORT").map_or_else(|| root().join("REPORT.md"), PathBuf::from);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The line of `report` that starts with `prefix` (a table row).
+fn report_line<'a>(report: &'a str, prefix: &str) -> &'a str {
+    report.lines().find(|l| l.starts_with(prefix)).unwrap_or_else(|| panic!("REPORT.md has no line `{prefix}…`"))
+}
+
+/// Runs `pfc <args> --json` in a sandbox and reads the number at JSON `pointer`.
+fn json_value(dir: &Path, args: &str, pointer: &str) -> f64 {
+    let mut argv = words(args);
+    argv.push("--json".into());
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_pfc")).args(&argv).current_dir(dir).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!("`pfc {args} --json` printed no JSON ({e}): {}", String::from_utf8_lossy(&o.stderr))
+    });
+    v.pointer(pointer)
+        .and_then(serde_json::Value::as_f64)
+        .unwrap_or_else(|| panic!("`pfc {args}`: no number at {pointer}"))
+}
+
+/// The cheap commands the report and the docs quote print what the report states: each runs
+/// with `--json`, its value rounded as the report rounds it (three significant digits) must be
+/// in the report's row for it — the summary's bracket (N = 4 circle, K = 5e-3) — so a quoted
+/// command whose output drifts from the report fails here.
+#[test]
+fn quoted_commands_print_the_values_the_report_states() {
+    use pfc_verify::verdict::plain;
+    let report = report_text();
+    let dir = sandbox("values");
+    let sound_zero = "max-delay --n 4 --gain 5e-3 --beta 0.01 --tau-lo 0";
+    let from_zero = report_line(&report, "| δ from τ_lo = 0 |");
+    for (pointer, unit) in [("/certified/delta_max", " s"), ("/refuted/delta", " s")] {
+        let shown = format!("| {}{unit} |", plain(json_value(&dir, sound_zero, pointer), 3));
+        assert!(from_zero.contains(&shown), "`{sound_zero}` {pointer} prints {shown}, the report: {from_zero}");
+    }
+    let rate = "max-rate --n 4 --gain 2.5e-4 --tau-lo 120 --tau-hi 180";
+    let shown = format!("{} 1/s at K = 2.5e-4", plain(json_value(&dir, rate, "/beta_max"), 3));
+    let over = report_line(&report, "| β on 120–180 s, best K |");
+    assert!(over.contains(&shown), "`{rate}` prints {shown}, the report: {over}");
+    let paper = "max-delay --n 4 --gain 5e-3 --beta 0.01 --theorem paper --tau-mean 150";
+    let shown = format!("Theorem 2: δ_max = {} s", plain(json_value(&dir, paper, "/certified/delta_max"), 3));
+    assert!(from_zero.contains(&shown), "`{paper}` prints {shown}, the report: {from_zero}");
+}
+
+/// The numbers the docs quote from the report (in backticks, listed here) are the report's: a
+/// doc whose number drifts from the regenerated report fails here.
+#[test]
+fn numbers_the_docs_quote_from_the_report_are_in_the_report() {
+    let report = report_text();
+    let quotes: [(&str, &[&str]); 2] = [
+        (
+            "docs/theorem2-corrected.md",
+            &["8.66 s", "69.4 s", "56.0 s", "46.9 s", "5.09e-4 1/s at K = 2.5e-4", "6.41e-3 1/s"],
+        ),
+        ("docs/limits.md", &["6.41e-3"]),
+    ];
+    for (file, numbers) in quotes {
+        let doc = std::fs::read_to_string(root().join(file)).unwrap();
+        for n in numbers {
+            assert!(doc.contains(n), "{file} no longer quotes `{n}`: update this list");
+            assert!(report.contains(n), "{file} quotes `{n}`, which REPORT.md does not state");
+        }
+    }
+}

@@ -111,5 +111,5 @@ fn every_table_but_the_first_is_a_linked_csv_file() {
     assert!(md.contains("[bulk, with a comma](figures/sample-table-2.csv)"), "{md}");
     assert!(!md.contains("| 1,5 |"), "the bulk table is not inlined");
     assert_eq!(std::fs::read_to_string(dir.join("figures/sample-table-2.csv")).unwrap(), "a,b\n\"1,5\",x\n");
-    assert!(md.contains("| rate | -1.000e0 1/s |"), "quantities are typed: {md}");
+    assert!(md.contains("| rate | -1.000 1/s |"), "quantities are typed: {md}");
 }

@@ -3,7 +3,7 @@
 //! all, so that no float count, no 0 standing for "none" and no 1 standing for "yes" reaches
 //! the report. What other code reads is in [`crate::findings`], never here.
 
-use crate::verdict::sig;
+use crate::verdict::plain;
 use serde::Serialize;
 use std::fmt;
 
@@ -20,7 +20,8 @@ pub struct Quantity {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Value {
-    /// A real number and its unit (`""` for a ratio), shown to four significant digits.
+    /// A real number and its unit (`""` for a ratio), shown to four significant digits, in plain
+    /// notation from 0.1 to 1e5 ([`plain`]).
     Real {
         /// The number.
         v: f64,
@@ -53,7 +54,7 @@ impl fmt::Display for Value {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Value::Real { v, unit } if !v.is_finite() => write!(f, "not finite ({v}{})", spaced(unit)),
-            Value::Real { v, unit } => write!(f, "{}{}", sig(*v, 4), spaced(unit)),
+            Value::Real { v, unit } => write!(f, "{}{}", plain(*v, 4), spaced(unit)),
             Value::Count(n) => write!(f, "{n}"),
             Value::Flag(true) => f.write_str("yes"),
             Value::Flag(false) => f.write_str("no"),
@@ -78,8 +79,9 @@ mod tests {
 
     #[test]
     fn every_value_reads_as_a_reader_writes_it() {
-        assert_eq!(Value::real(49.88, "s").to_string(), "4.988e1 s");
-        assert_eq!(Value::ratio(0.5).to_string(), "5.000e-1");
+        assert_eq!(Value::real(49.88, "s").to_string(), "49.88 s");
+        assert_eq!(Value::ratio(0.5).to_string(), "0.5000");
+        assert_eq!(Value::real(5.581e-3, "1/s").to_string(), "5.581e-3 1/s");
         assert_eq!(Value::Count(64).to_string(), "64");
         assert_eq!(Value::Flag(true).to_string(), "yes");
         assert_eq!(Value::NoneCertified.to_string(), "none certified");

@@ -89,8 +89,6 @@ pub fn check_algorithms(profile: Profile) -> ClaimReport {
         &mut |_| {},
     );
     let (dp, df) = (delta_or_nan(&printed), delta_or_nan(&fast));
-    r.show_real("β = 0.004: δ where Algorithm 1 as printed stops", dp, "s");
-    r.show_real("β = 0.004: certified δ_max (fast search)", df, "s");
     r.tables.push(Table {
         caption: format!("Algorithm 1 where δ_max > 100 s: N = 4 circle, β = {beta}, K = {k}"),
         header: vec!["algorithm".into(), "δ returned [s]".into(), "LMI solves".into()],

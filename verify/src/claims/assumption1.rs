@@ -109,6 +109,7 @@ pub fn check_assumption1(profile: Profile) -> ClaimReport {
          of δ_max to smaller H."
             .into(),
     );
-    r.commands.extend(names.iter().map(|n| scenarios::command(n)));
+    // the runs are Section 6's (quoted there); the counterexample's replay line replays the worst
+    r.commands.push(crate::command::Command::test("pfc-verify", "assumption1_with_default_h"));
     r
 }

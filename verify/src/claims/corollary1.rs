@@ -313,6 +313,8 @@ pub fn check(profile: Profile) -> ClaimReport {
     r.tables.push(proof_table(&evidence.proofs));
     r.tables.push(grid_table(&evidence.grid));
     r.tables.push(below_table(&evidence.below));
+    // the key number and the quantities carry the claim; every table is bulk data (CSV)
+    r.shown_table = None;
     let below_cases = evidence.below.len();
     let below_dual_proven = evidence.below.iter().filter(|b| b.solver.dual_proven).count();
     let below_analytic = evidence.below.iter().filter(|b| b.analytic()).count();

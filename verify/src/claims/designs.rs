@@ -110,7 +110,11 @@ pub fn check_gains(profile: Profile) -> ClaimReport {
     let within = if off_two_beta_over_n < k_tolerance {
         format!("equals K = 2β/N to the gain search's resolution ({} %)", 100.0 * k_tolerance)
     } else {
-        format!("lies within {:.1} % of K = 2β/N (the gain search resolves K to {} %)", 100.0 * off_two_beta_over_n, 100.0 * k_tolerance)
+        format!(
+            "lies within {:.1} % of K = 2β/N (the gain search resolves K to {} %)",
+            100.0 * off_two_beta_over_n,
+            100.0 * k_tolerance
+        )
     };
     r.notes.push(format!(
         "Every design found here {within}, and δ_max · 2β lies in [{}, {}] (δ_max ≈ 1/(2β) when both ends are near 1). The δ_max here is at our designed K; the Theorem 2 section's is at the paper's K.",

@@ -2,7 +2,6 @@
 //! states about them.
 
 use crate::command::Command;
-use crate::quantity::Value;
 use crate::verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Tally, Verdict};
 use pfc_analysis::figures::{csv, delay_versus_gain, designs_versus_beta, designs_versus_n, FigurePoint};
 use pfc_analysis::{Algorithm, SearchOptions};
@@ -340,18 +339,7 @@ fn add_fig6(r: &mut ClaimReport, data: &FigureData) {
 
 /// The trends as numbers, the verdict, the key number and the notes.
 fn add_trends(r: &mut ClaimReport, data: &FigureData, t: &FigureTrends) {
-    let flags = [
-        ("δ_max decreasing in β", t.decreasing_in_beta),
-        ("smaller H gives smaller δ_max", t.smaller_h_smaller_delta),
-        ("designed K within 5 % at H and H/2", t.same_k),
-        ("δ_max strictly decreasing in N at H = Σ‖c_ji‖²", t.decreasing_in_n),
-        ("Fig. 6: largest δ_max smaller at β = 0.1 than at 0.01", t.fig6_smaller_at_larger_beta),
-    ];
-    for (name, holds) in flags {
-        if let Some(holds) = holds {
-            r.show(name, Value::Flag(holds));
-        }
-    }
+    // the trends' yes/no are the key number; the quantities give what it does not
     r.show_real("relative spread of δ_max over N at H = Σ‖c_ji‖²", t.spread_n, "");
     for (beta, peak) in data.fig6_peaks() {
         r.show_real(format!("Fig. 6: largest δ_max over the gain grid at β = {beta}"), peak, "s");

@@ -86,7 +86,12 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
             }
         }
     }
-    unstable.tables.push(table.clone());
+    // N = 6 and 8 have the same NK, hence the same roots: the section shows N = 4, the CSV all
+    let mut shown = table.clone();
+    shown.rows.retain(|row| row[0] == "4");
+    shown.caption = format!("{} (N = 4; N = 6, 8 share NK and the roots: CSV)", table.caption);
+    unstable.tables.push(shown);
+    unstable.tables.push(table);
     unstable.method = "Constant delays are one admissible pattern. For them the error obeys ė = −NK e(t − τ) exactly \
                        (derived and tested in models/tests/closed_loop.rs), stable iff NKτ < π/2; the rightmost \
                        characteristic root is found by Newton's method, and the delayed closed loop is simulated \
@@ -94,7 +99,6 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
         .into();
     let longest_stable_constant_delay = std::f64::consts::FRAC_PI_2 / beta;
     unstable.findings = crate::Findings::Gamma0 { longest_stable_constant_delay };
-    unstable.show_real("π/(2β): the longest constant delay with a stable K > β/N", longest_stable_constant_delay, "s");
     let refutation = counter.map(|(n, k, tau, root, sim)| {
         unstable.key_number = format!("stable at τ = {tau} s with K = 1.01 β/N (rate {} 1/s)", sig(root, 2));
         let file = constant_scenario(n, k, tau, profile);

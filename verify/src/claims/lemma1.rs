@@ -871,12 +871,10 @@ pub fn check_with(setup: &Lemma1Setup, omega: &OmegaMap) -> ClaimReport {
 
 fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings) {
     let top = findings.largest_gain();
-    let singular = findings.singular.iter().map(|s| s.gain).fold(0.0, f64::max);
     report.key_number = format!("largest L2 gain found {} (1 − gain = {})", sig(top.gain, 6), sig(1.0 - top.gain, 3));
     report.findings = crate::Findings::Lemma1 { largest_gain: top.gain };
     report.show_real("largest L2 gain ‖ω‖/‖y_d‖ found", top.gain, "");
     report.show_real("1 − largest gain", 1.0 - top.gain, "");
-    report.show_real("largest singular value of the restricted operator", singular, "");
     if let Some(last) = findings.search.last() {
         report.show_real("gain after the last round of the alternating search", *last, "");
     }

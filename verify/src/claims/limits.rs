@@ -26,7 +26,10 @@ use crate::evidence::trials::{horizon, slow_mode_horizon, Case, DelayKind, Start
 use crate::findings::{CaseLimit, Computed, Findings, LimitsFindings, LinearisedConstant, RateLimit, SoundRate};
 use crate::paper;
 use crate::quantity::Value;
+use crate::verdict::plain;
 use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally};
+use pfc_analysis::bracket::gain_grid;
+use pfc_analysis::design::max_rate as design_max_rate;
 use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate};
 use pfc_analysis::linear::theorem_l_search::{max_delay, max_delay_below_upper_end, max_rate, DelaySteps};
@@ -34,9 +37,6 @@ use pfc_analysis::linear::upper::{
     best_rate_over_gains, check_cover, cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper,
     GainCover,
 };
-use crate::verdict::plain;
-use pfc_analysis::bracket::gain_grid;
-use pfc_analysis::design::max_rate as design_max_rate;
 use pfc_analysis::{SearchOptions, Theorem};
 use pfc_models::{DelayBounds, DelayPattern, Formation};
 
@@ -292,7 +292,10 @@ fn label(b: &CaseBounds) -> String {
 fn upper_text(u: &Result<DeltaUpper, VerifyError>, per_pair: bool) -> String {
     match u {
         Ok(DeltaUpper::Refuted { rigid_slower_than_beta: true, delta, .. }) if per_pair => {
-            format!("every δ > 0: root enclosed at δ = {} s, below by the rigid rotation (slower than β)", plain(*delta, 2))
+            format!(
+                "every δ > 0: root enclosed at δ = {} s, below by the rigid rotation (slower than β)",
+                plain(*delta, 2)
+            )
         }
         Ok(DeltaUpper::Refuted { delta, clear_below: None, .. }) => {
             format!("≤ {} s (at the search floor)", sig(*delta, 4))
@@ -467,7 +470,14 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
         "Upper ends by Theorem U (docs/limits.md): a root of the linearised loop with per-pair constant delays, enclosed by ball arithmetic (Krawczyk on the shape function (L1) for equal delays, on Δ̂ (L7) for per-pair ones), right of −β and seen by J, refutes β for starts arbitrarily near the formation. Over all gains: enclosed roots over intervals of a = NK, of ε = 1/a up to a → ∞, and an intermediate-value argument for small a, re-checked independently of their construction. Each δ bound by doubling from 0.01 s and bisection to 0.5 %. The counterexample's pattern is simulated by the nonlinear loop from the start that excites its root (independent of the proof). Budgets of the {} profile.",
         profile.label()
     );
-    c.tables.push(bracket_table(brackets));
+    // shown: the cases Theorem L was computed for; every case (N = 6, 8 too) in the CSV
+    let all = bracket_table(brackets);
+    let mut shown = all.clone();
+    shown.rows =
+        brackets.iter().zip(&all.rows).filter(|(b, _)| b.linearised.is_some()).map(|(_, r)| r.clone()).collect();
+    shown.caption = format!("{} (the cases of Theorem L; every case in the CSV)", all.caption);
+    c.tables.push(shown);
+    c.tables.push(all);
     c.figures.push(map_figure(profile));
     c.figures.push(rate_figure(rates, bound));
     c.show_real("best rate over all gains in floating point", over.estimate, "1/s");
@@ -477,7 +487,10 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
     }
     if let Some((o, Ok(r))) = &over.replay {
         c.show_real("N = 4 counterexample: root's real part", o.root().re, "1/s");
-        c.show("replay: J e^(2βt)/J(0) first above 1.01 at", r.seen.map_or(Value::Flag(false), |t| Value::real(t, "s")));
+        c.show(
+            "replay: J e^(2βt)/J(0) first above 1.01 at",
+            r.seen.map_or(Value::Flag(false), |t| Value::real(t, "s")),
+        );
         c.show_real("the root's mode alone would cross e^(−2βt)J(0) at (linear prediction)", r.predicted, "s");
     }
     c.findings = Findings::Limits(LimitsFindings {
@@ -645,12 +658,20 @@ pub fn theorem_l_report(
     c.show_count("certificates", certified);
     c.show_count("trials", trials.len());
     c.show_real("largest J e^(2βt)/(c² J(0)) in a trial", worst, "");
-    for r in rates {
-        c.show(
-            format!("N = 4, K = {}, 120–180 s: Theorem L's β", sig(r.gain, 3)),
-            r.linearised.map_or(Value::NoneCertified, |b| Value::real(b, "1/s")),
-        );
-    }
+    c.tables.push(Table {
+        caption: "circle N = 4 on 120–180 s: Theorem L's largest β and the β proven unreachable, per gain".into(),
+        header: ["K [1/s]", "Theorem L's β [1/s]", "unreachable above [1/s]"].map(String::from).to_vec(),
+        rows: rates
+            .iter()
+            .map(|r| {
+                vec![
+                    sig(r.gain, 3),
+                    r.linearised.map_or("none certified".into(), |b| sig(b, 4)),
+                    r.upper.map_or("—".into(), |b| sig(b, 4)),
+                ]
+            })
+            .collect(),
+    });
     c.notes = vec![
         "Linearised: the step from the linearised loop to the nonlinear one (a radius of starts) is not proven (docs/theorem-l.md); the trials start near the formation and are evidence, not a proof, of the nonlinear step.".into(),
     ];
@@ -678,11 +699,15 @@ fn constants_text(constants: &[LinearisedConstant]) -> String {
             format!("{}–{}", plain(lo, digits), plain(hi, digits))
         }
     };
+    let observed = if seen <= 1.0 + 1e-9 {
+        "the trials never rose above J(0)e^(−2βt) (max J e^(2βt)/J(0) = 1, its t = 0 value)".to_string()
+    } else {
+        format!("the trials reached at most J e^(2βt)/J(0) = {}", plain(seen, 2))
+    };
     format!(
-        "c² = {}: the bound c²e^(−2βt)J(0) stays above J(0) until ln(c²)/(2β) = {} s; the trials reached at most J e^(2βt)/J(0) = {}",
+        "c² = {}: the bound c²e^(−2βt)J(0) stays above J(0) until ln(c²)/(2β) = {} s; {observed}",
         span(c_lo, c_hi, 2),
         span(t_lo, t_hi, 3),
-        plain(seen, 2)
     )
 }
 

@@ -116,13 +116,9 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     r.notes.extend(gamma0_note(&runs));
     let failed: Vec<String> =
         runs.iter().filter_map(|run| run.result.as_ref().err().map(|e| format!("{}: {e}", run.name))).collect();
-    let rates = runs
-        .iter()
-        .map(|run| crate::findings::RunRate { scenario: run.name.to_string(), rate: run.rate() })
-        .collect();
+    let rates =
+        runs.iter().map(|run| crate::findings::RunRate { scenario: run.name.to_string(), rate: run.rate() }).collect();
     r.findings = crate::Findings::Section6 { statements_checked: checked, statements_reproduced: met, runs: rates };
-    r.show_count("the paper's statements on the runs reproduced", met);
-    r.show_count("the paper's statements on the runs checked", checked);
     r.verdict = examples_verdict(&failed, runs.len(), met, checked);
     r.key_number = format!("{met} of {checked} statements on the {} runs reproduced", runs.len());
     r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \

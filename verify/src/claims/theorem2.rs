@@ -349,7 +349,7 @@ impl Theorem2Run {
             "--tau-mean",
             "150",
         ]));
-        r.show_real("worst fitted decay rate of ‖ē‖ over every trial at a certified δ", self.worst_overall, "1/s");
+        // the worst rate is the key number: no quantity table repeats it
         r.verdict = verdict_from(&self.evidence);
         r.notes.extend(failed_runs_note(&self.evidence.failed, self.evidence.runs, " at certified intervals"));
         if !self.conservatism_failed.is_empty() {

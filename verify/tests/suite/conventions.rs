@@ -15,7 +15,7 @@ fn rounded(r: &pfc_verify::ClaimReport) -> String {
 fn printed_perp_sign_is_refuted_and_corrected_sign_minimises_j() {
     let r = check_perp_sign(Profile::Quick);
     insta::assert_snapshot!(rounded(&r));
-    assert_eq!(r.verdict.label(), "refuted");
+    assert_eq!(r.verdict.label(), "false as printed, true corrected");
 }
 
 #[test]

@@ -22,7 +22,7 @@ fn assert_inconclusive(v: &Verdict, reason: &str) {
 
 /// A refuted verdict must say what failed; `simulation` also demands a replay scenario.
 fn assert_honest_refutation(v: &Verdict, simulation: bool) {
-    let Verdict::Refuted { counterexample } = v else { panic!("expected refuted, got {v:?}") };
+    let Some(counterexample) = v.counterexample() else { panic!("expected refuted, got {v:?}") };
     assert!(!counterexample.description.trim().is_empty(), "refuted without a description: {counterexample:?}");
     if simulation {
         assert!(

@@ -14,8 +14,8 @@ use crate::findings::{
     CertifiedRate, Computed, CorrectedDesignFinding, CorrectedFindings, CorrectedInterval, Findings,
 };
 use crate::paper;
-use crate::verdict::{sig, ClaimReport, Figure, FigureKind, Profile, Table};
 use crate::verdict::plain;
+use crate::verdict::{sig, ClaimReport, Figure, FigureKind, Profile, Table};
 use pfc_analysis::gains::omega_gain;
 use pfc_analysis::region::{default_h, Region};
 use pfc_analysis::Theorem;
@@ -134,14 +134,23 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         profile.pick(9, 9),
         profile.label()
     );
-    c.tables.push(case_table(results));
+    // shown: the rows where an interval could exist; those where the rigid rotation is slower
+    // than β (nothing can be certified) are in the CSV
+    let all = case_table(results);
+    let mut shown = all.clone();
+    shown.rows =
+        results.iter().zip(&all.rows).filter(|(r, _)| !r.rigid_slower_than_beta).map(|(_, row)| row.clone()).collect();
+    shown.caption = format!(
+        "{} (where the rigid rotation is slower than β nothing can be certified: those rows in the CSV)",
+        all.caption
+    );
+    c.tables.push(shown);
+    c.tables.push(all);
     c.tables.push(trial_table(results));
     let (lemma1_worst, lemma1_lo) = weighted_lemma1(BETA, paper::EXAMPLE1_DELAYS.0, paper::EXAMPLE1_DELAYS.1, 3);
     let rho_worst = holding.iter().map(|t| t.rho_ratio).fold(0.0f64, f64::max);
-    c.show_real("largest weighted gain of Lemma 1's operator / g_ω(β)", lemma1_worst, "");
-    c.show_real("weighted gain at τ ≡ τ_lo, constant input / g_ω(β)", lemma1_lo, "");
-    c.show_real("largest ‖ρ_i‖/‖v^τ_i − v‖ where Assumption 1′ held (Lemma 2′)", rho_worst, "");
-    c.show_real("largest J(t)e^(2βt)/J(0) where Assumption 1′ held", worst_envelope, "");
+    // the weighted gains and the ρ bound are in the notes below, with their meaning
+    c.show_real("largest J(t)e^(2βt)/J(0) where Assumption 1′ held (1: at t = 0)", worst_envelope, "");
     c.show_count("trials", trials.len());
     c.show_count("trials along which Assumption 1′ held", holding.len());
     let intervals = results
@@ -182,7 +191,6 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
     let paper_starts: Vec<&&EnvelopeTrial> = trials.iter().filter(|t| t.start == Start::Paper).collect();
     let needed = paper_starts.iter().map(|t| t.assumption).fold(f64::INFINITY, f64::min);
     if needed.is_finite() {
-        c.show_real("smallest ½(|v^τ_i| + |v|)/H from the paper's random start", needed, "");
         c.notes.push(format!(
             "Assumption 1′ on the paper's own runs (random start, D_max = 15 m): it held along {} of {} of them at the default H = H₀/4; the smallest ½(|v^τ_i| + |v|)/H seen is {}, so those runs need H ≲ {} × H₀/4 = {} Σ‖c_ji‖², which weakens the ρ bound by the same factor.",
             paper_starts.iter().filter(|t| t.assumption_holds()).count(),
@@ -327,12 +335,6 @@ fn delta_figure(results: &[CaseResult]) -> Figure {
 pub(super) fn add_lemma2_counterexample(c: &mut ClaimReport, r: &Result<Lemma2Replay>) {
     match r {
         Ok(replay) => {
-            c.show_real("Lemma-2 counterexample: smallest ½(|v^τ_i| + |v|)/H", replay.min_assumption_ratio, "");
-            c.show_real(
-                "Lemma-2 counterexample: largest ‖ρ_i‖/‖v^τ_i − v‖ where Assumption 1′ held",
-                replay.rho_ratio,
-                "",
-            );
             c.notes.push(format!(
                 "The committed Lemma-2 counterexample (where ‖ρ_i‖/‖ξ_i‖ of (20) reaches 3.0, H = {}): Lemma 2′'s ratio ‖ρ_i‖/‖v^τ_i − v‖ is at most {} at the steps where Assumption 1′ holds; the smallest ½(|v^τ_i| + |v|)/H along the run is {}{}.",
                 sig(replay.h, 6),
