@@ -16,6 +16,10 @@ use pfc_models::metrics::error_norm_sq;
 use pfc_models::scenario::ScenarioFile;
 use pfc_models::summary::run_scenario;
 
+/// A simulated rate below this (1/s) does not contradict an unstable root: runs near the
+/// margin fit rates of a few 1e-7 1/s either way.
+const SIM_MARGIN: f64 = 1e-5;
+
 /// β of Section 6 (settling time ≈ 300 s).
 const BETA: f64 = paper::EXAMPLE1_BETA;
 
@@ -67,8 +71,11 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
             for e in [root.as_ref().err(), sim.as_ref().err()].into_iter().flatten() {
                 failed.push(format!("N = {n}, τ = {tau} s: {e}"));
             }
-            let decays = |r: &Result<f64, VerifyError>| r.as_ref().is_ok_and(|v| *v < 0.0);
-            tried.push((tau, decays(&root) && decays(&sim)));
+            // unstable: the exact root right of 0, and a simulation that does not clearly decay
+            // (a short run near the margin may fit a rate within SIM_MARGIN of 0 either way)
+            let unstable_root = root.as_ref().is_ok_and(|v| *v < 0.0);
+            let sim_agrees = sim.as_ref().is_ok_and(|v| *v < SIM_MARGIN);
+            tried.push((tau, unstable_root && sim_agrees));
             let shown = |r: &Result<f64, VerifyError>| r.as_ref().map_or("failed".to_string(), |v| sig(*v, 3));
             table.rows.push(vec![
                 n.to_string(),
@@ -172,7 +179,7 @@ pub fn unstable_verdict(refutation: Option<Counterexample>, failed: &[String], c
     t.doubt_if(!failed.is_empty(), || format!("root searches or simulations failed: {}", failed.join("; ")));
     t.decide().corrected_by(corrected.map(|threshold| {
         format!(
-            "150 s is π/(2β) = {} s rounded down: above π/(2β) every K > β/N gives NKτ > π/2, unstable (every delay tried above it is unstable by root and simulation).",
+            "150 s is π/(2β) = {} s rounded down: above π/(2β) every K > β/N gives NKτ > π/2, unstable (every delay tried above it has its root right of 0, and no simulation of it decays).",
             crate::verdict::plain(threshold, 4)
         )
     }))

@@ -27,5 +27,6 @@ fn corrected_sign_error_is_at_search_precision() {
 #[test]
 fn assumption1_with_default_h_is_checked_along_section6_runs() {
     let r = check_assumption1(Profile::Quick);
-    insta::assert_snapshot!(rounded(&r));
+    let rows: Vec<String> = r.tables[0].rows.iter().map(|row| row.join(" ")).collect();
+    insta::assert_snapshot!(format!("{}{}\n{}", rounded(&r), r.key_number, rows.join("\n")));
 }
