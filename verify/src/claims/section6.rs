@@ -112,7 +112,10 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
         .collect();
     let (met, checked) = add_run_table(&mut r, &runs);
     add_run_figures(&mut r, &runs);
-    r.commands.extend(runs.iter().map(|run| scenarios::command(run.name)));
+    // every run replays by `simulate --scenario scenarios/<name>.toml`; quoted: Example 1's N = 4
+    // pair and the Example 2 runs the paper's statement is not reproduced on
+    let quoted = ["example1-n4-gamma0", "example1-n4-gamma1", "example2-k0.4e-3-gamma1", "example2-k1.7e-3-gamma0"];
+    r.commands.extend(runs.iter().filter(|run| quoted.contains(&run.name)).map(|run| scenarios::command(run.name)));
     r.notes.extend(gamma0_note(&runs));
     let failed: Vec<String> =
         runs.iter().filter_map(|run| run.result.as_ref().err().map(|e| format!("{}: {e}", run.name))).collect();

@@ -618,10 +618,8 @@ fn case_figure(findings: &Lemma2Findings, case: &GainCase) -> Result<Figure> {
 fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
     let worst_res = |pick: fn(&Residuals) -> f64| max_residual(findings, pick).0;
     report.findings = crate::Findings::Lemma2 { residual_25_model: worst_res(|r| r.model) };
-    report.show_real("largest relative residual of (15)", worst_res(|r| r.artstein), "");
-    report.show_real("largest relative residual of (16)", worst_res(|r| r.control), "");
+    // (15), (16), (26): in the residuals' CSV; (25), the model the proof rests on, here
     report.show_real("largest relative residual of (25)", worst_res(|r| r.model), "");
-    report.show_real("largest relative residual of (26)", worst_res(|r| r.xi), "");
     report.show_real("largest |α of (8) recomputed − recorded|", worst_res(|r| r.alpha_record), "rad");
     let mut cases = Vec::new();
     for reading in AlphaReading::BOTH {
