@@ -40,7 +40,7 @@ pub struct LimitsArgs {
     /// The upper delay bound B [s] of a β bracket.
     #[arg(long, allow_hyphen_values = true, requires = "tau_lo")]
     pub tau_hi: Option<f64>,
-    /// H of Assumption 1′ for Theorem 2′'s side [m²]; default Σ_j Σ_i ‖c_ji‖².
+    /// H of Assumption 1′ for Theorem 2′'s side [m²]; default H₀/4 with H₀ = Σ_j Σ_i ‖c_ji‖² (its region of starts is J(0) < H₀/4, Corollary 2′).
     #[arg(long, allow_hyphen_values = true)]
     pub h: Option<f64>,
     /// Folder for the refuting run (a scenario and its delay CSV that `simulate` replays); default out/limits.
@@ -81,6 +81,9 @@ struct Replay {
     files: Vec<PathBuf>,
     /// The δ of the replayed pattern (s).
     delta: f64,
+    /// The δ the proof refutes (s); the replay is widened beyond it when the violation there
+    /// would come too late to see.
+    refuted_delta: f64,
     /// The β whose envelope the replay leaves (1/s).
     beta: f64,
     /// When the linear prediction says J leaves e^(−2βt)J(0) (s).
@@ -461,7 +464,14 @@ fn write_replay(
         )),
     };
     let files = write_run(&run, out)?;
-    Ok(Some(Replay { files, delta: shown_delta, beta, predicted_violation_s: run.start.violation_time, why }))
+    Ok(Some(Replay {
+        files,
+        delta: shown_delta,
+        refuted_delta: delta,
+        beta,
+        predicted_violation_s: run.start.violation_time,
+        why,
+    }))
 }
 
 fn write_run(run: &RefutingRun, out: &std::path::Path) -> Result<Vec<PathBuf>, CliError> {

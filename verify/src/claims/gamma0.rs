@@ -16,6 +16,10 @@ use pfc_models::metrics::error_norm_sq;
 use pfc_models::scenario::ScenarioFile;
 use pfc_models::summary::run_scenario;
 
+/// A simulated rate below this (1/s) does not contradict an unstable root: runs near the
+/// margin fit rates of a few 1e-7 1/s either way.
+const SIM_MARGIN: f64 = 1e-5;
+
 /// β of Section 6 (settling time ≈ 300 s).
 const BETA: f64 = paper::EXAMPLE1_BETA;
 
@@ -55,6 +59,8 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
         rows: vec![],
     };
     let mut counter: Option<(usize, f64, f64, f64, f64)> = None;
+    // (τ, unstable by both the root and the simulation) of every delay tried
+    let mut tried: Vec<(f64, bool)> = Vec::new();
     let mut failed = Vec::new();
     for n in [4usize, 6, 8] {
         let k = 1.01 * beta / n as f64;
@@ -65,6 +71,11 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
             for e in [root.as_ref().err(), sim.as_ref().err()].into_iter().flatten() {
                 failed.push(format!("N = {n}, τ = {tau} s: {e}"));
             }
+            // unstable: the exact root right of 0, and a simulation that does not clearly decay
+            // (a short run near the margin may fit a rate within SIM_MARGIN of 0 either way)
+            let unstable_root = root.as_ref().is_ok_and(|v| *v < 0.0);
+            let sim_agrees = sim.as_ref().is_ok_and(|v| *v < SIM_MARGIN);
+            tried.push((tau, unstable_root && sim_agrees));
             let shown = |r: &Result<f64, VerifyError>| r.as_ref().map_or("failed".to_string(), |v| sig(*v, 3));
             table.rows.push(vec![
                 n.to_string(),
@@ -82,7 +93,12 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
             }
         }
     }
-    unstable.tables.push(table.clone());
+    // N = 6 and 8 have the same NK, hence the same roots: the section shows N = 4, the CSV all
+    let mut shown = table.clone();
+    shown.rows.retain(|row| row[0] == "4");
+    shown.caption = format!("{} (N = 4; N = 6, 8 share NK and the roots: CSV)", table.caption);
+    unstable.tables.push(shown);
+    unstable.tables.push(table);
     unstable.method = "Constant delays are one admissible pattern. For them the error obeys ė = −NK e(t − τ) exactly \
                        (derived and tested in models/tests/closed_loop.rs), stable iff NKτ < π/2; the rightmost \
                        characteristic root is found by Newton's method, and the delayed closed loop is simulated \
@@ -90,7 +106,6 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
         .into();
     let longest_stable_constant_delay = std::f64::consts::FRAC_PI_2 / beta;
     unstable.findings = crate::Findings::Gamma0 { longest_stable_constant_delay };
-    unstable.show_real("π/(2β): the longest constant delay with a stable K > β/N", longest_stable_constant_delay, "s");
     let refutation = counter.map(|(n, k, tau, root, sim)| {
         unstable.key_number = format!("stable at τ = {tau} s with K = 1.01 β/N (rate {} 1/s)", sig(root, 2));
         let file = constant_scenario(n, k, tau, profile);
@@ -115,12 +130,11 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
     if refutation.is_none() {
         unstable.key_number = "no stable constant-delay case above 150 s".into();
     }
-    unstable.verdict = unstable_verdict(refutation, &failed);
-    unstable.notes.push(
-        "The claim holds in the slightly weaker form 'unstable for delays above π/(2β) ≈ 157 s', or read as \
-         'not β-stable', which the next claim checks."
-            .into(),
-    );
+    // the rounding: above π/(2β) every K > β/N has NKτ > π/2; every row above it must be unstable
+    let threshold = std::f64::consts::FRAC_PI_2 / beta;
+    let above: Vec<bool> = tried.iter().filter(|(tau, _)| *tau > threshold).map(|(_, unstable)| *unstable).collect();
+    let corrected_holds = !above.is_empty() && above.iter().all(|&u| u);
+    unstable.verdict = unstable_verdict(refutation, &failed, corrected_holds.then_some(threshold));
 
     // β-stability: the best decay rate of ė = −a e(t − τ) over a is 1/τ (at aτ = 1/e).
     let best_rate = |tau: f64| -> Result<f64, NoRootFound> {
@@ -144,23 +158,31 @@ pub fn check_uncompensated(profile: Profile) -> Vec<ClaimReport> {
     slow.method = "For any constant delay τ in (120, 180) s (admissible patterns) the best decay rate of ė = −NK e(t − τ) \
                    over all gains is 1/τ, reached at NKτ = 1/e; scanned over NKτ ∈ (0, 3] with the characteristic roots."
         .into();
-    slow.tables.push(table);
+    // the same table as the claim above: shown there only
+    slow.shown_table = None;
     for c in [&mut unstable, &mut slow] {
         c.commands.push(Command::test("pfc-verify", "uncompensated"));
     }
     vec![unstable, slow]
 }
 
-/// "γ = 0 unstable above 150 s", decided once ([`Tally`]): refuted by a constant delay above
-/// 150 s that both the root and the simulation show stable, whatever else failed; inconclusive
-/// when a root search or a simulation failed; verified otherwise.
-pub fn unstable_verdict(refutation: Option<Counterexample>, failed: &[String]) -> Verdict {
+/// "γ = 0 unstable above 150 s", decided once ([`Tally`]): false by a constant delay above
+/// 150 s that both the root and the simulation show stable, whatever else failed — a rounding
+/// (*false as printed, true corrected*) when `corrected` carries π/(2β) and every delay tried
+/// above it was unstable by root and simulation; inconclusive when a root search or a
+/// simulation failed; verified otherwise.
+pub fn unstable_verdict(refutation: Option<Counterexample>, failed: &[String], corrected: Option<f64>) -> Verdict {
     let mut t = Tally::new();
     if let Some(cx) = refutation {
         t.refute(cx);
     }
     t.doubt_if(!failed.is_empty(), || format!("root searches or simulations failed: {}", failed.join("; ")));
-    t.decide()
+    t.decide().corrected_by(corrected.map(|threshold| {
+        format!(
+            "150 s is π/(2β) = {} s rounded down: above π/(2β) every K > β/N gives NKτ > π/2, unstable (every delay tried above it has its root right of 0, and no simulation of it decays).",
+            crate::verdict::plain(threshold, 4)
+        )
+    }))
 }
 
 /// "β = 0.01 unreachable with γ = 0", decided once ([`Tally`]): verified when the best rate

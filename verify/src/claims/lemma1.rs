@@ -871,12 +871,10 @@ pub fn check_with(setup: &Lemma1Setup, omega: &OmegaMap) -> ClaimReport {
 
 fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings) {
     let top = findings.largest_gain();
-    let singular = findings.singular.iter().map(|s| s.gain).fold(0.0, f64::max);
     report.key_number = format!("largest L2 gain found {} (1 − gain = {})", sig(top.gain, 6), sig(1.0 - top.gain, 3));
     report.findings = crate::Findings::Lemma1 { largest_gain: top.gain };
     report.show_real("largest L2 gain ‖ω‖/‖y_d‖ found", top.gain, "");
     report.show_real("1 − largest gain", 1.0 - top.gain, "");
-    report.show_real("largest singular value of the restricted operator", singular, "");
     if let Some(last) = findings.search.last() {
         report.show_real("gain after the last round of the alternating search", *last, "");
     }
@@ -888,6 +886,8 @@ fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings
         report.show_real("exponent p of 1 − σ_max ≈ c (T/δ)^(−p)", p, "");
     }
     report.tables.push(gains_table(findings));
+    // the quantities below carry the claim; the families' table is bulk data (CSV)
+    report.shown_table = None;
     report.figures.push(Figure {
         file: "lemma1-search.svg".into(),
         title: "Lemma 1: gain of the alternating worst-case search".into(),
