@@ -30,7 +30,8 @@ pub fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String
             (vec![claim], files)
         }
         None => {
-            let claims = crate::claims::run_all(profile, !json);
+            let mut claims = crate::claims::run_all(profile, !json);
+            crate::claims::complete_figures(&mut claims);
             let paper = crate::claims::paper_vs_toolkit(&claims);
             let parts = crate::claims::parts(&claims);
             let files =

@@ -466,3 +466,328 @@ pub fn trajectories_outlined(
     }
     Ok(svg)
 }
+
+// ---------------------------------------------------------------------------------------
+// Styled figures: one look per role (the style table), markers for sparse samples, gaps
+// for "none", shaded brackets, log axes and panels side by side.
+
+use pfc_verify::style::{Axes, BandKind, Draw, Legend, Look, Role, Styled};
+
+/// A marker shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// A filled disc.
+    Disc,
+    /// A filled square.
+    Square,
+    /// A filled triangle.
+    Triangle,
+    /// A hollow diamond.
+    Diamond,
+    /// A cross.
+    Cross,
+    /// A hollow ring with a cross (a value the paper states).
+    Star,
+}
+
+/// The style table: each role's colour, dash and marker, the same in every figure (a reader
+/// who has learnt "green disc, solid = Theorem 2′" reads every figure with it).
+pub fn role_style(role: Role) -> (RGBColor, Dash, Marker) {
+    match role {
+        Role::Theorem2Prime => (RGBColor(0, 140, 60), Dash::Solid, Marker::Disc),
+        Role::TheoremL => (RGBColor(31, 119, 180), Dash::Dashed, Marker::Triangle),
+        Role::Unreachable => (RGBColor(214, 39, 40), Dash::Solid, Marker::Square),
+        Role::EqualDelays => (RGBColor(230, 120, 0), Dash::Dotted, Marker::Diamond),
+        Role::PaperTheorem2 => (RGBColor(148, 103, 189), Dash::Dashed, Marker::Cross),
+        Role::PaperValue => (BLACK, Dash::Dotted, Marker::Star),
+        Role::Limit => (RGBColor(110, 110, 110), Dash::Dotted, Marker::Cross),
+        Role::Curve(k) => (colour(k), Dash::Solid, Marker::Disc),
+    }
+}
+
+/// The hollow marker of case `k` (cases that coincide stay visible: shapes and sizes differ).
+fn case_marker(k: usize) -> (Marker, i32) {
+    [(Marker::Disc, 7), (Marker::Square, 5), (Marker::Triangle, 8), (Marker::Diamond, 6)][k % 4]
+}
+
+/// A bracket's fill.
+fn band_fill(kind: BandKind) -> RGBAColor {
+    match kind {
+        BandKind::Unknown => RGBColor(120, 120, 120).mix(0.28),
+        BandKind::Refuted => RGBColor(214, 39, 40).mix(0.16),
+    }
+}
+
+/// What the style of a case's or role's sample is: colour, marker, size, filled.
+fn marker_of(look: &Look) -> (RGBColor, Marker, i32, bool) {
+    let (c, _, m) = role_style(look.role);
+    match look.case {
+        Some(k) => {
+            let (shape, size) = case_marker(k);
+            (c, shape, size, false)
+        }
+        None => (c, m, 5, !matches!(m, Marker::Diamond | Marker::Star | Marker::Cross)),
+    }
+}
+
+/// Draws a marker centred at the pixel `p` of `area`.
+fn draw_marker(area: &Area<'_>, p: (i32, i32), colour: RGBColor, shape: Marker, size: i32, filled: bool) {
+    let style = if filled { colour.filled() } else { colour.stroke_width(2) };
+    let (x, y) = p;
+    let ok = match shape {
+        Marker::Disc => area.draw(&Circle::new(p, size, style)),
+        Marker::Square => area.draw(&Rectangle::new([(x - size, y - size), (x + size, y + size)], style)),
+        Marker::Triangle => {
+            let pts = vec![(x, y - size), (x + size, y + size * 3 / 4), (x - size, y + size * 3 / 4)];
+            if filled {
+                area.draw(&Polygon::new(pts, style))
+            } else {
+                let closed: Vec<_> = pts.iter().chain(pts.first()).copied().collect();
+                area.draw(&PathElement::new(closed, style))
+            }
+        }
+        Marker::Diamond => {
+            let pts = vec![(x, y - size), (x + size, y), (x, y + size), (x - size, y), (x, y - size)];
+            area.draw(&PathElement::new(pts, colour.stroke_width(2)))
+        }
+        Marker::Cross => area.draw(&Cross::new(p, size, colour.stroke_width(2))),
+        Marker::Star => {
+            area.draw(&Circle::new(p, size + 2, colour.stroke_width(2))).ok();
+            area.draw(&Cross::new(p, size, colour.stroke_width(2)))
+        }
+    };
+    ok.ok();
+}
+
+/// Draws a polyline in a dash pattern on `area` (pixel coordinates).
+fn draw_path(area: &Area<'_>, pts: Vec<(i32, i32)>, colour: RGBColor, dash: Dash) {
+    if pts.len() < 2 {
+        return;
+    }
+    match dash {
+        Dash::Solid => area.draw(&PathElement::new(pts, colour.stroke_width(2))).ok(),
+        _ => {
+            let (on, off) = dash.pattern();
+            area.draw(&DashedPathElement::new(pts, on, off, colour.stroke_width(2))).ok()
+        }
+    };
+}
+
+/// A styled legend entry's sample, drawn at the pixel row `y` of the legend area.
+fn draw_legend_sample(area: &Area<'_>, entry: &Legend, y: i32) {
+    match entry {
+        Legend::Look(look) => {
+            let (c, dash, _) = role_style(look.role);
+            if look.draw == Draw::Line {
+                draw_path(area, vec![(8, y), (32, y)], c, dash);
+            }
+            if look.draw == Draw::Markers || look.case.is_some() {
+                let (c, m, s, f) = marker_of(look);
+                draw_marker(area, (20, y), c, m, s.min(6), f);
+            }
+        }
+        Legend::Case(k) => {
+            let (m, s) = case_marker(*k);
+            draw_marker(area, (20, y), BLACK, m, s.min(7), false);
+        }
+        Legend::Band(kind) => {
+            area.draw(&Rectangle::new([(14, y - 7), (26, y + 7)], band_fill(*kind).filled())).ok();
+        }
+    }
+}
+
+/// The legend of a styled figure: its own entries, or one per labelled series.
+fn styled_legend(series: &[Series], styled: &Styled) -> Vec<(Legend, String)> {
+    if !styled.legend.is_empty() {
+        return styled.legend.clone();
+    }
+    let mut out: Vec<(Legend, String)> = Vec::new();
+    for (s, look) in series.iter().zip(&styled.looks) {
+        if !s.label.is_empty() && !out.iter().any(|(_, l)| *l == s.label) {
+            out.push((Legend::Look(*look), s.label.clone()));
+        }
+    }
+    out
+}
+
+/// The legend margin of a styled figure: wide enough for its longest label (never clipped).
+pub fn styled_legend_width(labels: &[String]) -> u32 {
+    let longest = labels.iter().map(|l| text_width(l, LEGEND_FONT)).fold(0.0, f64::max);
+    (longest + 48.0).clamp(80.0, 560.0) as u32
+}
+
+/// A styled figure's panel axes (its own, or one panel from the figure's labels).
+fn panel_axes(chart: &Chart<'_>, styled: &Styled) -> Vec<Axes> {
+    if styled.panels.is_empty() {
+        vec![Axes {
+            title: String::new(),
+            x_label: chart.x_label.into(),
+            y_label: chart.y_label.into(),
+            log_x: styled.log_x,
+            log_y: chart.log_y,
+        }]
+    } else {
+        styled.panels.clone()
+    }
+}
+
+/// A styled chart as an SVG document: panels side by side (each its own axes), every series
+/// in its role's look, brackets shaded at their samples only, and a legend margin on the
+/// right. Errors: looks that do not match the series, data no axis can show.
+pub fn styled_chart(chart: &Chart<'_>, series: &[Series], styled: &Styled) -> Result<String, String> {
+    let figure = |e: String| format!("figure \"{}\": {e}", chart.title);
+    if styled.looks.len() != series.len() {
+        return Err(figure(format!("{} looks for {} series", styled.looks.len(), series.len())));
+    }
+    let axes = panel_axes(chart, styled);
+    if let Some(l) = styled.looks.iter().find(|l| l.panel >= axes.len()) {
+        return Err(figure(format!("a series in panel {} of {}", l.panel + 1, axes.len())));
+    }
+    let legend = styled_legend(series, styled);
+    let labels: Vec<String> = legend.iter().map(|e| e.1.clone()).collect();
+    let legend_w = if legend.is_empty() { 0 } else { styled_legend_width(&labels) };
+    let panel_w = if axes.len() == 1 { PLOT.0 } else { 560 };
+    let row = LEGEND_FONT as i32 + 9;
+    let plot_h = PLOT.1.max(40 + (row * legend.len() as i32) as u32);
+    let width = panel_w * axes.len() as u32 + legend_w;
+    let title = title_layout(chart.title, width);
+    let title_h = title_height(&title);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, plot_h + title_h)).into_drawing_area();
+        root.fill(&WHITE).ok();
+        let (top, body) = root.split_vertically(title_h);
+        draw_title(&top, &title);
+        let (plots, legend_area) = body.split_horizontally(panel_w * axes.len() as u32);
+        let areas = plots.split_evenly((1, axes.len()));
+        for (p, (area, ax)) in areas.iter().zip(&axes).enumerate() {
+            draw_styled_panel(&root, area, ax, series, styled, p).map_err(figure)?;
+        }
+        if legend_w > 0 {
+            draw_styled_legend(&legend_area, &legend);
+        }
+        root.present().ok();
+    }
+    Ok(svg)
+}
+
+fn draw_styled_legend(area: &Area<'_>, entries: &[(Legend, String)]) {
+    let row = LEGEND_FONT as i32 + 9;
+    let (w, _) = area.dim_in_pixel();
+    let top = 24;
+    let bottom = top + row * entries.len() as i32 + 6;
+    area.draw(&Rectangle::new([(4, top), (w as i32 - 6, bottom)], BLACK.mix(0.5).stroke_width(1))).ok();
+    let style = TextStyle::from(("sans-serif", LEGEND_FONT).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    for (k, (entry, label)) in entries.iter().enumerate() {
+        let y = top + 3 + row / 2 + k as i32 * row;
+        draw_legend_sample(area, entry, y);
+        area.draw_text(label, &style, (40, y)).ok();
+    }
+}
+
+/// Runs of consecutive finite points (a NaN or infinite value ends a run: a gap).
+pub fn finite_runs(points: &[(f64, f64)], log_x: bool, log_y: bool) -> Vec<Vec<(f64, f64)>> {
+    let shown = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && (!log_x || p.0 > 0.0) && (!log_y || p.1 > 0.0);
+    let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    for p in points {
+        if shown(p) {
+            runs.last_mut().expect("never empty").push(*p);
+        } else if !runs.last().expect("never empty").is_empty() {
+            runs.push(Vec::new());
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    runs
+}
+
+/// One panel: its mesh from its own data range, then brackets, lines and markers in pixels.
+fn draw_styled_panel(
+    root: &Area<'_>,
+    area: &Area<'_>,
+    ax: &Axes,
+    series: &[Series],
+    styled: &Styled,
+    panel: usize,
+) -> Result<(), String> {
+    let mine: Vec<(&Series, &Look)> = series.iter().zip(&styled.looks).filter(|(_, l)| l.panel == panel).collect();
+    let bands: Vec<_> = styled.bands.iter().filter(|b| b.panel == panel).collect();
+    let xs = mine.iter().flat_map(|(s, _)| s.points.iter().map(|p| p.0)).chain(bands.iter().map(|b| b.x));
+    let ys = mine.iter().flat_map(|(s, _)| s.points.iter().map(|p| p.1)).chain(bands.iter().flat_map(|b| [b.lo, b.hi]));
+    let (x0, x1) = range(xs, ax.log_x)?;
+    let (y0, y1) = range(ys, ax.log_y)?;
+    let (y0, y1) = if !ax.log_y && y0 < 0.0 && mine.iter().all(|(s, _)| s.points.iter().all(|p| !(p.1 < 0.0))) {
+        (0.0, y1) // a non-negative quantity's axis starts at 0
+    } else {
+        (y0, y1)
+    };
+    let mut builder = ChartBuilder::on(area);
+    builder.margin(12).x_label_area_size(40).y_label_area_size(64);
+    if !ax.title.is_empty() {
+        builder.caption(&ax.title, ("sans-serif", 14));
+    }
+    let fmt = |v: &f64| tick_label(*v);
+    macro_rules! mesh_then_paint {
+        ($ctx:expr) => {{
+            let mut ctx = $ctx;
+            ctx.configure_mesh()
+                .x_desc(ax.x_label.as_str())
+                .y_desc(ax.y_label.as_str())
+                .x_label_formatter(&fmt)
+                .y_label_formatter(&fmt)
+                .draw()
+                .ok();
+            let px = |p: (f64, f64)| ctx.backend_coord(&p);
+            paint(root, &px, (x0, x1), ax, &mine, &bands);
+        }};
+    }
+    let ticks = |log: bool, lo: f64, hi: f64| if log { log_ticks(lo, hi) } else { Vec::new() };
+    let (lx, ly) = (ticks(ax.log_x, x0, x1), ticks(ax.log_y, y0, y1));
+    match (ax.log_x, ax.log_y) {
+        (false, false) => mesh_then_paint!(builder.build_cartesian_2d(x0..x1, y0..y1).map_err(|e| e.to_string())?),
+        (true, false) => mesh_then_paint!(builder
+            .build_cartesian_2d((x0..x1).log_scale().with_key_points(lx), y0..y1)
+            .map_err(|e| e.to_string())?),
+        (false, true) => mesh_then_paint!(builder
+            .build_cartesian_2d(x0..x1, (y0..y1).log_scale().with_key_points(ly))
+            .map_err(|e| e.to_string())?),
+        (true, true) => mesh_then_paint!(builder
+            .build_cartesian_2d((x0..x1).log_scale().with_key_points(lx), (y0..y1).log_scale().with_key_points(ly))
+            .map_err(|e| e.to_string())?),
+    }
+    Ok(())
+}
+
+/// Brackets, then lines, then markers, of one panel, in pixels on `root`.
+fn paint(
+    root: &Area<'_>,
+    px: &dyn Fn((f64, f64)) -> (i32, i32),
+    (x0, x1): (f64, f64),
+    ax: &Axes,
+    series: &[(&Series, &Look)],
+    bands: &[&pfc_verify::style::Band],
+) {
+    let half = (px((x1, 0.0)).0 - px((x0, 0.0)).0).abs() / 90 + 3;
+    for b in bands {
+        let (lo, hi) = if ax.log_y { (b.lo.max(f64::MIN_POSITIVE), b.hi) } else { (b.lo, b.hi) };
+        if !(b.x.is_finite() && lo.is_finite() && hi.is_finite() && hi > lo) {
+            continue;
+        }
+        let (x, top) = px((b.x, hi));
+        let (_, bottom) = px((b.x, lo));
+        root.draw(&Rectangle::new([(x - half, top), (x + half, bottom)], band_fill(b.kind).filled())).ok();
+    }
+    for (s, look) in series.iter().filter(|(_, l)| l.draw == Draw::Line) {
+        let (c, dash, _) = role_style(look.role);
+        for run in finite_runs(&s.points, ax.log_x, ax.log_y) {
+            draw_path(root, run.into_iter().map(px).collect(), c, dash);
+        }
+    }
+    for (s, look) in series.iter().filter(|(_, l)| l.draw == Draw::Markers) {
+        let (c, m, size, filled) = marker_of(look);
+        for run in finite_runs(&s.points, ax.log_x, ax.log_y) {
+            for p in run {
+                draw_marker(root, px(p), c, m, size, filled);
+            }
+        }
+    }
+}

@@ -3,7 +3,7 @@
 
 use crate::output::FileSet;
 use crate::render::figures::{
-    grouped_line_chart, line_chart, trajectories_outlined, Chart, Series, TARGET_EDGES_LABEL,
+    grouped_line_chart, line_chart, styled_chart, trajectories_outlined, Chart, Series, TARGET_EDGES_LABEL,
 };
 use pfc_verify::{ClaimReport, Command, Figure, FigureKind, Table, Verdict};
 use std::fmt::Write;
@@ -40,6 +40,7 @@ pub fn render_figure(fig: &Figure) -> Result<String, String> {
                 .collect();
             grouped_line_chart(&chart, &series(), &groups, kinds)
         }
+        FigureKind::Styled(styled) => styled_chart(&chart, &series(), styled),
         FigureKind::Paths { outline } => {
             let paths: Vec<Vec<(f64, f64)>> = fig.series.iter().map(|(_, p)| thin(p)).collect();
             trajectories_outlined(&fig.title, &paths, None, outline, TARGET_EDGES_LABEL)

@@ -85,7 +85,7 @@ impl Findings {
 }
 
 /// Equal up to the last bits (the gains and rates here are typed as decimal constants).
-fn same(a: f64, b: f64) -> bool {
+pub(crate) fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
 }
 
@@ -253,6 +253,28 @@ pub struct LimitsFindings {
     pub over_gains: Option<f64>,
     /// β against K on 120–180 s.
     pub rates: Vec<RateLimit>,
+    /// δ against τ̄ for the first case (N = 4 at its gain): the map's samples.
+    pub map: Vec<MapPoint>,
+}
+
+/// One sample τ̄ of the δ map (β = 0.01): the proven upper ends and Theorem L's δ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MapPoint {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The delays' centre τ̄ (s).
+    pub tau_mean: f64,
+    /// δ proven unreachable (per-pair constant delays), if an obstruction was found above the
+    /// search floor (s).
+    pub upper: Option<f64>,
+    /// Every δ > 0 is proven unreachable (the rigid rotation decays slower than β).
+    pub every_delta_refuted: bool,
+    /// δ proven unreachable with equal constant delays only (s).
+    pub equal_delays: Option<f64>,
+    /// Theorem L's certified δ (searched below the proven upper end).
+    pub linearised: Computed<f64>,
 }
 
 impl LimitsFindings {

@@ -15,6 +15,7 @@ pub mod evidence;
 pub mod findings;
 pub mod paper;
 pub mod quantity;
+pub mod style;
 pub mod verdict;
 
 pub use command::Command;

@@ -178,6 +178,9 @@ pub enum FigureKind {
         /// The target's edges as closed cycles of agent indices (0-based).
         outline: Vec<Vec<usize>>,
     },
+    /// Curves each in the look of its role (the shared style table), lines or markers,
+    /// with shaded brackets, optional log axes and panels side by side.
+    Styled(Box<crate::style::Styled>),
 }
 
 /// One claim of the paper, checked.

@@ -23,7 +23,13 @@ pub fn texts(svg: &str) -> Vec<String> {
         .skip(1)
         .filter_map(|t| t.split_once('>').and_then(|(_, rest)| rest.split_once("</text>")))
         .map(|(content, _)| {
-            content.trim().replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", "\"").replace("&amp;", "&")
+            content
+                .trim()
+                .replace("&lt;", "<")
+                .replace("&gt;", ">")
+                .replace("&quot;", "\"")
+                .replace("&apos;", "'")
+                .replace("&amp;", "&")
         })
         .collect()
 }

@@ -132,6 +132,10 @@ fn fig3_points(
     Ok(pts)
 }
 
+/// Fig. 6's gains, as multiples of β/N over (β/N, 4β/N] (two more than the first six: a
+/// 12-agent search costs seconds per gain).
+const FIG6_FACTORS: [f64; 8] = [1.1, 1.3, 1.5, 1.75, 2.0, 2.5, 3.0, 4.0];
+
 /// Fig. 2's H/2 curve stops at this N: a synthesis costs about N³ (36 s at N = 12), and
 /// N = 9…12 at H/2 would add a quarter of the report's time for the same trend.
 const FIG2_HALF_H_UP_TO: usize = 8;
@@ -187,7 +191,7 @@ impl FigureData {
         if profile == Profile::Full {
             let f = Formation::twelve();
             for beta in [0.01, 0.1] {
-                let gains: Vec<f64> = [1.1, 1.5, 2.0, 2.5, 3.0, 4.0].iter().map(|g| g * beta / 12.0).collect();
+                let gains: Vec<f64> = FIG6_FACTORS.iter().map(|g| g * beta / 12.0).collect();
                 let pts = data.kept(
                     &format!("Fig. 6, β = {beta}"),
                     delay_versus_gain(&f, beta, &gains, &[1.0], &opt, &mut |_| {}),
@@ -330,12 +334,18 @@ fn add_fig6(r: &mut ClaimReport, data: &FigureData) {
     if data.fig6.is_empty() {
         return;
     }
+    use crate::style::{Look, Role, Styled};
     let mut series = Vec::new();
     for (beta, pts) in &data.fig6 {
         r.data.push((format!("fig6-beta{beta}.csv"), csv(pts)));
         series.extend(lines(pts, |p| p.k, |p| p.delta_max, |p| format!("β = {}", p.beta)));
     }
-    r.figures.push(fig("fig6-twelve.svg", "Fig. 6: δ_max vs K, 12-agent shape", "K [1/s]", "δ_max [s]", false, series));
+    // the two β's gains differ tenfold: a log K axis shows both; samples as markers
+    let looks = (0..series.len()).map(|k| Look::markers(Role::Curve(k)).case(k)).collect();
+    r.figures.push(Figure {
+        kind: FigureKind::Styled(Box::new(Styled { looks, log_x: true, ..Styled::default() })),
+        ..fig("fig6-twelve.svg", "Fig. 6: δ_max vs K, 12-agent shape (log K)", "K [1/s]", "δ_max [s]", false, series)
+    });
 }
 
 /// The trends as numbers, the verdict, the key number and the notes.

@@ -890,12 +890,15 @@ fn fill(report: &mut ClaimReport, setup: &Lemma1Setup, findings: &Lemma1Findings
     report.tables.push(gains_table(findings));
     report.figures.push(Figure {
         file: "lemma1-search.svg".into(),
-        title: "Lemma 1: gain of the alternating worst-case search".into(),
+        title: "Lemma 1: distance of the alternating worst-case search's gain below the bound 1".into(),
         x_label: "round".into(),
-        y_label: "‖ω‖/‖y_d‖".into(),
-        log_y: false,
+        y_label: "1 − ‖ω‖/‖y_d‖".into(),
+        log_y: true,
         kind: FigureKind::Lines,
-        series: vec![("gain".into(), findings.search.iter().enumerate().map(|(r, g)| ((r + 1) as f64, *g)).collect())],
+        series: vec![(
+            "1 − gain".into(),
+            findings.search.iter().enumerate().map(|(r, g)| ((r + 1) as f64, 1.0 - *g)).collect(),
+        )],
     });
     report.figures.push(Figure {
         file: "lemma1-gap.svg".into(),

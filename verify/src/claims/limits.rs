@@ -16,6 +16,7 @@
 //! The obstructions come from `pfc_analysis::linear`; the independent routes here are the
 //! simulator (replays and trials) and this crate's own Newton root finder for equal delays.
 
+use crate::claims::brackets;
 use crate::command::Command;
 use crate::error::VerifyError;
 use crate::evidence::envelope::{leaves_linearised_bound, LINEARISED_SLACK};
@@ -23,10 +24,10 @@ use crate::evidence::obstruction::{counterexample, obstruction_within, pattern_t
 use crate::evidence::placement::{cases, placements, Placement};
 use crate::evidence::roots::Quasipolynomial;
 use crate::evidence::trials::{horizon, slow_mode_horizon, Case, DelayKind, Start, TrialSetup};
-use crate::findings::{CaseLimit, Computed, Findings, LimitsFindings, RateLimit};
+use crate::findings::{CaseLimit, Computed, Findings, LimitsFindings, MapPoint, RateLimit};
 use crate::paper;
 use crate::quantity::Value;
-use crate::verdict::{sig, ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Tally};
+use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally};
 use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
 use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate};
 use pfc_analysis::linear::theorem_l_search::{max_delay, max_delay_below_upper_end, max_rate, DelaySteps};
@@ -329,71 +330,30 @@ fn bracket_table(brackets: &[CaseBounds]) -> Table {
     }
 }
 
-/// δ against τ̄ for N = 4 at its gain: per-pair upper end, equal-delay bound, Theorem L.
-fn map_figure(profile: Profile) -> Figure {
+/// δ against τ̄ for N = 4 at its gain: per-pair upper end, equal-delay bound, Theorem L, at
+/// each sampled τ̄ (the δ map's data).
+fn map_points(profile: Profile) -> Vec<MapPoint> {
     let case = cases(profile).into_iter().next().expect("at least one case");
     let means: Vec<f64> =
         profile.pick(vec![50.0, 150.0], vec![10.0, 25.0, 50.0, 75.0, 100.0, 125.0, 150.0, 200.0, 300.0]);
-    let mut upper = Vec::new();
-    let mut equal = Vec::new();
-    let mut linearised = Vec::new();
-    for &m in &means {
-        let frame = Placement::Mean(m).frame();
-        // the figure's Theorem L is searched below the proven upper end (the table checks it)
-        let (per_pair, l) = max_delay_below_upper_end(&case.formation, case.gain, BETA, frame, L_STEPS);
-        if let Some(d) = per_pair.as_ref().and_then(DeltaUpper::delta) {
-            upper.push((m, d));
-        }
-        let equal_only = delay_upper_end(&case.formation, case.gain, BETA, frame, DeltaSearch::EQUAL_DELAYS).ok();
-        if let Some(d) = equal_only.as_ref().and_then(DeltaUpper::delta) {
-            equal.push((m, d));
-        }
-        linearised.push((m, l.delta().unwrap_or(0.0)));
-    }
-    Figure {
-        file: "limits-delta-map.svg".into(),
-        title: format!(
-            "{}: δ against τ̄ at β = {BETA} (unknown band between the certified and the unreachable)",
-            case.name
-        ),
-        x_label: "mean delay τ̄ [s]".into(),
-        y_label: "δ [s]".into(),
-        log_y: false,
-        kind: FigureKind::Lines,
-        series: vec![
-            ("proven unreachable above (per-pair constant delays)".into(), upper),
-            ("equal constant delays only (the ceiling of equal delays)".into(), equal),
-            ("Theorem L certifies below (linearised)".into(), linearised),
-        ],
-    }
-}
-
-fn rate_figure(rates: &[RatePoint], bound: Option<f64>) -> Figure {
-    let gains: Vec<f64> = rates.iter().map(|r| r.gain).collect();
-    let flat = |v: f64| gains.iter().map(|&k| (k * 1e3, v)).collect::<Vec<_>>();
-    let mut series = vec![
-        (
-            "proven unreachable above at K (enclosed root)".into(),
-            rates.iter().filter_map(|r| r.upper.map(|b| (r.gain * 1e3, b))).collect(),
-        ),
-        (
-            "Theorem L certifies (linearised)".into(),
-            rates.iter().map(|r| (r.gain * 1e3, r.linearised.unwrap_or(0.0))).collect(),
-        ),
-        ("the paper's β = 0.01".into(), flat(BETA)),
-    ];
-    if let Some(b) = bound {
-        series.push(("no K reaches (proof over all gains)".into(), flat(b)));
-    }
-    Figure {
-        file: "limits-rate-vs-gain.svg".into(),
-        title: "circle N = 4 on 120–180 s: β against K".into(),
-        x_label: "K [1e-3 1/s]".into(),
-        y_label: "β [1/s]".into(),
-        log_y: false,
-        kind: FigureKind::Lines,
-        series,
-    }
+    means
+        .into_iter()
+        .map(|m| {
+            let frame = Placement::Mean(m).frame();
+            // the map's Theorem L is searched below the proven upper end (the table checks it)
+            let (per_pair, l) = max_delay_below_upper_end(&case.formation, case.gain, BETA, frame, L_STEPS);
+            let equal_only = delay_upper_end(&case.formation, case.gain, BETA, frame, DeltaSearch::EQUAL_DELAYS).ok();
+            MapPoint {
+                n: case.formation.n(),
+                gain: case.gain,
+                tau_mean: m,
+                upper: per_pair.as_ref().and_then(DeltaUpper::delta),
+                every_delta_refuted: matches!(per_pair, Some(DeltaUpper::Refuted { rigid_slower_than_beta: true, .. })),
+                equal_delays: equal_only.as_ref().and_then(DeltaUpper::delta),
+                linearised: l.delta().map_or(Computed::NoneCertified, Computed::Certified),
+            }
+        })
+        .collect()
 }
 
 fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, rates: &[RatePoint]) -> ClaimReport {
@@ -420,8 +380,6 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
         profile.label()
     );
     c.tables.push(bracket_table(brackets));
-    c.figures.push(map_figure(profile));
-    c.figures.push(rate_figure(rates, bound));
     c.show_real("best rate over all gains in floating point", over.estimate, "1/s");
     c.show("proven: no gain reaches β at or above", bound.map_or(Value::Failed, |b| Value::real(b, "1/s")));
     if let Some(r) = over.newton_rate {
@@ -452,7 +410,14 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
             .iter()
             .map(|r| RateLimit { n: 4, gain: r.gain, upper: r.upper, linearised: r.linearised })
             .collect(),
+        map: map_points(profile),
     });
+    if let Some(l) = c.findings.limits() {
+        // the limits' own data; the report adds Theorem 2′ and Theorem 2 beside them
+        // (`brackets::Beside`) once every checker has run
+        let beside = crate::claims::brackets::Beside::default();
+        c.figures = vec![brackets::delta_map_figure(l, beside), brackets::rate_figure(l, beside)];
+    }
     c.notes = vec![
         "\"Ceiling\" means the equal-constant-delay bound only: unequal constant delays per pair make the rigid rotation visible in J (docs/limits.md, §2), so the true limit is lower. Where the rotation itself decays slower than β, every δ > 0 is refuted and the truth is no interval at all: certifying nothing there is not conservatism.".into(),
         "The bound over all gains depends only on a = NK and the interval: it holds for every N and every shape.".into(),

@@ -57,9 +57,11 @@ impl PaperSays {
 }
 
 /// One shipped scenario, run (or why it could not be).
-struct Run {
-    name: &'static str,
-    result: Result<(Trajectory, Samples, RunSummary), pfc_models::ModelError>,
+pub struct Run {
+    /// The shipped scenario's name.
+    pub name: &'static str,
+    /// The run, or why it failed.
+    pub result: Result<(Trajectory, Samples, RunSummary), pfc_models::ModelError>,
 }
 
 impl Run {
@@ -68,13 +70,13 @@ impl Run {
     }
 
     /// The fitted decay rate of ‖ē‖, −∞ for a diverged run.
-    fn rate(&self) -> Option<f64> {
+    pub fn rate(&self) -> Option<f64> {
         self.summary().map(|s| if s.diverged { f64::NEG_INFINITY } else { s.error_decay_rate.unwrap_or(f64::NAN) })
     }
 }
 
 /// Whether `run` shows what the paper says (false when a run it depends on failed).
-fn reproduced(says: PaperSays, run: &Run, runs: &[Run]) -> bool {
+pub fn reproduced(says: PaperSays, run: &Run, runs: &[Run]) -> bool {
     let (Some(rate), Some(sum)) = (run.rate(), run.summary()) else { return false };
     match says {
         PaperSays::Converges => rate >= BETA,
@@ -120,6 +122,7 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
     r.show_count("the paper's statements on the runs reproduced", met);
     r.show_count("the paper's statements on the runs checked", checked);
     r.verdict = examples_verdict(&failed, runs.len(), met, checked);
+    add_referee_checks(&mut r, &runs);
     r.key_number = format!("{met} of {checked} statements on the {} runs reproduced", runs.len());
     r.method = "Each shipped scenario is simulated (dt = 0.01 s) and classified by the fitted decay rate r of ‖ē‖ \
                 against the paper's β = 0.01 (settling ≈ 300 s): 'converges' r ≥ β, 'too slow' 0 < r < β, 'unstable' \
@@ -129,6 +132,43 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
                 point."
         .into();
     r
+}
+
+/// The referee's checks: the verdicts over other delay seeds and under a moving past (a
+/// table), and the simulator's order in dt (a figure; an order outside
+/// [`referee::ORDER_RANGE`] or a failed run makes the claim inconclusive: its runs could not
+/// be trusted to the digits shown).
+fn add_referee_checks(r: &mut ClaimReport, runs: &[Run]) {
+    use super::referee;
+    let variants = referee::variants();
+    for v in &variants {
+        let (met, checked) = referee::tally(&v.runs);
+        r.show_count(format!("statements reproduced, {} (of {checked})", v.label), met);
+    }
+    r.tables.push(referee::variants_table(runs, &variants));
+    let study = referee::dt_study(referee::DT_SCENARIO, referee::DT_HORIZON, &referee::DT_STEPS, referee::DT_REFERENCE);
+    let doubt = match &study {
+        Ok(s) => {
+            r.show_real("observed order of the simulator in dt (stated: 1)", s.slope, "");
+            r.figures.push(referee::dt_figure(s));
+            (!referee::order_holds(s.slope)).then(|| {
+                format!(
+                    "the simulator's observed order in dt is {} (stated 1, accepted {}–{}): its runs are not converged as stated",
+                    sig(s.slope, 3),
+                    referee::ORDER_RANGE.0,
+                    referee::ORDER_RANGE.1
+                )
+            })
+        }
+        Err(e) => Some(format!("the dt study failed: {e}")),
+    };
+    if let Some(why) = doubt {
+        r.verdict = match std::mem::replace(&mut r.verdict, Verdict::Verified) {
+            Verdict::Inconclusive { why: earlier } => Verdict::Inconclusive { why: format!("{earlier}; {why}") },
+            Verdict::Verified => Verdict::Inconclusive { why },
+            refuted => refuted,
+        };
+    }
 }
 
 /// Section 6's verdict, decided once ([`Tally`]): inconclusive when a run failed, or when a
@@ -196,7 +236,7 @@ fn add_run_figures(r: &mut ClaimReport, runs: &[Run]) {
     for run in runs {
         let (name, Ok((tr, s, sum))) = (run.name, &run.result) else { continue };
         let series = (
-            format!("K = {}, γ = {}", sig(sum.gain, 2), sum.gamma),
+            format!("N = {}, K = {}, γ = {}", tr.n(), sig(sum.gain, 2), sum.gamma),
             s.t.iter().copied().zip(s.cost_ratio.iter().copied()).collect(),
         );
         if name.starts_with("example1") {
@@ -236,12 +276,12 @@ fn add_run_figures(r: &mut ClaimReport, runs: &[Run]) {
             });
             r.figures.push(Figure {
                 file: format!("{name}-alpha.svg"),
-                title: format!("{name}: α_i in each agent's frame (Fig. 9)"),
+                title: format!("{name}: α_i in each agent's frame, unwrapped (Fig. 9)"),
                 x_label: "t [s]".into(),
-                y_label: "α_i [rad]".into(),
+                y_label: "α_i [rad], unwrapped".into(),
                 log_y: false,
                 kind: FigureKind::Lines,
-                series: per_agent(&|a| a.2),
+                series: per_agent(&|a| a.2).into_iter().map(|(l, p)| (l, unwrap_angles(&p))).collect(),
             });
         }
     }
@@ -262,6 +302,22 @@ fn add_run_figures(r: &mut ClaimReport, runs: &[Run]) {
             },
         );
     }
+}
+
+/// An angle series made continuous: each jump of more than π between samples is taken as a
+/// wrap of ±2π and undone, so that α drifting across ±π reads as one curve, not a spike.
+pub fn unwrap_angles(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let tau = std::f64::consts::TAU;
+    let mut offset = 0.0;
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(points.len());
+    for (k, &(t, a)) in points.iter().enumerate() {
+        if k > 0 {
+            let step = a - points[k - 1].1;
+            offset -= tau * (step / tau).round();
+        }
+        out.push((t, a + offset));
+    }
+    out
 }
 
 /// The target shape's own edges: its points grouped into concentric rings about the centroid

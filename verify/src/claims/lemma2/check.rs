@@ -608,11 +608,44 @@ fn case_figure(findings: &Lemma2Findings, case: &GainCase) -> Result<Figure> {
         file: "lemma2-rho-xi.svg".into(),
         title: format!("Lemma 2: |ρ_{}(t)| at H = {} and |ξ_{}(t)|, {}", i + 1, sig(case.h, 3), i + 1, found.label),
         x_label: "t [s]".into(),
-        y_label: "magnitude".into(),
+        y_label: "magnitude [m²]".into(),
         log_y: false,
         kind: FigureKind::Lines,
-        series: vec![("|ρ_i|".into(), rho), ("|ξ_i|".into(), xi)],
+        series: vec![("|ρ_i| [m²]".into(), rho), ("|ξ_i| [m²]".into(), xi)],
     })
+}
+
+/// The ODE comparison on a log–log plot against dt: one marker shape per reading of α (the
+/// two readings' points nearly coincide, so both stay visible), the observed order of each
+/// in the legend, and a line of slope 1 through the finest point (the order (25) predicts).
+fn ode_figure(findings: &Lemma2Findings) -> Figure {
+    use crate::style::{Look, Role, Styled};
+    let mut series = Vec::new();
+    let mut looks = Vec::new();
+    for (k, r) in AlphaReading::BOTH.iter().enumerate() {
+        let cmp = ode_of(findings, *r);
+        let order = ode::observed_orders(&cmp).last().map_or("—".into(), |o| sig(*o, 3));
+        series.push((
+            format!("α of {} (observed order {order})", r.label()),
+            cmp.iter().map(|c| (c.dt, c.deviation)).collect::<Vec<_>>(),
+        ));
+        looks.push(Look::markers(Role::Curve(k)).case(k));
+    }
+    let finest = series.iter().flat_map(|s| s.1.iter().copied()).min_by(|a, b| a.0.total_cmp(&b.0));
+    let coarsest = series.iter().flat_map(|s| s.1.iter().map(|p| p.0)).fold(0.0, f64::max);
+    if let Some((dt, e)) = finest {
+        series.push(("slope 1 (first order in dt)".into(), vec![(dt, e), (coarsest, e * coarsest / dt)]));
+        looks.push(Look::line(Role::Limit));
+    }
+    Figure {
+        file: "lemma2-ode.svg".into(),
+        title: "Lemma 2: delay-free model (25) vs delayed simulation, log–log against dt".into(),
+        x_label: "dt [s]".into(),
+        y_label: "relative deviation".into(),
+        log_y: true,
+        kind: FigureKind::Styled(Box::new(Styled { looks, log_x: true, ..Styled::default() })),
+        series,
+    }
 }
 
 fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
@@ -671,20 +704,7 @@ fn fill(report: &mut ClaimReport, findings: &Lemma2Findings) {
     );
     report.tables = vec![gain_table(findings), residual_table(findings), ode_table(findings)];
     report.shown_table = None;
-    report.figures.push(Figure {
-        file: "lemma2-ode.svg".into(),
-        title: "Lemma 2: delay-free model (25) vs delayed simulation".into(),
-        x_label: "dt [s]".into(),
-        y_label: "relative deviation".into(),
-        log_y: true,
-        kind: FigureKind::Lines,
-        series: AlphaReading::BOTH
-            .iter()
-            .map(|r| {
-                (format!("α of {}", r.label()), ode_of(findings, *r).iter().map(|c| (c.dt, c.deviation)).collect())
-            })
-            .collect(),
-    });
+    report.figures.push(ode_figure(findings));
     let mut figure_error = None;
     if let Some((_, case)) = cases.iter().find(|c| c.0 == AlphaReading::MidDelay) {
         let figure = case_figure(findings, case);

@@ -301,38 +301,59 @@ fn trial_table(results: &[CaseResult]) -> Table {
     }
 }
 
+/// δ against τ̄ for every case: Theorem 2′, the equal-delay bound, the proven upper end and
+/// the paper's Theorem 2, each in its role's look (the style table), one marker shape per
+/// case, samples as markers only (nothing is known between them), "none" as a gap, and where
+/// every δ > 0 is refuted a shaded bar. An interval from τ_lo = 0 of width δ sits at τ̄ = δ/2,
+/// on the line δ = 2τ̄.
 fn delta_figure(results: &[CaseResult]) -> Figure {
-    let kinds = ["Theorem 2′ δ′_max", "equal-constant-delay bound", "proven unreachable above", "paper's Theorem 2"]
-        .map(String::from)
-        .to_vec();
+    use crate::style::{Band, BandKind, Legend, Look, Role, Styled};
+    let kinds: [(Role, &str, fn(&CaseResult) -> Option<f64>); 4] = [
+        (Role::Theorem2Prime, "Theorem 2′ certifies below (real loop)", |r| r.certified.value().map(|c| c.0)),
+        (Role::EqualDelays, "proven unreachable above, equal delays only", |r| {
+            r.ceiling.clone().ok().flatten().filter(|_| !r.rigid_slower_than_beta)
+        }),
+        (Role::Unreachable, "proven unreachable above (per-pair delays)", |r| {
+            r.upper.filter(|_| !r.rigid_slower_than_beta)
+        }),
+        (Role::PaperTheorem2, "the paper's Theorem 2 (refuted)", |r| r.paper),
+    ];
+    let names: Vec<&str> =
+        results.iter().map(|r| r.case.name.as_str()).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    let at = |r: &CaseResult, v: f64| match r.placement {
+        Placement::Mean(t) => (t, v),
+        Placement::FromZero => (v / 2.0, v),
+    };
     let mut series = Vec::new();
-    for name in results.iter().map(|r| r.case.name.as_str()).collect::<std::collections::BTreeSet<_>>() {
-        let pts = |f: &dyn Fn(&CaseResult) -> Option<f64>| -> Vec<(f64, f64)> {
-            results
-                .iter()
-                .filter(|r| r.case.name == name)
-                .filter_map(|r| {
-                    let mean = match (r.placement, r.certified.value()) {
-                        (Placement::Mean(t), _) => t,
-                        (Placement::FromZero, Some((d, _, _))) => d / 2.0,
-                        (Placement::FromZero, None) => return None,
-                    };
-                    f(r).map(|v| (mean, v))
-                })
-                .collect()
-        };
-        series.push((format!("{name}: {}", kinds[0]), pts(&|r| Some(r.certified.value().map_or(0.0, |c| c.0)))));
-        series.push((format!("{name}: {}", kinds[1]), pts(&|r| r.ceiling.clone().ok().flatten())));
-        series.push((format!("{name}: {}", kinds[2]), pts(&|r| r.upper)));
-        series.push((format!("{name}: {}", kinds[3]), pts(&|r| r.paper)));
+    let mut looks = Vec::new();
+    let mut bands = Vec::new();
+    let top = 1.1 * results.iter().flat_map(|r| kinds.iter().filter_map(|k| k.2(r))).fold(0.0, f64::max);
+    for (k, name) in names.iter().enumerate() {
+        let mine: Vec<&CaseResult> = results.iter().filter(|r| r.case.name == *name).collect();
+        for (role, kind, value) in &kinds {
+            series.push((format!("{name}: {kind}"), mine.iter().filter_map(|r| value(r).map(|v| at(r, v))).collect()));
+            looks.push(Look::markers(*role).case(k));
+        }
+        for r in mine.iter().filter(|r| r.rigid_slower_than_beta) {
+            if let Placement::Mean(t) = r.placement {
+                bands.push(Band { panel: 0, kind: BandKind::Refuted, x: t, lo: 0.0, hi: (2.0 * t).min(top) });
+            }
+        }
     }
+    series.push(("δ ≤ 2τ̄".into(), vec![(0.0, 0.0), (top / 2.0, top)]));
+    looks.push(Look::line(Role::Limit));
+    let mut legend: Vec<(Legend, String)> =
+        kinds.iter().map(|(role, kind, _)| (Legend::Look(Look::markers(*role)), kind.to_string())).collect();
+    legend.extend(names.iter().enumerate().map(|(k, name)| (Legend::Case(k), name.to_string())));
+    legend.push((Legend::Look(Look::line(Role::Limit)), "δ ≤ 2τ̄: the interval starts at τ_lo ≥ 0".into()));
+    legend.push((Legend::Band(BandKind::Refuted), "every δ > 0 proven unreachable (rigid rotation)".into()));
     Figure {
         file: "theorem2-corrected-delta.svg".into(),
-        title: "δ vs mean delay (β = 0.01): Theorem 2′, the bounds from above, the paper".into(),
+        title: "δ against τ̄ (β = 0.01): Theorem 2′, the bounds from above, the paper; missing marks: none".into(),
         x_label: "mean delay τ̄ [s]".into(),
         y_label: "δ [s]".into(),
         log_y: false,
-        kind: FigureKind::GroupedLines { kinds },
+        kind: FigureKind::Styled(Box::new(Styled { looks, bands, legend, ..Styled::default() })),
         series,
     }
 }
