@@ -23,8 +23,9 @@ pub fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String
     crate::output::check_folder(&out, REPORT_COMMAND, prune, &first).map_err(write_error)?;
     let (claims, files) = match &only {
         Some(id) => {
-            let claim = crate::claims::run_one(id, profile, !json)
+            let mut claim = crate::claims::run_one(id, profile, !json)
                 .ok_or_else(|| CliError::Usage(format!("no checker reports the claim {id:?}")))?;
+            crate::claims::complete_figures(std::slice::from_mut(&mut claim));
             let command = format!("pfc report --only {id}{}", if quick { " --quick" } else { "" });
             let files = crate::render::report::render_only(&claim, &command).map_err(CliError::Usage)?;
             (vec![claim], files)

@@ -715,11 +715,12 @@ fn draw_styled_panel(
     let ys = mine.iter().flat_map(|(s, _)| s.points.iter().map(|p| p.1)).chain(bands.iter().flat_map(|b| [b.lo, b.hi]));
     let (x0, x1) = range(xs, ax.log_x)?;
     let (y0, y1) = range(ys, ax.log_y)?;
-    let (y0, y1) = if !ax.log_y && y0 < 0.0 && mine.iter().all(|(s, _)| s.points.iter().all(|p| !(p.1 < 0.0))) {
-        (0.0, y1) // a non-negative quantity's axis starts at 0
-    } else {
-        (y0, y1)
-    };
+    let (y0, y1) =
+        if !ax.log_y && y0 < 0.0 && mine.iter().all(|(s, _)| s.points.iter().all(|p| p.1 >= 0.0 || p.1.is_nan())) {
+            (0.0, y1) // a non-negative quantity's axis starts at 0
+        } else {
+            (y0, y1)
+        };
     let mut builder = ChartBuilder::on(area);
     builder.margin(12).x_label_area_size(40).y_label_area_size(64);
     if !ax.title.is_empty() {

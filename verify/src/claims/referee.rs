@@ -201,7 +201,7 @@ pub fn dt_figure(study: &DtStudy) -> Figure {
         file: "section6-dt-convergence.svg".into(),
         title: format!(
             "Simulator convergence: {DT_SCENARIO} over {DT_HORIZON} s against dt_ref = {DT_REFERENCE} s (fitted order {})",
-            sig(study.slope, 3)
+            super::brackets::plain(study.slope, 3)
         ),
         x_label: "dt [s]".into(),
         y_label: "largest position difference [m]".into(),

@@ -308,7 +308,8 @@ fn trial_table(results: &[CaseResult]) -> Table {
 /// on the line δ = 2τ̄.
 fn delta_figure(results: &[CaseResult]) -> Figure {
     use crate::style::{Band, BandKind, Legend, Look, Role, Styled};
-    let kinds: [(Role, &str, fn(&CaseResult) -> Option<f64>); 4] = [
+    type Kind = (Role, &'static str, fn(&CaseResult) -> Option<f64>);
+    let kinds: [Kind; 4] = [
         (Role::Theorem2Prime, "Theorem 2′ certifies below (real loop)", |r| r.certified.value().map(|c| c.0)),
         (Role::EqualDelays, "proven unreachable above, equal delays only", |r| {
             r.ceiling.clone().ok().flatten().filter(|_| !r.rigid_slower_than_beta)
