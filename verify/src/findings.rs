@@ -116,7 +116,7 @@ impl Findings {
 }
 
 /// Equal up to the last bits (the gains and rates here are typed as decimal constants).
-fn same(a: f64, b: f64) -> bool {
+pub(crate) fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
 }
 
@@ -310,6 +310,8 @@ pub struct LimitsFindings {
     pub sound_rates: Vec<SoundRate>,
     /// Theorem L's constants c² (TL8) and what the trials of each certificate needed.
     pub constants: Vec<LinearisedConstant>,
+    /// δ against τ̄ for the first case (N = 4 at its gain): the map's samples.
+    pub map: Vec<MapPoint>,
 }
 
 /// Theorem 2′'s largest β at one gain.
@@ -352,6 +354,26 @@ impl LimitsFindings {
     pub fn best_linearised_rate(&self) -> Option<(f64, f64)> {
         self.rates.iter().filter_map(|r| r.linearised.map(|b| (r.gain, b))).max_by(|x, y| x.1.total_cmp(&y.1))
     }
+}
+
+/// One sample τ̄ of the δ map (β = 0.01): the proven upper ends and Theorem L's δ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct MapPoint {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The delays' centre τ̄ (s).
+    pub tau_mean: f64,
+    /// δ proven unreachable (per-pair constant delays), if an obstruction was found above the
+    /// search floor (s).
+    pub upper: Option<f64>,
+    /// Every δ > 0 is proven unreachable (the rigid rotation decays slower than β).
+    pub every_delta_refuted: bool,
+    /// δ proven unreachable with equal constant delays only (s).
+    pub equal_delays: Option<f64>,
+    /// Theorem L's certified δ (searched below the proven upper end).
+    pub linearised: Computed<f64>,
 }
 
 impl LimitsFindings {
