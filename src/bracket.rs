@@ -1,9 +1,9 @@
 //! The summary's bracket: for each case family, what is certified for the real loop
-//! (Theorem 2′, with its region of starts), what the linearised Theorem L certifies, what is
+//! (Theorem 2′ with its large region, Theorem N with its small one), what the linearised Theorem L certifies, what is
 //! proven unreachable, and what the paper claims and simulates — built from the checkers'
 //! typed findings only, so that the two sides of every row come from one computation each.
 
-use pfc_verify::findings::{Computed, CorrectedFindings, LimitsFindings};
+use pfc_verify::findings::{Computed, CorrectedFindings, LimitsFindings, LocalFindings};
 use pfc_verify::verdict::{plain, sig};
 use pfc_verify::{paper, ClaimReport, Table};
 
@@ -110,9 +110,11 @@ pub struct BracketRow {
     pub sound: End,
     /// Theorem L: certified for the linearised loop.
     pub linearised: End,
-    /// The lead's local theorem (Theorem L carried to the nonlinear loop with a radius r* and a
-    /// constant c′): `None` until it is computed; its column appears once a row has it.
+    /// Theorem N (docs/theorem-local.md): certified for the real loop from starts in its region;
+    /// `None` where its checker did not run (the column appears once a row has it).
     pub local: Option<End>,
+    /// The local theorem's region J* (m²) beside its value.
+    pub local_region: Option<f64>,
     /// Proven unreachable from here on (docs/limits.md).
     pub unreachable: End,
     /// What the paper claims for this family.
@@ -134,7 +136,29 @@ pub fn rows(claims: &[ClaimReport]) -> Vec<BracketRow> {
     let limits: Option<&LimitsFindings> = claims.iter().find_map(|c| c.findings.limits());
     let theorem2 = claims.iter().find_map(|c| c.findings.theorem2_interval(N, gain()));
     let run = claims.iter().find_map(|c| c.findings.section6_rate(RUN));
-    Family::ALL.iter().map(|&f| row(f, corrected, limits, theorem2, run)).collect()
+    let local = claims.iter().find_map(|c| c.findings.local());
+    Family::ALL.iter().map(|&f| with_local(row(f, corrected, limits, theorem2, run), local)).collect()
+}
+
+/// Theorem N's side of a row, where its checker ran: its δ or β with its region J*; "none"
+/// where the rigid rotation is slower than β (nothing can be certified there).
+fn with_local(mut row: BracketRow, local: Option<&LocalFindings>) -> BracketRow {
+    let Some(local) = local else { return row };
+    let (end, region) = match row.family {
+        Family::OverGains => match local.best_rate() {
+            Some((k, b, j)) => (End::Value { value: b, at_gain: Some(k) }, j),
+            None if local.rates.is_empty() => (End::NotComputed, None),
+            None => (End::NoneCertified, None),
+        },
+        f => match local.case(N, gain(), f.tau_mean()) {
+            Some(c) => (End::of(Some(c.delta)), c.cost_radius),
+            None if row.unreachable == End::Everything => (End::NoneCertified, None),
+            None => (End::NotComputed, None),
+        },
+    };
+    row.local = Some(end);
+    row.local_region = region;
+    row
 }
 
 /// The paper's simulated Example 1 run (N = 4, γ = 1) as this toolkit ships it.
@@ -164,6 +188,7 @@ fn row(
                 limits.is_some_and(|l| !l.rates.is_empty()),
             ),
             local: None,
+            local_region: None,
             unreachable: match limits {
                 None => End::NotComputed,
                 Some(l) => l.over_gains.map_or(End::Failed, |b| End::Value { value: b, at_gain: None }),
@@ -178,6 +203,7 @@ fn row(
                 sound: End::of(corrected.and_then(|c| c.interval_at(N, gain(), family.tau_mean()))),
                 linearised: End::of(case.and_then(|c| c.linearised)),
                 local: None,
+                local_region: None,
                 unreachable: match case {
                     None => End::NotComputed,
                     Some(c) if c.rigid_slower_than_beta => End::Everything,
@@ -211,10 +237,10 @@ pub fn table(rows: &[BracketRow], region: Option<f64>) -> Table {
     let mut header =
         vec!["case family".to_string(), format!("Theorem 2′: real loop{region}"), "Theorem L: linearised loop".into()];
     if with_local {
-        header.push("local theorem: real loop near the formation".into());
+        header.push("Theorem N (local): real loop, starts at rest with J(0) ≤ J*".into());
     }
     header.extend(
-        ["proven unreachable from", "certified / unreachable (2′; L)", "paper claims", "paper simulates"]
+        ["proven unreachable from", "certified / unreachable (2′; L; N)", "paper claims", "paper simulates"]
             .map(String::from),
     );
     let rows = rows
@@ -223,10 +249,12 @@ pub fn table(rows: &[BracketRow], region: Option<f64>) -> Table {
             let unit = r.family.unit();
             let mut cells = vec![r.family.label(), r.sound.text(unit, false), r.linearised.text(unit, false)];
             if with_local {
-                cells.push(r.local.map_or("—".into(), |l| l.text(unit, false)));
+                let region = r.local_region.map_or(String::new(), |j| format!(", J* = {} m²", sig(j, 2)));
+                cells.push(r.local.map_or("—".into(), |l| l.text(unit, false) + &region));
             }
             cells.push(r.unreachable.text(unit, true));
-            cells.push(format!("{}; {}", ratio(r.sound, r.unreachable), ratio(r.linearised, r.unreachable)));
+            let local = r.local.map_or("—".into(), |l| ratio(l, r.unreachable));
+            cells.push(format!("{}; {}; {local}", ratio(r.sound, r.unreachable), ratio(r.linearised, r.unreachable)));
             cells.push(r.paper_claim.clone());
             cells.push(r.paper_simulated.clone());
             cells

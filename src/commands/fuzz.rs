@@ -85,7 +85,7 @@ fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
 }
 
 /// What a pass of `fuzz --theorem linearised` is evidence of.
-const LINEARISED_EVIDENCE: &str = "Theorem L is proven for the linearised loop only (the nonlinear step is not proven): a pass is evidence for the nonlinear loop near the formation, not a proof";
+const LINEARISED_EVIDENCE: &str = "Theorem L is proven for the linearised loop only (Theorem N, --theorem local, carries it to the real loop in a proven region far smaller than these starts): a pass is evidence for the nonlinear loop near the formation, not a proof";
 
 /// The command that the output folder's manifest names.
 pub const COMMAND: &str = "pfc fuzz";

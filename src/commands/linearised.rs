@@ -29,7 +29,7 @@ pub const MAX_AGENTS: usize = 12;
 const TOLERANCE: f64 = 0.02;
 
 /// What Theorem L's certificates rest on, in words.
-pub const CONDITIONS: &str = "the linearised error dynamics about the formation (the nonlinear step is not proven), \
+pub const CONDITIONS: &str = "the linearised error dynamics about the formation (the real loop, in a region of starts, is Theorem N: --theorem local), \
      history at rest, γ = 1, the corrected c⊥, predictor bounds equal to the certified τ_lo and τ_hi, every delay in \
      [τ_lo, τ_hi], frames fixed in time";
 

@@ -48,8 +48,30 @@ pub enum Findings {
     Theorem2Corrected(CorrectedFindings),
     /// What (6) can reach at all: proven upper ends, and Theorem L beside them.
     Limits(LimitsFindings),
-    /// Theorem N: δ certified for the real loop per case, with its region.
-    Local(Vec<LocalCase>),
+    /// Theorem N: δ certified for the real loop per case, and β on 120–180 s, with regions.
+    Local(LocalFindings),
+}
+
+/// Theorem N's findings: per case from τ_lo = 0 (and τ̄ = 75 s for N = 4), and β on 120–180 s
+/// over a gain grid (N = 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct LocalFindings {
+    /// The δ certified for the real loop per case and placement.
+    pub cases: Vec<LocalCase>,
+    /// `(K, β certified with a region, J*)` on 120–180 s, N = 4.
+    pub rates: Vec<(f64, Option<f64>, Option<f64>)>,
+}
+
+impl LocalFindings {
+    /// The case of `n` agents at gain `k` and placement `tau_mean`.
+    pub fn case(&self, n: usize, k: f64, tau_mean: Option<f64>) -> Option<&LocalCase> {
+        self.cases.iter().find(|c| c.n == n && same(c.gain, k) && c.tau_mean == tau_mean)
+    }
+
+    /// The best β on 120–180 s with its gain and J*.
+    pub fn best_rate(&self) -> Option<(f64, f64, Option<f64>)> {
+        self.rates.iter().filter_map(|(k, b, j)| b.map(|b| (*k, b, *j))).max_by(|x, y| x.1.total_cmp(&y.1))
+    }
 }
 
 /// Theorem N at one case and placement (β = 0.01): the δ certified for the real loop and its region.
@@ -110,6 +132,14 @@ impl Findings {
     pub fn corrected(&self) -> Option<&CorrectedFindings> {
         match self {
             Findings::Theorem2Corrected(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// Theorem N's findings, if these are they.
+    pub fn local(&self) -> Option<&LocalFindings> {
+        match self {
+            Findings::Local(l) => Some(l),
             _ => None,
         }
     }

@@ -24,7 +24,9 @@ use crate::evidence::obstruction::{counterexample, obstruction_within, pattern_t
 use crate::evidence::placement::{cases, placements, Placement};
 use crate::evidence::roots::Quasipolynomial;
 use crate::evidence::trials::{horizon, slow_mode_horizon, Case, DelayKind, Start, TrialSetup};
-use crate::findings::{CaseLimit, Computed, Findings, LimitsFindings, LinearisedConstant, MapPoint, RateLimit, SoundRate};
+use crate::findings::{
+    CaseLimit, Computed, Findings, LimitsFindings, LinearisedConstant, MapPoint, RateLimit, SoundRate,
+};
 use crate::paper;
 use crate::quantity::Value;
 use crate::verdict::plain;
@@ -542,7 +544,7 @@ pub fn theorem_l_report(
     let mut c = ClaimReport::new(
         "theorem-l",
         "Theorem L (linearised)",
-        "If a > β, the rigid roots lie left of −β and the scaled frequency test (TL10) passes on [0, ∞] (docs/theorem-l.md), then the linearised error dynamics about the formation satisfy ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order, for every delay pattern in [τ_lo, τ_hi] (γ = 1, rest history). The nonlinear step is not proven: this is a statement about the linearised loop only.",
+        "If a > β, the rigid roots lie left of −β and the scaled frequency test (TL10) passes on [0, ∞] (docs/theorem-l.md), then the linearised error dynamics about the formation satisfy ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order, for every delay pattern in [τ_lo, τ_hi] (γ = 1, rest history). This is a statement about the linearised loop only; Theorem N (its own section) carries the same certificates to the real loop in a proven region of starts.",
     );
     let mut t = Tally::new();
     let mut rows = Vec::new();

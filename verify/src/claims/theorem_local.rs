@@ -14,7 +14,7 @@ use crate::command::Command;
 use crate::evidence::adversary::GreedyAdversary;
 use crate::evidence::placement::{cases, Placement};
 use crate::evidence::trials::{horizon, slow_mode_horizon, Case};
-use crate::findings::{Computed, Findings, LocalCase};
+use crate::findings::{Computed, Findings, LocalCase, LocalFindings};
 use crate::paper;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally};
 use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
@@ -320,7 +320,7 @@ pub fn report(profile: Profile, rows: &[Row], trials: &[Trial], rates: &[RateRow
     c.tables.push(rate_table(rates));
     c.tables.push(trial_table(trials));
     c.shown_table = Some(0);
-    c.findings = Findings::Local(local_cases(rows));
+    c.findings = Findings::Local(LocalFindings { cases: local_cases(rows), rates: local_rates(rates) });
     c.notes = vec![
         "The region is small: r* is set by the second-order remainder fed through the same small-gain loop (docs/theorem-local.md §5), and grows where Theorem L's margin 1 − θ is large (smaller δ). It is a proven region, not an estimate of the true basin: the runs from 100 r* in analysis/tests/suite/theorem_local.rs decay as well.".into(),
         "c′ bounds ‖y(t)‖e^(βt)/‖y(0)‖ for every delay pattern; its lower side is the largest value the runs observed. The settling time ln(c′)/β is when the bound on J falls below J(0).".into(),
@@ -395,6 +395,16 @@ fn local_cases(rows: &[Row]) -> Vec<LocalCase> {
             radius: r.region_ok().map(|g| g.radius),
             cost_radius: r.region_ok().map(|g| g.cost_radius),
             constant: r.region_ok().map(|g| g.constant),
+        })
+        .collect()
+}
+
+fn local_rates(rates: &[RateRow]) -> Vec<(f64, Option<f64>, Option<f64>)> {
+    rates
+        .iter()
+        .map(|r| match (&r.certificate, &r.region) {
+            (Some(c), Some(Ok(g))) => (r.gain, Some(c.beta), Some(g.cost_radius)),
+            _ => (r.gain, None, None),
         })
         .collect()
 }
