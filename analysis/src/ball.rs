@@ -8,6 +8,9 @@
 //! `2⁻¹⁰⁷⁴` when the result underflows. Fused multiply–adds and any order of summation only
 //! satisfy these bounds more tightly. Every radius is itself computed in floating point and then
 //! rounded up by [`upper_bound`], so the enclosures hold for the computed radii too.
+//!
+//! `Ball::exp` and `Ball::exp_m1_ratio` live with the other elementary functions in
+//! [`crate::elementary`], which builds them from these operations without the platform's libm.
 
 use nalgebra::DMatrix;
 
@@ -58,27 +61,6 @@ impl Ball {
             upper_bound((self.mid + self.rad).max(0.0).sqrt() * (1.0 + gamma(1)) + mid, 6)
         };
         Self { mid, rad }
-    }
-}
-
-impl Ball {
-    /// `e^X`. Assumes the platform's `exp` is accurate to 1 ulp (glibc's is, with margin); the
-    /// radius allows 2 ulp for it, and `e^{x ± r} ⊂ e^x [e^{−r}, e^{r}]` for the input's radius.
-    pub fn exp(self) -> Self {
-        let mid = self.mid.exp();
-        let spread = mid * self.rad.exp_m1() * (1.0 + gamma(2));
-        Self { mid, rad: upper_bound(spread + 2.0 * f64::EPSILON * mid, 4) }
-    }
-
-    /// `(e^Y − 1)/Y` (1 at Y = 0), for `Y` of modest size: the gain factor of an exponentially
-    /// weighted window. Assumes `exp_m1` accurate to 1 ulp (the radius allows 4 ulp for it and
-    /// the division). Its derivative is at most `e^{|y|}`, so the input's radius r adds at most
-    /// `r e^{|y| + r}`.
-    pub fn exp_m1_ratio(self) -> Self {
-        let y = self.mid;
-        let mid = if y == 0.0 { 1.0 } else { y.exp_m1() / y };
-        let spread = self.rad * (y.abs() + self.rad).exp() * (1.0 + gamma(2));
-        Self { mid, rad: upper_bound(spread + 4.0 * f64::EPSILON * mid.abs(), 4) }
     }
 }
 

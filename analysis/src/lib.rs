@@ -28,6 +28,7 @@ pub mod check;
 pub mod decision;
 pub mod decomposition;
 pub mod design;
+pub mod elementary;
 pub mod error;
 pub mod figures;
 pub mod gains;

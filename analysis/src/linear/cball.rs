@@ -7,8 +7,9 @@
 //!   `|fl(a + b) − (a + b)| ≤ √2 u |a + b| ≤ 2u (|a| + |b|)`;
 //! - a complex product has `|fl(ab) − ab| ≤ √5 u |a||b|` (Brent, Percival, Zimmermann, *Error
 //!   bounds on complex floating-point multiplication*, Math. Comp. 76, 2007); we charge 4u;
-//! - `exp`, `cos` and `sin` of the platform are taken to be accurate to 1 ulp, as in
-//!   [`crate::ball::Ball::exp`] (glibc's are, with margin); the radius allows 10u relative;
+//! - `exp`, `cos`, `sin` and the modulus are not taken from the platform's library but
+//!   enclosed by [`crate::elementary`] (range reduction, Taylor polynomials with Lagrange
+//!   remainders, `√(a² + b²)` rounded outward), so no ulp accuracy of libm is assumed;
 //! - every radius is computed in floating point and then rounded up by
 //!   [`crate::ball::upper_bound`], which also pays for underflow.
 //!
@@ -17,10 +18,21 @@
 //! `|e^z − e^{z̃}| ≤ |e^{z̃}|(e^{|z − z̃|} − 1)`.
 
 use crate::ball::{gamma, upper_bound};
+use crate::elementary::{exp_m1_upper, hypot_lower, hypot_upper, sin_cos};
 use nalgebra::{Complex, DMatrix};
 
 /// The unit roundoff u = 2⁻⁵³.
 const U: f64 = f64::EPSILON / 2.0;
+
+/// An upper bound of `|z|` (no platform `hypot`).
+pub fn modulus_upper(z: Complex<f64>) -> f64 {
+    hypot_upper(z.re, z.im)
+}
+
+/// A lower bound of `|z|` (no platform `hypot`).
+pub fn modulus_lower(z: Complex<f64>) -> f64 {
+    hypot_lower(z.re, z.im)
+}
 
 /// A complex number known to lie in the closed disc `|z − mid| ≤ rad`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,13 +65,13 @@ impl CBall {
 
     /// The largest modulus of a point of the disc (rounded up).
     pub fn abs_upper(self) -> f64 {
-        upper_bound(self.mid.norm() + self.rad, 4)
+        upper_bound(modulus_upper(self.mid) + self.rad, 4)
     }
 
     /// The smallest modulus of a point of the disc (rounded down; 0 if the disc holds 0).
     pub fn abs_lower(self) -> f64 {
-        let m = self.mid.norm() * (1.0 - gamma(4));
-        (m - upper_bound(self.rad, 1)).max(0.0)
+        // the difference's rounding (u relative) is paid by the factor 1 − γ₃
+        ((modulus_lower(self.mid) - upper_bound(self.rad, 1)) * (1.0 - gamma(3))).max(0.0)
     }
 
     /// Whether every point of the disc is non-zero.
@@ -89,15 +101,19 @@ impl CBall {
     /// Multiplication by an exact real number.
     pub fn scale(self, x: f64) -> Self {
         let mid = self.mid * x;
-        Self { mid, rad: upper_bound(self.rad * x.abs() + 2.0 * U * mid.norm(), 4) }
+        Self { mid, rad: upper_bound(self.rad * x.abs() + 2.0 * U * modulus_upper(mid), 4) }
     }
 
-    /// `e^z` for every z in the disc.
+    /// `e^z` for every z in the disc: `e^{x̃}(cos ỹ + i sin ỹ)` of the centre `x̃ + iỹ` in
+    /// ball arithmetic ([`crate::elementary`]), the two parts' radii combined as a modulus,
+    /// plus `|e^{z̃}|(e^{r} − 1)` for the disc's radius r.
     pub fn exp(self) -> Self {
-        let e = self.mid.re.exp();
-        let mid = Complex::new(e * self.mid.im.cos(), e * self.mid.im.sin());
-        let spread = e * self.rad.exp_m1() * (1.0 + gamma(4));
-        Self { mid, rad: upper_bound(spread + 10.0 * U * e, 4) }
+        let e = crate::elementary::exp(self.mid.re);
+        let (sin, cos) = sin_cos(self.mid.im);
+        let (re, im) = (e * cos, e * sin);
+        let point = hypot_upper(re.rad, im.rad);
+        let spread = if self.rad == 0.0 { 0.0 } else { upper_bound(e.mid + e.rad, 1) * exp_m1_upper(self.rad) };
+        Self { mid: Complex::new(re.mid, im.mid), rad: upper_bound(point + spread, 2) }
     }
 
     /// `e^{−zθ}` for every z in the disc and an exact θ ≥ 0 (a delay).
@@ -111,7 +127,7 @@ impl std::ops::Add for CBall {
 
     fn add(self, other: CBall) -> CBall {
         let mid = self.mid + other.mid;
-        let round = 2.0 * U * (self.mid.norm() + other.mid.norm());
+        let round = 2.0 * U * (modulus_upper(self.mid) + modulus_upper(other.mid));
         CBall { mid, rad: upper_bound(self.rad + other.rad + round, 4) }
     }
 }
@@ -137,7 +153,7 @@ impl std::ops::Mul for CBall {
 
     fn mul(self, other: CBall) -> CBall {
         let mid = self.mid * other.mid;
-        let (a, b) = (self.mid.norm(), other.mid.norm());
+        let (a, b) = (modulus_upper(self.mid), modulus_upper(other.mid));
         let spread = a * other.rad + b * self.rad + self.rad * other.rad;
         CBall { mid, rad: upper_bound(spread + 4.0 * U * a * b, 8) }
     }
@@ -268,24 +284,9 @@ mod tests {
         Complex::new(re, im)
     }
 
-    /// Every operation encloses the exact result on points of its operand discs, here
-    /// checked against a higher-precision evaluation (double-double is not needed: the points
-    /// are chosen so that the exact value is representable or nearly so).
-    #[test]
-    fn ball_operations_enclose_the_exact_results_on_points_of_the_discs() {
-        let a = CBall::disc(c(0.3, -1.2), 1e-3);
-        let b = CBall::disc(c(-2.0, 0.5), 2e-3);
-        for &(da, db) in
-            &[(c(0.0, 0.0), c(0.0, 0.0)), (c(7e-4, 7e-4), c(-1.4e-3, 1.4e-3)), (c(-1e-3, 0.0), c(0.0, 2e-3))]
-        {
-            let (x, y) = (a.mid + da, b.mid + db);
-            assert!(((x * y) - (a * b).mid).norm() <= (a * b).rad);
-            assert!(((x + y) - (a + b).mid).norm() <= (a + b).rad);
-            assert!(((x - y) - (a - b).mid).norm() <= (a - b).rad);
-            assert!((x.exp() - a.exp().mid).norm() <= a.exp().rad);
-            assert!(((-x * 150.0).exp() - a.exp_delay(150.0).mid).norm() <= a.exp_delay(150.0).rad);
-        }
-    }
+    // That every operation encloses the exact result on every point of its operand discs is
+    // tested against exact rational and 1400-bit interval arithmetic, as proptest properties,
+    // in analysis/tests/suite/enclosures.rs (docs/elementary.md).
 
     /// The enclosure is not vacuous: a point outside the radius of the product is not in it.
     #[test]

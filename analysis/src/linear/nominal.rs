@@ -12,7 +12,7 @@
 //! relative differences `z_k − z_i` of pair (k, i). The shape displacement is `N(s)ω̄ =
 //! P B ω̄ /(s + a)` (TL5): P removes the rotation, the only place g enters.
 
-use super::cball::{CBall, CBallMatrix};
+use super::cball::{modulus_lower, modulus_upper, CBall, CBallMatrix};
 use super::model::pair_index;
 use crate::ball::upper_bound;
 use nalgebra::{Complex, DMatrix, DVector};
@@ -157,8 +157,8 @@ impl NominalLoop {
 pub fn reciprocal(z: CBall) -> CBall {
     let lower = z.abs_lower();
     let mid = Complex::new(1.0, 0.0) / z.mid;
-    let rad = if lower > 0.0 { z.rad / (z.mid.norm() * lower) } else { f64::INFINITY };
-    CBall::disc(mid, upper_bound(rad + 4.0 * f64::EPSILON * mid.norm(), 6))
+    let rad = if lower > 0.0 { z.rad / (modulus_lower(z.mid) * lower) } else { f64::INFINITY };
+    CBall::disc(mid, upper_bound(rad + 4.0 * f64::EPSILON * modulus_upper(mid), 6))
 }
 
 /// E: row block of pair (k, i) is `+I` at agent k, `−I` at agent i (exact).

@@ -17,10 +17,10 @@
 //!
 //! and computes the constant c of `‖Px(t)‖ ≤ c e^{−βt} ‖Px(0)‖` (TL9).
 
-use super::cball::CBall;
+use super::cball::{modulus_lower, modulus_upper, CBall};
 use super::nominal::{reciprocal, NominalLoop};
 use super::scaling::{blocks, optimise, pair_frames, scaled_gain};
-use crate::ball::{upper_bound, Ball, BallMatrix};
+use crate::ball::{gamma, upper_bound, Ball, BallMatrix, UNIT_ROUNDOFF};
 use crate::check::check_negative_definite;
 use crate::gains::{omega_gain, omega_gain_ball};
 use nalgebra::{Complex, DMatrix};
@@ -169,8 +169,7 @@ fn sigma1_sq_beyond(nominal: &NominalLoop, beta: f64, omega: f64) -> f64 {
 
 fn tail_sigmas(nominal: &NominalLoop, beta: f64, bounds: DelayBounds, omega: f64) -> Option<(CBall, CBall)> {
     let a = nominal.a().abs_upper();
-    let m_beta =
-        upper_bound(0.5 * ((beta * bounds.lo()).exp() + (beta * bounds.hi()).exp()) * (1.0 + 8.0 * f64::EPSILON), 4);
+    let m_beta = m_beta_upper(beta, bounds);
     let g_lower = omega - upper_bound(a * (1.0 + m_beta), 3);
     if g_lower <= 0.0 {
         return None;
@@ -397,7 +396,8 @@ impl QuadraticForm {
     fn definite_directly(&self, t: f64, s2: CBall) -> bool {
         let x = Ball { mid: s2.mid.re, rad: s2.rad };
         let y = Ball { mid: s2.mid.im, rad: s2.rad };
-        let (lo, hi) = ((s2.mid.norm() - s2.rad).max(0.0), upper_bound(s2.mid.norm() + s2.rad, 1));
+        let lo = ((modulus_lower(s2.mid) - s2.rad) * (1.0 - gamma(3))).max(0.0);
+        let hi = upper_bound(modulus_upper(s2.mid) + s2.rad, 1);
         let modulus_sq = Ball { mid: 0.5 * (lo * lo + hi * hi), rad: upper_bound(0.5 * (hi * hi - lo * lo), 2) };
         let f = BallMatrix::column(&self.u[0]);
         let h = BallMatrix::column(&self.u[1]);
@@ -444,13 +444,22 @@ fn decay_constant(nominal: &NominalLoop, scalings: &[[f64; 3]], beta: f64, bound
     upper_bound(1.0 + numerator / (std::f64::consts::SQRT_2 * gap * (1.0 - theta) * (1.0 - 1e-12)), 12)
 }
 
+/// `m_β = (e^{βτ_lo} + e^{βτ_hi})/2`, rounded up (ball exponentials, no platform `exp`).
+fn m_beta_upper(beta: f64, bounds: DelayBounds) -> f64 {
+    let up = |t: f64| {
+        let e = (Ball::exact(beta) * Ball::exact(t)).exp();
+        upper_bound(e.mid + e.rad, 1)
+    };
+    upper_bound(0.5 * (up(bounds.lo()) + up(bounds.hi())), 2)
+}
+
 /// The number of zeros of `g(s)/s` in `Re s ≥ −β` (β > 0), by the argument principle on the
 /// rectangle `[−β, R] × [−R, R]`, `R = a(1 + m_β)` (every zero of g with `Re s ≥ −β` has
 /// `|s| = a|1 − m(s)| ≤ R`); `None` if the boundary walk does not close.
 pub fn rigid_roots_right_of(nominal: &NominalLoop, beta: f64) -> Option<usize> {
     let bounds = nominal.bounds();
     let a = nominal.a();
-    let m_beta = 0.5 * ((beta * bounds.lo()).exp() + (beta * bounds.hi()).exp());
+    let m_beta = m_beta_upper(beta, bounds);
     let r = upper_bound(a.abs_upper() * (1.0 + m_beta), 4) * 1.01 + beta;
     let corners = [
         Complex::new(-beta, -r),
@@ -471,7 +480,9 @@ pub fn rigid_roots_right_of(nominal: &NominalLoop, beta: f64) -> Option<usize> {
         while let Some((z0, z1)) = stack.pop() {
             budget = budget.checked_sub(1)?;
             let mid = (z0 + z1) * 0.5;
-            let disc = CBall::disc(mid, upper_bound((z1 - z0).norm() * 0.5, 2));
+            // half the segment, plus the rounding of its computed centre (u per component)
+            let half = 0.5 * modulus_upper(z1 - z0) + UNIT_ROUNDOFF * modulus_upper(mid);
+            let disc = CBall::disc(mid, upper_bound(half, 4));
             match value(disc) {
                 Some(v) if v.rad < 0.7 * v.mid.norm() => {
                     let (a0, a1) = (value(CBall::exact(z0))?.mid, value(CBall::exact(z1))?.mid);

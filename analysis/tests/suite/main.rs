@@ -1,6 +1,7 @@
 //! The analysis crate's integration tests, in one test binary (one link and one
 //! instantiation of the generics instead of one per file).
 
+mod enclosures;
 mod linear_loop;
 mod lmi_certificates;
 mod lmi_corrected;
@@ -10,4 +11,5 @@ mod lmi_formulations;
 mod lmi_infeasibility;
 mod lmi_theorem2;
 mod module_graph;
+mod reference;
 mod sdp_known;
