@@ -18,6 +18,7 @@ use nalgebra::DMatrix;
 pub const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
 
 /// γ_k = k u / (1 − k u) (Higham (3.8)), rounded up.
+#[inline]
 pub fn gamma(k: usize) -> f64 {
     let ku = k as f64 * UNIT_ROUNDOFF;
     ku / (1.0 - ku) * (1.0 + 4.0 * UNIT_ROUNDOFF)
@@ -27,6 +28,7 @@ pub fn gamma(k: usize) -> f64 {
 /// of sums and products of non-negative terms with at most `roundings` roundings on any path,
 /// gave `computed`: then `computed ≥ exact (1 − u)^roundings`, so `exact ≤ computed (1 + γ_r)`;
 /// two more roundings pay for this multiplication, and `roundings · 2⁻¹⁰²²` for underflow.
+#[inline]
 pub fn upper_bound(computed: f64, roundings: usize) -> f64 {
     computed * (1.0 + gamma(roundings + 4)) + roundings as f64 * f64::MIN_POSITIVE
 }
@@ -42,11 +44,13 @@ pub struct Ball {
 
 impl Ball {
     /// A floating-point input, taken as exact.
+    #[inline]
     pub fn exact(x: f64) -> Self {
         Self { mid: x, rad: 0.0 }
     }
 
     /// Division by an exact, non-zero floating-point number.
+    #[inline]
     pub fn div_exact(self, divisor: f64) -> Self {
         let mid = self.mid / divisor;
         Self { mid, rad: upper_bound(self.rad / divisor.abs() + gamma(1) * mid.abs(), 4) }
@@ -67,6 +71,7 @@ impl Ball {
 impl std::ops::Add for Ball {
     type Output = Ball;
 
+    #[inline]
     fn add(self, other: Ball) -> Ball {
         let mid = self.mid + other.mid;
         Ball { mid, rad: upper_bound(self.rad + other.rad + gamma(1) * mid.abs(), 3) }
@@ -76,6 +81,7 @@ impl std::ops::Add for Ball {
 impl std::ops::Neg for Ball {
     type Output = Ball;
 
+    #[inline]
     fn neg(self) -> Ball {
         Ball { mid: -self.mid, rad: self.rad }
     }
@@ -84,6 +90,7 @@ impl std::ops::Neg for Ball {
 impl std::ops::Sub for Ball {
     type Output = Ball;
 
+    #[inline]
     fn sub(self, other: Ball) -> Ball {
         self + (-other)
     }
@@ -93,6 +100,7 @@ impl std::ops::Mul for Ball {
     type Output = Ball;
 
     /// `|XY − fl(xy)| ≤ |x| r_Y + |y| r_X + r_X r_Y + γ₁ |fl(xy)|`.
+    #[inline]
     fn mul(self, other: Ball) -> Ball {
         let mid = self.mid * other.mid;
         let spread = self.mid.abs() * other.rad + other.mid.abs() * self.rad + self.rad * other.rad;

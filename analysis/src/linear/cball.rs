@@ -18,18 +18,20 @@
 //! `|e^z − e^{z̃}| ≤ |e^{z̃}|(e^{|z − z̃|} − 1)`.
 
 use crate::ball::{gamma, upper_bound};
-use crate::elementary::{exp_m1_upper, hypot_lower, hypot_upper, sin_cos};
+use crate::elementary::{exp_m1_upper, hypot_lower, hypot_upper, recentre, sin_cos};
 use nalgebra::{Complex, DMatrix};
 
 /// The unit roundoff u = 2⁻⁵³.
 const U: f64 = f64::EPSILON / 2.0;
 
 /// An upper bound of `|z|` (no platform `hypot`).
+#[inline]
 pub fn modulus_upper(z: Complex<f64>) -> f64 {
     hypot_upper(z.re, z.im)
 }
 
 /// A lower bound of `|z|` (no platform `hypot`).
+#[inline]
 pub fn modulus_lower(z: Complex<f64>) -> f64 {
     hypot_lower(z.re, z.im)
 }
@@ -105,12 +107,15 @@ impl CBall {
     }
 
     /// `e^z` for every z in the disc: `e^{x̃}(cos ỹ + i sin ỹ)` of the centre `x̃ + iỹ` in
-    /// ball arithmetic ([`crate::elementary`]), the two parts' radii combined as a modulus,
-    /// plus `|e^{z̃}|(e^{r} − 1)` for the disc's radius r.
+    /// ball arithmetic ([`crate::elementary`]), recentred on the platform's value (a midpoint,
+    /// not trusted), the two parts' radii combined as a modulus, plus `|e^{z̃}|(e^{r} − 1)` for
+    /// the disc's radius r.
     pub fn exp(self) -> Self {
         let e = crate::elementary::exp(self.mid.re);
         let (sin, cos) = sin_cos(self.mid.im);
-        let (re, im) = (e * cos, e * sin);
+        // centred on the platform's value, as a midpoint only (see `elementary::recentre`)
+        let libm = self.mid.re.exp();
+        let (re, im) = (recentre(e * cos, libm * self.mid.im.cos()), recentre(e * sin, libm * self.mid.im.sin()));
         let point = hypot_upper(re.rad, im.rad);
         let spread = if self.rad == 0.0 { 0.0 } else { upper_bound(e.mid + e.rad, 1) * exp_m1_upper(self.rad) };
         Self { mid: Complex::new(re.mid, im.mid), rad: upper_bound(point + spread, 2) }
@@ -125,6 +130,7 @@ impl CBall {
 impl std::ops::Add for CBall {
     type Output = CBall;
 
+    #[inline]
     fn add(self, other: CBall) -> CBall {
         let mid = self.mid + other.mid;
         let round = 2.0 * U * (modulus_upper(self.mid) + modulus_upper(other.mid));
@@ -135,6 +141,7 @@ impl std::ops::Add for CBall {
 impl std::ops::Neg for CBall {
     type Output = CBall;
 
+    #[inline]
     fn neg(self) -> CBall {
         CBall { mid: -self.mid, rad: self.rad }
     }
@@ -143,6 +150,7 @@ impl std::ops::Neg for CBall {
 impl std::ops::Sub for CBall {
     type Output = CBall;
 
+    #[inline]
     fn sub(self, other: CBall) -> CBall {
         self + (-other)
     }
@@ -151,6 +159,7 @@ impl std::ops::Sub for CBall {
 impl std::ops::Mul for CBall {
     type Output = CBall;
 
+    #[inline]
     fn mul(self, other: CBall) -> CBall {
         let mid = self.mid * other.mid;
         let (a, b) = (modulus_upper(self.mid), modulus_upper(other.mid));

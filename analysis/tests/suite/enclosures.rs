@@ -128,6 +128,15 @@ proptest! {
     }
 
     #[test]
+    fn exp_m1_upper_bounds_e_to_the_r_minus_1_sharply(r in prop_oneof![Just(0.0), 0.0f64..0.5, 0.5f64..5.0, (-1.0f64..0.0, -60i32..0).prop_map(|(m, e)| -m * 2f64.powi(e))]) {
+        let up = elementary::exp_m1_upper(r);
+        let exact_value = exact::exp(&Iv::from_f64(r)).sub(&Iv::from_f64(1.0));
+        prop_assert!(q(up) >= exact_value.hi(), "e^{r} − 1 ≤ {up} fails");
+        // sharp: the radius of a disc's exponential grows by e^r − 1, not by a multiple of it
+        prop_assert!(q(up) <= exact_value.hi() * q(1.0 + 1e-9) + q(1e-300), "{up} is loose for r = {r}");
+    }
+
+    #[test]
     fn ball_exp_m1_ratio_encloses_the_ratio_at_every_point((a, x) in ball()) {
         prop_assume!(a.mid.abs() + a.rad < 40.0);
         let r = a.exp_m1_ratio();
@@ -148,6 +157,11 @@ proptest! {
         ]
     ) {
         let (s, c) = elementary::sin_cos(x);
+        if x == 0.0 {
+            // exactly sin 0 = 0 and cos 0 = 1 (the reference's intervals have width)
+            holds(s, &Q::zero())?;
+            return holds(c, &Q::one());
+        }
         let (rs, rc) = exact::sin_cos(&Iv::from_f64(x));
         holds_iv(s, &rs)?;
         holds_iv(c, &rc)?;
@@ -407,4 +421,17 @@ fn the_properties_catch_a_planted_underestimated_radius() {
     // the honest versions pass the same runs
     let mut runner = TestRunner::new(config(256));
     assert!(runner.run(&(-700.0f64..700.0), |x| holds_iv(elementary::exp(x), &exact::exp(&Iv::from_f64(x)))).is_ok());
+}
+
+/// The coefficients `fl(1/j!)` of the Taylor polynomials are within one rounding of `1/j!`.
+#[test]
+fn inverse_factorials_are_within_one_rounding() {
+    let mut factorial = Q::one();
+    for (j, &c) in elementary::INV_FACTORIALS.iter().enumerate() {
+        if j > 0 {
+            factorial *= Q::from_integer((j as i64).into());
+        }
+        let exact_value = factorial.recip();
+        assert!((q(c) - &exact_value).abs() <= q(c) * q(f64::EPSILON / 2.0), "1/{j}!");
+    }
 }
