@@ -2,22 +2,23 @@
 //! `(e^x − 1)/x`, `sin x`, `cos x` and `|(a, b)|` of a floating-point argument, as [`Ball`]s.
 //!
 //! Only IEEE 754 basic operations are used (`+ − × ÷ √`, correctly rounded by the standard,
-//! and exact scaling by powers of two), each inside [`Ball`] arithmetic, whose error model is
-//! stated in [`crate::ball`]. The argument (docs/elementary.md has it at length):
+//! and exact scaling by powers of two), with Higham's error model as stated in [`crate::ball`]
+//! (`|fl(y) − y| ≤ u|fl(y)|`, plus `2^{−1075}` below the normal range). The argument
+//! (docs/elementary.md has it at length):
 //!
 //! 1. **Range reduction.** `x = k c + r`, `c = ln 2` (exp) or `c = π/2` (sin, cos), `k` an
 //!    integer. `c` is split as `c₁ + c₂ (+ c₃ + c₄)`, the leading parts with enough trailing zero
 //!    bits that `k c₁`, `k c₂`, `k c₃` are exact floating-point products for the `k` allowed
 //!    here (the Cody–Waite constants of fdlibm); the remaining error `|c − Σ cᵢ| ≤ D` is a
-//!    stated constant, checked by a test against `c` computed in exact rational arithmetic.
-//!    `r` is then formed in [`Ball`] arithmetic, with `|k| D` added to its radius.
-//! 2. **Taylor polynomial with Lagrange remainder.** For every real `R` with `|R| ≤ ρ`,
-//!    `e^R = Σ_{j≤n} R^j/j! + θ ρ^{n+1} e^ρ/(n+1)!` and `sin R`, `cos R` equal their Taylor
-//!    polynomials of degree `n` up to `ρ^{n+1}/(n+1)!` (every derivative is bounded by 1),
-//!    `|θ| ≤ 1`. The polynomial is evaluated in [`Ball`] arithmetic in Horner form, its
-//!    coefficients `1/j!` taken as balls `fl(1/j!) ± u fl(1/j!)` ([`INV_FACTORIALS`]), and the
-//!    remainder bound, rounded up, is added to the radius. `ρ = |mid(r)| + rad(r)`, so the
-//!    enclosure holds for the exact reduced argument wherever it lies in its ball.
+//!    stated constant, checked by a test against `c` computed to 1400 bits. The computed r
+//!    carries a bound of the subtractions' roundings plus `|k| D`.
+//! 2. **Taylor polynomial with Lagrange remainder.** At the reduced midpoint r̃,
+//!    `e^{r̃} = Σ_{j≤n} r̃^j/j! + θ |r̃|^{n+1} e^{|r̃|}/(n+1)!`, `|θ| ≤ 1`, and `sin r̃`, `cos r̃`
+//!    equal their Taylor polynomials of degree n up to `|r̃|^{n+1}/(n+1)!` (every derivative is
+//!    bounded by 1). The polynomial is evaluated by Horner's scheme in floating point with a
+//!    rigorous running bound of its rounding errors (`horner`), its coefficients `fl(1/j!)`
+//!    ([`INV_FACTORIALS`]) each within `u fl(1/j!)` of `1/j!`; the remainder, rounded up, and the
+//!    reduced argument's own radius (through `e^{r̃}(e^ρ − 1)`, resp. 1-Lipschitz) are added.
 //! 3. **Reconstruction.** `e^x = 2^k e^r` (exact scaling in the normal range), and `sin`, `cos`
 //!    by the quadrant `k mod 4`.
 //!
