@@ -336,7 +336,7 @@ pub fn sin_cos(x: f64) -> (Ball, Ball) {
         // exact, keeping the sign of a zero (sin(−0) = −0), as the callers' midpoints expect
         return (Ball::exact(x), Ball::exact(1.0));
     }
-    if !(x.abs() <= TRIG_LIMIT) {
+    if x.is_nan() || x.abs() > TRIG_LIMIT {
         return (unit, unit);
     }
     let k = nearest_integer(x * std::f64::consts::FRAC_2_PI);
