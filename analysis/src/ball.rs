@@ -8,6 +8,9 @@
 //! `2⁻¹⁰⁷⁴` when the result underflows. Fused multiply–adds and any order of summation only
 //! satisfy these bounds more tightly. Every radius is itself computed in floating point and then
 //! rounded up by [`upper_bound`], so the enclosures hold for the computed radii too.
+//!
+//! `Ball::exp` and `Ball::exp_m1_ratio` live with the other elementary functions in
+//! [`crate::elementary`], which builds them from these operations without the platform's libm.
 
 use nalgebra::DMatrix;
 
@@ -15,6 +18,7 @@ use nalgebra::DMatrix;
 pub const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
 
 /// γ_k = k u / (1 − k u) (Higham (3.8)), rounded up.
+#[inline]
 pub fn gamma(k: usize) -> f64 {
     let ku = k as f64 * UNIT_ROUNDOFF;
     ku / (1.0 - ku) * (1.0 + 4.0 * UNIT_ROUNDOFF)
@@ -24,6 +28,7 @@ pub fn gamma(k: usize) -> f64 {
 /// of sums and products of non-negative terms with at most `roundings` roundings on any path,
 /// gave `computed`: then `computed ≥ exact (1 − u)^roundings`, so `exact ≤ computed (1 + γ_r)`;
 /// two more roundings pay for this multiplication, and `roundings · 2⁻¹⁰²²` for underflow.
+#[inline]
 pub fn upper_bound(computed: f64, roundings: usize) -> f64 {
     computed * (1.0 + gamma(roundings + 4)) + roundings as f64 * f64::MIN_POSITIVE
 }
@@ -39,11 +44,13 @@ pub struct Ball {
 
 impl Ball {
     /// A floating-point input, taken as exact.
+    #[inline]
     pub fn exact(x: f64) -> Self {
         Self { mid: x, rad: 0.0 }
     }
 
     /// Division by an exact, non-zero floating-point number.
+    #[inline]
     pub fn div_exact(self, divisor: f64) -> Self {
         let mid = self.mid / divisor;
         Self { mid, rad: upper_bound(self.rad / divisor.abs() + gamma(1) * mid.abs(), 4) }
@@ -61,30 +68,10 @@ impl Ball {
     }
 }
 
-impl Ball {
-    /// `e^X`. Assumes the platform's `exp` is accurate to 1 ulp (glibc's is, with margin); the
-    /// radius allows 2 ulp for it, and `e^{x ± r} ⊂ e^x [e^{−r}, e^{r}]` for the input's radius.
-    pub fn exp(self) -> Self {
-        let mid = self.mid.exp();
-        let spread = mid * self.rad.exp_m1() * (1.0 + gamma(2));
-        Self { mid, rad: upper_bound(spread + 2.0 * f64::EPSILON * mid, 4) }
-    }
-
-    /// `(e^Y − 1)/Y` (1 at Y = 0), for `Y` of modest size: the gain factor of an exponentially
-    /// weighted window. Assumes `exp_m1` accurate to 1 ulp (the radius allows 4 ulp for it and
-    /// the division). Its derivative is at most `e^{|y|}`, so the input's radius r adds at most
-    /// `r e^{|y| + r}`.
-    pub fn exp_m1_ratio(self) -> Self {
-        let y = self.mid;
-        let mid = if y == 0.0 { 1.0 } else { y.exp_m1() / y };
-        let spread = self.rad * (y.abs() + self.rad).exp() * (1.0 + gamma(2));
-        Self { mid, rad: upper_bound(spread + 4.0 * f64::EPSILON * mid.abs(), 4) }
-    }
-}
-
 impl std::ops::Add for Ball {
     type Output = Ball;
 
+    #[inline]
     fn add(self, other: Ball) -> Ball {
         let mid = self.mid + other.mid;
         Ball { mid, rad: upper_bound(self.rad + other.rad + gamma(1) * mid.abs(), 3) }
@@ -94,6 +81,7 @@ impl std::ops::Add for Ball {
 impl std::ops::Neg for Ball {
     type Output = Ball;
 
+    #[inline]
     fn neg(self) -> Ball {
         Ball { mid: -self.mid, rad: self.rad }
     }
@@ -102,6 +90,7 @@ impl std::ops::Neg for Ball {
 impl std::ops::Sub for Ball {
     type Output = Ball;
 
+    #[inline]
     fn sub(self, other: Ball) -> Ball {
         self + (-other)
     }
@@ -111,6 +100,7 @@ impl std::ops::Mul for Ball {
     type Output = Ball;
 
     /// `|XY − fl(xy)| ≤ |x| r_Y + |y| r_X + r_X r_Y + γ₁ |fl(xy)|`.
+    #[inline]
     fn mul(self, other: Ball) -> Ball {
         let mid = self.mid * other.mid;
         let spread = self.mid.abs() * other.rad + other.mid.abs() * self.rad + self.rad * other.rad;
