@@ -426,6 +426,8 @@ fn corrected_findings() -> CorrectedFindings {
         weighted_lemma1_tau_lo_constant_over_g: 0.0,
         rho_bound_max_ratio: 0.0,
         max_envelope: 0.0,
+        slowest_rate: None,
+        region_j0_over_h0: None,
     }
 }
 

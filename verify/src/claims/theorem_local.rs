@@ -109,11 +109,12 @@ pub fn check(profile: Profile) -> ClaimReport {
     report(profile, &rows, &trials, &rates)
 }
 
-/// The certificates of every case from τ_lo = 0 (N = 4 also at τ̄ = 75 s in the full profile): the
-/// largest δ, and for N = 4 the fractions of it.
+/// The certificates of the circles N = 4, 6, 8 from τ_lo = 0 (N = 4 also at τ̄ = 75 s in the full
+/// profile): the largest δ, and for N = 4 the fractions of it.
 pub fn rows(profile: Profile) -> Vec<Row> {
     let mut out = Vec::new();
-    for case in cases(profile) {
+    // the twelve-agent shape's certificates are Theorem L's section's (the same search, 40 s more here)
+    for case in cases(profile).into_iter().filter(|c| c.formation.n() <= 8) {
         // τ̄ = 75 s for N = 4 only in the full profile: the larger cases' searches cost tens of seconds each
         let both = case.formation.n() == 4 && profile.pick(false, true);
         let placements =
