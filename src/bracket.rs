@@ -239,10 +239,8 @@ pub fn table(rows: &[BracketRow], region: Option<f64>) -> Table {
     if with_local {
         header.push("Theorem N (local): real loop, starts at rest with J(0) ≤ J*".into());
     }
-    header.extend(
-        ["proven unreachable from", "certified / unreachable (2′; L; N)", "paper claims", "paper simulates"]
-            .map(String::from),
-    );
+    let ratios = if with_local { "certified / unreachable (2′; L; N)" } else { "certified / unreachable (2′; L)" };
+    header.extend(["proven unreachable from", ratios, "paper claims", "paper simulates"].map(String::from));
     let rows = rows
         .iter()
         .map(|r| {
@@ -253,8 +251,9 @@ pub fn table(rows: &[BracketRow], region: Option<f64>) -> Table {
                 cells.push(r.local.map_or("—".into(), |l| l.text(unit, false) + &region));
             }
             cells.push(r.unreachable.text(unit, true));
-            let local = r.local.map_or("—".into(), |l| ratio(l, r.unreachable));
-            cells.push(format!("{}; {}; {local}", ratio(r.sound, r.unreachable), ratio(r.linearised, r.unreachable)));
+            let local =
+                r.local.filter(|_| with_local).map_or(String::new(), |l| format!("; {}", ratio(l, r.unreachable)));
+            cells.push(format!("{}; {}{local}", ratio(r.sound, r.unreachable), ratio(r.linearised, r.unreachable)));
             cells.push(r.paper_claim.clone());
             cells.push(r.paper_simulated.clone());
             cells

@@ -533,11 +533,11 @@ fn gamma0_row(found: &Found) -> Vec<String> {
 /// The figures that draw several checkers' findings, completed once every checker has run:
 /// the limits claim's δ map and β-against-K figure redrawn with Theorem 2′ and the paper's
 /// Theorem 2 beside them, and the report's summary figure
-/// ([`brackets::summary_figure`](pfc_verify::claims::brackets::summary_figure), file
-/// [`SUMMARY_FILE`](pfc_verify::claims::brackets::SUMMARY_FILE)) added as the limits claim's
+/// ([`brackets::summary_figure`](pfc_verify::brackets::summary_figure), file
+/// [`SUMMARY_FILE`](pfc_verify::brackets::SUMMARY_FILE)) added as the limits claim's
 /// first figure. A run without the limits checker is left as it is.
 pub fn complete_figures(claims: &mut [ClaimReport]) {
-    use pfc_verify::claims::brackets::{delta_map_figure, rate_figure, summary_figure, Beside};
+    use pfc_verify::brackets::{delta_map_figure, rate_figure, summary_figure, Beside};
     let Some(limits) = claims.iter().find_map(|c| c.findings.limits()) else { return };
     let beside = Beside::of(claims);
     let figures = vec![summary_figure(limits, beside), delta_map_figure(limits, beside), rate_figure(limits, beside)];

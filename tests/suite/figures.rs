@@ -245,7 +245,7 @@ fn a_paths_figure_draws_the_targets_own_edges() {
 // Styled figures: one look per role, markers for sparse samples, gaps, brackets, panels.
 
 use pfc::render::figures::{finite_runs, role_style, styled_chart};
-use pfc_verify::claims::brackets::{delta_map_figure, rate_figure, summary_figure, Beside};
+use pfc_verify::brackets::{delta_map_figure, rate_figure, summary_figure, Beside};
 use pfc_verify::findings::{
     Computed, CorrectedFindings, CorrectedInterval, Findings, LimitsFindings, MapPoint, RateLimit,
 };
@@ -471,7 +471,7 @@ fn the_summary_figure_has_both_panels_and_every_theorem() {
     let beside = Beside { corrected: Some(&corrected), theorem2: None };
     let limits = limits_findings();
     let fig = summary_figure(&limits, beside);
-    assert_eq!(fig.file, pfc_verify::claims::brackets::SUMMARY_FILE);
+    assert_eq!(fig.file, pfc_verify::brackets::SUMMARY_FILE);
     let svg = render_figure(&fig).unwrap();
     let texts = svg::texts(&svg);
     assert!(
@@ -490,7 +490,7 @@ fn the_summary_figure_has_both_panels_and_every_theorem() {
 
 #[test]
 fn numbers_print_plain_at_the_precision_asked() {
-    use pfc_verify::claims::brackets::plain;
+    use pfc_verify::brackets::plain;
     for (x, d, shown) in [
         (49.88, 3, "49.9"),
         (60.0, 3, "60"),
@@ -516,7 +516,7 @@ fn unwrapping_removes_the_jump_where_alpha_crosses_pi() {
 /// The fitted order tells first from second or half order (the check can fail).
 #[test]
 fn the_log_log_slope_recovers_planted_orders() {
-    use pfc_verify::claims::referee::{log_log_slope, order_holds};
+    use pfc_verify::claims::section6::referee::{log_log_slope, order_holds};
     for (p, holds) in [(1.0, true), (2.0, false), (0.5, false)] {
         let pts: Vec<(f64, f64)> = [0.1, 0.05, 0.025, 0.0125].iter().map(|&dt: &f64| (dt, 3.0 * dt.powf(p))).collect();
         let s = log_log_slope(&pts);
@@ -529,7 +529,7 @@ fn the_log_log_slope_recovers_planted_orders() {
 /// The simulator converges at the order it states (O(dt)): the report's own dt study.
 #[test]
 fn the_simulator_converges_at_first_order_in_dt() {
-    use pfc_verify::claims::referee::*;
+    use pfc_verify::claims::section6::referee::*;
     let study = dt_study(DT_SCENARIO, DT_HORIZON, &DT_STEPS, DT_REFERENCE).expect("runs");
     assert!(order_holds(study.slope), "observed order {} from {:?}", study.slope, study.errors);
     assert!(study.errors.windows(2).all(|w| w[1].1 < w[0].1), "errors fall with dt: {:?}", study.errors);

@@ -8,6 +8,7 @@
 
 #![warn(missing_docs)]
 
+pub mod brackets;
 pub mod claims;
 pub mod command;
 pub mod error;

@@ -16,7 +16,7 @@
 //! The obstructions come from `pfc_analysis::linear`; the independent routes here are the
 //! simulator (replays and trials) and this crate's own Newton root finder for equal delays.
 
-use crate::claims::brackets;
+use crate::brackets;
 use crate::command::Command;
 use crate::error::VerifyError;
 use crate::evidence::envelope::{leaves_linearised_bound, LINEARISED_SLACK};
@@ -487,7 +487,7 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
     if let Some(l) = c.findings.limits() {
         // the limits' own data; the report adds Theorem 2′ and Theorem 2 beside them
         // (`brackets::Beside`) once every checker has run
-        let beside = crate::claims::brackets::Beside::default();
+        let beside = crate::brackets::Beside::default();
         c.figures = vec![brackets::delta_map_figure(l, beside), brackets::rate_figure(l, beside)];
     }
     c.notes = vec![

@@ -5,7 +5,6 @@
 
 pub mod algorithms;
 pub mod assumption1;
-pub mod brackets;
 pub mod corollary1;
 pub mod cperp;
 pub mod designs;
@@ -15,7 +14,6 @@ pub mod gamma0;
 pub mod lemma1;
 pub mod lemma2;
 pub mod limits;
-pub mod referee;
 pub mod section6;
 pub mod theorem2;
 pub mod theorem2_corrected;

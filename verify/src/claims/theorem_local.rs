@@ -16,7 +16,7 @@ use crate::evidence::placement::{cases, Placement};
 use crate::evidence::trials::{horizon, slow_mode_horizon, Case};
 use crate::findings::{Computed, Findings, LocalCase, LocalFindings};
 use crate::paper;
-use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally};
+use crate::verdict::{plain, sig, ClaimReport, Counterexample, Profile, Table, Tally};
 use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
 use pfc_analysis::linear::theorem_l::{certify, CertifyOptions, LinearisedCertificate};
 use pfc_analysis::linear::theorem_l_search::{max_delay, max_rate, DelaySteps};
@@ -172,7 +172,7 @@ pub fn trials(profile: Profile, rows: &[Row]) -> Vec<Trial> {
         for delays in run_kinds(bounds, formation.pairs().len()).into_iter().take(runs) {
             let outcome = run(&formation, cert, region.radius, &delays, duration, dt);
             out.push(Trial {
-                case: format!("{}, {} δ", row.case, sig(row.fraction, 2)),
+                case: format!("{}, {} δ", row.case, plain(row.fraction, 2)),
                 delays: delays.label(),
                 outcome,
                 j_constant: region.j_constant,
@@ -307,12 +307,12 @@ pub fn report(profile: Profile, rows: &[Row], trials: &[Trial], rates: &[RateRow
         "{certified} of {} cases certified for the real loop at β = {BETA}; over {} runs from the region's edge the slowest fitted rate is {} 1/s (β = {BETA}) and the largest e^(βt)‖y(t)‖/‖y(0)‖ is {} (c′'s lower side)",
         rows.iter().filter(|r| r.fraction == 1.0).count(),
         trials.len(),
-        sig(slowest, 3),
-        sig(lower_side, 3)
+        plain(slowest, 3),
+        plain(lower_side, 3)
     );
     c.method = format!(
         "Theorem L's δ by doubling from 1 s and bisection to 2 % (no ceiling from the upper end, so that the comparison with it can fail); for N = 4 also certificates at {} of the largest δ. Each certificate re-checked by Theorem L's proof checker, then the bootstrap of docs/theorem-local.md in ball arithmetic (ε = {}: c′ ≤ 1.25 c_L). Against it: the proven upper end of the same case, and runs of the real loop from a start at rest on the region's edge (‖y(0)‖ = r*, the target stretched, turned and moved) under {} delay families (per-pair constant at alternating ends, the greedy adversary, constant at either end), dt = 0.25 s, horizon three e-foldings of the rigid mode's excess over β (300–1500 s), each judged by J(t)e^(2βt)/J(0) ≤ c′² and by its fitted rate (√J over the second half) ≥ β(1 − {RATE_TOLERANCE}). Budgets of the {} profile.",
-        FRACTIONS.map(|f| sig(f, 2)).join(", "),
+        FRACTIONS.map(|f| plain(f, 2)).join(", "),
         LocalOptions::DEFAULT.inflation,
         profile.pick(2, 4),
         profile.label()
@@ -337,10 +337,10 @@ fn judge_rows(t: &mut Tally, rows: &[Row]) {
     for row in rows {
         let Some(delta) = row.delta() else { continue };
         if row.rigid_slower {
-            t.refute(plain(format!("{}: certified where the rigid rotation is slower than β", row.case)));
+            t.refute(described(format!("{}: certified where the rigid rotation is slower than β", row.case)));
         }
         if let Some(u) = row.upper.filter(|&u| delta > u) {
-            t.refute(plain(format!(
+            t.refute(described(format!(
                 "{}: certifies δ = {} s above the proven upper end {} s",
                 row.case,
                 sig(delta, 4),
@@ -357,14 +357,14 @@ fn judge_trials(t: &mut Tally, trials: &[Trial]) {
     for tr in trials {
         match &tr.outcome {
             Err(e) => t.doubt(format!("{}: a run failed ({e})", tr.case)),
-            Ok((env, _)) if *env > tr.j_constant => t.refute(plain(format!(
+            Ok((env, _)) if *env > tr.j_constant => t.refute(described(format!(
                 "{}: {} left c′²e^(−2βt)J(0): max J e^(2βt)/J(0) = {} > c′² = {}",
                 tr.case,
                 tr.delays,
                 sig(*env, 4),
                 sig(tr.j_constant, 4)
             ))),
-            Ok((_, Some(rate))) if *rate < tr.beta * (1.0 - RATE_TOLERANCE) => t.refute(plain(format!(
+            Ok((_, Some(rate))) if *rate < tr.beta * (1.0 - RATE_TOLERANCE) => t.refute(described(format!(
                 "{}: {} decays at {} 1/s, below β = {} (tolerance {RATE_TOLERANCE})",
                 tr.case,
                 tr.delays,
@@ -377,7 +377,7 @@ fn judge_trials(t: &mut Tally, trials: &[Trial]) {
     }
 }
 
-fn plain(what: String) -> Counterexample {
+fn described(what: String) -> Counterexample {
     Counterexample { description: what, ..Counterexample::default() }
 }
 
@@ -421,20 +421,20 @@ fn trade_table(rows: &[Row]) -> Table {
         rows: rows
             .iter()
             .map(|r| {
-                let mut row = vec![r.case.clone(), sig(r.fraction, 2)];
+                let mut row = vec![r.case.clone(), plain(r.fraction, 2)];
                 match (&r.certificate, &r.region) {
                     (Some(cert), Some(Ok(g))) => {
                         let d = cert.tau_hi - cert.tau_lo;
                         row.extend([
-                            format!("{} s", sig(d, 3)),
-                            r.upper.map_or("—".into(), |u| sig(d / u, 2)),
-                            sig(cert.theta, 3),
-                            sig(g.linear_constant, 3),
-                            sig(g.constant, 3),
-                            sig(g.radius, 2),
-                            sig(g.relative_radius, 2),
-                            sig(g.cost_radius, 2),
-                            sig(g.settling_time, 3),
+                            format!("{} s", plain(d, 3)),
+                            r.upper.map_or("—".into(), |u| plain(d / u, 2)),
+                            plain(cert.theta, 3),
+                            plain(g.linear_constant, 3),
+                            plain(g.constant, 3),
+                            plain(g.radius, 2),
+                            plain(g.relative_radius, 2),
+                            plain(g.cost_radius, 2),
+                            plain(g.settling_time, 3),
                         ]);
                     }
                     (Some(_), Some(Err(e))) => row.extend([format!("no region: {e}")].into_iter().chain(std::iter::repeat_n("—".to_string(), 8))),
@@ -457,13 +457,13 @@ fn rate_table(rates: &[RateRow]) -> Table {
             .iter()
             .map(|r| match (&r.certificate, &r.region) {
                 (Some(cert), Some(Ok(g))) => vec![
-                    sig(r.gain, 3),
-                    sig(cert.beta, 3),
-                    sig(g.constant, 3),
-                    sig(g.radius, 2),
-                    sig(g.cost_radius, 2),
+                    plain(r.gain, 3),
+                    plain(cert.beta, 3),
+                    plain(g.constant, 3),
+                    plain(g.radius, 2),
+                    plain(g.cost_radius, 2),
                 ],
-                _ => vec![sig(r.gain, 3), "none".into(), "—".into(), "—".into(), "—".into()],
+                _ => vec![plain(r.gain, 3), "none".into(), "—".into(), "—".into(), "—".into()],
             })
             .collect(),
     }
@@ -479,10 +479,10 @@ fn trial_table(trials: &[Trial]) -> Table {
             .iter()
             .map(|t| {
                 let (env, rate) = match &t.outcome {
-                    Ok((e, r)) => (sig(*e, 4), r.map_or("—".into(), |r| sig(r, 4))),
+                    Ok((e, r)) => (plain(*e, 4), r.map_or("—".into(), |r| plain(r, 4))),
                     Err(e) => (format!("failed: {e}"), "—".into()),
                 };
-                vec![t.case.clone(), t.delays.clone(), sig(t.duration, 4), env, sig(t.j_constant, 4), rate]
+                vec![t.case.clone(), t.delays.clone(), plain(t.duration, 4), env, plain(t.j_constant, 4), rate]
             })
             .collect(),
     }

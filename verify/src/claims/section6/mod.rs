@@ -1,6 +1,8 @@
 //! Section 6 reproduced: the shipped Example 1 and 2 runs (Figs 4–10) against what the paper
 //! says of each.
 
+pub mod referee;
+
 use crate::evidence::roots::Quasipolynomial;
 use crate::evidence::scenarios;
 use crate::paper;
@@ -142,7 +144,7 @@ pub fn check_examples(_profile: Profile) -> ClaimReport {
 /// [`referee::ORDER_RANGE`] or a failed run makes the claim inconclusive: its runs could not
 /// be trusted to the digits shown).
 fn add_referee_checks(r: &mut ClaimReport, runs: &[Run]) {
-    use super::referee;
+    use self::referee;
     let variants = referee::variants();
     for v in &variants {
         let (met, checked) = referee::tally(&v.runs);

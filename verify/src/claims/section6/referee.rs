@@ -3,7 +3,7 @@
 //! runs take q(s) = q(0), u(s) = 0), and does the simulator converge as dt → 0 at the order
 //! it states (O(dt), the zero-order hold of `pfc_models::sim`)?
 
-use super::section6::{reproduced, PaperSays, Run};
+use super::{reproduced, PaperSays, Run};
 use crate::evidence::scenarios;
 use crate::style::{Look, Role, Styled};
 use crate::verdict::{sig, Figure, FigureKind, Table};
@@ -201,7 +201,7 @@ pub fn dt_figure(study: &DtStudy) -> Figure {
         file: "section6-dt-convergence.svg".into(),
         title: format!(
             "Simulator convergence: {DT_SCENARIO} over {DT_HORIZON} s against dt_ref = {DT_REFERENCE} s (fitted order {})",
-            super::brackets::plain(study.slope, 3)
+            crate::brackets::plain(study.slope, 3)
         ),
         x_label: "dt [s]".into(),
         y_label: "largest position difference [m]".into(),
