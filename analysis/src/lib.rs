@@ -44,6 +44,7 @@ pub mod sdp;
 pub mod search;
 pub mod theorem;
 pub mod theorem2;
+pub mod theorems;
 pub mod units;
 
 #[cfg(test)]

@@ -1,41 +1,19 @@
-//! The certificate kinds `certify` reads and `--certificate-out` writes, told apart by their
-//! `theorem` tag ([`Kind`]): each kind is parsed by its own format (so that an error names that
-//! kind's fields), bounded by its own file size and cost estimate, and checked by its own
-//! checker. A new theorem is one more variant of [`Kind`].
+//! The certificate files `certify` reads and `--certificate-out` writes, told apart by their
+//! `theorem` tag: the tag names a theorem of [`pfc_analysis::theorems::ALL`], and the theorem's
+//! [`CertificateFormat`] says how the file is parsed (so that an error names that format's
+//! fields), its file cap and cost estimate, and the theorem's limits apply. A new theorem in an
+//! existing format needs no edit here.
 
-use super::linearised::FrequencyTheorem;
 use crate::error::CliError;
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
-use pfc_analysis::{AnalysisError, Certificate, Theorem};
-use serde::Serialize;
+use pfc_analysis::theorems::{self, CertificateData, CertificateFormat, DecayTheorem, TheoremCertificate};
+use pfc_analysis::{AnalysisError, Certificate};
 
-/// Every kind of certificate, by the value of its `theorem` tag. Each kind has its own format
-/// ([`parse`]), file cap ([`Kind::file_cap`]), limits and cost estimate (applied before any
-/// matrix is built) and checker.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// `"corrected"` or `"paper"`: an LMI certificate (Ω′ of Theorem 2′ or Ω of (27)); its
-    /// limit is the memory of its rigorous check, decided from N.
-    Lmi,
-    /// `"linearised"`: a Theorem L certificate (docs/theorem-l.md); its limits are N ≤ 12 and
-    /// [`linearised_cost`] of N and its frequency grid.
-    Linearised,
-    /// `"local"`: a Theorem N certificate (docs/theorem-local.md): a Theorem L certificate whose
-    /// region of starts `certify` proves too; the same format and limits.
-    Local,
-}
-
-/// The tag of Theorem N certificates.
-pub const LOCAL_TAG: &str = "local";
-
-/// The tag of Theorem L certificates.
-pub const LINEARISED_TAG: &str = "linearised";
-
-/// The fields of a Theorem L certificate file, its tag first.
+/// The fields of a frequency-test certificate file, its tag first.
 pub const LINEARISED_FIELDS: [&str; 10] =
     ["theorem", "N", "K", "beta", "tau_lo", "tau_hi", "points", "theta", "scalings", "frequencies"];
 
-/// The most frequencies a Theorem L certificate may hold (the grids `max-delay --theorem
+/// The most frequencies a frequency-test certificate may hold (the grids `max-delay --theorem
 /// linearised` writes have hundreds): bounds the file read before its cost is known.
 pub const MAX_FREQUENCIES: usize = 200_000;
 
@@ -43,84 +21,61 @@ pub const MAX_FREQUENCIES: usize = 200_000;
 /// certificate `max-delay --theorem linearised` writes at N = 12 costs a small part of it).
 pub const MAX_LINEARISED_COST: f64 = 6e11;
 
-/// The largest Theorem L certificate file `certify` reads (bytes): 64 bytes per number of a
-/// certificate of [`super::linearised::MAX_AGENTS`] agents and [`MAX_FREQUENCIES`] frequencies.
+/// The largest frequency-test certificate file `certify` reads (bytes): 64 bytes per number of
+/// a certificate of [`theorems::MAX_AGENTS`] agents and [`MAX_FREQUENCIES`] frequencies.
 pub const LINEARISED_FILE_CAP: u64 = {
-    let n = super::linearised::MAX_AGENTS;
+    let n = theorems::MAX_AGENTS;
     (64 * (MAX_FREQUENCIES + 3 * n * (n - 1) + 2 * n + 8) + 4096) as u64
 };
 
-impl Kind {
-    /// Every kind.
-    pub const ALL: [Kind; 3] = [Kind::Lmi, Kind::Linearised, Kind::Local];
+/// Every format of certificate file.
+const FORMATS: [CertificateFormat; 2] = [CertificateFormat::Lmi, CertificateFormat::Frequency];
 
-    /// The tags of every kind, for messages.
-    pub const TAGS: &'static str =
-        "\"corrected\", \"paper\" (LMI certificates), \"linearised\" (Theorem L) or \"local\" (Theorem N)";
+/// The tags of every theorem, for messages.
+fn tags() -> String {
+    let tags: Vec<String> = theorems::ALL.iter().map(|t| format!("\"{}\" ({})", t.name(), t.title())).collect();
+    tags.join(", ")
+}
 
-    /// The kind a tag names; `None` for an unknown tag.
-    pub fn of_tag(tag: &str) -> Option<Self> {
-        match tag {
-            LINEARISED_TAG | "linearized" => Some(Kind::Linearised),
-            LOCAL_TAG => Some(Kind::Local),
-            other => other.parse::<Theorem>().ok().map(|_| Kind::Lmi),
+/// The largest file of this format that can be checked (bytes), and that certificate in words.
+fn file_cap(format: CertificateFormat) -> Result<(u64, String), CliError> {
+    match format {
+        CertificateFormat::Lmi => {
+            let (cap, largest) = pfc_analysis::theorem2::certificate_file_cap()?;
+            Ok((cap, format!("an LMI certificate of N = {largest} agents, the most whose rigorous check fits the memory limit (raise it with the environment variable {})", pfc_models::sim::MEMORY_LIMIT_ENV)))
         }
-    }
-
-    /// The largest file of this kind that can be checked (bytes), and that certificate in words.
-    pub fn file_cap(self) -> Result<(u64, String), CliError> {
-        match self {
-            Kind::Lmi => {
-                let (cap, largest) = pfc_analysis::theorem2::certificate_file_cap()?;
-                Ok((cap, format!("an LMI certificate of N = {largest} agents, the most whose rigorous check fits the memory limit (raise it with the environment variable {})", pfc_models::sim::MEMORY_LIMIT_ENV)))
-            }
-            Kind::Linearised | Kind::Local => Ok((
-                LINEARISED_FILE_CAP,
-                format!(
-                    "a Theorem L certificate of N = {} agents and {MAX_FREQUENCIES} frequencies",
-                    super::linearised::MAX_AGENTS
-                ),
-            )),
-        }
-    }
-
-    /// The largest file of any kind that can be checked, and each kind's largest in words.
-    pub fn largest_file() -> Result<(u64, String), CliError> {
-        let caps = Kind::ALL.iter().map(|k| k.file_cap()).collect::<Result<Vec<_>, _>>()?;
-        let cap = caps.iter().map(|c| c.0).max().unwrap_or(0);
-        Ok((cap, caps.into_iter().map(|c| c.1).collect::<Vec<_>>().join(", or ")))
+        CertificateFormat::Frequency => Ok((
+            LINEARISED_FILE_CAP,
+            format!("a Theorem L certificate of N = {} agents and {MAX_FREQUENCIES} frequencies", theorems::MAX_AGENTS),
+        )),
     }
 }
 
-/// A certificate file, parsed by the format of its kind.
-#[derive(Debug)]
-pub enum Parsed {
-    Lmi(Box<Certificate>),
-    Linearised(Box<LinearisedCertificate>),
-    Local(Box<LinearisedCertificate>),
+/// The largest file of any format that can be checked, and each format's largest in words.
+pub fn largest_file() -> Result<(u64, String), CliError> {
+    let caps = FORMATS.iter().map(|&f| file_cap(f)).collect::<Result<Vec<_>, _>>()?;
+    let cap = caps.iter().map(|c| c.0).max().unwrap_or(0);
+    Ok((cap, caps.into_iter().map(|c| c.1).collect::<Vec<_>>().join(", or ")))
 }
 
-impl Parsed {
-    /// Runs the certificate's own checker and prints its verdict (`certify`).
-    pub fn certify(&self, json: bool) -> Result<(), CliError> {
-        match self {
-            Parsed::Lmi(cert) => super::design::certify_lmi(cert, json),
-            Parsed::Linearised(cert) => super::linearised::certify(cert, json, FrequencyTheorem::Linearised),
-            Parsed::Local(cert) => super::linearised::certify(cert, json, FrequencyTheorem::Local),
-        }
+/// Runs the certificate's theorem's check and prints its verdict (`certify`).
+pub fn certify(certificate: &TheoremCertificate, json: bool) -> Result<(), CliError> {
+    match certificate.data() {
+        CertificateData::Lmi(cert) => super::design::certify_lmi(cert, json),
+        CertificateData::Frequency(_) => super::linearised::certify(certificate, json),
     }
 }
 
-/// The kind of a certificate file: its `theorem` tag, or (old Theorem L files, written before
-/// the tag) the Theorem L fields `frequencies` and `scalings`. A file with neither is given to the
-/// LMI parser, whose message says that the tag is missing.
-fn kind_of(value: &serde_json::Value) -> Result<Kind, CliError> {
+/// The theorem of a certificate file: its `theorem` tag, or (old Theorem L files, written
+/// before the tag) the Theorem L fields `frequencies` and `scalings`. A file with neither is
+/// given to the LMI parser, whose message says that the tag is missing.
+fn theorem_of(value: &serde_json::Value) -> Result<&'static dyn DecayTheorem, CliError> {
     match value.get("theorem") {
-        Some(serde_json::Value::String(tag)) => Kind::of_tag(tag)
-            .ok_or_else(|| bad(format!("unknown theorem \"{tag}\" (a certificate's \"theorem\" is {})", Kind::TAGS))),
-        Some(other) => Err(bad(format!("\"theorem\" must be a string, {}, got {other}", Kind::TAGS))),
-        None if value.get("frequencies").is_some() && value.get("scalings").is_some() => Ok(Kind::Linearised),
-        None => Ok(Kind::Lmi),
+        Some(serde_json::Value::String(tag)) => theorems::by_name(tag)
+            .map_err(|_| bad(format!("unknown theorem \"{tag}\" (a certificate's \"theorem\" is one of {})", tags()))),
+        Some(other) => Err(bad(format!("\"theorem\" must be a string, one of {}, got {other}", tags()))),
+        None if value.get("frequencies").is_some() && value.get("scalings").is_some() => Ok(&theorems::Linearised),
+        None => Ok(&theorems::Corrected),
     }
 }
 
@@ -128,17 +83,17 @@ fn bad(message: String) -> CliError {
     AnalysisError::Certificate(message).into()
 }
 
-/// Parses a certificate file by the format of its kind, within that kind's file cap.
-/// Malformed files are errors (exit 2) naming the fields of the kind the file's tag names.
-pub fn parse(text: &str) -> Result<Parsed, CliError> {
+/// Parses a certificate file by the format of its theorem, within that format's file cap and
+/// the theorem's limits. Malformed files are errors (exit 2) naming the fields of the format.
+pub fn parse(text: &str) -> Result<TheoremCertificate, CliError> {
     let not_json = |e: serde_json::Error| bad(format!("not a certificate (not JSON): {e}"));
     pfc_models::json::check_unique_keys(text).map_err(not_json)?;
     let mut value: serde_json::Value = serde_json::from_str(text).map_err(not_json)?;
     if !value.is_object() {
         return Err(bad("not a certificate: the file is JSON but not an object".into()));
     }
-    let kind = kind_of(&value)?;
-    let (cap, largest) = kind.file_cap()?;
+    let theorem = theorem_of(&value)?;
+    let (cap, largest) = file_cap(theorem.format())?;
     if text.len() as u64 > cap {
         return Err(pfc_models::ModelError::Limit(format!(
             "the certificate has {} bytes, more than {cap} bytes, what the largest certificate of its kind that can be checked takes: {largest}",
@@ -146,9 +101,13 @@ pub fn parse(text: &str) -> Result<Parsed, CliError> {
         ))
         .into());
     }
-    match kind {
-        Kind::Lmi => Ok(Parsed::Lmi(Box::new(Certificate::from_json(text)?))),
-        Kind::Linearised | Kind::Local => {
+    match theorem.format() {
+        CertificateFormat::Lmi => {
+            let cert = Certificate::from_json(text)?;
+            let theorem = theorems::by_name(cert.theorem.name())?;
+            Ok(TheoremCertificate::new(theorem, CertificateData::Lmi(Box::new(cert))))
+        }
+        CertificateFormat::Frequency => {
             if let Some(map) = value.as_object_mut() {
                 map.remove("theorem");
             }
@@ -158,8 +117,8 @@ pub fn parse(text: &str) -> Result<Parsed, CliError> {
                     LINEARISED_FIELDS.join(", ")
                 ))
             })?;
-            validate_linearised(&cert)?;
-            Ok(if kind == Kind::Local { Parsed::Local(Box::new(cert)) } else { Parsed::Linearised(Box::new(cert)) })
+            validate_linearised(&cert, theorem)?;
+            Ok(TheoremCertificate::new(theorem, CertificateData::Frequency(Box::new(cert))))
         }
     }
 }
@@ -167,24 +126,6 @@ pub fn parse(text: &str) -> Result<Parsed, CliError> {
 /// Whether `text` is a certificate of any kind (a file that `--certificate-out` may replace).
 pub fn is_any(text: &str) -> bool {
     parse(text).is_ok()
-}
-
-/// A Theorem L certificate as written: its tag, then its fields.
-#[derive(Serialize)]
-struct Tagged<'a> {
-    theorem: &'static str,
-    #[serde(flatten)]
-    cert: &'a LinearisedCertificate,
-}
-
-/// The text of a Theorem L certificate file (tagged `"theorem": "linearised"`).
-pub fn linearised_json(cert: &LinearisedCertificate) -> String {
-    tagged_json(cert, LINEARISED_TAG)
-}
-
-/// The text of a Theorem L or N certificate file, tagged `"theorem": tag`.
-pub fn tagged_json(cert: &LinearisedCertificate, tag: &'static str) -> String {
-    serde_json::to_string_pretty(&Tagged { theorem: tag, cert }).expect("certificates serialise") + "\n"
 }
 
 /// The cost of checking a Theorem L certificate of `n` agents on `frequencies` grid points:
@@ -199,8 +140,8 @@ pub fn linearised_cost(n: usize, frequencies: usize) -> f64 {
 /// and the points' count, finite positive K and β, 0 < θ < 1, a valid interval of positive
 /// width, one scaling block per ordered pair, an increasing grid from 0, and a cost within
 /// [`MAX_LINEARISED_COST`]. A breach is malformed input (exit 2), not a failed proof.
-pub fn validate_linearised(c: &LinearisedCertificate) -> Result<(), CliError> {
-    let max = super::linearised::MAX_AGENTS;
+pub fn validate_linearised(c: &LinearisedCertificate, theorem: &dyn DecayTheorem) -> Result<(), CliError> {
+    let max = theorem.limits().max_agents.unwrap_or(usize::MAX);
     if c.n > max || c.points.len() > max {
         return Err(CliError::Usage(format!(
             "the Theorem L certificate has N = {} agents ({} points); `certify` checks at most N = {max} (the cost of its matrix tests grows with (N(N − 1))³)",

@@ -1,13 +1,13 @@
 //! `max-delay`, `synthesize`, `max-rate` and `certify`: the LMI of Theorem 2′ (default) or of the
 //! paper's Theorem 2 from the command line.
 
-use super::linearised::FrequencyTheorem;
 use crate::error::{emit, emit_json, emit_json_noting, emit_noting, CliError};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
 use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::region::{self, Region};
+use pfc_analysis::theorems::DecayTheorem;
 use pfc_analysis::{
     lmi_settings, max_delay, max_rate, synthesize, Algorithm, Certificate, CertifyReport, DelayFrame, DesignProblem,
     DesignReport, Formulation, Progress, RateEvidence, RateReport, SearchOptions, Theorem, TheoremChoice,
@@ -107,28 +107,18 @@ pub struct LmiArgs {
     /// linearised loop about the formation only (same commands and limit); `paper`: the paper's Theorem 2, which this toolkit's report refutes (for
     /// comparison only).
     #[arg(long, default_value = "corrected", value_parser = parse_theorem)]
-    pub theorem: TheoremArg,
+    pub theorem: TheoremRef,
     /// The LMI form given to the solver: full (the literal Ω or Ω′ as one cone; practical at N = 4), unsplit,
     /// global-split, decomposed (the default). LMI theorems only.
     #[arg(long, value_parser = parse::<Formulation>)]
     pub formulation: Option<Formulation>,
 }
 
-/// `--theorem`: one of the LMI theorems, or Theorem L.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TheoremArg {
-    /// The paper's Theorem 2 or Theorem 2′, decided by an LMI.
-    Lmi(Theorem),
-    /// Theorem L (linearised) or Theorem N (local), decided by a frequency test ([`super::linearised`]).
-    Frequency(super::linearised::FrequencyTheorem),
-}
+/// `--theorem`: one of [`pfc_analysis::theorems::ALL`], resolved once.
+pub type TheoremRef = &'static dyn DecayTheorem;
 
-pub(crate) fn parse_theorem(s: &str) -> Result<TheoremArg, String> {
-    match s {
-        "linearised" | "linearized" => Ok(TheoremArg::Frequency(FrequencyTheorem::Linearised)),
-        "local" => Ok(TheoremArg::Frequency(FrequencyTheorem::Local)),
-        other => other.parse::<Theorem>().map(TheoremArg::Lmi).map_err(|e| format!("{e}, `linearised` or `local`")),
-    }
+pub(crate) fn parse_theorem(s: &str) -> Result<TheoremRef, String> {
+    pfc_analysis::theorems::by_name(s).map_err(|e| e.to_string())
 }
 
 /// Parses a value through its `FromStr` (whose error names the values that exist).
@@ -167,21 +157,21 @@ impl DesignArgs {
 impl LmiArgs {
     /// Refuses, from N alone, an LMI of N agents in this formulation above the memory limit.
     pub fn fits(&self, n: usize) -> Result<(), CliError> {
-        match self.theorem {
-            TheoremArg::Lmi(t) => Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation(), t)?),
-            TheoremArg::Frequency(_) => super::linearised::fits(n),
+        self.theorem.fits(n)?;
+        match self.theorem.lmi() {
+            Some(t) => Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation(), t)?),
+            None => Ok(()),
         }
     }
 
     /// The LMI theorem; `--theorem linearised` has none (its commands dispatch before asking).
     fn lmi_theorem(&self) -> Result<Theorem, CliError> {
-        match self.theorem {
-            TheoremArg::Lmi(t) => Ok(t),
-            TheoremArg::Frequency(t) => Err(CliError::Usage(format!(
+        self.theorem.lmi().ok_or_else(|| {
+            CliError::Usage(format!(
                 "--theorem {} is taken by max-delay, synthesize and max-rate only",
-                t.name()
-            ))),
-        }
+                self.theorem.name()
+            ))
+        })
     }
 
     /// `--formulation`, default decomposed.
@@ -432,8 +422,8 @@ fn margin_text(m: Option<f64>) -> String {
 }
 
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
-    if let TheoremArg::Frequency(t) = args.lmi.theorem {
-        return super::linearised::max_delay_cmd(args, gain, t);
+    if args.lmi.theorem.lmi().is_none() {
+        return super::linearised::max_delay_cmd(args, gain, args.lmi.theorem);
     }
     check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
@@ -444,8 +434,8 @@ pub fn max_delay_cmd(args: &DesignArgs, gain: f64) -> Result<(), CliError> {
 }
 
 pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
-    if let TheoremArg::Frequency(t) = args.lmi.theorem {
-        return super::linearised::synthesize_cmd(args, t);
+    if args.lmi.theorem.lmi().is_none() {
+        return super::linearised::synthesize_cmd(args, args.lmi.theorem);
     }
     check_certificate_out(args.certificate_out.as_ref())?;
     let bar = progress_bar(args.json);
@@ -458,14 +448,14 @@ pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
 /// `certify`: reads the file (capped at the largest certificate of any kind that can be
 /// checked), parses it by the format its `theorem` tag names, and runs that kind's checker.
 pub fn certify_cmd(path: &std::path::Path, json: bool) -> Result<(), CliError> {
-    let (cap, largest) = super::certificates::Kind::largest_file()?;
+    let (cap, largest) = super::certificates::largest_file()?;
     let text = pfc_models::scenario::read_capped(path, cap, "certificate").map_err(|e| match e {
         pfc_models::ModelError::Limit(m) => pfc_models::ModelError::Limit(format!(
             "{m}, what the largest certificate that can be checked takes: {largest}"
         )),
         other => other,
     })?;
-    super::certificates::parse(&text)?.certify(json)
+    super::certificates::certify(&super::certificates::parse(&text)?, json)
 }
 
 /// `certify` on an LMI certificate (parsed and validated): the rigorous check of Ω′ ≺ 0 or
@@ -542,8 +532,8 @@ pub struct RateArgs {
 }
 
 pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
-    if let TheoremArg::Frequency(t) = args.lmi.theorem {
-        return super::linearised::max_rate_cmd(args, t);
+    if args.lmi.theorem.lmi().is_none() {
+        return super::linearised::max_rate_cmd(args, args.lmi.theorem);
     }
     let bar = progress_bar(args.json);
     let mut show_rate = |p: Progress| {

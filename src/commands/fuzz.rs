@@ -2,13 +2,13 @@
 //! shrinking, replayable counterexamples, and an adversarial search to compare with (with
 //! `--theorem linearised`, the adversary's runs are part of the property).
 
-use crate::commands::design::{num, parse_theorem, FormationArgs, TheoremArg};
+use crate::commands::design::{num, parse_theorem, FormationArgs, TheoremRef};
 use crate::commands::linearised;
-use crate::commands::linearised::FrequencyTheorem;
 use crate::error::CliError;
 use crate::output::FileSet;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use pfc_analysis::theorems::DecayTheorem;
 use pfc_analysis::{max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem, TheoremChoice};
 use pfc_verify::evidence::envelope::LINEARISED_SLACK;
 use pfc_verify::evidence::fuzz::{
@@ -51,7 +51,7 @@ pub struct FuzzArgs {
     /// proven for the linearised loop only, so a pass is evidence near the formation, not a proof) or
     /// `paper` (Theorem 2: τ_lo drawn, decay rate judged).
     #[arg(long, default_value = "corrected", value_parser = parse_theorem)]
-    pub theorem: TheoremArg,
+    pub theorem: TheoremRef,
     /// Lower delay bound τ_lo [s] of Theorem 2′'s or Theorem L's interval.
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub tau_lo: f64,
@@ -129,8 +129,8 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
     }
     let settings =
         FuzzSettings { budget: a.budget, seed: a.seed, duration: 300.0, dt: a.dt, rate_tolerance: 0.02 * a.beta };
-    let corrected = a.theorem == TheoremArg::Lmi(Theorem::Corrected) && property == Property::Theorem2;
-    if a.theorem == TheoremArg::Frequency(FrequencyTheorem::Local) {
+    let corrected = a.theorem.lmi() == Some(Theorem::Corrected) && property == Property::Theorem2;
+    if a.theorem.name() == pfc_analysis::theorems::Local.name() {
         return Err(CliError::Usage(
             "fuzz --theorem local is not built yet: Theorem N's region J(0) ≤ J* is far smaller than the fuzzer's starts; \
              use --theorem linearised (the same certificate and intervals, judged by c²) or the report's Theorem N trials, \
@@ -138,14 +138,14 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
                 .into(),
         ));
     }
-    let linearised = a.theorem == TheoremArg::Frequency(FrequencyTheorem::Linearised) && property == Property::Theorem2;
+    let linearised = a.theorem.name() == pfc_analysis::theorems::Linearised.name() && property == Property::Theorem2;
     let theorem = if corrected { Theorem::Corrected } else { Theorem::Paper };
     let fixed_tau_lo = if corrected || linearised { a.tau_lo.max(0.0) } else { 0.0 };
     let fixed_tau_lo = if fixed_tau_lo.is_finite() { fixed_tau_lo } else { 0.0 };
     // refused from N alone: Theorem L's size, the simulations and, without --delta, the LMI that finds δ
     let fits = |n: usize| -> Result<(), CliError> {
         if linearised {
-            linearised::fits(n)?;
+            a.theorem.fits(n)?;
         }
         check_memory(
             n,
@@ -279,7 +279,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
                 "c_squared": c,
                 "bound": c * (1.0 + LINEARISED_SLACK),
                 "theta": l.theta,
-                "linearised": linearised::CONDITIONS,
+                "linearised": a.theorem.conditions(),
                 "evidence": LINEARISED_EVIDENCE,
             });
             json.as_object_mut().expect("an object").extend(extra.as_object().expect("an object").clone());

@@ -8,12 +8,12 @@ use clap::Args;
 use pfc_analysis::bracket::{
     delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket,
 };
-use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
+use pfc_analysis::linear::local::LocalRegion;
 use pfc_analysis::linear::obstruction::{Obstruction, ObstructionPattern, RootProof};
 use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
-use pfc_analysis::linear::theorem_l::{CertifyOptions, LinearisedCertificate};
-use pfc_analysis::linear::theorem_l_search::{max_delay_below_upper_end, max_rate, DelaySteps};
 use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
+use pfc_analysis::theorems::search::{largest_beta, largest_delta_below_upper_end, DelaySteps};
+use pfc_analysis::theorems::{self, DecayTheorem, Proven, Scope};
 use pfc_analysis::{DelayFrame, DesignProblem, Progress, SearchOptions};
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -100,7 +100,7 @@ fn bracket_json(
     refuted: serde_json::Value,
     ends: (Option<f64>, Option<f64>),
     replay: Option<&Replay>,
-    local: serde_json::Value,
+    sides: serde_json::Map<String, serde_json::Value>,
 ) -> serde_json::Value {
     let gap = match ends {
         (c, Some(r)) => serde_json::json!({ "certified": c, "refuted": r, "ratio": c.unwrap_or(0.0) / r }),
@@ -110,7 +110,7 @@ fn bracket_json(
     if let (Some(map), serde_json::Value::Object(h)) = (out.as_object_mut(), header) {
         map.extend(h);
         map.insert("certified".into(), certified);
-        map.insert("local".into(), local);
+        map.extend(sides);
         map.insert("refuted".into(), refuted);
         map.insert("gap".into(), gap);
         map.insert("replay".into(), serde_json::to_value(replay).expect("replays serialise"));
@@ -118,51 +118,104 @@ fn bracket_json(
     out
 }
 
-/// Theorem N's side: a checked certificate and its proven region (N ≤ 12; `None` above, or
-/// when none is certified).
-type LocalSide = (LinearisedCertificate, LocalRegion);
+/// One theorem's side of a bracket beside Theorem 2′'s: the certificate its search found, with
+/// its check (`None`: none certified, or N above the theorem's limit).
+struct Side {
+    theorem: &'static dyn DecayTheorem,
+    proven: Option<Proven>,
+}
 
-/// Theorem N's largest δ below the case's proven upper end, with its region.
-fn local_delay(formation: &Formation, gain: f64, beta: f64, frame: DelayFrame) -> Option<LocalSide> {
-    if formation.n() > crate::commands::linearised::MAX_AGENTS {
-        return None;
+/// The theorems whose side `limits` shows beside Theorem 2′'s: every sound theorem that is not
+/// an LMI of the paper's Algorithms 1–2 (today Theorem N, then Theorem L).
+fn side_theorems() -> impl Iterator<Item = &'static dyn DecayTheorem> {
+    theorems::ALL.into_iter().filter(|t| t.lmi().is_none() && t.scope() != Scope::Refuted)
+}
+
+/// Each side's largest δ below the case's proven upper end.
+fn delay_sides(formation: &Formation, gain: f64, beta: f64, frame: DelayFrame) -> Result<Vec<Side>, CliError> {
+    let mut sides = Vec::new();
+    for theorem in side_theorems() {
+        let proven = match theorem.fits(formation.n()) {
+            Ok(()) => {
+                largest_delta_below_upper_end(theorem, formation, gain, beta, frame, DelaySteps::DEFAULT)?.1.proven
+            }
+            Err(_) => None,
+        };
+        sides.push(Side { theorem, proven });
     }
-    let (_, r) = max_delay_below_upper_end(formation, gain, beta, frame, DelaySteps::DEFAULT);
-    with_region(r.certificate?)
+    Ok(sides)
 }
 
-/// Theorem N's largest β on the interval, with its region.
-fn local_rate(formation: &Formation, gain: f64, bounds: DelayBounds) -> Option<LocalSide> {
-    if formation.n() > crate::commands::linearised::MAX_AGENTS {
-        return None;
+/// Each side's largest β on the interval.
+fn rate_sides(formation: &Formation, gain: f64, bounds: DelayBounds) -> Result<Vec<Side>, CliError> {
+    let mut sides = Vec::new();
+    for theorem in side_theorems() {
+        let proven = match theorem.fits(formation.n()) {
+            Ok(()) => largest_beta(theorem, formation, gain, bounds, 0.02)?.proven,
+            Err(_) => None,
+        };
+        sides.push(Side { theorem, proven });
     }
-    with_region(max_rate(formation, gain, bounds, 0.02, CertifyOptions::DEFAULT).certificate?)
+    Ok(sides)
 }
 
-fn with_region(cert: LinearisedCertificate) -> Option<LocalSide> {
-    let region = local_region(&cert, LocalOptions::DEFAULT).ok()?;
-    Some((cert, region))
+/// A side as JSON: its interval, β, constant and (Theorem N) region.
+#[derive(Serialize)]
+struct SideJson {
+    theorem: &'static str,
+    tau_lo: f64,
+    tau_hi: f64,
+    delta: f64,
+    beta: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    c_squared: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    region: Option<LocalRegion>,
 }
 
-fn local_json(side: Option<&LocalSide>) -> serde_json::Value {
-    side.map_or(serde_json::Value::Null, |(c, r)| {
-        serde_json::json!({ "theorem": "local", "tau_lo": c.tau_lo, "tau_hi": c.tau_hi, "delta": c.tau_hi - c.tau_lo, "beta": c.beta, "region": r })
-    })
+fn sides_json(sides: &[Side]) -> serde_json::Map<String, serde_json::Value> {
+    sides
+        .iter()
+        .map(|s| {
+            let json = s.proven.as_ref().map(|p| {
+                let (_, _, beta, lo, hi) = p.certificate.case();
+                let region = p.proof.region().cloned();
+                let c_squared = if region.is_some() { None } else { p.proof.j_constant() };
+                SideJson { theorem: s.theorem.name(), tau_lo: lo, tau_hi: hi, delta: hi - lo, beta, c_squared, region }
+            });
+            (s.theorem.name().to_string(), serde_json::to_value(json).expect("sides serialise"))
+        })
+        .collect()
 }
 
-fn local_text(side: Option<&LocalSide>) -> String {
-    match side {
-        Some((c, r)) => format!(
-            "  local      δ_N = {} s on [{}, {}] s at β = {} 1/s (Theorem N, the real loop, docs/theorem-local.md): starts at rest with J(0) ≤ J* = {:.3e} m² (‖y(0)‖ ≤ r* = {:.3e} m), J(t) ≤ c′² e^(−2βt) J(0), c′ = {:.3}\n",
-            num(c.tau_hi - c.tau_lo),
-            num(c.tau_lo),
-            num(c.tau_hi),
-            num(c.beta),
+fn sides_text(sides: &[Side]) -> String {
+    sides.iter().map(side_text).collect()
+}
+
+fn side_text(side: &Side) -> String {
+    let (name, symbol, title) = (side.theorem.name(), side.theorem.symbol(), side.theorem.title());
+    let Some(p) = &side.proven else {
+        let limit = side.theorem.limits().max_agents.map_or(String::new(), |m| format!(" (or N > {m})"));
+        return format!("  {name:<10} none certified by Theorem {symbol}{limit}\n");
+    };
+    let (_, _, beta, lo, hi) = p.certificate.case();
+    let interval = format!("δ_{symbol} = {} s on [{}, {}] s at β = {} 1/s", num(hi - lo), num(lo), num(hi), num(beta));
+    match p.proof.region() {
+        Some(r) => format!(
+            "  {name:<10} {interval} (Theorem {symbol}, the real loop, {}): starts at rest with J(0) ≤ J* = {:.3e} m² (‖y(0)‖ ≤ r* = {:.3e} m), J(t) ≤ c′² e^(−2βt) J(0), c′ = {:.3}\n",
+            title.trim_start_matches(&format!("Theorem {symbol}, ")),
             r.cost_radius,
             r.radius,
             r.constant
         ),
-        None => "  local      none certified by Theorem N (or N > 12)\n".into(),
+        None => format!(
+            "  {name:<10} {interval} ({title}, {}): J(t) ≤ c² e^(−2βt) J(0) to first order, c² = {}\n",
+            match side.theorem.scope() {
+                Scope::LinearisedLoop => "the linearised loop only",
+                _ => "the real loop",
+            },
+            p.proof.j_constant().map_or("—".into(), |c| format!("{c:.3e}"))
+        ),
     }
 }
 
@@ -315,8 +368,8 @@ fn delay_cmd(
     bar.set_message("Theorem 2′ and the obstruction search");
     let result =
         delay_bracket(&problem, gain, &SearchOptions::default(), DeltaSearch::DEFAULT, &mut solves(bar, "δ bracket"))?;
-    bar.set_message("Theorem N (the real loop, local)");
-    let local = local_delay(formation, gain, beta, frame);
+    bar.set_message("the toolkit's other theorems (Theorem N, Theorem L)");
+    let sides = delay_sides(formation, gain, beta, frame)?;
     bar.set_message("writing the refuting run");
     let replay = match &result.refuted {
         DeltaUpper::Refuted { delta, obstruction, .. } => {
@@ -327,8 +380,7 @@ fn delay_cmd(
     let proven = result.certified_delta().is_some() || result.refuted_delta().is_some();
     let note = written_note(replay.as_ref(), out);
     if !args.json {
-        let text =
-            human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref()) + &local_text(local.as_ref());
+        let text = human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref()) + &sides_text(&sides);
         return finish(Ok(text), &note, proven);
     }
     let header = serde_json::json!({ "N": formation.n(), "K": gain, "beta": beta, "frame": frame });
@@ -340,8 +392,11 @@ fn delay_cmd(
         DeltaUpper::NotFound { .. } => serde_json::Value::Null,
     };
     let ends = (result.certified_delta(), result.refuted_delta());
-    let local = local_json(local.as_ref());
-    finish(Err(bracket_json("delay", header, certified, refuted, ends, replay.as_ref(), local)), &note, proven)
+    finish(
+        Err(bracket_json("delay", header, certified, refuted, ends, replay.as_ref(), sides_json(&sides))),
+        &note,
+        proven,
+    )
 }
 
 fn rate_cmd(
@@ -355,8 +410,8 @@ fn rate_cmd(
     bar.set_message("Theorem 2′ and the obstruction search");
     let result =
         rate_bracket(formation, gain, args.h, bounds, &SearchOptions::default(), &mut solves(bar, "β bracket"))?;
-    bar.set_message("Theorem N (the real loop, local)");
-    let local = local_rate(formation, gain, bounds);
+    bar.set_message("the toolkit's other theorems (Theorem N, Theorem L)");
+    let sides = rate_sides(formation, gain, bounds)?;
     let replay = match &result.refuted {
         Some(o) => write_replay(formation, o, shown_rate(o), bounds.delta(), None, out)?,
         None => None,
@@ -364,7 +419,7 @@ fn rate_cmd(
     let proven = result.certified.beta_max.is_some() || result.refuted.is_some();
     let note = written_note(replay.as_ref(), out);
     if !args.json {
-        let text = human_rate(formation.n(), gain, bounds, &result, replay.as_ref()) + &local_text(local.as_ref());
+        let text = human_rate(formation.n(), gain, bounds, &result, replay.as_ref()) + &sides_text(&sides);
         return finish(Ok(text), &note, proven);
     }
     let header = serde_json::json!({ "N": formation.n(), "K": gain, "tau_lo": bounds.lo(), "tau_hi": bounds.hi() });
@@ -377,8 +432,11 @@ fn rate_cmd(
         .as_ref()
         .map_or(serde_json::Value::Null, |o| serde_json::json!({ "beta_above": o.refutes_above(), "obstruction": o }));
     let ends = (result.certified.beta_max, result.refuted_beta());
-    let local = local_json(local.as_ref());
-    finish(Err(bracket_json("rate", header, certified, refuted, ends, replay.as_ref(), local)), &note, proven)
+    finish(
+        Err(bracket_json("rate", header, certified, refuted, ends, replay.as_ref(), sides_json(&sides))),
+        &note,
+        proven,
+    )
 }
 
 /// The estimate of the best rate over all gains, or `None` when it is at the scan's cap (within
@@ -410,7 +468,7 @@ fn gains_cmd(
         .as_ref()
         .map_or(serde_json::Value::Null, |c| serde_json::json!({ "beta_at_least": c.bound, "cover": c }));
     let ends = (result.best_certified().map(|b| b.1), result.refuted_beta());
-    finish(Err(bracket_json("all_gains", header, certified, refuted, ends, None, serde_json::Value::Null)), "", proven)
+    finish(Err(bracket_json("all_gains", header, certified, refuted, ends, None, serde_json::Map::new())), "", proven)
 }
 
 /// The β whose envelope a β bracket's replay leaves: twice the refuted end (plus 1e-4 1/s), so

@@ -1,19 +1,23 @@
-//! `--theorem linearised` and `--theorem local`: Theorem L (docs/theorem-l.md) and Theorem N
-//! (docs/theorem-local.md) in `max-delay`, `synthesize`, `max-rate` and `certify`. Both rest on
-//! one certificate (the scalings D, the proven frequency intervals, θ). Theorem L speaks of the
-//! linearised loop about the formation only; Theorem N of the real closed loop, for starts at
-//! rest in a region `J(0) ≤ J*` that it proves, with its own constant c′. Every output says which,
-//! beside the number.
+//! `max-delay`, `synthesize`, `max-rate` and `certify` for every theorem that is not an LMI of
+//! the paper's Algorithms 1–2 (today Theorem L, docs/theorem-l.md, and Theorem N,
+//! docs/theorem-local.md), through the theorem interface and its searches
+//! ([`pfc_analysis::theorems`]): what a theorem proves, its conditions and its region come from
+//! the theorem, so a new one needs no edit here. Theorem L speaks of the linearised loop about
+//! the formation only; Theorem N of the real closed loop, for starts at rest in a region
+//! `J(0) ≤ J*` that it proves, with its own constant c′. Every output says which, beside the
+//! number.
 
+use super::design::TheoremRef;
 use super::design::{
     check_certificate_out, delay_refuted_text, num, rate_refuted_text, write_certificate_text, DesignArgs, RateArgs,
 };
 use crate::error::{emit_json_noting, emit_noting, CliError};
-use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
-use pfc_analysis::linear::obstruction::SearchBudget;
-use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate, LinearisedCheck};
-use pfc_analysis::linear::theorem_l_search::{best_gain, max_delay_below_upper_end, max_rate, DelaySteps};
+use pfc_analysis::linear::local::LocalRegion;
+use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
+use pfc_analysis::linear::theorem_l::LinearisedCertificate;
 use pfc_analysis::linear::upper::{rate_upper_end, DeltaUpper};
+use pfc_analysis::theorems::search::{best_gain, largest_beta, largest_delta_below_upper_end, DelaySteps};
+use pfc_analysis::theorems::{DecayTheorem, Linearised, Proof, ProofDetail, Proven, Scope, TheoremCertificate};
 use pfc_analysis::DelayFrame;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -21,79 +25,8 @@ use std::fmt::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// The most agents `--theorem linearised` takes: one certificate at N = 12 takes seconds, and
-/// its cost grows with (N(N − 1))³.
-pub const MAX_AGENTS: usize = 12;
-
 /// Relative tolerance of β's bisection (δ's: [`DelaySteps::DEFAULT`]).
 const TOLERANCE: f64 = 0.02;
-
-/// What Theorem L's certificates rest on, in words.
-pub const CONDITIONS: &str = "the linearised error dynamics about the formation (the real loop, in a region of starts, is Theorem N: --theorem local), \
-     history at rest, γ = 1, the corrected c⊥, predictor bounds equal to the certified τ_lo and τ_hi, every delay in \
-     [τ_lo, τ_hi], frames fixed in time";
-
-/// What Theorem N's certificates rest on, in words.
-pub const LOCAL_CONDITIONS: &str = "a start at rest (history q(s) = q(0), u(s) = 0) with J(0) ≤ J*, γ = 1, the corrected c⊥, \
-     predictor bounds equal to the certified τ_lo and τ_hi, every delay in [τ_lo, τ_hi] (measurable, arbitrarily fast), \
-     frames fixed in time; for the closed loop (1) + (6)–(8) itself";
-
-/// The two theorems of this module, which share one certificate and one search.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FrequencyTheorem {
-    /// Theorem L: the linearised loop.
-    Linearised,
-    /// Theorem N: the real loop, in a proven region of starts.
-    Local,
-}
-
-impl FrequencyTheorem {
-    /// The `--theorem` value.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Linearised => "linearised",
-            Self::Local => "local",
-        }
-    }
-
-    fn title(self) -> &'static str {
-        match self {
-            Self::Linearised => "Theorem L, docs/theorem-l.md",
-            Self::Local => "Theorem N, docs/theorem-local.md",
-        }
-    }
-
-    fn symbol_name(self) -> &'static str {
-        match self {
-            Self::Linearised => "Theorem L",
-            Self::Local => "Theorem N",
-        }
-    }
-
-    fn symbol(self) -> &'static str {
-        match self {
-            Self::Linearised => "L",
-            Self::Local => "N",
-        }
-    }
-
-    fn conditions(self) -> &'static str {
-        match self {
-            Self::Linearised => CONDITIONS,
-            Self::Local => LOCAL_CONDITIONS,
-        }
-    }
-}
-
-/// Refuses more than [`MAX_AGENTS`] agents, from N alone.
-pub fn fits(n: usize) -> Result<(), CliError> {
-    if n > MAX_AGENTS {
-        return Err(CliError::Usage(format!(
-            "--theorem linearised takes at most N = {MAX_AGENTS} agents (got {n}): a certificate at N = 12 takes seconds and the cost of its matrix tests grows with (N(N − 1))³"
-        )));
-    }
-    Ok(())
-}
 
 /// Theorem L's certificate for `fuzz --theorem linearised` and its constant c² for J, from a checked
 /// certificate only: without `delta`, the largest δ certified from `tau_lo` (as `max-delay`);
@@ -107,11 +40,11 @@ pub(crate) fn fuzz_certificate(
 ) -> Result<(LinearisedCertificate, f64), CliError> {
     let interval = |d: f64| format!("[{}, {}] s", num(tau_lo), num(tau_lo + d));
     let case = format!("N = {}, K = {}, β = {} 1/s", formation.n(), num(gain), num(beta));
-    let cert = match delta {
+    let proven = match delta {
         None => {
             let frame = DelayFrame::TauLo(tau_lo);
-            let (_, r) = max_delay_below_upper_end(formation, gain, beta, frame, DelaySteps::DEFAULT);
-            r.certificate.ok_or_else(|| {
+            let (_, r) = largest_delta_below_upper_end(&Linearised, formation, gain, beta, frame, DelaySteps::DEFAULT)?;
+            r.proven.ok_or_else(|| {
                 CliError::Usage(format!(
                     "Theorem L certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
                     num(tau_lo)
@@ -120,7 +53,7 @@ pub(crate) fn fuzz_certificate(
         }
         Some(d) => {
             let bounds = DelayBounds::with_width(tau_lo, d).map_err(|e| CliError::Usage(e.to_string()))?;
-            theorem_l::certify(formation, gain, beta, bounds, CertifyOptions::DEFAULT).ok_or_else(|| {
+            Linearised.certify_at(formation, gain, beta, bounds)?.ok_or_else(|| {
                 CliError::Usage(format!(
                     "Theorem L does not certify {} for {case} (--delta {}): give a smaller --delta, or leave it out for the largest δ Theorem L certifies from --tau-lo (`pfc max-delay --theorem linearised`)",
                     interval(d),
@@ -129,13 +62,15 @@ pub(crate) fn fuzz_certificate(
             })?
         }
     };
-    let check = theorem_l::check(&cert);
-    match check.j_constant().filter(|c| check.rigorous && c.is_finite() && *c > 0.0) {
+    let Some(cert) = proven.frequency().cloned() else {
+        return Err(CliError::NothingCertified("Theorem L gave a certificate of another format".into()));
+    };
+    match proven.proof.j_constant().filter(|c| c.is_finite() && *c > 0.0) {
         Some(c) => Ok((cert, c)),
         None => Err(CliError::NothingCertified(format!(
             "Theorem L's certificate for {} did not pass its check ({}): no constant c to judge by",
             interval(cert.tau_hi - cert.tau_lo),
-            check.failure.unwrap_or_else(|| "no finite c".into())
+            proven.proof.failure.unwrap_or_else(|| "no finite c".into())
         ))),
     }
 }
@@ -164,18 +99,17 @@ struct Certified {
 }
 
 impl Certified {
-    fn of(cert: &LinearisedCertificate, check: &LinearisedCheck, theorem: FrequencyTheorem) -> Self {
-        let local = (theorem == FrequencyTheorem::Local).then(|| local_region(cert, LocalOptions::DEFAULT));
-        let (region, region_failure) = match local {
-            Some(Ok(r)) => (Some(r), None),
-            Some(Err(e)) => (None, Some(e.to_string())),
-            None => (None, None),
+    /// A frequency-test certificate with its theorem's proof (Theorem N's region, when it has one).
+    fn of(cert: &LinearisedCertificate, proof: &Proof) -> Self {
+        let ProofDetail::Frequency { check, region } = &proof.detail else {
+            unreachable!("a frequency-test certificate has a frequency-test proof")
         };
-        let rigorous = check.rigorous && (theorem == FrequencyTheorem::Linearised || region.is_some());
+        let region_failure =
+            proof.failure.as_deref().and_then(|f| f.strip_prefix("Theorem N's region: ")).map(str::to_string);
         Self {
-            region,
+            region: region.clone(),
             region_failure,
-            rigorous,
+            rigorous: proof.proven,
             tau_lo: cert.tau_lo,
             tau_hi: cert.tau_hi,
             delta: cert.tau_hi - cert.tau_lo,
@@ -186,27 +120,53 @@ impl Certified {
             intervals: check.intervals,
         }
     }
+
+    fn of_proven(p: &Proven) -> Option<Self> {
+        p.frequency().map(|c| Self::of(c, &p.proof))
+    }
 }
 
 /// The JSON of every `--theorem linearised` command.
 #[derive(Debug, Serialize)]
 struct LinearisedOutput {
     #[serde(skip)]
-    kind: FrequencyTheorem,
+    kind: TheoremRef,
     theorem: &'static str,
     #[serde(rename = "N")]
     n: usize,
     #[serde(rename = "K")]
     k: f64,
     certified: Option<Certified>,
-    /// The proven-unreachable end (docs/limits.md), or null.
-    refuted: serde_json::Value,
+    /// The proven-unreachable end (docs/limits.md), none found, or the error of its search.
+    refuted: Refuted,
     holds_for: &'static str,
     attempts: usize,
     /// `synthesize`: every gain of the grid, its proven upper end on δ and whether it was searched.
     #[serde(skip_serializing_if = "Option::is_none")]
     gains: Option<Vec<Gain>>,
     time_s: f64,
+}
+
+/// The proven-unreachable end beside a certified one: δ's or β's, none found (null), or the
+/// error of its search (an error is not a result: it is shown as one).
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+enum Refuted {
+    Delay(Option<DeltaUpper>),
+    Rate { beta: f64, obstruction: Obstruction },
+    NoneFound,
+    Failed { error: String },
+}
+
+impl Refuted {
+    fn text(&self) -> String {
+        match self {
+            Refuted::Delay(upper) => delay_refuted_text(upper.as_ref()),
+            Refuted::Rate { obstruction, .. } => rate_refuted_text(Some(obstruction)),
+            Refuted::NoneFound => rate_refuted_text(None),
+            Refuted::Failed { error } => format!("  unreachable not known: its search failed ({error})\n"),
+        }
+    }
 }
 
 /// One gain of `synthesize --theorem linearised`.
@@ -220,21 +180,17 @@ struct Gain {
     searched: bool,
 }
 
-fn write_certificate(
-    path: Option<&PathBuf>,
-    cert: Option<&LinearisedCertificate>,
-    theorem: FrequencyTheorem,
-) -> Result<String, CliError> {
-    let (Some(path), Some(cert)) = (path, cert) else { return Ok(String::new()) };
-    write_certificate_text(path, &super::certificates::tagged_json(cert, theorem.name()))
+fn write_certificate(path: Option<&PathBuf>, proven: Option<&Proven>) -> Result<String, CliError> {
+    let (Some(path), Some(proven)) = (path, proven) else { return Ok(String::new()) };
+    write_certificate_text(path, &proven.certificate.to_json())
 }
 
-fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
+fn human(out: &LinearisedOutput, what: &str) -> String {
     let kind = out.kind;
     let mut o = String::new();
     writeln!(o, "N = {}, K = {:.4e} 1/s, theorem {} ({})", out.n, out.k, kind.name(), kind.title()).ok();
     match &out.certified {
-        Some(c) if kind == FrequencyTheorem::Local && c.region.is_none() => {
+        Some(c) if c.region_failure.is_some() => {
             writeln!(
                 o,
                 "  none certified (Theorem N: {})",
@@ -243,9 +199,10 @@ fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
             .ok();
         }
         Some(c) => {
-            let scope = match kind {
-                FrequencyTheorem::Linearised => "proven for the linearised loop",
-                FrequencyTheorem::Local => "proven for the real closed loop (6)–(8), from the region below",
+            let scope = match kind.scope() {
+                Scope::LinearisedLoop => "proven for the linearised loop",
+                Scope::RealLoop => "proven for the real closed loop (6)–(8), from the region below",
+                Scope::Refuted => "a theorem this toolkit refutes: for comparison only",
             };
             writeln!(
                 o,
@@ -287,7 +244,7 @@ fn human(out: &LinearisedOutput, what: &str, refuted_text: &str) -> String {
             .ok();
         }
     }
-    o += refuted_text;
+    o += &out.refuted.text();
     if let Some(gains) = &out.gains {
         let searched: Vec<String> = gains.iter().filter(|g| g.searched).map(|g| format!("{:.3e}", g.k)).collect();
         writeln!(
@@ -322,11 +279,11 @@ fn region_text(r: &LocalRegion) -> String {
     )
 }
 
-fn emit(json: bool, out: &LinearisedOutput, what: &str, refuted_text: &str, written: &str) -> Result<(), CliError> {
+fn emit(json: bool, out: &LinearisedOutput, what: &str, written: &str) -> Result<(), CliError> {
     if json {
         emit_json_noting(out, written)?;
     } else {
-        emit_noting(&human(out, what, refuted_text), written)?;
+        emit_noting(&human(out, what), written)?;
     }
     match &out.certified {
         Some(c) if c.rigorous => Ok(()),
@@ -336,52 +293,58 @@ fn emit(json: bool, out: &LinearisedOutput, what: &str, refuted_text: &str, writ
     }
 }
 
-fn frame(args: &DesignArgs) -> Result<DelayFrame, CliError> {
+fn frame(args: &DesignArgs, theorem: TheoremRef) -> Result<DelayFrame, CliError> {
     args.tau_mean.map(DelayFrame::TauMean).or(args.tau_lo.map(DelayFrame::TauLo)).ok_or_else(|| {
-        CliError::Usage("--theorem linearised needs where the delays lie: give --tau-mean T or --tau-lo A".into())
+        CliError::Usage(format!(
+            "--theorem {} needs where the delays lie: give --tau-mean T or --tau-lo A",
+            theorem.name()
+        ))
     })
 }
 
-/// `max-delay --theorem linearised`: the largest δ Theorem L certifies at K, searched below the
-/// proven upper end.
-pub fn max_delay_cmd(args: &DesignArgs, gain: f64, theorem: FrequencyTheorem) -> Result<(), CliError> {
+/// `max-delay`: the largest δ the theorem certifies at K, searched below the proven upper end.
+pub fn max_delay_cmd(args: &DesignArgs, gain: f64, theorem: TheoremRef) -> Result<(), CliError> {
     let start = Instant::now();
     super::requests::linearised_design(args, Some(gain))?;
     check_certificate_out(args.certificate_out.as_ref())?;
-    let formation = args.formation.formation(&fits)?;
-    let frame = frame(args)?;
-    let (upper, r) = max_delay_below_upper_end(&formation, gain, args.beta, frame, DelaySteps::DEFAULT);
-    let found = Found { gain, certificate: r.certificate, attempts: r.attempts, gains: None };
-    finish_delay(args, &formation, found, upper, start, theorem)
+    let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
+    let frame = frame(args, theorem)?;
+    let (upper, r) = largest_delta_below_upper_end(theorem, &formation, gain, args.beta, frame, DelaySteps::DEFAULT)?;
+    let refuted = match upper {
+        Ok(u) => Refuted::Delay(Some(u)),
+        Err(e) => Refuted::Failed { error: e.to_string() },
+    };
+    let found = Found { gain, proven: r.proven, attempts: r.attempts, gains: None };
+    finish_delay(args, &formation, found, refuted, start, theorem)
 }
 
-/// The gains of `synthesize --theorem linearised`: K = (β/N)·{1.25, …, 6}.
+/// The gains of `synthesize`: K = (β/N)·{1.25, …, 6}.
 const GAIN_MULTIPLES: [f64; 7] = [1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0];
 
-/// `synthesize --theorem linearised`: the gain of the grid [`GAIN_MULTIPLES`] with the largest δ
-/// Theorem L certifies, by branch and bound on the gains' proven upper ends.
-pub fn synthesize_cmd(args: &DesignArgs, theorem: FrequencyTheorem) -> Result<(), CliError> {
+/// `synthesize`: the gain of the grid [`GAIN_MULTIPLES`] with the largest δ the theorem
+/// certifies, by branch and bound on the gains' proven upper ends.
+pub fn synthesize_cmd(args: &DesignArgs, theorem: TheoremRef) -> Result<(), CliError> {
     let start = Instant::now();
     super::requests::linearised_design(args, None)?;
     check_certificate_out(args.certificate_out.as_ref())?;
-    let formation = args.formation.formation(&fits)?;
-    let frame = frame(args)?;
+    let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
+    let frame = frame(args, theorem)?;
     let n = formation.n() as f64;
     let gains: Vec<f64> = GAIN_MULTIPLES.iter().map(|m| m * args.beta / n).collect();
-    let r = best_gain(&formation, &gains, args.beta, frame, DelaySteps::DEFAULT);
+    let r = best_gain(theorem, &formation, &gains, args.beta, frame, DelaySteps::DEFAULT)?;
     let gain = r.best.as_ref().map_or(2.0 * args.beta / n, |b| b.0);
     // the shown gain's upper end as the search found it (2β/N, shown when none is certified, is on the grid)
     let upper = r.gains.iter().find(|g| g.gain == gain).and_then(|g| g.upper.clone());
     let searched = r.gains.iter().map(|g| Gain { k: g.gain, upper_end: g.ceiling(), searched: g.searched }).collect();
-    let certificate = r.best.and_then(|b| b.1.certificate);
-    let found = Found { gain, certificate, attempts: r.attempts, gains: Some(searched) };
-    finish_delay(args, &formation, found, upper, start, theorem)
+    let proven = r.best.and_then(|b| b.1.proven);
+    let found = Found { gain, proven, attempts: r.attempts, gains: Some(searched) };
+    finish_delay(args, &formation, found, Refuted::Delay(upper), start, theorem)
 }
 
 /// What a δ search found: the gain, its certificate, the attempts, and (synthesize) the gains.
 struct Found {
     gain: f64,
-    certificate: Option<LinearisedCertificate>,
+    proven: Option<Proven>,
     attempts: usize,
     gains: Option<Vec<Gain>>,
 }
@@ -390,19 +353,17 @@ fn finish_delay(
     args: &DesignArgs,
     formation: &Formation,
     found: Found,
-    upper: Option<DeltaUpper>,
+    refuted: Refuted,
     start: Instant,
-    theorem: FrequencyTheorem,
+    theorem: TheoremRef,
 ) -> Result<(), CliError> {
-    let written = write_certificate(args.certificate_out.as_ref(), found.certificate.as_ref(), theorem)?;
-    let refuted = serde_json::to_value(&upper).expect("serialises");
-    let refuted_text = delay_refuted_text(upper.as_ref());
+    let written = write_certificate(args.certificate_out.as_ref(), found.proven.as_ref())?;
     let out = LinearisedOutput {
         kind: theorem,
         theorem: theorem.name(),
         n: formation.n(),
         k: found.gain,
-        certified: found.certificate.as_ref().map(|c| Certified::of(c, &theorem_l::check(c), theorem)),
+        certified: found.proven.as_ref().and_then(Certified::of_proven),
         refuted,
         holds_for: theorem.conditions(),
         attempts: found.attempts,
@@ -411,28 +372,30 @@ fn finish_delay(
     };
     let what =
         out.certified.as_ref().map_or(String::new(), |c| format!("δ_{}        {} s", theorem.symbol(), num(c.delta)));
-    emit(args.json, &out, &what, &refuted_text, &written)
+    emit(args.json, &out, &what, &written)
 }
 
-/// `max-rate --theorem linearised`: the largest β Theorem L certifies at K on the interval.
-pub fn max_rate_cmd(args: &RateArgs, theorem: FrequencyTheorem) -> Result<(), CliError> {
+/// `max-rate`: the largest β the theorem certifies at K on the interval.
+pub fn max_rate_cmd(args: &RateArgs, theorem: TheoremRef) -> Result<(), CliError> {
     let start = Instant::now();
     super::requests::linearised_rate(args)?;
     check_certificate_out(args.certificate_out.as_ref())?;
-    let formation = args.formation.formation(&fits)?;
+    let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
     let bounds = DelayBounds::new(args.tau_lo, args.tau_hi)?;
-    let r = max_rate(&formation, args.gain, bounds, TOLERANCE, CertifyOptions::DEFAULT);
-    let written = write_certificate(args.certificate_out.as_ref(), r.certificate.as_ref(), theorem)?;
-    let upper = rate_upper_end(&formation, args.gain, bounds, SearchBudget::DEFAULT).ok().flatten();
-    let refuted_text = rate_refuted_text(upper.as_ref());
+    let r = largest_beta(theorem, &formation, args.gain, bounds, TOLERANCE)?;
+    let written = write_certificate(args.certificate_out.as_ref(), r.proven.as_ref())?;
+    let refuted = match rate_upper_end(&formation, args.gain, bounds, SearchBudget::DEFAULT) {
+        Ok(Some(o)) => Refuted::Rate { beta: o.refutes_above(), obstruction: o },
+        Ok(None) => Refuted::NoneFound,
+        Err(e) => Refuted::Failed { error: e.to_string() },
+    };
     let out = LinearisedOutput {
         kind: theorem,
         theorem: theorem.name(),
         n: formation.n(),
         k: args.gain,
-        certified: r.certificate.as_ref().map(|c| Certified::of(c, &theorem_l::check(c), theorem)),
-        refuted: upper
-            .map_or(serde_json::Value::Null, |o| serde_json::json!({ "beta": o.refutes_above(), "obstruction": o })),
+        certified: r.proven.as_ref().and_then(Certified::of_proven),
+        refuted,
         holds_for: theorem.conditions(),
         attempts: r.attempts,
         gains: None,
@@ -440,7 +403,7 @@ pub fn max_rate_cmd(args: &RateArgs, theorem: FrequencyTheorem) -> Result<(), Cl
     };
     let what =
         out.certified.as_ref().map_or(String::new(), |c| format!("β_{}        {:.4e} 1/s", theorem.symbol(), c.beta));
-    emit(args.json, &out, &what, &refuted_text, &written)
+    emit(args.json, &out, &what, &written)
 }
 
 /// What `certify --json` prints for a Theorem L certificate: whether it is proven, and if not
@@ -448,7 +411,7 @@ pub fn max_rate_cmd(args: &RateArgs, theorem: FrequencyTheorem) -> Result<(), Cl
 #[derive(Debug, Serialize)]
 struct CertifyOutput {
     #[serde(skip)]
-    kind: FrequencyTheorem,
+    kind: TheoremRef,
     theorem: &'static str,
     #[serde(rename = "N")]
     n: usize,
@@ -508,29 +471,25 @@ fn certify_human(out: &CertifyOutput) -> String {
     o
 }
 
-/// `certify` on a Theorem L or Theorem N certificate (already parsed and within its limits,
-/// [`super::certificates::validate_linearised`]): Theorem L's proof checker, Theorem N's region
-/// for a `local` one, then the verdict.
-pub fn certify(cert: &LinearisedCertificate, json: bool, theorem: FrequencyTheorem) -> Result<(), CliError> {
+/// `certify` on a frequency-test certificate (already parsed and within its theorem's limits,
+/// [`super::certificates::validate_linearised`]): its theorem's check (Theorem N's adds the
+/// region), then the verdict.
+pub fn certify(certificate: &TheoremCertificate, json: bool) -> Result<(), CliError> {
     let start = Instant::now();
-    let check = theorem_l::check(cert);
-    let certificate = Certified::of(cert, &check, theorem);
-    let failure = match (&check.failure, &certificate.region_failure) {
-        (Some(f), _) => Some(f.clone()),
-        (None, _) if !check.rigorous => Some("the constant c is not finite".into()),
-        (None, Some(f)) => Some(format!("Theorem N's region: {f}")),
-        (None, None) => None,
+    let theorem = certificate.theorem();
+    let Some(cert) = certificate.frequency() else {
+        return Err(CliError::Usage(format!("a {} certificate holds scalings, θ and frequencies", theorem.name())));
     };
-    let proven = failure.is_none();
+    let proof = theorem.check(certificate)?;
     let out = CertifyOutput {
         kind: theorem,
         theorem: theorem.name(),
         n: cert.n,
         k: cert.gain,
-        proven,
-        failure: failure.clone(),
-        certificate,
-        holds_for: proven.then_some(theorem.conditions()),
+        proven: proof.proven,
+        failure: proof.failure.clone(),
+        certificate: Certified::of(cert, &proof),
+        holds_for: proof.proven.then_some(theorem.conditions()),
         time_s: start.elapsed().as_secs_f64(),
     };
     if json {
@@ -538,8 +497,8 @@ pub fn certify(cert: &LinearisedCertificate, json: bool, theorem: FrequencyTheor
     } else {
         emit_noting(&certify_human(&out), "")?;
     }
-    match failure {
+    match proof.failure {
         None => Ok(()),
-        Some(f) => Err(CliError::NotProven(format!("the {} certificate is not proven: {f}", theorem.symbol_name()))),
+        Some(f) => Err(CliError::NotProven(format!("the Theorem {} certificate is not proven: {f}", theorem.symbol()))),
     }
 }

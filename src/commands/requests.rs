@@ -111,10 +111,10 @@ pub fn fuzz(a: &super::fuzz::FuzzArgs, property: pfc_verify::evidence::fuzz::Pro
         )));
     }
     let judges_a_theorem = property == pfc_verify::evidence::fuzz::Property::Theorem2;
-    if judges_a_theorem && matches!(a.theorem, super::design::TheoremArg::Frequency(_)) {
+    if judges_a_theorem && a.theorem.lmi().is_none() {
         linearised_beta(a.beta)?;
     }
-    if !judges_a_theorem && matches!(a.theorem, super::design::TheoremArg::Frequency(_)) {
+    if !judges_a_theorem && a.theorem.lmi().is_none() {
         return Err(CliError::Usage(format!(
             "--theorem linearised (Theorem L) is not used by the property `{}`: it compares trajectories under different frames and judges no theorem; leave --theorem out",
             a.property

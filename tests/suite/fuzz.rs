@@ -189,11 +189,12 @@ fn fuzz_with_the_paper_theorem_catches_the_rigid_mode_with_per_pair_constant_del
 /// τ_lo = 0): the largest δ it certifies, and the bound c² of its checked certificate.
 fn theorem_l_certified(widen: f64) -> Certified {
     use pfc_analysis::linear::theorem_l::check;
-    use pfc_analysis::linear::theorem_l_search::{max_delay_below_upper_end, DelaySteps};
+    use pfc_analysis::theorems::search::DelaySteps;
+    use pfc_verify::evidence::linearised_search::largest_delta_below_upper_end;
     let formation = Formation::circle(4, 6.0).unwrap();
     let frame = pfc_analysis::DelayFrame::TauLo(0.0);
-    let (_, r) = max_delay_below_upper_end(&formation, 5e-3, 0.01, frame, DelaySteps::DEFAULT);
-    let cert = r.certificate.expect("Theorem L certifies an interval from τ_lo = 0");
+    let (_, cert) = largest_delta_below_upper_end(&formation, 5e-3, 0.01, frame, DelaySteps::DEFAULT);
+    let cert = cert.expect("Theorem L certifies an interval from τ_lo = 0");
     let checked = check(&cert);
     assert!(checked.rigorous, "{checked:?}");
     let constant = checked.j_constant().unwrap();

@@ -18,7 +18,6 @@ pub mod replay;
 pub mod scalar;
 pub mod scaling;
 pub mod theorem_l;
-pub mod theorem_l_search;
 pub mod upper;
 
 pub use cball::{CBall, CBallMatrix};

@@ -527,6 +527,17 @@ pub fn certify(
     bounds: DelayBounds,
     options: CertifyOptions,
 ) -> Option<LinearisedCertificate> {
+    certify_with_check(formation, gain, beta, bounds, options).map(|(cert, _)| cert)
+}
+
+/// [`certify`], with the [`check`] the certificate passed.
+pub fn certify_with_check(
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    bounds: DelayBounds,
+    options: CertifyOptions,
+) -> Option<(LinearisedCertificate, LinearisedCheck)> {
     let n = formation.n();
     let a = n as f64 * gain;
     if !(beta > 0.0 && a > beta && bounds.delta() > 0.0) {
@@ -578,7 +589,8 @@ pub fn certify(
                 scalings,
                 frequencies,
             };
-            return check(&cert).rigorous.then_some(cert);
+            let proof = check(&cert);
+            return proof.rigorous.then_some((cert, proof));
         }
     }
     None

@@ -20,6 +20,7 @@ use crate::brackets;
 use crate::command::Command;
 use crate::error::VerifyError;
 use crate::evidence::envelope::{leaves_linearised_bound, LINEARISED_SLACK};
+use crate::evidence::linearised_search::{largest_beta, largest_delta, largest_delta_below_upper_end};
 use crate::evidence::obstruction::{counterexample, obstruction_within, pattern_text, replay_check, ReplayCheck};
 use crate::evidence::placement::{cases, placements, Placement};
 use crate::evidence::roots::Quasipolynomial;
@@ -34,12 +35,12 @@ use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally};
 use pfc_analysis::bracket::gain_grid;
 use pfc_analysis::design::max_rate as design_max_rate;
 use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
-use pfc_analysis::linear::theorem_l::{self, CertifyOptions, LinearisedCertificate};
-use pfc_analysis::linear::theorem_l_search::{max_delay, max_delay_below_upper_end, max_rate, DelaySteps};
+use pfc_analysis::linear::theorem_l::{self, LinearisedCertificate};
 use pfc_analysis::linear::upper::{
     best_rate_over_gains, check_cover, cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper,
     GainCover,
 };
+use pfc_analysis::theorems::search::DelaySteps;
 use pfc_analysis::{SearchOptions, Theorem};
 use pfc_models::{DelayBounds, DelayPattern, Formation};
 
@@ -192,7 +193,7 @@ pub fn case_bounds(profile: Profile) -> Vec<CaseBounds> {
             let n = case.formation.n();
             let linearised = (n == 4 || (n == 12 && profile.pick(false, true))).then(|| {
                 // no ceiling here: the table checks Theorem L against the upper end independently
-                max_delay(&case.formation, case.gain, BETA, placement.frame(), L_STEPS).certificate
+                largest_delta(&case.formation, case.gain, BETA, placement.frame(), L_STEPS)
             });
             out.push(CaseBounds {
                 upper: upper(DeltaSearch::DEFAULT),
@@ -238,7 +239,7 @@ pub fn rate_curve(profile: Profile) -> Vec<RatePoint> {
         .map(|gain| RatePoint {
             gain,
             upper: rate_upper_end(&f, gain, bounds, SearchBudget::DEFAULT).ok().flatten().map(|o| o.refutes_above()),
-            linearised: max_rate(&f, gain, bounds, 0.02, CertifyOptions::DEFAULT).beta(),
+            linearised: largest_beta(&f, gain, bounds, 0.02).map(|c| c.beta),
         })
         .collect()
 }
@@ -415,7 +416,7 @@ fn map_points(profile: Profile) -> Vec<MapPoint> {
         .map(|m| {
             let frame = Placement::Mean(m).frame();
             // the map's Theorem L is searched below the proven upper end (the table checks it)
-            let (per_pair, l) = max_delay_below_upper_end(&case.formation, case.gain, BETA, frame, L_STEPS);
+            let (per_pair, l) = largest_delta_below_upper_end(&case.formation, case.gain, BETA, frame, L_STEPS);
             let equal_only = delay_upper_end(&case.formation, case.gain, BETA, frame, DeltaSearch::EQUAL_DELAYS).ok();
             MapPoint {
                 n: case.formation.n(),
@@ -424,7 +425,10 @@ fn map_points(profile: Profile) -> Vec<MapPoint> {
                 upper: per_pair.as_ref().and_then(DeltaUpper::delta),
                 every_delta_refuted: matches!(per_pair, Some(DeltaUpper::Refuted { rigid_slower_than_beta: true, .. })),
                 equal_delays: equal_only.as_ref().and_then(DeltaUpper::delta),
-                linearised: l.delta().map_or(Computed::NoneCertified, Computed::Certified),
+                linearised: l
+                    .as_ref()
+                    .map(|c| c.tau_hi - c.tau_lo)
+                    .map_or(Computed::NoneCertified, Computed::Certified),
             }
         })
         .collect()

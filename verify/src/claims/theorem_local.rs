@@ -12,6 +12,7 @@
 
 use crate::command::Command;
 use crate::evidence::adversary::GreedyAdversary;
+use crate::evidence::linearised_search::{largest_beta, largest_delta};
 use crate::evidence::placement::{cases, Placement};
 use crate::evidence::trials::{horizon, slow_mode_horizon, Case};
 use crate::findings::{Computed, Findings, LocalCase, LocalFindings};
@@ -19,8 +20,8 @@ use crate::paper;
 use crate::verdict::{plain, sig, ClaimReport, Counterexample, Profile, Table, Tally};
 use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
 use pfc_analysis::linear::theorem_l::{certify, CertifyOptions, LinearisedCertificate};
-use pfc_analysis::linear::theorem_l_search::{max_delay, max_rate, DelaySteps};
 use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
+use pfc_analysis::theorems::search::DelaySteps;
 use pfc_models::metrics::{error_norm_sq, fitted_decay_rate};
 use pfc_models::{
     simulate, simulate_pattern, Controller, DelayBounds, DelayPattern, Formation, Frames, InitialHistory,
@@ -123,7 +124,7 @@ pub fn rows(profile: Profile) -> Vec<Row> {
             let upper = delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT).ok();
             let rigid_slower = matches!(upper, Some(DeltaUpper::Refuted { rigid_slower_than_beta: true, .. }));
             let upper = upper.as_ref().and_then(DeltaUpper::delta);
-            let best = max_delay(&case.formation, case.gain, BETA, placement.frame(), STEPS).certificate;
+            let best = largest_delta(&case.formation, case.gain, BETA, placement.frame(), STEPS);
             let largest = best.as_ref().map(|c| c.tau_hi - c.tau_lo);
             let fractions: &[f64] = if case.formation.n() == 4 { &FRACTIONS } else { &FRACTIONS[..1] };
             for &fraction in fractions {
@@ -279,7 +280,7 @@ pub fn rate_rows(profile: Profile) -> Vec<RateRow> {
     gains
         .into_iter()
         .map(|gain| {
-            let certificate = max_rate(&f, gain, bounds, 0.02, CertifyOptions::DEFAULT).certificate;
+            let certificate = largest_beta(&f, gain, bounds, 0.02);
             let region =
                 certificate.as_ref().map(|c| local_region(c, LocalOptions::DEFAULT).map_err(|e| e.to_string()));
             RateRow { gain, certificate, region }

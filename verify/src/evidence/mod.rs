@@ -6,6 +6,7 @@ pub mod adversary;
 pub mod decay;
 pub mod envelope;
 pub mod fuzz;
+pub mod linearised_search;
 pub mod obstruction;
 pub mod placement;
 pub mod replay;
