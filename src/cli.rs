@@ -47,17 +47,17 @@ enum Command {
         #[arg(long, allow_hyphen_values = true)]
         gain: f64,
         #[command(flatten)]
-        design: crate::commands::design::DesignArgs,
+        design: crate::args::DesignArgs,
     },
     /// The gain K that maximises the certified δ for a decay rate β (Algorithm 2 or a fast search).
     Synthesize {
         #[command(flatten)]
-        design: crate::commands::design::DesignArgs,
+        design: crate::args::DesignArgs,
     },
     /// Largest decay rate β that Theorem 2′ certifies for a gain K on a known delay interval [τ_lo, τ_hi].
     MaxRate {
         #[command(flatten)]
-        args: crate::commands::design::RateArgs,
+        args: crate::args::RateArgs,
     },
     /// The bracket of what controller (6) can reach: Theorem 2′'s certified δ or β beside the δ or β proven
     /// unreachable by an enclosed root of the linearised loop (docs/limits.md), with a replayable refuting run.
@@ -77,7 +77,7 @@ enum Command {
     /// counterexamples (scenario + delay CSV) and an optional adversarial comparison.
     Fuzz {
         #[command(flatten)]
-        args: crate::commands::fuzz::FuzzArgs,
+        args: crate::args::FuzzArgs,
     },
     /// Regenerate REPORT.md, figures/ and counterexamples/ from the claim checkers.
     Report {
@@ -97,6 +97,24 @@ enum Command {
         #[arg(long, value_name = "CLAIM", value_parser = clap::builder::PossibleValuesParser::new(crate::claims::claim_ids()))]
         only: Option<String>,
     },
+}
+
+/// `certify`: reads the file (capped at the largest certificate of any format that can be
+/// checked), parses it by the format its theorem's tag names, and runs that theorem's check
+/// through the command that prints certificates of its format.
+fn certify(path: &std::path::Path, json: bool) -> Result<(), crate::error::CliError> {
+    let (cap, largest) = crate::certificate_files::largest_file()?;
+    let text = pfc_models::scenario::read_capped(path, cap, "certificate").map_err(|e| match e {
+        pfc_models::ModelError::Limit(m) => pfc_models::ModelError::Limit(format!(
+            "{m}, what the largest certificate that can be checked takes: {largest}"
+        )),
+        other => other,
+    })?;
+    let certificate = crate::certificate_files::parse(&text)?;
+    match certificate.data() {
+        pfc_analysis::theorems::CertificateData::Lmi(cert) => commands::design::certify_lmi(cert, json),
+        pfc_analysis::theorems::CertificateData::Frequency(_) => commands::linearised::certify(&certificate, json),
+    }
 }
 
 /// Parses `pfc <args>` as the command line does, without running anything: `Ok` if `args`
@@ -132,11 +150,21 @@ pub fn run() -> i32 {
     }
     let result = match cli.command {
         Command::Simulate { scenario, out, json } => commands::simulate::simulate(scenario, out, json),
-        Command::MaxDelay { gain, design } => commands::design::max_delay_cmd(&design, gain),
-        Command::Synthesize { design } => commands::design::synthesize_cmd(&design),
-        Command::MaxRate { args } => commands::design::max_rate_cmd(&args),
+        // the paper's Algorithms 1–2 search an LMI theorem; the theorem interface's searches every other
+        Command::MaxDelay { gain, design } => match design.lmi.theorem.lmi() {
+            Some(_) => commands::design::max_delay_cmd(&design, gain),
+            None => commands::linearised::max_delay_cmd(&design, gain, design.lmi.theorem),
+        },
+        Command::Synthesize { design } => match design.lmi.theorem.lmi() {
+            Some(_) => commands::design::synthesize_cmd(&design),
+            None => commands::linearised::synthesize_cmd(&design, design.lmi.theorem),
+        },
+        Command::MaxRate { args } => match args.lmi.theorem.lmi() {
+            Some(_) => commands::design::max_rate_cmd(&args),
+            None => commands::linearised::max_rate_cmd(&args, args.lmi.theorem),
+        },
         Command::Limits { args } => commands::limits::limits_cmd(&args),
-        Command::Certify { certificate, json } => commands::design::certify_cmd(&certificate, json),
+        Command::Certify { certificate, json } => certify(&certificate, json),
         Command::Fuzz { args } => commands::fuzz::fuzz_cmd(&args),
         Command::Report { out, quick, json, only } => commands::report::report(out, quick, json, only),
     };

@@ -2,16 +2,17 @@
 //! shrinking, replayable counterexamples, and an adversarial search to compare with (with
 //! `--theorem linearised`, the adversary's runs are part of the property).
 
-use crate::commands::design::{num, parse_theorem, FormationArgs, TheoremRef};
-use crate::commands::linearised;
+use crate::args::FuzzArgs;
 use crate::error::CliError;
 use crate::output::FileSet;
-use clap::Args;
+use crate::print::num;
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
+use pfc_analysis::theorems::search::{largest_delta_below_upper_end, DelaySteps};
 use pfc_analysis::theorems::DecayTheorem;
+use pfc_analysis::theorems::Linearised;
 use pfc_analysis::{max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem, TheoremChoice};
-use pfc_models::Formation;
+use pfc_models::{DelayBounds, Formation};
 use pfc_verify::evidence::envelope::LINEARISED_SLACK;
 use pfc_verify::evidence::fuzz::{
     adversarial, adversary_replay_files, random_worst, replay_files, run, Certified, FuzzOutcome, FuzzSettings, Judged,
@@ -21,63 +22,6 @@ use pfc_verify::evidence::trials::DelayKind;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
-
-#[derive(Args, Debug, Clone)]
-pub struct FuzzArgs {
-    /// The property: `theorem2` (a certified (K, β, δ) ⇒ the theorem's conclusion on every generated run:
-    /// the envelope J(t) ≤ e^(−2βt)J(0) with the default `--theorem corrected`, ≤ c²e^(−2βt)J(0) with
-    /// `linearised`, the decay rate of ‖ē‖ ≥ β only with `paper`) or `frame-invariance`.
-    #[arg(long)]
-    pub property: String,
-    /// Number of generated cases (shrinking runs come on top).
-    #[arg(long, default_value_t = 200)]
-    pub budget: u32,
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    #[command(flatten)]
-    pub formation: FormationArgs,
-    /// Gain K [1/s]; default 2β/N.
-    #[arg(long, allow_hyphen_values = true)]
-    pub gain: Option<f64>,
-    /// Decay rate β [1/s] the property demands.
-    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
-    pub beta: f64,
-    /// Delay interval δ [s]; default: the δ_max that the theorem certifies for (K, β) (with `--theorem
-    /// linearised`, an interval Theorem L does not certify is refused).
-    #[arg(long, allow_hyphen_values = true)]
-    pub delta: Option<f64>,
-    /// `corrected` (Theorem 2′: delays in [--tau-lo, --tau-lo + δ], starts near the formation, judged by
-    /// J(t) ≤ e^(−2βt)J(0) where Assumption 1′ holds), `linearised` (Theorem L, N ≤ 12: δ and the
-    /// bound c² from its checked certificate on [--tau-lo, --tau-lo + δ]; every case starts near the
-    /// formation, runs for the slow rigid mode's horizon (300–3000 s) and fails when max J(t)e^(2βt)/J(0)
-    /// exceeds c²·(1 + 0.02) or the run diverges; after the cases, the greedy adversary runs 4 times on the
-    /// same interval, deciding every 1, 10, 100 and 1000 steps, judged alike and part of the property;
-    /// proven for the linearised loop only, so a pass is evidence near the formation, not a proof) or
-    /// `paper` (Theorem 2: τ_lo drawn, decay rate judged).
-    #[arg(long, default_value = "corrected", value_parser = parse_theorem)]
-    pub theorem: TheoremRef,
-    /// Lower delay bound τ_lo [s] of Theorem 2′'s or Theorem L's interval.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub tau_lo: f64,
-    /// γ of the simulated controller (0 plants a bug: the predictor off).
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    pub gamma: f64,
-    /// Draw delays from an interval this many times wider than δ (> 1 plants a bug).
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
-    pub widen: f64,
-    /// Simulation step [s].
-    #[arg(long, default_value_t = 0.02, allow_hyphen_values = true)]
-    pub dt: f64,
-    /// Also compare random sampling with the greedy adversary at the same budget, by decay rate (on
-    /// τ̄ = 150 s; with `--theorem linearised` on its certified interval).
-    #[arg(long)]
-    pub compare: bool,
-    /// Output folder for the worst case and any counterexample; default out/fuzz-<property>-<seed>.
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    #[arg(long)]
-    pub json: bool,
-}
 
 fn bar(json: bool, len: u64, what: &str) -> ProgressBar {
     let b = if json { ProgressBar::hidden() } else { ProgressBar::new(len) };
@@ -144,10 +88,8 @@ enum Kind {
 
 impl<'a> Request<'a> {
     fn new(a: &'a FuzzArgs) -> Result<Self, CliError> {
-        let property = Property::parse(&a.property).ok_or_else(|| {
-            CliError::Usage(format!("unknown property `{}`; use one of {}", a.property, Property::NAMES.join(", ")))
-        })?;
-        super::requests::fuzz(a, property)?;
+        let property = a.property.property();
+        crate::requests::fuzz(a, property)?;
         if !(a.beta.is_finite() && a.beta > 0.0) {
             return Err(CliError::Usage(format!(
                 "β (--beta) must be a positive, finite decay rate [1/s], got {}",
@@ -200,8 +142,7 @@ impl<'a> Request<'a> {
         let a = self.args;
         match self.judged {
             Kind::Linearised => {
-                let (l, constant) =
-                    linearised::fuzz_certificate(&self.cert.formation, self.cert.gain, a.beta, a.tau_lo, a.delta)?;
+                let (l, constant) = fuzz_certificate(&self.cert.formation, self.cert.gain, a.beta, a.tau_lo, a.delta)?;
                 // δ with τ_lo + δ inside the certificate's τ_hi (no wider by rounding)
                 let mut delta = l.tau_hi - l.tau_lo;
                 while l.tau_lo + delta > l.tau_hi {
@@ -237,6 +178,53 @@ impl<'a> Request<'a> {
                 num(a.tau_lo)
             ))
         })
+    }
+}
+
+/// Theorem L's certificate for `fuzz --theorem linearised` and its constant c² for J, from a checked
+/// certificate only: without `delta`, the largest δ certified from `tau_lo` (as `max-delay`);
+/// with it, `[tau_lo, tau_lo + delta]`, refused (a usage error) when Theorem L does not certify it.
+fn fuzz_certificate(
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    tau_lo: f64,
+    delta: Option<f64>,
+) -> Result<(LinearisedCertificate, f64), CliError> {
+    let interval = |d: f64| format!("[{}, {}] s", num(tau_lo), num(tau_lo + d));
+    let case = format!("N = {}, K = {}, β = {} 1/s", formation.n(), num(gain), num(beta));
+    let proven = match delta {
+        None => {
+            let frame = DelayFrame::TauLo(tau_lo);
+            let (_, r) = largest_delta_below_upper_end(&Linearised, formation, gain, beta, frame, DelaySteps::DEFAULT)?;
+            r.proven.ok_or_else(|| {
+                CliError::Usage(format!(
+                    "Theorem L certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
+                    num(tau_lo)
+                ))
+            })?
+        }
+        Some(d) => {
+            let bounds = DelayBounds::with_width(tau_lo, d).map_err(|e| CliError::Usage(e.to_string()))?;
+            Linearised.certify_at(formation, gain, beta, bounds)?.ok_or_else(|| {
+                CliError::Usage(format!(
+                    "Theorem L does not certify {} for {case} (--delta {}): give a smaller --delta, or leave it out for the largest δ Theorem L certifies from --tau-lo (`pfc max-delay --theorem linearised`)",
+                    interval(d),
+                    num(d)
+                ))
+            })?
+        }
+    };
+    let Some(cert) = proven.frequency().cloned() else {
+        return Err(CliError::NothingCertified("Theorem L gave a certificate of another format".into()));
+    };
+    match proven.proof.j_constant().filter(|c| c.is_finite() && *c > 0.0) {
+        Some(c) => Ok((cert, c)),
+        None => Err(CliError::NothingCertified(format!(
+            "Theorem L's certificate for {} did not pass its check ({}): no constant c to judge by",
+            interval(cert.tau_hi - cert.tau_lo),
+            proven.proof.failure.unwrap_or_else(|| "no finite c".into())
+        ))),
     }
 }
 
@@ -397,7 +385,7 @@ pub fn fuzz_cmd(a: &FuzzArgs) -> Result<(), CliError> {
         simulations_per_minute: 0.0,
         compare,
         files,
-        coverage: super::requests::coverage_text(a.budget),
+        coverage: crate::requests::coverage_text(a.budget),
         theorem_l: theorem_l_output(&request, certificate.as_ref()),
     };
     out.simulations_per_minute = out.simulations() as f64 / elapsed * 60.0;

@@ -2,18 +2,21 @@
 //! the end proven unreachable by an enclosed root of the linearised loop (docs/limits.md) —
 //! with a replayable run of the refuting delay pattern.
 
-use crate::commands::design::{num, FormationArgs};
+use crate::args::FormationArgs;
 use crate::error::{emit_json_noting, emit_noting, CliError};
+use crate::print::{num, obstruction_text};
 use clap::Args;
 use pfc_analysis::bracket::{
     delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket,
 };
 use pfc_analysis::linear::local::LocalRegion;
-use pfc_analysis::linear::obstruction::{Obstruction, ObstructionPattern, RootProof};
+use pfc_analysis::linear::obstruction::Obstruction;
 use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
+use pfc_analysis::linear::upper::GainCover;
 use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::theorems::search::{largest_beta, largest_delta_below_upper_end, DelaySteps};
 use pfc_analysis::theorems::{self, DecayTheorem, Proven, Scope};
+use pfc_analysis::Certificate;
 use pfc_analysis::{DelayFrame, DesignProblem, Progress, SearchOptions};
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -92,30 +95,107 @@ struct Replay {
     why: Option<String>,
 }
 
-/// The JSON of a bracket: `certified`, `refuted`, `gap` (and the replay written).
-fn bracket_json(
-    kind: &str,
-    header: serde_json::Value,
-    certified: serde_json::Value,
-    refuted: serde_json::Value,
-    ends: (Option<f64>, Option<f64>),
-    replay: Option<&Replay>,
-    sides: serde_json::Map<String, serde_json::Value>,
-) -> serde_json::Value {
-    let gap = match ends {
-        (c, Some(r)) => serde_json::json!({ "certified": c, "refuted": r, "ratio": c.unwrap_or(0.0) / r }),
-        _ => serde_json::Value::Null,
-    };
-    let mut out = serde_json::json!({ "bracket": kind });
-    if let (Some(map), serde_json::Value::Object(h)) = (out.as_object_mut(), header) {
-        map.extend(h);
-        map.insert("certified".into(), certified);
-        map.extend(sides);
-        map.insert("refuted".into(), refuted);
-        map.insert("gap".into(), gap);
-        map.insert("replay".into(), serde_json::to_value(replay).expect("replays serialise"));
-    }
-    out
+/// The JSON of a bracket: its kind and case, Theorem 2′'s end, every other theorem's side (by
+/// name), the proven-unreachable end, the gap between them and the replay written.
+#[derive(Serialize)]
+struct BracketOutput<'a, H: Serialize, C: Serialize, R: Serialize> {
+    bracket: &'static str,
+    #[serde(flatten)]
+    header: H,
+    certified: Option<C>,
+    #[serde(flatten)]
+    sides: std::collections::BTreeMap<&'static str, Option<SideJson>>,
+    refuted: Option<R>,
+    gap: Option<Gap>,
+    replay: Option<&'a Replay>,
+}
+
+/// Certified against refuted, and their ratio.
+#[derive(Serialize)]
+struct Gap {
+    certified: Option<f64>,
+    refuted: f64,
+    ratio: f64,
+}
+
+fn gap((certified, refuted): (Option<f64>, Option<f64>)) -> Option<Gap> {
+    refuted.map(|r| Gap { certified, refuted: r, ratio: certified.unwrap_or(0.0) / r })
+}
+
+#[derive(Serialize)]
+struct DelayHeader {
+    #[serde(rename = "N")]
+    n: usize,
+    #[serde(rename = "K")]
+    k: f64,
+    beta: f64,
+    frame: DelayFrame,
+}
+
+#[derive(Serialize)]
+struct RateHeader {
+    #[serde(rename = "N")]
+    n: usize,
+    #[serde(rename = "K")]
+    k: f64,
+    tau_lo: f64,
+    tau_hi: f64,
+}
+
+#[derive(Serialize)]
+struct GainsHeader {
+    #[serde(rename = "N")]
+    n: usize,
+    tau_lo: f64,
+    tau_hi: f64,
+    estimate: Option<f64>,
+}
+
+/// Theorem 2′'s end of a δ bracket.
+#[derive(Serialize)]
+struct DelayCertified<'a> {
+    theorem: &'static str,
+    delta: f64,
+    tau_lo: f64,
+    tau_hi: f64,
+    certificate: &'a Certificate,
+}
+
+/// Theorem 2′'s end of a β bracket.
+#[derive(Serialize)]
+struct RateCertified<'a> {
+    theorem: &'static str,
+    beta: f64,
+    certificate: &'a Certificate,
+}
+
+/// Theorem 2′'s best over the gains, and its grid.
+#[derive(Serialize)]
+struct GainsCertified {
+    theorem: &'static str,
+    beta: f64,
+    #[serde(rename = "K")]
+    k: f64,
+    grid: Vec<GridPoint>,
+}
+
+#[derive(Serialize)]
+struct GridPoint {
+    #[serde(rename = "K")]
+    k: f64,
+    beta: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct RateRefuted<'a> {
+    beta_above: f64,
+    obstruction: &'a Obstruction,
+}
+
+#[derive(Serialize)]
+struct GainsRefuted<'a> {
+    beta_at_least: f64,
+    cover: &'a GainCover,
 }
 
 /// One theorem's side of a bracket beside Theorem 2′'s: the certificate its search found, with
@@ -173,7 +253,7 @@ struct SideJson {
     region: Option<LocalRegion>,
 }
 
-fn sides_json(sides: &[Side]) -> serde_json::Map<String, serde_json::Value> {
+fn sides_json(sides: &[Side]) -> std::collections::BTreeMap<&'static str, Option<SideJson>> {
     sides
         .iter()
         .map(|s| {
@@ -183,7 +263,7 @@ fn sides_json(sides: &[Side]) -> serde_json::Map<String, serde_json::Value> {
                 let c_squared = if region.is_some() { None } else { p.proof.j_constant() };
                 SideJson { theorem: s.theorem.name(), tau_lo: lo, tau_hi: hi, delta: hi - lo, beta, c_squared, region }
             });
-            (s.theorem.name().to_string(), serde_json::to_value(json).expect("sides serialise"))
+            (s.theorem.name(), json)
         })
         .collect()
 }
@@ -262,7 +342,7 @@ fn fits(n: usize) -> Result<(), CliError> {
 /// gains and rates, bad delay placements, degenerate intervals, a formation whose H₀
 /// underflows, and an output folder it may not replace.
 fn validate(args: &LimitsArgs, mode: &Mode, formation: &Formation, out: &std::path::Path) -> Result<(), CliError> {
-    use super::requests::{delay_interval, positive};
+    use crate::requests::{delay_interval, positive};
     match *mode {
         Mode::Delay { gain, beta, frame } => {
             positive("--gain", "the gain K", gain, "1/s")?;
@@ -321,7 +401,7 @@ pub fn limits_cmd(args: &LimitsArgs) -> Result<(), CliError> {
     let formation = args.formation.formation(&fits)?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out/limits"));
     validate(args, &mode, &formation, &out)?;
-    let bar = crate::commands::design::progress_bar(args.json);
+    let bar = crate::print::progress_bar(args.json);
     bar.enable_steady_tick(std::time::Duration::from_millis(250));
     let result = match mode {
         Mode::Delay { gain, beta, frame } => delay_cmd(args, &formation, (gain, beta, frame), &out, &bar),
@@ -339,7 +419,7 @@ fn solves<'a>(bar: &'a indicatif::ProgressBar, phase: &'static str) -> impl FnMu
 
 /// Prints the bracket (a note of the files written if stdout fails); exit 1 when neither end
 /// is proven.
-fn finish(text_or_json: Result<String, serde_json::Value>, written: &str, proven: bool) -> Result<(), CliError> {
+fn finish<J: Serialize>(text_or_json: Result<String, J>, written: &str, proven: bool) -> Result<(), CliError> {
     match text_or_json {
         Ok(text) => emit_noting(&text, written)?,
         Err(json) => emit_json_noting(&json, written)?,
@@ -381,22 +461,24 @@ fn delay_cmd(
     let note = written_note(replay.as_ref(), out);
     if !args.json {
         let text = human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref()) + &sides_text(&sides);
-        return finish(Ok(text), &note, proven);
+        return finish::<()>(Ok(text), &note, proven);
     }
-    let header = serde_json::json!({ "N": formation.n(), "K": gain, "beta": beta, "frame": frame });
-    let certified = result.certified.certified.as_ref().map_or(serde_json::Value::Null, |c| {
-        serde_json::json!({ "theorem": "corrected", "delta": c.delta_max, "tau_lo": c.certificate.tau_lo, "tau_hi": c.certificate.tau_hi, "certificate": c.certificate })
-    });
-    let refuted = match &result.refuted {
-        DeltaUpper::Refuted { .. } => serde_json::to_value(&result.refuted).expect("serialises"),
-        DeltaUpper::NotFound { .. } => serde_json::Value::Null,
+    let out = BracketOutput {
+        bracket: "delay",
+        header: DelayHeader { n: formation.n(), k: gain, beta, frame },
+        certified: result.certified.certified.as_ref().map(|c| DelayCertified {
+            theorem: "corrected",
+            delta: c.delta_max,
+            tau_lo: c.certificate.tau_lo,
+            tau_hi: c.certificate.tau_hi,
+            certificate: &c.certificate,
+        }),
+        sides: sides_json(&sides),
+        refuted: matches!(result.refuted, DeltaUpper::Refuted { .. }).then_some(&result.refuted),
+        gap: gap((result.certified_delta(), result.refuted_delta())),
+        replay: replay.as_ref(),
     };
-    let ends = (result.certified_delta(), result.refuted_delta());
-    finish(
-        Err(bracket_json("delay", header, certified, refuted, ends, replay.as_ref(), sides_json(&sides))),
-        &note,
-        proven,
-    )
+    finish(Err(out), &note, proven)
 }
 
 fn rate_cmd(
@@ -420,23 +502,22 @@ fn rate_cmd(
     let note = written_note(replay.as_ref(), out);
     if !args.json {
         let text = human_rate(formation.n(), gain, bounds, &result, replay.as_ref()) + &sides_text(&sides);
-        return finish(Ok(text), &note, proven);
+        return finish::<()>(Ok(text), &note, proven);
     }
-    let header = serde_json::json!({ "N": formation.n(), "K": gain, "tau_lo": bounds.lo(), "tau_hi": bounds.hi() });
     let certified = match (&result.certified.beta_max, &result.certified.certificate) {
-        (Some(b), Some(c)) => serde_json::json!({ "theorem": "corrected", "beta": b, "certificate": c }),
-        _ => serde_json::Value::Null,
+        (Some(b), Some(c)) => Some(RateCertified { theorem: "corrected", beta: *b, certificate: c }),
+        _ => None,
     };
-    let refuted = result
-        .refuted
-        .as_ref()
-        .map_or(serde_json::Value::Null, |o| serde_json::json!({ "beta_above": o.refutes_above(), "obstruction": o }));
-    let ends = (result.certified.beta_max, result.refuted_beta());
-    finish(
-        Err(bracket_json("rate", header, certified, refuted, ends, replay.as_ref(), sides_json(&sides))),
-        &note,
-        proven,
-    )
+    let out = BracketOutput {
+        bracket: "rate",
+        header: RateHeader { n: formation.n(), k: gain, tau_lo: bounds.lo(), tau_hi: bounds.hi() },
+        certified,
+        sides: sides_json(&sides),
+        refuted: result.refuted.as_ref().map(|o| RateRefuted { beta_above: o.refutes_above(), obstruction: o }),
+        gap: gap((result.certified.beta_max, result.refuted_beta())),
+        replay: replay.as_ref(),
+    };
+    finish(Err(out), &note, proven)
 }
 
 /// The estimate of the best rate over all gains, or `None` when it is at the scan's cap (within
@@ -457,18 +538,24 @@ fn gains_cmd(
     let result = gains_bracket(formation, args.h, bounds, &gains, 0.01, &options, &mut solves(bar, "all gains"))?;
     let proven = result.best_certified().is_some() || result.refuted.is_some();
     if !args.json {
-        return finish(Ok(human_gains(formation.n(), bounds, &result)), "", proven);
+        return finish::<()>(Ok(human_gains(formation.n(), bounds, &result)), "", proven);
     }
-    let header = serde_json::json!({ "N": formation.n(), "tau_lo": bounds.lo(), "tau_hi": bounds.hi(), "estimate": estimate(&result) });
-    let certified = result.best_certified().map_or(serde_json::Value::Null, |(k, b)| {
-        serde_json::json!({ "theorem": "corrected", "beta": b, "K": k, "grid": result.certified.iter().map(|r| serde_json::json!({ "K": r.k, "beta": r.beta_max })).collect::<Vec<_>>() })
+    let certified = result.best_certified().map(|(k, beta)| GainsCertified {
+        theorem: "corrected",
+        beta,
+        k,
+        grid: result.certified.iter().map(|r| GridPoint { k: r.k, beta: r.beta_max }).collect(),
     });
-    let refuted = result
-        .refuted
-        .as_ref()
-        .map_or(serde_json::Value::Null, |c| serde_json::json!({ "beta_at_least": c.bound, "cover": c }));
-    let ends = (result.best_certified().map(|b| b.1), result.refuted_beta());
-    finish(Err(bracket_json("all_gains", header, certified, refuted, ends, None, serde_json::Map::new())), "", proven)
+    let out = BracketOutput {
+        bracket: "all_gains",
+        header: GainsHeader { n: formation.n(), tau_lo: bounds.lo(), tau_hi: bounds.hi(), estimate: estimate(&result) },
+        certified,
+        sides: std::collections::BTreeMap::new(),
+        refuted: result.refuted.as_ref().map(|c| GainsRefuted { beta_at_least: c.bound, cover: c }),
+        gap: gap((result.best_certified().map(|b| b.1), result.refuted_beta())),
+        replay: None,
+    };
+    finish(Err(out), "", proven)
 }
 
 /// The β whose envelope a β bracket's replay leaves: twice the refuted end (plus 1e-4 1/s), so
@@ -537,40 +624,6 @@ fn write_run(run: &RefutingRun, out: &std::path::Path) -> Result<Vec<PathBuf>, C
     files.add("refutation.toml", run.scenario.to_toml());
     files.add(run.replay_file.clone(), run.replay_csv.clone());
     files.replace_dir(out, "limits").map_err(|source| CliError::Write { path: out.display().to_string(), source })
-}
-
-/// The pattern and root of an obstruction, in words.
-pub(crate) fn obstruction_text(o: &Obstruction) -> String {
-    let root = o.root();
-    let pattern = match &o.pattern {
-        ObstructionPattern::Equal { tau } => format!("every pair at τ = {} s", num(*tau)),
-        ObstructionPattern::PerPair { taus } => {
-            let (lo, hi) = taus.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), t| (a.min(*t), b.max(*t)));
-            format!("one constant delay per pair, from {} to {} s", num(lo), num(hi))
-        }
-    };
-    let kind = match &o.proof {
-        RootProof::Shape { .. } => "shape root of (L1)".to_string(),
-        RootProof::Leak(l) => format!("root of Δ̂ (L7), shape fraction {:.2e}", l.shape_fraction),
-    };
-    format!(
-        "{pattern}: {kind} s* = {} (disc radius {:.1e}), predictor bounds [{}, {}] s",
-        complex_text(root.re, root.im),
-        root.radius,
-        num(o.tau_lo),
-        num(o.tau_hi)
-    )
-}
-
-/// `−4.2333e-3 ± 3.4289e-2i`, or `−9.9895e-3` for a real root (a conjugate pair is one mode).
-fn complex_text(re: f64, im: f64) -> String {
-    let real = format!("{re:.4e}");
-    let real = real.strip_prefix('-').map_or(real.clone(), |r| format!("−{r}"));
-    if im == 0.0 {
-        real
-    } else {
-        format!("{real} ± {:.4e}i", im.abs())
-    }
 }
 
 fn replay_text(replay: Option<&Replay>) -> String {

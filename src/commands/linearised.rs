@@ -7,17 +7,16 @@
 //! `J(0) ≤ J*` that it proves, with its own constant c′. Every output says which, beside the
 //! number.
 
-use super::design::TheoremRef;
-use super::design::{
-    check_certificate_out, delay_refuted_text, num, rate_refuted_text, write_certificate_text, DesignArgs, RateArgs,
-};
+use crate::args::{DesignArgs, RateArgs, TheoremRef};
+use crate::certificate_files::{check_certificate_out, write_certificate_text};
 use crate::error::{emit_json_noting, emit_noting, CliError};
+use crate::print::{num, Refuted};
 use pfc_analysis::linear::local::LocalRegion;
-use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
+use pfc_analysis::linear::obstruction::SearchBudget;
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
-use pfc_analysis::linear::upper::{rate_upper_end, DeltaUpper};
+use pfc_analysis::linear::upper::rate_upper_end;
 use pfc_analysis::theorems::search::{best_gain, largest_beta, largest_delta_below_upper_end, DelaySteps};
-use pfc_analysis::theorems::{DecayTheorem, Linearised, Proof, ProofDetail, Proven, Scope, TheoremCertificate};
+use pfc_analysis::theorems::{Proof, ProofDetail, Proven, Scope, TheoremCertificate};
 use pfc_analysis::DelayFrame;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -27,53 +26,6 @@ use std::time::Instant;
 
 /// Relative tolerance of β's bisection (δ's: [`DelaySteps::DEFAULT`]).
 const TOLERANCE: f64 = 0.02;
-
-/// Theorem L's certificate for `fuzz --theorem linearised` and its constant c² for J, from a checked
-/// certificate only: without `delta`, the largest δ certified from `tau_lo` (as `max-delay`);
-/// with it, `[tau_lo, tau_lo + delta]`, refused (a usage error) when Theorem L does not certify it.
-pub(crate) fn fuzz_certificate(
-    formation: &Formation,
-    gain: f64,
-    beta: f64,
-    tau_lo: f64,
-    delta: Option<f64>,
-) -> Result<(LinearisedCertificate, f64), CliError> {
-    let interval = |d: f64| format!("[{}, {}] s", num(tau_lo), num(tau_lo + d));
-    let case = format!("N = {}, K = {}, β = {} 1/s", formation.n(), num(gain), num(beta));
-    let proven = match delta {
-        None => {
-            let frame = DelayFrame::TauLo(tau_lo);
-            let (_, r) = largest_delta_below_upper_end(&Linearised, formation, gain, beta, frame, DelaySteps::DEFAULT)?;
-            r.proven.ok_or_else(|| {
-                CliError::Usage(format!(
-                    "Theorem L certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
-                    num(tau_lo)
-                ))
-            })?
-        }
-        Some(d) => {
-            let bounds = DelayBounds::with_width(tau_lo, d).map_err(|e| CliError::Usage(e.to_string()))?;
-            Linearised.certify_at(formation, gain, beta, bounds)?.ok_or_else(|| {
-                CliError::Usage(format!(
-                    "Theorem L does not certify {} for {case} (--delta {}): give a smaller --delta, or leave it out for the largest δ Theorem L certifies from --tau-lo (`pfc max-delay --theorem linearised`)",
-                    interval(d),
-                    num(d)
-                ))
-            })?
-        }
-    };
-    let Some(cert) = proven.frequency().cloned() else {
-        return Err(CliError::NothingCertified("Theorem L gave a certificate of another format".into()));
-    };
-    match proven.proof.j_constant().filter(|c| c.is_finite() && *c > 0.0) {
-        Some(c) => Ok((cert, c)),
-        None => Err(CliError::NothingCertified(format!(
-            "Theorem L's certificate for {} did not pass its check ({}): no constant c to judge by",
-            interval(cert.tau_hi - cert.tau_lo),
-            proven.proof.failure.unwrap_or_else(|| "no finite c".into())
-        ))),
-    }
-}
 
 /// A Theorem L certificate, checked, as the outputs show it.
 #[derive(Debug, Serialize)]
@@ -145,28 +97,6 @@ struct LinearisedOutput {
     #[serde(skip_serializing_if = "Option::is_none")]
     gains: Option<Vec<Gain>>,
     time_s: f64,
-}
-
-/// The proven-unreachable end beside a certified one: δ's or β's, none found (null), or the
-/// error of its search (an error is not a result: it is shown as one).
-#[derive(Debug, Serialize)]
-#[serde(untagged)]
-enum Refuted {
-    Delay(Option<DeltaUpper>),
-    Rate { beta: f64, obstruction: Obstruction },
-    NoneFound,
-    Failed { error: String },
-}
-
-impl Refuted {
-    fn text(&self) -> String {
-        match self {
-            Refuted::Delay(upper) => delay_refuted_text(upper.as_ref()),
-            Refuted::Rate { obstruction, .. } => rate_refuted_text(Some(obstruction)),
-            Refuted::NoneFound => rate_refuted_text(None),
-            Refuted::Failed { error } => format!("  unreachable not known: its search failed ({error})\n"),
-        }
-    }
 }
 
 /// One gain of `synthesize --theorem linearised`.
@@ -305,7 +235,7 @@ fn frame(args: &DesignArgs, theorem: TheoremRef) -> Result<DelayFrame, CliError>
 /// `max-delay`: the largest δ the theorem certifies at K, searched below the proven upper end.
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64, theorem: TheoremRef) -> Result<(), CliError> {
     let start = Instant::now();
-    super::requests::linearised_design(args, Some(gain))?;
+    crate::requests::linearised_design(args, Some(gain))?;
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
     let frame = frame(args, theorem)?;
@@ -325,7 +255,7 @@ const GAIN_MULTIPLES: [f64; 7] = [1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0];
 /// certifies, by branch and bound on the gains' proven upper ends.
 pub fn synthesize_cmd(args: &DesignArgs, theorem: TheoremRef) -> Result<(), CliError> {
     let start = Instant::now();
-    super::requests::linearised_design(args, None)?;
+    crate::requests::linearised_design(args, None)?;
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
     let frame = frame(args, theorem)?;
@@ -378,7 +308,7 @@ fn finish_delay(
 /// `max-rate`: the largest β the theorem certifies at K on the interval.
 pub fn max_rate_cmd(args: &RateArgs, theorem: TheoremRef) -> Result<(), CliError> {
     let start = Instant::now();
-    super::requests::linearised_rate(args)?;
+    crate::requests::linearised_rate(args)?;
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
     let bounds = DelayBounds::new(args.tau_lo, args.tau_hi)?;
@@ -472,7 +402,7 @@ fn certify_human(out: &CertifyOutput) -> String {
 }
 
 /// `certify` on a frequency-test certificate (already parsed and within its theorem's limits,
-/// [`super::certificates::validate_linearised`]): its theorem's check (Theorem N's adds the
+/// [`crate::certificate_files::validate_linearised`]): its theorem's check (Theorem N's adds the
 /// region), then the verdict.
 pub fn certify(certificate: &TheoremCertificate, json: bool) -> Result<(), CliError> {
     let start = Instant::now();

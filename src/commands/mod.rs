@@ -1,11 +1,9 @@
 //! One module per command: each parses nothing (the arguments arrive typed from
 //! [`crate::cli`]), runs, and prints through [`crate::error`].
 
-pub mod certificates;
 pub mod design;
 pub mod fuzz;
 pub mod limits;
 pub mod linearised;
 pub mod report;
-pub mod requests;
 pub mod simulate;

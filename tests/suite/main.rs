@@ -11,6 +11,7 @@ mod hostile_inputs;
 mod hostile_outputs;
 mod hostile_round3;
 mod limits;
+mod module_graph;
 mod properties;
 mod report;
 mod theorem_local;

@@ -1,4 +1,5 @@
-//! The certificate files `certify` reads and `--certificate-out` writes, told apart by their
+//! The certificate files `certify` reads and `--certificate-out` writes (atomically, replacing
+//! only a certificate), told apart by their
 //! `theorem` tag: the tag names a theorem of [`pfc_analysis::theorems::ALL`], and the theorem's
 //! [`CertificateFormat`] says how the file is parsed (so that an error names that format's
 //! fields), its file cap and cost estimate, and the theorem's limits apply. A new theorem in an
@@ -8,6 +9,7 @@ use crate::error::CliError;
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
 use pfc_analysis::theorems::{self, CertificateData, CertificateFormat, DecayTheorem, TheoremCertificate};
 use pfc_analysis::{AnalysisError, Certificate};
+use std::path::PathBuf;
 
 /// The fields of a frequency-test certificate file, its tag first.
 pub const LINEARISED_FIELDS: [&str; 10] =
@@ -56,14 +58,6 @@ pub fn largest_file() -> Result<(u64, String), CliError> {
     let caps = FORMATS.iter().map(|&f| file_cap(f)).collect::<Result<Vec<_>, _>>()?;
     let cap = caps.iter().map(|c| c.0).max().unwrap_or(0);
     Ok((cap, caps.into_iter().map(|c| c.1).collect::<Vec<_>>().join(", or ")))
-}
-
-/// Runs the certificate's theorem's check and prints its verdict (`certify`).
-pub fn certify(certificate: &TheoremCertificate, json: bool) -> Result<(), CliError> {
-    match certificate.data() {
-        CertificateData::Lmi(cert) => super::design::certify_lmi(cert, json),
-        CertificateData::Frequency(_) => super::linearised::certify(certificate, json),
-    }
 }
 
 /// The theorem of a certificate file: its `theorem` tag, or (old Theorem L files, written
@@ -121,6 +115,22 @@ pub fn parse(text: &str) -> Result<TheoremCertificate, CliError> {
             Ok(TheoremCertificate::new(theorem, CertificateData::Frequency(Box::new(cert))))
         }
     }
+}
+
+/// Writes a certificate's text to `path` (replacing only a certificate of either kind) and
+/// says so.
+pub fn write_certificate_text(path: &std::path::Path, text: &str) -> Result<String, CliError> {
+    crate::output::write_file(path, text.as_bytes(), "certificate", &is_any)
+        .map_err(|source| CliError::Write { path: path.display().to_string(), source })?;
+    Ok(format!("the certificate {} was written", path.display()))
+}
+
+/// Refuses, before the search, a `--certificate-out` that names a file that is not a
+/// certificate (it would not be overwritten after the search either).
+pub fn check_certificate_out(path: Option<&PathBuf>) -> Result<(), CliError> {
+    let Some(path) = path else { return Ok(()) };
+    crate::output::check_file(path, "certificate", &is_any)
+        .map_err(|source| CliError::Write { path: path.display().to_string(), source })
 }
 
 /// Whether `text` is a certificate of any kind (a file that `--certificate-out` may replace).

@@ -3,7 +3,7 @@
 //! that the chosen theorem or property does not use is refused naming the theorem, never
 //! accepted and ignored.
 
-use super::design::{DesignArgs, RateArgs};
+use crate::args::{DesignArgs, FuzzArgs, RateArgs};
 use crate::error::CliError;
 use pfc_models::error::num;
 
@@ -101,7 +101,7 @@ pub const MAX_WIDEN: f64 = 1000.0;
 
 /// `fuzz`: a positive, finite `--dt`, a `--widen` in [1, [`MAX_WIDEN`]], and no `--theorem
 /// linearised` for a property that judges no theorem.
-pub fn fuzz(a: &super::fuzz::FuzzArgs, property: pfc_verify::evidence::fuzz::Property) -> Result<(), CliError> {
+pub fn fuzz(a: &FuzzArgs, property: pfc_verify::evidence::fuzz::Property) -> Result<(), CliError> {
     positive("--dt", "the simulation step dt", a.dt, "s")?;
     if !(a.widen.is_finite() && (1.0..=MAX_WIDEN).contains(&a.widen)) {
         return Err(CliError::Usage(format!(
