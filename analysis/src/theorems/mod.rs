@@ -205,6 +205,23 @@ mod tests {
         assert!(e.contains("corrected, local, linearised or paper"), "{e}");
     }
 
+    /// Theorem 2′ through the interface: one solve at a certified point passes its check, and
+    /// the certificate is refused by the paper's theorem (it is Ω′'s, not Ω's) and by Theorem L
+    /// (another format).
+    #[test]
+    fn an_lmi_theorem_certifies_through_the_interface_and_refuses_another_theorems_certificate() {
+        let f = pfc_models::Formation::circle(4, 6.0).unwrap();
+        let bounds = DelayBounds::new(0.0, 8.0).unwrap();
+        let proven =
+            Corrected.certify_at(&f, 5e-3, 0.01, bounds).unwrap().expect("[0, 8] s is certified (δ′_max is 8.66 s)");
+        assert!(proven.proof.proven && proven.proof.j_constant() == Some(1.0));
+        assert_eq!(proven.certificate.theorem().name(), "corrected");
+        assert!(Corrected.check(&proven.certificate).unwrap().proven);
+        assert!(Paper.check(&proven.certificate).is_err());
+        assert!(Linearised.check(&proven.certificate).is_err());
+        assert!(Corrected.certify_at(&f, 5e-3, 0.01, DelayBounds::new(0.0, 5e3).unwrap()).unwrap().is_none());
+    }
+
     #[test]
     fn a_theorem_with_a_limit_refuses_more_agents_and_names_the_limit() {
         let l = by_name("local").unwrap();
