@@ -10,7 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
 use pfc_analysis::theorems::search::{largest_delta_below_upper_end, DelaySteps};
 use pfc_analysis::theorems::DecayTheorem;
-use pfc_analysis::theorems::Linearised;
+use pfc_analysis::theorems::Scope;
 use pfc_analysis::{max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem, TheoremChoice};
 use pfc_models::{DelayBounds, Formation};
 use pfc_verify::evidence::envelope::LINEARISED_SLACK;
@@ -142,7 +142,8 @@ impl<'a> Request<'a> {
         let a = self.args;
         match self.judged {
             Kind::Linearised => {
-                let (l, constant) = fuzz_certificate(&self.cert.formation, self.cert.gain, a.beta, a.tau_lo, a.delta)?;
+                let (l, constant) =
+                    fuzz_certificate(a.theorem, &self.cert.formation, self.cert.gain, a.beta, a.tau_lo, a.delta)?;
                 // δ with τ_lo + δ inside the certificate's τ_hi (no wider by rounding)
                 let mut delta = l.tau_hi - l.tau_lo;
                 while l.tau_lo + delta > l.tau_hi {
@@ -181,10 +182,12 @@ impl<'a> Request<'a> {
     }
 }
 
-/// Theorem L's certificate for `fuzz --theorem linearised` and its constant c² for J, from a checked
+/// The certificate of a theorem of the linearised loop (`fuzz --theorem linearised`) and its
+/// constant c² for J, from a checked
 /// certificate only: without `delta`, the largest δ certified from `tau_lo` (as `max-delay`);
 /// with it, `[tau_lo, tau_lo + delta]`, refused (a usage error) when Theorem L does not certify it.
 fn fuzz_certificate(
+    theorem: &dyn DecayTheorem,
     formation: &Formation,
     gain: f64,
     beta: f64,
@@ -193,22 +196,23 @@ fn fuzz_certificate(
 ) -> Result<(LinearisedCertificate, f64), CliError> {
     let interval = |d: f64| format!("[{}, {}] s", num(tau_lo), num(tau_lo + d));
     let case = format!("N = {}, K = {}, β = {} 1/s", formation.n(), num(gain), num(beta));
+    let (t, name) = (format!("Theorem {}", theorem.symbol()), theorem.name());
     let proven = match delta {
         None => {
             let frame = DelayFrame::TauLo(tau_lo);
-            let (_, r) = largest_delta_below_upper_end(&Linearised, formation, gain, beta, frame, DelaySteps::DEFAULT)?;
+            let (_, r) = largest_delta_below_upper_end(theorem, formation, gain, beta, frame, DelaySteps::DEFAULT)?;
             r.proven.ok_or_else(|| {
                 CliError::Usage(format!(
-                    "Theorem L certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
+                    "{t} certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
                     num(tau_lo)
                 ))
             })?
         }
         Some(d) => {
             let bounds = DelayBounds::with_width(tau_lo, d).map_err(|e| CliError::Usage(e.to_string()))?;
-            Linearised.certify_at(formation, gain, beta, bounds)?.ok_or_else(|| {
+            theorem.certify_at(formation, gain, beta, bounds)?.ok_or_else(|| {
                 CliError::Usage(format!(
-                    "Theorem L does not certify {} for {case} (--delta {}): give a smaller --delta, or leave it out for the largest δ Theorem L certifies from --tau-lo (`pfc max-delay --theorem linearised`)",
+                    "{t} does not certify {} for {case} (--delta {}): give a smaller --delta, or leave it out for the largest δ {t} certifies from --tau-lo (`pfc max-delay --theorem {name}`)",
                     interval(d),
                     num(d)
                 ))
@@ -216,31 +220,34 @@ fn fuzz_certificate(
         }
     };
     let Some(cert) = proven.frequency().cloned() else {
-        return Err(CliError::NothingCertified("Theorem L gave a certificate of another format".into()));
+        return Err(CliError::NothingCertified(format!("{t} gave a certificate of another format")));
     };
     match proven.proof.j_constant().filter(|c| c.is_finite() && *c > 0.0) {
         Some(c) => Ok((cert, c)),
         None => Err(CliError::NothingCertified(format!(
-            "Theorem L's certificate for {} did not pass its check ({}): no constant c to judge by",
+            "{t}'s certificate for {} did not pass its check ({}): no constant c to judge by",
             interval(cert.tau_hi - cert.tau_lo),
             proven.proof.failure.unwrap_or_else(|| "no finite c".into())
         ))),
     }
 }
 
-/// The theorem a run judges, from `--theorem` and the property; Theorem N is refused.
+/// The theorem a run judges, from `--theorem` and the property: Theorem 2′, a theorem of the
+/// linearised loop (judged by its c²), or the paper's; a theorem with a region of starts is refused.
 fn judged_kind(a: &FuzzArgs, property: Property) -> Result<Kind, CliError> {
-    if a.theorem.name() == pfc_analysis::theorems::Local.name() {
-        return Err(CliError::Usage(
-            "fuzz --theorem local is not built yet: Theorem N's region J(0) ≤ J* is far smaller than the fuzzer's starts; \
-             use --theorem linearised (the same certificate and intervals, judged by c²) or the report's Theorem N trials, \
-             which start on the region's edge"
-                .into(),
-        ));
-    }
-    Ok(match (property, a.theorem.lmi()) {
-        (Property::Theorem2, Some(Theorem::Corrected)) => Kind::Corrected,
-        (Property::Theorem2, None) => Kind::Linearised,
+    let t = a.theorem;
+    Ok(match (property, t.lmi(), t.scope()) {
+        (Property::Theorem2, Some(Theorem::Corrected), _) => Kind::Corrected,
+        (Property::Theorem2, None, Scope::LinearisedLoop) => Kind::Linearised,
+        (Property::Theorem2, None, _) => {
+            return Err(CliError::Usage(format!(
+                "fuzz --theorem {} is not built yet: {}'s region of starts is far smaller than the fuzzer's starts; \
+                 use --theorem linearised (the same certificate and intervals, judged by c²) or the report's trials, \
+                 which start on the region's edge",
+                t.name(),
+                t.title()
+            )))
+        }
         _ => Kind::Paper,
     })
 }
