@@ -14,7 +14,7 @@ use pfc_analysis::linear::obstruction::Obstruction;
 use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
 use pfc_analysis::linear::upper::GainCover;
 use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
-use pfc_analysis::theorems::search::{largest_beta, largest_delta_below_upper_end, DelaySteps};
+use pfc_analysis::theorems::search::{delta_ceiling, largest_beta, largest_delta, DelaySteps};
 use pfc_analysis::theorems::{self, DecayTheorem, Proven, Scope};
 use pfc_analysis::Certificate;
 use pfc_analysis::{DelayFrame, DesignProblem, Progress, SearchOptions};
@@ -211,14 +211,17 @@ fn side_theorems() -> impl Iterator<Item = &'static dyn DecayTheorem> {
     theorems::ALL.into_iter().filter(|t| t.lmi().is_none() && t.scope() != Scope::Refuted)
 }
 
-/// Each side's largest δ below the case's proven upper end.
-fn delay_sides(formation: &Formation, gain: f64, beta: f64, frame: DelayFrame) -> Result<Vec<Side>, CliError> {
+/// Each side's largest δ below the bracket's proven upper end (searched once, for every side).
+fn delay_sides(
+    formation: &Formation,
+    (gain, beta, frame): (f64, f64, DelayFrame),
+    upper: &DeltaUpper,
+) -> Result<Vec<Side>, CliError> {
+    let steps = DelaySteps { ceiling: delta_ceiling(Some(upper)), ..DelaySteps::DEFAULT };
     let mut sides = Vec::new();
     for theorem in side_theorems() {
         let proven = match theorem.fits(formation.n()) {
-            Ok(()) => {
-                largest_delta_below_upper_end(theorem, formation, gain, beta, frame, DelaySteps::DEFAULT)?.1.proven
-            }
+            Ok(()) => largest_delta(theorem, formation, gain, beta, frame, steps)?.proven,
             Err(_) => None,
         };
         sides.push(Side { theorem, proven });
@@ -449,7 +452,7 @@ fn delay_cmd(
     let result =
         delay_bracket(&problem, gain, &SearchOptions::default(), DeltaSearch::DEFAULT, &mut solves(bar, "δ bracket"))?;
     bar.set_message("the toolkit's other theorems (Theorem N, Theorem L)");
-    let sides = delay_sides(formation, gain, beta, frame)?;
+    let sides = delay_sides(formation, (gain, beta, frame), &result.refuted)?;
     bar.set_message("writing the refuting run");
     let replay = match &result.refuted {
         DeltaUpper::Refuted { delta, obstruction, .. } => {
