@@ -194,7 +194,7 @@ impl LmiArgs {
     pub fn fits(&self, n: usize) -> Result<(), CliError> {
         self.theorem.fits(n)?;
         match self.theorem.lmi() {
-            Some(t) => Ok(pfc_analysis::theorem2::check_lmi_memory(n, self.formulation(), t)?),
+            Some(t) => Ok(pfc_analysis::lmi::theorem2::check_lmi_memory(n, self.formulation(), t)?),
             None => Ok(()),
         }
     }

@@ -43,7 +43,7 @@ fn tags() -> String {
 fn file_cap(format: CertificateFormat) -> Result<(u64, String), CliError> {
     match format {
         CertificateFormat::Lmi => {
-            let (cap, largest) = pfc_analysis::theorem2::certificate_file_cap()?;
+            let (cap, largest) = pfc_analysis::lmi::theorem2::certificate_file_cap()?;
             Ok((cap, format!("an LMI certificate of N = {largest} agents, the most whose rigorous check fits the memory limit (raise it with the environment variable {})", pfc_models::sim::MEMORY_LIMIT_ENV)))
         }
         CertificateFormat::Frequency => Ok((

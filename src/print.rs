@@ -3,8 +3,8 @@
 //! print it alike).
 
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_analysis::linear::obstruction::{Obstruction, ObstructionPattern, RootProof};
-use pfc_analysis::linear::upper::DeltaUpper;
+use pfc_analysis::limits::obstruction::{Obstruction, ObstructionPattern, RootProof};
+use pfc_analysis::limits::upper::DeltaUpper;
 use serde::Serialize;
 
 /// A number as a reader writes it: plain for 0.01 ≤ |x| < 10⁴, scientific otherwise

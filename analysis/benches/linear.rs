@@ -5,10 +5,10 @@
 //! `cargo bench -p pfc-analysis --bench linear`.
 
 use criterion::{BenchmarkId, Criterion};
+use pfc_analysis::limits::obstruction::SearchBudget;
+use pfc_analysis::limits::upper::{cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch};
 use pfc_analysis::linear::local::{local_region, LocalOptions};
-use pfc_analysis::linear::obstruction::SearchBudget;
 use pfc_analysis::linear::theorem_l::{certify, check, CertifyOptions};
-use pfc_analysis::linear::upper::{cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch};
 use pfc_analysis::DelayFrame;
 use pfc_models::{DelayBounds, Formation};
 

@@ -6,10 +6,10 @@
 //! `cargo bench -p pfc-analysis --bench lmi -- dual` runs only the dual-bound check (N = 8, 12).
 
 use criterion::{BenchmarkId, Criterion};
-use pfc_analysis::decomposition::LmiSystem;
+use pfc_analysis::lmi::decomposition::LmiSystem;
+use pfc_analysis::lmi::theorem2::{certify, decide, LmiData};
+use pfc_analysis::lmi::units::Units;
 use pfc_analysis::sdp::{prove_dual_bound, Var};
-use pfc_analysis::theorem2::{certify, decide, LmiData};
-use pfc_analysis::units::Units;
 use pfc_analysis::{
     lmi_settings, synthesize, Algorithm, DelayFrame, DesignProblem, Formulation, SearchOptions, Theorem,
 };

@@ -5,12 +5,12 @@
 
 use crate::design::{max_delay, max_rate, DelayFrame, DesignProblem, DesignReport, RateReport, SearchOptions};
 use crate::error::Result;
-use crate::linear::obstruction::{Obstruction, SearchBudget};
-use crate::linear::upper::{
+use crate::limits::obstruction::{Obstruction, SearchBudget};
+use crate::limits::upper::{
     best_rate_over_gains, cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper, GainCover,
 };
+use crate::lmi::theorem::Theorem;
 use crate::search::Progress;
-use crate::theorem::Theorem;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
 

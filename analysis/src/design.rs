@@ -2,18 +2,18 @@
 //! (`max-delay`), the gain that maximises it (`synthesize`), and the rigorous check of a
 //! certificate file (`certify`). Each returns a serialisable report.
 
-use crate::certificate::Certificate;
-use crate::check::Check;
-use crate::decision::{Decision, UpperEnd, UpperEvidence};
-use crate::decomposition::Formulation;
 use crate::error::{check_decay_rate, check_gain, check_h, check_h_attainable, check_tau_lo, AnalysisError, Result};
+use crate::lmi::certificate::Certificate;
+use crate::lmi::decision::{Decision, UpperEnd, UpperEvidence};
+use crate::lmi::decomposition::Formulation;
+use crate::lmi::theorem::Theorem;
+use crate::lmi::theorem2::{certify, decide, LmiData};
+use crate::rigorous::check::Check;
 use crate::sdp::SdpSettings;
 use crate::search::{
     algorithm1_printed, algorithm2_fast, algorithm2_printed, max_delay_fast, Algorithm, DelayGuess, DelaySearch,
     FastParameters, GainSearch, PrintedParameters, Progress, Session, Stop,
 };
-use crate::theorem::Theorem;
-use crate::theorem2::{certify, decide, LmiData};
 use pfc_models::error::num;
 use pfc_models::Formation;
 use serde::Serialize;
@@ -115,8 +115,8 @@ impl DesignProblem {
 
     /// Theorem 2′ (docs/theorem2-corrected.md), sound, on delays placed by `frame`; otherwise as
     /// [`DesignProblem::paper`], except that H defaults to `H₀/4`
-    /// ([`crate::region::default_h`]), which gives every certificate the region of starts
-    /// `J(0) < H₀/4` ([`crate::region::Region`]).
+    /// ([`crate::lmi::region::default_h`]), which gives every certificate the region of starts
+    /// `J(0) < H₀/4` ([`crate::lmi::region::Region`]).
     ///
     /// # Errors
     /// As [`DesignProblem::paper`], and a frame with a negative or non-finite τ̄ or τ_lo.
@@ -130,7 +130,7 @@ impl DesignProblem {
     /// As [`DesignProblem::corrected`].
     pub fn new(formation: Formation, beta: f64, h: Option<f64>, choice: TheoremChoice) -> Result<Self> {
         check_decay_rate(beta)?;
-        let h = check_h(h.unwrap_or_else(|| crate::region::default_h(&formation, choice.theorem())))?;
+        let h = check_h(h.unwrap_or_else(|| crate::lmi::region::default_h(&formation, choice.theorem())))?;
         check_h_attainable(&formation, h)?;
         Ok(Self { formation, beta, h, choice: choice.validate()? })
     }

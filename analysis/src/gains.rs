@@ -11,7 +11,7 @@
 //! Both tend to 1 as β → 0 (Lemma 1's bound), and both are attained by constant delays (at
 //! τ_lo, resp. τ_hi) and slowly varying inputs.
 
-use crate::ball::Ball;
+use crate::rigorous::ball::Ball;
 
 /// (T′3): `g_ω(β) = e^{βτ_lo} (e^{βδ} − 1)/(βδ)`, δ = τ_hi − τ_lo; 1 at β = 0.
 ///

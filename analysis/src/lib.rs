@@ -1,10 +1,15 @@
-//! The mathematics of Sections 4–5 of the paper: Lemma-2 matrices, Ω of (27) and its exact
-//! decomposition that the solver sees, certificates with a rigorous check, Algorithms 1–2.
+//! The mathematics of the toolkit, one topic a folder: `rigorous/` (ball arithmetic, elementary
+//! functions, the shifted-Cholesky check, root enclosures), `lmi/` (Lemma 2, Ω of (27), Ω′ of
+//! (T′7), their decomposition and units, certificates and decisions), `sdp/` (the solver's
+//! front end), `search/` (Algorithms 1–2 and the fast search), `linear/` (the linearised loop,
+//! its nominal map, roots, Theorem L and N's enclosures), `limits/` (obstructions, upper ends and
+//! their replays), `theorems/` (the one theorem interface and its searches); `design` and
+//! `bracket` are the entry points the commands call.
 //!
 //! Solve Ω ≺ 0 of (27) at one point (K, β, δ) and check the certificate rigorously:
 //!
 //! ```
-//! use pfc_analysis::theorem2::{certify, decide};
+//! use pfc_analysis::lmi::theorem2::{certify, decide};
 //! use pfc_analysis::{lmi_settings, Formulation, LmiData};
 //! use pfc_models::Formation;
 //!
@@ -21,46 +26,34 @@
 
 use lapack_faer as _;
 
-pub mod ball;
 pub mod bracket;
-pub mod certificate;
-pub mod check;
-pub mod decision;
-pub mod decomposition;
 pub mod design;
-pub mod elementary;
 pub mod error;
 pub mod figures;
 pub mod gains;
-pub mod lemma2;
+pub mod limits;
 pub mod linear;
-pub mod lmi_data;
-pub mod omega;
-pub mod omega_corrected;
+pub mod lmi;
 pub mod placement;
-pub mod region;
-pub mod roots;
+pub mod rigorous;
 pub mod sdp;
 pub mod search;
-pub mod theorem;
-pub mod theorem2;
 pub mod theorems;
-pub mod units;
 
 #[cfg(test)]
 mod testing;
 
-pub use certificate::{Certificate, Multipliers};
-pub use check::Check;
-pub use decision::{Decision, Feasibility, NotProvenReason, UpperEnd, UpperEvidence};
-pub use decomposition::Formulation;
 pub use design::{
     certify_json, lmi_settings, max_delay, max_rate, synthesize, CertifiedDelay, CertifyReport, DelayFrame,
     DesignProblem, DesignReport, RateEvidence, RateReport, RateUpperEnd, SearchOptions, TheoremChoice,
 };
 pub use error::{AnalysisError, Result};
-pub use lemma2::{Lemma2, PerpConvention};
+pub use lmi::certificate::{Certificate, Multipliers};
+pub use lmi::decision::{Decision, Feasibility, NotProvenReason, UpperEnd, UpperEvidence};
+pub use lmi::decomposition::Formulation;
+pub use lmi::lemma2::{Lemma2, PerpConvention};
+pub use lmi::theorem::Theorem;
+pub use lmi::theorem2::LmiData;
+pub use rigorous::check::Check;
 pub use sdp::{DualBound, DualBoundFailure};
 pub use search::{Algorithm, FastParameters, PrintedParameters, Progress, Stop};
-pub use theorem::Theorem;
-pub use theorem2::LmiData;

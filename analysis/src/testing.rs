@@ -1,6 +1,6 @@
 //! Test support shared by the unit tests: random data and the written-out quadratic form of Ω.
 
-use crate::certificate::Multipliers;
+use crate::lmi::certificate::Multipliers;
 use nalgebra::{DVector, Vector2};
 use pfc_models::Formation;
 use rand::Rng;

@@ -6,9 +6,9 @@ use crate::certificate_files::{check_certificate_out, write_certificate_text};
 use crate::error::{emit, emit_json, emit_json_noting, emit_noting, CliError};
 use crate::print::{num, progress_bar, Refuted};
 use indicatif::ProgressBar;
-use pfc_analysis::linear::obstruction::SearchBudget;
-use pfc_analysis::linear::upper::{delay_upper_end, rate_upper_end, DeltaSearch};
-use pfc_analysis::region::Region;
+use pfc_analysis::limits::obstruction::SearchBudget;
+use pfc_analysis::limits::upper::{delay_upper_end, rate_upper_end, DeltaSearch};
+use pfc_analysis::lmi::region::Region;
 use pfc_analysis::theorems::Scope;
 use pfc_analysis::{
     max_delay, max_rate, synthesize, Algorithm, Certificate, CertifyReport, DelayFrame, DesignProblem, DesignReport,
@@ -245,7 +245,7 @@ pub fn synthesize_cmd(args: &DesignArgs) -> Result<(), CliError> {
 /// Ω ≺ 0, its memory refused from N before the matrix is built.
 pub fn certify_lmi(certificate: &Certificate, json: bool) -> Result<(), CliError> {
     let start = std::time::Instant::now();
-    let check = pfc_analysis::theorem2::certify(certificate, true)?;
+    let check = pfc_analysis::lmi::theorem2::certify(certificate, true)?;
     let report = CertifyReport { certificate: certificate.clone(), check, time_s: start.elapsed().as_secs_f64() };
     let c = &report.certificate;
     let formation = Formation::from_points(c.points.iter().map(|p| pfc_models::Vec2::new(p[0], p[1])).collect())

@@ -263,7 +263,7 @@ fn formation(a: &FuzzArgs, judged: Kind, fixed_tau_lo: f64, settings: &FuzzSetti
         check_memory(n, delta, a.widen.max(1.0), fixed_tau_lo, settings)?;
         if a.delta.is_none() && judged != Kind::Linearised {
             let theorem = if judged == Kind::Corrected { Theorem::Corrected } else { Theorem::Paper };
-            pfc_analysis::theorem2::check_lmi_memory(n, pfc_analysis::Formulation::Decomposed, theorem)?;
+            pfc_analysis::lmi::theorem2::check_lmi_memory(n, pfc_analysis::Formulation::Decomposed, theorem)?;
         }
         Ok(())
     };

@@ -9,11 +9,11 @@ use clap::Args;
 use pfc_analysis::bracket::{
     delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket,
 };
+use pfc_analysis::limits::obstruction::Obstruction;
+use pfc_analysis::limits::replay::{refuting_run, RefutingRun};
+use pfc_analysis::limits::upper::GainCover;
+use pfc_analysis::limits::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::linear::local::LocalRegion;
-use pfc_analysis::linear::obstruction::Obstruction;
-use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
-use pfc_analysis::linear::upper::GainCover;
-use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::theorems::search::{delta_ceiling, largest_beta, largest_delta, DelaySteps};
 use pfc_analysis::theorems::{self, DecayTheorem, Proven, Scope};
 use pfc_analysis::Certificate;
@@ -313,7 +313,7 @@ const START_SIZE_M: f64 = 0.3;
 pub const MAX_AGENTS: usize = 12;
 
 /// The largest a = NK (1/s) the estimate of the best rate over all gains scans
-/// ([`pfc_analysis::linear::upper::best_rate_over_gains`]): an estimate at it is the scan's cap,
+/// ([`pfc_analysis::limits::upper::best_rate_over_gains`]): an estimate at it is the scan's cap,
 /// not a result.
 const ESTIMATE_CAP: f64 = 10.0;
 
@@ -334,7 +334,7 @@ fn fits(n: usize) -> Result<(), CliError> {
             pfc_models::error::num(((n * (n - 1)) as f64 / 132.0).powi(3))
         )));
     }
-    Ok(pfc_analysis::theorem2::check_lmi_memory(
+    Ok(pfc_analysis::lmi::theorem2::check_lmi_memory(
         n,
         pfc_analysis::Formulation::default(),
         pfc_analysis::Theorem::Corrected,
@@ -367,7 +367,7 @@ fn validate(args: &LimitsArgs, mode: &Mode, formation: &Formation, out: &std::pa
     if let Some(h) = args.h {
         positive("--h", "H of Assumption 1′", h, "m²")?;
     }
-    let h0 = pfc_analysis::region::default_h(formation, pfc_analysis::Theorem::Paper);
+    let h0 = pfc_analysis::lmi::region::default_h(formation, pfc_analysis::Theorem::Paper);
     if !(h0.is_normal() && h0 > 0.0) {
         return Err(CliError::Usage(format!(
             "the formation's H₀ = Σ_j Σ_i ‖c_ji‖² (the default H) is {} m²: its points are too close together (largest |coordinate| {} m) for the squared distances to be represented; express them in a smaller unit",

@@ -81,7 +81,7 @@ fn committed_fuzz_counterexamples_still_refute_theorem2() {
             // The certificate, moved to the scenario's own width hi − lo (which may differ from δ_max by rounding).
             let mut at_scenario = design.certificate().cloned().expect("a certified δ for the counterexample's gain");
             at_scenario.delta = sc.bounds.delta();
-            let check = pfc_analysis::theorem2::certify(&at_scenario, false).unwrap();
+            let check = pfc_analysis::lmi::theorem2::certify(&at_scenario, false).unwrap();
             assert!(
                 check.rigorous,
                 "{}: Ω ≺ 0 is no longer proven at the scenario's δ = {}",

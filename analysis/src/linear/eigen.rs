@@ -15,8 +15,8 @@
 //!    bordered linear system over the root's disc) has `wᵀΔ̂(0) ≠ 0`: then some start at rest
 //!    near the formation puts a non-zero multiple of `e^{s* t}` into the shape error.
 
-use super::cball::{CBall, CBallMatrix};
 use super::model::LinearisedLoop;
+use crate::rigorous::cball::{CBall, CBallMatrix};
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
 
@@ -164,12 +164,9 @@ pub fn check_enclosure(
         v.iter().enumerate().map(|(j, x)| if j == k { CBall::exact(*x) } else { CBall::disc(*x, r) }).collect();
     let identity = CBallMatrix::exact(&DMatrix::identity(n, n));
     let contraction = identity.sub(&y.mul(&jacobian(loop_, s_ball, &v_ball, k))).inf_norm_upper();
-    (contraction < 1.0 && crate::ball::upper_bound(offset + contraction * r, 4) < r).then_some(EigenEnclosure {
-        root: RootDisc { re: s.re, im: s.im, radius: r },
-        vector: v_ball,
-        normalised: k,
-        contraction,
-    })
+    (contraction < 1.0 && crate::rigorous::ball::upper_bound(offset + contraction * r, 4) < r).then_some(
+        EigenEnclosure { root: RootDisc { re: s.re, im: s.im, radius: r }, vector: v_ball, normalised: k, contraction },
+    )
 }
 
 /// Re-checks a claimed root disc independently of how it was found: the eigenvector is
@@ -239,7 +236,7 @@ pub fn left_null_vector(loop_: &LinearisedLoop, pair: &EigenEnclosure) -> Option
     if contraction >= 1.0 {
         return None;
     }
-    let rho = crate::ball::upper_bound(offset / (1.0 - contraction), 6) * 2.0 + f64::MIN_POSITIVE;
+    let rho = crate::rigorous::ball::upper_bound(offset / (1.0 - contraction), 6) * 2.0 + f64::MIN_POSITIVE;
     Some(x.iter().take(n).map(|z| CBall::disc(*z, rho)).collect())
 }
 

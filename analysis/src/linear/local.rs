@@ -17,16 +17,16 @@
 //! arithmetic; [`sharp_constant`] is (TL9′), the linear constant with operator norms in place of
 //! (TL9)'s Frobenius norm and condition number.
 
-use super::cball::{CBall, CBallMatrix};
 use super::model::centred_target;
 use super::nominal::NominalLoop;
 use super::theorem_l::{
     check, reciprocal_real, scaling_matrix, segment_disc, sigma1_sq_beyond, sigma1_sq_on_segment, tail_sigmas,
     LinearisedCertificate,
 };
-use crate::ball::{upper_bound, Ball, BallMatrix};
-use crate::check::check_negative_definite;
 use crate::gains::omega_gain_ball;
+use crate::rigorous::ball::{upper_bound, Ball, BallMatrix};
+use crate::rigorous::cball::{CBall, CBallMatrix};
+use crate::rigorous::check::check_negative_definite;
 use nalgebra::DMatrix;
 use pfc_models::{DelayBounds, Formation, Vec2};
 use serde::Serialize;

@@ -7,20 +7,16 @@
 //! `J(t) ≤ c e^{−2βt} J(0)` holds near the formation for that delay interval, whatever the
 //! theorem: the upper end of every bracket the toolkit prints.
 
-pub mod cball;
 pub mod eigen;
 pub mod error;
 pub mod local;
 pub mod model;
 pub mod nominal;
-pub mod obstruction;
-pub mod replay;
 pub mod scalar;
 pub mod scaling;
 pub mod theorem_l;
-pub mod upper;
 
-pub use cball::{CBall, CBallMatrix};
+pub use crate::rigorous::cball::{CBall, CBallMatrix};
 pub use eigen::{prove_leak, verify_root_disc, EigenEnclosure, LeakEvidence, RootDisc};
 pub use error::LinearError;
 pub use model::{pair_index, LinearisedLoop, PairDelays};

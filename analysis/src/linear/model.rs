@@ -15,8 +15,8 @@
 //! the predictor integrals of (6) use. The rigid motions (translations, the rotation r) span
 //! the kernel of Δ(0) for every delay pattern (L6).
 
-use super::cball::{CBall, CBallMatrix};
 use super::error::{LinearError, Result};
+use crate::rigorous::cball::{CBall, CBallMatrix};
 use nalgebra::{Complex, DMatrix};
 use pfc_models::{DelayBounds, Formation};
 
@@ -306,7 +306,7 @@ fn reciprocal_times(x: f64, y: CBall) -> CBall {
     let mid = x / y.mid.re;
     // |x/Y − x/y| ≤ |x| r/(|y|(|y| − r)), plus the rounding of the division
     let rad = if lower > 0.0 { x.abs() * y.rad / (y.mid.re.abs() * lower) } else { f64::INFINITY };
-    CBall::disc(Complex::new(mid, 0.0), crate::ball::upper_bound(rad + f64::EPSILON * mid.abs(), 6))
+    CBall::disc(Complex::new(mid, 0.0), crate::rigorous::ball::upper_bound(rad + f64::EPSILON * mid.abs(), 6))
 }
 
 #[cfg(test)]

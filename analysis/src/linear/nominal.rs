@@ -12,9 +12,9 @@
 //! relative differences `z_k − z_i` of pair (k, i). The shape displacement is `N(s)ω̄ =
 //! P B ω̄ /(s + a)` (TL5): P removes the rotation, the only place g enters.
 
-use super::cball::{modulus_lower, modulus_upper, CBall, CBallMatrix};
 use super::model::pair_index;
-use crate::ball::upper_bound;
+use crate::rigorous::ball::upper_bound;
+use crate::rigorous::cball::{modulus_lower, modulus_upper, CBall, CBallMatrix};
 use nalgebra::{Complex, DMatrix, DVector};
 use pfc_models::{DelayBounds, Formation};
 

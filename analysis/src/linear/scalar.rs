@@ -9,8 +9,8 @@
 //! ball when `|Y q_P(m)| + |1 − Y q′_P(D)| r < r`, `Y = 1/q′(m)` at the ball's centre
 //! (Krawczyk's test in one variable, Banach form; q_P and q′_P in ball arithmetic).
 
-use super::cball::CBall;
 use super::eigen::RootDisc;
+use crate::rigorous::cball::CBall;
 use nalgebra::Complex;
 use serde::Serialize;
 
@@ -144,7 +144,7 @@ pub fn check_disc(h: &ExpSum, form: GainForm, p: CBall, m: Complex<f64>, r: f64)
     let (_, dq_disc) = value_ball(h, form, p, CBall::disc(m, r));
     let offset = (y * q_m).abs_upper();
     let contraction = (CBall::real(1.0) - y * dq_disc).abs_upper();
-    (contraction < 1.0 && crate::ball::upper_bound(offset + contraction * r, 4) < r).then_some(contraction)
+    (contraction < 1.0 && crate::rigorous::ball::upper_bound(offset + contraction * r, 4) < r).then_some(contraction)
 }
 
 /// The smallest disc about the root near `guess` (Newton at the ball's centre) that passes
@@ -164,7 +164,7 @@ pub fn enclose(h: &ExpSum, form: GainForm, p: CBall, guess: Complex<f64>, max_ra
 /// The real ball that holds every point of `[lo, hi]` (centre rounded, radius rounded up).
 pub fn interval_ball(lo: f64, hi: f64) -> CBall {
     let mid = 0.5 * (lo + hi);
-    let rad = crate::ball::upper_bound((hi - mid).max(mid - lo), 2);
+    let rad = crate::rigorous::ball::upper_bound((hi - mid).max(mid - lo), 2);
     CBall::disc(Complex::new(mid, 0.0), rad)
 }
 

@@ -101,7 +101,7 @@ impl RotatedMap {
     pub fn new(nominal: &NominalLoop, frames: &[[[f64; 2]; 2]]) -> Self {
         let dim = 2 * frames.len();
         let q = DMatrix::from_fn(dim, dim, |i, j| if i / 2 == j / 2 { frames[i / 2][i % 2][j % 2] } else { 0.0 });
-        let real = |m: &super::cball::CBallMatrix| m.mid().map(|z| z.re);
+        let real = |m: &crate::rigorous::cball::CBallMatrix| m.mid().map(|z| z.re);
         let left = Sparse::from_dense(&(q.transpose() * real(&nominal.difference())));
         let right = Sparse::from_dense(&(real(nominal.forcing()) * &q));
         let (u, f) = nominal.rank_one();
@@ -204,7 +204,7 @@ fn generic_start(dim: usize) -> DVector<Complex<f64>> {
 
 /// σ₁, σ₂ at `s = −β + iω` in floating point.
 fn sigmas_at(nominal: &NominalLoop, beta: f64, omega: f64) -> Option<(Complex<f64>, Complex<f64>)> {
-    nominal.sigmas(super::cball::CBall::exact(Complex::new(-beta, omega))).map(|(a, b)| (a.mid, b.mid))
+    nominal.sigmas(crate::rigorous::cball::CBall::exact(Complex::new(-beta, omega))).map(|(a, b)| (a.mid, b.mid))
 }
 
 /// Log-scales x (zero mean) minimising the largest scaled gain of M over the frequencies

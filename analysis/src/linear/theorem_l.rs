@@ -17,12 +17,12 @@
 //!
 //! and computes the constant c of `‖Px(t)‖ ≤ c e^{−βt} ‖Px(0)‖` (TL9).
 
-use super::cball::{modulus_lower, modulus_upper, CBall};
 use super::nominal::{reciprocal, NominalLoop};
 use super::scaling::{blocks, optimise, pair_frames, scaled_gain};
-use crate::ball::{gamma, upper_bound, Ball, BallMatrix, UNIT_ROUNDOFF};
-use crate::check::check_negative_definite;
 use crate::gains::{omega_gain, omega_gain_ball};
+use crate::rigorous::ball::{gamma, upper_bound, Ball, BallMatrix, UNIT_ROUNDOFF};
+use crate::rigorous::cball::{modulus_lower, modulus_upper, CBall};
+use crate::rigorous::check::check_negative_definite;
 use nalgebra::{Complex, DMatrix};
 use pfc_models::{DelayBounds, Formation, Vec2};
 use serde::{Deserialize, Serialize};
@@ -229,7 +229,7 @@ struct QuadraticForm {
 
 impl QuadraticForm {
     fn new(nominal: &NominalLoop, d: &BallMatrix, beta: f64, bounds: DelayBounds, theta: f64) -> Self {
-        let real = |m: &super::cball::CBallMatrix| BallMatrix {
+        let real = |m: &crate::rigorous::cball::CBallMatrix| BallMatrix {
             mid: DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m.get(i, j).mid.re),
             rad: DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| {
                 let e = m.get(i, j);

@@ -15,16 +15,16 @@
 //! The multipliers are the solver's, made exactly admissible first: each `Z_i` whose
 //! floating-point eigenvalues are only slightly negative is shifted to `Z_i + η_i I` (computed
 //! in floating point; the computed matrix is the multiplier used), and that matrix is proven
-//! positive definite by the rigorous Cholesky test of [`crate::check`]; `λ` is clipped at 0.
-//! Then `D`, `ρ` and `Σ tr Z_i` are enclosed in ball arithmetic ([`crate::ball`]). Every
+//! positive definite by the rigorous Cholesky test of [`crate::rigorous::check`]; `λ` is clipped at 0.
+//! Then `D`, `ρ` and `Σ tr Z_i` are enclosed in ball arithmetic ([`crate::rigorous::ball`]). Every
 //! statement is about the SDP as given: its floating-point coefficients taken as exact.
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 use super::{DualSolution, SdpProblem, Var};
-use crate::ball::{upper_bound, Ball, BallMatrix};
-use crate::check::check_negative_definite;
+use crate::rigorous::ball::{upper_bound, Ball, BallMatrix};
+use crate::rigorous::check::check_negative_definite;
 
 /// How negative a dual matrix's smallest floating-point eigenvalue may be, relative to its
 /// largest absolute eigenvalue, and still be shifted to a positive definite one. A `Z` further

@@ -3,9 +3,9 @@
 //! Brent's method on K. It reaches the printed algorithms' answer with far fewer solves.
 
 use super::{zero_delay, DelaySearch, GainSearch, Session, Stop};
-use crate::certificate::Certificate;
-use crate::decision::{UpperEnd, UpperEvidence};
 use crate::error::{AnalysisError, Result};
+use crate::lmi::certificate::Certificate;
+use crate::lmi::decision::{UpperEnd, UpperEvidence};
 use pfc_models::error::num;
 use serde::{Deserialize, Serialize};
 

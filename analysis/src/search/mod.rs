@@ -13,9 +13,9 @@ mod printed;
 pub use fast::{algorithm2_fast, max_delay_fast, DelayGuess, FastParameters, MarginModel};
 pub use printed::{algorithm1_printed, algorithm2_printed, PrintedParameters};
 
-use crate::certificate::Certificate;
-use crate::decision::{Decision, UpperEnd};
 use crate::error::{AnalysisError, Result};
+use crate::lmi::certificate::Certificate;
+use crate::lmi::decision::{Decision, UpperEnd};
 use serde::{Deserialize, Serialize};
 
 /// One report per LMI solve.

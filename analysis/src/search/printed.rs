@@ -1,8 +1,8 @@
 //! Algorithms 1 and 2 of Section 5 exactly as printed, with the paper's parameters.
 
 use super::{zero_delay, DelaySearch, GainSearch, Session, Stop};
-use crate::decision::UpperEnd;
 use crate::error::{AnalysisError, Result};
+use crate::lmi::decision::UpperEnd;
 use pfc_models::error::num;
 use serde::{Deserialize, Serialize};
 

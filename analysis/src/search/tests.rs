@@ -1,8 +1,8 @@
 //! The searches on synthetic oracles: no solver needed.
 
 use super::*;
-use crate::check::Check;
-use crate::decision::{Feasibility, NotProvenReason};
+use crate::lmi::decision::{Feasibility, NotProvenReason};
+use crate::rigorous::check::Check;
 
 const BETA: f64 = 0.01;
 const N: usize = 4;
@@ -23,7 +23,7 @@ fn synthetic_outcome(feasible: bool) -> Feasibility {
     if feasible {
         Feasibility::ProvenFeasible {
             certificate: Certificate {
-                theorem: crate::theorem::Theorem::Paper,
+                theorem: crate::lmi::theorem::Theorem::Paper,
                 tau_lo: 0.0,
                 tau_hi: 1.0,
                 n: 2,
@@ -32,7 +32,7 @@ fn synthetic_outcome(feasible: bool) -> Feasibility {
                 delta: 1.0,
                 h: 1.0,
                 points: vec![[0.0, 0.0], [1.0, 0.0]],
-                multipliers: crate::certificate::Multipliers {
+                multipliers: crate::lmi::certificate::Multipliers {
                     mu: 1.0,
                     mus: vec![1.0],
                     s: vec![[[1.0, 0.0], [0.0, 1.0]]; 2],

@@ -2,8 +2,8 @@
 //! for, and the theorem's [`CertificateFormat`] says how the rest of the file is read.
 
 use super::{by_name, DecayTheorem};
-use crate::certificate::Certificate;
 use crate::linear::theorem_l::LinearisedCertificate;
+use crate::lmi::certificate::Certificate;
 use serde::Serialize;
 
 /// How a theorem's certificate files are laid out (several theorems may share one).

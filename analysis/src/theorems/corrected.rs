@@ -3,7 +3,7 @@
 
 use super::{lmi, CertificateFormat, DecayTheorem, Limits, Proof, Proven, Scope, TheoremCertificate};
 use crate::error::Result;
-use crate::theorem::Theorem;
+use crate::lmi::theorem::Theorem;
 use pfc_models::{DelayBounds, Formation};
 
 /// Theorem 2′.
@@ -24,7 +24,7 @@ impl DecayTheorem for Corrected {
         Scope::RealLoop
     }
     fn conditions(&self) -> &'static str {
-        crate::region::CONDITIONS
+        crate::lmi::region::CONDITIONS
     }
     fn limits(&self) -> Limits {
         Limits { max_agents: None }

@@ -4,8 +4,8 @@
 use super::{CertificateData, DecayTheorem, Proof, ProofDetail, Proven, TheoremCertificate};
 use crate::design::{lmi_settings, DelayFrame, DesignProblem, TheoremChoice};
 use crate::error::{AnalysisError, Result};
-use crate::theorem::Theorem;
-use crate::theorem2::certify;
+use crate::lmi::theorem::Theorem;
+use crate::lmi::theorem2::certify;
 use crate::Formulation;
 use pfc_models::{DelayBounds, Formation};
 

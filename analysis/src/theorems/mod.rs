@@ -23,10 +23,10 @@ pub use linearised::MAX_AGENTS;
 pub use local::Local;
 pub use paper::Paper;
 
-use crate::check::Check;
 use crate::error::Result;
 use crate::linear::local::LocalRegion;
 use crate::linear::theorem_l::LinearisedCheck;
+use crate::rigorous::check::Check;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
 

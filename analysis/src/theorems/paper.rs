@@ -3,7 +3,7 @@
 
 use super::{lmi, CertificateFormat, DecayTheorem, Limits, Proof, Proven, Scope, TheoremCertificate};
 use crate::error::Result;
-use crate::theorem::Theorem;
+use crate::lmi::theorem::Theorem;
 use pfc_models::{DelayBounds, Formation};
 
 /// The paper's Theorem 2.

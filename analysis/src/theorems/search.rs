@@ -13,8 +13,8 @@
 
 use super::{DecayTheorem, Proven};
 use crate::error::Result;
+use crate::limits::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use crate::linear::error::LinearError;
-use crate::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use crate::placement::DelayFrame;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;

@@ -7,13 +7,13 @@
 use super::reference::{self as exact, ball_holds, ball_holds_q, disc_holds, disc_holds_q, q, Iv, Q};
 use nalgebra::{Complex, DMatrix};
 use num_traits::{One, Signed, Zero};
-use pfc_analysis::ball::{Ball, BallMatrix};
-use pfc_analysis::elementary::{self, LN2_HI, LN2_LO, LN2_RESIDUAL};
-use pfc_analysis::elementary::{PIO2_1, PIO2_2, PIO2_3, PIO2_3T, PIO2_RESIDUAL};
 use pfc_analysis::gains::{lambda_gain_ball, omega_gain_ball};
-use pfc_analysis::linear::cball::{CBall, CBallMatrix};
 use pfc_analysis::linear::nominal::reciprocal;
 use pfc_analysis::linear::scalar::ExpSum;
+use pfc_analysis::rigorous::ball::{Ball, BallMatrix};
+use pfc_analysis::rigorous::cball::{CBall, CBallMatrix};
+use pfc_analysis::rigorous::elementary::{self, LN2_HI, LN2_LO, LN2_RESIDUAL};
+use pfc_analysis::rigorous::elementary::{PIO2_1, PIO2_2, PIO2_3, PIO2_3T, PIO2_RESIDUAL};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestCaseError, TestRunner};
 

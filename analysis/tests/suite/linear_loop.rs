@@ -2,7 +2,7 @@
 //! function (L2) predicts how a moving formation settles, equal delays give no leak, and
 //! unequal ones leak at the size §2 derives.
 
-use pfc_analysis::linear::obstruction::rigid_root;
+use pfc_analysis::limits::obstruction::rigid_root;
 use pfc_analysis::linear::{prove_leak, LinearisedLoop, PairDelays};
 use pfc_models::metrics::{best_alpha, error_norm_sq};
 use pfc_models::{
@@ -139,8 +139,8 @@ fn the_leak_of_a_turning_formation_scales_with_the_square_of_the_spread() {
 /// predicted horizon.
 #[test]
 fn the_refuting_runs_replayed_by_the_simulator_leave_the_envelope() {
-    use pfc_analysis::linear::obstruction::{obstructions, SearchBudget};
-    use pfc_analysis::linear::replay::refuting_run;
+    use pfc_analysis::limits::obstruction::{obstructions, SearchBudget};
+    use pfc_analysis::limits::replay::refuting_run;
     let f = Formation::circle(4, 6.0).unwrap();
     for (lo, hi) in [(140.0, 160.0), (0.0, 70.0)] {
         let bounds = DelayBounds::new(lo, hi).unwrap();

@@ -1,7 +1,7 @@
 //! Certificates of the decomposed system pass the rigorous check against the printed Ω of
 //! (27) at N = 4, 8 and 12; altered certificates fail it; malformed ones are typed errors.
 
-use pfc_analysis::theorem2::{certify, decide};
+use pfc_analysis::lmi::theorem2::{certify, decide};
 use pfc_analysis::{certify_json, lmi_settings, AnalysisError, Certificate, DesignProblem, Formulation};
 use pfc_models::Formation;
 

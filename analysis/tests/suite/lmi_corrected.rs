@@ -1,8 +1,8 @@
 //! Theorem 2′'s LMI: solves, certificates, and the role of the weighted gains.
 
-use pfc_analysis::decomposition::LmiSystem;
-use pfc_analysis::theorem2::decide;
-use pfc_analysis::units::Units;
+use pfc_analysis::lmi::decomposition::LmiSystem;
+use pfc_analysis::lmi::theorem2::decide;
+use pfc_analysis::lmi::units::Units;
 use pfc_analysis::{lmi_settings, Formulation, LmiData, Theorem};
 use pfc_models::Formation;
 

@@ -2,8 +2,8 @@
 //! same δ_max: the (⇒) directions of the splits, checked numerically (the (⇐) directions are
 //! identities, tested in the unit tests of `decomposition`).
 
-use pfc_analysis::decomposition::LmiSystem;
-use pfc_analysis::theorem2::decide;
+use pfc_analysis::lmi::decomposition::LmiSystem;
+use pfc_analysis::lmi::theorem2::decide;
 use pfc_analysis::{lmi_settings, max_delay, DesignProblem, DesignReport, FastParameters, Formulation, SearchOptions};
 use pfc_models::Formation;
 

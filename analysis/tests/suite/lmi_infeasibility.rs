@@ -2,10 +2,10 @@
 //! infeasible only with a checked dual bound, the bound refuses multipliers that are not
 //! admissible, and the δ brackets say which kind of upper end they have.
 
-use pfc_analysis::decomposition::LmiSystem;
+use pfc_analysis::lmi::decomposition::LmiSystem;
+use pfc_analysis::lmi::theorem2::{decide, LmiData};
+use pfc_analysis::lmi::units::Units;
 use pfc_analysis::sdp::{prove_dual_bound, DualBoundFailure, Var};
-use pfc_analysis::theorem2::{decide, LmiData};
-use pfc_analysis::units::Units;
 use pfc_analysis::{
     lmi_settings, max_delay, DelayFrame, DesignProblem, Feasibility, Formulation, NotProvenReason, SearchOptions,
     Theorem, TheoremChoice, UpperEvidence,

@@ -1,7 +1,7 @@
 //! Properties of Theorem 2's LMI (decomposed system, every verdict rigorously checked):
 //! the gain bound K > β/N, Corollary 1, monotonicity in δ, and the time-scaling law.
 
-use pfc_analysis::theorem2::decide;
+use pfc_analysis::lmi::theorem2::decide;
 use pfc_analysis::{lmi_settings, max_delay, AnalysisError, DesignProblem, Formulation, SearchOptions};
 use pfc_models::Formation;
 

@@ -1,6 +1,7 @@
-//! The analysis modules form no import cycle: shared data (`lmi_data`, `certificate`) sits at
-//! the bottom, the decision vocabulary (`decision`) below the searches (`search`), the
-//! decision itself (`theorem2`) and the entry points (`design`) on top.
+//! The analysis modules (a topic folder is one module) form no import cycle, in layers: the
+//! trusted base (`rigorous/`) at the bottom, the LMIs (`lmi/`) and the linearised loop
+//! (`linear/`) on it, the limits (`limits/`) on the linearised loop, the searches (`search/`) on
+//! the LMIs, the entry points (`design`, `bracket`) and the theorem interface (`theorems/`) on top.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -60,6 +61,12 @@ fn analysis_modules_import_each_other_without_a_cycle() {
     }
     let cycle: Vec<String> = left.iter().map(|m| format!("{m} -> {:?}", graph[m])).collect();
     assert!(left.is_empty(), "modules on an import cycle:\n{}", cycle.join("\n"));
-    assert!(graph["lmi_data"].iter().all(|d| d == "error" || d == "theorem"), "{:?}", graph["lmi_data"]);
-    assert!(!graph["decision"].contains("search"), "the decision vocabulary sits below the searches");
+    // the topic folders in layers: the trusted base at the bottom, the LMIs and the linearised loop
+    // on it, the limits on the linearised loop, the searches on the LMIs, the theorems on top
+    assert!(graph["rigorous"].is_empty(), "the trusted base imports nothing: {:?}", graph["rigorous"]);
+    for above in ["search", "design", "theorems", "bracket", "limits"] {
+        assert!(!graph["lmi"].contains(above), "lmi/ sits below {above}: {:?}", graph["lmi"]);
+        assert!(!graph["linear"].contains(above), "linear/ sits below {above}: {:?}", graph["linear"]);
+    }
+    assert!(!graph["linear"].contains("lmi"), "the linearised loop needs no LMI: {:?}", graph["linear"]);
 }

@@ -4,7 +4,7 @@
 //! step rounds outward (floor for the lower end, ceiling for the upper), with Taylor or Machin
 //! series truncated only where the omitted tail is below one unit `2^{−P}`, proven term by term
 //! below. An [`Iv`] therefore always contains the exact value; it shares no code with
-//! `pfc_analysis::elementary`, whose results it checks.
+//! `pfc_analysis::rigorous::elementary`, whose results it checks.
 
 use num_bigint::BigInt;
 use num_integer::Integer;

@@ -22,8 +22,8 @@
 
 use crate::command::Command;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
+use pfc_analysis::lmi::theorem2::certify;
 use pfc_analysis::sdp::SdpSettings;
-use pfc_analysis::theorem2::certify;
 use pfc_analysis::{
     lmi_settings, max_delay, Certificate, DesignProblem, FastParameters, Feasibility, Formulation, Multipliers,
     SearchOptions,

@@ -34,12 +34,12 @@ use crate::verdict::plain;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally};
 use pfc_analysis::bracket::gain_grid;
 use pfc_analysis::design::max_rate as design_max_rate;
-use pfc_analysis::linear::obstruction::{Obstruction, SearchBudget};
-use pfc_analysis::linear::theorem_l::{self, LinearisedCertificate};
-use pfc_analysis::linear::upper::{
+use pfc_analysis::limits::obstruction::{Obstruction, SearchBudget};
+use pfc_analysis::limits::upper::{
     best_rate_over_gains, check_cover, cover_all_gains, delay_upper_end, rate_upper_end, DeltaSearch, DeltaUpper,
     GainCover,
 };
+use pfc_analysis::linear::theorem_l::{self, LinearisedCertificate};
 use pfc_analysis::theorems::search::DelaySteps;
 use pfc_analysis::{SearchOptions, Theorem};
 use pfc_models::{DelayBounds, DelayPattern, Formation};

@@ -18,9 +18,9 @@ use crate::evidence::trials::{horizon, slow_mode_horizon, Case};
 use crate::findings::{Computed, Findings, LocalCase, LocalFindings};
 use crate::paper;
 use crate::verdict::{plain, sig, ClaimReport, Counterexample, Profile, Table, Tally};
+use pfc_analysis::limits::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
 use pfc_analysis::linear::theorem_l::{certify, CertifyOptions, LinearisedCertificate};
-use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::theorems::search::DelaySteps;
 use pfc_models::metrics::{error_norm_sq, fitted_decay_rate};
 use pfc_models::{

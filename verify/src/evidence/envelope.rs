@@ -112,7 +112,7 @@ impl TrialSetup {
     }
 
     /// Runs trial `seed` under `kind` with recorded delays and measures it against Theorem 2′ at
-    /// rate β and its default H = H₀/4 ([`pfc_analysis::region::default_h`]).
+    /// rate β and its default H = H₀/4 ([`pfc_analysis::lmi::region::default_h`]).
     pub fn envelope_trial(
         &self,
         kind: &DelayKind,
@@ -120,7 +120,7 @@ impl TrialSetup {
         beta: f64,
     ) -> pfc_models::Result<(EnvelopeTrial, Trajectory, System)> {
         let (tr, system) = self.run(kind, seed, true)?;
-        let h = pfc_analysis::region::default_h(&self.formation, pfc_analysis::Theorem::Corrected);
+        let h = pfc_analysis::lmi::region::default_h(&self.formation, pfc_analysis::Theorem::Corrected);
         let trial = measure(&tr, &system, kind.clone(), self.start, seed, beta, h);
         Ok((trial, tr, system))
     }

@@ -3,8 +3,8 @@
 //! Theorem L's attempts cannot fail with an error (a failed attempt is "not certified"), so
 //! none is dropped here.
 
+use pfc_analysis::limits::upper::DeltaUpper;
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
-use pfc_analysis::linear::upper::DeltaUpper;
 use pfc_analysis::theorems::search::{self, DelaySteps};
 use pfc_analysis::theorems::Linearised;
 use pfc_analysis::DelayFrame;

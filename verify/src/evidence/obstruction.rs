@@ -6,10 +6,10 @@
 
 use crate::error::VerifyError;
 use crate::verdict::Counterexample;
-use pfc_analysis::linear::obstruction::{
+use pfc_analysis::limits::obstruction::{
     equal_delay_obstruction, leak_obstruction, Obstruction, ObstructionPattern, RootProof, SearchBudget,
 };
-use pfc_analysis::linear::replay::{refuting_run, RefutingRun};
+use pfc_analysis::limits::replay::{refuting_run, RefutingRun};
 use pfc_models::metrics::error_norm_sq;
 use pfc_models::scenario::DelaySpec;
 use pfc_models::{simulate_pattern, DelayBounds, DelayPattern, Formation, SimOptions};

@@ -8,11 +8,11 @@
 //! - γ = 1: `s + a + a e^{−sτ} − (a/2)(e^{−sτ_lo} + e^{−sτ_hi})` ([`Quasipolynomial::predictor`]);
 //! - γ = 0: `s + a e^{−sτ}` ([`Quasipolynomial::uncompensated`]).
 //!
-//! The roots are floating-point estimates; `pfc_analysis::roots` encloses a γ = 1 root in a
+//! The roots are floating-point estimates; `pfc_analysis::rigorous::roots` encloses a γ = 1 root in a
 //! disc proven to hold exactly one ([`proven_root`]).
 
 use nalgebra::Complex;
-use pfc_analysis::roots::{ConstantDelayLoop, RootEnclosure};
+use pfc_analysis::rigorous::roots::{ConstantDelayLoop, RootEnclosure};
 use thiserror::Error;
 
 /// Newton's method converged to no root from any start: the decay rate is unknown.
@@ -128,7 +128,7 @@ impl Quasipolynomial {
 }
 
 /// The rightmost root of the γ = 1 loop with every delay equal to `tau`, enclosed in a disc
-/// proven to hold exactly one root (`pfc_analysis::roots`); `None` if the search or the proof fails.
+/// proven to hold exactly one root (`pfc_analysis::rigorous::roots`); `None` if the search or the proof fails.
 pub fn proven_root(a: f64, tau: f64, lo: f64, hi: f64) -> Option<RootEnclosure> {
     let guess = Quasipolynomial::predictor(a, tau, lo, hi).rightmost_root().ok()?;
     ConstantDelayLoop { a, tau, lo, hi }.enclose(guess)

@@ -5,7 +5,7 @@
 use crate::evidence::adversary::GreedyAdversary;
 use crate::paper;
 use crate::verdict::{sig, Profile};
-use pfc_analysis::linear::obstruction::rigid_root;
+use pfc_analysis::limits::obstruction::rigid_root;
 use pfc_models::controller::rot;
 use pfc_models::initial::paper_random;
 use pfc_models::scenario::{

@@ -1,4 +1,4 @@
-use pfc_analysis::theorem2::certify;
+use pfc_analysis::lmi::theorem2::certify;
 use pfc_analysis::Certificate;
 use pfc_models::Formation;
 use pfc_verify::claims::corollary1::{b2_frobenius, check, proof_multipliers};

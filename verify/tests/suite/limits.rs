@@ -1,7 +1,7 @@
 //! What (6) can reach (docs/limits.md) and Theorem L (docs/theorem-l.md), through the checker
 //! of the report's "limits" and "theorem-l" sections.
 
-use pfc_analysis::linear::upper::DeltaUpper;
+use pfc_analysis::limits::upper::DeltaUpper;
 use pfc_analysis::Theorem;
 use pfc_verify::claims::limits::{case_bounds, linearised_trials, over_gains, rate_curve, theorem_l_report};
 use pfc_verify::claims::theorem2_corrected::{certified, Placement};

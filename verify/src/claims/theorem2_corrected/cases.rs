@@ -10,8 +10,8 @@ use crate::evidence::obstruction::obstruction_within;
 use crate::evidence::roots::{NoRootFound, Quasipolynomial};
 use crate::evidence::trials::Case;
 use crate::findings::Computed;
-use pfc_analysis::linear::obstruction::Obstruction;
-use pfc_analysis::linear::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
+use pfc_analysis::limits::obstruction::Obstruction;
+use pfc_analysis::limits::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::{max_delay, DesignProblem, SearchOptions, Theorem, TheoremChoice};
 use pfc_models::{DelayBounds, Formation};
 

@@ -34,7 +34,7 @@ use crate::paper;
 use crate::verdict::{ClaimReport, Counterexample, Profile, Tally, Verdict};
 use cases::{check_case_with, paper_delta};
 use lemmas::lemma2_evidence;
-use pfc_analysis::region::{default_h, Region};
+use pfc_analysis::lmi::region::{default_h, Region};
 use pfc_analysis::Theorem;
 use tables::{add_coverage, add_designs, add_fuzz, add_lemma2_counterexample, report};
 use trials::fuzz_evidence;

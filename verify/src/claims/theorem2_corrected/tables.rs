@@ -17,7 +17,7 @@ use crate::paper;
 use crate::verdict::plain;
 use crate::verdict::{sig, ClaimReport, Figure, FigureKind, Profile, Table};
 use pfc_analysis::gains::omega_gain;
-use pfc_analysis::region::{default_h, Region};
+use pfc_analysis::lmi::region::{default_h, Region};
 use pfc_analysis::Theorem;
 
 pub(super) fn add_fuzz(c: &mut ClaimReport, fuzzed: &[Fuzzed]) {

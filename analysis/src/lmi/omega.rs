@@ -2,9 +2,9 @@
 //! arithmetic. This is the reference every certificate is checked against; it shares no code
 //! with the decomposed system the solver sees.
 
-use crate::ball::{Ball, BallMatrix};
-use crate::certificate::Multipliers;
-use crate::lemma2::Lemma2;
+use crate::lmi::certificate::Multipliers;
+use crate::lmi::lemma2::Lemma2;
+use crate::rigorous::ball::{Ball, BallMatrix};
 use nalgebra::DMatrix;
 
 /// The size of Ω, `6N̄ + 3N` (84 at N = 4, 828 at N = 12).

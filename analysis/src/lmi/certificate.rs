@@ -6,8 +6,8 @@ use crate::error::{
     check_decay_rate, check_delay_interval, check_gain, check_h, check_h_attainable, check_tau_lo, AnalysisError,
     Result,
 };
-use crate::lmi_data::LmiData;
-use crate::theorem::Theorem;
+use crate::lmi::lmi_data::LmiData;
+use crate::lmi::theorem::Theorem;
 use pfc_models::error::num;
 use pfc_models::{Formation, Vec2};
 use serde::{Deserialize, Serialize};

@@ -2,11 +2,11 @@
 //! Theorem U's proof, docs/limits.md §3), the linear prediction of when J leaves the envelope
 //! `e^{−2βt}J(0)`, and a scenario file with its delay CSV that `pfc simulate` replays.
 
-use super::eigen::{null_vector, refine};
-use super::error::{LinearError, Result};
-use super::model::{LinearisedLoop, PairDelays};
-use super::obstruction::{Obstruction, ObstructionPattern};
-use super::scalar::ExpSum;
+use crate::limits::obstruction::{Obstruction, ObstructionPattern};
+use crate::linear::eigen::{null_vector, refine};
+use crate::linear::error::{LinearError, Result};
+use crate::linear::model::{LinearisedLoop, PairDelays};
+use crate::linear::scalar::ExpSum;
 use nalgebra::{Complex, DMatrix, DVector};
 use pfc_models::scenario::{
     ControllerSpec, DelaySpec, FormationSpec, FramesSpec, HistoryKind, InitialSpec, ReplayFile, ScenarioFile,
@@ -99,7 +99,7 @@ fn leak_start(formation: &Formation, o: &Obstruction, taus: &[f64], s: Complex<f
 
 /// `‖P x‖` for the relative vector y (x_1 = 0, x_i = y_i, centred, rotation removed).
 fn shape_norm(loop_: &LinearisedLoop, y: &DVector<Complex<f64>>) -> f64 {
-    super::eigen::shape_fraction(loop_, y) * centred_norm(loop_.n(), y)
+    crate::linear::eigen::shape_fraction(loop_, y) * centred_norm(loop_.n(), y)
 }
 
 fn centred_norm(n: usize, y: &DVector<Complex<f64>>) -> f64 {

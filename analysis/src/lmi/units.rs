@@ -8,9 +8,9 @@
 //! The units are powers of two near `T₀ = 1/(NK)` and `L₀ = √H`, so every scaling is exact in
 //! floating point: the scaled problem is the SI problem, exactly, in other units.
 
-use crate::certificate::Multipliers;
 use crate::error::Result;
-use crate::lmi_data::LmiData;
+use crate::lmi::certificate::Multipliers;
+use crate::lmi::lmi_data::LmiData;
 use pfc_models::{Formation, Vec2};
 
 /// The time and length units of the solver's problem, both powers of two.
@@ -65,8 +65,8 @@ impl Units {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lemma2::Lemma2;
-    use crate::omega::omega;
+    use crate::lmi::lemma2::Lemma2;
+    use crate::lmi::omega::omega;
     use crate::testing::{random_formation, random_multipliers};
     use nalgebra::{DMatrix, DVector};
     use rand::SeedableRng;

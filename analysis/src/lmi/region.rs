@@ -6,7 +6,7 @@
 //! history at rest and `J(0) < J_H = H₀(1 − 2H/H₀)²` keeps Assumption 1′ and satisfies
 //! `J(t) ≤ e^{−2βt} J(0)` for all t.
 
-use crate::theorem::Theorem;
+use crate::lmi::theorem::Theorem;
 use pfc_models::Formation;
 use serde::Serialize;
 

@@ -21,15 +21,15 @@
 //! which is the (⇐) direction of every split; the (⇒) directions are checked numerically by
 //! comparing the δ_max of each formulation.
 
-use crate::certificate::Multipliers;
 use crate::error::{AnalysisError, Result};
 use crate::gains::{lambda_gain, omega_gain};
-use crate::lemma2::Lemma2;
-use crate::lmi_data::LmiData;
-use crate::omega::{omega, omega_size};
-use crate::omega_corrected::{omega_corrected, omega_corrected_size, CorrectedData};
+use crate::lmi::certificate::Multipliers;
+use crate::lmi::lemma2::Lemma2;
+use crate::lmi::lmi_data::LmiData;
+use crate::lmi::omega::{omega, omega_size};
+use crate::lmi::omega_corrected::{omega_corrected, omega_corrected_size, CorrectedData};
+use crate::lmi::theorem::Theorem;
 use crate::sdp::{Lmi, SdpProblem, SymVar, Var};
-use crate::theorem::Theorem;
 use nalgebra::{DMatrix, Vector2};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -456,14 +456,14 @@ impl Coefficients {
 }
 
 impl LmiSystem {
-    /// The blocks of `formulation` for `data` (give it scaled data: see [`crate::units`]).
+    /// The blocks of `formulation` for `data` (give it scaled data: see [`crate::lmi::units`]).
     pub fn build(data: &LmiData, formulation: Formulation) -> Result<Self> {
         Self::build_with(data, formulation, None)
     }
 
     /// As [`LmiSystem::build`], with Theorem 2′'s gains `(g_ω, g_λ)` replaced: for the test
     /// that the weighting matters (with `(1, 1)` the solver may claim intervals that the
-    /// constant-delay loop refutes). Solutions are not certificates: [`crate::theorem2::certify`]
+    /// constant-delay loop refutes). Solutions are not certificates: [`crate::lmi::theorem2::certify`]
     /// always uses the true gains.
     pub fn build_with_gains(data: &LmiData, formulation: Formulation, gains: (f64, f64)) -> Result<Self> {
         Self::build_with(data, formulation, Some(gains))

@@ -4,8 +4,8 @@
 //! Stacked vectors follow (9): pair `(j, i)` (0-based) sits at `PairOrder::index(j, i)`, each
 //! pair occupying two consecutive entries (x, y).
 
-use crate::ball::{Ball, BallMatrix};
 use crate::error::{check_h, Result};
+use crate::rigorous::ball::{Ball, BallMatrix};
 use nalgebra::DMatrix;
 use pfc_models::Formation;
 

@@ -12,7 +12,7 @@
 //!    `−Ω_s ⪰ (c − ‖ΔA‖₂ − ‖Δdiag‖₂ − E) I`, where Δdiag is the rounding of forming A's
 //!    diagonal, `|Δdiag_ii| ≤ u (|Ω_s,ii| + c)`; c is chosen to exceed the three bounds.
 
-use crate::ball::{gamma, upper_bound, BallMatrix, UNIT_ROUNDOFF};
+use crate::rigorous::ball::{gamma, upper_bound, BallMatrix, UNIT_ROUNDOFF};
 use faer::Side;
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};

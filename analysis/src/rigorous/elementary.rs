@@ -2,7 +2,7 @@
 //! `(e^x − 1)/x`, `sin x`, `cos x` and `|(a, b)|` of a floating-point argument, as [`Ball`]s.
 //!
 //! Only IEEE 754 basic operations are used (`+ − × ÷ √`, correctly rounded by the standard,
-//! and exact scaling by powers of two), with Higham's error model as stated in [`crate::ball`]
+//! and exact scaling by powers of two), with Higham's error model as stated in [`crate::rigorous::ball`]
 //! (`|fl(y) − y| ≤ u|fl(y)|`, plus `2^{−1075}` below the normal range). The argument
 //! (docs/elementary.md has it at length):
 //!
@@ -26,7 +26,7 @@
 //! sin and cos) the result is a true but wide enclosure (`[0, 2^{−1021}]`, `[−1, 1]`) or, where
 //! e^x overflows, an infinite radius: the callers' checks then fail, never pass.
 
-use crate::ball::{upper_bound, Ball, UNIT_ROUNDOFF};
+use crate::rigorous::ball::{upper_bound, Ball, UNIT_ROUNDOFF};
 
 /// The leading part of `ln 2 = LN2_HI + LN2_LO + δ`, `|δ| ≤ LN2_RESIDUAL` (fdlibm's `ln2_hi`):
 /// 32 significant bits, so `k · LN2_HI` is exact for `|k| < 2²¹`.
@@ -385,8 +385,8 @@ pub fn hypot_lower(a: f64, b: f64) -> f64 {
     let (scale, unscale) = scaling(m);
     let (sa, sb) = (a * scale, b * scale);
     // the squares' and the sum's roundings (γ₃ relative) and the underflow of the smaller square
-    let sq = (sa * sa + sb * sb) * (1.0 - crate::ball::gamma(4)) - 3.0 * f64::MIN_POSITIVE;
-    let root = sq.max(0.0).sqrt() * (1.0 - crate::ball::gamma(2));
+    let sq = (sa * sa + sb * sb) * (1.0 - crate::rigorous::ball::gamma(4)) - 3.0 * f64::MIN_POSITIVE;
+    let root = sq.max(0.0).sqrt() * (1.0 - crate::rigorous::ball::gamma(2));
     // unscaling by a power of two is exact, or loses at most 2^{−1074} to underflow
     (root * unscale - f64::MIN_POSITIVE).max(m)
 }

@@ -2,7 +2,7 @@
 //! modules, shared by the certificate, the LMI, its scaling and the decision.
 
 use crate::error::{check_decay_rate, check_delay_interval, check_gain, check_h, check_tau_lo, AnalysisError, Result};
-use crate::theorem::Theorem;
+use crate::lmi::theorem::Theorem;
 use pfc_models::Formation;
 
 /// The data of Theorem 2 or 2′: formation, gain K (1/s), decay rate β (1/s), delay interval

@@ -1,6 +1,6 @@
 //! Complex midpoint–radius ("ball") arithmetic: a floating-point complex number `mid` with a
 //! rigorous bound `rad` on the distance from it of the exact value that the same formula takes
-//! on exact inputs. It is the complex companion of [`crate::ball`], with the same error model
+//! on exact inputs. It is the complex companion of [`crate::rigorous::ball`], with the same error model
 //! (Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed., §2.2 and §3.6):
 //!
 //! - a real operation rounds with relative error at most u = 2⁻⁵³, so a complex sum has
@@ -8,17 +8,17 @@
 //! - a complex product has `|fl(ab) − ab| ≤ √5 u |a||b|` (Brent, Percival, Zimmermann, *Error
 //!   bounds on complex floating-point multiplication*, Math. Comp. 76, 2007); we charge 4u;
 //! - `exp`, `cos`, `sin` and the modulus are not taken from the platform's library but
-//!   enclosed by [`crate::elementary`] (range reduction, Taylor polynomials with Lagrange
+//!   enclosed by [`crate::rigorous::elementary`] (range reduction, Taylor polynomials with Lagrange
 //!   remainders, `√(a² + b²)` rounded outward), so no ulp accuracy of libm is assumed;
 //! - every radius is computed in floating point and then rounded up by
-//!   [`crate::ball::upper_bound`], which also pays for underflow.
+//!   [`crate::rigorous::ball::upper_bound`], which also pays for underflow.
 //!
 //! Operations on balls enclose the exact operation on every pair of points of the operand
 //! balls: `|xy − fl(x̃ỹ)| ≤ |x̃|r_y + |ỹ|r_x + r_x r_y + rounding`, and
 //! `|e^z − e^{z̃}| ≤ |e^{z̃}|(e^{|z − z̃|} − 1)`.
 
-use crate::ball::{gamma, upper_bound};
-use crate::elementary::{exp_m1_upper, hypot_lower, hypot_upper, recentre, sin_cos};
+use crate::rigorous::ball::{gamma, upper_bound};
+use crate::rigorous::elementary::{exp_m1_upper, hypot_lower, hypot_upper, recentre, sin_cos};
 use nalgebra::{Complex, DMatrix};
 
 /// The unit roundoff u = 2⁻⁵³.
@@ -107,11 +107,11 @@ impl CBall {
     }
 
     /// `e^z` for every z in the disc: `e^{x̃}(cos ỹ + i sin ỹ)` of the centre `x̃ + iỹ` in
-    /// ball arithmetic ([`crate::elementary`]), recentred on the platform's value (a midpoint,
+    /// ball arithmetic ([`crate::rigorous::elementary`]), recentred on the platform's value (a midpoint,
     /// not trusted), the two parts' radii combined as a modulus, plus `|e^{z̃}|(e^{r} − 1)` for
     /// the disc's radius r.
     pub fn exp(self) -> Self {
-        let e = crate::elementary::exp(self.mid.re);
+        let e = crate::rigorous::elementary::exp(self.mid.re);
         let (sin, cos) = sin_cos(self.mid.im);
         // centred on the platform's value, as a midpoint only (see `elementary::recentre`)
         let libm = self.mid.re.exp();

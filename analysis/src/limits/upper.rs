@@ -2,10 +2,11 @@
 //! constant pattern is an obstruction, the largest β a gain can reach on an interval, and the
 //! largest β any gain can reach (a proof over the continuum of gains).
 
-use super::error::{LinearError, Result};
-use super::obstruction::{leak_obstruction, obstructions, rigid_root, Obstruction, SearchBudget};
-use super::scalar::{check_disc, enclose, interval_ball, newton, roots_right_of, ExpSum, GainForm};
-use super::{eigen::RootDisc, obstruction::equal_delay_obstruction, CBall};
+use crate::limits::obstruction::equal_delay_obstruction;
+use crate::limits::obstruction::{leak_obstruction, obstructions, rigid_root, Obstruction, SearchBudget};
+use crate::linear::error::{LinearError, Result};
+use crate::linear::scalar::{check_disc, enclose, interval_ball, newton, roots_right_of, ExpSum, GainForm};
+use crate::linear::{eigen::RootDisc, CBall};
 use crate::placement::DelayFrame;
 use nalgebra::Complex;
 use pfc_models::{DelayBounds, Formation};

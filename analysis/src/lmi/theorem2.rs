@@ -1,20 +1,20 @@
 //! Theorem 2's data and the feasibility decision at one point (K, δ): scale, solve, map the
 //! multipliers back to SI, check them rigorously against the printed Ω of (27).
 
-use crate::certificate::Certificate;
-use crate::check::{check_negative_definite, Check};
-use crate::decision::{Decision, Feasibility, NotProvenReason};
-use crate::decomposition::{Formulation, LmiSystem};
 use crate::error::{AnalysisError, Result};
-use crate::lemma2::Lemma2;
-use crate::omega::omega;
-use crate::omega_corrected::{omega_corrected, CorrectedData};
+use crate::lmi::certificate::Certificate;
+use crate::lmi::decision::{Decision, Feasibility, NotProvenReason};
+use crate::lmi::decomposition::{Formulation, LmiSystem};
+use crate::lmi::lemma2::Lemma2;
+use crate::lmi::omega::omega;
+use crate::lmi::omega_corrected::{omega_corrected, CorrectedData};
+use crate::lmi::theorem::Theorem;
+use crate::lmi::units::Units;
+use crate::rigorous::check::{check_negative_definite, Check};
 use crate::sdp::{prove_dual_bound, DualBoundFailure, SdpOutcome, SdpProblem, SdpSettings, Var};
-use crate::theorem::Theorem;
-use crate::units::Units;
 use pfc_models::error::num;
 
-pub use crate::lmi_data::LmiData;
+pub use crate::lmi::lmi_data::LmiData;
 
 /// Checks a certificate rigorously against the LMI of the theorem it names (SI data, ball
 /// arithmetic): the printed Ω of (27), or Ω′ of (T′7) assembled literally on the
@@ -127,7 +127,7 @@ pub fn check_memory_estimate(n: usize, theorem: Theorem) -> f64 {
 }
 
 /// The size of the theorem's literal matrix, Ω of (27) or Ω′ of (T′7), for N agents:
-/// [`crate::omega::omega_size`] and [`crate::omega_corrected::omega_corrected_size`] in f64,
+/// [`crate::lmi::omega::omega_size`] and [`crate::lmi::omega_corrected::omega_corrected_size`] in f64,
 /// so that an absurd N (from the command line) cannot overflow.
 fn literal_size(n: usize, theorem: Theorem) -> f64 {
     let nf = n as f64;
@@ -230,8 +230,11 @@ mod tests {
     #[test]
     fn literal_sizes_in_f64_are_the_sizes_of_the_matrices() {
         for n in 2..40 {
-            assert_eq!(literal_size(n, Theorem::Paper), crate::omega::omega_size(n) as f64);
-            assert_eq!(literal_size(n, Theorem::Corrected), crate::omega_corrected::omega_corrected_size(n) as f64);
+            assert_eq!(literal_size(n, Theorem::Paper), crate::lmi::omega::omega_size(n) as f64);
+            assert_eq!(
+                literal_size(n, Theorem::Corrected),
+                crate::lmi::omega_corrected::omega_corrected_size(n) as f64
+            );
         }
         assert!(literal_size(usize::MAX, Theorem::Corrected).is_finite(), "no overflow at absurd N");
     }

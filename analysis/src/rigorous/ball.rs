@@ -10,7 +10,7 @@
 //! rounded up by [`upper_bound`], so the enclosures hold for the computed radii too.
 //!
 //! `Ball::exp` and `Ball::exp_m1_ratio` live with the other elementary functions in
-//! [`crate::elementary`], which builds them from these operations without the platform's libm.
+//! [`crate::rigorous::elementary`], which builds them from these operations without the platform's libm.
 
 use nalgebra::DMatrix;
 

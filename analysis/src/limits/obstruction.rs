@@ -4,19 +4,19 @@
 //!
 //! Two kinds of pattern are searched:
 //!
-//! - **Equal delays** τ ∈ [τ_lo, τ_hi]: the shape function (L1) of [`super::scalar`]. Its
+//! - **Equal delays** τ ∈ [τ_lo, τ_hi]: the shape function (L1) of [`crate::linear::scalar`]. Its
 //!   roots are seen by J and excited from rest for every τ (f(0) = a ≠ 0). The worst τ is not
 //!   always an end: a grid over the interval is refined by golden-section search.
 //! - **Per-pair delays**: the relative matrix Δ̂ of (L7), roots proven by
-//!   [`super::eigen::prove_leak`]. They start from the rigid rotation root of (L2), which no
+//!   [`crate::linear::eigen::prove_leak`]. They start from the rigid rotation root of (L2), which no
 //!   pattern with equal delays lets J see, in two-level patterns (pairs at either end), and are
 //!   then improved pair by pair over the ends and interior values.
 
-use super::eigen::{prove_leak, refine, LeakEvidence, RootDisc};
-use super::error::{LinearError, Result};
-use super::model::{LinearisedLoop, PairDelays};
-use super::scalar::{enclose, roots_right_of, ExpSum, GainForm};
-use super::CBall;
+use crate::linear::eigen::{prove_leak, refine, LeakEvidence, RootDisc};
+use crate::linear::error::{LinearError, Result};
+use crate::linear::model::{LinearisedLoop, PairDelays};
+use crate::linear::scalar::{enclose, roots_right_of, ExpSum, GainForm};
+use crate::linear::CBall;
 use nalgebra::Complex;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;

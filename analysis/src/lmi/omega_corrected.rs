@@ -15,11 +15,11 @@
 //! P = g_ω² Z + g_λ² Z_λ,  Z = blkdiag(S_a),  Z_λ = blkdiag(S^λ_a),  X = blkdiag(x_m I2)
 //! ```
 
-use crate::ball::{Ball, BallMatrix};
-use crate::certificate::Multipliers;
 use crate::gains::{lambda_gain_ball, omega_gain_ball};
-use crate::lemma2::Lemma2;
-use crate::omega::z;
+use crate::lmi::certificate::Multipliers;
+use crate::lmi::lemma2::Lemma2;
+use crate::lmi::omega::z;
+use crate::rigorous::ball::{Ball, BallMatrix};
 use nalgebra::DMatrix;
 use pfc_models::Formation;
 

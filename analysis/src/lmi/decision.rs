@@ -1,8 +1,8 @@
 //! What one LMI solve at (K, δ) proved: the decision vocabulary that every search, the
 //! command line and the checkers read. Only `ProvenFeasible` and `ProvenInfeasible` are proofs.
 
-use crate::certificate::Certificate;
-use crate::check::Check;
+use crate::lmi::certificate::Certificate;
+use crate::rigorous::check::Check;
 use crate::sdp::{DualBound, DualBoundFailure};
 use serde::Serialize;
 
