@@ -94,7 +94,7 @@ enum Command {
         /// Run only the checker of this claim and write its section as <CLAIM>.md (never
         /// REPORT.md), with its figures and counterexample files, into --out; nothing else there
         /// is touched or removed.
-        #[arg(long, value_name = "CLAIM", value_parser = clap::builder::PossibleValuesParser::new(crate::claims::claim_ids()))]
+        #[arg(long, value_name = "CLAIM", value_parser = clap::builder::PossibleValuesParser::new(pfc_verify::report::claim_ids()))]
         only: Option<String>,
     },
 }

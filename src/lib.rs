@@ -1,8 +1,7 @@
 //! The command-line program of the toolkit and what it renders: `cli` parses and dispatches,
 //! `commands` runs each command, `error` is what they return, `render` writes figures, runs and
-//! the report, `claims` lists the report's checkers, `output` writes files atomically.
-pub mod bracket;
-pub mod claims;
+//! the report (whose composition, the registry of checkers included, is
+//! `pfc_verify::report`), `output` writes files atomically.
 pub mod cli;
 pub mod commands;
 pub mod error;

@@ -2,6 +2,7 @@
 //! with `--only`, one claim's section) into the output folder.
 
 use crate::error::{emit_json_noting, emit_noting, CliError};
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
 /// Where `report --only` writes when no `--out` is given.
@@ -24,22 +25,18 @@ pub fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String
     };
     // refuse a folder with files of its own before running the checkers, not after
     crate::output::check_folder(&out, REPORT_COMMAND, prune, &first).map_err(write_error)?;
+    let progress = Shown::new(!json);
     let (claims, files) = match &only {
         Some(id) => {
-            let mut claim = crate::claims::run_one(id, profile, !json)
+            let claim = pfc_verify::report::run_one(id, profile, &progress)
                 .ok_or_else(|| CliError::Usage(format!("no checker reports the claim {id:?}")))?;
-            crate::claims::complete_figures(std::slice::from_mut(&mut claim));
             let command = format!("pfc report --only {id}{}", if quick { " --quick" } else { "" });
             let files = crate::render::report::render_only(&claim, &command).map_err(CliError::Usage)?;
             (vec![claim], files)
         }
         None => {
-            let mut claims = crate::claims::run_all(profile, !json);
-            crate::claims::complete_figures(&mut claims);
-            let paper = crate::claims::paper_vs_toolkit(&claims);
-            let parts = crate::claims::parts(&claims);
-            let bracket = crate::claims::bracket_summary(&claims);
-            let files = crate::render::report::render(&parts, &crate::claims::preamble(), &bracket, &paper)
+            let claims = pfc_verify::report::run_all(profile, &progress);
+            let files = crate::render::report::render_composed(&pfc_verify::report::compose(&claims))
                 .map_err(CliError::Usage)?;
             (claims, files)
         }
@@ -63,5 +60,48 @@ pub fn report(out: Option<PathBuf>, quick: bool, json: bool, only: Option<String
         }
         text += &format!("wrote {} files under {}\n", written.len(), out.display());
         emit_noting(&text, &note)
+    }
+}
+
+/// The run's progress on stderr: a bar on a terminal, one plain line per checker started and
+/// finished elsewhere (CI logs), nothing when not `shown`.
+struct Shown {
+    bar: ProgressBar,
+    lines: bool,
+}
+
+impl Shown {
+    fn new(shown: bool) -> Self {
+        use std::io::IsTerminal;
+        let terminal = std::io::stderr().is_terminal();
+        let bar = if shown && terminal { ProgressBar::new(0) } else { ProgressBar::hidden() };
+        bar.set_style(
+            ProgressStyle::with_template("{bar:30} {pos}/{len} checkers done, running {msg}").expect("valid template"),
+        );
+        Shown { bar, lines: shown && !terminal }
+    }
+}
+
+impl pfc_verify::report::Progress for Shown {
+    fn begin(&self, checkers: usize) {
+        self.bar.set_length(checkers as u64);
+    }
+
+    fn started(&self, name: &str) {
+        self.bar.set_message(name.to_string());
+        if self.lines {
+            eprintln!("report: started {name}");
+        }
+    }
+
+    fn finished(&self, name: &str, seconds: f64) {
+        if self.lines {
+            eprintln!("report: finished {name} in {seconds:.1} s");
+        }
+        self.bar.inc(1);
+    }
+
+    fn end(&self) {
+        self.bar.finish_and_clear();
     }
 }

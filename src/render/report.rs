@@ -5,6 +5,7 @@ use crate::output::FileSet;
 use crate::render::figures::{
     grouped_line_chart, line_chart, styled_chart, trajectories_outlined, Chart, Series, TARGET_EDGES_LABEL,
 };
+use pfc_verify::report::{Composed, Summary};
 use pfc_verify::{ClaimReport, Command, Figure, FigureKind, Table, Verdict};
 use std::fmt::Write;
 
@@ -197,14 +198,23 @@ fn claim_section(out: &mut String, r: &ClaimReport) {
     }
 }
 
-/// A part of the report: its heading, a sentence that says what it holds, and its claims.
-pub struct Part<'a> {
-    /// The part's heading.
-    pub heading: &'static str,
-    /// What the part holds, in one sentence.
-    pub intro: &'static str,
-    /// Its claims, in order.
-    pub claims: Vec<&'a ClaimReport>,
+/// A part of the report: its heading, a sentence that says what it holds, and its claims
+/// (composed by `pfc_verify::report`).
+pub use pfc_verify::report::PartClaims as Part;
+
+/// The summary's bracket in Markdown: its table, then the reconciliation of the paper's runs
+/// as a quote.
+pub fn summary_md(s: &Summary) -> String {
+    let mut md = table_md(&s.table);
+    if let Some(note) = &s.reconciliation {
+        writeln!(md, "> {note}\n").ok();
+    }
+    md
+}
+
+/// The whole report as `pfc_verify::report::compose` composed it (see [`render`]).
+pub fn render_composed(c: &Composed<'_>) -> Result<FileSet, String> {
+    render(&c.parts, &c.preamble, &summary_md(&c.summary), &c.paper)
 }
 
 /// The whole report: REPORT.md, figures/ (SVG, and CSV for the figures' data and the bulk

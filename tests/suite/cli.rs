@@ -313,7 +313,7 @@ fn report_only_names_the_claim_ids_in_its_help_and_refuses_an_unknown_one() {
     let o = pfc(&["report", "--only", "lemma3"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    for id in pfc::claims::claim_ids() {
+    for id in pfc_verify::report::claim_ids() {
         assert!(err.contains(id), "the error lists {id}: {err}");
     }
     let help = String::from_utf8_lossy(&pfc(&["report", "--help"]).stdout).to_string();

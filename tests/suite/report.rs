@@ -1,18 +1,18 @@
 //! The report in the quick profile: every checker runs, the summary table is snapshot-tested,
 //! and two independent runs of every checker render byte for byte the same report.
 
-use pfc::claims::{bracket_summary, claim_ids, paper_vs_toolkit, parts, preamble, run_all};
-use pfc::render::report::{github_anchor, render, render_only, section_file, summary_rows, Part};
+use pfc::render::report::{github_anchor, render, render_composed, render_only, section_file, summary_rows, Part};
+use pfc_verify::report::{claim_ids, compose, run_all, Silent};
 use pfc_verify::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 
 #[test]
 fn quick_report_summary_table_matches_its_snapshot_and_two_runs_render_the_same_bytes() {
-    let claims = run_all(Profile::Quick, false);
+    let claims = run_all(Profile::Quick, &Silent);
     let rows: Vec<String> = summary_rows(&claims).into_iter().map(|(c, v, _)| format!("{v:>12}  {c}")).collect();
     insta::assert_snapshot!(rows.join("\n"));
-    let a = render(&parts(&claims), &preamble(), &bracket_summary(&claims), &paper_vs_toolkit(&claims)).unwrap();
-    let again = run_all(Profile::Quick, false);
-    let b = render(&parts(&again), &preamble(), &bracket_summary(&again), &paper_vs_toolkit(&again)).unwrap();
+    let a = render_composed(&compose(&claims)).unwrap();
+    let again = run_all(Profile::Quick, &Silent);
+    let b = render_composed(&compose(&again)).unwrap();
     assert_eq!(a.names(), b.names());
     let dir = std::env::temp_dir().join(format!("pfc-report-{}", std::process::id()));
     let (da, db) = (dir.join("a"), dir.join("b"));

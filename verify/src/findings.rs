@@ -46,8 +46,11 @@ pub enum Findings {
     },
     /// Theorem 2′: what the sound theorem certifies.
     Theorem2Corrected(CorrectedFindings),
-    /// What (6) can reach at all: proven upper ends, and Theorem L beside them.
+    /// What (6) can reach at all: proven upper ends (and, for the limits' figures, Theorem L
+    /// beside them).
     Limits(LimitsFindings),
+    /// Theorem L: what it certifies for the linearised loop, per case and per gain.
+    TheoremL(TheoremLFindings),
     /// Theorem N: δ certified for the real loop per case, and β on 120–180 s, with regions.
     Local(LocalFindings),
 }
@@ -116,6 +119,14 @@ impl Findings {
     pub fn limits(&self) -> Option<&LimitsFindings> {
         match self {
             Findings::Limits(l) => Some(l),
+            _ => None,
+        }
+    }
+
+    /// Theorem L's findings, if these are they.
+    pub fn theorem_l(&self) -> Option<&TheoremLFindings> {
+        match self {
+            Findings::TheoremL(l) => Some(l),
             _ => None,
         }
     }
@@ -325,7 +336,9 @@ pub struct CertifiedRate {
     pub beta_max: Computed<f64>,
 }
 
-/// What (6) can reach at all (docs/limits.md), and what Theorem L certifies beside it.
+/// What (6) can reach at all (docs/limits.md); the δ map and the rate samples carry Theorem L
+/// beside the upper ends for the limits' figures (Theorem L's own findings are
+/// [`TheoremLFindings`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct LimitsFindings {
     /// The δ brackets' upper ends per case and placement (β = 0.01).
@@ -338,8 +351,6 @@ pub struct LimitsFindings {
     /// Theorem 2′'s largest certified β at each gain of a log grid on 120–180 s, N = 4 (the
     /// grid of `limits --n 4 --tau-lo 120 --tau-hi 180`).
     pub sound_rates: Vec<SoundRate>,
-    /// Theorem L's constants c² (TL8) and what the trials of each certificate needed.
-    pub constants: Vec<LinearisedConstant>,
     /// δ against τ̄ for the first case (N = 4 at its gain): the map's samples.
     pub map: Vec<MapPoint>,
 }
@@ -379,11 +390,6 @@ impl LimitsFindings {
             .filter_map(|r| r.beta_max.value().map(|b| (r.gain, b)))
             .max_by(|x, y| x.1.total_cmp(&y.1))
     }
-
-    /// Theorem L's best β on 120–180 s over the gains computed, with its gain.
-    pub fn best_linearised_rate(&self) -> Option<(f64, f64)> {
-        self.rates.iter().filter_map(|r| r.linearised.map(|b| (r.gain, b))).max_by(|x, y| x.1.total_cmp(&y.1))
-    }
 }
 
 /// One sample τ̄ of the δ map (β = 0.01): the proven upper ends and Theorem L's δ.
@@ -413,7 +419,7 @@ impl LimitsFindings {
     }
 }
 
-/// The proven upper ends in δ of one case and placement, and Theorem L's δ.
+/// The proven upper ends in δ of one case and placement.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CaseLimit {
     /// The number of agents.
@@ -428,8 +434,6 @@ pub struct CaseLimit {
     pub equal_delays: Option<f64>,
     /// The rigid rotation decays slower than β: every δ > 0 is refuted.
     pub rigid_slower_than_beta: bool,
-    /// Theorem L's certified δ (s); `None` when not computed.
-    pub linearised: Option<Computed<f64>>,
 }
 
 /// β against K on Example 1's interval.
@@ -443,4 +447,56 @@ pub struct RateLimit {
     pub upper: Option<f64>,
     /// Theorem L's largest certified β (1/s).
     pub linearised: Option<f64>,
+}
+
+/// What Theorem L (docs/theorem-l.md) certifies for the linearised loop: δ per case and
+/// placement where it was searched, β per gain on Example 1's 120–180 s (N = 4), and each
+/// certificate's constant against its trials.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct TheoremLFindings {
+    /// δ per case and placement (β = 0.01), only where the search ran.
+    pub cases: Vec<LinearisedCase>,
+    /// The largest β per gain on 120–180 s, N = 4.
+    pub rates: Vec<LinearisedRate>,
+    /// Theorem L's constants c² (TL8) and what the trials of each certificate needed.
+    pub constants: Vec<LinearisedConstant>,
+}
+
+impl TheoremLFindings {
+    /// The case of `n` agents at gain `k` and placement `tau_mean` (`None`: from τ_lo = 0).
+    pub fn case(&self, n: usize, k: f64, tau_mean: Option<f64>) -> Option<&LinearisedCase> {
+        self.cases.iter().find(|c| c.n == n && same(c.gain, k) && c.tau_mean == tau_mean)
+    }
+
+    /// The best β on 120–180 s over the gains computed, with its gain.
+    pub fn best_rate(&self) -> Option<(f64, f64)> {
+        self.rates
+            .iter()
+            .filter_map(|r| r.beta_max.value().map(|b| (r.gain, b)))
+            .max_by(|x, y| x.1.total_cmp(&y.1))
+    }
+}
+
+/// Theorem L's δ at one case and placement (β = 0.01).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinearisedCase {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The delays' centre τ̄ (s); `None` for intervals starting at τ_lo = 0.
+    pub tau_mean: Option<f64>,
+    /// The largest certified δ (s).
+    pub delta: Computed<f64>,
+}
+
+/// Theorem L's largest β at one gain on 120–180 s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinearisedRate {
+    /// The number of agents.
+    pub n: usize,
+    /// The gain K (1/s).
+    pub gain: f64,
+    /// The largest certified β (1/s).
+    pub beta_max: Computed<f64>,
 }

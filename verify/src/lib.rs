@@ -2,7 +2,8 @@
 //! [`Verdict`] and the evidence behind it; each takes a route independent of the code that
 //! produced the claim.
 //!
-//! The layers, each using only those below it: [`claims`] (one checker per claim) →
+//! The layers, each using only those below it: [`report`] (the registry of checkers and what
+//! stands above the claims: preamble, summary, cross-claim tables) → [`claims`] (one checker per claim) →
 //! [`evidence`] (trials, fits, roots, adversary, fuzz engine) → the vocabulary ([`verdict`],
 //! [`findings`], [`paper`], [`error`]) → `pfc_analysis` → `pfc_models`.
 
@@ -16,6 +17,7 @@ pub mod evidence;
 pub mod findings;
 pub mod paper;
 pub mod quantity;
+pub mod report;
 pub mod style;
 pub mod verdict;
 

@@ -17,4 +17,5 @@ pub mod limits;
 pub mod section6;
 pub mod theorem2;
 pub mod theorem2_corrected;
+pub mod theorem_l;
 pub mod theorem_local;

@@ -1,9 +1,11 @@
-//! What (6) can reach (docs/limits.md) and Theorem L (docs/theorem-l.md), through the checker
-//! of the report's "limits" and "theorem-l" sections.
+//! What (6) can reach (docs/limits.md) and Theorem L (docs/theorem-l.md), through the checkers
+//! of the report's "limits" and "theorem-l" sections and the evidence they share.
 
 use pfc_analysis::linear::upper::DeltaUpper;
 use pfc_analysis::Theorem;
-use pfc_verify::claims::limits::{case_bounds, linearised_trials, over_gains, rate_curve, theorem_l_report};
+use pfc_verify::claims::limits::over_gains;
+use pfc_verify::claims::theorem_l::{linearised_trials, theorem_l_report};
+use pfc_verify::evidence::linear::{case_bounds, rate_curve, Linearised};
 use pfc_verify::claims::theorem2_corrected::{certified, Placement};
 use pfc_verify::verdict::Verdict;
 use pfc_verify::Profile;
@@ -28,7 +30,7 @@ fn limits_brackets_are_ordered_over_the_quick_cases() {
         let equal = b.equal.as_ref().expect("the equal-delay search ran");
         let (Some(u), Some(e)) = (upper.delta(), equal.delta()) else { panic!("both ends found for {}", b.case.name) };
         assert!(u <= e * (1.0 + 1e-9), "per-pair patterns include equal ones: {u} > {e}");
-        if let Some(Some(cert)) = &b.linearised {
+        if let Some(cert) = b.linearised.certificate() {
             assert!(cert.tau_hi - cert.tau_lo <= u, "Theorem L above the proven upper end at {:?}", b.placement);
         }
         let theorem2 = certified(&b.case.formation, b.case.gain, b.placement, Theorem::Corrected).unwrap();
@@ -37,7 +39,10 @@ fn limits_brackets_are_ordered_over_the_quick_cases() {
         }
         if b.placement == Placement::Mean(150.0) {
             assert!(matches!(upper, DeltaUpper::Refuted { rigid_slower_than_beta: true, .. }));
-            assert!(matches!(b.linearised, Some(None)), "nothing certified where the rigid mode is slower than β");
+            assert!(
+                matches!(b.linearised, Linearised::NoneCertified),
+                "nothing certified where the rigid mode is slower than β"
+            );
         }
     }
 }
@@ -60,7 +65,7 @@ fn theorem_l_quick_claim_is_verified_with_trials_inside_its_envelope() {
 #[test]
 fn theorem_l_claim_refutes_a_certificate_above_a_planted_upper_end() {
     let mut brackets = case_bounds(Profile::Quick);
-    let b = brackets.iter_mut().find(|b| matches!(b.linearised, Some(Some(_)))).expect("a certificate");
+    let b = brackets.iter_mut().find(|b| b.linearised.certificate().is_some()).expect("a certificate");
     let Ok(DeltaUpper::Refuted { obstruction, .. }) = b.upper.clone() else { panic!("an upper end") };
     b.upper =
         Ok(DeltaUpper::Refuted { delta: 1.0, clear_below: Some(0.5), rigid_slower_than_beta: false, obstruction });

@@ -1,11 +1,12 @@
 //! The summary's bracket: for each case family, what is certified for the real loop
-//! (Theorem 2′ with its large region, Theorem N with its small one), what the linearised Theorem L certifies, what is
-//! proven unreachable, and what the paper claims and simulates — built from the checkers'
-//! typed findings only, so that the two sides of every row come from one computation each.
+//! (Theorem 2′ with its large region, Theorem N with its small one), what the linearised
+//! Theorem L certifies, what is proven unreachable, and what the paper claims and simulates —
+//! built from the checkers' typed findings only ([`crate::findings`]), so that the two sides of
+//! every row come from one computation each.
 
-use pfc_verify::findings::{Computed, CorrectedFindings, LimitsFindings, LocalFindings};
-use pfc_verify::verdict::{plain, sig};
-use pfc_verify::{paper, ClaimReport, Table};
+use crate::findings::{Computed, CorrectedFindings, LimitsFindings, LocalFindings, TheoremLFindings};
+use crate::verdict::{plain, sig};
+use crate::{paper, ClaimReport, Table};
 
 /// Where the delays of a row's cases lie.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,7 +53,12 @@ impl Family {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum End {
     /// The value, and the gain K it was found at (over gains only).
-    Value { value: f64, at_gain: Option<f64> },
+    Value {
+        /// The value (s or 1/s).
+        value: f64,
+        /// The gain K it was found at (over gains only).
+        at_gain: Option<f64>,
+    },
     /// The search completed and certified nothing.
     NoneCertified,
     /// Every δ > 0 is refuted (the rigid rotation decays slower than β): the truth is none.
@@ -130,14 +136,28 @@ fn gain() -> f64 {
     paper::EXAMPLE1[0].designed_gain
 }
 
-/// The rows, from the findings of the Theorem 2, Theorem 2′, limits and Section 6 checkers.
+/// The findings the bracket reads, each from its own checker.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sources<'a> {
+    corrected: Option<&'a CorrectedFindings>,
+    limits: Option<&'a LimitsFindings>,
+    theorem_l: Option<&'a TheoremLFindings>,
+    theorem2: Option<f64>,
+    run: Option<f64>,
+}
+
+/// The rows, from the findings of the Theorem 2, Theorem 2′, limits, Theorem L, Theorem N and
+/// Section 6 checkers.
 pub fn rows(claims: &[ClaimReport]) -> Vec<BracketRow> {
-    let corrected: Option<&CorrectedFindings> = claims.iter().find_map(|c| c.findings.corrected());
-    let limits: Option<&LimitsFindings> = claims.iter().find_map(|c| c.findings.limits());
-    let theorem2 = claims.iter().find_map(|c| c.findings.theorem2_interval(N, gain()));
-    let run = claims.iter().find_map(|c| c.findings.section6_rate(RUN));
+    let sources = Sources {
+        corrected: claims.iter().find_map(|c| c.findings.corrected()),
+        limits: claims.iter().find_map(|c| c.findings.limits()),
+        theorem_l: claims.iter().find_map(|c| c.findings.theorem_l()),
+        theorem2: claims.iter().find_map(|c| c.findings.theorem2_interval(N, gain())),
+        run: claims.iter().find_map(|c| c.findings.section6_rate(RUN)),
+    };
     let local = claims.iter().find_map(|c| c.findings.local());
-    Family::ALL.iter().map(|&f| with_local(row(f, corrected, limits, theorem2, run), local)).collect()
+    Family::ALL.iter().map(|&f| with_local(row(f, sources), local)).collect()
 }
 
 /// Theorem N's side of a row, where its checker ran: its δ or β with its region J*; "none"
@@ -164,13 +184,8 @@ fn with_local(mut row: BracketRow, local: Option<&LocalFindings>) -> BracketRow 
 /// The paper's simulated Example 1 run (N = 4, γ = 1) as this toolkit ships it.
 const RUN: &str = "example1-n4-gamma1";
 
-fn row(
-    family: Family,
-    corrected: Option<&CorrectedFindings>,
-    limits: Option<&LimitsFindings>,
-    theorem2: Option<f64>,
-    run: Option<f64>,
-) -> BracketRow {
+fn row(family: Family, sources: Sources<'_>) -> BracketRow {
+    let Sources { corrected, limits, theorem_l, theorem2, run } = sources;
     let (lo, hi) = paper::EXAMPLE1_DELAYS;
     let ran = run.map_or("not run".into(), |r| format!("rate {} 1/s here (seeded random delays)", plain(r, 3)));
     let claimed = theorem2.map_or("Theorem 2 not run".to_string(), |d| {
@@ -184,8 +199,8 @@ fn row(
                 limits.is_some_and(|l| !l.sound_rates.is_empty()),
             ),
             linearised: End::at(
-                limits.and_then(LimitsFindings::best_linearised_rate),
-                limits.is_some_and(|l| !l.rates.is_empty()),
+                theorem_l.and_then(TheoremLFindings::best_rate),
+                theorem_l.is_some_and(|l| !l.rates.is_empty()),
             ),
             local: None,
             local_region: None,
@@ -201,7 +216,7 @@ fn row(
             BracketRow {
                 family,
                 sound: End::of(corrected.and_then(|c| c.interval_at(N, gain(), family.tau_mean()))),
-                linearised: End::of(case.and_then(|c| c.linearised)),
+                linearised: End::of(theorem_l.and_then(|l| l.case(N, gain(), family.tau_mean())).map(|c| c.delta)),
                 local: None,
                 local_region: None,
                 unreachable: match case {
@@ -289,22 +304,30 @@ pub fn reconcile(rows: &[BracketRow], run: Option<f64>) -> Option<String> {
     })
 }
 
-/// The summary's bracket in Markdown: the table and the reconciliation of the paper's runs.
-pub fn summary(claims: &[ClaimReport]) -> String {
+/// The summary above the claims: the bracket's table and, where the paper's random-delay run
+/// beats the proven bound, the note that reconciles the two.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// The bracket as a table.
+    pub table: Table,
+    /// Why the paper's run meets β where no gain does for every pattern, if it does.
+    pub reconciliation: Option<String>,
+}
+
+/// The summary's bracket from the findings: the table and the reconciliation of the paper's runs.
+pub fn summary(claims: &[ClaimReport]) -> Summary {
     let rows = rows(claims);
     let region = claims.iter().find_map(|c| c.findings.corrected()).and_then(|c| c.region_j0_over_h0);
-    let mut md = crate::render::report::table_md(&table(&rows, region));
     let run = claims.iter().find_map(|c| c.findings.section6_rate(RUN));
-    if let Some(note) = reconcile(&rows, run) {
-        md.push_str(&format!("> {note}\n\n"));
-    }
-    md
+    Summary { table: table(&rows, region), reconciliation: reconcile(&rows, run) }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use pfc_verify::findings::{CaseLimit, CorrectedInterval, Findings, RunRate, SoundRate};
+    use crate::findings::{
+        CaseLimit, CorrectedInterval, Findings, LinearisedCase, LinearisedRate, RunRate, SoundRate,
+    };
 
     fn claim(id: &str, findings: Findings) -> ClaimReport {
         let mut c = ClaimReport::new(id, id, "");
@@ -323,7 +346,6 @@ mod tests {
                     upper: Some(69.44),
                     equal_delays: Some(69.44),
                     rigid_slower_than_beta: false,
-                    linearised: Some(Computed::Certified(56.0)),
                 },
                 CaseLimit {
                     n: 4,
@@ -332,7 +354,6 @@ mod tests {
                     upper: Some(0.01),
                     equal_delays: Some(22.3),
                     rigid_slower_than_beta: true,
-                    linearised: Some(Computed::NoneCertified),
                 },
             ],
             over_gains: Some(6.408e-3),
@@ -352,9 +373,18 @@ mod tests {
             region_j0_over_h0: Some(0.25),
             ..CorrectedFindings::default()
         };
+        let theorem_l = TheoremLFindings {
+            cases: vec![
+                LinearisedCase { n: 4, gain: k, tau_mean: None, delta: Computed::Certified(56.0) },
+                LinearisedCase { n: 4, gain: k, tau_mean: Some(150.0), delta: Computed::NoneCertified },
+            ],
+            rates: vec![LinearisedRate { n: 4, gain: 2e-3, beta_max: Computed::Certified(4.0e-3) }],
+            ..TheoremLFindings::default()
+        };
         let runs = vec![RunRate { scenario: RUN.into(), rate: Some(1.22e-2) }];
         vec![
             claim("limits", Findings::Limits(limits)),
+            claim("theorem-l", Findings::TheoremL(theorem_l)),
             claim("theorem2-corrected", Findings::Theorem2Corrected(corrected)),
             claim("section6", Findings::Section6 { statements_checked: 1, statements_reproduced: 1, runs }),
         ]
@@ -394,6 +424,6 @@ mod tests {
         let note = reconcile(&rows, Some(1.22e-2)).expect("a run above the bound needs the reconciliation");
         assert!(note.contains("one constant delay per pair") && note.contains("6.41e-3"), "{note}");
         assert!(reconcile(&rows, Some(5e-3)).is_none());
-        assert!(summary(&claims).contains("> The Section 6 run"));
+        assert!(summary(&claims).reconciliation.is_some_and(|n| n.starts_with("The Section 6 run")));
     }
 }

@@ -1,0 +1,254 @@
+//! The registry of claim checkers: each with the ids of the claims it reports, the part of the
+//! report they go in and its cost, in the order the report shows them; and the runner, which
+//! runs them on every core, costliest first, with one [`SharedEvidence`] per run.
+
+use crate::claims::{
+    algorithms, assumption1, corollary1, cperp, designs, figures, fuzz, gamma0, lemma1, lemma2, limits, section6,
+    theorem2, theorem2_corrected, theorem_l, theorem_local,
+};
+use crate::evidence::shared::SharedEvidence;
+use crate::verdict::{ClaimReport, Profile};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// Where a claim's section goes: the paper's own claims, in the paper's order, or what this
+/// toolkit adds beside them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// A claim the paper makes.
+    Paper,
+    /// A result of this toolkit: a corrected theorem, limits, a new theorem.
+    Toolkit,
+}
+
+impl Part {
+    /// Both parts, in the report's order.
+    pub const ALL: [Part; 2] = [Part::Paper, Part::Toolkit];
+
+    /// The part's heading in the report.
+    pub fn heading(self) -> &'static str {
+        match self {
+            Part::Paper => "The paper's claims",
+            Part::Toolkit => "What the toolkit adds",
+        }
+    }
+
+    /// What the part holds, in one sentence.
+    pub fn intro(self) -> &'static str {
+        match self {
+            Part::Paper => {
+                "In the paper's order: Assumption 1 and (8) (Section 3), Lemmas 1–2, Theorem 2 and Corollary 1 \
+                 (Section 4), Algorithms 1–2 (Section 5), the designs, figures and runs of Section 6."
+            }
+            Part::Toolkit => "Results of this toolkit that the paper does not state: each with its own proof in docs/.",
+        }
+    }
+}
+
+/// One checker: its name (for progress lines), the ids of the claims it reports, the part
+/// they go in, the check (given the run's shared evidence, which carries the profile), and
+/// its measured cost in the full profile (seconds on one core), which only orders the work.
+/// A new claim is one more entry.
+pub struct Checker {
+    /// The checker's name, as progress lines show it.
+    pub name: &'static str,
+    /// The ids of the claims it reports, in the report's order.
+    pub claims: &'static [&'static str],
+    /// The part of the report its claims go in.
+    pub part: Part,
+    /// The check.
+    pub check: fn(&SharedEvidence) -> Vec<ClaimReport>,
+    /// Its cost in the full profile (s on one core); orders the work only.
+    pub cost: u32,
+}
+
+/// Every checker, in the report's order: the paper's claims in the paper's order, then the
+/// toolkit's.
+pub const CHECKERS: [Checker; 16] = [
+    Checker {
+        name: "Assumption 1",
+        claims: &["assumption1"],
+        part: Part::Paper,
+        check: |e| vec![assumption1::check_assumption1(e.profile())],
+        cost: 1,
+    },
+    Checker {
+        name: "Lemma 1",
+        claims: &["lemma1"],
+        part: Part::Paper,
+        check: |e| vec![lemma1::check(e.profile())],
+        cost: 8,
+    },
+    Checker {
+        name: "c⊥ sign of (8)",
+        claims: &["cperp"],
+        part: Part::Paper,
+        check: |e| vec![cperp::check_perp_sign(e.profile())],
+        cost: 3,
+    },
+    Checker {
+        name: "Lemma 2",
+        claims: &["lemma2"],
+        part: Part::Paper,
+        check: |e| vec![lemma2::check(e.profile())],
+        cost: 7,
+    },
+    Checker {
+        name: "Theorem 2",
+        claims: &["theorem2"],
+        part: Part::Paper,
+        check: |e| vec![theorem2::check(e.profile())],
+        cost: 66,
+    },
+    Checker { name: "fuzzing", claims: &["fuzz"], part: Part::Paper, check: |e| vec![fuzz::check(e.profile())], cost: 44 },
+    Checker {
+        name: "Corollary 1",
+        claims: &["corollary1"],
+        part: Part::Paper,
+        check: |e| vec![corollary1::check(e.profile())],
+        cost: 106,
+    },
+    Checker {
+        name: "Algorithms 1-2 as printed",
+        claims: &["algorithms"],
+        part: Part::Paper,
+        check: |e| vec![algorithms::check_algorithms(e.profile())],
+        cost: 41,
+    },
+    Checker {
+        name: "designed gains",
+        claims: &["designs"],
+        part: Part::Paper,
+        check: |e| vec![designs::check_gains(e.profile())],
+        cost: 87,
+    },
+    Checker {
+        name: "Figs 2, 3, 6",
+        claims: &["figures"],
+        part: Part::Paper,
+        check: |e| vec![figures::check_figures(e.profile())],
+        cost: FIGURES_COST,
+    },
+    Checker {
+        name: "γ = 0 claims of Example 1",
+        claims: &["gamma0-unstable", "gamma0-slow"],
+        part: Part::Paper,
+        check: |e| gamma0::check_uncompensated(e.profile()),
+        cost: 8,
+    },
+    Checker {
+        name: "Section 6 runs",
+        claims: &["section6"],
+        part: Part::Paper,
+        check: |e| vec![section6::check_examples(e.profile())],
+        cost: 2,
+    },
+    Checker {
+        name: "Theorem 2′ (corrected)",
+        claims: &["theorem2-corrected"],
+        part: Part::Toolkit,
+        check: |e| vec![theorem2_corrected::check(e.profile())],
+        cost: 230,
+    },
+    // limits computes the brackets it shares with Theorem L (the larger part of both); Theorem
+    // L's cost is its own trials, so that it starts after limits and finds them computed
+    Checker { name: "limits", claims: &["limits"], part: Part::Toolkit, check: |e| vec![limits::check(e)], cost: 60 },
+    Checker {
+        name: "Theorem L",
+        claims: &["theorem-l"],
+        part: Part::Toolkit,
+        check: |e| vec![theorem_l::check(e)],
+        cost: THEOREM_L_COST,
+    },
+    Checker {
+        name: "Theorem N (local)",
+        claims: &["theorem-n"],
+        part: Part::Toolkit,
+        check: |e| vec![theorem_local::check(e.profile())],
+        cost: 60,
+    },
+];
+
+/// The figures checker's cost (s), the largest.
+const FIGURES_COST: u32 = 400;
+
+/// Theorem L's own cost (s): its trials, beyond the brackets it shares with limits.
+const THEOREM_L_COST: u32 = 20;
+
+/// The order in which the workers take the checkers: the costliest first (longest processing
+/// time first), so that no long checker starts last and runs alone. The results keep the
+/// list's order whatever the schedule.
+pub fn start_order(checkers: &[Checker]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..checkers.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(checkers[i].cost));
+    order
+}
+
+/// The id of every claim the report checks, in the report's order (`report --only` takes one).
+pub fn claim_ids() -> Vec<&'static str> {
+    CHECKERS.iter().flat_map(|c| c.claims.iter().copied()).collect()
+}
+
+/// The part claim `id` goes in (the paper's, for an id no checker reports).
+pub fn part_of(id: &str) -> Part {
+    CHECKERS.iter().find(|c| c.claims.contains(&id)).map_or(Part::Paper, |c| c.part)
+}
+
+/// What a run tells whoever watches it; every method does nothing unless overridden.
+pub trait Progress: Sync {
+    /// The run starts `checkers` checkers.
+    fn begin(&self, _checkers: usize) {}
+    /// Checker `name` started.
+    fn started(&self, _name: &str) {}
+    /// Checker `name` finished after `seconds`.
+    fn finished(&self, _name: &str, _seconds: f64) {}
+    /// Every checker finished.
+    fn end(&self) {}
+}
+
+/// A run nobody watches.
+pub struct Silent;
+
+impl Progress for Silent {}
+
+/// Runs every checker (see [`run_checkers`]) and settles the verdicts that rest on others.
+pub fn run_all(profile: Profile, progress: &dyn Progress) -> Vec<ClaimReport> {
+    let mut claims = run_checkers(&CHECKERS, profile, progress);
+    crate::verdict::settle(&mut claims);
+    claims
+}
+
+/// Runs only the checker that reports claim `id` and returns that claim's report; `None` for
+/// an id no checker reports (see [`claim_ids`]).
+pub fn run_one(id: &str, profile: Profile, progress: &dyn Progress) -> Option<ClaimReport> {
+    let entry = CHECKERS.iter().find(|c| c.claims.contains(&id))?;
+    run_checkers(std::slice::from_ref(entry), profile, progress).into_iter().find(|r| r.id == id)
+}
+
+/// Runs `checkers` on as many threads as the machine has cores, costliest first (each checker
+/// is deterministic and single-threaded, and the results keep the list's order), with one
+/// [`SharedEvidence`] for the whole run.
+pub fn run_checkers(checkers: &[Checker], profile: Profile, progress: &dyn Progress) -> Vec<ClaimReport> {
+    let shared = SharedEvidence::new(profile);
+    progress.begin(checkers.len());
+    let order = start_order(checkers);
+    let next = AtomicUsize::new(0);
+    let results: Vec<Mutex<Vec<ClaimReport>>> = checkers.iter().map(|_| Mutex::new(Vec::new())).collect();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(checkers.len());
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| {
+                while let Some(&i) = order.get(next.fetch_add(1, Ordering::SeqCst)) {
+                    let Checker { name, check, .. } = &checkers[i];
+                    progress.started(name);
+                    let start = std::time::Instant::now();
+                    let reports = check(&shared);
+                    progress.finished(name, start.elapsed().as_secs_f64());
+                    *results[i].lock().expect("no checker panics while holding the lock") = reports;
+                }
+            });
+        }
+    });
+    progress.end();
+    results.into_iter().flat_map(|m| m.into_inner().expect("not poisoned")).collect()
+}
