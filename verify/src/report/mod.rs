@@ -107,3 +107,78 @@ pub fn compose(claims: &[ClaimReport]) -> Composed<'_> {
         paper: paper_vs_toolkit(claims),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::findings::{CaseLimit, Computed, Findings, LimitsFindings, LinearisedCase, TheoremLFindings};
+
+    fn claim(id: &str, findings: Findings) -> ClaimReport {
+        let mut c = ClaimReport::new(id, id, "");
+        c.findings = findings;
+        c
+    }
+
+    fn fixture(theorem_l_delta: f64) -> Vec<ClaimReport> {
+        let k = paper::EXAMPLE1[0].designed_gain;
+        let limits = LimitsFindings {
+            cases: vec![CaseLimit {
+                n: 4,
+                gain: k,
+                tau_mean: None,
+                upper: Some(70.0),
+                equal_delays: Some(70.0),
+                rigid_slower_than_beta: false,
+            }],
+            ..LimitsFindings::default()
+        };
+        let theorem_l = TheoremLFindings {
+            cases: vec![LinearisedCase { n: 4, gain: k, tau_mean: None, delta: Computed::Certified(theorem_l_delta) }],
+            ..TheoremLFindings::default()
+        };
+        vec![claim("limits", Findings::Limits(limits)), claim("theorem-l", Findings::TheoremL(theorem_l))]
+    }
+
+    use crate::paper;
+
+    /// The summary is a function of the findings: a hand-made fixture (no checker runs) gives
+    /// its numbers, a changed finding changes the cell, and no finding reads "not computed".
+    #[test]
+    fn the_summary_reads_only_the_claims_findings() {
+        let claims = fixture(35.0);
+        let c = compose(&claims);
+        let zero = &c.summary.table.rows[0];
+        assert_eq!(&zero[2..4], ["35.0 s", "70.0 s"], "Theorem L's δ and the proven end from the fixture");
+        assert_eq!(zero[4], "—; 0.50");
+        let claims = fixture(14.0);
+        let changed = compose(&claims);
+        assert_eq!(changed.summary.table.rows[0][2], "14.0 s");
+        let empty = compose(&[]);
+        assert!(empty.summary.table.rows.iter().all(|r| r[1..4].iter().all(|x| x.starts_with("not computed"))));
+        assert!(empty.summary.reconciliation.is_none());
+        assert!(empty.parts.iter().all(|p| p.claims.is_empty()));
+    }
+
+    /// Without Theorem 2′'s findings the paper table's interval rows name no gain and no
+    /// number (the NaN sentinel of old is gone): every side reads "not computed".
+    #[test]
+    fn interval_rows_without_findings_say_not_computed_and_never_nan() {
+        let t = paper_vs_toolkit(&[]);
+        let rows: Vec<&Vec<String>> = t.rows.iter().filter(|r| r[0].starts_with("simulated δ")).collect();
+        assert_eq!(rows.len(), 3);
+        for r in rows {
+            assert!(r.iter().all(|c| !c.contains("NaN")), "{r:?}");
+            assert!(r[3].starts_with("δ′_max at τ̄ = 150 s: not computed (quick profile); β certified"), "{}", r[3]);
+            assert!(r[3].ends_with(": not computed (quick profile)"), "{}", r[3]);
+            assert_eq!(r[4], "not computed (quick profile)");
+        }
+    }
+
+    #[test]
+    fn parts_put_each_claim_in_its_registry_part_in_the_claims_order() {
+        let claims = [claim("theorem-l", Findings::None), claim("lemma1", Findings::None), claim("limits", Findings::None)];
+        let p = parts(&claims);
+        assert_eq!(p[0].claims.iter().map(|c| c.id.as_str()).collect::<Vec<_>>(), ["lemma1"]);
+        assert_eq!(p[1].claims.iter().map(|c| c.id.as_str()).collect::<Vec<_>>(), ["theorem-l", "limits"]);
+    }
+}

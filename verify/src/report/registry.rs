@@ -172,8 +172,9 @@ pub const CHECKERS: [Checker; 16] = [
 /// The figures checker's cost (s), the largest.
 const FIGURES_COST: u32 = 400;
 
-/// Theorem L's own cost (s): its trials, beyond the brackets it shares with limits.
-const THEOREM_L_COST: u32 = 20;
+/// Theorem L's own cost (s): its trials, beyond the brackets it shares with limits (4.5 s
+/// measured at a load of 5 on 2 cores, where limits took 251 s).
+const THEOREM_L_COST: u32 = 3;
 
 /// The order in which the workers take the checkers: the costliest first (longest processing
 /// time first), so that no long checker starts last and runs alone. The results keep the
@@ -251,4 +252,58 @@ pub fn run_checkers(checkers: &[Checker], profile: Profile, progress: &dyn Progr
     });
     progress.end();
     results.into_iter().flat_map(|m| m.into_inner().expect("not poisoned")).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeSet;
+
+    #[test]
+    fn the_registry_lists_every_claim_id_once_with_theorem_l_right_after_limits() {
+        let ids = claim_ids();
+        let unique: BTreeSet<&str> = ids.iter().copied().collect();
+        assert_eq!(unique.len(), ids.len(), "an id listed twice: {ids:?}");
+        assert!(CHECKERS.iter().all(|c| !c.claims.is_empty()), "a checker that reports no claim");
+        let at = |id: &str| ids.iter().position(|&i| i == id).unwrap_or_else(|| panic!("{id} not listed"));
+        assert_eq!(at("theorem-l"), at("limits") + 1, "the report's order: Theorem L right after limits");
+        assert_eq!(at("theorem-n"), at("theorem-l") + 1);
+        let limits = CHECKERS.iter().find(|c| c.claims == ["limits"]).expect("limits is a checker of its own");
+        let theorem_l = CHECKERS.iter().find(|c| c.claims == ["theorem-l"]).expect("Theorem L is a checker of its own");
+        assert!(theorem_l.cost < limits.cost, "Theorem L starts after limits, which computes their shared brackets");
+        assert_eq!(part_of("theorem-l"), Part::Toolkit);
+        assert_eq!(part_of("lemma1"), Part::Paper);
+    }
+
+    #[test]
+    fn checkers_start_costliest_first_and_each_exactly_once() {
+        let order = start_order(&CHECKERS);
+        let mut seen = order.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..CHECKERS.len()).collect::<Vec<_>>());
+        assert_eq!(CHECKERS[order[0]].name, "Figs 2, 3, 6");
+        assert!(order.windows(2).all(|w| CHECKERS[w[0]].cost >= CHECKERS[w[1]].cost));
+    }
+
+    static SEEN: Mutex<Vec<usize>> = Mutex::new(Vec::new());
+
+    fn record(e: &SharedEvidence, id: &'static str) -> Vec<ClaimReport> {
+        SEEN.lock().unwrap().push(e as *const SharedEvidence as usize);
+        vec![ClaimReport::new(id, id, "")]
+    }
+
+    /// Every checker of one run reads the same shared evidence, and the results keep the
+    /// list's order whatever the schedule (the cheap one is listed first and starts last).
+    #[test]
+    fn one_run_hands_every_checker_the_same_shared_evidence_and_keeps_the_list_order() {
+        let checkers = [
+            Checker { name: "a", claims: &["a"], part: Part::Paper, check: |e| record(e, "a"), cost: 1 },
+            Checker { name: "b", claims: &["b"], part: Part::Toolkit, check: |e| record(e, "b"), cost: 9 },
+        ];
+        let claims = run_checkers(&checkers, Profile::Quick, &Silent);
+        assert_eq!(claims.iter().map(|c| c.id.as_str()).collect::<Vec<_>>(), ["a", "b"]);
+        let seen = SEEN.lock().unwrap();
+        assert_eq!(seen.len(), 2);
+        assert_eq!(seen[0], seen[1], "one SharedEvidence per run");
+    }
 }

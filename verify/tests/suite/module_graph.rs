@@ -1,6 +1,7 @@
-//! The layers of the verify crate: claims → evidence → the vocabulary (verdict, findings,
-//! paper, error) → analysis → models. No claim imports another claim, the shared machinery
-//! imports no claim, and the vocabulary imports neither.
+//! The layers of the verify crate: report → claims → evidence → the vocabulary (verdict,
+//! findings, paper, error) → analysis → models. The report (registry, summary, cross-claim
+//! tables) may use every layer below it and nothing uses the report; no claim imports another
+//! claim, the shared machinery imports no claim, and the vocabulary imports neither.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
@@ -62,20 +63,12 @@ fn no_claim_imports_another_and_the_machinery_imports_no_claim() {
     let src = src();
     let mut violations = Vec::new();
     let mut claims_seen = BTreeSet::new();
+    let mut report_seen = BTreeSet::new();
     for file in sources(&src) {
         let (layer, unit) = place(&src, &file);
         let name = file.strip_prefix(&src).unwrap().display().to_string();
         for (first, second) in crate_paths(&file) {
-            let bad = match (layer.as_str(), first.as_str()) {
-                // a claim may use evidence and the vocabulary, and its own folder only
-                ("claims", "claims") => unit.as_deref() != Some(second.as_str()),
-                ("claims", _) => false,
-                // the shared machinery uses the vocabulary and itself
-                ("evidence", f) => f == "claims",
-                // the vocabulary uses only the vocabulary
-                (_, f) => f == "claims" || f == "evidence" && layer != "error",
-            };
-            if bad {
+            if violates(&layer, unit.as_deref(), &first, &second) {
                 violations.push(format!("{name} uses crate::{first}::{second}"));
             }
         }
@@ -87,10 +80,44 @@ fn no_claim_imports_another_and_the_machinery_imports_no_claim() {
         }
         if layer == "claims" {
             claims_seen.extend(unit);
+        } else if layer == "report" {
+            report_seen.extend(unit);
         }
     }
     assert!(violations.is_empty(), "layering broken:\n{}", violations.join("\n"));
     assert!(claims_seen.len() >= 10, "the test must see the claims: {claims_seen:?}");
+    for unit in ["registry", "summary", "paper_table"] {
+        assert!(report_seen.contains(unit), "the test must see the report's {unit}: {report_seen:?}");
+    }
+}
+
+/// Whether a file of `layer` (and `unit` inside it) may not name `crate::first::second`.
+fn violates(layer: &str, unit: Option<&str>, first: &str, second: &str) -> bool {
+    match (layer, first) {
+        // the report composes everything below it
+        ("report", _) => false,
+        // nothing below the report uses it
+        (_, "report") => true,
+        // a claim may use evidence and the vocabulary, and its own folder only
+        ("claims", "claims") => unit != Some(second),
+        ("claims", _) => false,
+        // the shared machinery uses the vocabulary and itself
+        ("evidence", f) => f == "claims",
+        // the vocabulary uses only the vocabulary
+        (_, f) => f == "claims" || f == "evidence" && layer != "error",
+    }
+}
+
+/// The rules can fail: the report above everything, nothing below it reaching up.
+#[test]
+fn the_report_may_use_every_layer_and_no_layer_may_use_the_report() {
+    assert!(!violates("report", Some("registry"), "claims", "limits"));
+    assert!(!violates("report", Some("summary"), "evidence", "shared"));
+    assert!(violates("claims", Some("limits"), "report", "registry"));
+    assert!(violates("evidence", Some("shared"), "report", "summary"));
+    assert!(violates("findings", None, "report", "summary"));
+    assert!(violates("claims", Some("theorem_l"), "claims", "limits"), "Theorem L may not import the limits claim");
+    assert!(!violates("claims", Some("theorem_l"), "evidence", "linear"));
 }
 
 /// The test can fail: a planted import of one claim by another is caught.
