@@ -402,7 +402,7 @@ mod tests {
         assert_eq!(at150[3], "every δ > 0 (rigid rotation slower than β)");
         let over = &t.rows[4];
         assert_eq!(over[1], "5.09e-4 1/s at K = 2.5e-4");
-        assert_eq!(over[2], "4e-3 1/s at K = 2.0e-3", "Theorem L's β from its own findings");
+        assert_eq!(over[2], "4.00e-3 1/s at K = 2.0e-3", "Theorem L's β from its own findings");
         assert_eq!(over[3], "6.41e-3 1/s");
         assert!(t.header[1].contains("J(0) < 0.25 H₀"), "{:?}", t.header);
         assert!(!t.header.iter().any(|h| h.contains("local")), "no local column before the lead's theorem");
