@@ -470,10 +470,7 @@ impl TheoremLFindings {
 
     /// The best β on 120–180 s over the gains computed, with its gain.
     pub fn best_rate(&self) -> Option<(f64, f64)> {
-        self.rates
-            .iter()
-            .filter_map(|r| r.beta_max.value().map(|b| (r.gain, b)))
-            .max_by(|x, y| x.1.total_cmp(&y.1))
+        self.rates.iter().filter_map(|r| r.beta_max.value().map(|b| (r.gain, b))).max_by(|x, y| x.1.total_cmp(&y.1))
     }
 }
 

@@ -150,7 +150,9 @@ fn case_limit(b: &CaseBounds) -> CaseLimit {
 fn linearised_text(b: &CaseBounds) -> String {
     match &b.linearised {
         Linearised::NotComputed => "not computed (N > 4)".into(),
-        Linearised::NoneCertified if b.rigid_slower() => "none (rigid rotation slower than β: the truth is none)".into(),
+        Linearised::NoneCertified if b.rigid_slower() => {
+            "none (rigid rotation slower than β: the truth is none)".into()
+        }
         Linearised::NoneCertified => "none certified".into(),
         Linearised::Certified(c) => format!("{} s", sig(c.tau_hi - c.tau_lo, 4)),
     }

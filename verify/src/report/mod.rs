@@ -176,7 +176,8 @@ mod tests {
 
     #[test]
     fn parts_put_each_claim_in_its_registry_part_in_the_claims_order() {
-        let claims = [claim("theorem-l", Findings::None), claim("lemma1", Findings::None), claim("limits", Findings::None)];
+        let claims =
+            [claim("theorem-l", Findings::None), claim("lemma1", Findings::None), claim("limits", Findings::None)];
         let p = parts(&claims);
         assert_eq!(p[0].claims.iter().map(|c| c.id.as_str()).collect::<Vec<_>>(), ["lemma1"]);
         assert_eq!(p[1].claims.iter().map(|c| c.id.as_str()).collect::<Vec<_>>(), ["theorem-l", "limits"]);

@@ -100,7 +100,13 @@ pub const CHECKERS: [Checker; 16] = [
         check: |e| vec![theorem2::check(e.profile())],
         cost: 66,
     },
-    Checker { name: "fuzzing", claims: &["fuzz"], part: Part::Paper, check: |e| vec![fuzz::check(e.profile())], cost: 44 },
+    Checker {
+        name: "fuzzing",
+        claims: &["fuzz"],
+        part: Part::Paper,
+        check: |e| vec![fuzz::check(e.profile())],
+        cost: 44,
+    },
     Checker {
         name: "Corollary 1",
         claims: &["corollary1"],

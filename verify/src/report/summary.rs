@@ -325,9 +325,7 @@ pub fn summary(claims: &[ClaimReport]) -> Summary {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::findings::{
-        CaseLimit, CorrectedInterval, Findings, LinearisedCase, LinearisedRate, RunRate, SoundRate,
-    };
+    use crate::findings::{CaseLimit, CorrectedInterval, Findings, LinearisedCase, LinearisedRate, RunRate, SoundRate};
 
     fn claim(id: &str, findings: Findings) -> ClaimReport {
         let mut c = ClaimReport::new(id, id, "");

@@ -4,9 +4,9 @@
 use pfc_analysis::linear::upper::DeltaUpper;
 use pfc_analysis::Theorem;
 use pfc_verify::claims::limits::over_gains;
+use pfc_verify::claims::theorem2_corrected::{certified, Placement};
 use pfc_verify::claims::theorem_l::{linearised_trials, theorem_l_report};
 use pfc_verify::evidence::linear::{case_bounds, rate_curve, Linearised};
-use pfc_verify::claims::theorem2_corrected::{certified, Placement};
 use pfc_verify::verdict::Verdict;
 use pfc_verify::Profile;
 
