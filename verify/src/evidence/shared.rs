@@ -31,9 +31,4 @@ impl SharedEvidence {
     pub fn linear(&self) -> &LinearEvidence {
         self.linear.get_or_init(|| LinearEvidence::compute(self.profile))
     }
-
-    /// Whether [`Self::linear`] has been computed (for tests of the once-per-run promise).
-    pub fn linear_computed(&self) -> bool {
-        self.linear.get().is_some()
-    }
 }
