@@ -2,8 +2,8 @@
 //! measured once, printed — the fast synthesis at N = 12, a solve at N = 24, and the solve
 //! counts and times of Algorithm 2 as printed against the fast search.
 //!
-//! `cargo bench -p pfc-analysis --bench lmi`; `LMI_BENCH_ONCE=0` skips the one-shot part;
-//! `cargo bench -p pfc-analysis --bench lmi -- dual` runs only the dual-bound check (N = 8, 12).
+//! `cargo bench -p pfc-benches --bench lmi`; `LMI_BENCH_ONCE=0` skips the one-shot part;
+//! `cargo bench -p pfc-benches --bench lmi -- dual` runs only the dual-bound check (N = 8, 12).
 
 use criterion::{BenchmarkId, Criterion};
 use pfc_analysis::decomposition::LmiSystem;

@@ -2,7 +2,7 @@
 //! brackets — one δ upper end and one β upper end per case, the cover over all gains — and one
 //! Theorem L certificate (found and checked), and Theorem N's (with its region), at N = 4 and N = 12.
 //!
-//! `cargo bench -p pfc-analysis --bench linear`.
+//! `cargo bench -p pfc-benches --bench linear`.
 
 use criterion::{BenchmarkId, Criterion};
 use pfc_analysis::linear::local::{local_region, LocalOptions};
