@@ -7,11 +7,16 @@ use pfc_verify::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table
 
 #[test]
 fn quick_report_summary_table_matches_its_snapshot_and_two_runs_render_the_same_bytes() {
-    let claims = run_all(Profile::Quick, false);
+    // The two runs side by side: the same bytes also when they share the process, and the
+    // suite's longest test no longer leaves a core idle while one run's last checker finishes.
+    let (claims, again) = std::thread::scope(|s| {
+        let first = s.spawn(|| run_all(Profile::Quick, false));
+        let again = run_all(Profile::Quick, false);
+        (first.join().expect("the first run does not panic"), again)
+    });
     let rows: Vec<String> = summary_rows(&claims).into_iter().map(|(c, v, _)| format!("{v:>12}  {c}")).collect();
     insta::assert_snapshot!(rows.join("\n"));
     let a = render(&parts(&claims), &preamble(), &bracket_summary(&claims), &paper_vs_toolkit(&claims)).unwrap();
-    let again = run_all(Profile::Quick, false);
     let b = render(&parts(&again), &preamble(), &bracket_summary(&again), &paper_vs_toolkit(&again)).unwrap();
     assert_eq!(a.names(), b.names());
     let dir = std::env::temp_dir().join(format!("pfc-report-{}", std::process::id()));
