@@ -19,7 +19,7 @@ impl KktSolver {
 }
 
 /// Settings passed to Clarabel. The defaults are the measured best choices on the
-/// fully split Theorem-2 structure (`cargo bench --bench sdp`, 2 shared cores):
+/// fully split Theorem-2 structure (`cargo bench -p pfc-benches --bench sdp`, 2 shared cores):
 /// * `kkt_solver = Faer`: per solve 42 / 171 / 1290 ms at N = 8 / 12 / 24 against
 ///   QDLDL's 42 / 196 / 4150 ms (a tie at N = 8, 3.2× faster at N = 24);
 /// * `max_threads = 1`: deterministic, and 2 threads were slower on this machine;
