@@ -53,14 +53,12 @@ struct Certified {
 impl Certified {
     /// A frequency-test certificate with its theorem's proof (Theorem N's region, when it has one).
     fn of(cert: &LinearisedCertificate, proof: &Proof) -> Self {
-        let ProofDetail::Frequency { check, region } = &proof.detail else {
+        let ProofDetail::Frequency { check, .. } = &proof.detail else {
             unreachable!("a frequency-test certificate has a frequency-test proof")
         };
-        let region_failure =
-            proof.failure.as_deref().and_then(|f| f.strip_prefix("Theorem N's region: ")).map(str::to_string);
         Self {
-            region: region.clone(),
-            region_failure,
+            region: proof.region().cloned(),
+            region_failure: proof.region_failure().map(str::to_string),
             rigorous: proof.proven,
             tau_lo: cert.tau_lo,
             tau_hi: cert.tau_hi,
@@ -143,26 +141,7 @@ fn human(out: &LinearisedOutput, what: &str) -> String {
                 kind.symbol()
             )
             .ok();
-            writeln!(
-                o,
-                "  check      rigorous = {}, c = {}, θ = {:.4}, {} proven frequency intervals",
-                c.rigorous,
-                c.c.map_or("—".into(), |c| format!("{c:.4e}")),
-                c.theta,
-                c.intervals
-            )
-            .ok();
-            match &c.region {
-                Some(r) => o += &region_text(r),
-                None => {
-                    writeln!(
-                        o,
-                        "  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi]",
-                        c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
-                    )
-                    .ok();
-                }
-            }
+            o += &check_text(c, "");
             writeln!(o, "  given      {}", kind.conditions()).ok();
         }
         None => {
@@ -187,6 +166,28 @@ fn human(out: &LinearisedOutput, what: &str) -> String {
         .ok();
     }
     writeln!(o, "  attempts   {}, time {:.2} s", out.attempts, out.time_s).ok();
+    o
+}
+
+/// The check's line, then what the certificate holds for: Theorem N's region and c′, or Theorem
+/// L's c² (with `scope` after it).
+fn check_text(c: &Certified, scope: &str) -> String {
+    let mut o = format!(
+        "  check      rigorous = {}, c = {}, θ = {:.4}, {} proven frequency intervals\n",
+        c.rigorous,
+        c.c.map_or("—".into(), |c| format!("{c:.4e}")),
+        c.theta,
+        c.intervals
+    );
+    match &c.region {
+        Some(r) => o += &region_text(r),
+        None => {
+            o += &format!(
+                "  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi]{scope}\n",
+                c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
+            )
+        }
+    }
     o
 }
 
@@ -377,26 +378,7 @@ fn certify_human(out: &CertifyOutput) -> String {
         writeln!(o, "  failed     {f}").ok();
         return o;
     }
-    writeln!(
-        o,
-        "  check      rigorous = {}, c = {}, θ = {:.4}, {} proven frequency intervals",
-        c.rigorous,
-        c.c.map_or("—".into(), |c| format!("{c:.4e}")),
-        c.theta,
-        c.intervals
-    )
-    .ok();
-    match &c.region {
-        Some(r) => o += &region_text(r),
-        None => {
-            writeln!(
-                o,
-                "  holds for  ‖Px(t)‖ ≤ c e^(−βt) ‖Px(0)‖, i.e. J(t) ≤ c² e^(−2βt) J(0) to first order (c² = {}), for every delay pattern in [τ_lo, τ_hi], proven for the linearised loop",
-                c.c_squared.map_or("—".into(), |c| format!("{c:.4e}"))
-            )
-            .ok();
-        }
-    }
+    o += &check_text(c, ", proven for the linearised loop");
     writeln!(o, "  given      {}", out.kind.conditions()).ok();
     o
 }

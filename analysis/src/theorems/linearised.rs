@@ -40,15 +40,28 @@ impl DecayTheorem for Linearised {
         CertificateFormat::Frequency
     }
     fn certify_at(&self, formation: &Formation, gain: f64, beta: f64, bounds: DelayBounds) -> Result<Option<Proven>> {
-        let found = certify_with_check(formation, gain, beta, bounds, CertifyOptions::DEFAULT);
-        let Some((cert, check)) = found else { return Ok(None) };
-        let certificate = TheoremCertificate::new(self, CertificateData::Frequency(Box::new(cert)));
-        let proof = proof(check);
-        Ok(proof.proven.then_some(Proven { certificate, proof }))
+        attempt(self, formation, gain, beta, bounds, |_, check| Ok(proof(check)))
     }
     fn check(&self, certificate: &TheoremCertificate) -> Result<Proof> {
         Ok(proof(check(frequency(certificate)?)))
     }
+}
+
+/// One frequency-test attempt of `theorem`: Theorem L's certificate and check, made a proof by
+/// `prove` (Theorem N adds its region); the certificate only if the proof holds.
+pub(super) fn attempt(
+    theorem: &dyn DecayTheorem,
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    bounds: DelayBounds,
+    prove: impl FnOnce(&TheoremCertificate, LinearisedCheck) -> Result<Proof>,
+) -> Result<Option<Proven>> {
+    let found = certify_with_check(formation, gain, beta, bounds, CertifyOptions::DEFAULT);
+    let Some((cert, check)) = found else { return Ok(None) };
+    let certificate = TheoremCertificate::new(theorem, CertificateData::Frequency(Box::new(cert)));
+    let proof = prove(&certificate, check)?;
+    Ok(proof.proven.then_some(Proven { certificate, proof }))
 }
 
 /// Theorem L's check as a proof: proven when every step is and c is finite.

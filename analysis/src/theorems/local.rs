@@ -1,12 +1,12 @@
 //! Theorem N (docs/theorem-local.md): a Theorem L certificate and a proven region of starts
 //! `J(0) ≤ J*` certify the real closed loop (1) + (6)–(8), `J(t) ≤ c′² e^{−2βt} J(0)`.
 
-use super::linearised::{frequency, proof, MAX_AGENTS};
+use super::linearised::{attempt, frequency, proof, MAX_AGENTS};
 use super::TheoremCertificate;
-use super::{CertificateData, CertificateFormat, DecayTheorem, Limits, Proof, ProofDetail, Proven, Scope};
+use super::{CertificateFormat, DecayTheorem, Limits, Proof, ProofDetail, Proven, Scope};
 use crate::error::Result;
 use crate::linear::local::{local_region, LocalOptions};
-use crate::linear::theorem_l::{certify_with_check, check, CertifyOptions, LinearisedCheck};
+use crate::linear::theorem_l::{check, LinearisedCheck};
 use pfc_models::{DelayBounds, Formation};
 
 /// Theorem N.
@@ -38,11 +38,7 @@ impl DecayTheorem for Local {
         CertificateFormat::Frequency
     }
     fn certify_at(&self, formation: &Formation, gain: f64, beta: f64, bounds: DelayBounds) -> Result<Option<Proven>> {
-        let found = certify_with_check(formation, gain, beta, bounds, CertifyOptions::DEFAULT);
-        let Some((cert, check)) = found else { return Ok(None) };
-        let certificate = TheoremCertificate::new(self, CertificateData::Frequency(Box::new(cert)));
-        let proof = with_region(&certificate, check)?;
-        Ok(proof.proven.then_some(Proven { certificate, proof }))
+        attempt(self, formation, gain, beta, bounds, with_region)
     }
     /// Theorem L's check, then the region of starts (N7).
     fn check(&self, certificate: &TheoremCertificate) -> Result<Proof> {
@@ -56,8 +52,8 @@ fn with_region(certificate: &TheoremCertificate, check: LinearisedCheck) -> Resu
     let (ProofDetail::Frequency { check, .. }, None) = (&linear.detail, &linear.failure) else { return Ok(linear) };
     let check = check.clone();
     let (region, failure) = match local_region(frequency(certificate)?, LocalOptions::DEFAULT) {
-        Ok(r) => (Some(r), None),
-        Err(e) => (None, Some(format!("Theorem N's region: {e}"))),
+        Ok(r) => (Some(Ok(r)), None),
+        Err(e) => (Some(Err(e.to_string())), Some(format!("Theorem N's region: {e}"))),
     };
     Ok(Proof { proven: failure.is_none(), failure, detail: ProofDetail::Frequency { check, region } })
 }

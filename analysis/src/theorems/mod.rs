@@ -164,8 +164,8 @@ pub enum ProofDetail {
     Frequency {
         /// Theorem L's check and constant.
         check: LinearisedCheck,
-        /// Theorem N's region (`None` for Theorem L).
-        region: Option<LocalRegion>,
+        /// Theorem N's region, or why none was proven (`None` for Theorem L).
+        region: Option<std::result::Result<LocalRegion, String>>,
     },
 }
 
@@ -176,16 +176,24 @@ impl Proof {
         match &self.detail {
             _ if !self.proven => None,
             ProofDetail::Lmi(_) => Some(1.0),
-            ProofDetail::Frequency { region: Some(r), .. } => Some(r.j_constant),
-            ProofDetail::Frequency { check, region: None } => check.j_constant(),
+            ProofDetail::Frequency { region: Some(Ok(r)), .. } => Some(r.j_constant),
+            ProofDetail::Frequency { check, .. } => check.j_constant(),
         }
     }
 
     /// Theorem N's region, if this is one.
     pub fn region(&self) -> Option<&LocalRegion> {
         match &self.detail {
-            ProofDetail::Frequency { region, .. } => region.as_ref(),
-            ProofDetail::Lmi(_) => None,
+            ProofDetail::Frequency { region: Some(Ok(r)), .. } => Some(r),
+            _ => None,
+        }
+    }
+
+    /// Why Theorem N's region was not proven, if that is what failed.
+    pub fn region_failure(&self) -> Option<&str> {
+        match &self.detail {
+            ProofDetail::Frequency { region: Some(Err(why)), .. } => Some(why),
+            _ => None,
         }
     }
 }
