@@ -29,7 +29,6 @@ use lapack_faer as _;
 pub mod bracket;
 pub mod design;
 pub mod error;
-pub mod figures;
 pub mod gains;
 pub mod limits;
 pub mod linear;
@@ -38,6 +37,7 @@ pub mod placement;
 pub mod rigorous;
 pub mod sdp;
 pub mod search;
+pub mod sweeps;
 pub mod theorems;
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! paper-vs-toolkit table and the tests. [`ClaimReport::numbers`](crate::ClaimReport) is for
 //! display only; anything read back is a field here.
 
+use pfc_analysis::theorems::{Corrected, DecayTheorem, Linearised, Local};
 use serde::Serialize;
 
 /// One checker's typed findings.
@@ -69,11 +70,6 @@ impl LocalFindings {
     /// The case of `n` agents at gain `k` and placement `tau_mean`.
     pub fn case(&self, n: usize, k: f64, tau_mean: Option<f64>) -> Option<&LocalCase> {
         self.cases.iter().find(|c| c.n == n && same(c.gain, k) && c.tau_mean == tau_mean)
-    }
-
-    /// The best β on 120–180 s with its gain and J*.
-    pub fn best_rate(&self) -> Option<(f64, f64, Option<f64>)> {
-        self.rates.iter().filter_map(|(k, b, j)| b.map(|b| (*k, b, *j))).max_by(|x, y| x.1.total_cmp(&y.1))
     }
 }
 
@@ -152,6 +148,130 @@ impl Findings {
         match self {
             Findings::Local(l) => Some(l),
             _ => None,
+        }
+    }
+}
+
+impl Findings {
+    /// The side of the summary's bracket these findings offer for `n` agents at gain `k`: the
+    /// certified δ per placement and the best β over gains of the theorem their checker checks
+    /// (`None`: these findings certify no sound theorem).
+    pub fn bracket_side(&self, n: usize, k: f64) -> Option<BracketSide> {
+        match self {
+            Findings::Theorem2Corrected(c) => Some(c.side(n, k)),
+            Findings::Limits(l) => l.side(),
+            Findings::TheoremL(l) => Some(l.side(n, k)),
+            Findings::Local(l) => Some(l.side(n, k)),
+            _ => None,
+        }
+    }
+}
+
+/// A sound theorem's side of the summary's bracket at one formation and gain, as the claim
+/// that checks the theorem found it. The summary reads only these, so that a new theorem's
+/// claim brings its column with no edit there; the sides of one theorem from two claims
+/// (Theorem 2′'s δ from its own checker, its β from limits) are merged by symbol.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BracketSide {
+    /// The theorem's symbol in the theorem registry (`2′`, `L`, `N`).
+    pub symbol: &'static str,
+    /// The column's header: what the certificates prove, for which starts (`None`: this claim
+    /// does not state it).
+    pub header: Option<String>,
+    /// The certified δ per placement, where the claim searched.
+    pub deltas: Vec<SideDelta>,
+    /// The largest β on Example 1's interval over the gains searched (`None`: not searched by
+    /// this claim).
+    pub best_rate: Option<Computed<SideRate>>,
+}
+
+/// One side's δ at one placement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SideDelta {
+    /// τ̄ of the placement (`None`: from τ_lo = 0).
+    pub tau_mean: Option<f64>,
+    /// The largest certified δ (s).
+    pub delta: Computed<f64>,
+    /// The region of starts J* (m²) the certificate names, where it names one per case.
+    pub region: Option<f64>,
+}
+
+/// One side's best β over gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SideRate {
+    /// The gain it is reached at (1/s).
+    pub gain: f64,
+    /// The largest certified β (1/s).
+    pub beta: f64,
+    /// The region of starts J* (m²) the certificate names, where it names one.
+    pub region: Option<f64>,
+}
+
+/// `Certified` at the best of `rates`, `NoneCertified` if none is; `None` for no rates.
+fn best_of(rates: impl Iterator<Item = (f64, Computed<f64>, Option<f64>)> + Clone) -> Option<Computed<SideRate>> {
+    rates.clone().next()?;
+    let best = rates
+        .filter_map(|(gain, b, region)| b.value().map(|beta| SideRate { gain, beta, region }))
+        .max_by(|x, y| x.beta.total_cmp(&y.beta));
+    Some(best.map_or(Computed::NoneCertified, Computed::Certified))
+}
+
+impl CorrectedFindings {
+    fn side(&self, n: usize, k: f64) -> BracketSide {
+        let region = self
+            .region_j0_over_h0
+            .map_or(String::new(), |r| format!(", every start at rest with J(0) < {} H₀", crate::verdict::plain(r, 2)));
+        BracketSide {
+            symbol: Corrected.symbol(),
+            header: Some(format!("Theorem {}: real loop{region}", Corrected.symbol())),
+            deltas: self
+                .intervals
+                .iter()
+                .filter(|i| i.n == n && same(i.gain, k))
+                .map(|i| SideDelta { tau_mean: i.tau_mean, delta: i.delta_prime_max, region: None })
+                .collect(),
+            best_rate: None,
+        }
+    }
+}
+
+impl LimitsFindings {
+    /// Theorem 2′'s β over the gain grid, which this checker searches beside its upper ends.
+    fn side(&self) -> Option<BracketSide> {
+        let best_rate = best_of(self.sound_rates.iter().map(|r| (r.gain, r.beta_max, None)))?;
+        Some(BracketSide { symbol: Corrected.symbol(), header: None, deltas: Vec::new(), best_rate: Some(best_rate) })
+    }
+}
+
+impl TheoremLFindings {
+    fn side(&self, n: usize, k: f64) -> BracketSide {
+        BracketSide {
+            symbol: Linearised.symbol(),
+            header: Some(format!("Theorem {}: linearised loop", Linearised.symbol())),
+            deltas: self
+                .cases
+                .iter()
+                .filter(|c| c.n == n && same(c.gain, k))
+                .map(|c| SideDelta { tau_mean: c.tau_mean, delta: c.delta, region: None })
+                .collect(),
+            best_rate: best_of(self.rates.iter().map(|r| (r.gain, r.beta_max, None))),
+        }
+    }
+}
+
+impl LocalFindings {
+    fn side(&self, n: usize, k: f64) -> BracketSide {
+        let rate = |b: Option<f64>| b.map_or(Computed::NoneCertified, Computed::Certified);
+        BracketSide {
+            symbol: Local.symbol(),
+            header: Some(format!("Theorem {} (local): real loop, starts at rest with J(0) ≤ J*", Local.symbol())),
+            deltas: self
+                .cases
+                .iter()
+                .filter(|c| c.n == n && same(c.gain, k))
+                .map(|c| SideDelta { tau_mean: c.tau_mean, delta: c.delta, region: c.cost_radius })
+                .collect(),
+            best_rate: best_of(self.rates.iter().map(|&(k, b, j)| (k, rate(b), j))),
         }
     }
 }
@@ -382,16 +502,6 @@ impl LinearisedConstant {
     }
 }
 
-impl LimitsFindings {
-    /// Theorem 2′'s best β over the gain grid, with its gain.
-    pub fn best_sound_rate(&self) -> Option<(f64, f64)> {
-        self.sound_rates
-            .iter()
-            .filter_map(|r| r.beta_max.value().map(|b| (r.gain, b)))
-            .max_by(|x, y| x.1.total_cmp(&y.1))
-    }
-}
-
 /// One sample τ̄ of the δ map (β = 0.01): the proven upper ends and Theorem L's δ.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MapPoint {
@@ -466,11 +576,6 @@ impl TheoremLFindings {
     /// The case of `n` agents at gain `k` and placement `tau_mean` (`None`: from τ_lo = 0).
     pub fn case(&self, n: usize, k: f64, tau_mean: Option<f64>) -> Option<&LinearisedCase> {
         self.cases.iter().find(|c| c.n == n && same(c.gain, k) && c.tau_mean == tau_mean)
-    }
-
-    /// The best β on 120–180 s over the gains computed, with its gain.
-    pub fn best_rate(&self) -> Option<(f64, f64)> {
-        self.rates.iter().filter_map(|r| r.beta_max.value().map(|b| (r.gain, b))).max_by(|x, y| x.1.total_cmp(&y.1))
     }
 }
 

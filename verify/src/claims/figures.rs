@@ -3,7 +3,7 @@
 
 use crate::command::Command;
 use crate::verdict::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Tally, Verdict};
-use pfc_analysis::figures::{csv, delay_versus_gain, designs_versus_beta, designs_versus_n, FigurePoint};
+use pfc_analysis::sweeps::{delay_versus_gain, designs_versus_beta, designs_versus_n, FigurePoint};
 use pfc_analysis::{Algorithm, SearchOptions};
 use pfc_models::Formation;
 
@@ -313,6 +313,20 @@ fn add_fig2(r: &mut ClaimReport, data: &FigureData) {
     r.data.push(("fig2-versus-beta.csv".into(), csv(versus_beta)));
 }
 
+/// The CSV header of [`csv`], in the order of [`csv_row`].
+const CSV_HEADER: &str = "N,beta,h_fraction,H,K,delta_max,delta_upper,lmi_solves";
+
+/// One point as a CSV row (an empty field when `delta_upper` is `None`).
+fn csv_row(p: &FigurePoint) -> String {
+    let upper = p.delta_upper.map_or(String::new(), |v| v.to_string());
+    format!("{},{},{},{},{},{},{},{}", p.n, p.beta, p.h_fraction, p.h, p.k, p.delta_max, upper, p.lmi_solves)
+}
+
+/// Points as CSV text, header first (numbers only: nothing to quote).
+fn csv(points: &[FigurePoint]) -> String {
+    std::iter::once(CSV_HEADER.to_string()).chain(points.iter().map(csv_row)).collect::<Vec<_>>().join("\n") + "\n"
+}
+
 /// Fig. 3's plot and CSV for each N.
 fn add_fig3(r: &mut ClaimReport, data: &FigureData) {
     for (n, pts) in &data.fig3 {
@@ -410,4 +424,26 @@ pub fn check_figures(profile: Profile) -> ClaimReport {
                 N at one absolute H is not what these curves show."
         .into();
     r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_csv_has_its_header_then_one_row_per_point_with_an_empty_field_for_no_upper_end() {
+        let p = FigurePoint {
+            n: 4,
+            beta: 0.01,
+            h_fraction: 0.5,
+            h: 72.0,
+            k: 5e-3,
+            delta_max: 49.9,
+            delta_upper: None,
+            lmi_solves: 7,
+        };
+        let q = FigurePoint { delta_upper: Some(50.0), ..p.clone() };
+        let text = csv(&[p, q]);
+        assert_eq!(text, format!("{CSV_HEADER}\n4,0.01,0.5,72,0.005,49.9,,7\n4,0.01,0.5,72,0.005,49.9,50,7\n"));
+    }
 }

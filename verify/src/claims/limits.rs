@@ -276,7 +276,7 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
         over_gains: bound,
         rates: rates
             .iter()
-            .map(|r| RateLimit { n: 4, gain: r.gain, upper: r.upper, linearised: r.linearised })
+            .map(|r| RateLimit { n: 4, gain: r.gain, upper: r.upper, linearised: r.linearised() })
             .collect(),
         map: map_points(profile),
         ..LimitsFindings::default()

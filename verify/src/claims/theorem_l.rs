@@ -45,7 +45,7 @@ pub fn findings(brackets: &[CaseBounds], trials: &[LinearisedTrial], rates: &[Ra
             .map(|r| LinearisedRate {
                 n: 4,
                 gain: r.gain,
-                beta_max: r.linearised.map_or(Computed::NoneCertified, Computed::Certified),
+                beta_max: r.linearised().map_or(Computed::NoneCertified, Computed::Certified),
             })
             .collect(),
         constants: linearised_constants(trials),
@@ -271,7 +271,7 @@ pub fn theorem_l_report(
             .map(|r| {
                 vec![
                     sig(r.gain, 3),
-                    r.linearised.map_or("none certified".into(), |b| sig(b, 4)),
+                    r.linearised().map_or("none certified".into(), |b| sig(b, 4)),
                     r.upper.map_or("—".into(), |b| sig(b, 4)),
                 ]
             })

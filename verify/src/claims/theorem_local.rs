@@ -12,8 +12,10 @@
 
 use crate::command::Command;
 use crate::evidence::adversary::GreedyAdversary;
-use crate::evidence::linearised_search::{largest_beta, largest_delta};
+use crate::evidence::linear::{CaseBounds, Linearised, RatePoint, L_STEPS};
+use crate::evidence::linearised_search::largest_delta;
 use crate::evidence::placement::{cases, Placement};
+use crate::evidence::shared::SharedEvidence;
 use crate::evidence::trials::{horizon, slow_mode_horizon, Case};
 use crate::findings::{Computed, Findings, LocalCase, LocalFindings};
 use crate::paper;
@@ -21,7 +23,6 @@ use crate::verdict::{plain, sig, ClaimReport, Counterexample, Profile, Table, Ta
 use pfc_analysis::limits::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::linear::local::{local_region, LocalOptions, LocalRegion};
 use pfc_analysis::linear::theorem_l::{certify, CertifyOptions, LinearisedCertificate};
-use pfc_analysis::theorems::search::DelaySteps;
 use pfc_models::metrics::{error_norm_sq, fitted_decay_rate};
 use pfc_models::{
     simulate, simulate_pattern, Controller, DelayBounds, DelayPattern, Formation, Frames, InitialHistory,
@@ -37,9 +38,6 @@ pub const FRACTIONS: [f64; 4] = [1.0, 0.9, 0.75, 0.5];
 /// A run's fitted rate may fall this fraction below β (the fit of a sampled, oscillating
 /// envelope over a finite window): small against β, and large against nothing else.
 pub const RATE_TOLERANCE: f64 = 0.05;
-
-/// Theorem L's δ search: doubling from 1 s, bisection to 2 %.
-const STEPS: DelaySteps = DelaySteps { tolerance: 0.02, ..DelaySteps::DEFAULT };
 
 /// One certificate of one case: the interval, its region, the upper end of the case.
 #[derive(Debug, Clone)]
@@ -102,17 +100,21 @@ pub struct RateRow {
     pub region: Option<Result<LocalRegion, String>>,
 }
 
-/// The claim.
-pub fn check(profile: Profile) -> ClaimReport {
-    let rows = rows(profile);
+/// The claim, on the run's shared evidence: Theorem L's certificates and the upper ends where
+/// the `limits` checker computed them (the same searches), its own elsewhere.
+pub fn check(evidence: &SharedEvidence) -> ClaimReport {
+    let profile = evidence.profile();
+    let linear = evidence.linear();
+    let rows = rows(profile, &linear.brackets);
     let trials = trials(profile, &rows);
-    let rates = rate_rows(profile);
+    let rates = rate_rows(&linear.rates);
     report(profile, &rows, &trials, &rates)
 }
 
 /// The certificates of the circles N = 4, 6, 8 from τ_lo = 0 (N = 4 also at τ̄ = 75 s in the full
-/// profile): the largest δ, and for N = 4 the fractions of it.
-pub fn rows(profile: Profile) -> Vec<Row> {
+/// profile): the largest δ, and for N = 4 the fractions of it. The upper end and Theorem L's
+/// largest δ come from `shared`'s bracket of the same case and placement where it has them.
+pub fn rows(profile: Profile, shared: &[CaseBounds]) -> Vec<Row> {
     let mut out = Vec::new();
     // the twelve-agent shape's certificates are Theorem L's section's (the same search, 40 s more here)
     for case in cases(profile).into_iter().filter(|c| c.formation.n() <= 8) {
@@ -121,10 +123,20 @@ pub fn rows(profile: Profile) -> Vec<Row> {
         let placements =
             if both { vec![Placement::FromZero, Placement::Mean(75.0)] } else { vec![Placement::FromZero] };
         for &placement in &placements {
-            let upper = delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT).ok();
+            let bracket = shared.iter().find(|b| b.case.name == case.name && b.placement == placement);
+            let upper = match bracket {
+                Some(b) => b.upper.as_ref().ok().cloned(),
+                None => delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT).ok(),
+            };
             let rigid_slower = matches!(upper, Some(DeltaUpper::Refuted { rigid_slower_than_beta: true, .. }));
             let upper = upper.as_ref().and_then(DeltaUpper::delta);
-            let best = largest_delta(&case.formation, case.gain, BETA, placement.frame(), STEPS);
+            let best = match bracket.map(|b| &b.linearised) {
+                Some(Linearised::Certified(c)) => Some(c.clone()),
+                Some(Linearised::NoneCertified) => None,
+                Some(Linearised::NotComputed) | None => {
+                    largest_delta(&case.formation, case.gain, BETA, placement.frame(), L_STEPS)
+                }
+            };
             let largest = best.as_ref().map(|c| c.tau_hi - c.tau_lo);
             let fractions: &[f64] = if case.formation.n() == 4 { &FRACTIONS } else { &FRACTIONS[..1] };
             for &fraction in fractions {
@@ -271,19 +283,15 @@ pub fn run(
     Ok((envelope, rate))
 }
 
-/// β on Example 1's 120–180 s over a gain grid (N = 4): the best gain's certificate and region.
-pub fn rate_rows(profile: Profile) -> Vec<RateRow> {
-    let f = Formation::circle(4, paper::EXAMPLE1_RADIUS).expect("valid");
-    let (lo, hi) = paper::EXAMPLE1_DELAYS;
-    let bounds = DelayBounds::new(lo, hi).expect("valid");
-    let gains: Vec<f64> = profile.pick(vec![2.37e-3], (0..9).map(|j| 1e-3 * 10f64.powf(j as f64 / 8.0)).collect());
-    gains
-        .into_iter()
-        .map(|gain| {
-            let certificate = largest_beta(&f, gain, bounds, 0.02);
+/// β on Example 1's 120–180 s over the rate curve's gains (N = 4): Theorem L's certificate at
+/// the largest β of each gain, and its region.
+pub fn rate_rows(curve: &[RatePoint]) -> Vec<RateRow> {
+    curve
+        .iter()
+        .map(|p| {
             let region =
-                certificate.as_ref().map(|c| local_region(c, LocalOptions::DEFAULT).map_err(|e| e.to_string()));
-            RateRow { gain, certificate, region }
+                p.certificate.as_ref().map(|c| local_region(c, LocalOptions::DEFAULT).map_err(|e| e.to_string()));
+            RateRow { gain: p.gain, certificate: p.certificate.clone(), region }
         })
         .collect()
 }

@@ -1,5 +1,5 @@
 //! The δ brackets and the β-against-K curve of the linearised loop, shared by the `limits`
-//! and `theorem-l` checkers (docs/limits.md, docs/theorem-l.md): for every report case and
+//! `theorem-l` and `theorem-n` checkers (docs/limits.md, docs/theorem-l.md): for every report case and
 //! placement the proven upper ends (per-pair and equal constant delays) and Theorem L's
 //! largest certified δ; for Example 1's interval, per gain, the proven upper end of β and
 //! Theorem L's largest β. Computed once per report run ([`crate::evidence::shared`]).
@@ -129,29 +129,44 @@ pub fn case_bounds(profile: Profile) -> Vec<CaseBounds> {
 }
 
 /// β against K on 120–180 s for N = 4: upper end and Theorem L at each gain.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct RatePoint {
     /// K (1/s).
     pub gain: f64,
     /// Every β above this is proven unreachable at K (1/s).
     pub upper: Option<f64>,
-    /// Theorem L's largest certified β (1/s); `None`: none certified.
-    pub linearised: Option<f64>,
+    /// The certificate of Theorem L's largest certified β; `None`: none certified.
+    pub certificate: Option<LinearisedCertificate>,
 }
 
-/// β against K on Example 1's interval for N = 4.
+impl RatePoint {
+    /// Theorem L's largest certified β (1/s); `None`: none certified.
+    pub fn linearised(&self) -> Option<f64> {
+        self.certificate.as_ref().map(|c| c.beta)
+    }
+}
+
+/// Relative β tolerance of Theorem L's bisection.
+pub const RATE_TOLERANCE: f64 = 0.02;
+
+/// β against K on Example 1's interval for N = 4, at [`rate_gains`].
 pub fn rate_curve(profile: Profile) -> Vec<RatePoint> {
     let f = circle(4);
     let bounds = example1_bounds();
-    let gains: Vec<f64> = profile.pick(vec![2e-3, 5e-3], (0..9).map(|j| 1e-3 * 10f64.powf(j as f64 / 8.0)).collect());
-    gains
+    rate_gains(profile)
         .into_iter()
         .map(|gain| RatePoint {
             gain,
             upper: rate_upper_end(&f, gain, bounds, SearchBudget::DEFAULT).ok().flatten().map(|o| o.refutes_above()),
-            linearised: largest_beta(&f, gain, bounds, 0.02).map(|c| c.beta),
+            certificate: largest_beta(&f, gain, bounds, RATE_TOLERANCE),
         })
         .collect()
+}
+
+/// The gains of the rate curve: 1e-3 to 1e-2 on a log grid of 9 (2e-3 and 5e-3 in the quick
+/// profile).
+pub fn rate_gains(profile: Profile) -> Vec<f64> {
+    profile.pick(vec![2e-3, 5e-3], (0..9).map(|j| 1e-3 * 10f64.powf(j as f64 / 8.0)).collect())
 }
 
 /// Example 1's circle with `n` agents.

@@ -148,13 +148,18 @@ mod tests {
         let claims = fixture(35.0);
         let c = compose(&claims);
         let zero = &c.summary.table.rows[0];
-        assert_eq!(&zero[2..4], ["35.0 s", "70.0 s"], "Theorem L's δ and the proven end from the fixture");
-        assert_eq!(zero[4], "—; 0.50");
+        assert_eq!(&zero[1..3], ["35.0 s", "70.0 s"], "Theorem L's δ and the proven end from the fixture");
+        assert_eq!(zero[3], "0.50");
+        assert!(
+            c.summary.table.header[1].starts_with("Theorem L"),
+            "one column per side offered: {:?}",
+            c.summary.table.header
+        );
         let claims = fixture(14.0);
         let changed = compose(&claims);
-        assert_eq!(changed.summary.table.rows[0][2], "14.0 s");
+        assert_eq!(changed.summary.table.rows[0][1], "14.0 s");
         let empty = compose(&[]);
-        assert!(empty.summary.table.rows.iter().all(|r| r[1..4].iter().all(|x| x.starts_with("not computed"))));
+        assert!(empty.summary.table.rows.iter().all(|r| r[1].starts_with("not computed")));
         assert!(empty.summary.reconciliation.is_none());
         assert!(empty.parts.iter().all(|p| p.claims.is_empty()));
     }

@@ -170,8 +170,8 @@ pub const CHECKERS: [Checker; 16] = [
         name: "Theorem N (local)",
         claims: &["theorem-n"],
         part: Part::Toolkit,
-        check: |e| vec![theorem_local::check(e.profile())],
-        cost: 60,
+        check: |e| vec![theorem_local::check(e)],
+        cost: THEOREM_N_COST,
     },
 ];
 
@@ -181,6 +181,10 @@ const FIGURES_COST: u32 = 400;
 /// Theorem L's own cost (s): its trials, beyond the brackets it shares with limits (4.5 s
 /// measured at a load of 5 on 2 cores, where limits took 251 s).
 const THEOREM_L_COST: u32 = 3;
+
+/// Theorem N's own cost (s): its regions and runs, beyond the brackets it shares with limits;
+/// below limits', so that it starts after limits and finds them computed.
+const THEOREM_N_COST: u32 = 30;
 
 /// The order in which the workers take the checkers: the costliest first (longest processing
 /// time first), so that no long checker starts last and runs alone. The results keep the
@@ -276,7 +280,14 @@ mod tests {
         assert_eq!(at("theorem-n"), at("theorem-l") + 1);
         let limits = CHECKERS.iter().find(|c| c.claims == ["limits"]).expect("limits is a checker of its own");
         let theorem_l = CHECKERS.iter().find(|c| c.claims == ["theorem-l"]).expect("Theorem L is a checker of its own");
-        assert!(theorem_l.cost < limits.cost, "Theorem L starts after limits, which computes their shared brackets");
+        let theorem_n = CHECKERS.iter().find(|c| c.claims == ["theorem-n"]).expect("Theorem N is a checker of its own");
+        for reader in [theorem_l, theorem_n] {
+            assert!(
+                reader.cost < limits.cost,
+                "{} starts after limits, which computes their shared brackets",
+                reader.name
+            );
+        }
         assert_eq!(part_of("theorem-l"), Part::Toolkit);
         assert_eq!(part_of("lemma1"), Part::Paper);
     }

@@ -1,10 +1,11 @@
-//! The summary's bracket: for each case family, what is certified for the real loop
-//! (Theorem 2′ with its large region, Theorem N with its small one), what the linearised
-//! Theorem L certifies, what is proven unreachable, and what the paper claims and simulates —
-//! built from the checkers' typed findings only ([`crate::findings`]), so that the two sides of
-//! every row come from one computation each.
+//! The summary's bracket: for each case family, what each sound theorem certifies (one column
+//! per [`BracketSide`] a claim offers: Theorem 2′ with its large region, Theorem L for the
+//! linearised loop, Theorem N with its small one), what is proven unreachable, and what the
+//! paper claims and simulates — built from the checkers' typed findings only
+//! ([`crate::findings`]), so that the two sides of every row come from one computation each
+//! and a new theorem's claim brings its column with no edit here.
 
-use crate::findings::{Computed, CorrectedFindings, LimitsFindings, LocalFindings, TheoremLFindings};
+use crate::findings::{BracketSide, Computed, LimitsFindings};
 use crate::verdict::{plain, sig};
 use crate::{paper, ClaimReport, Table};
 
@@ -79,14 +80,6 @@ impl End {
         }
     }
 
-    fn at(best: Option<(f64, f64)>, computed: bool) -> Self {
-        match best {
-            Some((k, value)) => End::Value { value, at_gain: Some(k) },
-            None if computed => End::NoneCertified,
-            None => End::NotComputed,
-        }
-    }
-
     fn value(self) -> Option<f64> {
         match self {
             End::Value { value, .. } => Some(value),
@@ -107,20 +100,24 @@ impl End {
     }
 }
 
+/// One sound theorem's cell in one row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SideCell {
+    /// The theorem's symbol (`2′`, `L`, `N`).
+    pub symbol: &'static str,
+    /// What it certifies.
+    pub end: End,
+    /// The region of starts J* (m²) its certificate names beside the value, if one per case.
+    pub region: Option<f64>,
+}
+
 /// One row of the summary's bracket, typed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BracketRow {
     /// The case family.
     pub family: Family,
-    /// Theorem 2′: certified for the real (nonlinear) loop.
-    pub sound: End,
-    /// Theorem L: certified for the linearised loop.
-    pub linearised: End,
-    /// Theorem N (docs/theorem-local.md): certified for the real loop from starts in its region;
-    /// `None` where its checker did not run (the column appears once a row has it).
-    pub local: Option<End>,
-    /// The local theorem's region J* (m²) beside its value.
-    pub local_region: Option<f64>,
+    /// What each sound theorem certifies, in the order of the claims that check them.
+    pub sides: Vec<SideCell>,
     /// Proven unreachable from here on (docs/limits.md).
     pub unreachable: End,
     /// What the paper claims for this family.
@@ -136,102 +133,106 @@ fn gain() -> f64 {
     paper::EXAMPLE1[0].designed_gain
 }
 
-/// The findings the bracket reads, each from its own checker.
-#[derive(Debug, Clone, Copy, Default)]
-struct Sources<'a> {
-    corrected: Option<&'a CorrectedFindings>,
-    limits: Option<&'a LimitsFindings>,
-    theorem_l: Option<&'a TheoremLFindings>,
-    theorem2: Option<f64>,
-    run: Option<f64>,
+/// Every sound theorem's side at the bracket's case, in the order of the claims that offer
+/// them; the sides of one theorem merged (its header and β from whichever claim states them).
+pub fn sides(claims: &[ClaimReport]) -> Vec<BracketSide> {
+    let mut out: Vec<BracketSide> = Vec::new();
+    for side in claims.iter().filter_map(|c| c.findings.bracket_side(N, gain())) {
+        match out.iter_mut().find(|s| s.symbol == side.symbol) {
+            Some(s) => {
+                s.header = s.header.take().or(side.header);
+                s.deltas.extend(side.deltas);
+                s.best_rate = s.best_rate.or(side.best_rate);
+            }
+            None => out.push(side),
+        }
+    }
+    out
 }
 
-/// The rows, from the findings of the Theorem 2, Theorem 2′, limits, Theorem L, Theorem N and
-/// Section 6 checkers.
+/// The rows, from the bracket sides of the sound theorems' claims and the findings of the
+/// Theorem 2, limits and Section 6 checkers.
 pub fn rows(claims: &[ClaimReport]) -> Vec<BracketRow> {
-    let sources = Sources {
-        corrected: claims.iter().find_map(|c| c.findings.corrected()),
-        limits: claims.iter().find_map(|c| c.findings.limits()),
-        theorem_l: claims.iter().find_map(|c| c.findings.theorem_l()),
-        theorem2: claims.iter().find_map(|c| c.findings.theorem2_interval(N, gain())),
-        run: claims.iter().find_map(|c| c.findings.section6_rate(RUN)),
-    };
-    let local = claims.iter().find_map(|c| c.findings.local());
-    Family::ALL.iter().map(|&f| with_local(row(f, sources), local)).collect()
+    let sides = sides(claims);
+    let limits = claims.iter().find_map(|c| c.findings.limits());
+    let theorem2 = claims.iter().find_map(|c| c.findings.theorem2_interval(N, gain()));
+    let run = claims.iter().find_map(|c| c.findings.section6_rate(RUN));
+    Family::ALL.iter().map(|&f| row(f, &sides, limits, theorem2, run)).collect()
 }
 
-/// Theorem N's side of a row, where its checker ran: its δ or β with its region J*; "none"
-/// where the rigid rotation is slower than β (nothing can be certified there).
-fn with_local(mut row: BracketRow, local: Option<&LocalFindings>) -> BracketRow {
-    let Some(local) = local else { return row };
-    let (end, region) = match row.family {
-        Family::OverGains => match local.best_rate() {
-            Some((k, b, j)) => (End::Value { value: b, at_gain: Some(k) }, j),
-            None if local.rates.is_empty() => (End::NotComputed, None),
-            None => (End::NoneCertified, None),
+/// One side's cell in `family`'s row. Where every δ > 0 is proven unreachable, a side that did
+/// not search there reads "none": no sound theorem certifies a refuted δ.
+fn cell(side: &BracketSide, family: Family, unreachable: End) -> SideCell {
+    let (end, region) = match family {
+        Family::OverGains => match side.best_rate {
+            Some(Computed::Certified(r)) => (End::Value { value: r.beta, at_gain: Some(r.gain) }, r.region),
+            Some(c) => (End::of(Some(c.map(|r| r.beta))), None),
+            None => (End::NotComputed, None),
         },
-        f => match local.case(N, gain(), f.tau_mean()) {
-            Some(c) => (End::of(Some(c.delta)), c.cost_radius),
-            None if row.unreachable == End::Everything => (End::NoneCertified, None),
+        f => match side.deltas.iter().find(|d| same_placement(d.tau_mean, f.tau_mean())) {
+            Some(d) => (End::of(Some(d.delta)), d.region),
+            None if unreachable == End::Everything => (End::NoneCertified, None),
             None => (End::NotComputed, None),
         },
     };
-    row.local = Some(end);
-    row.local_region = region;
-    row
+    SideCell { symbol: side.symbol, end, region }
+}
+
+fn same_placement(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => (a - b).abs() <= 1e-12 * a.abs().max(b.abs()),
+        (a, b) => a.is_none() && b.is_none(),
+    }
 }
 
 /// The paper's simulated Example 1 run (N = 4, γ = 1) as this toolkit ships it.
 const RUN: &str = "example1-n4-gamma1";
 
-fn row(family: Family, sources: Sources<'_>) -> BracketRow {
-    let Sources { corrected, limits, theorem_l, theorem2, run } = sources;
+fn row(
+    family: Family,
+    sides: &[BracketSide],
+    limits: Option<&LimitsFindings>,
+    theorem2: Option<f64>,
+    run: Option<f64>,
+) -> BracketRow {
     let (lo, hi) = paper::EXAMPLE1_DELAYS;
     let ran = run.map_or("not run".into(), |r| format!("rate {} 1/s here (seeded random delays)", plain(r, 3)));
-    let claimed = theorem2.map_or("Theorem 2 not run".to_string(), |d| {
-        format!("Theorem 2: δ_max = {} s at any τ̄ (β = {})", plain(d, 3), paper::EXAMPLE1_BETA)
-    });
-    match family {
-        Family::OverGains => BracketRow {
-            family,
-            sound: End::at(
-                limits.and_then(LimitsFindings::best_sound_rate),
-                limits.is_some_and(|l| !l.sound_rates.is_empty()),
-            ),
-            linearised: End::at(
-                theorem_l.and_then(TheoremLFindings::best_rate),
-                theorem_l.is_some_and(|l| !l.rates.is_empty()),
-            ),
-            local: None,
-            local_region: None,
-            unreachable: match limits {
-                None => End::NotComputed,
-                Some(l) => l.over_gains.map_or(End::Failed, |b| End::Value { value: b, at_gain: None }),
+    let unreachable = unreachable(family, limits);
+    let (paper_claim, paper_simulated) = match family {
+        Family::OverGains => (
+            format!("β = {} at K = {}", paper::EXAMPLE1_BETA, sig(gain(), 2)),
+            format!("converges on {lo}–{hi} s; {ran}"),
+        ),
+        _ => (
+            theorem2.map_or("Theorem 2 not run".to_string(), |d| {
+                format!("Theorem 2: δ_max = {} s at any τ̄ (β = {})", plain(d, 3), paper::EXAMPLE1_BETA)
+            }),
+            if family == Family::Mean(0.5 * (lo + hi)) {
+                format!("δ = {} s ({lo}–{hi} s) converges; {ran}", hi - lo)
+            } else {
+                "—".into()
             },
-            paper_claim: format!("β = {} at K = {}", paper::EXAMPLE1_BETA, sig(gain(), 2)),
-            paper_simulated: format!("converges on {lo}–{hi} s; {ran}"),
+        ),
+    };
+    BracketRow {
+        family,
+        sides: sides.iter().map(|s| cell(s, family, unreachable)).collect(),
+        unreachable,
+        paper_claim,
+        paper_simulated,
+    }
+}
+
+/// The proven-unreachable end of `family` (docs/limits.md).
+fn unreachable(family: Family, limits: Option<&LimitsFindings>) -> End {
+    let Some(limits) = limits else { return End::NotComputed };
+    match family {
+        Family::OverGains => limits.over_gains.map_or(End::Failed, |b| End::Value { value: b, at_gain: None }),
+        f => match limits.case(N, gain(), f.tau_mean()) {
+            None => End::NotComputed,
+            Some(c) if c.rigid_slower_than_beta => End::Everything,
+            Some(c) => c.upper.map_or(End::NoneCertified, |u| End::Value { value: u, at_gain: None }),
         },
-        _ => {
-            let case = limits.and_then(|l| l.case(N, gain(), family.tau_mean()));
-            BracketRow {
-                family,
-                sound: End::of(corrected.and_then(|c| c.interval_at(N, gain(), family.tau_mean()))),
-                linearised: End::of(theorem_l.and_then(|l| l.case(N, gain(), family.tau_mean())).map(|c| c.delta)),
-                local: None,
-                local_region: None,
-                unreachable: match case {
-                    None => End::NotComputed,
-                    Some(c) if c.rigid_slower_than_beta => End::Everything,
-                    Some(c) => c.upper.map_or(End::NoneCertified, |u| End::Value { value: u, at_gain: None }),
-                },
-                paper_claim: claimed,
-                paper_simulated: if family == Family::Mean(0.5 * (lo + hi)) {
-                    format!("δ = {} s ({lo}–{hi} s) converges; {ran}", hi - lo)
-                } else {
-                    "—".into()
-                },
-            }
-        }
     }
 }
 
@@ -245,30 +246,28 @@ fn ratio(certified: End, unreachable: End) -> String {
     }
 }
 
-/// The bracket as a table: the local theorem's column only once a row carries it.
-pub fn table(rows: &[BracketRow], region: Option<f64>) -> Table {
-    let with_local = rows.iter().any(|r| r.local.is_some());
-    let region = region.map_or(String::new(), |r| format!(", every start at rest with J(0) < {} H₀", plain(r, 2)));
-    let mut header =
-        vec!["case family".to_string(), format!("Theorem 2′: real loop{region}"), "Theorem L: linearised loop".into()];
-    if with_local {
-        header.push("Theorem N (local): real loop, starts at rest with J(0) ≤ J*".into());
+/// The bracket as a table: one column per sound theorem's side, headed as its claim states it.
+pub fn table(rows: &[BracketRow], sides: &[BracketSide]) -> Table {
+    let symbols: Vec<&str> = sides.iter().map(|s| s.symbol).collect();
+    let mut header = vec!["case family".to_string()];
+    header.extend(sides.iter().map(|s| s.header.clone().unwrap_or_else(|| format!("Theorem {}", s.symbol))));
+    header.push("proven unreachable from".into());
+    if !sides.is_empty() {
+        header.push(format!("certified / unreachable ({})", symbols.join("; ")));
     }
-    let ratios = if with_local { "certified / unreachable (2′; L; N)" } else { "certified / unreachable (2′; L)" };
-    header.extend(["proven unreachable from", ratios, "paper claims", "paper simulates"].map(String::from));
+    header.extend(["paper claims".into(), "paper simulates".into()]);
     let rows = rows
         .iter()
         .map(|r| {
             let unit = r.family.unit();
-            let mut cells = vec![r.family.label(), r.sound.text(unit, false), r.linearised.text(unit, false)];
-            if with_local {
-                let region = r.local_region.map_or(String::new(), |j| format!(", J* = {} m²", sig(j, 2)));
-                cells.push(r.local.map_or("—".into(), |l| l.text(unit, false) + &region));
-            }
+            let mut cells = vec![r.family.label()];
+            cells.extend(r.sides.iter().map(|c| {
+                c.end.text(unit, false) + &c.region.map_or(String::new(), |j| format!(", J* = {} m²", sig(j, 2)))
+            }));
             cells.push(r.unreachable.text(unit, true));
-            let local =
-                r.local.filter(|_| with_local).map_or(String::new(), |l| format!("; {}", ratio(l, r.unreachable)));
-            cells.push(format!("{}; {}{local}", ratio(r.sound, r.unreachable), ratio(r.linearised, r.unreachable)));
+            if !r.sides.is_empty() {
+                cells.push(r.sides.iter().map(|c| ratio(c.end, r.unreachable)).collect::<Vec<_>>().join("; "));
+            }
             cells.push(r.paper_claim.clone());
             cells.push(r.paper_simulated.clone());
             cells
@@ -317,15 +316,17 @@ pub struct Summary {
 /// The summary's bracket from the findings: the table and the reconciliation of the paper's runs.
 pub fn summary(claims: &[ClaimReport]) -> Summary {
     let rows = rows(claims);
-    let region = claims.iter().find_map(|c| c.findings.corrected()).and_then(|c| c.region_j0_over_h0);
     let run = claims.iter().find_map(|c| c.findings.section6_rate(RUN));
-    Summary { table: table(&rows, region), reconciliation: reconcile(&rows, run) }
+    Summary { table: table(&rows, &sides(claims)), reconciliation: reconcile(&rows, run) }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::findings::{CaseLimit, CorrectedInterval, Findings, LinearisedCase, LinearisedRate, RunRate, SoundRate};
+    use crate::findings::{
+        CaseLimit, CorrectedFindings, CorrectedInterval, Findings, LinearisedCase, LinearisedRate, LocalCase,
+        LocalFindings, RunRate, SoundRate, TheoremLFindings,
+    };
 
     fn claim(id: &str, findings: Findings) -> ClaimReport {
         let mut c = ClaimReport::new(id, id, "");
@@ -390,30 +391,46 @@ mod tests {
 
     #[test]
     fn each_family_row_pairs_the_certified_end_with_the_unreachable_end_of_the_same_findings() {
-        let rows = rows(&planted());
-        let t = table(&rows, Some(0.25));
+        let claims = planted();
+        let t = table(&rows(&claims), &sides(&claims));
         assert_eq!(t.rows.len(), 5);
         let zero = &t.rows[0];
         assert_eq!(&zero[1..5], ["8.66 s", "56.0 s", "69.4 s", "0.12; 0.81"]);
+        assert_eq!(t.rows[1][1], "not computed (quick profile)", "a missing interval is never none");
         let at150 = &t.rows[2];
-        assert_eq!(at150[1], "not computed (quick profile)", "a missing interval is never none");
+        assert_eq!(at150[1], "none", "where every δ > 0 is refuted, no sound theorem certifies one");
         assert_eq!(at150[3], "every δ > 0 (rigid rotation slower than β)");
         let over = &t.rows[4];
-        assert_eq!(over[1], "5.09e-4 1/s at K = 2.5e-4");
+        assert_eq!(over[1], "5.09e-4 1/s at K = 2.5e-4", "Theorem 2′'s β from the limits findings");
         assert_eq!(over[2], "4.00e-3 1/s at K = 2.0e-3", "Theorem L's β from its own findings");
         assert_eq!(over[3], "6.41e-3 1/s");
         assert!(t.header[1].contains("J(0) < 0.25 H₀"), "{:?}", t.header);
-        assert!(!t.header.iter().any(|h| h.contains("local")), "no local column before the lead's theorem");
+        assert!(t.header[4].ends_with("(2′; L)"), "{:?}", t.header);
+        assert!(!t.header.iter().any(|h| h.contains("local")), "no column for a theorem no claim offers");
     }
 
     #[test]
-    fn the_local_theorem_gets_its_column_once_a_row_carries_it() {
-        let mut rows = rows(&planted());
-        rows[0].local = Some(End::Value { value: 40.0, at_gain: None });
-        let t = table(&rows, None);
+    fn a_claim_offering_a_side_brings_its_column_and_its_ratio_with_no_edit_here() {
+        let mut claims = planted();
+        let case = LocalCase {
+            n: 4,
+            gain: gain(),
+            tau_mean: None,
+            delta: Computed::Certified(40.0),
+            radius: None,
+            cost_radius: Some(4.0e-10),
+            constant: None,
+        };
+        let local = LocalFindings { cases: vec![case], rates: vec![(2e-3, None, None)] };
+        claims.push(claim("theorem-n", Findings::Local(local)));
+        let t = table(&rows(&claims), &sides(&claims));
         let col = t.header.iter().position(|h| h.contains("local")).expect("the local column");
-        assert_eq!(t.rows[0][col], "40.0 s");
-        assert_eq!(t.rows[1][col], "—");
+        assert_eq!(col, 3, "after the sides of the claims listed before it");
+        assert_eq!(t.rows[0][col], "40.0 s, J* = 4.0e-10 m²");
+        assert_eq!(t.rows[1][col], "not computed (quick profile)");
+        assert_eq!(t.rows[4][col], "none", "a rate searched and certified nowhere");
+        assert!(t.header[5].ends_with("(2′; L; N)"), "{:?}", t.header);
+        assert_eq!(t.rows[0][5], "0.12; 0.81; 0.58");
     }
 
     #[test]

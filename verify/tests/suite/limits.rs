@@ -54,7 +54,7 @@ fn theorem_l_quick_claim_is_verified_with_trials_inside_its_envelope() {
     assert!(!trials.is_empty());
     assert!(trials.iter().all(|t| t.envelope.as_ref().is_ok_and(|e| *e <= t.constant)));
     let rates = rate_curve(Profile::Quick);
-    assert!(rates.iter().all(|r| match (r.linearised, r.upper) {
+    assert!(rates.iter().all(|r| match (r.linearised(), r.upper) {
         (Some(l), Some(u)) => l <= u,
         _ => true,
     }));

@@ -6,7 +6,7 @@ use pfc_verify::claims::theorem_local::{report, rows, trials, Row, Trial};
 use pfc_verify::{Profile, Verdict};
 
 fn evidence() -> (Vec<Row>, Vec<Trial>) {
-    let rows = rows(Profile::Quick);
+    let rows = rows(Profile::Quick, &[]);
     let trials = trials(Profile::Quick, &rows);
     (rows, trials)
 }

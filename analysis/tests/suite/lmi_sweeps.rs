@@ -1,7 +1,7 @@
 //! The data of Figs 2 and 3 against the paper's qualitative claims: a smaller H gives a
 //! smaller δ_max but nearly the same best gain; a larger β a smaller δ_max.
 
-use pfc_analysis::figures::{csv, delay_versus_gain, designs_versus_beta, FigurePoint};
+use pfc_analysis::sweeps::{delay_versus_gain, designs_versus_beta, FigurePoint};
 use pfc_analysis::SearchOptions;
 use pfc_models::Formation;
 
@@ -25,9 +25,7 @@ fn smaller_h_gives_smaller_delay_but_the_same_best_gain() {
     let best = |curve: &[&FigurePoint]| curve.iter().max_by(|a, b| a.delta_max.total_cmp(&b.delta_max)).unwrap().k;
     assert_eq!(best(&full), 5e-3);
     assert_eq!(best(&half), 5e-3);
-    let text = csv(&rows);
-    assert_eq!(text.lines().count(), 1 + 6);
-    assert!(text.starts_with(FigurePoint::CSV_HEADER));
+    assert_eq!(rows.len(), 6, "one point per gain and H");
 }
 
 /// Fig. 2, lower row: by the time-scaling law the designed K grows and δ_max falls in

@@ -1,5 +1,5 @@
-//! The data behind the paper's Fig. 2 (designed K and δ_max versus N and versus β) and
-//! Fig. 3 (δ_max versus K for several H), as rows that print as CSV.
+//! The sweeps behind the paper's Fig. 2 (designed K and δ_max versus N and versus β) and
+//! Fig. 3 (δ_max versus K for several H), as typed points (the report writes them as CSV).
 //!
 //! H is given as a fraction of Assumption 1's sum at the target shape, the default H: the
 //! paper never states the H of its figures.
@@ -34,29 +34,6 @@ pub struct FigurePoint {
     pub delta_upper: Option<f64>,
     /// The LMI solves this point took.
     pub lmi_solves: usize,
-}
-
-impl FigurePoint {
-    /// The CSV header, in the order of [`FigurePoint::csv_row`].
-    pub const CSV_HEADER: &'static str = "N,beta,h_fraction,H,K,delta_max,delta_upper,lmi_solves";
-
-    /// The point as one CSV row (an empty field when `delta_upper` is `None`).
-    pub fn csv_row(&self) -> String {
-        let upper = self.delta_upper.map_or(String::new(), |v| v.to_string());
-        format!(
-            "{},{},{},{},{},{},{},{}",
-            self.n, self.beta, self.h_fraction, self.h, self.k, self.delta_max, upper, self.lmi_solves
-        )
-    }
-}
-
-/// Points as CSV text, header first.
-pub fn csv(points: &[FigurePoint]) -> String {
-    std::iter::once(FigurePoint::CSV_HEADER.to_string())
-        .chain(points.iter().map(FigurePoint::csv_row))
-        .collect::<Vec<_>>()
-        .join("\n")
-        + "\n"
 }
 
 /// The problem with H = `h_fraction` × Σ_j Σ_i ‖c_ji‖².
