@@ -47,7 +47,8 @@ impl Part {
 
 /// One checker: its name (for progress lines), the ids of the claims it reports, the part
 /// they go in, the check (given the run's shared evidence, which carries the profile), and
-/// its measured cost in the full profile (seconds on one core), which only orders the work.
+/// its measured cost in the full profile (seconds on one core, release build, 2026-12-23),
+/// which only orders the work.
 /// A new claim is one more entry.
 pub struct Checker {
     /// The checker's name, as progress lines show it.
@@ -77,56 +78,56 @@ pub const CHECKERS: [Checker; 16] = [
         claims: &["lemma1"],
         part: Part::Paper,
         check: |e| vec![lemma1::check(e.profile())],
-        cost: 8,
+        cost: 4,
     },
     Checker {
         name: "c⊥ sign of (8)",
         claims: &["cperp"],
         part: Part::Paper,
         check: |e| vec![cperp::check_perp_sign(e.profile())],
-        cost: 3,
+        cost: 2,
     },
     Checker {
         name: "Lemma 2",
         claims: &["lemma2"],
         part: Part::Paper,
         check: |e| vec![lemma2::check(e.profile())],
-        cost: 7,
+        cost: 5,
     },
     Checker {
         name: "Theorem 2",
         claims: &["theorem2"],
         part: Part::Paper,
         check: |e| vec![theorem2::check(e.profile())],
-        cost: 66,
+        cost: 55,
     },
     Checker {
         name: "fuzzing",
         claims: &["fuzz"],
         part: Part::Paper,
         check: |e| vec![fuzz::check(e.profile())],
-        cost: 44,
+        cost: 23,
     },
     Checker {
         name: "Corollary 1",
         claims: &["corollary1"],
         part: Part::Paper,
         check: |e| vec![corollary1::check(e.profile())],
-        cost: 106,
+        cost: 64,
     },
     Checker {
         name: "Algorithms 1-2 as printed",
         claims: &["algorithms"],
         part: Part::Paper,
         check: |e| vec![algorithms::check_algorithms(e.profile())],
-        cost: 41,
+        cost: 18,
     },
     Checker {
         name: "designed gains",
         claims: &["designs"],
         part: Part::Paper,
         check: |e| vec![designs::check_gains(e.profile())],
-        cost: 87,
+        cost: 38,
     },
     Checker {
         name: "Figs 2, 3, 6",
@@ -140,25 +141,25 @@ pub const CHECKERS: [Checker; 16] = [
         claims: &["gamma0-unstable", "gamma0-slow"],
         part: Part::Paper,
         check: |e| gamma0::check_uncompensated(e.profile()),
-        cost: 8,
+        cost: 4,
     },
     Checker {
         name: "Section 6 runs",
         claims: &["section6"],
         part: Part::Paper,
         check: |e| vec![section6::check_examples(e.profile())],
-        cost: 2,
+        cost: 7,
     },
     Checker {
         name: "Theorem 2′ (corrected)",
         claims: &["theorem2-corrected"],
         part: Part::Toolkit,
         check: |e| vec![theorem2_corrected::check(e.profile())],
-        cost: 230,
+        cost: 108,
     },
     // limits computes the brackets it shares with Theorem L (the larger part of both); Theorem
     // L's cost is its own trials, so that it starts after limits and finds them computed
-    Checker { name: "limits", claims: &["limits"], part: Part::Toolkit, check: |e| vec![limits::check(e)], cost: 60 },
+    Checker { name: "limits", claims: &["limits"], part: Part::Toolkit, check: |e| vec![limits::check(e)], cost: 100 },
     Checker {
         name: "Theorem L",
         claims: &["theorem-l"],
@@ -176,15 +177,14 @@ pub const CHECKERS: [Checker; 16] = [
 ];
 
 /// The figures checker's cost (s), the largest.
-const FIGURES_COST: u32 = 400;
+const FIGURES_COST: u32 = 133;
 
-/// Theorem L's own cost (s): its trials, beyond the brackets it shares with limits (4.5 s
-/// measured at a load of 5 on 2 cores, where limits took 251 s).
-const THEOREM_L_COST: u32 = 3;
+/// Theorem L's own cost (s): its trials, beyond the brackets it shares with limits.
+const THEOREM_L_COST: u32 = 2;
 
 /// Theorem N's own cost (s): its regions and runs, beyond the brackets it shares with limits;
 /// below limits', so that it starts after limits and finds them computed.
-const THEOREM_N_COST: u32 = 30;
+const THEOREM_N_COST: u32 = 33;
 
 /// The order in which the workers take the checkers: the costliest first (longest processing
 /// time first), so that no long checker starts last and runs alone. The results keep the
