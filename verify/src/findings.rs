@@ -216,6 +216,11 @@ fn best_of(rates: impl Iterator<Item = (f64, Computed<f64>, Option<f64>)> + Clon
     Some(best.map_or(Computed::NoneCertified, Computed::Certified))
 }
 
+/// The δ of the cases of `n` agents at gain `k`, from `(N, K, δ)` of each case.
+fn deltas_at(n: usize, k: f64, cases: impl Iterator<Item = (usize, f64, SideDelta)>) -> Vec<SideDelta> {
+    cases.filter(|&(m, gain, _)| m == n && same(gain, k)).map(|(_, _, d)| d).collect()
+}
+
 impl CorrectedFindings {
     fn side(&self, n: usize, k: f64) -> BracketSide {
         let region = self
@@ -224,12 +229,13 @@ impl CorrectedFindings {
         BracketSide {
             symbol: Corrected.symbol(),
             header: Some(format!("Theorem {}: real loop{region}", Corrected.symbol())),
-            deltas: self
-                .intervals
-                .iter()
-                .filter(|i| i.n == n && same(i.gain, k))
-                .map(|i| SideDelta { tau_mean: i.tau_mean, delta: i.delta_prime_max, region: None })
-                .collect(),
+            deltas: deltas_at(
+                n,
+                k,
+                self.intervals
+                    .iter()
+                    .map(|i| (i.n, i.gain, SideDelta { tau_mean: i.tau_mean, delta: i.delta_prime_max, region: None })),
+            ),
             best_rate: None,
         }
     }
@@ -248,12 +254,13 @@ impl TheoremLFindings {
         BracketSide {
             symbol: Linearised.symbol(),
             header: Some(format!("Theorem {}: linearised loop", Linearised.symbol())),
-            deltas: self
-                .cases
-                .iter()
-                .filter(|c| c.n == n && same(c.gain, k))
-                .map(|c| SideDelta { tau_mean: c.tau_mean, delta: c.delta, region: None })
-                .collect(),
+            deltas: deltas_at(
+                n,
+                k,
+                self.cases
+                    .iter()
+                    .map(|c| (c.n, c.gain, SideDelta { tau_mean: c.tau_mean, delta: c.delta, region: None })),
+            ),
             best_rate: best_of(self.rates.iter().map(|r| (r.gain, r.beta_max, None))),
         }
     }
@@ -265,12 +272,13 @@ impl LocalFindings {
         BracketSide {
             symbol: Local.symbol(),
             header: Some(format!("Theorem {} (local): real loop, starts at rest with J(0) ≤ J*", Local.symbol())),
-            deltas: self
-                .cases
-                .iter()
-                .filter(|c| c.n == n && same(c.gain, k))
-                .map(|c| SideDelta { tau_mean: c.tau_mean, delta: c.delta, region: c.cost_radius })
-                .collect(),
+            deltas: deltas_at(
+                n,
+                k,
+                self.cases
+                    .iter()
+                    .map(|c| (c.n, c.gain, SideDelta { tau_mean: c.tau_mean, delta: c.delta, region: c.cost_radius })),
+            ),
             best_rate: best_of(self.rates.iter().map(|&(k, b, j)| (k, rate(b), j))),
         }
     }
