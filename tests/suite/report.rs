@@ -1,32 +1,21 @@
-//! The report in the quick profile: every checker runs, the summary table is snapshot-tested,
-//! and two independent runs of every checker render byte for byte the same report.
+//! The report in the quick profile: every checker runs, and the whole REPORT.md it renders is
+//! snapshot-tested byte for byte against the recorded run (a run that differs by one byte, from
+//! a changed number or from nondeterminism, fails); the verdict table is its own snapshot.
 
 use pfc::render::report::{github_anchor, render, render_composed, render_only, section_file, summary_rows, Part};
 use pfc_verify::report::{claim_ids, compose, run_all, Silent};
 use pfc_verify::{ClaimReport, Counterexample, Figure, FigureKind, Profile, Table, Verdict};
 
 #[test]
-fn quick_report_summary_table_matches_its_snapshot_and_two_runs_render_the_same_bytes() {
-    // The two runs side by side: the same bytes also when they share the process, and the
-    // suite's longest test no longer leaves a core idle while one run's last checker finishes.
-    let (claims, again) = std::thread::scope(|s| {
-        let first = s.spawn(|| run_all(Profile::Quick, &Silent));
-        let again = run_all(Profile::Quick, &Silent);
-        (first.join().expect("the first run does not panic"), again)
-    });
+fn quick_report_renders_the_recorded_bytes_and_its_verdicts_match_their_snapshot() {
+    let claims = run_all(Profile::Quick, &Silent);
     let rows: Vec<String> = summary_rows(&claims).into_iter().map(|(c, v, _)| format!("{v:>12}  {c}")).collect();
-    insta::assert_snapshot!(rows.join("\n"));
+    insta::assert_snapshot!("quick_report_verdicts", rows.join("\n"));
     let a = render_composed(&compose(&claims)).unwrap();
-    let b = render_composed(&compose(&again)).unwrap();
-    assert_eq!(a.names(), b.names());
-    let dir = std::env::temp_dir().join(format!("pfc-report-{}", std::process::id()));
-    let (da, db) = (dir.join("a"), dir.join("b"));
+    let da = std::env::temp_dir().join(format!("pfc-report-{}", std::process::id()));
     a.write_into(&da, "pfc report", &[]).unwrap();
-    b.write_into(&db, "pfc report", &[]).unwrap();
-    for name in a.names() {
-        assert_eq!(std::fs::read(da.join(&name)).unwrap(), std::fs::read(db.join(&name)).unwrap(), "{name}");
-    }
     let md = std::fs::read_to_string(da.join("REPORT.md")).unwrap();
+    insta::assert_snapshot!("quick_report", md);
     for r in &claims {
         assert!(md.contains(&format!("\n### {}\n", r.title)), "section {} missing", r.id);
         assert!(md.contains(&format!("](#{})", github_anchor(&r.title))), "no link to section {}", r.id);
