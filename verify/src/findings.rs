@@ -289,6 +289,14 @@ pub(crate) fn same(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
 }
 
+/// The same placement: both from τ_lo = 0 (`None`), or means τ̄ equal up to the last bits.
+pub(crate) fn same_placement(a: Option<f64>, b: Option<f64>) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => same(a, b),
+        (a, b) => a.is_none() && b.is_none(),
+    }
+}
+
 /// One Section 6 run's decay.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunRate {
@@ -364,12 +372,10 @@ impl CorrectedFindings {
 
     /// δ′_max for `n` agents at gain `k` at placement `tau_mean` (`None`: from τ_lo = 0).
     pub fn interval_at(&self, n: usize, k: f64, tau_mean: Option<f64>) -> Option<Computed<f64>> {
-        let placed = |t: Option<f64>| match (t, tau_mean) {
-            (Some(a), Some(b)) => same(a, b),
-            (None, None) => true,
-            _ => false,
-        };
-        self.intervals.iter().find(|i| i.n == n && same(i.gain, k) && placed(i.tau_mean)).map(|i| i.delta_prime_max)
+        self.intervals
+            .iter()
+            .find(|i| i.n == n && same(i.gain, k) && same_placement(i.tau_mean, tau_mean))
+            .map(|i| i.delta_prime_max)
     }
 
     /// The corrected design's gain for `n` agents at β centred on `tau_mean` (`None`: from

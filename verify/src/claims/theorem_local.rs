@@ -151,10 +151,7 @@ pub fn rows(profile: Profile, shared: &[CaseBounds]) -> Vec<Row> {
                     case: format!("{}, {}", case.name, placement.label()),
                     n: case.formation.n(),
                     gain: case.gain,
-                    tau_mean: match placement {
-                        Placement::FromZero => None,
-                        Placement::Mean(t) => Some(t),
-                    },
+                    tau_mean: placement.tau_mean(),
                     fraction,
                     certificate,
                     region,

@@ -89,10 +89,7 @@ impl CaseBounds {
 
     /// The placement's τ̄ (`None`: from τ_lo = 0), as the findings record it.
     pub fn tau_mean(&self) -> Option<f64> {
-        match self.placement {
-            Placement::FromZero => None,
-            Placement::Mean(t) => Some(t),
-        }
+        self.placement.tau_mean()
     }
 }
 
@@ -147,7 +144,7 @@ impl RatePoint {
 }
 
 /// Relative β tolerance of Theorem L's bisection.
-pub const RATE_TOLERANCE: f64 = 0.02;
+pub const BETA_TOLERANCE: f64 = 0.02;
 
 /// β against K on Example 1's interval for N = 4, at [`rate_gains`].
 pub fn rate_curve(profile: Profile) -> Vec<RatePoint> {
@@ -158,7 +155,7 @@ pub fn rate_curve(profile: Profile) -> Vec<RatePoint> {
         .map(|gain| RatePoint {
             gain,
             upper: rate_upper_end(&f, gain, bounds, SearchBudget::DEFAULT).ok().flatten().map(|o| o.refutes_above()),
-            certificate: largest_beta(&f, gain, bounds, RATE_TOLERANCE),
+            certificate: largest_beta(&f, gain, bounds, BETA_TOLERANCE),
         })
         .collect()
 }

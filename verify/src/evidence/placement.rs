@@ -30,6 +30,14 @@ impl Placement {
         self.frame().tau_lo(delta).map(|lo| (lo, lo + delta))
     }
 
+    /// τ̄ as the findings record it (`None`: from τ_lo = 0, where τ̄ = δ/2 moves with δ).
+    pub fn tau_mean(self) -> Option<f64> {
+        match self {
+            Placement::FromZero => None,
+            Placement::Mean(t) => Some(t),
+        }
+    }
+
     /// The placement as tables print it.
     pub fn label(self) -> String {
         match self {

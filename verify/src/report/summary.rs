@@ -5,7 +5,7 @@
 //! ([`crate::findings`]), so that the two sides of every row come from one computation each
 //! and a new theorem's claim brings its column with no edit here.
 
-use crate::findings::{BracketSide, Computed, LimitsFindings};
+use crate::findings::{same_placement, BracketSide, Computed, LimitsFindings};
 use crate::verdict::{plain, sig};
 use crate::{paper, ClaimReport, Table};
 
@@ -176,13 +176,6 @@ fn cell(side: &BracketSide, family: Family, unreachable: End) -> SideCell {
         },
     };
     SideCell { symbol: side.symbol, end, region }
-}
-
-fn same_placement(a: Option<f64>, b: Option<f64>) -> bool {
-    match (a, b) {
-        (Some(a), Some(b)) => (a - b).abs() <= 1e-12 * a.abs().max(b.abs()),
-        (a, b) => a.is_none() && b.is_none(),
-    }
 }
 
 /// The paper's simulated Example 1 run (N = 4, γ = 1) as this toolkit ships it.

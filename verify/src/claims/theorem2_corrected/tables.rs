@@ -158,10 +158,7 @@ pub(super) fn report(profile: Profile, results: &[CaseResult]) -> ClaimReport {
         .map(|r| CorrectedInterval {
             n: r.case.formation.n(),
             gain: r.case.gain,
-            tau_mean: match r.placement {
-                Placement::FromZero => None,
-                Placement::Mean(t) => Some(t),
-            },
+            tau_mean: r.placement.tau_mean(),
             delta_prime_max: r.certified.map(|x| x.0),
         })
         .collect();
