@@ -3,9 +3,9 @@
 //! print it alike).
 
 use indicatif::{ProgressBar, ProgressStyle};
+use pfc_analysis::bracket::Unreachable;
 use pfc_analysis::limits::obstruction::{Obstruction, ObstructionPattern, RootProof};
 use pfc_analysis::limits::upper::DeltaUpper;
-use serde::Serialize;
 
 /// A number as a reader writes it: plain for 0.01 ≤ |x| < 10⁴, scientific otherwise
 /// (`1e-12`, not `0.000000000001`; `1.35385e8`, not `135385469.1341`).
@@ -86,37 +86,18 @@ fn complex_text(re: f64, im: f64) -> String {
     }
 }
 
-/// The proven-unreachable end beside a certified one: δ's or β's, none found (null), or the
-/// error of its search (an error is not a result: it is shown as one).
-#[derive(Debug, Serialize)]
-#[serde(untagged)]
-pub enum Refuted {
-    /// δ's end (`None`: not searched; null).
-    Delay(Option<DeltaUpper>),
-    /// β's end: every β above `beta` is unreachable.
-    Rate {
-        /// The refuted rate (1/s).
-        beta: f64,
-        /// Its proof.
-        obstruction: Obstruction,
-    },
-    /// β's search found none (null).
-    NoneFound,
-    /// The search failed: its error.
-    Failed {
-        /// The error, in words.
-        error: String,
-    },
-}
-
-impl Refuted {
-    /// The end in words, one line.
-    pub fn text(&self) -> String {
-        match self {
-            Refuted::Delay(upper) => delay_refuted_text(upper.as_ref()),
-            Refuted::Rate { obstruction, .. } => rate_refuted_text(Some(obstruction)),
-            Refuted::NoneFound => rate_refuted_text(None),
-            Refuted::Failed { error } => format!("  unreachable not known: its search failed ({error})\n"),
-        }
+/// The proven-unreachable end of a bracket in words, one line (or none when not searched).
+pub fn unreachable_text(end: &Unreachable) -> String {
+    match end {
+        Unreachable::Delay(upper) => delay_refuted_text(upper.as_ref()),
+        Unreachable::Rate { obstruction, .. } => rate_refuted_text(Some(obstruction)),
+        Unreachable::AllGains { beta_at_least, cover } => format!(
+            "  unreachable no gain reaches β ≥ {} 1/s, proven (docs/limits.md): for every a = NK > 0 an equal delay in the interval leaves a shape root right of −{} ({} pieces, re-checked)\n",
+            num(*beta_at_least),
+            num(*beta_at_least),
+            cover.pieces.len()
+        ),
+        Unreachable::NoneFound => rate_refuted_text(None),
+        Unreachable::Failed { error } => format!("  unreachable not known: its search failed ({error})\n"),
     }
 }

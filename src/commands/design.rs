@@ -4,8 +4,9 @@
 use crate::args::{DesignArgs, RateArgs};
 use crate::certificate_files::{check_certificate_out, write_certificate_text};
 use crate::error::{emit, emit_json, emit_json_noting, emit_noting, CliError};
-use crate::print::{num, progress_bar, Refuted};
+use crate::print::{num, progress_bar, unreachable_text};
 use indicatif::ProgressBar;
+use pfc_analysis::bracket::Unreachable;
 use pfc_analysis::limits::obstruction::SearchBudget;
 use pfc_analysis::limits::upper::{delay_upper_end, rate_upper_end, DeltaSearch};
 use pfc_analysis::lmi::region::Region;
@@ -41,12 +42,9 @@ fn write_certificate(path: Option<&PathBuf>, certificate: Option<&Certificate>) 
 
 /// The proven-unreachable end of δ (docs/limits.md) at the report's gain and placement, when
 /// it has both (null otherwise), or the error of its search.
-fn delay_refuted(problem: &DesignProblem, report: &DesignReport) -> Refuted {
-    let (Some(k), Some(frame)) = (report.k, problem.choice.frame()) else { return Refuted::Delay(None) };
-    match delay_upper_end(&problem.formation, k, problem.beta, frame, DeltaSearch::DEFAULT) {
-        Ok(upper) => Refuted::Delay(Some(upper)),
-        Err(e) => Refuted::Failed { error: e.to_string() },
-    }
+fn delay_refuted(problem: &DesignProblem, report: &DesignReport) -> Unreachable {
+    let (Some(k), Some(frame)) = (report.k, problem.choice.frame()) else { return Unreachable::Delay(None) };
+    Unreachable::delay(delay_upper_end(&problem.formation, k, problem.beta, frame, DeltaSearch::DEFAULT))
 }
 
 /// What a certificate of `theorem` rests on: for Theorem 2′ its region of starts (Corollary 2′)
@@ -85,7 +83,7 @@ impl HoldsFor {
 struct LmiOutput<'a, R: Serialize> {
     #[serde(flatten)]
     report: &'a R,
-    refuted: Refuted,
+    refuted: Unreachable,
     holds_for: HoldsFor,
 }
 
@@ -107,7 +105,9 @@ fn finish(args: &DesignArgs, problem: &DesignProblem, report: &DesignReport) -> 
     if args.json {
         emit_json_noting(&out, &written)?;
     } else {
-        let text = human_design(report, args.certificate_out.as_ref()) + &out.holds_for.text() + &out.refuted.text();
+        let text = human_design(report, args.certificate_out.as_ref())
+            + &out.holds_for.text()
+            + &unreachable_text(&out.refuted);
         emit_noting(&text, &written)?;
     }
     match (report.certified.is_some(), report.k) {
@@ -304,19 +304,18 @@ pub fn max_rate_cmd(args: &RateArgs) -> Result<(), CliError> {
     )?;
     bar.finish_and_clear();
     let written = write_certificate(args.certificate_out.as_ref(), report.certificate.as_ref())?;
-    let refuted = match DelayBounds::new(args.tau_lo, args.tau_hi)
-        .map_err(|e| e.to_string())
-        .and_then(|b| rate_upper_end(&formation, args.gain, b, SearchBudget::DEFAULT).map_err(|e| e.to_string()))
-    {
-        Ok(Some(o)) => Refuted::Rate { beta: o.refutes_above(), obstruction: o },
-        Ok(None) => Refuted::NoneFound,
-        Err(error) => Refuted::Failed { error },
-    };
+    let refuted = Unreachable::rate(
+        DelayBounds::new(args.tau_lo, args.tau_hi)
+            .map_err(|e| e.to_string())
+            .and_then(|b| rate_upper_end(&formation, args.gain, b, SearchBudget::DEFAULT).map_err(|e| e.to_string())),
+    );
     let out = LmiOutput { report: &report, refuted, holds_for: HoldsFor::of(&formation, report.h, report.theorem) };
     if args.json {
         emit_json_noting(&out, &written)?;
     } else {
-        let text = human_rate(&report, args.certificate_out.as_ref()) + &out.holds_for.text() + &out.refuted.text();
+        let text = human_rate(&report, args.certificate_out.as_ref())
+            + &out.holds_for.text()
+            + &unreachable_text(&out.refuted);
         emit_noting(&text, &written)?;
     }
     match report.certificate {

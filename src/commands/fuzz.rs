@@ -7,11 +7,10 @@ use crate::error::CliError;
 use crate::output::FileSet;
 use crate::print::num;
 use indicatif::{ProgressBar, ProgressStyle};
+use pfc_analysis::bracket::{delay_bracket, delay_end, Sides};
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
-use pfc_analysis::theorems::search::{largest_delta_below_upper_end, DelaySteps};
-use pfc_analysis::theorems::DecayTheorem;
-use pfc_analysis::theorems::Scope;
-use pfc_analysis::{max_delay, DelayFrame, DesignProblem, SearchOptions, Theorem, TheoremChoice};
+use pfc_analysis::theorems::{self, DecayTheorem, Scope};
+use pfc_analysis::{DelayFrame, SearchOptions, Theorem};
 use pfc_models::{DelayBounds, Formation};
 use pfc_verify::evidence::envelope::LINEARISED_SLACK;
 use pfc_verify::evidence::fuzz::{
@@ -163,17 +162,17 @@ impl<'a> Request<'a> {
         }
     }
 
-    /// The δ_max the LMI theorem certifies for (K, β).
+    /// The δ_max the LMI theorem certifies for (K, β): its end of the bracket ([`delay_end`]).
     fn lmi_delta(&self, corrected: bool) -> Result<f64, CliError> {
         let a = self.args;
-        let choice =
-            if corrected { TheoremChoice::Corrected(DelayFrame::TauLo(a.tau_lo)) } else { TheoremChoice::Paper(None) };
-        let problem = DesignProblem::new(self.cert.formation.clone(), a.beta, None, choice)?;
-        let report = max_delay(&problem, self.cert.gain, &SearchOptions::default(), &mut |_| {})?;
-        report.delta_max().ok_or_else(|| {
+        let (theorem, tau_lo): (&'static dyn DecayTheorem, f64) =
+            if corrected { (&theorems::Corrected, a.tau_lo) } else { (&theorems::Paper, 0.0) };
+        let case = (self.cert.gain, a.beta, DelayFrame::TauLo(tau_lo));
+        let end = delay_end(theorem, &self.cert.formation, case, None, lmi_sides(), &mut |_| {})?;
+        end.value.ok_or_else(|| {
             CliError::Usage(format!(
                 "the {} theorem certifies no delay interval for K = {}, β = {} (from τ_lo = {} s): give --delta, or a smaller --beta, --gain or --tau-lo",
-                choice.theorem(),
+                theorem.name(),
                 num(self.cert.gain),
                 num(a.beta),
                 num(a.tau_lo)
@@ -182,12 +181,18 @@ impl<'a> Request<'a> {
     }
 }
 
+/// A one-theorem bracket's sides: the theorem's default H, the default search.
+fn lmi_sides() -> Sides<'static> {
+    static OPTIONS: std::sync::OnceLock<SearchOptions> = std::sync::OnceLock::new();
+    Sides { theorems: &[], h: None, options: OPTIONS.get_or_init(SearchOptions::default) }
+}
+
 /// The certificate of a theorem of the linearised loop (`fuzz --theorem linearised`) and its
 /// constant c² for J, from a checked
 /// certificate only: without `delta`, the largest δ certified from `tau_lo` (as `max-delay`);
 /// with it, `[tau_lo, tau_lo + delta]`, refused (a usage error) when Theorem L does not certify it.
 fn fuzz_certificate(
-    theorem: &dyn DecayTheorem,
+    theorem: &'static dyn DecayTheorem,
     formation: &Formation,
     gain: f64,
     beta: f64,
@@ -199,9 +204,9 @@ fn fuzz_certificate(
     let (t, name) = (format!("Theorem {}", theorem.symbol()), theorem.name());
     let proven = match delta {
         None => {
-            let frame = DelayFrame::TauLo(tau_lo);
-            let (_, r) = largest_delta_below_upper_end(theorem, formation, gain, beta, frame, DelaySteps::DEFAULT)?;
-            r.proven.ok_or_else(|| {
+            let at = (gain, beta, DelayFrame::TauLo(tau_lo));
+            let b = delay_bracket(formation, at, Sides { theorems: &[theorem], ..lmi_sides() }, &mut |_| {})?;
+            b.certified.into_iter().next().and_then(|end| end.proven).ok_or_else(|| {
                 CliError::Usage(format!(
                     "{t} certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
                     num(tau_lo)

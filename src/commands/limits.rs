@@ -1,23 +1,21 @@
-//! `limits`: the bracket of what controller (6) can reach — Theorem 2′'s certified end beside
-//! the end proven unreachable by an enclosed root of the linearised loop (docs/limits.md) —
-//! with a replayable run of the refuting delay pattern.
+//! `limits`: the bracket of what controller (6) can reach — every sound theorem's certified end
+//! beside the end proven unreachable by an enclosed root of the linearised loop (docs/limits.md),
+//! one [`Bracket`] — with a replayable run of the refuting delay pattern.
 
 use crate::args::FormationArgs;
 use crate::error::{emit_json_noting, emit_noting, CliError};
-use crate::print::{num, obstruction_text};
+use crate::print::{num, obstruction_text, unreachable_text};
 use clap::Args;
 use pfc_analysis::bracket::{
-    delay_bracket, gain_grid, gains_bracket, rate_bracket, DelayBracket, GainsBracket, RateBracket,
+    delay_bracket, gain_grid, gains_bracket, rate_bracket, Bracket, CertifiedEnd, GainsBracket, Quantity, Sides,
+    Unreachable,
 };
 use pfc_analysis::limits::obstruction::Obstruction;
 use pfc_analysis::limits::replay::{refuting_run, RefutingRun};
-use pfc_analysis::limits::upper::GainCover;
 use pfc_analysis::limits::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
-use pfc_analysis::linear::local::LocalRegion;
-use pfc_analysis::theorems::search::{delta_ceiling, largest_beta, largest_delta, DelaySteps};
-use pfc_analysis::theorems::{self, DecayTheorem, Proven, Scope};
-use pfc_analysis::Certificate;
-use pfc_analysis::{DelayFrame, DesignProblem, Progress, SearchOptions};
+use pfc_analysis::lmi::region::Region;
+use pfc_analysis::theorems::{self, by_name, DecayTheorem, Scope};
+use pfc_analysis::{DelayFrame, Progress, SearchOptions};
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
 use std::fmt::Write;
@@ -95,31 +93,16 @@ struct Replay {
     why: Option<String>,
 }
 
-/// The JSON of a bracket: its kind and case, Theorem 2′'s end, every other theorem's side (by
-/// name), the proven-unreachable end, the gap between them and the replay written.
+/// The JSON of a bracket: its case, every theorem's end (by name), the proven-unreachable end,
+/// each theorem's gap and the replay written.
 #[derive(Serialize)]
-struct BracketOutput<'a, H: Serialize, C: Serialize, R: Serialize> {
+struct BracketOutput<'a, H: Serialize> {
     bracket: &'static str,
     #[serde(flatten)]
     header: H,
-    certified: Option<C>,
     #[serde(flatten)]
-    sides: std::collections::BTreeMap<&'static str, Option<SideJson>>,
-    refuted: Option<R>,
-    gap: Option<Gap>,
+    ends: &'a Bracket,
     replay: Option<&'a Replay>,
-}
-
-/// Certified against refuted, and their ratio.
-#[derive(Serialize)]
-struct Gap {
-    certified: Option<f64>,
-    refuted: f64,
-    ratio: f64,
-}
-
-fn gap((certified, refuted): (Option<f64>, Option<f64>)) -> Option<Gap> {
-    refuted.map(|r| Gap { certified, refuted: r, ratio: certified.unwrap_or(0.0) / r })
 }
 
 #[derive(Serialize)]
@@ -149,33 +132,7 @@ struct GainsHeader {
     tau_lo: f64,
     tau_hi: f64,
     estimate: Option<f64>,
-}
-
-/// Theorem 2′'s end of a δ bracket.
-#[derive(Serialize)]
-struct DelayCertified<'a> {
-    theorem: &'static str,
-    delta: f64,
-    tau_lo: f64,
-    tau_hi: f64,
-    certificate: &'a Certificate,
-}
-
-/// Theorem 2′'s end of a β bracket.
-#[derive(Serialize)]
-struct RateCertified<'a> {
-    theorem: &'static str,
-    beta: f64,
-    certificate: &'a Certificate,
-}
-
-/// Theorem 2′'s best over the gains, and its grid.
-#[derive(Serialize)]
-struct GainsCertified {
-    theorem: &'static str,
-    beta: f64,
-    #[serde(rename = "K")]
-    k: f64,
+    /// The LMI theorem's β at each gain of its grid.
     grid: Vec<GridPoint>,
 }
 
@@ -186,120 +143,78 @@ struct GridPoint {
     beta: Option<f64>,
 }
 
-#[derive(Serialize)]
-struct RateRefuted<'a> {
-    beta_above: f64,
-    obstruction: &'a Obstruction,
+/// The theorems whose ends `limits` shows: every sound one (Theorem 2′, Theorem N, Theorem L).
+fn sound_theorems() -> Vec<&'static dyn DecayTheorem> {
+    theorems::ALL.into_iter().filter(|t| t.scope() != Scope::Refuted).collect()
 }
 
-#[derive(Serialize)]
-struct GainsRefuted<'a> {
-    beta_at_least: f64,
-    cover: &'a GainCover,
-}
-
-/// One theorem's side of a bracket beside Theorem 2′'s: the certificate its search found, with
-/// its check (`None`: none certified, or N above the theorem's limit).
-struct Side {
-    theorem: &'static dyn DecayTheorem,
-    proven: Option<Proven>,
-}
-
-/// The theorems whose side `limits` shows beside Theorem 2′'s: every sound theorem that is not
-/// an LMI of the paper's Algorithms 1–2 (today Theorem N, then Theorem L).
-fn side_theorems() -> impl Iterator<Item = &'static dyn DecayTheorem> {
-    theorems::ALL.into_iter().filter(|t| t.lmi().is_none() && t.scope() != Scope::Refuted)
-}
-
-/// Each side's largest δ below the bracket's proven upper end (searched once, for every side).
-fn delay_sides(
-    formation: &Formation,
-    (gain, beta, frame): (f64, f64, DelayFrame),
-    upper: &DeltaUpper,
-) -> Result<Vec<Side>, CliError> {
-    let steps = DelaySteps { ceiling: delta_ceiling(Some(upper)), ..DelaySteps::DEFAULT };
-    let mut sides = Vec::new();
-    for theorem in side_theorems() {
-        let proven = match theorem.fits(formation.n()) {
-            Ok(()) => largest_delta(theorem, formation, gain, beta, frame, steps)?.proven,
-            Err(_) => None,
-        };
-        sides.push(Side { theorem, proven });
-    }
-    Ok(sides)
-}
-
-/// Each side's largest β on the interval.
-fn rate_sides(formation: &Formation, gain: f64, bounds: DelayBounds) -> Result<Vec<Side>, CliError> {
-    let mut sides = Vec::new();
-    for theorem in side_theorems() {
-        let proven = match theorem.fits(formation.n()) {
-            Ok(()) => largest_beta(theorem, formation, gain, bounds, 0.02)?.proven,
-            Err(_) => None,
-        };
-        sides.push(Side { theorem, proven });
-    }
-    Ok(sides)
-}
-
-/// A side as JSON: its interval, β, constant and (Theorem N) region.
-#[derive(Serialize)]
-struct SideJson {
-    theorem: &'static str,
-    tau_lo: f64,
-    tau_hi: f64,
-    delta: f64,
-    beta: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    c_squared: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    region: Option<LocalRegion>,
-}
-
-fn sides_json(sides: &[Side]) -> std::collections::BTreeMap<&'static str, Option<SideJson>> {
-    sides
-        .iter()
-        .map(|s| {
-            let json = s.proven.as_ref().map(|p| {
-                let (_, _, beta, lo, hi) = p.certificate.case();
-                let region = p.proof.region().cloned();
-                let c_squared = if region.is_some() { None } else { p.proof.j_constant() };
-                SideJson { theorem: s.theorem.name(), tau_lo: lo, tau_hi: hi, delta: hi - lo, beta, c_squared, region }
-            });
-            (s.theorem.name(), json)
-        })
-        .collect()
-}
-
-fn sides_text(sides: &[Side]) -> String {
-    sides.iter().map(side_text).collect()
-}
-
-fn side_text(side: &Side) -> String {
-    let (name, symbol, title) = (side.theorem.name(), side.theorem.symbol(), side.theorem.title());
-    let Some(p) = &side.proven else {
-        let limit = side.theorem.limits().max_agents.map_or(String::new(), |m| format!(" (or N > {m})"));
-        return format!("  {name:<10} none certified by Theorem {symbol}{limit}\n");
+/// One theorem's end in words: its interval and β, what it proves, and what it rests on.
+fn end_text(end: &CertifiedEnd, quantity: Quantity, formation: &Formation) -> String {
+    let theorem = end.theorem();
+    let (name, symbol, title) = (theorem.name(), theorem.symbol(), theorem.title());
+    let Some(p) = &end.proven else {
+        let why = end.not_searched.as_ref().map_or(String::new(), |w| format!(": not searched ({w})"));
+        return format!("  {name:<10} none certified by Theorem {symbol}{why}\n");
     };
     let (_, _, beta, lo, hi) = p.certificate.case();
-    let interval = format!("δ_{symbol} = {} s on [{}, {}] s at β = {} 1/s", num(hi - lo), num(lo), num(hi), num(beta));
-    match p.proof.region() {
-        Some(r) => format!(
-            "  {name:<10} {interval} (Theorem {symbol}, the real loop, {}): starts at rest with J(0) ≤ J* = {:.3e} m² (‖y(0)‖ ≤ r* = {:.3e} m), J(t) ≤ c′² e^(−2βt) J(0), c′ = {:.3}\n",
-            title.trim_start_matches(&format!("Theorem {symbol}, ")),
+    let value = end.value.unwrap_or(f64::NAN);
+    let interval = match quantity {
+        Quantity::Delay => {
+            format!("δ_{symbol} = {} s on [{}, {}] s at β = {} 1/s", num(value), num(lo), num(hi), num(beta))
+        }
+        Quantity::Rate => format!("β_{symbol} = {} 1/s on [{}, {}] s", num(value), num(lo), num(hi)),
+    };
+    let source = title.trim_start_matches(&format!("Theorem {symbol}, "));
+    match (p.proof.region(), p.certificate.lmi()) {
+        (Some(r), _) => format!(
+            "  {name:<10} {interval} (Theorem {symbol}, the real loop, {source}): starts at rest with J(0) ≤ J* = {:.3e} m² (‖y(0)‖ ≤ r* = {:.3e} m), J(t) ≤ c′² e^(−2βt) J(0), c′ = {:.3}\n",
             r.cost_radius,
             r.radius,
             r.constant
         ),
-        None => format!(
+        (None, Some(lmi)) => format!(
+            "  {name:<10} {interval} (Theorem {symbol}, the real loop, {source}; certificate checked rigorously): {}\n",
+            Region::of(formation, lmi.h).text()
+        ),
+        (None, None) => format!(
             "  {name:<10} {interval} ({title}, {}): J(t) ≤ c² e^(−2βt) J(0) to first order, c² = {}\n",
-            match side.theorem.scope() {
+            match theorem.scope() {
                 Scope::LinearisedLoop => "the linearised loop only",
                 _ => "the real loop",
             },
             p.proof.j_constant().map_or("—".into(), |c| format!("{c:.3e}"))
         ),
     }
+}
+
+/// Every end of the bracket, one line each.
+fn ends_text(b: &Bracket, formation: &Formation) -> String {
+    b.certified.iter().map(|e| end_text(e, b.quantity, formation)).collect()
+}
+
+/// Each theorem's gap, one line.
+fn gaps_text(b: &Bracket, unit: &str, nothing: &str) -> String {
+    let gaps = b.gaps();
+    if gaps.is_empty() {
+        return String::new();
+    }
+    let refuted = num(gaps[0].refuted);
+    let shown: Vec<String> = gaps
+        .iter()
+        .map(|g| {
+            let symbol = by_name(g.theorem).map_or("?", |t| t.symbol());
+            match g.certified {
+                Some(c) => {
+                    format!("Theorem {symbol} [{}, {refuted}) {unit}, certified / refuted = {:.3}", num(c), g.ratio)
+                }
+                None => format!("Theorem {symbol} none"),
+            }
+        })
+        .collect();
+    if gaps.iter().all(|g| g.certified.is_none()) {
+        return format!("  gap        {nothing}\n");
+    }
+    format!("  gap        {}\n", shown.join("; "))
 }
 
 /// The longest refuting run written (s).
@@ -440,6 +355,11 @@ fn written_note(replay: Option<&Replay>, out: &std::path::Path) -> String {
     replay.map_or(String::new(), |_| format!("the refuting run was written to {}", out.display()))
 }
 
+/// The sides of every bracket of `limits`: the sound theorems, with Theorem 2′'s H and options.
+fn sides<'a>(args: &LimitsArgs, theorems: &'a [&'static dyn DecayTheorem], options: &'a SearchOptions) -> Sides<'a> {
+    Sides { theorems, h: args.h, options }
+}
+
 fn delay_cmd(
     args: &LimitsArgs,
     formation: &Formation,
@@ -447,41 +367,24 @@ fn delay_cmd(
     out: &std::path::Path,
     bar: &indicatif::ProgressBar,
 ) -> Result<(), CliError> {
-    let problem = DesignProblem::corrected(formation.clone(), beta, args.h, frame)?;
-    bar.set_message("Theorem 2′ and the obstruction search");
-    let result =
-        delay_bracket(&problem, gain, &SearchOptions::default(), DeltaSearch::DEFAULT, &mut solves(bar, "δ bracket"))?;
-    bar.set_message("the toolkit's other theorems (Theorem N, Theorem L)");
-    let sides = delay_sides(formation, (gain, beta, frame), &result.refuted)?;
+    bar.set_message("the obstruction search, then every sound theorem (Theorem 2′, N, L)");
+    let (theorems, options) = (sound_theorems(), SearchOptions::default());
+    let b =
+        delay_bracket(formation, (gain, beta, frame), sides(args, &theorems, &options), &mut solves(bar, "δ bracket"))?;
     bar.set_message("writing the refuting run");
-    let replay = match &result.refuted {
-        DeltaUpper::Refuted { delta, obstruction, .. } => {
+    let replay = match &b.unreachable {
+        Unreachable::Delay(Some(DeltaUpper::Refuted { delta, obstruction, .. })) => {
             write_replay(formation, obstruction, beta, *delta, Some((gain, frame)), out)?
         }
-        DeltaUpper::NotFound { .. } => None,
+        _ => None,
     };
-    let proven = result.certified_delta().is_some() || result.refuted_delta().is_some();
     let note = written_note(replay.as_ref(), out);
     if !args.json {
-        let text = human_delay(formation.n(), gain, beta, frame, &result, replay.as_ref()) + &sides_text(&sides);
-        return finish::<()>(Ok(text), &note, proven);
+        let text = human_delay(formation, gain, beta, frame, &b, replay.as_ref());
+        return finish::<()>(Ok(text), &note, b.proven());
     }
-    let out = BracketOutput {
-        bracket: "delay",
-        header: DelayHeader { n: formation.n(), k: gain, beta, frame },
-        certified: result.certified.certified.as_ref().map(|c| DelayCertified {
-            theorem: "corrected",
-            delta: c.delta_max,
-            tau_lo: c.certificate.tau_lo,
-            tau_hi: c.certificate.tau_hi,
-            certificate: &c.certificate,
-        }),
-        sides: sides_json(&sides),
-        refuted: matches!(result.refuted, DeltaUpper::Refuted { .. }).then_some(&result.refuted),
-        gap: gap((result.certified_delta(), result.refuted_delta())),
-        replay: replay.as_ref(),
-    };
-    finish(Err(out), &note, proven)
+    let header = DelayHeader { n: formation.n(), k: gain, beta, frame };
+    finish(Err(BracketOutput { bracket: "delay", header, ends: &b, replay: replay.as_ref() }), &note, b.proven())
 }
 
 fn rate_cmd(
@@ -492,35 +395,21 @@ fn rate_cmd(
     out: &std::path::Path,
     bar: &indicatif::ProgressBar,
 ) -> Result<(), CliError> {
-    bar.set_message("Theorem 2′ and the obstruction search");
-    let result =
-        rate_bracket(formation, gain, args.h, bounds, &SearchOptions::default(), &mut solves(bar, "β bracket"))?;
-    bar.set_message("the toolkit's other theorems (Theorem N, Theorem L)");
-    let sides = rate_sides(formation, gain, bounds)?;
-    let replay = match &result.refuted {
-        Some(o) => write_replay(formation, o, shown_rate(o), bounds.delta(), None, out)?,
-        None => None,
-    };
-    let proven = result.certified.beta_max.is_some() || result.refuted.is_some();
-    let note = written_note(replay.as_ref(), out);
-    if !args.json {
-        let text = human_rate(formation.n(), gain, bounds, &result, replay.as_ref()) + &sides_text(&sides);
-        return finish::<()>(Ok(text), &note, proven);
-    }
-    let certified = match (&result.certified.beta_max, &result.certified.certificate) {
-        (Some(b), Some(c)) => Some(RateCertified { theorem: "corrected", beta: *b, certificate: c }),
+    bar.set_message("the obstruction search, then every sound theorem (Theorem 2′, N, L)");
+    let (theorems, options) = (sound_theorems(), SearchOptions::default());
+    let b = rate_bracket(formation, gain, bounds, sides(args, &theorems, &options), &mut solves(bar, "β bracket"))?;
+    let replay = match &b.unreachable {
+        Unreachable::Rate { obstruction, .. } => {
+            write_replay(formation, obstruction, shown_rate(obstruction), bounds.delta(), None, out)?
+        }
         _ => None,
     };
-    let out = BracketOutput {
-        bracket: "rate",
-        header: RateHeader { n: formation.n(), k: gain, tau_lo: bounds.lo(), tau_hi: bounds.hi() },
-        certified,
-        sides: sides_json(&sides),
-        refuted: result.refuted.as_ref().map(|o| RateRefuted { beta_above: o.refutes_above(), obstruction: o }),
-        gap: gap((result.certified.beta_max, result.refuted_beta())),
-        replay: replay.as_ref(),
-    };
-    finish(Err(out), &note, proven)
+    let note = written_note(replay.as_ref(), out);
+    if !args.json {
+        return finish::<()>(Ok(human_rate(formation, gain, bounds, &b, replay.as_ref())), &note, b.proven());
+    }
+    let header = RateHeader { n: formation.n(), k: gain, tau_lo: bounds.lo(), tau_hi: bounds.hi() };
+    finish(Err(BracketOutput { bracket: "rate", header, ends: &b, replay: replay.as_ref() }), &note, b.proven())
 }
 
 /// The estimate of the best rate over all gains, or `None` when it is at the scan's cap (within
@@ -538,27 +427,17 @@ fn gains_cmd(
     bar.set_message("Theorem 2′ on a grid of gains, then the cover of every gain");
     let gains = gain_grid(formation.n(), 10);
     let options = SearchOptions::default();
-    let result = gains_bracket(formation, args.h, bounds, &gains, 0.01, &options, &mut solves(bar, "all gains"))?;
-    let proven = result.best_certified().is_some() || result.refuted.is_some();
+    let theorem: &'static dyn DecayTheorem = &theorems::Corrected;
+    let all = sides(args, &[], &options);
+    let result = gains_bracket(formation, theorem, bounds, &gains, 0.01, all, &mut solves(bar, "all gains"))?;
+    let proven = result.bracket.proven();
     if !args.json {
-        return finish::<()>(Ok(human_gains(formation.n(), bounds, &result)), "", proven);
+        return finish::<()>(Ok(human_gains(formation, bounds, &result)), "", proven);
     }
-    let certified = result.best_certified().map(|(k, beta)| GainsCertified {
-        theorem: "corrected",
-        beta,
-        k,
-        grid: result.certified.iter().map(|r| GridPoint { k: r.k, beta: r.beta_max }).collect(),
-    });
-    let out = BracketOutput {
-        bracket: "all_gains",
-        header: GainsHeader { n: formation.n(), tau_lo: bounds.lo(), tau_hi: bounds.hi(), estimate: estimate(&result) },
-        certified,
-        sides: std::collections::BTreeMap::new(),
-        refuted: result.refuted.as_ref().map(|c| GainsRefuted { beta_at_least: c.bound, cover: c }),
-        gap: gap((result.best_certified().map(|b| b.1), result.refuted_beta())),
-        replay: None,
-    };
-    finish(Err(out), "", proven)
+    let grid = result.grid.iter().map(|r| GridPoint { k: r.k, beta: r.beta_max }).collect();
+    let header =
+        GainsHeader { n: formation.n(), tau_lo: bounds.lo(), tau_hi: bounds.hi(), estimate: estimate(&result), grid };
+    finish(Err(BracketOutput { bracket: "all_gains", header, ends: &result.bracket, replay: None }), "", proven)
 }
 
 /// The β whose envelope a β bracket's replay leaves: twice the refuted end (plus 1e-4 1/s), so
@@ -650,22 +529,19 @@ fn frame_text(frame: DelayFrame) -> String {
     }
 }
 
-fn human_delay(n: usize, gain: f64, beta: f64, frame: DelayFrame, b: &DelayBracket, replay: Option<&Replay>) -> String {
+fn human_delay(
+    formation: &Formation,
+    gain: f64,
+    beta: f64,
+    frame: DelayFrame,
+    b: &Bracket,
+    replay: Option<&Replay>,
+) -> String {
     let mut o = String::new();
-    writeln!(o, "N = {n}, K = {} 1/s, β = {} 1/s, {}", num(gain), num(beta), frame_text(frame)).ok();
-    match b.certified.certificate() {
-        Some(c) => writeln!(
-            o,
-            "  certified  δ′ = {} s on [{}, {}] s (Theorem 2′, certificate checked rigorously)",
-            num(c.delta),
-            num(c.tau_lo),
-            num(c.tau_hi)
-        ),
-        None => writeln!(o, "  certified  none: Theorem 2′ certifies no δ at this gain and rate"),
-    }
-    .ok();
-    match &b.refuted {
-        DeltaUpper::Refuted { delta, clear_below, rigid_slower_than_beta, obstruction } => {
+    writeln!(o, "N = {}, K = {} 1/s, β = {} 1/s, {}", formation.n(), num(gain), num(beta), frame_text(frame)).ok();
+    o += &ends_text(b, formation);
+    match &b.unreachable {
+        Unreachable::Delay(Some(DeltaUpper::Refuted { delta, clear_below, rigid_slower_than_beta, obstruction })) => {
             writeln!(o, "  refuted    δ = {} s: {}", num(*delta), obstruction_text(obstruction)).ok();
             writeln!(o, "             the root lies right of −β: no bound J(t) ≤ c e^(−2βt) J(0) holds near the formation there (Theorem U)").ok();
             match clear_below {
@@ -676,16 +552,14 @@ fn human_delay(n: usize, gain: f64, beta: f64, frame: DelayFrame, b: &DelayBrack
             if *rigid_slower_than_beta {
                 writeln!(o, "             the rigid rotation decays slower than β: unequal delays make it visible at every δ > 0 — the truth is no interval").ok();
             }
-            let gap = match b.certified_delta() {
-                Some(c) => format!("[{}, {}) s, certified / refuted = {:.3}", num(c), num(*delta), c / delta),
-                None if *rigid_slower_than_beta => {
-                    "nothing certified, and nothing can be: this is not conservatism".into()
-                }
-                None => format!("nothing certified below the refuted {} s", num(*delta)),
+            let nothing = if *rigid_slower_than_beta {
+                "nothing certified, and nothing can be: this is not conservatism".to_string()
+            } else {
+                format!("nothing certified below the refuted {} s", num(*delta))
             };
-            writeln!(o, "  gap        {gap}").ok();
+            o += &gaps_text(b, "s", &nothing);
         }
-        DeltaUpper::NotFound { searched_up_to } => {
+        Unreachable::Delay(Some(DeltaUpper::NotFound { searched_up_to })) => {
             writeln!(
                 o,
                 "  refuted    nothing: no obstruction found up to δ = {} s (the upper end is not proven)",
@@ -693,31 +567,32 @@ fn human_delay(n: usize, gain: f64, beta: f64, frame: DelayFrame, b: &DelayBrack
             )
             .ok();
         }
+        other => o += &unreachable_text(other),
     }
     o + &replay_text(replay)
 }
 
-fn human_rate(n: usize, gain: f64, bounds: DelayBounds, b: &RateBracket, replay: Option<&Replay>) -> String {
+fn human_rate(formation: &Formation, gain: f64, bounds: DelayBounds, b: &Bracket, replay: Option<&Replay>) -> String {
     let mut o = String::new();
-    writeln!(o, "N = {n}, K = {} 1/s, delays in [{}, {}] s", num(gain), num(bounds.lo()), num(bounds.hi())).ok();
-    match b.certified.beta_max {
-        Some(beta) => writeln!(o, "  certified  β′ = {} 1/s (Theorem 2′, certificate checked rigorously)", num(beta)),
-        None => writeln!(o, "  certified  none: Theorem 2′ certifies not even β = 0 here"),
-    }
+    writeln!(
+        o,
+        "N = {}, K = {} 1/s, delays in [{}, {}] s",
+        formation.n(),
+        num(gain),
+        num(bounds.lo()),
+        num(bounds.hi())
+    )
     .ok();
-    match &b.refuted {
-        Some(obstruction) => {
-            let up = obstruction.refutes_above();
-            writeln!(o, "  refuted    every β > {} 1/s: {}", num(up), obstruction_text(obstruction)).ok();
-            let gap = match b.certified.beta_max {
-                Some(c) => format!("[{}, {}] 1/s, certified / refuted = {:.3}", num(c), num(up), c / up),
-                None => format!("nothing certified below the refuted {} 1/s", num(up)),
-            };
-            writeln!(o, "  gap        {gap}").ok();
+    o += &ends_text(b, formation);
+    match &b.unreachable {
+        Unreachable::Rate { beta, obstruction } => {
+            writeln!(o, "  refuted    every β > {} 1/s: {}", num(*beta), obstruction_text(obstruction)).ok();
+            o += &gaps_text(b, "1/s", &format!("nothing certified below the refuted {} 1/s", num(*beta)));
         }
-        None => {
+        Unreachable::NoneFound => {
             writeln!(o, "  refuted    nothing: no obstruction found (the upper end is not proven)").ok();
         }
+        other => o += &unreachable_text(other),
     }
     o + &replay_text(replay)
 }
@@ -732,34 +607,32 @@ fn estimate_text(b: &GainsBracket) -> String {
     }
 }
 
-fn human_gains(n: usize, bounds: DelayBounds, b: &GainsBracket) -> String {
+fn human_gains(formation: &Formation, bounds: DelayBounds, b: &GainsBracket) -> String {
     let mut o = String::new();
-    writeln!(o, "N = {n}, delays in [{}, {}] s, every gain K > 0", num(bounds.lo()), num(bounds.hi())).ok();
+    writeln!(o, "N = {}, delays in [{}, {}] s, every gain K > 0", formation.n(), num(bounds.lo()), num(bounds.hi()))
+        .ok();
     match b.best_certified() {
         Some((k, beta)) => writeln!(
             o,
-            "  certified  β′ = {} 1/s at K = {} 1/s (Theorem 2′, best on a grid of {} gains)",
+            "  corrected  β_2′ = {} 1/s at K = {} 1/s (Theorem 2′, best on a grid of {} gains)",
             num(beta),
             num(k),
-            b.certified.len()
+            b.grid.len()
         ),
-        None => writeln!(o, "  certified  none on a grid of {} gains", b.certified.len()),
+        None => writeln!(o, "  corrected  none certified by Theorem 2′ on a grid of {} gains", b.grid.len()),
     }
     .ok();
-    match &b.refuted {
-        Some(cover) => writeln!(
+    match &b.bracket.unreachable {
+        Unreachable::AllGains { beta_at_least, cover } => writeln!(
             o,
             "  refuted    no gain reaches β ≥ {} 1/s: for every a = NK > 0 an equal delay in the interval leaves a shape root right of −{} ({} pieces, re-checked; {})",
-            num(cover.bound),
-            num(cover.bound),
+            num(*beta_at_least),
+            num(*beta_at_least),
             cover.pieces.len(),
             estimate_text(b)
         ),
-        None => writeln!(o, "  refuted    not proven: the cover over gains did not close ({})", estimate_text(b)),
+        _ => writeln!(o, "  refuted    not proven: the cover over gains did not close ({})", estimate_text(b)),
     }
     .ok();
-    if let (Some((_, c)), Some(up)) = (b.best_certified(), b.refuted_beta()) {
-        writeln!(o, "  gap        [{}, {}) 1/s, certified / refuted = {:.3}", num(c), num(up), c / up).ok();
-    }
-    o
+    o + &gaps_text(&b.bracket, "1/s", "nothing certified on the grid")
 }

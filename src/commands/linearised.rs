@@ -10,22 +10,18 @@
 use crate::args::{DesignArgs, RateArgs, TheoremRef};
 use crate::certificate_files::{check_certificate_out, write_certificate_text};
 use crate::error::{emit_json_noting, emit_noting, CliError};
-use crate::print::{num, Refuted};
-use pfc_analysis::limits::obstruction::SearchBudget;
-use pfc_analysis::limits::upper::rate_upper_end;
+use crate::print::{num, unreachable_text};
+use pfc_analysis::bracket::{delay_bracket, rate_bracket, Bracket, Sides, Unreachable};
 use pfc_analysis::linear::local::LocalRegion;
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
-use pfc_analysis::theorems::search::{best_gain, largest_beta, largest_delta_below_upper_end, DelaySteps};
+use pfc_analysis::theorems::search::{best_gain, DelaySteps};
 use pfc_analysis::theorems::{Proof, ProofDetail, Proven, Scope, TheoremCertificate};
-use pfc_analysis::DelayFrame;
+use pfc_analysis::{DelayFrame, SearchOptions};
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::PathBuf;
 use std::time::Instant;
-
-/// Relative tolerance of β's bisection (δ's: [`DelaySteps::DEFAULT`]).
-const TOLERANCE: f64 = 0.02;
 
 /// A Theorem L certificate, checked, as the outputs show it.
 #[derive(Debug, Serialize)]
@@ -88,7 +84,7 @@ struct LinearisedOutput {
     k: f64,
     certified: Option<Certified>,
     /// The proven-unreachable end (docs/limits.md), none found, or the error of its search.
-    refuted: Refuted,
+    refuted: Unreachable,
     holds_for: &'static str,
     attempts: usize,
     /// `synthesize`: every gain of the grid, its proven upper end on δ and whether it was searched.
@@ -153,7 +149,7 @@ fn human(out: &LinearisedOutput, what: &str) -> String {
             .ok();
         }
     }
-    o += &out.refuted.text();
+    o += &unreachable_text(&out.refuted);
     if let Some(gains) = &out.gains {
         let searched: Vec<String> = gains.iter().filter(|g| g.searched).map(|g| format!("{:.3e}", g.k)).collect();
         writeln!(
@@ -233,6 +229,18 @@ fn frame(args: &DesignArgs, theorem: TheoremRef) -> Result<DelayFrame, CliError>
     })
 }
 
+/// The sides of a one-theorem bracket (a theorem of this file needs neither H nor LMI options).
+fn one<'a>(theorems: &'a [TheoremRef]) -> Sides<'a> {
+    static OPTIONS: std::sync::OnceLock<SearchOptions> = std::sync::OnceLock::new();
+    Sides { theorems, h: None, options: OPTIONS.get_or_init(SearchOptions::default) }
+}
+
+/// A one-theorem bracket's certificate, attempts and unreachable end.
+fn only_end(b: Bracket) -> (Option<Proven>, usize, Unreachable) {
+    let end = b.certified.into_iter().next().expect("one theorem searched");
+    (end.proven, end.attempts, b.unreachable)
+}
+
 /// `max-delay`: the largest δ the theorem certifies at K, searched below the proven upper end.
 pub fn max_delay_cmd(args: &DesignArgs, gain: f64, theorem: TheoremRef) -> Result<(), CliError> {
     let start = Instant::now();
@@ -240,12 +248,9 @@ pub fn max_delay_cmd(args: &DesignArgs, gain: f64, theorem: TheoremRef) -> Resul
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
     let frame = frame(args, theorem)?;
-    let (upper, r) = largest_delta_below_upper_end(theorem, &formation, gain, args.beta, frame, DelaySteps::DEFAULT)?;
-    let refuted = match upper {
-        Ok(u) => Refuted::Delay(Some(u)),
-        Err(e) => Refuted::Failed { error: e.to_string() },
-    };
-    let found = Found { gain, proven: r.proven, attempts: r.attempts, gains: None };
+    let b = delay_bracket(&formation, (gain, args.beta, frame), one(&[theorem]), &mut |_| {})?;
+    let (proven, attempts, refuted) = only_end(b);
+    let found = Found { gain, proven, attempts, gains: None };
     finish_delay(args, &formation, found, refuted, start, theorem)
 }
 
@@ -269,7 +274,7 @@ pub fn synthesize_cmd(args: &DesignArgs, theorem: TheoremRef) -> Result<(), CliE
     let searched = r.gains.iter().map(|g| Gain { k: g.gain, upper_end: g.ceiling(), searched: g.searched }).collect();
     let proven = r.best.and_then(|b| b.1.proven);
     let found = Found { gain, proven, attempts: r.attempts, gains: Some(searched) };
-    finish_delay(args, &formation, found, Refuted::Delay(upper), start, theorem)
+    finish_delay(args, &formation, found, Unreachable::Delay(upper), start, theorem)
 }
 
 /// What a δ search found: the gain, its certificate, the attempts, and (synthesize) the gains.
@@ -284,7 +289,7 @@ fn finish_delay(
     args: &DesignArgs,
     formation: &Formation,
     found: Found,
-    refuted: Refuted,
+    refuted: Unreachable,
     start: Instant,
     theorem: TheoremRef,
 ) -> Result<(), CliError> {
@@ -313,22 +318,18 @@ pub fn max_rate_cmd(args: &RateArgs, theorem: TheoremRef) -> Result<(), CliError
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
     let bounds = DelayBounds::new(args.tau_lo, args.tau_hi)?;
-    let r = largest_beta(theorem, &formation, args.gain, bounds, TOLERANCE)?;
-    let written = write_certificate(args.certificate_out.as_ref(), r.proven.as_ref())?;
-    let refuted = match rate_upper_end(&formation, args.gain, bounds, SearchBudget::DEFAULT) {
-        Ok(Some(o)) => Refuted::Rate { beta: o.refutes_above(), obstruction: o },
-        Ok(None) => Refuted::NoneFound,
-        Err(e) => Refuted::Failed { error: e.to_string() },
-    };
+    let b = rate_bracket(&formation, args.gain, bounds, one(&[theorem]), &mut |_| {})?;
+    let (proven, attempts, refuted) = only_end(b);
+    let written = write_certificate(args.certificate_out.as_ref(), proven.as_ref())?;
     let out = LinearisedOutput {
         kind: theorem,
         theorem: theorem.name(),
         n: formation.n(),
         k: args.gain,
-        certified: r.proven.as_ref().and_then(Certified::of_proven),
+        certified: proven.as_ref().and_then(Certified::of_proven),
         refuted,
         holds_for: theorem.conditions(),
-        attempts: r.attempts,
+        attempts,
         gains: None,
         time_s: start.elapsed().as_secs_f64(),
     };

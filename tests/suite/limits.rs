@@ -42,9 +42,16 @@ fn limits_brackets_delta_from_both_sides_and_its_replay_leaves_the_envelope() {
         "--json",
     ]);
     let v = json(&out);
-    let certified = v["gap"]["certified"].as_f64().unwrap();
-    let refuted = v["gap"]["refuted"].as_f64().unwrap();
-    assert!(certified > 5.0 && refuted > 60.0 && certified < refuted, "{}", v["gap"]);
+    let gaps = v["gap"].as_array().unwrap();
+    assert_eq!(gaps.len(), 3, "Theorem 2′, N and L: {}", v["gap"]);
+    for gap in gaps {
+        let certified = gap["certified"].as_f64().unwrap();
+        let refuted = gap["refuted"].as_f64().unwrap();
+        assert!(certified > 5.0 && refuted > 60.0 && certified < refuted, "{gap}");
+    }
+    assert_eq!(gaps[0]["theorem"], "corrected");
+    assert_eq!(v["certified"]["corrected"]["value"], gaps[0]["certified"]);
+    assert!(v["certified"]["local"]["region"].is_object(), "Theorem N's end names its region");
     assert_eq!(v["refuted"]["obstruction"]["pattern"]["kind"], "equal");
     let root = &v["refuted"]["obstruction"]["proof"]["root"];
     assert!(root["re"].as_f64().unwrap() - root["radius"].as_f64().unwrap() > -0.01, "{root}");
@@ -80,7 +87,7 @@ fn limits_says_when_certifying_nothing_is_right() {
         dir.join("o").to_str().unwrap(),
     ]);
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(text.contains("certified  none"), "{text}");
+    assert!(text.contains("corrected  none certified by Theorem 2′"), "{text}");
     assert!(text.contains("rigid rotation decays slower than β"), "{text}");
     assert!(text.contains("not conservatism"), "{text}");
 }
@@ -91,7 +98,7 @@ fn limits_says_when_certifying_nothing_is_right() {
 fn limits_over_all_gains_proves_that_no_gain_reaches_the_papers_rate_on_120_to_180_seconds() {
     let v = json(&pfc(&["limits", "--n", "4", "--tau-lo", "120", "--tau-hi", "180", "--json"]));
     let bound = v["refuted"]["beta_at_least"].as_f64().unwrap();
-    let best = v["certified"]["beta"].as_f64().unwrap();
+    let best = v["certified"]["corrected"]["value"].as_f64().unwrap();
     assert!(best < bound && bound < 0.01, "certified {best}, refuted {bound}");
 }
 

@@ -244,6 +244,9 @@ impl RateAnswer {
     }
 }
 
+/// The relative tolerance (of NK) of β's bisection in the commands and brackets.
+pub const RATE_TOLERANCE: f64 = 0.02;
+
 /// The largest β the theorem certifies at one gain on one interval: a scan of (0, NK) in
 /// sixteenths (and 10⁻³NK), then bisection above the largest β certified (the condition is not
 /// assumed monotone in β: the result is the largest β certified).

@@ -11,6 +11,9 @@ use crate::evidence::fuzz::{
 };
 use crate::evidence::trials::DelayKind;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
+use pfc_analysis::bracket::{delay_end, Sides};
+use pfc_analysis::theorems::Paper;
+use pfc_analysis::DelayFrame;
 use pfc_models::Formation;
 
 /// Everything the fuzzing verdict rests on.
@@ -319,13 +322,14 @@ impl FuzzRun {
 fn fuzzed_interval() -> Result<Certified, VerifyError> {
     let formation = Formation::circle(4, 6.0).expect("valid");
     let (beta, gain) = (0.01, 5e-3);
-    let problem = pfc_analysis::DesignProblem::paper(formation.clone(), beta, None).expect("valid");
-    let d = pfc_analysis::max_delay(&problem, gain, &pfc_analysis::SearchOptions::default(), &mut |_| {})?;
-    match d.delta_max() {
+    let options = pfc_analysis::SearchOptions::default();
+    let sides = Sides { theorems: &[], h: None, options: &options };
+    let end = delay_end(&Paper, &formation, (gain, beta, DelayFrame::TauLo(0.0)), None, sides, &mut |_| {})?;
+    match end.value {
         Some(delta) => Ok(Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0, judged: Judged::Paper }),
         None => Err(VerifyError::NothingCertified(format!(
-            "no δ is certified for N = 4, K = {gain}, β = {beta} (the search stopped: {})",
-            d.stop
+            "no δ is certified for N = 4, K = {gain}, β = {beta} (after {} LMI solves)",
+            end.attempts
         ))),
     }
 }

@@ -56,8 +56,9 @@ pub struct OverGains {
     pub cover: Option<GainCover>,
     /// The independent re-check of the cover.
     pub cover_check: Result<(), String>,
-    /// The N = 4 obstruction at the paper's gain and its replay.
-    pub replay: Option<(Obstruction, Result<ReplayCheck, VerifyError>)>,
+    /// The N = 4 obstruction at the paper's gain and its replay (`Err`: the obstruction's
+    /// search failed, with its error).
+    pub replay: Result<Option<(Obstruction, Result<ReplayCheck, VerifyError>)>, String>,
     /// The crate's own Newton root: the slowest equal-delay decay rate at the paper's gain.
     pub newton_rate: Option<f64>,
 }
@@ -96,11 +97,12 @@ pub fn over_gains() -> OverGains {
     let cover_check = cover.as_ref().map_or(Err("no cover closed".into()), check_cover);
     let f = circle(4);
     let k = paper::EXAMPLE1[0].designed_gain;
-    let replay =
-        rate_upper_end(&f, k, bounds, SearchBudget::DEFAULT).ok().flatten().filter(|o| o.refutes(BETA)).map(|o| {
+    let replay = rate_upper_end(&f, k, bounds, SearchBudget::DEFAULT).map_err(|e| e.to_string()).map(|o| {
+        o.filter(|o| o.refutes(BETA)).map(|o| {
             let r = replay_check(&f, &o, BETA, "limits");
             (o, r)
-        });
+        })
+    });
     let newton_rate = (0..=10)
         .filter_map(|g| {
             let tau = bounds.lo() + bounds.delta() * g as f64 / 10.0;
@@ -237,7 +239,7 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
         ),
     );
     let bound = over.cover.as_ref().filter(|_| over.cover_check.is_ok()).map(|c| c.bound);
-    c.verdict = limits_verdict(over, bound);
+    c.verdict = limits_verdict(over, bound, &rate_failures(rates));
     c.key_number = match bound {
         Some(b) => format!(
             "no K > 0 reaches β ≥ {} 1/s on {lo}–{hi} s (proof over all gains, {} pieces); the paper's target is {BETA}",
@@ -263,7 +265,7 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
     if let Some(r) = over.newton_rate {
         c.show_real("slowest equal-delay decay at the paper's N = 4 gain (this crate's Newton)", r, "1/s");
     }
-    if let Some((o, Ok(r))) = &over.replay {
+    if let Ok(Some((o, Ok(r)))) = &over.replay {
         c.show_real("N = 4 counterexample: root's real part", o.root().re, "1/s");
         c.show(
             "replay: J e^(2βt)/J(0) first above 1.01 at",
@@ -276,7 +278,7 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
         over_gains: bound,
         rates: rates
             .iter()
-            .map(|r| RateLimit { n: 4, gain: r.gain, upper: r.upper, linearised: r.linearised() })
+            .map(|r| RateLimit { n: 4, gain: r.gain, upper: r.unreachable_above(), linearised: r.linearised() })
             .collect(),
         map: map_points(profile),
         ..LimitsFindings::default()
@@ -301,13 +303,24 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
     c
 }
 
-fn limits_verdict(over: &OverGains, bound: Option<f64>) -> crate::verdict::Verdict {
+/// Each gain of the rate curve whose upper end's search failed, with its error.
+fn rate_failures(rates: &[RatePoint]) -> Vec<String> {
+    rates.iter().filter_map(|r| r.upper.as_ref().err().map(|e| format!("K = {}: {e}", sig(r.gain, 3)))).collect()
+}
+
+/// The verdict: refuted by the replayed obstruction below the proven bound over all gains;
+/// inconclusive when a proof, a replay or a search failed (an error is never "none found").
+fn limits_verdict(over: &OverGains, bound: Option<f64>, rate_failures: &[String]) -> crate::verdict::Verdict {
     let mut t = Tally::new();
     if let Err(e) = &over.cover_check {
         t.doubt(format!("the proof over all gains did not pass its check: {e}"));
     }
+    t.doubt_if(!rate_failures.is_empty(), || {
+        format!("the upper end of β failed to compute at {}", rate_failures.join("; "))
+    });
     match (&over.replay, bound) {
-        (Some((o, Ok(r))), Some(b)) if b < BETA => {
+        (Err(e), _) => t.doubt(format!("the obstruction search at the paper's gain failed: {e}")),
+        (Ok(Some((o, Ok(r)))), Some(b)) if b < BETA => {
             let mut cx = counterexample(
                 o,
                 r,
@@ -324,7 +337,7 @@ fn limits_verdict(over: &OverGains, bound: Option<f64>) -> crate::verdict::Verdi
                 t.doubt("the replay stayed inside the envelope for its whole run, against the proven root");
             }
         }
-        (Some((_, Err(e))), _) => t.doubt(format!("the replay failed: {e}")),
+        (Ok(Some((_, Err(e)))), _) => t.doubt(format!("the replay failed: {e}")),
         (_, Some(b)) if b >= BETA => t.doubt(format!("the proven bound {} is above β: not refuted", sig(b, 4))),
         _ => t.doubt("no obstruction at the paper's gain"),
     }

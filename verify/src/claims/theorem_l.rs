@@ -272,7 +272,10 @@ pub fn theorem_l_report(
                 vec![
                     sig(r.gain, 3),
                     r.linearised().map_or("none certified".into(), |b| sig(b, 4)),
-                    r.upper.map_or("—".into(), |b| sig(b, 4)),
+                    match &r.upper {
+                        Ok(upper) => upper.map_or("—".into(), |b| sig(b, 4)),
+                        Err(_) => "search failed".into(),
+                    },
                 ]
             })
             .collect(),

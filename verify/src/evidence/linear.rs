@@ -130,13 +130,19 @@ pub fn case_bounds(profile: Profile) -> Vec<CaseBounds> {
 pub struct RatePoint {
     /// K (1/s).
     pub gain: f64,
-    /// Every β above this is proven unreachable at K (1/s).
-    pub upper: Option<f64>,
+    /// Every β above this is proven unreachable at K (1/s); `Ok(None)`: no obstruction found;
+    /// `Err`: its search failed, with the error (never read as "none found").
+    pub upper: Result<Option<f64>, String>,
     /// The certificate of Theorem L's largest certified β; `None`: none certified.
     pub certificate: Option<LinearisedCertificate>,
 }
 
 impl RatePoint {
+    /// The β above which every rate is proven unreachable at K, if proven.
+    pub fn unreachable_above(&self) -> Option<f64> {
+        self.upper.as_ref().ok().copied().flatten()
+    }
+
     /// Theorem L's largest certified β (1/s); `None`: none certified.
     pub fn linearised(&self) -> Option<f64> {
         self.certificate.as_ref().map(|c| c.beta)
@@ -154,7 +160,9 @@ pub fn rate_curve(profile: Profile) -> Vec<RatePoint> {
         .into_iter()
         .map(|gain| RatePoint {
             gain,
-            upper: rate_upper_end(&f, gain, bounds, SearchBudget::DEFAULT).ok().flatten().map(|o| o.refutes_above()),
+            upper: rate_upper_end(&f, gain, bounds, SearchBudget::DEFAULT)
+                .map(|o| o.map(|o| o.refutes_above()))
+                .map_err(|e| e.to_string()),
             certificate: largest_beta(&f, gain, bounds, BETA_TOLERANCE),
         })
         .collect()

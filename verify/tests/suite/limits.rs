@@ -2,7 +2,7 @@
 //! of the report's "limits" and "theorem-l" sections and the evidence they share.
 
 use pfc_analysis::limits::upper::DeltaUpper;
-use pfc_analysis::Theorem;
+use pfc_analysis::theorems::Corrected;
 use pfc_verify::claims::limits::over_gains;
 use pfc_verify::claims::theorem2_corrected::{certified, Placement};
 use pfc_verify::claims::theorem_l::{linearised_trials, theorem_l_report};
@@ -16,7 +16,8 @@ fn limits_no_gain_reaches_the_papers_target_and_the_replay_leaves_the_envelope()
     let cover = over.cover.as_ref().expect("a proof over all gains");
     assert!(over.cover_check.is_ok(), "{:?}", over.cover_check);
     assert!(cover.bound < 0.01 && cover.bound >= over.estimate, "bound {} estimate {}", cover.bound, over.estimate);
-    let (o, replay) = over.replay.as_ref().expect("an obstruction at the paper's N = 4 gain");
+    let (o, replay) =
+        over.replay.as_ref().ok().and_then(Option::as_ref).expect("an obstruction at the paper's N = 4 gain");
     assert!(o.refutes(0.01));
     let replay = replay.as_ref().expect("the replay ran");
     let seen = replay.seen.expect("J leaves e^(-2βt)J(0) in the replay");
@@ -33,7 +34,7 @@ fn limits_brackets_are_ordered_over_the_quick_cases() {
         if let Some(cert) = b.linearised.certificate() {
             assert!(cert.tau_hi - cert.tau_lo <= u, "Theorem L above the proven upper end at {:?}", b.placement);
         }
-        let theorem2 = certified(&b.case.formation, b.case.gain, b.placement, Theorem::Corrected).unwrap();
+        let theorem2 = certified(&b.case.formation, b.case.gain, b.placement, &Corrected).unwrap();
         if let Some((d, _, _)) = theorem2 {
             assert!(d <= u, "Theorem 2′ above the proven upper end at {:?}: {d} > {u}", b.placement);
         }
@@ -54,7 +55,7 @@ fn theorem_l_quick_claim_is_verified_with_trials_inside_its_envelope() {
     assert!(!trials.is_empty());
     assert!(trials.iter().all(|t| t.envelope.as_ref().is_ok_and(|e| *e <= t.constant)));
     let rates = rate_curve(Profile::Quick);
-    assert!(rates.iter().all(|r| match (r.linearised(), r.upper) {
+    assert!(rates.iter().all(|r| match (r.linearised(), r.unreachable_above()) {
         (Some(l), Some(u)) => l <= u,
         _ => true,
     }));

@@ -10,29 +10,30 @@ use crate::evidence::obstruction::obstruction_within;
 use crate::evidence::roots::{NoRootFound, Quasipolynomial};
 use crate::evidence::trials::Case;
 use crate::findings::Computed;
+use pfc_analysis::bracket::{delay_end, Sides};
 use pfc_analysis::limits::obstruction::Obstruction;
 use pfc_analysis::limits::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
-use pfc_analysis::{max_delay, DesignProblem, SearchOptions, Theorem, TheoremChoice};
+use pfc_analysis::theorems::{Corrected, DecayTheorem, Paper};
+use pfc_analysis::SearchOptions;
 use pfc_models::{DelayBounds, Formation};
 
 pub use crate::evidence::placement::{cases, placements, Placement};
 
 /// The δ_max that `theorem` certifies for a gain on a placement (β = 0.01, default H), with
-/// its interval.
+/// its interval: its end of the bracket ([`delay_end`], the search every command uses).
 pub fn certified(
     f: &Formation,
     k: f64,
     placement: Placement,
-    theorem: Theorem,
+    theorem: &'static dyn DecayTheorem,
 ) -> Result<Option<(f64, f64, f64)>, VerifyError> {
-    let frame = placement.frame();
-    let choice = match theorem {
-        Theorem::Paper => TheoremChoice::Paper(Some(frame)),
-        Theorem::Corrected => TheoremChoice::Corrected(frame),
-    };
-    let problem = DesignProblem::new(f.clone(), BETA, None, choice)?;
-    let r = max_delay(&problem, k, &SearchOptions::default(), &mut |_| {})?;
-    Ok(r.certified.map(|c| (c.delta_max, c.certificate.tau_lo, c.certificate.tau_hi)))
+    let options = SearchOptions::default();
+    let sides = Sides { theorems: &[], h: None, options: &options };
+    let end = delay_end(theorem, f, (k, BETA, placement.frame()), None, sides, &mut |_| {})?;
+    Ok(end.value.zip(end.proven).map(|(delta, p)| {
+        let (_, _, _, lo, hi) = p.certificate.case();
+        (delta, lo, hi)
+    }))
 }
 
 /// `min over τ of the constant-delay decay rate` and its τ, τ on an 11-point grid of `[lo, hi]`;
@@ -127,7 +128,7 @@ pub fn check_case(case: &Case, placement: Placement, budget: usize, seed: u64) -
 /// The paper's δ_max for a case. Its LMI depends on δ alone, so one search serves every
 /// placement (each capped at the largest δ it admits).
 pub(super) fn paper_delta(case: &Case) -> Result<Option<f64>, VerifyError> {
-    certified(&case.formation, case.gain, Placement::FromZero, Theorem::Paper).map(|c| c.map(|c| c.0))
+    certified(&case.formation, case.gain, Placement::FromZero, &Paper).map(|c| c.map(|c| c.0))
 }
 
 /// [`check_case`] with the paper's δ_max already searched.
@@ -139,7 +140,10 @@ pub(super) fn check_case_with(
     paper: &Result<Option<f64>, VerifyError>,
 ) -> CaseResult {
     let a = case.formation.n() as f64 * case.gain;
-    let upper = delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT).ok();
+    let upper = delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT);
+    // a failed search of the upper end is a failure of the case, never "none proven"
+    let upper_failure = upper.as_ref().err().map(|e| format!("the proven upper end's search failed: {e}"));
+    let upper = upper.ok();
     let mut result = CaseResult {
         case: case.clone(),
         placement,
@@ -153,10 +157,11 @@ pub(super) fn check_case_with(
         trials: Vec::new(),
         failures: Vec::new(),
     };
+    result.failures.extend(upper_failure);
     if let Err(e) = &result.ceiling {
         result.failures.push(format!("the constant-delay ceiling is unknown: {e}"));
     }
-    let search = certified(&case.formation, case.gain, placement, Theorem::Corrected);
+    let search = certified(&case.formation, case.gain, placement, &Corrected);
     if let Err(e) = &search {
         result.failures.push(format!("δ′ search failed: {e}"));
     }
