@@ -82,7 +82,7 @@ impl CertifiedEnd {
             proof: Proof {
                 proven: check.rigorous,
                 failure: (!check.rigorous).then(|| "the LMI is not proven negative definite".to_string()),
-                detail: ProofDetail::Lmi(check.clone()),
+                detail: ProofDetail::Lmi(*check),
             },
         });
         let value = found.map(|f| f.0);
@@ -278,16 +278,23 @@ impl Serialize for Bracket {
     }
 }
 
-/// How a bracket's certified ends are searched: the theorems, in order, and for the LMI
-/// theorems H of Assumption 1 (`None`: each theorem's default) and the search's options.
+/// How an LMI theorem's end is searched: H of Assumption 1 (`None`: the theorem's default)
+/// and the search's options (Algorithms 1–2 or the fast search). The other theorems need
+/// neither.
 #[derive(Debug, Clone, Copy)]
-pub struct Sides<'a> {
-    /// The theorems whose ends are searched.
-    pub theorems: &'a [&'static dyn DecayTheorem],
-    /// H for the LMI theorems (m²).
+pub struct LmiSearch<'a> {
+    /// H (m²).
     pub h: Option<f64>,
-    /// The LMI theorems' search options.
+    /// The search's options.
     pub options: &'a SearchOptions,
+}
+
+impl LmiSearch<'static> {
+    /// Each theorem's default H and the default search.
+    pub fn defaults() -> Self {
+        static OPTIONS: std::sync::OnceLock<SearchOptions> = std::sync::OnceLock::new();
+        LmiSearch { h: None, options: OPTIONS.get_or_init(SearchOptions::default) }
+    }
 }
 
 /// The δ bracket at gain K, rate β and placement `frame`: the proven upper end first, then each
@@ -296,15 +303,15 @@ pub struct Sides<'a> {
 pub fn delay_bracket(
     formation: &Formation,
     (gain, beta, frame): (f64, f64, DelayFrame),
-    sides: Sides,
+    theorems: &[&'static dyn DecayTheorem],
+    lmi: LmiSearch,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Bracket> {
     let upper = delay_upper_end(formation, gain, beta, frame, DeltaSearch::DEFAULT);
     let ceiling = delta_ceiling(upper.as_ref().ok());
-    let certified = sides
-        .theorems
+    let certified = theorems
         .iter()
-        .map(|t| delay_end(*t, formation, (gain, beta, frame), ceiling, sides, progress))
+        .map(|t| delay_end(*t, formation, (gain, beta, frame), ceiling, lmi, progress))
         .collect::<Result<Vec<_>>>()?;
     Ok(Bracket { quantity: Quantity::Delay, certified, unreachable: Unreachable::delay(upper) })
 }
@@ -320,20 +327,20 @@ pub fn delay_end(
     formation: &Formation,
     (gain, beta, frame): (f64, f64, DelayFrame),
     ceiling: Option<f64>,
-    sides: Sides,
+    lmi: LmiSearch,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<CertifiedEnd> {
     if let Err(e) = theorem.fits(formation.n()) {
         return Ok(CertifiedEnd::not_searched(theorem, e.to_string()));
     }
     match theorem.lmi() {
-        Some(lmi) => {
-            let choice = match lmi {
+        Some(which) => {
+            let choice = match which {
                 Theorem::Paper => TheoremChoice::Paper(Some(frame)),
                 Theorem::Corrected => TheoremChoice::Corrected(frame),
             };
-            let problem = DesignProblem::new(formation.clone(), beta, sides.h, choice)?;
-            let report = max_delay(&problem, gain, sides.options, progress)?;
+            let problem = DesignProblem::new(formation.clone(), beta, lmi.h, choice)?;
+            let report = max_delay(&problem, gain, lmi.options, progress)?;
             let found = report.certified.as_ref().map(|c: &CertifiedDelay| (c.delta_max, &c.certificate, &c.check));
             Ok(CertifiedEnd::of_lmi(theorem, found, report.lmi_solves))
         }
@@ -350,12 +357,13 @@ pub fn rate_bracket(
     formation: &Formation,
     gain: f64,
     bounds: DelayBounds,
-    sides: Sides,
+    theorems: &[&'static dyn DecayTheorem],
+    lmi: LmiSearch,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Bracket> {
     let unreachable = Unreachable::rate(rate_upper_end(formation, gain, bounds, SearchBudget::DEFAULT));
     let certified =
-        sides.theorems.iter().map(|t| rate_end(*t, formation, gain, bounds, sides, progress)).collect::<Result<_>>()?;
+        theorems.iter().map(|t| rate_end(*t, formation, gain, bounds, lmi, progress)).collect::<Result<_>>()?;
     Ok(Bracket { quantity: Quantity::Rate, certified, unreachable })
 }
 
@@ -369,15 +377,15 @@ pub fn rate_end(
     formation: &Formation,
     gain: f64,
     bounds: DelayBounds,
-    sides: Sides,
+    lmi: LmiSearch,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<CertifiedEnd> {
     if let Err(e) = theorem.fits(formation.n()) {
         return Ok(CertifiedEnd::not_searched(theorem, e.to_string()));
     }
     match theorem.lmi() {
-        Some(lmi) => {
-            let report = lmi_rate(formation, gain, lmi, bounds, sides, progress)?;
+        Some(which) => {
+            let report = lmi_rate(formation, gain, which, bounds, lmi, progress)?;
             let found = lmi_found(&report);
             Ok(CertifiedEnd::of_lmi(theorem, found, report.lmi_solves))
         }
@@ -396,13 +404,13 @@ fn lmi_found(r: &RateReport) -> Option<(f64, &Certificate, &Check)> {
 fn lmi_rate(
     formation: &Formation,
     gain: f64,
-    lmi: Theorem,
+    which: Theorem,
     bounds: DelayBounds,
-    sides: Sides,
+    lmi: LmiSearch,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<RateReport> {
     let (lo, hi) = (bounds.lo(), bounds.hi());
-    max_rate(formation, gain, sides.h, lmi, lo, hi, sides.options, LMI_RATE_TOLERANCE, progress)
+    max_rate(formation, gain, lmi.h, which, lo, hi, lmi.options, LMI_RATE_TOLERANCE, progress)
 }
 
 /// β over all gains on one interval: the best an LMI theorem certifies on a grid of gains, and
@@ -434,15 +442,15 @@ pub fn gains_bracket(
     bounds: DelayBounds,
     gains: &[f64],
     margin: f64,
-    sides: Sides,
+    lmi: LmiSearch,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<GainsBracket> {
-    let lmi = theorem.lmi().ok_or_else(|| crate::AnalysisError::SearchParameter {
+    let which = theorem.lmi().ok_or_else(|| crate::AnalysisError::SearchParameter {
         what: "theorem",
         why: format!("the bracket over all gains searches an LMI theorem's grid, not {}", theorem.name()),
     })?;
     let grid =
-        gains.iter().map(|&k| lmi_rate(formation, k, lmi, bounds, sides, progress)).collect::<Result<Vec<_>>>()?;
+        gains.iter().map(|&k| lmi_rate(formation, k, which, bounds, lmi, progress)).collect::<Result<Vec<_>>>()?;
     let estimate = best_rate_over_gains(bounds);
     let unreachable = [1.0, 2.0, 4.0, 8.0]
         .iter()
@@ -474,11 +482,9 @@ mod tests {
     #[test]
     fn a_delay_bracket_orders_every_theorems_end_below_the_unreachable_end() {
         let f = Formation::circle(4, 6.0).unwrap();
-        let options = SearchOptions::default();
         let theorems: [&'static dyn DecayTheorem; 3] = [&Corrected, &Local, &Linearised];
-        let sides = Sides { theorems: &theorems, h: None, options: &options };
         let frame = DelayFrame::TauLo(0.0);
-        let b = delay_bracket(&f, (5e-3, 0.01, frame), sides, &mut |_| {}).unwrap();
+        let b = delay_bracket(&f, (5e-3, 0.01, frame), &theorems, LmiSearch::defaults(), &mut |_| {}).unwrap();
         let up = b.unreachable.value().expect("an obstruction near 69 s");
         assert!(b.proven() && b.gaps().len() == 3);
         for g in b.gaps() {
@@ -486,7 +492,7 @@ mod tests {
             assert!(c > 5.0 && c < up && (g.ratio - c / up).abs() < 1e-15, "{g:?}");
         }
         let problem = DesignProblem::corrected(f.clone(), 0.01, None, frame).unwrap();
-        let own = max_delay(&problem, 5e-3, &options, &mut |_| {}).unwrap();
+        let own = max_delay(&problem, 5e-3, &SearchOptions::default(), &mut |_| {}).unwrap();
         assert_eq!(b.certified_value("corrected"), own.delta_max());
         let json = serde_json::to_value(&b).unwrap();
         assert_eq!(json["certified"]["local"]["theorem"], "local");

@@ -7,10 +7,10 @@ use crate::error::CliError;
 use crate::output::FileSet;
 use crate::print::num;
 use indicatif::{ProgressBar, ProgressStyle};
-use pfc_analysis::bracket::{delay_bracket, delay_end, Sides};
+use pfc_analysis::bracket::{delay_bracket, delay_end, LmiSearch};
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
 use pfc_analysis::theorems::{self, DecayTheorem, Scope};
-use pfc_analysis::{DelayFrame, SearchOptions, Theorem};
+use pfc_analysis::{DelayFrame, Theorem};
 use pfc_models::{DelayBounds, Formation};
 use pfc_verify::evidence::envelope::LINEARISED_SLACK;
 use pfc_verify::evidence::fuzz::{
@@ -168,7 +168,7 @@ impl<'a> Request<'a> {
         let (theorem, tau_lo): (&'static dyn DecayTheorem, f64) =
             if corrected { (&theorems::Corrected, a.tau_lo) } else { (&theorems::Paper, 0.0) };
         let case = (self.cert.gain, a.beta, DelayFrame::TauLo(tau_lo));
-        let end = delay_end(theorem, &self.cert.formation, case, None, lmi_sides(), &mut |_| {})?;
+        let end = delay_end(theorem, &self.cert.formation, case, None, LmiSearch::defaults(), &mut |_| {})?;
         end.value.ok_or_else(|| {
             CliError::Usage(format!(
                 "the {} theorem certifies no delay interval for K = {}, β = {} (from τ_lo = {} s): give --delta, or a smaller --beta, --gain or --tau-lo",
@@ -179,12 +179,6 @@ impl<'a> Request<'a> {
             ))
         })
     }
-}
-
-/// A one-theorem bracket's sides: the theorem's default H, the default search.
-fn lmi_sides() -> Sides<'static> {
-    static OPTIONS: std::sync::OnceLock<SearchOptions> = std::sync::OnceLock::new();
-    Sides { theorems: &[], h: None, options: OPTIONS.get_or_init(SearchOptions::default) }
 }
 
 /// The certificate of a theorem of the linearised loop (`fuzz --theorem linearised`) and its
@@ -205,7 +199,7 @@ fn fuzz_certificate(
     let proven = match delta {
         None => {
             let at = (gain, beta, DelayFrame::TauLo(tau_lo));
-            let b = delay_bracket(formation, at, Sides { theorems: &[theorem], ..lmi_sides() }, &mut |_| {})?;
+            let b = delay_bracket(formation, at, &[theorem], LmiSearch::defaults(), &mut |_| {})?;
             b.certified.into_iter().next().and_then(|end| end.proven).ok_or_else(|| {
                 CliError::Usage(format!(
                     "{t} certifies no delay interval for {case} from τ_lo = {} s (where the rigid rotation is slower than β nothing can be): give a smaller --beta, --tau-lo or another --gain",
@@ -441,8 +435,8 @@ fn human(request: &Request, out: &FuzzOutput) -> String {
     if let Some(c) = &out.compare {
         o += &format!(
             "  random worst rate {}, adversarial worst rate {} (same budget)\n",
-            serde_json::Value::from(c.random_worst_rate),
-            serde_json::Value::from(c.adversarial_worst_rate)
+            num(c.random_worst_rate),
+            num(c.adversarial_worst_rate)
         );
     }
     for f in &out.files {

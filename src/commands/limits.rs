@@ -7,7 +7,7 @@ use crate::error::{emit_json_noting, emit_noting, CliError};
 use crate::print::{num, obstruction_text, unreachable_text};
 use clap::Args;
 use pfc_analysis::bracket::{
-    delay_bracket, gain_grid, gains_bracket, rate_bracket, Bracket, CertifiedEnd, GainsBracket, Quantity, Sides,
+    delay_bracket, gain_grid, gains_bracket, rate_bracket, Bracket, CertifiedEnd, GainsBracket, LmiSearch, Quantity,
     Unreachable,
 };
 use pfc_analysis::limits::obstruction::Obstruction;
@@ -355,9 +355,9 @@ fn written_note(replay: Option<&Replay>, out: &std::path::Path) -> String {
     replay.map_or(String::new(), |_| format!("the refuting run was written to {}", out.display()))
 }
 
-/// The sides of every bracket of `limits`: the sound theorems, with Theorem 2′'s H and options.
-fn sides<'a>(args: &LimitsArgs, theorems: &'a [&'static dyn DecayTheorem], options: &'a SearchOptions) -> Sides<'a> {
-    Sides { theorems, h: args.h, options }
+/// How `limits` searches Theorem 2′'s end: its H (--h) and the default search.
+fn lmi_search<'a>(args: &LimitsArgs, options: &'a SearchOptions) -> LmiSearch<'a> {
+    LmiSearch { h: args.h, options }
 }
 
 fn delay_cmd(
@@ -369,8 +369,8 @@ fn delay_cmd(
 ) -> Result<(), CliError> {
     bar.set_message("the obstruction search, then every sound theorem (Theorem 2′, N, L)");
     let (theorems, options) = (sound_theorems(), SearchOptions::default());
-    let b =
-        delay_bracket(formation, (gain, beta, frame), sides(args, &theorems, &options), &mut solves(bar, "δ bracket"))?;
+    let lmi = lmi_search(args, &options);
+    let b = delay_bracket(formation, (gain, beta, frame), &theorems, lmi, &mut solves(bar, "δ bracket"))?;
     bar.set_message("writing the refuting run");
     let replay = match &b.unreachable {
         Unreachable::Delay(Some(DeltaUpper::Refuted { delta, obstruction, .. })) => {
@@ -397,7 +397,8 @@ fn rate_cmd(
 ) -> Result<(), CliError> {
     bar.set_message("the obstruction search, then every sound theorem (Theorem 2′, N, L)");
     let (theorems, options) = (sound_theorems(), SearchOptions::default());
-    let b = rate_bracket(formation, gain, bounds, sides(args, &theorems, &options), &mut solves(bar, "β bracket"))?;
+    let b =
+        rate_bracket(formation, gain, bounds, &theorems, lmi_search(args, &options), &mut solves(bar, "β bracket"))?;
     let replay = match &b.unreachable {
         Unreachable::Rate { obstruction, .. } => {
             write_replay(formation, obstruction, shown_rate(obstruction), bounds.delta(), None, out)?
@@ -428,8 +429,8 @@ fn gains_cmd(
     let gains = gain_grid(formation.n(), 10);
     let options = SearchOptions::default();
     let theorem: &'static dyn DecayTheorem = &theorems::Corrected;
-    let all = sides(args, &[], &options);
-    let result = gains_bracket(formation, theorem, bounds, &gains, 0.01, all, &mut solves(bar, "all gains"))?;
+    let lmi = lmi_search(args, &options);
+    let result = gains_bracket(formation, theorem, bounds, &gains, 0.01, lmi, &mut solves(bar, "all gains"))?;
     let proven = result.bracket.proven();
     if !args.json {
         return finish::<()>(Ok(human_gains(formation, bounds, &result)), "", proven);

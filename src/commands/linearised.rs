@@ -11,12 +11,12 @@ use crate::args::{DesignArgs, RateArgs, TheoremRef};
 use crate::certificate_files::{check_certificate_out, write_certificate_text};
 use crate::error::{emit_json_noting, emit_noting, CliError};
 use crate::print::{num, unreachable_text};
-use pfc_analysis::bracket::{delay_bracket, rate_bracket, Bracket, Sides, Unreachable};
+use pfc_analysis::bracket::{delay_bracket, rate_bracket, Bracket, LmiSearch, Unreachable};
 use pfc_analysis::linear::local::LocalRegion;
 use pfc_analysis::linear::theorem_l::LinearisedCertificate;
 use pfc_analysis::theorems::search::{best_gain, DelaySteps};
 use pfc_analysis::theorems::{Proof, ProofDetail, Proven, Scope, TheoremCertificate};
-use pfc_analysis::{DelayFrame, SearchOptions};
+use pfc_analysis::DelayFrame;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
 use std::fmt::Write;
@@ -229,12 +229,6 @@ fn frame(args: &DesignArgs, theorem: TheoremRef) -> Result<DelayFrame, CliError>
     })
 }
 
-/// The sides of a one-theorem bracket (a theorem of this file needs neither H nor LMI options).
-fn one<'a>(theorems: &'a [TheoremRef]) -> Sides<'a> {
-    static OPTIONS: std::sync::OnceLock<SearchOptions> = std::sync::OnceLock::new();
-    Sides { theorems, h: None, options: OPTIONS.get_or_init(SearchOptions::default) }
-}
-
 /// A one-theorem bracket's certificate, attempts and unreachable end.
 fn only_end(b: Bracket) -> (Option<Proven>, usize, Unreachable) {
     let end = b.certified.into_iter().next().expect("one theorem searched");
@@ -248,7 +242,7 @@ pub fn max_delay_cmd(args: &DesignArgs, gain: f64, theorem: TheoremRef) -> Resul
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
     let frame = frame(args, theorem)?;
-    let b = delay_bracket(&formation, (gain, args.beta, frame), one(&[theorem]), &mut |_| {})?;
+    let b = delay_bracket(&formation, (gain, args.beta, frame), &[theorem], LmiSearch::defaults(), &mut |_| {})?;
     let (proven, attempts, refuted) = only_end(b);
     let found = Found { gain, proven, attempts, gains: None };
     finish_delay(args, &formation, found, refuted, start, theorem)
@@ -318,7 +312,7 @@ pub fn max_rate_cmd(args: &RateArgs, theorem: TheoremRef) -> Result<(), CliError
     check_certificate_out(args.certificate_out.as_ref())?;
     let formation = args.formation.formation(&|n| Ok(theorem.fits(n)?))?;
     let bounds = DelayBounds::new(args.tau_lo, args.tau_hi)?;
-    let b = rate_bracket(&formation, args.gain, bounds, one(&[theorem]), &mut |_| {})?;
+    let b = rate_bracket(&formation, args.gain, bounds, &[theorem], LmiSearch::defaults(), &mut |_| {})?;
     let (proven, attempts, refuted) = only_end(b);
     let written = write_certificate(args.certificate_out.as_ref(), proven.as_ref())?;
     let out = LinearisedOutput {

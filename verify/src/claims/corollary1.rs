@@ -81,6 +81,9 @@ pub fn continuity_delta(f: &Formation, k: f64, beta: f64, h: f64, m: &Multiplier
     }
     while hi - lo > 0.01 * hi {
         let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
         if proven(f, k, beta, mid, h, m) {
             lo = mid;
         } else {

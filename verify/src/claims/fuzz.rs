@@ -11,7 +11,7 @@ use crate::evidence::fuzz::{
 };
 use crate::evidence::trials::DelayKind;
 use crate::verdict::{sig, ClaimReport, Counterexample, Profile, Table, Tally, Verdict};
-use pfc_analysis::bracket::{delay_end, Sides};
+use pfc_analysis::bracket::{delay_end, LmiSearch};
 use pfc_analysis::theorems::Paper;
 use pfc_analysis::DelayFrame;
 use pfc_models::Formation;
@@ -322,9 +322,8 @@ impl FuzzRun {
 fn fuzzed_interval() -> Result<Certified, VerifyError> {
     let formation = Formation::circle(4, 6.0).expect("valid");
     let (beta, gain) = (0.01, 5e-3);
-    let options = pfc_analysis::SearchOptions::default();
-    let sides = Sides { theorems: &[], h: None, options: &options };
-    let end = delay_end(&Paper, &formation, (gain, beta, DelayFrame::TauLo(0.0)), None, sides, &mut |_| {})?;
+    let at = (gain, beta, DelayFrame::TauLo(0.0));
+    let end = delay_end(&Paper, &formation, at, None, LmiSearch::defaults(), &mut |_| {})?;
     match end.value {
         Some(delta) => Ok(Certified { formation, gain, beta, delta, gamma: 1.0, widen: 1.0, judged: Judged::Paper }),
         None => Err(VerifyError::NothingCertified(format!(

@@ -58,10 +58,13 @@ pub struct OverGains {
     pub cover_check: Result<(), String>,
     /// The N = 4 obstruction at the paper's gain and its replay (`Err`: the obstruction's
     /// search failed, with its error).
-    pub replay: Result<Option<(Obstruction, Result<ReplayCheck, VerifyError>)>, String>,
+    pub replay: Result<Option<ObstructionReplay>, String>,
     /// The crate's own Newton root: the slowest equal-delay decay rate at the paper's gain.
     pub newton_rate: Option<f64>,
 }
+
+/// An obstruction and its replay by the nonlinear loop.
+pub type ObstructionReplay = (Obstruction, Result<ReplayCheck, VerifyError>);
 
 /// Theorem 2′'s largest β on Example 1's interval for N = 4 at each gain of the grid that
 /// `limits --n 4 --tau-lo 120 --tau-hi 180` uses (10 gains, NK log-spaced over [1e-4, 1e-1]),
@@ -201,8 +204,9 @@ fn bracket_table(brackets: &[CaseBounds]) -> Table {
 }
 
 /// δ against τ̄ for N = 4 at its gain: per-pair upper end, equal-delay bound, Theorem L, at
-/// each sampled τ̄ (the δ map's data).
-fn map_points(profile: Profile) -> Vec<MapPoint> {
+/// each sampled τ̄ (the δ map's data); each upper-end search that failed goes to `failures`
+/// with its error (its point then draws no end: a gap, never a result).
+fn map_points(profile: Profile, failures: &mut Vec<String>) -> Vec<MapPoint> {
     let case = cases(profile).into_iter().next().expect("at least one case");
     let means: Vec<f64> =
         profile.pick(vec![50.0, 150.0], vec![10.0, 25.0, 50.0, 75.0, 100.0, 125.0, 150.0, 200.0, 300.0]);
@@ -212,7 +216,14 @@ fn map_points(profile: Profile) -> Vec<MapPoint> {
             let frame = Placement::Mean(m).frame();
             // the map's Theorem L is searched below the proven upper end (the table checks it)
             let (per_pair, l) = largest_delta_below_upper_end(&case.formation, case.gain, BETA, frame, L_STEPS);
-            let equal_only = delay_upper_end(&case.formation, case.gain, BETA, frame, DeltaSearch::EQUAL_DELAYS).ok();
+            let equal_only = delay_upper_end(&case.formation, case.gain, BETA, frame, DeltaSearch::EQUAL_DELAYS)
+                .map_err(|e| e.to_string());
+            for (what, r) in [("per-pair", per_pair.as_ref().err()), ("equal-delay", equal_only.as_ref().err())] {
+                if let Some(e) = r {
+                    failures.push(format!("the {what} upper end at τ̄ = {} s: {e}", plain(m, 3)));
+                }
+            }
+            let (per_pair, equal_only) = (per_pair.ok(), equal_only.ok());
             MapPoint {
                 n: case.formation.n(),
                 gain: case.gain,
@@ -239,7 +250,9 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
         ),
     );
     let bound = over.cover.as_ref().filter(|_| over.cover_check.is_ok()).map(|c| c.bound);
-    c.verdict = limits_verdict(over, bound, &rate_failures(rates));
+    let mut failures = rate_failures(rates);
+    let map = map_points(profile, &mut failures);
+    c.verdict = limits_verdict(over, bound, &failures);
     c.key_number = match bound {
         Some(b) => format!(
             "no K > 0 reaches β ≥ {} 1/s on {lo}–{hi} s (proof over all gains, {} pieces); the paper's target is {BETA}",
@@ -280,7 +293,7 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
             .iter()
             .map(|r| RateLimit { n: 4, gain: r.gain, upper: r.unreachable_above(), linearised: r.linearised() })
             .collect(),
-        map: map_points(profile),
+        map,
         ..LimitsFindings::default()
     });
     if let Some(l) = c.findings.limits() {
@@ -305,19 +318,17 @@ fn limits_report(profile: Profile, brackets: &[CaseBounds], over: &OverGains, ra
 
 /// Each gain of the rate curve whose upper end's search failed, with its error.
 fn rate_failures(rates: &[RatePoint]) -> Vec<String> {
-    rates.iter().filter_map(|r| r.upper.as_ref().err().map(|e| format!("K = {}: {e}", sig(r.gain, 3)))).collect()
+    rates.iter().filter_map(|r| r.upper.as_ref().err().map(|e| format!("β at K = {}: {e}", sig(r.gain, 3)))).collect()
 }
 
 /// The verdict: refuted by the replayed obstruction below the proven bound over all gains;
 /// inconclusive when a proof, a replay or a search failed (an error is never "none found").
-fn limits_verdict(over: &OverGains, bound: Option<f64>, rate_failures: &[String]) -> crate::verdict::Verdict {
+fn limits_verdict(over: &OverGains, bound: Option<f64>, failures: &[String]) -> crate::verdict::Verdict {
     let mut t = Tally::new();
     if let Err(e) = &over.cover_check {
         t.doubt(format!("the proof over all gains did not pass its check: {e}"));
     }
-    t.doubt_if(!rate_failures.is_empty(), || {
-        format!("the upper end of β failed to compute at {}", rate_failures.join("; "))
-    });
+    t.doubt_if(!failures.is_empty(), || format!("an upper end's search failed: {}", failures.join("; ")));
     match (&over.replay, bound) {
         (Err(e), _) => t.doubt(format!("the obstruction search at the paper's gain failed: {e}")),
         (Ok(Some((o, Ok(r)))), Some(b)) if b < BETA => {
@@ -342,4 +353,25 @@ fn limits_verdict(over: &OverGains, bound: Option<f64>, rate_failures: &[String]
         _ => t.doubt("no obstruction at the paper's gain"),
     }
     t.decide()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::verdict::Verdict;
+
+    /// A failed search is never "none found": a failed upper end of β, or a failed obstruction
+    /// search at the paper's gain, makes the verdict inconclusive and says which search failed.
+    #[test]
+    fn a_failed_upper_end_search_makes_the_limits_verdict_inconclusive_with_its_error() {
+        let over = |replay| OverGains { estimate: 6.3e-3, cover: None, cover_check: Ok(()), replay, newton_rate: None };
+        let why = |v: Verdict| match v {
+            Verdict::Inconclusive { why } => why,
+            other => panic!("not inconclusive: {other:?}"),
+        };
+        let failed = why(limits_verdict(&over(Ok(None)), Some(6.4e-3), &["β at K = 5e-3: out of budget".into()]));
+        assert!(failed.contains("an upper end's search failed: β at K = 5e-3: out of budget"), "{failed}");
+        let replay = why(limits_verdict(&over(Err("no root enclosed".into())), Some(6.4e-3), &[]));
+        assert!(replay.contains("the obstruction search at the paper's gain failed: no root enclosed"), "{replay}");
+    }
 }

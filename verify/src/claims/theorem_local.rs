@@ -58,6 +58,8 @@ pub struct Row {
     pub region: Option<Result<LocalRegion, String>>,
     /// The case's proven-unreachable δ (s), if one was proven.
     pub upper: Option<f64>,
+    /// The upper end's search failed: its error (then `upper` is `None` for that reason).
+    pub upper_failure: Option<String>,
     /// The rigid rotation is slower than β: nothing can be certified.
     pub rigid_slower: bool,
 }
@@ -125,9 +127,12 @@ pub fn rows(profile: Profile, shared: &[CaseBounds]) -> Vec<Row> {
         for &placement in &placements {
             let bracket = shared.iter().find(|b| b.case.name == case.name && b.placement == placement);
             let upper = match bracket {
-                Some(b) => b.upper.as_ref().ok().cloned(),
-                None => delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT).ok(),
+                Some(b) => b.upper.clone().map_err(|e| e.to_string()),
+                None => delay_upper_end(&case.formation, case.gain, BETA, placement.frame(), DeltaSearch::DEFAULT)
+                    .map_err(|e| e.to_string()),
             };
+            let upper_failure = upper.as_ref().err().cloned();
+            let upper = upper.ok();
             let rigid_slower = matches!(upper, Some(DeltaUpper::Refuted { rigid_slower_than_beta: true, .. }));
             let upper = upper.as_ref().and_then(DeltaUpper::delta);
             let best = match bracket.map(|b| &b.linearised) {
@@ -156,6 +161,7 @@ pub fn rows(profile: Profile, shared: &[CaseBounds]) -> Vec<Row> {
                     certificate,
                     region,
                     upper,
+                    upper_failure: upper_failure.clone(),
                     rigid_slower,
                 });
             }
@@ -341,6 +347,12 @@ pub fn report(profile: Profile, rows: &[Row], trials: &[Trial], rates: &[RateRow
 
 fn judge_rows(t: &mut Tally, rows: &[Row]) {
     for row in rows {
+        if let Some(e) = &row.upper_failure {
+            t.doubt(format!(
+                "{}: the proven upper end's search failed ({e}), so δ was not checked against it",
+                row.case
+            ));
+        }
         let Some(delta) = row.delta() else { continue };
         if row.rigid_slower {
             t.refute(described(format!("{}: certified where the rigid rotation is slower than β", row.case)));
@@ -491,5 +503,37 @@ fn trial_table(trials: &[Trial]) -> Table {
                 vec![t.case.clone(), t.delays.clone(), plain(t.duration, 4), env, plain(t.j_constant, 4), rate]
             })
             .collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::verdict::Verdict;
+
+    /// A row whose proven upper end could not be searched is not judged silently: the verdict
+    /// is inconclusive and names the failed search.
+    #[test]
+    fn a_row_whose_upper_end_search_failed_is_a_doubt_not_a_pass() {
+        let row = Row {
+            case: "circle N = 4, from 0".into(),
+            n: 4,
+            gain: 5e-3,
+            tau_mean: None,
+            fraction: 1.0,
+            certificate: None,
+            region: None,
+            upper: None,
+            upper_failure: Some("out of budget".into()),
+            rigid_slower: false,
+        };
+        let mut t = Tally::new();
+        judge_rows(&mut t, &[row]);
+        match t.decide() {
+            Verdict::Inconclusive { why } => {
+                assert!(why.contains("upper end's search failed (out of budget)"), "{why}")
+            }
+            other => panic!("not inconclusive: {other:?}"),
+        }
     }
 }

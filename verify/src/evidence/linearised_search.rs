@@ -26,7 +26,7 @@ pub fn largest_delta(
     certificate(answer.expect("Theorem L's attempts return no error").proven)
 }
 
-/// The proven upper end (`None` where its search failed) and the certificate at the largest δ
+/// The proven upper end (or its search's error, in words) and the certificate at the largest δ
 /// Theorem L certifies below it ([`search::largest_delta_below_upper_end`]).
 pub fn largest_delta_below_upper_end(
     formation: &Formation,
@@ -34,10 +34,10 @@ pub fn largest_delta_below_upper_end(
     beta: f64,
     frame: DelayFrame,
     steps: DelaySteps,
-) -> (Option<DeltaUpper>, Option<LinearisedCertificate>) {
+) -> (Result<DeltaUpper, String>, Option<LinearisedCertificate>) {
     let answer = search::largest_delta_below_upper_end(&Linearised, formation, gain, beta, frame, steps);
     let (upper, r) = answer.expect("Theorem L's attempts return no error");
-    (upper.ok(), certificate(r.proven))
+    (upper.map_err(|e| e.to_string()), certificate(r.proven))
 }
 
 /// The certificate at the largest β Theorem L certifies ([`search::largest_beta`]).

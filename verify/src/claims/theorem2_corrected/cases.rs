@@ -10,11 +10,10 @@ use crate::evidence::obstruction::obstruction_within;
 use crate::evidence::roots::{NoRootFound, Quasipolynomial};
 use crate::evidence::trials::Case;
 use crate::findings::Computed;
-use pfc_analysis::bracket::{delay_end, Sides};
+use pfc_analysis::bracket::{delay_end, LmiSearch};
 use pfc_analysis::limits::obstruction::Obstruction;
 use pfc_analysis::limits::upper::{delay_upper_end, DeltaSearch, DeltaUpper};
 use pfc_analysis::theorems::{Corrected, DecayTheorem, Paper};
-use pfc_analysis::SearchOptions;
 use pfc_models::{DelayBounds, Formation};
 
 pub use crate::evidence::placement::{cases, placements, Placement};
@@ -27,9 +26,7 @@ pub fn certified(
     placement: Placement,
     theorem: &'static dyn DecayTheorem,
 ) -> Result<Option<(f64, f64, f64)>, VerifyError> {
-    let options = SearchOptions::default();
-    let sides = Sides { theorems: &[], h: None, options: &options };
-    let end = delay_end(theorem, f, (k, BETA, placement.frame()), None, sides, &mut |_| {})?;
+    let end = delay_end(theorem, f, (k, BETA, placement.frame()), None, LmiSearch::defaults(), &mut |_| {})?;
     Ok(end.value.zip(end.proven).map(|(delta, p)| {
         let (_, _, _, lo, hi) = p.certificate.case();
         (delta, lo, hi)
