@@ -5,7 +5,7 @@
 use indicatif::{ProgressBar, ProgressStyle};
 use pfc_analysis::bracket::Unreachable;
 use pfc_analysis::limits::obstruction::{Obstruction, ObstructionPattern, RootProof};
-use pfc_analysis::limits::upper::DeltaUpper;
+use pfc_analysis::limits::upper::{DeltaUpper, GainCover};
 
 /// A number as a reader writes it: plain for 0.01 ≤ |x| < 10⁴, scientific otherwise
 /// (`1e-12`, not `0.000000000001`; `1.35385e8`, not `135385469.1341`).
@@ -52,6 +52,16 @@ pub fn rate_refuted_text(refuted: Option<&Obstruction>) -> String {
     }
 }
 
+/// The cover of every gain that proves no gain reaches `beta`, in words (open: the caller adds
+/// what follows inside the parenthesis and closes it).
+pub fn cover_text(beta: f64, cover: &GainCover) -> String {
+    format!(
+        "for every a = NK > 0 an equal delay in the interval leaves a shape root right of −{} ({} pieces, re-checked",
+        num(beta),
+        cover.pieces.len()
+    )
+}
+
 /// The pattern and root of an obstruction, in words.
 pub fn obstruction_text(o: &Obstruction) -> String {
     let root = o.root();
@@ -92,10 +102,9 @@ pub fn unreachable_text(end: &Unreachable) -> String {
         Unreachable::Delay(upper) => delay_refuted_text(upper.as_ref()),
         Unreachable::Rate { obstruction, .. } => rate_refuted_text(Some(obstruction)),
         Unreachable::AllGains { beta_at_least, cover } => format!(
-            "  unreachable no gain reaches β ≥ {} 1/s, proven (docs/limits.md): for every a = NK > 0 an equal delay in the interval leaves a shape root right of −{} ({} pieces, re-checked)\n",
+            "  unreachable no gain reaches β ≥ {} 1/s, proven (docs/limits.md): {})\n",
             num(*beta_at_least),
-            num(*beta_at_least),
-            cover.pieces.len()
+            cover_text(*beta_at_least, cover)
         ),
         Unreachable::NoneFound => rate_refuted_text(None),
         Unreachable::Failed { error } => format!("  unreachable not known: its search failed ({error})\n"),

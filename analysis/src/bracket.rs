@@ -22,7 +22,7 @@ use crate::lmi::theorem::Theorem;
 use crate::rigorous::check::Check;
 use crate::search::Progress;
 use crate::theorems::search::{delta_ceiling, largest_beta, largest_delta, DelaySteps, RATE_TOLERANCE};
-use crate::theorems::{by_name, CertificateData, DecayTheorem, Proof, ProofDetail, Proven, Scope, TheoremCertificate};
+use crate::theorems::{by_name, listed_name, CertificateData, DecayTheorem, Proof, Proven, Scope, TheoremCertificate};
 use crate::Certificate;
 use pfc_models::{DelayBounds, Formation};
 use serde::Serialize;
@@ -56,22 +56,15 @@ pub struct CertifiedEnd {
 }
 
 impl CertifiedEnd {
-    /// The end `proven` of `theorem` on `quantity` (`None`: its search certified nothing),
-    /// after `attempts`: the value is the certificate's δ or β.
-    pub fn found(theorem: &dyn DecayTheorem, quantity: Quantity, proven: Option<Proven>, attempts: usize) -> Self {
-        let value = proven.as_ref().map(|p| {
-            let (_, _, beta, lo, hi) = p.certificate.case();
-            match quantity {
-                Quantity::Delay => hi - lo,
-                Quantity::Rate => beta,
-            }
-        });
-        Self { theorem: listed(theorem), value, proven, not_searched: None, attempts }
+    /// The end `proven` of `theorem` at `value` (`None`: its search certified nothing), after
+    /// `attempts`.
+    pub fn found(theorem: &dyn DecayTheorem, value: Option<f64>, proven: Option<Proven>, attempts: usize) -> Self {
+        Self { theorem: listed_name(theorem), value, proven, not_searched: None, attempts }
     }
 
     /// The end of a theorem that was not searched, and why.
     pub fn not_searched(theorem: &dyn DecayTheorem, why: String) -> Self {
-        Self { theorem: listed(theorem), value: None, proven: None, not_searched: Some(why), attempts: 0 }
+        Self { theorem: listed_name(theorem), value: None, proven: None, not_searched: Some(why), attempts: 0 }
     }
 
     /// An LMI search's value (its δ_max or β_max) with its certificate and final check, as an
@@ -79,24 +72,16 @@ impl CertifiedEnd {
     pub fn of_lmi(theorem: &dyn DecayTheorem, found: Option<(f64, &Certificate, &Check)>, solves: usize) -> Self {
         let proven = found.map(|(_, certificate, check)| Proven {
             certificate: TheoremCertificate::new(theorem, CertificateData::Lmi(Box::new(certificate.clone()))),
-            proof: Proof {
-                proven: check.rigorous,
-                failure: (!check.rigorous).then(|| "the LMI is not proven negative definite".to_string()),
-                detail: ProofDetail::Lmi(*check),
-            },
+            proof: Proof::of_lmi(*check),
         });
         let value = found.map(|f| f.0);
-        Self { theorem: listed(theorem), value, proven, not_searched: None, attempts: solves }
+        Self { theorem: listed_name(theorem), value, proven, not_searched: None, attempts: solves }
     }
 
     /// The theorem of this end.
     pub fn theorem(&self) -> &'static dyn DecayTheorem {
         by_name(self.theorem).expect("constructed from a listed theorem")
     }
-}
-
-fn listed(theorem: &dyn DecayTheorem) -> &'static str {
-    by_name(theorem.name()).expect("a listed theorem").name()
 }
 
 /// An end as JSON: the theorem, what it proves, the value, its interval and β, the constant of
@@ -335,11 +320,7 @@ pub fn delay_end(
     }
     match theorem.lmi() {
         Some(which) => {
-            let choice = match which {
-                Theorem::Paper => TheoremChoice::Paper(Some(frame)),
-                Theorem::Corrected => TheoremChoice::Corrected(frame),
-            };
-            let problem = DesignProblem::new(formation.clone(), beta, lmi.h, choice)?;
+            let problem = DesignProblem::new(formation.clone(), beta, lmi.h, TheoremChoice::placed(which, frame))?;
             let report = max_delay(&problem, gain, lmi.options, progress)?;
             let found = report.certified.as_ref().map(|c: &CertifiedDelay| (c.delta_max, &c.certificate, &c.check));
             Ok(CertifiedEnd::of_lmi(theorem, found, report.lmi_solves))
@@ -347,7 +328,7 @@ pub fn delay_end(
         None => {
             let steps = DelaySteps { ceiling, ..DelaySteps::DEFAULT };
             let answer = largest_delta(theorem, formation, gain, beta, frame, steps)?;
-            Ok(CertifiedEnd::found(theorem, Quantity::Delay, answer.proven, answer.attempts))
+            Ok(CertifiedEnd::found(theorem, answer.delta(), answer.proven, answer.attempts))
         }
     }
 }
@@ -391,7 +372,7 @@ pub fn rate_end(
         }
         None => {
             let answer = largest_beta(theorem, formation, gain, bounds, RATE_TOLERANCE)?;
-            Ok(CertifiedEnd::found(theorem, Quantity::Rate, answer.proven, answer.attempts))
+            Ok(CertifiedEnd::found(theorem, answer.beta(), answer.proven, answer.attempts))
         }
     }
 }

@@ -52,6 +52,15 @@ pub enum TheoremChoice {
 }
 
 impl TheoremChoice {
+    /// `theorem` with its interval placed by `frame` (the paper's theorem depends on δ alone;
+    /// the frame only places the interval its certificates name).
+    pub fn placed(theorem: Theorem, frame: DelayFrame) -> Self {
+        match theorem {
+            Theorem::Paper => TheoremChoice::Paper(Some(frame)),
+            Theorem::Corrected => TheoremChoice::Corrected(frame),
+        }
+    }
+
     /// The theorem.
     pub fn theorem(self) -> Theorem {
         match self {
@@ -536,11 +545,7 @@ pub fn max_rate(
             ),
         });
     }
-    let frame = DelayFrame::TauLo(tau_lo);
-    let choice = match theorem {
-        Theorem::Paper => TheoremChoice::Paper(Some(frame)),
-        Theorem::Corrected => TheoremChoice::Corrected(frame),
-    };
+    let choice = TheoremChoice::placed(theorem, DelayFrame::TauLo(tau_lo));
     let problem = DesignProblem::new(formation.clone(), 0.0, h, choice)?;
     let ceiling = nk_ceiling(formation.n(), k);
     let mut solves = 0;

@@ -4,7 +4,7 @@
 
 use crate::args::FormationArgs;
 use crate::error::{emit_json_noting, emit_noting, CliError};
-use crate::print::{num, obstruction_text, unreachable_text};
+use crate::print::{cover_text, num, obstruction_text, unreachable_text};
 use clap::Args;
 use pfc_analysis::bracket::{
     delay_bracket, gain_grid, gains_bracket, rate_bracket, Bracket, CertifiedEnd, GainsBracket, LmiSearch, Quantity,
@@ -626,10 +626,9 @@ fn human_gains(formation: &Formation, bounds: DelayBounds, b: &GainsBracket) -> 
     match &b.bracket.unreachable {
         Unreachable::AllGains { beta_at_least, cover } => writeln!(
             o,
-            "  refuted    no gain reaches β ≥ {} 1/s: for every a = NK > 0 an equal delay in the interval leaves a shape root right of −{} ({} pieces, re-checked; {})",
+            "  refuted    no gain reaches β ≥ {} 1/s: {}; {})",
             num(*beta_at_least),
-            num(*beta_at_least),
-            cover.pieces.len(),
+            cover_text(*beta_at_least, cover),
             estimate_text(b)
         ),
         _ => writeln!(o, "  refuted    not proven: the cover over gains did not close ({})", estimate_text(b)),

@@ -1,7 +1,7 @@
 //! One tagged certificate type: the file's `"theorem"` names the theorem whose check it is
 //! for, and the theorem's [`CertificateFormat`] says how the rest of the file is read.
 
-use super::{by_name, DecayTheorem};
+use super::{by_name, listed_name, DecayTheorem};
 use crate::linear::theorem_l::LinearisedCertificate;
 use crate::lmi::certificate::Certificate;
 use serde::Serialize;
@@ -51,8 +51,7 @@ impl TheoremCertificate {
     /// [`super::ALL`] (a programming error: parsers dispatch on the format first).
     pub fn new(theorem: &dyn DecayTheorem, data: CertificateData) -> Self {
         assert_eq!(theorem.format(), data.format(), "a {} certificate in another format", theorem.name());
-        let theorem = by_name(theorem.name()).expect("a listed theorem").name();
-        Self { theorem, data }
+        Self { theorem: listed_name(theorem), data }
     }
 
     /// The theorem it is for.

@@ -1,7 +1,7 @@
 //! What the paper's Theorem 2 and Theorem 2′ share: one LMI solve at a point, its certificate
 //! checked rigorously against the printed Ω or Ω′.
 
-use super::{CertificateData, DecayTheorem, Proof, ProofDetail, Proven, TheoremCertificate};
+use super::{CertificateData, DecayTheorem, Proof, Proven, TheoremCertificate};
 use crate::design::{lmi_settings, DelayFrame, DesignProblem, TheoremChoice};
 use crate::error::{AnalysisError, Result};
 use crate::lmi::theorem::Theorem;
@@ -19,11 +19,7 @@ pub(super) fn certify_at(
     beta: f64,
     bounds: DelayBounds,
 ) -> Result<Option<Proven>> {
-    let frame = DelayFrame::TauLo(bounds.lo());
-    let choice = match theorem {
-        Theorem::Paper => TheoremChoice::Paper(Some(frame)),
-        Theorem::Corrected => TheoremChoice::Corrected(frame),
-    };
+    let choice = TheoremChoice::placed(theorem, DelayFrame::TauLo(bounds.lo()));
     let problem = DesignProblem::new(formation.clone(), beta, None, choice)?;
     let decision = problem.decide(gain, bounds.delta(), Formulation::Decomposed, &lmi_settings())?;
     let Some(certificate) = decision.certificate() else { return Ok(None) };
@@ -43,7 +39,5 @@ pub(super) fn check(theorem: Theorem, certificate: &TheoremCertificate) -> Resul
             cert.theorem
         )));
     }
-    let check = certify(cert, true)?;
-    let failure = (!check.rigorous).then(|| "the LMI is not proven negative definite".to_string());
-    Ok(Proof { proven: check.rigorous, failure, detail: ProofDetail::Lmi(check) })
+    Ok(Proof::of_lmi(certify(cert, true)?))
 }

@@ -120,6 +120,15 @@ pub fn by_name(name: &str) -> Result<&'static dyn DecayTheorem> {
     })
 }
 
+/// The name of `theorem`, which must be one of [`ALL`] (what a certificate or a bracket's end
+/// records of its theorem, to find it again by [`by_name`]).
+///
+/// # Panics
+/// When `theorem` is not listed (a programming error: every theorem is constructed from `ALL`).
+pub fn listed_name(theorem: &dyn DecayTheorem) -> &'static str {
+    by_name(theorem.name()).expect("a listed theorem").name()
+}
+
 /// The names of every theorem, for messages (`corrected, local, linearised or paper`).
 pub fn names() -> String {
     let names: Vec<&str> = ALL.iter().map(|t| t.name()).collect();
@@ -170,6 +179,12 @@ pub enum ProofDetail {
 }
 
 impl Proof {
+    /// An LMI's rigorous check as a proof: proven when Ω (or Ω′) ≺ 0 is.
+    pub fn of_lmi(check: Check) -> Self {
+        let failure = (!check.rigorous).then(|| "the LMI is not proven negative definite".to_string());
+        Proof { proven: check.rigorous, failure, detail: ProofDetail::Lmi(check) }
+    }
+
     /// The constant of J, `J(t) ≤ c² e^{−2βt} J(0)`: c² rounded up (Theorem L: to first order;
     /// Theorem N: c′²; the LMI theorems: 1).
     pub fn j_constant(&self) -> Option<f64> {
